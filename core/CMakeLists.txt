@@ -1,0 +1,8 @@
+# thermo_core: the paper's detection and labeling pipeline. It sees point
+# clouds and temperatures only: no simulator, no images, no scenario files and
+# no ground truth, and the DEPS list below is all it can reach.
+thermo_library(thermo_core DEPS Eigen3::Eigen thermo_nanoflann Ceres::ceres Threads::Threads)
+
+# Recorded at configure time for the architecture test (tests/arch).
+get_target_property(_core_links thermo_core LINK_LIBRARIES)
+file(WRITE "${PROJECT_BINARY_DIR}/thermo_core_link_libraries.txt" "${_core_links}\n")

@@ -1,0 +1,89 @@
+// The whole detection and labeling pipeline of the paper (Sections III and IV)
+// as one call: thermal cloud in, walls and labelled windows out, with timings
+// and the first stage that failed. Each stage is also callable on its own
+// through its own header; this file only wires them.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "thermo/core/thermal_cloud.h"
+
+namespace thermo::core {
+
+// Which version of every stage to run: the paper's algorithms as published, or
+// the project's robust variants. Finer per-stage choices live in the options.
+enum class Variant { kPaper, kRobust };
+
+// Window labels of the paper (Section II): closed (C), open (O), damaged (D).
+enum class WindowLabel { kClosed = 0, kOpen = 1, kDamaged = 2 };
+inline constexpr int kNumLabels = 3;
+const char* ToString(WindowLabel label);  // "closed" | "open" | "damaged"
+
+// Which tail of the temperature distribution holds the windows (paper §III-B):
+// cold in the heating season, warm in the cooling season.
+enum class Season { kAuto, kHeating, kCooling };
+
+// A wall as a line in the floor plane of frame D: points p with n·p = offset,
+// n a unit normal pointing into the room (towards the scanner at the origin).
+struct WallLine {
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+  double offset = 0.0;
+  std::size_t support = 0;  // points within the wall-filter distance
+};
+
+struct WallResult {
+  bool ok = false;
+  std::array<WallLine, 4> walls{};  // in counter-clockwise order around the room
+  double confidence = 0.0;          // paper: corners with enough points / 4
+  int iterations = 0;
+  std::string failure;  // empty when ok
+};
+
+// A detected window: a rectangle on a wall, corners in frame D (metres), in
+// the order bottom-left, bottom-right, top-right, top-left seen from inside.
+struct DetectedWindow {
+  int wall = -1;  // index into WallResult::walls
+  std::array<Eigen::Vector3d, 4> corners_data{};
+  std::size_t cluster_points = 0;  // candidate points in the cluster
+  std::vector<Eigen::Vector3f> sample_points;  // octree subsample used for labeling
+  std::vector<float> sample_temperature_c;
+  WindowLabel label = WindowLabel::kClosed;
+  std::array<double, kNumLabels> posterior{};  // P(label | t), equal priors
+  std::array<double, kNumLabels> energy{};     // E_L(t)
+  double p_error = 1.0;                        // 1 − max posterior (paper Table III)
+};
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0.0;
+};
+
+struct PipelineOptions {
+  Variant variant = Variant::kRobust;
+  Season season = Season::kAuto;
+  unsigned seed = 0;  // for every random choice inside the pipeline (samplers, RANSAC)
+  // Returns false and fills *error when an option is out of range.
+  bool IsValid(std::string* error) const;
+};
+
+struct PipelineResult {
+  bool ok = false;
+  std::string failed_stage;  // empty when ok
+  std::string failure;       // why, in words a user can act on
+  WallResult walls;
+  std::vector<DetectedWindow> windows;
+  std::vector<StageTiming> timings;
+  std::size_t input_points = 0;
+  std::size_t wall_points = 0;       // after floor/ceiling removal and the wall filter
+  std::size_t candidate_points = 0;  // after the temperature threshold
+};
+
+// Runs every stage in order. Never throws for bad input: an empty cloud, NaN
+// temperatures or a failed stage give ok == false with failed_stage and failure.
+PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& options);
+
+}  // namespace thermo::core

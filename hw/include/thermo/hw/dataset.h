@@ -1,0 +1,77 @@
+// The dataset folder of DESIGN.md §5 in memory, and its reading and writing:
+// raw scans (3DTK .3d + .pose, binary PLY), thermal frames (Optris 16-bit PNG +
+// per-frame YAML + 8-bit previews), calibration/camera.yaml and the mapped
+// thermal cloud. Errors never throw across this API: functions return false
+// and set *error to a message naming the file and what is wrong.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "thermo/core/thermal_cloud.h"
+
+namespace thermo::hw {
+
+// Camera intrinsics, OpenCV distortion (k1 k2 p1 p2 k3) and the mount on the
+// scanner head. T_head_camera maps camera-frame points (OpenCV: x right, y down,
+// z forward) into the head frame = scanner frame turned by the head angle about z.
+struct CameraCalibration {
+  int width = 160;
+  int height = 120;
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
+  std::array<double, 5> distortion{};
+  Eigen::Isometry3d T_head_camera = Eigen::Isometry3d::Identity();
+};
+
+// One scan in the scanner frame, as the device delivers it.
+struct ScanFrame {
+  std::vector<Eigen::Vector3f> points_scanner;  // metres
+  std::vector<float> reflectance;               // 0..1
+  std::vector<std::uint32_t> row, col;          // organized-image indices
+  std::uint32_t rows = 0, cols = 0;
+};
+
+// One thermal image as the Optris SDK delivers it.
+struct ThermalImage {
+  int width = 160, height = 120;
+  std::vector<std::uint16_t> raw;  // Optris encoding, row-major
+  std::vector<float> celsius;      // decoded: (raw − 1000)/10
+  double head_angle_rad = 0.0;
+  double timestamp_s = 0.0;
+};
+
+struct StationData {
+  ScanFrame scan;
+  Eigen::Isometry3d T_data_scanner = Eigen::Isometry3d::Identity();  // odometry, frame D
+  std::vector<ThermalImage> images;
+};
+
+struct Dataset {
+  std::string name;
+  std::uint64_t seed = 0;
+  std::string scanner_model = "riegl-vz400";
+  std::string camera_model = "optris-pi160";
+  CameraCalibration calibration;  // the estimated one (what the pipeline may use)
+  std::vector<StationData> stations;
+};
+
+// Writes dataset.yaml, scans/, thermal/ and calibration/camera.yaml into dir
+// (created if missing). Refuses a non-empty dir unless overwrite is true.
+bool WriteDataset(const Dataset& dataset, const std::filesystem::path& dir, bool overwrite,
+                  std::string* error);
+// Reads what WriteDataset wrote (or a real recording in the same layout).
+bool ReadDataset(const std::filesystem::path& dir, Dataset* dataset, std::string* error);
+
+// mapped/cloud.ply: registered thermal cloud in frame D with a `seen` flag per point.
+bool WriteMappedCloud(const core::ThermalCloud& cloud, const std::vector<std::uint8_t>& seen,
+                      const std::filesystem::path& file, std::string* error);
+bool ReadMappedCloud(const std::filesystem::path& file, core::ThermalCloud* cloud,
+                     std::vector<std::uint8_t>* seen, std::string* error);
+
+}  // namespace thermo::hw

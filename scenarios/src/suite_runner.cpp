@@ -1,0 +1,2 @@
+// (filled in by the integration step)
+#include "thermo/scenarios/scenario.h"

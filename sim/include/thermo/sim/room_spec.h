@@ -1,0 +1,105 @@
+// The parametric description of a room that the simulator builds a world
+// from. scenarios/ parses scenario files (thermo-scenario/1, DESIGN.md §4) into
+// it; sim/ never reads files itself. Lengths in metres, angles in degrees as
+// in the files, temperatures in °C. Positions are in the room frame R (origin at
+// the floor corner of the south and west walls, x along the south wall, z up).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace thermo::sim {
+
+// Walls in the room frame: south y = 0, east x = size.x, north y = size.y, west x = 0.
+enum class WallSide { kSouth = 0, kEast = 1, kNorth = 2, kWest = 3 };
+enum class WindowState { kClosed, kOpen, kTilted, kDamaged };
+enum class LeakEdge { kTop, kBottom, kLeft, kRight };
+
+const char* ToString(WallSide side);       // "south" …
+const char* ToString(WindowState state);   // "closed" …
+const char* ToString(LeakEdge edge);       // "top" …
+
+struct WindowSpec {
+  std::string id;
+  WallSide wall = WallSide::kSouth;
+  double offset = 1.0;  // m from the wall's start (its room-frame corner with the smaller coordinate)
+  double sill = 0.9;    // m above the floor
+  double width = 1.2;
+  double height = 1.2;
+  WindowState state = WindowState::kClosed;
+  double glazing_u = 1.1;  // W/(m²K)
+  double opening = 0.5;    // open/tilted: 0..1 of the full swing
+  double leak_severity = 0.0;          // damaged: 0..1
+  std::vector<LeakEdge> leak_edges;    // damaged
+};
+
+enum class ObjectKind { kBox, kHeater };
+
+struct ObjectSpec {
+  ObjectKind kind = ObjectKind::kBox;
+  // kBox: a box standing in the room.
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();
+  double yaw_deg = 0.0;
+  // kHeater: a panel on a wall, like a window (offset along, sill above the floor,
+  // size = width, height; depth fixed by the simulator).
+  WallSide wall = WallSide::kSouth;
+  double offset = 0.0;
+  double sill = 0.15;
+  double width = 1.0;
+  double height = 0.6;
+  double temp_c = 21.0;
+};
+
+struct StationSpec {
+  Eigen::Vector3d position = Eigen::Vector3d(1.0, 1.0, 1.1);  // room frame R
+  double yaw_deg = 0.0;                                        // heading in the world frame W
+};
+
+// Riegl VZ-400 defaults (DESIGN.md §6). Every field is overridable per scenario.
+struct ScannerSpec {
+  std::string model = "riegl-vz400";
+  double step_deg = 0.2;            // angular step, both axes (0.04 is a real fine scan)
+  double elevation_min_deg = -40.0;
+  double elevation_max_deg = 60.0;
+  double range_noise_m = 0.003;     // precision, 1σ
+  double range_bias_max_m = 0.005;  // accuracy: per-scan bias drawn within ±this
+  double min_range_m = 1.5;
+  double max_range_m = 350.0;       // at high reflectance; scaled down for dark targets
+  double beam_divergence_mrad = 0.3;
+  bool noise = true;                // false: exact ranges (oracle tests)
+};
+
+// Optris PI160 defaults (DESIGN.md §6).
+struct CameraSpec {
+  std::string model = "optris-pi160";
+  std::string lens = "23x17";  // horizontal x vertical field of view, degrees
+  int images_per_turn = 9;
+  double netd_k = 0.08;        // temporal noise, 1σ
+  bool noise = true;
+};
+
+struct RoomSpec {
+  std::string name;
+  std::uint64_t seed = 0;
+  Eigen::Vector3d size = Eigen::Vector3d(5.0, 4.0, 2.8);  // interior x, y, z
+  double yaw_deg = 0.0;
+  double wall_thickness = 0.3;
+  double indoor_c = 21.0;
+  double outdoor_c = 2.0;
+  double wall_u = 0.6;
+  std::vector<WindowSpec> windows;
+  std::vector<ObjectSpec> objects;
+  double facade_distance = 12.0;  // 0 = none
+  bool ground = true;
+  std::vector<StationSpec> stations;
+  ScannerSpec scanner;
+  CameraSpec camera;
+  double pose_noise_translation_m = 0.0;
+  double pose_noise_rotation_deg = 0.0;
+};
+
+}  // namespace thermo::sim
