@@ -3,6 +3,3 @@
 # no ground truth, and the DEPS list below is all it can reach.
 thermo_library(thermo_core DEPS Eigen3::Eigen thermo_nanoflann Ceres::ceres Threads::Threads)
 
-# Recorded at configure time for the architecture test (tests/arch).
-get_target_property(_core_links thermo_core LINK_LIBRARIES)
-file(WRITE "${PROJECT_BINARY_DIR}/thermo_core_link_libraries.txt" "${_core_links}\n")

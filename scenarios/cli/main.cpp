@@ -1,1 +1,273 @@
-int main() { return 0; }
+// The `thermo` command (DESIGN.md §10): simulate, run, score, suite, report.
+// Exit codes: 0 success, 1 a run that failed, 2 bad input (the message says
+// what to fix).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "thermo/hw/dataset.h"
+#include "thermo/hw/mapping.h"
+#include "thermo/hw/sim/sim_backend.h"
+#include "thermo/scenarios/ground_truth.h"
+#include "thermo/scenarios/report.h"
+#include "thermo/scenarios/scenario.h"
+#include "thermo/scenarios/scoring.h"
+#include "thermo/scenarios/suite_runner.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace thermo;
+
+namespace {
+
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+int Fail(int code, const std::string& message) {
+  std::cerr << "thermo: error: " << message << "\n";
+  return code;
+}
+
+bool FolderHasFiles(const fs::path& dir) {
+  std::error_code ec;
+  return fs::exists(dir, ec) && fs::is_directory(dir, ec) && !fs::is_empty(dir, ec);
+}
+
+bool ReadJsonFile(const fs::path& file, json* j, std::string* error) {
+  std::ifstream in(file);
+  if (!in) {
+    *error = file.string() + ": cannot open";
+    return false;
+  }
+  try {
+    in >> *j;
+  } catch (const json::exception& e) {
+    *error = file.string() + ": not valid JSON: " + e.what();
+    return false;
+  }
+  return true;
+}
+
+// Prints detected windows like the paper's Table III.
+void PrintWindows(const core::PipelineResult& result) {
+  std::printf("%-8s %-8s %8s %8s %8s %10s  %s\n", "window", "wall", "closed", "opened", "damaged",
+              "p(error)", "label");
+  for (std::size_t i = 0; i < result.windows.size(); ++i) {
+    const core::DetectedWindow& w = result.windows[i];
+    std::printf("%-8zu %-8d %8.4f %8.4f %8.4f %10.4f  %s\n", i, w.wall, w.posterior[0],
+                w.posterior[1], w.posterior[2], w.p_error, core::ToString(w.label));
+  }
+}
+
+int Simulate(const std::string& scenario_file, const std::string& out, bool force,
+             std::optional<std::uint64_t> seed) {
+  sim::RoomSpec spec;
+  std::string error;
+  if (!scenarios::LoadScenario(scenario_file, &spec, &error)) return Fail(kExitBadInput, error);
+  if (seed) spec.seed = *seed;
+  if (FolderHasFiles(out) && !force) {
+    return Fail(kExitBadInput, out + ": folder exists and is not empty; choose another --out or "
+                               "pass --force to overwrite it");
+  }
+  const scenarios::SimulatedRoom room = scenarios::SimulateRoom(spec);
+  if (!scenarios::WriteSimulatedRoom(room, out, force, &error)) return Fail(kExitFailed, error);
+  std::size_t points = 0, images = 0;
+  for (const auto& station : room.recording.dataset.stations) {
+    points += station.scan.points_scanner.size();
+    images += station.images.size();
+  }
+  std::printf("simulated %s: %zu stations, %zu scan points, %zu thermal images -> %s\n",
+              spec.name.c_str(), room.recording.dataset.stations.size(), points, images,
+              out.c_str());
+  return 0;
+}
+
+int Run(const std::string& dataset, const std::string& out, const std::string& variant_name,
+        bool remap, bool force, unsigned seed) {
+  const auto variant = scenarios::ParseVariant(variant_name);
+  if (!variant) return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
+  const fs::path result_file = fs::path(out) / "result.json";
+  if (fs::exists(result_file) && !force) {
+    return Fail(kExitBadInput, result_file.string() + " exists; pass --force to overwrite it");
+  }
+  std::string error;
+  core::ThermalCloud cloud;
+  if (remap) {
+    hw::Dataset data;
+    if (!hw::ReadDataset(dataset, &data, &error)) return Fail(kExitBadInput, error);
+    hw::MappingResult mapped = hw::MapThermal(data, hw::MappingOptions{});
+    if (!mapped.ok) return Fail(kExitFailed, "thermal mapping: " + mapped.failure);
+    cloud = std::move(mapped.cloud);
+  } else {
+    std::vector<std::uint8_t> seen;
+    if (!hw::ReadMappedCloud(fs::path(dataset) / "mapped" / "cloud.ply", &cloud, &seen, &error)) {
+      return Fail(kExitBadInput, error);
+    }
+  }
+  core::PipelineOptions options;
+  options.variant = *variant;
+  options.seed = seed;
+  const core::PipelineResult result = core::RunPipeline(cloud, options);
+  json j = scenarios::PipelineResultToJson(result);
+  j["variant"] = variant_name;
+  j["dataset"] = dataset;
+  if (!scenarios::WriteFileAtomic(result_file, j.dump(2) + "\n", &error)) {
+    return Fail(kExitFailed, error);
+  }
+  if (!result.ok) {
+    std::printf("pipeline failed at stage '%s': %s\n", result.failed_stage.c_str(),
+                result.failure.c_str());
+  } else {
+    std::printf("walls found (confidence %.2f); %zu windows\n", result.walls.confidence,
+                result.windows.size());
+    PrintWindows(result);
+  }
+  std::printf("result: %s\n", result_file.string().c_str());
+  return result.ok ? 0 : kExitFailed;
+}
+
+int Score(const std::string& dataset, const std::string& run_dir) {
+  std::string error;
+  json result_json;
+  if (!ReadJsonFile(fs::path(run_dir) / "result.json", &result_json, &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  core::PipelineResult result;
+  if (!scenarios::PipelineResultFromJson(result_json, &result, &error)) {
+    return Fail(kExitBadInput, (fs::path(run_dir) / "result.json").string() + ": " + error);
+  }
+  scenarios::GroundTruth truth;
+  if (!scenarios::ReadGroundTruth(fs::path(dataset) / "truth" / "ground_truth.json", &truth,
+                                  &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  scenarios::MappingTruth mapping;
+  core::ThermalCloud cloud;
+  std::vector<std::uint8_t> seen;
+  std::vector<std::vector<hw::simbackend::PointTruth>> point_truth;
+  if (!hw::ReadMappedCloud(fs::path(dataset) / "mapped" / "cloud.ply", &cloud, &seen, &error) ||
+      !hw::simbackend::ReadPointTruth(fs::path(dataset) / "truth" / "labels.bin", &point_truth,
+                                      &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  mapping.mapped_c = cloud.temperature_c;
+  for (const auto& station : point_truth) {
+    for (const auto& p : station) mapping.true_c.push_back(p.temperature_c);
+  }
+  if (mapping.true_c.size() != mapping.mapped_c.size()) {
+    return Fail(kExitBadInput, "truth/labels.bin has " + std::to_string(mapping.true_c.size()) +
+                                   " points but mapped/cloud.ply has " +
+                                   std::to_string(mapping.mapped_c.size()));
+  }
+  const scenarios::RoomScore score = scenarios::ScoreRoom(truth.room, result, truth, mapping);
+  const json j = scenarios::RoomScoreToJson(score);
+  if (!scenarios::WriteFileAtomic(fs::path(run_dir) / "score.json", j.dump(2) + "\n", &error)) {
+    return Fail(kExitFailed, error);
+  }
+  const json summary = scenarios::Summarize(truth.room, result_json.value("variant", "?"), {score},
+                                            score.runtime_s);
+  std::cout << scenarios::SummaryText(summary);
+  std::printf("score: %s\n", (fs::path(run_dir) / "score.json").string().c_str());
+  return 0;
+}
+
+int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
+          unsigned threads, bool force, bool no_progress, std::optional<std::uint64_t> seed) {
+  const auto variant = scenarios::ParseVariant(variant_name);
+  if (!variant) return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
+  scenarios::SuiteOptions options;
+  options.variant = *variant;
+  options.threads = threads;
+  options.force = force;
+  options.progress = !no_progress;
+  options.seed = seed;
+  json summary;
+  std::string error;
+  if (!scenarios::RunSuite(suite_file, out, options, &summary, &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  std::cout << scenarios::SummaryText(summary);
+  std::printf("summary: %s\n", (fs::path(out) / "summary.json").string().c_str());
+  return 0;
+}
+
+int Report(const std::string& dir) {
+  std::string error;
+  fs::path page;
+  if (!scenarios::WriteReport(dir, &page, &error)) return Fail(kExitBadInput, error);
+  std::printf("report: %s\n", page.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"thermo — simulation-and-validation harness for thermal 3D window analysis"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "thermo 0.1.0");
+
+  std::string scenario, out, dataset, variant = "robust", run_dir, suite_file, report_dir;
+  bool force = false, remap = false, no_progress = false;
+  unsigned threads = 0;
+  std::uint64_t seed = 0;
+
+  CLI::App* simulate = app.add_subcommand("simulate", "Simulate a scenario into a dataset folder");
+  simulate->add_option("SCENARIO", scenario, "scenario file (thermo-scenario/1)")->required();
+  simulate->add_option("--out", out, "dataset folder to write")->required();
+  CLI::Option* sim_seed = simulate->add_option("--seed", seed, "override the scenario's seed");
+  simulate->add_flag("--force", force, "overwrite a non-empty --out folder");
+
+  CLI::App* run = app.add_subcommand("run", "Run the pipeline on a dataset folder");
+  run->add_option("DATASET", dataset, "dataset folder")->required();
+  run->add_option("--out", out, "folder for result.json")->required();
+  run->add_option("--variant", variant, "paper | robust (default robust)");
+  run->add_flag("--remap", remap, "redo thermal mapping from the raw scans and images");
+  run->add_flag("--force", force, "overwrite an existing result.json");
+  CLI::Option* run_seed = run->add_option("--seed", seed, "seed of the pipeline's random choices");
+
+  CLI::App* score = app.add_subcommand("score", "Score a run against the dataset's ground truth");
+  score->add_option("DATASET", dataset, "dataset folder with truth/")->required();
+  score->add_option("RUN", run_dir, "folder with result.json from `thermo run`")->required();
+
+  CLI::App* suite = app.add_subcommand("suite", "Run a whole suite and write the summary");
+  suite->add_option("SUITE", suite_file, "suite file (thermo-suite/1)")->required();
+  suite->add_option("--out", out, "output folder")->required();
+  suite->add_option("--variant", variant, "paper | robust (default robust)");
+  suite->add_option("--threads", threads, "rooms in parallel (default: all cores)");
+  suite->add_flag("--force", force, "recompute rooms already in --out");
+  suite->add_flag("--no-progress", no_progress, "plain log lines even on a terminal");
+  CLI::Option* suite_seed = suite->add_option("--seed", seed, "override every room's seed");
+
+  CLI::App* report = app.add_subcommand("report", "Write index.html for a suite output folder");
+  report->add_option("DIR", report_dir, "output folder of `thermo suite`")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : kExitBadInput;
+  }
+
+  try {
+    if (*simulate) {
+      return Simulate(scenario, out, force,
+                      *sim_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
+    }
+    if (*run) return Run(dataset, out, variant, remap, force, *run_seed ? unsigned(seed) : 0u);
+    if (*score) return Score(dataset, run_dir);
+    if (*suite) {
+      return Suite(suite_file, out, variant, threads, force, no_progress,
+                   *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
+    }
+    if (*report) return Report(report_dir);
+  } catch (const std::exception& e) {
+    return Fail(kExitFailed, std::string("unexpected failure: ") + e.what());
+  }
+  return kExitBadInput;
+}

@@ -1,2 +1,427 @@
-// (filled in by the integration step)
+// The harness's top level: simulation of a room, the pipeline, scoring and
+// whole suites run in parallel with a deterministic outcome.
+#include "thermo/scenarios/suite_runner.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "thermo/hw/dataset.h"
+#include "thermo/hw/version.h"
 #include "thermo/scenarios/scenario.h"
+#include "thermo/sim/world.h"
+
+namespace thermo::scenarios {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::optional<core::Variant> ParseVariant(const std::string& name) {
+  if (name == "paper") return core::Variant::kPaper;
+  if (name == "robust") return core::Variant::kRobust;
+  return std::nullopt;
+}
+
+const char* ToString(core::Variant variant) {
+  return variant == core::Variant::kPaper ? "paper" : "robust";
+}
+
+namespace {
+
+json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+bool ReadVec3(const json& j, Eigen::Vector3d* v) {
+  if (!j.is_array() || j.size() != 3) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[i].is_number()) return false;
+    (*v)[i] = j[i].get<double>();
+  }
+  return true;
+}
+
+std::optional<core::WindowLabel> ParseLabel(const std::string& name) {
+  for (int i = 0; i < core::kNumLabels; ++i) {
+    const auto label = static_cast<core::WindowLabel>(i);
+    if (name == core::ToString(label)) return label;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+json PipelineResultToJson(const core::PipelineResult& result) {
+  json j;
+  j["ok"] = result.ok;
+  j["failed_stage"] = result.failed_stage;
+  j["failure"] = result.failure;
+  j["input_points"] = result.input_points;
+  j["wall_points"] = result.wall_points;
+  j["candidate_points"] = result.candidate_points;
+  json walls = json::array();
+  for (const core::WallLine& w : result.walls.walls) {
+    walls.push_back({{"normal", {w.normal.x(), w.normal.y()}},
+                     {"offset", w.offset},
+                     {"support", w.support}});
+  }
+  j["walls"] = {{"ok", result.walls.ok},
+                {"confidence", result.walls.confidence},
+                {"iterations", result.walls.iterations},
+                {"failure", result.walls.failure},
+                {"lines", walls}};
+  json windows = json::array();
+  for (const core::DetectedWindow& w : result.windows) {
+    json corners = json::array();
+    for (const Eigen::Vector3d& c : w.corners_data) corners.push_back(Vec(c));
+    json posterior = json::object(), energy = json::object();
+    for (int i = 0; i < core::kNumLabels; ++i) {
+      const char* name = core::ToString(static_cast<core::WindowLabel>(i));
+      posterior[name] = w.posterior[i];
+      energy[name] = std::isfinite(w.energy[i]) ? json(w.energy[i]) : json(nullptr);
+    }
+    windows.push_back({{"wall", w.wall},
+                       {"corners", corners},
+                       {"cluster_points", w.cluster_points},
+                       {"sample_points", w.sample_points.size()},
+                       {"label", core::ToString(w.label)},
+                       {"posterior", posterior},
+                       {"energy", energy},
+                       {"p_error", w.p_error}});
+  }
+  j["windows"] = windows;
+  json timings = json::array();
+  for (const core::StageTiming& t : result.timings) {
+    timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
+  }
+  j["timings"] = timings;
+  return j;
+}
+
+bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::string* error) {
+  try {
+    core::PipelineResult r;
+    r.ok = j.at("ok").get<bool>();
+    r.failed_stage = j.at("failed_stage").get<std::string>();
+    r.failure = j.at("failure").get<std::string>();
+    r.input_points = j.at("input_points").get<std::size_t>();
+    r.wall_points = j.at("wall_points").get<std::size_t>();
+    r.candidate_points = j.at("candidate_points").get<std::size_t>();
+    const json& walls = j.at("walls");
+    r.walls.ok = walls.at("ok").get<bool>();
+    r.walls.confidence = walls.at("confidence").get<double>();
+    r.walls.iterations = walls.at("iterations").get<int>();
+    r.walls.failure = walls.at("failure").get<std::string>();
+    const json& lines = walls.at("lines");
+    if (!lines.is_array() || lines.size() != 4) {
+      *error = "walls.lines must hold 4 lines";
+      return false;
+    }
+    for (int i = 0; i < 4; ++i) {
+      const json& n = lines[i].at("normal");
+      r.walls.walls[i].normal = Eigen::Vector2d(n.at(0).get<double>(), n.at(1).get<double>());
+      r.walls.walls[i].offset = lines[i].at("offset").get<double>();
+      r.walls.walls[i].support = lines[i].at("support").get<std::size_t>();
+    }
+    for (const json& w : j.at("windows")) {
+      core::DetectedWindow window;
+      window.wall = w.at("wall").get<int>();
+      const json& corners = w.at("corners");
+      if (!corners.is_array() || corners.size() != 4) {
+        *error = "a window must have 4 corners";
+        return false;
+      }
+      for (int i = 0; i < 4; ++i) {
+        if (!ReadVec3(corners[i], &window.corners_data[i])) {
+          *error = "a window corner must be 3 numbers";
+          return false;
+        }
+      }
+      window.cluster_points = w.at("cluster_points").get<std::size_t>();
+      const auto label = ParseLabel(w.at("label").get<std::string>());
+      if (!label) {
+        *error = "unknown window label '" + w.at("label").get<std::string>() +
+                 "' (allowed: closed, open, damaged)";
+        return false;
+      }
+      window.label = *label;
+      for (int i = 0; i < core::kNumLabels; ++i) {
+        const char* name = core::ToString(static_cast<core::WindowLabel>(i));
+        window.posterior[i] = w.at("posterior").at(name).get<double>();
+        const json& e = w.at("energy").at(name);
+        window.energy[i] = e.is_null() ? INFINITY : e.get<double>();
+      }
+      window.p_error = w.at("p_error").get<double>();
+      r.windows.push_back(std::move(window));
+    }
+    for (const json& t : j.at("timings")) {
+      r.timings.push_back({t.at("stage").get<std::string>(), t.at("seconds").get<double>()});
+    }
+    *result = std::move(r);
+    return true;
+  } catch (const json::exception& e) {
+    *error = std::string("malformed result: ") + e.what();
+    return false;
+  }
+}
+
+SimulatedRoom SimulateRoom(const sim::RoomSpec& spec) {
+  SimulatedRoom room;
+  const sim::World world(spec);
+  room.recording = hw::simbackend::SimulateRecording(world, spec.seed);
+  room.mapping = hw::MapThermal(room.recording.dataset, hw::MappingOptions{});
+  room.truth =
+      ComputeGroundTruth(spec, room.recording.T_data_world, room.recording.T_data_station_true);
+  return room;
+}
+
+bool WriteSimulatedRoom(const SimulatedRoom& room, const fs::path& dir, bool overwrite,
+                        std::string* error) {
+  if (!hw::WriteDataset(room.recording.dataset, dir, overwrite, error)) return false;
+  std::error_code ec;
+  fs::create_directories(dir / "mapped", ec);
+  fs::create_directories(dir / "truth", ec);
+  if (ec) {
+    *error = (dir / "truth").string() + ": cannot create folder: " + ec.message();
+    return false;
+  }
+  if (!room.mapping.ok) {
+    *error = "thermal mapping failed: " + room.mapping.failure;
+    return false;
+  }
+  return hw::WriteMappedCloud(room.mapping.cloud, room.mapping.seen, dir / "mapped" / "cloud.ply",
+                              error) &&
+         WriteGroundTruth(room.truth, dir / "truth" / "ground_truth.json", error) &&
+         hw::simbackend::WritePointTruth(room.recording.truth, dir / "truth" / "labels.bin", error);
+}
+
+MappingTruth MappingTruthOf(const SimulatedRoom& room) {
+  MappingTruth truth;
+  truth.mapped_c = room.mapping.cloud.temperature_c;
+  for (const auto& station : room.recording.truth) {
+    for (const auto& point : station) truth.true_c.push_back(point.temperature_c);
+  }
+  return truth;
+}
+
+bool WriteFileAtomic(const fs::path& file, const std::string& text, std::string* error) {
+  std::error_code ec;
+  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
+  const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      *error = tmp.string() + ": cannot write";
+      return false;
+    }
+  }
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    *error = file.string() + ": cannot rename into place: " + ec.message();
+    fs::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+std::string Duration(double seconds) {
+  const int s = static_cast<int>(std::lround(seconds));
+  std::ostringstream out;
+  if (s >= 60) out << s / 60 << "m";
+  out << std::setw(s >= 60 ? 2 : 1) << std::setfill('0') << s % 60 << "s";
+  return out.str();
+}
+
+// Progress reporting: a bar redrawn in place on a terminal, one line per room otherwise.
+class Progress {
+ public:
+  Progress(std::size_t total, bool enabled)
+      : total_(total), tty_(enabled && ::isatty(STDERR_FILENO)),
+        start_(std::chrono::steady_clock::now()) {}
+
+  void RoomDone(const std::string& room, bool failed, const std::string& why, bool cached) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++done_;
+    if (failed) ++failures_;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = done_ ? elapsed / done_ * (total_ - done_) : 0.0;
+    if (tty_) {
+      const int width = 30;
+      const int filled = static_cast<int>(width * done_ / std::max<std::size_t>(total_, 1));
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu rooms  ETA %s  failures %zu   ",
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(),
+                   done_, total_, Duration(eta).c_str(), failures_);
+      if (done_ == total_) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "[%zu/%zu] %s%s%s\n", done_, total_, room.c_str(),
+                   cached ? " (kept from an earlier run)" : "",
+                   failed ? (": FAILED " + why).c_str() : "");
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::size_t total_, done_ = 0, failures_ = 0;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& scores) {
+  std::ostringstream md;
+  md << "# Suite `" << summary.value("suite", "") << "` — variant `"
+     << summary.value("variant", "") << "`\n\n";
+  md << "```\n" << SummaryText(summary) << "```\n\n";
+  md << "| room | walls ok | offset err (m) | angle err (°) | true win | detected | matched | "
+        "mean IoU | labels right | failure |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const RoomScore& s : scores) {
+    int right = 0;
+    for (int i = 0; i < 3; ++i) right += s.confusion[i][i];
+    md << "| " << s.room << " | " << (s.walls_success ? "yes" : "no") << " | "
+       << Fixed(s.wall_offset_error_m, 3) << " | " << Fixed(s.wall_angle_error_deg, 2) << " | "
+       << s.true_windows << " | " << s.detected_windows << " | " << s.matched_windows << " | "
+       << (s.matched_windows ? Fixed(s.sum_iou / s.matched_windows, 2) : "–") << " | " << right
+       << "/" << s.matched_windows << " | "
+       << (s.failed_stage.empty() ? "" : s.failed_stage + ": " + s.failure) << " |\n";
+  }
+  return md.str();
+}
+
+}  // namespace
+
+std::string SummaryText(const json& summary) {
+  std::ostringstream out;
+  auto num = [&](const json& j, const char* a, const char* b, int digits) {
+    if (!j.contains(a) || !j[a].contains(b) || !j[a][b].is_number()) return std::string("n/a");
+    return Fixed(j[a][b].get<double>(), digits);
+  };
+  out << "suite " << summary.value("suite", "?") << " · " << summary.value("rooms", 0)
+      << " rooms · variant " << summary.value("variant", "?") << "\n";
+  out << "  walls    success_rate " << num(summary, "walls", "success_rate", 3)
+      << "  mean_offset_error_m " << num(summary, "walls", "mean_offset_error_m", 4)
+      << "  mean_angle_error_deg " << num(summary, "walls", "mean_angle_error_deg", 3) << "\n";
+  out << "  windows  precision " << num(summary, "windows", "precision", 3) << "  recall "
+      << num(summary, "windows", "recall", 3) << "  f1 " << num(summary, "windows", "f1", 3)
+      << "  mean_iou " << num(summary, "windows", "mean_iou", 3) << "\n";
+  out << "  labels   accuracy " << num(summary, "labels", "accuracy", 3) << "  log_loss "
+      << num(summary, "labels", "log_loss", 3) << "\n";
+  if (summary.contains("labels") && summary["labels"].contains("confusion")) {
+    out << "           confusion (true → predicted closed/open/damaged):\n";
+    for (const auto& [truth, row] : summary["labels"]["confusion"].items()) {
+      out << "             " << std::setw(8) << std::left << truth << std::right;
+      for (const char* p : {"closed", "open", "damaged"}) out << std::setw(5) << row.value(p, 0);
+      out << "\n";
+    }
+  }
+  out << "  mapping  median_abs_error_k " << num(summary, "mapping", "median_abs_error_k", 3)
+      << "\n";
+  out << "  runtime  total " << num(summary, "runtime_s", "total", 1) << " s\n";
+  return out.str();
+}
+
+bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOptions& options,
+              json* summary, std::string* error) {
+  const auto start = std::chrono::steady_clock::now();
+  SuiteSpec suite;
+  if (!LoadSuite(suite_file, &suite, error)) return false;
+  std::vector<SuiteRoom> rooms;
+  if (!ExpandSuite(suite, out / "generated", &rooms, error)) return false;
+  if (rooms.empty()) {
+    *error = suite_file.string() + ": the suite has no rooms (add `rooms:` or `generate:`)";
+    return false;
+  }
+  for (SuiteRoom& room : rooms) {
+    if (options.seed) room.spec.seed = *options.seed;
+  }
+
+  const std::string variant = ToString(options.variant);
+  std::vector<RoomScore> scores(rooms.size());
+  std::vector<std::string> errors(rooms.size());
+  Progress progress(rooms.size(), options.progress);
+  std::atomic<std::size_t> next{0};
+
+  auto work = [&]() {
+    for (std::size_t i = next++; i < rooms.size(); i = next++) {
+      const sim::RoomSpec& spec = rooms[i].spec;
+      const auto room_start = std::chrono::steady_clock::now();
+      RoomScore score;
+      try {
+        const SimulatedRoom simulated = SimulateRoom(spec);
+        core::PipelineOptions pipeline;
+        pipeline.variant = options.variant;
+        pipeline.seed = static_cast<unsigned>(spec.seed);
+        const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
+        score = ScoreRoom(spec.name, result, simulated.truth, MappingTruthOf(simulated));
+        score.runtime_s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - room_start).count();
+        // The effective scenario (suite overrides applied) reruns this room alone.
+        const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
+        std::string write_error;
+        if (!WriteFileAtomic(scenario, ScenarioToYaml(spec), &write_error)) {
+          errors[i] = write_error;
+        }
+        json room_json = RoomScoreToJson(score);
+        room_json["scenario"] = scenario.string();
+        room_json["rerun"] = "thermo simulate " + scenario.string() + " --out " +
+                             (out / "datasets" / spec.name).string() + " && thermo run " +
+                             (out / "datasets" / spec.name).string() + " --out " +
+                             (out / "runs" / spec.name).string() + " --variant " + variant +
+                             " && thermo score " + (out / "datasets" / spec.name).string() + " " +
+                             (out / "runs" / spec.name).string();
+        room_json["variant"] = variant;
+        room_json["result"] = PipelineResultToJson(result);
+        if (!WriteFileAtomic(out / "rooms" / (spec.name + ".json"), room_json.dump(2) + "\n",
+                             &write_error)) {
+          errors[i] = write_error;
+        }
+      } catch (const std::exception& e) {
+        score.room = spec.name;
+        score.failed_stage = "simulation";
+        score.failure = e.what();
+      }
+      progress.RoomDone(spec.name, !score.failed_stage.empty(),
+                        score.failed_stage + ": " + score.failure, false);
+      scores[i] = std::move(score);
+    }
+  };
+  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
+  threads = std::max(1u, std::min<unsigned>(threads, rooms.size()));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::string& e : errors) {
+    if (!e.empty()) {
+      *error = e;
+      return false;
+    }
+  }
+
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  *summary = Summarize(suite.name, variant, scores, total);
+  (*summary)["software"] = hw::SoftwareVersion();
+  (*summary)["suite_file"] = suite_file.string();
+  return WriteFileAtomic(out / "summary.json", summary->dump(2) + "\n", error) &&
+         WriteFileAtomic(out / "summary.md", SummaryMarkdown(*summary, scores), error);
+}
+
+}  // namespace thermo::scenarios

@@ -35,6 +35,9 @@ struct ScanFrame {
   std::vector<float> reflectance;               // 0..1
   std::vector<std::uint32_t> row, col;          // organized-image indices
   std::uint32_t rows = 0, cols = 0;
+  // Added by hw (default 0): acquisition start and end time of the scan, seconds.
+  double timestamp_start_s = 0.0;
+  double timestamp_end_s = 0.0;
 };
 
 // One thermal image as the Optris SDK delivers it.
@@ -73,5 +76,20 @@ bool WriteMappedCloud(const core::ThermalCloud& cloud, const std::vector<std::ui
                       const std::filesystem::path& file, std::string* error);
 bool ReadMappedCloud(const std::filesystem::path& file, core::ThermalCloud* cloud,
                      std::vector<std::uint8_t>* seen, std::string* error);
+
+// ---- Additions of the hw module (not part of the original shared header). ----
+
+// Optris PI160 raw encoding (DESIGN.md §6): T[°C] = (raw − 1000) / 10. The one
+// decoder every back-end uses, so replayed and simulated images decode alike.
+float DecodeOptrisRaw(std::uint16_t raw);
+
+// File stems of the dataset layout: "scan007", "scan007_img03".
+std::string ScanStem(int station);
+std::string ImageStem(int station, int image);
+
+// Checks the in-memory dataset for what the writers and MapThermal rely on
+// (array lengths, image sizes, rotation matrices). False with *error naming the
+// station/image and field otherwise.
+bool ValidateDataset(const Dataset& dataset, std::string* error);
 
 }  // namespace thermo::hw

@@ -83,6 +83,13 @@ class World {
   // Apparent temperature of the sky/background for rays that hit nothing (°C).
   double SkyTemperature() const;
 
+  // The triangle mesh the Embree scene is built from, in the world frame W:
+  // vertices, triangles (indices into vertices()) and, per triangle, its index
+  // into surfaces(). For rasterizers and for benchmarks against raw Embree.
+  const std::vector<Eigen::Vector3f>& vertices() const;
+  const std::vector<Eigen::Vector3i>& triangles() const;
+  const std::vector<std::uint32_t>& triangle_surfaces() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,0 +1,73 @@
+// The harness's top level: simulate a room into a dataset, run the pipeline on
+// a dataset, score a result against ground truth, and run a whole suite (all
+// of it for every room, in parallel, then the summary). The `thermo` command
+// is a thin layer over these functions.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "thermo/core/pipeline.h"
+#include "thermo/hw/mapping.h"
+#include "thermo/hw/sim/sim_backend.h"
+#include "thermo/scenarios/ground_truth.h"
+#include "thermo/scenarios/scoring.h"
+#include "thermo/sim/room_spec.h"
+
+namespace thermo::scenarios {
+
+// "paper" | "robust" ↔ core::Variant. ParseVariant returns nullopt for anything else.
+std::optional<core::Variant> ParseVariant(const std::string& name);
+const char* ToString(core::Variant variant);
+
+// Pipeline result ↔ JSON (the `thermo run` output, result.json). Window sample
+// points are not stored.
+nlohmann::json PipelineResultToJson(const core::PipelineResult& result);
+bool PipelineResultFromJson(const nlohmann::json& json, core::PipelineResult* result,
+                            std::string* error);
+
+// Everything the simulator produced for one room, in memory.
+struct SimulatedRoom {
+  hw::simbackend::SimulatedRecording recording;
+  hw::MappingResult mapping;
+  GroundTruth truth;
+};
+
+// World → recording (scans, images, odometry) → thermal mapping → ground truth.
+// Throws std::runtime_error only when the simulator itself fails.
+SimulatedRoom SimulateRoom(const sim::RoomSpec& spec);
+
+// Writes the dataset folder of DESIGN.md §5 (raw data, calibration, mapped
+// cloud, truth). Refuses a non-empty folder unless overwrite.
+bool WriteSimulatedRoom(const SimulatedRoom& room, const std::filesystem::path& dir, bool overwrite,
+                        std::string* error);
+
+// The mapping truth of a simulated room, aligned with its mapped cloud.
+MappingTruth MappingTruthOf(const SimulatedRoom& room);
+
+struct SuiteOptions {
+  core::Variant variant = core::Variant::kRobust;
+  unsigned threads = 0;     // 0 = all cores
+  bool force = false;       // recompute rooms already scored in the output folder
+  bool progress = true;     // a progress bar when stderr is a terminal
+  std::optional<std::uint64_t> seed;  // overrides every room's seed when set
+};
+
+// Runs every room of the suite and writes out/rooms/<room>.json, out/summary.json,
+// out/summary.md. Returns false with *error when the suite cannot run at all;
+// rooms whose pipeline fails are scored as failures, not errors.
+bool RunSuite(const std::filesystem::path& suite_file, const std::filesystem::path& out,
+              const SuiteOptions& options, nlohmann::json* summary, std::string* error);
+
+// Writes text to file atomically (temporary file in the same folder, then rename).
+bool WriteFileAtomic(const std::filesystem::path& file, const std::string& text,
+                     std::string* error);
+
+// A few lines for people: the headline metrics of a summary.
+std::string SummaryText(const nlohmann::json& summary);
+
+}  // namespace thermo::scenarios

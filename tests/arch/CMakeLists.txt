@@ -1,0 +1,33 @@
+# Architecture rules (DESIGN.md §2): core/ links and includes no simulator,
+# image, rendering or scenario library, and neither core/ nor hw/ reaches
+# scenarios/ (ground truth). The link lists are recorded at configure time.
+foreach(lib thermo_core thermo_hw)
+  get_target_property(_links ${lib} LINK_LIBRARIES)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${lib}_links.txt" "${_links}")
+endforeach()
+
+add_test(NAME arch_core_dependencies
+  COMMAND ${CMAKE_COMMAND}
+    -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/thermo_core_links.txt
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/core
+    "-DFORBIDDEN_LINKS=embree;opencv;OSMESA;osmesa;yaml;thermo_sim;thermo_hw;thermo_scenarios"
+    "-DFORBIDDEN_INCLUDES=embree3/;opencv2/;GL/;yaml-cpp/;nlohmann/;thermo/sim/;thermo/hw/;thermo/scenarios/"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_dependencies.cmake)
+add_test(NAME arch_hw_dependencies
+  COMMAND ${CMAKE_COMMAND}
+    -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/thermo_hw_links.txt
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/hw
+    "-DFORBIDDEN_LINKS=thermo_scenarios;yaml"
+    "-DFORBIDDEN_INCLUDES=thermo/scenarios/;yaml-cpp/"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_dependencies.cmake)
+# The checker itself must fail on a violation: run it on a fixture that has one.
+add_test(NAME arch_checker_detects_violation
+  COMMAND ${CMAKE_COMMAND}
+    -DLINKS_FILE=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/bad_links.txt
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/bad_core
+    "-DFORBIDDEN_LINKS=embree"
+    "-DFORBIDDEN_INCLUDES=embree3/"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_dependencies.cmake)
+set_tests_properties(arch_checker_detects_violation PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(arch_core_dependencies arch_hw_dependencies arch_checker_detects_violation
+  PROPERTIES LABELS unit)

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The test job: set up, build, run every ctest label but `slow`, then rebuild
+# with ASan+UBSan and run the `unit` tests under it.
+# Usage: tools/test.sh [--no-sanitize]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+sanitize=1
+[ "${1:-}" = "--no-sanitize" ] && sanitize=0
+
+tools/setup.sh
+echo "== tests (Release, all labels but slow)"
+ctest --test-dir build -LE slow --output-on-failure -j 2
+
+if [ "$sanitize" -eq 1 ]; then
+  echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+  BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo tools/setup.sh \
+    -DTHERMO_SANITIZE=address,undefined -DTHERMO_BUILD_BENCH=OFF
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan -L unit --output-on-failure -j 2
+fi
