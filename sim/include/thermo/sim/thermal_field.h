@@ -17,9 +17,66 @@
 namespace thermo::sim {
 
 // Every named, documented, overridable parameter of the field models.
+// Temperatures follow T = T_e + f·(T_i − T_e) with the temperature factor
+// f = 1 − U·R_si (DESIGN.md §7) lowered by thermal bridges ("deficits" below are
+// losses of f, dimensionless); every model is linear in (T_i − T_e), so a
+// cooling season (T_e > T_i) reverses the patterns by itself.
 struct ThermalFieldParams {
   double r_si = 0.13;  // m²K/W, interior surface resistance (EN ISO 6946)
+  // Opaque elements (the wall's U comes from RoomSpec::wall_u).
+  double floor_u = 0.35;    // W/(m²K), floor slab (over ground / unheated space)
+  double ceiling_u = 0.25;  // W/(m²K), ceiling (roof or unheated attic)
+  double frame_u = 1.5;     // W/(m²K), window frame profile
+  // Geometric thermal bridges.
+  double corner_deficit = 0.06;         // at a vertical corner between two walls
+  double edge_deficit = 0.04;           // at wall–floor and wall–ceiling edges
+  double corner_decay_m = 0.25;         // e-folding distance of both
+  double window_wall_deficit = 0.05;    // on the wall at the edge of a window opening
+  double window_wall_decay_m = 0.12;
+  double reveal_deficit = 0.08;         // reveal/frame where they meet (frame outer edge)
+  double window_corner_deficit = 0.04;  // extra at the four corners of an opening
+  double frame_width_m = 0.07;          // frame width: the glass starts this far inside
+  double glass_edge_deficit = 0.05;     // warm-edge spacer loss at the glass edge
+  double glass_edge_decay_m = 0.04;
+  // Closed glazing: top-to-bottom difference as a fraction of (T_i − T_si) (colder at the
+  // bottom in the heating season); the pane centre stays at the U-value formula.
+  double glass_gradient = 0.3;
+  // Smooth seeded variation of walls, floor and ceiling (amplitude K, length scale m).
+  double surface_noise_k = 0.08;
+  double surface_noise_scale_m = 0.6;
+  // Open and tilted windows: falling cold air, as a weight C of mixing toward T_e
+  // (T = T_base + C·(T_e − T_base)). Strength grows with opening: s = max·(0.25 + 0.75·opening).
+  double cold_air_open = 0.55;     // max C of a fully open window
+  double cold_air_tilted = 0.40;   // max C of a fully tilted window
+  double cold_air_fall_m = 0.5;    // decay length of C down the wall, at opening 0 …
+  double cold_air_fall_per_opening_m = 1.0;  // … plus this times opening
+  double cold_air_spread_m = 0.15;  // lateral σ beyond the window's sides at the sill …
+  double cold_air_spread_rate = 0.35;  // … growing by this per metre of fall
+  double cold_air_floor_m = 0.6;    // reach of the cold pool on the floor from the wall
+  // Damaged windows: cold fingers from the leak edges (weights C as above).
+  double leak_strength = 0.6;   // C at a gap, severity 1
+  double leak_depth_m = 0.35;   // longest finger at severity 1
+  double leak_cell_m = 0.03;    // finger spacing along an edge
+  double leak_rough_cell_m = 0.012;  // roughness texture cell
+  double leak_roughness = 0.5;  // 0..1, share of C modulated by the texture
+  // Heaters: temp_c at mid height, top-to-bottom difference as a fraction of
+  // (temp_c − T_i); warm plume on the wall above.
+  double heater_gradient = 0.15;
+  double plume_gain = 0.12;      // wall warming at the heater top, fraction of (temp_c − T_i)
+  double plume_height_m = 0.8;   // e-folding height of the plume
+  double plume_spread_m = 0.25;  // lateral σ beyond the heater's sides
+  // Clutter: temp_c plus a seeded per-object offset within ±this (K).
+  double clutter_offset_k = 0.3;
+  // Outside: facade at T_e + facade_f·(T_i − T_e) (heat leaking out), ground at
+  // T_e + ground_offset_k (night-sky cooling), sky at T_e − sky_depression_k.
+  double facade_f = 0.05;
+  double ground_offset_k = -0.5;
+  double outside_noise_k = 0.3;
+  double sky_depression_k = 20.0;
 };
+
+// Throws std::invalid_argument naming the first parameter out of range.
+void ValidateThermalFieldParams(const ThermalFieldParams& params);
 
 class ThermalField {
  public:

@@ -41,6 +41,9 @@ struct Surface {
   float reflectance = 0.5f;  // near-infrared, 0..1
   bool glass = false;
   float emissivity = 0.93f;  // long-wave infrared
+  // kFrame surfaces only: true for a reveal (the wall material lining the
+  // opening through the wall thickness), false for the window frame itself.
+  bool reveal = false;
 };
 
 struct RayHit {

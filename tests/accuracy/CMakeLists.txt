@@ -1,0 +1,8 @@
+# End-to-end tests through the `thermo` command and the whole harness.
+thermo_test(smoke_suite_test SOURCES smoke_suite_test.cpp LIBS thermo_scenarios
+            LABELS accuracy TIMEOUT 900)
+target_compile_definitions(smoke_suite_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
+add_dependencies(smoke_suite_test thermo)
+thermo_test(cli_errors_test SOURCES cli_errors_test.cpp LIBS thermo_scenarios LABELS unit)
+target_compile_definitions(cli_errors_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
+add_dependencies(cli_errors_test thermo)

@@ -1,0 +1,78 @@
+// `thermo simulate` on broken scenario files must exit non-zero, name the file,
+// the line and the field, and write nothing.
+#include <gtest/gtest.h>
+
+#include "test_util.h"
+
+namespace thermo {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::FreshDir;
+using testing::RunCommand;
+using testing::WriteText;
+
+const char* kValid = R"(schema: thermo-scenario/1
+name: cli_test
+room:
+  size: [5.0, 4.0, 2.7]
+climate:
+  indoor_c: 21.0
+  outdoor_c: 2.0
+stations:
+  - {position: [2.5, 2.0, 1.1], yaw_deg: 0}
+)";
+
+struct BrokenCase {
+  std::string name;
+  std::string from, to;     // text replacement applied to kValid
+  std::string line;         // expected ":LINE" in the message
+  std::string field;        // expected field name in the message
+};
+
+class CliErrors : public ::testing::TestWithParam<BrokenCase> {};
+
+TEST_P(CliErrors, ExitNonZeroNameFileLineFieldAndWriteNothing) {
+  const BrokenCase& c = GetParam();
+  const fs::path dir = FreshDir("cli_errors_" + c.name);
+  std::string text = kValid;
+  const std::size_t at = text.find(c.from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, c.from.size(), c.to);
+  const fs::path scenario = dir / "broken.yaml";
+  WriteText(scenario, text);
+  const fs::path out = dir / "dataset";
+  const auto result =
+      RunCommand(std::string(THERMO_EXE) + " simulate " + scenario.string() + " --out " +
+                 out.string());
+  EXPECT_NE(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("broken.yaml"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find(":" + c.line), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find(c.field), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(out)) << "nothing may be written for a broken scenario";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenario, CliErrors,
+    ::testing::Values(
+        BrokenCase{"typo", "  indoor_c: 21.0", "  indor_c: 21.0", "6", "indor_c"},
+        BrokenCase{"missing_required", "  outdoor_c: 2.0\n", "", "5", "outdoor_c"},
+        BrokenCase{"negative_size", "[5.0, 4.0, 2.7]", "[5.0, -4.0, 2.7]", "4", "size"}),
+    [](const auto& info) { return info.param.name; });
+
+TEST(Cli, UnknownVariantIsRejected) {
+  const auto result = RunCommand(std::string(THERMO_EXE) + " run nowhere --out x --variant fancy");
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("paper, robust"), std::string::npos) << result.output;
+}
+
+TEST(Cli, EveryVerbHasHelp) {
+  for (const char* verb : {"simulate", "run", "score", "suite", "report"}) {
+    const auto result = RunCommand(std::string(THERMO_EXE) + " " + verb + " --help");
+    EXPECT_EQ(result.exit_code, 0) << verb << ": " << result.output;
+    EXPECT_NE(result.output.find("Usage"), std::string::npos) << verb << ": " << result.output;
+  }
+}
+
+}  // namespace
+}  // namespace thermo
