@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 
+#include "geometry_util.h"
+
 namespace thermo::core {
 
 bool FloorCeilingOptions::IsValid(std::string* error) const {
@@ -55,7 +57,7 @@ FloorCeilingResult RemoveFloorCeiling(const std::vector<Eigen::Vector3f>& points
                                       const std::vector<Eigen::Vector3f>& normals,
                                       const FloorCeilingOptions& options) {
   FloorCeilingResult result;
-  const double cos_limit = std::cos(options.max_angle_deg * M_PI / 180.0);
+  const double cos_limit = std::cos(internal::DegToRad(options.max_angle_deg));
   std::map<long, std::size_t> below, above;
   const std::size_t n = std::min(points.size(), normals.size());
   result.kept.reserve(n);
@@ -72,10 +74,10 @@ FloorCeilingResult RemoveFloorCeiling(const std::vector<Eigen::Vector3f>& points
     const long key = static_cast<long>(std::floor(z / options.height_bin_m));
     (z < 0.0 ? below : above)[key]++;
   }
-  result.has_floor = OutermostPeak(below, true, options.height_bin_m, options.min_peak_fraction,
-                                   &result.floor_z);
-  result.has_ceiling = OutermostPeak(above, false, options.height_bin_m,
-                                     options.min_peak_fraction, &result.ceiling_z);
+  result.has_floor =
+      OutermostPeak(below, true, options.height_bin_m, options.min_peak_fraction, &result.floor_z);
+  result.has_ceiling = OutermostPeak(above, false, options.height_bin_m, options.min_peak_fraction,
+                                     &result.ceiling_z);
   return result;
 }
 

@@ -2,10 +2,9 @@
 // point to drop the floor and the ceiling).
 #include "thermo/core/normals.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Eigenvalues>
 
 #include "parallel.h"
 #include "thermo/core/kdtree.h"
@@ -14,7 +13,8 @@ namespace thermo::core {
 
 bool NormalOptions::IsValid(std::string* error) const {
   if (k_neighbours < 3 || k_neighbours > 256) {
-    if (error) *error = "normals.k_neighbours must be in [3, 256], got " + std::to_string(k_neighbours);
+    if (error)
+      *error = "normals.k_neighbours must be in [3, 256], got " + std::to_string(k_neighbours);
     return false;
   }
   return true;

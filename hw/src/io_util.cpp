@@ -215,15 +215,15 @@ bool ReadPlyHeader(const std::filesystem::path& file,
   const auto size = std::filesystem::file_size(file, ec);
   const std::size_t needed = offset + layout->vertex_count * record_bytes;
   if (ec || size < needed) {
-    *error = FileError(file, "truncated PLY: header announces " +
-                                 std::to_string(layout->vertex_count) + " vertices (" +
-                                 std::to_string(needed) + " bytes) but the file has " +
-                                 std::to_string(ec ? 0 : size) + " bytes");
+    *error =
+        FileError(file, "truncated PLY: header announces " + std::to_string(layout->vertex_count) +
+                            " vertices (" + std::to_string(needed) + " bytes) but the file has " +
+                            std::to_string(ec ? 0 : size) + " bytes");
     return false;
   }
   if (size > needed) {
-    *error = FileError(file, "PLY has " + std::to_string(size - needed) +
-                                 " bytes after the announced vertices");
+    *error = FileError(
+        file, "PLY has " + std::to_string(size - needed) + " bytes after the announced vertices");
     return false;
   }
   return true;

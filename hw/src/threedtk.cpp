@@ -2,8 +2,10 @@
 // convention, and the uosr / uos_rrgbt .3d formats (see threedtk.h).
 #include "thermo/hw/threedtk.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "io_util.h"
 
@@ -39,10 +41,10 @@ Pose PoseToThreeDtk(const Eigen::Isometry3d& T) {
   pose.position_cm = ToThreeDtk(T.translation());
   // R = Rx(a)·Ry(b)·Rz(c): R(0,2) = sin b, R(1,2) = −sin a cos b, R(2,2) = cos a cos b,
   // R(0,1) = −cos b sin c, R(0,0) = cos b cos c (3DTK EulerToMatrix4).
-  const double sb = std::clamp(R(0, 2), -1.0, 1.0);
-  const double b = std::asin(sb);
+  const double cb = std::hypot(R(1, 2), R(2, 2));
+  const double b = std::atan2(R(0, 2), cb);  // in [−90°, 90°], accurate near ±90°
   double a = 0.0, c = 0.0;
-  if (std::sqrt(R(1, 2) * R(1, 2) + R(2, 2) * R(2, 2)) > 1e-9) {
+  if (cb > 1e-10) {
     a = std::atan2(-R(1, 2), R(2, 2));
     c = std::atan2(-R(0, 1), R(0, 0));
   } else {  // gimbal lock: cos b = 0, take c = 0 and a from the Rx·Ry part.
@@ -123,8 +125,10 @@ bool ReadPoseFile(const std::filesystem::path& file, Eigen::Isometry3d* T, std::
   std::vector<double> values;
   bool ok = ForEachLine(file, error, [&](long long n, const auto& fields, const std::string& line) {
     if (values.size() >= 6 || fields.size() != 3) {
-      *error = LineError(file, n, "a 3DTK pose is two lines of three numbers \"x y z\" and "
-                                  "\"rx ry rz\" (cm, degrees); got '" + line + "'");
+      *error = LineError(file, n,
+                         "a 3DTK pose is two lines of three numbers \"x y z\" and "
+                         "\"rx ry rz\" (cm, degrees); got '" +
+                             line + "'");
       return false;
     }
     for (const auto& f : fields) {
@@ -173,9 +177,9 @@ bool ParseCoordinates(const std::vector<std::string_view>& fields, Eigen::Vector
 
 bool WriteUosr(const ScanFrame& scan, const std::filesystem::path& file, std::string* error) {
   if (scan.reflectance.size() != scan.points_scanner.size()) {
-    *error = FileError(file, "scan has " + std::to_string(scan.points_scanner.size()) +
-                                 " points but " + std::to_string(scan.reflectance.size()) +
-                                 " reflectances");
+    *error =
+        FileError(file, "scan has " + std::to_string(scan.points_scanner.size()) + " points but " +
+                            std::to_string(scan.reflectance.size()) + " reflectances");
     return false;
   }
   internal::BufferedWriter out(file);
@@ -202,8 +206,9 @@ bool ReadUosr(const std::filesystem::path& file, ScanFrame* scan, std::string* e
     float reflectance = 0;
     if (fields.size() != 4 || !ParseCoordinates(fields, &p) ||
         !internal::ParseFloat(fields[3], &reflectance)) {
-      *error = LineError(file, n, "expected 4 numbers \"x y z reflectance\" (uosr), got '" +
-                                      line.substr(0, 120) + "'");
+      *error = LineError(
+          file, n,
+          "expected 4 numbers \"x y z reflectance\" (uosr), got '" + line.substr(0, 120) + "'");
       return false;
     }
     scan->points_scanner.push_back(p);
@@ -257,7 +262,8 @@ bool ReadUosRrgbt(const std::filesystem::path& file, std::vector<ColoredPoint>* 
     if (!ok) {
       *error = LineError(file, n,
                          "expected 8 values \"x y z reflectance r g b temperature\" (uos_rrgbt, "
-                         "r g b integers 0..255), got '" + line.substr(0, 120) + "'");
+                         "r g b integers 0..255), got '" +
+                             line.substr(0, 120) + "'");
       return false;
     }
     if (point.temperature_c == static_cast<float>(kUnseenTemperature))

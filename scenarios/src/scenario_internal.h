@@ -11,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "thermo/scenarios/generator.h"
 #include "thermo/sim/room_spec.h"
 
 namespace thermo::scenarios::internal {
@@ -42,6 +43,8 @@ class Reader {
 
   // Sets the error "FILE:LINE:COLUMN: key 'KEY': MESSAGE" at the node; returns false.
   bool Fail(const YAML::Node& node, const std::string& key, const std::string& message);
+  // The same at the position already recorded for `key` (or its ancestors).
+  bool FailAt(const std::string& key, const std::string& message);
   void Record(const YAML::Node& node, const std::string& key);
 
   // `node` must be a mapping whose keys are all in `allowed` (no duplicates);
@@ -80,6 +83,10 @@ bool ReadScanner(Reader* reader, const YAML::Node& node, const std::string& path
                  sim::ScannerSpec* scanner);
 bool ReadCamera(Reader* reader, const YAML::Node& node, const std::string& path,
                 sim::CameraSpec* camera);
+
+// Reads a generator `ranges:` mapping (types, keys; then ValidateRanges).
+bool ReadRanges(Reader* reader, const YAML::Node& node, const std::string& path,
+                GeneratorRanges* ranges);
 
 // Parses YAML text, turning yaml-cpp exceptions into "FILE:LINE:COLUMN: ..."
 // messages. Rejects NUL bytes and non-text input before yaml-cpp sees it.

@@ -143,6 +143,12 @@ bool Reader::Fail(const YAML::Node& node, const std::string& key, const std::str
   return false;
 }
 
+bool Reader::FailAt(const std::string& key, const std::string& message) {
+  const std::string prefix = marks_ ? marks_->Prefix(key) : std::string();
+  error_ = prefix + "key '" + key + "': " + message;
+  return false;
+}
+
 bool Reader::Keys(const YAML::Node& node, const std::string& path,
                   const std::vector<std::string>& allowed) {
   Record(node, path);

@@ -6,10 +6,9 @@
 // builds the Embree scene over it.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "thermo/sim/room_spec.h"
 #include "thermo/sim/world.h"
@@ -18,9 +17,9 @@ namespace thermo::sim::internal {
 
 // Geometry constants of the mesh (documented in sim/README.md).
 struct MeshParams {
-  double frame_width = 0.06;    // m, frame border around the glass
-  double frame_depth = 0.07;    // m, frame depth through the wall (clamped to 0.8·thickness)
-  double heater_depth = 0.08;   // m, heater panel depth in front of its wall
+  double frame_width = 0.06;     // m, frame border around the glass
+  double frame_depth = 0.07;     // m, frame depth through the wall (clamped to 0.8·thickness)
+  double heater_depth = 0.08;    // m, heater panel depth in front of its wall
   double open_swing_deg = 90.0;  // sash swing of an open window at opening = 1
   double tilt_deg = 15.0;        // sash tilt of a tilted window at opening = 1
   double ground_extent = 200.0;  // m, the ground reaches this far beyond the house

@@ -8,8 +8,15 @@
 #include <string>
 #include <vector>
 
+#include "thermo/core/clustering.h"
+#include "thermo/core/floor_ceiling.h"
+#include "thermo/core/normals.h"
 #include "thermo/core/pipeline.h"
 #include "thermo/core/thermal_cloud.h"
+#include "thermo/core/threshold.h"
+#include "thermo/core/wall_filter.h"
+#include "thermo/core/walls.h"
+#include "thermo/core/window_rect.h"
 
 namespace thermo::core {
 
@@ -19,6 +26,24 @@ struct DetectionOptions {
   unsigned seed = 0;
   int samples_per_window = 64;  // octree subsample size handed to labeling
   bool IsValid(std::string* error) const;
+
+  // --- Extensions (defaults documented in each stage's header) ---
+  // Worker threads for the parallel stages (0 = hardware concurrency); the
+  // result does not depend on it.
+  int threads = 0;
+  // Fewer input points than this: failed_stage "input".
+  std::size_t min_points = 500;
+  // Per-stage options. DetectWindows overwrites their variant (and the
+  // threshold's season, the subsample size and seed) from the fields above
+  // unless per_stage_variants is true, in which case each stage keeps its own.
+  bool per_stage_variants = false;
+  NormalOptions normals;
+  FloorCeilingOptions floor_ceiling;
+  WallDetectionOptions walls;
+  WallFilterOptions wall_filter;
+  ThresholdOptions threshold;
+  ClusteringOptions clustering;
+  WindowRectOptions window_rect;
 };
 
 struct DetectionResult {

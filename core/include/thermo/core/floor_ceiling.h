@@ -9,11 +9,10 @@
 // (paper: 10°) of 0° or 180°.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace thermo::core {
 

@@ -3,13 +3,12 @@
 // reference to the points: they must outlive it and must not move.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <nanoflann.hpp>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nanoflann.hpp>
 
 namespace thermo::core {
 
@@ -28,12 +27,14 @@ struct PointArrayAdaptor {
 class KdTree3f {
  public:
   using Index = std::uint32_t;
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<
-      nanoflann::L2_Simple_Adaptor<float, PointArrayAdaptor>, PointArrayAdaptor, 3, Index>;
+  using Tree =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointArrayAdaptor>,
+                                          PointArrayAdaptor, 3, Index>;
 
   // Builds the tree. Precondition: points.size() < 2^32, all coordinates finite.
   explicit KdTree3f(const std::vector<Eigen::Vector3f>& points, std::size_t leaf_max_size = 16)
-      : adaptor_{&points}, tree_(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(leaf_max_size)) {}
+      : adaptor_{&points},
+        tree_(3, adaptor_, nanoflann::KDTreeSingleIndexAdaptorParams(leaf_max_size)) {}
 
   // The k nearest neighbours of query (including a point equal to the query),
   // nearest first; returns how many were found (< k only for tiny arrays).

@@ -4,19 +4,48 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "thermo/core/energy.h"
+#include "thermo/core/estimators.h"
+#include "thermo/core/normalization.h"
 #include "thermo/core/pipeline.h"
 
 namespace thermo::core {
+
+// Default box width Δ (kelvin) of the robust variant's Z; see core/README.md
+// ("Labeling") for why this value.
+inline constexpr double kDefaultBoxWidthK = 4.0;
+
+// Where Z comes from: the window's own neighbour graph (online), or a canonical
+// window of the same n (points on a regular grid), computed once and reused
+// for every window of that size as the paper does offline (§IV-C).
+enum class ZMode { kOnline, kOffline };
+
+// Table II parameters for all three labels, indexed by WindowLabel.
+std::array<EnergyParams, kNumLabels> PaperEnergyParamsAll();
 
 struct LabelingOptions {
   Variant variant = Variant::kRobust;
   int k_neighbours = 4;  // K of d(x_j, K)
   unsigned seed = 0;
+  // --- Added by the labeling module (all have defaults). ---
+  // Energy parameters per label (Table II); both variants use them.
+  std::array<EnergyParams, kNumLabels> params = PaperEnergyParamsAll();
+  // Robust variant: Z on the box [c − Δ/2, c + Δ/2]^n by this estimator.
+  double box_width = kDefaultBoxWidthK;
+  ZEstimatorKind robust_estimator = ZEstimatorKind::kSobol;
+  // Samples (energy evaluations) per Z; 0 = variant default (paper 1000 as in
+  // §V, robust 16384 = 16 Sobol' replicates of 1024).
+  std::int64_t z_samples = 0;
+  int paper_clusters = 8;  // paper variant: clusters of the Eq. 8 chain
+  ZMode z_mode = ZMode::kOnline;
+  ZCache* z_cache = nullptr;  // nullptr = DefaultZCache()
+  int threads = 1;            // for the Z estimators; results do not depend on it
   bool IsValid(std::string* error) const;
 };
 
@@ -28,6 +57,10 @@ struct LabelingResult {
   std::array<double, kNumLabels> energy{};
   std::array<double, kNumLabels> log_z{};
   double p_error = 1.0;
+  // --- Added by the labeling module. ---
+  std::array<double, kNumLabels> log_z_std_error{};  // delta-method s.e. of log_z
+  int points_used = 0;                               // finite points labelled
+  bool z_from_cache = false;                         // every Z came from the cache
 };
 
 // Labels one window from its (subsampled) points and temperatures. Needs at

@@ -3,10 +3,9 @@
 // nanoflann kd-tree.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace thermo::core {
 

@@ -3,10 +3,9 @@
 // frame D (z up) keeps (x, y).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace thermo::core {
 

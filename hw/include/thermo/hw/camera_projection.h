@@ -17,4 +17,12 @@ bool ProjectPoint(const CameraCalibration& calibration, const Eigen::Vector3d& p
 // Distorted normalized coordinates of undistorted (x, y) = (X/Z, Y/Z).
 Eigen::Vector2d Distort(const std::array<double, 5>& distortion, const Eigen::Vector2d& xy);
 
+// Inverse of Distort by fixed-point iteration (as cv::undistortPoints): the
+// undistorted normalized coordinates whose distortion is xy_distorted.
+Eigen::Vector2d Undistort(const std::array<double, 5>& distortion,
+                          const Eigen::Vector2d& xy_distorted, int iterations = 20);
+
+// Unit ray in the camera frame through pixel (u, v).
+Eigen::Vector3d PixelRay(const CameraCalibration& calibration, const Eigen::Vector2d& uv);
+
 }  // namespace thermo::hw

@@ -5,14 +5,13 @@
 // and set *error to a message naming the file and what is wrong.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "thermo/core/thermal_cloud.h"
 
@@ -55,6 +54,14 @@ struct StationData {
   std::vector<ThermalImage> images;
 };
 
+// Added by hw: one pose of the light-bulb calibration board (calibration/board/):
+// a scan of the board (scanner frame, cropped to the board) and the thermal image
+// taken at the same station with the head at image.head_angle_rad.
+struct BoardView {
+  ScanFrame scan;
+  ThermalImage image;
+};
+
 struct Dataset {
   std::string name;
   std::uint64_t seed = 0;
@@ -62,6 +69,8 @@ struct Dataset {
   std::string camera_model = "optris-pi160";
   CameraCalibration calibration;  // the estimated one (what the pipeline may use)
   std::vector<StationData> stations;
+  // Added by hw (default empty): the calibration session's board views.
+  std::vector<BoardView> board_views;
 };
 
 // Writes dataset.yaml, scans/, thermal/ and calibration/camera.yaml into dir

@@ -5,7 +5,9 @@
 // points in station order (station 0's points first, each in scan order).
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -14,9 +16,26 @@
 
 namespace thermo::hw {
 
+// How overlapping images combine (added by hw).
+enum class FusionMode {
+  kCentralWeighted,  // weighted mean, weight 1 − (distance from principal point / half diagonal)²
+  kMostCentral,      // the one image where the point is nearest the principal point
+};
+
 struct MappingOptions {
   bool occlusion_test = true;
-  double occlusion_tolerance_m = 0.05;  // a point farther than the nearest seen depth by this is hidden
+  double occlusion_tolerance_m =
+      0.05;  // a point farther than the nearest seen depth by this is hidden
+  // ---- Added by hw (defaults keep the meaning above). ----
+  // Half-width in pixels of the disc each point covers in the depth buffer; the
+  // scan must be dense enough that discs overlap, else hidden points leak through.
+  int splat_radius_px = 2;
+  // Colour every point from every station's images (true) or only from its own
+  // station's images, as 3DTK does per scan (false).
+  bool cross_station = true;
+  FusionMode fusion = FusionMode::kCentralWeighted;
+  double min_depth_m = 0.05;  // points closer to the camera than this are ignored
+  int threads = 0;            // 0: std::thread::hardware_concurrency(); results never depend on it
 };
 
 struct MappingResult {
@@ -27,6 +46,37 @@ struct MappingResult {
 };
 
 // Uses dataset.calibration and each station's T_data_scanner as given.
+// Preconditions are checked (ValidateDataset): result.ok false with a message
+// otherwise. Deterministic and independent of options.threads.
 MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options);
+
+// ---- Added by hw. ----
+
+// T_data_camera of image k of station s: T_data_scanner · Rz(head angle) · T_head_camera.
+Eigen::Isometry3d CameraPose(const Dataset& dataset, int station, int image);
+
+// Writes DIR/mapped/cloud.ply and DIR/mapped/scanNNN.3d (3DTK uos_rrgbt, r g b =
+// ironbow over the 1st–99th percentile of all mapped temperatures, unseen points
+// with temperature −273.15 and r g b 0). Preconditions: result from
+// MapThermal(dataset, ·). Creates DIR/mapped if needed.
+bool WriteMappedFolder(const Dataset& dataset, const MappingResult& result,
+                       const std::filesystem::path& dir, std::string* error);
+
+// Error statistics of mapped temperatures against reference ones (e.g. the
+// simulator's truth, aligned with the cloud), over seen points only.
+struct MappingErrorStats {
+  std::size_t points = 0;
+  std::size_t seen = 0;
+  double seen_fraction = 0.0;
+  double median_abs_error_k = 0.0;
+  double mean_abs_error_k = 0.0;
+  double p90_abs_error_k = 0.0;
+  double max_abs_error_k = 0.0;
+  double rmse_k = 0.0;
+  double bias_k = 0.0;  // mean of mapped − reference
+};
+// Precondition: reference_c.size() == result.cloud.size(); non-finite references are skipped.
+MappingErrorStats ComputeMappingErrorStats(const MappingResult& result,
+                                           const std::vector<float>& reference_c);
 
 }  // namespace thermo::hw

@@ -8,14 +8,13 @@
 // uos_rrgbt). Every reader validates and names the file and line of an error.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "thermo/hw/dataset.h"
 

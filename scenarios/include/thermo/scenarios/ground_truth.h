@@ -19,6 +19,12 @@ struct TruthWall {
   sim::WallSide side = sim::WallSide::kSouth;
   Eigen::Vector2d normal_data = Eigen::Vector2d::UnitX();  // unit, pointing into the room
   double offset = 0.0;                                      // n·p = offset in D's floor plane
+  // Added: the wall's start corner (room-frame corner with the smaller
+  // coordinate) and unit direction along it in D's floor plane, and its length;
+  // u = (p − start)·direction is the along-wall coordinate used by scoring.
+  Eigen::Vector2d start_data = Eigen::Vector2d::Zero();
+  Eigen::Vector2d direction_data = Eigen::Vector2d::UnitY();
+  double length = 0.0;
 };
 
 struct TruthWindow {
@@ -38,12 +44,31 @@ struct GroundTruth {
   double floor_z_data = 0.0, ceiling_z_data = 0.0;
   std::vector<Eigen::Isometry3d> T_data_station;  // true poses
   Eigen::Isometry3d T_data_world = Eigen::Isometry3d::Identity();
+  // Added: room features for the summary's breakdowns (RoomFeatures()).
+  std::vector<std::string> features;
 };
 
 // T_data_world: the inverse of station 0's true pose in W.
 GroundTruth ComputeGroundTruth(const sim::RoomSpec& spec, const Eigen::Isometry3d& T_data_world,
                                const std::vector<Eigen::Isometry3d>& T_data_station);
 
+// True T_world_station of every station (DESIGN.md §3: position in R, heading in
+// W), without odometry noise. Precondition: the spec passed ValidateRoom.
+std::vector<Eigen::Isometry3d> TrueWorldStationPoses(const sim::RoomSpec& spec);
+// Ground truth in the spec's own true frames: D = station 0, T_data_world =
+// T_world_station0⁻¹. Same result as the three-argument form with those frames.
+GroundTruth ComputeGroundTruth(const sim::RoomSpec& spec);
+
+// Tags of what a room tests, for per-feature breakdowns in the summary:
+// rotated, low_dt (|ΔT| < 10 K), high_dt (≥ 20 K), cooling, multi_station,
+// pose_noise, heater, hot_objects (box ≥ indoor + 10 K), cold_objects
+// (box ≤ indoor − 10 K), clutter (≥ 4 boxes), multi_window_wall,
+// near_wall_station (< 0.8 m from a wall), large_room (floor ≥ 50 m²), and one
+// state_<s> per window state present.
+std::vector<std::string> RoomFeatures(const sim::RoomSpec& spec);
+
+// truth/ground_truth.json (schema thermo-truth/1): every field above; poses as
+// row-major 4×4 matrices. Readers reject a missing field naming it.
 bool WriteGroundTruth(const GroundTruth& truth, const std::filesystem::path& file,
                       std::string* error);
 bool ReadGroundTruth(const std::filesystem::path& file, GroundTruth* truth, std::string* error);

@@ -18,14 +18,37 @@ struct MappingTruth {
   std::vector<float> true_c;    // true surface temperature of the same point
 };
 
+// Added: what happened to one true window (one per GroundTruth window, in order).
+struct WindowOutcome {
+  std::string id;
+  sim::WindowState state = sim::WindowState::kClosed;
+  int detected = -1;  // index into PipelineResult::windows, or -1 when unmatched
+  double iou = 0.0;
+  core::WindowLabel predicted = core::WindowLabel::kClosed;
+  double log_loss = 0.0;  // −log max(posterior[true label], 1e-12), matched only
+};
+
+// Label index of a true state for the confusion matrix: tilted counts as open.
+int TrueLabelIndex(sim::WindowState state);
+
+// IoU of a detected window and a true one as axis-aligned rectangles on the
+// true wall plane (u = (p − start)·direction along the wall, z up), both in D.
+// Zero when the detected window's centroid is more than 0.5 m off that plane
+// (a window on the opposite wall projects onto the same u range).
+double WallPlaneIoU(const std::array<Eigen::Vector3d, 4>& detected_corners_data,
+                    const TruthWindow& truth, const TruthWall& wall);
+
 struct RoomScore {
   std::string room;
+  std::vector<std::string> features;  // added: GroundTruth::features
+  bool walls_detected = false;        // added: the wall stage returned four walls
   // walls
   bool walls_success = false;
   double wall_offset_error_m = 0.0, wall_angle_error_deg = 0.0, wall_confidence = 0.0;
   // windows (one-to-one matches by IoU on the wall plane, ≥ 0.5)
   int true_windows = 0, detected_windows = 0, matched_windows = 0;
   double sum_iou = 0.0;
+  std::vector<WindowOutcome> window_outcomes;  // added: one per true window
   // labels, on matched windows: confusion[true][predicted], true state as
   // closed/open/damaged (tilted counts as open)
   int confusion[3][3] = {{0}};
@@ -38,11 +61,23 @@ struct RoomScore {
   nlohmann::json detail;  // per-window matches, timings, …
 };
 
+// Scores one room (DESIGN.md §9). Walls: the four detected lines are matched
+// one-to-one to the true walls by closest normals (the permutation with the
+// smallest summed angle); success = four walls, each within 10 cm and 2°.
+// Windows: greedy one-to-one matching by best WallPlaneIoU ≥ 0.5. Labels on
+// matched windows. Mapping: median |mapped − true| over points where both are
+// finite (arrays of different lengths score no points and say so in detail).
+// runtime_s is the sum of the result's stage timings.
 RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
                     const GroundTruth& truth, const MappingTruth& mapping);
 
 nlohmann::json RoomScoreToJson(const RoomScore& score);
-// DESIGN.md §9 summary over rooms.
+// DESIGN.md §9 summary over rooms with exactly its keys, plus the extra keys
+// documented in scenarios/README.md: walls.rooms_detected, windows.true/
+// detected/matched, labels.matched, mapping.rooms, failures, by_state (per true
+// window state: windows, detected, recall, mean_iou, label_accuracy) and
+// by_feature (per RoomFeatures tag: rooms, walls_success_rate, windows_f1,
+// labels_accuracy). Precision (recall) is 1 when nothing was detected (true).
 nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                          const std::vector<RoomScore>& rooms, double total_runtime_s);
 

@@ -35,4 +35,50 @@ struct Scan {
 Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
                   const ScannerSpec& spec, std::uint64_t seed);
 
+// The angular grid of a scan: cols = round(360/step), rows =
+// round((elevation_max − elevation_min)/step) + 1; column c looks at azimuth
+// c·360°/cols, row r at elevation elevation_max − r·(elevation span)/(rows − 1).
+struct ScanGrid {
+  std::uint32_t rows = 0, cols = 0;
+  double azimuth_step_rad = 0.0;
+  double elevation_max_rad = 0.0;
+  double elevation_step_rad = 0.0;
+};
+// Throws std::invalid_argument naming the ScannerSpec field that is out of range.
+ScanGrid MakeScanGrid(const ScannerSpec& spec);
+// Unit direction of (row, col) in the scanner frame: (cos e cos a, cos e sin a, sin e).
+Eigen::Vector3d ScanDirection(const ScanGrid& grid, std::uint32_t row, std::uint32_t col);
+
+// Model constants beyond ScannerSpec (defaults documented in sim/README.md)
+// and execution options. None of them changes with the thread count.
+struct ScanOptions {
+  int threads = 0;  // worker threads; 0 = std::thread::hardware_concurrency()
+  // Column subrange [col_begin, col_end) to scan (benchmarks); col_end 0 = all.
+  std::uint32_t col_begin = 0, col_end = 0;
+  // Glass: the pane returns with probability glass_return_max·cos²θ, otherwise
+  // the beam continues through it; at most max_glass_layers panes per beam.
+  double glass_return_max = 0.6;
+  int max_glass_layers = 4;
+  // Dropouts: probability grazing_dropout_max·(1 − cosθ/grazing_cos) below
+  // grazing_cos, plus dark_dropout_max·(1 − ρcosθ/dark_reflectance) below
+  // dark_reflectance.
+  double grazing_cos = 0.1;
+  double grazing_dropout_max = 0.9;
+  double dark_reflectance = 0.1;
+  double dark_dropout_max = 0.5;
+  // Maximum range max_range_m·sqrt(ρcosθ / reference_reflectance), capped at
+  // max_range_m (VZ-400: 350 m at ≥ 90 %, 160 m at ≥ 20 %, DESIGN.md §6).
+  double reference_reflectance = 0.9;
+  double reflectance_noise = 0.01;  // 1σ on the reported reflectance (noise on)
+  // Mixed pixels: when a sub-ray of the beam footprint (± divergence/2) hits a
+  // point farther than edge_gap_m off the centre hit's plane, the return lands
+  // uniformly between the two depths with probability mixed_probability.
+  double mixed_probability = 0.5;
+  double edge_gap_m = 0.01;
+};
+
+// SimulateScan with explicit model constants and execution options.
+Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
+                  const ScannerSpec& spec, std::uint64_t seed, const ScanOptions& options);
+
 }  // namespace thermo::sim

@@ -6,10 +6,9 @@
 // Thread safety: const methods may be called concurrently.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-
-#include <Eigen/Core>
 
 #include "thermo/sim/room_spec.h"
 #include "thermo/sim/world.h"
@@ -28,15 +27,21 @@ struct ThermalFieldParams {
   double ceiling_u = 0.25;  // W/(m²K), ceiling (roof or unheated attic)
   double frame_u = 1.5;     // W/(m²K), window frame profile
   // Geometric thermal bridges.
-  double corner_deficit = 0.06;         // at a vertical corner between two walls
-  double edge_deficit = 0.04;           // at wall–floor and wall–ceiling edges
-  double corner_decay_m = 0.25;         // e-folding distance of both
-  double window_wall_deficit = 0.05;    // on the wall at the edge of a window opening
+  double corner_deficit = 0.06;       // at a vertical corner between two walls
+  double edge_deficit = 0.04;         // at wall–floor and wall–ceiling edges
+  double corner_decay_m = 0.25;       // e-folding distance of both
+  double window_wall_deficit = 0.05;  // on the wall at the edge of a window opening
   double window_wall_decay_m = 0.12;
   double reveal_deficit = 0.08;         // reveal/frame where they meet (frame outer edge)
   double window_corner_deficit = 0.04;  // extra at the four corners of an opening
-  double frame_width_m = 0.07;          // frame width: the glass starts this far inside
-  double glass_edge_deficit = 0.05;     // warm-edge spacer loss at the glass edge
+  // Window geometry, matching the mesh (sim/src/mesh_builder.h MeshParams): frame width
+  // (the glass starts this far inside the opening), frame depth, and the sash angles of
+  // an open (swing about the vertical hinge) and a tilted window at opening 1.
+  double frame_width_m = 0.06;
+  double frame_depth_m = 0.07;
+  double sash_swing_deg = 90.0;
+  double sash_tilt_deg = 15.0;
+  double glass_edge_deficit = 0.05;  // warm-edge spacer loss at the glass edge
   double glass_edge_decay_m = 0.04;
   // Closed glazing: top-to-bottom difference as a fraction of (T_i − T_si) (colder at the
   // bottom in the heating season); the pane centre stays at the U-value formula.
@@ -46,19 +51,19 @@ struct ThermalFieldParams {
   double surface_noise_scale_m = 0.6;
   // Open and tilted windows: falling cold air, as a weight C of mixing toward T_e
   // (T = T_base + C·(T_e − T_base)). Strength grows with opening: s = max·(0.25 + 0.75·opening).
-  double cold_air_open = 0.55;     // max C of a fully open window
-  double cold_air_tilted = 0.40;   // max C of a fully tilted window
-  double cold_air_fall_m = 0.5;    // decay length of C down the wall, at opening 0 …
+  double cold_air_open = 0.55;               // max C of a fully open window
+  double cold_air_tilted = 0.40;             // max C of a fully tilted window
+  double cold_air_fall_m = 0.5;              // decay length of C down the wall, at opening 0 …
   double cold_air_fall_per_opening_m = 1.0;  // … plus this times opening
-  double cold_air_spread_m = 0.15;  // lateral σ beyond the window's sides at the sill …
-  double cold_air_spread_rate = 0.35;  // … growing by this per metre of fall
-  double cold_air_floor_m = 0.6;    // reach of the cold pool on the floor from the wall
+  double cold_air_spread_m = 0.2;           // lateral σ beyond the window's sides at the sill …
+  double cold_air_spread_rate = 0.35;        // … growing by this per metre of fall
+  double cold_air_floor_m = 0.6;             // reach of the cold pool on the floor from the wall
   // Damaged windows: cold fingers from the leak edges (weights C as above).
-  double leak_strength = 0.6;   // C at a gap, severity 1
-  double leak_depth_m = 0.35;   // longest finger at severity 1
-  double leak_cell_m = 0.03;    // finger spacing along an edge
+  double leak_strength = 0.6;        // C at a gap, severity 1
+  double leak_depth_m = 0.35;        // longest finger at severity 1
+  double leak_cell_m = 0.03;         // finger spacing along an edge
   double leak_rough_cell_m = 0.012;  // roughness texture cell
-  double leak_roughness = 0.5;  // 0..1, share of C modulated by the texture
+  double leak_roughness = 0.5;       // 0..1, share of C modulated by the texture
   // Heaters: temp_c at mid height, top-to-bottom difference as a fraction of
   // (temp_c − T_i); warm plume on the wall above.
   double heater_gradient = 0.15;

@@ -3,14 +3,15 @@
 // (written to truth/labels.bin, read only by scoring).
 #pragma once
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "thermo/hw/dataset.h"
+#include "thermo/hw/devices.h"
 #include "thermo/sim/thermal_camera.h"
 #include "thermo/sim/world.h"
 
@@ -28,8 +29,8 @@ struct PointTruth {
 };
 
 struct SimulatedRecording {
-  Dataset dataset;                                 // what a real robot would record
-  std::vector<std::vector<PointTruth>> truth;      // per station, aligned with its scan
+  Dataset dataset;                                     // what a real robot would record
+  std::vector<std::vector<PointTruth>> truth;          // per station, aligned with its scan
   std::vector<Eigen::Isometry3d> T_data_station_true;  // true station poses in frame D
   Eigen::Isometry3d T_data_world = Eigen::Isometry3d::Identity();
   sim::CameraModel camera_true;
@@ -40,10 +41,49 @@ struct SimulatedRecording {
 // noise from the spec. Deterministic from seed, whatever the thread count.
 SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed);
 
+// ---- Added by hw: the simulated devices, used by SimulateRecording. ----
+
+// Devices of one station over a world at the station's true pose. The scanner
+// keeps the surface index of every point of its last scan (truth, for
+// SimulateRecording); the pose source adds the spec's odometry noise.
+// Thread safety: as devices.h; the world is shared read-only.
+class SimDevices {
+ public:
+  // camera: the true camera model; seed drives scan noise, image noise and odometry.
+  SimDevices(const sim::World& world, int station, const sim::CameraModel& camera,
+             std::uint64_t seed);
+  ~SimDevices();
+  SimDevices(const SimDevices&) = delete;
+  SimDevices& operator=(const SimDevices&) = delete;
+  LaserScanner& scanner();
+  ScannerHead& head();
+  ThermalCamera& camera();
+  PoseSource& poses();
+  // The head angles of the camera model's turn (sim::HeadAngle).
+  std::vector<double> HeadAngles() const;
+  // Surface index (World::surfaces()) of every point of the last scan.
+  const std::vector<std::uint32_t>& LastScanSurfaces() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The odometry of station i of a world: T_data_station_true(i) perturbed by the
+// spec's pose noise (station 0: the identity, exactly). Translation noise:
+// N(0, translation_m) per axis; rotation: an axis-angle vector with N(0,
+// rotation_deg) per component. Deterministic from seed.
+Eigen::Isometry3d NoisyOdometry(const Eigen::Isometry3d& T_data_station_true, int station,
+                                double translation_m, double rotation_deg, std::uint64_t seed);
+
+// A seed for one purpose derived from a base seed (SplitMix64 mixing), so
+// streams of different stations, images and purposes never coincide.
+std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t purpose, std::uint64_t index = 0);
+
 // truth/labels.bin (format documented in hw/README.md).
 bool WritePointTruth(const std::vector<std::vector<PointTruth>>& truth,
                      const std::filesystem::path& file, std::string* error);
-bool ReadPointTruth(const std::filesystem::path& file,
-                    std::vector<std::vector<PointTruth>>* truth, std::string* error);
+bool ReadPointTruth(const std::filesystem::path& file, std::vector<std::vector<PointTruth>>* truth,
+                    std::string* error);
 
 }  // namespace thermo::hw::simbackend

@@ -1,0 +1,6 @@
+# Core benchmarks: every *_bench.cpp in this folder is one Google Benchmark binary.
+file(GLOB _core_benches CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
+foreach(_file ${_core_benches})
+  get_filename_component(_name ${_file} NAME_WE)
+  thermo_benchmark(${_name} SOURCES ${_file} LIBS thermo_core)
+endforeach()

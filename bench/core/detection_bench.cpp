@@ -1,0 +1,128 @@
+// Detection throughput on ray-cast synthetic rooms of 1 M, 4 M and 16 M points
+// (the reference room of tests/core: 5 × 4 × 2.8 m, yaw 20°, one window),
+// with per-stage seconds as counters. The raw nanoflann kd-tree build plus
+// k-NN queries on the same points run in the same process as a baseline, so
+// the ratio DetectWindows / raw kd-tree survives a noisy, shared machine.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "../../tests/core/synthetic_room.h"
+#include "thermo/core/detection.h"
+#include "thermo/core/kdtree.h"
+
+namespace {
+
+using thermo::core::ThermalCloud;
+
+// One cached cloud per requested size (the generator's angular step is chosen
+// so the panorama holds about that many points).
+const ThermalCloud& CloudOfSize(long points) {
+  static std::map<long, std::unique_ptr<ThermalCloud>> cache;
+  auto& slot = cache[points];
+  if (!slot) {
+    thermo::core::testing::SynthRoom room = thermo::core::testing::ReferenceRoom();
+    room.step_deg = std::sqrt(360.0 * 100.0 / static_cast<double>(points));
+    slot = std::make_unique<ThermalCloud>(thermo::core::testing::MakeRoomCloud(room));
+  }
+  return *slot;
+}
+
+void BM_DetectWindows(benchmark::State& state, thermo::core::Variant variant) {
+  const ThermalCloud& cloud = CloudOfSize(state.range(0));
+  thermo::core::DetectionOptions options;
+  options.variant = variant;
+  std::map<std::string, double> stage_seconds;
+  std::size_t windows = 0;
+  for (auto _ : state) {
+    const thermo::core::DetectionResult result = thermo::core::DetectWindows(cloud, options);
+    if (!result.ok) {
+      state.SkipWithError(result.failure.c_str());
+      return;
+    }
+    windows = result.windows.size();
+    for (const auto& timing : result.timings) stage_seconds[timing.stage] += timing.seconds;
+  }
+  for (const auto& [stage, seconds] : stage_seconds)
+    state.counters["s_" + stage] = seconds / static_cast<double>(state.iterations());
+  state.counters["points"] = static_cast<double>(cloud.size());
+  state.counters["windows"] = static_cast<double>(windows);
+  state.counters["points_per_s"] = benchmark::Counter(
+      static_cast<double>(cloud.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// Baseline: the raw library's cost for the dominant step (kd-tree over every
+// point plus one 12-NN query per point), single pass, all threads.
+void BM_RawKdTreeKnn(benchmark::State& state) {
+  const ThermalCloud& cloud = CloudOfSize(state.range(0));
+  for (auto _ : state) {
+    const thermo::core::KdTree3f tree(cloud.points_data);
+    const std::size_t n = cloud.size();
+    const unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> pool;
+    std::vector<double> sums(workers, 0.0);
+    for (unsigned w = 0; w < workers; ++w) {
+      pool.emplace_back([&, w] {
+        thermo::core::KdTree3f::Index indices[12];
+        float distances[12];
+        for (std::size_t i = w; i < n; i += workers) {
+          tree.Knn(cloud.points_data[i], 12, indices, distances);
+          sums[w] += distances[11];
+        }
+      });
+    }
+    for (auto& t : pool) t.join();
+    benchmark::DoNotOptimize(sums.data());
+  }
+  state.counters["points_per_s"] = benchmark::Counter(
+      static_cast<double>(cloud.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void PrintMachine() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line, model = "unknown";
+  while (std::getline(cpuinfo, line))
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  std::printf("machine: %s, %u hardware threads\n", model.c_str(),
+              std::thread::hardware_concurrency());
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_DetectWindows, robust, thermo::core::Variant::kRobust)
+    ->Arg(1 << 20)
+    ->Arg(1 << 22)
+    ->Arg(1 << 24)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_DetectWindows, paper, thermo::core::Variant::kPaper)
+    ->Arg(1 << 20)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK(BM_RawKdTreeKnn)
+    ->Arg(1 << 20)
+    ->Arg(1 << 22)
+    ->Arg(1 << 24)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+int main(int argc, char** argv) {
+  PrintMachine();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

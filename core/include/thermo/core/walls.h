@@ -1,0 +1,88 @@
+// Stage 3 (paper §III-A-2): the four walls of a rectangular room as lines in
+// the floor plane of frame D. Two variants:
+//  - kPaper: Algorithm 1 as published — farthest points on the ±x/±y axes,
+//    a second set after rotating the scan by θ2 and back, four lines through
+//    the point pairs, the slope test S1 + 1/S2 < ε on both pairs, confidence =
+//    corners with enough supporting points / 4, else rotate by θ1 and retry.
+//  - kRobust: dominant direction from a histogram of normal angles mod 90°,
+//    per direction the farthest dense line (a histogram of projections; the
+//    farthest peak with enough support whose points lie inside the room's
+//    vertical span, so facades seen through windows lose, and cover most of
+//    the wall's length, so recessed glass and cabinets lose), then a joint
+//    least-squares fit of the rectangle (one angle, four offsets).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "thermo/core/pipeline.h"
+
+namespace thermo::core {
+
+struct WallDetectionOptions {
+  Variant variant = Variant::kRobust;
+
+  // --- Algorithm 1 (kPaper) ---
+  double theta1 = 5.0 * 3.14159265358979323846 / 180.0;   // retry rotation, rad
+  double theta2 = 15.0 * 3.14159265358979323846 / 180.0;  // second-point rotation, rad
+  // Perpendicularity tolerance of the slope test. The paper's S1 + 1/S2 equals
+  // (d1·d2)/(d1x·d2y) for line directions d1, d2, which overflows for walls
+  // parallel to an axis; we test the scale-free |d1·d2|/(|d1||d2|) = |cos| < ε
+  // instead (ε = sin of the angular tolerance; 0.035 ≈ 2°).
+  double epsilon = 0.035;
+  double axis_corridor = 0.03;  // m: points within this of an axis count as "on" it
+  double corner_radius = 0.15;  // m: corner support radius for the confidence
+  int corner_min_points = 10;   // points within corner_radius for a supported corner
+  int max_iterations = 36;      // rotations by theta1 before giving up
+
+  // --- robust ---
+  double angle_bin_deg = 0.5;         // normal-angle histogram bin (mod 90°)
+  double normal_alignment_deg = 20;   // a point votes for a wall direction within this angle
+  double offset_bin_m = 0.02;         // projection histogram bin
+  double min_peak_fraction = 0.1;     // of the side's largest peak, to count as a wall candidate
+  double min_in_span_fraction = 0.8;  // of a candidate's points inside the vertical span
+  // A wall's points must occupy at least this fraction of the coverage_cell_m
+  // cells along its length (between the neighbouring walls); recessed glass,
+  // cabinets and facades seen through windows cover less.
+  double min_lateral_coverage = 0.6;
+  double coverage_cell_m = 0.10;
+  std::size_t min_wall_points = 30;  // fewer supporting points: that wall is missing
+  double refine_distance_m = 0.05;   // inlier band of the least-squares refinement
+  int refine_iterations = 5;
+
+  double support_distance_m = 0.10;  // WallLine::support counts points within this
+  bool IsValid(std::string* error) const;
+};
+
+// Input of the wall stage: floor-plane points (after floor/ceiling removal),
+// optionally their horizontal normals and heights (the robust variant needs the
+// normals; heights and the span make it reject facades seen through windows).
+struct WallInput {
+  std::vector<Eigen::Vector2d> points_floor;
+  std::vector<Eigen::Vector2d> normals_floor;  // empty, or one per point ((0,0) = unknown)
+  std::vector<double> heights;                 // empty, or z per point
+  bool has_span = false;                       // floor_z / ceiling_z valid
+  double floor_z = 0.0;
+  double ceiling_z = 0.0;
+};
+
+// Detects four walls around the origin. Returns ok == false with a reason when
+// no rectangle is found (origin outside the room, a wall completely occluded,
+// Algorithm 1 exhausting its rotations).
+WallResult DetectWalls(const WallInput& input, const WallDetectionOptions& options);
+
+// Paper Algorithm 1 only (ignores options.variant).
+WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
+                            const WallDetectionOptions& options);
+
+// Robust variant only (ignores options.variant).
+WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions& options);
+
+// Paper confidence: the fraction of the four corners (intersections of
+// consecutive walls) with at least corner_min_points within corner_radius.
+double CornerConfidence(const std::vector<Eigen::Vector2d>& points_floor,
+                        const std::array<WallLine, 4>& walls, double corner_radius,
+                        int corner_min_points);
+
+}  // namespace thermo::core

@@ -1,0 +1,58 @@
+// Stage 7 (paper §III-B, last paragraph): a rectangle per window cluster and
+// its octree subsample for labeling.
+//  - kPaper: the window plane by dropping the axis (x, y or z) with the
+//    smallest variance, extents = the extreme values of the two other axes,
+//    the dropped coordinate set to the cluster mean.
+//  - kRobust: extents from the q / 1−q quantiles of the cluster in the wall's
+//    (u, z) coordinates (widened by 1/(1−2q), exact for uniform density),
+//    corners snapped onto the detected wall plane; clusters on the same wall
+//    whose rectangles overlap or nearly touch are merged (glass and frame
+//    pieces); rectangles that are too small or not on a wall are dropped.
+// Then OctreeSubsample picks samples_per_window points with finite temperature
+// (kPaper: from the cluster; kRobust: from every wall point inside the
+// rectangle, so the warm parts of an open window are labeled too).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "thermo/core/clustering.h"
+#include "thermo/core/pipeline.h"
+#include "thermo/core/thermal_cloud.h"
+#include "thermo/core/wall_filter.h"
+
+namespace thermo::core {
+
+struct WindowRectOptions {
+  Variant variant = Variant::kRobust;
+  double quantile = 0.02;            // kRobust: lower/upper extent quantile
+  double merge_gap_m = 0.15;         // kRobust: merge rectangles closer than this on one wall
+  double min_width_m = 0.25;         // kRobust: narrower rectangles are dropped
+  double min_height_m = 0.25;        // kRobust: lower ones too
+  double max_wall_distance_m = 0.4;  // kRobust: cluster mean farther from its wall: dropped
+  int samples_per_window = 64;       // octree subsample size
+  std::uint64_t seed = 0;
+  bool IsValid(std::string* error) const;
+};
+
+struct WindowRectResult {
+  std::vector<DetectedWindow> windows;  // ordered by wall, then along the wall
+  std::size_t merged = 0;               // clusters merged into another
+  std::size_t dropped = 0;              // implausible rectangles
+};
+
+// Wall-frame coordinate along wall (left to right seen from inside): u = r·p
+// with r = (−n_y, n_x).
+double WallU(const WallLine& wall, const Eigen::Vector3f& point);
+
+// The point of wall at along-wall coordinate u and height z, frame D.
+Eigen::Vector3d WallPoint(const WallLine& wall, double u, double z);
+
+// Rectangles and subsamples of clusters. Preconditions: walls.ok, the
+// clusters index cloud, wall_points was computed on the same cloud and walls.
+WindowRectResult FitWindowRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                     const WallResult& walls, const WallFilterResult& wall_points,
+                                     const WindowRectOptions& options);
+
+}  // namespace thermo::core

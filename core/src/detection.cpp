@@ -1,0 +1,165 @@
+// DetectWindows: the paper's Section III in order — normals, floor/ceiling
+// removal, projection, walls (Algorithm 1 or robust), wall filter, threshold,
+// clustering (Algorithm 2 or kd-tree), window rectangles with octree subsamples
+// — with per-stage timings and the first failing stage.
+#include "thermo/core/detection.h"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include "thermo/core/projection.h"
+
+namespace thermo::core {
+
+bool DetectionOptions::IsValid(std::string* error) const {
+  if (samples_per_window < 1 || samples_per_window > 1000000) {
+    if (error) *error = "samples_per_window must be in [1, 1000000]";
+    return false;
+  }
+  if (min_points < 1) {
+    if (error) *error = "min_points must be >= 1";
+    return false;
+  }
+  return normals.IsValid(error) && floor_ceiling.IsValid(error) && walls.IsValid(error) &&
+         wall_filter.IsValid(error) && threshold.IsValid(error) && clustering.IsValid(error) &&
+         window_rect.IsValid(error);
+}
+
+namespace {
+
+class StageClock {
+ public:
+  explicit StageClock(DetectionResult* result) : result_(result) {}
+  // Records the time since the previous call under name.
+  void Lap(const char* name) {
+    const auto now = std::chrono::steady_clock::now();
+    result_->timings.push_back({name, std::chrono::duration<double>(now - last_).count()});
+    last_ = now;
+  }
+
+ private:
+  DetectionResult* result_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+DetectionResult Fail(DetectionResult result, const char* stage, std::string failure) {
+  result.ok = false;
+  result.failed_stage = stage;
+  result.failure = std::move(failure);
+  return result;
+}
+
+DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_options) {
+  DetectionResult result;
+  result.input_points = cloud.size();
+  std::string error;
+  if (!input_options.IsValid(&error)) return Fail(std::move(result), "options", error);
+  DetectionOptions options = input_options;
+  if (!options.per_stage_variants) {
+    options.walls.variant = options.variant;
+    options.wall_filter.variant = options.variant;
+    options.threshold.variant = options.variant;
+    options.clustering.variant = options.variant;
+    options.window_rect.variant = options.variant;
+    options.threshold.season = options.season;
+    options.window_rect.samples_per_window = options.samples_per_window;
+    options.window_rect.seed = options.seed;
+    options.normals.threads = options.threads;
+  }
+
+  // --- input ---
+  if (cloud.empty()) return Fail(std::move(result), "input", "the point cloud is empty");
+  if (!cloud.IsConsistent())
+    return Fail(std::move(result), "input",
+                "the cloud's arrays differ in length (points " + std::to_string(cloud.size()) +
+                    ", temperature " + std::to_string(cloud.temperature_c.size()) +
+                    ", reflectance " + std::to_string(cloud.reflectance.size()) + ")");
+  if (cloud.size() >= std::numeric_limits<std::uint32_t>::max())
+    return Fail(std::move(result), "input", "more than 2^32 - 1 points are not supported");
+  if (cloud.size() < options.min_points)
+    return Fail(std::move(result), "input",
+                "too few points (" + std::to_string(cloud.size()) + "); need at least " +
+                    std::to_string(options.min_points));
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (!cloud.points_data[i].allFinite())
+      return Fail(
+          std::move(result), "input",
+          "point " + std::to_string(i) + " has a non-finite coordinate; remove such points");
+
+  StageClock clock(&result);
+  const NormalResult normals = EstimateNormals(cloud.points_data, options.normals);
+  clock.Lap("normals");
+
+  const FloorCeilingResult floor_ceiling =
+      RemoveFloorCeiling(cloud.points_data, normals.normals, options.floor_ceiling);
+  clock.Lap("floor_ceiling");
+  if (floor_ceiling.kept.size() < 4 * options.walls.min_wall_points)
+    return Fail(
+        std::move(result), "floor_ceiling",
+        "only " + std::to_string(floor_ceiling.kept.size()) +
+            " points are left after removing horizontal surfaces; the cloud holds no walls");
+
+  WallInput wall_input;
+  wall_input.points_floor = ProjectToFloor(cloud.points_data, floor_ceiling.kept);
+  wall_input.normals_floor = ProjectNormalsToFloor(normals.normals, floor_ceiling.kept);
+  wall_input.heights.resize(floor_ceiling.kept.size());
+  for (std::size_t j = 0; j < floor_ceiling.kept.size(); ++j)
+    wall_input.heights[j] = cloud.points_data[floor_ceiling.kept[j]].z();
+  wall_input.has_span = floor_ceiling.has_floor && floor_ceiling.has_ceiling;
+  wall_input.floor_z = floor_ceiling.floor_z;
+  wall_input.ceiling_z = floor_ceiling.ceiling_z;
+  clock.Lap("projection");
+
+  result.walls = DetectWalls(wall_input, options.walls);
+  clock.Lap("walls");
+  if (!result.walls.ok) return Fail(std::move(result), "walls", result.walls.failure);
+
+  VerticalSpan span;
+  span.has_floor = floor_ceiling.has_floor;
+  span.floor_z = floor_ceiling.floor_z;
+  span.has_ceiling = floor_ceiling.has_ceiling;
+  span.ceiling_z = floor_ceiling.ceiling_z;
+  const WallFilterResult wall_points = FilterWallPoints(cloud.points_data, floor_ceiling.kept,
+                                                        result.walls, span, options.wall_filter);
+  for (int k = 0; k < 4; ++k) result.walls.walls[k].support = wall_points.support[k];
+  result.wall_points = wall_points.indices.size();
+  clock.Lap("wall_filter");
+  if (wall_points.indices.empty())
+    return Fail(std::move(result), "wall_filter", "no point lies on the detected walls");
+
+  const ThresholdResult threshold = ThresholdTemperatures(cloud.temperature_c, wall_points.indices,
+                                                          wall_points.wall, options.threshold);
+  result.candidate_points = threshold.candidates.size();
+  clock.Lap("threshold");
+  if (!threshold.ok) return Fail(std::move(result), "threshold", threshold.failure);
+
+  const ClusteringResult clusters =
+      ClusterPoints(cloud.points_data, threshold.candidates, options.clustering);
+  clock.Lap("clustering");
+  if (!clusters.ok) return Fail(std::move(result), "clustering", clusters.failure);
+
+  WindowRectResult windows =
+      FitWindowRectangles(cloud, clusters, result.walls, wall_points, options.window_rect);
+  clock.Lap("window_rect");
+  result.windows = std::move(windows.windows);
+  result.ok = true;
+  return result;
+}
+
+}  // namespace
+
+DetectionResult DetectWindows(const ThermalCloud& cloud, const DetectionOptions& options) {
+  try {
+    return Detect(cloud, options);
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge cloud
+    DetectionResult result;
+    result.input_points = cloud.size();
+    result.failed_stage = "internal";
+    result.failure = std::string("unexpected error: ") + e.what();
+    return result;
+  }
+}
+
+}  // namespace thermo::core

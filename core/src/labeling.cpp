@@ -1,0 +1,196 @@
+// MAP window labeling of the paper's Section IV: energies (Eq. 5a–5c), Z per
+// label (Eq. 6, by the paper's estimator of Eq. 8–11 or on a box of width Δ),
+// posteriors with equal priors (Eq. 2–3) in log space, p_error = 1 − max
+// posterior (Table III).
+#include "thermo/core/labeling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include "estimator_internal.h"
+
+namespace thermo::core {
+namespace {
+
+constexpr int kPaperSamples = 1000;    // §V: "approximated with 1000 samples"
+constexpr int kRobustSamples = 16384;  // 16 Sobol' replicates × 1024 points
+constexpr int kRobustReplicates = 16;
+
+// n points on a near-square grid with 0.1 m spacing: the canonical window of
+// the offline mode (the octree subsample of a window is roughly regular).
+std::vector<Eigen::Vector3f> CanonicalWindow(int n) {
+  const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(n);
+  for (int j = 0; j < n; ++j) {
+    points.emplace_back(0.1f * static_cast<float>(j % columns),
+                        0.1f * static_cast<float>(j / columns), 0.0f);
+  }
+  return points;
+}
+
+std::uint64_t HashClusters(std::uint64_t hash, const std::vector<int>& cluster) {
+  for (int index : cluster) {
+    hash ^= static_cast<std::uint64_t>(index) + 0x9e3779b97f4a7c15ull + (hash << 6) + (hash >> 2);
+  }
+  return hash;
+}
+
+}  // namespace
+
+std::array<EnergyParams, kNumLabels> PaperEnergyParamsAll() {
+  return {PaperEnergyParams(WindowLabel::kClosed), PaperEnergyParams(WindowLabel::kOpen),
+          PaperEnergyParams(WindowLabel::kDamaged)};
+}
+
+bool LabelingOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (k_neighbours < 1) {
+    return fail("labeling k_neighbours must be >= 1, is " + std::to_string(k_neighbours));
+  }
+  for (int label = 0; label < kNumLabels; ++label) {
+    std::string why;
+    if (!params[label].IsValid(&why)) {
+      return fail(std::string("labeling params[") + ToString(static_cast<WindowLabel>(label)) +
+                  "]: " + why);
+    }
+  }
+  if (!(box_width > 0.0) || !std::isfinite(box_width)) {
+    return fail("labeling box_width (Δ, kelvin) must be finite and > 0");
+  }
+  if (robust_estimator == ZEstimatorKind::kPaper) {
+    return fail("labeling robust_estimator must be uniform, sobol or ais");
+  }
+  if (z_samples < 0) return fail("labeling z_samples must be >= 0 (0 = default)");
+  if (z_samples > 0 && z_samples < 2 * kRobustReplicates) {
+    return fail("labeling z_samples must be 0 or >= " + std::to_string(2 * kRobustReplicates));
+  }
+  if (paper_clusters < 1 || paper_clusters > 1024) {
+    return fail("labeling paper_clusters must be in [1, 1024]");
+  }
+  if (threads < 1) return fail("labeling threads must be >= 1");
+  return true;
+}
+
+LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
+                           const std::vector<float>& temperature_c,
+                           const LabelingOptions& options) {
+  LabelingResult result;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    result.failure = error;
+    return result;
+  }
+  if (points.size() != temperature_c.size()) {
+    result.failure = "labeling got " + std::to_string(points.size()) + " points but " +
+                     std::to_string(temperature_c.size()) + " temperatures";
+    return result;
+  }
+  // Keep the points with a finite position and temperature.
+  std::vector<Eigen::Vector3f> used_points;
+  std::vector<double> t;
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    if (std::isfinite(temperature_c[j]) && points[j].allFinite()) {
+      used_points.push_back(points[j]);
+      t.push_back(temperature_c[j]);
+    }
+  }
+  const int n = static_cast<int>(t.size());
+  result.points_used = n;
+  if (n < options.k_neighbours + 1) {
+    result.failure =
+        "labeling needs at least k_neighbours + 1 = " + std::to_string(options.k_neighbours + 1) +
+        " points with finite position and temperature, has " + std::to_string(n);
+    return result;
+  }
+
+  try {
+    const NeighbourGraph graph = BuildNeighbourGraph(used_points, options.k_neighbours);
+    // The graph and points Z is computed for: this window's, or the canonical one.
+    const bool offline = options.z_mode == ZMode::kOffline;
+    const std::vector<Eigen::Vector3f> z_points = offline ? CanonicalWindow(n) : used_points;
+    const NeighbourGraph z_graph =
+        offline ? BuildNeighbourGraph(z_points, options.k_neighbours) : graph;
+    const bool paper = options.variant == Variant::kPaper;
+    std::vector<int> clusters;
+    std::uint64_t graph_hash = z_graph.Hash();
+    if (paper) {
+      clusters = PaperClusters(z_points, options.paper_clusters);
+      graph_hash = HashClusters(graph_hash, clusters);
+    }
+    ZCache& cache = options.z_cache != nullptr ? *options.z_cache : DefaultZCache();
+    const std::int64_t samples =
+        options.z_samples > 0 ? options.z_samples : (paper ? kPaperSamples : kRobustSamples);
+
+    const EnergyTerms terms = ComputeEnergyTerms(graph, t.data());
+    std::array<double, kNumLabels> log_score{};
+    bool all_cached = true;
+    for (int label_index = 0; label_index < kNumLabels; ++label_index) {
+      const WindowLabel label = static_cast<WindowLabel>(label_index);
+      const EnergyParams& params = options.params[label_index];
+      result.energy[label_index] = EnergyFromTerms(label, params, terms, n);
+
+      ZCacheKey key;
+      key.label = label;
+      key.n = n;
+      key.k = options.k_neighbours;
+      key.box_width = paper ? 0.0 : options.box_width;
+      key.params = params;
+      key.estimator = paper ? ZEstimatorKind::kPaper : options.robust_estimator;
+      key.n_samples = samples;
+      key.seed = internal::MixSeed(options.seed, static_cast<std::uint64_t>(label_index));
+      key.graph_hash = graph_hash;
+      ZEstimate z;
+      if (!cache.Lookup(key, &z)) {
+        all_cached = false;
+        const LogWeightFn log_weight = LabelLogWeight(label, params, z_graph);
+        if (paper) {
+          z = EstimatePaperLogZ(n, log_weight, PaperProposalFor(label, clusters), samples, key.seed,
+                                options.threads);
+        } else {
+          BoxEstimatorOptions box;
+          box.kind = options.robust_estimator;
+          box.n_samples = samples;
+          box.seed = key.seed;
+          box.threads = options.threads;
+          box.replicates = kRobustReplicates;
+          z = EstimateBoxLogZ(n, log_weight, options.box_width, box);
+        }
+        cache.Insert(key, z);
+      }
+      result.log_z[label_index] = z.log_z;
+      result.log_z_std_error[label_index] = z.std_error;
+      // Eq. 2–4 with equal priors: log p(L | t) = −E_L/T_L − log Z_L + const.
+      log_score[label_index] = -result.energy[label_index] / params.temperature - z.log_z;
+    }
+    result.z_from_cache = all_cached;
+
+    const double max_score = *std::max_element(log_score.begin(), log_score.end());
+    if (!(max_score > -std::numeric_limits<double>::infinity()) || !std::isfinite(max_score)) {
+      result.failure = "every label has zero likelihood (infinite energy or Z estimate)";
+      return result;
+    }
+    double total = 0.0;
+    for (double score : log_score) total += std::exp(score - max_score);
+    const double log_total = max_score + std::log(total);
+    int best = 0;
+    for (int label_index = 0; label_index < kNumLabels; ++label_index) {
+      result.posterior[label_index] = std::exp(log_score[label_index] - log_total);
+      if (log_score[label_index] > log_score[best]) best = label_index;
+    }
+    result.label = static_cast<WindowLabel>(best);
+    result.p_error = 1.0 - result.posterior[best];
+    result.ok = true;
+  } catch (const std::exception& exception) {
+    result.failure = std::string("labeling failed: ") + exception.what();
+    result.ok = false;
+  }
+  return result;
+}
+
+}  // namespace thermo::core

@@ -1,0 +1,485 @@
+// Wall detection: the paper's Algorithm 1 (§III-A-2) and a robust variant
+// (normal-angle histogram, farthest dense projection peak, joint least squares).
+#include "thermo/core/walls.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "geometry_util.h"
+
+namespace thermo::core {
+
+using internal::DegToRad;
+using internal::Direction;
+using internal::kPi;
+using internal::RadToDeg;
+
+bool WallDetectionOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& message) {
+    if (error) *error = "walls." + message;
+    return false;
+  };
+  if (!(theta1 > 0.0 && theta1 < kPi / 2)) return fail("theta1 must be in (0, pi/2) rad");
+  if (!(theta2 > 0.0 && theta2 < kPi / 2)) return fail("theta2 must be in (0, pi/2) rad");
+  if (!(epsilon > 0.0 && epsilon < 1.0)) return fail("epsilon must be in (0, 1)");
+  if (!(axis_corridor > 0.0)) return fail("axis_corridor must be > 0 m");
+  if (!(corner_radius > 0.0) || corner_min_points < 1)
+    return fail("corner_radius must be > 0 m and corner_min_points >= 1");
+  if (max_iterations < 1 || max_iterations > 10000)
+    return fail("max_iterations must be in [1, 10000]");
+  if (!(angle_bin_deg > 0.0 && angle_bin_deg <= 10.0))
+    return fail("angle_bin_deg must be in (0, 10]");
+  if (!(normal_alignment_deg > 0.0 && normal_alignment_deg < 45.0))
+    return fail("normal_alignment_deg must be in (0, 45)");
+  if (!(offset_bin_m > 0.0)) return fail("offset_bin_m must be > 0");
+  if (!(min_peak_fraction > 0.0 && min_peak_fraction <= 1.0))
+    return fail("min_peak_fraction must be in (0, 1]");
+  if (!(min_in_span_fraction >= 0.0 && min_in_span_fraction <= 1.0))
+    return fail("min_in_span_fraction must be in [0, 1]");
+  if (!(refine_distance_m > 0.0) || refine_iterations < 0)
+    return fail("refine_distance_m must be > 0 and refine_iterations >= 0");
+  if (!(support_distance_m > 0.0)) return fail("support_distance_m must be > 0");
+  if (!(min_lateral_coverage >= 0.0 && min_lateral_coverage <= 1.0) || !(coverage_cell_m > 0.0))
+    return fail("min_lateral_coverage must be in [0, 1] and coverage_cell_m > 0");
+  return true;
+}
+
+namespace {
+
+// The line through a and b with its normal turned towards the origin (so the
+// origin has n·0 − offset > 0); nullopt when a and b (nearly) coincide.
+std::optional<WallLine> LineThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  if (d.norm() < 1e-6) return std::nullopt;
+  WallLine line;
+  line.normal = Eigen::Vector2d(-d.y(), d.x()).normalized();
+  line.offset = line.normal.dot(a);
+  if (line.offset > 0.0) {
+    line.normal = -line.normal;
+    line.offset = -line.offset;
+  }
+  return line;
+}
+
+// Sorts walls counter-clockwise by the azimuth of their outward direction.
+void SortCounterClockwise(std::array<WallLine, 4>* walls) {
+  std::sort(walls->begin(), walls->end(), [](const WallLine& a, const WallLine& b) {
+    return std::atan2(-a.normal.y(), -a.normal.x()) < std::atan2(-b.normal.y(), -b.normal.x());
+  });
+}
+
+std::optional<Eigen::Vector2d> Intersect(const WallLine& a, const WallLine& b) {
+  Eigen::Matrix2d m;
+  m.row(0) = a.normal.transpose();
+  m.row(1) = b.normal.transpose();
+  if (std::abs(m.determinant()) < 1e-9) return std::nullopt;
+  return Eigen::Vector2d(m.inverse() * Eigen::Vector2d(a.offset, b.offset));
+}
+
+void CountSupport(const std::vector<Eigen::Vector2d>& points, double distance,
+                  std::array<WallLine, 4>* walls) {
+  for (WallLine& wall : *walls) wall.support = 0;
+  for (const Eigen::Vector2d& p : points)
+    for (WallLine& wall : *walls)
+      if (std::abs(wall.normal.dot(p) - wall.offset) <= distance) ++wall.support;
+}
+
+// Farthest points on the +x, +y, −x, −y axes after rotating the scan by phi
+// (q = R(phi) p), returned in the original frame; nullopt when an axis has no
+// point within the corridor.
+std::optional<std::array<Eigen::Vector2d, 4>> AxisHits(const std::vector<Eigen::Vector2d>& points,
+                                                       double phi, double corridor,
+                                                       int* missing_axis) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  std::array<double, 4> best;
+  best.fill(-1.0);
+  std::array<Eigen::Vector2d, 4> hits;
+  for (const Eigen::Vector2d& p : points) {
+    const double qx = c * p.x() - s * p.y();
+    const double qy = s * p.x() + c * p.y();
+    const std::array<double, 4> along{qx, qy, -qx, -qy};
+    const std::array<double, 4> across{qy, qx, qy, qx};
+    for (int k = 0; k < 4; ++k) {
+      if (along[k] > 0.0 && std::abs(across[k]) < corridor && along[k] > best[k]) {
+        best[k] = along[k];
+        hits[k] = p;
+      }
+    }
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (best[k] < 0.0) {
+      *missing_axis = k;
+      return std::nullopt;
+    }
+  }
+  return hits;
+}
+
+const char* AxisName(int k) {
+  static const char* const kNames[4] = {"+x", "+y", "-x", "-y"};
+  return kNames[k & 3];
+}
+
+}  // namespace
+
+double CornerConfidence(const std::vector<Eigen::Vector2d>& points_floor,
+                        const std::array<WallLine, 4>& walls, double corner_radius,
+                        int corner_min_points) {
+  std::array<std::optional<Eigen::Vector2d>, 4> corners;
+  for (int k = 0; k < 4; ++k) corners[k] = Intersect(walls[k], walls[(k + 1) % 4]);
+  std::array<int, 4> counts{0, 0, 0, 0};
+  const double r2 = corner_radius * corner_radius;
+  for (const Eigen::Vector2d& p : points_floor)
+    for (int k = 0; k < 4; ++k)
+      if (corners[k] && (p - *corners[k]).squaredNorm() <= r2) ++counts[k];
+  int supported = 0;
+  for (int k = 0; k < 4; ++k) supported += counts[k] >= corner_min_points ? 1 : 0;
+  return supported / 4.0;
+}
+
+WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
+                            const WallDetectionOptions& options) {
+  WallResult result;
+  if (points_floor.size() < 8) {
+    result.failure = "too few wall points (" + std::to_string(points_floor.size()) +
+                     ") for Algorithm 1; need at least 8";
+    return result;
+  }
+  std::string last_reason;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    result.iterations = iteration + 1;
+    const double phi = iteration * options.theta1;  // the scan rotated by θ1 per retry
+    int missing = -1;
+    const auto first = AxisHits(points_floor, phi, options.axis_corridor, &missing);
+    const auto second =
+        first ? AxisHits(points_floor, phi + options.theta2, options.axis_corridor, &missing)
+              : std::nullopt;
+    if (!first || !second) {
+      last_reason = std::string("no point on the ") + AxisName(missing) + " axis";
+      continue;
+    }
+    std::array<WallLine, 4> lines;
+    bool valid = true;
+    for (int k = 0; k < 4 && valid; ++k) {
+      const auto line = LineThrough((*first)[k], (*second)[k]);
+      if (!line) {
+        valid = false;
+        last_reason = std::string("both points on the ") + AxisName(k) + " axis coincide";
+        break;
+      }
+      lines[k] = *line;
+    }
+    if (!valid) continue;
+    // Slope test of Algorithm 1 on the pairs (+x, +y) and (−x, −y), in the
+    // scale-free form |cos| (see WallDetectionOptions::epsilon).
+    const double cos01 = std::abs(lines[0].normal.dot(lines[1].normal));
+    const double cos23 = std::abs(lines[2].normal.dot(lines[3].normal));
+    if (!(cos01 < options.epsilon && cos23 < options.epsilon)) {
+      std::ostringstream reason;
+      reason << "slope test failed (|cos| " << cos01 << ", " << cos23 << " >= epsilon "
+             << options.epsilon << ")";
+      last_reason = reason.str();
+      continue;
+    }
+    SortCounterClockwise(&lines);
+    result.walls = lines;
+    CountSupport(points_floor, options.support_distance_m, &result.walls);
+    result.confidence = CornerConfidence(points_floor, result.walls, options.corner_radius,
+                                         options.corner_min_points);
+    result.ok = true;
+    return result;
+  }
+  result.failure = "Algorithm 1 found no rectangle in " + std::to_string(options.max_iterations) +
+                   " rotations by theta1 (last attempt: " + last_reason +
+                   "); is the scanner inside a rectangular room?";
+  return result;
+}
+
+namespace {
+
+// One wall direction's farthest dense peak. Points vote when their normal is
+// aligned with d and (if lateral bounds are given) their coordinate along
+// lateral lies within [lateral_min, lateral_max].
+struct PeakSearch {
+  Eigen::Vector2d d;
+  Eigen::Vector2d lateral;
+  double lateral_min = -std::numeric_limits<double>::infinity();
+  double lateral_max = std::numeric_limits<double>::infinity();
+};
+
+// How a direction's wall is chosen among the projection peaks.
+enum class PeakRule {
+  kLargest,   // the strongest peak (first pass, before the room's extent is known)
+  kFarthest,  // the farthest peak with enough support and lateral coverage
+};
+
+std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& search, PeakRule rule,
+                                   const WallDetectionOptions& options) {
+  const double cos_align = std::cos(DegToRad(options.normal_alignment_deg));
+  const bool use_span = input.has_span && input.heights.size() == input.points_floor.size() &&
+                        input.ceiling_z > input.floor_z;
+  const double span_margin = 0.1;
+  double s_max = 0.0;
+  const std::size_t n = input.points_floor.size();
+  std::vector<char> votes(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& p = input.points_floor[i];
+    const double s = search.d.dot(p);
+    if (!(s > 0.0)) continue;
+    if (std::abs(input.normals_floor[i].dot(search.d)) < cos_align) continue;
+    const double w = search.lateral.dot(p);
+    if (w < search.lateral_min || w > search.lateral_max) continue;
+    votes[i] = 1;
+    s_max = std::max(s_max, s);
+  }
+  const double bin = options.offset_bin_m;
+  const std::size_t bins =
+      std::min<std::size_t>(static_cast<std::size_t>(s_max / bin) + 3, 4000000);
+  std::vector<std::uint32_t> count(bins, 0), in_span(bins, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!votes[i]) continue;
+    const std::size_t b =
+        std::min(bins - 1, static_cast<std::size_t>(search.d.dot(input.points_floor[i]) / bin));
+    ++count[b];
+    if (!use_span || (input.heights[i] >= input.floor_z - span_margin &&
+                      input.heights[i] <= input.ceiling_z + span_margin))
+      ++in_span[b];
+  }
+  // Three-bin sums so a plane straddling two bins keeps its strength.
+  std::vector<std::uint32_t> c3(bins, 0), s3(bins, 0);
+  std::uint32_t largest = 0;
+  for (std::size_t b = 0; b < bins; ++b) {
+    c3[b] = count[b] + (b > 0 ? count[b - 1] : 0) + (b + 1 < bins ? count[b + 1] : 0);
+    s3[b] = in_span[b] + (b > 0 ? in_span[b - 1] : 0) + (b + 1 < bins ? in_span[b + 1] : 0);
+    largest = std::max(largest, c3[b]);
+  }
+  const double needed =
+      std::max(options.min_peak_fraction * largest, static_cast<double>(options.min_wall_points));
+  // Candidate peaks: local maxima with enough support inside the vertical span
+  // (a facade seen through a window extends far above and below the room).
+  std::vector<std::size_t> candidates;
+  for (std::size_t b = 0; b < bins; ++b) {
+    const bool local_max = (b + 1 >= bins || c3[b] > c3[b + 1]) && (b == 0 || c3[b] >= c3[b - 1]);
+    if (!local_max || c3[b] < needed) continue;
+    if (s3[b] < options.min_in_span_fraction * c3[b]) continue;
+    candidates.push_back(b);
+  }
+  if (candidates.empty()) return std::nullopt;
+  // Points of the peak at bin b: their mean projection and lateral coverage.
+  const bool bounded = std::isfinite(search.lateral_min) && std::isfinite(search.lateral_max) &&
+                       search.lateral_max > search.lateral_min;
+  const double cell = options.coverage_cell_m;
+  const std::size_t cells =
+      bounded ? std::max<std::size_t>(
+                    1, static_cast<std::size_t>((search.lateral_max - search.lateral_min) / cell))
+              : 1;
+  const auto describe = [&](std::size_t b, double* mean, double* coverage) {
+    const double lo = (static_cast<double>(b) - 1.0) * bin;
+    const double hi = (static_cast<double>(b) + 2.0) * bin;
+    std::vector<char> occupied(cells, 0);
+    double sum = 0.0;
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!votes[i]) continue;
+      const Eigen::Vector2d& p = input.points_floor[i];
+      const double s = search.d.dot(p);
+      if (s < lo || s >= hi) continue;
+      sum += s;
+      ++m;
+      if (bounded) {
+        const double w = (search.lateral.dot(p) - search.lateral_min) / cell;
+        occupied[std::min(cells - 1, static_cast<std::size_t>(std::max(0.0, w)))] = 1;
+      }
+    }
+    *mean = m > 0 ? sum / static_cast<double>(m) : (static_cast<double>(b) + 0.5) * bin;
+    std::size_t filled = 0;
+    for (const char c : occupied) filled += c ? 1 : 0;
+    *coverage = bounded ? static_cast<double>(filled) / static_cast<double>(cells) : 1.0;
+  };
+  double mean = 0.0, coverage = 0.0;
+  if (rule == PeakRule::kLargest) {
+    std::size_t best = candidates.front();
+    for (const std::size_t b : candidates)
+      if (c3[b] > c3[best]) best = b;
+    describe(best, &mean, &coverage);
+    return mean;
+  }
+  // Farthest peak that spans enough of the wall's length (recessed glass,
+  // cabinets and facades cover only part of it); else the best-covering one.
+  double best_coverage = -1.0, best_mean = 0.0;
+  for (auto it = candidates.rbegin(); it != candidates.rend(); ++it) {
+    describe(*it, &mean, &coverage);
+    if (coverage >= options.min_lateral_coverage) return mean;
+    if (coverage > best_coverage) {
+      best_coverage = coverage;
+      best_mean = mean;
+    }
+  }
+  return best_mean;
+}
+
+}  // namespace
+
+WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions& options) {
+  WallResult result;
+  const std::size_t n = input.points_floor.size();
+  if (input.normals_floor.size() != n) {
+    result.failure = "robust wall detection needs one floor-plane normal per point (got " +
+                     std::to_string(input.normals_floor.size()) + " for " + std::to_string(n) +
+                     " points)";
+    return result;
+  }
+  if (n < 4 * options.min_wall_points) {
+    result.failure = "too few wall points (" + std::to_string(n) + ") to find four walls; need " +
+                     std::to_string(4 * options.min_wall_points);
+    return result;
+  }
+  // Dominant direction: histogram of normal azimuths mod 90°, circularly
+  // smoothed, then the circular mean of 4α near the peak.
+  const int bins = std::max(4, static_cast<int>(std::lround(90.0 / options.angle_bin_deg)));
+  const double bin_rad = (kPi / 2) / bins;
+  std::vector<double> histogram(bins, 0.0);
+  std::size_t voters = 0;
+  for (const Eigen::Vector2d& normal : input.normals_floor) {
+    if (normal.squaredNorm() < 0.25) continue;
+    double a = std::fmod(std::atan2(normal.y(), normal.x()), kPi / 2);
+    if (a < 0) a += kPi / 2;
+    histogram[std::min(bins - 1, static_cast<int>(a / bin_rad))] += 1.0;
+    ++voters;
+  }
+  if (voters < 4 * options.min_wall_points) {
+    result.failure = "too few points with horizontal normals (" + std::to_string(voters) +
+                     ") to find the wall direction";
+    return result;
+  }
+  int peak = 0;
+  double peak_value = -1.0;
+  for (int b = 0; b < bins; ++b) {
+    const double v = histogram[(b + bins - 1) % bins] + histogram[b] + histogram[(b + 1) % bins];
+    if (v > peak_value) {
+      peak_value = v;
+      peak = b;
+    }
+  }
+  const double alpha0 = (peak + 0.5) * bin_rad;
+  Eigen::Vector2d sum4 = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& normal : input.normals_floor) {
+    if (normal.squaredNorm() < 0.25) continue;
+    const double a = std::atan2(normal.y(), normal.x());
+    const double diff = std::remainder(a - alpha0, kPi / 2);
+    if (std::abs(diff) <= DegToRad(2.0) + bin_rad) sum4 += Direction(4.0 * a);
+  }
+  double theta = std::atan2(sum4.y(), sum4.x()) / 4.0;
+
+  // Per direction: first the strongest peak (a rough rectangle), then twice the
+  // farthest peak with enough support and lateral coverage, counting only the
+  // points between the neighbouring walls of the previous pass.
+  std::array<double, 4> c{};
+  const std::array<std::string, 4> side_names{"+u", "+v", "-u", "-v"};
+  for (int pass = 0; pass < 3; ++pass) {
+    std::array<double, 4> next{};
+    for (int k = 0; k < 4; ++k) {
+      PeakSearch search;
+      search.d = Direction(theta + k * kPi / 2);
+      search.lateral = Direction(theta + (k + 1) * kPi / 2);
+      if (pass > 0) {
+        const double margin = 0.1;
+        search.lateral_min = -c[(k + 3) % 4] - margin;
+        search.lateral_max = c[(k + 1) % 4] + margin;
+      }
+      const auto offset = FindWallPeak(
+          input, search, pass == 0 ? PeakRule::kLargest : PeakRule::kFarthest, options);
+      if (!offset) {
+        std::ostringstream failure;
+        failure << "no wall found towards azimuth "
+                << std::lround(RadToDeg(std::atan2(search.d.y(), search.d.x())))
+                << " deg of frame D: the first station may be outside the room, or that wall "
+                   "is completely occluded";
+        result.failure = failure.str();
+        return result;
+      }
+      next[k] = *offset;
+    }
+    c = next;
+  }
+
+  // Joint Gauss–Newton fit of one angle and four offsets: r = d_k(θ)·p − c_k.
+  const double cos_align = std::cos(DegToRad(options.normal_alignment_deg));
+  const bool use_span =
+      input.has_span && input.heights.size() == n && input.ceiling_z > input.floor_z;
+  for (int iteration = 0; iteration < options.refine_iterations; ++iteration) {
+    Eigen::Matrix<double, 5, 5> jtj = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> jtr = Eigen::Matrix<double, 5, 1>::Zero();
+    std::array<std::size_t, 4> inliers{0, 0, 0, 0};
+    std::array<Eigen::Vector2d, 4> d, lateral;
+    for (int k = 0; k < 4; ++k) {
+      d[k] = Direction(theta + k * kPi / 2);
+      lateral[k] = Direction(theta + (k + 1) * kPi / 2);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& p = input.points_floor[i];
+      if (use_span &&
+          (input.heights[i] < input.floor_z - 0.1 || input.heights[i] > input.ceiling_z + 0.1))
+        continue;
+      for (int k = 0; k < 4; ++k) {
+        const double r = d[k].dot(p) - c[k];
+        if (std::abs(r) > options.refine_distance_m) continue;
+        if (std::abs(input.normals_floor[i].dot(d[k])) < cos_align) continue;
+        const double w = lateral[k].dot(p);
+        if (w < -c[(k + 3) % 4] || w > c[(k + 1) % 4]) continue;
+        Eigen::Matrix<double, 5, 1> j = Eigen::Matrix<double, 5, 1>::Zero();
+        j(0) = lateral[k].dot(p);  // ∂(d_k(θ)·p)/∂θ = d_{k+1}·p
+        j(1 + k) = -1.0;
+        jtj += j * j.transpose();
+        jtr += j * r;
+        ++inliers[k];
+      }
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (inliers[k] < options.min_wall_points) {
+        result.failure = "wall " + side_names[k] + " has only " + std::to_string(inliers[k]) +
+                         " supporting points after refinement";
+        return result;
+      }
+    }
+    const Eigen::Matrix<double, 5, 1> step = jtj.ldlt().solve(-jtr);
+    if (!step.allFinite()) break;
+    theta += step(0);
+    for (int k = 0; k < 4; ++k) c[k] += step(1 + k);
+    result.iterations = iteration + 1;
+    if (step.cwiseAbs().maxCoeff() < 1e-9) break;
+  }
+  for (int k = 0; k < 4; ++k) {
+    if (!(c[k] > 0.0)) {
+      result.failure = "the origin is not inside the fitted rectangle (wall " + side_names[k] +
+                       "): the first station must be inside the room";
+      return result;
+    }
+    result.walls[k].normal = -Direction(theta + k * kPi / 2);
+    result.walls[k].offset = -c[k];
+  }
+  SortCounterClockwise(&result.walls);
+  CountSupport(input.points_floor, options.support_distance_m, &result.walls);
+  result.confidence = CornerConfidence(input.points_floor, result.walls, options.corner_radius,
+                                       options.corner_min_points);
+  result.ok = true;
+  return result;
+}
+
+WallResult DetectWalls(const WallInput& input, const WallDetectionOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) {
+    WallResult result;
+    result.failure = error;
+    return result;
+  }
+  return options.variant == Variant::kPaper ? DetectWallsPaper(input.points_floor, options)
+                                            : DetectWallsRobust(input, options);
+}
+
+}  // namespace thermo::core

@@ -1,0 +1,240 @@
+// Window rectangles from clusters (paper §III-B) and their octree subsamples.
+#include "thermo/core/window_rect.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "geometry_util.h"
+#include "thermo/core/octree.h"
+
+namespace thermo::core {
+
+bool WindowRectOptions::IsValid(std::string* error) const {
+  if (!(quantile >= 0.0 && quantile < 0.25) || !(merge_gap_m >= 0.0) || !(min_width_m >= 0.0) ||
+      !(min_height_m >= 0.0) || !(max_wall_distance_m > 0.0) || samples_per_window < 1) {
+    if (error)
+      *error =
+          "window_rect: quantile must be in [0, 0.25), gaps/sizes >= 0, "
+          "max_wall_distance_m > 0, samples_per_window >= 1";
+    return false;
+  }
+  return true;
+}
+
+double WallU(const WallLine& wall, const Eigen::Vector3f& point) {
+  return -wall.normal.y() * point.x() + wall.normal.x() * point.y();
+}
+
+Eigen::Vector3d WallPoint(const WallLine& wall, double u, double z) {
+  const Eigen::Vector2d right(-wall.normal.y(), wall.normal.x());
+  const Eigen::Vector2d xy = wall.offset * wall.normal + u * right;
+  return Eigen::Vector3d(xy.x(), xy.y(), z);
+}
+
+namespace {
+
+struct Rect {
+  int wall = -1;
+  double u0 = 0, u1 = 0, z0 = 0, z1 = 0;
+  std::vector<std::uint32_t> points;
+};
+
+// The wall most of the cluster's points are nearest to (by |n·p − offset|).
+int MajorityWall(const ThermalCloud& cloud, const std::vector<std::uint32_t>& cluster,
+                 const WallResult& walls) {
+  std::array<std::size_t, 4> votes{0, 0, 0, 0};
+  for (const std::uint32_t i : cluster) {
+    const Eigen::Vector2d p(cloud.points_data[i].x(), cloud.points_data[i].y());
+    int best = 0;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 4; ++k) {
+      const double d = std::abs(walls.walls[k].normal.dot(p) - walls.walls[k].offset);
+      if (d < best_distance) {
+        best_distance = d;
+        best = k;
+      }
+    }
+    ++votes[best];
+  }
+  return static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
+}
+
+// Robust extents of a cluster on its wall (quantiles widened to the full
+// extent of a uniform distribution).
+void RobustExtents(const ThermalCloud& cloud, const WallResult& walls, double q, Rect* rect) {
+  const WallLine& wall = walls.walls[rect->wall];
+  std::vector<double> us, zs;
+  us.reserve(rect->points.size());
+  zs.reserve(rect->points.size());
+  for (const std::uint32_t i : rect->points) {
+    us.push_back(WallU(wall, cloud.points_data[i]));
+    zs.push_back(cloud.points_data[i].z());
+  }
+  const auto extent = [q](std::vector<double>* values, double* lo, double* hi) {
+    const double a = internal::Quantile(values, q), b = internal::Quantile(values, 1.0 - q);
+    const double centre = 0.5 * (a + b), half = 0.5 * (b - a) / (1.0 - 2.0 * q);
+    *lo = centre - half;
+    *hi = centre + half;
+  };
+  extent(&us, &rect->u0, &rect->u1);
+  extent(&zs, &rect->z0, &rect->z1);
+}
+
+std::vector<float> FiniteTemperatures(const ThermalCloud& cloud,
+                                      const std::vector<std::uint32_t>& indices) {
+  std::vector<float> t;
+  t.reserve(indices.size());
+  for (const std::uint32_t i : indices) t.push_back(cloud.temperature_c[i]);
+  return t;
+}
+
+void FillSamples(const ThermalCloud& cloud, const std::vector<std::uint32_t>& pool,
+                 const WindowRectOptions& options, std::uint64_t seed, DetectedWindow* window) {
+  std::vector<std::uint32_t> finite;
+  finite.reserve(pool.size());
+  for (const std::uint32_t i : pool)
+    if (std::isfinite(cloud.temperature_c[i])) finite.push_back(i);
+  OctreeSubsampleOptions octree;
+  octree.target_points = options.samples_per_window;
+  octree.seed = seed;
+  const OctreeSubsampleResult sub = OctreeSubsample(cloud.points_data, finite, octree);
+  window->sample_points.clear();
+  for (const std::uint32_t i : sub.indices) window->sample_points.push_back(cloud.points_data[i]);
+  window->sample_temperature_c = FiniteTemperatures(cloud, sub.indices);
+}
+
+WindowRectResult PaperRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                 const WallResult& walls, const WindowRectOptions& options) {
+  WindowRectResult result;
+  std::uint64_t counter = 0;
+  for (const auto& cluster : clusters.clusters) {
+    if (cluster.empty()) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const std::uint32_t i : cluster) mean += cloud.points_data[i].cast<double>();
+    mean /= static_cast<double>(cluster.size());
+    Eigen::Vector3d variance = Eigen::Vector3d::Zero();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+    for (const std::uint32_t i : cluster) {
+      const Eigen::Vector3d p = cloud.points_data[i].cast<double>();
+      variance += (p - mean).cwiseAbs2();
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    int dropped_axis = 0;
+    variance.minCoeff(&dropped_axis);
+    const int a = (dropped_axis + 1) % 3, b = (dropped_axis + 2) % 3;
+    std::array<Eigen::Vector3d, 4> corners;
+    const double av[2] = {lo(a), hi(a)}, bv[2] = {lo(b), hi(b)};
+    for (int j = 0; j < 4; ++j) {
+      corners[j](dropped_axis) = mean(dropped_axis);
+      corners[j](a) = av[j & 1];
+      corners[j](b) = bv[j >> 1];
+    }
+    DetectedWindow window;
+    window.wall = MajorityWall(cloud, cluster, walls);
+    const WallLine& wall = walls.walls[window.wall];
+    // Order as bottom-left, bottom-right, top-right, top-left seen from inside.
+    std::sort(corners.begin(), corners.end(),
+              [](const Eigen::Vector3d& p, const Eigen::Vector3d& q) { return p.z() < q.z(); });
+    const auto u = [&wall](const Eigen::Vector3d& p) { return WallU(wall, p.cast<float>()); };
+    if (u(corners[0]) > u(corners[1])) std::swap(corners[0], corners[1]);
+    if (u(corners[2]) < u(corners[3])) std::swap(corners[2], corners[3]);
+    window.corners_data = corners;
+    window.cluster_points = cluster.size();
+    FillSamples(cloud, cluster, options, options.seed + counter++, &window);
+    result.windows.push_back(std::move(window));
+  }
+  return result;
+}
+
+WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                  const WallResult& walls, const WallFilterResult& wall_points,
+                                  const WindowRectOptions& options) {
+  WindowRectResult result;
+  std::vector<Rect> rects;
+  for (const auto& cluster : clusters.clusters) {
+    if (cluster.empty()) continue;
+    Rect rect;
+    rect.wall = MajorityWall(cloud, cluster, walls);
+    rect.points = cluster;
+    RobustExtents(cloud, walls, options.quantile, &rect);
+    rects.push_back(std::move(rect));
+  }
+  // Merge rectangles on the same wall that overlap or nearly touch.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < rects.size() && !changed; ++i) {
+      for (std::size_t j = i + 1; j < rects.size() && !changed; ++j) {
+        const Rect& a = rects[i];
+        const Rect& b = rects[j];
+        const double g = options.merge_gap_m;
+        if (a.wall != b.wall || a.u1 + g < b.u0 || b.u1 + g < a.u0 || a.z1 + g < b.z0 ||
+            b.z1 + g < a.z0)
+          continue;
+        Rect merged;
+        merged.wall = a.wall;
+        merged.points = a.points;
+        merged.points.insert(merged.points.end(), b.points.begin(), b.points.end());
+        std::sort(merged.points.begin(), merged.points.end());
+        RobustExtents(cloud, walls, options.quantile, &merged);
+        // The union's rectangle must cover both pieces (quantiles may shrink it).
+        merged.u0 = std::min({merged.u0, a.u0, b.u0});
+        merged.u1 = std::max({merged.u1, a.u1, b.u1});
+        merged.z0 = std::min({merged.z0, a.z0, b.z0});
+        merged.z1 = std::max({merged.z1, a.z1, b.z1});
+        rects[i] = std::move(merged);
+        rects.erase(rects.begin() + static_cast<long>(j));
+        ++result.merged;
+        changed = true;
+      }
+    }
+  }
+  std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) {
+    return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
+  });
+  std::uint64_t counter = 0;
+  for (const Rect& rect : rects) {
+    const WallLine& wall = walls.walls[rect.wall];
+    double distance = 0.0;
+    for (const std::uint32_t i : rect.points) {
+      const Eigen::Vector2d p(cloud.points_data[i].x(), cloud.points_data[i].y());
+      distance += wall.normal.dot(p) - wall.offset;
+    }
+    distance = std::abs(distance / static_cast<double>(rect.points.size()));
+    if (rect.u1 - rect.u0 < options.min_width_m || rect.z1 - rect.z0 < options.min_height_m ||
+        distance > options.max_wall_distance_m) {
+      ++result.dropped;
+      continue;
+    }
+    DetectedWindow window;
+    window.wall = rect.wall;
+    window.corners_data = {WallPoint(wall, rect.u0, rect.z0), WallPoint(wall, rect.u1, rect.z0),
+                           WallPoint(wall, rect.u1, rect.z1), WallPoint(wall, rect.u0, rect.z1)};
+    window.cluster_points = rect.points.size();
+    // Every wall point inside the rectangle, so the whole window is labeled.
+    std::vector<std::uint32_t> pool;
+    for (std::size_t j = 0; j < wall_points.indices.size(); ++j) {
+      if (wall_points.wall[j] != rect.wall) continue;
+      const Eigen::Vector3f& p = cloud.points_data[wall_points.indices[j]];
+      const double u = WallU(wall, p);
+      if (u >= rect.u0 && u <= rect.u1 && p.z() >= rect.z0 && p.z() <= rect.z1)
+        pool.push_back(wall_points.indices[j]);
+    }
+    FillSamples(cloud, pool, options, options.seed + counter++, &window);
+    result.windows.push_back(std::move(window));
+  }
+  return result;
+}
+
+}  // namespace
+
+WindowRectResult FitWindowRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                     const WallResult& walls, const WallFilterResult& wall_points,
+                                     const WindowRectOptions& options) {
+  return options.variant == Variant::kPaper
+             ? PaperRectangles(cloud, clusters, walls, options)
+             : RobustRectangles(cloud, clusters, walls, wall_points, options);
+}
+
+}  // namespace thermo::core

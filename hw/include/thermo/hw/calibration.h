@@ -1,0 +1,101 @@
+// Intrinsic and extrinsic calibration of the thermal camera against the laser
+// scanner with a light-bulb board (Borrmann et al., "Mutual calibration for 3D
+// thermal mapping", the paper's ref. [5]): the bulbs are hot blobs in the
+// thermal images, and the board is a plane in the scans whose outline gives
+// its pose and so the 3D bulb positions. Blob centroids (OpenCV connected
+// components, intensity-weighted) are matched to the projected bulbs of the
+// initial guess, cv::calibrateCamera initialises intrinsics and distortion,
+// and Ceres jointly refines intrinsics, distortion and T_head_camera on the
+// reprojection of the scan-measured bulbs.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "thermo/hw/dataset.h"
+
+namespace thermo::hw {
+
+// The board: rows × cols bulbs on a square grid, centred on a rectangular
+// panel. Board frame: origin at the grid centre, x along a row (cols bulbs),
+// y along a column, z the panel normal.
+struct BoardGeometry {
+  int rows = 5;
+  int cols = 6;
+  double spacing_m = 0.10;
+  double width_m = 0.80;   // panel extent along x
+  double height_m = 0.66;  // panel extent along y (≠ width, so the outline has an orientation)
+  double bulb_radius_m = 0.015;
+};
+
+// Bulb centres in the board frame, row-major (row 0 at y < 0).
+std::vector<Eigen::Vector3d> BulbPositionsBoard(const BoardGeometry& board);
+
+struct CalibrationOptions {
+  BoardGeometry board;
+  CameraCalibration initial;      // datasheet guess: lens focal length, centred principal point
+  double blob_contrast_k = 10.0;  // a blob pixel is this much hotter than the image median
+  int min_bulbs_per_view = 20;    // views with fewer matched bulbs are dropped
+  double huber_px = 1.0;          // robust loss scale of the Ceres refinement
+  bool refine_distortion = true;  // k1 k2 p1 p2 (k3 stays 0: too few points to fix it)
+  int max_iterations = 200;
+};
+
+// What one board view yielded.
+struct BoardDetection {
+  bool ok = false;
+  std::string failure;
+  std::vector<Eigen::Vector2d> blobs_uv;          // matched blob centroids (pixels)
+  std::vector<Eigen::Vector3d> bulbs_scanner;     // the matched bulbs from the scan, scanner frame
+  std::vector<Eigen::Vector3d> bulbs_board;       // the same bulbs in the board frame
+  Eigen::Isometry3d T_scanner_board = Eigen::Isometry3d::Identity();
+  double plane_rms_m = 0.0;  // scan points' RMS distance from the fitted board plane
+};
+
+struct CalibrationResult {
+  bool ok = false;
+  std::string failure;
+  CameraCalibration calibration;
+  double opencv_rms_px = 0.0;  // cv::calibrateCamera's RMS (initialisation)
+  double rms_px = 0.0;         // final RMS reprojection error of the scan-measured bulbs
+  int views_used = 0;
+  std::vector<BoardDetection> detections;  // one per input view
+};
+
+// Blob centroids (pixels) of the hot bulbs in a thermal image: connected
+// components of pixels hotter than median + blob_contrast_k, centroid weighted
+// by temperature excess. False with *error when fewer than one blob is found.
+bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& options,
+                     std::vector<Eigen::Vector2d>* blobs_uv, std::string* error);
+
+// Pose of the board in a scan cropped to it: PCA plane, then the in-plane
+// rotation of the minimum-area bounding rectangle, centre at the rectangle's
+// centre; z points towards the scanner. Needs ≥ 50 points.
+bool FitBoardInScan(const ScanFrame& scan, const BoardGeometry& board,
+                    Eigen::Isometry3d* T_scanner_board, double* plane_rms_m, std::string* error);
+
+// Calibrates from board views (≥ 3 usable ones). Deterministic.
+CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
+                                  const CalibrationOptions& options);
+
+// Errors of an estimated calibration against a reference (DESIGN.md §9 metrics).
+struct CalibrationErrors {
+  double focal_px = 0.0;          // max(|Δfx|, |Δfy|)
+  double principal_px = 0.0;      // |Δ(cx, cy)|
+  double translation_m = 0.0;     // |Δt| of T_head_camera
+  double rotation_deg = 0.0;      // angle of R_estimated⁻¹·R_reference
+  double max_pixel_shift_px = 0.0;  // largest reprojection difference over a grid of pixels at 3 m
+};
+CalibrationErrors CompareCalibrations(const CameraCalibration& estimated,
+                                      const CameraCalibration& reference);
+
+// A datasheet calibration: focal lengths from the lens' fields of view
+// ("23x17" = 23°×17°), principal point at the image centre, no distortion, the
+// camera looking along head +x mounted mount_height_m above the optical centre.
+bool NominalCalibration(const std::string& lens, int width, int height, double mount_height_m,
+                        CameraCalibration* calibration, std::string* error);
+
+}  // namespace thermo::hw

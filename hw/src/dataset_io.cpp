@@ -1,0 +1,818 @@
+// Reading and writing the dataset folder of DESIGN.md §5: dataset.yaml,
+// scans/ (3DTK uosr .3d, .pose, binary PLY in frame D), thermal/ (Optris
+// 16-bit PNG, per-frame YAML, 8-bit previews), calibration/camera.yaml, and the
+// mapped cloud PLY. Every YAML file goes through cv::FileStorage.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <system_error>
+
+#include "io_util.h"
+#include "thermo/hw/dataset.h"
+#include "thermo/hw/palette.h"
+#include "thermo/hw/threedtk.h"
+#include "thermo/hw/version.h"
+
+namespace thermo::hw {
+
+namespace fs = std::filesystem;
+using internal::FileError;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr const char* kFormat = "thermo-dataset/1";
+constexpr const char* kEncoding = "optris-raw16";
+
+const std::vector<std::pair<std::string, std::string>>& ScanPlyProperties() {
+  static const std::vector<std::pair<std::string, std::string>> kProperties = {
+      {"float", "x"},           {"float", "y"},  {"float", "z"},
+      {"float", "reflectance"}, {"uint", "row"}, {"uint", "column"}};
+  return kProperties;
+}
+
+const std::vector<std::pair<std::string, std::string>>& MappedPlyProperties() {
+  static const std::vector<std::pair<std::string, std::string>> kProperties = {
+      {"float", "x"},           {"float", "y"},           {"float", "z"},
+      {"float", "temperature"}, {"float", "reflectance"}, {"uchar", "seen"}};
+  return kProperties;
+}
+
+cv::Mat ToMat(const Eigen::Matrix4d& M) {
+  cv::Mat mat(4, 4, CV_64F);
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) mat.at<double>(r, c) = M(r, c);
+  return mat;
+}
+
+// Checks that T is a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1).
+bool IsRigid(const Eigen::Matrix4d& T, double tolerance = 1e-6) {
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  if (!T.allFinite()) return false;
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > tolerance)
+    return false;
+  if (std::abs(R.determinant() - 1.0) > tolerance) return false;
+  return T.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
+}
+
+// Reads a 4×4 rigid transform from node; the error names file and key.
+bool ReadTransform(const cv::FileNode& node, const fs::path& file, const std::string& key,
+                   Eigen::Isometry3d* T, std::string* error) {
+  cv::Mat mat;
+  node >> mat;
+  if (mat.rows != 4 || mat.cols != 4 || mat.channels() != 1) {
+    *error = FileError(file, "'" + key + "' must be a 4x4 matrix, got " + std::to_string(mat.rows) +
+                                 "x" + std::to_string(mat.cols));
+    return false;
+  }
+  mat.convertTo(mat, CV_64F);
+  Eigen::Matrix4d M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = mat.at<double>(r, c);
+  if (!IsRigid(M)) {
+    *error = FileError(file, "'" + key +
+                                 "' is not a rigid transform (rotation must be orthonormal with "
+                                 "det +1, last row 0 0 0 1)");
+    return false;
+  }
+  T->matrix() = M;
+  return true;
+}
+
+bool ReadIntKey(const cv::FileNode& parent, const char* key, const fs::path& file, int* v,
+                std::string* error, bool required = true) {
+  const cv::FileNode node = parent[key];
+  if (node.empty() || node.isNone()) {
+    if (!required) return true;
+    *error = FileError(file, std::string("missing key '") + key + "'");
+    return false;
+  }
+  if (!node.isInt()) {
+    *error = FileError(file, std::string("'") + key + "' must be an integer");
+    return false;
+  }
+  *v = static_cast<int>(node);
+  return true;
+}
+
+bool ReadRealKey(const cv::FileNode& parent, const char* key, const fs::path& file, double* v,
+                 std::string* error, bool required = true) {
+  const cv::FileNode node = parent[key];
+  if (node.empty() || node.isNone()) {
+    if (!required) return true;
+    *error = FileError(file, std::string("missing key '") + key + "'");
+    return false;
+  }
+  if (!node.isReal() && !node.isInt()) {
+    *error = FileError(file, std::string("'") + key + "' must be a number");
+    return false;
+  }
+  *v = static_cast<double>(node);
+  return true;
+}
+
+bool ReadStringKey(const cv::FileNode& parent, const char* key, const fs::path& file,
+                   std::string* v, std::string* error, bool required = true) {
+  const cv::FileNode node = parent[key];
+  if (node.empty() || node.isNone()) {
+    if (!required) return true;
+    *error = FileError(file, std::string("missing key '") + key + "'");
+    return false;
+  }
+  if (!node.isString()) {
+    *error = FileError(file, std::string("'") + key + "' must be a string");
+    return false;
+  }
+  *v = static_cast<std::string>(node);
+  return true;
+}
+
+bool ReadRealList(const cv::FileNode& parent, const char* key, const fs::path& file,
+                  std::vector<double>* values, std::string* error, bool* present) {
+  const cv::FileNode node = parent[key];
+  *present = !(node.empty() || node.isNone());
+  values->clear();
+  if (!*present) return true;
+  if (!node.isSeq()) {
+    *error = FileError(file, std::string("'") + key + "' must be a list of numbers");
+    return false;
+  }
+  for (const cv::FileNode& item : node) {
+    if (!item.isReal() && !item.isInt()) {
+      *error = FileError(file, std::string("'") + key + "' must be a list of numbers");
+      return false;
+    }
+    values->push_back(static_cast<double>(item));
+  }
+  return true;
+}
+
+// Opens a YAML file with cv::FileStorage; the error names the file.
+bool OpenForReading(const fs::path& file, cv::FileStorage* storage, std::string* error) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    *error = FileError(file, "missing file");
+    return false;
+  }
+  try {
+    if (!storage->open(file.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML)) {
+      *error = FileError(file, "cannot be read as YAML");
+      return false;
+    }
+  } catch (const cv::Exception& e) {
+    *error = FileError(file, std::string("not valid YAML: ") + e.what());
+    return false;
+  }
+  return true;
+}
+
+bool OpenForWriting(const fs::path& file, cv::FileStorage* storage, std::string* error) {
+  try {
+    if (storage->open(file.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML))
+      return true;
+  } catch (const cv::Exception& e) {
+    *error = FileError(file, std::string("cannot write: ") + e.what());
+    return false;
+  }
+  *error = FileError(file, "cannot open for writing");
+  return false;
+}
+
+bool WriteScanPly(const StationData& station, const fs::path& file, std::string* error) {
+  const ScanFrame& scan = station.scan;
+  internal::BufferedWriter out(file);
+  if (!out.ok()) {
+    *error = FileError(file, "cannot open for writing");
+    return false;
+  }
+  const std::string header =
+      internal::PlyHeader(scan.points_scanner.size(), ScanPlyProperties(),
+                          "thermo raw scan in the data frame D via the odometry pose, metres");
+  out.Write(header.data(), header.size());
+  std::string record;
+  for (std::size_t i = 0; i < scan.points_scanner.size(); ++i) {
+    record.clear();
+    const Eigen::Vector3d p_data = station.T_data_scanner * scan.points_scanner[i].cast<double>();
+    for (int a = 0; a < 3; ++a) internal::AppendBinary(&record, static_cast<float>(p_data[a]));
+    internal::AppendBinary(&record, scan.reflectance[i]);
+    internal::AppendBinary(&record, scan.row[i]);
+    internal::AppendBinary(&record, scan.col[i]);
+    out.Write(record.data(), record.size());
+  }
+  return out.Close(error);
+}
+
+// Reads row/column of a scan PLY into scan (whose points came from the .3d).
+bool ReadScanPly(const fs::path& file, ScanFrame* scan, std::string* error) {
+  internal::PlyLayout layout;
+  if (!internal::ReadPlyHeader(file, ScanPlyProperties(), &layout, error)) return false;
+  if (layout.vertex_count != scan->points_scanner.size()) {
+    *error = FileError(file, "has " + std::to_string(layout.vertex_count) +
+                                 " points but the .3d scan beside it has " +
+                                 std::to_string(scan->points_scanner.size()));
+    return false;
+  }
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(layout.data_offset));
+  std::vector<char> buffer(layout.record_bytes * layout.vertex_count);
+  in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  if (!in) {
+    *error = FileError(file, "truncated PLY (read failed)");
+    return false;
+  }
+  scan->row.resize(layout.vertex_count);
+  scan->col.resize(layout.vertex_count);
+  for (std::size_t i = 0; i < layout.vertex_count; ++i) {
+    const char* p = buffer.data() + i * layout.record_bytes;
+    scan->row[i] = internal::LoadBinary<std::uint32_t>(p + 16);
+    scan->col[i] = internal::LoadBinary<std::uint32_t>(p + 20);
+  }
+  return true;
+}
+
+bool WriteCalibration(const CameraCalibration& calib, const fs::path& file, std::string* error) {
+  cv::FileStorage storage;
+  if (!OpenForWriting(file, &storage, error)) return false;
+  cv::Mat K(3, 3, CV_64F), distortion(1, 5, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K.at<double>(r, c) = calib.K(r, c);
+  for (int i = 0; i < 5; ++i) distortion.at<double>(0, i) = calib.distortion[i];
+  storage.writeComment(
+      "Thermal camera calibration. K: pinhole intrinsics (pixels, pixel centres at integer "
+      "coordinates); distortion: OpenCV k1 k2 p1 p2 k3; T_scanner_camera: camera frame (OpenCV "
+      "x right, y down, z forward) -> scanner frame at head angle 0 (= T_head_camera; at head "
+      "angle a the camera pose is Rz(a) * T_scanner_camera). Metres.");
+  storage << "K" << K << "distortion" << distortion << "image_width" << calib.width
+          << "image_height" << calib.height << "T_scanner_camera"
+          << ToMat(calib.T_head_camera.matrix());
+  storage.release();
+  return true;
+}
+
+bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string* error) {
+  cv::FileStorage storage;
+  if (!OpenForReading(file, &storage, error)) return false;
+  try {
+    cv::Mat K, distortion;
+    storage["K"] >> K;
+    if (K.rows != 3 || K.cols != 3 || K.channels() != 1) {
+      *error = FileError(file, "calibration matrix 'K' must be 3x3, got " + std::to_string(K.rows) +
+                                   "x" + std::to_string(K.cols));
+      return false;
+    }
+    storage["distortion"] >> distortion;
+    if (distortion.total() != 5 || (distortion.rows != 1 && distortion.cols != 1) ||
+        distortion.channels() != 1) {
+      *error = FileError(file, "'distortion' must be 1x5 (k1 k2 p1 p2 k3), got " +
+                                   std::to_string(distortion.rows) + "x" +
+                                   std::to_string(distortion.cols));
+      return false;
+    }
+    K.convertTo(K, CV_64F);
+    distortion.convertTo(distortion, CV_64F);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) calib->K(r, c) = K.at<double>(r, c);
+    if (!calib->K.allFinite() || calib->K(0, 0) <= 0 || calib->K(1, 1) <= 0 ||
+        calib->K(1, 0) != 0 || calib->K(2, 0) != 0 || calib->K(2, 1) != 0 || calib->K(2, 2) != 1) {
+      *error = FileError(file, "'K' must be [fx s cx; 0 fy cy; 0 0 1] with fx, fy > 0");
+      return false;
+    }
+    for (int i = 0; i < 5; ++i) calib->distortion[i] = distortion.at<double>(static_cast<int>(i));
+    if (!ReadIntKey(storage.root(), "image_width", file, &calib->width, error) ||
+        !ReadIntKey(storage.root(), "image_height", file, &calib->height, error))
+      return false;
+    if (calib->width <= 0 || calib->height <= 0 || calib->width > 100000 ||
+        calib->height > 100000) {
+      *error = FileError(file, "image_width and image_height must be positive");
+      return false;
+    }
+    return ReadTransform(storage["T_scanner_camera"], file, "T_scanner_camera",
+                         &calib->T_head_camera, error);
+  } catch (const cv::Exception& e) {
+    *error = FileError(file, std::string("malformed calibration: ") + e.what());
+    return false;
+  }
+}
+
+bool WriteImage(const ThermalImage& image, const fs::path& dir, const std::string& stem,
+                std::string* error) {
+  const fs::path png = dir / "thermal" / (stem + ".png");
+  const cv::Mat raw(image.height, image.width, CV_16UC1,
+                    const_cast<std::uint16_t*>(image.raw.data()));
+  try {
+    if (!cv::imwrite(png.string(), raw)) {
+      *error = FileError(png, "cannot write PNG");
+      return false;
+    }
+    // Preview: ironbow over the frame's own display range.
+    const auto range = DisplayRange(image.celsius);
+    cv::Mat preview(image.height, image.width, CV_8UC3);
+    for (int v = 0; v < image.height; ++v)
+      for (int u = 0; u < image.width; ++u) {
+        const float t = image.celsius[static_cast<std::size_t>(v) * image.width + u];
+        const auto rgb = Ironbow((t - range[0]) / (range[1] - range[0]));
+        preview.at<cv::Vec3b>(v, u) = cv::Vec3b(rgb[2], rgb[1], rgb[0]);  // BGR
+      }
+    const fs::path preview_file = dir / "thermal" / "preview" / (stem + ".png");
+    if (!cv::imwrite(preview_file.string(), preview)) {
+      *error = FileError(preview_file, "cannot write PNG");
+      return false;
+    }
+  } catch (const cv::Exception& e) {
+    *error = FileError(png, std::string("cannot write PNG: ") + e.what());
+    return false;
+  }
+  const fs::path yaml = dir / "thermal" / (stem + ".yaml");
+  cv::FileStorage storage;
+  if (!OpenForWriting(yaml, &storage, error)) return false;
+  storage << "head_angle_deg" << image.head_angle_rad * 180.0 / kPi << "head_angle_rad"
+          << image.head_angle_rad << "timestamp_s" << image.timestamp_s << "width" << image.width
+          << "height" << image.height << "encoding" << kEncoding;
+  storage.writeComment("encoding optris-raw16: T[degC] = (value - 1000) / 10");
+  storage.release();
+  return true;
+}
+
+bool ReadImage(const fs::path& dir, const std::string& stem, const CameraCalibration& calib,
+               ThermalImage* image, std::string* error) {
+  const fs::path yaml = dir / "thermal" / (stem + ".yaml");
+  const fs::path png = dir / "thermal" / (stem + ".png");
+  cv::FileStorage storage;
+  if (!OpenForReading(yaml, &storage, error)) return false;
+  std::string encoding = kEncoding;
+  double head_angle_deg = 0.0, head_angle_rad = std::nan("");
+  try {
+    if (!ReadRealKey(storage.root(), "head_angle_deg", yaml, &head_angle_deg, error) ||
+        !ReadRealKey(storage.root(), "head_angle_rad", yaml, &head_angle_rad, error, false) ||
+        !ReadRealKey(storage.root(), "timestamp_s", yaml, &image->timestamp_s, error) ||
+        !ReadIntKey(storage.root(), "width", yaml, &image->width, error) ||
+        !ReadIntKey(storage.root(), "height", yaml, &image->height, error) ||
+        !ReadStringKey(storage.root(), "encoding", yaml, &encoding, error, false))
+      return false;
+  } catch (const cv::Exception& e) {
+    *error = FileError(yaml, std::string("malformed frame metadata: ") + e.what());
+    return false;
+  }
+  if (encoding != kEncoding) {
+    *error = FileError(yaml, "encoding '" + encoding + "' is not supported (only optris-raw16)");
+    return false;
+  }
+  // head_angle_rad (exact) is preferred; it must agree with the degrees people edit.
+  if (std::isnan(head_angle_rad)) {
+    head_angle_rad = head_angle_deg * kPi / 180.0;
+  } else if (std::abs(head_angle_rad * 180.0 / kPi - head_angle_deg) > 1e-6) {
+    *error = FileError(yaml,
+                       "head_angle_deg and head_angle_rad disagree; edit both or remove "
+                       "head_angle_rad");
+    return false;
+  }
+  image->head_angle_rad = head_angle_rad;
+  if (image->width != calib.width || image->height != calib.height) {
+    *error =
+        FileError(yaml, "frame is " + std::to_string(image->width) + "x" +
+                            std::to_string(image->height) + " but calibration/camera.yaml is for " +
+                            std::to_string(calib.width) + "x" + std::to_string(calib.height));
+    return false;
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(png, ec)) {
+    *error = FileError(png, "missing file");
+    return false;
+  }
+  cv::Mat raw;
+  try {
+    raw = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    raw = cv::Mat();
+  }
+  if (raw.empty()) {
+    *error = FileError(png, "unreadable PNG");
+    return false;
+  }
+  if (raw.type() != CV_16UC1) {
+    *error = FileError(png, "must be a 16-bit single-channel PNG (Optris raw)");
+    return false;
+  }
+  if (raw.cols != image->width || raw.rows != image->height) {
+    *error =
+        FileError(png, "image is " + std::to_string(raw.cols) + "x" + std::to_string(raw.rows) +
+                           " but " + yaml.filename().string() + " says " +
+                           std::to_string(image->width) + "x" + std::to_string(image->height));
+    return false;
+  }
+  const std::size_t n = static_cast<std::size_t>(image->width) * image->height;
+  image->raw.resize(n);
+  image->celsius.resize(n);
+  for (int v = 0; v < raw.rows; ++v)
+    for (int u = 0; u < raw.cols; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * image->width + u;
+      image->raw[i] = raw.at<std::uint16_t>(v, u);
+      image->celsius[i] = DecodeOptrisRaw(image->raw[i]);
+    }
+  return true;
+}
+
+}  // namespace
+
+float DecodeOptrisRaw(std::uint16_t raw) {
+  return static_cast<float>((static_cast<double>(raw) - 1000.0) / 10.0);
+}
+
+std::string ScanStem(int station) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "scan%03d", station);
+  return buf;
+}
+
+std::string ImageStem(int station, int image) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "scan%03d_img%02d", station, image);
+  return buf;
+}
+
+bool ValidateDataset(const Dataset& dataset, std::string* error) {
+  const CameraCalibration& calib = dataset.calibration;
+  if (calib.width <= 0 || calib.height <= 0) {
+    *error = "dataset.calibration: width and height must be positive";
+    return false;
+  }
+  if (!IsRigid(calib.T_head_camera.matrix())) {
+    *error = "dataset.calibration.T_head_camera is not a rigid transform";
+    return false;
+  }
+  if (dataset.stations.size() > 1000) {
+    *error = "dataset has more than 1000 stations (file names have 3 digits)";
+    return false;
+  }
+  for (std::size_t i = 0; i < dataset.stations.size(); ++i) {
+    const StationData& station = dataset.stations[i];
+    const std::string where = "station " + std::to_string(i);
+    const std::size_t n = station.scan.points_scanner.size();
+    if (station.scan.reflectance.size() != n || station.scan.row.size() != n ||
+        station.scan.col.size() != n) {
+      *error = where + ": scan arrays points_scanner, reflectance, row, col differ in length";
+      return false;
+    }
+    if (!IsRigid(station.T_data_scanner.matrix())) {
+      *error = where + ": T_data_scanner is not a rigid transform";
+      return false;
+    }
+    if (station.images.size() > 100) {
+      *error = where + ": more than 100 images (file names have 2 digits)";
+      return false;
+    }
+    for (std::size_t k = 0; k < station.images.size(); ++k) {
+      const ThermalImage& image = station.images[k];
+      const std::size_t pixels = static_cast<std::size_t>(std::max(image.width, 0)) *
+                                 static_cast<std::size_t>(std::max(image.height, 0));
+      if (image.width != calib.width || image.height != calib.height ||
+          image.raw.size() != pixels || image.celsius.size() != pixels) {
+        *error = where + " image " + std::to_string(k) + ": size " + std::to_string(image.width) +
+                 "x" + std::to_string(image.height) + " (raw " + std::to_string(image.raw.size()) +
+                 ", celsius " + std::to_string(image.celsius.size()) +
+                 " values) does not match the calibration's " + std::to_string(calib.width) + "x" +
+                 std::to_string(calib.height);
+        return false;
+      }
+      if (!std::isfinite(image.head_angle_rad)) {
+        *error = where + " image " + std::to_string(k) + ": head angle is not finite";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool WriteDataset(const Dataset& dataset, const fs::path& dir, bool overwrite, std::string* error) {
+  if (!ValidateDataset(dataset, error)) {
+    *error = "WriteDataset(" + dir.string() + "): " + *error;
+    return false;
+  }
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) {
+      *error = FileError(dir, "exists and is not a folder");
+      return false;
+    }
+    if (!overwrite && !fs::is_empty(dir, ec)) {
+      *error = FileError(dir,
+                         "folder is not empty; choose an empty or new folder, or allow "
+                         "overwriting");
+      return false;
+    }
+  }
+  for (const char* sub : {"scans", "thermal/preview", "calibration"}) {
+    fs::create_directories(dir / sub, ec);
+    if (ec) {
+      *error = FileError(dir / sub, "cannot create folder: " + ec.message());
+      return false;
+    }
+  }
+  // dataset.yaml
+  {
+    const fs::path file = dir / "dataset.yaml";
+    cv::FileStorage storage;
+    if (!OpenForWriting(file, &storage, error)) return false;
+    storage << "format" << kFormat << "name" << dataset.name << "seed"
+            << std::to_string(dataset.seed) << "software_version" << SoftwareVersion()
+            << "scanner_model" << dataset.scanner_model << "camera_model" << dataset.camera_model;
+    storage << "units"
+            << "{"
+            << "ply_length"
+            << "m"
+            << "threedtk_length"
+            << "cm"
+            << "angles_in_files"
+            << "deg"
+            << "temperature"
+            << "degC"
+            << "thermal_raw"
+            << "optris-raw16: T[degC] = (value - 1000) / 10"
+            << "}";
+    storage << "frames"
+            << "{"
+            << "data"
+            << "D = frame of station 0 (right-handed, z up)"
+            << "threedtk"
+            << "x_3dtk = -100 y, y_3dtk = 100 z, z_3dtk = 100 x (left-handed, cm)"
+            << "}";
+    storage << "calibration"
+            << "calibration/camera.yaml";
+    storage << "station_count" << static_cast<int>(dataset.stations.size());
+    storage << "stations"
+            << "[";
+    for (std::size_t i = 0; i < dataset.stations.size(); ++i) {
+      const StationData& station = dataset.stations[i];
+      const std::string stem = ScanStem(static_cast<int>(i));
+      std::vector<double> angles_deg, angles_rad;
+      for (const ThermalImage& image : station.images) {
+        angles_rad.push_back(image.head_angle_rad);
+        angles_deg.push_back(image.head_angle_rad * 180.0 / kPi);
+      }
+      storage << "{"
+              << "scan"
+              << "scans/" + stem + ".3d"
+              << "pose"
+              << "scans/" + stem + ".pose"
+              << "ply"
+              << "scans/" + stem + ".ply"
+              << "points" << static_cast<int>(station.scan.points_scanner.size()) << "rows"
+              << static_cast<int>(station.scan.rows) << "cols"
+              << static_cast<int>(station.scan.cols) << "timestamp_start_s"
+              << station.scan.timestamp_start_s << "timestamp_end_s" << station.scan.timestamp_end_s
+              << "T_data_scanner" << ToMat(station.T_data_scanner.matrix()) << "images"
+              << static_cast<int>(station.images.size()) << "head_angles_deg" << angles_deg
+              << "head_angles_rad" << angles_rad << "}";
+    }
+    storage << "]";
+    storage.release();
+  }
+  if (!WriteCalibration(dataset.calibration, dir / "calibration" / "camera.yaml", error))
+    return false;
+  for (std::size_t i = 0; i < dataset.stations.size(); ++i) {
+    const StationData& station = dataset.stations[i];
+    const std::string stem = ScanStem(static_cast<int>(i));
+    if (!threedtk::WriteUosr(station.scan, dir / "scans" / (stem + ".3d"), error) ||
+        !threedtk::WritePoseFile(station.T_data_scanner, dir / "scans" / (stem + ".pose"), error) ||
+        !WriteScanPly(station, dir / "scans" / (stem + ".ply"), error))
+      return false;
+    for (std::size_t k = 0; k < station.images.size(); ++k)
+      if (!WriteImage(station.images[k], dir, ImageStem(static_cast<int>(i), static_cast<int>(k)),
+                      error))
+        return false;
+  }
+  return true;
+}
+
+bool ReadDataset(const fs::path& dir, Dataset* dataset, std::string* error) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    *error = FileError(dir, "dataset folder does not exist");
+    return false;
+  }
+  Dataset result;
+  const fs::path file = dir / "dataset.yaml";
+  cv::FileStorage storage;
+  if (!OpenForReading(file, &storage, error)) return false;
+  struct StationInfo {
+    int images = 0, rows = 0, cols = 0, points = -1;
+    std::vector<double> angles_rad;
+    bool have_pose = false;
+    Eigen::Isometry3d T_data_scanner = Eigen::Isometry3d::Identity();
+    double t0 = 0, t1 = 0;
+  };
+  std::vector<StationInfo> infos;
+  try {
+    std::string format = kFormat, seed_text;
+    if (!ReadStringKey(storage.root(), "format", file, &format, error, false)) return false;
+    if (format != kFormat) {
+      *error = FileError(file, "format '" + format + "' is not " + kFormat);
+      return false;
+    }
+    if (!ReadStringKey(storage.root(), "name", file, &result.name, error) ||
+        !ReadStringKey(storage.root(), "scanner_model", file, &result.scanner_model, error,
+                       false) ||
+        !ReadStringKey(storage.root(), "camera_model", file, &result.camera_model, error, false))
+      return false;
+    const cv::FileNode seed = storage["seed"];
+    if (seed.isString()) {
+      const std::string text = seed;
+      unsigned long long u = 0;
+      auto parsed = std::from_chars(text.data(), text.data() + text.size(), u);
+      if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size()) {
+        *error = FileError(file, "'seed' must be a non-negative integer");
+        return false;
+      }
+      result.seed = u;
+    } else if (seed.isInt() && static_cast<int>(seed) >= 0) {
+      result.seed = static_cast<std::uint64_t>(static_cast<int>(seed));
+    } else if (!seed.empty() && !seed.isNone()) {
+      *error = FileError(file, "'seed' must be a non-negative integer");
+      return false;
+    }
+    const cv::FileNode stations = storage["stations"];
+    if (!stations.isSeq() || stations.size() == 0) {
+      *error = FileError(file, "'stations' must be a non-empty list");
+      return false;
+    }
+    int index = 0;
+    for (const cv::FileNode& node : stations) {
+      StationInfo info;
+      const std::string where = "stations[" + std::to_string(index) + "].";
+      if (!node.isMap()) {
+        *error = FileError(file, where + " must be a map");
+        return false;
+      }
+      if (!ReadIntKey(node, "images", file, &info.images, error) ||
+          !ReadIntKey(node, "rows", file, &info.rows, error, false) ||
+          !ReadIntKey(node, "cols", file, &info.cols, error, false) ||
+          !ReadIntKey(node, "points", file, &info.points, error, false) ||
+          !ReadRealKey(node, "timestamp_start_s", file, &info.t0, error, false) ||
+          !ReadRealKey(node, "timestamp_end_s", file, &info.t1, error, false))
+        return false;
+      if (info.images < 0 || info.images > 100 || info.rows < 0 || info.cols < 0) {
+        *error = FileError(file, where + "images must be 0..100 and rows, cols >= 0");
+        return false;
+      }
+      std::vector<double> angles_deg;
+      bool have_deg = false, have_rad = false;
+      if (!ReadRealList(node, "head_angles_deg", file, &angles_deg, error, &have_deg) ||
+          !ReadRealList(node, "head_angles_rad", file, &info.angles_rad, error, &have_rad))
+        return false;
+      if (!have_deg) {
+        *error = FileError(file, where + "head_angles_deg is missing");
+        return false;
+      }
+      if (info.images > static_cast<int>(angles_deg.size())) {
+        *error = FileError(file, where + "lists " + std::to_string(info.images) +
+                                     " images but only " + std::to_string(angles_deg.size()) +
+                                     " head angles (head_angles_deg); more images than head "
+                                     "angles");
+        return false;
+      }
+      if (!have_rad || info.angles_rad.size() != angles_deg.size()) {
+        info.angles_rad.clear();
+        for (double a : angles_deg) info.angles_rad.push_back(a * kPi / 180.0);
+      }
+      const cv::FileNode pose = node["T_data_scanner"];
+      if (!pose.empty() && !pose.isNone()) {
+        if (!ReadTransform(pose, file, where + "T_data_scanner", &info.T_data_scanner, error))
+          return false;
+        info.have_pose = true;
+      }
+      infos.push_back(std::move(info));
+      ++index;
+    }
+  } catch (const cv::Exception& e) {
+    *error = FileError(file, std::string("malformed dataset description: ") + e.what());
+    return false;
+  }
+  if (!ReadCalibration(dir / "calibration" / "camera.yaml", &result.calibration, error))
+    return false;
+  result.stations.resize(infos.size());
+  for (std::size_t i = 0; i < infos.size(); ++i) {
+    const StationInfo& info = infos[i];
+    StationData& station = result.stations[i];
+    const std::string stem = ScanStem(static_cast<int>(i));
+    const fs::path scan_file = dir / "scans" / (stem + ".3d");
+    if (!threedtk::ReadUosr(scan_file, &station.scan, error)) return false;
+    if (info.points >= 0 &&
+        static_cast<std::size_t>(info.points) != station.scan.points_scanner.size()) {
+      *error = FileError(scan_file, "has " + std::to_string(station.scan.points_scanner.size()) +
+                                        " points but dataset.yaml says " +
+                                        std::to_string(info.points) + " (truncated file?)");
+      return false;
+    }
+    station.scan.rows = static_cast<std::uint32_t>(info.rows);
+    station.scan.cols = static_cast<std::uint32_t>(info.cols);
+    station.scan.timestamp_start_s = info.t0;
+    station.scan.timestamp_end_s = info.t1;
+    const fs::path ply_file = dir / "scans" / (stem + ".ply");
+    if (fs::exists(ply_file, ec)) {
+      if (!ReadScanPly(ply_file, &station.scan, error)) return false;
+    } else {
+      station.scan.row.assign(station.scan.points_scanner.size(), 0);
+      station.scan.col.assign(station.scan.points_scanner.size(), 0);
+    }
+    // The pose: the full-precision matrix of dataset.yaml when present, else the
+    // 3DTK .pose; when both exist they must agree (someone edited one of them).
+    const fs::path pose_file = dir / "scans" / (stem + ".pose");
+    Eigen::Isometry3d T_pose_file;
+    if (!threedtk::ReadPoseFile(pose_file, &T_pose_file, error)) return false;
+    if (info.have_pose) {
+      const double dt = (T_pose_file.translation() - info.T_data_scanner.translation()).norm();
+      const double dr =
+          Eigen::AngleAxisd(T_pose_file.linear().transpose() * info.T_data_scanner.linear())
+              .angle();
+      if (dt > 1e-6 || dr > 1e-8) {
+        *error = FileError(pose_file, "disagrees with stations[" + std::to_string(i) +
+                                          "].T_data_scanner in dataset.yaml; edit both or remove "
+                                          "T_data_scanner from dataset.yaml");
+        return false;
+      }
+      station.T_data_scanner = info.T_data_scanner;
+    } else {
+      station.T_data_scanner = T_pose_file;
+    }
+    station.images.resize(static_cast<std::size_t>(info.images));
+    for (int k = 0; k < info.images; ++k) {
+      ThermalImage& image = station.images[static_cast<std::size_t>(k)];
+      if (!ReadImage(dir, ImageStem(static_cast<int>(i), k), result.calibration, &image, error))
+        return false;
+    }
+  }
+  *dataset = std::move(result);
+  return true;
+}
+
+bool WriteMappedCloud(const core::ThermalCloud& cloud, const std::vector<std::uint8_t>& seen,
+                      const fs::path& file, std::string* error) {
+  if (!cloud.IsConsistent() || seen.size() != cloud.size()) {
+    *error = FileError(file,
+                       "cloud arrays (points, temperature, reflectance, seen) differ in "
+                       "length");
+    return false;
+  }
+  std::error_code ec;
+  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
+  internal::BufferedWriter out(file);
+  if (!out.ok()) {
+    *error = FileError(file, "cannot open for writing");
+    return false;
+  }
+  const std::string header =
+      internal::PlyHeader(cloud.size(), MappedPlyProperties(),
+                          "thermo mapped thermal cloud, data frame D, metres, degC (NaN unseen)");
+  out.Write(header.data(), header.size());
+  std::string record;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    record.clear();
+    for (int a = 0; a < 3; ++a) internal::AppendBinary(&record, cloud.points_data[i][a]);
+    internal::AppendBinary(&record, cloud.temperature_c[i]);
+    internal::AppendBinary(&record, cloud.reflectance[i]);
+    internal::AppendBinary(&record, seen[i]);
+    out.Write(record.data(), record.size());
+  }
+  return out.Close(error);
+}
+
+bool ReadMappedCloud(const fs::path& file, core::ThermalCloud* cloud,
+                     std::vector<std::uint8_t>* seen, std::string* error) {
+  internal::PlyLayout layout;
+  if (!internal::ReadPlyHeader(file, MappedPlyProperties(), &layout, error)) return false;
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(layout.data_offset));
+  std::vector<char> buffer(layout.record_bytes * layout.vertex_count);
+  in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  if (!in) {
+    *error = FileError(file, "truncated PLY (read failed)");
+    return false;
+  }
+  const std::size_t n = layout.vertex_count;
+  core::ThermalCloud result;
+  result.points_data.resize(n);
+  result.temperature_c.resize(n);
+  result.reflectance.resize(n);
+  std::vector<std::uint8_t> flags(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const char* p = buffer.data() + i * layout.record_bytes;
+    result.points_data[i] =
+        Eigen::Vector3f(internal::LoadBinary<float>(p), internal::LoadBinary<float>(p + 4),
+                        internal::LoadBinary<float>(p + 8));
+    result.temperature_c[i] = internal::LoadBinary<float>(p + 12);
+    result.reflectance[i] = internal::LoadBinary<float>(p + 16);
+    flags[i] = internal::LoadBinary<std::uint8_t>(p + 20);
+    if (flags[i] > 1 || (flags[i] == 1) != std::isfinite(result.temperature_c[i])) {
+      *error = FileError(file, "vertex " + std::to_string(i) +
+                                   ": 'seen' must be 1 exactly where the temperature is finite");
+      return false;
+    }
+  }
+  *cloud = std::move(result);
+  *seen = std::move(flags);
+  return true;
+}
+
+}  // namespace thermo::hw

@@ -1,0 +1,290 @@
+// Thermal mapping (mapping.h): scan points in frame D are projected into every
+// thermal image through the calibration (pinhole + OpenCV distortion), hidden
+// points are rejected with a per-image depth buffer of splatted scan points,
+// temperatures are sampled bilinearly and fused over overlapping images by
+// centrality. This is what 3DTK's thermal mapping does for the paper's data
+// (Sec. II: "the colour mapping procedure regards the inaccuracies and low
+// resolution camera issues", Borrmann et al. [5]).
+#include "thermo/hw/mapping.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "parallel.h"
+#include "thermo/hw/camera_projection.h"
+#include "thermo/hw/palette.h"
+#include "thermo/hw/threedtk.h"
+
+namespace thermo::hw {
+
+namespace {
+
+struct ImageView {
+  int station = 0;
+  const ThermalImage* image = nullptr;
+  Eigen::Isometry3d T_camera_data = Eigen::Isometry3d::Identity();
+  std::vector<float> depth;  // nearest splatted range per pixel (+inf: none)
+};
+
+// Projects p_data into the view: pixel and range. False when behind the camera,
+// outside the undistorted field (where the distortion polynomial is not
+// trusted) or outside the image.
+struct Projector {
+  const CameraCalibration* calib = nullptr;
+  double max_r2 = 0.0;  // squared normalized radius beyond which points are rejected
+  double min_depth = 0.05;
+
+  bool Project(const Eigen::Isometry3d& T_camera_data, const Eigen::Vector3d& p_data,
+               Eigen::Vector2d* uv, double* range) const {
+    const Eigen::Vector3d p_camera = T_camera_data * p_data;
+    if (!(p_camera.z() > min_depth)) return false;
+    const double x = p_camera.x() / p_camera.z(), y = p_camera.y() / p_camera.z();
+    if (x * x + y * y > max_r2) return false;
+    ProjectPoint(*calib, p_camera, uv);
+    if (!(uv->x() >= -0.5 && uv->x() < calib->width - 0.5 && uv->y() >= -0.5 &&
+          uv->y() < calib->height - 0.5))
+      return false;
+    *range = p_camera.norm();
+    return true;
+  }
+};
+
+// 1.5 × the largest normalized radius of the image corners (pinhole, no
+// distortion): a generous bound of what the lens can see.
+double MaxNormalizedRadius2(const CameraCalibration& calib) {
+  const Eigen::Matrix3d K_inv = calib.K.inverse();
+  double r2 = 0.0;
+  for (double u : {-0.5, calib.width - 0.5})
+    for (double v : {-0.5, calib.height - 0.5}) {
+      const Eigen::Vector3d ray = K_inv * Eigen::Vector3d(u, v, 1.0);
+      r2 = std::max(r2, (ray.x() * ray.x() + ray.y() * ray.y()) / (ray.z() * ray.z()));
+    }
+  return 2.25 * r2;
+}
+
+float Bilinear(const ThermalImage& image, const Eigen::Vector2d& uv) {
+  const double u = std::clamp(uv.x(), 0.0, static_cast<double>(image.width - 1));
+  const double v = std::clamp(uv.y(), 0.0, static_cast<double>(image.height - 1));
+  const int u0 = static_cast<int>(std::floor(u)), v0 = static_cast<int>(std::floor(v));
+  const int u1 = std::min(u0 + 1, image.width - 1), v1 = std::min(v0 + 1, image.height - 1);
+  const double a = u - u0, b = v - v0;
+  auto at = [&](int uu, int vv) {
+    return static_cast<double>(image.celsius[static_cast<std::size_t>(vv) * image.width + uu]);
+  };
+  return static_cast<float>((1 - a) * (1 - b) * at(u0, v0) + a * (1 - b) * at(u1, v0) +
+                            (1 - a) * b * at(u0, v1) + a * b * at(u1, v1));
+}
+
+}  // namespace
+
+Eigen::Isometry3d CameraPose(const Dataset& dataset, int station, int image) {
+  const StationData& data = dataset.stations.at(static_cast<std::size_t>(station));
+  const double angle = data.images.at(static_cast<std::size_t>(image)).head_angle_rad;
+  return data.T_data_scanner * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) *
+         dataset.calibration.T_head_camera;
+}
+
+MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) {
+  MappingResult result;
+  std::string error;
+  if (!ValidateDataset(dataset, &error)) {
+    result.failure = "MapThermal: " + error;
+    return result;
+  }
+  if (options.splat_radius_px < 0 || options.splat_radius_px > 32 ||
+      !(options.occlusion_tolerance_m >= 0) || !(options.min_depth_m >= 0)) {
+    result.failure =
+        "MapThermal: options need splat_radius_px in 0..32, occlusion_tolerance_m >= 0 and "
+        "min_depth_m >= 0";
+    return result;
+  }
+  const CameraCalibration& calib = dataset.calibration;
+  // Points in frame D (double for projection, float in the cloud), station order.
+  std::vector<std::size_t> station_begin(dataset.stations.size() + 1, 0);
+  for (std::size_t s = 0; s < dataset.stations.size(); ++s)
+    station_begin[s + 1] = station_begin[s] + dataset.stations[s].scan.points_scanner.size();
+  const std::size_t n = station_begin.back();
+  std::vector<Eigen::Vector3d> points_data(n);
+  core::ThermalCloud& cloud = result.cloud;
+  cloud.points_data.resize(n);
+  cloud.reflectance.resize(n);
+  cloud.temperature_c.assign(n, std::numeric_limits<float>::quiet_NaN());
+  result.seen.assign(n, 0);
+  for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
+    const StationData& station = dataset.stations[s];
+    internal::ParallelForChunks(station.scan.points_scanner.size(), 8192, options.threads,
+                                [&](std::size_t begin, std::size_t end) {
+                                  for (std::size_t i = begin; i < end; ++i) {
+                                    const std::size_t j = station_begin[s] + i;
+                                    points_data[j] = station.T_data_scanner *
+                                                     station.scan.points_scanner[i].cast<double>();
+                                    cloud.points_data[j] = points_data[j].cast<float>();
+                                    cloud.reflectance[j] = station.scan.reflectance[i];
+                                  }
+                                });
+  }
+  std::vector<ImageView> views;
+  for (std::size_t s = 0; s < dataset.stations.size(); ++s)
+    for (std::size_t k = 0; k < dataset.stations[s].images.size(); ++k) {
+      ImageView view;
+      view.station = static_cast<int>(s);
+      view.image = &dataset.stations[s].images[k];
+      view.T_camera_data =
+          CameraPose(dataset, static_cast<int>(s), static_cast<int>(k)).inverse(Eigen::Isometry);
+      views.push_back(std::move(view));
+    }
+  Projector projector{&calib, MaxNormalizedRadius2(calib), options.min_depth_m};
+  auto sources = [&](const ImageView& view) {
+    return options.cross_station
+               ? std::pair<std::size_t, std::size_t>(0, n)
+               : std::pair<std::size_t, std::size_t>(station_begin[view.station],
+                                                     station_begin[view.station + 1]);
+  };
+  // Depth buffers: one per image, built from every point that may colour it.
+  if (options.occlusion_test) {
+    const int radius = options.splat_radius_px;
+    internal::ParallelForChunks(
+        views.size(), 1, options.threads, [&](std::size_t b, std::size_t e) {
+          for (std::size_t v = b; v < e; ++v) {
+            ImageView& view = views[v];
+            view.depth.assign(static_cast<std::size_t>(calib.width) * calib.height,
+                              std::numeric_limits<float>::infinity());
+            const auto [first, last] = sources(view);
+            for (std::size_t i = first; i < last; ++i) {
+              Eigen::Vector2d uv;
+              double range = 0;
+              if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;
+              const int pu = static_cast<int>(std::lround(uv.x()));
+              const int pv = static_cast<int>(std::lround(uv.y()));
+              for (int dv = -radius; dv <= radius; ++dv)
+                for (int du = -radius; du <= radius; ++du) {
+                  if (du * du + dv * dv > radius * radius + radius) continue;
+                  const int qu = pu + du, qv = pv + dv;
+                  if (qu < 0 || qv < 0 || qu >= calib.width || qv >= calib.height) continue;
+                  float& depth = view.depth[static_cast<std::size_t>(qv) * calib.width + qu];
+                  depth = std::min(depth, static_cast<float>(range));
+                }
+            }
+          }
+        });
+  }
+  // Colouring: each point independently, images in a fixed order.
+  const Eigen::Vector2d principal(calib.K(0, 2), calib.K(1, 2));
+  const double half_diagonal2 = 0.25 * (static_cast<double>(calib.width) * calib.width +
+                                        static_cast<double>(calib.height) * calib.height);
+  internal::ParallelForChunks(n, 4096, options.threads, [&](std::size_t begin, std::size_t end) {
+    std::size_t s = static_cast<std::size_t>(
+        std::upper_bound(station_begin.begin(), station_begin.end(), begin) -
+        station_begin.begin() - 1);
+    for (std::size_t i = begin; i < end; ++i) {
+      while (i >= station_begin[s + 1]) ++s;
+      double sum_w = 0.0, sum_wt = 0.0, best_r2 = std::numeric_limits<double>::infinity();
+      float best_t = 0.0f;
+      for (const ImageView& view : views) {
+        if (!options.cross_station && static_cast<std::size_t>(view.station) != s) continue;
+        Eigen::Vector2d uv;
+        double range = 0;
+        if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;
+        if (options.occlusion_test) {
+          const int pu = static_cast<int>(std::lround(uv.x()));
+          const int pv = static_cast<int>(std::lround(uv.y()));
+          const float depth = view.depth[static_cast<std::size_t>(pv) * calib.width + pu];
+          if (range > depth + options.occlusion_tolerance_m) continue;
+        }
+        const float t = Bilinear(*view.image, uv);
+        const double r2 = (uv - principal).squaredNorm() / half_diagonal2;
+        if (options.fusion == FusionMode::kMostCentral) {
+          if (r2 < best_r2) {
+            best_r2 = r2;
+            best_t = t;
+          }
+        } else {
+          const double w = std::max(1e-3, 1.0 - r2);
+          sum_w += w;
+          sum_wt += w * t;
+        }
+      }
+      if (options.fusion == FusionMode::kMostCentral) {
+        if (std::isfinite(best_r2)) {
+          cloud.temperature_c[i] = best_t;
+          result.seen[i] = 1;
+        }
+      } else if (sum_w > 0) {
+        cloud.temperature_c[i] = static_cast<float>(sum_wt / sum_w);
+        result.seen[i] = 1;
+      }
+    }
+  });
+  result.ok = true;
+  return result;
+}
+
+bool WriteMappedFolder(const Dataset& dataset, const MappingResult& result,
+                       const std::filesystem::path& dir, std::string* error) {
+  std::size_t n = 0;
+  for (const StationData& station : dataset.stations) n += station.scan.points_scanner.size();
+  if (!result.ok || result.cloud.size() != n || result.seen.size() != n) {
+    *error = "WriteMappedFolder(" + dir.string() +
+             "): the mapping result does not belong to this dataset (or failed)";
+    return false;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir / "mapped", ec);
+  if (ec) {
+    *error = (dir / "mapped").string() + ": cannot create folder: " + ec.message();
+    return false;
+  }
+  if (!WriteMappedCloud(result.cloud, result.seen, dir / "mapped" / "cloud.ply", error))
+    return false;
+  const auto range = DisplayRange(result.cloud.temperature_c);
+  std::size_t offset = 0;
+  std::vector<threedtk::ColoredPoint> points;
+  for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
+    const ScanFrame& scan = dataset.stations[s].scan;
+    points.resize(scan.points_scanner.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const float t = result.cloud.temperature_c[offset + i];
+      points[i].p_scanner = scan.points_scanner[i];
+      points[i].reflectance = scan.reflectance[i];
+      points[i].temperature_c = t;
+      points[i].rgb = Ironbow((t - range[0]) / (range[1] - range[0]));
+    }
+    offset += points.size();
+    if (!threedtk::WriteUosRrgbt(points, dir / "mapped" / (ScanStem(static_cast<int>(s)) + ".3d"),
+                                 error))
+      return false;
+  }
+  return true;
+}
+
+MappingErrorStats ComputeMappingErrorStats(const MappingResult& result,
+                                           const std::vector<float>& reference_c) {
+  MappingErrorStats stats;
+  stats.points = result.cloud.size();
+  std::vector<double> errors;
+  double sum_abs = 0, sum_sq = 0, sum = 0;
+  for (std::size_t i = 0; i < std::min(reference_c.size(), result.cloud.size()); ++i) {
+    if (!result.seen[i] || !std::isfinite(reference_c[i])) continue;
+    const double e = static_cast<double>(result.cloud.temperature_c[i]) - reference_c[i];
+    errors.push_back(std::abs(e));
+    sum_abs += std::abs(e);
+    sum_sq += e * e;
+    sum += e;
+  }
+  for (std::uint8_t s : result.seen) stats.seen += s;
+  stats.seen_fraction = stats.points ? static_cast<double>(stats.seen) / stats.points : 0.0;
+  if (errors.empty()) return stats;
+  const std::size_t m = errors.size();
+  std::sort(errors.begin(), errors.end());
+  stats.median_abs_error_k = m % 2 ? errors[m / 2] : 0.5 * (errors[m / 2 - 1] + errors[m / 2]);
+  stats.p90_abs_error_k = errors[std::min(m - 1, static_cast<std::size_t>(0.9 * m))];
+  stats.max_abs_error_k = errors.back();
+  stats.mean_abs_error_k = sum_abs / m;
+  stats.rmse_k = std::sqrt(sum_sq / m);
+  stats.bias_k = sum / m;
+  return stats;
+}
+
+}  // namespace thermo::hw

@@ -1,0 +1,412 @@
+// The seeded random room generator: draws rooms from documented ranges with a
+// portable RNG, redrawing (deterministically, capped) until ValidateRoom
+// accepts. Values are rounded (lengths to 1 cm, angles to 0.1°, temperatures
+// to 0.1 °C, fractions to 0.01) so the written scenario files stay readable.
+#include "thermo/scenarios/generator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "scenario_internal.h"
+#include "thermo/scenarios/scenario.h"
+
+namespace thermo::scenarios {
+
+namespace {
+
+double Round(double value, double step) { return std::round(value / step) * step; }
+
+// Tenths of a unit, printed without binary noise: Round() then reparse.
+double Clean(double value, double step) {
+  return std::strtod(internal::FormatDouble(Round(value, step)).c_str(), nullptr);
+}
+
+struct WallRect {
+  int wall;
+  double u0, u1, z0, z1;
+};
+
+bool Overlaps(const std::vector<WallRect>& rects, const WallRect& r, double gap) {
+  for (const WallRect& q : rects) {
+    if (q.wall != r.wall) continue;
+    if (r.u0 < q.u1 + gap && q.u0 < r.u1 + gap && r.z0 < q.z1 + gap && q.z0 < r.z1 + gap)
+      return true;
+  }
+  return false;
+}
+
+sim::WindowState DrawState(const GeneratorRanges& g, PortableRng* rng) {
+  const double weights[4] = {g.weight_closed, g.weight_open, g.weight_tilted, g.weight_damaged};
+  const double total = weights[0] + weights[1] + weights[2] + weights[3];
+  double x = rng->Uniform() * total;
+  for (int i = 0; i < 4; ++i) {
+    if (x < weights[i]) return static_cast<sim::WindowState>(i);
+    x -= weights[i];
+  }
+  for (int i = 3; i >= 0; --i) {
+    if (weights[i] > 0) return static_cast<sim::WindowState>(i);
+  }
+  return sim::WindowState::kClosed;
+}
+
+// One attempt: a room drawn from the ranges; may be invalid (the caller checks).
+bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
+  sim::RoomSpec& s = *spec;
+  s.size = Eigen::Vector3d(Clean(rng->Uniform(g.size_x.lo, g.size_x.hi), 0.01),
+                           Clean(rng->Uniform(g.size_y.lo, g.size_y.hi), 0.01),
+                           Clean(rng->Uniform(g.size_z.lo, g.size_z.hi), 0.01));
+  s.yaw_deg = Clean(rng->Uniform(g.yaw_deg.lo, g.yaw_deg.hi), 0.1);
+  s.indoor_c = Clean(rng->Uniform(g.indoor_c.lo, g.indoor_c.hi), 0.1);
+  const double dt = Clean(rng->Uniform(g.delta_t_k.lo, g.delta_t_k.hi), 0.1);
+  const bool cooling = rng->Uniform() < g.cooling_fraction;
+  s.outdoor_c = Clean(cooling ? s.indoor_c + dt : s.indoor_c - dt, 0.1);
+
+  // Windows, wall by wall, each with a few placement tries.
+  std::vector<WallRect> rects;
+  for (int wall = 0; wall < 4; ++wall) {
+    const sim::WallSide side = static_cast<sim::WallSide>(wall);
+    const double length = internal::WallLength(s, side);
+    const int count = rng->Int(g.windows_per_wall.lo, g.windows_per_wall.hi);
+    for (int k = 0; k < count; ++k) {
+      for (int attempt = 0; attempt < 20; ++attempt) {
+        sim::WindowSpec w;
+        w.wall = side;
+        w.width = Clean(std::min(rng->Uniform(g.window_width.lo, g.window_width.hi), length - 0.4), 0.01);
+        w.height = Clean(std::min(rng->Uniform(g.window_height.lo, g.window_height.hi), s.size.z() - 0.4), 0.01);
+        w.sill = Clean(std::min(rng->Uniform(g.sill.lo, g.sill.hi), s.size.z() - w.height - 0.15), 0.01);
+        w.offset = Clean(rng->Uniform(0.2, std::max(0.2, length - w.width - 0.2)), 0.01);
+        const WallRect rect{wall, w.offset, w.offset + w.width, w.sill, w.sill + w.height};
+        if (w.width < 0.2 || w.height < 0.2 || w.sill < 0 || Overlaps(rects, rect, 0.15)) continue;
+        w.state = DrawState(g, rng);
+        w.glazing_u = Clean(rng->Uniform(g.glazing_u.lo, g.glazing_u.hi), 0.01);
+        if (w.state == sim::WindowState::kOpen || w.state == sim::WindowState::kTilted) {
+          w.opening = std::max(0.01, Clean(rng->Uniform(g.opening.lo, g.opening.hi), 0.01));
+        }
+        if (w.state == sim::WindowState::kDamaged) {
+          w.leak_severity = std::max(0.01, Clean(rng->Uniform(g.leak_severity.lo, g.leak_severity.hi), 0.01));
+          std::vector<sim::LeakEdge> edges = {sim::LeakEdge::kTop, sim::LeakEdge::kBottom,
+                                              sim::LeakEdge::kLeft, sim::LeakEdge::kRight};
+          // Partial Fisher–Yates with our own integer draws.
+          const int n_edges = rng->Int(g.leak_edges.lo, g.leak_edges.hi);
+          for (int e = 0; e < n_edges; ++e) std::swap(edges[e], edges[rng->Int(e, 3)]);
+          edges.resize(static_cast<std::size_t>(n_edges));
+          std::sort(edges.begin(), edges.end());
+          w.leak_edges = edges;
+        }
+        rects.push_back(rect);
+        s.windows.push_back(w);
+        break;
+      }
+    }
+  }
+  if (static_cast<int>(s.windows.size()) > g.windows_total.hi) {
+    s.windows.resize(static_cast<std::size_t>(g.windows_total.hi));
+    rects.resize(s.windows.size());
+  }
+  if (static_cast<int>(s.windows.size()) < g.windows_total.lo) return false;
+  for (std::size_t i = 0; i < s.windows.size(); ++i) s.windows[i].id = "w" + std::to_string(i + 1);
+
+  // Heaters: under a window when one has room below it, else anywhere free.
+  const int heaters = rng->Int(g.heaters.lo, g.heaters.hi);
+  for (int h = 0; h < heaters; ++h) {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      sim::ObjectSpec o;
+      o.kind = sim::ObjectKind::kHeater;
+      o.sill = Clean(rng->Uniform(0.1, 0.2), 0.01);
+      o.height = Clean(rng->Uniform(0.4, 0.6), 0.01);
+      o.temp_c = Clean(rng->Uniform(g.heater_temp_c.lo, g.heater_temp_c.hi), 0.1);
+      const bool under_window = !s.windows.empty() && rng->Uniform() < 0.6;
+      if (under_window) {
+        const sim::WindowSpec& w = s.windows[static_cast<std::size_t>(rng->Int(0, static_cast<int>(s.windows.size()) - 1))];
+        o.wall = w.wall;
+        o.width = Clean(std::max(0.3, w.width - 0.2), 0.01);
+        o.offset = Clean(w.offset + 0.5 * (w.width - o.width), 0.01);
+      } else {
+        o.wall = static_cast<sim::WallSide>(rng->Int(0, 3));
+        const double length = internal::WallLength(s, o.wall);
+        o.width = Clean(std::min(rng->Uniform(0.6, 1.4), length - 0.4), 0.01);
+        o.offset = Clean(rng->Uniform(0.2, std::max(0.2, length - o.width - 0.2)), 0.01);
+      }
+      const WallRect rect{static_cast<int>(o.wall), o.offset, o.offset + o.width, o.sill,
+                          o.sill + o.height};
+      if (o.width < 0.1 || Overlaps(rects, rect, 0.05)) continue;
+      rects.push_back(rect);
+      s.objects.push_back(o);
+      break;
+    }
+  }
+
+  // Stations, away from the walls, then clutter that keeps clear of them.
+  const int stations = rng->Int(g.stations.lo, g.stations.hi);
+  for (int i = 0; i < stations; ++i) {
+    sim::StationSpec st;
+    const double mx = std::min(0.8, 0.5 * s.size.x() - 0.05), my = std::min(0.8, 0.5 * s.size.y() - 0.05);
+    st.position = Eigen::Vector3d(Clean(rng->Uniform(mx, s.size.x() - mx), 0.01),
+                                  Clean(rng->Uniform(my, s.size.y() - my), 0.01),
+                                  Clean(rng->Uniform(1.0, std::min(1.6, s.size.z() - 0.3)), 0.01));
+    st.yaw_deg = Clean(rng->Uniform(0.0, 360.0), 0.1);
+    s.stations.push_back(st);
+  }
+  const int boxes = rng->Int(g.clutter.lo, g.clutter.hi);
+  for (int b = 0; b < boxes; ++b) {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      sim::ObjectSpec o;
+      o.kind = sim::ObjectKind::kBox;
+      o.size = Eigen::Vector3d(
+          Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.x()), 0.01),
+          Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.y()), 0.01),
+          Clean(std::min(rng->Uniform(g.clutter_height.lo, g.clutter_height.hi), s.size.z() - 0.1), 0.01));
+      o.yaw_deg = rng->Uniform() < 0.7 ? 0.0 : Clean(rng->Uniform(0.0, 90.0), 0.1);
+      const double yaw = o.yaw_deg * 3.14159265358979323846 / 180.0;
+      const double c = std::abs(std::cos(yaw)), sn = std::abs(std::sin(yaw));
+      const double hx = 0.5 * (c * o.size.x() + sn * o.size.y()) + 0.06;
+      const double hy = 0.5 * (sn * o.size.x() + c * o.size.y()) + 0.06;
+      if (2 * hx >= s.size.x() || 2 * hy >= s.size.y()) continue;
+      o.center = Eigen::Vector3d(Clean(rng->Uniform(hx, s.size.x() - hx), 0.01),
+                                 Clean(rng->Uniform(hy, s.size.y() - hy), 0.01), 0.5 * o.size.z());
+      o.temp_c = Clean(s.indoor_c + rng->Uniform(g.clutter_temp_offset_k.lo, g.clutter_temp_offset_k.hi), 0.1);
+      bool clear = true;
+      for (const sim::StationSpec& st : s.stations) {
+        if (std::abs(st.position.x() - o.center.x()) < hx + 0.4 &&
+            std::abs(st.position.y() - o.center.y()) < hy + 0.4)
+          clear = false;
+      }
+      if (!clear) continue;
+      s.objects.push_back(o);
+      break;
+    }
+  }
+  if (s.stations.size() > 1) {
+    s.pose_noise_translation_m = Clean(rng->Uniform(g.pose_noise_translation_m.lo, g.pose_noise_translation_m.hi), 0.001);
+    s.pose_noise_rotation_deg = Clean(rng->Uniform(g.pose_noise_rotation_deg.lo, g.pose_noise_rotation_deg.hi), 0.01);
+  }
+  s.scanner.step_deg = Clean(rng->Uniform(g.scanner_step_deg.lo, g.scanner_step_deg.hi), 0.01);
+  return true;
+}
+
+bool CheckRange(const std::string& key, RangeD r, double lo, double hi, std::string* error) {
+  if (std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo <= r.hi && r.lo >= lo && r.hi <= hi)
+    return true;
+  *error = "key 'ranges." + key + "': must be [lo, hi] with " + internal::FormatDouble(lo) +
+           " <= lo <= hi <= " + internal::FormatDouble(hi) + " (got [" +
+           internal::FormatDouble(r.lo) + ", " + internal::FormatDouble(r.hi) + "])";
+  return false;
+}
+
+bool CheckRange(const std::string& key, RangeI r, int lo, int hi, std::string* error) {
+  if (r.lo <= r.hi && r.lo >= lo && r.hi <= hi) return true;
+  *error = "key 'ranges." + key + "': must be [lo, hi] whole numbers with " + std::to_string(lo) +
+           " <= lo <= hi <= " + std::to_string(hi) + " (got [" + std::to_string(r.lo) + ", " +
+           std::to_string(r.hi) + "])";
+  return false;
+}
+
+}  // namespace
+
+int PortableRng::Int(int lo, int hi) {
+  const std::uint64_t span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
+  const int value = lo + static_cast<int>(static_cast<std::uint64_t>(Uniform() * static_cast<double>(span)));
+  return std::min(value, hi);
+}
+
+std::uint64_t MixSeed(std::uint64_t a, std::uint64_t b) {
+  auto splitmix = [](std::uint64_t z) {
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  return splitmix(a ^ splitmix(b));
+}
+
+bool ValidateRanges(const GeneratorRanges& g, std::string* error) {
+  std::string local;
+  if (error == nullptr) error = &local;
+  const double weights[4] = {g.weight_closed, g.weight_open, g.weight_tilted, g.weight_damaged};
+  for (double w : weights) {
+    if (!std::isfinite(w) || w < 0) {
+      *error = "key 'ranges.state_mix': weights must be finite and >= 0";
+      return false;
+    }
+  }
+  if (!(weights[0] + weights[1] + weights[2] + weights[3] > 0)) {
+    *error = "key 'ranges.state_mix': at least one weight must be > 0";
+    return false;
+  }
+  if (!(g.cooling_fraction >= 0 && g.cooling_fraction <= 1)) {
+    *error = "key 'ranges.cooling_fraction': must be in [0, 1] (got " +
+             internal::FormatDouble(g.cooling_fraction) + ")";
+    return false;
+  }
+  if (g.windows_total.lo > 4 * g.windows_per_wall.hi) {
+    *error = "key 'ranges.windows_total': lo " + std::to_string(g.windows_total.lo) +
+             " cannot be reached with at most " + std::to_string(g.windows_per_wall.hi) +
+             " windows per wall";
+    return false;
+  }
+  return CheckRange("size_x", g.size_x, 2.0, 100.0, error) &&
+         CheckRange("size_y", g.size_y, 2.0, 100.0, error) &&
+         CheckRange("size_z", g.size_z, 2.0, 20.0, error) &&
+         CheckRange("yaw_deg", g.yaw_deg, -360.0, 360.0, error) &&
+         CheckRange("windows_per_wall", g.windows_per_wall, 0, 8, error) &&
+         CheckRange("windows_total", g.windows_total, 0, 32, error) &&
+         CheckRange("window_width", g.window_width, 0.2, 10.0, error) &&
+         CheckRange("window_height", g.window_height, 0.2, 10.0, error) &&
+         CheckRange("sill", g.sill, 0.0, 10.0, error) &&
+         CheckRange("glazing_u", g.glazing_u, 0.1, 7.0, error) &&
+         CheckRange("opening", g.opening, 0.01, 1.0, error) &&
+         CheckRange("leak_severity", g.leak_severity, 0.01, 1.0, error) &&
+         CheckRange("leak_edges", g.leak_edges, 1, 4, error) &&
+         CheckRange("clutter", g.clutter, 0, 100, error) &&
+         CheckRange("clutter_size", g.clutter_size, 0.05, 10.0, error) &&
+         CheckRange("clutter_height", g.clutter_height, 0.05, 10.0, error) &&
+         CheckRange("clutter_temp_offset_k", g.clutter_temp_offset_k, -50.0, 50.0, error) &&
+         CheckRange("heaters", g.heaters, 0, 8, error) &&
+         CheckRange("heater_temp_c", g.heater_temp_c, -30.0, 150.0, error) &&
+         CheckRange("indoor_c", g.indoor_c, -30.0, 50.0, error) &&
+         CheckRange("delta_t_k", g.delta_t_k, 0.0, 40.0, error) &&
+         CheckRange("stations", g.stations, 1, 16, error) &&
+         CheckRange("pose_noise_translation_m", g.pose_noise_translation_m, 0.0, 1.0, error) &&
+         CheckRange("pose_noise_rotation_deg", g.pose_noise_rotation_deg, 0.0, 30.0, error) &&
+         CheckRange("scanner_step_deg", g.scanner_step_deg, 0.01, 5.0, error) &&
+         CheckRange("max_attempts", RangeI{g.max_attempts, g.max_attempts}, 1, 10000, error);
+}
+
+namespace internal {
+
+bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, GeneratorRanges* g) {
+  if (node.IsNull()) return true;
+  const std::vector<std::pair<std::string, RangeD*>> reals = {
+      {"size_x", &g->size_x},
+      {"size_y", &g->size_y},
+      {"size_z", &g->size_z},
+      {"yaw_deg", &g->yaw_deg},
+      {"window_width", &g->window_width},
+      {"window_height", &g->window_height},
+      {"sill", &g->sill},
+      {"glazing_u", &g->glazing_u},
+      {"opening", &g->opening},
+      {"leak_severity", &g->leak_severity},
+      {"clutter_size", &g->clutter_size},
+      {"clutter_height", &g->clutter_height},
+      {"clutter_temp_offset_k", &g->clutter_temp_offset_k},
+      {"heater_temp_c", &g->heater_temp_c},
+      {"indoor_c", &g->indoor_c},
+      {"delta_t_k", &g->delta_t_k},
+      {"pose_noise_translation_m", &g->pose_noise_translation_m},
+      {"pose_noise_rotation_deg", &g->pose_noise_rotation_deg},
+      {"scanner_step_deg", &g->scanner_step_deg}};
+  const std::vector<std::pair<std::string, RangeI*>> ints = {
+      {"windows_per_wall", &g->windows_per_wall}, {"windows_total", &g->windows_total},
+      {"leak_edges", &g->leak_edges},             {"clutter", &g->clutter},
+      {"heaters", &g->heaters},                   {"stations", &g->stations}};
+  std::vector<std::string> allowed = {"state_mix", "cooling_fraction", "max_attempts"};
+  for (const auto& item : reals) allowed.push_back(item.first);
+  for (const auto& item : ints) allowed.push_back(item.first);
+  if (!r->Keys(node, path, allowed)) return false;
+  for (const auto& [key, out] : reals) {
+    if (!node[key]) continue;
+    double v[2];
+    if (!r->Numbers(node[key], path + "." + key, 2, "[lo, hi], two numbers", v)) return false;
+    *out = {v[0], v[1]};
+  }
+  for (const auto& [key, out] : ints) {
+    if (!node[key]) continue;
+    const YAML::Node seq = node[key];
+    const std::string k = path + "." + key;
+    if (!seq.IsSequence() || seq.size() != 2) {
+      return r->Fail(seq, k, "must be [lo, hi], two whole numbers (got " + Describe(seq) + ")");
+    }
+    if (!r->Int(seq[0], k, &out->lo) || !r->Int(seq[1], k, &out->hi)) return false;
+  }
+  if (node["state_mix"]) {
+    const YAML::Node mix = node["state_mix"];
+    const std::string k = path + ".state_mix";
+    if (!r->Keys(mix, k, {"closed", "open", "tilted", "damaged"})) return false;
+    // Listed states replace the default mix; unlisted ones get weight 0.
+    double* weights[4] = {&g->weight_closed, &g->weight_open, &g->weight_tilted, &g->weight_damaged};
+    const char* names[4] = {"closed", "open", "tilted", "damaged"};
+    for (int i = 0; i < 4; ++i) {
+      *weights[i] = 0.0;
+      if (mix[names[i]] && !r->Number(mix[names[i]], k + "." + names[i], weights[i])) return false;
+    }
+  }
+  if (node["cooling_fraction"] &&
+      !r->Number(node["cooling_fraction"], path + ".cooling_fraction", &g->cooling_fraction))
+    return false;
+  if (node["max_attempts"] &&
+      !r->Int(node["max_attempts"], path + ".max_attempts", &g->max_attempts))
+    return false;
+  std::string message;
+  if (!ValidateRanges(*g, &message)) {
+    // Point at the offending key when it is named in the message.
+    const std::size_t a = message.find("'ranges.");
+    std::string key = path;
+    if (a != std::string::npos) {
+      const std::size_t b = message.find('\'', a + 1);
+      key = path + message.substr(a + 7, b - a - 7);
+    }
+    const std::size_t colon = message.find("': ");
+    return r->FailAt(key, colon != std::string::npos ? message.substr(colon + 3) : message);
+  }
+  return true;
+}
+
+}  // namespace internal
+
+bool ParseGeneratorRanges(const std::string& yaml_text, const std::string& where,
+                          GeneratorRanges* ranges, std::string* error) {
+  std::string local;
+  if (error == nullptr) error = &local;
+  GeneratorRanges parsed;
+  if (!yaml_text.empty()) {
+    YAML::Node node;
+    if (!internal::LoadYaml(yaml_text, where, &node, error)) return false;
+    internal::MarkTable marks;
+    marks.filename = where;
+    internal::Reader reader(&marks);
+    try {
+      if (node.IsDefined() && !node.IsNull() && !internal::ReadRanges(&reader, node, "ranges", &parsed)) {
+        *error = reader.error();
+        return false;
+      }
+    } catch (const std::exception& e) {
+      *error = where + ": cannot read ranges: " + e.what();
+      return false;
+    }
+  }
+  if (!ValidateRanges(parsed, error)) {
+    *error = where + ": " + *error;
+    return false;
+  }
+  *ranges = parsed;
+  return true;
+}
+
+bool GenerateRoom(const GeneratorRanges& ranges, std::uint64_t seed, int index,
+                  const std::string& name, sim::RoomSpec* spec, std::string* error) {
+  std::string local;
+  if (error == nullptr) error = &local;
+  if (!ValidateRanges(ranges, error)) return false;
+  std::string last_error = "no attempt made";
+  const std::uint64_t room_seed = MixSeed(seed, static_cast<std::uint64_t>(index));
+  for (int attempt = 0; attempt < ranges.max_attempts; ++attempt) {
+    PortableRng rng(MixSeed(room_seed, static_cast<std::uint64_t>(attempt)));
+    sim::RoomSpec draw;
+    draw.name = name;
+    draw.seed = rng.Next();
+    if (!DrawRoom(ranges, &rng, &draw)) {
+      last_error = "fewer windows than ranges.windows_total.lo fit on the walls";
+      continue;
+    }
+    if (ValidateRoom(draw, &last_error)) {
+      *spec = std::move(draw);
+      return true;
+    }
+  }
+  *error = "generated room " + std::to_string(index) + " ('" + name + "'): no valid room in " +
+           std::to_string(ranges.max_attempts) + " draws; last problem: " + last_error;
+  return false;
+}
+
+}  // namespace thermo::scenarios

@@ -1,0 +1,369 @@
+// Scoring of a pipeline result against ground truth and the suite summary,
+// with the metric names of DESIGN.md §9 (a contract): walls, windows (IoU on
+// the wall plane, one-to-one matching), labels (confusion, log loss) and
+// mapping (median absolute temperature error).
+#include "thermo/scenarios/scoring.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace thermo::scenarios {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kWallOffsetTolerance = 0.10;  // m (DESIGN.md §9)
+constexpr double kWallAngleTolerance = 2.0;    // degrees
+constexpr double kMatchIoU = 0.5;
+constexpr double kMaxPlaneDistance = 0.5;  // m, detected centroid to the true wall plane
+constexpr double kMinPosterior = 1e-12;
+const char* const kLabelNames[3] = {"closed", "open", "damaged"};
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const std::size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
+  const double upper = values[mid];
+  if (values.size() % 2 == 1) return upper;
+  const double lower = *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid));
+  return 0.5 * (lower + upper);
+}
+
+double Ratio(double a, double b, double if_empty) { return b > 0 ? a / b : if_empty; }
+
+double F1(double precision, double recall) {
+  return precision + recall > 0 ? 2 * precision * recall / (precision + recall) : 0.0;
+}
+
+// Angle between two normals in degrees (180 when one is degenerate).
+double AngleDeg(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const double na = a.norm(), nb = b.norm();
+  if (!(na > 0) || !(nb > 0) || !std::isfinite(na) || !std::isfinite(nb)) return 180.0;
+  const double c = std::clamp(a.dot(b) / (na * nb), -1.0, 1.0);
+  return std::acos(c) * 180.0 / kPi;
+}
+
+void ScoreWalls(const core::WallResult& walls, const GroundTruth& truth, RoomScore* score) {
+  score->wall_confidence = walls.confidence;
+  if (!walls.ok) return;
+  score->walls_detected = true;
+  std::array<int, 4> perm = {0, 1, 2, 3}, best = perm;
+  double best_sum = 1e300;
+  do {
+    double sum = 0;
+    for (int d = 0; d < 4; ++d) sum += AngleDeg(walls.walls[d].normal, truth.walls[perm[d]].normal_data);
+    if (sum < best_sum) {
+      best_sum = sum;
+      best = perm;
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  bool success = true;
+  double sum_offset = 0, sum_angle = 0;
+  nlohmann::json matches = nlohmann::json::array();
+  for (int d = 0; d < 4; ++d) {
+    const core::WallLine& line = walls.walls[d];
+    const TruthWall& t = truth.walls[best[d]];
+    const double norm = line.normal.norm();
+    const double offset = norm > 0 ? line.offset / norm : line.offset;
+    const double offset_error = std::isfinite(offset) ? std::abs(offset - t.offset) : 1e9;
+    const double angle_error = AngleDeg(line.normal, t.normal_data);
+    success = success && offset_error <= kWallOffsetTolerance && angle_error <= kWallAngleTolerance;
+    sum_offset += offset_error;
+    sum_angle += angle_error;
+    matches.push_back({{"detected", d},
+                       {"truth", sim::ToString(t.side)},
+                       {"offset_error_m", offset_error},
+                       {"angle_error_deg", angle_error}});
+  }
+  score->walls_success = success;
+  score->wall_offset_error_m = sum_offset / 4;
+  score->wall_angle_error_deg = sum_angle / 4;
+  score->detail["wall_matches"] = matches;
+}
+
+}  // namespace
+
+int TrueLabelIndex(sim::WindowState state) {
+  switch (state) {
+    case sim::WindowState::kClosed: return 0;
+    case sim::WindowState::kOpen:
+    case sim::WindowState::kTilted: return 1;
+    case sim::WindowState::kDamaged: return 2;
+  }
+  return 0;
+}
+
+double WallPlaneIoU(const std::array<Eigen::Vector3d, 4>& detected_corners_data,
+                    const TruthWindow& truth, const TruthWall& wall) {
+  auto project = [&wall](const Eigen::Vector3d& p, double* u, double* z) {
+    *u = (p.head<2>() - wall.start_data).dot(wall.direction_data);
+    *z = p.z();
+  };
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& c : detected_corners_data) centroid += c / 4.0;
+  if (!centroid.allFinite() ||
+      std::abs(wall.normal_data.dot(centroid.head<2>()) - wall.offset) > kMaxPlaneDistance)
+    return 0.0;
+  auto bounds = [&project](const std::array<Eigen::Vector3d, 4>& corners, double* b) {
+    b[0] = b[2] = 1e300;
+    b[1] = b[3] = -1e300;
+    for (const Eigen::Vector3d& c : corners) {
+      double u = 0, z = 0;
+      project(c, &u, &z);
+      b[0] = std::min(b[0], u);
+      b[1] = std::max(b[1], u);
+      b[2] = std::min(b[2], z);
+      b[3] = std::max(b[3], z);
+    }
+  };
+  double d[4], t[4];
+  bounds(detected_corners_data, d);
+  bounds(truth.corners_data, t);
+  const double iu = std::max(0.0, std::min(d[1], t[1]) - std::max(d[0], t[0]));
+  const double iz = std::max(0.0, std::min(d[3], t[3]) - std::max(d[2], t[2]));
+  const double inter = iu * iz;
+  const double uni = (d[1] - d[0]) * (d[3] - d[2]) + (t[1] - t[0]) * (t[3] - t[2]) - inter;
+  return uni > 0 && std::isfinite(uni) ? inter / uni : 0.0;
+}
+
+RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
+                    const GroundTruth& truth, const MappingTruth& mapping) {
+  RoomScore score;
+  score.room = room;
+  score.features = truth.features;
+  score.failed_stage = result.failed_stage;
+  score.failure = result.failure;
+  score.detail = nlohmann::json::object();
+  ScoreWalls(result.walls, truth, &score);
+
+  // Windows: every pair's IoU, then greedy one-to-one by best IoU (ties by index).
+  score.true_windows = static_cast<int>(truth.windows.size());
+  score.detected_windows = static_cast<int>(result.windows.size());
+  struct Pair {
+    double iou;
+    int t, d;
+  };
+  std::vector<Pair> pairs;
+  for (int t = 0; t < score.true_windows; ++t) {
+    const TruthWindow& tw = truth.windows[t];
+    const TruthWall& wall = truth.walls[std::clamp(tw.wall, 0, 3)];
+    for (int d = 0; d < score.detected_windows; ++d) {
+      const double iou = WallPlaneIoU(result.windows[d].corners_data, tw, wall);
+      if (iou >= kMatchIoU) pairs.push_back({iou, t, d});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    if (a.iou != b.iou) return a.iou > b.iou;
+    if (a.t != b.t) return a.t < b.t;
+    return a.d < b.d;
+  });
+  score.window_outcomes.resize(truth.windows.size());
+  for (std::size_t t = 0; t < truth.windows.size(); ++t) {
+    score.window_outcomes[t].id = truth.windows[t].id;
+    score.window_outcomes[t].state = truth.windows[t].state;
+  }
+  std::vector<bool> detected_used(result.windows.size(), false);
+  for (const Pair& p : pairs) {
+    WindowOutcome& outcome = score.window_outcomes[p.t];
+    if (outcome.detected >= 0 || detected_used[p.d]) continue;
+    detected_used[p.d] = true;
+    outcome.detected = p.d;
+    outcome.iou = p.iou;
+    const core::DetectedWindow& dw = result.windows[p.d];
+    outcome.predicted = dw.label;
+    const int true_label = TrueLabelIndex(outcome.state);
+    const int predicted = std::clamp(static_cast<int>(dw.label), 0, 2);
+    const double posterior = dw.posterior[true_label];
+    outcome.log_loss = -std::log(std::max(std::isfinite(posterior) ? posterior : 0.0, kMinPosterior));
+    ++score.matched_windows;
+    score.sum_iou += p.iou;
+    ++score.confusion[true_label][predicted];
+    score.sum_log_loss += outcome.log_loss;
+  }
+
+  // Mapping.
+  if (mapping.mapped_c.size() != mapping.true_c.size()) {
+    score.detail["mapping_error"] = "mapped and true temperature arrays differ in length (" +
+                                    std::to_string(mapping.mapped_c.size()) + " vs " +
+                                    std::to_string(mapping.true_c.size()) + ")";
+  } else {
+    std::vector<double> errors;
+    errors.reserve(mapping.mapped_c.size());
+    for (std::size_t i = 0; i < mapping.mapped_c.size(); ++i) {
+      const float m = mapping.mapped_c[i], t = mapping.true_c[i];
+      if (std::isfinite(m) && std::isfinite(t)) errors.push_back(std::abs(static_cast<double>(m) - t));
+    }
+    score.mapping_points = errors.size();
+    score.mapping_median_abs_error_k = Median(std::move(errors));
+  }
+  nlohmann::json timings = nlohmann::json::object();
+  for (const core::StageTiming& timing : result.timings) {
+    score.runtime_s += timing.seconds;
+    timings[timing.stage] = timing.seconds;
+  }
+  score.detail["timings_s"] = timings;
+  score.detail["input_points"] = result.input_points;
+  score.detail["wall_points"] = result.wall_points;
+  score.detail["candidate_points"] = result.candidate_points;
+  return score;
+}
+
+nlohmann::json RoomScoreToJson(const RoomScore& s) {
+  const double precision = Ratio(s.matched_windows, s.detected_windows, 1.0);
+  const double recall = Ratio(s.matched_windows, s.true_windows, 1.0);
+  int correct = 0;
+  nlohmann::json confusion = nlohmann::json::object();
+  for (int t = 0; t < 3; ++t) {
+    correct += s.confusion[t][t];
+    for (int p = 0; p < 3; ++p) confusion[kLabelNames[t]][kLabelNames[p]] = s.confusion[t][p];
+  }
+  nlohmann::json outcomes = nlohmann::json::array();
+  for (const WindowOutcome& o : s.window_outcomes) {
+    nlohmann::json j = {{"id", o.id}, {"state", sim::ToString(o.state)}, {"matched", o.detected >= 0}};
+    if (o.detected >= 0) {
+      j["detected"] = o.detected;
+      j["iou"] = o.iou;
+      j["predicted"] = core::ToString(o.predicted);
+      j["log_loss"] = o.log_loss;
+    }
+    outcomes.push_back(j);
+  }
+  return {{"room", s.room},
+          {"features", s.features},
+          {"failed_stage", s.failed_stage},
+          {"failure", s.failure},
+          {"walls",
+           {{"success", s.walls_success},
+            {"detected", s.walls_detected},
+            {"offset_error_m", s.wall_offset_error_m},
+            {"angle_error_deg", s.wall_angle_error_deg},
+            {"confidence", s.wall_confidence}}},
+          {"windows",
+           {{"true", s.true_windows},
+            {"detected", s.detected_windows},
+            {"matched", s.matched_windows},
+            {"precision", precision},
+            {"recall", recall},
+            {"f1", F1(precision, recall)},
+            {"mean_iou", Ratio(s.sum_iou, s.matched_windows, 0.0)},
+            {"outcomes", outcomes}}},
+          {"labels",
+           {{"accuracy", Ratio(correct, s.matched_windows, 0.0)},
+            {"confusion", confusion},
+            {"log_loss", Ratio(s.sum_log_loss, s.matched_windows, 0.0)}}},
+          {"mapping", {{"median_abs_error_k", s.mapping_median_abs_error_k}, {"points", s.mapping_points}}},
+          {"runtime_s", {{"total", s.runtime_s}}},
+          {"detail", s.detail}};
+}
+
+namespace {
+
+// Sums over a group of rooms, turned into the summary's metrics.
+struct Tally {
+  int rooms = 0, walls_detected = 0, walls_success = 0, true_windows = 0, detected = 0, matched = 0;
+  double sum_offset = 0, sum_angle = 0, sum_confidence = 0, sum_iou = 0, sum_log_loss = 0;
+  int confusion[3][3] = {{0}};
+  void Add(const RoomScore& s) {
+    ++rooms;
+    sum_confidence += s.wall_confidence;
+    if (s.walls_detected) {
+      ++walls_detected;
+      sum_offset += s.wall_offset_error_m;
+      sum_angle += s.wall_angle_error_deg;
+    }
+    walls_success += s.walls_success ? 1 : 0;
+    true_windows += s.true_windows;
+    detected += s.detected_windows;
+    matched += s.matched_windows;
+    sum_iou += s.sum_iou;
+    sum_log_loss += s.sum_log_loss;
+    for (int t = 0; t < 3; ++t)
+      for (int p = 0; p < 3; ++p) confusion[t][p] += s.confusion[t][p];
+  }
+  int Correct() const { return confusion[0][0] + confusion[1][1] + confusion[2][2]; }
+  double Precision() const { return Ratio(matched, detected, 1.0); }
+  double Recall() const { return Ratio(matched, true_windows, 1.0); }
+};
+
+}  // namespace
+
+nlohmann::json Summarize(const std::string& suite, const std::string& variant,
+                         const std::vector<RoomScore>& rooms, double total_runtime_s) {
+  Tally all;
+  std::vector<double> mapping_medians;
+  nlohmann::json failures = nlohmann::json::array();
+  std::map<std::string, Tally> by_feature;
+  struct StateTally {
+    int windows = 0, detected = 0, correct = 0;
+    double sum_iou = 0;
+  };
+  std::array<StateTally, 4> by_state{};
+  for (const RoomScore& s : rooms) {
+    all.Add(s);
+    if (s.mapping_points > 0) mapping_medians.push_back(s.mapping_median_abs_error_k);
+    if (!s.failed_stage.empty()) {
+      failures.push_back({{"room", s.room}, {"stage", s.failed_stage}, {"failure", s.failure}});
+    }
+    for (const std::string& f : s.features) by_feature[f].Add(s);
+    for (const WindowOutcome& o : s.window_outcomes) {
+      StateTally& st = by_state[static_cast<int>(o.state) & 3];
+      ++st.windows;
+      if (o.detected >= 0) {
+        ++st.detected;
+        st.sum_iou += o.iou;
+        st.correct += static_cast<int>(o.predicted) == TrueLabelIndex(o.state) ? 1 : 0;
+      }
+    }
+  }
+  nlohmann::json confusion = nlohmann::json::object();
+  for (int t = 0; t < 3; ++t)
+    for (int p = 0; p < 3; ++p) confusion[kLabelNames[t]][kLabelNames[p]] = all.confusion[t][p];
+  nlohmann::json j;
+  j["suite"] = suite;
+  j["rooms"] = static_cast<int>(rooms.size());
+  j["variant"] = variant;
+  j["walls"] = {{"success_rate", Ratio(all.walls_success, all.rooms, 0.0)},
+                {"mean_offset_error_m", Ratio(all.sum_offset, all.walls_detected, 0.0)},
+                {"mean_angle_error_deg", Ratio(all.sum_angle, all.walls_detected, 0.0)},
+                {"confidence", Ratio(all.sum_confidence, all.rooms, 0.0)},
+                {"rooms_detected", all.walls_detected}};
+  j["windows"] = {{"precision", all.Precision()},
+                  {"recall", all.Recall()},
+                  {"f1", F1(all.Precision(), all.Recall())},
+                  {"mean_iou", Ratio(all.sum_iou, all.matched, 0.0)},
+                  {"true", all.true_windows},
+                  {"detected", all.detected},
+                  {"matched", all.matched}};
+  j["labels"] = {{"accuracy", Ratio(all.Correct(), all.matched, 0.0)},
+                 {"confusion", confusion},
+                 {"log_loss", Ratio(all.sum_log_loss, all.matched, 0.0)},
+                 {"matched", all.matched}};
+  j["mapping"] = {{"median_abs_error_k", Median(mapping_medians)},
+                  {"rooms", static_cast<int>(mapping_medians.size())}};
+  j["runtime_s"] = {{"total", total_runtime_s}};
+  j["failures"] = failures;
+  nlohmann::json states = nlohmann::json::object();
+  for (int s = 0; s < 4; ++s) {
+    const StateTally& st = by_state[s];
+    states[sim::ToString(static_cast<sim::WindowState>(s))] = {
+        {"windows", st.windows},
+        {"detected", st.detected},
+        {"recall", Ratio(st.detected, st.windows, 0.0)},
+        {"mean_iou", Ratio(st.sum_iou, st.detected, 0.0)},
+        {"label_accuracy", Ratio(st.correct, st.detected, 0.0)}};
+  }
+  j["by_state"] = states;
+  nlohmann::json features = nlohmann::json::object();
+  for (const auto& [name, t] : by_feature) {
+    features[name] = {{"rooms", t.rooms},
+                      {"walls_success_rate", Ratio(t.walls_success, t.rooms, 0.0)},
+                      {"windows_f1", F1(t.Precision(), t.Recall())},
+                      {"labels_accuracy", Ratio(t.Correct(), t.matched, 0.0)}};
+  }
+  j["by_feature"] = features;
+  return j;
+}
+
+}  // namespace thermo::scenarios

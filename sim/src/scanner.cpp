@@ -1,0 +1,377 @@
+// The Riegl VZ-400-like scanner (DESIGN.md §6). Columns (head azimuths) are
+// processed in fixed chunks by std::threads; inside a chunk the primary hits of
+// the previous, current and next column are kept, so depth edges in both scan
+// directions are found from neighbours and checked with a few sub-rays over
+// the beam footprint. Every random draw of column c comes from its own stream
+// DeriveSeed(seed, kColumnStream, c), so the scan never depends on how many
+// threads ran it. The output is column-major (all returns of column 0 from the
+// top row down, then column 1, …).
+#include "thermo/sim/scanner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+#include "scan_rng.h"
+#include "splitmix.h"
+
+namespace thermo::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::uint64_t kColumnStream = 0x5CA11C01u;
+constexpr std::uint64_t kBiasStream = 0xB1A5u;
+constexpr std::uint32_t kChunkColumns = 32;  // columns per work item
+constexpr std::uint32_t kWaveChunks = 4;     // work items per thread buffered before appending
+constexpr float kGlassStep = 1e-4f;          // m, restart distance behind a pane
+
+void Require(bool ok, const std::string& field, double value, const std::string& allowed) {
+  if (ok) return;
+  std::ostringstream out;
+  out << "scanner: " << field << " must be " << allowed << ", got " << value;
+  throw std::invalid_argument(out.str());
+}
+
+void ValidateOptions(const ScanOptions& o) {
+  Require(o.threads >= 0, "threads", o.threads, ">= 0 (0 = all cores)");
+  Require(o.glass_return_max >= 0.0 && o.glass_return_max <= 1.0, "glass_return_max",
+          o.glass_return_max, "in [0, 1]");
+  Require(o.max_glass_layers >= 1, "max_glass_layers", o.max_glass_layers, ">= 1");
+  Require(o.grazing_cos > 0.0 && o.grazing_cos < 1.0, "grazing_cos", o.grazing_cos, "in (0, 1)");
+  Require(o.grazing_dropout_max >= 0.0 && o.grazing_dropout_max <= 1.0, "grazing_dropout_max",
+          o.grazing_dropout_max, "in [0, 1]");
+  Require(o.dark_reflectance > 0.0, "dark_reflectance", o.dark_reflectance, "> 0");
+  Require(o.dark_dropout_max >= 0.0 && o.dark_dropout_max <= 1.0, "dark_dropout_max",
+          o.dark_dropout_max, "in [0, 1]");
+  Require(o.reference_reflectance > 0.0, "reference_reflectance", o.reference_reflectance, "> 0");
+  Require(o.reflectance_noise >= 0.0, "reflectance_noise", o.reflectance_noise, ">= 0");
+  Require(o.mixed_probability >= 0.0 && o.mixed_probability <= 1.0, "mixed_probability",
+          o.mixed_probability, "in [0, 1]");
+  Require(o.edge_gap_m > 0.0, "edge_gap_m", o.edge_gap_m, "> 0");
+}
+
+// Asks Linux to back a large buffer with transparent huge pages (where the
+// system allows it on request): a fine scan writes hundreds of MB, and 4 KiB
+// page faults would cost as much as the ray casting.
+void AdviseHugePages(void* data, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = 2u << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+// Everything a worker needs, fixed for the whole scan.
+struct ScanSetup {
+  const World* world;
+  const ScannerSpec* spec;
+  const ScanOptions* options;
+  ScanGrid grid;
+  Eigen::Matrix3f R_world_scanner;
+  Eigen::Vector3f origin_world;
+  std::uint64_t seed;
+  double bias_m;
+  float half_divergence_rad;
+  std::vector<float> cos_elevation, sin_elevation;  // per row
+  double max_range2;                                // max_range_m²
+};
+
+// Unit direction of (row, col) in the scanner frame from the row tables.
+Eigen::Vector3f Direction(const ScanSetup& setup, std::uint32_t row, float cos_a, float sin_a) {
+  const float ce = setup.cos_elevation[row];
+  return {ce * cos_a, ce * sin_a, setup.sin_elevation[row]};
+}
+
+// Primary hits of one column, in the world frame.
+void TraceColumn(const ScanSetup& setup, std::uint32_t col, std::vector<Eigen::Vector3f>* origins,
+                 std::vector<Eigen::Vector3f>* dirs, std::vector<RayHit>* hits) {
+  const std::uint32_t rows = setup.grid.rows;
+  origins->assign(rows, setup.origin_world);
+  dirs->resize(rows);
+  const double a = col * setup.grid.azimuth_step_rad;
+  const float cos_a = static_cast<float>(std::cos(a)), sin_a = static_cast<float>(std::sin(a));
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    (*dirs)[r] = setup.R_world_scanner * Direction(setup, r, cos_a, sin_a);
+  }
+  setup.world->IntersectMany(*origins, *dirs, 0.0f, std::numeric_limits<float>::infinity(), hits);
+}
+
+// True when `other` (a hit along dir_other) lies off the plane of `centre`
+// (along dir_centre) by more than gap — a depth discontinuity — or missed.
+inline bool Discontinuous(const RayHit& centre, const Eigen::Vector3f& dir_centre,
+                          const RayHit& other, const Eigen::Vector3f& dir_other, float gap) {
+  if (!other.hit) return true;
+  const Eigen::Vector3f offset = other.distance * dir_other - centre.distance * dir_centre;
+  return std::abs(centre.normal_world.dot(offset)) > gap;
+}
+
+// Computes the returns of column `col` given the primary hits of it and of
+// its neighbours, writing them to out[0 .. *count) (room for one per row).
+void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<RayHit>& prev,
+                  const std::vector<RayHit>& hits, const std::vector<RayHit>& next,
+                  const std::vector<Eigen::Vector3f>& dirs_prev,
+                  const std::vector<Eigen::Vector3f>& dirs,
+                  const std::vector<Eigen::Vector3f>& dirs_next, ScanPoint* out,
+                  std::uint32_t* count) {
+  *count = 0;
+  const ScannerSpec& spec = *setup.spec;
+  const ScanOptions& opt = *setup.options;
+  const std::vector<Surface>& surfaces = setup.world->surfaces();
+  const float inf = std::numeric_limits<float>::infinity();
+  const float gap = static_cast<float>(opt.edge_gap_m);
+  internal::Xoshiro256 rng(internal::DeriveSeed(setup.seed, kColumnStream, col));
+  const std::uint32_t rows = setup.grid.rows;
+  const double a = col * setup.grid.azimuth_step_rad;
+  const float cos_a = static_cast<float>(std::cos(a)), sin_a = static_cast<float>(std::sin(a));
+
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    if (!hits[r].hit) continue;  // sky: no return
+    const Eigen::Vector3f& dir = dirs[r];
+    RayHit hit = hits[r];
+    // Glass: return from the pane with probability glass_return_max·cos²θ,
+    // otherwise continue through it.
+    bool through_glass = false, lost = false;
+    for (int layer = 0; layer < opt.max_glass_layers; ++layer) {
+      const Surface& surface = surfaces[hit.surface];
+      if (!surface.glass) break;
+      const double cos_theta = std::abs(static_cast<double>(hit.normal_world.dot(dir)));
+      if (rng.Uniform() < opt.glass_return_max * cos_theta * cos_theta) break;
+      hit = setup.world->Intersect(setup.origin_world, dir, hit.distance + kGlassStep, inf);
+      through_glass = true;
+      if (!hit.hit) {
+        lost = true;
+        break;
+      }
+    }
+    if (lost) continue;
+    const Surface& surface = surfaces[hit.surface];
+    const double cos_theta =
+        std::min(1.0, std::abs(static_cast<double>(hit.normal_world.dot(dir))));
+    const double rho_eff = surface.reflectance * cos_theta;
+    double range = hit.distance;
+    // range > max_range·sqrt(min(1, ρcosθ/ρ_ref)), squared to spare the sqrt.
+    const double range2 = range * range;
+    if (range2 > setup.max_range2 ||
+        range2 * opt.reference_reflectance > setup.max_range2 * rho_eff) {
+      continue;
+    }
+    // Dropouts; a pane that returned already passed its own cos²θ draw.
+    double p_drop = 0.0;
+    if (!surface.glass && cos_theta < opt.grazing_cos) {
+      p_drop += opt.grazing_dropout_max * (1.0 - cos_theta / opt.grazing_cos);
+    }
+    if (!surface.glass && rho_eff < opt.dark_reflectance) {
+      p_drop += opt.dark_dropout_max * (1.0 - rho_eff / opt.dark_reflectance);
+    }
+    if (p_drop > 0.0 && rng.Uniform() < p_drop) continue;
+
+    double reflectance = rho_eff;
+    if (spec.noise) {
+      // Mixed pixels: only where a neighbour shows a depth edge, confirmed by
+      // sub-rays at the rim of the beam footprint.
+      if (!through_glass && setup.half_divergence_rad > 0.0f && opt.mixed_probability > 0.0) {
+        const bool candidate =
+            (r > 0 && Discontinuous(hit, dir, hits[r - 1], dirs[r - 1], gap)) ||
+            (r + 1 < rows && Discontinuous(hit, dir, hits[r + 1], dirs[r + 1], gap)) ||
+            Discontinuous(hit, dir, prev[r], dirs_prev[r], gap) ||
+            Discontinuous(hit, dir, next[r], dirs_next[r], gap);
+        if (candidate) {
+          Eigen::Vector3f side = Eigen::Vector3f::UnitZ().cross(dir);
+          if (side.norm() < 1e-6f) side = Eigen::Vector3f::UnitX();
+          side.normalize();
+          const Eigen::Vector3f up = dir.cross(side).normalized();
+          const float h = setup.half_divergence_rad;
+          float other_distance = -1.0f;
+          for (const Eigen::Vector3f& offset :
+               {side, Eigen::Vector3f(-side), up, Eigen::Vector3f(-up)}) {
+            const Eigen::Vector3f sub_dir = (dir + h * offset).normalized();
+            const RayHit sub = setup.world->Intersect(setup.origin_world, sub_dir, 0.0f, inf);
+            if (sub.hit && Discontinuous(hit, dir, sub, sub_dir, gap)) {
+              other_distance = sub.distance;
+              break;
+            }
+          }
+          if (other_distance > 0.0f && rng.Uniform() < opt.mixed_probability) {
+            range = range + rng.Uniform() * (static_cast<double>(other_distance) - range);
+          }
+        }
+      }
+      range += setup.bias_m + spec.range_noise_m * rng.Normal();
+      // Uniform on ±√3·σ: the stated 1σ at the price of one draw.
+      reflectance += opt.reflectance_noise * std::sqrt(3.0) * (2.0 * rng.Uniform() - 1.0);
+    }
+    if (range < spec.min_range_m) continue;
+    ScanPoint point;
+    const Eigen::Vector3f dir_scanner = Direction(setup, r, cos_a, sin_a);
+    point.range_m = static_cast<float>(range);
+    point.p_scanner = point.range_m * dir_scanner;
+    point.reflectance = static_cast<float>(std::clamp(reflectance, 0.0, 1.0));
+    point.row = r;
+    point.col = col;
+    point.surface = hit.surface;
+    out[(*count)++] = point;
+  }
+}
+
+}  // namespace
+
+ScanGrid MakeScanGrid(const ScannerSpec& spec) {
+  Require(std::isfinite(spec.step_deg) && spec.step_deg > 0.0 && spec.step_deg <= 45.0, "step_deg",
+          spec.step_deg, "in (0, 45] degrees");
+  Require(spec.elevation_max_deg <= 90.0, "elevation_max_deg", spec.elevation_max_deg, "<= 90");
+  Require(spec.elevation_min_deg >= -90.0 && spec.elevation_min_deg < spec.elevation_max_deg,
+          "elevation_min_deg", spec.elevation_min_deg,
+          "in [-90, elevation_max_deg = " + std::to_string(spec.elevation_max_deg) + ")");
+  Require(spec.range_noise_m >= 0.0, "range_noise_m", spec.range_noise_m, ">= 0");
+  Require(spec.range_bias_max_m >= 0.0, "range_bias_max_m", spec.range_bias_max_m, ">= 0");
+  Require(spec.min_range_m >= 0.0, "min_range_m", spec.min_range_m, ">= 0");
+  Require(spec.max_range_m > spec.min_range_m, "max_range_m", spec.max_range_m,
+          "> min_range_m = " + std::to_string(spec.min_range_m));
+  Require(spec.beam_divergence_mrad >= 0.0 && spec.beam_divergence_mrad < 100.0,
+          "beam_divergence_mrad", spec.beam_divergence_mrad, "in [0, 100)");
+  ScanGrid grid;
+  grid.cols = static_cast<std::uint32_t>(std::lround(360.0 / spec.step_deg));
+  const double span_deg = spec.elevation_max_deg - spec.elevation_min_deg;
+  grid.rows = static_cast<std::uint32_t>(std::lround(span_deg / spec.step_deg)) + 1;
+  grid.azimuth_step_rad = 2.0 * kPi / grid.cols;
+  grid.elevation_max_rad = spec.elevation_max_deg * kPi / 180.0;
+  grid.elevation_step_rad = grid.rows > 1 ? span_deg * kPi / 180.0 / (grid.rows - 1) : 0.0;
+  return grid;
+}
+
+Eigen::Vector3d ScanDirection(const ScanGrid& grid, std::uint32_t row, std::uint32_t col) {
+  const double a = col * grid.azimuth_step_rad;
+  const double e = grid.elevation_max_rad - row * grid.elevation_step_rad;
+  return {std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)};
+}
+
+Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
+                  const ScannerSpec& spec, std::uint64_t seed) {
+  return SimulateScan(world, T_world_scanner, spec, seed, ScanOptions());
+}
+
+Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
+                  const ScannerSpec& spec, std::uint64_t seed, const ScanOptions& options) {
+  ValidateOptions(options);
+  ScanSetup setup{&world,
+                  &spec,
+                  &options,
+                  MakeScanGrid(spec),
+                  T_world_scanner.linear().cast<float>(),
+                  T_world_scanner.translation().cast<float>(),
+                  seed,
+                  0.0,
+                  static_cast<float>(0.5e-3 * spec.beam_divergence_mrad),
+                  {},
+                  {},
+                  spec.max_range_m * spec.max_range_m};
+  for (std::uint32_t r = 0; r < setup.grid.rows; ++r) {
+    const double e = setup.grid.elevation_max_rad - r * setup.grid.elevation_step_rad;
+    setup.cos_elevation.push_back(static_cast<float>(std::cos(e)));
+    setup.sin_elevation.push_back(static_cast<float>(std::sin(e)));
+  }
+  const std::uint32_t cols = setup.grid.cols;
+  const std::uint32_t col_begin = options.col_begin;
+  const std::uint32_t col_end = options.col_end == 0 ? cols : options.col_end;
+  if (col_begin >= col_end || col_end > cols) {
+    throw std::invalid_argument("scanner: column range [" + std::to_string(col_begin) + ", " +
+                                std::to_string(col_end) + ") must be non-empty and within the " +
+                                std::to_string(cols) + " columns of the scan");
+  }
+
+  Scan scan;
+  scan.rows = setup.grid.rows;
+  scan.cols = cols;
+  if (spec.noise && spec.range_bias_max_m > 0.0) {
+    std::mt19937_64 bias_rng(internal::DeriveSeed(seed, kBiasStream, 0));
+    setup.bias_m = std::uniform_real_distribution<double>(-spec.range_bias_max_m,
+                                                          spec.range_bias_max_m)(bias_rng);
+  }
+  scan.range_bias_m = setup.bias_m;
+  // Upper bound: one return per ray. Pages never written are never committed.
+  scan.points.reserve(static_cast<std::size_t>(col_end - col_begin) * setup.grid.rows);
+  AdviseHugePages(scan.points.data(), scan.points.capacity() * sizeof(ScanPoint));
+
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : hardware;
+  const std::uint32_t num_chunks = (col_end - col_begin + kChunkColumns - 1) / kChunkColumns;
+  // Columns buffered per wave: enough work items to keep the threads busy,
+  // bounded so the buffer stays small beside the output.
+  const std::uint32_t wave_chunks = std::min(num_chunks, kWaveChunks * std::min(threads, 8u));
+  // One slot of `rows` points per column of a wave, reused by every wave.
+  const std::size_t rows = setup.grid.rows;
+  std::vector<ScanPoint> wave_points;
+  wave_points.reserve(static_cast<std::size_t>(wave_chunks) * kChunkColumns * rows);
+  AdviseHugePages(wave_points.data(), wave_points.capacity() * sizeof(ScanPoint));
+  wave_points.resize(wave_points.capacity());
+  std::vector<std::uint32_t> wave_counts(static_cast<std::size_t>(wave_chunks) * kChunkColumns);
+
+  for (std::uint32_t wave_chunk = 0; wave_chunk < num_chunks; wave_chunk += wave_chunks) {
+    const std::uint32_t wave_end_chunk = std::min(num_chunks, wave_chunk + wave_chunks);
+    const std::uint32_t wave_col_begin = col_begin + wave_chunk * kChunkColumns;
+    const std::uint32_t wave_col_end =
+        std::min(col_end, col_begin + wave_end_chunk * kChunkColumns);
+    std::atomic<std::uint32_t> next_chunk{wave_chunk};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto worker = [&]() {
+      try {
+        std::vector<Eigen::Vector3f> origins, dirs[3];
+        std::vector<RayHit> hits[3];
+        for (;;) {
+          const std::uint32_t chunk = next_chunk.fetch_add(1);
+          if (chunk >= wave_end_chunk) return;
+          const std::uint32_t c0 = col_begin + chunk * kChunkColumns;
+          const std::uint32_t c1 = std::min(col_end, c0 + kChunkColumns);
+          // Slots rotate: prev, current, next.
+          int prev = 0, cur = 1, nxt = 2;
+          TraceColumn(setup, (c0 + cols - 1) % cols, &origins, &dirs[prev], &hits[prev]);
+          TraceColumn(setup, c0, &origins, &dirs[cur], &hits[cur]);
+          for (std::uint32_t c = c0; c < c1; ++c) {
+            TraceColumn(setup, (c + 1) % cols, &origins, &dirs[nxt], &hits[nxt]);
+            const std::size_t slot = c - wave_col_begin;
+            FinishColumn(setup, c, hits[prev], hits[cur], hits[nxt], dirs[prev], dirs[cur],
+                         dirs[nxt], wave_points.data() + slot * rows, &wave_counts[slot]);
+            const int old_prev = prev;
+            prev = cur;
+            cur = nxt;
+            nxt = old_prev;
+          }
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    };
+    const unsigned wave_threads = std::min<unsigned>(threads, wave_end_chunk - wave_chunk);
+    std::vector<std::thread> pool;
+    for (unsigned i = 1; i < wave_threads; ++i) pool.emplace_back(worker);
+    worker();
+    for (std::thread& thread : pool) thread.join();
+    if (failure) std::rethrow_exception(failure);
+    for (std::uint32_t c = wave_col_begin; c < wave_col_end; ++c) {
+      const std::size_t slot = c - wave_col_begin;
+      const ScanPoint* first = wave_points.data() + slot * rows;
+      scan.points.insert(scan.points.end(), first, first + wave_counts[slot]);
+    }
+  }
+  return scan;
+}
+
+}  // namespace thermo::sim

@@ -1,0 +1,542 @@
+// The room's true surface temperature field (DESIGN.md §7). Every element gets
+// T = T_e + f·(T_i − T_e) with the temperature factor f = 1 − U·R_si lowered by
+// geometric thermal bridges; open and tilted windows mix the sash, reveal, wall
+// below and the floor in front toward T_e (falling cold air); damaged windows add
+// rough cold fingers from their leak edges. All spatial noise is hash-based
+// (splitmix64 of the seed and lattice coordinates), so the field is a pure
+// function of (surface, position, seed) with no state.
+#include "thermo/sim/thermal_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace thermo::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// splitmix64 finaliser: a well-mixed 64-bit hash.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t Hash(std::uint64_t seed, std::uint64_t a, std::int64_t i = 0, std::int64_t j = 0) {
+  std::uint64_t h = Mix(seed ^ Mix(a));
+  h = Mix(h ^ static_cast<std::uint64_t>(i));
+  return Mix(h ^ (static_cast<std::uint64_t>(j) * 0x632be59bd9b4e019ULL));
+}
+
+// Uniform in [0, 1) from a hash.
+double Unit(std::uint64_t h) { return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0); }
+
+double SmoothStep(double t) { return t * t * (3.0 - 2.0 * t); }
+
+// Value noise in [−1, 1] on a unit lattice, C1-smooth (smoothstep interpolation).
+double ValueNoise(std::uint64_t seed, std::uint64_t tag, double x, double y) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+  const double tx = SmoothStep(x - fx), ty = SmoothStep(y - fy);
+  auto v = [&](std::int64_t a, std::int64_t b) { return 2.0 * Unit(Hash(seed, tag, a, b)) - 1.0; };
+  const double v0 = v(ix, iy) + tx * (v(ix + 1, iy) - v(ix, iy));
+  const double v1 = v(ix, iy + 1) + tx * (v(ix + 1, iy + 1) - v(ix, iy + 1));
+  return v0 + ty * (v1 - v0);
+}
+
+// Tags that keep the noise of different elements independent.
+enum NoiseTag : std::uint64_t {
+  kTagWall = 1,
+  kTagFloor = 2,
+  kTagCeiling = 3,
+  kTagLeak = 4,
+  kTagRough = 5,
+  kTagClutter = 6,
+  kTagOutside = 7,
+};
+
+// A point in the 2D coordinates of a wall: u along the wall from its start corner
+// (the room-frame corner with the smaller coordinate), z above the floor, depth
+// outward from the interior wall plane (positive inside the wall), length of the wall.
+struct WallCoords {
+  double u = 0, z = 0, depth = 0, length = 0;
+};
+
+WallCoords ToWall(WallSide side, const Eigen::Vector3d& size, const Eigen::Vector3d& p_room) {
+  WallCoords c;
+  c.z = p_room.z();
+  switch (side) {
+    case WallSide::kSouth:
+      c.u = p_room.x(), c.depth = -p_room.y(), c.length = size.x();
+      break;
+    case WallSide::kNorth:
+      c.u = p_room.x(), c.depth = p_room.y() - size.y(), c.length = size.x();
+      break;
+    case WallSide::kEast:
+      c.u = p_room.y(), c.depth = p_room.x() - size.x(), c.length = size.y();
+      break;
+    case WallSide::kWest:
+      c.u = p_room.y(), c.depth = -p_room.x(), c.length = size.y();
+      break;
+  }
+  return c;
+}
+
+// An axis-aligned rectangle on a wall: [u0, u1] × [z0, z1].
+struct Rect {
+  double u0 = 0, u1 = 0, z0 = 0, z1 = 0;
+  // Euclidean distance from (u, z) to the rectangle, 0 inside.
+  double DistanceOutside(double u, double z) const {
+    const double du = std::max({u0 - u, 0.0, u - u1});
+    const double dz = std::max({z0 - z, 0.0, z - z1});
+    return std::hypot(du, dz);
+  }
+  // Distance from (u, z) inside the rectangle to its boundary, 0 outside.
+  double DistanceInside(double u, double z) const {
+    return std::max(0.0, std::min({u - u0, u1 - u, z - z0, z1 - z}));
+  }
+  // Relative height in [0, 1] (clamped).
+  double RelZ(double z) const { return std::clamp((z - z0) / std::max(z1 - z0, 1e-9), 0.0, 1.0); }
+  // Distance beyond the sides in u, 0 within [u0, u1].
+  double SideDistance(double u) const { return std::max({u0 - u, 0.0, u - u1}); }
+};
+
+Rect WindowRect(const WindowSpec& w) {
+  return {w.offset, w.offset + w.width, w.sill, w.sill + w.height};
+}
+Rect HeaterRect(const ObjectSpec& o) {
+  return {o.offset, o.offset + o.width, o.sill, o.sill + o.height};
+}
+
+// "left"/"right" are as seen from inside the room facing the wall; on the south
+// and east walls that is the larger-u side, on the north and west walls the smaller.
+bool LeftIsLargerU(WallSide side) { return side == WallSide::kSouth || side == WallSide::kEast; }
+
+}  // namespace
+
+void ValidateThermalFieldParams(const ThermalFieldParams& p) {
+  auto require = [](bool ok, const char* name, const char* what) {
+    if (!ok) {
+      throw std::invalid_argument(std::string("ThermalFieldParams.") + name + " must be " + what);
+    }
+  };
+  require(p.r_si > 0 && p.r_si < 1, "r_si", "in (0, 1) m²K/W");
+  require(p.floor_u >= 0 && p.floor_u * p.r_si < 1, "floor_u", ">= 0 with floor_u·r_si < 1");
+  require(p.ceiling_u >= 0 && p.ceiling_u * p.r_si < 1, "ceiling_u",
+          ">= 0 with ceiling_u·r_si < 1");
+  require(p.frame_u >= 0 && p.frame_u * p.r_si < 1, "frame_u", ">= 0 with frame_u·r_si < 1");
+  for (auto [v, name] : {std::pair{p.corner_deficit, "corner_deficit"},
+                         {p.edge_deficit, "edge_deficit"},
+                         {p.window_wall_deficit, "window_wall_deficit"},
+                         {p.reveal_deficit, "reveal_deficit"},
+                         {p.window_corner_deficit, "window_corner_deficit"},
+                         {p.glass_edge_deficit, "glass_edge_deficit"},
+                         {p.glass_gradient, "glass_gradient"},
+                         {p.cold_air_open, "cold_air_open"},
+                         {p.cold_air_tilted, "cold_air_tilted"},
+                         {p.leak_strength, "leak_strength"},
+                         {p.leak_roughness, "leak_roughness"}}) {
+    require(v >= 0 && v <= 1, name, "in [0, 1]");
+  }
+  for (auto [v, name] : {std::pair{p.corner_decay_m, "corner_decay_m"},
+                         {p.window_wall_decay_m, "window_wall_decay_m"},
+                         {p.glass_edge_decay_m, "glass_edge_decay_m"},
+                         {p.surface_noise_scale_m, "surface_noise_scale_m"},
+                         {p.cold_air_fall_m, "cold_air_fall_m"},
+                         {p.cold_air_spread_m, "cold_air_spread_m"},
+                         {p.cold_air_floor_m, "cold_air_floor_m"},
+                         {p.leak_depth_m, "leak_depth_m"},
+                         {p.leak_cell_m, "leak_cell_m"},
+                         {p.leak_rough_cell_m, "leak_rough_cell_m"},
+                         {p.plume_height_m, "plume_height_m"},
+                         {p.plume_spread_m, "plume_spread_m"}}) {
+    require(v > 0 && std::isfinite(v), name, "> 0 (metres)");
+  }
+  for (auto [v, name] : {std::pair{p.frame_width_m, "frame_width_m"},
+                         {p.frame_depth_m, "frame_depth_m"},
+                         {p.sash_swing_deg, "sash_swing_deg"},
+                         {p.sash_tilt_deg, "sash_tilt_deg"},
+                         {p.surface_noise_k, "surface_noise_k"},
+                         {p.cold_air_fall_per_opening_m, "cold_air_fall_per_opening_m"},
+                         {p.cold_air_spread_rate, "cold_air_spread_rate"},
+                         {p.heater_gradient, "heater_gradient"},
+                         {p.plume_gain, "plume_gain"},
+                         {p.clutter_offset_k, "clutter_offset_k"},
+                         {p.facade_f, "facade_f"},
+                         {p.outside_noise_k, "outside_noise_k"},
+                         {p.sky_depression_k, "sky_depression_k"}}) {
+    require(v >= 0 && std::isfinite(v), name, ">= 0 and finite");
+  }
+  require(std::isfinite(p.ground_offset_k), "ground_offset_k", "finite");
+}
+
+struct ThermalField::Impl {
+  RoomSpec spec;
+  ThermalFieldParams params;
+  std::uint64_t seed = 0;
+  double t_i = 0, t_e = 0;
+
+  double Mixed(double f) const { return t_e + f * (t_i - t_e); }
+
+  // Thermal-bridge deficit of f at a wall point (corners, floor/ceiling edges, openings).
+  double WallDeficit(WallSide side, const WallCoords& c) const {
+    const auto& p = params;
+    const double h = spec.size.z();
+    double deficit =
+        p.corner_deficit * (std::exp(-std::max(c.u, 0.0) / p.corner_decay_m) +
+                            std::exp(-std::max(c.length - c.u, 0.0) / p.corner_decay_m));
+    deficit += p.edge_deficit * (std::exp(-std::max(c.z, 0.0) / p.corner_decay_m) +
+                                 std::exp(-std::max(h - c.z, 0.0) / p.corner_decay_m));
+    for (const WindowSpec& w : spec.windows) {
+      if (w.wall != side) continue;
+      const double d = WindowRect(w).DistanceOutside(c.u, c.z);
+      deficit += p.window_wall_deficit * std::exp(-d / p.window_wall_decay_m);
+    }
+    return deficit;
+  }
+
+  // Falling cold air weight C at a wall point below/around open or tilted windows.
+  double WallColdAir(WallSide side, const WallCoords& c) const {
+    double keep = 1.0;  // product of (1 − C) over windows
+    for (const WindowSpec& w : spec.windows) {
+      if (w.wall != side) continue;
+      const double s = ColdAirStrength(w);
+      if (s <= 0) continue;
+      const Rect r = WindowRect(w);
+      if (c.z >= r.z0) continue;  // the air falls: nothing above the sill level on the wall
+      const double fall = r.z0 - c.z;
+      const double length = params.cold_air_fall_m + params.cold_air_fall_per_opening_m * w.opening;
+      const double sigma = params.cold_air_spread_m + params.cold_air_spread_rate * fall;
+      const double side_d = r.SideDistance(c.u);
+      const double cw =
+          s * std::exp(-fall / length) * std::exp(-0.5 * side_d * side_d / (sigma * sigma));
+      keep *= 1.0 - cw;
+    }
+    return 1.0 - keep;
+  }
+
+  // Strength of falling cold air of a window: 0 unless open or tilted.
+  double ColdAirStrength(const WindowSpec& w) const {
+    const double opening = std::clamp(w.opening, 0.0, 1.0);
+    if (w.state == WindowState::kOpen) return params.cold_air_open * (0.25 + 0.75 * opening);
+    if (w.state == WindowState::kTilted) return params.cold_air_tilted * (0.25 + 0.75 * opening);
+    return 0.0;
+  }
+
+  // Warm plume of heaters on this wall, in K.
+  double WallPlume(WallSide side, const WallCoords& c) const {
+    double warm = 0.0;
+    for (const ObjectSpec& o : spec.objects) {
+      if (o.kind != ObjectKind::kHeater || o.wall != side) continue;
+      const Rect r = HeaterRect(o);
+      double vertical = 1.0;
+      if (c.z > r.z1) vertical = std::exp(-(c.z - r.z1) / params.plume_height_m);
+      if (c.z < r.z0) vertical = std::exp(-(r.z0 - c.z) / 0.1);
+      const double side_d = r.SideDistance(c.u);
+      const double sigma = params.plume_spread_m + 0.2 * std::max(c.z - r.z1, 0.0);
+      warm += params.plume_gain * (o.temp_c - t_i) * vertical *
+              std::exp(-0.5 * side_d * side_d / (sigma * sigma));
+    }
+    return warm;
+  }
+
+  double Wall(WallSide side, const Eigen::Vector3d& p_room) const {
+    const WallCoords c = ToWall(side, spec.size, p_room);
+    const double f = std::max(1.0 - spec.wall_u * params.r_si - WallDeficit(side, c), 0.2);
+    const double base =
+        Mixed(f) +
+        params.surface_noise_k * ValueNoise(seed, kTagWall * 16 + static_cast<std::uint64_t>(side),
+                                            c.u / params.surface_noise_scale_m,
+                                            c.z / params.surface_noise_scale_m);
+    const double cold = WallColdAir(side, c);
+    return base + cold * (t_e - base) + WallPlume(side, c);
+  }
+
+  // Floor (is_floor) or ceiling: U formula, colder along the walls, cold pool in
+  // front of open windows (floor only).
+  double Slab(bool is_floor, const Eigen::Vector3d& p_room) const {
+    const auto& p = params;
+    const double u = is_floor ? p.floor_u : p.ceiling_u;
+    const double dx0 = std::max(p_room.x(), 0.0), dx1 = std::max(spec.size.x() - p_room.x(), 0.0);
+    const double dy0 = std::max(p_room.y(), 0.0), dy1 = std::max(spec.size.y() - p_room.y(), 0.0);
+    double deficit = 0.0;
+    for (double d : {dx0, dx1, dy0, dy1})
+      deficit += p.edge_deficit * std::exp(-d / p.corner_decay_m);
+    const double f = std::max(1.0 - u * p.r_si - deficit, 0.2);
+    const double base =
+        Mixed(f) + p.surface_noise_k * ValueNoise(seed, is_floor ? kTagFloor : kTagCeiling,
+                                                  p_room.x() / p.surface_noise_scale_m,
+                                                  p_room.y() / p.surface_noise_scale_m);
+    if (!is_floor) return base;
+    double keep = 1.0;
+    for (const WindowSpec& w : spec.windows) {
+      const double s = ColdAirStrength(w);
+      if (s <= 0) continue;
+      const WallCoords c = ToWall(w.wall, spec.size, p_room);
+      const Rect r = WindowRect(w);
+      const double from_wall = std::max(-c.depth, 0.0);
+      const double length = p.cold_air_fall_m + p.cold_air_fall_per_opening_m * w.opening;
+      const double sigma = p.cold_air_spread_m + p.cold_air_spread_rate * r.z0 + 0.5 * from_wall;
+      const double side_d = r.SideDistance(c.u);
+      keep *= 1.0 - 0.6 * s * std::exp(-r.z0 / length) * std::exp(-from_wall / p.cold_air_floor_m) *
+                        std::exp(-0.5 * side_d * side_d / (sigma * sigma));
+    }
+    return base + (1.0 - keep) * (t_e - base);
+  }
+
+  // Cold-finger weight C of a damaged window at wall coordinates c (Rect r).
+  double Leak(int window, const WindowSpec& w, const Rect& r, const WallCoords& c) const {
+    const auto& p = params;
+    const double severity = std::clamp(w.leak_severity, 0.0, 1.0);
+    if (severity <= 0 || w.leak_edges.empty()) return 0.0;
+    const double coverage = 0.25 + 0.65 * severity;  // share of cells along an edge with a finger
+    double keep = 1.0;
+    for (LeakEdge e : w.leak_edges) {
+      double along = 0, inward = 0;
+      const bool left_larger = LeftIsLargerU(w.wall);
+      switch (e) {
+        case LeakEdge::kTop:
+          along = c.u - r.u0, inward = r.z1 - c.z;
+          break;
+        case LeakEdge::kBottom:
+          along = c.u - r.u0, inward = c.z - r.z0;
+          break;
+        case LeakEdge::kLeft:
+          along = c.z - r.z0, inward = left_larger ? r.u1 - c.u : c.u - r.u0;
+          break;
+        case LeakEdge::kRight:
+          along = c.z - r.z0, inward = left_larger ? c.u - r.u0 : r.u1 - c.u;
+          break;
+      }
+      // Measured from the glass edge (the gap between sash and frame); the frame is at 0.
+      inward = std::max(inward - p.frame_width_m, 0.0);
+      const std::uint64_t tag =
+          kTagLeak * 1024 + static_cast<std::uint64_t>(window) * 4 + static_cast<std::uint64_t>(e);
+      // The gap itself: a thin cold strip all along the edge.
+      double cw = 0.6 * std::exp(-inward / 0.02);
+      // Fingers: one per lattice cell along the edge, present with probability `coverage`,
+      // with seeded position, width and length.
+      const double cell = along / p.leak_cell_m;
+      const auto k0 = static_cast<std::int64_t>(std::floor(cell));
+      for (std::int64_t k = k0 - 2; k <= k0 + 2; ++k) {
+        const std::uint64_t h = Hash(seed, tag, k);
+        if (Unit(h) >= coverage) continue;
+        const double centre = static_cast<double>(k) + 0.2 + 0.6 * Unit(Mix(h ^ 1));
+        const double width = 0.3 + 0.4 * Unit(Mix(h ^ 2));  // in cells
+        const double length =
+            p.leak_depth_m * (0.25 + 0.75 * severity) * (0.3 + 0.7 * Unit(Mix(h ^ 3)));
+        // Fingers taper: narrower as they reach further in.
+        const double taper = std::max(1.0 - inward / (1.5 * length), 0.15);
+        const double across = (cell - centre) / (width * taper);
+        cw = std::max(cw, std::exp(-0.5 * across * across) * std::exp(-inward / length));
+      }
+      // Rough texture at high spatial frequency.
+      const double rough =
+          0.5 + 0.5 * ValueNoise(seed, tag + kTagRough * 65536, c.u / p.leak_rough_cell_m,
+                                 c.z / p.leak_rough_cell_m);
+      cw *= p.leak_strength * (0.4 + 0.6 * severity) *
+            (1.0 - p.leak_roughness + p.leak_roughness * rough);
+      keep *= 1.0 - std::clamp(cw, 0.0, 0.95);
+    }
+    return 1.0 - keep;
+  }
+
+  // Wall coordinates of a point on window `w`'s frame or glass as if the sash were
+  // closed: open sashes swing inward about the vertical hinge at u0, tilted ones
+  // about the horizontal hinge at the sill, both at the frame's interior face
+  // (the mesh's convention, sim/src/mesh_builder.h).
+  WallCoords ClosedSashCoords(const WindowSpec& w, const Eigen::Vector3d& p_room) const {
+    WallCoords c = ToWall(w.wall, spec.size, p_room);
+    if (w.state != WindowState::kOpen && w.state != WindowState::kTilted) return c;
+    const double t = spec.wall_thickness;
+    const double w0 = 0.5 * (t - std::min(params.frame_depth_m, 0.8 * t));
+    const double opening = std::clamp(w.opening, 0.0, 1.0);
+    const bool open = w.state == WindowState::kOpen;
+    const double angle =
+        opening * (open ? params.sash_swing_deg : params.sash_tilt_deg) * kPi / 180.0;
+    const double cs = std::cos(angle), sn = std::sin(angle);
+    const double hinge = open ? w.offset : w.sill;
+    const double da = (open ? c.u : c.z) - hinge, dw = c.depth - w0;
+    const double a = hinge + cs * da - sn * dw;  // inverse rotation
+    c.depth = w0 + sn * da + cs * dw;
+    (open ? c.u : c.z) = a;
+    return c;
+  }
+
+  // Glass of window `index` (closed formula with gradient and edge loss; then cold
+  // air for open/tilted and cold fingers for damaged).
+  double Glass(int index, const Eigen::Vector3d& p_room) const {
+    const WindowSpec& w = spec.windows[static_cast<std::size_t>(index)];
+    const auto& p = params;
+    const WallCoords c = ClosedSashCoords(w, p_room);
+    const Rect r = WindowRect(w);
+    const double d_glass = std::max(r.DistanceInside(c.u, c.z) - p.frame_width_m, 0.0);
+    const double f = 1.0 - w.glazing_u * p.r_si -
+                     p.glass_edge_deficit * std::exp(-d_glass / p.glass_edge_decay_m);
+    // Pane-centre formula T_si = T_i − U·R_si·(T_i − T_e) with a linear vertical gradient
+    // that vanishes at mid height.
+    const double base =
+        Mixed(f) + p.glass_gradient * w.glazing_u * p.r_si * (t_i - t_e) * (r.RelZ(c.z) - 0.5);
+    return WindowEffects(index, w, r, c, base, /*sash=*/true);
+  }
+
+  // Frame (or sash profile) and reveal of window `index`.
+  double Frame(int index, bool reveal, const Eigen::Vector3d& p_room) const {
+    const WindowSpec& w = spec.windows[static_cast<std::size_t>(index)];
+    const auto& p = params;
+    const WallCoords c = reveal ? ToWall(w.wall, spec.size, p_room) : ClosedSashCoords(w, p_room);
+    const Rect r = WindowRect(w);
+    const double d_in = r.DistanceInside(c.u, c.z);
+    const double du = std::min(std::abs(c.u - r.u0), std::abs(c.u - r.u1));
+    const double dz = std::min(std::abs(c.z - r.z0), std::abs(c.z - r.z1));
+    const double corner = p.window_corner_deficit * std::exp(-(du + dz) / 0.1);
+    // The frame is coldest at its outer edge, where it meets the reveal (thermal bridge).
+    const double f_frame =
+        1.0 - p.frame_u * p.r_si - p.reveal_deficit * std::exp(-d_in / p.frame_width_m) - corner;
+    double f = f_frame;
+    if (reveal) {
+      // Interior part: from the wall at the opening edge (depth 0) to the frame at half
+      // the wall depth; exterior part: on to the facade at the outer face.
+      const double t = std::max(spec.wall_thickness, 1e-3);
+      const double f_wall = 1.0 - spec.wall_u * p.r_si - p.window_wall_deficit - corner;
+      const double s = std::clamp(c.depth / (0.5 * t), 0.0, 2.0);
+      f = s <= 1.0 ? f_wall + SmoothStep(s) * (f_frame - f_wall)
+                   : f_frame + SmoothStep(s - 1.0) * (p.facade_f - f_frame);
+    }
+    return WindowEffects(index, w, r, c, Mixed(std::max(f, 0.0)), /*sash=*/!reveal);
+  }
+
+  // State-dependent effects on glass/frame/sash: falling cold air (open, tilted)
+  // or cold fingers (damaged) applied to a base temperature.
+  double WindowEffects(int index, const WindowSpec& w, const Rect& r, const WallCoords& c,
+                       double base, bool sash) const {
+    const double zrel = r.RelZ(c.z);
+    double weight = 0.0;
+    if (w.state == WindowState::kOpen || w.state == WindowState::kTilted) {
+      const double s = ColdAirStrength(w);
+      const double profile =
+          w.state == WindowState::kTilted ? 0.5 + 0.5 * zrel : 0.6 + 0.4 * (1.0 - zrel);
+      weight = s * profile * (sash ? 1.0 : 0.8);
+    } else if (w.state == WindowState::kDamaged) {
+      weight = Leak(index, w, r, c);
+    }
+    return base + weight * (t_e - base);
+  }
+
+  double Heater(const ObjectSpec& o, const Eigen::Vector3d& p_room) const {
+    const WallCoords c = ToWall(o.wall, spec.size, p_room);
+    const Rect r = HeaterRect(o);
+    return o.temp_c + params.heater_gradient * (o.temp_c - t_i) * (r.RelZ(c.z) - 0.5);
+  }
+
+  double Clutter(int index, const ObjectSpec& o, const Eigen::Vector3d& p_room) const {
+    const std::uint64_t tag = kTagClutter * 65536 + static_cast<std::uint64_t>(index);
+    const double offset = params.clutter_offset_k * (2.0 * Unit(Hash(seed, tag)) - 1.0);
+    const double texture =
+        0.05 * ValueNoise(seed, tag, p_room.x() / 0.2, p_room.y() / 0.2 + p_room.z() / 0.2);
+    return o.temp_c + offset + texture;
+  }
+
+  double Outside(const Eigen::Vector3d& p_room) const {
+    const double noise =
+        params.outside_noise_k *
+        ValueNoise(seed, kTagOutside, p_room.x() / 1.5 + p_room.z() / 1.5, p_room.y() / 1.5);
+    // The ground is the only outside surface at (or below) floor level.
+    if (p_room.z() < 0.05) return t_e + params.ground_offset_k + noise;
+    return t_e + params.facade_f * (t_i - t_e) + noise;
+  }
+};
+
+ThermalField::ThermalField(const RoomSpec& spec, const ThermalFieldParams& params,
+                           std::uint64_t seed)
+    : impl_(std::make_unique<Impl>()) {
+  ValidateThermalFieldParams(params);
+  if (!std::isfinite(spec.indoor_c) || !std::isfinite(spec.outdoor_c)) {
+    throw std::invalid_argument(
+        "ThermalField: climate.indoor_c and climate.outdoor_c must be finite");
+  }
+  if (!(spec.wall_u >= 0) || spec.wall_u * params.r_si >= 1) {
+    throw std::invalid_argument("ThermalField: climate.wall_u must be >= 0 with wall_u·r_si < 1");
+  }
+  for (std::size_t i = 0; i < spec.windows.size(); ++i) {
+    const WindowSpec& w = spec.windows[i];
+    if (!(w.glazing_u >= 0) || w.glazing_u * params.r_si >= 1 || !(w.width > 0) ||
+        !(w.height > 0)) {
+      std::ostringstream msg;
+      msg << "ThermalField: window " << i << " ('" << w.id
+          << "') needs width > 0, height > 0 and 0 <= glazing_u < 1/r_si";
+      throw std::invalid_argument(msg.str());
+    }
+  }
+  impl_->spec = spec;
+  impl_->params = params;
+  impl_->seed = Mix(seed ^ 0x7468657266696c64ULL);  // "therfild"
+  impl_->t_i = spec.indoor_c;
+  impl_->t_e = spec.outdoor_c;
+}
+
+ThermalField::~ThermalField() = default;
+ThermalField::ThermalField(ThermalField&&) noexcept = default;
+ThermalField& ThermalField::operator=(ThermalField&&) noexcept = default;
+
+double ThermalField::SurfaceTemperature(const Surface& surface,
+                                        const Eigen::Vector3d& p_room) const {
+  const Impl& m = *impl_;
+  const int n_windows = static_cast<int>(m.spec.windows.size());
+  const int n_objects = static_cast<int>(m.spec.objects.size());
+  const bool has_window = surface.window >= 0 && surface.window < n_windows;
+  const bool has_object = surface.object >= 0 && surface.object < n_objects;
+  const bool has_wall = surface.wall >= 0 && surface.wall <= 3;
+  switch (surface.label) {
+    case SurfaceLabel::kWall:
+      if (has_wall) return m.Wall(static_cast<WallSide>(surface.wall), p_room);
+      break;
+    case SurfaceLabel::kFloor:
+      return m.Slab(true, p_room);
+    case SurfaceLabel::kCeiling:
+      return m.Slab(false, p_room);
+    case SurfaceLabel::kGlass:
+    case SurfaceLabel::kSash:
+      if (has_window) {
+        // A sash is glazing in a profile: its glass (kGlass, or kSash with glass set) follows
+        // the glazing model, the rest the frame model.
+        return surface.label == SurfaceLabel::kGlass || surface.glass
+                   ? m.Glass(surface.window, p_room)
+                   : m.Frame(surface.window, false, p_room);
+      }
+      break;
+    case SurfaceLabel::kFrame:
+      if (has_window) {
+        return surface.glass ? m.Glass(surface.window, p_room)
+                             : m.Frame(surface.window, surface.reveal, p_room);
+      }
+      break;
+    case SurfaceLabel::kHeater:
+      if (has_object)
+        return m.Heater(m.spec.objects[static_cast<std::size_t>(surface.object)], p_room);
+      break;
+    case SurfaceLabel::kClutter:
+      if (has_object) {
+        const ObjectSpec& o = m.spec.objects[static_cast<std::size_t>(surface.object)];
+        if (o.kind == ObjectKind::kHeater) return m.Heater(o, p_room);
+        return m.Clutter(surface.object, o, p_room);
+      }
+      break;
+    case SurfaceLabel::kOutside:
+      return m.Outside(p_room);
+    case SurfaceLabel::kNone:
+      break;
+  }
+  // A surface without the element it names: the indoor air temperature.
+  return m.t_i;
+}
+
+double ThermalField::SkyTemperature() const { return impl_->t_e - impl_->params.sky_depression_k; }
+
+const ThermalFieldParams& ThermalField::params() const { return impl_->params; }
+
+}  // namespace thermo::sim

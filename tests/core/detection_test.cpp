@@ -1,0 +1,263 @@
+// End-to-end tests of DetectWindows on ray-cast synthetic rooms: walls and
+// windows against the generator's ground truth, for both variants, and the
+// per-stage failure reasons for degenerate inputs.
+#include "thermo/core/detection.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "synthetic_room.h"
+
+namespace thermo::core {
+namespace {
+
+using testing::MakeRoomCloud;
+using testing::MatchWalls;
+using testing::RectIoU;
+using testing::ReferenceRoom;
+using testing::SynthRoom;
+using testing::TrueWall;
+using testing::TrueWindowCorners;
+
+void ExpectRoomFound(const SynthRoom& room, const DetectionResult& result, double max_offset_m,
+                     double max_angle_deg, double min_iou) {
+  ASSERT_TRUE(result.ok) << result.failed_stage << ": " << result.failure;
+  for (const auto& e : MatchWalls(result.walls, room)) {
+    std::printf("  wall error: offset %.4f m, angle %.3f deg\n", e.offset_m, e.angle_deg);
+    EXPECT_LT(e.offset_m, max_offset_m);
+    EXPECT_LT(e.angle_deg, max_angle_deg);
+  }
+  ASSERT_EQ(result.windows.size(), room.windows.size());
+  for (std::size_t i = 0; i < room.windows.size(); ++i) {
+    const auto truth = TrueWindowCorners(room, room.windows[i]);
+    double best = 0.0;
+    for (const DetectedWindow& w : result.windows)
+      best = std::max(best, RectIoU(w.corners_data, truth, TrueWall(room, room.windows[i].wall)));
+    std::printf("  window %zu IoU %.3f\n", i, best);
+    EXPECT_GT(best, min_iou) << "window " << i;
+  }
+}
+
+TEST(DetectWindowsTest, ReferenceRoomRobust) {
+  const SynthRoom room = ReferenceRoom();
+  const ThermalCloud cloud = MakeRoomCloud(room);
+  DetectionOptions options;
+  options.variant = Variant::kRobust;
+  const DetectionResult result = DetectWindows(cloud, options);
+  ExpectRoomFound(room, result, 0.02, 0.5, 0.8);
+  ASSERT_EQ(result.windows.size(), 1u);
+  const DetectedWindow& w = result.windows[0];
+  EXPECT_EQ(w.sample_points.size(), 64u);
+  EXPECT_EQ(w.sample_temperature_c.size(), 64u);
+  EXPECT_GT(w.cluster_points, 1000u);
+  // The window sits on the true south wall: the detected wall index must be the
+  // one whose normal matches it.
+  EXPECT_GT(result.walls.walls[w.wall].normal.dot(TrueWall(room, 0).normal), 0.999);
+  // Corners go bottom-left, bottom-right, top-right, top-left from inside.
+  const auto truth = TrueWindowCorners(room, room.windows[0]);
+  for (int c = 0; c < 4; ++c) EXPECT_LT((w.corners_data[c] - truth[c]).norm(), 0.08) << c;
+  EXPECT_DOUBLE_EQ(result.walls.confidence, 1.0);
+  // Stage timings are reported in order.
+  const std::vector<std::string> stages{"normals",    "floor_ceiling", "projection",
+                                        "walls",      "wall_filter",   "threshold",
+                                        "clustering", "window_rect"};
+  ASSERT_EQ(result.timings.size(), stages.size());
+  for (std::size_t i = 0; i < stages.size(); ++i) EXPECT_EQ(result.timings[i].stage, stages[i]);
+}
+
+TEST(DetectWindowsTest, ReferenceRoomPaper) {
+  const SynthRoom room = ReferenceRoom();
+  const ThermalCloud cloud = MakeRoomCloud(room);
+  DetectionOptions options;
+  options.variant = Variant::kPaper;
+  const DetectionResult result = DetectWindows(cloud, options);
+  // Two-point lines from single farthest points: coarser than the robust fit.
+  ExpectRoomFound(room, result, 0.03, 1.5, 0.8);
+}
+
+DetectionResult RunRobust(const SynthRoom& room) {
+  DetectionOptions options;
+  options.variant = Variant::kRobust;
+  return DetectWindows(MakeRoomCloud(room), options);
+}
+
+TEST(DetectWindowsTest, AnyYaw) {
+  for (const double yaw : {0.0, 33.0, 45.0, 71.0, 135.0, -100.0}) {
+    SynthRoom room = ReferenceRoom();
+    room.yaw_deg = yaw;
+    room.step_deg = 0.6;
+    SCOPED_TRACE(yaw);
+    ExpectRoomFound(room, RunRobust(room), 0.02, 0.5, 0.8);
+  }
+}
+
+TEST(DetectWindowsTest, StationNearCornerAndMergedStations) {
+  SynthRoom room = ReferenceRoom();
+  room.stations = {{0.45, 3.5, 1.1}};
+  ExpectRoomFound(room, RunRobust(room), 0.02, 0.5, 0.8);
+  room.stations = {{1.2, 1.0, 1.1}, {3.8, 3.0, 1.3}};
+  room.step_deg = 0.7;
+  ExpectRoomFound(room, RunRobust(room), 0.02, 0.5, 0.8);
+}
+
+TEST(DetectWindowsTest, ClutterAndFacadeSeenThroughWindows) {
+  SynthRoom room = ReferenceRoom();
+  // A cabinet against the north wall, a desk, a box in a corner.
+  room.boxes.push_back({{1.0, 3.55, 0.0}, {3.2, 4.0, 2.1}, 21.3});
+  room.boxes.push_back({{3.0, 1.2, 0.0}, {4.2, 2.0, 0.75}, 21.0});
+  room.boxes.push_back({{4.4, 0.0, 0.0}, {5.0, 0.7, 1.2}, 22.0});
+  // A large see-through window on the east wall shows a facade 12 m away.
+  testing::SynthWindow open;
+  open.wall = 1;
+  open.offset = 0.8;
+  open.sill = 0.5;
+  open.width = 2.2;
+  open.height = 1.9;
+  open.see_through = true;
+  room.windows.push_back(open);
+  const DetectionResult result = RunRobust(room);
+  ASSERT_TRUE(result.ok) << result.failed_stage << ": " << result.failure;
+  for (const auto& e : MatchWalls(result.walls, room)) {
+    EXPECT_LT(e.offset_m, 0.02);
+    EXPECT_LT(e.angle_deg, 0.5);
+  }
+  // The closed window is still found; nothing is detected on the facade.
+  const auto truth = TrueWindowCorners(room, room.windows[0]);
+  double best = 0.0;
+  for (const DetectedWindow& w : result.windows)
+    best = std::max(best, RectIoU(w.corners_data, truth, TrueWall(room, 0)));
+  EXPECT_GT(best, 0.8);
+}
+
+TEST(DetectWindowsTest, RecessedGlassTwoWindowsNanTemperatures) {
+  SynthRoom room = ReferenceRoom();
+  room.windows[0].recess_m = 0.15;
+  testing::SynthWindow second;
+  second.wall = 3;
+  second.offset = 1.0;
+  second.sill = 1.0;
+  second.width = 0.9;
+  second.height = 1.1;
+  second.temp_c = 17.0;
+  room.windows.push_back(second);
+  room.nan_fraction = 0.3;
+  ExpectRoomFound(room, RunRobust(room), 0.02, 0.5, 0.75);
+}
+
+TEST(DetectWindowsTest, CoolingSeasonAndHeaterInHeatingSeason) {
+  SynthRoom room = ReferenceRoom();
+  room.windows[0].temp_c = 29.0;  // warm glass, air-conditioned room
+  DetectionResult result = RunRobust(room);
+  ExpectRoomFound(room, result, 0.02, 0.5, 0.8);
+  // A heater (smaller than the window) does not flip the automatic season.
+  room = ReferenceRoom();
+  room.windows[0].width = 1.4;
+  room.boxes.push_back({{3.5, 0.0, 0.15}, {4.3, 0.06, 0.75}, 45.0});
+  result = RunRobust(room);
+  ASSERT_TRUE(result.ok) << result.failure;
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_GT(RectIoU(result.windows[0].corners_data, TrueWindowCorners(room, room.windows[0]),
+                    TrueWall(room, 0)),
+            0.8);
+}
+
+TEST(DetectWindowsTest, RoomWithoutWindowIsOk) {
+  SynthRoom room = ReferenceRoom();
+  room.windows.clear();
+  const ThermalCloud cloud = MakeRoomCloud(room);
+  DetectionOptions options;
+  DetectionResult result = DetectWindows(cloud, options);
+  ASSERT_TRUE(result.ok) << result.failure;
+  EXPECT_TRUE(result.windows.empty());
+  // The paper's μ − σ threshold always selects the cold noise tail (≈16 % of
+  // the wall points), so Algorithm 2 finds spurious clusters: still ok.
+  options.variant = Variant::kPaper;
+  result = DetectWindows(cloud, options);
+  ASSERT_TRUE(result.ok) << result.failure;
+  EXPECT_GT(result.candidate_points, result.wall_points / 10);
+}
+
+TEST(DetectWindowsTest, DegenerateInputsNameTheFailingStage) {
+  DetectionOptions options;
+  ThermalCloud empty;
+  DetectionResult result = DetectWindows(empty, options);
+  EXPECT_FALSE(result.ok);
+  EXPECT_EQ(result.failed_stage, "input");
+  EXPECT_NE(result.failure.find("empty"), std::string::npos);
+
+  const SynthRoom room = ReferenceRoom();
+  ThermalCloud cloud = MakeRoomCloud(room);
+
+  ThermalCloud few = cloud;
+  few.points_data.resize(100);
+  few.temperature_c.resize(100);
+  few.reflectance.resize(100);
+  result = DetectWindows(few, options);
+  EXPECT_EQ(result.failed_stage, "input");
+  EXPECT_NE(result.failure.find("too few"), std::string::npos);
+
+  ThermalCloud ragged = cloud;
+  ragged.temperature_c.pop_back();
+  EXPECT_EQ(DetectWindows(ragged, options).failed_stage, "input");
+
+  ThermalCloud bad_point = cloud;
+  bad_point.points_data[7].x() = std::numeric_limits<float>::quiet_NaN();
+  result = DetectWindows(bad_point, options);
+  EXPECT_EQ(result.failed_stage, "input");
+  EXPECT_NE(result.failure.find("point 7"), std::string::npos);
+
+  DetectionOptions bad_options;
+  bad_options.samples_per_window = 0;
+  EXPECT_EQ(DetectWindows(cloud, bad_options).failed_stage, "options");
+
+  for (const Variant variant : {Variant::kRobust, Variant::kPaper}) {
+    SCOPED_TRACE(variant == Variant::kRobust ? "robust" : "paper");
+    options.variant = variant;
+    ThermalCloud no_temperature = cloud;
+    for (float& t : no_temperature.temperature_c) t = std::numeric_limits<float>::quiet_NaN();
+    result = DetectWindows(no_temperature, options);
+    EXPECT_FALSE(result.ok);
+    EXPECT_EQ(result.failed_stage, "threshold");
+    EXPECT_TRUE(result.walls.ok);
+
+    // The first station 1.5 m outside the east wall: shift the cloud.
+    ThermalCloud outside = cloud;
+    const WallLine east = TrueWall(room, 1);
+    const Eigen::Vector2d shift = (east.offset - 1.5) * east.normal;  // a point beyond the wall
+    for (Eigen::Vector3f& p : outside.points_data) {
+      p.x() -= static_cast<float>(shift.x());
+      p.y() -= static_cast<float>(shift.y());
+    }
+    result = DetectWindows(outside, options);
+    EXPECT_FALSE(result.ok);
+    EXPECT_EQ(result.failed_stage, "walls") << result.failure;
+
+    // The east wall completely occluded (no point within 0.3 m of it).
+    ThermalCloud occluded;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const Eigen::Vector3f& p = cloud.points_data[i];
+      if (east.normal.dot(Eigen::Vector2d(p.x(), p.y())) - east.offset < 0.3) continue;
+      occluded.points_data.push_back(p);
+      occluded.temperature_c.push_back(cloud.temperature_c[i]);
+      occluded.reflectance.push_back(cloud.reflectance[i]);
+    }
+    result = DetectWindows(occluded, options);
+    if (variant == Variant::kPaper) {
+      // Algorithm 1 takes the straight cut edge of the floor/ceiling 0.3 m
+      // before the missing wall for that wall: it succeeds, but wrongly.
+      if (result.ok) {
+        EXPECT_GT(testing::MatchWalls(result.walls, room)[1].offset_m, 0.2);
+      }
+      continue;
+    }
+    EXPECT_FALSE(result.ok);
+    EXPECT_EQ(result.failed_stage, "walls") << result.failure;
+    EXPECT_NE(result.failure.find("occluded"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace thermo::core

@@ -1,0 +1,204 @@
+// Wall detection on synthetic floor-plane point sets with known walls: both
+// variants, the robust one with clutter, recessed glass and a facade seen
+// through a window, Algorithm 1's retry path and its failure, the confidence.
+#include "thermo/core/walls.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+namespace thermo::core {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Rectangle2d {
+  double yaw = 0.35;           // rad, rotation of the room
+  double x0 = -1.8, x1 = 3.2;  // extents in the room's own axes, origin inside
+  double y0 = -1.5, y1 = 2.5;
+  Eigen::Vector2d ToData(double x, double y) const {
+    return Eigen::Rotation2Dd(yaw) * Eigen::Vector2d(x, y);
+  }
+  // Inward normal and offset (n·p = offset) of wall k: +x, +y, −x, −y.
+  WallLine Wall(int k) const {
+    WallLine w;
+    const Eigen::Vector2d n_room[4] = {{-1, 0}, {0, -1}, {1, 0}, {0, 1}};
+    const double c[4] = {-x1, -y1, x0, y0};
+    w.normal = Eigen::Rotation2Dd(yaw) * n_room[k];
+    w.offset = c[k];
+    return w;
+  }
+};
+
+// Points every spacing along the four walls with heights in [−1.1, 1.7].
+WallInput MakeRoom(const Rectangle2d& room, double spacing, std::uint64_t seed) {
+  WallInput input;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  std::uniform_real_distribution<double> height(-1.1, 1.7);
+  const auto add = [&](double x, double y, int wall) {
+    const WallLine w = room.Wall(wall);
+    input.points_floor.push_back(room.ToData(x, y) + noise(rng) * w.normal);
+    input.normals_floor.push_back(w.normal);
+    input.heights.push_back(height(rng));
+  };
+  for (double t = room.y0; t <= room.y1; t += spacing) {
+    add(room.x1, t, 0);
+    add(room.x0, t, 2);
+  }
+  for (double t = room.x0; t <= room.x1; t += spacing) {
+    add(t, room.y1, 1);
+    add(t, room.y0, 3);
+  }
+  input.has_span = true;
+  input.floor_z = -1.1;
+  input.ceiling_z = 1.7;
+  return input;
+}
+
+void ExpectWalls(const WallResult& result, const Rectangle2d& room, double max_offset,
+                 double max_angle_deg) {
+  ASSERT_TRUE(result.ok) << result.failure;
+  // Counter-clockwise: outward azimuths increase.
+  for (int k = 1; k < 4; ++k) {
+    const auto azimuth = [](const WallLine& w) { return std::atan2(-w.normal.y(), -w.normal.x()); };
+    EXPECT_LT(azimuth(result.walls[k - 1]), azimuth(result.walls[k]));
+  }
+  for (int k = 0; k < 4; ++k) {
+    const WallLine truth = room.Wall(k);
+    int best = 0;
+    for (int j = 1; j < 4; ++j)
+      if (result.walls[j].normal.dot(truth.normal) > result.walls[best].normal.dot(truth.normal))
+        best = j;
+    const WallLine& w = result.walls[best];
+    EXPECT_LT(std::acos(std::min(1.0, w.normal.dot(truth.normal))) * 180 / kPi, max_angle_deg) << k;
+    EXPECT_NEAR(w.offset, truth.offset, max_offset) << k;
+    EXPECT_LT(w.offset, 0.0);  // the origin is on the inner side
+    EXPECT_GT(w.support, 100u);
+  }
+}
+
+TEST(WallsTest, RobustFindsARotatedRectangle) {
+  for (const double yaw : {0.0, 0.35, kPi / 4, 1.2, -2.0}) {
+    Rectangle2d room;
+    room.yaw = yaw;
+    const WallInput input = MakeRoom(room, 0.01, 7);
+    WallDetectionOptions options;
+    const WallResult result = DetectWalls(input, options);
+    SCOPED_TRACE(yaw);
+    ExpectWalls(result, room, 0.002, 0.05);
+    EXPECT_DOUBLE_EQ(result.confidence, 1.0);
+  }
+}
+
+TEST(WallsTest, PaperAlgorithm1FindsTheRectangle) {
+  Rectangle2d room;
+  const WallInput input = MakeRoom(room, 0.005, 8);
+  WallDetectionOptions options;
+  options.variant = Variant::kPaper;
+  const WallResult result = DetectWalls(input, options);
+  ExpectWalls(result, room, 0.02, 1.0);
+  EXPECT_LE(result.iterations, options.max_iterations);
+  EXPECT_DOUBLE_EQ(result.confidence, 1.0);
+}
+
+TEST(WallsTest, PaperAlgorithm1RotatesPastAPointSeenThroughAWindow) {
+  Rectangle2d room;
+  room.yaw = 0.0;
+  WallInput input = MakeRoom(room, 0.005, 9);
+  // A far point straight ahead on +x (outside, through a window).
+  input.points_floor.emplace_back(9.0, 0.0);
+  input.normals_floor.emplace_back(-1.0, 0.0);
+  input.heights.push_back(0.0);
+  WallDetectionOptions options;
+  options.variant = Variant::kPaper;
+  const WallResult result = DetectWallsPaper(input.points_floor, options);
+  ExpectWalls(result, room, 0.02, 1.0);
+  EXPECT_GT(result.iterations, 1);
+}
+
+TEST(WallsTest, PaperAlgorithm1GivesUpOnATriangle) {
+  std::vector<Eigen::Vector2d> triangle;
+  const Eigen::Vector2d corners[3] = {{3, -2}, {0, 3}, {-3, -2}};
+  for (int e = 0; e < 3; ++e)
+    for (double t = 0; t < 1; t += 0.002)
+      triangle.push_back((1 - t) * corners[e] + t * corners[(e + 1) % 3]);
+  WallDetectionOptions options;
+  options.variant = Variant::kPaper;
+  const WallResult result = DetectWallsPaper(triangle, options);
+  EXPECT_FALSE(result.ok);
+  EXPECT_EQ(result.iterations, options.max_iterations);
+  EXPECT_NE(result.failure.find("Algorithm 1 found no rectangle"), std::string::npos);
+}
+
+TEST(WallsTest, RobustIgnoresClutterRecessedGlassAndFacade) {
+  Rectangle2d room;
+  WallInput input = MakeRoom(room, 0.01, 10);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const auto add = [&](const Eigen::Vector2d& p_room, int wall, double z) {
+    input.points_floor.push_back(room.ToData(p_room.x(), p_room.y()));
+    input.normals_floor.push_back(room.Wall(wall).normal);
+    input.heights.push_back(z);
+  };
+  // A cabinet face 0.45 m in front of the +y wall, 2 m long, very dense.
+  for (int i = 0; i < 2000; ++i)
+    add({-1.0 + 2.0 * uniform(rng), room.y1 - 0.45}, 1, -1.1 + 2.0 * uniform(rng));
+  // Recessed glass 0.15 m beyond the −y wall, 1.2 m wide.
+  for (int i = 0; i < 1500; ++i)
+    add({0.5 + 1.2 * uniform(rng), room.y0 - 0.15}, 3, -0.2 + 1.2 * uniform(rng));
+  // A facade 12 m beyond the +x wall, seen through a window: wide and tall.
+  for (int i = 0; i < 1500; ++i)
+    add({room.x1 + 12.0, -6.0 + 12.0 * uniform(rng)}, 0, -5.0 + 13.0 * uniform(rng));
+  const WallResult result = DetectWalls(input, WallDetectionOptions());
+  ExpectWalls(result, room, 0.003, 0.1);
+}
+
+TEST(WallsTest, RobustFailsWhenTheOriginIsOutsideOrAWallIsMissing) {
+  Rectangle2d room;
+  room.x0 = 0.5;  // the origin lies 0.5 m outside the −x wall
+  const WallInput outside = MakeRoom(room, 0.01, 12);
+  WallResult result = DetectWalls(outside, WallDetectionOptions());
+  EXPECT_FALSE(result.ok);
+  EXPECT_NE(result.failure.find("outside the room"), std::string::npos) << result.failure;
+
+  Rectangle2d inside;
+  WallInput missing = MakeRoom(inside, 0.01, 13);
+  WallInput without;
+  for (std::size_t i = 0; i < missing.points_floor.size(); ++i) {
+    if (std::abs(missing.normals_floor[i].dot(inside.Wall(1).normal) - 1.0) < 1e-9) continue;
+    without.points_floor.push_back(missing.points_floor[i]);
+    without.normals_floor.push_back(missing.normals_floor[i]);
+    without.heights.push_back(missing.heights[i]);
+  }
+  result = DetectWalls(without, WallDetectionOptions());
+  EXPECT_FALSE(result.ok);
+  EXPECT_NE(result.failure.find("occluded"), std::string::npos);
+
+  without.normals_floor.clear();
+  result = DetectWalls(without, WallDetectionOptions());
+  EXPECT_FALSE(result.ok);
+  EXPECT_NE(result.failure.find("normal"), std::string::npos);
+  WallDetectionOptions bad;
+  bad.theta1 = 0.0;
+  EXPECT_FALSE(DetectWalls(missing, bad).ok);
+}
+
+TEST(WallsTest, ConfidenceCountsSupportedCorners) {
+  Rectangle2d room;
+  WallInput input = MakeRoom(room, 0.01, 14);
+  std::array<WallLine, 4> walls;
+  for (int k = 0; k < 4; ++k) walls[k] = room.Wall(k);
+  EXPECT_DOUBLE_EQ(CornerConfidence(input.points_floor, walls, 0.15, 10), 1.0);
+  // Clear the neighbourhood of the (+x, +y) corner: 3 of 4 corners remain.
+  const Eigen::Vector2d corner = room.ToData(room.x1, room.y1);
+  std::vector<Eigen::Vector2d> cleared;
+  for (const Eigen::Vector2d& p : input.points_floor)
+    if ((p - corner).norm() > 0.3) cleared.push_back(p);
+  EXPECT_DOUBLE_EQ(CornerConfidence(cleared, walls, 0.15, 10), 0.75);
+}
+
+}  // namespace
+}  // namespace thermo::core

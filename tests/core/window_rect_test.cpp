@@ -1,0 +1,122 @@
+// Window rectangles on a known wall: the paper's extreme extents, the robust
+// quantile extents snapped to the wall, merging pieces, dropping implausible
+// clusters, corner order and the finite-temperature subsample.
+#include "thermo/core/window_rect.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace thermo::core {
+namespace {
+
+// The +x wall of an axis room: x = 3, inward normal (−1, 0). Seen from inside
+// (looking along +x) "right" is −y.
+WallResult Walls() {
+  WallResult walls;
+  walls.ok = true;
+  walls.walls[0] = {Eigen::Vector2d(-1, 0), -3.0, 0};
+  walls.walls[1] = {Eigen::Vector2d(0, -1), -2.5, 0};
+  walls.walls[2] = {Eigen::Vector2d(1, 0), -2.0, 0};
+  walls.walls[3] = {Eigen::Vector2d(0, 1), -1.5, 0};
+  return walls;
+}
+
+struct Fixture {
+  ThermalCloud cloud;
+  WallFilterResult wall_points;
+  std::vector<std::uint32_t> Add(double y0, double y1, double z0, double z1, float t,
+                                 double step = 0.01) {
+    std::vector<std::uint32_t> added;
+    for (double y = y0; y <= y1 + 1e-9; y += step)
+      for (double z = z0; z <= z1 + 1e-9; z += step) {
+        cloud.points_data.emplace_back(3.0f, static_cast<float>(y), static_cast<float>(z));
+        cloud.temperature_c.push_back(t);
+        cloud.reflectance.push_back(0.5f);
+        const auto index = static_cast<std::uint32_t>(cloud.size() - 1);
+        wall_points.indices.push_back(index);
+        wall_points.wall.push_back(0);
+        added.push_back(index);
+      }
+    return added;
+  }
+};
+
+TEST(WindowRectTest, PaperAndRobustExtentsAndCornerOrder) {
+  Fixture f;
+  f.Add(-1.5, 2.0, -1.0, -0.05, 21.0f, 0.02);  // wall below the window
+  const auto glass = f.Add(-0.6, 0.6, 0.0, 1.2, 15.0f);
+  ClusteringResult clusters;
+  clusters.ok = true;
+  clusters.clusters = {glass};
+  for (const Variant variant : {Variant::kPaper, Variant::kRobust}) {
+    WindowRectOptions options;
+    options.variant = variant;
+    const WindowRectResult result =
+        FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+    ASSERT_EQ(result.windows.size(), 1u);
+    const DetectedWindow& w = result.windows[0];
+    EXPECT_EQ(w.wall, 0);
+    EXPECT_EQ(w.cluster_points, glass.size());
+    const double tol = variant == Variant::kPaper ? 1e-5 : 0.01;
+    const Eigen::Vector3d expected[4] = {
+        {3, 0.6, 0.0}, {3, -0.6, 0.0}, {3, -0.6, 1.2}, {3, 0.6, 1.2}};
+    for (int c = 0; c < 4; ++c) EXPECT_LT((w.corners_data[c] - expected[c]).norm(), tol) << c;
+    ASSERT_EQ(w.sample_points.size(), 64u);
+    for (const float t : w.sample_temperature_c) EXPECT_FLOAT_EQ(t, 15.0f);
+  }
+}
+
+TEST(WindowRectTest, RobustMergesPiecesAndDropsImplausibleClusters) {
+  Fixture f;
+  const auto left = f.Add(-0.6, -0.03, 0.0, 1.2, 15.0f);
+  const auto right = f.Add(0.03, 0.6, 0.0, 1.2, 15.0f);  // 6 cm gap: a mullion
+  const auto tiny = f.Add(1.5, 1.6, 0.5, 0.6, 14.0f);    // 10 cm × 10 cm
+  ClusteringResult clusters;
+  clusters.ok = true;
+  clusters.clusters = {left, right, tiny};
+  WindowRectOptions options;
+  const WindowRectResult result =
+      FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+  EXPECT_EQ(result.merged, 1u);
+  EXPECT_EQ(result.dropped, 1u);
+  ASSERT_EQ(result.windows.size(), 1u);
+  const DetectedWindow& w = result.windows[0];
+  EXPECT_EQ(w.cluster_points, left.size() + right.size());
+  EXPECT_NEAR(w.corners_data[0].y(), 0.6, 0.015);
+  EXPECT_NEAR(w.corners_data[1].y(), -0.6, 0.015);
+  // A cluster 0.6 m in front of the wall is not on it.
+  Fixture g;
+  std::vector<std::uint32_t> floating;
+  for (int i = 0; i < 50; ++i)
+    for (int j = 0; j < 50; ++j) {
+      g.cloud.points_data.emplace_back(2.4f, 0.01f * i, 0.01f * j);
+      g.cloud.temperature_c.push_back(15.0f);
+      g.cloud.reflectance.push_back(0.5f);
+      floating.push_back(static_cast<std::uint32_t>(g.cloud.size() - 1));
+    }
+  clusters.clusters = {floating};
+  EXPECT_TRUE(
+      FitWindowRectangles(g.cloud, clusters, Walls(), g.wall_points, options).windows.empty());
+}
+
+TEST(WindowRectTest, SamplesSkipNanTemperatures) {
+  Fixture f;
+  auto glass = f.Add(-0.6, 0.6, 0.0, 1.2, 15.0f);
+  for (std::size_t j = 0; j < glass.size(); j += 2)
+    f.cloud.temperature_c[glass[j]] = std::numeric_limits<float>::quiet_NaN();
+  ClusteringResult clusters;
+  clusters.ok = true;
+  clusters.clusters = {glass};
+  WindowRectOptions options;
+  options.samples_per_window = 100;
+  const WindowRectResult result =
+      FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+  ASSERT_EQ(result.windows.size(), 1u);
+  ASSERT_EQ(result.windows[0].sample_temperature_c.size(), 100u);
+  for (const float t : result.windows[0].sample_temperature_c) EXPECT_TRUE(std::isfinite(t));
+}
+
+}  // namespace
+}  // namespace thermo::core

@@ -1,0 +1,314 @@
+// Tests of the dataset folder (hw/src/dataset_io.cpp): every file of DESIGN.md
+// §5 round-trips within its precision (bit for bit where the format allows),
+// the layout and formats are as documented, and every error names the file.
+#include "thermo/hw/dataset.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace thermo::hw {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const fs::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
+}
+
+class DatasetFiles : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { dataset_ = new Dataset(testing::MakeSyntheticDataset(2, 3.0, 4)); }
+  static void TearDownTestSuite() { delete dataset_; }
+  // Writes the dataset into a fresh folder.
+  void WriteFresh(const fs::path& dir) {
+    std::string error;
+    ASSERT_TRUE(WriteDataset(*dataset_, dir, false, &error)) << error;
+  }
+  // Reading must fail with a message that contains `needle`.
+  void ExpectReadError(const fs::path& dir, const std::string& needle) {
+    Dataset back;
+    std::string error;
+    EXPECT_FALSE(ReadDataset(dir, &back, &error));
+    EXPECT_NE(error.find(needle), std::string::npos) << "error was: " << error;
+  }
+  static Dataset* dataset_;
+};
+Dataset* DatasetFiles::dataset_ = nullptr;
+
+TEST_F(DatasetFiles, WritesTheDocumentedLayout) {
+  testing::TempDir dir("layout");
+  WriteFresh(dir.path());
+  for (const char* file :
+       {"dataset.yaml", "calibration/camera.yaml", "scans/scan000.3d", "scans/scan000.pose",
+        "scans/scan000.ply", "scans/scan001.3d", "scans/scan001.pose", "scans/scan001.ply",
+        "thermal/scan000_img00.png", "thermal/scan000_img00.yaml", "thermal/scan001_img03.png",
+        "thermal/preview/scan000_img00.png", "thermal/preview/scan001_img03.png"})
+    EXPECT_TRUE(fs::is_regular_file(dir.path() / file)) << file;
+  // Station 0's pose is the identity in 3DTK form too.
+  std::istringstream pose(ReadText(dir.path() / "scans/scan000.pose"));
+  double v, sum = 0;
+  int count = 0;
+  while (pose >> v) {
+    sum += std::abs(v);
+    ++count;
+  }
+  EXPECT_EQ(count, 6);
+  EXPECT_EQ(sum, 0.0);
+  // The raw PNG is 16-bit single channel, the preview 8-bit colour.
+  const cv::Mat raw =
+      cv::imread((dir.path() / "thermal/scan000_img01.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(raw.type(), CV_16UC1);
+  EXPECT_EQ(raw.at<std::uint16_t>(7, 9), dataset_->stations[0].images[1].raw[7 * 160 + 9]);
+  const cv::Mat preview =
+      cv::imread((dir.path() / "thermal/preview/scan000_img01.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(preview.type(), CV_8UC3);
+  // dataset.yaml carries the software version and per-station image counts.
+  const std::string yaml = ReadText(dir.path() / "dataset.yaml");
+  EXPECT_NE(yaml.find("software_version"), std::string::npos);
+  EXPECT_NE(yaml.find("head_angles_deg"), std::string::npos);
+  // calibration/camera.yaml names the extrinsic as DESIGN.md §5 does.
+  const std::string camera = ReadText(dir.path() / "calibration/camera.yaml");
+  EXPECT_NE(camera.find("T_scanner_camera"), std::string::npos);
+}
+
+TEST_F(DatasetFiles, ScanPlyIsInFrameDViaTheOdometryPose) {
+  testing::TempDir dir("ply");
+  WriteFresh(dir.path());
+  const StationData& station = dataset_->stations[1];
+  const std::string bytes = ReadText(dir.path() / "scans/scan001.ply");
+  const std::string end = "end_header\n";
+  const std::size_t offset = bytes.find(end) + end.size();
+  const std::string header = bytes.substr(0, offset);
+  EXPECT_NE(header.find("format binary_little_endian 1.0"), std::string::npos);
+  EXPECT_NE(header.find("property uint column"), std::string::npos);
+  ASSERT_EQ(bytes.size() - offset, station.scan.points_scanner.size() * 24);
+  for (std::size_t i = 0; i < station.scan.points_scanner.size(); i += 97) {
+    float xyz[3];
+    std::uint32_t row_col[2];
+    std::memcpy(xyz, bytes.data() + offset + 24 * i, 12);
+    std::memcpy(row_col, bytes.data() + offset + 24 * i + 16, 8);
+    const Eigen::Vector3d expected =
+        station.T_data_scanner * station.scan.points_scanner[i].cast<double>();
+    EXPECT_NEAR(xyz[0], expected.x(), 1e-5);
+    EXPECT_NEAR(xyz[1], expected.y(), 1e-5);
+    EXPECT_NEAR(xyz[2], expected.z(), 1e-5);
+    EXPECT_EQ(row_col[0], station.scan.row[i]);
+    EXPECT_EQ(row_col[1], station.scan.col[i]);
+  }
+}
+
+TEST_F(DatasetFiles, RoundTripIsBitExact) {
+  testing::TempDir dir("roundtrip");
+  WriteFresh(dir.path());
+  Dataset back;
+  std::string error;
+  ASSERT_TRUE(ReadDataset(dir.path(), &back, &error)) << error;
+  EXPECT_EQ(back.name, dataset_->name);
+  EXPECT_EQ(back.seed, dataset_->seed);
+  EXPECT_EQ(back.scanner_model, dataset_->scanner_model);
+  EXPECT_EQ(back.calibration.K, dataset_->calibration.K);
+  EXPECT_EQ(back.calibration.distortion, dataset_->calibration.distortion);
+  EXPECT_EQ(back.calibration.T_head_camera.matrix(), dataset_->calibration.T_head_camera.matrix());
+  EXPECT_EQ(back.calibration.width, 160);
+  ASSERT_EQ(back.stations.size(), dataset_->stations.size());
+  for (std::size_t s = 0; s < back.stations.size(); ++s) {
+    const StationData& a = dataset_->stations[s];
+    const StationData& b = back.stations[s];
+    EXPECT_EQ(a.T_data_scanner.matrix(), b.T_data_scanner.matrix());
+    EXPECT_EQ(a.scan.points_scanner, b.scan.points_scanner);
+    EXPECT_EQ(a.scan.reflectance, b.scan.reflectance);
+    EXPECT_EQ(a.scan.row, b.scan.row);
+    EXPECT_EQ(a.scan.col, b.scan.col);
+    EXPECT_EQ(a.scan.rows, b.scan.rows);
+    EXPECT_EQ(a.scan.cols, b.scan.cols);
+    EXPECT_EQ(a.scan.timestamp_end_s, b.scan.timestamp_end_s);
+    ASSERT_EQ(a.images.size(), b.images.size());
+    for (std::size_t k = 0; k < a.images.size(); ++k) {
+      EXPECT_EQ(a.images[k].raw, b.images[k].raw);
+      EXPECT_EQ(a.images[k].celsius, b.images[k].celsius);
+      EXPECT_EQ(a.images[k].head_angle_rad, b.images[k].head_angle_rad);
+      EXPECT_EQ(a.images[k].timestamp_s, b.images[k].timestamp_s);
+    }
+  }
+}
+
+TEST_F(DatasetFiles, PoseFileAloneGivesThePoseWithinRounding) {
+  // A real recording has only the 3DTK .pose: drop the exact matrix from dataset.yaml.
+  testing::TempDir dir("posefile");
+  WriteFresh(dir.path());
+  cv::FileStorage in((dir.path() / "dataset.yaml").string(), cv::FileStorage::READ);
+  std::string yaml = ReadText(dir.path() / "dataset.yaml");
+  std::size_t pos;
+  while ((pos = yaml.find("T_data_scanner")) != std::string::npos) {
+    const std::size_t end = yaml.find("images:", pos);
+    yaml.erase(pos, end - pos);
+  }
+  WriteText(dir.path() / "dataset.yaml", yaml);
+  Dataset back;
+  std::string error;
+  ASSERT_TRUE(ReadDataset(dir.path(), &back, &error)) << error;
+  EXPECT_LT(
+      (back.stations[1].T_data_scanner.matrix() - dataset_->stations[1].T_data_scanner.matrix())
+          .cwiseAbs()
+          .maxCoeff(),
+      1e-12);
+}
+
+TEST_F(DatasetFiles, RefusesNonEmptyFolderUnlessOverwrite) {
+  testing::TempDir dir("refuse");
+  fs::create_directories(dir.path());
+  WriteText(dir.path() / "notes.txt", "user file");
+  std::string error;
+  EXPECT_FALSE(WriteDataset(*dataset_, dir.path(), false, &error));
+  EXPECT_NE(error.find(dir.path().string()), std::string::npos) << error;
+  EXPECT_NE(error.find("not empty"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(dir.path() / "dataset.yaml"));
+  EXPECT_TRUE(WriteDataset(*dataset_, dir.path(), true, &error)) << error;
+  EXPECT_EQ(ReadText(dir.path() / "notes.txt"), "user file");
+}
+
+TEST_F(DatasetFiles, MissingFilesAreNamed) {
+  testing::TempDir dir("missing");
+  WriteFresh(dir.path());
+  fs::remove(dir.path() / "thermal/scan001_img02.png");
+  ExpectReadError(dir.path(), "scan001_img02.png: missing file");
+  fs::remove(dir.path() / "scans/scan001.3d");
+  ExpectReadError(dir.path(), "scan001.3d: missing file");
+  fs::remove(dir.path() / "calibration/camera.yaml");
+  ExpectReadError(dir.path(), "camera.yaml: missing file");
+  fs::remove(dir.path() / "dataset.yaml");
+  ExpectReadError(dir.path(), "dataset.yaml: missing file");
+  ExpectReadError(dir.path() / "nowhere", "nowhere: dataset folder does not exist");
+}
+
+TEST_F(DatasetFiles, WrongImageSizeAndUnreadablePngAreNamed) {
+  testing::TempDir dir("png");
+  WriteFresh(dir.path());
+  const fs::path png = dir.path() / "thermal/scan000_img01.png";
+  cv::imwrite(png.string(), cv::Mat(80, 100, CV_16UC1, cv::Scalar(1200)));
+  ExpectReadError(dir.path(), "scan000_img01.png: image is 100x80");
+  cv::imwrite(png.string(), cv::Mat(120, 160, CV_8UC1, cv::Scalar(12)));
+  ExpectReadError(dir.path(), "scan000_img01.png: must be a 16-bit single-channel PNG");
+  WriteText(png, "this is not a PNG");
+  ExpectReadError(dir.path(), "scan000_img01.png: unreadable PNG");
+}
+
+TEST_F(DatasetFiles, CalibrationMatrixOfWrongShapeIsNamed) {
+  testing::TempDir dir("calib");
+  WriteFresh(dir.path());
+  const fs::path file = dir.path() / "calibration/camera.yaml";
+  {
+    cv::FileStorage out(file.string(), cv::FileStorage::WRITE);
+    out << "K" << cv::Mat::eye(2, 3, CV_64F) << "distortion" << cv::Mat::zeros(1, 5, CV_64F)
+        << "image_width" << 160 << "image_height" << 120 << "T_scanner_camera"
+        << cv::Mat::eye(4, 4, CV_64F);
+  }
+  ExpectReadError(dir.path(), "camera.yaml: calibration matrix 'K' must be 3x3, got 2x3");
+  {
+    cv::FileStorage out(file.string(), cv::FileStorage::WRITE);
+    out << "K" << cv::Mat::eye(3, 3, CV_64F) << "distortion" << cv::Mat::zeros(1, 5, CV_64F)
+        << "image_width" << 160 << "image_height" << 120 << "T_scanner_camera"
+        << cv::Mat::eye(3, 4, CV_64F);
+  }
+  ExpectReadError(dir.path(), "camera.yaml: 'T_scanner_camera' must be a 4x4 matrix, got 3x4");
+  {
+    cv::FileStorage out(file.string(), cv::FileStorage::WRITE);
+    out << "K" << cv::Mat::eye(3, 3, CV_64F) << "distortion" << cv::Mat::zeros(1, 4, CV_64F)
+        << "image_width" << 160 << "image_height" << 120 << "T_scanner_camera"
+        << cv::Mat::eye(4, 4, CV_64F);
+  }
+  ExpectReadError(dir.path(), "camera.yaml: 'distortion' must be 1x5");
+  WriteText(file, "K: [1, 2\n  : : bad yaml {");
+  ExpectReadError(dir.path(), "camera.yaml:");
+}
+
+TEST_F(DatasetFiles, MoreImagesThanHeadAnglesIsNamed) {
+  testing::TempDir dir("angles");
+  WriteFresh(dir.path());
+  std::string yaml = ReadText(dir.path() / "dataset.yaml");
+  const std::size_t pos = yaml.find("images: 4");
+  ASSERT_NE(pos, std::string::npos) << yaml;
+  yaml.replace(pos, 9, "images: 6");
+  WriteText(dir.path() / "dataset.yaml", yaml);
+  ExpectReadError(dir.path(), "dataset.yaml: stations[0].lists 6 images but only 4 head angles");
+}
+
+TEST_F(DatasetFiles, TruncatedPlyAndBadScanLineAreNamed) {
+  testing::TempDir dir("truncated");
+  WriteFresh(dir.path());
+  const fs::path ply = dir.path() / "scans/scan001.ply";
+  fs::resize_file(ply, fs::file_size(ply) - 10);
+  ExpectReadError(dir.path(), "scan001.ply: truncated PLY");
+  const fs::path scan = dir.path() / "scans/scan000.3d";
+  const std::string text = ReadText(scan);
+  const std::size_t lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  WriteText(scan, text + "1 2 3\n");
+  ExpectReadError(dir.path(), "scan000.3d:" + std::to_string(lines + 1) + ":");
+}
+
+TEST_F(DatasetFiles, EditedPoseFileThatDisagreesIsNamed) {
+  testing::TempDir dir("pose_edit");
+  WriteFresh(dir.path());
+  WriteText(dir.path() / "scans/scan001.pose", "10 20 30\n0 5 0\n");
+  ExpectReadError(dir.path(), "scan001.pose: disagrees with stations[1].T_data_scanner");
+}
+
+TEST(MappedCloud, RoundTripsAndRejectsTruncation) {
+  testing::TempDir dir("mapped");
+  core::ThermalCloud cloud;
+  std::vector<std::uint8_t> seen;
+  for (int i = 0; i < 1000; ++i) {
+    cloud.points_data.emplace_back(0.01f * i, -0.02f * i, 1.5f);
+    const bool is_seen = i % 3 != 0;
+    cloud.temperature_c.push_back(is_seen ? 10.0f + 0.01f * i : std::nanf(""));
+    cloud.reflectance.push_back(0.001f * i);
+    seen.push_back(is_seen ? 1 : 0);
+  }
+  const fs::path file = dir.path() / "mapped" / "cloud.ply";
+  std::string error;
+  ASSERT_TRUE(WriteMappedCloud(cloud, seen, file, &error)) << error;
+  core::ThermalCloud back;
+  std::vector<std::uint8_t> back_seen;
+  ASSERT_TRUE(ReadMappedCloud(file, &back, &back_seen, &error)) << error;
+  EXPECT_EQ(back.points_data, cloud.points_data);
+  EXPECT_EQ(back.reflectance, cloud.reflectance);
+  EXPECT_EQ(back_seen, seen);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (seen[i]) {
+      EXPECT_EQ(back.temperature_c[i], cloud.temperature_c[i]);
+    } else {
+      EXPECT_TRUE(std::isnan(back.temperature_c[i]));
+    }
+  }
+  fs::resize_file(file, fs::file_size(file) - 1);
+  EXPECT_FALSE(ReadMappedCloud(file, &back, &back_seen, &error));
+  EXPECT_NE(error.find("cloud.ply: truncated PLY"), std::string::npos) << error;
+  seen.pop_back();
+  EXPECT_FALSE(WriteMappedCloud(cloud, seen, file, &error));
+  EXPECT_NE(error.find("cloud.ply"), std::string::npos) << error;
+}
+
+TEST(Optris, DecodeMatchesTheDatasheetEncoding) {
+  EXPECT_EQ(DecodeOptrisRaw(1000), 0.0f);
+  EXPECT_EQ(DecodeOptrisRaw(1215), 21.5f);
+  EXPECT_EQ(DecodeOptrisRaw(800), -20.0f);
+  EXPECT_EQ(ScanStem(7), "scan007");
+  EXPECT_EQ(ImageStem(12, 3), "scan012_img03");
+}
+
+}  // namespace
+}  // namespace thermo::hw

@@ -1,0 +1,4 @@
+# Tests of scenarios/: scenario and suite files, the room generator, ground
+# truth and scoring. All fast (unit).
+thermo_test(scenario_test SOURCES scenario_test.cpp LIBS thermo_scenarios LABELS unit)
+thermo_test(ground_truth_test SOURCES ground_truth_test.cpp LIBS thermo_scenarios LABELS unit)

@@ -1,0 +1,15 @@
+# sim/ tests: every *_test.cpp in this folder becomes one GoogleTest binary
+# linked against thermo_sim; files named *_slow_test.cpp get the `slow` label.
+file(GLOB sim_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+foreach(source ${sim_tests})
+  get_filename_component(name ${source} NAME_WE)
+  if(name MATCHES "_slow_test$")
+    thermo_test(${name} SOURCES ${source} LIBS thermo_sim LABELS slow)
+  else()
+    thermo_test(${name} SOURCES ${source} LIBS thermo_sim LABELS unit)
+  endif()
+endforeach()
+# camera_model_test checks ProjectPoint against cv::projectPoints (OpenCV calib3d).
+if(TARGET camera_model_test)
+  target_link_libraries(camera_model_test PRIVATE opencv_calib3d)
+endif()
