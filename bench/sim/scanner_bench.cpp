@@ -28,8 +28,10 @@ namespace thermo::sim {
 namespace {
 
 constexpr double kStepDeg = 0.04;
-constexpr std::uint32_t kColumns = 600;       // 24° of azimuth: 600 × 2501 = 1.5 M rays
-constexpr std::uint32_t kFirstColumn = 4000;  // looking at the south windows and clutter
+// 36° of azimuth (900 × 2501 = 2.25 M rays) looking at the closed south window
+// s1, the wall, floor, ceiling, a box and the heater; ~4 % of the rays meet glass.
+constexpr std::uint32_t kColumns = 900;
+constexpr std::uint32_t kFirstColumn = 6150;  // azimuth 246° in W (room yaw 17°)
 constexpr std::uint32_t kChunk = 64;
 
 RoomSpec ClutteredRoom() {
@@ -153,6 +155,7 @@ void SetRate(benchmark::State& state, std::uint32_t rows) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rays));
   state.counters["rays_per_s"] =
       benchmark::Counter(rays, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["rays"] = rays;
 }
 
 void BM_SimulateScan(benchmark::State& state) {
@@ -281,9 +284,17 @@ class RateReporter : public benchmark::ConsoleReporter {
       if (run.run_type != Run::RT_Iteration) continue;
       const auto it = run.counters.find("rays_per_s");
       if (it != run.counters.end()) rates[run.benchmark_name()] = it->second.value;
+      // Main-thread CPU time: the fair single-thread measure on a shared machine.
+      const auto rays = run.counters.find("rays");
+      const double cpu_s =
+          run.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
+      if (rays != run.counters.end() && cpu_s > 0.0) {
+        cpu_rates[run.benchmark_name()] = rays->second.value / cpu_s;
+      }
     }
   }
   std::map<std::string, double> rates;
+  std::map<std::string, double> cpu_rates;  // rays per second of main-thread CPU
 };
 
 std::string CpuModel() {
@@ -332,7 +343,7 @@ int main(int argc, char** argv) {
     json << (first ? "\n" : ",\n") << "    \"" << name << "\": " << rate;
     first = false;
   }
-  json << "\n  },\n  \"ratio_scanner_over_raw\": {";
+  json << "\n  },\n  \"ratios\": {";
   first = true;
   for (int threads : {1, 2}) {
     const std::string suffix = "/" + std::to_string(threads) + "/real_time";
@@ -345,6 +356,26 @@ int main(int argc, char** argv) {
       json << (first ? "\n" : ",\n") << "    \"" << raw << "_threads" << threads << "\": " << ratio;
       first = false;
     }
+  }
+  {
+    const auto scan = reporter.cpu_rates.find("BM_SimulateScan/1/real_time");
+    for (const char* raw : {"BM_RawEmbree1M", "BM_RawEmbree16"}) {
+      const auto base = reporter.cpu_rates.find(std::string(raw) + "/1/real_time");
+      if (scan == reporter.cpu_rates.end() || base == reporter.cpu_rates.end()) continue;
+      const double ratio = scan->second / base->second;
+      std::printf("scanner / %s at 1 thread, by CPU time: %.3f\n", raw, ratio);
+      json << (first ? "\n" : ",\n") << "    \"" << raw << "_threads1_cpu\": " << ratio;
+      first = false;
+    }
+  }
+  for (const char* name : {"BM_SimulateScan", "BM_RawEmbree1M", "BM_RawEmbree16"}) {
+    const auto one = reporter.rates.find(std::string(name) + "/1/real_time");
+    const auto two = reporter.rates.find(std::string(name) + "/2/real_time");
+    if (one == reporter.rates.end() || two == reporter.rates.end()) continue;
+    std::printf("%s speed-up 1 -> 2 threads: %.2f\n", name, two->second / one->second);
+    json << (first ? "\n" : ",\n") << "    \"" << name
+         << "_speedup_2_over_1\": " << two->second / one->second;
+    first = false;
   }
   json << "\n  }\n}\n";
   if (!json_path.empty()) {

@@ -91,10 +91,20 @@ std::vector<int> PaperClusters(const std::vector<Eigen::Vector3f>& points, int n
   const auto [v_min, v_max] = std::minmax_element(v.begin(), v.end());
   const double extent_u = std::max(*u_max - *u_min, 1e-9);
   const double extent_v = std::max(*v_max - *v_min, 1e-9);
-  const int grid_u =
-      std::clamp(static_cast<int>(std::lround(std::sqrt(num_clusters * extent_u / extent_v))), 1,
-                 num_clusters);
-  const int grid_v = (num_clusters + grid_u - 1) / grid_u;
+  // The grid with the most cells (at most num_clusters), then the squarest cells.
+  int grid_u = 1;
+  int grid_v = 1;
+  double best_aspect = std::numeric_limits<double>::infinity();
+  for (int candidate_u = 1; candidate_u <= num_clusters; ++candidate_u) {
+    const int candidate_v = num_clusters / candidate_u;
+    const double aspect = std::abs(std::log((extent_u / candidate_u) / (extent_v / candidate_v)));
+    if (candidate_u * candidate_v > grid_u * grid_v ||
+        (candidate_u * candidate_v == grid_u * grid_v && aspect < best_aspect)) {
+      grid_u = candidate_u;
+      grid_v = candidate_v;
+      best_aspect = aspect;
+    }
+  }
   std::vector<int> cell(n);
   for (int j = 0; j < n; ++j) {
     const int iu = std::min(grid_u - 1, static_cast<int>((u[j] - *u_min) / extent_u * grid_u));

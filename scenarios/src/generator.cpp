@@ -14,11 +14,11 @@ namespace thermo::scenarios {
 
 namespace {
 
-double Round(double value, double step) { return std::round(value / step) * step; }
-
-// Tenths of a unit, printed without binary noise: Round() then reparse.
+// The multiple of `step` (a power of ten below one) nearest to `value`, as the
+// double nearest to that decimal, so files print it without binary noise.
 double Clean(double value, double step) {
-  return std::strtod(internal::FormatDouble(Round(value, step)).c_str(), nullptr);
+  const double inverse = std::round(1.0 / step);
+  return std::round(value * inverse) / inverse;
 }
 
 struct WallRect {

@@ -11,6 +11,8 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -307,30 +309,109 @@ double ApparentTemperature(double surface_c, double emissivity, double reflected
 
 namespace {
 
-// In-band radiance seen along a ray that produced `hit` (see ApparentTemperatureOfHit).
-double HitRadiance(const World& world, const Eigen::Vector3f& origin_world,
-                   const Eigen::Vector3f& dir_world, const RayHit& hit, const CameraModel& camera) {
+// The first half of shading a primary hit: emitted radiance ε·B(T_s) (B(T_sky) for a
+// miss), the reflection's weight 1 − ε, and either a fixed reflected temperature or
+// the specular ray to trace for it.
+struct PrimaryShade {
+  double emitted = 0.0;
+  double reflect_weight = 0.0;
+  double reflected_c = 0.0;  // when !trace
+  bool trace = false;
+  Eigen::Vector3f origin_world = Eigen::Vector3f::Zero(), dir_world = Eigen::Vector3f::Zero();
+};
+
+PrimaryShade ShadePrimary(const World& world, const Eigen::Vector3f& origin_world,
+                          const Eigen::Vector3f& dir_world, const RayHit& hit,
+                          const CameraModel& camera) {
   const RadianceTable& table = Table();
-  if (!hit.hit) return table.Radiance(world.SkyTemperature());
+  PrimaryShade shade;
+  if (!hit.hit) {
+    shade.emitted = table.Radiance(world.SkyTemperature());
+    return shade;
+  }
   const Surface& surface = world.surfaces().at(hit.surface);
   const Eigen::Vector3f p_world = origin_world + hit.distance * dir_world;
   const double t_surface = world.TemperatureAt(hit.surface, p_world.cast<double>());
   const double emissivity =
       camera.emissivity_override > 0 ? camera.emissivity_override : surface.emissivity;
-  if (emissivity >= 1.0) return table.Radiance(t_surface);
-  double t_reflected =
+  shade.emitted = emissivity * table.Radiance(t_surface);
+  shade.reflect_weight = 1.0 - emissivity;
+  if (shade.reflect_weight <= 0.0) return shade;
+  // Diffuse surfaces reflect the room's mean radiant temperature (indoor_c), outside
+  // surfaces the outdoor air temperature.
+  shade.reflected_c =
       surface.label == SurfaceLabel::kOutside ? world.spec().outdoor_c : world.spec().indoor_c;
   if (surface.glass && camera.reflections) {
     // Specular reflection of the ray about the glass normal (which faces the camera).
     const Eigen::Vector3f n = hit.normal_world;
-    const Eigen::Vector3f r = (dir_world - 2.0f * dir_world.dot(n) * n).normalized();
-    const RayHit h2 = world.Intersect(p_world + static_cast<float>(kReflectOffset) * n, r, 0.0f,
-                                      static_cast<float>(kRayFar));
-    t_reflected = h2.hit
-                      ? world.TemperatureAt(h2.surface, (p_world + h2.distance * r).cast<double>())
-                      : world.SkyTemperature();
+    shade.trace = true;
+    shade.dir_world = (dir_world - 2.0f * dir_world.dot(n) * n).normalized();
+    shade.origin_world = p_world + static_cast<float>(kReflectOffset) * n;
   }
-  return emissivity * table.Radiance(t_surface) + (1.0 - emissivity) * table.Radiance(t_reflected);
+  return shade;
+}
+
+// Temperature seen by a traced specular ray: the field at its hit (one bounce), or the sky.
+double ReflectedTemperature(const World& world, const PrimaryShade& shade, const RayHit& hit) {
+  if (!hit.hit) return world.SkyTemperature();
+  return world.TemperatureAt(hit.surface,
+                             (shade.origin_world + hit.distance * shade.dir_world).cast<double>());
+}
+
+// Undistorted camera-frame sub-ray directions of a camera (row-major pixels, n×n
+// sub-rays each), cached for the last camera seen: the Newton inverse of the
+// distortion is the same for every frame of a camera.
+struct RayTable {
+  int width = 0, height = 0, n = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  std::array<double, 5> distortion{};
+  std::vector<Eigen::Vector3d> dirs_camera;
+
+  bool Matches(const CameraModel& c) const {
+    return width == c.width && height == c.height && n == c.supersample && fx == c.fx &&
+           fy == c.fy && cx == c.cx && cy == c.cy && distortion == c.distortion;
+  }
+};
+
+std::shared_ptr<const RayTable> CameraRays(const CameraModel& camera) {
+  static std::mutex mutex;
+  static std::shared_ptr<const RayTable> last;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (last && last->Matches(camera)) return last;
+  }
+  auto table = std::make_shared<RayTable>();
+  table->width = camera.width;
+  table->height = camera.height;
+  table->n = camera.supersample;
+  table->fx = camera.fx;
+  table->fy = camera.fy;
+  table->cx = camera.cx;
+  table->cy = camera.cy;
+  table->distortion = camera.distortion;
+  const int n = camera.supersample;
+  table->dirs_camera.resize(static_cast<std::size_t>(camera.width) *
+                            static_cast<std::size_t>(camera.height) *
+                            static_cast<std::size_t>(n * n));
+  ParallelRows(camera.height, ThreadCount(camera), [&](int v) {
+    for (int u = 0; u < camera.width; ++u) {
+      for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+          const double su = u + (i + 0.5) / n - 0.5, sv = v + (j + 0.5) / n - 0.5;
+          table
+              ->dirs_camera[((static_cast<std::size_t>(v) * static_cast<std::size_t>(camera.width) +
+                              static_cast<std::size_t>(u)) *
+                                 static_cast<std::size_t>(n) +
+                             static_cast<std::size_t>(j)) *
+                                static_cast<std::size_t>(n) +
+                            static_cast<std::size_t>(i)] = PixelRay(camera, su, sv);
+        }
+      }
+    }
+  });
+  std::lock_guard<std::mutex> lock(mutex);
+  last = table;
+  return table;
 }
 
 }  // namespace
@@ -338,36 +419,65 @@ double HitRadiance(const World& world, const Eigen::Vector3f& origin_world,
 double ApparentTemperatureOfHit(const World& world, const Eigen::Vector3f& origin_world,
                                 const Eigen::Vector3f& dir_world, const RayHit& hit,
                                 const CameraModel& camera) {
-  return Table().Temperature(HitRadiance(world, origin_world, dir_world, hit, camera));
+  const RadianceTable& table = Table();
+  const PrimaryShade shade = ShadePrimary(world, origin_world, dir_world, hit, camera);
+  double reflected_c = shade.reflected_c;
+  if (shade.trace) {
+    reflected_c = ReflectedTemperature(
+        world, shade,
+        world.Intersect(shade.origin_world, shade.dir_world, 0.0f, static_cast<float>(kRayFar)));
+  }
+  return table.Temperature(shade.emitted + shade.reflect_weight * table.Radiance(reflected_c));
 }
 
 std::vector<double> RenderApparent(const World& world, const Eigen::Isometry3d& T_world_camera,
                                    const CameraModel& camera) {
   ValidateCamera(camera);
+  const RadianceTable& table = Table();
   const int w = camera.width, h = camera.height, n = camera.supersample;
   const std::size_t per_row = static_cast<std::size_t>(w) * static_cast<std::size_t>(n * n);
+  const std::shared_ptr<const RayTable> rays = CameraRays(camera);
   const Eigen::Matrix3d R_world_camera = T_world_camera.linear();
   const Eigen::Vector3f origin_world = T_world_camera.translation().cast<float>();
   std::vector<double> radiance(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   ParallelRows(h, ThreadCount(camera), [&](int v) {
     std::vector<Eigen::Vector3f> origins(per_row, origin_world), dirs(per_row);
-    for (int u = 0; u < w; ++u) {
-      for (int j = 0; j < n; ++j) {
-        for (int i = 0; i < n; ++i) {
-          const double su = u + (i + 0.5) / n - 0.5, sv = v + (j + 0.5) / n - 0.5;
-          dirs[static_cast<std::size_t>((u * n + j) * n + i)] =
-              (R_world_camera * PixelRay(camera, su, sv)).normalized().cast<float>();
-        }
-      }
+    for (std::size_t k = 0; k < per_row; ++k) {
+      dirs[k] = (R_world_camera * rays->dirs_camera[static_cast<std::size_t>(v) * per_row + k])
+                    .normalized()
+                    .cast<float>();
     }
     std::vector<RayHit> hits;
     world.IntersectMany(origins, dirs, static_cast<float>(kRayNear), static_cast<float>(kRayFar),
                         &hits);
+    // Shade every sub-ray, then trace all specular reflections of the row in one batch.
+    std::vector<PrimaryShade> shades(per_row);
+    std::vector<std::size_t> traced;
+    std::vector<Eigen::Vector3f> reflect_origins, reflect_dirs;
+    for (std::size_t k = 0; k < per_row; ++k) {
+      shades[k] = ShadePrimary(world, origins[k], dirs[k], hits[k], camera);
+      if (shades[k].trace) {
+        traced.push_back(k);
+        reflect_origins.push_back(shades[k].origin_world);
+        reflect_dirs.push_back(shades[k].dir_world);
+      }
+    }
+    std::vector<RayHit> reflect_hits;
+    if (!traced.empty()) {
+      world.IntersectMany(reflect_origins, reflect_dirs, 0.0f, static_cast<float>(kRayFar),
+                          &reflect_hits);
+    }
+    for (std::size_t t = 0; t < traced.size(); ++t) {
+      PrimaryShade& shade = shades[traced[t]];
+      shade.reflected_c = ReflectedTemperature(world, shade, reflect_hits[t]);
+    }
     for (int u = 0; u < w; ++u) {
       double sum = 0;
       for (int k = 0; k < n * n; ++k) {
-        const std::size_t idx = static_cast<std::size_t>(u * n * n + k);
-        sum += HitRadiance(world, origins[idx], dirs[idx], hits[idx], camera);
+        const PrimaryShade& shade = shades[static_cast<std::size_t>(u * n * n + k)];
+        sum += shade.emitted;
+        if (shade.reflect_weight > 0)
+          sum += shade.reflect_weight * table.Radiance(shade.reflected_c);
       }
       radiance[static_cast<std::size_t>(v) * static_cast<std::size_t>(w) +
                static_cast<std::size_t>(u)] = sum / (n * n);

@@ -314,6 +314,8 @@ struct ThermalField::Impl {
       }
       // Measured from the glass edge (the gap between sash and frame); the frame is at 0.
       inward = std::max(inward - p.frame_width_m, 0.0);
+      const double max_length = p.leak_depth_m * (0.25 + 0.75 * severity);
+      if (inward > 12.0 * max_length) continue;  // C < 1e-5 this far from the edge
       const std::uint64_t tag =
           kTagLeak * 1024 + static_cast<std::uint64_t>(window) * 4 + static_cast<std::uint64_t>(e);
       // The gap itself: a thin cold strip all along the edge.
@@ -327,12 +329,12 @@ struct ThermalField::Impl {
         if (Unit(h) >= coverage) continue;
         const double centre = static_cast<double>(k) + 0.2 + 0.6 * Unit(Mix(h ^ 1));
         const double width = 0.3 + 0.4 * Unit(Mix(h ^ 2));  // in cells
-        const double length =
-            p.leak_depth_m * (0.25 + 0.75 * severity) * (0.3 + 0.7 * Unit(Mix(h ^ 3)));
+        const double length = max_length * (0.3 + 0.7 * Unit(Mix(h ^ 3)));
         // Fingers taper: narrower as they reach further in.
         const double taper = std::max(1.0 - inward / (1.5 * length), 0.15);
         const double across = (cell - centre) / (width * taper);
-        cw = std::max(cw, std::exp(-0.5 * across * across) * std::exp(-inward / length));
+        const double exponent = 0.5 * across * across + inward / length;
+        if (exponent < 12.0) cw = std::max(cw, std::exp(-exponent));
       }
       // Rough texture at high spatial frequency.
       const double rough =

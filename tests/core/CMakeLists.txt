@@ -4,3 +4,8 @@ foreach(_file ${_core_tests})
   get_filename_component(_name ${_file} NAME_WE)
   thermo_test(${_name} SOURCES ${_file} LIBS thermo_core LABELS unit)
 endforeach()
+
+# Monte Carlo convergence check of the Z estimators (labeling; not a *_test.cpp,
+# so the glob above leaves it to this line): ctest -L convergence.
+thermo_test(convergence_check SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/convergence_check.cpp
+            LIBS thermo_core LABELS convergence)

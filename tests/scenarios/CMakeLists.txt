@@ -2,3 +2,5 @@
 # truth and scoring. All fast (unit).
 thermo_test(scenario_test SOURCES scenario_test.cpp LIBS thermo_scenarios LABELS unit)
 thermo_test(ground_truth_test SOURCES ground_truth_test.cpp LIBS thermo_scenarios LABELS unit)
+thermo_test(scoring_test SOURCES scoring_test.cpp LIBS thermo_scenarios LABELS unit)
+thermo_test(generator_test SOURCES generator_test.cpp LIBS thermo_scenarios LABELS unit)

@@ -7,11 +7,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "thermo/sim/osmesa_renderer.h"
 #include "thermo/sim/thermal_camera.h"
 #include "thermo/sim/world.h"
+
+// Mesa's OSMesa keeps the framebuffers it creates in a global list it never frees
+// (a bounded, per-size leak inside libOSMesa, not in this project); LeakSanitizer
+// builds would otherwise fail on it.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
 
 namespace thermo::sim {
 namespace {
@@ -109,6 +115,11 @@ TEST(OsmesaRendererTest, AgreesWithTheRayCastCamera) {
     interior_total += interior;
     std::nth_element(diffs.begin(), diffs.begin() + diffs.size() / 2, diffs.end());
     EXPECT_LT(diffs[diffs.size() / 2], 0.2) << "image " << k;
+    std::printf(
+        "image %d: %d interior pixels, median |dT| %.1e K, same surface %.2f %%, same point %.2f "
+        "%%\n",
+        k, interior, diffs[diffs.size() / 2], 100.0 * same_surface / interior,
+        100.0 * close_point / interior);
     EXPECT_GT(same_surface, 0.99 * interior) << "image " << k;
     EXPECT_GT(close_point, 0.99 * interior) << "image " << k;
   }

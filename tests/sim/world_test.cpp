@@ -288,6 +288,44 @@ TEST(WorldTest, FullyOpenWindowLetsRaysThroughTheOpening) {
   EXPECT_NEAR(wall.distance, 2.5, 1e-4);
 }
 
+TEST(WorldTest, OutsideGeometryFollowsFacadeDistanceAndGround) {
+  RoomSpec spec = WindowRoom(WindowState::kOpen, 1.0);
+  const Eigen::Vector3d from = spec.stations[0].position;
+  const Eigen::Vector3d level(2.5, 0.0, 1.55), down(2.5, 0.0, 1.2);
+  {
+    const World world(spec);  // facade at 12 m, ground on
+    const RayHit facade = CastRoom(world, from, level);
+    ASSERT_TRUE(facade.hit);
+    EXPECT_NEAR(facade.distance, 2.0 + spec.wall_thickness + 12.0, 1e-3);
+  }
+  spec.facade_distance = 5.0;
+  spec.ground = false;
+  {
+    const World world(spec);
+    const RayHit facade = CastRoom(world, from, level);
+    ASSERT_TRUE(facade.hit);
+    EXPECT_NEAR(facade.distance, 2.0 + spec.wall_thickness + 5.0, 1e-3);
+    // Down through the opening: no ground, so the facade's foot (y = −5.3 at z ≈ 0.27).
+    const RayHit foot = CastRoom(world, from, down);
+    ASSERT_TRUE(foot.hit);
+    EXPECT_EQ(world.surfaces()[foot.surface].label, SurfaceLabel::kOutside);
+    const Eigen::Vector3d d = (down - from).normalized();
+    EXPECT_NEAR(foot.distance, (from.y() + spec.wall_thickness + 5.0) / -d.y(), 1e-3);
+  }
+  spec.facade_distance = 0.0;
+  spec.ground = true;
+  {
+    const World world(spec);
+    EXPECT_FALSE(CastRoom(world, from, level).hit);  // nothing across the street: the sky
+    // Down through the opening: the ground, at the analytic distance to z = 0.
+    const RayHit ground = CastRoom(world, from, down);
+    ASSERT_TRUE(ground.hit);
+    EXPECT_EQ(world.surfaces()[ground.surface].label, SurfaceLabel::kOutside);
+    const Eigen::Vector3d d = (down - from).normalized();
+    EXPECT_NEAR(ground.distance, from.z() / -d.z(), 1e-3);
+  }
+}
+
 TEST(WorldTest, TiltedWindowOpensAGapAtTheTop) {
   const RoomSpec spec = WindowRoom(WindowState::kTilted, 1.0);
   const World world(spec);

@@ -118,7 +118,7 @@ struct PaperProposal {
 PaperProposal PaperProposalFor(WindowLabel label, std::vector<int> cluster);
 
 // Spatial clusters for the proposal: the points' principal plane is cut into a
-// near-square grid of about num_clusters cells, visited in serpentine order so
+// grid of at most num_clusters cells (most cells, then squarest), visited in serpentine order so
 // consecutive clusters are neighbours; empty cells are dropped.
 // Precondition: points non-empty, num_clusters >= 1.
 std::vector<int> PaperClusters(const std::vector<Eigen::Vector3f>& points, int num_clusters);

@@ -76,12 +76,15 @@ struct ThermalFrame {
   std::vector<std::uint16_t> raw;  // Optris encoding of celsius
 };
 
-// Optris 16-bit encoding and back: raw = round(10·T + 1000).
+// Optris 16-bit encoding and back: raw = round(10·T + 1000), clamped to 0…65535.
+// EncodeOptris throws std::invalid_argument for a non-finite temperature.
 std::uint16_t EncodeOptris(double celsius);
 double DecodeOptris(std::uint16_t raw);
 
-// Renders one frame from T_world_camera (camera frame → world). Deterministic
-// from seed; independent of thread count.
+// Renders one frame from T_world_camera (camera frame → world):
+// ApplySensor(camera, RenderApparent(world, T_world_camera, camera), seed).
+// Deterministic from seed; independent of thread count. Throws
+// std::invalid_argument naming the CameraModel field that is out of range.
 ThermalFrame RenderThermal(const World& world, const Eigen::Isometry3d& T_world_camera,
                            const CameraModel& camera, std::uint64_t seed);
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "thermo/hw/calibration.h"
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/devices.h"
 #include "thermo/sim/thermal_camera.h"
@@ -34,6 +35,11 @@ struct SimulatedRecording {
   std::vector<Eigen::Isometry3d> T_data_station_true;  // true station poses in frame D
   Eigen::Isometry3d T_data_world = Eigen::Isometry3d::Identity();
   sim::CameraModel camera_true;
+  // Added by hw: the calibration run on the simulated board session
+  // (dataset.board_views). dataset.calibration is its estimate when ok; when it
+  // failed, dataset.calibration is the factory one (ToCalibration(camera_true))
+  // and calibration_result.failure says why.
+  CalibrationResult calibration_result;
 };
 
 // Acquires every station of the world's room (scan while the head turns, then
@@ -79,6 +85,31 @@ Eigen::Isometry3d NoisyOdometry(const Eigen::Isometry3d& T_data_station_true, in
 // A seed for one purpose derived from a base seed (SplitMix64 mixing), so
 // streams of different stations, images and purposes never coincide.
 std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t purpose, std::uint64_t index = 0);
+
+// The simulated calibration session: the light-bulb board (hot bulbs on a
+// panel, DESIGN.md §5 calibration/board/) placed at `views` poses in front of
+// the camera, each scanned (scanner frame, only the board's returns, fine step)
+// and imaged through the true camera model (supersampled, camera offset and
+// NETD noise, Optris quantization). Deterministic from seed.
+struct BoardSessionOptions {
+  BoardGeometry board;
+  int views = 8;
+  double scan_step_deg = 0.1;
+  double board_c = 20.0;       // panel temperature
+  double bulb_c = 70.0;        // lit bulbs
+  double background_c = 12.0;  // what the camera sees around the board
+  int supersample = 4;         // n×n rays per pixel
+};
+struct BoardSession {
+  std::vector<BoardView> views;
+  std::vector<Eigen::Isometry3d> T_scanner_board_true;
+};
+BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::ScannerSpec& scanner,
+                                  const BoardSessionOptions& options, std::uint64_t seed);
+
+// The datasheet guess a calibration of this camera spec starts from
+// (NominalCalibration of the lens, 0.12 m mount height).
+CameraCalibration DatasheetCalibration(const sim::CameraSpec& spec);
 
 // truth/labels.bin (format documented in hw/README.md).
 bool WritePointTruth(const std::vector<std::vector<PointTruth>>& truth,

@@ -1,0 +1,145 @@
+// The simulated light-bulb board session (sim_backend.h): board poses in front
+// of the camera, a fine scan of the board by ray–plane intersection on the
+// scanner's angular grid, and thermal images through the true camera model.
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "thermo/hw/sim/sim_backend.h"
+#include "thermo/sim/scanner.h"
+
+namespace thermo::hw::simbackend {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::uint64_t kBoardPurpose = 4;
+
+Eigen::Isometry3d Rz(double angle) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+// Temperature of the board scene along a camera-frame ray.
+double SceneTemperature(const BoardSessionOptions& options, const Eigen::Isometry3d& T_board_camera,
+                        const std::vector<Eigen::Vector3d>& bulbs, const Eigen::Vector3d& ray) {
+  const Eigen::Vector3d origin_board = T_board_camera.translation();
+  const Eigen::Vector3d dir_board = T_board_camera.linear() * ray;
+  if (std::abs(dir_board.z()) < 1e-12) return options.background_c;
+  const double t = -origin_board.z() / dir_board.z();
+  if (t <= 0) return options.background_c;
+  const Eigen::Vector3d p = origin_board + t * dir_board;
+  if (std::abs(p.x()) > 0.5 * options.board.width_m || std::abs(p.y()) > 0.5 * options.board.height_m)
+    return options.background_c;
+  for (const Eigen::Vector3d& bulb : bulbs)
+    if ((p - bulb).head<2>().norm() < options.board.bulb_radius_m) return options.bulb_c;
+  return options.board_c;
+}
+
+}  // namespace
+
+CameraCalibration DatasheetCalibration(const sim::CameraSpec& spec) {
+  CameraCalibration calib;
+  std::string error;
+  if (!NominalCalibration(spec.lens, 160, 120, 0.12, &calib, &error))
+    throw std::invalid_argument(error);
+  return calib;
+}
+
+BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::ScannerSpec& scanner,
+                                  const BoardSessionOptions& options, std::uint64_t seed) {
+  if (options.views < 1 || options.supersample < 1 || !(options.scan_step_deg > 0))
+    throw std::invalid_argument("BoardSessionOptions: views, supersample and scan_step_deg must be > 0");
+  BoardSession session;
+  std::mt19937_64 rng(DeriveSeed(seed, kBoardPurpose));
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const std::vector<Eigen::Vector3d> bulbs = BulbPositionsBoard(options.board);
+  const double half_pattern = 0.5 * (options.board.cols - 1) * options.board.spacing_m;
+  const double half_fov_x = std::atan(0.5 * camera.width / camera.fx);
+  const double half_fov_y = std::atan(0.5 * camera.height / camera.fy);
+  sim::ScannerSpec fine = scanner;
+  fine.step_deg = options.scan_step_deg;
+  const sim::ScanGrid grid = sim::MakeScanGrid(fine);
+  for (int v = 0; v < options.views; ++v) {
+    const double head_angle = sim::HeadAngle(camera, v % std::max(1, camera.images_per_turn));
+    // Board pose in the camera frame: facing the camera, at 2–3.2 m, tilted up
+    // to 30° about two axes and rolled up to 10°, its centre where the whole
+    // bulb grid stays in view.
+    const double distance = 2.0 + 1.2 * 0.5 * (1.0 + unit(rng));
+    const double margin_x = std::max(0.0, half_fov_x - std::atan(1.3 * half_pattern / distance));
+    const double margin_y = std::max(0.0, half_fov_y - std::atan(1.3 * half_pattern / distance));
+    const double ax = 0.8 * margin_x * unit(rng), ay = 0.8 * margin_y * unit(rng);
+    Eigen::Matrix3d R_facing;
+    R_facing << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // board x = camera x, board z = −camera z
+    const Eigen::Matrix3d tilt =
+        (Eigen::AngleAxisd(0.52 * unit(rng), Eigen::Vector3d::UnitX()) *
+         Eigen::AngleAxisd(0.52 * unit(rng), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(0.17 * unit(rng), Eigen::Vector3d::UnitZ()))
+            .toRotationMatrix();
+    Eigen::Isometry3d T_camera_board = Eigen::Isometry3d::Identity();
+    T_camera_board.linear() = tilt * R_facing;
+    T_camera_board.translation() = distance * Eigen::Vector3d(std::tan(ax), std::tan(ay), 1.0);
+    const Eigen::Isometry3d T_scanner_board = Rz(head_angle) * camera.T_head_camera * T_camera_board;
+    session.T_scanner_board_true.push_back(T_scanner_board);
+    BoardView view;
+    // Thermal image through the true camera.
+    ThermalImage& image = view.image;
+    image.width = camera.width;
+    image.height = camera.height;
+    image.head_angle_rad = head_angle;
+    image.timestamp_s = 10.0 * v;
+    const Eigen::Isometry3d T_board_camera = T_camera_board.inverse(Eigen::Isometry);
+    const int s = options.supersample;
+    const std::size_t pixels = static_cast<std::size_t>(camera.width) * camera.height;
+    image.raw.resize(pixels);
+    image.celsius.resize(pixels);
+    for (int pv = 0; pv < camera.height; ++pv)
+      for (int pu = 0; pu < camera.width; ++pu) {
+        double sum = 0;
+        for (int i = 0; i < s; ++i)
+          for (int j = 0; j < s; ++j) {
+            const double u = pu - 0.5 + (j + 0.5) / s, w = pv - 0.5 + (i + 0.5) / s;
+            sum += SceneTemperature(options, T_board_camera, bulbs, sim::PixelRay(camera, u, w));
+          }
+        double celsius = sum / (s * s) + camera.offset_k;
+        if (camera.noise) celsius += camera.netd_k * normal(rng);
+        const std::size_t index = static_cast<std::size_t>(pv) * camera.width + pu;
+        image.raw[index] = sim::EncodeOptris(celsius);
+        image.celsius[index] = DecodeOptrisRaw(image.raw[index]);
+      }
+    // Scan of the board: the scanner's grid at the fine step, board returns only.
+    const Eigen::Isometry3d T_board_scanner = T_scanner_board.inverse(Eigen::Isometry);
+    const Eigen::Vector3d centre = T_scanner_board.translation();
+    const double centre_azimuth = std::atan2(centre.y(), centre.x());
+    const double reach = std::atan(0.8 * options.board.width_m / centre.head<2>().norm()) + 0.02;
+    for (std::uint32_t r = 0; r < grid.rows; ++r)
+      for (std::uint32_t c = 0; c < grid.cols; ++c) {
+        const double azimuth = c * grid.azimuth_step_rad;
+        const double diff = std::remainder(azimuth - centre_azimuth, 2.0 * kPi);
+        if (std::abs(diff) > reach) continue;
+        const Eigen::Vector3d dir = sim::ScanDirection(grid, r, c);
+        const Eigen::Vector3d dir_board = T_board_scanner.linear() * dir;
+        const Eigen::Vector3d origin_board = T_board_scanner.translation();
+        if (std::abs(dir_board.z()) < 1e-9) continue;
+        const double t = -origin_board.z() / dir_board.z();
+        if (t <= fine.min_range_m) continue;
+        const Eigen::Vector3d p = origin_board + t * dir_board;
+        if (std::abs(p.x()) > 0.5 * options.board.width_m ||
+            std::abs(p.y()) > 0.5 * options.board.height_m)
+          continue;
+        const double range = t + (fine.noise ? fine.range_noise_m * normal(rng) : 0.0);
+        view.scan.points_scanner.push_back((range * dir).cast<float>());
+        view.scan.reflectance.push_back(0.8f);
+        view.scan.row.push_back(r);
+        view.scan.col.push_back(c);
+      }
+    view.scan.rows = grid.rows;
+    view.scan.cols = grid.cols;
+    session.views.push_back(std::move(view));
+  }
+  return session;
+}
+
+}  // namespace thermo::hw::simbackend

@@ -1,0 +1,428 @@
+// Thermal camera calibration with the light-bulb board (calibration.h): blob
+// centroids, board pose from the scan, matching through the initial guess,
+// cv::calibrateCamera initialisation and a joint Ceres refinement of
+// intrinsics, distortion and T_head_camera (Borrmann et al., the paper's [5]).
+#include "thermo/hw/calibration.h"
+
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "thermo/hw/camera_projection.h"
+
+namespace thermo::hw {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Isometry3d Rz(double angle) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+// Reprojection of a head-frame point through intrinsics, distortion and the mount.
+struct BulbReprojection {
+  BulbReprojection(const Eigen::Vector3d& p_head, const Eigen::Vector2d& uv)
+      : p_head_(p_head), uv_(uv) {}
+
+  template <typename T>
+  bool operator()(const T* intrinsics, const T* distortion, const T* rotation,
+                  const T* translation, T* residual) const {
+    // p_camera = R_head_cameraᵀ · (p_head − t_head_camera).
+    const T d[3] = {T(p_head_.x()) - translation[0], T(p_head_.y()) - translation[1],
+                    T(p_head_.z()) - translation[2]};
+    const T inverse_rotation[3] = {-rotation[0], -rotation[1], -rotation[2]};
+    T p[3];
+    ceres::AngleAxisRotatePoint(inverse_rotation, d, p);
+    const T x = p[0] / p[2], y = p[1] / p[2];
+    const T r2 = x * x + y * y;
+    const T radial =
+        T(1.0) + r2 * (distortion[0] + r2 * (distortion[1] + r2 * distortion[4]));
+    const T xd = x * radial + T(2.0) * distortion[2] * x * y + distortion[3] * (r2 + T(2.0) * x * x);
+    const T yd = y * radial + distortion[2] * (r2 + T(2.0) * y * y) + T(2.0) * distortion[3] * x * y;
+    residual[0] = intrinsics[0] * xd + intrinsics[2] - T(uv_.x());
+    residual[1] = intrinsics[1] * yd + intrinsics[3] - T(uv_.y());
+    return true;
+  }
+
+  Eigen::Vector3d p_head_;
+  Eigen::Vector2d uv_;
+};
+
+// Mean of rigid transforms: translation mean, rotation by the normalized
+// quaternion mean (signs aligned with the first).
+Eigen::Isometry3d MeanTransform(const std::vector<Eigen::Isometry3d>& transforms) {
+  Eigen::Vector4d q_sum = Eigen::Vector4d::Zero();
+  Eigen::Vector3d t_sum = Eigen::Vector3d::Zero();
+  const Eigen::Quaterniond q0(transforms.front().linear());
+  for (const Eigen::Isometry3d& T : transforms) {
+    Eigen::Quaterniond q(T.linear());
+    if (q.coeffs().dot(q0.coeffs()) < 0) q.coeffs() *= -1.0;
+    q_sum += q.coeffs();
+    t_sum += T.translation();
+  }
+  Eigen::Quaterniond q_mean;
+  q_mean.coeffs() = q_sum.normalized();
+  Eigen::Isometry3d mean = Eigen::Isometry3d::Identity();
+  mean.linear() = q_mean.toRotationMatrix();
+  mean.translation() = t_sum / static_cast<double>(transforms.size());
+  return mean;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> BulbPositionsBoard(const BoardGeometry& board) {
+  std::vector<Eigen::Vector3d> bulbs;
+  for (int r = 0; r < board.rows; ++r)
+    for (int c = 0; c < board.cols; ++c)
+      bulbs.emplace_back((c - 0.5 * (board.cols - 1)) * board.spacing_m,
+                         (r - 0.5 * (board.rows - 1)) * board.spacing_m, 0.0);
+  return bulbs;
+}
+
+bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& options,
+                     std::vector<Eigen::Vector2d>* blobs_uv, std::string* error) {
+  blobs_uv->clear();
+  const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
+  if (image.width <= 0 || image.height <= 0 || image.celsius.size() != pixels) {
+    *error = "thermal image has inconsistent size";
+    return false;
+  }
+  std::vector<float> sorted = image.celsius;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double threshold = sorted[sorted.size() / 2] + options.blob_contrast_k;
+  cv::Mat mask(image.height, image.width, CV_8UC1);
+  for (int v = 0; v < image.height; ++v)
+    for (int u = 0; u < image.width; ++u)
+      mask.at<std::uint8_t>(v, u) =
+          image.celsius[static_cast<std::size_t>(v) * image.width + u] > threshold ? 255 : 0;
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  std::vector<Eigen::Vector3d> sums(static_cast<std::size_t>(count), Eigen::Vector3d::Zero());
+  for (int v = 0; v < image.height; ++v)
+    for (int u = 0; u < image.width; ++u) {
+      const int label = labels.at<int>(v, u);
+      if (label == 0) continue;
+      const double w = image.celsius[static_cast<std::size_t>(v) * image.width + u] - threshold;
+      sums[static_cast<std::size_t>(label)] += Eigen::Vector3d(w * u, w * v, w);
+    }
+  for (int label = 1; label < count; ++label) {
+    const int area = stats.at<int>(label, cv::CC_STAT_AREA);
+    // Reject single hot pixels (noise) and blobs touching the border (cut bulbs).
+    const int left = stats.at<int>(label, cv::CC_STAT_LEFT), top = stats.at<int>(label, cv::CC_STAT_TOP);
+    const int right = left + stats.at<int>(label, cv::CC_STAT_WIDTH);
+    const int bottom = top + stats.at<int>(label, cv::CC_STAT_HEIGHT);
+    if (area < 2 || left == 0 || top == 0 || right >= image.width || bottom >= image.height)
+      continue;
+    const Eigen::Vector3d& s = sums[static_cast<std::size_t>(label)];
+    blobs_uv->emplace_back(s.x() / s.z(), s.y() / s.z());
+  }
+  if (blobs_uv->empty()) {
+    *error = "no hot blobs (bulbs) found " + std::to_string(options.blob_contrast_k) +
+             " K above the image median";
+    return false;
+  }
+  return true;
+}
+
+bool FitBoardInScan(const ScanFrame& scan, const BoardGeometry& board,
+                    Eigen::Isometry3d* T_scanner_board, double* plane_rms_m, std::string* error) {
+  const std::size_t n = scan.points_scanner.size();
+  if (n < 50) {
+    *error = "board scan has " + std::to_string(n) + " points; at least 50 are needed";
+    return false;
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : scan.points_scanner) mean += p.cast<double>();
+  mean /= static_cast<double>(n);
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3f& p : scan.points_scanner) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
+    covariance += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance / static_cast<double>(n));
+  Eigen::Vector3d normal = solver.eigenvectors().col(0);
+  if (normal.dot(mean) > 0) normal = -normal;  // towards the scanner
+  const Eigen::Vector3d e1 = solver.eigenvectors().col(2);
+  const Eigen::Vector3d e2 = normal.cross(e1);
+  std::vector<cv::Point2f> in_plane;
+  double sum_sq = 0;
+  for (const Eigen::Vector3f& p : scan.points_scanner) {
+    const Eigen::Vector3d d = p.cast<double>() - mean;
+    in_plane.emplace_back(static_cast<float>(d.dot(e1)), static_cast<float>(d.dot(e2)));
+    sum_sq += d.dot(normal) * d.dot(normal);
+  }
+  *plane_rms_m = std::sqrt(sum_sq / static_cast<double>(n));
+  const cv::RotatedRect rect = cv::minAreaRect(in_plane);
+  cv::Point2f corners[4];
+  rect.points(corners);
+  const Eigen::Vector2d a(corners[1].x - corners[0].x, corners[1].y - corners[0].y);
+  const Eigen::Vector2d b(corners[2].x - corners[1].x, corners[2].y - corners[1].y);
+  const Eigen::Vector2d along = (a.norm() >= b.norm() ? a : b).normalized();
+  const double long_side = std::max(a.norm(), b.norm()), short_side = std::min(a.norm(), b.norm());
+  const double expected_long = std::max(board.width_m, board.height_m);
+  const double expected_short = std::min(board.width_m, board.height_m);
+  if (std::abs(long_side - expected_long) > 0.1 * expected_long ||
+      std::abs(short_side - expected_short) > 0.1 * expected_short) {
+    *error = "board outline in the scan is " + std::to_string(long_side) + " x " +
+             std::to_string(short_side) + " m, expected " + std::to_string(expected_long) + " x " +
+             std::to_string(expected_short) + " m";
+    return false;
+  }
+  Eigen::Vector3d x_axis = along.x() * e1 + along.y() * e2;
+  if (board.height_m > board.width_m) x_axis = normal.cross(x_axis);
+  const Eigen::Vector3d centre = mean + rect.center.x * e1 + rect.center.y * e2;
+  T_scanner_board->setIdentity();
+  T_scanner_board->linear().col(0) = x_axis;
+  T_scanner_board->linear().col(1) = normal.cross(x_axis);
+  T_scanner_board->linear().col(2) = normal;
+  T_scanner_board->translation() = centre;
+  return true;
+}
+
+CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
+                                  const CalibrationOptions& options) {
+  CalibrationResult result;
+  const CameraCalibration& initial = options.initial;
+  const std::vector<Eigen::Vector3d> bulbs_board = BulbPositionsBoard(options.board);
+  std::vector<std::vector<cv::Point3f>> object_points;
+  std::vector<std::vector<cv::Point2f>> image_points;
+  std::vector<int> used;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    BoardDetection detection;
+    const BoardView& view = views[v];
+    std::string error;
+    std::vector<Eigen::Vector2d> blobs;
+    if (view.image.width != initial.width || view.image.height != initial.height) {
+      detection.failure = "image size differs from the calibration's";
+    } else if (!FitBoardInScan(view.scan, options.board, &detection.T_scanner_board,
+                               &detection.plane_rms_m, &error) ||
+               !DetectBulbBlobs(view.image, options, &blobs, &error)) {
+      detection.failure = error;
+    } else {
+      // Project the scan-measured bulbs through the initial guess and pair each
+      // with its mutual-nearest blob closer than 0.4 of the projected spacing.
+      const Eigen::Isometry3d T_camera_scanner =
+          (Rz(view.image.head_angle_rad) * initial.T_head_camera).inverse(Eigen::Isometry);
+      std::vector<Eigen::Vector2d> predicted(bulbs_board.size());
+      bool in_front = true;
+      for (std::size_t j = 0; j < bulbs_board.size(); ++j)
+        in_front &= ProjectPoint(initial, T_camera_scanner * detection.T_scanner_board * bulbs_board[j],
+                                 &predicted[j]);
+      if (!in_front) {
+        detection.failure = "board is behind the camera of the initial guess";
+      } else {
+        const double spacing_px = (predicted[1] - predicted[0]).norm();
+        for (std::size_t j = 0; j < predicted.size(); ++j) {
+          std::size_t best = blobs.size();
+          double best_d = 1e300;
+          for (std::size_t b = 0; b < blobs.size(); ++b) {
+            const double d = (blobs[b] - predicted[j]).norm();
+            if (d < best_d) {
+              best_d = d;
+              best = b;
+            }
+          }
+          if (best == blobs.size() || best_d > 0.4 * spacing_px) continue;
+          bool mutual = true;
+          for (std::size_t k = 0; k < predicted.size() && mutual; ++k)
+            mutual = k == j || (blobs[best] - predicted[k]).norm() > best_d;
+          if (!mutual) continue;
+          detection.blobs_uv.push_back(blobs[best]);
+          detection.bulbs_board.push_back(bulbs_board[j]);
+          detection.bulbs_scanner.push_back(detection.T_scanner_board * bulbs_board[j]);
+        }
+        if (static_cast<int>(detection.blobs_uv.size()) < options.min_bulbs_per_view) {
+          detection.failure = "only " + std::to_string(detection.blobs_uv.size()) + " of " +
+                              std::to_string(bulbs_board.size()) +
+                              " bulbs matched between scan and image";
+          detection.blobs_uv.clear();
+          detection.bulbs_board.clear();
+          detection.bulbs_scanner.clear();
+        } else {
+          detection.ok = true;
+        }
+      }
+    }
+    if (detection.ok) {
+      std::vector<cv::Point3f> object;
+      std::vector<cv::Point2f> image;
+      for (std::size_t j = 0; j < detection.blobs_uv.size(); ++j) {
+        object.emplace_back(static_cast<float>(detection.bulbs_board[j].x()),
+                            static_cast<float>(detection.bulbs_board[j].y()), 0.0f);
+        image.emplace_back(static_cast<float>(detection.blobs_uv[j].x()),
+                           static_cast<float>(detection.blobs_uv[j].y()));
+      }
+      object_points.push_back(std::move(object));
+      image_points.push_back(std::move(image));
+      used.push_back(static_cast<int>(v));
+    }
+    result.detections.push_back(std::move(detection));
+  }
+  result.views_used = static_cast<int>(used.size());
+  if (used.size() < 3) {
+    std::string reasons;
+    for (std::size_t v = 0; v < result.detections.size(); ++v)
+      if (!result.detections[v].ok)
+        reasons += "; view " + std::to_string(v) + ": " + result.detections[v].failure;
+    result.failure = "calibration needs at least 3 usable board views, got " +
+                     std::to_string(used.size()) + " of " + std::to_string(views.size()) + reasons;
+    return result;
+  }
+  // OpenCV initialisation of intrinsics and distortion, board poses per view.
+  cv::Mat K(3, 3, CV_64F), dist(1, 5, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) K.at<double>(r, c) = initial.K(r, c);
+  for (int i = 0; i < 5; ++i) dist.at<double>(0, i) = initial.distortion[i];
+  std::vector<cv::Mat> rvecs, tvecs;
+  try {
+    result.opencv_rms_px = cv::calibrateCamera(
+        object_points, image_points, cv::Size(initial.width, initial.height), K, dist, rvecs,
+        tvecs, cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3);
+  } catch (const cv::Exception& e) {
+    result.failure = std::string("cv::calibrateCamera failed: ") + e.what();
+    return result;
+  }
+  // Mount initialisation: T_head_camera = Rz(a)⁻¹ · T_scanner_board · T_camera_board⁻¹.
+  std::vector<Eigen::Isometry3d> mounts;
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    cv::Mat R;
+    cv::Rodrigues(rvecs[i], R);
+    Eigen::Isometry3d T_camera_board = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) T_camera_board.linear()(r, c) = R.at<double>(r, c);
+      T_camera_board.translation()[r] = tvecs[i].at<double>(r);
+    }
+    const BoardDetection& d = result.detections[static_cast<std::size_t>(used[i])];
+    const double angle = views[static_cast<std::size_t>(used[i])].image.head_angle_rad;
+    mounts.push_back(Rz(angle).inverse() * d.T_scanner_board * T_camera_board.inverse());
+  }
+  const Eigen::Isometry3d T_head_camera_init = MeanTransform(mounts);
+  // Joint refinement on the scan-measured bulbs.
+  double intrinsics[4] = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2),
+                          K.at<double>(1, 2)};
+  double distortion[5];
+  for (int i = 0; i < 5; ++i) distortion[i] = dist.at<double>(0, i);
+  double rotation[3], translation[3];
+  const Eigen::AngleAxisd aa(T_head_camera_init.linear());
+  const Eigen::Vector3d aa_vector = aa.axis() * aa.angle();
+  for (int i = 0; i < 3; ++i) {
+    rotation[i] = aa_vector[i];
+    translation[i] = T_head_camera_init.translation()[i];
+  }
+  ceres::Problem problem;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector2d>> observations;
+  for (int v : used) {
+    const BoardDetection& d = result.detections[static_cast<std::size_t>(v)];
+    const Eigen::Isometry3d T_head_scanner =
+        Rz(views[static_cast<std::size_t>(v)].image.head_angle_rad).inverse();
+    for (std::size_t j = 0; j < d.blobs_uv.size(); ++j) {
+      observations.emplace_back(T_head_scanner * d.bulbs_scanner[j], d.blobs_uv[j]);
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<BulbReprojection, 2, 4, 5, 3, 3>(
+              new BulbReprojection(observations.back().first, observations.back().second)),
+          new ceres::HuberLoss(options.huber_px), intrinsics, distortion, rotation, translation);
+    }
+  }
+  if (options.refine_distortion) {
+    problem.SetManifold(distortion, new ceres::SubsetManifold(5, {4}));
+  } else {
+    problem.SetParameterBlockConstant(distortion);
+  }
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = ceres::DENSE_QR;
+  solver_options.max_num_iterations = options.max_iterations;
+  solver_options.num_threads = 1;
+  solver_options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options, &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    result.failure = "Ceres refinement failed: " + summary.BriefReport();
+    return result;
+  }
+  CameraCalibration& calib = result.calibration;
+  calib.width = initial.width;
+  calib.height = initial.height;
+  calib.K << intrinsics[0], 0.0, intrinsics[2], 0.0, intrinsics[1], intrinsics[3], 0.0, 0.0, 1.0;
+  for (int i = 0; i < 5; ++i) calib.distortion[i] = distortion[i];
+  const Eigen::Vector3d r(rotation[0], rotation[1], rotation[2]);
+  calib.T_head_camera.setIdentity();
+  if (r.norm() > 0) calib.T_head_camera.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+  calib.T_head_camera.translation() = Eigen::Vector3d(translation[0], translation[1], translation[2]);
+  double sum_sq = 0;
+  for (const auto& [p_head, uv] : observations) {
+    Eigen::Vector2d predicted;
+    ProjectPoint(calib, calib.T_head_camera.inverse() * p_head, &predicted);
+    sum_sq += (predicted - uv).squaredNorm();
+  }
+  result.rms_px = std::sqrt(sum_sq / static_cast<double>(observations.size()));
+  if (!calib.K.allFinite() || intrinsics[0] <= 0 || intrinsics[1] <= 0) {
+    result.failure = "calibration diverged (non-positive focal length)";
+    return result;
+  }
+  result.ok = true;
+  return result;
+}
+
+CalibrationErrors CompareCalibrations(const CameraCalibration& estimated,
+                                      const CameraCalibration& reference) {
+  CalibrationErrors errors;
+  errors.focal_px = std::max(std::abs(estimated.K(0, 0) - reference.K(0, 0)),
+                             std::abs(estimated.K(1, 1) - reference.K(1, 1)));
+  errors.principal_px = std::hypot(estimated.K(0, 2) - reference.K(0, 2),
+                                   estimated.K(1, 2) - reference.K(1, 2));
+  errors.translation_m =
+      (estimated.T_head_camera.translation() - reference.T_head_camera.translation()).norm();
+  errors.rotation_deg =
+      Eigen::AngleAxisd(estimated.T_head_camera.linear().transpose() *
+                        reference.T_head_camera.linear())
+          .angle() *
+      180.0 / kPi;
+  // Pixel shift: points 3 m along the reference camera's rays, seen by the estimate.
+  for (double u = 0; u < reference.width; u += reference.width / 8.0)
+    for (double v = 0; v < reference.height; v += reference.height / 6.0) {
+      const Eigen::Vector3d p_head =
+          reference.T_head_camera * (3.0 * PixelRay(reference, Eigen::Vector2d(u, v)));
+      Eigen::Vector2d uv;
+      if (!ProjectPoint(estimated, estimated.T_head_camera.inverse() * p_head, &uv)) {
+        errors.max_pixel_shift_px = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      errors.max_pixel_shift_px = std::max(errors.max_pixel_shift_px, (uv - Eigen::Vector2d(u, v)).norm());
+    }
+  return errors;
+}
+
+bool NominalCalibration(const std::string& lens, int width, int height, double mount_height_m,
+                        CameraCalibration* calibration, std::string* error) {
+  double hfov = 0, vfov = 0;
+  char x = 0;
+  char rest = 0;
+  if (std::sscanf(lens.c_str(), "%lf%c%lf%c", &hfov, &x, &vfov, &rest) != 3 || x != 'x' ||
+      !(hfov > 0 && hfov < 180 && vfov > 0 && vfov < 180) || width <= 0 || height <= 0) {
+    *error = "lens '" + lens + "' must be fields of view in degrees as HxV, e.g. 23x17";
+    return false;
+  }
+  CameraCalibration calib;
+  calib.width = width;
+  calib.height = height;
+  const double fx = 0.5 * width / std::tan(0.5 * hfov * kPi / 180.0);
+  const double fy = 0.5 * height / std::tan(0.5 * vfov * kPi / 180.0);
+  calib.K << fx, 0.0, 0.5 * (width - 1), 0.0, fy, 0.5 * (height - 1), 0.0, 0.0, 1.0;
+  Eigen::Matrix3d R_head_camera;
+  R_head_camera << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  calib.T_head_camera.linear() = R_head_camera;
+  calib.T_head_camera.translation() = Eigen::Vector3d(0.0, 0.0, mount_height_m);
+  *calibration = calib;
+  return true;
+}
+
+}  // namespace thermo::hw

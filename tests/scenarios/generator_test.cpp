@@ -1,0 +1,235 @@
+// Tests of the room generator and suites (scenarios/src/generator.cpp,
+// suite.cpp): 1000 generated rooms validate and their ground-truth window
+// corners lie on the wall planes within 1 mm; expanding the regression suite
+// twice gives byte-identical files; the portable RNG mapping; suite errors.
+#include "thermo/scenarios/generator.h"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "thermo/scenarios/ground_truth.h"
+#include "thermo/scenarios/scenario.h"
+
+namespace thermo::scenarios {
+namespace {
+
+const std::filesystem::path kSource(THERMO_SOURCE_DIR);
+const std::filesystem::path kTmp = std::filesystem::path(THERMO_BINARY_DIR) / "tests_tmp/generator_test";
+
+std::string Slurp(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Every window corner on its true wall plane (n·p = offset) within 1 mm, and
+// inside the wall's extent and the floor-to-ceiling height.
+void ExpectCornersOnWalls(const sim::RoomSpec& spec) {
+  const GroundTruth truth = ComputeGroundTruth(spec);
+  ASSERT_EQ(truth.windows.size(), spec.windows.size());
+  for (const TruthWindow& w : truth.windows) {
+    const TruthWall& wall = truth.walls[w.wall];
+    for (const Eigen::Vector3d& c : w.corners_data) {
+      EXPECT_NEAR(wall.normal_data.dot(c.head<2>()), wall.offset, 1e-3) << spec.name << " " << w.id;
+      const double u = (c.head<2>() - wall.start_data).dot(wall.direction_data);
+      EXPECT_GE(u, -1e-3) << spec.name;
+      EXPECT_LE(u, wall.length + 1e-3) << spec.name;
+      EXPECT_GE(c.z(), truth.floor_z_data - 1e-3) << spec.name;
+      EXPECT_LE(c.z(), truth.ceiling_z_data + 1e-3) << spec.name;
+    }
+  }
+}
+
+TEST(GeneratorTest, PortableRngMapping) {
+  // std::mt19937_64's 10000th output is fixed by the C++ standard.
+  std::mt19937_64 reference(5489u);
+  reference.discard(9999);
+  PortableRng rng(5489u);
+  for (int i = 0; i < 9999; ++i) rng.Next();
+  EXPECT_EQ(rng.Next(), 9981545732273789042ULL);
+  EXPECT_EQ(reference(), 9981545732273789042ULL);
+  PortableRng a(7), b(7);
+  std::map<int, int> histogram;
+  for (int i = 0; i < 60000; ++i) {
+    const double u = a.Uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    ++histogram[b.Int(-1, 4)];
+    (void)b.Next();
+  }
+  EXPECT_EQ(histogram.size(), 6u);
+  for (const auto& [value, count] : histogram) {
+    EXPECT_GE(value, -1);
+    EXPECT_LE(value, 4);
+    EXPECT_NEAR(count, 10000, 500) << value;
+  }
+  EXPECT_NE(MixSeed(1, 2), MixSeed(2, 1));
+}
+
+TEST(GeneratorTest, ThousandRoomsValidateWithCornersOnTheirWalls) {
+  GeneratorRanges ranges;
+  ranges.windows_per_wall = {0, 3};
+  ranges.windows_total = {1, 8};
+  ranges.clutter = {0, 8};
+  ranges.heaters = {0, 3};
+  ranges.stations = {1, 3};
+  ranges.cooling_fraction = 0.2;
+  int states[4] = {0, 0, 0, 0};
+  int multi_station = 0, heaters = 0;
+  for (int i = 0; i < 1000; ++i) {
+    sim::RoomSpec spec;
+    std::string error;
+    ASSERT_TRUE(GenerateRoom(ranges, 99, i, "gen_" + std::to_string(i), &spec, &error)) << error;
+    ASSERT_TRUE(ValidateRoom(spec, &error)) << error;
+    ASSERT_GE(spec.windows.size(), 1u);
+    ASSERT_LE(spec.windows.size(), 8u);
+    for (const sim::WindowSpec& w : spec.windows) ++states[static_cast<int>(w.state)];
+    for (const sim::ObjectSpec& o : spec.objects) heaters += o.kind == sim::ObjectKind::kHeater;
+    multi_station += spec.stations.size() > 1;
+    ExpectCornersOnWalls(spec);
+    // A written room reads back to the same file.
+    sim::RoomSpec back;
+    ASSERT_TRUE(ParseScenario(ScenarioToYaml(spec), spec.name + ".yaml", &back, &error)) << error;
+    ASSERT_EQ(ScenarioToYaml(back), ScenarioToYaml(spec));
+    if (::testing::Test::HasFailure()) return;
+  }
+  for (int s = 0; s < 4; ++s) EXPECT_GT(states[s], 100) << s;  // the state mix is honoured
+  EXPECT_GT(multi_station, 300);
+  EXPECT_GT(heaters, 300);
+}
+
+TEST(GeneratorTest, SameSeedSameRoomDifferentSeedDifferentRoom) {
+  const GeneratorRanges ranges;
+  sim::RoomSpec a, b, c;
+  ASSERT_TRUE(GenerateRoom(ranges, 5, 3, "r", &a, nullptr));
+  ASSERT_TRUE(GenerateRoom(ranges, 5, 3, "r", &b, nullptr));
+  ASSERT_TRUE(GenerateRoom(ranges, 5, 4, "r", &c, nullptr));
+  EXPECT_EQ(ScenarioToYaml(a), ScenarioToYaml(b));
+  EXPECT_NE(ScenarioToYaml(a), ScenarioToYaml(c));
+}
+
+TEST(GeneratorTest, ImpossibleRangesFailWithAReason) {
+  GeneratorRanges ranges;
+  ranges.size_x = {2.0, 2.0};
+  ranges.size_y = {2.0, 2.0};
+  ranges.window_width = {1.5, 1.8};
+  ranges.windows_per_wall = {0, 1};
+  ranges.windows_total = {4, 4};
+  ranges.max_attempts = 5;
+  sim::RoomSpec spec;
+  std::string error;
+  EXPECT_FALSE(GenerateRoom(ranges, 1, 0, "r", &spec, &error));
+  EXPECT_NE(error.find("no valid room in 5 draws"), std::string::npos) << error;
+  ranges = GeneratorRanges();
+  ranges.size_x = {5.0, 4.0};
+  EXPECT_FALSE(ValidateRanges(ranges, &error));
+  EXPECT_NE(error.find("'ranges.size_x'"), std::string::npos) << error;
+}
+
+TEST(GeneratorTest, RangesFromYaml) {
+  GeneratorRanges ranges;
+  std::string error;
+  ASSERT_TRUE(ParseGeneratorRanges("{size_x: [4, 5], stations: [2, 2], state_mix: {open: 1}}", "s.yaml",
+                                   &ranges, &error))
+      << error;
+  EXPECT_DOUBLE_EQ(ranges.size_x.hi, 5.0);
+  EXPECT_EQ(ranges.stations.lo, 2);
+  EXPECT_EQ(ranges.weight_closed, 0.0);
+  EXPECT_EQ(ranges.weight_open, 1.0);
+  EXPECT_FALSE(ParseGeneratorRanges("{size_xx: [4, 5]}", "s.yaml", &ranges, &error));
+  EXPECT_NE(error.find("did you mean 'size_x'"), std::string::npos) << error;
+  EXPECT_FALSE(ParseGeneratorRanges("{stations: [0, 2]}", "s.yaml", &ranges, &error));
+  EXPECT_NE(error.find("'ranges.stations'"), std::string::npos) << error;
+}
+
+TEST(GeneratorTest, RegressionSuiteExpandsToIdenticalFilesTwice) {
+  SuiteSpec suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites/regression.yaml", &suite, &error)) << error;
+  EXPECT_EQ(suite.name, "regression");
+  EXPECT_GE(suite.rooms.size(), 14u);
+  EXPECT_EQ(suite.generate_count, 60);
+  std::filesystem::remove_all(kTmp);
+  std::vector<SuiteRoom> first, second;
+  ASSERT_TRUE(ExpandSuite(suite, kTmp / "a", &first, &error)) << error;
+  ASSERT_TRUE(ExpandSuite(suite, kTmp / "b", &second, &error)) << error;
+  ASSERT_EQ(first.size(), suite.rooms.size() + 60);
+  ASSERT_EQ(first.size(), second.size());
+  int generated = 0;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(first[i].spec.name, second[i].spec.name);
+    const std::string text = Slurp(first[i].scenario_file);
+    ASSERT_FALSE(text.empty()) << first[i].scenario_file;
+    EXPECT_EQ(text, Slurp(second[i].scenario_file)) << first[i].scenario_file;
+    // The written file reproduces the room alone.
+    sim::RoomSpec alone;
+    ASSERT_TRUE(LoadScenario(first[i].scenario_file, &alone, &error)) << error;
+    EXPECT_EQ(ScenarioToYaml(alone), ScenarioToYaml(first[i].spec));
+    generated += first[i].scenario_file.parent_path() == kTmp / "a";
+    ExpectCornersOnWalls(first[i].spec);
+  }
+  EXPECT_EQ(generated, 60);
+}
+
+TEST(GeneratorTest, SmokeAndStressSuitesLoad) {
+  SuiteSpec suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites/smoke.yaml", &suite, &error)) << error;
+  std::vector<SuiteRoom> rooms;
+  ASSERT_TRUE(ExpandSuite(suite, kTmp / "smoke", &rooms, &error)) << error;
+  ASSERT_EQ(rooms.size(), 1u);
+  EXPECT_DOUBLE_EQ(rooms[0].spec.scanner.step_deg, 0.25);
+  EXPECT_EQ(rooms[0].spec.windows.size(), 2u);
+  ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites/stress.yaml", &suite, &error)) << error;
+  EXPECT_GE(suite.generate_count, 300);
+}
+
+TEST(GeneratorTest, SuiteOverridesAndErrors) {
+  std::filesystem::create_directories(kTmp);
+  const std::filesystem::path file = kTmp / "overrides.yaml";
+  const std::string rooms = (kSource / "scenarios/rooms/closed_single.yaml").string();
+  {
+    std::ofstream(file) << "schema: thermo-suite/1\nname: ov\nrooms: [" << rooms
+                        << "]\nscanner: {step_deg: 0.5, noise: false}\ncamera: {images_per_turn: 12}\n";
+  }
+  SuiteSpec suite;
+  std::string error;
+  ASSERT_TRUE(LoadSuite(file, &suite, &error)) << error;
+  std::vector<SuiteRoom> out;
+  ASSERT_TRUE(ExpandSuite(suite, kTmp / "ov", &out, &error)) << error;
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_DOUBLE_EQ(out[0].spec.scanner.step_deg, 0.5);
+  EXPECT_FALSE(out[0].spec.scanner.noise);
+  EXPECT_EQ(out[0].spec.camera.images_per_turn, 12);
+  sim::RoomSpec alone;
+  ASSERT_TRUE(LoadScenario(out[0].scenario_file, &alone, &error)) << error;
+  EXPECT_DOUBLE_EQ(alone.scanner.step_deg, 0.5);  // the written file carries the override
+
+  auto expect_error = [&](const std::string& text, const std::string& fragment) {
+    { std::ofstream(file) << text; }
+    EXPECT_FALSE(LoadSuite(file, &suite, &error)) << text;
+    EXPECT_NE(error.find(fragment), std::string::npos) << error;
+  };
+  expect_error("schema: thermo-suite/1\nname: x\nrooms: [nope.yaml]\n", ":3:9: key 'rooms[0]': no such scenario file");
+  expect_error("schema: thermo-suite/1\nname: x\ngenerate: {count: 5, seed: 1, ranges: {sizex: [1, 2]}}\n",
+               "did you mean 'size_x'");
+  expect_error("schema: thermo-suite/1\nname: x\ngenerate: {count: -5}\n", "'generate.count'");
+  expect_error("schema: thermo-suite/1\nname: x\nrooms: [" + rooms + "]\nscanner: {step_deg: 0}\n",
+               ":4:21: key 'scanner.step_deg'");
+  expect_error("schema: thermo-suite/1\nname: x\n", "needs 'rooms:' or 'generate:'");
+  expect_error("schema: thermo-scenario/1\nname: x\n", "thermo-suite/1");
+  expect_error("", "empty file");
+  // Two rooms with the same name.
+  { std::ofstream(file) << "schema: thermo-suite/1\nname: dup\nrooms: [" << rooms << ", " << rooms << "]\n"; }
+  ASSERT_TRUE(LoadSuite(file, &suite, &error)) << error;
+  EXPECT_FALSE(ExpandSuite(suite, kTmp / "dup", &out, &error));
+  EXPECT_NE(error.find("unique"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace thermo::scenarios

@@ -1,0 +1,245 @@
+// Tests of scoring (scenarios/src/scoring.cpp) on hand-made pipeline results
+// with analytic answers: a perfect result, a shifted window (IoU (w−s)/(w+s)),
+// a swapped label, wall tolerances, one-to-one matching, the mapping median,
+// and the exact DESIGN.md §9 keys of the summary.
+#include "thermo/scenarios/scoring.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace thermo::scenarios {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+GroundTruth Truth() {
+  sim::RoomSpec spec;
+  spec.name = "score_room";
+  spec.size = Eigen::Vector3d(6.0, 4.0, 3.0);
+  spec.yaw_deg = 23.0;
+  spec.stations.push_back({Eigen::Vector3d(2.5, 2.0, 1.2), 0.0});
+  sim::WindowSpec w;
+  w.id = "a";
+  w.wall = sim::WallSide::kSouth;
+  w.offset = 1.0;
+  w.width = 1.5;
+  w.height = 1.2;
+  w.state = sim::WindowState::kClosed;
+  spec.windows.push_back(w);
+  w.id = "b";
+  w.wall = sim::WallSide::kNorth;
+  w.state = sim::WindowState::kTilted;
+  w.opening = 0.4;
+  spec.windows.push_back(w);
+  w.id = "c";
+  w.wall = sim::WallSide::kEast;
+  w.state = sim::WindowState::kDamaged;
+  w.leak_severity = 0.5;
+  w.leak_edges = {sim::LeakEdge::kTop};
+  spec.windows.push_back(w);
+  return ComputeGroundTruth(spec);
+}
+
+core::DetectedWindow Detection(const TruthWindow& truth, core::WindowLabel label, double p_label) {
+  core::DetectedWindow d;
+  d.wall = truth.wall;
+  d.corners_data = truth.corners_data;
+  d.label = label;
+  d.posterior = {0, 0, 0};
+  d.posterior[static_cast<int>(label)] = p_label;
+  for (int k = 0; k < 3; ++k) {
+    if (k != static_cast<int>(label)) d.posterior[k] = (1.0 - p_label) / 2;
+  }
+  d.p_error = 1 - p_label;
+  return d;
+}
+
+core::PipelineResult Perfect(const GroundTruth& truth) {
+  core::PipelineResult r;
+  r.ok = true;
+  r.walls.ok = true;
+  r.walls.confidence = 0.75;
+  for (int i = 0; i < 4; ++i) {
+    // Reverse order: the matcher must not rely on the order of the walls.
+    r.walls.walls[3 - i].normal = truth.walls[i].normal_data;
+    r.walls.walls[3 - i].offset = truth.walls[i].offset;
+  }
+  const core::WindowLabel labels[3] = {core::WindowLabel::kClosed, core::WindowLabel::kOpen,
+                                       core::WindowLabel::kDamaged};
+  for (int w = 2; w >= 0; --w) r.windows.push_back(Detection(truth.windows[w], labels[w], 1.0));
+  r.timings = {{"walls", 0.5}, {"labels", 0.25}};
+  return r;
+}
+
+TEST(ScoringTest, PerfectResult) {
+  const GroundTruth truth = Truth();
+  const RoomScore s = ScoreRoom("score_room", Perfect(truth), truth, {});
+  EXPECT_TRUE(s.walls_success);
+  EXPECT_NEAR(s.wall_offset_error_m, 0.0, 1e-12);
+  EXPECT_NEAR(s.wall_angle_error_deg, 0.0, 1e-6);
+  EXPECT_EQ(s.matched_windows, 3);
+  EXPECT_NEAR(s.sum_iou, 3.0, 1e-9);
+  EXPECT_EQ(s.confusion[0][0] + s.confusion[1][1] + s.confusion[2][2], 3);
+  EXPECT_NEAR(s.sum_log_loss, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(s.runtime_s, 0.75);
+  const nlohmann::json j = RoomScoreToJson(s);
+  EXPECT_DOUBLE_EQ(j["windows"]["f1"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["windows"]["precision"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["labels"]["accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(s.window_outcomes[1].detected, 1);  // truth b ↔ second detection (reversed order)
+}
+
+TEST(ScoringTest, ShiftedWindowGivesTheAnalyticIoU) {
+  const GroundTruth truth = Truth();
+  const TruthWindow& t = truth.windows[0];
+  const TruthWall& wall = truth.walls[t.wall];
+  const Eigen::Vector3d along(wall.direction_data.x(), wall.direction_data.y(), 0);
+  for (double shift : {0.0, 0.1, 0.3, 0.5}) {
+    std::array<Eigen::Vector3d, 4> corners = t.corners_data;
+    for (auto& c : corners) c += shift * along;
+    const double width = 1.5;
+    EXPECT_NEAR(WallPlaneIoU(corners, t, wall), (width - shift) / (width + shift), 1e-9) << shift;
+  }
+  // Shifted up by 0.2 m and 0.3 m along: intersection (1.2)(1.0), union 2·1.8 − 1.2.
+  std::array<Eigen::Vector3d, 4> corners = t.corners_data;
+  for (auto& c : corners) c += 0.3 * along + Eigen::Vector3d(0, 0, 0.2);
+  EXPECT_NEAR(WallPlaneIoU(corners, t, wall), 1.2 * 1.0 / (2 * 1.8 - 1.2), 1e-9);
+  // Pushed 10 cm off the wall plane (depth error): still the same rectangle.
+  corners = t.corners_data;
+  const Eigen::Vector3d n(wall.normal_data.x(), wall.normal_data.y(), 0);
+  for (auto& c : corners) c += 0.1 * n;
+  EXPECT_NEAR(WallPlaneIoU(corners, t, wall), 1.0, 1e-9);
+  // The same u/z range on the opposite wall is no match.
+  corners = t.corners_data;
+  for (auto& c : corners) c += 4.0 * n;
+  EXPECT_EQ(WallPlaneIoU(corners, t, wall), 0.0);
+
+  // A shift below the IoU threshold is not a match: (1.5 − s)/(1.5 + s) < 0.5 for s > 0.5.
+  core::PipelineResult r = Perfect(truth);
+  for (auto& c : r.windows[2].corners_data) c += 0.6 * along;  // truth a is the last detection
+  const RoomScore s = ScoreRoom("score_room", r, truth, {});
+  EXPECT_EQ(s.matched_windows, 2);
+  EXPECT_EQ(s.window_outcomes[0].detected, -1);
+  const nlohmann::json j = RoomScoreToJson(s);
+  EXPECT_NEAR(j["windows"]["precision"].get<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(j["windows"]["recall"].get<double>(), 2.0 / 3.0, 1e-12);
+}
+
+TEST(ScoringTest, SwappedLabelLandsInTheConfusionMatrix) {
+  const GroundTruth truth = Truth();
+  core::PipelineResult r = Perfect(truth);
+  // Truth a (closed) predicted open with posterior 0.8 → P(closed) = 0.1.
+  r.windows[2] = Detection(truth.windows[0], core::WindowLabel::kOpen, 0.8);
+  // Truth b (tilted) predicted open: tilted counts as open, so correct.
+  const RoomScore s = ScoreRoom("score_room", r, truth, {});
+  EXPECT_EQ(s.confusion[0][1], 1);
+  EXPECT_EQ(s.confusion[0][0], 0);
+  EXPECT_EQ(s.confusion[1][1], 1);
+  EXPECT_EQ(s.confusion[2][2], 1);
+  EXPECT_NEAR(s.sum_log_loss, -std::log(0.1), 1e-12);
+  const nlohmann::json j = RoomScoreToJson(s);
+  EXPECT_NEAR(j["labels"]["accuracy"].get<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_EQ(j["labels"]["confusion"]["closed"]["open"].get<int>(), 1);
+  // A zero posterior on the true label is clamped at 1e-12.
+  r.windows[2].posterior = {0.0, 1.0, 0.0};
+  EXPECT_NEAR(ScoreRoom("score_room", r, truth, {}).sum_log_loss, -std::log(1e-12), 1e-9);
+}
+
+TEST(ScoringTest, WallTolerances) {
+  const GroundTruth truth = Truth();
+  core::PipelineResult r = Perfect(truth);
+  r.walls.walls[0].offset += 0.09;
+  RoomScore s = ScoreRoom("r", r, truth, {});
+  EXPECT_TRUE(s.walls_success);
+  EXPECT_NEAR(s.wall_offset_error_m, 0.09 / 4, 1e-12);
+  r.walls.walls[0].offset += 0.02;  // 11 cm
+  EXPECT_FALSE(ScoreRoom("r", r, truth, {}).walls_success);
+  r = Perfect(truth);
+  auto turn = [&r](int i, double deg) {
+    r.walls.walls[i].normal = Eigen::Rotation2Dd(deg * kPi / 180) * r.walls.walls[i].normal;
+  };
+  turn(1, 1.9);
+  s = ScoreRoom("r", r, truth, {});
+  EXPECT_TRUE(s.walls_success);
+  EXPECT_NEAR(s.wall_angle_error_deg, 1.9 / 4, 1e-9);
+  turn(1, 0.2);
+  EXPECT_FALSE(ScoreRoom("r", r, truth, {}).walls_success);
+  r.walls.ok = false;
+  s = ScoreRoom("r", r, truth, {});
+  EXPECT_FALSE(s.walls_success);
+  EXPECT_FALSE(s.walls_detected);
+}
+
+TEST(ScoringTest, MatchingIsOneToOne) {
+  const GroundTruth truth = Truth();
+  core::PipelineResult r;
+  r.walls = Perfect(truth).walls;
+  // Two detections of window a: the exact one wins, the shifted one is a false positive.
+  core::DetectedWindow exact = Detection(truth.windows[0], core::WindowLabel::kClosed, 0.9);
+  core::DetectedWindow shifted = exact;
+  for (auto& c : shifted.corners_data) c.z() += 0.1;
+  r.windows = {shifted, exact};
+  const RoomScore s = ScoreRoom("r", r, truth, {});
+  EXPECT_EQ(s.matched_windows, 1);
+  EXPECT_EQ(s.window_outcomes[0].detected, 1);
+  EXPECT_NEAR(s.window_outcomes[0].iou, 1.0, 1e-9);
+  const nlohmann::json j = RoomScoreToJson(s);
+  EXPECT_NEAR(j["windows"]["precision"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(j["windows"]["recall"].get<double>(), 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(j["windows"]["f1"].get<double>(), 2 * 0.5 / 3 / (0.5 + 1.0 / 3), 1e-12);
+}
+
+TEST(ScoringTest, MappingMedianIgnoresUnseenPoints) {
+  const GroundTruth truth = Truth();
+  const float nan = std::nanf("");
+  MappingTruth m;
+  m.mapped_c = {20.0f, 21.0f, nan, 25.0f, 18.0f};
+  m.true_c = {20.5f, 20.0f, 3.0f, nan, 18.25f};
+  RoomScore s = ScoreRoom("r", Perfect(truth), truth, m);
+  EXPECT_EQ(s.mapping_points, 3u);
+  EXPECT_NEAR(s.mapping_median_abs_error_k, 0.5, 1e-6);  // errors 0.5, 1, 0.25
+  m.mapped_c.push_back(1.0f);
+  m.true_c.push_back(2.0f);
+  s = ScoreRoom("r", Perfect(truth), truth, m);
+  EXPECT_NEAR(s.mapping_median_abs_error_k, 0.75, 1e-6);  // even count: mean of the middle two
+  m.true_c.pop_back();
+  s = ScoreRoom("r", Perfect(truth), truth, m);
+  EXPECT_EQ(s.mapping_points, 0u);
+  EXPECT_TRUE(s.detail.contains("mapping_error"));
+}
+
+TEST(ScoringTest, SummaryHasTheContractKeysAndAggregates) {
+  const GroundTruth truth = Truth();
+  std::vector<RoomScore> rooms;
+  rooms.push_back(ScoreRoom("a", Perfect(truth), truth, {}));
+  core::PipelineResult failed;
+  failed.failed_stage = "walls";
+  failed.failure = "too few points";
+  rooms.push_back(ScoreRoom("b", failed, truth, {}));
+  const nlohmann::json j = Summarize("unit", "robust", rooms, 12.5);
+  EXPECT_EQ(j["suite"], "unit");
+  EXPECT_EQ(j["rooms"], 2);
+  EXPECT_EQ(j["variant"], "robust");
+  for (const char* key : {"success_rate", "mean_offset_error_m", "mean_angle_error_deg", "confidence"})
+    EXPECT_TRUE(j["walls"].contains(key)) << key;
+  for (const char* key : {"precision", "recall", "f1", "mean_iou"}) EXPECT_TRUE(j["windows"].contains(key)) << key;
+  for (const char* t : {"closed", "open", "damaged"})
+    for (const char* p : {"closed", "open", "damaged"})
+      EXPECT_TRUE(j["labels"]["confusion"][t].contains(p)) << t << p;
+  EXPECT_TRUE(j["labels"].contains("accuracy"));
+  EXPECT_TRUE(j["labels"].contains("log_loss"));
+  EXPECT_TRUE(j["mapping"].contains("median_abs_error_k"));
+  EXPECT_DOUBLE_EQ(j["runtime_s"]["total"].get<double>(), 12.5);
+  EXPECT_DOUBLE_EQ(j["walls"]["success_rate"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["windows"]["precision"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["windows"]["recall"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["labels"]["accuracy"].get<double>(), 1.0);
+  EXPECT_EQ(j["by_state"]["tilted"]["windows"], 2);
+  EXPECT_EQ(j["by_state"]["tilted"]["detected"], 1);
+  EXPECT_EQ(j["failures"].size(), 1u);
+  EXPECT_EQ(j["by_feature"]["rotated"]["rooms"], 2);
+}
+
+}  // namespace
+}  // namespace thermo::scenarios
