@@ -84,6 +84,33 @@ void BM_RawKdTreeKnn(benchmark::State& state) {
       static_cast<double>(cloud.size()), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// Clustering of one dense window (a 1.2 m square sheet with range(0) points)
+// at ε = 8 cm: the grid components, the kd-tree breadth-first search and
+// Algorithm 2 (scan-line order, only at the smallest size).
+void BM_ClusterWindow(benchmark::State& state, int method) {
+  const long n = state.range(0);
+  const int side = static_cast<int>(std::sqrt(static_cast<double>(n)));
+  std::vector<Eigen::Vector3f> points;
+  std::vector<std::uint32_t> indices;
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      points.emplace_back(1.2f * i / side, 1.2f * j / side, 0.0f);
+      indices.push_back(static_cast<std::uint32_t>(points.size() - 1));
+    }
+  thermo::core::ClusteringOptions options;
+  options.paper_max_points = 1u << 30;
+  std::size_t clusters = 0;
+  for (auto _ : state) {
+    const auto result = method == 0 ? thermo::core::ClusterEuclidean(points, indices, options)
+                        : method == 1
+                            ? thermo::core::ClusterEuclideanKdTree(points, indices, options)
+                            : thermo::core::ClusterAlgorithm2(points, indices, options);
+    clusters = result.clusters.size();
+  }
+  state.counters["clusters"] = static_cast<double>(clusters);
+  state.counters["points"] = static_cast<double>(points.size());
+}
+
 void PrintMachine() {
   std::ifstream cpuinfo("/proc/cpuinfo");
   std::string line, model = "unknown";
@@ -109,6 +136,23 @@ BENCHMARK_CAPTURE(BM_DetectWindows, paper, thermo::core::Variant::kPaper)
     ->Arg(1 << 20)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_ClusterWindow, grid, 0)
+    ->Arg(10000)
+    ->Arg(40000)
+    ->Arg(160000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_ClusterWindow, kdtree, 1)
+    ->Arg(10000)
+    ->Arg(40000)
+    ->Arg(160000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_ClusterWindow, algorithm2, 2)
+    ->Arg(10000)
+    ->Arg(40000)
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_RawKdTreeKnn)
     ->Arg(1 << 20)

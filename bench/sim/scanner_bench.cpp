@@ -281,7 +281,8 @@ class RateReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
-      if (run.run_type != Run::RT_Iteration) continue;
+      // With --benchmark_repetitions, keep only the medians (named "…_median").
+      if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
       const auto it = run.counters.find("rays_per_s");
       if (it != run.counters.end()) rates[run.benchmark_name()] = it->second.value;
       // Main-thread CPU time: the fair single-thread measure on a shared machine.
@@ -304,6 +305,13 @@ std::string CpuModel() {
     if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
   }
   return "unknown";
+}
+
+// The rate of `name`: its median over repetitions when there were any.
+const double* FindRate(const std::map<std::string, double>& rates, const std::string& name) {
+  auto it = rates.find(name + "_median");
+  if (it == rates.end()) it = rates.find(name);
+  return it == rates.end() ? nullptr : &it->second;
 }
 
 }  // namespace
@@ -345,36 +353,36 @@ int main(int argc, char** argv) {
   }
   json << "\n  },\n  \"ratios\": {";
   first = true;
+  using thermo::sim::FindRate;
   for (int threads : {1, 2}) {
     const std::string suffix = "/" + std::to_string(threads) + "/real_time";
-    const auto scan = reporter.rates.find("BM_SimulateScan" + suffix);
+    const double* scan = FindRate(reporter.rates, "BM_SimulateScan" + suffix);
     for (const char* raw : {"BM_RawEmbree1M", "BM_RawEmbree16"}) {
-      const auto base = reporter.rates.find(raw + suffix);
-      if (scan == reporter.rates.end() || base == reporter.rates.end()) continue;
-      const double ratio = scan->second / base->second;
+      const double* base = FindRate(reporter.rates, raw + suffix);
+      if (scan == nullptr || base == nullptr) continue;
+      const double ratio = *scan / *base;
       std::printf("scanner / %s at %d thread(s): %.3f\n", raw, threads, ratio);
       json << (first ? "\n" : ",\n") << "    \"" << raw << "_threads" << threads << "\": " << ratio;
       first = false;
     }
   }
   {
-    const auto scan = reporter.cpu_rates.find("BM_SimulateScan/1/real_time");
+    const double* scan = FindRate(reporter.cpu_rates, "BM_SimulateScan/1/real_time");
     for (const char* raw : {"BM_RawEmbree1M", "BM_RawEmbree16"}) {
-      const auto base = reporter.cpu_rates.find(std::string(raw) + "/1/real_time");
-      if (scan == reporter.cpu_rates.end() || base == reporter.cpu_rates.end()) continue;
-      const double ratio = scan->second / base->second;
+      const double* base = FindRate(reporter.cpu_rates, std::string(raw) + "/1/real_time");
+      if (scan == nullptr || base == nullptr) continue;
+      const double ratio = *scan / *base;
       std::printf("scanner / %s at 1 thread, by CPU time: %.3f\n", raw, ratio);
       json << (first ? "\n" : ",\n") << "    \"" << raw << "_threads1_cpu\": " << ratio;
       first = false;
     }
   }
   for (const char* name : {"BM_SimulateScan", "BM_RawEmbree1M", "BM_RawEmbree16"}) {
-    const auto one = reporter.rates.find(std::string(name) + "/1/real_time");
-    const auto two = reporter.rates.find(std::string(name) + "/2/real_time");
-    if (one == reporter.rates.end() || two == reporter.rates.end()) continue;
-    std::printf("%s speed-up 1 -> 2 threads: %.2f\n", name, two->second / one->second);
-    json << (first ? "\n" : ",\n") << "    \"" << name
-         << "_speedup_2_over_1\": " << two->second / one->second;
+    const double* one = FindRate(reporter.rates, std::string(name) + "/1/real_time");
+    const double* two = FindRate(reporter.rates, std::string(name) + "/2/real_time");
+    if (one == nullptr || two == nullptr) continue;
+    std::printf("%s speed-up 1 -> 2 threads: %.2f\n", name, *two / *one);
+    json << (first ? "\n" : ",\n") << "    \"" << name << "_speedup_2_over_1\": " << *two / *one;
     first = false;
   }
   json << "\n  }\n}\n";

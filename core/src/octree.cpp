@@ -99,7 +99,12 @@ OctreeSubsampleResult OctreeSubsample(const std::vector<Eigen::Vector3f>& points
   if (count_at(lo) < target) hi = lo;  // fewer distinct points than the target
   for (int it = 0; it < options.max_bisections && hi > lo * (1 + 1e-9); ++it) {
     const double mid = std::sqrt(lo * hi);
-    if (count_at(mid) >= target) {
+    const std::size_t count = count_at(mid);
+    if (count == target) {  // exact: no surplus voxels to draw
+      lo = mid;
+      break;
+    }
+    if (count > target) {
       lo = mid;
     } else {
       hi = mid;

@@ -34,8 +34,8 @@ struct BulbReprojection {
       : p_head_(p_head), uv_(uv) {}
 
   template <typename T>
-  bool operator()(const T* intrinsics, const T* distortion, const T* rotation,
-                  const T* translation, T* residual) const {
+  bool operator()(const T* intrinsics, const T* distortion, const T* rotation, const T* translation,
+                  T* residual) const {
     // p_camera = R_head_cameraᵀ · (p_head − t_head_camera).
     const T d[3] = {T(p_head_.x()) - translation[0], T(p_head_.y()) - translation[1],
                     T(p_head_.z()) - translation[2]};
@@ -44,10 +44,11 @@ struct BulbReprojection {
     ceres::AngleAxisRotatePoint(inverse_rotation, d, p);
     const T x = p[0] / p[2], y = p[1] / p[2];
     const T r2 = x * x + y * y;
-    const T radial =
-        T(1.0) + r2 * (distortion[0] + r2 * (distortion[1] + r2 * distortion[4]));
-    const T xd = x * radial + T(2.0) * distortion[2] * x * y + distortion[3] * (r2 + T(2.0) * x * x);
-    const T yd = y * radial + distortion[2] * (r2 + T(2.0) * y * y) + T(2.0) * distortion[3] * x * y;
+    const T radial = T(1.0) + r2 * (distortion[0] + r2 * (distortion[1] + r2 * distortion[4]));
+    const T xd =
+        x * radial + T(2.0) * distortion[2] * x * y + distortion[3] * (r2 + T(2.0) * x * x);
+    const T yd =
+        y * radial + distortion[2] * (r2 + T(2.0) * y * y) + T(2.0) * distortion[3] * x * y;
     residual[0] = intrinsics[0] * xd + intrinsics[2] - T(uv_.x());
     residual[1] = intrinsics[1] * yd + intrinsics[3] - T(uv_.y());
     return true;
@@ -55,6 +56,19 @@ struct BulbReprojection {
 
   Eigen::Vector3d p_head_;
   Eigen::Vector2d uv_;
+};
+
+// Gaussian prior on the principal point (cx, cy) around a guess, σ in pixels.
+struct PrincipalPrior {
+  PrincipalPrior(const Eigen::Vector2d& guess, double sigma_px) : guess_(guess), sigma_(sigma_px) {}
+  template <typename T>
+  bool operator()(const T* intrinsics, T* residual) const {
+    residual[0] = (intrinsics[2] - T(guess_.x())) / T(sigma_);
+    residual[1] = (intrinsics[3] - T(guess_.y())) / T(sigma_);
+    return true;
+  }
+  Eigen::Vector2d guess_;
+  double sigma_;
 };
 
 // Mean of rigid transforms: translation mean, rotation by the normalized
@@ -117,7 +131,8 @@ bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& option
   for (int label = 1; label < count; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
     // Reject single hot pixels (noise) and blobs touching the border (cut bulbs).
-    const int left = stats.at<int>(label, cv::CC_STAT_LEFT), top = stats.at<int>(label, cv::CC_STAT_TOP);
+    const int left = stats.at<int>(label, cv::CC_STAT_LEFT),
+              top = stats.at<int>(label, cv::CC_STAT_TOP);
     const int right = left + stats.at<int>(label, cv::CC_STAT_WIDTH);
     const int bottom = top + stats.at<int>(label, cv::CC_STAT_HEIGHT);
     if (area < 2 || left == 0 || top == 0 || right >= image.width || bottom >= image.height)
@@ -215,8 +230,8 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
       std::vector<Eigen::Vector2d> predicted(bulbs_board.size());
       bool in_front = true;
       for (std::size_t j = 0; j < bulbs_board.size(); ++j)
-        in_front &= ProjectPoint(initial, T_camera_scanner * detection.T_scanner_board * bulbs_board[j],
-                                 &predicted[j]);
+        in_front &= ProjectPoint(
+            initial, T_camera_scanner * detection.T_scanner_board * bulbs_board[j], &predicted[j]);
       if (!in_front) {
         detection.failure = "board is behind the camera of the initial guess";
       } else {
@@ -284,9 +299,9 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
   for (int i = 0; i < 5; ++i) dist.at<double>(0, i) = initial.distortion[i];
   std::vector<cv::Mat> rvecs, tvecs;
   try {
-    result.opencv_rms_px = cv::calibrateCamera(
-        object_points, image_points, cv::Size(initial.width, initial.height), K, dist, rvecs,
-        tvecs, cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3);
+    result.opencv_rms_px =
+        cv::calibrateCamera(object_points, image_points, cv::Size(initial.width, initial.height), K,
+                            dist, rvecs, tvecs, cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3);
   } catch (const cv::Exception& e) {
     result.failure = std::string("cv::calibrateCamera failed: ") + e.what();
     return result;
@@ -332,6 +347,12 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
           new ceres::HuberLoss(options.huber_px), intrinsics, distortion, rotation, translation);
     }
   }
+  if (options.principal_prior_px > 0) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PrincipalPrior, 2, 4>(new PrincipalPrior(
+            Eigen::Vector2d(initial.K(0, 2), initial.K(1, 2)), options.principal_prior_px)),
+        nullptr, intrinsics);
+  }
   if (options.refine_distortion) {
     problem.SetManifold(distortion, new ceres::SubsetManifold(5, {4}));
   } else {
@@ -355,8 +376,10 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
   for (int i = 0; i < 5; ++i) calib.distortion[i] = distortion[i];
   const Eigen::Vector3d r(rotation[0], rotation[1], rotation[2]);
   calib.T_head_camera.setIdentity();
-  if (r.norm() > 0) calib.T_head_camera.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
-  calib.T_head_camera.translation() = Eigen::Vector3d(translation[0], translation[1], translation[2]);
+  if (r.norm() > 0)
+    calib.T_head_camera.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+  calib.T_head_camera.translation() =
+      Eigen::Vector3d(translation[0], translation[1], translation[2]);
   double sum_sq = 0;
   for (const auto& [p_head, uv] : observations) {
     Eigen::Vector2d predicted;
@@ -377,15 +400,14 @@ CalibrationErrors CompareCalibrations(const CameraCalibration& estimated,
   CalibrationErrors errors;
   errors.focal_px = std::max(std::abs(estimated.K(0, 0) - reference.K(0, 0)),
                              std::abs(estimated.K(1, 1) - reference.K(1, 1)));
-  errors.principal_px = std::hypot(estimated.K(0, 2) - reference.K(0, 2),
-                                   estimated.K(1, 2) - reference.K(1, 2));
+  errors.principal_px =
+      std::hypot(estimated.K(0, 2) - reference.K(0, 2), estimated.K(1, 2) - reference.K(1, 2));
   errors.translation_m =
       (estimated.T_head_camera.translation() - reference.T_head_camera.translation()).norm();
-  errors.rotation_deg =
-      Eigen::AngleAxisd(estimated.T_head_camera.linear().transpose() *
-                        reference.T_head_camera.linear())
-          .angle() *
-      180.0 / kPi;
+  errors.rotation_deg = Eigen::AngleAxisd(estimated.T_head_camera.linear().transpose() *
+                                          reference.T_head_camera.linear())
+                            .angle() *
+                        180.0 / kPi;
   // Pixel shift: points 3 m along the reference camera's rays, seen by the estimate.
   for (double u = 0; u < reference.width; u += reference.width / 8.0)
     for (double v = 0; v < reference.height; v += reference.height / 6.0) {
@@ -396,7 +418,8 @@ CalibrationErrors CompareCalibrations(const CameraCalibration& estimated,
         errors.max_pixel_shift_px = std::numeric_limits<double>::infinity();
         continue;
       }
-      errors.max_pixel_shift_px = std::max(errors.max_pixel_shift_px, (uv - Eigen::Vector2d(u, v)).norm());
+      errors.max_pixel_shift_px =
+          std::max(errors.max_pixel_shift_px, (uv - Eigen::Vector2d(u, v)).norm());
     }
   return errors;
 }

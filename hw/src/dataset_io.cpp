@@ -296,9 +296,11 @@ bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string
   }
 }
 
-bool WriteImage(const ThermalImage& image, const fs::path& dir, const std::string& stem,
-                std::string* error) {
-  const fs::path png = dir / "thermal" / (stem + ".png");
+// Writes FOLDER/STEM.png (16-bit Optris raw), FOLDER/STEM.yaml (metadata) and,
+// unless preview_folder is empty, preview_folder/STEM.png (8-bit ironbow).
+bool WriteImageFiles(const ThermalImage& image, const fs::path& folder, const std::string& stem,
+                     const fs::path& preview_folder, std::string* error) {
+  const fs::path png = folder / (stem + ".png");
   const cv::Mat raw(image.height, image.width, CV_16UC1,
                     const_cast<std::uint16_t*>(image.raw.data()));
   try {
@@ -306,6 +308,11 @@ bool WriteImage(const ThermalImage& image, const fs::path& dir, const std::strin
       *error = FileError(png, "cannot write PNG");
       return false;
     }
+  } catch (const cv::Exception& e) {
+    *error = FileError(png, std::string("cannot write PNG: ") + e.what());
+    return false;
+  }
+  if (!preview_folder.empty()) {
     // Preview: ironbow over the frame's own display range.
     const auto range = DisplayRange(image.celsius);
     cv::Mat preview(image.height, image.width, CV_8UC3);
@@ -315,16 +322,19 @@ bool WriteImage(const ThermalImage& image, const fs::path& dir, const std::strin
         const auto rgb = Ironbow((t - range[0]) / (range[1] - range[0]));
         preview.at<cv::Vec3b>(v, u) = cv::Vec3b(rgb[2], rgb[1], rgb[0]);  // BGR
       }
-    const fs::path preview_file = dir / "thermal" / "preview" / (stem + ".png");
-    if (!cv::imwrite(preview_file.string(), preview)) {
+    const fs::path preview_file = preview_folder / (stem + ".png");
+    bool written = false;
+    try {
+      written = cv::imwrite(preview_file.string(), preview);
+    } catch (const cv::Exception&) {
+      written = false;
+    }
+    if (!written) {
       *error = FileError(preview_file, "cannot write PNG");
       return false;
     }
-  } catch (const cv::Exception& e) {
-    *error = FileError(png, std::string("cannot write PNG: ") + e.what());
-    return false;
   }
-  const fs::path yaml = dir / "thermal" / (stem + ".yaml");
+  const fs::path yaml = folder / (stem + ".yaml");
   cv::FileStorage storage;
   if (!OpenForWriting(yaml, &storage, error)) return false;
   storage << "head_angle_deg" << image.head_angle_rad * 180.0 / kPi << "head_angle_rad"
@@ -335,10 +345,10 @@ bool WriteImage(const ThermalImage& image, const fs::path& dir, const std::strin
   return true;
 }
 
-bool ReadImage(const fs::path& dir, const std::string& stem, const CameraCalibration& calib,
+bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCalibration& calib,
                ThermalImage* image, std::string* error) {
-  const fs::path yaml = dir / "thermal" / (stem + ".yaml");
-  const fs::path png = dir / "thermal" / (stem + ".png");
+  const fs::path yaml = folder / (stem + ".yaml");
+  const fs::path png = folder / (stem + ".png");
   cv::FileStorage storage;
   if (!OpenForReading(yaml, &storage, error)) return false;
   std::string encoding = kEncoding;
@@ -426,6 +436,12 @@ std::string ScanStem(int station) {
   return buf;
 }
 
+std::string BoardStem(int view) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "board%02d", view);
+  return buf;
+}
+
 std::string ImageStem(int station, int image) {
   char buf[48];
   std::snprintf(buf, sizeof(buf), "scan%03d_img%02d", station, image);
@@ -480,6 +496,21 @@ bool ValidateDataset(const Dataset& dataset, std::string* error) {
         *error = where + " image " + std::to_string(k) + ": head angle is not finite";
         return false;
       }
+    }
+  }
+  if (dataset.board_views.size() > 100) {
+    *error = "more than 100 board views (file names have 2 digits)";
+    return false;
+  }
+  for (std::size_t b = 0; b < dataset.board_views.size(); ++b) {
+    const BoardView& view = dataset.board_views[b];
+    const std::size_t pixels = static_cast<std::size_t>(calib.width) * calib.height;
+    if (view.scan.reflectance.size() != view.scan.points_scanner.size() ||
+        view.image.width != calib.width || view.image.height != calib.height ||
+        view.image.raw.size() != pixels || view.image.celsius.size() != pixels) {
+      *error = "board view " + std::to_string(b) +
+               ": scan arrays differ in length or the image size does not match the calibration";
+      return false;
     }
   }
   return true;
@@ -540,6 +571,7 @@ bool WriteDataset(const Dataset& dataset, const fs::path& dir, bool overwrite, s
             << "}";
     storage << "calibration"
             << "calibration/camera.yaml";
+    storage << "board_views" << static_cast<int>(dataset.board_views.size());
     storage << "station_count" << static_cast<int>(dataset.stations.size());
     storage << "stations"
             << "[";
@@ -579,9 +611,25 @@ bool WriteDataset(const Dataset& dataset, const fs::path& dir, bool overwrite, s
         !WriteScanPly(station, dir / "scans" / (stem + ".ply"), error))
       return false;
     for (std::size_t k = 0; k < station.images.size(); ++k)
-      if (!WriteImage(station.images[k], dir, ImageStem(static_cast<int>(i), static_cast<int>(k)),
-                      error))
+      if (!WriteImageFiles(station.images[k], dir / "thermal",
+                           ImageStem(static_cast<int>(i), static_cast<int>(k)),
+                           dir / "thermal" / "preview", error))
         return false;
+  }
+  // calibration/board/boardNN.{3d,png,yaml}: the calibration session.
+  if (!dataset.board_views.empty()) {
+    const fs::path board_dir = dir / "calibration" / "board";
+    fs::create_directories(board_dir, ec);
+    if (ec) {
+      *error = FileError(board_dir, "cannot create folder: " + ec.message());
+      return false;
+    }
+    for (std::size_t b = 0; b < dataset.board_views.size(); ++b) {
+      const std::string stem = BoardStem(static_cast<int>(b));
+      if (!threedtk::WriteUosr(dataset.board_views[b].scan, board_dir / (stem + ".3d"), error) ||
+          !WriteImageFiles(dataset.board_views[b].image, board_dir, stem, fs::path(), error))
+        return false;
+    }
   }
   return true;
 }
@@ -604,6 +652,7 @@ bool ReadDataset(const fs::path& dir, Dataset* dataset, std::string* error) {
     double t0 = 0, t1 = 0;
   };
   std::vector<StationInfo> infos;
+  int board_views = 0;
   try {
     std::string format = kFormat, seed_text;
     if (!ReadStringKey(storage.root(), "format", file, &format, error, false)) return false;
@@ -630,6 +679,11 @@ bool ReadDataset(const fs::path& dir, Dataset* dataset, std::string* error) {
       result.seed = static_cast<std::uint64_t>(static_cast<int>(seed));
     } else if (!seed.empty() && !seed.isNone()) {
       *error = FileError(file, "'seed' must be a non-negative integer");
+      return false;
+    }
+    if (!ReadIntKey(storage.root(), "board_views", file, &board_views, error, false)) return false;
+    if (board_views < 0 || board_views > 100) {
+      *error = FileError(file, "'board_views' must be 0..100");
       return false;
     }
     const cv::FileNode stations = storage["stations"];
@@ -739,9 +793,21 @@ bool ReadDataset(const fs::path& dir, Dataset* dataset, std::string* error) {
     station.images.resize(static_cast<std::size_t>(info.images));
     for (int k = 0; k < info.images; ++k) {
       ThermalImage& image = station.images[static_cast<std::size_t>(k)];
-      if (!ReadImage(dir, ImageStem(static_cast<int>(i), k), result.calibration, &image, error))
+      if (!ReadImage(dir / "thermal", ImageStem(static_cast<int>(i), k), result.calibration, &image,
+                     error))
         return false;
     }
+  }
+  const fs::path board_dir = dir / "calibration" / "board";
+  result.board_views.resize(static_cast<std::size_t>(board_views));
+  for (int b = 0; b < board_views; ++b) {
+    BoardView& view = result.board_views[static_cast<std::size_t>(b)];
+    const std::string stem = BoardStem(b);
+    if (!threedtk::ReadUosr(board_dir / (stem + ".3d"), &view.scan, error) ||
+        !ReadImage(board_dir, stem, result.calibration, &view.image, error))
+      return false;
+    view.scan.row.assign(view.scan.points_scanner.size(), 0);
+    view.scan.col.assign(view.scan.points_scanner.size(), 0);
   }
   *dataset = std::move(result);
   return true;

@@ -71,9 +71,12 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
       for (int attempt = 0; attempt < 20; ++attempt) {
         sim::WindowSpec w;
         w.wall = side;
-        w.width = Clean(std::min(rng->Uniform(g.window_width.lo, g.window_width.hi), length - 0.4), 0.01);
-        w.height = Clean(std::min(rng->Uniform(g.window_height.lo, g.window_height.hi), s.size.z() - 0.4), 0.01);
-        w.sill = Clean(std::min(rng->Uniform(g.sill.lo, g.sill.hi), s.size.z() - w.height - 0.15), 0.01);
+        w.width =
+            Clean(std::min(rng->Uniform(g.window_width.lo, g.window_width.hi), length - 0.4), 0.01);
+        w.height = Clean(
+            std::min(rng->Uniform(g.window_height.lo, g.window_height.hi), s.size.z() - 0.4), 0.01);
+        w.sill =
+            Clean(std::min(rng->Uniform(g.sill.lo, g.sill.hi), s.size.z() - w.height - 0.15), 0.01);
         w.offset = Clean(rng->Uniform(0.2, std::max(0.2, length - w.width - 0.2)), 0.01);
         const WallRect rect{wall, w.offset, w.offset + w.width, w.sill, w.sill + w.height};
         if (w.width < 0.2 || w.height < 0.2 || w.sill < 0 || Overlaps(rects, rect, 0.15)) continue;
@@ -83,7 +86,8 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
           w.opening = std::max(0.01, Clean(rng->Uniform(g.opening.lo, g.opening.hi), 0.01));
         }
         if (w.state == sim::WindowState::kDamaged) {
-          w.leak_severity = std::max(0.01, Clean(rng->Uniform(g.leak_severity.lo, g.leak_severity.hi), 0.01));
+          w.leak_severity =
+              std::max(0.01, Clean(rng->Uniform(g.leak_severity.lo, g.leak_severity.hi), 0.01));
           std::vector<sim::LeakEdge> edges = {sim::LeakEdge::kTop, sim::LeakEdge::kBottom,
                                               sim::LeakEdge::kLeft, sim::LeakEdge::kRight};
           // Partial Fisher–Yates with our own integer draws.
@@ -117,7 +121,8 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
       o.temp_c = Clean(rng->Uniform(g.heater_temp_c.lo, g.heater_temp_c.hi), 0.1);
       const bool under_window = !s.windows.empty() && rng->Uniform() < 0.6;
       if (under_window) {
-        const sim::WindowSpec& w = s.windows[static_cast<std::size_t>(rng->Int(0, static_cast<int>(s.windows.size()) - 1))];
+        const sim::WindowSpec& w = s.windows[static_cast<std::size_t>(
+            rng->Int(0, static_cast<int>(s.windows.size()) - 1))];
         o.wall = w.wall;
         o.width = Clean(std::max(0.3, w.width - 0.2), 0.01);
         o.offset = Clean(w.offset + 0.5 * (w.width - o.width), 0.01);
@@ -140,7 +145,8 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
   const int stations = rng->Int(g.stations.lo, g.stations.hi);
   for (int i = 0; i < stations; ++i) {
     sim::StationSpec st;
-    const double mx = std::min(0.8, 0.5 * s.size.x() - 0.05), my = std::min(0.8, 0.5 * s.size.y() - 0.05);
+    const double mx = std::min(0.8, 0.5 * s.size.x() - 0.05),
+                 my = std::min(0.8, 0.5 * s.size.y() - 0.05);
     st.position = Eigen::Vector3d(Clean(rng->Uniform(mx, s.size.x() - mx), 0.01),
                                   Clean(rng->Uniform(my, s.size.y() - my), 0.01),
                                   Clean(rng->Uniform(1.0, std::min(1.6, s.size.z() - 0.3)), 0.01));
@@ -153,9 +159,12 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
       sim::ObjectSpec o;
       o.kind = sim::ObjectKind::kBox;
       o.size = Eigen::Vector3d(
-          Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.x()), 0.01),
-          Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.y()), 0.01),
-          Clean(std::min(rng->Uniform(g.clutter_height.lo, g.clutter_height.hi), s.size.z() - 0.1), 0.01));
+          Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.x()),
+                0.01),
+          Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.y()),
+                0.01),
+          Clean(std::min(rng->Uniform(g.clutter_height.lo, g.clutter_height.hi), s.size.z() - 0.1),
+                0.01));
       o.yaw_deg = rng->Uniform() < 0.7 ? 0.0 : Clean(rng->Uniform(0.0, 90.0), 0.1);
       const double yaw = o.yaw_deg * 3.14159265358979323846 / 180.0;
       const double c = std::abs(std::cos(yaw)), sn = std::abs(std::sin(yaw));
@@ -164,7 +173,8 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
       if (2 * hx >= s.size.x() || 2 * hy >= s.size.y()) continue;
       o.center = Eigen::Vector3d(Clean(rng->Uniform(hx, s.size.x() - hx), 0.01),
                                  Clean(rng->Uniform(hy, s.size.y() - hy), 0.01), 0.5 * o.size.z());
-      o.temp_c = Clean(s.indoor_c + rng->Uniform(g.clutter_temp_offset_k.lo, g.clutter_temp_offset_k.hi), 0.1);
+      o.temp_c = Clean(
+          s.indoor_c + rng->Uniform(g.clutter_temp_offset_k.lo, g.clutter_temp_offset_k.hi), 0.1);
       bool clear = true;
       for (const sim::StationSpec& st : s.stations) {
         if (std::abs(st.position.x() - o.center.x()) < hx + 0.4 &&
@@ -177,8 +187,10 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
     }
   }
   if (s.stations.size() > 1) {
-    s.pose_noise_translation_m = Clean(rng->Uniform(g.pose_noise_translation_m.lo, g.pose_noise_translation_m.hi), 0.001);
-    s.pose_noise_rotation_deg = Clean(rng->Uniform(g.pose_noise_rotation_deg.lo, g.pose_noise_rotation_deg.hi), 0.01);
+    s.pose_noise_translation_m =
+        Clean(rng->Uniform(g.pose_noise_translation_m.lo, g.pose_noise_translation_m.hi), 0.001);
+    s.pose_noise_rotation_deg =
+        Clean(rng->Uniform(g.pose_noise_rotation_deg.lo, g.pose_noise_rotation_deg.hi), 0.01);
   }
   s.scanner.step_deg = Clean(rng->Uniform(g.scanner_step_deg.lo, g.scanner_step_deg.hi), 0.01);
   return true;
@@ -205,7 +217,8 @@ bool CheckRange(const std::string& key, RangeI r, int lo, int hi, std::string* e
 
 int PortableRng::Int(int lo, int hi) {
   const std::uint64_t span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
-  const int value = lo + static_cast<int>(static_cast<std::uint64_t>(Uniform() * static_cast<double>(span)));
+  const int value =
+      lo + static_cast<int>(static_cast<std::uint64_t>(Uniform() * static_cast<double>(span)));
   return std::min(value, hi);
 }
 
@@ -297,9 +310,12 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
       {"pose_noise_rotation_deg", &g->pose_noise_rotation_deg},
       {"scanner_step_deg", &g->scanner_step_deg}};
   const std::vector<std::pair<std::string, RangeI*>> ints = {
-      {"windows_per_wall", &g->windows_per_wall}, {"windows_total", &g->windows_total},
-      {"leak_edges", &g->leak_edges},             {"clutter", &g->clutter},
-      {"heaters", &g->heaters},                   {"stations", &g->stations}};
+      {"windows_per_wall", &g->windows_per_wall},
+      {"windows_total", &g->windows_total},
+      {"leak_edges", &g->leak_edges},
+      {"clutter", &g->clutter},
+      {"heaters", &g->heaters},
+      {"stations", &g->stations}};
   std::vector<std::string> allowed = {"state_mix", "cooling_fraction", "max_attempts"};
   for (const auto& item : reals) allowed.push_back(item.first);
   for (const auto& item : ints) allowed.push_back(item.first);
@@ -324,7 +340,8 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
     const std::string k = path + ".state_mix";
     if (!r->Keys(mix, k, {"closed", "open", "tilted", "damaged"})) return false;
     // Listed states replace the default mix; unlisted ones get weight 0.
-    double* weights[4] = {&g->weight_closed, &g->weight_open, &g->weight_tilted, &g->weight_damaged};
+    double* weights[4] = {&g->weight_closed, &g->weight_open, &g->weight_tilted,
+                          &g->weight_damaged};
     const char* names[4] = {"closed", "open", "tilted", "damaged"};
     for (int i = 0; i < 4; ++i) {
       *weights[i] = 0.0;
@@ -366,7 +383,8 @@ bool ParseGeneratorRanges(const std::string& yaml_text, const std::string& where
     marks.filename = where;
     internal::Reader reader(&marks);
     try {
-      if (node.IsDefined() && !node.IsNull() && !internal::ReadRanges(&reader, node, "ranges", &parsed)) {
+      if (node.IsDefined() && !node.IsNull() &&
+          !internal::ReadRanges(&reader, node, "ranges", &parsed)) {
         *error = reader.error();
         return false;
       }

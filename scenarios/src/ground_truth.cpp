@@ -7,9 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 namespace thermo::scenarios {
 
@@ -30,10 +29,14 @@ struct RoomWall {
 RoomWall WallInRoom(const sim::RoomSpec& spec, sim::WallSide side) {
   const double x = spec.size.x(), y = spec.size.y();
   switch (side) {
-    case sim::WallSide::kSouth: return {{0, 0}, {1, 0}, {0, 1}, x};
-    case sim::WallSide::kEast: return {{x, 0}, {0, 1}, {-1, 0}, y};
-    case sim::WallSide::kNorth: return {{0, y}, {1, 0}, {0, -1}, x};
-    case sim::WallSide::kWest: return {{0, 0}, {0, 1}, {1, 0}, y};
+    case sim::WallSide::kSouth:
+      return {{0, 0}, {1, 0}, {0, 1}, x};
+    case sim::WallSide::kEast:
+      return {{x, 0}, {0, 1}, {-1, 0}, y};
+    case sim::WallSide::kNorth:
+      return {{0, y}, {1, 0}, {0, -1}, x};
+    case sim::WallSide::kWest:
+      return {{0, 0}, {0, 1}, {1, 0}, y};
   }
   return {{0, 0}, {1, 0}, {0, 1}, x};
 }
@@ -76,11 +79,13 @@ bool EnumFromString(const std::string& text, int count, Enum* out) {
 }  // namespace
 
 std::vector<Eigen::Isometry3d> TrueWorldStationPoses(const sim::RoomSpec& spec) {
-  const Eigen::Isometry3d T_world_room(Eigen::AngleAxisd(Radians(spec.yaw_deg), Eigen::Vector3d::UnitZ()));
+  const Eigen::Isometry3d T_world_room(
+      Eigen::AngleAxisd(Radians(spec.yaw_deg), Eigen::Vector3d::UnitZ()));
   std::vector<Eigen::Isometry3d> T_world_station;
   for (const sim::StationSpec& station : spec.stations) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::AngleAxisd(Radians(station.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.linear() =
+        Eigen::AngleAxisd(Radians(station.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     T.translation() = T_world_room * station.position;
     T_world_station.push_back(T);
   }
@@ -105,7 +110,9 @@ GroundTruth ComputeGroundTruth(const sim::RoomSpec& spec, const Eigen::Isometry3
   const Eigen::Isometry3d T_world_room(
       Eigen::AngleAxisd(Radians(spec.yaw_deg), Eigen::Vector3d::UnitZ()));
   const Eigen::Isometry3d T_data_room = T_data_world * T_world_room;
-  auto to_data = [&](const Eigen::Vector3d& p_room) { return Eigen::Vector3d(T_data_room * p_room); };
+  auto to_data = [&](const Eigen::Vector3d& p_room) {
+    return Eigen::Vector3d(T_data_room * p_room);
+  };
 
   for (int side = 0; side < 4; ++side) {
     const RoomWall wall = WallInRoom(spec, static_cast<sim::WallSide>(side));
@@ -128,8 +135,9 @@ GroundTruth ComputeGroundTruth(const sim::RoomSpec& spec, const Eigen::Isometry3
     window.id = w.id;
     window.wall = static_cast<int>(w.wall);
     window.state = w.state;
-    window.opening =
-        (w.state == sim::WindowState::kOpen || w.state == sim::WindowState::kTilted) ? w.opening : 0.0;
+    window.opening = (w.state == sim::WindowState::kOpen || w.state == sim::WindowState::kTilted)
+                         ? w.opening
+                         : 0.0;
     window.leak_severity = w.leak_severity;
     window.leak_edges = w.leak_edges;
     const RoomWall wall = WallInRoom(spec, w.wall);
@@ -137,12 +145,14 @@ GroundTruth ComputeGroundTruth(const sim::RoomSpec& spec, const Eigen::Isometry3
     const Eigen::Vector2d b = wall.start + wall.direction * (w.offset + w.width);
     // Seen from inside, "right" is −n × z; the end with the smaller coordinate
     // along it is the left end.
-    const Eigen::Vector3d right = -Eigen::Vector3d(wall.normal.x(), wall.normal.y(), 0).cross(Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d right =
+        -Eigen::Vector3d(wall.normal.x(), wall.normal.y(), 0).cross(Eigen::Vector3d::UnitZ());
     const bool a_is_left = right.head<2>().dot(a) < right.head<2>().dot(b);
     const Eigen::Vector2d left = a_is_left ? a : b, right_end = a_is_left ? b : a;
     const double z0 = w.sill, z1 = w.sill + w.height;
-    window.corners_data = {to_data({left.x(), left.y(), z0}), to_data({right_end.x(), right_end.y(), z0}),
-                           to_data({right_end.x(), right_end.y(), z1}), to_data({left.x(), left.y(), z1})};
+    window.corners_data = {
+        to_data({left.x(), left.y(), z0}), to_data({right_end.x(), right_end.y(), z0}),
+        to_data({right_end.x(), right_end.y(), z1}), to_data({left.x(), left.y(), z1})};
     truth.windows.push_back(window);
   }
   truth.floor_z_data = to_data(Eigen::Vector3d::Zero()).z();
@@ -234,7 +244,8 @@ bool WriteGroundTruth(const GroundTruth& truth, const std::filesystem::path& fil
   j["ceiling_z"] = truth.ceiling_z_data;
   j["T_data_world"] = MatrixJson(truth.T_data_world);
   j["T_data_station"] = nlohmann::json::array();
-  for (const Eigen::Isometry3d& T : truth.T_data_station) j["T_data_station"].push_back(MatrixJson(T));
+  for (const Eigen::Isometry3d& T : truth.T_data_station)
+    j["T_data_station"].push_back(MatrixJson(T));
   std::error_code ec;
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
   std::ofstream out(file);
@@ -309,7 +320,8 @@ bool ReadGroundTruth(const std::filesystem::path& file, GroundTruth* truth, std:
         out.leak_edges.push_back(edge);
       }
       const nlohmann::json& corners = w.at("corners");
-      if (!corners.is_array() || corners.size() != 4) return fail("window '" + out.id + "': needs 4 corners");
+      if (!corners.is_array() || corners.size() != 4)
+        return fail("window '" + out.id + "': needs 4 corners");
       for (int c = 0; c < 4; ++c) {
         const auto p = corners[c].get<std::vector<double>>();
         if (p.size() != 3) return fail("window '" + out.id + "': a corner needs 3 numbers");

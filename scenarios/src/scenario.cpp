@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "scenario_internal.h"
+#include "thermo/sim/thermal_camera.h"
 
 namespace thermo::scenarios {
 
@@ -76,8 +77,7 @@ bool ReadWindow(Reader* r, const YAML::Node& node, const std::string& path, int 
   if (node["offset"] && !r->Number(node["offset"], path + ".offset", &w->offset)) return false;
   if (node["sill"] && !r->Number(node["sill"], path + ".sill", &w->sill)) return false;
   double size[2];
-  if (!r->Numbers(node["size"], path + ".size", 2, "2 positive numbers [width, height] in m",
-                  size))
+  if (!r->Numbers(node["size"], path + ".size", 2, "2 positive numbers [width, height] in m", size))
     return false;
   w->width = size[0];
   w->height = size[1];
@@ -117,8 +117,9 @@ bool ReadObject(Reader* r, const YAML::Node& node, const std::string& path, doub
                 sim::ObjectSpec* o) {
   r->Record(node, path);
   if (!node.IsMap()) {
-    return r->Fail(node, path, "must be a mapping with kind: box or kind: heater (got " +
-                                   internal::Describe(node) + ")");
+    return r->Fail(
+        node, path,
+        "must be a mapping with kind: box or kind: heater (got " + internal::Describe(node) + ")");
   }
   if (!r->Require(node, path, "kind")) return false;
   int kind = 0;
@@ -147,8 +148,7 @@ bool ReadObject(Reader* r, const YAML::Node& node, const std::string& path, doub
     if (node["offset"] && !r->Number(node["offset"], path + ".offset", &o->offset)) return false;
     if (node["sill"] && !r->Number(node["sill"], path + ".sill", &o->sill)) return false;
     double v[2];
-    if (!r->Numbers(node["size"], path + ".size", 2, "2 positive numbers [width, height] in m",
-                    v))
+    if (!r->Numbers(node["size"], path + ".size", 2, "2 positive numbers [width, height] in m", v))
       return false;
     o->width = v[0];
     o->height = v[1];
@@ -158,8 +158,7 @@ bool ReadObject(Reader* r, const YAML::Node& node, const std::string& path, doub
   return true;
 }
 
-bool ReadStation(Reader* r, const YAML::Node& node, const std::string& path,
-                 sim::StationSpec* s) {
+bool ReadStation(Reader* r, const YAML::Node& node, const std::string& path, sim::StationSpec* s) {
   if (!r->Keys(node, path, {"position", "yaw_deg"})) return false;
   if (!r->Require(node, path, "position")) return false;
   double v[3];
@@ -167,8 +166,7 @@ bool ReadStation(Reader* r, const YAML::Node& node, const std::string& path,
                   v))
     return false;
   s->position = Eigen::Vector3d(v[0], v[1], v[2]);
-  if (node["yaw_deg"] && !r->Number(node["yaw_deg"], path + ".yaw_deg", &s->yaw_deg))
-    return false;
+  if (node["yaw_deg"] && !r->Number(node["yaw_deg"], path + ".yaw_deg", &s->yaw_deg)) return false;
   return true;
 }
 
@@ -179,7 +177,8 @@ bool ListNode(Reader* r, const YAML::Node& node, const std::string& key, const s
   *empty = node.IsNull();
   if (*empty) return true;
   if (!node.IsSequence()) {
-    return r->Fail(node, key, "must be a list of " + what + " (got " + internal::Describe(node) + ")");
+    return r->Fail(node, key,
+                   "must be a list of " + what + " (got " + internal::Describe(node) + ")");
   }
   return true;
 }
@@ -195,8 +194,7 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   std::string schema;
   if (!r->String(root["schema"], "schema", &schema)) return false;
   if (schema != "thermo-scenario/1") {
-    return r->Fail(root["schema"], "schema",
-                   "must be 'thermo-scenario/1' (got '" + schema + "')");
+    return r->Fail(root["schema"], "schema", "must be 'thermo-scenario/1' (got '" + schema + "')");
   }
   if (!r->String(root["name"], "name", &spec->name)) return false;
   if (root["seed"] && !r->Unsigned(root["seed"], "seed", &spec->seed)) return false;
@@ -208,8 +206,7 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   if (!r->Numbers(room["size"], "room.size", 3, "3 positive numbers [x, y, z] in m", v))
     return false;
   spec->size = Eigen::Vector3d(v[0], v[1], v[2]);
-  if (room["yaw_deg"] && !r->Number(room["yaw_deg"], "room.yaw_deg", &spec->yaw_deg))
-    return false;
+  if (room["yaw_deg"] && !r->Number(room["yaw_deg"], "room.yaw_deg", &spec->yaw_deg)) return false;
   if (room["wall_thickness"] &&
       !r->Number(room["wall_thickness"], "room.wall_thickness", &spec->wall_thickness))
     return false;
@@ -248,8 +245,7 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
     }
     for (std::size_t i = 0; !empty && i < objects.size(); ++i) {
       sim::ObjectSpec object;
-      if (!ReadObject(r, objects[i], "objects[" + std::to_string(i) + "]", spec->indoor_c,
-                      &object))
+      if (!ReadObject(r, objects[i], "objects[" + std::to_string(i) + "]", spec->indoor_c, &object))
         return false;
       spec->objects.push_back(object);
     }
@@ -276,8 +272,7 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   spec->stations.clear();
   for (std::size_t i = 0; i < stations.size(); ++i) {
     sim::StationSpec station;
-    if (!ReadStation(r, stations[i], "stations[" + std::to_string(i) + "]", &station))
-      return false;
+    if (!ReadStation(r, stations[i], "stations[" + std::to_string(i) + "]", &station)) return false;
     spec->stations.push_back(station);
   }
   if (root["scanner"] && !internal::ReadScanner(r, root["scanner"], "scanner", &spec->scanner))
@@ -305,8 +300,7 @@ class Checker {
       : spec_(spec), marks_(marks), error_(error) {}
 
   bool Fail(const std::string& key, const std::string& message) {
-    const std::string prefix =
-        marks_ ? marks_->Prefix(key) : "room '" + spec_.name + "': ";
+    const std::string prefix = marks_ ? marks_->Prefix(key) : "room '" + spec_.name + "': ";
     *error_ = prefix + "key '" + key + "': " + message;
     return false;
   }
@@ -370,12 +364,11 @@ class Checker {
   bool Window(std::size_t i, std::set<std::string>* ids) {
     const sim::WindowSpec& w = spec_.windows[i];
     const std::string path = "windows[" + std::to_string(i) + "]";
-    if (w.id.empty() || w.id.size() > 32 ||
-        !std::all_of(w.id.begin(), w.id.end(), [](char c) {
+    if (w.id.empty() || w.id.size() > 32 || !std::all_of(w.id.begin(), w.id.end(), [](char c) {
           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
         })) {
-      return Fail(path + ".id", "must be 1 to 32 characters of letters, digits, _ and - (got '" +
-                                    w.id + "')");
+      return Fail(path + ".id",
+                  "must be 1 to 32 characters of letters, digits, _ and - (got '" + w.id + "')");
     }
     if (!ids->insert(w.id).second) {
       return Fail(path + ".id", "window id '" + w.id + "' is used twice; ids must be unique");
@@ -383,7 +376,8 @@ class Checker {
     const int wall = static_cast<int>(w.wall);
     if (wall < 0 || wall > 3) return Fail(path + ".wall", "must be south, east, north or west");
     const int state = static_cast<int>(w.state);
-    if (state < 0 || state > 3) return Fail(path + ".state", "must be closed, open, tilted or damaged");
+    if (state < 0 || state > 3)
+      return Fail(path + ".state", "must be closed, open, tilted or damaged");
     if (!std::isfinite(w.width) || !std::isfinite(w.height) || w.width < kMinWindowSide ||
         w.height < kMinWindowSide) {
       return Fail(path + ".size", "must be 2 numbers [width, height], each at least 0.2 m (got [" +
@@ -398,7 +392,8 @@ class Checker {
     }
     if (w.state == sim::WindowState::kDamaged) {
       if (!Range(path + ".leak.severity", w.leak_severity, 0, 1, true)) return false;
-      if (w.leak_edges.empty()) return Fail(path + ".leak.edges", "a damaged window needs at least one leaking edge");
+      if (w.leak_edges.empty())
+        return Fail(path + ".leak.edges", "a damaged window needs at least one leaking edge");
       std::set<int> edges;
       for (sim::LeakEdge edge : w.leak_edges) {
         const int e = static_cast<int>(edge);
@@ -424,8 +419,8 @@ class Checker {
     }
     if (offset + width > length + kGeometryTolerance) {
       return Fail(path + ".offset", "offset + width = " + FormatDouble(offset + width) +
-                                        " m exceeds the " + sim::ToString(side) + " wall's length " +
-                                        FormatDouble(length) + " m");
+                                        " m exceeds the " + sim::ToString(side) +
+                                        " wall's length " + FormatDouble(length) + " m");
     }
     if (!std::isfinite(sill) || sill < 0) {
       return Fail(path + ".sill", "must be at least 0 m (got " + FormatDouble(sill) + ")");
@@ -446,8 +441,9 @@ class Checker {
       const int wall = static_cast<int>(o.wall);
       if (wall < 0 || wall > 3) return Fail(path + ".wall", "must be south, east, north or west");
       if (!std::isfinite(o.width) || !std::isfinite(o.height) || o.width < 0.1 || o.height < 0.1) {
-        return Fail(path + ".size", "must be 2 numbers [width, height], each at least 0.1 m (got [" +
-                                        FormatDouble(o.width) + ", " + FormatDouble(o.height) + "])");
+        return Fail(path + ".size",
+                    "must be 2 numbers [width, height], each at least 0.1 m (got [" +
+                        FormatDouble(o.width) + ", " + FormatDouble(o.height) + "])");
       }
       return Fits(path, o.wall, o.offset, o.sill, o.width, o.height);
     }
@@ -498,9 +494,9 @@ class Checker {
     for (std::size_t i = 0; i < spec_.objects.size(); ++i) {
       const sim::ObjectSpec& o = spec_.objects[i];
       if (o.kind != sim::ObjectKind::kHeater) continue;
-      rects.push_back({"objects[" + std::to_string(i) + "]", "heater objects[" + std::to_string(i) + "]",
-                       static_cast<int>(o.wall), o.offset, o.offset + o.width, o.sill,
-                       o.sill + o.height});
+      rects.push_back({"objects[" + std::to_string(i) + "]",
+                       "heater objects[" + std::to_string(i) + "]", static_cast<int>(o.wall),
+                       o.offset, o.offset + o.width, o.sill, o.sill + o.height});
     }
     for (std::size_t a = 0; a < rects.size(); ++a) {
       for (std::size_t b = 0; b < a; ++b) {
@@ -528,7 +524,8 @@ class Checker {
     if (p.x() < c || p.x() > spec_.size.x() - c || p.y() < c || p.y() > spec_.size.y() - c ||
         p.z() < kStationFloorClearance || p.z() > spec_.size.z() - kStationCeilingClearance) {
       return Fail(path + ".position",
-                  "[" + FormatDouble(p.x()) + ", " + FormatDouble(p.y()) + ", " + FormatDouble(p.z()) +
+                  "[" + FormatDouble(p.x()) + ", " + FormatDouble(p.y()) + ", " +
+                      FormatDouble(p.z()) +
                       "] must be inside the room, at least 0.3 m from every wall (x in [0.3, " +
                       FormatDouble(spec_.size.x() - c) + "], y in [0.3, " +
                       FormatDouble(spec_.size.y() - c) + "]) with z in [0.3, " +
@@ -562,7 +559,8 @@ class Checker {
            Range("scanner.range_noise_m", sc.range_noise_m, 0, 0.5) &&
            Range("scanner.range_bias_max_m", sc.range_bias_max_m, 0, 0.5) &&
            Range("scanner.min_range_m", sc.min_range_m, 0, 10) &&
-           Range("scanner.max_range_m", sc.max_range_m, std::max(1.0, sc.min_range_m), 10000, true) &&
+           Range("scanner.max_range_m", sc.max_range_m, std::max(1.0, sc.min_range_m), 10000,
+                 true) &&
            Range("scanner.beam_divergence_mrad", sc.beam_divergence_mrad, 0, 20);
   }
 
@@ -571,32 +569,21 @@ class Checker {
     if (cam.model != "optris-pi160") {
       return Fail("camera.model", "must be optris-pi160 (got '" + cam.model + "')");
     }
-    double h = 0, v = 0;
-    if (!ParseLens(cam.lens, &h, &v)) {
-      return Fail("camera.lens",
-                  "must be HxV, the horizontal and vertical field of view in degrees, each in "
-                  "(1, 179), e.g. 23x17 (got '" + cam.lens + "')");
+    const std::vector<std::string> lenses = sim::LensPresets();
+    if (std::find(lenses.begin(), lenses.end(), cam.lens) == lenses.end()) {
+      std::string names;
+      for (const std::string& name : lenses) names += (names.empty() ? "" : ", ") + name;
+      const std::string closest = internal::ClosestWord(cam.lens, lenses);
+      return Fail("camera.lens", "must be one of the lenses " + names +
+                                     " (horizontal x vertical field of view, degrees; got '" +
+                                     cam.lens + "')" +
+                                     (closest.empty() ? "" : "; did you mean '" + closest + "'?"));
     }
     if (cam.images_per_turn < 1 || cam.images_per_turn > 360) {
-      return Fail("camera.images_per_turn",
-                  "must be a whole number in [1, 360] (got " + std::to_string(cam.images_per_turn) + ")");
+      return Fail("camera.images_per_turn", "must be a whole number in [1, 360] (got " +
+                                                std::to_string(cam.images_per_turn) + ")");
     }
     return Range("camera.netd_k", cam.netd_k, 0, 5);
-  }
-
-  static bool ParseLens(const std::string& lens, double* h, double* v) {
-    const std::size_t x = lens.find('x');
-    if (x == std::string::npos || x == 0 || x + 1 >= lens.size() || lens.size() > 16) return false;
-    for (char c : lens) {
-      if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'x')) return false;
-    }
-    char* end = nullptr;
-    const std::string hs = lens.substr(0, x), vs = lens.substr(x + 1);
-    *h = std::strtod(hs.c_str(), &end);
-    if (end != hs.c_str() + hs.size()) return false;
-    *v = std::strtod(vs.c_str(), &end);
-    if (end != vs.c_str() + vs.size()) return false;
-    return *h > 1 && *h < 179 && *v > 1 && *v < 179;
   }
 
   const sim::RoomSpec& spec_;
@@ -618,11 +605,10 @@ namespace internal {
 
 double WallLength(const sim::RoomSpec& spec, sim::WallSide side) {
   return (side == sim::WallSide::kSouth || side == sim::WallSide::kNorth) ? spec.size.x()
-                                                                           : spec.size.y();
+                                                                          : spec.size.y();
 }
 
-bool ReadScanner(Reader* r, const YAML::Node& node, const std::string& path,
-                 sim::ScannerSpec* sc) {
+bool ReadScanner(Reader* r, const YAML::Node& node, const std::string& path, sim::ScannerSpec* sc) {
   if (!r->Keys(node, path,
                {"model", "step_deg", "elevation_min_deg", "elevation_max_deg", "range_noise_m",
                 "range_bias_max_m", "min_range_m", "max_range_m", "beam_divergence_mrad", "noise"}))
@@ -644,8 +630,7 @@ bool ReadScanner(Reader* r, const YAML::Node& node, const std::string& path,
   return true;
 }
 
-bool ReadCamera(Reader* r, const YAML::Node& node, const std::string& path,
-                sim::CameraSpec* cam) {
+bool ReadCamera(Reader* r, const YAML::Node& node, const std::string& path, sim::CameraSpec* cam) {
   if (!r->Keys(node, path, {"model", "lens", "images_per_turn", "netd_k", "noise"})) return false;
   if (node["model"] && !r->String(node["model"], path + ".model", &cam->model)) return false;
   if (node["lens"] && !r->String(node["lens"], path + ".lens", &cam->lens)) return false;
@@ -780,7 +765,8 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec) {
   for (const auto& [key, value, fallback] : numbers) {
     if (value != fallback) fields.push_back(std::string(key) + ": " + FormatDouble(value));
   }
-  if (sc.noise != sd.noise) fields.push_back(std::string("noise: ") + (sc.noise ? "true" : "false"));
+  if (sc.noise != sd.noise)
+    fields.push_back(std::string("noise: ") + (sc.noise ? "true" : "false"));
   auto write_map = [&out](const char* name, const std::vector<std::string>& items) {
     if (items.empty()) return;
     out << name << ": {";
@@ -796,7 +782,8 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec) {
   if (cam.images_per_turn != cd.images_per_turn)
     fields.push_back("images_per_turn: " + std::to_string(cam.images_per_turn));
   if (cam.netd_k != cd.netd_k) fields.push_back("netd_k: " + FormatDouble(cam.netd_k));
-  if (cam.noise != cd.noise) fields.push_back(std::string("noise: ") + (cam.noise ? "true" : "false"));
+  if (cam.noise != cd.noise)
+    fields.push_back(std::string("noise: ") + (cam.noise ? "true" : "false"));
   write_map("camera", fields);
   out << "pose_noise: {translation_m: " << FormatDouble(spec.pose_noise_translation_m)
       << ", rotation_deg: " << FormatDouble(spec.pose_noise_rotation_deg) << "}\n";

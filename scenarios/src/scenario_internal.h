@@ -4,12 +4,12 @@
 // routine behind both LoadScenario and ValidateRoom.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "thermo/scenarios/generator.h"
 #include "thermo/sim/room_spec.h"

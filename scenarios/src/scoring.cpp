@@ -27,7 +27,8 @@ double Median(std::vector<double> values) {
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
   const double upper = values[mid];
   if (values.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid));
+  const double lower =
+      *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid));
   return 0.5 * (lower + upper);
 }
 
@@ -53,7 +54,8 @@ void ScoreWalls(const core::WallResult& walls, const GroundTruth& truth, RoomSco
   double best_sum = 1e300;
   do {
     double sum = 0;
-    for (int d = 0; d < 4; ++d) sum += AngleDeg(walls.walls[d].normal, truth.walls[perm[d]].normal_data);
+    for (int d = 0; d < 4; ++d)
+      sum += AngleDeg(walls.walls[d].normal, truth.walls[perm[d]].normal_data);
     if (sum < best_sum) {
       best_sum = sum;
       best = perm;
@@ -87,10 +89,13 @@ void ScoreWalls(const core::WallResult& walls, const GroundTruth& truth, RoomSco
 
 int TrueLabelIndex(sim::WindowState state) {
   switch (state) {
-    case sim::WindowState::kClosed: return 0;
+    case sim::WindowState::kClosed:
+      return 0;
     case sim::WindowState::kOpen:
-    case sim::WindowState::kTilted: return 1;
-    case sim::WindowState::kDamaged: return 2;
+    case sim::WindowState::kTilted:
+      return 1;
+    case sim::WindowState::kDamaged:
+      return 2;
   }
   return 0;
 }
@@ -176,7 +181,8 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
     const int true_label = TrueLabelIndex(outcome.state);
     const int predicted = std::clamp(static_cast<int>(dw.label), 0, 2);
     const double posterior = dw.posterior[true_label];
-    outcome.log_loss = -std::log(std::max(std::isfinite(posterior) ? posterior : 0.0, kMinPosterior));
+    outcome.log_loss =
+        -std::log(std::max(std::isfinite(posterior) ? posterior : 0.0, kMinPosterior));
     ++score.matched_windows;
     score.sum_iou += p.iou;
     ++score.confusion[true_label][predicted];
@@ -193,7 +199,8 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
     errors.reserve(mapping.mapped_c.size());
     for (std::size_t i = 0; i < mapping.mapped_c.size(); ++i) {
       const float m = mapping.mapped_c[i], t = mapping.true_c[i];
-      if (std::isfinite(m) && std::isfinite(t)) errors.push_back(std::abs(static_cast<double>(m) - t));
+      if (std::isfinite(m) && std::isfinite(t))
+        errors.push_back(std::abs(static_cast<double>(m) - t));
     }
     score.mapping_points = errors.size();
     score.mapping_median_abs_error_k = Median(std::move(errors));
@@ -221,7 +228,8 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
   }
   nlohmann::json outcomes = nlohmann::json::array();
   for (const WindowOutcome& o : s.window_outcomes) {
-    nlohmann::json j = {{"id", o.id}, {"state", sim::ToString(o.state)}, {"matched", o.detected >= 0}};
+    nlohmann::json j = {
+        {"id", o.id}, {"state", sim::ToString(o.state)}, {"matched", o.detected >= 0}};
     if (o.detected >= 0) {
       j["detected"] = o.detected;
       j["iou"] = o.iou;
@@ -253,7 +261,8 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
            {{"accuracy", Ratio(correct, s.matched_windows, 0.0)},
             {"confusion", confusion},
             {"log_loss", Ratio(s.sum_log_loss, s.matched_windows, 0.0)}}},
-          {"mapping", {{"median_abs_error_k", s.mapping_median_abs_error_k}, {"points", s.mapping_points}}},
+          {"mapping",
+           {{"median_abs_error_k", s.mapping_median_abs_error_k}, {"points", s.mapping_points}}},
           {"runtime_s", {{"total", s.runtime_s}}},
           {"detail", s.detail}};
 }

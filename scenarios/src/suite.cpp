@@ -119,8 +119,9 @@ bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string*
       const YAML::Node rooms = root["rooms"];
       r.Record(rooms, "rooms");
       if (!rooms.IsSequence()) {
-        r.Fail(rooms, "rooms", "must be a list of scenario file paths relative to the suite (got " +
-                                   internal::Describe(rooms) + ")");
+        r.Fail(rooms, "rooms",
+               "must be a list of scenario file paths relative to the suite (got " +
+                   internal::Describe(rooms) + ")");
         *error = r.error();
         return false;
       }
@@ -196,7 +197,8 @@ bool ExpandSuite(const SuiteSpec& suite, const std::filesystem::path& generated_
                  std::vector<SuiteRoom>* rooms, std::string* error) {
   std::string local;
   if (error == nullptr) error = &local;
-  const bool overrides = !suite.scanner_overrides_yaml.empty() || !suite.camera_overrides_yaml.empty();
+  const bool overrides =
+      !suite.scanner_overrides_yaml.empty() || !suite.camera_overrides_yaml.empty();
   if ((suite.generate_count > 0 || (overrides && !suite.rooms.empty())) && generated_dir.empty()) {
     *error = "suite '" + suite.name + "': a folder for the generated scenario files is needed";
     return false;

@@ -199,7 +199,8 @@ bool Reader::Number(const YAML::Node& node, const std::string& key, double* out)
 bool Reader::Unsigned(const YAML::Node& node, const std::string& key, std::uint64_t* out) {
   Record(node, key);
   const std::string what = "must be a whole number in [0, 18446744073709551615]";
-  if (!node.IsScalar() || node.Tag() == "!") return Fail(node, key, what + " (got " + Describe(node) + ")");
+  if (!node.IsScalar() || node.Tag() == "!")
+    return Fail(node, key, what + " (got " + Describe(node) + ")");
   const std::string& text = node.Scalar();
   if (text.empty() || text.size() > 20 ||
       !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; })) {
@@ -215,7 +216,8 @@ bool Reader::Unsigned(const YAML::Node& node, const std::string& key, std::uint6
 bool Reader::Int(const YAML::Node& node, const std::string& key, int* out) {
   Record(node, key);
   const std::string what = "must be a whole number";
-  if (!node.IsScalar() || node.Tag() == "!") return Fail(node, key, what + " (got " + Describe(node) + ")");
+  if (!node.IsScalar() || node.Tag() == "!")
+    return Fail(node, key, what + " (got " + Describe(node) + ")");
   const std::string& text = node.Scalar();
   std::size_t start = (!text.empty() && (text[0] == '-' || text[0] == '+')) ? 1 : 0;
   if (text.size() == start || text.size() > 10 ||
@@ -255,8 +257,8 @@ bool Reader::String(const YAML::Node& node, const std::string& key, std::string*
   return true;
 }
 
-bool Reader::Numbers(const YAML::Node& node, const std::string& key, int n,
-                     const std::string& what, double* out) {
+bool Reader::Numbers(const YAML::Node& node, const std::string& key, int n, const std::string& what,
+                     double* out) {
   Record(node, key);
   if (!node.IsSequence() || static_cast<int>(node.size()) != n) {
     return Fail(node, key, "must be " + what + " (got " + Describe(node) + ")");
@@ -265,8 +267,9 @@ bool Reader::Numbers(const YAML::Node& node, const std::string& key, int n,
     const YAML::Node item = node[static_cast<std::size_t>(i)];
     double value = 0.0;
     if (!item.IsScalar() || item.Tag() == "!" || !ParseDecimal(item.Scalar(), &value)) {
-      return Fail(item, key, "must be " + what + "; element " + std::to_string(i + 1) +
-                                 " is not a finite number (got " + Describe(node) + ")");
+      return Fail(item, key,
+                  "must be " + what + "; element " + std::to_string(i + 1) +
+                      " is not a finite number (got " + Describe(node) + ")");
     }
     out[i] = value;
   }

@@ -11,9 +11,12 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
+#include <new>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -26,6 +29,7 @@
 
 #include "scan_rng.h"
 #include "splitmix.h"
+#include "world_access.h"
 
 namespace thermo::sim {
 namespace {
@@ -33,8 +37,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint64_t kColumnStream = 0x5CA11C01u;
 constexpr std::uint64_t kBiasStream = 0xB1A5u;
-constexpr std::uint32_t kChunkColumns = 32;  // columns per work item
-constexpr std::uint32_t kWaveChunks = 4;     // work items per thread buffered before appending
+constexpr std::uint32_t kChunkColumns = 32;  // columns per work item (2.5 MB of points at 0.04°)
 constexpr float kGlassStep = 1e-4f;          // m, restart distance behind a pane
 
 void Require(bool ok, const std::string& field, double value, const std::string& allowed) {
@@ -90,6 +93,7 @@ struct ScanSetup {
   float half_divergence_rad;
   std::vector<float> cos_elevation, sin_elevation;  // per row
   double max_range2;                                // max_range_m²
+  RTCScene scene;
 };
 
 // Unit direction of (row, col) in the scanner frame from the row tables.
@@ -98,41 +102,58 @@ Eigen::Vector3f Direction(const ScanSetup& setup, std::uint32_t row, float cos_a
   return {ce * cos_a, ce * sin_a, setup.sin_elevation[row]};
 }
 
-// Primary hits of one column, in the world frame.
-void TraceColumn(const ScanSetup& setup, std::uint32_t col, std::vector<Eigen::Vector3f>* origins,
-                 std::vector<Eigen::Vector3f>* dirs, std::vector<RayHit>* hits) {
+// Primary hits of one column (world frame), straight into Embree's ray
+// records: one coherent rtcIntersect1M stream per column.
+void TraceColumn(const ScanSetup& setup, std::uint32_t col, std::vector<RTCRayHit>* rays) {
   const std::uint32_t rows = setup.grid.rows;
-  origins->assign(rows, setup.origin_world);
-  dirs->resize(rows);
+  rays->resize(rows);
   const double a = col * setup.grid.azimuth_step_rad;
   const float cos_a = static_cast<float>(std::cos(a)), sin_a = static_cast<float>(std::sin(a));
   for (std::uint32_t r = 0; r < rows; ++r) {
-    (*dirs)[r] = setup.R_world_scanner * Direction(setup, r, cos_a, sin_a);
+    internal::FillRayHit(setup.origin_world,
+                         setup.R_world_scanner * Direction(setup, r, cos_a, sin_a), 0.0f,
+                         std::numeric_limits<float>::infinity(), &(*rays)[r]);
   }
-  setup.world->IntersectMany(*origins, *dirs, 0.0f, std::numeric_limits<float>::infinity(), hits);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect1M(setup.scene, &context, rays->data(), rows, sizeof(RTCRayHit));
 }
 
-// True when `other` (a hit along dir_other) lies off the plane of `centre`
-// (along dir_centre) by more than gap — a depth discontinuity — or missed.
-inline bool Discontinuous(const RayHit& centre, const Eigen::Vector3f& dir_centre,
+bool IsHit(const RTCRayHit& rayhit) { return rayhit.hit.geomID != RTC_INVALID_GEOMETRY_ID; }
+
+// Hit point relative to the scanner origin.
+Eigen::Vector3f HitOffset(const RTCRayHit& rayhit) {
+  return rayhit.ray.tfar * Eigen::Vector3f(rayhit.ray.dir_x, rayhit.ray.dir_y, rayhit.ray.dir_z);
+}
+
+// True when the primary hit `other` lies off the plane (unit normal n_centre
+// through p_centre, both relative to the origin) by more than gap — a depth
+// discontinuity — or missed.
+inline bool Discontinuous(const Eigen::Vector3f& p_centre, const Eigen::Vector3f& n_centre,
+                          const RTCRayHit& other, float gap) {
+  if (!IsHit(other)) return true;
+  return std::abs(n_centre.dot(HitOffset(other) - p_centre)) > gap;
+}
+
+// The same for a sub-ray's hit along dir_other.
+inline bool Discontinuous(const Eigen::Vector3f& p_centre, const Eigen::Vector3f& n_centre,
                           const RayHit& other, const Eigen::Vector3f& dir_other, float gap) {
   if (!other.hit) return true;
-  const Eigen::Vector3f offset = other.distance * dir_other - centre.distance * dir_centre;
-  return std::abs(centre.normal_world.dot(offset)) > gap;
+  return std::abs(n_centre.dot(other.distance * dir_other - p_centre)) > gap;
 }
 
 // Computes the returns of column `col` given the primary hits of it and of
-// its neighbours, writing them to out[0 .. *count) (room for one per row).
-void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<RayHit>& prev,
-                  const std::vector<RayHit>& hits, const std::vector<RayHit>& next,
-                  const std::vector<Eigen::Vector3f>& dirs_prev,
-                  const std::vector<Eigen::Vector3f>& dirs,
-                  const std::vector<Eigen::Vector3f>& dirs_next, ScanPoint* out,
-                  std::uint32_t* count) {
+// its neighbours, constructing them in out[0 .. *count) (uninitialised room for
+// one per row).
+void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<RTCRayHit>& prev,
+                  const std::vector<RTCRayHit>& rays, const std::vector<RTCRayHit>& next,
+                  ScanPoint* out, std::uint32_t* count) {
   *count = 0;
   const ScannerSpec& spec = *setup.spec;
   const ScanOptions& opt = *setup.options;
   const std::vector<Surface>& surfaces = setup.world->surfaces();
+  const std::vector<std::uint32_t>& triangle_surfaces = setup.world->triangle_surfaces();
   const float inf = std::numeric_limits<float>::infinity();
   const float gap = static_cast<float>(opt.edge_gap_m);
   internal::Xoshiro256 rng(internal::DeriveSeed(setup.seed, kColumnStream, col));
@@ -141,9 +162,16 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<R
   const float cos_a = static_cast<float>(std::cos(a)), sin_a = static_cast<float>(std::sin(a));
 
   for (std::uint32_t r = 0; r < rows; ++r) {
-    if (!hits[r].hit) continue;  // sky: no return
-    const Eigen::Vector3f& dir = dirs[r];
-    RayHit hit = hits[r];
+    const RTCRayHit& primary = rays[r];
+    if (!IsHit(primary)) continue;  // sky: no return
+    const Eigen::Vector3f dir(primary.ray.dir_x, primary.ray.dir_y, primary.ray.dir_z);
+    RayHit hit;
+    hit.hit = true;
+    hit.distance = primary.ray.tfar;
+    hit.normal_world =
+        Eigen::Vector3f(primary.hit.Ng_x, primary.hit.Ng_y, primary.hit.Ng_z).normalized();
+    if (hit.normal_world.dot(dir) > 0.0f) hit.normal_world = -hit.normal_world;
+    hit.surface = triangle_surfaces[primary.hit.primID];
     // Glass: return from the pane with probability glass_return_max·cos²θ,
     // otherwise continue through it.
     bool through_glass = false, lost = false;
@@ -186,11 +214,12 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<R
       // Mixed pixels: only where a neighbour shows a depth edge, confirmed by
       // sub-rays at the rim of the beam footprint.
       if (!through_glass && setup.half_divergence_rad > 0.0f && opt.mixed_probability > 0.0) {
-        const bool candidate =
-            (r > 0 && Discontinuous(hit, dir, hits[r - 1], dirs[r - 1], gap)) ||
-            (r + 1 < rows && Discontinuous(hit, dir, hits[r + 1], dirs[r + 1], gap)) ||
-            Discontinuous(hit, dir, prev[r], dirs_prev[r], gap) ||
-            Discontinuous(hit, dir, next[r], dirs_next[r], gap);
+        const Eigen::Vector3f p_centre = hit.distance * dir;
+        const Eigen::Vector3f& n = hit.normal_world;
+        const bool candidate = (r > 0 && Discontinuous(p_centre, n, rays[r - 1], gap)) ||
+                               (r + 1 < rows && Discontinuous(p_centre, n, rays[r + 1], gap)) ||
+                               Discontinuous(p_centre, n, prev[r], gap) ||
+                               Discontinuous(p_centre, n, next[r], gap);
         if (candidate) {
           Eigen::Vector3f side = Eigen::Vector3f::UnitZ().cross(dir);
           if (side.norm() < 1e-6f) side = Eigen::Vector3f::UnitX();
@@ -202,7 +231,7 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<R
                {side, Eigen::Vector3f(-side), up, Eigen::Vector3f(-up)}) {
             const Eigen::Vector3f sub_dir = (dir + h * offset).normalized();
             const RayHit sub = setup.world->Intersect(setup.origin_world, sub_dir, 0.0f, inf);
-            if (sub.hit && Discontinuous(hit, dir, sub, sub_dir, gap)) {
+            if (sub.hit && Discontinuous(p_centre, n, sub, sub_dir, gap)) {
               other_distance = sub.distance;
               break;
             }
@@ -225,7 +254,8 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<R
     point.row = r;
     point.col = col;
     point.surface = hit.surface;
-    out[(*count)++] = point;
+    ::new (static_cast<void*>(out + *count)) ScanPoint(point);
+    ++*count;
   }
 }
 
@@ -269,6 +299,9 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
 Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
                   const ScannerSpec& spec, std::uint64_t seed, const ScanOptions& options) {
   ValidateOptions(options);
+  if (!T_world_scanner.matrix().allFinite()) {
+    throw std::invalid_argument("scanner: T_world_scanner must be finite (a station pose is NaN)");
+  }
   ScanSetup setup{&world,
                   &spec,
                   &options,
@@ -280,7 +313,8 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
                   static_cast<float>(0.5e-3 * spec.beam_divergence_mrad),
                   {},
                   {},
-                  spec.max_range_m * spec.max_range_m};
+                  spec.max_range_m * spec.max_range_m,
+                  internal::WorldAccess::Scene(world)};
   for (std::uint32_t r = 0; r < setup.grid.rows; ++r) {
     const double e = setup.grid.elevation_max_rad - r * setup.grid.elevation_step_rad;
     setup.cos_elevation.push_back(static_cast<float>(std::cos(e)));
@@ -311,66 +345,83 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
   const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
   const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : hardware;
   const std::uint32_t num_chunks = (col_end - col_begin + kChunkColumns - 1) / kChunkColumns;
-  // Columns buffered per wave: enough work items to keep the threads busy,
-  // bounded so the buffer stays small beside the output.
-  const std::uint32_t wave_chunks = std::min(num_chunks, kWaveChunks * std::min(threads, 8u));
-  // One slot of `rows` points per column of a wave, reused by every wave.
   const std::size_t rows = setup.grid.rows;
-  std::vector<ScanPoint> wave_points;
-  wave_points.reserve(static_cast<std::size_t>(wave_chunks) * kChunkColumns * rows);
-  AdviseHugePages(wave_points.data(), wave_points.capacity() * sizeof(ScanPoint));
-  wave_points.resize(wave_points.capacity());
-  std::vector<std::uint32_t> wave_counts(static_cast<std::size_t>(wave_chunks) * kChunkColumns);
 
-  for (std::uint32_t wave_chunk = 0; wave_chunk < num_chunks; wave_chunk += wave_chunks) {
-    const std::uint32_t wave_end_chunk = std::min(num_chunks, wave_chunk + wave_chunks);
-    const std::uint32_t wave_col_begin = col_begin + wave_chunk * kChunkColumns;
-    const std::uint32_t wave_col_end =
-        std::min(col_end, col_begin + wave_end_chunk * kChunkColumns);
-    std::atomic<std::uint32_t> next_chunk{wave_chunk};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto worker = [&]() {
-      try {
-        std::vector<Eigen::Vector3f> origins, dirs[3];
-        std::vector<RayHit> hits[3];
-        for (;;) {
-          const std::uint32_t chunk = next_chunk.fetch_add(1);
-          if (chunk >= wave_end_chunk) return;
-          const std::uint32_t c0 = col_begin + chunk * kChunkColumns;
-          const std::uint32_t c1 = std::min(col_end, c0 + kChunkColumns);
-          // Slots rotate: prev, current, next.
-          int prev = 0, cur = 1, nxt = 2;
-          TraceColumn(setup, (c0 + cols - 1) % cols, &origins, &dirs[prev], &hits[prev]);
-          TraceColumn(setup, c0, &origins, &dirs[cur], &hits[cur]);
-          for (std::uint32_t c = c0; c < c1; ++c) {
-            TraceColumn(setup, (c + 1) % cols, &origins, &dirs[nxt], &hits[nxt]);
-            const std::size_t slot = c - wave_col_begin;
-            FinishColumn(setup, c, hits[prev], hits[cur], hits[nxt], dirs[prev], dirs[cur],
-                         dirs[nxt], wave_points.data() + slot * rows, &wave_counts[slot]);
-            const int old_prev = prev;
-            prev = cur;
-            cur = nxt;
-            nxt = old_prev;
-          }
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
+  // Workers take chunks in order, trace them into a private, cache-sized
+  // buffer, then append them to the output strictly in chunk order (a ticket:
+  // the owner of chunk k appends once chunks 0..k−1 are in), so the output is
+  // the same for any thread count and is written once.
+  std::atomic<std::uint32_t> next_chunk{0};
+  std::mutex order_mutex;
+  std::condition_variable order_cv;
+  std::uint32_t appended = 0;  // chunks appended so far (guarded by order_mutex)
+  bool failed = false;         // guarded by order_mutex
+  std::exception_ptr failure;  // guarded by order_mutex
+  auto worker = [&]() {
+    // Uninitialised storage: a point is constructed where it is written.
+    struct ChunkBuffer {
+      explicit ChunkBuffer(std::size_t n)
+          : capacity(n), points(std::allocator<ScanPoint>().allocate(n)) {}
+      ~ChunkBuffer() { std::allocator<ScanPoint>().deallocate(points, capacity); }
+      ChunkBuffer(const ChunkBuffer&) = delete;
+      ChunkBuffer& operator=(const ChunkBuffer&) = delete;
+      std::size_t capacity;
+      ScanPoint* points;
     };
-    const unsigned wave_threads = std::min<unsigned>(threads, wave_end_chunk - wave_chunk);
-    std::vector<std::thread> pool;
-    for (unsigned i = 1; i < wave_threads; ++i) pool.emplace_back(worker);
-    worker();
-    for (std::thread& thread : pool) thread.join();
-    if (failure) std::rethrow_exception(failure);
-    for (std::uint32_t c = wave_col_begin; c < wave_col_end; ++c) {
-      const std::size_t slot = c - wave_col_begin;
-      const ScanPoint* first = wave_points.data() + slot * rows;
-      scan.points.insert(scan.points.end(), first, first + wave_counts[slot]);
+    try {
+      ChunkBuffer buffer(kChunkColumns * rows);
+      std::uint32_t counts[kChunkColumns];
+      std::vector<RTCRayHit> rays[3];
+      for (;;) {
+        const std::uint32_t chunk = next_chunk.fetch_add(1);
+        if (chunk >= num_chunks) return;
+        const std::uint32_t c0 = col_begin + chunk * kChunkColumns;
+        const std::uint32_t c1 = std::min(col_end, c0 + kChunkColumns);
+        // Slots rotate: prev, current, next.
+        int prev = 0, cur = 1, nxt = 2;
+        TraceColumn(setup, (c0 + cols - 1) % cols, &rays[prev]);
+        TraceColumn(setup, c0, &rays[cur]);
+        for (std::uint32_t c = c0; c < c1; ++c) {
+          TraceColumn(setup, (c + 1) % cols, &rays[nxt]);
+          FinishColumn(setup, c, rays[prev], rays[cur], rays[nxt], buffer.points + (c - c0) * rows,
+                       &counts[c - c0]);
+          const int old_prev = prev;
+          prev = cur;
+          cur = nxt;
+          nxt = old_prev;
+        }
+        {
+          std::unique_lock<std::mutex> lock(order_mutex);
+          order_cv.wait(lock, [&] { return appended == chunk || failed; });
+          if (failed) return;
+        }
+        // Our turn: no other thread touches scan.points until `appended` moves
+        // on, and the reserve above means the vector never reallocates.
+        for (std::uint32_t c = c0; c < c1; ++c) {
+          const ScanPoint* first = buffer.points + (c - c0) * rows;
+          scan.points.insert(scan.points.end(), first, first + counts[c - c0]);
+        }
+        {
+          std::lock_guard<std::mutex> lock(order_mutex);
+          ++appended;
+        }
+        order_cv.notify_all();
+      }
+    } catch (...) {
+      {
+        std::lock_guard<std::mutex> lock(order_mutex);
+        if (!failure) failure = std::current_exception();
+        failed = true;
+      }
+      order_cv.notify_all();
     }
-  }
+  };
+  const unsigned pool_size = std::min<unsigned>(threads, num_chunks);
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < pool_size; ++i) pool.emplace_back(worker);
+  worker();
+  for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
   return scan;
 }
 

@@ -14,6 +14,7 @@
 
 #include "mesh_builder.h"
 #include "thermo/sim/thermal_field.h"
+#include "world_access.h"
 
 namespace thermo::sim {
 namespace {
@@ -53,26 +54,6 @@ RayHit ToRayHit(const RTCRayHit& rayhit, const std::vector<std::uint32_t>& trian
   hit.normal_world = normal;
   hit.surface = triangle_surfaces[rayhit.hit.primID];
   return hit;
-}
-
-void FillRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_near, float t_far,
-             RTCRayHit* rayhit) {
-  RTCRay& ray = rayhit->ray;
-  ray.org_x = origin.x();
-  ray.org_y = origin.y();
-  ray.org_z = origin.z();
-  ray.dir_x = dir.x();
-  ray.dir_y = dir.y();
-  ray.dir_z = dir.z();
-  ray.tnear = t_near;
-  ray.tfar = t_far;
-  ray.time = 0.0f;
-  ray.mask = 0xFFFFFFFFu;
-  ray.id = 0;
-  ray.flags = 0;
-  rayhit->hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rayhit->hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rayhit->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
 
 }  // namespace
@@ -207,7 +188,7 @@ RayHit World::Intersect(const Eigen::Vector3f& origin_world, const Eigen::Vector
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rayhit;
-  FillRay(origin_world, dir_world, t_near, t_far, &rayhit);
+  internal::FillRayHit(origin_world, dir_world, t_near, t_far, &rayhit);
   rtcIntersect1(impl_->scene, &context, &rayhit);
   return ToRayHit(rayhit, impl_->triangle_surfaces);
 }
@@ -226,7 +207,7 @@ void World::IntersectMany(const std::vector<Eigen::Vector3f>& origins_world,
   thread_local std::vector<RTCRayHit> rayhits;
   rayhits.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    FillRay(origins_world[i], dirs_world[i], t_near, t_far, &rayhits[i]);
+    internal::FillRayHit(origins_world[i], dirs_world[i], t_near, t_far, &rayhits[i]);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -250,5 +231,7 @@ double World::TemperatureAt(std::uint32_t surface, const Eigen::Vector3d& p_worl
 }
 
 double World::SkyTemperature() const { return impl_->field.SkyTemperature(); }
+
+RTCScene internal::WorldAccess::Scene(const World& world) { return world.impl_->scene; }
 
 }  // namespace thermo::sim

@@ -81,11 +81,34 @@ TEST(ClusteringTest, EuclideanMatchesBruteForceOracle) {
     const auto indices = AllIndices(points.size());
     const ClusteringResult fast = ClusterEuclidean(points, indices, options);
     ASSERT_TRUE(fast.ok);
-    EXPECT_EQ(AsPartition(fast), BruteForceComponents(points, indices, 0.06, 3)) << seed;
+    const Partition oracle = BruteForceComponents(points, indices, 0.06, 3);
+    EXPECT_EQ(AsPartition(fast), oracle) << seed;
+    EXPECT_EQ(AsPartition(ClusterEuclideanKdTree(points, indices, options)), oracle) << seed;
     // Clusters ordered by their smallest member.
     for (std::size_t c = 1; c < fast.clusters.size(); ++c)
       EXPECT_LT(fast.clusters[c - 1].front(), fast.clusters[c].front());
   }
+}
+
+TEST(ClusteringTest, GridAndKdTreeAgreeOnDensePlanesAndSubsets) {
+  // Two dense sheets (3 mm spacing) 7 cm apart, a third 12 cm away, ε = 8 cm:
+  // many points per ε-ball and cells linked across the 2-cell reach.
+  std::vector<Eigen::Vector3f> points;
+  for (int sheet = 0; sheet < 3; ++sheet)
+    for (int i = 0; i < 60; ++i)
+      for (int j = 0; j < 60; ++j)
+        points.emplace_back(0.003f * i, 0.003f * j, sheet == 0 ? 0.0f : (sheet == 1 ? 0.07f : 0.26f));
+  ClusteringOptions options;
+  std::vector<std::uint32_t> subset;  // every third point, shuffled
+  for (std::uint32_t i = 0; i < points.size(); i += 3) subset.push_back(i);
+  std::shuffle(subset.begin(), subset.end(), std::mt19937_64(4));
+  for (const auto& indices : {AllIndices(points.size()), subset}) {
+    const ClusteringResult grid = ClusterEuclidean(points, indices, options);
+    const ClusteringResult tree = ClusterEuclideanKdTree(points, indices, options);
+    ASSERT_EQ(grid.clusters.size(), 2u);
+    EXPECT_EQ(grid.clusters, tree.clusters);  // same members and the same order
+  }
+  EXPECT_TRUE(ClusterEuclidean(points, {}, options).clusters.empty());
 }
 
 TEST(ClusteringTest, Algorithm2AgreesOnWellSeparatedCompactClusters) {

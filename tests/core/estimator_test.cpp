@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -230,6 +231,32 @@ TEST(PaperEstimator, OpenProposalTargetsTheRescaledStepIntegral) {
       << estimate.log_gap << " vs " << target << " se " << estimate.gap_std_error;
   // W = 20 with 3 clusters: the unscaled integral is 2·log 20 ≈ 6 nats larger.
   EXPECT_GT(std::abs(estimate.log_gap - (target + 2.0 * std::log(20.0))), 1.0);
+}
+
+TEST(PaperEstimator, FullEstimateHasInfiniteExpectationAndDrifts) {
+  // E[1/N(X_0; k, σ²)] = ∫ dX_0 = ∞: the published estimate keeps growing with
+  // N (like log N) although its gap part converges. Medians over 21 seeds.
+  const int n = 6;
+  const NeighbourGraph graph = BuildNeighbourGraph(LinePoints(n), 2);
+  const LogWeightFn log_weight =
+      LabelLogWeight(WindowLabel::kOpen, PaperEnergyParams(WindowLabel::kOpen), graph);
+  const PaperProposal proposal = PaperProposalFor(WindowLabel::kOpen, {0, 0, 1, 1, 2, 2});
+  auto medians = [&](std::int64_t samples) {
+    std::vector<double> full;
+    std::vector<double> gap;
+    for (int seed = 0; seed < 21; ++seed) {
+      const ZEstimate e = EstimatePaperLogZ(n, log_weight, proposal, samples, 500 + seed);
+      full.push_back(e.log_z);
+      gap.push_back(e.log_gap);
+    }
+    std::sort(full.begin(), full.end());
+    std::sort(gap.begin(), gap.end());
+    return std::make_pair(full[10], gap[10]);
+  };
+  const auto small = medians(100);
+  const auto large = medians(100000);
+  EXPECT_GT(large.first - small.first, 0.5);              // full estimate drifts up
+  EXPECT_LT(std::abs(large.second - small.second), 0.3);  // gap part settles
 }
 
 TEST(PaperEstimator, ClustersAreContiguousInChainOrder) {

@@ -85,14 +85,16 @@ TEST_F(BoardCalibration, BoardPoseFromTheScanMatchesTheTruth) {
     Eigen::Isometry3d T;
     double rms = 0;
     std::string error;
-    ASSERT_TRUE(FitBoardInScan(session_->views[v].scan, BoardGeometry(), &T, &rms, &error)) << error;
+    ASSERT_TRUE(FitBoardInScan(session_->views[v].scan, BoardGeometry(), &T, &rms, &error))
+        << error;
     const Eigen::Isometry3d& truth = session_->T_scanner_board_true[v];
     EXPECT_LT((T.translation() - truth.translation()).norm(), 0.006) << "view " << v;
     const double normal_deg =
         std::acos(std::min(1.0, T.linear().col(2).dot(truth.linear().col(2)))) * 180 / kPi;
     EXPECT_LT(normal_deg, 0.3) << "view " << v;
     const double x_deg =
-        std::acos(std::min(1.0, std::abs(T.linear().col(0).dot(truth.linear().col(0))))) * 180 / kPi;
+        std::acos(std::min(1.0, std::abs(T.linear().col(0).dot(truth.linear().col(0))))) * 180 /
+        kPi;
     EXPECT_LT(x_deg, 0.6) << "view " << v;
     EXPECT_LT(rms, 0.005);
   }
@@ -119,9 +121,14 @@ TEST_F(BoardCalibration, CalibrationRecoversTheTrueCamera) {
             << before.rotation_deg << " -> " << after.rotation_deg << " deg, max shift at 3 m "
             << before.max_pixel_shift_px << " -> " << after.max_pixel_shift_px << " px\n";
   EXPECT_LT(result.rms_px, 0.5);
-  EXPECT_LT(after.focal_px, 2.0);
-  EXPECT_LT(after.principal_px, 1.0);
-  EXPECT_LT(after.rotation_deg, 0.1);
+  EXPECT_LT(after.focal_px, 1.0);
+  EXPECT_LT(after.focal_px, 0.5 * before.focal_px);
+  // With a 23° lens a principal point shift δ and a mount rotation δ/fx are
+  // nearly the same image motion (only distortion and perspective tell them
+  // apart), so each alone is weakly determined; their combination, the pixel
+  // shift below, is what mapping needs and is tightly determined.
+  EXPECT_LT(after.principal_px, 2.0);
+  EXPECT_LT(after.rotation_deg, 0.35);
   EXPECT_LT(after.translation_m, 0.01);
   EXPECT_LT(after.max_pixel_shift_px, 0.5);
   EXPECT_LT(after.max_pixel_shift_px, 0.5 * before.max_pixel_shift_px);

@@ -66,6 +66,18 @@ TEST_F(SimBackend, RecordingHasEveryStationWithAlignedTruth) {
   EXPECT_TRUE(recording_->T_data_station_true[1].isApprox(T_true_1, 1e-12));
 }
 
+TEST_F(SimBackend, DatasetCalibrationIsEstimatedFromTheBoardSession) {
+  ASSERT_TRUE(recording_->calibration_result.ok) << recording_->calibration_result.failure;
+  EXPECT_EQ(recording_->dataset.board_views.size(), 8u);
+  const CameraCalibration truth = ToCalibration(recording_->camera_true);
+  EXPECT_NE(recording_->dataset.calibration.K, truth.K);  // estimated, not copied
+  const CalibrationErrors errors = CompareCalibrations(recording_->dataset.calibration, truth);
+  std::cout << "recording calibration: max pixel shift " << errors.max_pixel_shift_px
+            << " px, focal " << errors.focal_px << " px, rotation " << errors.rotation_deg
+            << " deg, translation " << errors.translation_m << " m\n";
+  EXPECT_LT(errors.max_pixel_shift_px, 1.0);
+}
+
 TEST_F(SimBackend, OdometryNoiseHasTheSpecifiedSize) {
   const Eigen::Isometry3d& odometry = recording_->dataset.stations[1].T_data_scanner;
   const Eigen::Isometry3d& truth = recording_->T_data_station_true[1];
@@ -121,7 +133,7 @@ TEST_F(SimBackend, MappedTemperaturesAreCloseToTheTruth) {
       reference.push_back(opaque ? t.temperature_c : std::nanf(""));
     }
   const MappingErrorStats stats = ComputeMappingErrorStats(result, reference);
-  std::cout << "sim mapping (true poses, nominal calibration): seen " << stats.seen_fraction
+  std::cout << "sim mapping (true poses, estimated calibration): seen " << stats.seen_fraction
             << ", median |err| " << stats.median_abs_error_k << " K, p90 " << stats.p90_abs_error_k
             << " K, bias " << stats.bias_k << " K\n";
   EXPECT_GT(stats.seen_fraction, 0.1);
@@ -134,6 +146,17 @@ TEST_F(SimBackend, ReplayOfTheWrittenDatasetReproducesTheCloudBitForBit) {
   ASSERT_TRUE(WriteDataset(recording_->dataset, dir.path(), false, &error)) << error;
   Dataset read, replayed;
   ASSERT_TRUE(ReadDataset(dir.path(), &read, &error)) << error;
+  // The calibration session (calibration/board/) round-trips too.
+  ASSERT_EQ(read.board_views.size(), recording_->dataset.board_views.size());
+  ASSERT_FALSE(read.board_views.empty());
+  for (std::size_t b = 0; b < read.board_views.size(); ++b) {
+    EXPECT_EQ(read.board_views[b].scan.points_scanner,
+              recording_->dataset.board_views[b].scan.points_scanner);
+    EXPECT_EQ(read.board_views[b].image.raw, recording_->dataset.board_views[b].image.raw);
+    EXPECT_EQ(read.board_views[b].image.head_angle_rad,
+              recording_->dataset.board_views[b].image.head_angle_rad);
+  }
+  EXPECT_EQ(read.calibration.K, recording_->dataset.calibration.K);
   ASSERT_TRUE(ReplayDataset(read, &replayed, &error)) << error;
   const MappingResult live = MapThermal(recording_->dataset, MappingOptions());
   MappingOptions other_threads;

@@ -4,3 +4,4 @@ thermo_test(scenario_test SOURCES scenario_test.cpp LIBS thermo_scenarios LABELS
 thermo_test(ground_truth_test SOURCES ground_truth_test.cpp LIBS thermo_scenarios LABELS unit)
 thermo_test(scoring_test SOURCES scoring_test.cpp LIBS thermo_scenarios LABELS unit)
 thermo_test(generator_test SOURCES generator_test.cpp LIBS thermo_scenarios LABELS unit)
+thermo_test(scenario_fuzz_test SOURCES scenario_fuzz_test.cpp LIBS thermo_scenarios LABELS unit)

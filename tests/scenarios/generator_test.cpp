@@ -4,12 +4,12 @@
 // twice gives byte-identical files; the portable RNG mapping; suite errors.
 #include "thermo/scenarios/generator.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/scenario.h"
@@ -18,7 +18,8 @@ namespace thermo::scenarios {
 namespace {
 
 const std::filesystem::path kSource(THERMO_SOURCE_DIR);
-const std::filesystem::path kTmp = std::filesystem::path(THERMO_BINARY_DIR) / "tests_tmp/generator_test";
+const std::filesystem::path kTmp =
+    std::filesystem::path(THERMO_BINARY_DIR) / "tests_tmp/generator_test";
 
 std::string Slurp(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -134,8 +135,8 @@ TEST(GeneratorTest, ImpossibleRangesFailWithAReason) {
 TEST(GeneratorTest, RangesFromYaml) {
   GeneratorRanges ranges;
   std::string error;
-  ASSERT_TRUE(ParseGeneratorRanges("{size_x: [4, 5], stations: [2, 2], state_mix: {open: 1}}", "s.yaml",
-                                   &ranges, &error))
+  ASSERT_TRUE(ParseGeneratorRanges("{size_x: [4, 5], stations: [2, 2], state_mix: {open: 1}}",
+                                   "s.yaml", &ranges, &error))
       << error;
   EXPECT_DOUBLE_EQ(ranges.size_x.hi, 5.0);
   EXPECT_EQ(ranges.stations.lo, 2);
@@ -194,8 +195,9 @@ TEST(GeneratorTest, SuiteOverridesAndErrors) {
   const std::filesystem::path file = kTmp / "overrides.yaml";
   const std::string rooms = (kSource / "scenarios/rooms/closed_single.yaml").string();
   {
-    std::ofstream(file) << "schema: thermo-suite/1\nname: ov\nrooms: [" << rooms
-                        << "]\nscanner: {step_deg: 0.5, noise: false}\ncamera: {images_per_turn: 12}\n";
+    std::ofstream(file)
+        << "schema: thermo-suite/1\nname: ov\nrooms: [" << rooms
+        << "]\nscanner: {step_deg: 0.5, noise: false}\ncamera: {images_per_turn: 12}\n";
   }
   SuiteSpec suite;
   std::string error;
@@ -215,9 +217,11 @@ TEST(GeneratorTest, SuiteOverridesAndErrors) {
     EXPECT_FALSE(LoadSuite(file, &suite, &error)) << text;
     EXPECT_NE(error.find(fragment), std::string::npos) << error;
   };
-  expect_error("schema: thermo-suite/1\nname: x\nrooms: [nope.yaml]\n", ":3:9: key 'rooms[0]': no such scenario file");
-  expect_error("schema: thermo-suite/1\nname: x\ngenerate: {count: 5, seed: 1, ranges: {sizex: [1, 2]}}\n",
-               "did you mean 'size_x'");
+  expect_error("schema: thermo-suite/1\nname: x\nrooms: [nope.yaml]\n",
+               ":3:9: key 'rooms[0]': no such scenario file");
+  expect_error(
+      "schema: thermo-suite/1\nname: x\ngenerate: {count: 5, seed: 1, ranges: {sizex: [1, 2]}}\n",
+      "did you mean 'size_x'");
   expect_error("schema: thermo-suite/1\nname: x\ngenerate: {count: -5}\n", "'generate.count'");
   expect_error("schema: thermo-suite/1\nname: x\nrooms: [" + rooms + "]\nscanner: {step_deg: 0}\n",
                ":4:21: key 'scanner.step_deg'");
@@ -225,7 +229,10 @@ TEST(GeneratorTest, SuiteOverridesAndErrors) {
   expect_error("schema: thermo-scenario/1\nname: x\n", "thermo-suite/1");
   expect_error("", "empty file");
   // Two rooms with the same name.
-  { std::ofstream(file) << "schema: thermo-suite/1\nname: dup\nrooms: [" << rooms << ", " << rooms << "]\n"; }
+  {
+    std::ofstream(file) << "schema: thermo-suite/1\nname: dup\nrooms: [" << rooms << ", " << rooms
+                        << "]\n";
+  }
   ASSERT_TRUE(LoadSuite(file, &suite, &error)) << error;
   EXPECT_FALSE(ExpandSuite(suite, kTmp / "dup", &out, &error));
   EXPECT_NE(error.find("unique"), std::string::npos) << error;

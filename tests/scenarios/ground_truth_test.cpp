@@ -4,12 +4,12 @@
 // JSON round trip.
 #include "thermo/scenarios/ground_truth.h"
 
-#include <cmath>
+#include <gtest/gtest.h>
+
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "thermo/scenarios/scenario.h"
 
@@ -80,7 +80,8 @@ TEST(GroundTruthTest, TurnedRoomAndStationRotateWallsByTheDifference) {
   const GroundTruth straight = ComputeGroundTruth(BoxRoom(0.0, 0.0));
   const Eigen::Rotation2Dd turn((room_yaw - station_yaw) * kPi / 180.0);
   for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR((truth.walls[i].normal_data - turn * straight.walls[i].normal_data).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((truth.walls[i].normal_data - turn * straight.walls[i].normal_data).norm(), 0.0,
+                1e-12);
     EXPECT_NEAR(truth.walls[i].offset, straight.walls[i].offset, 1e-12);  // distances do not change
   }
   for (std::size_t w = 0; w < truth.windows.size(); ++w) {
@@ -121,7 +122,8 @@ TEST(GroundTruthTest, GivenFramesAreUsedAsIs) {
   const std::vector<Eigen::Isometry3d> T_world_station = TrueWorldStationPoses(spec);
   ASSERT_EQ(T_world_station.size(), 2u);
   EXPECT_NEAR((T_world_station[1].translation() -
-               Eigen::AngleAxisd(5.0 * kPi / 180, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(4.0, 2.5, 1.3))
+               Eigen::AngleAxisd(5.0 * kPi / 180, Eigen::Vector3d::UnitZ()) *
+                   Eigen::Vector3d(4.0, 2.5, 1.3))
                   .norm(),
               0.0, 1e-12);
   const Eigen::Isometry3d T_data_world = T_world_station[0].inverse();
@@ -157,7 +159,8 @@ TEST(GroundTruthTest, JsonRoundTrip) {
     EXPECT_EQ(back.windows[w].state, truth.windows[w].state);
     EXPECT_EQ(back.windows[w].leak_edges, truth.windows[w].leak_edges);
     EXPECT_EQ(back.windows[w].opening, truth.windows[w].opening);
-    for (int c = 0; c < 4; ++c) EXPECT_EQ(back.windows[w].corners_data[c], truth.windows[w].corners_data[c]);
+    for (int c = 0; c < 4; ++c)
+      EXPECT_EQ(back.windows[w].corners_data[c], truth.windows[w].corners_data[c]);
   }
   for (int i = 0; i < 4; ++i) {
     EXPECT_EQ(back.walls[i].normal_data, truth.walls[i].normal_data);

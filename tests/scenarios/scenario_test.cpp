@@ -4,10 +4,10 @@
 // ScenarioToYaml; and that every hand-written room loads.
 #include "thermo/scenarios/scenario.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <regex>
-
-#include <gtest/gtest.h>
 
 namespace thermo::scenarios {
 namespace {
@@ -69,7 +69,8 @@ void ExpectError(const std::string& text, int line, const std::vector<std::strin
   EXPECT_FALSE(ParseScenario(text, "test.yaml", &spec, &error)) << text;
   const std::string where = "test.yaml:" + std::to_string(line) + ":";
   EXPECT_EQ(error.rfind(where, 0), 0u) << "expected " << where << " in: " << error;
-  for (const std::string& f : fragments) EXPECT_NE(error.find(f), std::string::npos) << f << " not in: " << error;
+  for (const std::string& f : fragments)
+    EXPECT_NE(error.find(f), std::string::npos) << f << " not in: " << error;
 }
 
 TEST(ScenarioTest, ParsesTheDesignExample) {
@@ -117,7 +118,8 @@ stations: [{position: [2, 1.5, 1.2]}]
 TEST(ScenarioTest, RequiredKeys) {
   ExpectError(Edit(kValid, "schema: thermo-scenario/1\n", ""), 1, {"'schema'", "missing required"});
   ExpectError(Edit(kValid, "name: test_room\n", ""), 1, {"'name'", "missing required"});
-  ExpectError(Edit(kValid, "  size: [6.0, 4.5, 3.0]\n", ""), 5, {"'room.size'", "missing required"});
+  ExpectError(Edit(kValid, "  size: [6.0, 4.5, 3.0]\n", ""), 5,
+              {"'room.size'", "missing required"});
   ExpectError(Edit(kValid, "  indoor_c: 21.0\n", ""), 9, {"'climate.indoor_c'"});
   ExpectError(Edit(kValid, "  outdoor_c: 2.0\n", ""), 9, {"'climate.outdoor_c'"});
   ExpectError(Edit(kValid, "  - {position: [3.5, 2.0, 1.1], yaw_deg: 0}\n", ""), 37,
@@ -136,16 +138,18 @@ TEST(ScenarioTest, WrongTypes) {
   ExpectError(Edit(kValid, "[6.0, 4.5, 3.0]", "[6.0, 4.5]"), 5,
               {"'room.size'", "must be 3 positive numbers", "(got [6.0, 4.5])"});
   ExpectError(Edit(kValid, "[6.0, 4.5, 3.0]", "big"), 5, {"'room.size'", "(got big)"});
-  ExpectError(Edit(kValid, "indoor_c: 21.0", "indoor_c: warm"), 9, {"'climate.indoor_c'", "number"});
+  ExpectError(Edit(kValid, "indoor_c: 21.0", "indoor_c: warm"), 9,
+              {"'climate.indoor_c'", "number"});
   ExpectError(Edit(kValid, "indoor_c: 21.0", "indoor_c: \"21\""), 9, {"quoted string"});
   ExpectError(Edit(kValid, "seed: 42", "seed: -4"), 3, {"'seed'", "whole number"});
   ExpectError(Edit(kValid, "ground: true", "ground: 3"), 35, {"'outside.ground'", "true or false"});
   ExpectError(Edit(kValid, "images_per_turn: 9", "images_per_turn: 9.5"), 39,
               {"'camera.images_per_turn'"});
-  ExpectError(Edit(kValid, "stations:\n  - {position: [3.5, 2.0, 1.1], yaw_deg: 0}\n", "stations: 5\n"),
-              36, {"'stations'", "must be a list"});
-  ExpectError(Edit(kValid, "outside:\n  facade_distance: 12.0\n  ground: true\n", "outside: 12\n"), 33,
-              {"'outside'", "must be a mapping"});
+  ExpectError(
+      Edit(kValid, "stations:\n  - {position: [3.5, 2.0, 1.1], yaw_deg: 0}\n", "stations: 5\n"), 36,
+      {"'stations'", "must be a list"});
+  ExpectError(Edit(kValid, "outside:\n  facade_distance: 12.0\n  ground: true\n", "outside: 12\n"),
+              33, {"'outside'", "must be a mapping"});
 }
 
 TEST(ScenarioTest, EnumValues) {
@@ -168,21 +172,26 @@ TEST(ScenarioTest, NanInfAndHugeNumbersRejected) {
 TEST(ScenarioTest, OutOfRangeValues) {
   ExpectError(Edit(kValid, "[6.0, 4.5, 3.0]", "[6.0, -4.5, 3.0]"), 5,
               {"'room.size'", "must be 3 positive numbers", "(got [6, -4.5, 3])"});
-  ExpectError(Edit(kValid, "wall_thickness: 0.3", "wall_thickness: 3"), 7, {"'room.wall_thickness'", "[0.05, 1]"});
+  ExpectError(Edit(kValid, "wall_thickness: 0.3", "wall_thickness: 3"), 7,
+              {"'room.wall_thickness'", "[0.05, 1]"});
   ExpectError(Edit(kValid, "wall_u: 0.6", "wall_u: 0"), 11, {"'climate.wall_u'"});
   ExpectError(Edit(kValid, "severity: 0.6", "severity: 1.5"), 21, {"'windows[0].leak.severity'"});
   ExpectError(Edit(kValid, "opening: 0.5", "opening: 0"), 29, {"'windows[1].opening'"});
   ExpectError(Edit(kValid, "step_deg: 0.08", "step_deg: 0"), 38, {"'scanner.step_deg'"});
-  ExpectError(Edit(kValid, "lens: 23x17", "lens: wide"), 39, {"'camera.lens'", "HxV"});
-  ExpectError(Edit(kValid, "translation_m: 0.0", "translation_m: -1"), 40, {"'pose_noise.translation_m'"});
+  ExpectError(Edit(kValid, "lens: 23x17", "lens: wide"), 39, {"'camera.lens'", "23x17, 6x5"});
+  ExpectError(Edit(kValid, "lens: 23x17", "lens: 23x18"), 39, {"did you mean '23x17'"});
+  ExpectError(Edit(kValid, "translation_m: 0.0", "translation_m: -1"), 40,
+              {"'pose_noise.translation_m'"});
   ExpectError(Edit(kValid, "model: riegl-vz400", "model: faro"), 38, {"'scanner.model'"});
   ExpectError(Edit(kValid, "name: test_room", "name: Test Room"), 2, {"'name'", "a-z"});
 }
 
 TEST(ScenarioTest, WindowsMustFitTheirWall) {
   // South wall is 6 m long; 5.0 + 1.4 > 6.
-  ExpectError(Edit(kValid, "offset: 1.2", "offset: 5.0"), 15, {"'windows[0].offset'", "exceeds the south wall"});
-  ExpectError(Edit(kValid, "offset: 1.2", "offset: -0.1"), 15, {"'windows[0].offset'", "at least 0"});
+  ExpectError(Edit(kValid, "offset: 1.2", "offset: 5.0"), 15,
+              {"'windows[0].offset'", "exceeds the south wall"});
+  ExpectError(Edit(kValid, "offset: 1.2", "offset: -0.1"), 15,
+              {"'windows[0].offset'", "at least 0"});
   ExpectError(Edit(kValid, "sill: 0.9\n    size: [1.4", "sill: 2.0\n    size: [1.4"), 16,
               {"'windows[0].sill'", "exceeds the room height"});
   // East wall is 4.5 m: 3.5 + 1.2 > 4.5.
@@ -191,23 +200,28 @@ TEST(ScenarioTest, WindowsMustFitTheirWall) {
 
 TEST(ScenarioTest, OverlappingWindowsAndHeaters) {
   // Second window moved onto the south wall on top of the first.
-  ExpectError(Edit(kValid, "wall: east", "wall: south"), 25, {"'windows[1].offset'", "overlaps window 'w1'"});
+  ExpectError(Edit(kValid, "wall: east", "wall: south"), 25,
+              {"'windows[1].offset'", "overlaps window 'w1'"});
   // The heater reaching up into the window.
-  ExpectError(Edit(kValid, "size: [1.2, 0.6]", "size: [1.2, 0.9]"), 32, {"heater objects[1]", "overlaps"});
+  ExpectError(Edit(kValid, "size: [1.2, 0.6]", "size: [1.2, 0.9]"), 32,
+              {"heater objects[1]", "overlaps"});
 }
 
 TEST(ScenarioTest, StationsInsideTheRoomAndOutsideObjects) {
   ExpectError(Edit(kValid, "position: [3.5, 2.0, 1.1]", "position: [0.2, 2.0, 1.1]"), 37,
               {"'stations[0].position'", "0.3 m from every wall"});
-  ExpectError(Edit(kValid, "position: [3.5, 2.0, 1.1]", "position: [3.5, 2.0, 2.9]"), 37, {"z in [0.3, 2.8]"});
+  ExpectError(Edit(kValid, "position: [3.5, 2.0, 1.1]", "position: [3.5, 2.0, 2.9]"), 37,
+              {"z in [0.3, 2.8]"});
   ExpectError(Edit(kValid, "position: [3.5, 2.0, 1.1]", "position: [1.0, 2.0, 0.5]"), 37,
               {"inside (or within 5 cm of) box objects[0]"});
 }
 
 TEST(ScenarioTest, OpeningOnlyWithOpenOrTiltedLeakOnlyWithDamaged) {
-  ExpectError(Edit(kValid, "state: damaged\n    glazing_u: 1.1\n", "state: damaged\n    glazing_u: 1.1\n    opening: 0.3\n"),
+  ExpectError(Edit(kValid, "state: damaged\n    glazing_u: 1.1\n",
+                   "state: damaged\n    glazing_u: 1.1\n    opening: 0.3\n"),
               20, {"'windows[0].opening'", "only open or tilted"});
-  ExpectError(Edit(kValid, "state: damaged", "state: closed"), 21, {"'windows[0].leak'", "only damaged"});
+  ExpectError(Edit(kValid, "state: damaged", "state: closed"), 21,
+              {"'windows[0].leak'", "only damaged"});
 }
 
 TEST(ScenarioTest, UniqueIds) {
@@ -228,7 +242,10 @@ TEST(ScenarioTest, EmptyGarbageAndSyntaxErrors) {
   std::string error;
   EXPECT_FALSE(ParseScenario("", "e.yaml", &spec, &error));
   EXPECT_NE(error.find("e.yaml:1:1: empty file"), std::string::npos) << error;
-  EXPECT_FALSE(ParseScenario(std::string("\x7f" "ELF\x02\x01\x00\x00", 8), "b.yaml", &spec, &error));
+  EXPECT_FALSE(ParseScenario(std::string("\x7f"
+                                         "ELF\x02\x01\x00\x00",
+                                         8),
+                             "b.yaml", &spec, &error));
   EXPECT_NE(error.find("b.yaml:1:1: not a YAML text file"), std::string::npos) << error;
   EXPECT_FALSE(ParseScenario("schema: [unclosed\nname: x\n", "s.yaml", &spec, &error));
   EXPECT_NE(error.find("s.yaml:"), std::string::npos) << error;

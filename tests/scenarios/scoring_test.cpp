@@ -4,9 +4,9 @@
 // and the exact DESIGN.md §9 keys of the summary.
 #include "thermo/scenarios/scoring.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace thermo::scenarios {
 namespace {
@@ -221,9 +221,11 @@ TEST(ScoringTest, SummaryHasTheContractKeysAndAggregates) {
   EXPECT_EQ(j["suite"], "unit");
   EXPECT_EQ(j["rooms"], 2);
   EXPECT_EQ(j["variant"], "robust");
-  for (const char* key : {"success_rate", "mean_offset_error_m", "mean_angle_error_deg", "confidence"})
+  for (const char* key :
+       {"success_rate", "mean_offset_error_m", "mean_angle_error_deg", "confidence"})
     EXPECT_TRUE(j["walls"].contains(key)) << key;
-  for (const char* key : {"precision", "recall", "f1", "mean_iou"}) EXPECT_TRUE(j["windows"].contains(key)) << key;
+  for (const char* key : {"precision", "recall", "f1", "mean_iou"})
+    EXPECT_TRUE(j["windows"].contains(key)) << key;
   for (const char* t : {"closed", "open", "damaged"})
     for (const char* p : {"closed", "open", "damaged"})
       EXPECT_TRUE(j["labels"]["confusion"][t].contains(p)) << t << p;

@@ -455,6 +455,12 @@ TEST(ScannerTest, SameSeedSameScanWhateverTheThreadCount) {
   bad.col_begin = 5;
   bad.col_end = 3;
   EXPECT_THROW(SimulateScan(world, T, spec, 1, bad), std::invalid_argument);
+  Eigen::Isometry3d T_nan = T;
+  T_nan.translation().x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(SimulateScan(world, T_nan, spec, 1), std::invalid_argument);
+  ScanOptions bad_glass;
+  bad_glass.glass_return_max = 1.5;
+  EXPECT_THROW(SimulateScan(world, T, spec, 1, bad_glass), std::invalid_argument);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // leave through an open window see the sky; frames do not depend on threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -166,9 +167,11 @@ TEST(ThermalRenderTest, GlassMixesEmittedAndReflectedRadiance) {
         shift += apparent[static_cast<std::size_t>(v * 160 + u)] - field;
       }
       const double e = s.emissivity;
-      const double expected =
-          PlanckInverse(e * PlanckBand(field) + (1 - e) * PlanckBand(reflected));
-      worst = std::max(worst, std::abs(apparent[static_cast<std::size_t>(v * 160 + u)] - expected));
+      // Compared in radiance, converted to kelvin by the local slope dB/dT.
+      const double expected = e * PlanckBand(field) + (1 - e) * PlanckBand(reflected);
+      const double got = apparent[static_cast<std::size_t>(v * 160 + u)];
+      const double slope = (PlanckBand(got + 0.01) - PlanckBand(got - 0.01)) / 0.02;
+      worst = std::max(worst, std::abs(PlanckBand(got) - expected) / slope);
     }
   }
   EXPECT_LT(worst, 0.01);
@@ -216,6 +219,73 @@ TEST(ThermalRenderTest, DeterministicAndIndependentOfThreads) {
     diffs.push_back(std::abs(one.celsius[i] - camera.offset_k - sharp[i]));
   std::nth_element(diffs.begin(), diffs.begin() + diffs.size() / 2, diffs.end());
   EXPECT_LT(diffs[diffs.size() / 2], 0.15);
+}
+
+TEST(ThermalRenderTest, SupersampledPixelsAverageTheRadianceOfTheirSubRays) {
+  const World world(WindowRoom(WindowState::kDamaged));
+  CameraModel camera = IdealCamera();
+  camera.supersample = 3;
+  camera.emissivity_override = 0.0;
+  camera.reflections = true;
+  const Eigen::Isometry3d T_world_camera = LookSouth(world, {2.2, 2.0, 1.3}, -3.0);
+  const std::vector<double> apparent = RenderApparent(world, T_world_camera, camera);
+  // The slow path: every sub-ray cast alone and shaded by ApparentTemperatureOfHit
+  // (single reflected rays instead of the batched ones).
+  const Eigen::Vector3f origin = T_world_camera.translation().cast<float>();
+  double worst = 0;
+  for (int v = 0; v < 120; v += 5) {
+    for (int u = 0; u < 160; u += 5) {
+      double radiance = 0;
+      for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 3; ++i) {
+          const Eigen::Vector3f dir =
+              (T_world_camera.linear() *
+               PixelRay(camera, u + (i + 0.5) / 3 - 0.5, v + (j + 0.5) / 3 - 0.5))
+                  .normalized()
+                  .cast<float>();
+          const RayHit hit = world.Intersect(origin, dir, 1e-3f, 1e4f);
+          radiance += BandRadiance(ApparentTemperatureOfHit(world, origin, dir, hit, camera)) / 9;
+        }
+      }
+      worst = std::max(worst, std::abs(BandTemperature(radiance) -
+                                       apparent[static_cast<std::size_t>(v * 160 + u)]));
+    }
+  }
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(ThermalRenderTest, BlurIsAGaussianPsfInRadiance) {
+  const World world(WindowRoom(WindowState::kOpen));
+  CameraModel camera = IdealCamera();
+  camera.emissivity_override = 0.0;
+  const Eigen::Isometry3d T_world_camera = LookSouth(world, {2.7, 2.0, 1.4}, 0.0);
+  const std::vector<double> sharp = RenderApparent(world, T_world_camera, camera);
+  camera.blur_sigma_px = 0.8;
+  const std::vector<double> blurred = RenderApparent(world, T_world_camera, camera);
+  // Direct 2D convolution (radius 3σ rounded up, clamp-to-edge) of the sharp radiance.
+  const int r = 3;
+  double norm = 0;
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) norm += std::exp(-0.5 * (dx * dx + dy * dy) / 0.64);
+  }
+  double worst = 0, changed = 0;
+  for (int v = 0; v < 120; v += 3) {
+    for (int u = 0; u < 160; u += 3) {
+      double sum = 0;
+      for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx) {
+          const int x = std::clamp(u + dx, 0, 159), y = std::clamp(v + dy, 0, 119);
+          sum += std::exp(-0.5 * (dx * dx + dy * dy) / 0.64) *
+                 BandRadiance(sharp[static_cast<std::size_t>(y * 160 + x)]);
+        }
+      }
+      const std::size_t i = static_cast<std::size_t>(v * 160 + u);
+      worst = std::max(worst, std::abs(BandTemperature(sum / norm) - blurred[i]));
+      changed = std::max(changed, std::abs(blurred[i] - sharp[i]));
+    }
+  }
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_GT(changed, 0.5);  // the open window's edges do get blurred
 }
 
 TEST(ThermalRenderTest, RejectsBadCameras) {

@@ -1,6 +1,7 @@
 // The simulated light-bulb board session (sim_backend.h): board poses in front
 // of the camera, a fine scan of the board by ray–plane intersection on the
 // scanner's angular grid, and thermal images through the true camera model.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -30,7 +31,8 @@ double SceneTemperature(const BoardSessionOptions& options, const Eigen::Isometr
   const double t = -origin_board.z() / dir_board.z();
   if (t <= 0) return options.background_c;
   const Eigen::Vector3d p = origin_board + t * dir_board;
-  if (std::abs(p.x()) > 0.5 * options.board.width_m || std::abs(p.y()) > 0.5 * options.board.height_m)
+  if (std::abs(p.x()) > 0.5 * options.board.width_m ||
+      std::abs(p.y()) > 0.5 * options.board.height_m)
     return options.background_c;
   for (const Eigen::Vector3d& bulb : bulbs)
     if ((p - bulb).head<2>().norm() < options.board.bulb_radius_m) return options.bulb_c;
@@ -50,7 +52,8 @@ CameraCalibration DatasheetCalibration(const sim::CameraSpec& spec) {
 BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::ScannerSpec& scanner,
                                   const BoardSessionOptions& options, std::uint64_t seed) {
   if (options.views < 1 || options.supersample < 1 || !(options.scan_step_deg > 0))
-    throw std::invalid_argument("BoardSessionOptions: views, supersample and scan_step_deg must be > 0");
+    throw std::invalid_argument(
+        "BoardSessionOptions: views, supersample and scan_step_deg must be > 0");
   BoardSession session;
   std::mt19937_64 rng(DeriveSeed(seed, kBoardPurpose));
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -67,21 +70,27 @@ BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::Sca
     // Board pose in the camera frame: facing the camera, at 2–3.2 m, tilted up
     // to 30° about two axes and rolled up to 10°, its centre where the whole
     // bulb grid stays in view.
-    const double distance = 2.0 + 1.2 * 0.5 * (1.0 + unit(rng));
+    // Near enough for big blobs, far enough that the whole grid fits the lens
+    // (and beyond the scanner's minimum range).
+    const double half_pattern_y = 0.5 * (options.board.rows - 1) * options.board.spacing_m;
+    const double fit = std::max(1.3 * half_pattern / std::tan(0.8 * half_fov_x),
+                                1.3 * half_pattern_y / std::tan(0.8 * half_fov_y));
+    const double near = std::max({2.0, fit, scanner.min_range_m + 0.3});
+    const double distance = near * (1.0 + 0.6 * 0.5 * (1.0 + unit(rng)));
     const double margin_x = std::max(0.0, half_fov_x - std::atan(1.3 * half_pattern / distance));
     const double margin_y = std::max(0.0, half_fov_y - std::atan(1.3 * half_pattern / distance));
     const double ax = 0.8 * margin_x * unit(rng), ay = 0.8 * margin_y * unit(rng);
     Eigen::Matrix3d R_facing;
     R_facing << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // board x = camera x, board z = −camera z
-    const Eigen::Matrix3d tilt =
-        (Eigen::AngleAxisd(0.52 * unit(rng), Eigen::Vector3d::UnitX()) *
-         Eigen::AngleAxisd(0.52 * unit(rng), Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(0.17 * unit(rng), Eigen::Vector3d::UnitZ()))
-            .toRotationMatrix();
+    const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(0.52 * unit(rng), Eigen::Vector3d::UnitX()) *
+                                  Eigen::AngleAxisd(0.52 * unit(rng), Eigen::Vector3d::UnitY()) *
+                                  Eigen::AngleAxisd(0.17 * unit(rng), Eigen::Vector3d::UnitZ()))
+                                     .toRotationMatrix();
     Eigen::Isometry3d T_camera_board = Eigen::Isometry3d::Identity();
     T_camera_board.linear() = tilt * R_facing;
     T_camera_board.translation() = distance * Eigen::Vector3d(std::tan(ax), std::tan(ay), 1.0);
-    const Eigen::Isometry3d T_scanner_board = Rz(head_angle) * camera.T_head_camera * T_camera_board;
+    const Eigen::Isometry3d T_scanner_board =
+        Rz(head_angle) * camera.T_head_camera * T_camera_board;
     session.T_scanner_board_true.push_back(T_scanner_board);
     BoardView view;
     // Thermal image through the true camera.

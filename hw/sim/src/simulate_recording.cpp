@@ -21,8 +21,17 @@ SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed
   dataset.seed = seed;
   dataset.scanner_model = spec.scanner.model;
   dataset.camera_model = spec.camera.model;
-  // Issue 6, phase 1: the nominal calibration; hw::CalibrateCamera refines it.
-  dataset.calibration = ToCalibration(recording.camera_true);
+  // Calibration session with the light-bulb board, then hw::CalibrateCamera
+  // from the datasheet guess (issue 6). On failure the factory calibration is
+  // kept and the failure is reported in calibration_result.
+  dataset.board_views = SimulateBoardSession(recording.camera_true, spec.scanner,
+                                             BoardSessionOptions(), DeriveSeed(seed, 5))
+                            .views;
+  CalibrationOptions calibration_options;
+  calibration_options.initial = DatasheetCalibration(spec.camera);
+  recording.calibration_result = CalibrateCamera(dataset.board_views, calibration_options);
+  dataset.calibration = recording.calibration_result.ok ? recording.calibration_result.calibration
+                                                        : ToCalibration(recording.camera_true);
   const std::vector<sim::Surface>& surfaces = world.surfaces();
   for (int s = 0; s < static_cast<int>(spec.stations.size()); ++s) {
     SimDevices devices(world, s, recording.camera_true, seed);

@@ -3,8 +3,17 @@
 //    the first existing cluster holding a point within ε, else starts a new
 //    one; clusters never merge, so the result depends on the point order, and
 //    the cost is O(n²) in the worst case.
-//  - ClusterEuclidean: connected components of the ε-neighbourhood graph with a
-//    kd-tree (PCL EuclideanClusterExtraction semantics); order independent.
+//  - ClusterEuclidean (the robust default): connected components of the
+//    ε-neighbourhood graph (PCL EuclideanClusterExtraction semantics, order
+//    independent) on a grid of ε/2 cells: a cell's points are connected
+//    outright, and neighbouring cells (up to 2 apart) are joined when any pair
+//    is within ε, nearest offsets first, skipping pairs already joined. Same
+//    result as ClusterEuclideanKdTree, but its cost does not grow with the
+//    number of points per ε-ball (the kd-tree breadth-first search visits
+//    every neighbour of every point: 416 s for the window of a 16 M-point
+//    scan on the shared machine).
+//  - ClusterEuclideanKdTree: the same components by breadth-first search with
+//    nanoflann radius queries (PCL's method).
 // Both drop clusters with fewer than min_points points afterwards.
 #pragma once
 
@@ -18,7 +27,7 @@
 namespace thermo::core {
 
 struct ClusteringOptions {
-  Variant variant = Variant::kRobust;  // kPaper = Algorithm 2, kRobust = kd-tree components
+  Variant variant = Variant::kRobust;  // kPaper = Algorithm 2, kRobust = Euclidean components
   double tolerance_m = 0.08;           // ε: neighbour distance
   std::size_t min_points = 30;         // smaller clusters are dropped ("final filtering")
   // Algorithm 2 is quadratic; above this many candidates it refuses (ok == false)
@@ -46,8 +55,13 @@ ClusteringResult ClusterAlgorithm2(const std::vector<Eigen::Vector3f>& points,
                                    const std::vector<std::uint32_t>& indices,
                                    const ClusteringOptions& options);
 
-// kd-tree Euclidean connected components.
+// Euclidean connected components on the ε/2 grid (see above).
 ClusteringResult ClusterEuclidean(const std::vector<Eigen::Vector3f>& points,
+                                  const std::vector<std::uint32_t>& indices,
+                                  const ClusteringOptions& options);
+
+// Euclidean connected components by kd-tree breadth-first search.
+ClusteringResult ClusterEuclideanKdTree(const std::vector<Eigen::Vector3f>& points,
                                   const std::vector<std::uint32_t>& indices,
                                   const ClusteringOptions& options);
 

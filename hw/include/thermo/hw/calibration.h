@@ -9,11 +9,10 @@
 // reprojection of the scan-measured bulbs.
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <string>
+#include <vector>
 
 #include "thermo/hw/dataset.h"
 
@@ -42,15 +41,21 @@ struct CalibrationOptions {
   double huber_px = 1.0;          // robust loss scale of the Ceres refinement
   bool refine_distortion = true;  // k1 k2 p1 p2 (k3 stays 0: too few points to fix it)
   int max_iterations = 200;
+  // Prior on the principal point: σ in pixels around the initial guess (0 = none).
+  // With narrow lenses a principal point shift δ and a mount rotation δ/fx move
+  // the image almost identically, so the data barely fix the split between them;
+  // a weak prior (like a datasheet's centring tolerance) picks the split without
+  // changing the projection the mapping uses.
+  double principal_prior_px = 2.0;
 };
 
 // What one board view yielded.
 struct BoardDetection {
   bool ok = false;
   std::string failure;
-  std::vector<Eigen::Vector2d> blobs_uv;          // matched blob centroids (pixels)
-  std::vector<Eigen::Vector3d> bulbs_scanner;     // the matched bulbs from the scan, scanner frame
-  std::vector<Eigen::Vector3d> bulbs_board;       // the same bulbs in the board frame
+  std::vector<Eigen::Vector2d> blobs_uv;       // matched blob centroids (pixels)
+  std::vector<Eigen::Vector3d> bulbs_scanner;  // the matched bulbs from the scan, scanner frame
+  std::vector<Eigen::Vector3d> bulbs_board;    // the same bulbs in the board frame
   Eigen::Isometry3d T_scanner_board = Eigen::Isometry3d::Identity();
   double plane_rms_m = 0.0;  // scan points' RMS distance from the fitted board plane
 };
@@ -83,10 +88,10 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
 
 // Errors of an estimated calibration against a reference (DESIGN.md §9 metrics).
 struct CalibrationErrors {
-  double focal_px = 0.0;          // max(|Δfx|, |Δfy|)
-  double principal_px = 0.0;      // |Δ(cx, cy)|
-  double translation_m = 0.0;     // |Δt| of T_head_camera
-  double rotation_deg = 0.0;      // angle of R_estimated⁻¹·R_reference
+  double focal_px = 0.0;            // max(|Δfx|, |Δfy|)
+  double principal_px = 0.0;        // |Δ(cx, cy)|
+  double translation_m = 0.0;       // |Δt| of T_head_camera
+  double rotation_deg = 0.0;        // angle of R_estimated⁻¹·R_reference
   double max_pixel_shift_px = 0.0;  // largest reprojection difference over a grid of pixels at 3 m
 };
 CalibrationErrors CompareCalibrations(const CameraCalibration& estimated,

@@ -95,6 +95,7 @@ float DecodeOptrisRaw(std::uint16_t raw);
 // File stems of the dataset layout: "scan007", "scan007_img03".
 std::string ScanStem(int station);
 std::string ImageStem(int station, int image);
+std::string BoardStem(int view);  // "board03" (calibration/board/board03.3d, .png, .yaml)
 
 // Checks the in-memory dataset for what the writers and MapThermal rely on
 // (array lengths, image sizes, rotation matrices). False with *error naming the

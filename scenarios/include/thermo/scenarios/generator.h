@@ -29,18 +29,18 @@ struct GeneratorRanges {
   // Relative weights of the window states (state_mix: {closed, open, tilted, damaged}).
   double weight_closed = 0.4, weight_open = 0.2, weight_tilted = 0.15, weight_damaged = 0.25;
   RangeD window_width{0.6, 1.8}, window_height{0.8, 1.6}, sill{0.4, 1.1};  // m
-  RangeD glazing_u{0.8, 3.0};                                             // W/(m²K)
-  RangeD opening{0.3, 1.0};                                               // 0..1
-  RangeD leak_severity{0.3, 1.0};                                         // 0..1
-  RangeI leak_edges{1, 3};                                                // edges per damaged window
-  RangeI clutter{0, 6};                                                   // boxes
-  RangeD clutter_size{0.3, 1.5};                                          // m, footprint sides
-  RangeD clutter_height{0.4, 2.0};                                        // m
-  RangeD clutter_temp_offset_k{-1.0, 3.0};                                // box temp − indoor
+  RangeD glazing_u{0.8, 3.0};                                              // W/(m²K)
+  RangeD opening{0.3, 1.0};                                                // 0..1
+  RangeD leak_severity{0.3, 1.0};                                          // 0..1
+  RangeI leak_edges{1, 3};                  // edges per damaged window
+  RangeI clutter{0, 6};                     // boxes
+  RangeD clutter_size{0.3, 1.5};            // m, footprint sides
+  RangeD clutter_height{0.4, 2.0};          // m
+  RangeD clutter_temp_offset_k{-1.0, 3.0};  // box temp − indoor
   RangeI heaters{0, 2};
   RangeD heater_temp_c{40.0, 65.0};
   RangeD indoor_c{18.0, 24.0};
-  RangeD delta_t_k{8.0, 25.0};   // |indoor − outdoor|
+  RangeD delta_t_k{8.0, 25.0};    // |indoor − outdoor|
   double cooling_fraction = 0.0;  // probability that outdoor = indoor + ΔT
   RangeI stations{1, 2};
   RangeD pose_noise_translation_m{0.0, 0.05}, pose_noise_rotation_deg{0.0, 2.0};

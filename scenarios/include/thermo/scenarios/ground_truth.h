@@ -3,13 +3,12 @@
 // leak edges. Written to truth/ground_truth.json; read only by scoring.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "thermo/sim/room_spec.h"
 
@@ -18,7 +17,7 @@ namespace thermo::scenarios {
 struct TruthWall {
   sim::WallSide side = sim::WallSide::kSouth;
   Eigen::Vector2d normal_data = Eigen::Vector2d::UnitX();  // unit, pointing into the room
-  double offset = 0.0;                                      // n·p = offset in D's floor plane
+  double offset = 0.0;                                     // n·p = offset in D's floor plane
   // Added: the wall's start corner (room-frame corner with the smaller
   // coordinate) and unit direction along it in D's floor plane, and its length;
   // u = (p − start)·direction is the along-wall coordinate used by scoring.
@@ -30,7 +29,8 @@ struct TruthWall {
 struct TruthWindow {
   std::string id;
   int wall = 0;  // index into GroundTruth::walls
-  std::array<Eigen::Vector3d, 4> corners_data{};  // bottom-left, bottom-right, top-right, top-left from inside
+  std::array<Eigen::Vector3d, 4>
+      corners_data{};  // bottom-left, bottom-right, top-right, top-left from inside
   sim::WindowState state = sim::WindowState::kClosed;
   double opening = 0.0;
   double leak_severity = 0.0;

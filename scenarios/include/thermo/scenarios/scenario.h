@@ -24,13 +24,13 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec);
 
 struct SuiteSpec {
   std::string name;
-  std::filesystem::path file;               // the suite file itself
-  std::vector<std::filesystem::path> rooms; // resolved paths of listed scenario files
+  std::filesystem::path file;                // the suite file itself
+  std::vector<std::filesystem::path> rooms;  // resolved paths of listed scenario files
   int generate_count = 0;
   std::uint64_t generate_seed = 0;
-  std::string generate_ranges_yaml;         // the `ranges` node as YAML text (documented keys)
-  std::string scanner_overrides_yaml;       // `scanner:` node applied to every room, or empty
-  std::string camera_overrides_yaml;        // `camera:` node applied to every room, or empty
+  std::string generate_ranges_yaml;    // the `ranges` node as YAML text (documented keys)
+  std::string scanner_overrides_yaml;  // `scanner:` node applied to every room, or empty
+  std::string camera_overrides_yaml;   // `camera:` node applied to every room, or empty
 };
 
 bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string* error);

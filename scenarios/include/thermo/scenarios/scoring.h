@@ -3,10 +3,9 @@
 // DESIGN.md §9 (a contract).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "thermo/core/pipeline.h"
 #include "thermo/scenarios/ground_truth.h"

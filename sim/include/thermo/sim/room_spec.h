@@ -76,7 +76,11 @@ struct ScannerSpec {
 // Optris PI160 defaults (DESIGN.md §6).
 struct CameraSpec {
   std::string model = "optris-pi160";
-  std::string lens = "23x17";  // horizontal x vertical field of view, degrees
+  // Horizontal x vertical field of view, degrees. The default is the 48°×37°
+  // lens, not the common 23°×17° one: the paper takes 9 images per 360° turn
+  // (40° apart), and only a lens wider than 40° leaves no gaps between them
+  // (23° images would leave 17° of every 40° unseen).
+  std::string lens = "48x37";
   int images_per_turn = 9;
   double netd_k = 0.08;        // temporal noise, 1σ
   bool noise = true;

@@ -7,12 +7,11 @@
 // many threads at once.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "thermo/sim/room_spec.h"
 
@@ -25,8 +24,8 @@ enum class SurfaceLabel : std::uint8_t {
   kFloor = 2,
   kCeiling = 3,
   kGlass = 4,
-  kFrame = 5,   // window frame and reveal
-  kSash = 6,    // the moving part of an open or tilted window
+  kFrame = 5,  // window frame and reveal
+  kSash = 6,   // the moving part of an open or tilted window
   kClutter = 7,
   kHeater = 8,
   kOutside = 9,  // facade, ground, anything beyond the walls
@@ -35,9 +34,9 @@ const char* ToString(SurfaceLabel label);
 
 struct Surface {
   SurfaceLabel label = SurfaceLabel::kNone;
-  int window = -1;  // index into RoomSpec::windows, or -1
-  int object = -1;  // index into RoomSpec::objects, or -1
-  int wall = -1;    // WallSide as int for walls/frames/glass/heaters, or -1
+  int window = -1;           // index into RoomSpec::windows, or -1
+  int object = -1;           // index into RoomSpec::objects, or -1
+  int wall = -1;             // WallSide as int for walls/frames/glass/heaters, or -1
   float reflectance = 0.5f;  // near-infrared, 0..1
   bool glass = false;
   float emissivity = 0.93f;  // long-wave infrared
@@ -48,10 +47,14 @@ struct Surface {
 
 struct RayHit {
   bool hit = false;
-  float distance = 0.0f;           // along the unit direction, metres
+  float distance = 0.0f;                                   // along the unit direction, metres
   Eigen::Vector3f normal_world = Eigen::Vector3f::Zero();  // unit, facing the ray origin
-  std::uint32_t surface = 0;       // index into World::surfaces()
+  std::uint32_t surface = 0;                               // index into World::surfaces()
 };
+
+namespace internal {
+struct WorldAccess;  // sim/src only: the Embree scene for the scanner's fast path
+}  // namespace internal
 
 class World {
  public:
@@ -94,6 +97,7 @@ class World {
   const std::vector<std::uint32_t>& triangle_surfaces() const;
 
  private:
+  friend struct internal::WorldAccess;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,196 @@
+// Point-to-plane ICP registration of the stations (registration.h).
+#include "thermo/hw/registration.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <nanoflann.hpp>
+#include <tuple>
+
+#include "parallel.h"
+
+namespace thermo::hw {
+
+namespace {
+
+struct PointSet {
+  std::vector<Eigen::Vector3d> points;
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return points[i][static_cast<int>(dim)];
+  }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointSet>,
+                                                   PointSet, 3>;
+
+// One point per occupied voxel (the first in input order): deterministic thinning.
+std::vector<Eigen::Vector3d> VoxelThin(const std::vector<Eigen::Vector3d>& points, double voxel) {
+  std::map<std::tuple<long long, long long, long long>, std::size_t> seen;
+  std::vector<Eigen::Vector3d> thinned;
+  for (const Eigen::Vector3d& p : points) {
+    const auto key = std::make_tuple(static_cast<long long>(std::floor(p.x() / voxel)),
+                                     static_cast<long long>(std::floor(p.y() / voxel)),
+                                     static_cast<long long>(std::floor(p.z() / voxel)));
+    if (seen.emplace(key, thinned.size()).second) thinned.push_back(p);
+  }
+  return thinned;
+}
+
+Eigen::Isometry3d ExpSe3(const Eigen::Matrix<double, 6, 1>& xi) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d w = xi.head<3>();
+  if (w.norm() > 0) T.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  T.translation() = xi.tail<3>();
+  return T;
+}
+
+}  // namespace
+
+RegistrationResult RegisterStations(const Dataset& dataset, const RegistrationOptions& options) {
+  RegistrationResult result;
+  if (dataset.stations.empty()) {
+    result.failure = "RegisterStations: the dataset has no stations";
+    return result;
+  }
+  if (!(options.voxel_m > 0) || !(options.final_correspondence_m > 0) ||
+      options.initial_correspondence_m < options.final_correspondence_m ||
+      options.normal_neighbors < 3 || options.max_iterations < 1) {
+    result.failure =
+        "RegisterStations: options need voxel_m > 0, 0 < final_correspondence_m <= "
+        "initial_correspondence_m, normal_neighbors >= 3 and max_iterations >= 1";
+    return result;
+  }
+  auto station_points = [&](std::size_t s) {
+    std::vector<Eigen::Vector3d> points;
+    for (const Eigen::Vector3f& p : dataset.stations[s].scan.points_scanner)
+      if (p.norm() >= options.min_range_m) points.push_back(p.cast<double>());
+    return VoxelThin(points, options.voxel_m);
+  };
+  result.stations.resize(dataset.stations.size());
+  result.stations[0].converged = true;
+  PointSet target;
+  target.points = station_points(0);
+  for (std::size_t s = 1; s < dataset.stations.size(); ++s) {
+    // Target: every station registered so far, thinned, with PCA normals.
+    target.points = VoxelThin(target.points, options.voxel_m);
+    KdTree tree(3, target, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    tree.buildIndex();
+    const std::size_t k = static_cast<std::size_t>(options.normal_neighbors);
+    std::vector<Eigen::Vector3d> normals(target.points.size(), Eigen::Vector3d::Zero());
+    std::vector<std::uint8_t> planar(target.points.size(), 0);
+    internal::ParallelForChunks(
+        target.points.size(), 2048, options.threads, [&](std::size_t begin, std::size_t end) {
+          std::vector<unsigned int> indices(k);
+          std::vector<double> distances(k);
+          for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t found =
+                tree.knnSearch(target.points[i].data(), k, indices.data(), distances.data());
+            if (found < 3) continue;
+            Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+            for (std::size_t j = 0; j < found; ++j) mean += target.points[indices[j]];
+            mean /= static_cast<double>(found);
+            Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+            for (std::size_t j = 0; j < found; ++j) {
+              const Eigen::Vector3d d = target.points[indices[j]] - mean;
+              covariance += d * d.transpose();
+            }
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+            // Planar enough: the smallest spread well below the middle one.
+            if (solver.eigenvalues()[0] > 0.1 * solver.eigenvalues()[1]) continue;
+            normals[i] = solver.eigenvectors().col(0);
+            planar[i] = 1;
+          }
+        });
+    const std::vector<Eigen::Vector3d> source = station_points(s);
+    StationRegistration& reg = result.stations[s];
+    reg.T_data_scanner = dataset.stations[s].T_data_scanner;
+    const std::size_t chunk = 4096;
+    const std::size_t chunks = (source.size() + chunk - 1) / chunk;
+    for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+      const double shrink = options.max_iterations > 1
+                                ? std::min(1.0, iteration / (0.5 * options.max_iterations))
+                                : 1.0;
+      const double max_distance =
+          options.initial_correspondence_m *
+          std::pow(options.final_correspondence_m / options.initial_correspondence_m, shrink);
+      // Normal equations of the linearized point-to-plane error, per fixed chunk.
+      std::vector<Eigen::Matrix<double, 6, 6>> A(chunks, Eigen::Matrix<double, 6, 6>::Zero());
+      std::vector<Eigen::Matrix<double, 6, 1>> b(chunks, Eigen::Matrix<double, 6, 1>::Zero());
+      std::vector<double> sum_sq(chunks, 0.0);
+      std::vector<std::size_t> count(chunks, 0);
+      internal::ParallelForChunks(
+          source.size(), chunk, options.threads, [&](std::size_t begin, std::size_t end) {
+            const std::size_t c = begin / chunk;
+            for (std::size_t i = begin; i < end; ++i) {
+              const Eigen::Vector3d p = reg.T_data_scanner * source[i];
+              unsigned int index = 0;
+              double distance_sq = 0;
+              if (tree.knnSearch(p.data(), 1, &index, &distance_sq) != 1) continue;
+              if (!planar[index] || distance_sq > max_distance * max_distance) continue;
+              const Eigen::Vector3d& n = normals[index];
+              const double r = n.dot(p - target.points[index]);
+              Eigen::Matrix<double, 6, 1> J;
+              J.head<3>() = p.cross(n);
+              J.tail<3>() = n;
+              A[c] += J * J.transpose();
+              b[c] -= J * r;
+              sum_sq[c] += r * r;
+              ++count[c];
+            }
+          });
+      Eigen::Matrix<double, 6, 6> A_total = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> b_total = Eigen::Matrix<double, 6, 1>::Zero();
+      double total_sq = 0;
+      std::size_t total = 0;
+      for (std::size_t c = 0; c < chunks; ++c) {
+        A_total += A[c];
+        b_total += b[c];
+        total_sq += sum_sq[c];
+        total += count[c];
+      }
+      reg.iterations = iteration + 1;
+      reg.correspondences = total;
+      if (total < 50) {
+        result.failure = "RegisterStations: station " + std::to_string(s) + " has only " +
+                         std::to_string(total) +
+                         " point-to-plane correspondences with the stations before it (odometry "
+                         "too far off, or no overlap)";
+        return result;
+      }
+      reg.rms_m = std::sqrt(total_sq / static_cast<double>(total));
+      const Eigen::Matrix<double, 6, 1> xi = A_total.ldlt().solve(b_total);
+      if (!xi.allFinite()) {
+        result.failure = "RegisterStations: station " + std::to_string(s) +
+                         ": degenerate geometry (the ICP system is singular)";
+        return result;
+      }
+      reg.T_data_scanner = ExpSe3(xi) * reg.T_data_scanner;
+      // Orthonormalize against drift.
+      const Eigen::Quaterniond q(reg.T_data_scanner.linear());
+      reg.T_data_scanner.linear() = q.normalized().toRotationMatrix();
+      const double motion = xi.tail<3>().norm() + xi.head<3>().norm() * 10.0;
+      if (shrink >= 1.0 && motion < options.convergence_m) {
+        reg.converged = true;
+        break;
+      }
+    }
+    for (const Eigen::Vector3d& q : source) target.points.push_back(reg.T_data_scanner * q);
+  }
+  result.ok = true;
+  return result;
+}
+
+Dataset WithRegisteredPoses(const Dataset& dataset, const RegistrationResult& result) {
+  Dataset registered = dataset;
+  for (std::size_t s = 0; s < registered.stations.size() && s < result.stations.size(); ++s)
+    registered.stations[s].T_data_scanner = result.stations[s].T_data_scanner;
+  return registered;
+}
+
+}  // namespace thermo::hw
