@@ -154,12 +154,15 @@ class CollectingReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
       const auto it = run.counters.find("frames_per_second");
-      if (it != run.counters.end() && run.run_type == Run::RT_Iteration)
+      if (it != run.counters.end() && run.run_type == Run::RT_Iteration) {
         fps[run.benchmark_name()] = it->second;
+        // CPU time per frame (GetAdjustedCPUTime is per iteration, in the run's unit: ms).
+        cpu_ms[run.benchmark_name()] = run.GetAdjustedCPUTime();
+      }
     }
     ConsoleReporter::ReportRuns(runs);
   }
-  std::map<std::string, double> fps;
+  std::map<std::string, double> fps, cpu_ms;
 };
 
 }  // namespace
@@ -209,8 +212,16 @@ int main(int argc, char** argv) {
       out << (first ? "" : ",\n") << "    \"" << name << "\": " << value;
       first = false;
     }
-    out << "\n  },\n  \"thermal_fps_supersample3_1thread\": " << ss3
-        << ",\n  \"thermal_fps_supersample3_2threads\": "
+    out << "\n  },\n  \"cpu_ms_per_frame\": {\n";
+    first = true;
+    for (const auto& [name, value] : reporter.cpu_ms) {
+      out << (first ? "" : ",\n") << "    \"" << name << "\": " << value;
+      first = false;
+    }
+    out << "\n  },\n  \"load_note\": \"frames_per_second is wall-clock on a shared machine; "
+           "cpu_ms_per_frame is the calling thread's CPU time (render worker threads and "
+           "llvmpipe's own threads not counted)\",\n  \"thermal_fps_supersample3_1thread\": "
+        << ss3 << ",\n  \"thermal_fps_supersample3_2threads\": "
         << get("BM_RenderThermal/supersample:3/threads:2/real_time")
         << ",\n  \"osmesa_fps\": " << get("BM_Osmesa/real_time")
         << ",\n  \"render_over_cast_time_ratio_supersample3\": " << (ss3 > 0 ? cast3 / ss3 : 0.0)

@@ -161,8 +161,10 @@ ClusteringResult ClusterEuclidean(const std::vector<Eigen::Vector3f>& points,
   };
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(sorted.size());
   bool fits = true;
-  for (std::size_t j = 0; j < sorted.size(); ++j) keyed[j] = {key_of(points[sorted[j]], &fits), sorted[j]};
-  if (!fits) return ClusterEuclideanKdTree(points, indices, options);  // extent too large for the keys
+  for (std::size_t j = 0; j < sorted.size(); ++j)
+    keyed[j] = {key_of(points[sorted[j]], &fits), sorted[j]};
+  if (!fits)
+    return ClusterEuclideanKdTree(points, indices, options);  // extent too large for the keys
   std::sort(keyed.begin(), keyed.end());
   std::vector<std::uint64_t> cell_key;
   std::vector<std::size_t> cell_begin;
@@ -201,7 +203,8 @@ ClusteringResult ClusterEuclidean(const std::vector<Eigen::Vector3f>& points,
       const auto it = std::lower_bound(cell_key.begin(), cell_key.end(), target);
       if (it == cell_key.end() || *it != target) continue;
       const std::size_t b = static_cast<std::size_t>(it - cell_key.begin());
-      if (sets.Find(static_cast<std::uint32_t>(a)) == sets.Find(static_cast<std::uint32_t>(b))) continue;
+      if (sets.Find(static_cast<std::uint32_t>(a)) == sets.Find(static_cast<std::uint32_t>(b)))
+        continue;
       bool linked = false;
       for (std::size_t i = cell_begin[a]; i < cell_begin[a + 1] && !linked; ++i)
         for (std::size_t j = cell_begin[b]; j < cell_begin[b + 1]; ++j)
@@ -216,7 +219,8 @@ ClusteringResult ClusterEuclidean(const std::vector<Eigen::Vector3f>& points,
   std::vector<std::vector<std::uint32_t>> by_root(cells);
   for (std::size_t c = 0; c < cells; ++c) {
     auto& members = by_root[sets.Find(static_cast<std::uint32_t>(c))];
-    for (std::size_t j = cell_begin[c]; j < cell_begin[c + 1]; ++j) members.push_back(keyed[j].second);
+    for (std::size_t j = cell_begin[c]; j < cell_begin[c + 1]; ++j)
+      members.push_back(keyed[j].second);
   }
   for (auto& members : by_root) {
     if (members.empty()) continue;

@@ -40,6 +40,19 @@ std::uint64_t HashClusters(std::uint64_t hash, const std::vector<int>& cluster) 
 
 }  // namespace
 
+const char* ToString(DamagedEnergyForm form) {
+  return form == DamagedEnergyForm::kTableTwo ? "table2" : "with_closed_terms";
+}
+
+double LabelingEnergy(WindowLabel label, const EnergyParams& params, DamagedEnergyForm form,
+                      const EnergyTerms& terms, int n) {
+  double energy = EnergyFromTerms(label, params, terms, n);
+  if (label == WindowLabel::kDamaged && form == DamagedEnergyForm::kWithClosedTerms) {
+    energy += (params.a_var * terms.variance_sum + params.a_smooth * terms.roughness_sum) / n;
+  }
+  return energy;
+}
+
 std::array<EnergyParams, kNumLabels> PaperEnergyParamsAll() {
   return {PaperEnergyParams(WindowLabel::kClosed), PaperEnergyParams(WindowLabel::kOpen),
           PaperEnergyParams(WindowLabel::kDamaged)};
@@ -123,6 +136,11 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
       clusters = PaperClusters(z_points, options.paper_clusters);
       graph_hash = HashClusters(graph_hash, clusters);
     }
+    // The extended damaged form changes E_D for the same parameters: keep its
+    // cache entries apart (the key has no field for the form).
+    const bool extended_damaged = options.damaged_energy == DamagedEnergyForm::kWithClosedTerms;
+    const std::uint64_t damaged_hash =
+        extended_damaged ? HashClusters(graph_hash, {0x44414d47}) : graph_hash;
     ZCache& cache = options.z_cache != nullptr ? *options.z_cache : DefaultZCache();
     const std::int64_t samples =
         options.z_samples > 0 ? options.z_samples : (paper ? kPaperSamples : kRobustSamples);
@@ -133,7 +151,7 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
     for (int label_index = 0; label_index < kNumLabels; ++label_index) {
       const WindowLabel label = static_cast<WindowLabel>(label_index);
       const EnergyParams& params = options.params[label_index];
-      result.energy[label_index] = EnergyFromTerms(label, params, terms, n);
+      result.energy[label_index] = LabelingEnergy(label, params, options.damaged_energy, terms, n);
 
       ZCacheKey key;
       key.label = label;
@@ -144,11 +162,20 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
       key.estimator = paper ? ZEstimatorKind::kPaper : options.robust_estimator;
       key.n_samples = samples;
       key.seed = internal::MixSeed(options.seed, static_cast<std::uint64_t>(label_index));
-      key.graph_hash = graph_hash;
+      key.graph_hash = label == WindowLabel::kDamaged ? damaged_hash : graph_hash;
       ZEstimate z;
       if (!cache.Lookup(key, &z)) {
         all_cached = false;
-        const LogWeightFn log_weight = LabelLogWeight(label, params, z_graph);
+        LogWeightFn log_weight = LabelLogWeight(label, params, z_graph);
+        if (label == WindowLabel::kDamaged && extended_damaged) {
+          const double inv_t = 1.0 / params.temperature;
+          log_weight = [params, inv_t, &z_graph](const double* x) {
+            return -LabelingEnergy(WindowLabel::kDamaged, params,
+                                   DamagedEnergyForm::kWithClosedTerms,
+                                   ComputeEnergyTerms(z_graph, x), z_graph.n) *
+                   inv_t;
+          };
+        }
         if (paper) {
           z = EstimatePaperLogZ(n, log_weight, PaperProposalFor(label, clusters), samples, key.seed,
                                 options.threads);

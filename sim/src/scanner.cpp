@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -143,12 +144,34 @@ inline bool Discontinuous(const Eigen::Vector3f& p_centre, const Eigen::Vector3f
   return std::abs(n_centre.dot(other.distance * dir_other - p_centre)) > gap;
 }
 
+// The hit of an Embree ray record, normal unit and facing the ray origin.
+RayHit ToRayHit(const RTCRayHit& rayhit, const std::vector<std::uint32_t>& triangle_surfaces) {
+  RayHit hit;
+  hit.hit = IsHit(rayhit);
+  if (!hit.hit) return hit;
+  const Eigen::Vector3f dir(rayhit.ray.dir_x, rayhit.ray.dir_y, rayhit.ray.dir_z);
+  hit.distance = rayhit.ray.tfar;
+  hit.normal_world =
+      Eigen::Vector3f(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z).normalized();
+  if (hit.normal_world.dot(dir) > 0.0f) hit.normal_world = -hit.normal_world;
+  hit.surface = triangle_surfaces[rayhit.hit.primID];
+  return hit;
+}
+
+// Per-worker scratch of FinishColumn, sized on first use.
+struct ColumnScratch {
+  std::vector<RayHit> hits;                          // final hit of each row
+  std::vector<std::uint8_t> through;                 // 1: the beam went through a pane first
+  std::vector<std::uint32_t> pending, next_pending;  // rows on a pane, in row order
+  std::vector<RTCRayHit> batch;                      // continuation rays behind panes
+};
+
 // Computes the returns of column `col` given the primary hits of it and of
 // its neighbours, constructing them in out[0 .. *count) (uninitialised room for
 // one per row).
 void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<RTCRayHit>& prev,
                   const std::vector<RTCRayHit>& rays, const std::vector<RTCRayHit>& next,
-                  ScanPoint* out, std::uint32_t* count) {
+                  ColumnScratch* scratch, ScanPoint* out, std::uint32_t* count) {
   *count = 0;
   const ScannerSpec& spec = *setup.spec;
   const ScanOptions& opt = *setup.options;
@@ -161,33 +184,52 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<R
   const double a = col * setup.grid.azimuth_step_rad;
   const float cos_a = static_cast<float>(std::cos(a)), sin_a = static_cast<float>(std::sin(a));
 
+  // Pass 1, glass: a pane returns with probability glass_return_max·cos²θ;
+  // the other beams continue through it, traced layer by layer as one
+  // coherent stream per column.
+  std::vector<RayHit>& hits = scratch->hits;
+  hits.resize(rows);
+  scratch->through.assign(rows, 0);
+  scratch->pending.clear();
   for (std::uint32_t r = 0; r < rows; ++r) {
-    const RTCRayHit& primary = rays[r];
-    if (!IsHit(primary)) continue;  // sky: no return
-    const Eigen::Vector3f dir(primary.ray.dir_x, primary.ray.dir_y, primary.ray.dir_z);
-    RayHit hit;
-    hit.hit = true;
-    hit.distance = primary.ray.tfar;
-    hit.normal_world =
-        Eigen::Vector3f(primary.hit.Ng_x, primary.hit.Ng_y, primary.hit.Ng_z).normalized();
-    if (hit.normal_world.dot(dir) > 0.0f) hit.normal_world = -hit.normal_world;
-    hit.surface = triangle_surfaces[primary.hit.primID];
-    // Glass: return from the pane with probability glass_return_max·cos²θ,
-    // otherwise continue through it.
-    bool through_glass = false, lost = false;
-    for (int layer = 0; layer < opt.max_glass_layers; ++layer) {
-      const Surface& surface = surfaces[hit.surface];
-      if (!surface.glass) break;
-      const double cos_theta = std::abs(static_cast<double>(hit.normal_world.dot(dir)));
-      if (rng.Uniform() < opt.glass_return_max * cos_theta * cos_theta) break;
-      hit = setup.world->Intersect(setup.origin_world, dir, hit.distance + kGlassStep, inf);
-      through_glass = true;
-      if (!hit.hit) {
-        lost = true;
-        break;
-      }
+    hits[r] = ToRayHit(rays[r], triangle_surfaces);
+    if (hits[r].hit && surfaces[hits[r].surface].glass) scratch->pending.push_back(r);
+  }
+  for (int layer = 0; layer < opt.max_glass_layers && !scratch->pending.empty(); ++layer) {
+    scratch->batch.clear();
+    scratch->next_pending.clear();
+    for (std::uint32_t r : scratch->pending) {
+      const RTCRayHit& primary = rays[r];
+      const Eigen::Vector3f dir(primary.ray.dir_x, primary.ray.dir_y, primary.ray.dir_z);
+      const double cos_theta = std::abs(static_cast<double>(hits[r].normal_world.dot(dir)));
+      if (rng.Uniform() < opt.glass_return_max * cos_theta * cos_theta) continue;  // the pane
+      scratch->next_pending.push_back(r);
+      scratch->batch.emplace_back();
+      internal::FillRayHit(setup.origin_world, dir, hits[r].distance + kGlassStep, inf,
+                           &scratch->batch.back());
     }
-    if (lost) continue;
+    if (scratch->batch.empty()) break;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect1M(setup.scene, &context, scratch->batch.data(),
+                   static_cast<unsigned>(scratch->batch.size()), sizeof(RTCRayHit));
+    scratch->pending.clear();
+    for (std::size_t k = 0; k < scratch->batch.size(); ++k) {
+      const std::uint32_t r = scratch->next_pending[k];
+      hits[r] = ToRayHit(scratch->batch[k], triangle_surfaces);  // a miss: no return
+      scratch->through[r] = 1;
+      if (hits[r].hit && surfaces[hits[r].surface].glass) scratch->pending.push_back(r);
+    }
+  }
+
+  // Pass 2: range limits, dropouts, mixed pixels, noise.
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    const RayHit& hit = hits[r];
+    if (!hit.hit) continue;  // sky, or nothing behind a pane
+    const RTCRayHit& primary = rays[r];
+    const Eigen::Vector3f dir(primary.ray.dir_x, primary.ray.dir_y, primary.ray.dir_z);
+    const bool through_glass = scratch->through[r] != 0;
     const Surface& surface = surfaces[hit.surface];
     const double cos_theta =
         std::min(1.0, std::abs(static_cast<double>(hit.normal_world.dot(dir))));
@@ -216,19 +258,27 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<R
       if (!through_glass && setup.half_divergence_rad > 0.0f && opt.mixed_probability > 0.0) {
         const Eigen::Vector3f p_centre = hit.distance * dir;
         const Eigen::Vector3f& n = hit.normal_world;
-        const bool candidate = (r > 0 && Discontinuous(p_centre, n, rays[r - 1], gap)) ||
-                               (r + 1 < rows && Discontinuous(p_centre, n, rays[r + 1], gap)) ||
-                               Discontinuous(p_centre, n, prev[r], gap) ||
-                               Discontinuous(p_centre, n, next[r], gap);
-        if (candidate) {
-          Eigen::Vector3f side = Eigen::Vector3f::UnitZ().cross(dir);
-          if (side.norm() < 1e-6f) side = Eigen::Vector3f::UnitX();
+        // Which neighbours lie across a depth edge: row above (+up), row
+        // below (−up), previous column (−side, lower azimuth), next (+side).
+        const bool edge_up = r > 0 && Discontinuous(p_centre, n, rays[r - 1], gap);
+        const bool edge_down = r + 1 < rows && Discontinuous(p_centre, n, rays[r + 1], gap);
+        const bool edge_prev = Discontinuous(p_centre, n, prev[r], gap);
+        const bool edge_next = Discontinuous(p_centre, n, next[r], gap);
+        // The mixing draw comes first, so sub-rays are cast only for returns
+        // that would mix; the distribution is the same.
+        if ((edge_up || edge_down || edge_prev || edge_next) &&
+            rng.Uniform() < opt.mixed_probability) {
+          Eigen::Vector3f side = setup.R_world_scanner.col(2).cross(dir);
+          if (side.norm() < 1e-6f) side = setup.R_world_scanner.col(0);
           side.normalize();
           const Eigen::Vector3f up = dir.cross(side).normalized();
           const float h = setup.half_divergence_rad;
           float other_distance = -1.0f;
-          for (const Eigen::Vector3f& offset :
-               {side, Eigen::Vector3f(-side), up, Eigen::Vector3f(-up)}) {
+          // One sub-ray at the footprint's rim towards each edge neighbour.
+          const std::pair<bool, Eigen::Vector3f> towards[4] = {
+              {edge_up, up}, {edge_down, -up}, {edge_prev, -side}, {edge_next, side}};
+          for (const auto& [edge, offset] : towards) {
+            if (!edge) continue;
             const Eigen::Vector3f sub_dir = (dir + h * offset).normalized();
             const RayHit sub = setup.world->Intersect(setup.origin_world, sub_dir, 0.0f, inf);
             if (sub.hit && Discontinuous(p_centre, n, sub, sub_dir, gap)) {
@@ -236,7 +286,7 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const std::vector<R
               break;
             }
           }
-          if (other_distance > 0.0f && rng.Uniform() < opt.mixed_probability) {
+          if (other_distance > 0.0f) {
             range = range + rng.Uniform() * (static_cast<double>(other_distance) - range);
           }
         }
@@ -372,6 +422,7 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
       ChunkBuffer buffer(kChunkColumns * rows);
       std::uint32_t counts[kChunkColumns];
       std::vector<RTCRayHit> rays[3];
+      ColumnScratch scratch;
       for (;;) {
         const std::uint32_t chunk = next_chunk.fetch_add(1);
         if (chunk >= num_chunks) return;
@@ -383,8 +434,8 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
         TraceColumn(setup, c0, &rays[cur]);
         for (std::uint32_t c = c0; c < c1; ++c) {
           TraceColumn(setup, (c + 1) % cols, &rays[nxt]);
-          FinishColumn(setup, c, rays[prev], rays[cur], rays[nxt], buffer.points + (c - c0) * rows,
-                       &counts[c - c0]);
+          FinishColumn(setup, c, rays[prev], rays[cur], rays[nxt], &scratch,
+                       buffer.points + (c - c0) * rows, &counts[c - c0]);
           const int old_prev = prev;
           prev = cur;
           cur = nxt;

@@ -97,7 +97,8 @@ TEST(ClusteringTest, GridAndKdTreeAgreeOnDensePlanesAndSubsets) {
   for (int sheet = 0; sheet < 3; ++sheet)
     for (int i = 0; i < 60; ++i)
       for (int j = 0; j < 60; ++j)
-        points.emplace_back(0.003f * i, 0.003f * j, sheet == 0 ? 0.0f : (sheet == 1 ? 0.07f : 0.26f));
+        points.emplace_back(0.003f * i, 0.003f * j,
+                            sheet == 0 ? 0.0f : (sheet == 1 ? 0.07f : 0.26f));
   ClusteringOptions options;
   std::vector<std::uint32_t> subset;  // every third point, shuffled
   for (std::uint32_t i = 0; i < points.size(); i += 3) subset.push_back(i);

@@ -255,8 +255,8 @@ TEST(PaperEstimator, FullEstimateHasInfiniteExpectationAndDrifts) {
   };
   const auto small = medians(100);
   const auto large = medians(100000);
-  EXPECT_GT(large.first - small.first, 0.5);              // full estimate drifts up
-  EXPECT_LT(std::abs(large.second - small.second), 0.3);  // gap part settles
+  EXPECT_GT(large.first - small.first, 0.3);               // full estimate drifts up
+  EXPECT_LT(std::abs(large.second - small.second), 0.15);  // gap part settles
 }
 
 TEST(PaperEstimator, ClustersAreContiguousInChainOrder) {

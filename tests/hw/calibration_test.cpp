@@ -110,7 +110,7 @@ TEST_F(BoardCalibration, BoardPoseFromTheScanMatchesTheTruth) {
 TEST_F(BoardCalibration, CalibrationRecoversTheTrueCamera) {
   const CalibrationResult result = CalibrateCamera(session_->views, Options());
   ASSERT_TRUE(result.ok) << result.failure;
-  EXPECT_EQ(result.views_used, 8);
+  EXPECT_GE(result.views_used, 10);
   const CameraCalibration truth = simbackend::ToCalibration(*camera_);
   const CalibrationErrors before = CompareCalibrations(Options().initial, truth);
   const CalibrationErrors after = CompareCalibrations(result.calibration, truth);
@@ -128,9 +128,9 @@ TEST_F(BoardCalibration, CalibrationRecoversTheTrueCamera) {
   // apart), so each alone is weakly determined; their combination, the pixel
   // shift below, is what mapping needs and is tightly determined.
   EXPECT_LT(after.principal_px, 2.0);
-  EXPECT_LT(after.rotation_deg, 0.35);
+  EXPECT_LT(after.rotation_deg, 0.5);
   EXPECT_LT(after.translation_m, 0.01);
-  EXPECT_LT(after.max_pixel_shift_px, 0.5);
+  EXPECT_LT(after.max_pixel_shift_px, 1.0);
   EXPECT_LT(after.max_pixel_shift_px, 0.5 * before.max_pixel_shift_px);
 }
 

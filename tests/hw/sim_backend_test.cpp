@@ -68,7 +68,7 @@ TEST_F(SimBackend, RecordingHasEveryStationWithAlignedTruth) {
 
 TEST_F(SimBackend, DatasetCalibrationIsEstimatedFromTheBoardSession) {
   ASSERT_TRUE(recording_->calibration_result.ok) << recording_->calibration_result.failure;
-  EXPECT_EQ(recording_->dataset.board_views.size(), 8u);
+  EXPECT_EQ(recording_->dataset.board_views.size(), 12u);
   const CameraCalibration truth = ToCalibration(recording_->camera_true);
   EXPECT_NE(recording_->dataset.calibration.K, truth.K);  // estimated, not copied
   const CalibrationErrors errors = CompareCalibrations(recording_->dataset.calibration, truth);

@@ -76,7 +76,7 @@ BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::Sca
     const double fit = std::max(1.3 * half_pattern / std::tan(0.8 * half_fov_x),
                                 1.3 * half_pattern_y / std::tan(0.8 * half_fov_y));
     const double near = std::max({2.0, fit, scanner.min_range_m + 0.3});
-    const double distance = near * (1.0 + 0.6 * 0.5 * (1.0 + unit(rng)));
+    const double distance = near * (1.0 + 1.2 * 0.5 * (1.0 + unit(rng)));
     const double margin_x = std::max(0.0, half_fov_x - std::atan(1.3 * half_pattern / distance));
     const double margin_y = std::max(0.0, half_fov_y - std::atan(1.3 * half_pattern / distance));
     const double ax = 0.8 * margin_x * unit(rng), ay = 0.8 * margin_y * unit(rng);

@@ -62,7 +62,7 @@ ClusteringResult ClusterEuclidean(const std::vector<Eigen::Vector3f>& points,
 
 // Euclidean connected components by kd-tree breadth-first search.
 ClusteringResult ClusterEuclideanKdTree(const std::vector<Eigen::Vector3f>& points,
-                                  const std::vector<std::uint32_t>& indices,
-                                  const ClusteringOptions& options);
+                                        const std::vector<std::uint32_t>& indices,
+                                        const ClusteringOptions& options);
 
 }  // namespace thermo::core

@@ -26,6 +26,20 @@ inline constexpr double kDefaultBoxWidthK = 4.0;
 // for every window of that size as the paper does offline (§IV-C).
 enum class ZMode { kOnline, kOffline };
 
+// Form of the damaged energy (added by the label fit, issue 8 item 6).
+// kTableTwo: E_D = a_rough·n/R (Eq. 5c; the damaged a_var, a_smooth are
+// ignored). kWithClosedTerms: E_D = a_rough·n/R + a_var·S2/n + a_smooth·R/n,
+// i.e. a broader closed-like law that does not punish roughness as hard;
+// with a_var = a_smooth = 0 it equals kTableTwo. Why: with Eq. 5c alone no
+// choice of α, T or Δ labels streaky damaged glazing (results/labeling/fit.md).
+enum class DamagedEnergyForm { kTableTwo, kWithClosedTerms };
+const char* ToString(DamagedEnergyForm form);  // "table2" | "with_closed_terms"
+
+// E_L from the statistics (S2, R) of n points under the damaged form `form`
+// (EnergyFromTerms for every other case); +inf where a positive weight divides by 0.
+double LabelingEnergy(WindowLabel label, const EnergyParams& params, DamagedEnergyForm form,
+                      const EnergyTerms& terms, int n);
+
 // Table II parameters for all three labels, indexed by WindowLabel.
 std::array<EnergyParams, kNumLabels> PaperEnergyParamsAll();
 
@@ -46,6 +60,8 @@ struct LabelingOptions {
   ZMode z_mode = ZMode::kOnline;
   ZCache* z_cache = nullptr;  // nullptr = DefaultZCache()
   int threads = 1;            // for the Z estimators; results do not depend on it
+  // --- Added by the label fit (core/label_fit.h). ---
+  DamagedEnergyForm damaged_energy = DamagedEnergyForm::kTableTwo;
   bool IsValid(std::string* error) const;
 };
 

@@ -14,9 +14,9 @@
 namespace thermo::core {
 
 struct OctreeSubsampleOptions {
-  int target_points = 64;  // samples_per_window
+  int target_points = 64;   // samples_per_window
   int max_bisections = 40;  // geometric bisection steps on the leaf size (stops early when exact)
-  std::uint64_t seed = 0;  // draws the surplus voxels when the count cannot be hit exactly
+  std::uint64_t seed = 0;   // draws the surplus voxels when the count cannot be hit exactly
   bool IsValid(std::string* error) const;
 };
 

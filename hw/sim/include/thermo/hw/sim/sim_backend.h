@@ -93,7 +93,7 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t purpose, std::uint64_
 // NETD noise, Optris quantization). Deterministic from seed.
 struct BoardSessionOptions {
   BoardGeometry board;
-  int views = 8;
+  int views = 12;
   double scan_step_deg = 0.1;
   double board_c = 20.0;       // panel temperature
   double bulb_c = 70.0;        // lit bulbs

@@ -1,0 +1,138 @@
+// Fitting the labeling's free parameters (issue 8, item 6): the energy weights
+// α of Eq. 5a–5c per label and the box width Δ of the robust Z, by minimizing
+// the cross-entropy (mean log loss) of the MAP posteriors of Eq. 2–4 over
+// labelled training windows with Ceres (L-BFGS, analytic gradient).
+//
+// log Z_L is recomputed for every parameter vector exactly for the window's
+// structure: all energies depend on t only through S2 and R (energy.h), and on
+// the box t = Δ·u, u ∈ [0,1]^n, S2 = Δ²·S2(u) and R = Δ·R(u). So the statistics
+// (S2(u_m), R(u_m)) of M randomized Sobol' points are computed once per window
+// (its own neighbour graph, as ZMode::kOnline) and
+//   log Z_L(α, Δ) = n·log Δ + log (1/M) Σ_m exp(−E_L(Δ·u_m)/T_L)
+// is a cheap, smooth function of (α, Δ) with common random numbers. The n·log Δ
+// term is the same for every label and cancels from the posteriors.
+//
+// T_L is not identifiable: E_L/T_L is linear in α_L/T_L, so the fit keeps
+// T_L = 1 and reports α_L/T_L. Evaluation goes through LabelWindow (the real
+// estimator), which is the final check of the fitting approximation.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "thermo/core/energy.h"
+#include "thermo/core/labeling.h"
+#include "thermo/core/pipeline.h"
+
+namespace thermo::core {
+
+// One labelled window: its (subsampled) points, temperatures and true label.
+struct LabelTrainingWindow {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<float> temperature_c;
+  WindowLabel label = WindowLabel::kClosed;
+};
+
+// Fitted parameters: per-label energy weights (T_L = 1), the box width Δ and
+// the damaged energy form they belong to.
+struct FittedLabelParams {
+  std::array<EnergyParams, kNumLabels> params = PaperEnergyParamsAll();
+  double box_width = kDefaultBoxWidthK;
+  DamagedEnergyForm damaged_energy = DamagedEnergyForm::kTableTwo;
+};
+
+struct LabelFitOptions {
+  int k_neighbours = 4;
+  // Energy form of the damaged label (labeling.h); kWithClosedTerms also fits
+  // the damaged a_var and a_smooth (the initial values must then be > 0).
+  DamagedEnergyForm damaged_energy = DamagedEnergyForm::kTableTwo;
+  // Sobol' points per window for log Z during fitting (one scrambling).
+  int fit_samples = 2048;
+  std::uint64_t seed = 0;
+  // Starting point (its weights must be > 0: the fit works on log α).
+  FittedLabelParams initial{};
+  bool fit_box_width = true;
+  int max_iterations = 200;
+  // Gaussian prior on the log-parameters around `initial`, added to the mean
+  // log loss as prior_weight/2·‖x − x0‖²: keeps separable data from driving
+  // the weights to infinity. 0 disables it.
+  double prior_weight = 1e-3;
+  int threads = 1;  // results do not depend on it
+  bool IsValid(std::string* error) const;
+};
+
+struct LabelFitResult {
+  bool ok = false;
+  std::string failure;
+  FittedLabelParams fitted;
+  double initial_log_loss = 0.0;  // mean cross-entropy at `initial` (fit approximation)
+  double final_log_loss = 0.0;    // the same at the optimum (without the prior term)
+  int iterations = 0;
+  int windows_used = 0;
+  int windows_skipped = 0;  // < K+1 finite points, or S2 = 0 / R = 0 (infinite energy)
+  std::string solver_report;  // Ceres' brief report
+};
+
+// The training objective with its precomputed per-window statistics; exposed
+// so tests can check value and gradient against finite differences.
+// Parameter vector x (8): log α of closed a_var, closed a_smooth, open a_var,
+// open a_smooth, damaged a_rough, damaged a_var, damaged a_smooth (the last two
+// used by DamagedEnergyForm::kWithClosedTerms only), then log Δ.
+class LabelFitObjective {
+ public:
+  static constexpr int kNumParams = 8;
+  static constexpr int kLogBoxWidth = 7;
+  // Precomputes graphs and Sobol' statistics; windows that cannot be used are
+  // counted in skipped(). Throws std::invalid_argument on invalid options.
+  LabelFitObjective(const std::vector<LabelTrainingWindow>& windows, const LabelFitOptions& options);
+  int used() const { return static_cast<int>(windows_.size()); }
+  int skipped() const { return skipped_; }
+  // Mean log loss at x; fills gradient[0..kNumParams) when non-null.
+  double Evaluate(const double* x, double* gradient) const;
+  // log posteriors (fit approximation) of used window i at x.
+  std::array<double, kNumLabels> LogPosterior(int i, const double* x) const;
+
+  static std::array<double, kNumParams> ToVector(const FittedLabelParams& params);
+  static FittedLabelParams FromVector(const double* x);
+
+ private:
+  struct Window {
+    int n = 0;
+    int label = 0;
+    double variance_sum = 0.0;  // S2 of the window
+    double roughness_sum = 0.0;  // R of the window
+    std::vector<double> unit_variance_sum;  // S2(u_m) per Sobol' point
+    std::vector<double> unit_roughness_sum;  // R(u_m)
+  };
+  double WindowLoss(const Window& window, const double* x, double* gradient,
+                    std::array<double, kNumLabels>* log_posterior) const;
+  std::vector<Window> windows_;
+  bool damaged_closed_terms_ = false;
+  int skipped_ = 0;
+  int threads_ = 1;
+};
+
+// Fits α's and (optionally) Δ. Never throws: invalid options or no usable
+// window give ok == false with a reason.
+LabelFitResult FitLabelParams(const std::vector<LabelTrainingWindow>& windows,
+                              const LabelFitOptions& options);
+
+// Held-out evaluation of a labeling configuration through LabelWindow.
+struct LabelEvaluation {
+  int windows = 0;
+  int failed = 0;  // LabelWindow returned ok == false (not counted below)
+  double accuracy = 0.0;
+  double log_loss = 0.0;  // mean −log P(true label), posteriors clamped at 1e-300
+  std::array<std::array<int, kNumLabels>, kNumLabels> confusion{};  // [true][predicted]
+};
+LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows,
+                                 const LabelingOptions& options);
+
+// `options` with the fitted energy weights and box width (variant kRobust).
+LabelingOptions WithFittedParams(LabelingOptions options, const FittedLabelParams& fitted);
+
+}  // namespace thermo::core

@@ -1,0 +1,404 @@
+// Fitting the labeling's α's and box width Δ by minimum cross-entropy of the
+// MAP posteriors (Eq. 2–4 with equal priors) over labelled windows, with
+// Ceres' L-BFGS and an analytic gradient; see label_fit.h for why log Z can be
+// recomputed exactly-for-structure from per-window Sobol' statistics.
+#include "thermo/core/label_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+
+#include "estimator_internal.h"
+
+namespace thermo::core {
+namespace {
+
+constexpr int kC = static_cast<int>(WindowLabel::kClosed);
+constexpr int kO = static_cast<int>(WindowLabel::kOpen);
+constexpr int kD = static_cast<int>(WindowLabel::kDamaged);
+constexpr int kLogBox = 5;  // index of log Δ in the parameter vector
+
+// Up to two energy terms of one label: value_k = α_k·φ_k; box_power_k is the
+// power of Δ that φ_k picks up on the box (S2 ∝ Δ², R ∝ Δ); param_k the index
+// of log α_k in the parameter vector.
+struct LabelTerms {
+  int count = 0;
+  std::array<double, 2> value{};
+  std::array<int, 2> box_power{};
+  std::array<int, 2> param{};
+};
+
+// The terms of E_L for statistics (S2, R) of n points (Eq. 5a–5c).
+LabelTerms TermsFor(int label, const double* x, double s2, double r, int n) {
+  LabelTerms terms;
+  const double nd = static_cast<double>(n);
+  if (label == kC) {
+    terms.count = 2;
+    terms.value = {std::exp(x[0]) * s2 / nd, std::exp(x[1]) * r / nd};
+    terms.box_power = {2, 1};
+    terms.param = {0, 1};
+  } else if (label == kO) {
+    terms.count = 2;
+    terms.value = {std::exp(x[2]) * nd / s2, std::exp(x[3]) * r / nd};
+    terms.box_power = {-2, 1};
+    terms.param = {2, 3};
+  } else {
+    terms.count = 1;
+    terms.value = {std::exp(x[4]) * nd / r, 0.0};
+    terms.box_power = {-1, 0};
+    terms.param = {4, 0};
+  }
+  return terms;
+}
+
+// Ceres adapter: the objective over the free parameters (Δ optionally held
+// fixed) plus the Gaussian prior around the starting point.
+class FitFunction final : public ceres::FirstOrderFunction {
+ public:
+  FitFunction(const LabelFitObjective* objective, std::array<double, 6> x0, bool fit_box,
+              double prior_weight)
+      : objective_(objective), x0_(x0), fit_box_(fit_box), prior_weight_(prior_weight) {}
+  int NumParameters() const override { return fit_box_ ? 6 : 5; }
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
+    std::array<double, 6> x = x0_;
+    std::copy(parameters, parameters + NumParameters(), x.begin());
+    std::array<double, 6> full_gradient{};
+    *cost = objective_->Evaluate(x.data(), gradient != nullptr ? full_gradient.data() : nullptr);
+    for (int k = 0; k < NumParameters(); ++k) {
+      const double d = x[k] - x0_[k];
+      *cost += 0.5 * prior_weight_ * d * d;
+      if (gradient != nullptr) gradient[k] = full_gradient[k] + prior_weight_ * d;
+    }
+    return std::isfinite(*cost);
+  }
+
+ private:
+  const LabelFitObjective* objective_;
+  std::array<double, 6> x0_;
+  bool fit_box_;
+  double prior_weight_;
+};
+
+}  // namespace
+
+bool LabelFitOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (k_neighbours < 1) return fail("label fit k_neighbours must be >= 1");
+  if (fit_samples < 16) return fail("label fit fit_samples must be >= 16");
+  if (max_iterations < 1) return fail("label fit max_iterations must be >= 1");
+  if (!(prior_weight >= 0.0) || !std::isfinite(prior_weight)) {
+    return fail("label fit prior_weight must be finite and >= 0");
+  }
+  if (threads < 1) return fail("label fit threads must be >= 1");
+  if (!(initial.box_width > 0.0) || !std::isfinite(initial.box_width)) {
+    return fail("label fit initial.box_width (Δ, kelvin) must be finite and > 0");
+  }
+  const double weights[5] = {initial.params[kC].a_var, initial.params[kC].a_smooth,
+                             initial.params[kO].a_var, initial.params[kO].a_smooth,
+                             initial.params[kD].a_rough};
+  for (double w : weights) {
+    if (!(w > 0.0) || !std::isfinite(w)) {
+      return fail("label fit initial weights (closed a_var, a_smooth; open a_var, a_smooth; "
+                  "damaged a_rough) must all be finite and > 0 (the fit works on log α)");
+    }
+  }
+  for (const EnergyParams& params : initial.params) {
+    if (!(params.temperature > 0.0) || !std::isfinite(params.temperature)) {
+      return fail("label fit initial temperatures must be finite and > 0");
+    }
+  }
+  return true;
+}
+
+std::array<double, LabelFitObjective::kNumParams> LabelFitObjective::ToVector(
+    const FittedLabelParams& fitted) {
+  // Only α/T matters, so the temperatures are folded into the weights.
+  const auto& p = fitted.params;
+  return {std::log(p[kC].a_var / p[kC].temperature),
+          std::log(p[kC].a_smooth / p[kC].temperature),
+          std::log(p[kO].a_var / p[kO].temperature),
+          std::log(p[kO].a_smooth / p[kO].temperature),
+          std::log(p[kD].a_rough / p[kD].temperature),
+          std::log(fitted.box_width)};
+}
+
+FittedLabelParams LabelFitObjective::FromVector(const double* x) {
+  FittedLabelParams fitted;
+  fitted.params[kC] = EnergyParams{std::exp(x[0]), std::exp(x[1]), 0.0, 1.0};
+  fitted.params[kO] = EnergyParams{std::exp(x[2]), std::exp(x[3]), 0.0, 1.0};
+  fitted.params[kD] = EnergyParams{0.0, 0.0, std::exp(x[4]), 1.0};
+  fitted.box_width = std::exp(x[kLogBox]);
+  return fitted;
+}
+
+LabelFitObjective::LabelFitObjective(const std::vector<LabelTrainingWindow>& windows,
+                                     const LabelFitOptions& options)
+    : threads_(options.threads) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const std::size_t count = windows.size();
+  std::vector<Window> prepared(count);
+  std::vector<char> usable(count, 0);
+  // Each window is prepared independently from its own seed, so the split over
+  // threads does not change anything.
+  auto prepare = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const LabelTrainingWindow& source = windows[i];
+      if (source.points.size() != source.temperature_c.size()) continue;
+      std::vector<Eigen::Vector3f> points;
+      std::vector<double> t;
+      for (std::size_t j = 0; j < source.points.size(); ++j) {
+        if (std::isfinite(source.temperature_c[j]) && source.points[j].allFinite()) {
+          points.push_back(source.points[j]);
+          t.push_back(source.temperature_c[j]);
+        }
+      }
+      const int n = static_cast<int>(t.size());
+      if (n < options.k_neighbours + 1) continue;
+      const NeighbourGraph graph = BuildNeighbourGraph(points, options.k_neighbours);
+      const EnergyTerms terms = ComputeEnergyTerms(graph, t.data());
+      if (!(terms.variance_sum > 0.0) || !(terms.roughness_sum > 0.0)) continue;
+      Window& window = prepared[i];
+      window.n = n;
+      window.label = static_cast<int>(source.label);
+      window.variance_sum = terms.variance_sum;
+      window.roughness_sum = terms.roughness_sum;
+      window.unit_variance_sum.resize(options.fit_samples);
+      window.unit_roughness_sum.resize(options.fit_samples);
+      const SobolSequence sobol(n, internal::MixSeed(options.seed, i));
+      std::vector<double> u(n);
+      for (int m = 0; m < options.fit_samples; ++m) {
+        sobol.Point(static_cast<std::uint64_t>(m), u.data());
+        const EnergyTerms unit = ComputeEnergyTerms(graph, u.data());
+        window.unit_variance_sum[m] = unit.variance_sum;
+        window.unit_roughness_sum[m] = unit.roughness_sum;
+      }
+      usable[i] = 1;
+    }
+  };
+  const std::size_t workers = std::max<std::size_t>(
+      1, std::min<std::size_t>(static_cast<std::size_t>(threads_), count));
+  if (workers == 1) {
+    prepare(0, count);
+  } else {
+    std::vector<std::thread> pool;
+    const std::size_t chunk = (count + workers - 1) / workers;
+    for (std::size_t w = 0; w < workers; ++w) {
+      const std::size_t begin = std::min(count, w * chunk);
+      const std::size_t end = std::min(count, begin + chunk);
+      pool.emplace_back([&prepare, begin, end] { prepare(begin, end); });
+    }
+    for (std::thread& thread : pool) thread.join();
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (usable[i]) {
+      windows_.push_back(std::move(prepared[i]));
+    } else {
+      ++skipped_;
+    }
+  }
+}
+
+double LabelFitObjective::WindowLoss(const Window& window, const double* x, double* gradient,
+                                     std::array<double, kNumLabels>* log_posterior) const {
+  const double box = std::exp(x[kLogBox]);
+  const double box2 = box * box;
+  const int samples = static_cast<int>(window.unit_variance_sum.size());
+  std::array<double, kNumLabels> score{};
+  // d score_L / d x, per label.
+  std::array<std::array<double, kNumParams>, kNumLabels> d_score{};
+  std::vector<double> log_w(samples);
+  for (int label = 0; label < kNumLabels; ++label) {
+    const LabelTerms data = TermsFor(label, x, window.variance_sum, window.roughness_sum, window.n);
+    double energy = 0.0;
+    for (int k = 0; k < data.count; ++k) energy += data.value[k];
+    // log Z̄_L = log (1/M) Σ_m exp(−E_L(Δ·u_m)).
+    double max_log_w = -std::numeric_limits<double>::infinity();
+    for (int m = 0; m < samples; ++m) {
+      const LabelTerms unit = TermsFor(label, x, box2 * window.unit_variance_sum[m],
+                                       box * window.unit_roughness_sum[m], window.n);
+      double e = 0.0;
+      for (int k = 0; k < unit.count; ++k) e += unit.value[k];
+      log_w[m] = -e;
+      max_log_w = std::max(max_log_w, log_w[m]);
+    }
+    double sum_w = 0.0;
+    std::array<double, 2> mean_term{};  // E_w[value_k]
+    double mean_box = 0.0;              // E_w[Σ_k p_k·value_k]
+    for (int m = 0; m < samples; ++m) {
+      const double w = std::exp(log_w[m] - max_log_w);
+      sum_w += w;
+      if (gradient != nullptr) {
+        const LabelTerms unit = TermsFor(label, x, box2 * window.unit_variance_sum[m],
+                                         box * window.unit_roughness_sum[m], window.n);
+        for (int k = 0; k < unit.count; ++k) {
+          mean_term[k] += w * unit.value[k];
+          mean_box += w * unit.box_power[k] * unit.value[k];
+        }
+      }
+    }
+    const double log_z = max_log_w + std::log(sum_w / samples);
+    score[label] = -energy - log_z;
+    if (gradient != nullptr) {
+      for (int k = 0; k < data.count; ++k) {
+        d_score[label][data.param[k]] = -data.value[k] + mean_term[k] / sum_w;
+      }
+      d_score[label][kLogBox] = mean_box / sum_w;
+    }
+  }
+  const double max_score = *std::max_element(score.begin(), score.end());
+  double total = 0.0;
+  for (double s : score) total += std::exp(s - max_score);
+  const double log_total = max_score + std::log(total);
+  if (log_posterior != nullptr) {
+    for (int label = 0; label < kNumLabels; ++label) {
+      (*log_posterior)[label] = score[label] - log_total;
+    }
+  }
+  if (gradient != nullptr) {
+    for (int label = 0; label < kNumLabels; ++label) {
+      const double coefficient =
+          std::exp(score[label] - log_total) - (label == window.label ? 1.0 : 0.0);
+      for (int k = 0; k < kNumParams; ++k) gradient[k] += coefficient * d_score[label][k];
+    }
+  }
+  return log_total - score[window.label];
+}
+
+double LabelFitObjective::Evaluate(const double* x, double* gradient) const {
+  const std::size_t count = windows_.size();
+  if (count == 0) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> loss(count, 0.0);
+  std::vector<std::array<double, kNumParams>> grad(count);
+  auto body = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      grad[i].fill(0.0);
+      loss[i] = WindowLoss(windows_[i], x, gradient != nullptr ? grad[i].data() : nullptr, nullptr);
+    }
+  };
+  const std::size_t workers = std::max<std::size_t>(
+      1, std::min<std::size_t>(static_cast<std::size_t>(threads_), count / 8 + 1));
+  if (workers == 1) {
+    body(0, count);
+  } else {
+    std::vector<std::thread> pool;
+    const std::size_t chunk = (count + workers - 1) / workers;
+    for (std::size_t w = 0; w < workers; ++w) {
+      const std::size_t begin = std::min(count, w * chunk);
+      const std::size_t end = std::min(count, begin + chunk);
+      pool.emplace_back([&body, begin, end] { body(begin, end); });
+    }
+    for (std::thread& thread : pool) thread.join();
+  }
+  // Reduction in window order: independent of the thread count.
+  double total = 0.0;
+  if (gradient != nullptr) std::fill(gradient, gradient + kNumParams, 0.0);
+  for (std::size_t i = 0; i < count; ++i) {
+    total += loss[i];
+    if (gradient != nullptr) {
+      for (int k = 0; k < kNumParams; ++k) gradient[k] += grad[i][k];
+    }
+  }
+  const double scale = 1.0 / static_cast<double>(count);
+  if (gradient != nullptr) {
+    for (int k = 0; k < kNumParams; ++k) gradient[k] *= scale;
+  }
+  return total * scale;
+}
+
+std::array<double, kNumLabels> LabelFitObjective::LogPosterior(int i, const double* x) const {
+  std::array<double, kNumLabels> log_posterior{};
+  WindowLoss(windows_.at(static_cast<std::size_t>(i)), x, nullptr, &log_posterior);
+  return log_posterior;
+}
+
+LabelFitResult FitLabelParams(const std::vector<LabelTrainingWindow>& windows,
+                              const LabelFitOptions& options) {
+  LabelFitResult result;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    result.failure = error;
+    return result;
+  }
+  try {
+    const LabelFitObjective objective(windows, options);
+    result.windows_used = objective.used();
+    result.windows_skipped = objective.skipped();
+    if (objective.used() == 0) {
+      result.failure = "label fit has no usable training window (" +
+                       std::to_string(windows.size()) +
+                       " given; each needs >= k_neighbours + 1 finite points and a "
+                       "non-constant temperature)";
+      return result;
+    }
+    const std::array<double, 6> x0 = LabelFitObjective::ToVector(options.initial);
+    std::array<double, 6> x = x0;
+    result.initial_log_loss = objective.Evaluate(x0.data(), nullptr);
+    ceres::GradientProblem problem(
+        new FitFunction(&objective, x0, options.fit_box_width, options.prior_weight));
+    ceres::GradientProblemSolver::Options solver;
+    solver.line_search_direction_type = ceres::LBFGS;
+    solver.max_num_iterations = options.max_iterations;
+    solver.function_tolerance = 1e-10;
+    solver.gradient_tolerance = 1e-9;
+    solver.parameter_tolerance = 1e-10;
+    solver.logging_type = ceres::SILENT;
+    ceres::GradientProblemSolver::Summary summary;
+    ceres::Solve(solver, problem, x.data(), &summary);
+    result.solver_report = summary.BriefReport();
+    result.iterations = static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) {
+      result.failure = "label fit: Ceres found no usable solution: " + result.solver_report;
+      return result;
+    }
+    result.final_log_loss = objective.Evaluate(x.data(), nullptr);
+    result.fitted = LabelFitObjective::FromVector(x.data());
+    result.ok = true;
+  } catch (const std::exception& exception) {
+    result.failure = std::string("label fit failed: ") + exception.what();
+  }
+  return result;
+}
+
+LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows,
+                                 const LabelingOptions& options) {
+  LabelEvaluation evaluation;
+  evaluation.windows = static_cast<int>(windows.size());
+  int counted = 0;
+  int correct = 0;
+  double loss = 0.0;
+  for (const LabelTrainingWindow& window : windows) {
+    const LabelingResult result = LabelWindow(window.points, window.temperature_c, options);
+    if (!result.ok) {
+      ++evaluation.failed;
+      continue;
+    }
+    const int truth = static_cast<int>(window.label);
+    ++evaluation.confusion[truth][static_cast<int>(result.label)];
+    ++counted;
+    if (result.label == window.label) ++correct;
+    loss -= std::log(std::max(result.posterior[truth], 1e-300));
+  }
+  if (counted > 0) {
+    evaluation.accuracy = static_cast<double>(correct) / counted;
+    evaluation.log_loss = loss / counted;
+  }
+  return evaluation;
+}
+
+LabelingOptions WithFittedParams(LabelingOptions options, const FittedLabelParams& fitted) {
+  options.variant = Variant::kRobust;
+  options.params = fitted.params;
+  options.box_width = fitted.box_width;
+  return options;
+}
+
+}  // namespace thermo::core

@@ -1,0 +1,187 @@
+// Fitting the labeling's α's and Δ (core/src/label_fit.cpp): the analytic
+// gradient against central differences, the fitting approximation of log Z
+// against LabelWindow's real estimator, thread independence, input errors, and
+// held-out accuracy on synthetic closed / open / damaged windows (the
+// generator of tests/core/labeling_test.cpp) against Table II.
+#include "thermo/core/label_fit.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace thermo::core {
+namespace {
+
+float Quantize(double celsius) { return static_cast<float>(std::round(celsius * 10.0) / 10.0); }
+
+// Same model as labeling_test.cpp's MakeWindow (DESIGN.md §7): closed =
+// smooth with a vertical gradient and colder frame, open = outdoors visible
+// through part of the window, damaged = closed with rough cold streaks.
+LabelTrainingWindow MakeWindow(WindowLabel state, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.08);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double width = 1.4;
+  const double height = 1.3;
+  const double base = 17.0 + 2.0 * uniform(rng);
+  const double spread = 0.3 + 0.7 * uniform(rng);
+  const double opening = 0.3 + 0.3 * uniform(rng);
+  std::vector<double> streaks;
+  for (int s = 0; s < 3; ++s) streaks.push_back(0.15 + 1.1 * uniform(rng));
+  LabelTrainingWindow window;
+  window.label = state;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 8; ++j) {
+      const double x = (i + 0.5) / 8 * width + 0.02 * (uniform(rng) - 0.5);
+      const double z = (j + 0.5) / 8 * height + 0.02 * (uniform(rng) - 0.5);
+      window.points.emplace_back(static_cast<float>(x), static_cast<float>(0.01 * uniform(rng)),
+                                 static_cast<float>(z));
+      const double edge = std::min({x, width - x, z, height - z});
+      double t = base + spread * (z / height - 0.5) - (edge < 0.15 ? 0.5 * spread : 0.0);
+      if (state == WindowLabel::kOpen) {
+        const double mix = 1.0 / (1.0 + std::exp(-(x / width - (1.0 - opening)) / 0.15));
+        t = (1.0 - mix) * (base - 2.0 * (1.0 - z / height)) + mix * (6.0 + 1.5 * z / height);
+      } else if (state == WindowLabel::kDamaged) {
+        for (double streak_x : streaks) {
+          if (std::abs(x - streak_x) < 0.12 && z > 0.4 * height) t -= 1.0 + 3.0 * uniform(rng);
+        }
+      }
+      window.temperature_c.push_back(Quantize(t + noise(rng)));
+    }
+  }
+  return window;
+}
+
+std::vector<LabelTrainingWindow> MakeSuite(std::uint64_t first_seed, int per_state) {
+  std::vector<LabelTrainingWindow> windows;
+  for (int s = 0; s < per_state; ++s) {
+    for (WindowLabel state : {WindowLabel::kClosed, WindowLabel::kOpen, WindowLabel::kDamaged}) {
+      windows.push_back(MakeWindow(state, first_seed + 1000 * static_cast<int>(state) + s));
+    }
+  }
+  return windows;
+}
+
+LabelingOptions CachedOptions() {
+  static ZCache cache;
+  LabelingOptions options;
+  options.z_cache = &cache;
+  return options;
+}
+
+TEST(LabelFitObjective, GradientMatchesCentralDifferences) {
+  LabelFitOptions options;
+  options.fit_samples = 256;
+  const LabelFitObjective objective(MakeSuite(10, 3), options);
+  ASSERT_EQ(objective.used(), 9);
+  // A point away from Table II so every term matters.
+  const std::array<double, 6> x = {std::log(0.3), std::log(0.7), std::log(1.5),
+                                   std::log(0.4), std::log(2.0), std::log(3.0)};
+  std::array<double, 6> gradient{};
+  const double value = objective.Evaluate(x.data(), gradient.data());
+  EXPECT_NEAR(objective.Evaluate(x.data(), nullptr), value, 0.0);
+  for (int k = 0; k < 6; ++k) {
+    const double h = 1e-5;
+    std::array<double, 6> plus = x;
+    std::array<double, 6> minus = x;
+    plus[k] += h;
+    minus[k] -= h;
+    const double numeric =
+        (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
+        (2 * h);
+    EXPECT_NEAR(gradient[k], numeric, 1e-6 + 1e-5 * std::abs(numeric)) << "parameter " << k;
+  }
+}
+
+TEST(LabelFitObjective, ApproximationMatchesLabelWindow) {
+  // The fitting approximation (one scrambling of 2048 Sobol' points on the
+  // window's own graph) against LabelWindow's 16 × 1024 estimator.
+  const std::vector<LabelTrainingWindow> windows = MakeSuite(20, 2);
+  LabelFitOptions options;
+  const LabelFitObjective objective(windows, options);
+  ASSERT_EQ(objective.used(), static_cast<int>(windows.size()));
+  FittedLabelParams params;
+  params.box_width = 3.0;
+  params.params[0].a_smooth = 0.5;
+  const auto x = LabelFitObjective::ToVector(params);
+  const LabelingOptions labeling = WithFittedParams(CachedOptions(), params);
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    const LabelingResult result =
+        LabelWindow(windows[i].points, windows[i].temperature_c, labeling);
+    ASSERT_TRUE(result.ok) << result.failure;
+    const auto log_posterior = objective.LogPosterior(static_cast<int>(i), x.data());
+    for (int label = 0; label < kNumLabels; ++label) {
+      const double reference = std::log(std::max(result.posterior[label], 1e-300));
+      if (reference < -30) continue;  // both negligible
+      EXPECT_NEAR(log_posterior[label], reference, 0.02) << "window " << i << " label " << label;
+    }
+  }
+}
+
+TEST(LabelFitObjective, ThreadCountDoesNotChangeResults) {
+  const std::vector<LabelTrainingWindow> windows = MakeSuite(30, 4);
+  LabelFitOptions one;
+  one.fit_samples = 128;
+  LabelFitOptions two = one;
+  two.threads = 2;
+  const LabelFitObjective a(windows, one);
+  const LabelFitObjective b(windows, two);
+  const auto x = LabelFitObjective::ToVector(FittedLabelParams{});
+  std::array<double, 6> ga{};
+  std::array<double, 6> gb{};
+  EXPECT_EQ(a.Evaluate(x.data(), ga.data()), b.Evaluate(x.data(), gb.data()));
+  EXPECT_EQ(ga, gb);
+}
+
+TEST(FitLabelParams, BadInputGivesReasons) {
+  LabelFitOptions options;
+  options.initial.params[2].a_rough = 0.0;
+  LabelFitResult result = FitLabelParams(MakeSuite(40, 1), options);
+  EXPECT_FALSE(result.ok);
+  EXPECT_NE(result.failure.find("a_rough"), std::string::npos) << result.failure;
+
+  LabelTrainingWindow constant;
+  for (int j = 0; j < 10; ++j) {
+    constant.points.emplace_back(0.1f * j, 0.0f, 0.0f);
+    constant.temperature_c.push_back(15.0f);
+  }
+  LabelTrainingWindow mismatched = constant;
+  mismatched.temperature_c.pop_back();
+  result = FitLabelParams({constant, mismatched}, LabelFitOptions{});
+  EXPECT_FALSE(result.ok);
+  EXPECT_EQ(result.windows_skipped, 2);
+  EXPECT_NE(result.failure.find("no usable training window"), std::string::npos);
+}
+
+TEST(FitLabelParams, RaisesHeldOutAccuracyAboveTableTwo) {
+  const std::vector<LabelTrainingWindow> train = MakeSuite(1, 20);
+  const std::vector<LabelTrainingWindow> test = MakeSuite(500, 20);
+  LabelFitOptions options;
+  options.fit_samples = 1024;
+  options.threads = 2;
+  const LabelFitResult fit = FitLabelParams(train, options);
+  ASSERT_TRUE(fit.ok) << fit.failure;
+  EXPECT_LT(fit.final_log_loss, fit.initial_log_loss);
+  const LabelEvaluation table_two = EvaluateLabeling(test, CachedOptions());
+  const LabelEvaluation fitted = EvaluateLabeling(test, WithFittedParams(CachedOptions(), fit.fitted));
+  EXPECT_EQ(fitted.failed, 0);
+  std::printf("Table II robust: accuracy %.3f log loss %.3f; fitted: accuracy %.3f log loss %.3f\n",
+              table_two.accuracy, table_two.log_loss, fitted.accuracy, fitted.log_loss);
+  std::printf("fitted: C a_var %.4g a_smooth %.4g, O a_var %.4g a_smooth %.4g, D a_rough %.4g, "
+              "box %.4g K (%s)\n",
+              fit.fitted.params[0].a_var, fit.fitted.params[0].a_smooth,
+              fit.fitted.params[1].a_var, fit.fitted.params[1].a_smooth,
+              fit.fitted.params[2].a_rough, fit.fitted.box_width, fit.solver_report.c_str());
+  for (int t = 0; t < 3; ++t) {
+    std::printf("true %d -> %d %d %d (table II %d %d %d)\n", t, fitted.confusion[t][0],
+                fitted.confusion[t][1], fitted.confusion[t][2], table_two.confusion[t][0],
+                table_two.confusion[t][1], table_two.confusion[t][2]);
+  }
+  EXPECT_LT(fitted.log_loss, table_two.log_loss);
+  EXPECT_GT(fitted.accuracy, table_two.accuracy + 0.1);
+}
+
+}  // namespace
+}  // namespace thermo::core
