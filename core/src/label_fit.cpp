@@ -21,20 +21,22 @@ namespace {
 constexpr int kC = static_cast<int>(WindowLabel::kClosed);
 constexpr int kO = static_cast<int>(WindowLabel::kOpen);
 constexpr int kD = static_cast<int>(WindowLabel::kDamaged);
-constexpr int kLogBox = 5;  // index of log Δ in the parameter vector
+constexpr int kLogBox = LabelFitObjective::kLogBoxWidth;  // index of log Δ in x
+constexpr int kN = LabelFitObjective::kNumParams;
 
-// Up to two energy terms of one label: value_k = α_k·φ_k; box_power_k is the
+// Up to three energy terms of one label: value_k = α_k·φ_k; box_power_k is the
 // power of Δ that φ_k picks up on the box (S2 ∝ Δ², R ∝ Δ); param_k the index
 // of log α_k in the parameter vector.
 struct LabelTerms {
   int count = 0;
-  std::array<double, 2> value{};
-  std::array<int, 2> box_power{};
-  std::array<int, 2> param{};
+  std::array<double, 3> value{};
+  std::array<int, 3> box_power{};
+  std::array<int, 3> param{};
 };
 
-// The terms of E_L for statistics (S2, R) of n points (Eq. 5a–5c).
-LabelTerms TermsFor(int label, const double* x, double s2, double r, int n) {
+// The terms of E_L for statistics (S2, R) of n points (Eq. 5a–5c; damaged
+// with the closed-like terms when `extended`, labeling.h DamagedEnergyForm).
+LabelTerms TermsFor(int label, const double* x, double s2, double r, int n, bool extended) {
   LabelTerms terms;
   const double nd = static_cast<double>(n);
   if (label == kC) {
@@ -47,11 +49,16 @@ LabelTerms TermsFor(int label, const double* x, double s2, double r, int n) {
     terms.value = {std::exp(x[2]) * nd / s2, std::exp(x[3]) * r / nd};
     terms.box_power = {-2, 1};
     terms.param = {2, 3};
+  } else if (extended) {
+    terms.count = 3;
+    terms.value = {std::exp(x[4]) * nd / r, std::exp(x[5]) * s2 / nd, std::exp(x[6]) * r / nd};
+    terms.box_power = {-1, 2, 1};
+    terms.param = {4, 5, 6};
   } else {
     terms.count = 1;
-    terms.value = {std::exp(x[4]) * nd / r, 0.0};
-    terms.box_power = {-1, 0};
-    terms.param = {4, 0};
+    terms.value = {std::exp(x[4]) * nd / r, 0.0, 0.0};
+    terms.box_power = {-1, 0, 0};
+    terms.param = {4, 0, 0};
   }
   return terms;
 }
@@ -60,31 +67,40 @@ LabelTerms TermsFor(int label, const double* x, double s2, double r, int n) {
 // fixed) plus the Gaussian prior around the starting point.
 class FitFunction final : public ceres::FirstOrderFunction {
  public:
-  FitFunction(const LabelFitObjective* objective, std::array<double, 6> x0, bool fit_box,
+  // free: indices of x that Ceres varies; the others stay at x0.
+  FitFunction(const LabelFitObjective* objective, std::array<double, kN> x0, std::vector<int> free,
               double prior_weight)
-      : objective_(objective), x0_(x0), fit_box_(fit_box), prior_weight_(prior_weight) {}
-  int NumParameters() const override { return fit_box_ ? 6 : 5; }
+      : objective_(objective), x0_(x0), free_(std::move(free)), prior_weight_(prior_weight) {}
+  int NumParameters() const override { return static_cast<int>(free_.size()); }
   bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
-    std::array<double, 6> x = x0_;
-    std::copy(parameters, parameters + NumParameters(), x.begin());
-    std::array<double, 6> full_gradient{};
+    std::array<double, kN> x = x0_;
+    for (std::size_t k = 0; k < free_.size(); ++k) x[free_[k]] = parameters[k];
+    std::array<double, kN> full_gradient{};
     *cost = objective_->Evaluate(x.data(), gradient != nullptr ? full_gradient.data() : nullptr);
-    for (int k = 0; k < NumParameters(); ++k) {
-      const double d = x[k] - x0_[k];
+    for (std::size_t k = 0; k < free_.size(); ++k) {
+      const double d = parameters[k] - x0_[free_[k]];
       *cost += 0.5 * prior_weight_ * d * d;
-      if (gradient != nullptr) gradient[k] = full_gradient[k] + prior_weight_ * d;
+      if (gradient != nullptr) gradient[k] = full_gradient[free_[k]] + prior_weight_ * d;
     }
     return std::isfinite(*cost);
   }
 
  private:
   const LabelFitObjective* objective_;
-  std::array<double, 6> x0_;
-  bool fit_box_;
+  std::array<double, kN> x0_;
+  std::vector<int> free_;
   double prior_weight_;
 };
 
 }  // namespace
+
+FittedLabelParams ExtendedStartParams() {
+  FittedLabelParams start;
+  start.params[kD].a_var = 0.05;
+  start.params[kD].a_smooth = 0.5;
+  start.damaged_energy = DamagedEnergyForm::kWithClosedTerms;
+  return start;
+}
 
 bool LabelFitOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
@@ -101,14 +117,21 @@ bool LabelFitOptions::IsValid(std::string* error) const {
   if (!(initial.box_width > 0.0) || !std::isfinite(initial.box_width)) {
     return fail("label fit initial.box_width (Δ, kelvin) must be finite and > 0");
   }
-  const double weights[5] = {initial.params[kC].a_var, initial.params[kC].a_smooth,
-                             initial.params[kO].a_var, initial.params[kO].a_smooth,
-                             initial.params[kD].a_rough};
-  for (double w : weights) {
-    if (!(w > 0.0) || !std::isfinite(w)) {
-      return fail("label fit initial weights (closed a_var, a_smooth; open a_var, a_smooth; "
-                  "damaged a_rough) must all be finite and > 0 (the fit works on log α)");
+  const bool extended = damaged_energy == DamagedEnergyForm::kWithClosedTerms;
+  const double weights[7] = {initial.params[kC].a_var,   initial.params[kC].a_smooth,
+                             initial.params[kO].a_var,   initial.params[kO].a_smooth,
+                             initial.params[kD].a_rough, initial.params[kD].a_var,
+                             initial.params[kD].a_smooth};
+  for (int k = 0; k < (extended ? 7 : 5); ++k) {
+    if (!(weights[k] > 0.0) || !std::isfinite(weights[k])) {
+      return fail(std::string("label fit initial weights (closed a_var, a_smooth; open a_var, "
+                              "a_smooth; damaged a_rough") +
+                  (extended ? ", a_var, a_smooth" : "") +
+                  ") must all be finite and > 0 (the fit works on log α)");
     }
+  }
+  if (initial.damaged_energy != damaged_energy) {
+    return fail("label fit initial.damaged_energy must equal damaged_energy");
   }
   for (const EnergyParams& params : initial.params) {
     if (!(params.temperature > 0.0) || !std::isfinite(params.temperature)) {
@@ -121,27 +144,35 @@ bool LabelFitOptions::IsValid(std::string* error) const {
 std::array<double, LabelFitObjective::kNumParams> LabelFitObjective::ToVector(
     const FittedLabelParams& fitted) {
   // Only α/T matters, so the temperatures are folded into the weights.
+  // Weights that are 0 (the damaged a_var, a_smooth of Table II) map to 0: they
+  // are unused by the kTableTwo form.
   const auto& p = fitted.params;
-  return {std::log(p[kC].a_var / p[kC].temperature),
-          std::log(p[kC].a_smooth / p[kC].temperature),
-          std::log(p[kO].a_var / p[kO].temperature),
-          std::log(p[kO].a_smooth / p[kO].temperature),
-          std::log(p[kD].a_rough / p[kD].temperature),
-          std::log(fitted.box_width)};
+  auto log_ratio = [](double weight, double temperature) {
+    return weight > 0.0 ? std::log(weight / temperature) : 0.0;
+  };
+  return {
+      log_ratio(p[kC].a_var, p[kC].temperature),    log_ratio(p[kC].a_smooth, p[kC].temperature),
+      log_ratio(p[kO].a_var, p[kO].temperature),    log_ratio(p[kO].a_smooth, p[kO].temperature),
+      log_ratio(p[kD].a_rough, p[kD].temperature),  log_ratio(p[kD].a_var, p[kD].temperature),
+      log_ratio(p[kD].a_smooth, p[kD].temperature), std::log(fitted.box_width)};
 }
 
-FittedLabelParams LabelFitObjective::FromVector(const double* x) {
+FittedLabelParams LabelFitObjective::FromVector(const double* x, DamagedEnergyForm form) {
   FittedLabelParams fitted;
+  const bool extended = form == DamagedEnergyForm::kWithClosedTerms;
   fitted.params[kC] = EnergyParams{std::exp(x[0]), std::exp(x[1]), 0.0, 1.0};
   fitted.params[kO] = EnergyParams{std::exp(x[2]), std::exp(x[3]), 0.0, 1.0};
-  fitted.params[kD] = EnergyParams{0.0, 0.0, std::exp(x[4]), 1.0};
+  fitted.params[kD] = EnergyParams{extended ? std::exp(x[5]) : 0.0, extended ? std::exp(x[6]) : 0.0,
+                                   std::exp(x[4]), 1.0};
   fitted.box_width = std::exp(x[kLogBox]);
+  fitted.damaged_energy = form;
   return fitted;
 }
 
 LabelFitObjective::LabelFitObjective(const std::vector<LabelTrainingWindow>& windows,
                                      const LabelFitOptions& options)
-    : threads_(options.threads) {
+    : damaged_closed_terms_(options.damaged_energy == DamagedEnergyForm::kWithClosedTerms),
+      threads_(options.threads) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
   const std::size_t count = windows.size();
@@ -184,8 +215,8 @@ LabelFitObjective::LabelFitObjective(const std::vector<LabelTrainingWindow>& win
       usable[i] = 1;
     }
   };
-  const std::size_t workers = std::max<std::size_t>(
-      1, std::min<std::size_t>(static_cast<std::size_t>(threads_), count));
+  const std::size_t workers =
+      std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads_), count));
   if (workers == 1) {
     prepare(0, count);
   } else {
@@ -217,28 +248,31 @@ double LabelFitObjective::WindowLoss(const Window& window, const double* x, doub
   std::array<std::array<double, kNumParams>, kNumLabels> d_score{};
   std::vector<double> log_w(samples);
   for (int label = 0; label < kNumLabels; ++label) {
-    const LabelTerms data = TermsFor(label, x, window.variance_sum, window.roughness_sum, window.n);
+    const LabelTerms data = TermsFor(label, x, window.variance_sum, window.roughness_sum, window.n,
+                                     damaged_closed_terms_);
     double energy = 0.0;
     for (int k = 0; k < data.count; ++k) energy += data.value[k];
     // log Z̄_L = log (1/M) Σ_m exp(−E_L(Δ·u_m)).
     double max_log_w = -std::numeric_limits<double>::infinity();
     for (int m = 0; m < samples; ++m) {
-      const LabelTerms unit = TermsFor(label, x, box2 * window.unit_variance_sum[m],
-                                       box * window.unit_roughness_sum[m], window.n);
+      const LabelTerms unit =
+          TermsFor(label, x, box2 * window.unit_variance_sum[m], box * window.unit_roughness_sum[m],
+                   window.n, damaged_closed_terms_);
       double e = 0.0;
       for (int k = 0; k < unit.count; ++k) e += unit.value[k];
       log_w[m] = -e;
       max_log_w = std::max(max_log_w, log_w[m]);
     }
     double sum_w = 0.0;
-    std::array<double, 2> mean_term{};  // E_w[value_k]
+    std::array<double, 3> mean_term{};  // E_w[value_k]
     double mean_box = 0.0;              // E_w[Σ_k p_k·value_k]
     for (int m = 0; m < samples; ++m) {
       const double w = std::exp(log_w[m] - max_log_w);
       sum_w += w;
       if (gradient != nullptr) {
-        const LabelTerms unit = TermsFor(label, x, box2 * window.unit_variance_sum[m],
-                                         box * window.unit_roughness_sum[m], window.n);
+        const LabelTerms unit =
+            TermsFor(label, x, box2 * window.unit_variance_sum[m],
+                     box * window.unit_roughness_sum[m], window.n, damaged_closed_terms_);
         for (int k = 0; k < unit.count; ++k) {
           mean_term[k] += w * unit.value[k];
           mean_box += w * unit.box_power[k] * unit.value[k];
@@ -339,11 +373,17 @@ LabelFitResult FitLabelParams(const std::vector<LabelTrainingWindow>& windows,
                        "non-constant temperature)";
       return result;
     }
-    const std::array<double, 6> x0 = LabelFitObjective::ToVector(options.initial);
-    std::array<double, 6> x = x0;
+    const std::array<double, kN> x0 = LabelFitObjective::ToVector(options.initial);
+    std::vector<int> free = {0, 1, 2, 3, 4};
+    if (options.damaged_energy == DamagedEnergyForm::kWithClosedTerms) {
+      free.push_back(5);
+      free.push_back(6);
+    }
+    if (options.fit_box_width) free.push_back(kLogBox);
+    std::vector<double> parameters;
+    for (int k : free) parameters.push_back(x0[k]);
     result.initial_log_loss = objective.Evaluate(x0.data(), nullptr);
-    ceres::GradientProblem problem(
-        new FitFunction(&objective, x0, options.fit_box_width, options.prior_weight));
+    ceres::GradientProblem problem(new FitFunction(&objective, x0, free, options.prior_weight));
     ceres::GradientProblemSolver::Options solver;
     solver.line_search_direction_type = ceres::LBFGS;
     solver.max_num_iterations = options.max_iterations;
@@ -352,7 +392,9 @@ LabelFitResult FitLabelParams(const std::vector<LabelTrainingWindow>& windows,
     solver.parameter_tolerance = 1e-10;
     solver.logging_type = ceres::SILENT;
     ceres::GradientProblemSolver::Summary summary;
-    ceres::Solve(solver, problem, x.data(), &summary);
+    ceres::Solve(solver, problem, parameters.data(), &summary);
+    std::array<double, kN> x = x0;
+    for (std::size_t k = 0; k < free.size(); ++k) x[free[k]] = parameters[k];
     result.solver_report = summary.BriefReport();
     result.iterations = static_cast<int>(summary.iterations.size());
     if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) {
@@ -360,7 +402,7 @@ LabelFitResult FitLabelParams(const std::vector<LabelTrainingWindow>& windows,
       return result;
     }
     result.final_log_loss = objective.Evaluate(x.data(), nullptr);
-    result.fitted = LabelFitObjective::FromVector(x.data());
+    result.fitted = LabelFitObjective::FromVector(x.data(), options.damaged_energy);
     result.ok = true;
   } catch (const std::exception& exception) {
     result.failure = std::string("label fit failed: ") + exception.what();
@@ -398,6 +440,7 @@ LabelingOptions WithFittedParams(LabelingOptions options, const FittedLabelParam
   options.variant = Variant::kRobust;
   options.params = fitted.params;
   options.box_width = fitted.box_width;
+  options.damaged_energy = fitted.damaged_energy;
   return options;
 }
 

@@ -72,26 +72,36 @@ LabelingOptions CachedOptions() {
 }
 
 TEST(LabelFitObjective, GradientMatchesCentralDifferences) {
-  LabelFitOptions options;
-  options.fit_samples = 256;
-  const LabelFitObjective objective(MakeSuite(10, 3), options);
-  ASSERT_EQ(objective.used(), 9);
-  // A point away from Table II so every term matters.
-  const std::array<double, 6> x = {std::log(0.3), std::log(0.7), std::log(1.5),
-                                   std::log(0.4), std::log(2.0), std::log(3.0)};
-  std::array<double, 6> gradient{};
-  const double value = objective.Evaluate(x.data(), gradient.data());
-  EXPECT_NEAR(objective.Evaluate(x.data(), nullptr), value, 0.0);
-  for (int k = 0; k < 6; ++k) {
-    const double h = 1e-5;
-    std::array<double, 6> plus = x;
-    std::array<double, 6> minus = x;
-    plus[k] += h;
-    minus[k] -= h;
-    const double numeric =
-        (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
-        (2 * h);
-    EXPECT_NEAR(gradient[k], numeric, 1e-6 + 1e-5 * std::abs(numeric)) << "parameter " << k;
+  for (DamagedEnergyForm form :
+       {DamagedEnergyForm::kTableTwo, DamagedEnergyForm::kWithClosedTerms}) {
+    LabelFitOptions options;
+    options.fit_samples = 256;
+    options.damaged_energy = form;
+    options.initial =
+        form == DamagedEnergyForm::kTableTwo ? FittedLabelParams{} : ExtendedStartParams();
+    const LabelFitObjective objective(MakeSuite(10, 3), options);
+    ASSERT_EQ(objective.used(), 9);
+    // A point away from Table II so every term matters.
+    const std::array<double, 8> x = {std::log(0.3), std::log(0.7), std::log(1.5), std::log(0.4),
+                                     std::log(2.0), std::log(0.2), std::log(0.3), std::log(3.0)};
+    std::array<double, 8> gradient{};
+    const double value = objective.Evaluate(x.data(), gradient.data());
+    EXPECT_NEAR(objective.Evaluate(x.data(), nullptr), value, 0.0);
+    for (int k = 0; k < 8; ++k) {
+      const double h = 1e-5;
+      std::array<double, 8> plus = x;
+      std::array<double, 8> minus = x;
+      plus[k] += h;
+      minus[k] -= h;
+      const double numeric =
+          (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
+          (2 * h);
+      EXPECT_NEAR(gradient[k], numeric, 1e-6 + 1e-5 * std::abs(numeric))
+          << "parameter " << k << " form " << ToString(form);
+      if (form == DamagedEnergyForm::kTableTwo && (k == 5 || k == 6)) {
+        EXPECT_EQ(gradient[k], 0.0);
+      }
+    }
   }
 }
 
@@ -99,23 +109,30 @@ TEST(LabelFitObjective, ApproximationMatchesLabelWindow) {
   // The fitting approximation (one scrambling of 2048 Sobol' points on the
   // window's own graph) against LabelWindow's 16 × 1024 estimator.
   const std::vector<LabelTrainingWindow> windows = MakeSuite(20, 2);
-  LabelFitOptions options;
-  const LabelFitObjective objective(windows, options);
-  ASSERT_EQ(objective.used(), static_cast<int>(windows.size()));
-  FittedLabelParams params;
-  params.box_width = 3.0;
-  params.params[0].a_smooth = 0.5;
-  const auto x = LabelFitObjective::ToVector(params);
-  const LabelingOptions labeling = WithFittedParams(CachedOptions(), params);
-  for (std::size_t i = 0; i < windows.size(); ++i) {
-    const LabelingResult result =
-        LabelWindow(windows[i].points, windows[i].temperature_c, labeling);
-    ASSERT_TRUE(result.ok) << result.failure;
-    const auto log_posterior = objective.LogPosterior(static_cast<int>(i), x.data());
-    for (int label = 0; label < kNumLabels; ++label) {
-      const double reference = std::log(std::max(result.posterior[label], 1e-300));
-      if (reference < -30) continue;  // both negligible
-      EXPECT_NEAR(log_posterior[label], reference, 0.02) << "window " << i << " label " << label;
+  for (DamagedEnergyForm form :
+       {DamagedEnergyForm::kTableTwo, DamagedEnergyForm::kWithClosedTerms}) {
+    LabelFitOptions options;
+    options.damaged_energy = form;
+    options.initial =
+        form == DamagedEnergyForm::kTableTwo ? FittedLabelParams{} : ExtendedStartParams();
+    const LabelFitObjective objective(windows, options);
+    ASSERT_EQ(objective.used(), static_cast<int>(windows.size()));
+    FittedLabelParams params = options.initial;
+    params.box_width = 3.0;
+    params.params[0].a_smooth = 0.5;
+    const auto x = LabelFitObjective::ToVector(params);
+    const LabelingOptions labeling = WithFittedParams(CachedOptions(), params);
+    for (std::size_t i = 0; i < windows.size(); ++i) {
+      const LabelingResult result =
+          LabelWindow(windows[i].points, windows[i].temperature_c, labeling);
+      ASSERT_TRUE(result.ok) << result.failure;
+      const auto log_posterior = objective.LogPosterior(static_cast<int>(i), x.data());
+      for (int label = 0; label < kNumLabels; ++label) {
+        const double reference = std::log(std::max(result.posterior[label], 1e-300));
+        if (reference < -30) continue;  // both negligible
+        EXPECT_NEAR(log_posterior[label], reference, 0.02)
+            << "window " << i << " label " << label << " form " << ToString(form);
+      }
     }
   }
 }
@@ -129,8 +146,8 @@ TEST(LabelFitObjective, ThreadCountDoesNotChangeResults) {
   const LabelFitObjective a(windows, one);
   const LabelFitObjective b(windows, two);
   const auto x = LabelFitObjective::ToVector(FittedLabelParams{});
-  std::array<double, 6> ga{};
-  std::array<double, 6> gb{};
+  std::array<double, 8> ga{};
+  std::array<double, 8> gb{};
   EXPECT_EQ(a.Evaluate(x.data(), ga.data()), b.Evaluate(x.data(), gb.data()));
   EXPECT_EQ(ga, gb);
 }
@@ -155,32 +172,64 @@ TEST(FitLabelParams, BadInputGivesReasons) {
   EXPECT_NE(result.failure.find("no usable training window"), std::string::npos);
 }
 
-TEST(FitLabelParams, RaisesHeldOutAccuracyAboveTableTwo) {
+struct HeldOut {
+  LabelFitResult fit;
+  LabelEvaluation table_two;
+  LabelEvaluation fitted;
+};
+
+HeldOut FitAndEvaluate(DamagedEnergyForm form) {
   const std::vector<LabelTrainingWindow> train = MakeSuite(1, 20);
   const std::vector<LabelTrainingWindow> test = MakeSuite(500, 20);
   LabelFitOptions options;
   options.fit_samples = 1024;
   options.threads = 2;
-  const LabelFitResult fit = FitLabelParams(train, options);
-  ASSERT_TRUE(fit.ok) << fit.failure;
-  EXPECT_LT(fit.final_log_loss, fit.initial_log_loss);
-  const LabelEvaluation table_two = EvaluateLabeling(test, CachedOptions());
-  const LabelEvaluation fitted = EvaluateLabeling(test, WithFittedParams(CachedOptions(), fit.fitted));
-  EXPECT_EQ(fitted.failed, 0);
-  std::printf("Table II robust: accuracy %.3f log loss %.3f; fitted: accuracy %.3f log loss %.3f\n",
-              table_two.accuracy, table_two.log_loss, fitted.accuracy, fitted.log_loss);
-  std::printf("fitted: C a_var %.4g a_smooth %.4g, O a_var %.4g a_smooth %.4g, D a_rough %.4g, "
-              "box %.4g K (%s)\n",
-              fit.fitted.params[0].a_var, fit.fitted.params[0].a_smooth,
-              fit.fitted.params[1].a_var, fit.fitted.params[1].a_smooth,
-              fit.fitted.params[2].a_rough, fit.fitted.box_width, fit.solver_report.c_str());
+  options.damaged_energy = form;
+  options.initial =
+      form == DamagedEnergyForm::kTableTwo ? FittedLabelParams{} : ExtendedStartParams();
+  HeldOut out;
+  out.fit = FitLabelParams(train, options);
+  out.table_two = EvaluateLabeling(test, CachedOptions());
+  if (out.fit.ok)
+    out.fitted = EvaluateLabeling(test, WithFittedParams(CachedOptions(), out.fit.fitted));
+  const LabelFitResult& fit = out.fit;
+  std::printf(
+      "%s: Table II robust: accuracy %.3f log loss %.3f; fitted: accuracy %.3f log loss %.3f\n",
+      ToString(form), out.table_two.accuracy, out.table_two.log_loss, out.fitted.accuracy,
+      out.fitted.log_loss);
+  std::printf(
+      "fitted: C a_var %.4g a_smooth %.4g, O a_var %.4g a_smooth %.4g, D a_rough %.4g "
+      "a_var %.4g a_smooth %.4g, box %.4g K (%s)\n",
+      fit.fitted.params[0].a_var, fit.fitted.params[0].a_smooth, fit.fitted.params[1].a_var,
+      fit.fitted.params[1].a_smooth, fit.fitted.params[2].a_rough, fit.fitted.params[2].a_var,
+      fit.fitted.params[2].a_smooth, fit.fitted.box_width, fit.solver_report.c_str());
   for (int t = 0; t < 3; ++t) {
-    std::printf("true %d -> %d %d %d (table II %d %d %d)\n", t, fitted.confusion[t][0],
-                fitted.confusion[t][1], fitted.confusion[t][2], table_two.confusion[t][0],
-                table_two.confusion[t][1], table_two.confusion[t][2]);
+    std::printf("true %d -> %d %d %d (table II %d %d %d)\n", t, out.fitted.confusion[t][0],
+                out.fitted.confusion[t][1], out.fitted.confusion[t][2],
+                out.table_two.confusion[t][0], out.table_two.confusion[t][1],
+                out.table_two.confusion[t][2]);
   }
-  EXPECT_LT(fitted.log_loss, table_two.log_loss);
-  EXPECT_GT(fitted.accuracy, table_two.accuracy + 0.1);
+  return out;
+}
+
+TEST(FitLabelParams, TableTwoFormsImproveLogLossButNotDamaged) {
+  const HeldOut out = FitAndEvaluate(DamagedEnergyForm::kTableTwo);
+  ASSERT_TRUE(out.fit.ok) << out.fit.failure;
+  EXPECT_LT(out.fit.final_log_loss, out.fit.initial_log_loss);
+  EXPECT_EQ(out.fitted.failed, 0);
+  EXPECT_LT(out.fitted.log_loss, out.table_two.log_loss - 0.1);
+  // Finding: Eq. 5c alone cannot label streaky damaged windows, fitted or not.
+  EXPECT_LE(out.fitted.confusion[2][2], 2);
+}
+
+TEST(FitLabelParams, ExtendedDamagedEnergyRaisesHeldOutAccuracy) {
+  const HeldOut out = FitAndEvaluate(DamagedEnergyForm::kWithClosedTerms);
+  ASSERT_TRUE(out.fit.ok) << out.fit.failure;
+  EXPECT_LT(out.fit.final_log_loss, out.fit.initial_log_loss);
+  EXPECT_EQ(out.fitted.failed, 0);
+  EXPECT_LT(out.fitted.log_loss, out.table_two.log_loss);
+  EXPECT_GE(out.fitted.accuracy, 0.9);
+  EXPECT_GT(out.fitted.accuracy, out.table_two.accuracy + 0.15);
 }
 
 }  // namespace

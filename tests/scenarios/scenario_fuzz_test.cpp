@@ -157,5 +157,30 @@ TEST(ScenarioFuzzTest, MutatedRoomsNeverCrashAndAreNeverAcceptedInvalid) {
   std::cout << "accepted " << accepted << ", rejected " << rejected << "\n";
 }
 
+TEST(ScenarioFuzzTest, PathologicalInputsAreRefusedQuickly) {
+  sim::RoomSpec spec;
+  std::string error;
+  // Deep nesting (yaml-cpp's recursion guard), thousands of windows, a huge file.
+  EXPECT_FALSE(
+      ParseScenario(std::string(5000, '[') + std::string(5000, ']'), "deep.yaml", &spec, &error));
+  EXPECT_EQ(error.rfind("deep.yaml:", 0), 0u) << error;
+  std::string many =
+      "schema: thermo-scenario/1\nname: many\nroom: {size: [5, 4, 3]}\n"
+      "climate: {indoor_c: 20, outdoor_c: 0}\nstations: [{position: [2, 2, 1]}]\nwindows:\n";
+  for (int i = 0; i < 5000; ++i) many += "  - {wall: south, size: [0.3, 0.3]}\n";
+  EXPECT_FALSE(ParseScenario(many, "many.yaml", &spec, &error));
+  EXPECT_NE(error.find("at most 64 windows"), std::string::npos) << error;
+  EXPECT_FALSE(ParseScenario(std::string(5u << 20, ' '), "big.yaml", &spec, &error));
+  EXPECT_NE(error.find("larger than 4 MiB"), std::string::npos) << error;
+  // Aliases are fine when they resolve to valid values.
+  const std::string alias =
+      "schema: thermo-scenario/1\nname: alias\nroom: {size: &s [5, 4, 3]}\n"
+      "climate: {indoor_c: 20, outdoor_c: 0}\nstations: [{position: [2, 2, 1]}]\n"
+      "objects: [{kind: box, center: [1, 1, 0.5], size: [0.5, 0.5, 1]}, {kind: box, center: [4, 3, "
+      "0.5], size: *s}]\n";
+  EXPECT_FALSE(ParseScenario(alias, "alias.yaml", &spec, &error));
+  EXPECT_NE(error.find("'objects[1].center'"), std::string::npos) << error;
+}
+
 }  // namespace
 }  // namespace thermo::scenarios

@@ -17,12 +17,11 @@
 // estimator), which is the final check of the fitting approximation.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "thermo/core/energy.h"
 #include "thermo/core/labeling.h"
@@ -44,6 +43,11 @@ struct FittedLabelParams {
   double box_width = kDefaultBoxWidthK;
   DamagedEnergyForm damaged_energy = DamagedEnergyForm::kTableTwo;
 };
+
+// Table II with the damaged a_var = 0.05 and a_smooth = 0.5 (half the closed
+// smoothness weight) and DamagedEnergyForm::kWithClosedTerms: the starting
+// point for fitting the extended damaged energy.
+FittedLabelParams ExtendedStartParams();
 
 struct LabelFitOptions {
   int k_neighbours = 4;
@@ -73,7 +77,7 @@ struct LabelFitResult {
   double final_log_loss = 0.0;    // the same at the optimum (without the prior term)
   int iterations = 0;
   int windows_used = 0;
-  int windows_skipped = 0;  // < K+1 finite points, or S2 = 0 / R = 0 (infinite energy)
+  int windows_skipped = 0;    // < K+1 finite points, or S2 = 0 / R = 0 (infinite energy)
   std::string solver_report;  // Ceres' brief report
 };
 
@@ -88,7 +92,8 @@ class LabelFitObjective {
   static constexpr int kLogBoxWidth = 7;
   // Precomputes graphs and Sobol' statistics; windows that cannot be used are
   // counted in skipped(). Throws std::invalid_argument on invalid options.
-  LabelFitObjective(const std::vector<LabelTrainingWindow>& windows, const LabelFitOptions& options);
+  LabelFitObjective(const std::vector<LabelTrainingWindow>& windows,
+                    const LabelFitOptions& options);
   int used() const { return static_cast<int>(windows_.size()); }
   int skipped() const { return skipped_; }
   // Mean log loss at x; fills gradient[0..kNumParams) when non-null.
@@ -97,15 +102,15 @@ class LabelFitObjective {
   std::array<double, kNumLabels> LogPosterior(int i, const double* x) const;
 
   static std::array<double, kNumParams> ToVector(const FittedLabelParams& params);
-  static FittedLabelParams FromVector(const double* x);
+  static FittedLabelParams FromVector(const double* x, DamagedEnergyForm form);
 
  private:
   struct Window {
     int n = 0;
     int label = 0;
-    double variance_sum = 0.0;  // S2 of the window
-    double roughness_sum = 0.0;  // R of the window
-    std::vector<double> unit_variance_sum;  // S2(u_m) per Sobol' point
+    double variance_sum = 0.0;               // S2 of the window
+    double roughness_sum = 0.0;              // R of the window
+    std::vector<double> unit_variance_sum;   // S2(u_m) per Sobol' point
     std::vector<double> unit_roughness_sum;  // R(u_m)
   };
   double WindowLoss(const Window& window, const double* x, double* gradient,
@@ -132,7 +137,7 @@ struct LabelEvaluation {
 LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows,
                                  const LabelingOptions& options);
 
-// `options` with the fitted energy weights and box width (variant kRobust).
+// `options` with the fitted energy weights, box width and damaged form (variant kRobust).
 LabelingOptions WithFittedParams(LabelingOptions options, const FittedLabelParams& fitted);
 
 }  // namespace thermo::core
