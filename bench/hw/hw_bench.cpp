@@ -89,8 +89,8 @@ BENCHMARK(BM_MapThermal)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillis
 
 void BM_WriteReadDataset(benchmark::State& state) {
   static const Dataset dataset = MakeDataset(0.5);
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("thermo_hw_bench_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("thermo_hw_bench_" + std::to_string(::getpid()));
   for (auto _ : state) {
     std::string error;
     std::filesystem::remove_all(dir);

@@ -11,8 +11,9 @@
 namespace thermo::core {
 
 bool WindowRectOptions::IsValid(std::string* error) const {
-  if (!(quantile >= 0.0 && quantile < 0.25) || !(merge_gap_m >= 0.0) || !(min_width_m >= 0.0) ||
-      !(min_height_m >= 0.0) || !(max_wall_distance_m > 0.0) || samples_per_window < 1) {
+  if (!(quantile >= 0.0 && quantile < 0.25) || !(core_fraction >= 0.0 && core_fraction < 1.0) ||
+      !(merge_gap_m >= 0.0) || !(min_width_m >= 0.0) || !(min_height_m >= 0.0) ||
+      !(max_wall_distance_m > 0.0) || samples_per_window < 1) {
     if (error)
       *error =
           "window_rect: quantile must be in [0, 0.25), gaps/sizes >= 0, "
@@ -60,14 +61,42 @@ int MajorityWall(const ThermalCloud& cloud, const std::vector<std::uint32_t>& cl
   return static_cast<int>(std::max_element(votes.begin(), votes.end()) - votes.begin());
 }
 
+// The cluster's core: points whose contrast to the wall's median temperature
+// is at least core_fraction of the cluster's strong (95 %-quantile) contrast, so
+// the mildly cooled wall below an open window (falling cold air) does not
+// stretch the rectangle. The whole cluster when the core is tiny or the wall
+// median is unknown.
+std::vector<std::uint32_t> CorePoints(const ThermalCloud& cloud, const Rect& rect,
+                                      double wall_median_c, double core_fraction) {
+  if (!std::isfinite(wall_median_c) || core_fraction <= 0.0) return rect.points;
+  std::vector<double> contrast;
+  contrast.reserve(rect.points.size());
+  for (const std::uint32_t i : rect.points) {
+    const float t = cloud.temperature_c[i];
+    if (std::isfinite(t)) contrast.push_back(std::abs(t - wall_median_c));
+  }
+  if (contrast.size() < 30) return rect.points;
+  const double strong = internal::Quantile(&contrast, 0.95);
+  std::vector<std::uint32_t> core;
+  for (const std::uint32_t i : rect.points) {
+    const float t = cloud.temperature_c[i];
+    if (std::isfinite(t) && std::abs(t - wall_median_c) >= core_fraction * strong)
+      core.push_back(i);
+  }
+  return core.size() >= 30 ? core : rect.points;
+}
+
 // Robust extents of a cluster on its wall (quantiles widened to the full
-// extent of a uniform distribution).
-void RobustExtents(const ThermalCloud& cloud, const WallResult& walls, double q, Rect* rect) {
+// extent of a uniform distribution), from its core points.
+void RobustExtents(const ThermalCloud& cloud, const WallResult& walls, double q,
+                   const std::array<double, 4>& wall_median_c, double core_fraction, Rect* rect) {
   const WallLine& wall = walls.walls[rect->wall];
+  const std::vector<std::uint32_t> core =
+      CorePoints(cloud, *rect, wall_median_c[rect->wall], core_fraction);
   std::vector<double> us, zs;
-  us.reserve(rect->points.size());
-  zs.reserve(rect->points.size());
-  for (const std::uint32_t i : rect->points) {
+  us.reserve(core.size());
+  zs.reserve(core.size());
+  for (const std::uint32_t i : core) {
     us.push_back(WallU(wall, cloud.points_data[i]));
     zs.push_back(cloud.points_data[i].z());
   }
@@ -152,13 +181,33 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
                                   const WallResult& walls, const WallFilterResult& wall_points,
                                   const WindowRectOptions& options) {
   WindowRectResult result;
+  // Median temperature of each wall's points outside the clusters (subsampled
+  // to at most ~200 000).
+  std::array<double, 4> wall_median_c;
+  wall_median_c.fill(std::numeric_limits<double>::quiet_NaN());
+  {
+    // Clustered (window) points do not count towards the wall's temperature.
+    std::vector<char> clustered(cloud.size(), 0);
+    for (const auto& cluster : clusters.clusters)
+      for (const std::uint32_t i : cluster) clustered[i] = 1;
+    std::array<std::vector<double>, 4> temps;
+    const std::size_t stride = std::max<std::size_t>(1, wall_points.indices.size() / 200000);
+    for (std::size_t j = 0; j < wall_points.indices.size(); j += stride) {
+      if (clustered[wall_points.indices[j]]) continue;
+      const float t = cloud.temperature_c[wall_points.indices[j]];
+      const int k = wall_points.wall[j];
+      if (std::isfinite(t) && k >= 0 && k < 4) temps[k].push_back(t);
+    }
+    for (int k = 0; k < 4; ++k)
+      if (!temps[k].empty()) wall_median_c[k] = internal::Quantile(&temps[k], 0.5);
+  }
   std::vector<Rect> rects;
   for (const auto& cluster : clusters.clusters) {
     if (cluster.empty()) continue;
     Rect rect;
     rect.wall = MajorityWall(cloud, cluster, walls);
     rect.points = cluster;
-    RobustExtents(cloud, walls, options.quantile, &rect);
+    RobustExtents(cloud, walls, options.quantile, wall_median_c, options.core_fraction, &rect);
     rects.push_back(std::move(rect));
   }
   // Merge rectangles on the same wall that overlap or nearly touch.
@@ -177,7 +226,8 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
         merged.points = a.points;
         merged.points.insert(merged.points.end(), b.points.begin(), b.points.end());
         std::sort(merged.points.begin(), merged.points.end());
-        RobustExtents(cloud, walls, options.quantile, &merged);
+        RobustExtents(cloud, walls, options.quantile, wall_median_c, options.core_fraction,
+                      &merged);
         // The union's rectangle must cover both pieces (quantiles may shrink it).
         merged.u0 = std::min({merged.u0, a.u0, b.u0});
         merged.u1 = std::max({merged.u1, a.u1, b.u1});

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/suite_runner.h"
 
 namespace thermo::scenarios {
@@ -92,6 +93,28 @@ bool WriteReport(const fs::path& dir, fs::path* page, std::string* error) {
     }
   }
 
+  // Variance vs roughness of the true windows, per state (paper Eq. 5's features).
+  std::vector<ScatterSeries> series = {{"closed", {}, {}, 40, 110, 220},
+                                       {"open", {}, {}, 230, 130, 20},
+                                       {"tilted", {}, {}, 150, 60, 200},
+                                       {"damaged", {}, {}, 200, 30, 30}};
+  for (const json& r : rooms) {
+    for (const json& w : r.value("window_stats", json::array())) {
+      if (w.value("points", 0) == 0) continue;
+      for (ScatterSeries& s : series) {
+        if (s.name == w.value("state", "")) {
+          s.x.push_back(w.value("variance_k2", 0.0));
+          s.y.push_back(w.value("roughness_k", 0.0));
+        }
+      }
+    }
+  }
+  const fs::path plot = dir / "plots" / "window_stats.png";
+  if (!WriteLogLogScatter(series, "True windows: variance vs roughness of mapped temperatures",
+                          "variance (K^2)", "roughness d(x,K) (K)", plot, error)) {
+    return false;
+  }
+
   std::ostringstream html;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
        << "<title>thermo report: " << Escape(summary.value("suite", "")) << "</title>\n"
@@ -103,6 +126,10 @@ bool WriteReport(const fs::path& dir, fs::path* page, std::string* error) {
        << Escape(summary.value("variant", "")) << "</h1>\n";
   html << "<pre>" << Escape(SummaryText(summary)) << "</pre>\n<h2>Metrics</h2>\n";
   GroupTable(html, summary);
+  html << "<h2>Window temperature statistics</h2>\n<p>Each true window's mapped temperatures: "
+          "variance and roughness (mean |t_j − t_k| over the 4 nearest neighbours), the two "
+          "features the paper's energies (Eq. 5) rely on.</p>\n"
+       << "<img src=\"plots/window_stats.png\" alt=\"variance vs roughness per state\">\n";
   html << "<h2>Rooms</h2>\n<table><tr><th>room</th><th>walls ok</th><th>windows (true / "
           "detected / matched)</th><th>failure</th><th>rerun</th></tr>\n";
   for (const json& r : rooms) {

@@ -121,7 +121,11 @@ bool ReadObject(Reader* r, const YAML::Node& node, const std::string& path, doub
         node, path,
         "must be a mapping with kind: box or kind: heater (got " + internal::Describe(node) + ")");
   }
-  if (!r->Require(node, path, "kind")) return false;
+  // Typos first (against every object key), then the kind-specific key sets.
+  if (!r->Keys(node, path,
+               {"kind", "center", "size", "yaw_deg", "temp_c", "wall", "offset", "sill"}) ||
+      !r->Require(node, path, "kind"))
+    return false;
   int kind = 0;
   if (!r->Choice(node["kind"], path + ".kind", {"box", "heater"}, &kind)) return false;
   o->kind = kind == 0 ? sim::ObjectKind::kBox : sim::ObjectKind::kHeater;
@@ -294,6 +298,11 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
 
 // ---------------------------------------------------------------- validation
 
+// Words that YAML reads as null, so a name or id spelled so would not read back.
+bool IsYamlNull(const std::string& word) {
+  return word == "null" || word == "Null" || word == "NULL";
+}
+
 class Checker {
  public:
   Checker(const sim::RoomSpec& spec, const MarkTable* marks, std::string* error)
@@ -315,9 +324,12 @@ class Checker {
   bool Run() {
     const sim::RoomSpec& s = spec_;
     if (s.name.empty() || s.name.size() > 64 ||
-        !std::all_of(s.name.begin(), s.name.end(), [](char c) {
-          return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-        })) {
+        !std::all_of(s.name.begin(), s.name.end(),
+                     [](char c) {
+                       return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+                              c == '-';
+                     }) ||
+        IsYamlNull(s.name)) {
       return Fail("name", "must be 1 to 64 characters of a-z, 0-9, _ and - (got '" + s.name + "')");
     }
     for (int k = 0; k < 3; ++k) {
@@ -369,6 +381,10 @@ class Checker {
         })) {
       return Fail(path + ".id",
                   "must be 1 to 32 characters of letters, digits, _ and - (got '" + w.id + "')");
+    }
+    if (IsYamlNull(w.id)) {
+      return Fail(path + ".id",
+                  "'" + w.id + "' reads as an empty value in YAML; choose another id");
     }
     if (!ids->insert(w.id).second) {
       return Fail(path + ".id", "window id '" + w.id + "' is used twice; ids must be unique");

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,7 @@
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/scenario.h"
+#include "thermo/scenarios/window_stats.h"
 #include "thermo/sim/world.h"
 
 namespace thermo::scenarios {
@@ -305,6 +307,32 @@ std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& s
   return md.str();
 }
 
+// Per state: how many true windows were seen, and the median variance and
+// roughness of their mapped temperatures (issue 5's separation check).
+json WindowStatisticsByState(const std::vector<std::vector<WindowStats>>& rooms) {
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+  };
+  json out = json::object();
+  for (const char* state : {"closed", "open", "tilted", "damaged"}) {
+    std::vector<double> variance, roughness;
+    for (const auto& room : rooms) {
+      for (const WindowStats& w : room) {
+        if (w.state != state || w.points == 0) continue;
+        variance.push_back(w.variance_k2);
+        roughness.push_back(w.roughness_k);
+      }
+    }
+    out[state] = {{"windows", variance.size()},
+                  {"median_variance_k2", median(variance)},
+                  {"median_roughness_k", median(roughness)}};
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string SummaryText(const json& summary) {
@@ -333,6 +361,15 @@ std::string SummaryText(const json& summary) {
   }
   out << "  mapping  median_abs_error_k " << num(summary, "mapping", "median_abs_error_k", 3)
       << "\n";
+  if (summary.contains("window_statistics")) {
+    out << "  true windows (median variance K² / roughness K of mapped temperatures):\n";
+    for (const auto& [state, w] : summary["window_statistics"].items()) {
+      if (w.value("windows", 0) == 0) continue;
+      out << "             " << std::setw(8) << std::left << state << std::right << std::setw(4)
+          << w.value("windows", 0) << "  " << Fixed(w.value("median_variance_k2", 0.0), 3)
+          << " / " << Fixed(w.value("median_roughness_k", 0.0), 3) << "\n";
+    }
+  }
   out << "  runtime  total " << num(summary, "runtime_s", "total", 1) << " s\n";
   return out.str();
 }
@@ -355,6 +392,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   const std::string variant = ToString(options.variant);
   std::vector<RoomScore> scores(rooms.size());
   std::vector<std::string> errors(rooms.size());
+  std::vector<std::vector<WindowStats>> window_stats(rooms.size());
   Progress progress(rooms.size(), options.progress);
   std::atomic<std::size_t> next{0};
 
@@ -388,6 +426,8 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
                              (out / "runs" / spec.name).string();
         room_json["variant"] = variant;
         room_json["result"] = PipelineResultToJson(result);
+        window_stats[i] = ComputeWindowStats(simulated.mapping.cloud, simulated.truth);
+        room_json["window_stats"] = WindowStatsToJson(window_stats[i]);
         if (!WriteFileAtomic(out / "rooms" / (spec.name + ".json"), room_json.dump(2) + "\n",
                              &write_error)) {
           errors[i] = write_error;
@@ -419,6 +459,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   *summary = Summarize(suite.name, variant, scores, total);
   (*summary)["software"] = hw::SoftwareVersion();
+  (*summary)["window_statistics"] = WindowStatisticsByState(window_stats);
   (*summary)["suite_file"] = suite_file.string();
   return WriteFileAtomic(out / "summary.json", summary->dump(2) + "\n", error) &&
          WriteFileAtomic(out / "summary.md", SummaryMarkdown(*summary, scores), error);

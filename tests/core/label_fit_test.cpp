@@ -152,6 +152,127 @@ TEST(LabelFitObjective, ThreadCountDoesNotChangeResults) {
   EXPECT_EQ(ga, gb);
 }
 
+TEST(LabelingEnergy, ExtendedDamagedFormAddsClosedTerms) {
+  const LabelTrainingWindow window = MakeWindow(WindowLabel::kDamaged, 77);
+  // With zero extra weights the extended form is Table II exactly, Z included.
+  LabelingOptions table_two = CachedOptions();
+  LabelingOptions extended = table_two;
+  extended.damaged_energy = DamagedEnergyForm::kWithClosedTerms;
+  const LabelingResult a = LabelWindow(window.points, window.temperature_c, table_two);
+  const LabelingResult b = LabelWindow(window.points, window.temperature_c, extended);
+  ASSERT_TRUE(a.ok && b.ok);
+  for (int label = 0; label < kNumLabels; ++label) {
+    EXPECT_EQ(a.energy[label], b.energy[label]);
+    EXPECT_EQ(a.log_z[label], b.log_z[label]);
+    EXPECT_EQ(a.posterior[label], b.posterior[label]);
+  }
+  // With weights: E_D = a_rough·n/R + a_var·S2/n + a_smooth·R/n, by hand.
+  extended.params[2].a_var = 0.3;
+  extended.params[2].a_smooth = 0.7;
+  const LabelingResult c = LabelWindow(window.points, window.temperature_c, extended);
+  ASSERT_TRUE(c.ok);
+  const NeighbourGraph graph = BuildNeighbourGraph(window.points, 4);
+  std::vector<double> t(window.temperature_c.begin(), window.temperature_c.end());
+  double mean = 0.0;
+  for (double v : t) mean += v / t.size();
+  double s2 = 0.0;
+  double r = 0.0;
+  for (int j = 0; j < graph.n; ++j) {
+    s2 += (t[j] - mean) * (t[j] - mean);
+    for (int k = 0; k < graph.k; ++k) r += std::abs(t[j] - t[graph.Row(j)[k]]) / graph.k;
+  }
+  const double n = graph.n;
+  EXPECT_NEAR(c.energy[2], 0.1 * n / r + 0.3 * s2 / n + 0.7 * r / n, 1e-9);
+  // Its Z differs (a cache hit of the Table II entry would be a bug).
+  EXPECT_GT(std::abs(c.log_z[2] - a.log_z[2]), 0.1);
+}
+
+// A window of n = 16 points (4 × 4 jittered grid) whose temperatures are drawn
+// from label `label`'s Boltzmann law on the box [0, Δ]^16 (the model the fit
+// assumes) by 400 sweeps of reflected random-walk Metropolis.
+LabelTrainingWindow SampleBoltzmannWindow(WindowLabel label, const FittedLabelParams& model,
+                                          std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::normal_distribution<double> step(0.0, 0.4 * model.box_width);
+  LabelTrainingWindow window;
+  window.label = label;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      window.points.emplace_back(0.1f * i + 0.01f * static_cast<float>(uniform(rng)),
+                                 0.1f * j + 0.01f * static_cast<float>(uniform(rng)), 0.0f);
+    }
+  }
+  const NeighbourGraph graph = BuildNeighbourGraph(window.points, 4);
+  const EnergyParams& params = model.params[static_cast<int>(label)];
+  auto energy = [&](const std::vector<double>& t) {
+    return LabelingEnergy(label, params, model.damaged_energy, ComputeEnergyTerms(graph, t.data()),
+                          graph.n);
+  };
+  std::vector<double> t(16);
+  for (double& v : t) v = model.box_width * uniform(rng);
+  double e = energy(t);
+  for (int sweep = 0; sweep < 400; ++sweep) {
+    for (int j = 0; j < 16; ++j) {
+      const double old = t[j];
+      double proposal = old + step(rng);
+      // Reflect into [0, Δ] (a symmetric proposal on the box).
+      while (proposal < 0.0 || proposal > model.box_width) {
+        proposal = proposal < 0.0 ? -proposal : 2.0 * model.box_width - proposal;
+      }
+      t[j] = proposal;
+      const double e_new = energy(t);
+      if (std::log(uniform(rng)) < e - e_new) {
+        e = e_new;
+      } else {
+        t[j] = old;
+      }
+    }
+  }
+  for (double v : t) window.temperature_c.push_back(static_cast<float>(v));
+  return window;
+}
+
+TEST(FitLabelParams, RecoversAKnownBoltzmannModel) {
+  // Windows drawn from the model itself with equal priors: the true parameters
+  // minimise the expected log loss, so the fit must land near them.
+  FittedLabelParams truth;
+  truth.box_width = 2.0;
+  truth.params[0] = EnergyParams{3.0, 4.0, 0.0, 1.0};
+  truth.params[1] = EnergyParams{3.0, 1.0, 0.0, 1.0};
+  truth.params[2] = EnergyParams{0.0, 0.0, 6.0, 1.0};
+  std::vector<LabelTrainingWindow> windows;
+  for (int s = 0; s < 300; ++s) {
+    for (int label = 0; label < kNumLabels; ++label) {
+      windows.push_back(
+          SampleBoltzmannWindow(static_cast<WindowLabel>(label), truth, 9000 + 3 * s + label));
+    }
+  }
+  LabelFitOptions options;
+  options.fit_samples = 2048;
+  options.fit_box_width = false;
+  options.initial.box_width = truth.box_width;  // Table II weights, the true Δ
+  options.prior_weight = 0.0;
+  options.threads = 2;
+  const LabelFitResult fit = FitLabelParams(windows, options);
+  ASSERT_TRUE(fit.ok) << fit.failure;
+  const LabelFitObjective objective(windows, options);
+  const auto x_true = LabelFitObjective::ToVector(truth);
+  const auto x_fit = LabelFitObjective::ToVector(fit.fitted);
+  const auto x_start = LabelFitObjective::ToVector(options.initial);
+  EXPECT_LE(fit.final_log_loss, objective.Evaluate(x_true.data(), nullptr) + 1e-9);
+  double start_error = 0.0;
+  double fit_error = 0.0;
+  for (int k = 0; k < 5; ++k) {
+    std::printf("param %d: true %.3f fit %.3f start %.3f\n", k, std::exp(x_true[k]),
+                std::exp(x_fit[k]), std::exp(x_start[k]));
+    EXPECT_NEAR(x_fit[k], x_true[k], 0.5) << "log-parameter " << k;
+    start_error += std::abs(x_start[k] - x_true[k]);
+    fit_error += std::abs(x_fit[k] - x_true[k]);
+  }
+  EXPECT_LT(fit_error, 0.3 * start_error);
+}
+
 TEST(FitLabelParams, BadInputGivesReasons) {
   LabelFitOptions options;
   options.initial.params[2].a_rough = 0.0;

@@ -101,6 +101,39 @@ TEST(WindowRectTest, RobustMergesPiecesAndDropsImplausibleClusters) {
       FitWindowRectangles(g.cloud, clusters, Walls(), g.wall_points, options).windows.empty());
 }
 
+TEST(WindowRectTest, CoreContrastIgnoresColdAirBelowAnOpenWindowButKeepsDamagedGlass) {
+  // Open window: the opening at 6 °C, the wall below it cooled to 19.5 °C by
+  // falling air (still a candidate, 1.5 K below the 21 °C wall).
+  Fixture f;
+  f.Add(-1.5, 2.0, 1.4, 2.0, 21.0f, 0.02);
+  auto cluster = f.Add(-0.6, 0.6, 0.0, 1.2, 6.0f);
+  const auto plume = f.Add(-0.6, 0.6, -0.6, -0.01, 19.5f);
+  cluster.insert(cluster.end(), plume.begin(), plume.end());
+  ClusteringResult clusters;
+  clusters.ok = true;
+  clusters.clusters = {cluster};
+  WindowRectOptions options;
+  WindowRectResult result = FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_NEAR(result.windows[0].corners_data[0].z(), 0.0, 0.03);
+  EXPECT_NEAR(result.windows[0].corners_data[2].z(), 1.2, 0.03);
+  options.core_fraction = 0.0;  // without the core the plume stretches it down
+  result = FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+  EXPECT_LT(result.windows[0].corners_data[0].z(), -0.5);
+
+  // Damaged window: glass at 14 °C with colder (8 °C) leaks along the top.
+  Fixture g;
+  g.Add(-1.5, 2.0, 1.4, 2.0, 21.0f, 0.02);
+  auto glass = g.Add(-0.6, 0.6, 0.0, 1.05, 14.0f);
+  const auto leak = g.Add(-0.6, 0.6, 1.06, 1.2, 8.0f);
+  glass.insert(glass.end(), leak.begin(), leak.end());
+  clusters.clusters = {glass};
+  result = FitWindowRectangles(g.cloud, clusters, Walls(), g.wall_points, WindowRectOptions());
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_NEAR(result.windows[0].corners_data[0].z(), 0.0, 0.03);
+  EXPECT_NEAR(result.windows[0].corners_data[2].z(), 1.2, 0.03);
+}
+
 TEST(WindowRectTest, SamplesSkipNanTemperatures) {
   Fixture f;
   auto glass = f.Add(-0.6, 0.6, 0.0, 1.2, 15.0f);

@@ -10,6 +10,7 @@
 
 #include "sim_test_util.h"
 #include "test_util.h"
+#include "thermo/hw/acquisition.h"
 #include "thermo/hw/mapping.h"
 #include "thermo/hw/replay.h"
 
@@ -100,20 +101,25 @@ TEST_F(SimBackend, OdometryNoiseHasTheSpecifiedSize) {
 }
 
 TEST_F(SimBackend, DeterministicFromSeed) {
-  const SimulatedRecording again = SimulateRecording(*world_, 77);
-  for (std::size_t s = 0; s < 2; ++s) {
-    EXPECT_EQ(again.dataset.stations[s].scan.points_scanner,
-              recording_->dataset.stations[s].scan.points_scanner);
-    EXPECT_EQ(again.dataset.stations[s].images[3].raw,
-              recording_->dataset.stations[s].images[3].raw);
-    EXPECT_EQ(again.dataset.stations[s].T_data_scanner.matrix(),
-              recording_->dataset.stations[s].T_data_scanner.matrix());
-  }
-  sim::RoomSpec spec = testing::SmallRoomSpec();
-  spec.stations.resize(1);
-  sim::World small(spec);
-  const SimulatedRecording other = SimulateRecording(small, 78);
-  EXPECT_NE(other.dataset.stations[0].images[3].raw, recording_->dataset.stations[0].images[3].raw);
+  // Re-acquiring station 1 with the same seed reproduces the recording exactly.
+  SimDevices devices(*world_, 1, recording_->camera_true, 77);
+  AcquisitionOptions options;
+  options.scanner.step_deg = world_->spec().scanner.step_deg;
+  options.head_angles_rad = devices.HeadAngles();
+  const AcquisitionResult again = AcquireStation(1, options, &devices.scanner(), &devices.head(),
+                                                 &devices.camera(), &devices.poses());
+  ASSERT_TRUE(again.ok) << again.failure;
+  const StationData& recorded = recording_->dataset.stations[1];
+  EXPECT_EQ(again.station.scan.points_scanner, recorded.scan.points_scanner);
+  EXPECT_EQ(again.station.images[3].raw, recorded.images[3].raw);
+  EXPECT_EQ(again.station.T_data_scanner.matrix(), recorded.T_data_scanner.matrix());
+  // Another seed gives other noise.
+  SimDevices other(*world_, 1, recording_->camera_true, 78);
+  std::string error;
+  ASSERT_TRUE(other.head().TurnTo(options.head_angles_rad[3], &error)) << error;
+  ThermalImage image;
+  ASSERT_TRUE(other.camera().Grab(&image, &error)) << error;
+  EXPECT_NE(image.raw, recorded.images[3].raw);
 }
 
 TEST_F(SimBackend, MappedTemperaturesAreCloseToTheTruth) {

@@ -188,6 +188,15 @@ TEST(GeneratorTest, SmokeAndStressSuitesLoad) {
   EXPECT_EQ(rooms[0].spec.windows.size(), 2u);
   ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites/stress.yaml", &suite, &error)) << error;
   EXPECT_GE(suite.generate_count, 300);
+  ASSERT_TRUE(ExpandSuite(suite, kTmp / "stress", &rooms, &error)) << error;
+  EXPECT_EQ(rooms.size(), static_cast<std::size_t>(suite.generate_count));
+  int cooling = 0, three_stations = 0;
+  for (const SuiteRoom& room : rooms) {
+    cooling += room.spec.outdoor_c > room.spec.indoor_c;
+    three_stations += room.spec.stations.size() == 3;
+  }
+  EXPECT_GT(cooling, 15);  // cooling_fraction 0.15 of 300
+  EXPECT_GT(three_stations, 50);
 }
 
 TEST(GeneratorTest, SuiteOverridesAndErrors) {

@@ -159,6 +159,10 @@ TEST(ScenarioTest, EnumValues) {
   ExpectError(Edit(kValid, "edges: [top, left]", "edges: [top, middle]"), 22,
               {"'windows[0].leak.edges[1]'"});
   ExpectError(Edit(kValid, "kind: box", "kind: crate"), 31, {"'objects[0].kind'", "box, heater"});
+  ExpectError(Edit(kValid, "kind: box", "knd: box"), 31,
+              {"'objects[0].knd'", "did you mean 'kind'"});
+  ExpectError(Edit(kValid, "center: [1.0, 2.0, 0.4]", "wall: south"), 31,
+              {"'objects[0].wall'", "unknown key", "allowed: kind, center, size, yaw_deg, temp_c"});
 }
 
 TEST(ScenarioTest, NanInfAndHugeNumbersRejected) {
@@ -222,6 +226,21 @@ TEST(ScenarioTest, OpeningOnlyWithOpenOrTiltedLeakOnlyWithDamaged) {
               20, {"'windows[0].opening'", "only open or tilted"});
   ExpectError(Edit(kValid, "state: damaged", "state: closed"), 21,
               {"'windows[0].leak'", "only damaged"});
+}
+
+TEST(ScenarioTest, NullLikeNamesAndIdsAreRefused) {
+  // A code-built spec with id "null" would not read back from its own file.
+  sim::RoomSpec spec;
+  std::string error;
+  ASSERT_TRUE(ParseScenario(kValid, "test.yaml", &spec, &error)) << error;
+  spec.windows[0].id = "null";
+  EXPECT_FALSE(ValidateRoom(spec, &error));
+  EXPECT_NE(error.find("'windows[0].id'"), std::string::npos) << error;
+  spec.windows[0].id = "w1";
+  spec.name = "null";
+  EXPECT_FALSE(ValidateRoom(spec, &error));
+  EXPECT_NE(error.find("'name'"), std::string::npos) << error;
+  ExpectError(Edit(kValid, "id: w2", "id: null"), 23, {"'windows[1].id'"});
 }
 
 TEST(ScenarioTest, UniqueIds) {

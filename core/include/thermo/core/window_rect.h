@@ -3,7 +3,8 @@
 //  - kPaper: the window plane by dropping the axis (x, y or z) with the
 //    smallest variance, extents = the extreme values of the two other axes,
 //    the dropped coordinate set to the cluster mean.
-//  - kRobust: extents from the q / 1−q quantiles of the cluster in the wall's
+//  - kRobust: extents from the q / 1−q quantiles of the cluster's core (see
+//    core_fraction) in the wall's
 //    (u, z) coordinates (widened by 1/(1−2q), exact for uniform density),
 //    corners snapped onto the detected wall plane; clusters on the same wall
 //    whose rectangles overlap or nearly touch are merged (glass and frame
@@ -26,7 +27,12 @@ namespace thermo::core {
 
 struct WindowRectOptions {
   Variant variant = Variant::kRobust;
-  double quantile = 0.02;            // kRobust: lower/upper extent quantile
+  double quantile = 0.02;  // kRobust: lower/upper extent quantile
+  // kRobust: extents come from the cluster's core, the points whose contrast to
+  // the wall's median temperature is at least this fraction of the cluster's
+  // 95 %-quantile contrast (drops the mildly cooled wall below an open window;
+  // keeps the glass of a damaged window whose leaks are colder still). 0 = all.
+  double core_fraction = 0.35;
   double merge_gap_m = 0.15;         // kRobust: merge rectangles closer than this on one wall
   double min_width_m = 0.25;         // kRobust: narrower rectangles are dropped
   double min_height_m = 0.25;        // kRobust: lower ones too

@@ -1,0 +1,307 @@
+// `thermo fit`: extract labelled windows from a training and a test suite, fit
+// the labeling parameters on the first, evaluate every configuration on the
+// second, write OUT/fit.json and OUT/fit.md (see fit_command.h).
+#include "thermo/scenarios/fit_command.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "thermo/scenarios/scenario.h"
+#include "thermo/scenarios/suite_runner.h"
+
+namespace thermo::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+int Fail(int code, const std::string& message) {
+  std::cerr << "thermo: error: " << message << "\n";
+  return code;
+}
+
+json ParamsJson(const core::FittedLabelParams& fitted) {
+  json params = json::object();
+  for (int label = 0; label < core::kNumLabels; ++label) {
+    const core::EnergyParams& p = fitted.params[label];
+    params[core::ToString(static_cast<core::WindowLabel>(label))] = {
+        {"a_var", p.a_var},
+        {"a_smooth", p.a_smooth},
+        {"a_rough", p.a_rough},
+        {"temperature", p.temperature}};
+  }
+  return {{"energy", params},
+          {"box_width_k", fitted.box_width},
+          {"damaged_energy", core::ToString(fitted.damaged_energy)}};
+}
+
+json EvaluationJson(const core::LabelEvaluation& evaluation) {
+  json confusion = json::array();
+  for (const auto& row : evaluation.confusion) confusion.push_back(row);
+  return {{"windows", evaluation.windows},
+          {"failed", evaluation.failed},
+          {"accuracy", evaluation.accuracy},
+          {"log_loss", evaluation.log_loss},
+          {"confusion", confusion}};
+}
+
+json SetJson(const TrainingSet& set) {
+  std::array<int, core::kNumLabels> per_label{};
+  for (const core::LabelTrainingWindow& window : set.windows) {
+    ++per_label[static_cast<int>(window.label)];
+  }
+  int true_windows = 0;
+  int detected = 0;
+  int failed_rooms = 0;
+  json failures = json::array();
+  for (const TrainingRoom& room : set.rooms) {
+    true_windows += room.true_windows;
+    detected += room.detected_windows;
+    if (!room.failure.empty()) {
+      ++failed_rooms;
+      failures.push_back({{"room", room.room}, {"failure", room.failure}});
+    }
+  }
+  return {{"rooms", set.rooms.size()},
+          {"true_windows", true_windows},
+          {"detected_windows", detected},
+          {"matched_windows", set.windows.size()},
+          {"matched_per_label",
+           {{"closed", per_label[0]}, {"open", per_label[1]}, {"damaged", per_label[2]}}},
+          {"failed_rooms", failed_rooms},
+          {"failures", failures}};
+}
+
+std::string Fixed(double value, int digits) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
+
+std::string Short(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  return buffer;
+}
+
+}  // namespace
+
+json FitReportJson(
+    const TrainingSet& train, const TrainingSet& test,
+    const std::vector<std::pair<std::string, core::LabelFitResult>>& fits,
+    const std::vector<std::pair<std::string, core::LabelEvaluation>>& test_evaluations,
+    const std::vector<std::pair<std::string, core::LabelEvaluation>>& train_evaluations) {
+  json report;
+  report["schema"] = "thermo-labelfit/1";
+  report["train"] = SetJson(train);
+  report["test"] = SetJson(test);
+  json fit_json = json::object();
+  for (const auto& [name, fit] : fits) {
+    fit_json[name] = {{"ok", fit.ok},
+                      {"failure", fit.failure},
+                      {"params", ParamsJson(fit.fitted)},
+                      {"initial_train_log_loss", fit.initial_log_loss},
+                      {"final_train_log_loss", fit.final_log_loss},
+                      {"iterations", fit.iterations},
+                      {"windows_used", fit.windows_used},
+                      {"windows_skipped", fit.windows_skipped},
+                      {"solver", fit.solver_report}};
+  }
+  report["fits"] = fit_json;
+  json test_json = json::object();
+  for (const auto& [name, evaluation] : test_evaluations)
+    test_json[name] = EvaluationJson(evaluation);
+  report["test_evaluation"] = test_json;
+  json train_json = json::object();
+  for (const auto& [name, evaluation] : train_evaluations) {
+    train_json[name] = EvaluationJson(evaluation);
+  }
+  report["train_evaluation"] = train_json;
+  return report;
+}
+
+std::string FitReportMarkdown(const json& report) {
+  std::ostringstream md;
+  md << "# Label fit (issue 8, item 6)\n\n";
+  auto set_line = [&](const char* name, const json& set) {
+    md << "- " << name << ": " << set["rooms"].get<int>() << " rooms, "
+       << set["true_windows"].get<int>() << " true windows, " << set["detected_windows"].get<int>()
+       << " detected, " << set["matched_windows"].get<int>() << " matched (closed "
+       << set["matched_per_label"]["closed"].get<int>() << ", open "
+       << set["matched_per_label"]["open"].get<int>() << ", damaged "
+       << set["matched_per_label"]["damaged"].get<int>() << "), " << set["failed_rooms"].get<int>()
+       << " rooms failed\n";
+  };
+  set_line("train", report["train"]);
+  set_line("test", report["test"]);
+  auto table = [&](const char* title, const json& evaluations) {
+    md << "\n## " << title << "\n\n"
+       << "| configuration | windows | accuracy | log loss | closed → (C, O, D) | open → | "
+          "damaged → |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& [name, e] : evaluations.items()) {
+      md << "| " << name << " | " << e["windows"].get<int>() - e["failed"].get<int>();
+      if (e["failed"].get<int>() > 0) md << " (+" << e["failed"].get<int>() << " failed)";
+      md << " | " << Fixed(e["accuracy"].get<double>(), 3) << " | "
+         << Fixed(e["log_loss"].get<double>(), 3);
+      for (int t = 0; t < core::kNumLabels; ++t) {
+        md << " | " << e["confusion"][t][0].get<int>() << ", " << e["confusion"][t][1].get<int>()
+           << ", " << e["confusion"][t][2].get<int>();
+      }
+      md << " |\n";
+    }
+  };
+  table("Held-out (test suite)", report["test_evaluation"]);
+  table("In-sample (train suite)", report["train_evaluation"]);
+  md << "\n## Fitted parameters (T_L = 1: only α/T is identifiable)\n\n"
+     << "| fit | closed a_var | closed a_smooth | open a_var | open a_smooth | damaged a_rough | "
+        "damaged a_var | damaged a_smooth | Δ (K) | train log loss start → end | iterations "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, fit] : report["fits"].items()) {
+    const json& e = fit["params"]["energy"];
+    md << "| " << name << " | " << Short(e["closed"]["a_var"].get<double>()) << " | "
+       << Short(e["closed"]["a_smooth"].get<double>()) << " | "
+       << Short(e["open"]["a_var"].get<double>()) << " | "
+       << Short(e["open"]["a_smooth"].get<double>()) << " | "
+       << Short(e["damaged"]["a_rough"].get<double>()) << " | "
+       << Short(e["damaged"]["a_var"].get<double>()) << " | "
+       << Short(e["damaged"]["a_smooth"].get<double>()) << " | "
+       << Short(fit["params"]["box_width_k"].get<double>()) << " | "
+       << Fixed(fit["initial_train_log_loss"].get<double>(), 3) << " → "
+       << Fixed(fit["final_train_log_loss"].get<double>(), 3) << " | "
+       << fit["iterations"].get<int>() << (fit["ok"].get<bool>() ? "" : " (failed)") << " |\n";
+  }
+  return md.str();
+}
+
+int FitCommand(const std::string& train_suite, const std::string& test_suite,
+               const std::string& out, const FitCommandOptions& options) {
+  if (out.empty()) return Fail(kExitBadInput, "fit needs an output folder (--out)");
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) return Fail(kExitBadInput, out + ": cannot create the output folder: " + ec.message());
+  const unsigned threads =
+      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+
+  // Disjointness, before any simulation: no room of one suite may equal a room
+  // of the other (same name, or the same scenario apart from its name).
+  {
+    std::vector<SuiteRoom> rooms[2];
+    const std::string files[2] = {train_suite, test_suite};
+    for (int s = 0; s < 2; ++s) {
+      SuiteSpec suite;
+      std::string error;
+      if (!LoadSuite(files[s], &suite, &error) ||
+          !ExpandSuite(suite, fs::path(out) / "generated" / (s == 0 ? "train" : "test"), &rooms[s],
+                       &error)) {
+        return Fail(kExitBadInput, error);
+      }
+    }
+    for (const SuiteRoom& a : rooms[0]) {
+      sim::RoomSpec a_spec = a.spec;
+      a_spec.name.clear();
+      const std::string a_yaml = ScenarioToYaml(a_spec);
+      for (const SuiteRoom& b : rooms[1]) {
+        sim::RoomSpec b_spec = b.spec;
+        b_spec.name.clear();
+        if (a.spec.name == b.spec.name || a_yaml == ScenarioToYaml(b_spec)) {
+          return Fail(kExitBadInput, "train and test suites share room '" + a.spec.name + "' / '" +
+                                         b.spec.name +
+                                         "'; use disjoint suites (different generator seeds)");
+        }
+      }
+    }
+  }
+
+  TrainingOptions training;
+  training.threads = threads;
+  TrainingSet train;
+  TrainingSet test;
+  std::string error;
+  if (options.verbose) std::cerr << "thermo fit: simulating and detecting " << train_suite << "\n";
+  if (!ExtractTrainingWindows(train_suite, fs::path(out) / "generated" / "train", training, &train,
+                              &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  if (options.verbose) std::cerr << "thermo fit: simulating and detecting " << test_suite << "\n";
+  if (!ExtractTrainingWindows(test_suite, fs::path(out) / "generated" / "test", training, &test,
+                              &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  if (train.windows.empty()) {
+    return Fail(kExitBadInput,
+                train_suite + ": no detected window matched a true one; nothing to fit");
+  }
+  if (test.windows.empty()) {
+    return Fail(kExitBadInput,
+                test_suite + ": no detected window matched a true one; nothing to test");
+  }
+  std::vector<std::pair<std::string, core::LabelFitResult>> fits;
+  for (core::DamagedEnergyForm form :
+       {core::DamagedEnergyForm::kTableTwo, core::DamagedEnergyForm::kWithClosedTerms}) {
+    core::LabelFitOptions fit_options;
+    fit_options.damaged_energy = form;
+    fit_options.initial = form == core::DamagedEnergyForm::kTableTwo ? core::FittedLabelParams{}
+                                                                     : core::ExtendedStartParams();
+    fit_options.fit_samples = options.fit_samples;
+    fit_options.seed = options.seed;
+    fit_options.threads = static_cast<int>(threads);
+    if (options.verbose) {
+      std::cerr << "thermo fit: fitting (" << core::ToString(form) << ") on "
+                << train.windows.size() << " windows\n";
+    }
+    fits.emplace_back(std::string("fitted_") + core::ToString(form),
+                      core::FitLabelParams(train.windows, fit_options));
+    if (!fits.back().second.ok) {
+      return Fail(kExitFailed, "fit (" + std::string(core::ToString(form)) +
+                                   ") failed: " + fits.back().second.failure);
+    }
+  }
+
+  core::ZCache cache;
+  std::vector<std::pair<std::string, core::LabelingOptions>> configurations;
+  core::LabelingOptions paper;
+  paper.variant = core::Variant::kPaper;
+  paper.z_cache = &cache;
+  paper.threads = static_cast<int>(threads);
+  configurations.emplace_back("paper", paper);
+  core::LabelingOptions robust;
+  robust.z_cache = &cache;
+  robust.threads = static_cast<int>(threads);
+  configurations.emplace_back("robust_table2", robust);
+  for (const auto& [name, fit] : fits) {
+    configurations.emplace_back(name, core::WithFittedParams(robust, fit.fitted));
+  }
+  std::vector<std::pair<std::string, core::LabelEvaluation>> test_evaluations;
+  std::vector<std::pair<std::string, core::LabelEvaluation>> train_evaluations;
+  for (const auto& [name, labeling] : configurations) {
+    if (options.verbose) std::cerr << "thermo fit: evaluating " << name << "\n";
+    test_evaluations.emplace_back(name, core::EvaluateLabeling(test.windows, labeling));
+    train_evaluations.emplace_back(name, core::EvaluateLabeling(train.windows, labeling));
+  }
+
+  json report = FitReportJson(train, test, fits, test_evaluations, train_evaluations);
+  report["train_suite"] = train_suite;
+  report["test_suite"] = test_suite;
+  report["fit_samples"] = options.fit_samples;
+  report["seed"] = options.seed;
+  if (!WriteFileAtomic(fs::path(out) / "fit.json", report.dump(2) + "\n", &error) ||
+      !WriteFileAtomic(fs::path(out) / "fit.md", FitReportMarkdown(report), &error)) {
+    return Fail(kExitFailed, error);
+  }
+  if (options.verbose) std::cerr << FitReportMarkdown(report);
+  return 0;
+}
+
+int FitCommand(const std::string& train_suite, const std::string& test_suite,
+               const std::string& out) {
+  return FitCommand(train_suite, test_suite, out, FitCommandOptions{});
+}
+
+}  // namespace thermo::scenarios

@@ -1,0 +1,43 @@
+// `thermo fit TRAIN_SUITE TEST_SUITE --out OUT` (issue 8 item 6): fits the
+// labeling's α's and Δ (core/label_fit.h) on the matched detected windows of
+// the training suite (scenarios/training.h), for the Table II energy forms and
+// for the extended damaged energy (DamagedEnergyForm::kWithClosedTerms), and
+// evaluates on the disjoint test suite the paper configuration, Table II
+// robust and both fits: accuracy, confusion, log loss.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "thermo/core/label_fit.h"
+#include "thermo/scenarios/training.h"
+
+namespace thermo::scenarios {
+
+struct FitCommandOptions {
+  unsigned threads = 0;    // rooms and fitting threads; 0 = all cores; results do not depend on it
+  int fit_samples = 2048;  // Sobol' points per window for log Z while fitting
+  std::uint64_t seed = 0;  // Sobol' scrambling of the fit
+  bool verbose = true;     // progress lines on stderr
+};
+
+// The report of one fit run as JSON (written to OUT/fit.json) and its
+// markdown rendering (OUT/fit.md). Exposed for tests.
+nlohmann::json FitReportJson(
+    const TrainingSet& train, const TrainingSet& test,
+    const std::vector<std::pair<std::string, core::LabelFitResult>>& fits,
+    const std::vector<std::pair<std::string, core::LabelEvaluation>>& test_evaluations,
+    const std::vector<std::pair<std::string, core::LabelEvaluation>>& train_evaluations);
+std::string FitReportMarkdown(const nlohmann::json& report);
+
+// Runs the whole command; OUT is a folder (created; generated room files go to
+// OUT/generated/{train,test}). Returns 0 on success, 2 for bad input (suite
+// files that do not load, no usable windows), 1 when the fit fails; errors go
+// to stderr as "thermo: error: …".
+int FitCommand(const std::string& train_suite, const std::string& test_suite,
+               const std::string& out, const FitCommandOptions& options);
+int FitCommand(const std::string& train_suite, const std::string& test_suite,
+               const std::string& out);
+
+}  // namespace thermo::scenarios

@@ -1,0 +1,22 @@
+// Small PNG plots for reports, drawn with OpenCV (no fonts or network needed).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace thermo::scenarios {
+
+struct ScatterSeries {
+  std::string name;
+  std::vector<double> x, y;
+  unsigned char r = 0, g = 0, b = 0;
+};
+
+// A log-log scatter plot (non-positive values are left out) with axis labels,
+// decade ticks and a legend. Returns false with *error when the file cannot be written.
+bool WriteLogLogScatter(const std::vector<ScatterSeries>& series, const std::string& title,
+                        const std::string& x_label, const std::string& y_label,
+                        const std::filesystem::path& file, std::string* error);
+
+}  // namespace thermo::scenarios

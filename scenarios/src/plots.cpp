@@ -1,0 +1,74 @@
+// Log-log scatter plots for reports.
+#include "thermo/scenarios/plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace thermo::scenarios {
+
+bool WriteLogLogScatter(const std::vector<ScatterSeries>& series, const std::string& title,
+                        const std::string& x_label, const std::string& y_label,
+                        const std::filesystem::path& file, std::string* error) {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const ScatterSeries& s : series) {
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (s.x[i] <= 0.0 || s.y[i] <= 0.0) continue;
+      x0 = std::min(x0, std::log10(s.x[i]));
+      x1 = std::max(x1, std::log10(s.x[i]));
+      y0 = std::min(y0, std::log10(s.y[i]));
+      y1 = std::max(y1, std::log10(s.y[i]));
+    }
+  }
+  if (!std::isfinite(x0)) x0 = -2, x1 = 1, y0 = -2, y1 = 1;
+  x0 = std::floor(x0), x1 = std::max(std::ceil(x1), x0 + 1);
+  y0 = std::floor(y0), y1 = std::max(std::ceil(y1), y0 + 1);
+
+  const int width = 720, height = 520, left = 80, right = 170, top = 40, bottom = 60;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](double lx) { return left + (lx - x0) / (x1 - x0) * (width - left - right); };
+  auto py = [&](double ly) { return height - bottom - (ly - y0) / (y1 - y0) * (height - top - bottom); };
+  const cv::Scalar black(0, 0, 0), grey(210, 210, 210);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  for (double d = x0; d <= x1 + 1e-9; d += 1.0) {
+    cv::line(image, {int(px(d)), top}, {int(px(d)), height - bottom}, grey);
+    cv::putText(image, "1e" + std::to_string(int(d)), {int(px(d)) - 14, height - bottom + 20},
+                font, 0.45, black);
+  }
+  for (double d = y0; d <= y1 + 1e-9; d += 1.0) {
+    cv::line(image, {left, int(py(d))}, {width - right, int(py(d))}, grey);
+    cv::putText(image, "1e" + std::to_string(int(d)), {left - 45, int(py(d)) + 5}, font, 0.45,
+                black);
+  }
+  cv::rectangle(image, {left, top}, {width - right, height - bottom}, black);
+  cv::putText(image, title, {left, top - 14}, font, 0.55, black);
+  cv::putText(image, x_label, {left + 120, height - 15}, font, 0.5, black);
+  cv::Mat label_image(24, height - top - bottom, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(label_image, y_label, {10, 17}, font, 0.5, black);
+  cv::rotate(label_image, label_image, cv::ROTATE_90_COUNTERCLOCKWISE);
+  label_image.copyTo(image(cv::Rect(8, top, label_image.cols, label_image.rows)));
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const ScatterSeries& s = series[k];
+    const cv::Scalar colour(s.b, s.g, s.r);
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (s.x[i] <= 0.0 || s.y[i] <= 0.0) continue;
+      cv::circle(image, {int(px(std::log10(s.x[i]))), int(py(std::log10(s.y[i])))}, 4, colour,
+                 cv::FILLED, cv::LINE_AA);
+    }
+    const int ly = top + 20 + static_cast<int>(k) * 22;
+    cv::circle(image, {width - right + 20, ly - 4}, 5, colour, cv::FILLED, cv::LINE_AA);
+    cv::putText(image, s.name, {width - right + 32, ly}, font, 0.5, black);
+  }
+  std::error_code ec;
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+  if (!cv::imwrite(file.string(), image)) {
+    *error = file.string() + ": cannot write PNG";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace thermo::scenarios

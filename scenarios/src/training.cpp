@@ -1,0 +1,94 @@
+// Training windows for the label fit from a suite: simulate, detect, match to
+// the truth with ScoreRoom's one-to-one IoU matching, label by the true state.
+#include "thermo/scenarios/training.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+
+#include "thermo/scenarios/scenario.h"
+#include "thermo/scenarios/scoring.h"
+#include "thermo/scenarios/suite_runner.h"
+
+namespace thermo::scenarios {
+
+std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string& room,
+                                                              const core::PipelineResult& result,
+                                                              const GroundTruth& truth,
+                                                              std::vector<std::string>* ids) {
+  std::vector<core::LabelTrainingWindow> windows;
+  // Only the window matching of ScoreRoom is used; no mapping truth needed.
+  const RoomScore score = ScoreRoom(room, result, truth, MappingTruth{});
+  for (const WindowOutcome& outcome : score.window_outcomes) {
+    if (outcome.detected < 0 || outcome.detected >= static_cast<int>(result.windows.size())) {
+      continue;
+    }
+    const core::DetectedWindow& detected = result.windows[outcome.detected];
+    core::LabelTrainingWindow window;
+    window.points = detected.sample_points;
+    window.temperature_c = detected.sample_temperature_c;
+    window.label = static_cast<core::WindowLabel>(TrueLabelIndex(outcome.state));
+    windows.push_back(std::move(window));
+    if (ids != nullptr) ids->push_back(room + "/" + outcome.id);
+  }
+  return windows;
+}
+
+bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
+                            const std::filesystem::path& generated_dir,
+                            const TrainingOptions& options, TrainingSet* set, std::string* error) {
+  SuiteSpec suite;
+  if (!LoadSuite(suite_file, &suite, error)) return false;
+  std::vector<SuiteRoom> rooms;
+  if (!ExpandSuite(suite, generated_dir, &rooms, error)) return false;
+  if (rooms.empty()) {
+    *error = suite_file.string() + ": the suite has no rooms (add `rooms:` or `generate:`)";
+    return false;
+  }
+  const std::size_t count = rooms.size();
+  std::vector<std::vector<core::LabelTrainingWindow>> windows(count);
+  std::vector<std::vector<std::string>> ids(count);
+  std::vector<TrainingRoom> info(count);
+  std::atomic<std::size_t> next{0};
+  // Each room is independent and writes only its own slots, so the order of
+  // the result is the suite's whatever the thread count.
+  auto work = [&]() {
+    for (std::size_t i = next++; i < count; i = next++) {
+      const sim::RoomSpec& spec = rooms[i].spec;
+      info[i].room = spec.name;
+      try {
+        const SimulatedRoom simulated = SimulateRoom(spec);
+        core::PipelineOptions pipeline;
+        pipeline.variant = options.variant;
+        pipeline.seed = static_cast<unsigned>(spec.seed);
+        const core::PipelineResult result = core::RunPipeline(simulated.mapping.cloud, pipeline);
+        info[i].true_windows = static_cast<int>(simulated.truth.windows.size());
+        info[i].detected_windows = static_cast<int>(result.windows.size());
+        if (!result.ok) info[i].failure = result.failed_stage + ": " + result.failure;
+        windows[i] = MatchedTrainingWindows(spec.name, result, simulated.truth, &ids[i]);
+        info[i].matched_windows = static_cast<int>(windows[i].size());
+      } catch (const std::exception& exception) {
+        info[i].failure = std::string("simulation: ") + exception.what();
+      }
+    }
+  };
+  unsigned threads = options.threads > 0 ? options.threads : std::thread::hardware_concurrency();
+  threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(count)));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& thread : pool) thread.join();
+
+  *set = TrainingSet{};
+  set->rooms = std::move(info);
+  for (std::size_t i = 0; i < count; ++i) {
+    for (std::size_t j = 0; j < windows[i].size(); ++j) {
+      set->windows.push_back(std::move(windows[i][j]));
+      set->window_ids.push_back(std::move(ids[i][j]));
+    }
+  }
+  return true;
+}
+
+}  // namespace thermo::scenarios

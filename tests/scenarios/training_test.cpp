@@ -1,0 +1,141 @@
+// Training windows for the label fit (scenarios/src/training.cpp) and the
+// `thermo fit` command (scenarios/cli/fit_command.cpp): matched detections
+// become labelled windows (tilted → open) in true-window order, unmatched ones
+// are dropped; the report renders every configuration; bad suites and
+// overlapping train/test suites are refused with a reason before simulating.
+#include "thermo/scenarios/training.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "thermo/scenarios/fit_command.h"
+#include "thermo/scenarios/scoring.h"
+
+namespace thermo::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+
+GroundTruth Truth() {
+  sim::RoomSpec spec;
+  spec.name = "fit_room";
+  spec.size = Eigen::Vector3d(6.0, 4.0, 3.0);
+  spec.yaw_deg = 23.0;
+  spec.stations.push_back({Eigen::Vector3d(2.5, 2.0, 1.2), 0.0});
+  sim::WindowSpec w;
+  w.id = "a";
+  w.wall = sim::WallSide::kSouth;
+  w.offset = 1.0;
+  w.width = 1.5;
+  w.height = 1.2;
+  w.state = sim::WindowState::kClosed;
+  spec.windows.push_back(w);
+  w.id = "b";
+  w.wall = sim::WallSide::kNorth;
+  w.state = sim::WindowState::kTilted;
+  w.opening = 0.4;
+  spec.windows.push_back(w);
+  w.id = "c";
+  w.wall = sim::WallSide::kEast;
+  w.state = sim::WindowState::kDamaged;
+  w.leak_severity = 0.5;
+  w.leak_edges = {sim::LeakEdge::kTop};
+  spec.windows.push_back(w);
+  return ComputeGroundTruth(spec);
+}
+
+// A detection on true window `truth` whose samples carry `tag` as temperature.
+core::DetectedWindow Detection(const TruthWindow& truth, float tag) {
+  core::DetectedWindow d;
+  d.wall = truth.wall;
+  d.corners_data = truth.corners_data;
+  for (int j = 0; j < 6; ++j) {
+    d.sample_points.push_back(truth.corners_data[0].cast<float>() +
+                              Eigen::Vector3f(0.0f, 0.0f, 0.1f * j));
+    d.sample_temperature_c.push_back(tag + 0.1f * j);
+  }
+  return d;
+}
+
+TEST(MatchedTrainingWindows, KeepsMatchedDetectionsWithTheTrueLabel) {
+  const GroundTruth truth = Truth();
+  core::PipelineResult result;
+  result.ok = true;
+  // c, then b, then a detection far from every window (unmatched); a is missed.
+  result.windows.push_back(Detection(truth.windows[2], 30.0f));
+  result.windows.push_back(Detection(truth.windows[1], 20.0f));
+  core::DetectedWindow stray = Detection(truth.windows[0], 40.0f);
+  for (auto& c : stray.corners_data) c.z() += 5.0;
+  result.windows.push_back(stray);
+
+  std::vector<std::string> ids;
+  const std::vector<core::LabelTrainingWindow> windows =
+      MatchedTrainingWindows("fit_room", result, truth, &ids);
+  ASSERT_EQ(windows.size(), 2u);
+  ASSERT_EQ(ids, (std::vector<std::string>{"fit_room/b", "fit_room/c"}));
+  EXPECT_EQ(windows[0].label, core::WindowLabel::kOpen);  // tilted counts as open
+  EXPECT_EQ(windows[1].label, core::WindowLabel::kDamaged);
+  EXPECT_EQ(windows[0].temperature_c.front(), 20.0f);
+  EXPECT_EQ(windows[1].temperature_c.front(), 30.0f);
+  EXPECT_EQ(windows[1].points, result.windows[0].sample_points);
+}
+
+TEST(FitReport, RendersEveryConfiguration) {
+  TrainingSet train;
+  train.rooms.push_back({"r0", 3, 2, 2, ""});
+  train.rooms.push_back({"r1", 1, 0, 0, "walls: too few points"});
+  train.windows.resize(2);
+  train.windows[1].label = core::WindowLabel::kDamaged;
+  TrainingSet test = train;
+  core::LabelFitResult fit;
+  fit.ok = true;
+  fit.fitted.box_width = 12.5;
+  fit.initial_log_loss = 0.9;
+  fit.final_log_loss = 0.25;
+  core::LabelEvaluation evaluation;
+  evaluation.windows = 2;
+  evaluation.accuracy = 0.5;
+  evaluation.log_loss = 0.75;
+  evaluation.confusion[2][0] = 1;
+  evaluation.confusion[0][0] = 1;
+  const nlohmann::json report = FitReportJson(
+      train, test, {{"fitted_table2", fit}}, {{"paper", evaluation}, {"robust_table2", evaluation}},
+      {{"paper", evaluation}});
+  EXPECT_EQ(report["train"]["failed_rooms"], 1);
+  EXPECT_EQ(report["train"]["matched_per_label"]["damaged"], 1);
+  EXPECT_EQ(report["test_evaluation"]["robust_table2"]["confusion"][2][0], 1);
+  EXPECT_EQ(report["fits"]["fitted_table2"]["params"]["box_width_k"], 12.5);
+  const std::string md = FitReportMarkdown(report);
+  EXPECT_NE(md.find("| robust_table2 | 2 | 0.500 | 0.750 | 1, 0, 0 | 0, 0, 0 | 1, 0, 0 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("0.900 → 0.250"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 12.5 |"), std::string::npos) << md;
+}
+
+TEST(FitCommand, RefusesBadAndOverlappingSuites) {
+  const fs::path dir = fs::path(THERMO_BINARY_DIR) / "training_test_out";
+  fs::remove_all(dir);
+  FitCommandOptions options;
+  options.verbose = false;
+  EXPECT_EQ(FitCommand((dir / "missing.yaml").string(), (dir / "missing.yaml").string(),
+                       (dir / "out").string(), options),
+            2);
+  fs::create_directories(dir);
+  {
+    std::ofstream suite(dir / "one.yaml");
+    suite << "schema: thermo-suite/1\nname: one\ngenerate:\n  count: 2\n  seed: 5\n";
+  }
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(FitCommand((dir / "one.yaml").string(), (dir / "one.yaml").string(),
+                       (dir / "out").string(), options),
+            2);
+  const std::string message = testing::internal::GetCapturedStderr();
+  EXPECT_NE(message.find("share room"), std::string::npos) << message;
+  EXPECT_EQ(FitCommand((dir / "one.yaml").string(), (dir / "one.yaml").string(), "", options), 2);
+}
+
+}  // namespace
+}  // namespace thermo::scenarios
