@@ -35,28 +35,29 @@ struct LabelTerms {
 };
 
 // The terms of E_L for statistics (S2, R) of n points (Eq. 5a–5c; damaged
-// with the closed-like terms when `extended`, labeling.h DamagedEnergyForm).
-LabelTerms TermsFor(int label, const double* x, double s2, double r, int n, bool extended) {
+// with the closed-like terms when `extended`, labeling.h DamagedEnergyForm);
+// alpha[k] = exp(x[k]).
+LabelTerms TermsFor(int label, const double* alpha, double s2, double r, int n, bool extended) {
   LabelTerms terms;
   const double nd = static_cast<double>(n);
   if (label == kC) {
     terms.count = 2;
-    terms.value = {std::exp(x[0]) * s2 / nd, std::exp(x[1]) * r / nd};
+    terms.value = {alpha[0] * s2 / nd, alpha[1] * r / nd};
     terms.box_power = {2, 1};
     terms.param = {0, 1};
   } else if (label == kO) {
     terms.count = 2;
-    terms.value = {std::exp(x[2]) * nd / s2, std::exp(x[3]) * r / nd};
+    terms.value = {alpha[2] * nd / s2, alpha[3] * r / nd};
     terms.box_power = {-2, 1};
     terms.param = {2, 3};
   } else if (extended) {
     terms.count = 3;
-    terms.value = {std::exp(x[4]) * nd / r, std::exp(x[5]) * s2 / nd, std::exp(x[6]) * r / nd};
+    terms.value = {alpha[4] * nd / r, alpha[5] * s2 / nd, alpha[6] * r / nd};
     terms.box_power = {-1, 2, 1};
     terms.param = {4, 5, 6};
   } else {
     terms.count = 1;
-    terms.value = {std::exp(x[4]) * nd / r, 0.0, 0.0};
+    terms.value = {alpha[4] * nd / r, 0.0, 0.0};
     terms.box_power = {-1, 0, 0};
     terms.param = {4, 0, 0};
   }
@@ -240,7 +241,9 @@ LabelFitObjective::LabelFitObjective(const std::vector<LabelTrainingWindow>& win
 
 double LabelFitObjective::WindowLoss(const Window& window, const double* x, double* gradient,
                                      std::array<double, kNumLabels>* log_posterior) const {
-  const double box = std::exp(x[kLogBox]);
+  std::array<double, kN> alpha{};
+  for (int k = 0; k < kN; ++k) alpha[k] = std::exp(x[k]);
+  const double box = alpha[kLogBox];
   const double box2 = box * box;
   const int samples = static_cast<int>(window.unit_variance_sum.size());
   std::array<double, kNumLabels> score{};
@@ -248,16 +251,16 @@ double LabelFitObjective::WindowLoss(const Window& window, const double* x, doub
   std::array<std::array<double, kNumParams>, kNumLabels> d_score{};
   std::vector<double> log_w(samples);
   for (int label = 0; label < kNumLabels; ++label) {
-    const LabelTerms data = TermsFor(label, x, window.variance_sum, window.roughness_sum, window.n,
-                                     damaged_closed_terms_);
+    const LabelTerms data = TermsFor(label, alpha.data(), window.variance_sum, window.roughness_sum,
+                                     window.n, damaged_closed_terms_);
     double energy = 0.0;
     for (int k = 0; k < data.count; ++k) energy += data.value[k];
     // log Z̄_L = log (1/M) Σ_m exp(−E_L(Δ·u_m)).
     double max_log_w = -std::numeric_limits<double>::infinity();
     for (int m = 0; m < samples; ++m) {
       const LabelTerms unit =
-          TermsFor(label, x, box2 * window.unit_variance_sum[m], box * window.unit_roughness_sum[m],
-                   window.n, damaged_closed_terms_);
+          TermsFor(label, alpha.data(), box2 * window.unit_variance_sum[m],
+                   box * window.unit_roughness_sum[m], window.n, damaged_closed_terms_);
       double e = 0.0;
       for (int k = 0; k < unit.count; ++k) e += unit.value[k];
       log_w[m] = -e;
@@ -271,7 +274,7 @@ double LabelFitObjective::WindowLoss(const Window& window, const double* x, doub
       sum_w += w;
       if (gradient != nullptr) {
         const LabelTerms unit =
-            TermsFor(label, x, box2 * window.unit_variance_sum[m],
+            TermsFor(label, alpha.data(), box2 * window.unit_variance_sum[m],
                      box * window.unit_roughness_sum[m], window.n, damaged_closed_terms_);
         for (int k = 0; k < unit.count; ++k) {
           mean_term[k] += w * unit.value[k];

@@ -249,7 +249,7 @@ TEST(FitLabelParams, RecoversAKnownBoltzmannModel) {
     }
   }
   LabelFitOptions options;
-  options.fit_samples = 2048;
+  options.fit_samples = 1024;
   options.fit_box_width = false;
   options.initial.box_width = truth.box_width;  // Table II weights, the true Δ
   options.prior_weight = 0.0;

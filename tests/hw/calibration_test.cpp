@@ -123,7 +123,7 @@ TEST_F(BoardCalibration, CalibrationRecoversTheTrueCamera) {
   EXPECT_LT(result.rms_px, 0.5);
   EXPECT_LT(after.focal_px, 1.0);
   EXPECT_LT(after.focal_px, 0.5 * before.focal_px);
-  // With a 23° lens a principal point shift δ and a mount rotation δ/fx are
+  // With a narrow lens a principal point shift δ and a mount rotation δ/fx are
   // nearly the same image motion (only distortion and perspective tell them
   // apart), so each alone is weakly determined; their combination, the pixel
   // shift below, is what mapping needs and is tightly determined.
