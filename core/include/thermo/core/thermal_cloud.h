@@ -16,12 +16,25 @@ struct ThermalCloud {
   std::vector<Eigen::Vector3f> points_data;  // metres, frame D
   std::vector<float> temperature_c;          // °C; NaN where no image saw the point
   std::vector<float> reflectance;            // 0..1 (relative), as the scanner reports it
+  // Optional: the station each point was scanned from (an index into
+  // station_origins_data, the scanners' optical centres in D). Empty when
+  // unknown; then every ray is taken to start at the origin of D.
+  std::vector<std::uint16_t> station;
+  std::vector<Eigen::Vector3f> station_origins_data;
 
   std::size_t size() const { return points_data.size(); }
   bool empty() const { return points_data.empty(); }
   // True when every array has the same length.
   bool IsConsistent() const {
-    return temperature_c.size() == points_data.size() && reflectance.size() == points_data.size();
+    if (temperature_c.size() != points_data.size() || reflectance.size() != points_data.size()) {
+      return false;
+    }
+    if (station.empty()) return true;
+    if (station.size() != points_data.size()) return false;
+    for (std::uint16_t s : station) {
+      if (s >= station_origins_data.size()) return false;
+    }
+    return true;
   }
 };
 
