@@ -79,6 +79,37 @@ json SetJson(const TrainingSet& set) {
           {"failures", failures}};
 }
 
+// Per-window statistics for diagnosis: n, mean, variance S2/n and mean
+// neighbour difference R/n (K = 4), the quantities every energy depends on.
+json WindowsJson(const TrainingSet& set) {
+  json windows = json::array();
+  for (std::size_t i = 0; i < set.windows.size(); ++i) {
+    const core::LabelTrainingWindow& window = set.windows[i];
+    std::vector<Eigen::Vector3f> points;
+    std::vector<double> t;
+    for (std::size_t j = 0; j < window.points.size() && j < window.temperature_c.size(); ++j) {
+      if (std::isfinite(window.temperature_c[j]) && window.points[j].allFinite()) {
+        points.push_back(window.points[j]);
+        t.push_back(window.temperature_c[j]);
+      }
+    }
+    json entry = {{"id", i < set.window_ids.size() ? set.window_ids[i] : std::string()},
+                  {"label", core::ToString(window.label)},
+                  {"n", t.size()}};
+    if (t.size() >= 5) {
+      const core::NeighbourGraph graph = core::BuildNeighbourGraph(points, 4);
+      const core::EnergyTerms terms = core::ComputeEnergyTerms(graph, t.data());
+      double mean = 0.0;
+      for (double v : t) mean += v / static_cast<double>(t.size());
+      entry["mean_c"] = mean;
+      entry["variance_k2"] = terms.variance_sum / static_cast<double>(t.size());
+      entry["mean_neighbour_diff_k"] = terms.roughness_sum / static_cast<double>(t.size());
+    }
+    windows.push_back(entry);
+  }
+  return windows;
+}
+
 std::string Fixed(double value, int digits) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
@@ -102,6 +133,8 @@ json FitReportJson(
   report["schema"] = "thermo-labelfit/1";
   report["train"] = SetJson(train);
   report["test"] = SetJson(test);
+  report["train_windows"] = WindowsJson(train);
+  report["test_windows"] = WindowsJson(test);
   json fit_json = json::object();
   for (const auto& [name, fit] : fits) {
     fit_json[name] = {{"ok", fit.ok},

@@ -5,7 +5,7 @@
 schema: thermo-suite/1
 name: test
 generate:
-  count: 24
+  count: 48
   seed: 7200
   ranges:
     scanner_step_deg: [0.3, 0.3]

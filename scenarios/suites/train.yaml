@@ -5,7 +5,7 @@
 schema: thermo-suite/1
 name: train
 generate:
-  count: 24
+  count: 48
   seed: 7100
   ranges:
     scanner_step_deg: [0.3, 0.3]
