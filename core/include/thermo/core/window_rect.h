@@ -8,7 +8,10 @@
 //    (u, z) coordinates (widened by 1/(1−2q), exact for uniform density),
 //    corners snapped onto the detected wall plane; clusters on the same wall
 //    whose rectangles overlap or nearly touch are merged (glass and frame
-//    pieces); rectangles that are too small or not on a wall are dropped.
+//    pieces); rectangles are then snapped to the holes in the wall that the
+//    rays through the window leave (opening.h) — the cold air below an open
+//    window is cold but not a hole; rectangles that are too small or not on a
+//    wall are dropped.
 // Then OctreeSubsample picks samples_per_window points with finite temperature
 // (kPaper: from the cluster; kRobust: from every wall point inside the
 // rectangle, so the warm parts of an open window are labeled too).
@@ -19,6 +22,7 @@
 #include <vector>
 
 #include "thermo/core/clustering.h"
+#include "thermo/core/opening.h"
 #include "thermo/core/pipeline.h"
 #include "thermo/core/thermal_cloud.h"
 #include "thermo/core/wall_filter.h"
@@ -39,6 +43,15 @@ struct WindowRectOptions {
   double max_wall_distance_m = 0.4;  // kRobust: cluster mean farther from its wall: dropped
   int samples_per_window = 64;       // octree subsample size
   std::uint64_t seed = 0;
+  // kRobust: snap rectangles to the wall openings (opening.h). Each opening
+  // goes to the rectangle it overlaps most (when at least min_opening_overlap
+  // of the opening's area lies inside it); a rectangle with openings becomes
+  // one window per group of its openings (openings closer than merge_gap_m
+  // group), a rectangle covered by another's opening is merged into it, and a
+  // rectangle without any opening keeps its temperature extents.
+  bool use_openings = true;
+  double min_opening_overlap = 0.3;
+  OpeningOptions opening;
   bool IsValid(std::string* error) const;
 };
 
@@ -46,6 +59,8 @@ struct WindowRectResult {
   std::vector<DetectedWindow> windows;  // ordered by wall, then along the wall
   std::size_t merged = 0;               // clusters merged into another
   std::size_t dropped = 0;              // implausible rectangles
+  std::size_t snapped = 0;              // windows whose extents come from an opening
+  std::size_t openings = 0;             // openings found in the walls
 };
 
 // Wall-frame coordinate along wall (left to right seen from inside): u = r·p
