@@ -2,6 +2,7 @@
 #include "thermo/core/window_rect.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -13,14 +14,15 @@ namespace thermo::core {
 bool WindowRectOptions::IsValid(std::string* error) const {
   if (!(quantile >= 0.0 && quantile < 0.25) || !(core_fraction >= 0.0 && core_fraction < 1.0) ||
       !(merge_gap_m >= 0.0) || !(min_width_m >= 0.0) || !(min_height_m >= 0.0) ||
-      !(max_wall_distance_m > 0.0) || samples_per_window < 1) {
+      !(max_wall_distance_m > 0.0) || samples_per_window < 1 ||
+      !(min_opening_overlap > 0.0 && min_opening_overlap <= 1.0)) {
     if (error)
       *error =
           "window_rect: quantile must be in [0, 0.25), gaps/sizes >= 0, "
-          "max_wall_distance_m > 0, samples_per_window >= 1";
+          "max_wall_distance_m > 0, samples_per_window >= 1, min_opening_overlap in (0, 1]";
     return false;
   }
-  return true;
+  return opening.IsValid(error);
 }
 
 double WallU(const WallLine& wall, const Eigen::Vector3f& point) {
@@ -39,7 +41,105 @@ struct Rect {
   int wall = -1;
   double u0 = 0, u1 = 0, z0 = 0, z1 = 0;
   std::vector<std::uint32_t> points;
+  bool snapped = false;  // extents from an opening
 };
+
+// Area of the intersection of two (u, z) rectangles.
+double OverlapArea(double au0, double au1, double az0, double az1, double bu0, double bu1,
+                   double bz0, double bz1) {
+  const double w = std::min(au1, bu1) - std::max(au0, bu0);
+  const double h = std::min(az1, bz1) - std::max(az0, bz0);
+  return w > 0.0 && h > 0.0 ? w * h : 0.0;
+}
+
+// Replaces rectangles by the openings they own (see WindowRectOptions::
+// use_openings). Deterministic: ties go to the lower index.
+std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Opening>& openings,
+                                 const WindowRectOptions& options, WindowRectResult* result) {
+  const auto overlap = [](const Rect& r, const Opening& o) {
+    return OverlapArea(r.u0, r.u1, r.z0, r.z1, o.u0, o.u1, o.z0, o.z1);
+  };
+  // Owner of each opening: the rectangle it overlaps most.
+  std::vector<int> owner(openings.size(), -1);
+  for (std::size_t j = 0; j < openings.size(); ++j) {
+    const Opening& o = openings[j];
+    const double area = (o.u1 - o.u0) * (o.z1 - o.z0);
+    double best = 0.0;
+    for (std::size_t i = 0; i < rects.size(); ++i) {
+      if (rects[i].wall != o.wall) continue;
+      const double a = overlap(rects[i], o);
+      if (a > best && a >= options.min_opening_overlap * area) {
+        best = a;
+        owner[j] = static_cast<int>(i);
+      }
+    }
+  }
+  // Rectangles without openings that lie mostly on another's opening join it.
+  std::vector<int> target(rects.size(), -1);
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    if (std::find(owner.begin(), owner.end(), static_cast<int>(i)) != owner.end()) continue;
+    const double area = (rects[i].u1 - rects[i].u0) * (rects[i].z1 - rects[i].z0);
+    double best = 0.0;
+    for (std::size_t j = 0; j < openings.size(); ++j) {
+      if (owner[j] < 0 || openings[j].wall != rects[i].wall) continue;
+      const double a = overlap(rects[i], openings[j]);
+      if (a > best && a >= options.min_opening_overlap * area) {
+        best = a;
+        target[i] = owner[j];
+      }
+    }
+  }
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    if (target[i] < 0) continue;
+    auto& points = rects[static_cast<std::size_t>(target[i])].points;
+    points.insert(points.end(), rects[i].points.begin(), rects[i].points.end());
+    ++result->merged;
+  }
+  std::vector<Rect> out;
+  for (std::size_t i = 0; i < rects.size(); ++i) {
+    if (target[i] >= 0) continue;
+    std::vector<Opening> mine;
+    for (std::size_t j = 0; j < openings.size(); ++j)
+      if (owner[j] == static_cast<int>(i)) mine.push_back(openings[j]);
+    if (mine.empty()) {
+      out.push_back(std::move(rects[i]));
+      continue;
+    }
+    // Group this rectangle's openings that nearly touch (one window seen in parts).
+    const double g = options.merge_gap_m;
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (std::size_t a = 0; a < mine.size() && !changed; ++a) {
+        for (std::size_t b = a + 1; b < mine.size() && !changed; ++b) {
+          const Opening& p = mine[a];
+          const Opening& q = mine[b];
+          if (p.u1 + g < q.u0 || q.u1 + g < p.u0 || p.z1 + g < q.z0 || q.z1 + g < p.z0) continue;
+          mine[a].u0 = std::min(p.u0, q.u0);
+          mine[a].u1 = std::max(p.u1, q.u1);
+          mine[a].z0 = std::min(p.z0, q.z0);
+          mine[a].z1 = std::max(p.z1, q.z1);
+          mine[a].crossings += q.crossings;
+          mine.erase(mine.begin() + static_cast<long>(b));
+          changed = true;
+        }
+      }
+    }
+    for (const Opening& o : mine) {
+      Rect snapped;
+      snapped.wall = rects[i].wall;
+      snapped.u0 = o.u0;
+      snapped.u1 = o.u1;
+      snapped.z0 = o.z0;
+      snapped.z1 = o.z1;
+      snapped.snapped = true;
+      // The cluster points over this opening (all of them when there is one).
+      for (const std::uint32_t p : rects[i].points) snapped.points.push_back(p);
+      out.push_back(std::move(snapped));
+      ++result->snapped;
+    }
+  }
+  return out;
+}
 
 // The wall most of the cluster's points are nearest to (by |n·p − offset|).
 int MajorityWall(const ThermalCloud& cloud, const std::vector<std::uint32_t>& cluster,
@@ -240,6 +340,14 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
       }
     }
   }
+  if (options.use_openings) {
+    OpeningOptions opening = options.opening;
+    opening.beyond_m = std::max(opening.beyond_m, wall_points.inside_distance_m);
+    const std::vector<Opening> openings =
+        FindOpenings(ComputeWallCrossings(cloud, walls, opening), opening);
+    result.openings = openings.size();
+    rects = SnapToOpenings(std::move(rects), openings, options, &result);
+  }
   std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) {
     return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
   });
@@ -253,7 +361,7 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     }
     distance = std::abs(distance / static_cast<double>(rect.points.size()));
     if (rect.u1 - rect.u0 < options.min_width_m || rect.z1 - rect.z0 < options.min_height_m ||
-        distance > options.max_wall_distance_m) {
+        (!rect.snapped && distance > options.max_wall_distance_m)) {
       ++result.dropped;
       continue;
     }
