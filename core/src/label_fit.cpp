@@ -103,6 +103,19 @@ FittedLabelParams ExtendedStartParams() {
   return start;
 }
 
+FittedLabelParams CommittedFittedLabelParams() {
+  // From `thermo fit scenarios/suites/train.yaml scenarios/suites/test.yaml`
+  // (48 + 48 generated rooms, 75 matched training windows, fit_samples 2048,
+  // seed 0, DamagedEnergyForm::kWithClosedTerms); results/labeling/fit.md.
+  FittedLabelParams fitted;
+  fitted.params[kC] = EnergyParams{0.5870141874988228, 0.5518031144428296, 0.0, 1.0};
+  fitted.params[kO] = EnergyParams{0.3534273631063359, 3.298152370375487, 0.0, 1.0};
+  fitted.params[kD] = EnergyParams{0.6772079018428233, 0.2878398598212629, 0.3956947487466873, 1.0};
+  fitted.box_width = 19.66603544455712;
+  fitted.damaged_energy = DamagedEnergyForm::kWithClosedTerms;
+  return fitted;
+}
+
 bool LabelFitOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;

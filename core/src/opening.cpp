@@ -32,9 +32,9 @@ std::vector<WallCrossing> ComputeWallCrossings(const ThermalCloud& cloud, const 
   };
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d p = cloud.points_data[i].cast<double>();
-    const Eigen::Vector3d o = has_stations && cloud.station[i] < cloud.station_origins_data.size()
-                                  ? cloud.station_origins_data[cloud.station[i]].cast<double>()
-                                  : Eigen::Vector3d::Zero();
+    Eigen::Vector3d o = Eigen::Vector3d::Zero();
+    if (has_stations && cloud.station[i] < cloud.station_origins_data.size())
+      o = cloud.station_origins_data[cloud.station[i]].cast<double>();
     // The first wall plane the ray o → p crosses towards the outside.
     int best = -1;
     double best_t = std::numeric_limits<double>::infinity();

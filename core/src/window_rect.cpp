@@ -15,11 +15,13 @@ bool WindowRectOptions::IsValid(std::string* error) const {
   if (!(quantile >= 0.0 && quantile < 0.25) || !(core_fraction >= 0.0 && core_fraction < 1.0) ||
       !(merge_gap_m >= 0.0) || !(min_width_m >= 0.0) || !(min_height_m >= 0.0) ||
       !(max_wall_distance_m > 0.0) || samples_per_window < 1 ||
-      !(min_opening_overlap > 0.0 && min_opening_overlap <= 1.0)) {
+      !(min_opening_overlap > 0.0 && min_opening_overlap <= 1.0) ||
+      !(orphan_min_contrast_k >= 0.0)) {
     if (error)
       *error =
           "window_rect: quantile must be in [0, 0.25), gaps/sizes >= 0, "
-          "max_wall_distance_m > 0, samples_per_window >= 1, min_opening_overlap in (0, 1]";
+          "max_wall_distance_m > 0, samples_per_window >= 1, min_opening_overlap in (0, 1], "
+          "orphan_min_contrast_k >= 0";
     return false;
   }
   return opening.IsValid(error);
@@ -42,6 +44,9 @@ struct Rect {
   double u0 = 0, u1 = 0, z0 = 0, z1 = 0;
   std::vector<std::uint32_t> points;
   bool snapped = false;  // extents from an opening
+  // Extents of the labeling pool: the temperature extents (cold air and all),
+  // so labeling sees the same region whether or not the corners were snapped.
+  double pu0 = 0, pu1 = 0, pz0 = 0, pz1 = 0;
 };
 
 // Area of the intersection of two (u, z) rectangles.
@@ -55,7 +60,8 @@ double OverlapArea(double au0, double au1, double az0, double az1, double bu0, d
 // Replaces rectangles by the openings they own (see WindowRectOptions::
 // use_openings). Deterministic: ties go to the lower index.
 std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Opening>& openings,
-                                 const WindowRectOptions& options, WindowRectResult* result) {
+                                 const WindowRectOptions& options, WindowRectResult* result,
+                                 std::vector<char>* owned) {
   const auto overlap = [](const Rect& r, const Opening& o) {
     return OverlapArea(r.u0, r.u1, r.z0, r.z1, o.u0, o.u1, o.z0, o.z1);
   };
@@ -68,22 +74,29 @@ std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Open
     for (std::size_t i = 0; i < rects.size(); ++i) {
       if (rects[i].wall != o.wall) continue;
       const double a = overlap(rects[i], o);
-      if (a > best && a >= options.min_opening_overlap * area) {
+      // Relative to the smaller of the two: a thin cold strip (the side gap of
+      // a tilted sash) inside the opening owns it too.
+      const double rect_area = (rects[i].u1 - rects[i].u0) * (rects[i].z1 - rects[i].z0);
+      if (a > best && a >= options.min_opening_overlap * std::min(area, rect_area)) {
         best = a;
         owner[j] = static_cast<int>(i);
       }
     }
   }
-  // Rectangles without openings that lie mostly on another's opening join it.
+  // Rectangles without openings that touch another's opening join it.
   std::vector<int> target(rects.size(), -1);
   for (std::size_t i = 0; i < rects.size(); ++i) {
     if (std::find(owner.begin(), owner.end(), static_cast<int>(i)) != owner.end()) continue;
-    const double area = (rects[i].u1 - rects[i].u0) * (rects[i].z1 - rects[i].z0);
     double best = 0.0;
     for (std::size_t j = 0; j < openings.size(); ++j) {
       if (owner[j] < 0 || openings[j].wall != rects[i].wall) continue;
-      const double a = overlap(rects[i], openings[j]);
-      if (a > best && a >= options.min_opening_overlap * area) {
+      // Any overlap with the opening grown by merge_gap_m counts (a cold
+      // piece next to the opening: an inward sash, the cold air beside it).
+      const double g = options.merge_gap_m;
+      const double a =
+          OverlapArea(rects[i].u0, rects[i].u1, rects[i].z0, rects[i].z1, openings[j].u0 - g,
+                      openings[j].u1 + g, openings[j].z0 - g, openings[j].z1 + g);
+      if (a > best) {
         best = a;
         target[i] = owner[j];
       }
@@ -95,6 +108,8 @@ std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Open
     points.insert(points.end(), rects[i].points.begin(), rects[i].points.end());
     ++result->merged;
   }
+  owned->assign(openings.size(), 0);
+  for (std::size_t j = 0; j < openings.size(); ++j) (*owned)[j] = owner[j] >= 0;
   std::vector<Rect> out;
   for (std::size_t i = 0; i < rects.size(); ++i) {
     if (target[i] >= 0) continue;
@@ -132,6 +147,13 @@ std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Open
       snapped.z0 = o.z0;
       snapped.z1 = o.z1;
       snapped.snapped = true;
+      // Label pool: the temperature rectangle (limited to this opening's
+      // share along the wall when the rectangle owns several), plus the opening.
+      const double reach = mine.size() > 1 ? 0.5 * options.merge_gap_m + 0.25 : 1e9;
+      snapped.pu0 = std::min(o.u0, std::max(rects[i].u0, o.u0 - reach));
+      snapped.pu1 = std::max(o.u1, std::min(rects[i].u1, o.u1 + reach));
+      snapped.pz0 = std::min(o.z0, rects[i].z0);
+      snapped.pz1 = std::max(o.z1, rects[i].z1);
       // The cluster points over this opening (all of them when there is one).
       for (const std::uint32_t p : rects[i].points) snapped.points.push_back(p);
       out.push_back(std::move(snapped));
@@ -340,13 +362,52 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
       }
     }
   }
+  for (Rect& rect : rects) {
+    rect.pu0 = rect.u0;
+    rect.pu1 = rect.u1;
+    rect.pz0 = rect.z0;
+    rect.pz1 = rect.z1;
+  }
   if (options.use_openings) {
     OpeningOptions opening = options.opening;
     opening.beyond_m = std::max(opening.beyond_m, wall_points.inside_distance_m);
     const std::vector<Opening> openings =
         FindOpenings(ComputeWallCrossings(cloud, walls, opening), opening);
     result.openings = openings.size();
-    rects = SnapToOpenings(std::move(rects), openings, options, &result);
+    std::vector<char> owned;
+    rects = SnapToOpenings(std::move(rects), openings, options, &result, &owned);
+    // An opening no cold cluster claimed (a closed window with little
+    // contrast) is a window when its wall points differ from the wall's
+    // median temperature by at least orphan_min_contrast_k.
+    for (std::size_t j = 0; j < openings.size(); ++j) {
+      const Opening& o = openings[j];
+      if (owned[j] || o.u1 - o.u0 < options.min_width_m || o.z1 - o.z0 < options.min_height_m ||
+          !std::isfinite(wall_median_c[o.wall]))
+        continue;
+      const WallLine& wall = walls.walls[o.wall];
+      Rect orphan;
+      std::vector<double> temps;
+      for (std::size_t k = 0; k < wall_points.indices.size(); ++k) {
+        if (wall_points.wall[k] != o.wall) continue;
+        const std::uint32_t i = wall_points.indices[k];
+        const Eigen::Vector3f& p = cloud.points_data[i];
+        const double u = WallU(wall, p);
+        if (u < o.u0 || u > o.u1 || p.z() < o.z0 || p.z() > o.z1) continue;
+        orphan.points.push_back(i);
+        if (std::isfinite(cloud.temperature_c[i])) temps.push_back(cloud.temperature_c[i]);
+      }
+      if (temps.size() < 30 || std::abs(internal::Quantile(&temps, 0.5) - wall_median_c[o.wall]) <
+                                   options.orphan_min_contrast_k)
+        continue;
+      orphan.wall = o.wall;
+      orphan.u0 = orphan.pu0 = o.u0;
+      orphan.u1 = orphan.pu1 = o.u1;
+      orphan.z0 = orphan.pz0 = o.z0;
+      orphan.z1 = orphan.pz1 = o.z1;
+      orphan.snapped = true;
+      rects.push_back(std::move(orphan));
+      ++result.snapped;
+    }
   }
   std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) {
     return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
@@ -370,13 +431,13 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     window.corners_data = {WallPoint(wall, rect.u0, rect.z0), WallPoint(wall, rect.u1, rect.z0),
                            WallPoint(wall, rect.u1, rect.z1), WallPoint(wall, rect.u0, rect.z1)};
     window.cluster_points = rect.points.size();
-    // Every wall point inside the rectangle, so the whole window is labeled.
+    // Every wall point inside the pool rectangle, so the whole window is labeled.
     std::vector<std::uint32_t> pool;
     for (std::size_t j = 0; j < wall_points.indices.size(); ++j) {
       if (wall_points.wall[j] != rect.wall) continue;
       const Eigen::Vector3f& p = cloud.points_data[wall_points.indices[j]];
       const double u = WallU(wall, p);
-      if (u >= rect.u0 && u <= rect.u1 && p.z() >= rect.z0 && p.z() <= rect.z1)
+      if (u >= rect.pu0 && u <= rect.pu1 && p.z() >= rect.pz0 && p.z() <= rect.pz1)
         pool.push_back(wall_points.indices[j]);
     }
     FillSamples(cloud, pool, options, options.seed + counter++, &window);

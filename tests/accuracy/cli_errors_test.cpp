@@ -30,6 +30,8 @@ struct BrokenCase {
   std::string field;        // expected field name in the message
 };
 
+void PrintTo(const BrokenCase& c, std::ostream* os) { *os << c.name; }
+
 class CliErrors : public ::testing::TestWithParam<BrokenCase> {};
 
 TEST_P(CliErrors, ExitNonZeroNameFileLineFieldAndWriteNothing) {
@@ -56,7 +58,7 @@ INSTANTIATE_TEST_SUITE_P(
     Scenario, CliErrors,
     ::testing::Values(
         BrokenCase{"typo", "  indoor_c: 21.0", "  indor_c: 21.0", "6", "indor_c"},
-        BrokenCase{"missing_required", "  outdoor_c: 2.0\n", "", "5", "outdoor_c"},
+        BrokenCase{"missing_required", "  outdoor_c: 2.0\n", "", "6", "outdoor_c"},
         BrokenCase{"negative_size", "[5.0, 4.0, 2.7]", "[5.0, -4.0, 2.7]", "4", "size"}),
     [](const auto& info) { return info.param.name; });
 

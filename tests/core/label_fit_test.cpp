@@ -273,6 +273,33 @@ TEST(FitLabelParams, RecoversAKnownBoltzmannModel) {
   EXPECT_LT(fit_error, 0.3 * start_error);
 }
 
+TEST(LabelFitObjective, VectorRoundTripFoldsTemperatures) {
+  const FittedLabelParams committed = CommittedFittedLabelParams();
+  const auto x = LabelFitObjective::ToVector(committed);
+  const FittedLabelParams back = LabelFitObjective::FromVector(x.data(), committed.damaged_energy);
+  for (int label = 0; label < kNumLabels; ++label) {
+    EXPECT_NEAR(back.params[label].a_var, committed.params[label].a_var, 1e-14);
+    EXPECT_NEAR(back.params[label].a_smooth, committed.params[label].a_smooth, 1e-14);
+    EXPECT_NEAR(back.params[label].a_rough, committed.params[label].a_rough, 1e-14);
+    std::string error;
+    EXPECT_TRUE(back.params[label].IsValid(&error)) << error;
+  }
+  EXPECT_NEAR(back.box_width, committed.box_width, 1e-12);
+  // α/T is what matters: T = 2 with doubled weights is the same point.
+  FittedLabelParams scaled = committed;
+  for (EnergyParams& params : scaled.params) {
+    params.a_var *= 2;
+    params.a_smooth *= 2;
+    params.a_rough *= 2;
+    params.temperature = 2;
+  }
+  const auto x_scaled = LabelFitObjective::ToVector(scaled);
+  for (int k = 0; k < LabelFitObjective::kNumParams; ++k) EXPECT_NEAR(x_scaled[k], x[k], 1e-14);
+  const LabelingOptions options = WithFittedParams(LabelingOptions{}, committed);
+  EXPECT_EQ(options.damaged_energy, DamagedEnergyForm::kWithClosedTerms);
+  EXPECT_EQ(options.box_width, committed.box_width);
+}
+
 TEST(FitLabelParams, BadInputGivesReasons) {
   LabelFitOptions options;
   options.initial.params[2].a_rough = 0.0;

@@ -49,6 +49,12 @@ struct FittedLabelParams {
 // point for fitting the extended damaged energy.
 FittedLabelParams ExtendedStartParams();
 
+// The committed fit (extended damaged energy) of the training suite
+// scenarios/suites/train.yaml, for LabelingOptions via WithFittedParams. Held
+// out on test.yaml it labels 0.72 of matched windows right (Table II robust
+// 0.52, paper 0.27); see results/labeling/fit.md.
+FittedLabelParams CommittedFittedLabelParams();
+
 struct LabelFitOptions {
   int k_neighbours = 4;
   // Energy form of the damaged label (labeling.h); kWithClosedTerms also fits

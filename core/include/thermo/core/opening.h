@@ -23,10 +23,10 @@ struct OpeningOptions {
   double beyond_m = 0.03;
   // Crossings farther than this outside the neighbouring walls are ignored.
   double lateral_margin_m = 0.05;
-  double cell_m = 0.05;          // grid cell of the hole map in (u, z)
-  int link_cells = 2;            // occupied cells at most this many cells apart connect
+  double cell_m = 0.05;            // grid cell of the hole map in (u, z)
+  int link_cells = 2;              // occupied cells at most this many cells apart connect
   std::size_t min_crossings = 40;  // smaller components are noise (mixed returns)
-  double trim_quantile = 0.002;  // extents: this / 1 − this quantile of the crossings
+  double trim_quantile = 0.002;    // extents: this / 1 − this quantile of the crossings
   bool IsValid(std::string* error) const;
 };
 

@@ -47,10 +47,14 @@ struct WindowRectOptions {
   // goes to the rectangle it overlaps most (when at least min_opening_overlap
   // of the opening's area lies inside it); a rectangle with openings becomes
   // one window per group of its openings (openings closer than merge_gap_m
-  // group), a rectangle covered by another's opening is merged into it, and a
+  // group), a rectangle touching another's opening is merged into it, and a
   // rectangle without any opening keeps its temperature extents.
   bool use_openings = true;
   double min_opening_overlap = 0.3;
+  // kRobust: an opening no rectangle owns becomes a window when the median
+  // temperature of the wall points inside it differs from the wall's median
+  // by at least this (a closed window the threshold missed).
+  double orphan_min_contrast_k = 1.0;
   OpeningOptions opening;
   bool IsValid(std::string* error) const;
 };

@@ -1,0 +1,249 @@
+// Openings from ray crossings: a box room scanned by exact rays with one hole
+// in a wall. Oracle: every ray that leaves through the hole must cross the
+// wall plane at its analytic point, no other ray may cross, and the opening's
+// extents are the hole's; window rectangles snap to the hole, not to the
+// (larger) cold region.
+#include "thermo/core/opening.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "thermo/core/window_rect.h"
+
+namespace thermo::core {
+namespace {
+
+// Box x in [−2, 3], y in [−1.5, 2.5], floor z = −1.2, ceiling z = 1.6; inward normals.
+WallResult Walls() {
+  WallResult walls;
+  walls.ok = true;
+  walls.walls[0] = {Eigen::Vector2d(-1, 0), -3.0, 0};
+  walls.walls[1] = {Eigen::Vector2d(0, -1), -2.5, 0};
+  walls.walls[2] = {Eigen::Vector2d(1, 0), -2.0, 0};
+  walls.walls[3] = {Eigen::Vector2d(0, 1), -1.5, 0};
+  return walls;
+}
+
+constexpr double kHoleY0 = -0.6, kHoleY1 = 0.6, kHoleZ0 = 0.0, kHoleZ1 = 1.2;
+
+struct Scan {
+  ThermalCloud cloud;
+  std::vector<Eigen::Vector3d> expected_crossing;  // per point; NaN when it did not cross
+};
+
+// Rays from origin o over a 0.4° grid towards +x; a ray through the hole in
+// the x = 3 wall returns from x = beyond_x (9: the facade; 3.05: recessed
+// glass at glass_c), others from the box at 21 °C.
+void AddScan(const Eigen::Vector3d& o, std::uint16_t station, Scan* scan, double beyond_x = 9.0,
+             float glass_c = 2.0f) {
+  const double step = 0.4 * 3.14159265358979 / 180.0;
+  for (double az = -1.2; az <= 1.2; az += step) {
+    for (double el = -1.0; el <= 1.0; el += step) {
+      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
+      double t = 1e9;
+      const double planes[6][2] = {{0, 3.0}, {0, -2.0}, {1, 2.5}, {1, -1.5}, {2, -1.2}, {2, 1.6}};
+      for (const auto& plane : planes) {
+        const int axis = static_cast<int>(plane[0]);
+        if (std::abs(d(axis)) < 1e-12) continue;
+        const double ti = (plane[1] - o(axis)) / d(axis);
+        if (ti > 0 && ti < t) t = ti;
+      }
+      Eigen::Vector3d p = o + t * d;
+      Eigen::Vector3d crossing = Eigen::Vector3d::Constant(std::nan(""));
+      const bool through = std::abs(p.x() - 3.0) < 1e-9 && p.y() > kHoleY0 && p.y() < kHoleY1 &&
+                           p.z() > kHoleZ0 && p.z() < kHoleZ1;
+      if (through) {
+        crossing = p;
+        p = o + ((beyond_x - o.x()) / d.x()) * d;
+      }
+      scan->cloud.points_data.push_back(p.cast<float>());
+      scan->cloud.temperature_c.push_back(through ? glass_c : 21.0f);
+      scan->cloud.reflectance.push_back(0.5f);
+      scan->cloud.station.push_back(station);
+      scan->expected_crossing.push_back(crossing);
+    }
+  }
+}
+
+TEST(OpeningTest, CrossingsMatchTheAnalyticRaysForEveryStation) {
+  Scan scan;
+  scan.cloud.station_origins_data = {Eigen::Vector3f::Zero(), Eigen::Vector3f(1.0f, 0.5f, 0.2f)};
+  AddScan(Eigen::Vector3d::Zero(), 0, &scan);
+  AddScan(Eigen::Vector3d(1.0, 0.5, 0.2), 1, &scan);
+  ASSERT_TRUE(scan.cloud.IsConsistent());
+  const WallResult walls = Walls();
+  const std::vector<WallCrossing> crossings =
+      ComputeWallCrossings(scan.cloud, walls, OpeningOptions{});
+  std::size_t expected = 0;
+  for (const auto& c : scan.expected_crossing) expected += std::isfinite(c.x()) ? 1 : 0;
+  ASSERT_GT(expected, 1000u);
+  ASSERT_EQ(crossings.size(), expected);
+  for (const WallCrossing& c : crossings) {
+    const Eigen::Vector3d& truth = scan.expected_crossing[c.point];
+    ASSERT_TRUE(std::isfinite(truth.x())) << c.point;
+    EXPECT_EQ(c.wall, 0);
+    EXPECT_NEAR(c.u, WallU(walls.walls[0], truth.cast<float>()), 1e-4);
+    EXPECT_NEAR(c.z, truth.z(), 1e-4);
+  }
+  // Without station origins every ray is taken from the origin: the second
+  // station's rays then cross elsewhere, so the check above is not vacuous.
+  ThermalCloud no_stations = scan.cloud;
+  no_stations.station.clear();
+  const auto wrong = ComputeWallCrossings(no_stations, walls, OpeningOptions{});
+  std::size_t off = 0;
+  for (const WallCrossing& c : wrong)
+    if (std::abs(c.z - scan.expected_crossing[c.point].z()) > 0.05) ++off;
+  EXPECT_GT(off, 100u);
+
+  const std::vector<Opening> openings = FindOpenings(crossings, OpeningOptions{});
+  ASSERT_EQ(openings.size(), 1u);
+  // u = −y on this wall.
+  EXPECT_NEAR(openings[0].u0, -kHoleY1, 0.03);
+  EXPECT_NEAR(openings[0].u1, -kHoleY0, 0.03);
+  EXPECT_NEAR(openings[0].z0, kHoleZ0, 0.03);
+  EXPECT_NEAR(openings[0].z1, kHoleZ1, 0.03);
+  EXPECT_EQ(openings[0].crossings, crossings.size());
+}
+
+TEST(OpeningTest, TwoSeparateHolesAreTwoOpeningsAndNoiseIsDropped) {
+  std::vector<WallCrossing> crossings;
+  const auto fill = [&crossings](double u0, double u1, double z0, double z1, double step) {
+    for (double u = u0; u <= u1 + 1e-9; u += step)
+      for (double z = z0; z <= z1 + 1e-9; z += step) crossings.push_back({1, u, z, 0});
+  };
+  fill(0.0, 1.0, 0.0, 1.0, 0.02);
+  fill(1.5, 2.0, 0.2, 0.9, 0.02);
+  fill(4.0, 4.04, 0.0, 0.04, 0.02);  // 9 stray crossings
+  const std::vector<Opening> openings = FindOpenings(crossings, OpeningOptions{});
+  ASSERT_EQ(openings.size(), 2u);
+  EXPECT_EQ(openings[0].wall, 1);
+  EXPECT_NEAR(openings[0].u0, 0.0, 0.01);
+  EXPECT_NEAR(openings[0].u1, 1.0, 0.01);
+  EXPECT_NEAR(openings[1].u0, 1.5, 0.01);
+  EXPECT_NEAR(openings[1].z1, 0.9, 0.01);
+}
+
+TEST(OpeningTest, RectangleSnapsToTheHoleNotToTheColdAir) {
+  Scan scan;
+  scan.cloud.station_origins_data = {Eigen::Vector3f::Zero()};
+  AddScan(Eigen::Vector3d::Zero(), 0, &scan);
+  const WallResult walls = Walls();
+  // Wall points: on the x = 3 plane; the cold cluster is the wall around and
+  // below the hole (falling cold air) plus the far points seen through it.
+  WallFilterResult wall_points;
+  wall_points.inside_distance_m = 0.03;
+  std::vector<std::uint32_t> cold;
+  for (std::uint32_t i = 0; i < scan.cloud.size(); ++i) {
+    const Eigen::Vector3f& p = scan.cloud.points_data[i];
+    if (std::abs(p.x() - 3.0f) < 1e-4f) {
+      wall_points.indices.push_back(i);
+      wall_points.wall.push_back(0);
+      if (p.y() > -1.0f && p.y() < 1.0f && p.z() > -0.6f && p.z() < 1.3f) {
+        scan.cloud.temperature_c[i] = 12.0f;
+        cold.push_back(i);
+      }
+    }
+  }
+  ClusteringResult clusters;
+  clusters.ok = true;
+  clusters.clusters = {cold};
+  WindowRectOptions options;
+  options.core_fraction = 0.0;
+  const WindowRectResult result =
+      FitWindowRectangles(scan.cloud, clusters, walls, wall_points, options);
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_EQ(result.snapped, 1u);
+  const auto& c = result.windows[0].corners_data;
+  EXPECT_NEAR(c[0].y(), kHoleY1, 0.03);  // bottom-left seen from inside: largest y
+  EXPECT_NEAR(c[1].y(), kHoleY0, 0.03);
+  EXPECT_NEAR(c[0].z(), kHoleZ0, 0.03);
+  EXPECT_NEAR(c[2].z(), kHoleZ1, 0.03);
+  // Without openings the cold air stretches it.
+  options.use_openings = false;
+  const WindowRectResult plain =
+      FitWindowRectangles(scan.cloud, clusters, walls, wall_points, options);
+  ASSERT_EQ(plain.windows.size(), 1u);
+  EXPECT_LT(plain.windows[0].corners_data[0].z(), -0.4);
+}
+
+// The wall filter's points of the x = 3 wall (the band reaches 0.35 m beyond it).
+WallFilterResult WallZeroPoints(const ThermalCloud& cloud) {
+  WallFilterResult wall_points;
+  wall_points.inside_distance_m = 0.03;
+  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+    const float x = cloud.points_data[i].x();
+    if (x > 2.97f && x < 3.35f) {
+      wall_points.indices.push_back(i);
+      wall_points.wall.push_back(0);
+    }
+  }
+  return wall_points;
+}
+
+TEST(OpeningTest, PiecesTouchingTheOpeningJoinItsWindow) {
+  Scan scan;
+  AddScan(Eigen::Vector3d::Zero(), 0, &scan);
+  scan.cloud.station.clear();  // single station: rays from the origin
+  const WallFilterResult wall_points = WallZeroPoints(scan.cloud);
+  // A cold strip on the wall just beside the hole (within merge_gap_m) and the
+  // cold wall below it: two clusters, one window.
+  std::vector<std::uint32_t> below, beside;
+  for (const std::uint32_t i : wall_points.indices) {
+    const Eigen::Vector3f& p = scan.cloud.points_data[i];
+    if (p.y() > -0.7f && p.y() < 0.7f && p.z() > -0.8f && p.z() < 0.5f) below.push_back(i);
+    if (p.y() > 0.62f && p.y() < 0.9f && p.z() > 0.6f && p.z() < 1.1f) beside.push_back(i);
+  }
+  ClusteringResult clusters;
+  clusters.ok = true;
+  clusters.clusters = {below, beside};
+  WindowRectOptions options;
+  options.merge_gap_m = 0.05;  // the strip is 10 cm above the cluster below: no plain merge
+  options.core_fraction = 0.0;
+  options.use_openings = false;
+  EXPECT_EQ(FitWindowRectangles(scan.cloud, clusters, Walls(), wall_points, options).windows.size(),
+            2u);
+  options.use_openings = true;
+  const WindowRectResult result =
+      FitWindowRectangles(scan.cloud, clusters, Walls(), wall_points, options);
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_EQ(result.merged, 1u);
+  EXPECT_EQ(result.windows[0].cluster_points, below.size() + beside.size());
+  EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
+}
+
+TEST(OpeningTest, UnclaimedOpeningIsAWindowOnlyWithContrast) {
+  Scan scan;
+  AddScan(Eigen::Vector3d::Zero(), 0, &scan, 3.05, 17.5f);  // recessed glass, 3.5 K colder
+  scan.cloud.station.clear();
+  const WallFilterResult wall_points = WallZeroPoints(scan.cloud);
+  ClusteringResult clusters;
+  clusters.ok = true;  // the threshold found nothing
+  WindowRectOptions options;
+  WindowRectResult result =
+      FitWindowRectangles(scan.cloud, clusters, Walls(), wall_points, options);
+  EXPECT_EQ(result.openings, 1u);
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_NEAR(result.windows[0].corners_data[0].y(), kHoleY1, 0.03);
+  EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
+  for (const float t : result.windows[0].sample_temperature_c) EXPECT_FLOAT_EQ(t, 17.5f);
+  options.orphan_min_contrast_k = 5.0;
+  result = FitWindowRectangles(scan.cloud, clusters, Walls(), wall_points, options);
+  EXPECT_TRUE(result.windows.empty());
+}
+
+TEST(OpeningTest, InvalidOptionsAreRejected) {
+  OpeningOptions options;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error));
+  options.cell_m = 0.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("cell_m"), std::string::npos);
+  WindowRectOptions rect;
+  rect.opening.link_cells = 0;
+  EXPECT_FALSE(rect.IsValid(&error));
+}
+
+}  // namespace
+}  // namespace thermo::core
