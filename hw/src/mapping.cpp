@@ -112,6 +112,14 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
   cloud.reflectance.resize(n);
   cloud.temperature_c.assign(n, std::numeric_limits<float>::quiet_NaN());
   result.seen.assign(n, 0);
+  // Where each point's ray started: the pipeline reasons about rays through openings.
+  cloud.station.resize(n);
+  for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
+    cloud.station_origins_data.push_back(
+        dataset.stations[s].T_data_scanner.translation().cast<float>());
+    std::fill(cloud.station.begin() + station_begin[s], cloud.station.begin() + station_begin[s + 1],
+              static_cast<std::uint16_t>(s));
+  }
   for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
     const StationData& station = dataset.stations[s];
     internal::ParallelForChunks(station.scan.points_scanner.size(), 8192, options.threads,
