@@ -11,9 +11,12 @@ namespace thermo::core {
 
 const char* ToString(WindowLabel label) {
   switch (label) {
-    case WindowLabel::kClosed: return "closed";
-    case WindowLabel::kOpen: return "open";
-    case WindowLabel::kDamaged: return "damaged";
+    case WindowLabel::kClosed:
+      return "closed";
+    case WindowLabel::kOpen:
+      return "open";
+    case WindowLabel::kDamaged:
+      return "damaged";
   }
   return "?";
 }

@@ -117,8 +117,8 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
   for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
     cloud.station_origins_data.push_back(
         dataset.stations[s].T_data_scanner.translation().cast<float>());
-    std::fill(cloud.station.begin() + station_begin[s], cloud.station.begin() + station_begin[s + 1],
-              static_cast<std::uint16_t>(s));
+    std::fill(cloud.station.begin() + station_begin[s],
+              cloud.station.begin() + station_begin[s + 1], static_cast<std::uint16_t>(s));
   }
   for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
     const StationData& station = dataset.stations[s];

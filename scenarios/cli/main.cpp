@@ -1,16 +1,15 @@
 // The `thermo` command (DESIGN.md §10): simulate, run, score, suite, report.
 // Exit codes: 0 success, 1 a run that failed, 2 bad input (the message says
 // what to fix).
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/mapping.h"
@@ -73,8 +72,9 @@ int Simulate(const std::string& scenario_file, const std::string& out, bool forc
   if (!scenarios::LoadScenario(scenario_file, &spec, &error)) return Fail(kExitBadInput, error);
   if (seed) spec.seed = *seed;
   if (FolderHasFiles(out) && !force) {
-    return Fail(kExitBadInput, out + ": folder exists and is not empty; choose another --out or "
-                               "pass --force to overwrite it");
+    return Fail(kExitBadInput, out +
+                                   ": folder exists and is not empty; choose another --out or "
+                                   "pass --force to overwrite it");
   }
   const scenarios::SimulatedRoom room = scenarios::SimulateRoom(spec);
   if (!scenarios::WriteSimulatedRoom(room, out, force, &error)) return Fail(kExitFailed, error);
@@ -92,7 +92,8 @@ int Simulate(const std::string& scenario_file, const std::string& out, bool forc
 int Run(const std::string& dataset, const std::string& out, const std::string& variant_name,
         bool remap, bool force, unsigned seed) {
   const auto variant = scenarios::ParseVariant(variant_name);
-  if (!variant) return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
+  if (!variant)
+    return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
   const fs::path result_file = fs::path(out) / "result.json";
   if (fs::exists(result_file) && !force) {
     return Fail(kExitBadInput, result_file.string() + " exists; pass --force to overwrite it");
@@ -171,8 +172,8 @@ int Score(const std::string& dataset, const std::string& run_dir) {
   if (!scenarios::WriteFileAtomic(fs::path(run_dir) / "score.json", j.dump(2) + "\n", &error)) {
     return Fail(kExitFailed, error);
   }
-  const json summary = scenarios::Summarize(truth.room, result_json.value("variant", "?"), {score},
-                                            score.runtime_s);
+  const json summary =
+      scenarios::Summarize(truth.room, result_json.value("variant", "?"), {score}, score.runtime_s);
   std::cout << scenarios::SummaryText(summary);
   std::printf("score: %s\n", (fs::path(run_dir) / "score.json").string().c_str());
   return 0;
@@ -181,7 +182,8 @@ int Score(const std::string& dataset, const std::string& run_dir) {
 int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
           unsigned threads, bool force, bool no_progress, std::optional<std::uint64_t> seed) {
   const auto variant = scenarios::ParseVariant(variant_name);
-  if (!variant) return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
+  if (!variant)
+    return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
   scenarios::SuiteOptions options;
   options.variant = *variant;
   options.threads = threads;

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -30,13 +29,15 @@ bool WriteLogLogScatter(const std::vector<ScatterSeries>& series, const std::str
   const int width = 720, height = 520, left = 80, right = 170, top = 40, bottom = 60;
   cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
   auto px = [&](double lx) { return left + (lx - x0) / (x1 - x0) * (width - left - right); };
-  auto py = [&](double ly) { return height - bottom - (ly - y0) / (y1 - y0) * (height - top - bottom); };
+  auto py = [&](double ly) {
+    return height - bottom - (ly - y0) / (y1 - y0) * (height - top - bottom);
+  };
   const cv::Scalar black(0, 0, 0), grey(210, 210, 210);
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   for (double d = x0; d <= x1 + 1e-9; d += 1.0) {
     cv::line(image, {int(px(d)), top}, {int(px(d)), height - bottom}, grey);
-    cv::putText(image, "1e" + std::to_string(int(d)), {int(px(d)) - 14, height - bottom + 20},
-                font, 0.45, black);
+    cv::putText(image, "1e" + std::to_string(int(d)), {int(px(d)) - 14, height - bottom + 20}, font,
+                0.45, black);
   }
   for (double d = y0; d <= y1 + 1e-9; d += 1.0) {
     cv::line(image, {left, int(py(d))}, {width - right, int(py(d))}, grey);

@@ -3,10 +3,9 @@
 
 #include <algorithm>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/suite_runner.h"
@@ -21,11 +20,20 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -49,8 +57,8 @@ void GroupTable(std::ostringstream& html, const json& summary) {
     if (!value.is_object()) continue;
     for (const auto& [metric, v] : value.items()) {
       if (v.is_object()) continue;
-      html << "<tr><td>" << Escape(group) << "</td><td>" << Escape(metric) << "</td><td>"
-           << Cell(v) << "</td></tr>\n";
+      html << "<tr><td>" << Escape(group) << "</td><td>" << Escape(metric) << "</td><td>" << Cell(v)
+           << "</td></tr>\n";
     }
   }
   html << "</table>\n";
@@ -140,8 +148,8 @@ bool WriteReport(const fs::path& dir, fs::path* page, std::string* error) {
          << Cell(windows.value("true", json(nullptr))) << " / "
          << Cell(windows.value("detected", json(nullptr))) << " / "
          << Cell(windows.value("matched", json(nullptr))) << "</td><td>"
-         << Escape(r.value("failed_stage", "")) << "</td><td><code>"
-         << Escape(r.value("rerun", "")) << "</code></td></tr>\n";
+         << Escape(r.value("failed_stage", "")) << "</td><td><code>" << Escape(r.value("rerun", ""))
+         << "</code></td></tr>\n";
   }
   html << "</table>\n</body></html>\n";
   *page = dir / "index.html";

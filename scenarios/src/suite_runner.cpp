@@ -69,9 +69,8 @@ json PipelineResultToJson(const core::PipelineResult& result) {
   j["candidate_points"] = result.candidate_points;
   json walls = json::array();
   for (const core::WallLine& w : result.walls.walls) {
-    walls.push_back({{"normal", {w.normal.x(), w.normal.y()}},
-                     {"offset", w.offset},
-                     {"support", w.support}});
+    walls.push_back(
+        {{"normal", {w.normal.x(), w.normal.y()}}, {"offset", w.offset}, {"support", w.support}});
   }
   j["walls"] = {{"ok", result.walls.ok},
                 {"confidence", result.walls.confidence},
@@ -254,7 +253,8 @@ std::string Duration(double seconds) {
 class Progress {
  public:
   Progress(std::size_t total, bool enabled)
-      : total_(total), tty_(enabled && ::isatty(STDERR_FILENO)),
+      : total_(total),
+        tty_(enabled && ::isatty(STDERR_FILENO)),
         start_(std::chrono::steady_clock::now()) {}
 
   void RoomDone(const std::string& room, bool failed, const std::string& why, bool cached) {
@@ -288,8 +288,8 @@ class Progress {
 
 std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& scores) {
   std::ostringstream md;
-  md << "# Suite `" << summary.value("suite", "") << "` — variant `"
-     << summary.value("variant", "") << "`\n\n";
+  md << "# Suite `" << summary.value("suite", "") << "` — variant `" << summary.value("variant", "")
+     << "`\n\n";
   md << "```\n" << SummaryText(summary) << "```\n\n";
   md << "| room | walls ok | offset err (m) | angle err (°) | true win | detected | matched | "
         "mean IoU | labels right | failure |\n";
@@ -366,8 +366,8 @@ std::string SummaryText(const json& summary) {
     for (const auto& [state, w] : summary["window_statistics"].items()) {
       if (w.value("windows", 0) == 0) continue;
       out << "             " << std::setw(8) << std::left << state << std::right << std::setw(4)
-          << w.value("windows", 0) << "  " << Fixed(w.value("median_variance_k2", 0.0), 3)
-          << " / " << Fixed(w.value("median_roughness_k", 0.0), 3) << "\n";
+          << w.value("windows", 0) << "  " << Fixed(w.value("median_variance_k2", 0.0), 3) << " / "
+          << Fixed(w.value("median_roughness_k", 0.0), 3) << "\n";
     }
   }
   out << "  runtime  total " << num(summary, "runtime_s", "total", 1) << " s\n";

@@ -25,9 +25,9 @@ stations:
 
 struct BrokenCase {
   std::string name;
-  std::string from, to;     // text replacement applied to kValid
-  std::string line;         // expected ":LINE" in the message
-  std::string field;        // expected field name in the message
+  std::string from, to;  // text replacement applied to kValid
+  std::string line;      // expected ":LINE" in the message
+  std::string field;     // expected field name in the message
 };
 
 void PrintTo(const BrokenCase& c, std::ostream* os) { *os << c.name; }
@@ -44,9 +44,8 @@ TEST_P(CliErrors, ExitNonZeroNameFileLineFieldAndWriteNothing) {
   const fs::path scenario = dir / "broken.yaml";
   WriteText(scenario, text);
   const fs::path out = dir / "dataset";
-  const auto result =
-      RunCommand(std::string(THERMO_EXE) + " simulate " + scenario.string() + " --out " +
-                 out.string());
+  const auto result = RunCommand(std::string(THERMO_EXE) + " simulate " + scenario.string() +
+                                 " --out " + out.string());
   EXPECT_NE(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("broken.yaml"), std::string::npos) << result.output;
   EXPECT_NE(result.output.find(":" + c.line), std::string::npos) << result.output;
@@ -56,10 +55,10 @@ TEST_P(CliErrors, ExitNonZeroNameFileLineFieldAndWriteNothing) {
 
 INSTANTIATE_TEST_SUITE_P(
     Scenario, CliErrors,
-    ::testing::Values(
-        BrokenCase{"typo", "  indoor_c: 21.0", "  indor_c: 21.0", "6", "indor_c"},
-        BrokenCase{"missing_required", "  outdoor_c: 2.0\n", "", "6", "outdoor_c"},
-        BrokenCase{"negative_size", "[5.0, 4.0, 2.7]", "[5.0, -4.0, 2.7]", "4", "size"}),
+    ::testing::Values(BrokenCase{"typo", "  indoor_c: 21.0", "  indor_c: 21.0", "6", "indor_c"},
+                      BrokenCase{"missing_required", "  outdoor_c: 2.0\n", "", "6", "outdoor_c"},
+                      BrokenCase{"negative_size", "[5.0, 4.0, 2.7]", "[5.0, -4.0, 2.7]", "4",
+                                 "size"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(Cli, UnknownVariantIsRejected) {

@@ -30,11 +30,17 @@ TEST(SmokeSuite, WritesSummaryWithMeasuredMetrics) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   ASSERT_TRUE(fs::exists(out / "summary.json")) << result.output;
   const json summary = ReadJson(out / "summary.json");
-  for (const auto& [group, metric] : std::vector<std::pair<std::string, std::string>>{
-           {"walls", "success_rate"}, {"walls", "mean_offset_error_m"},
-           {"walls", "mean_angle_error_deg"}, {"windows", "precision"}, {"windows", "recall"},
-           {"windows", "f1"}, {"windows", "mean_iou"}, {"labels", "accuracy"},
-           {"mapping", "median_abs_error_k"}, {"runtime_s", "total"}}) {
+  for (const auto& [group, metric] :
+       std::vector<std::pair<std::string, std::string>>{{"walls", "success_rate"},
+                                                        {"walls", "mean_offset_error_m"},
+                                                        {"walls", "mean_angle_error_deg"},
+                                                        {"windows", "precision"},
+                                                        {"windows", "recall"},
+                                                        {"windows", "f1"},
+                                                        {"windows", "mean_iou"},
+                                                        {"labels", "accuracy"},
+                                                        {"mapping", "median_abs_error_k"},
+                                                        {"runtime_s", "total"}}) {
     ASSERT_TRUE(summary.contains(group) && summary[group].contains(metric))
         << group << "." << metric << " missing in " << summary.dump(2);
     EXPECT_TRUE(summary[group][metric].is_number()) << group << "." << metric;
@@ -52,14 +58,14 @@ TEST(SmokeSuite, WritesSummaryWithMeasuredMetrics) {
 
 TEST(SmokeSuite, FileVerbsSimulateRunScore) {
   const fs::path dir = FreshDir("smoke_verbs");
-  const std::string room = std::string(THERMO_SOURCE_DIR) + "/scenarios/rooms/smoke_two_windows.yaml";
+  const std::string room =
+      std::string(THERMO_SOURCE_DIR) + "/scenarios/rooms/smoke_two_windows.yaml";
   const std::string exe = THERMO_EXE;
   auto sim = RunCommand(exe + " simulate " + room + " --out " + (dir / "data").string());
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
   for (const char* f : {"dataset.yaml", "scans/scan000.3d", "scans/scan000.pose",
-                        "scans/scan000.ply", "thermal/scan000_img00.png",
-                        "calibration/camera.yaml", "mapped/cloud.ply",
-                        "truth/ground_truth.json", "truth/labels.bin"}) {
+                        "scans/scan000.ply", "thermal/scan000_img00.png", "calibration/camera.yaml",
+                        "mapped/cloud.ply", "truth/ground_truth.json", "truth/labels.bin"}) {
     EXPECT_TRUE(fs::exists(dir / "data" / f)) << f;
   }
   // A second simulate into the same folder must refuse rather than overwrite.
@@ -67,11 +73,10 @@ TEST(SmokeSuite, FileVerbsSimulateRunScore) {
   EXPECT_NE(again.exit_code, 0) << again.output;
   EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
 
-  auto run = RunCommand(exe + " run " + (dir / "data").string() + " --out " +
-                        (dir / "run").string());
+  auto run =
+      RunCommand(exe + " run " + (dir / "data").string() + " --out " + (dir / "run").string());
   ASSERT_TRUE(fs::exists(dir / "run" / "result.json")) << run.output;
-  auto score = RunCommand(exe + " score " + (dir / "data").string() + " " +
-                          (dir / "run").string());
+  auto score = RunCommand(exe + " score " + (dir / "data").string() + " " + (dir / "run").string());
   ASSERT_EQ(score.exit_code, 0) << score.output;
   const json j = ReadJson(dir / "run" / "score.json");
   EXPECT_FALSE(j.empty());

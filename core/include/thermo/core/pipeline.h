@@ -4,11 +4,10 @@
 // through its own header; this file only wires them.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "thermo/core/thermal_cloud.h"
 
@@ -48,7 +47,7 @@ struct WallResult {
 struct DetectedWindow {
   int wall = -1;  // index into WallResult::walls
   std::array<Eigen::Vector3d, 4> corners_data{};
-  std::size_t cluster_points = 0;  // candidate points in the cluster
+  std::size_t cluster_points = 0;              // candidate points in the cluster
   std::vector<Eigen::Vector3f> sample_points;  // octree subsample used for labeling
   std::vector<float> sample_temperature_c;
   WindowLabel label = WindowLabel::kClosed;

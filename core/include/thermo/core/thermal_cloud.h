@@ -4,10 +4,9 @@
 // the pipeline ever sees; it carries no ground truth.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace thermo::core {
 

@@ -8,7 +8,6 @@
 namespace thermo::scenarios {
 
 // Reads DIR/summary.json and DIR/rooms/*.json, writes DIR/index.html.
-bool WriteReport(const std::filesystem::path& dir, std::filesystem::path* page,
-                 std::string* error);
+bool WriteReport(const std::filesystem::path& dir, std::filesystem::path* page, std::string* error);
 
 }  // namespace thermo::scenarios

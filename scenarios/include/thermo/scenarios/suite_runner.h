@@ -6,10 +6,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "thermo/core/pipeline.h"
 #include "thermo/hw/mapping.h"
@@ -51,9 +50,9 @@ MappingTruth MappingTruthOf(const SimulatedRoom& room);
 
 struct SuiteOptions {
   core::Variant variant = core::Variant::kRobust;
-  unsigned threads = 0;     // 0 = all cores
-  bool force = false;       // recompute rooms already scored in the output folder
-  bool progress = true;     // a progress bar when stderr is a terminal
+  unsigned threads = 0;               // 0 = all cores
+  bool force = false;                 // recompute rooms already scored in the output folder
+  bool progress = true;               // a progress bar when stderr is a terminal
   std::optional<std::uint64_t> seed;  // overrides every room's seed when set
 };
 

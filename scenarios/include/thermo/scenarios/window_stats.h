@@ -6,10 +6,9 @@
 // pipeline never calls it.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "thermo/core/thermal_cloud.h"
 #include "thermo/scenarios/ground_truth.h"
@@ -24,11 +23,11 @@ struct WindowStatsOptions {
 
 struct WindowStats {
   std::string id;
-  std::string state;    // closed | open | tilted | damaged
-  int points = 0;       // sampled points with a temperature (0: the window was not seen)
+  std::string state;  // closed | open | tilted | damaged
+  int points = 0;     // sampled points with a temperature (0: the window was not seen)
   double mean_c = 0.0;
-  double variance_k2 = 0.0;   // Σ(t − μ)²/n
-  double roughness_k = 0.0;   // Σ d(x_j, K)/n
+  double variance_k2 = 0.0;  // Σ(t − μ)²/n
+  double roughness_k = 0.0;  // Σ d(x_j, K)/n
 };
 
 // One entry per true window, in ground-truth order.

@@ -5,11 +5,10 @@
 // the floor corner of the south and west walls, x along the south wall, z up).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace thermo::sim {
 
@@ -18,22 +17,23 @@ enum class WallSide { kSouth = 0, kEast = 1, kNorth = 2, kWest = 3 };
 enum class WindowState { kClosed, kOpen, kTilted, kDamaged };
 enum class LeakEdge { kTop, kBottom, kLeft, kRight };
 
-const char* ToString(WallSide side);       // "south" …
-const char* ToString(WindowState state);   // "closed" …
-const char* ToString(LeakEdge edge);       // "top" …
+const char* ToString(WallSide side);      // "south" …
+const char* ToString(WindowState state);  // "closed" …
+const char* ToString(LeakEdge edge);      // "top" …
 
 struct WindowSpec {
   std::string id;
   WallSide wall = WallSide::kSouth;
-  double offset = 1.0;  // m from the wall's start (its room-frame corner with the smaller coordinate)
-  double sill = 0.9;    // m above the floor
+  double offset =
+      1.0;            // m from the wall's start (its room-frame corner with the smaller coordinate)
+  double sill = 0.9;  // m above the floor
   double width = 1.2;
   double height = 1.2;
   WindowState state = WindowState::kClosed;
-  double glazing_u = 1.1;  // W/(m²K)
-  double opening = 0.5;    // open/tilted: 0..1 of the full swing
-  double leak_severity = 0.0;          // damaged: 0..1
-  std::vector<LeakEdge> leak_edges;    // damaged
+  double glazing_u = 1.1;            // W/(m²K)
+  double opening = 0.5;              // open/tilted: 0..1 of the full swing
+  double leak_severity = 0.0;        // damaged: 0..1
+  std::vector<LeakEdge> leak_edges;  // damaged
 };
 
 enum class ObjectKind { kBox, kHeater };
@@ -56,21 +56,21 @@ struct ObjectSpec {
 
 struct StationSpec {
   Eigen::Vector3d position = Eigen::Vector3d(1.0, 1.0, 1.1);  // room frame R
-  double yaw_deg = 0.0;                                        // heading in the world frame W
+  double yaw_deg = 0.0;                                       // heading in the world frame W
 };
 
 // Riegl VZ-400 defaults (DESIGN.md §6). Every field is overridable per scenario.
 struct ScannerSpec {
   std::string model = "riegl-vz400";
-  double step_deg = 0.2;            // angular step, both axes (0.04 is a real fine scan)
+  double step_deg = 0.2;  // angular step, both axes (0.04 is a real fine scan)
   double elevation_min_deg = -40.0;
   double elevation_max_deg = 60.0;
   double range_noise_m = 0.003;     // precision, 1σ
   double range_bias_max_m = 0.005;  // accuracy: per-scan bias drawn within ±this
   double min_range_m = 1.5;
-  double max_range_m = 350.0;       // at high reflectance; scaled down for dark targets
+  double max_range_m = 350.0;  // at high reflectance; scaled down for dark targets
   double beam_divergence_mrad = 0.3;
-  bool noise = true;                // false: exact ranges (oracle tests)
+  bool noise = true;  // false: exact ranges (oracle tests)
 };
 
 // Optris PI160 defaults (DESIGN.md §6).
@@ -82,7 +82,7 @@ struct CameraSpec {
   // (23° images would leave 17° of every 40° unseen).
   std::string lens = "48x37";
   int images_per_turn = 9;
-  double netd_k = 0.08;        // temporal noise, 1σ
+  double netd_k = 0.08;  // temporal noise, 1σ
   bool noise = true;
 };
 

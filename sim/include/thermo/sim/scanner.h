@@ -4,11 +4,10 @@
 // glass (returns from the pane or through it) and mixed pixels at depth edges.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
 
 #include "thermo/sim/room_spec.h"
 #include "thermo/sim/world.h"
@@ -18,16 +17,16 @@ namespace thermo::sim {
 struct ScanPoint {
   Eigen::Vector3f p_scanner = Eigen::Vector3f::Zero();  // metres, scanner frame
   float range_m = 0.0f;
-  float reflectance = 0.0f;  // 0..1
-  std::uint32_t row = 0;     // mirror (elevation) index, 0 = top
-  std::uint32_t col = 0;     // head (azimuth) index
-  std::uint32_t surface = 0; // ground truth: index into World::surfaces()
+  float reflectance = 0.0f;   // 0..1
+  std::uint32_t row = 0;      // mirror (elevation) index, 0 = top
+  std::uint32_t col = 0;      // head (azimuth) index
+  std::uint32_t surface = 0;  // ground truth: index into World::surfaces()
 };
 
 struct Scan {
   std::vector<ScanPoint> points;  // only returns; dropouts are absent
   std::uint32_t rows = 0, cols = 0;
-  double range_bias_m = 0.0;      // the per-scan accuracy bias that was drawn
+  double range_bias_m = 0.0;  // the per-scan accuracy bias that was drawn
 };
 
 // Scans the world from T_world_scanner. The result depends only on the inputs

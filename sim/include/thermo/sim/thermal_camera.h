@@ -39,7 +39,8 @@ struct CameraModel {
 // The camera of a scenario: lens preset (fields of view), distortion, mount and
 // offset drawn from seed. Throws std::invalid_argument for an unknown lens.
 CameraModel MakeCameraModel(const CameraSpec& spec, std::uint64_t seed);
-// Lens presets by name, e.g. "23x17", "48x37" (the scenario default), "6x5" — fields of view in degrees.
+// Lens presets by name, e.g. "23x17", "48x37" (the scenario default), "6x5" — fields of view in
+// degrees.
 std::vector<std::string> LensPresets();
 
 // Head angle (radians, about the scanner z axis) of image k of a turn: 2π·k/images_per_turn.
