@@ -62,10 +62,8 @@ double OverlapArea(double au0, double au1, double az0, double az1, double bu0, d
 std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Opening>& openings,
                                  const WindowRectOptions& options, WindowRectResult* result,
                                  std::vector<char>* owned) {
-  const auto overlap = [](const Rect& r, const Opening& o) {
-    return OverlapArea(r.u0, r.u1, r.z0, r.z1, o.u0, o.u1, o.z0, o.z1);
-  };
-  // Owner of each opening: the rectangle it overlaps most.
+  // Owner of each opening: the rectangle it overlaps most (at least
+  // min_opening_overlap of the smaller of the two areas).
   std::vector<int> owner(openings.size(), -1);
   for (std::size_t j = 0; j < openings.size(); ++j) {
     const Opening& o = openings[j];
@@ -73,7 +71,11 @@ std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Open
     double best = 0.0;
     for (std::size_t i = 0; i < rects.size(); ++i) {
       if (rects[i].wall != o.wall) continue;
-      const double a = overlap(rects[i], o);
+      // With the opening grown by merge_gap_m: a cold strip just beside a
+      // partly seen opening claims it too.
+      const double g = options.merge_gap_m;
+      const double a = OverlapArea(rects[i].u0, rects[i].u1, rects[i].z0, rects[i].z1, o.u0 - g,
+                                   o.u1 + g, o.z0 - g, o.z1 + g);
       // Relative to the smaller of the two: a thin cold strip (the side gap of
       // a tilted sash) inside the opening owns it too.
       const double rect_area = (rects[i].u1 - rects[i].u0) * (rects[i].z1 - rects[i].z0);
@@ -396,7 +398,7 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
         orphan.points.push_back(i);
         if (std::isfinite(cloud.temperature_c[i])) temps.push_back(cloud.temperature_c[i]);
       }
-      if (temps.size() < 30 || std::abs(internal::Quantile(&temps, 0.5) - wall_median_c[o.wall]) <
+      if (temps.size() < 20 || std::abs(internal::Quantile(&temps, 0.5) - wall_median_c[o.wall]) <
                                    options.orphan_min_contrast_k)
         continue;
       orphan.wall = o.wall;

@@ -14,6 +14,7 @@
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/mapping.h"
 #include "thermo/hw/sim/sim_backend.h"
+#include "thermo/scenarios/fit_command.h"
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/report.h"
 #include "thermo/scenarios/scenario.h"
@@ -247,6 +248,14 @@ int main(int argc, char** argv) {
   suite->add_flag("--no-progress", no_progress, "plain log lines even on a terminal");
   CLI::Option* suite_seed = suite->add_option("--seed", seed, "override every room's seed");
 
+  std::string train_suite, test_suite;
+  CLI::App* fit = app.add_subcommand(
+      "fit", "Fit the labeling's free parameters on one suite, evaluate on another");
+  fit->add_option("TRAIN_SUITE", train_suite, "training suite (thermo-suite/1)")->required();
+  fit->add_option("TEST_SUITE", test_suite, "disjoint test suite")->required();
+  fit->add_option("--out", out, "folder for fit.json and fit.md")->required();
+  fit->add_option("--threads", threads, "threads (default: all cores)");
+
   CLI::App* report = app.add_subcommand("report", "Write index.html for a suite output folder");
   report->add_option("DIR", report_dir, "output folder of `thermo suite`")->required();
 
@@ -268,6 +277,11 @@ int main(int argc, char** argv) {
                    *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
     }
     if (*report) return Report(report_dir);
+    if (*fit) {
+      scenarios::FitCommandOptions fit_options;
+      fit_options.threads = threads;
+      return scenarios::FitCommand(train_suite, test_suite, out, fit_options);
+    }
   } catch (const std::exception& e) {
     return Fail(kExitFailed, std::string("unexpected failure: ") + e.what());
   }

@@ -68,7 +68,7 @@ TEST(Cli, UnknownVariantIsRejected) {
 }
 
 TEST(Cli, EveryVerbHasHelp) {
-  for (const char* verb : {"simulate", "run", "score", "suite", "report"}) {
+  for (const char* verb : {"simulate", "run", "score", "suite", "report", "fit"}) {
     const auto result = RunCommand(std::string(THERMO_EXE) + " " + verb + " --help");
     EXPECT_EQ(result.exit_code, 0) << verb << ": " << result.output;
     EXPECT_NE(result.output.find("Usage"), std::string::npos) << verb << ": " << result.output;
