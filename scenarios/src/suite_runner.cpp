@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "thermo/hw/dataset.h"
+#include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/window_stats.h"
@@ -176,7 +177,19 @@ SimulatedRoom SimulateRoom(const sim::RoomSpec& spec) {
   SimulatedRoom room;
   const sim::World world(spec);
   room.recording = hw::simbackend::SimulateRecording(world, spec.seed);
-  room.mapping = hw::MapThermal(room.recording.dataset, hw::MappingOptions{});
+  // Several stations: register them (ICP from the odometry poses) before mapping,
+  // as a real robot would; a failed registration keeps the odometry poses.
+  const hw::Dataset* mapped_from = &room.recording.dataset;
+  hw::Dataset registered;
+  if (room.recording.dataset.stations.size() > 1) {
+    const hw::RegistrationResult registration =
+        hw::RegisterStations(room.recording.dataset, hw::RegistrationOptions{});
+    if (registration.ok) {
+      registered = hw::WithRegisteredPoses(room.recording.dataset, registration);
+      mapped_from = &registered;
+    }
+  }
+  room.mapping = hw::MapThermal(*mapped_from, hw::MappingOptions{});
   room.truth =
       ComputeGroundTruth(spec, room.recording.T_data_world, room.recording.T_data_station_true);
   return room;
