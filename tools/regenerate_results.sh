@@ -12,7 +12,9 @@ for variant in robust paper; do
   $THERMO suite scenarios/suites/regression.yaml --out "$out" --variant "$variant" --no-progress --force
   mkdir -p results/regression/$variant
   cp "$out/summary.json" "$out/summary.md" results/regression/$variant/
+  $THERMO report "$out" >/dev/null
 done
+cp out/results-regression-robust/plots/window_stats.png results/regression/window_stats.png
 mkdir -p results/bench
 for b in build/bench/*/*_bench; do
   [ -x "$b" ] || continue
