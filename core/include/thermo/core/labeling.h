@@ -3,12 +3,11 @@
 // and the MAP decision with posteriors (Eq. 3, Table III).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "thermo/core/energy.h"
 #include "thermo/core/estimators.h"
