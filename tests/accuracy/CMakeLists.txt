@@ -6,3 +6,9 @@ add_dependencies(smoke_suite_test thermo)
 thermo_test(cli_errors_test SOURCES cli_errors_test.cpp LIBS thermo_scenarios LABELS unit)
 target_compile_definitions(cli_errors_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
 add_dependencies(cli_errors_test thermo)
+# The stress suite (300+ generated rooms): label `slow`, not part of the default
+# test command or CI. Run with `ctest --test-dir build -L slow`.
+add_test(NAME stress_suite
+  COMMAND thermo suite ${PROJECT_SOURCE_DIR}/scenarios/suites/stress.yaml
+          --out ${PROJECT_BINARY_DIR}/test_out/stress --no-progress --force)
+set_tests_properties(stress_suite PROPERTIES LABELS slow TIMEOUT 7200)
