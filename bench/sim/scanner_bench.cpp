@@ -1,20 +1,38 @@
 // Throughput of sim::SimulateScan on a cluttered room at the VZ-400's fine
-// 0.04° step (a subrange of columns, every row), against raw Embree on the
-// same scene and the same rays in the same run: rtcIntersect1M with the
-// coherent flag, and rtcIntersect16 packets. Reports rays/s and, after the run,
-// the ratio scanner / raw for each thread count; --scanner_json=PATH writes
-// them as JSON (results/bench/scanner.json).
+// 0.04° step (a band of 900 columns, every row), against raw Embree on the
+// same scene and the same ray directions in the same run: rtcIntersect1M with
+// the coherent flag, and rtcIntersect8 / rtcIntersect16 packets of consecutive
+// mirror rows. The raw loops generate directions exactly as the scanner does
+// (per-row elevation tables, one azimuth rotation per column), so both pay the
+// same, minimal, ray set-up and the ratio measures what the simulator adds.
+// The simulator runs with its defaults: noise, bias, glass, mixed pixels,
+// dropouts, range limits and per-point surface labels all on.
+//
+// BM_SimVsRaw interleaves the simulator and the three raw variants inside one
+// benchmark loop and reports the ratio simulator / best raw as a counter, by
+// wall time and by process CPU time, so the ratio survives a machine shared
+// with other jobs; --benchmark_out=… --benchmark_out_format=json records it
+// (results/bench/scanner.json). For the profile breakdown: BM_SimulateScanParts
+// runs the simulator with mixed pixels (model:1) or all noise (model:2) off,
+// and BM_OutputWrite writes one ScanPoint per ray into fresh memory with no
+// ray cast — the floor of any simulator returning a std::vector<ScanPoint>.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
+#include <time.h>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <limits>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -32,7 +50,7 @@ constexpr double kStepDeg = 0.04;
 // s1, the wall, floor, ceiling, a box and the heater; ~4 % of the rays meet glass.
 constexpr std::uint32_t kColumns = 900;
 constexpr std::uint32_t kFirstColumn = 6150;  // azimuth 246° in W (room yaw 17°)
-constexpr std::uint32_t kChunk = 64;
+constexpr std::uint32_t kChunk = 64;          // columns per work item of the raw loops
 
 RoomSpec ClutteredRoom() {
   RoomSpec room;
@@ -131,7 +149,44 @@ const RawScene& BenchRawScene() {
   return raw;
 }
 
-// Runs `column_fn(col)` over the benchmark's columns in chunks on `threads` threads.
+// World-frame ray directions of the benchmark band, generated the way the
+// scanner does: d = cos(e_r)·u_c + sin(e_r)·z_world_scanner, with
+// u_c = R_world_scanner·(cos a_c, sin a_c, 0) once per column.
+struct BenchRays {
+  BenchRays() {
+    const World& world = BenchWorld();
+    grid = MakeScanGrid(BenchSpec());
+    const Eigen::Isometry3d T_world_scanner = world.T_world_station(0);
+    const Eigen::Matrix3f R_world_scanner = T_world_scanner.linear().cast<float>();
+    origin_world = T_world_scanner.translation().cast<float>();
+    z_world_scanner = R_world_scanner.col(2);
+    for (std::uint32_t r = 0; r < grid.rows; ++r) {
+      const double e = grid.elevation_max_rad - r * grid.elevation_step_rad;
+      cos_e.push_back(static_cast<float>(std::cos(e)));
+      sin_e.push_back(static_cast<float>(std::sin(e)));
+    }
+    for (std::uint32_t c = 0; c < kColumns; ++c) {
+      const double a = (kFirstColumn + c) * grid.azimuth_step_rad;
+      u.push_back(R_world_scanner.col(0) * static_cast<float>(std::cos(a)) +
+                  R_world_scanner.col(1) * static_cast<float>(std::sin(a)));
+    }
+  }
+  // Direction of row r in band column c (0 ≤ c < kColumns).
+  Eigen::Vector3f Dir(std::uint32_t r, std::uint32_t c) const {
+    return cos_e[r] * u[c] + sin_e[r] * z_world_scanner;
+  }
+  ScanGrid grid;
+  Eigen::Vector3f origin_world, z_world_scanner;
+  std::vector<float> cos_e, sin_e;
+  std::vector<Eigen::Vector3f> u;
+};
+
+const BenchRays& Rays() {
+  static const BenchRays rays;
+  return rays;
+}
+
+// Runs `column_fn(c)` for every band column c in chunks on `threads` threads.
 template <typename ColumnFn>
 void ForColumns(int threads, const ColumnFn& column_fn) {
   std::atomic<std::uint32_t> next{0};
@@ -139,9 +194,7 @@ void ForColumns(int threads, const ColumnFn& column_fn) {
     for (;;) {
       const std::uint32_t chunk = next.fetch_add(kChunk);
       if (chunk >= kColumns) return;
-      for (std::uint32_t c = chunk; c < std::min(kColumns, chunk + kChunk); ++c) {
-        column_fn(kFirstColumn + c);
-      }
+      for (std::uint32_t c = chunk; c < std::min(kColumns, chunk + kChunk); ++c) column_fn(c);
     }
   };
   std::vector<std::thread> pool;
@@ -150,8 +203,129 @@ void ForColumns(int threads, const ColumnFn& column_fn) {
   for (std::thread& t : pool) t.join();
 }
 
-void SetRate(benchmark::State& state, std::uint32_t rows) {
-  const double rays = static_cast<double>(rows) * kColumns;
+// Raw Embree, one coherent rtcIntersect1M stream per column; returns the hits.
+std::size_t RawTrace1M(int threads) {
+  const RTCScene scene = BenchRawScene().scene;
+  const BenchRays& rays = Rays();
+  const std::uint32_t rows = rays.grid.rows;
+  std::atomic<std::size_t> hits{0};
+  ForColumns(threads, [&](std::uint32_t c) {
+    thread_local std::vector<RTCRayHit> column;
+    column.resize(rows);
+    for (std::uint32_t r = 0; r < rows; ++r) {
+      const Eigen::Vector3f d = rays.Dir(r, c);
+      RTCRayHit& rh = column[r];
+      rh.ray.org_x = rays.origin_world.x();
+      rh.ray.org_y = rays.origin_world.y();
+      rh.ray.org_z = rays.origin_world.z();
+      rh.ray.dir_x = d.x();
+      rh.ray.dir_y = d.y();
+      rh.ray.dir_z = d.z();
+      rh.ray.tnear = 0.0f;
+      rh.ray.tfar = std::numeric_limits<float>::infinity();
+      rh.ray.time = 0.0f;
+      rh.ray.mask = 0xFFFFFFFFu;
+      rh.ray.id = 0;
+      rh.ray.flags = 0;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    }
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect1M(scene, &context, column.data(), rows, sizeof(RTCRayHit));
+    std::size_t n = 0;
+    for (const RTCRayHit& rh : column) n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    hits += n;
+  });
+  return hits.load();
+}
+
+// Packet types and entry points of rtcIntersect8 and rtcIntersect16.
+template <int W>
+struct Packet;
+template <>
+struct Packet<8> {
+  using Type = RTCRayHit8;
+  static void Intersect(const int* valid, RTCScene scene, RTCIntersectContext* context,
+                        Type* packet) {
+    rtcIntersect8(valid, scene, context, packet);
+  }
+};
+template <>
+struct Packet<16> {
+  using Type = RTCRayHit16;
+  static void Intersect(const int* valid, RTCScene scene, RTCIntersectContext* context,
+                        Type* packet) {
+    rtcIntersect16(valid, scene, context, packet);
+  }
+};
+
+// Raw Embree, packets of W consecutive rows per call; returns the hits.
+template <int W>
+std::size_t RawTracePackets(int threads) {
+  const RTCScene scene = BenchRawScene().scene;
+  const BenchRays& rays = Rays();
+  const std::uint32_t rows = rays.grid.rows;
+  std::atomic<std::size_t> hits{0};
+  ForColumns(threads, [&](std::uint32_t c) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    std::size_t n = 0;
+    for (std::uint32_t r0 = 0; r0 < rows; r0 += W) {
+      alignas(64) typename Packet<W>::Type packet;
+      alignas(64) int valid[W];
+      for (int k = 0; k < W; ++k) {
+        const std::uint32_t r = std::min(rows - 1, r0 + static_cast<std::uint32_t>(k));
+        valid[k] = r0 + k < rows ? -1 : 0;
+        const Eigen::Vector3f d = rays.Dir(r, c);
+        packet.ray.org_x[k] = rays.origin_world.x();
+        packet.ray.org_y[k] = rays.origin_world.y();
+        packet.ray.org_z[k] = rays.origin_world.z();
+        packet.ray.dir_x[k] = d.x();
+        packet.ray.dir_y[k] = d.y();
+        packet.ray.dir_z[k] = d.z();
+        packet.ray.tnear[k] = 0.0f;
+        packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
+        packet.ray.time[k] = 0.0f;
+        packet.ray.mask[k] = 0xFFFFFFFFu;
+        packet.ray.id[k] = 0;
+        packet.ray.flags[k] = 0;
+        packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      }
+      Packet<W>::Intersect(valid, scene, &context, &packet);
+      for (int k = 0; k < W; ++k) n += valid[k] && packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+    }
+    hits += n;
+  });
+  return hits.load();
+}
+
+// Which parts of the model run (for the profile breakdown): everything, all
+// but mixed pixels, or neither noise nor mixed pixels (glass and dropouts stay).
+enum class Model { kFull, kNoMixedPixels, kNoNoise };
+
+// The simulator over the band; returns the number of returns.
+std::size_t SimTrace(int threads, Model model = Model::kFull) {
+  const World& world = BenchWorld();
+  ScanOptions options;
+  options.threads = threads;
+  options.col_begin = kFirstColumn;
+  options.col_end = kFirstColumn + kColumns;
+  ScannerSpec spec = BenchSpec();
+  if (model == Model::kNoMixedPixels) options.mixed_probability = 0.0;
+  if (model == Model::kNoNoise) spec.noise = false;
+  const Scan scan = SimulateScan(world, world.T_world_station(0), spec, 1, options);
+  benchmark::DoNotOptimize(scan.points.data());
+  return scan.points.size();
+}
+
+double RaysPerColumnBand() { return static_cast<double>(Rays().grid.rows) * kColumns; }
+
+void SetRate(benchmark::State& state) {
+  const double rays = RaysPerColumnBand();
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * rays));
   state.counters["rays_per_s"] =
       benchmark::Counter(rays, benchmark::Counter::kIsIterationInvariantRate);
@@ -159,143 +333,142 @@ void SetRate(benchmark::State& state, std::uint32_t rows) {
 }
 
 void BM_SimulateScan(benchmark::State& state) {
-  const World& world = BenchWorld();
-  const ScannerSpec spec = BenchSpec();
-  ScanOptions options;
-  options.threads = static_cast<int>(state.range(0));
-  options.col_begin = kFirstColumn;
-  options.col_end = kFirstColumn + kColumns;
-  const Eigen::Isometry3d T_world_scanner = world.T_world_station(0);
   std::size_t points = 0;
-  for (auto _ : state) {
-    const Scan scan = SimulateScan(world, T_world_scanner, spec, 1, options);
-    points = scan.points.size();
-    benchmark::DoNotOptimize(scan.points.data());
-  }
-  SetRate(state, MakeScanGrid(spec).rows);
+  for (auto _ : state) points = SimTrace(static_cast<int>(state.range(0)));
+  SetRate(state);
   state.counters["points_per_s"] = benchmark::Counter(
       static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["returns_per_ray"] =
-      static_cast<double>(points) / (static_cast<double>(MakeScanGrid(spec).rows) * kColumns);
+  state.counters["returns_per_ray"] = static_cast<double>(points) / RaysPerColumnBand();
 }
 
-void FillRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, RTCRayHit* rh) {
-  rh->ray.org_x = origin.x();
-  rh->ray.org_y = origin.y();
-  rh->ray.org_z = origin.z();
-  rh->ray.dir_x = dir.x();
-  rh->ray.dir_y = dir.y();
-  rh->ray.dir_z = dir.z();
-  rh->ray.tnear = 0.0f;
-  rh->ray.tfar = std::numeric_limits<float>::infinity();
-  rh->ray.time = 0.0f;
-  rh->ray.mask = 0xFFFFFFFFu;
-  rh->ray.id = 0;
-  rh->ray.flags = 0;
-  rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+// Breakdown: the simulator with parts of the model off (one thread).
+void BM_SimulateScanParts(benchmark::State& state) {
+  const auto model = static_cast<Model>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(SimTrace(1, model));
+  SetRate(state);
+}
+
+// The floor of any simulator that returns a std::vector<ScanPoint>: writing
+// one point per ray of the band into fresh memory (reserved and advised for
+// transparent huge pages, as SimulateScan does), with no ray cast at all.
+void BM_OutputWrite(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(RaysPerColumnBand());
+  for (auto _ : state) {
+    std::vector<ScanPoint> points;
+    points.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    constexpr std::uintptr_t kHuge = 2u << 20;
+    const auto data = reinterpret_cast<std::uintptr_t>(points.data());
+    const auto begin = (data + kHuge - 1) & ~(kHuge - 1);
+    const auto end = (data + n * sizeof(ScanPoint)) & ~(kHuge - 1);
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+    for (std::size_t i = 0; i < n; ++i) {
+      ScanPoint& point = points.emplace_back();
+      point.range_m = static_cast<float>(i);
+      point.p_scanner = Eigen::Vector3f(point.range_m, 1.0f, 2.0f);
+      point.reflectance = 0.5f;
+      point.row = static_cast<std::uint32_t>(i % 2501);
+      point.col = static_cast<std::uint32_t>(i / 2501);
+      point.surface = 3;
+    }
+    benchmark::DoNotOptimize(points.data());
+    benchmark::ClobberMemory();
+  }
+  SetRate(state);
 }
 
 void BM_RawEmbree1M(benchmark::State& state) {
-  const World& world = BenchWorld();
-  const RTCScene scene = BenchRawScene().scene;
-  const ScanGrid grid = MakeScanGrid(BenchSpec());
-  const Eigen::Isometry3d T = world.T_world_station(0);
-  const Eigen::Matrix3f R = T.linear().cast<float>();
-  const Eigen::Vector3f origin = T.translation().cast<float>();
-  std::atomic<std::size_t> hits{0};
-  for (auto _ : state) {
-    ForColumns(static_cast<int>(state.range(0)), [&](std::uint32_t c) {
-      thread_local std::vector<RTCRayHit> rays;
-      rays.resize(grid.rows);
-      for (std::uint32_t r = 0; r < grid.rows; ++r) {
-        FillRay(origin, R * ScanDirection(grid, r, c).cast<float>(), &rays[r]);
-      }
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      rtcIntersect1M(scene, &context, rays.data(), grid.rows, sizeof(RTCRayHit));
-      std::size_t n = 0;
-      for (const RTCRayHit& rh : rays) n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-      hits += n;
-    });
-  }
-  benchmark::DoNotOptimize(hits.load());
-  SetRate(state, grid.rows);
+  std::size_t hits = 0;
+  for (auto _ : state) hits = RawTrace1M(static_cast<int>(state.range(0)));
+  benchmark::DoNotOptimize(hits);
+  SetRate(state);
 }
 
-void BM_RawEmbree16(benchmark::State& state) {
-  const World& world = BenchWorld();
-  const RTCScene scene = BenchRawScene().scene;
-  const ScanGrid grid = MakeScanGrid(BenchSpec());
-  const Eigen::Isometry3d T = world.T_world_station(0);
-  const Eigen::Matrix3f R = T.linear().cast<float>();
-  const Eigen::Vector3f origin = T.translation().cast<float>();
-  std::atomic<std::size_t> hits{0};
-  for (auto _ : state) {
-    ForColumns(static_cast<int>(state.range(0)), [&](std::uint32_t c) {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      std::size_t n = 0;
-      for (std::uint32_t r0 = 0; r0 < grid.rows; r0 += 16) {
-        alignas(64) RTCRayHit16 packet;
-        alignas(64) int valid[16];
-        for (int k = 0; k < 16; ++k) {
-          const std::uint32_t r = std::min(grid.rows - 1, r0 + static_cast<std::uint32_t>(k));
-          valid[k] = r0 + k < grid.rows ? -1 : 0;
-          const Eigen::Vector3f d = R * ScanDirection(grid, r, c).cast<float>();
-          packet.ray.org_x[k] = origin.x();
-          packet.ray.org_y[k] = origin.y();
-          packet.ray.org_z[k] = origin.z();
-          packet.ray.dir_x[k] = d.x();
-          packet.ray.dir_y[k] = d.y();
-          packet.ray.dir_z[k] = d.z();
-          packet.ray.tnear[k] = 0.0f;
-          packet.ray.tfar[k] = std::numeric_limits<float>::infinity();
-          packet.ray.time[k] = 0.0f;
-          packet.ray.mask[k] = 0xFFFFFFFFu;
-          packet.ray.id[k] = 0;
-          packet.ray.flags[k] = 0;
-          packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-          packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-        }
-        rtcIntersect16(valid, scene, &context, &packet);
-        for (int k = 0; k < 16; ++k)
-          n += valid[k] && packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
-      }
-      hits += n;
-    });
+template <int W>
+void BM_RawEmbreePacket(benchmark::State& state) {
+  std::size_t hits = 0;
+  for (auto _ : state) hits = RawTracePackets<W>(static_cast<int>(state.range(0)));
+  benchmark::DoNotOptimize(hits);
+  SetRate(state);
+}
+void BM_RawEmbree8(benchmark::State& state) { BM_RawEmbreePacket<8>(state); }
+void BM_RawEmbree16(benchmark::State& state) { BM_RawEmbreePacket<16>(state); }
+
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Wall and process-CPU seconds accumulated by one contender of BM_SimVsRaw.
+struct Timing {
+  double wall_s = 0.0, cpu_s = 0.0;
+  template <typename Fn>
+  void Add(const Fn& fn) {
+    const double cpu0 = ProcessCpuSeconds();
+    const auto wall0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(fn());
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    cpu_s += ProcessCpuSeconds() - cpu0;
   }
-  benchmark::DoNotOptimize(hits.load());
-  SetRate(state, grid.rows);
+};
+
+// The simulator and every raw variant in turn, each iteration, on range(0)
+// threads. Counters: rays/s of each (wall), the best raw, and the ratios
+// simulator / best raw by wall time and by process CPU time.
+void BM_SimVsRaw(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  Timing sim, raw1m, raw8, raw16;
+  for (auto _ : state) {
+    sim.Add([&] { return SimTrace(threads); });
+    raw1m.Add([&] { return RawTrace1M(threads); });
+    raw8.Add([&] { return RawTracePackets<8>(threads); });
+    raw16.Add([&] { return RawTracePackets<16>(threads); });
+  }
+  const double rays = RaysPerColumnBand() * static_cast<double>(state.iterations());
+  const Timing* best = &raw1m;
+  for (const Timing* t : {&raw8, &raw16}) {
+    if (t->wall_s < best->wall_s) best = t;
+  }
+  const double best_cpu_s = std::min({raw1m.cpu_s, raw8.cpu_s, raw16.cpu_s});
+  state.counters["sim_rays_per_s"] = rays / sim.wall_s;
+  state.counters["raw1M_rays_per_s"] = rays / raw1m.wall_s;
+  state.counters["raw8_rays_per_s"] = rays / raw8.wall_s;
+  state.counters["raw16_rays_per_s"] = rays / raw16.wall_s;
+  state.counters["raw_best_rays_per_s"] = rays / best->wall_s;
+  state.counters["ratio"] = best->wall_s / sim.wall_s;
+  state.counters["sim_cpu_rays_per_s"] = rays / sim.cpu_s;
+  state.counters["raw_best_cpu_rays_per_s"] = rays / best_cpu_s;
+  state.counters["ratio_cpu"] = best_cpu_s / sim.cpu_s;
 }
 
 BENCHMARK(BM_SimulateScan)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimulateScanParts)
+    ->ArgName("model")
+    ->Arg(static_cast<int>(Model::kNoMixedPixels))
+    ->Arg(static_cast<int>(Model::kNoNoise))
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_OutputWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RawEmbree1M)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RawEmbree8)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RawEmbree16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimVsRaw)->Arg(1)->Arg(2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Console output as usual, and the rays/s of every run kept for the ratios.
-class RateReporter : public benchmark::ConsoleReporter {
+// Console output as usual, and the counters of every run kept for the summary.
+class SummaryReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
-      // With --benchmark_repetitions, keep only the medians (named "…_median").
+      // With --benchmark_repetitions, keep only the medians.
       if (run.run_type == Run::RT_Aggregate && run.aggregate_name != "median") continue;
-      const auto it = run.counters.find("rays_per_s");
-      if (it != run.counters.end()) rates[run.benchmark_name()] = it->second.value;
-      // Main-thread CPU time: the fair single-thread measure on a shared machine.
-      const auto rays = run.counters.find("rays");
-      const double cpu_s =
-          run.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(run.time_unit);
-      if (rays != run.counters.end() && cpu_s > 0.0) {
-        cpu_rates[run.benchmark_name()] = rays->second.value / cpu_s;
-      }
+      std::string name = run.run_name.str();
+      for (const auto& [key, counter] : run.counters) counters[name][key] = counter.value;
     }
   }
-  std::map<std::string, double> rates;
-  std::map<std::string, double> cpu_rates;  // rays per second of main-thread CPU
+  std::map<std::string, std::map<std::string, double>> counters;
 };
 
 std::string CpuModel() {
@@ -307,92 +480,59 @@ std::string CpuModel() {
   return "unknown";
 }
 
-// The rate of `name`: its median over repetitions when there were any.
-const double* FindRate(const std::map<std::string, double>& rates, const std::string& name) {
-  auto it = rates.find(name + "_median");
-  if (it == rates.end()) it = rates.find(name);
-  return it == rates.end() ? nullptr : &it->second;
-}
-
 }  // namespace
 }  // namespace thermo::sim
 
 int main(int argc, char** argv) {
-  using thermo::sim::RateReporter;
-  std::string json_path;
-  std::vector<char*> args;
-  for (int i = 0; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg.rfind("--scanner_json=", 0) == 0) {
-      json_path = arg.substr(15);
-    } else {
-      args.push_back(argv[i]);
-    }
-  }
-  int filtered_argc = static_cast<int>(args.size());
-  benchmark::Initialize(&filtered_argc, args.data());
+  using thermo::sim::SummaryReporter;
+  benchmark::Initialize(&argc, argv);
   const std::string cpu = thermo::sim::CpuModel();
   const unsigned cores = std::thread::hardware_concurrency();
+  const thermo::sim::ScanGrid grid = thermo::sim::MakeScanGrid(thermo::sim::BenchSpec());
+  benchmark::AddCustomContext("cpu_model", cpu);
+  benchmark::AddCustomContext("embree", std::to_string(RTC_VERSION_MAJOR) + "." +
+                                            std::to_string(RTC_VERSION_MINOR) + "." +
+                                            std::to_string(RTC_VERSION_PATCH));
+  benchmark::AddCustomContext(
+      "scene", std::to_string(thermo::sim::BenchWorld().triangles().size()) + " triangles, " +
+                   std::to_string(thermo::sim::kColumns) + " columns x " +
+                   std::to_string(grid.rows) + " rows at 0.04 deg");
   std::printf("machine: %s, %u hardware threads; Embree %d.%d.%d\n", cpu.c_str(), cores,
               RTC_VERSION_MAJOR, RTC_VERSION_MINOR, RTC_VERSION_PATCH);
   std::printf("scene: %zu triangles; rays: %u columns x %u rows at %.2f deg\n",
-              thermo::sim::BenchWorld().triangles().size(), thermo::sim::kColumns,
-              thermo::sim::MakeScanGrid(thermo::sim::BenchSpec()).rows, thermo::sim::kStepDeg);
-  RateReporter reporter;
+              thermo::sim::BenchWorld().triangles().size(), thermo::sim::kColumns, grid.rows,
+              thermo::sim::kStepDeg);
+  SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
-
-  std::ostringstream json;
-  json << "{\n  \"benchmark\": \"scanner_bench\",\n  \"machine\": {\"cpu\": \"" << cpu
-       << "\", \"hardware_threads\": " << cores << "},\n  \"step_deg\": " << thermo::sim::kStepDeg
-       << ",\n  \"columns\": " << thermo::sim::kColumns << ",\n  \"rays_per_s\": {";
-  bool first = true;
-  for (const auto& [name, rate] : reporter.rates) {
-    json << (first ? "\n" : ",\n") << "    \"" << name << "\": " << rate;
-    first = false;
-  }
-  json << "\n  },\n  \"ratios\": {";
-  first = true;
-  using thermo::sim::FindRate;
+  // The interleaved ratios, and a full 0.04° panorama extrapolated from them.
+  const double full_rays = static_cast<double>(grid.rows) * grid.cols;
+  std::map<int, std::map<std::string, double>> by_threads;
   for (int threads : {1, 2}) {
-    const std::string suffix = "/" + std::to_string(threads) + "/real_time";
-    const double* scan = FindRate(reporter.rates, "BM_SimulateScan" + suffix);
-    for (const char* raw : {"BM_RawEmbree1M", "BM_RawEmbree16"}) {
-      const double* base = FindRate(reporter.rates, raw + suffix);
-      if (scan == nullptr || base == nullptr) continue;
-      const double ratio = *scan / *base;
-      std::printf("scanner / %s at %d thread(s): %.3f\n", raw, threads, ratio);
-      json << (first ? "\n" : ",\n") << "    \"" << raw << "_threads" << threads << "\": " << ratio;
-      first = false;
-    }
+    const std::string name = "BM_SimVsRaw/" + std::to_string(threads) + "/iterations:3/real_time";
+    const auto it = reporter.counters.find(name);
+    if (it == reporter.counters.end()) continue;
+    auto c = it->second;
+    by_threads[threads] = c;
+    const double sim = c["sim_rays_per_s"];
+    std::printf(
+        "%d thread(s): simulator %.3g rays/s, best raw Embree %.3g rays/s, ratio %.3f "
+        "(by CPU time %.3f); full 0.04 deg scan (%.1f M rays) in %.1f s\n",
+        threads, sim, c["raw_best_rays_per_s"], c["ratio"], c["ratio_cpu"], full_rays * 1e-6,
+        sim > 0.0 ? full_rays / sim : 0.0);
   }
-  {
-    const double* scan = FindRate(reporter.cpu_rates, "BM_SimulateScan/1/real_time");
-    for (const char* raw : {"BM_RawEmbree1M", "BM_RawEmbree16"}) {
-      const double* base = FindRate(reporter.cpu_rates, std::string(raw) + "/1/real_time");
-      if (scan == nullptr || base == nullptr) continue;
-      const double ratio = *scan / *base;
-      std::printf("scanner / %s at 1 thread, by CPU time: %.3f\n", raw, ratio);
-      json << (first ? "\n" : ",\n") << "    \"" << raw << "_threads1_cpu\": " << ratio;
-      first = false;
-    }
-  }
-  for (const char* name : {"BM_SimulateScan", "BM_RawEmbree1M", "BM_RawEmbree16"}) {
-    const double* one = FindRate(reporter.rates, std::string(name) + "/1/real_time");
-    const double* two = FindRate(reporter.rates, std::string(name) + "/2/real_time");
-    if (one == nullptr || two == nullptr) continue;
-    std::printf("%s speed-up 1 -> 2 threads: %.2f\n", name, *two / *one);
-    json << (first ? "\n" : ",\n") << "    \"" << name << "_speedup_2_over_1\": " << *two / *one;
-    first = false;
-  }
-  json << "\n  }\n}\n";
-  if (!json_path.empty()) {
-    std::ofstream out(json_path);
-    if (!out) {
-      std::fprintf(stderr, "scanner_bench: cannot write %s\n", json_path.c_str());
-      return 1;
-    }
-    out << json.str();
+  if (by_threads.count(1) && by_threads.count(2)) {
+    auto& one = by_threads[1];
+    auto& two = by_threads[2];
+    // Speed-up by wall time, and CPU efficiency (rays per CPU-second at two
+    // threads over one: 1.0 means the second core adds its full share).
+    std::printf(
+        "1 -> 2 threads: simulator speed-up %.2f (CPU efficiency %.2f), raw Embree speed-up %.2f "
+        "(CPU efficiency %.2f)\n",
+        two["sim_rays_per_s"] / one["sim_rays_per_s"],
+        two["sim_cpu_rays_per_s"] / one["sim_cpu_rays_per_s"],
+        two["raw_best_rays_per_s"] / one["raw_best_rays_per_s"],
+        two["raw_best_cpu_rays_per_s"] / one["raw_best_cpu_rays_per_s"]);
   }
   return 0;
 }

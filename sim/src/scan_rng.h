@@ -43,6 +43,9 @@ class Xoshiro256 {
   double Uniform() { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
   // Standard normal N(0, 1).
   double Normal();
+  // The same with the ziggurat tables at hand (spares the static's guard in
+  // an inner loop); `tables` must be ZigguratTables::Get().
+  double Normal(const struct ZigguratTables& tables);
 
  private:
   static std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
@@ -79,8 +82,9 @@ struct ZigguratTables {
   }
 };
 
-inline double Xoshiro256::Normal() {
-  const ZigguratTables& z = ZigguratTables::Get();
+inline double Xoshiro256::Normal() { return Normal(ZigguratTables::Get()); }
+
+inline double Xoshiro256::Normal(const ZigguratTables& z) {
   for (;;) {
     const std::uint64_t bits = (*this)();
     const int layer = static_cast<int>(bits & 127u);

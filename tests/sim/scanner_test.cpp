@@ -10,6 +10,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "thermo/sim/room_spec.h"
 #include "thermo/sim/world.h"
@@ -418,6 +420,41 @@ TEST(ScannerTest, MixedPixelsLandBetweenDepthsAtEdges) {
   EXPECT_LT(mixed, total / 100);
 }
 
+// A column range is exactly that slice of the full scan: neighbours across
+// the range's ends (depth edges, mixed pixels) and every draw are the same
+// whatever the range and the chunking.
+TEST(ScannerTest, ColumnRangeIsTheSameSliceOfTheFullScan) {
+  const RoomSpec room = WindowedRoom(WindowState::kTilted, 0.5);
+  const World world(room);
+  ScannerSpec spec;
+  spec.step_deg = 0.25;
+  const Eigen::Isometry3d T = world.T_world_station(0);
+  ScanOptions all;
+  all.threads = 2;
+  const Scan full = SimulateScan(world, T, spec, 5, all);
+  for (const auto& [begin, end] :
+       {std::pair<std::uint32_t, std::uint32_t>{0, 1}, {37, 301}, {1399, 1440}}) {
+    ScanOptions range;
+    range.threads = 3;
+    range.col_begin = begin;
+    range.col_end = end;
+    const Scan part = SimulateScan(world, T, spec, 5, range);
+    std::vector<ScanPoint> expected;
+    for (const ScanPoint& point : full.points) {
+      if (point.col >= begin && point.col < end) expected.push_back(point);
+    }
+    ASSERT_GT(expected.size(), 0u);
+    ASSERT_EQ(part.points.size(), expected.size()) << begin << ".." << end;
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      ASSERT_EQ(part.points[i].col, expected[i].col);
+      ASSERT_EQ(part.points[i].row, expected[i].row);
+      ASSERT_EQ(part.points[i].range_m, expected[i].range_m);
+      ASSERT_EQ(part.points[i].reflectance, expected[i].reflectance);
+      ASSERT_EQ(part.points[i].surface, expected[i].surface);
+    }
+  }
+}
+
 TEST(ScannerTest, SameSeedSameScanWhateverTheThreadCount) {
   const RoomSpec room = WindowedRoom(WindowState::kTilted, 0.5);
   const World world(room);
@@ -444,6 +481,17 @@ TEST(ScannerTest, SameSeedSameScanWhateverTheThreadCount) {
     ASSERT_EQ(a.points[i].reflectance, b.points[i].reflectance);
     ASSERT_EQ(a.points[i].surface, b.points[i].surface);
     ASSERT_TRUE(a.points[i].p_scanner == b.points[i].p_scanner);
+  }
+  // Many more threads than cores: workers run ahead of the output, stage
+  // chunks and hand them over out of turn; the scan must not change.
+  ScanOptions eight;
+  eight.threads = 8;
+  const Scan b8 = SimulateScan(world, T, spec, 77, eight);
+  ASSERT_EQ(a.points.size(), b8.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    ASSERT_EQ(a.points[i].col, b8.points[i].col);
+    ASSERT_EQ(a.points[i].row, b8.points[i].row);
+    ASSERT_EQ(a.points[i].range_m, b8.points[i].range_m);
   }
   const Scan c = SimulateScan(world, T, spec, 78, two);
   bool differs = c.points.size() != a.points.size();
