@@ -1,18 +1,60 @@
-// Variance and roughness of every true window's temperatures in the mapped cloud.
+// Variance and roughness (paper Eq. 5 statistics) of every true window's
+// temperatures in the mapped cloud, on the labeler's point set (see the header).
 #include "thermo/scenarios/window_stats.h"
 
 #include <cmath>
-#include <limits>
+#include <stdexcept>
 
 #include "thermo/core/energy.h"
+#include "thermo/core/octree.h"
 
 namespace thermo::scenarios {
+
+bool WindowStatsOptions::IsValid(std::string* error) const {
+  if (!wall_filter.IsValid(error)) return false;
+  if (samples_per_window < 2 || k_neighbours < 1 || k_neighbours >= samples_per_window) {
+    if (error) {
+      *error =
+          "window stats: need samples_per_window >= 2 and 1 <= k_neighbours < "
+          "samples_per_window";
+    }
+    return false;
+  }
+  return true;
+}
 
 std::vector<WindowStats> ComputeWindowStats(const core::ThermalCloud& cloud,
                                             const GroundTruth& truth,
                                             const WindowStatsOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  // The wall filter on the true walls (GroundTruth walls are in counter-clockwise
+  // order south, east, north, west with inward normals, as core::WallResult).
+  core::WallResult walls;
+  walls.ok = true;
+  for (int k = 0; k < 4; ++k) {
+    walls.walls[k].normal = truth.walls[k].normal_data;
+    walls.walls[k].offset = truth.walls[k].offset;
+  }
+  core::VerticalSpan span;
+  span.has_floor = span.has_ceiling = true;
+  span.floor_z = truth.floor_z_data;
+  span.ceiling_z = truth.ceiling_z_data;
+  // Candidates as the pipeline's floor/ceiling stage leaves them: off the slabs.
+  constexpr double kSlabBand = 0.05;
+  std::vector<std::uint32_t> candidates;
+  candidates.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const float z = cloud.points_data[i].z();
+    if (z > truth.floor_z_data + kSlabBand && z < truth.ceiling_z_data - kSlabBand)
+      candidates.push_back(static_cast<std::uint32_t>(i));
+  }
+  const core::WallFilterResult on_walls =
+      core::FilterWallPoints(cloud.points_data, candidates, walls, span, options.wall_filter);
+
   std::vector<WindowStats> all;
-  for (const TruthWindow& window : truth.windows) {
+  for (std::size_t w = 0; w < truth.windows.size(); ++w) {
+    const TruthWindow& window = truth.windows[w];
     WindowStats stats;
     stats.id = window.id;
     stats.state = sim::ToString(window.state);
@@ -25,31 +67,24 @@ std::vector<WindowStats> ComputeWindowStats(const core::ThermalCloud& cloud,
       continue;
     }
     const Eigen::Vector3d u = along / width, v = up / height;
-    const Eigen::Vector3d normal = u.cross(v).normalized();
-    // One point per grid cell: the one nearest the cell centre.
-    const int g = options.grid;
-    std::vector<int> best(static_cast<std::size_t>(g) * g, -1);
-    std::vector<double> best_d2(best.size(), std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
+    std::vector<std::uint32_t> pool;
+    for (std::size_t j = 0; j < on_walls.indices.size(); ++j) {
+      if (on_walls.wall[j] != window.wall) continue;
+      const std::uint32_t i = on_walls.indices[j];
       if (!std::isfinite(cloud.temperature_c[i])) continue;
       const Eigen::Vector3d d = cloud.points_data[i].cast<double>() - origin;
-      if (std::abs(d.dot(normal)) > options.plane_tolerance_m) continue;
-      const double a = d.dot(u) / width, b = d.dot(v) / height;
-      if (a < 0.0 || a >= 1.0 || b < 0.0 || b >= 1.0) continue;
-      const int cu = static_cast<int>(a * g), cv = static_cast<int>(b * g);
-      const double du = a * g - cu - 0.5, dv = b * g - cv - 0.5;
-      const std::size_t cell = static_cast<std::size_t>(cv) * g + cu;
-      if (du * du + dv * dv < best_d2[cell]) {
-        best_d2[cell] = du * du + dv * dv;
-        best[cell] = static_cast<int>(i);
-      }
+      const double a = d.dot(u), b = d.dot(v);
+      if (a >= 0.0 && a <= width && b >= 0.0 && b <= height) pool.push_back(i);
     }
+    core::OctreeSubsampleOptions octree;
+    octree.target_points = options.samples_per_window;
+    octree.seed = options.seed + w;
+    const core::OctreeSubsampleResult sub = core::OctreeSubsample(cloud.points_data, pool, octree);
     std::vector<Eigen::Vector3f> points;
     std::vector<double> t;
-    for (int index : best) {
-      if (index < 0) continue;
-      points.push_back(cloud.points_data[index]);
-      t.push_back(cloud.temperature_c[index]);
+    for (const std::uint32_t i : sub.indices) {
+      points.push_back(cloud.points_data[i]);
+      t.push_back(cloud.temperature_c[i]);
     }
     if (static_cast<int>(points.size()) > options.k_neighbours) {
       const core::NeighbourGraph graph = core::BuildNeighbourGraph(points, options.k_neighbours);

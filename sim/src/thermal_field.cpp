@@ -1,10 +1,12 @@
 // The room's true surface temperature field (DESIGN.md §7). Every element gets
 // T = T_e + f·(T_i − T_e) with the temperature factor f = 1 − U·R_si lowered by
-// geometric thermal bridges; open and tilted windows mix the sash, reveal, wall
-// below and the floor in front toward T_e (falling cold air); damaged windows add
-// rough cold fingers from their leak edges. All spatial noise is hash-based
-// (splitmix64 of the seed and lattice coordinates), so the field is a pure
-// function of (surface, position, seed) with no state.
+// geometric thermal bridges; open and tilted windows pull the sash, reveal, frame,
+// the wall around the opening and the floor in front toward the temperature of
+// their air stream (a smooth function of height and lateral distance: cold inflow
+// falling below the sill, warm outflow at the head of an open casement); damaged
+// windows add sharp-sided, rough cold fingers from their leak edges. All spatial
+// noise is hash-based (splitmix64 of the seed and lattice coordinates), so the
+// field is a pure function of (surface, position, seed) with no state.
 #include "thermo/sim/thermal_field.h"
 
 #include <algorithm>
@@ -139,7 +141,15 @@ void ValidateThermalFieldParams(const ThermalFieldParams& p) {
                          {p.cold_air_open, "cold_air_open"},
                          {p.cold_air_tilted, "cold_air_tilted"},
                          {p.leak_strength, "leak_strength"},
-                         {p.leak_roughness, "leak_roughness"}}) {
+                         {p.leak_roughness, "leak_roughness"},
+                         {p.cold_air_min_share, "cold_air_min_share"},
+                         {p.open_neutral_plane, "open_neutral_plane"},
+                         {p.open_outflow_f, "open_outflow_f"},
+                         {p.leak_width_min, "leak_width_min"},
+                         {p.leak_coverage_min, "leak_coverage_min"},
+                         {p.leak_coverage_max, "leak_coverage_max"},
+                         {p.leak_min_share, "leak_min_share"},
+                         {p.leak_width_max, "leak_width_max"}}) {
     require(v >= 0 && v <= 1, name, "in [0, 1]");
   }
   for (auto [v, name] : {std::pair{p.corner_decay_m, "corner_decay_m"},
@@ -153,6 +163,8 @@ void ValidateThermalFieldParams(const ThermalFieldParams& p) {
                          {p.leak_cell_m, "leak_cell_m"},
                          {p.leak_rough_cell_m, "leak_rough_cell_m"},
                          {p.plume_height_m, "plume_height_m"},
+                         {p.open_neutral_width, "open_neutral_width"},
+                         {p.tilted_fall_m, "tilted_fall_m"},
                          {p.plume_spread_m, "plume_spread_m"}}) {
     require(v > 0 && std::isfinite(v), name, "> 0 (metres)");
   }
@@ -172,6 +184,9 @@ void ValidateThermalFieldParams(const ThermalFieldParams& p) {
     require(v >= 0 && std::isfinite(v), name, ">= 0 and finite");
   }
   require(std::isfinite(p.ground_offset_k), "ground_offset_k", "finite");
+  require(p.leak_width_min <= p.leak_width_max, "leak_width_min", "<= leak_width_max");
+  require(p.leak_coverage_min <= p.leak_coverage_max, "leak_coverage_min", "<= leak_coverage_max");
+  require(p.leak_sharpness >= 1 && p.leak_sharpness <= 16, "leak_sharpness", "in [1, 16]");
 }
 
 struct ThermalField::Impl {
@@ -199,32 +214,76 @@ struct ThermalField::Impl {
     return deficit;
   }
 
-  // Falling cold air weight C at a wall point below/around open or tilted windows.
-  double WallColdAir(WallSide side, const WallCoords& c) const {
-    double keep = 1.0;  // product of (1 − C) over windows
-    for (const WindowSpec& w : spec.windows) {
-      if (w.wall != side) continue;
-      const double s = ColdAirStrength(w);
-      if (s <= 0) continue;
-      const Rect r = WindowRect(w);
-      if (c.z >= r.z0) continue;  // the air falls: nothing above the sill level on the wall
-      const double fall = r.z0 - c.z;
-      const double length = params.cold_air_fall_m + params.cold_air_fall_per_opening_m * w.opening;
-      const double sigma = params.cold_air_spread_m + params.cold_air_spread_rate * fall;
-      const double side_d = r.SideDistance(c.u);
-      const double cw =
-          s * std::exp(-fall / length) * std::exp(-0.5 * side_d * side_d / (sigma * sigma));
-      keep *= 1.0 - cw;
-    }
-    return 1.0 - keep;
-  }
-
-  // Strength of falling cold air of a window: 0 unless open or tilted.
+  // Strength s of a window's air exchange (the coupling C at the opening): 0 unless
+  // the window is open or tilted; grows linearly with the opening fraction.
   double ColdAirStrength(const WindowSpec& w) const {
     const double opening = std::clamp(w.opening, 0.0, 1.0);
-    if (w.state == WindowState::kOpen) return params.cold_air_open * (0.25 + 0.75 * opening);
-    if (w.state == WindowState::kTilted) return params.cold_air_tilted * (0.25 + 0.75 * opening);
+    const double share = params.cold_air_min_share + (1.0 - params.cold_air_min_share) * opening;
+    if (w.state == WindowState::kOpen) return params.cold_air_open * share;
+    if (w.state == WindowState::kTilted) return params.cold_air_tilted * share;
     return 0.0;
+  }
+
+  // The air stream of an open or tilted window at wall coordinates (u, z): coupling
+  // weight C and air temperature T_air (ThermalFieldParams, "air-exchange model").
+  struct AirStream {
+    double weight = 0.0;
+    double t_air = 0.0;
+  };
+
+  // Within the opening's height range: C / s and T_air at height z.
+  AirStream OpeningProfile(const WindowSpec& w, const Rect& r, double z) const {
+    const auto& p = params;
+    if (w.state == WindowState::kOpen) {
+      const double width = std::max(p.open_neutral_width, 1e-6);
+      const double x = (r.RelZ(z) - (p.open_neutral_plane - 0.5 * width)) / width;
+      return {1.0, t_e + p.open_outflow_f * (t_i - t_e) * SmoothStep(std::clamp(x, 0.0, 1.0))};
+    }
+    // Tilted: the inflow over the sash top falls down its room side.
+    return {std::exp(-std::clamp(r.z1 - z, 0.0, r.z1 - r.z0) / p.tilted_fall_m), t_e};
+  }
+
+  // C and T_air of window w's air exchange at (u, z) on its wall (for the sash and
+  // its glass: their closed-position coordinates). Continuous everywhere: inside
+  // the opening C = s·profile(z); below the sill the inflow falls along the wall;
+  // beside the opening and above its head C fades laterally / upward.
+  AirStream Air(const WindowSpec& w, double u, double z) const {
+    const auto& p = params;
+    AirStream air;
+    air.t_air = t_i;
+    const double s = ColdAirStrength(w);
+    if (s <= 0) return air;
+    const Rect r = WindowRect(w);
+    double sigma = p.cold_air_spread_m;
+    AirStream profile;
+    if (z < r.z0) {
+      const double fall = r.z0 - z;
+      const double length =
+          p.cold_air_fall_m + p.cold_air_fall_per_opening_m * std::clamp(w.opening, 0.0, 1.0);
+      profile = OpeningProfile(w, r, r.z0);
+      profile.weight *= std::exp(-fall / length);
+      sigma += p.cold_air_spread_rate * fall;
+    } else if (z > r.z1) {
+      const double rise = z - r.z1;
+      profile = OpeningProfile(w, r, r.z1);
+      profile.weight *= std::exp(-0.5 * rise * rise / (sigma * sigma));
+    } else {
+      profile = OpeningProfile(w, r, z);
+    }
+    const double side = r.SideDistance(u);
+    air.weight = s * profile.weight * std::exp(-0.5 * side * side / (sigma * sigma));
+    air.t_air = profile.t_air;
+    return air;
+  }
+
+  // A temperature pulled toward the air streams of the open/tilted windows on `side`.
+  double WallAir(WallSide side, const WallCoords& c, double t) const {
+    for (const WindowSpec& w : spec.windows) {
+      if (w.wall != side) continue;
+      const AirStream air = Air(w, c.u, c.z);
+      t += air.weight * (air.t_air - t);
+    }
+    return t;
   }
 
   // Warm plume of heaters on this wall, in K.
@@ -252,8 +311,7 @@ struct ThermalField::Impl {
         params.surface_noise_k * ValueNoise(seed, kTagWall * 16 + static_cast<std::uint64_t>(side),
                                             c.u / params.surface_noise_scale_m,
                                             c.z / params.surface_noise_scale_m);
-    const double cold = WallColdAir(side, c);
-    return base + cold * (t_e - base) + WallPlume(side, c);
+    return WallAir(side, c, base) + WallPlume(side, c);
   }
 
   // Floor (is_floor) or ceiling: U formula, colder along the walls, cold pool in
@@ -279,10 +337,14 @@ struct ThermalField::Impl {
       const WallCoords c = ToWall(w.wall, spec.size, p_room);
       const Rect r = WindowRect(w);
       const double from_wall = std::max(-c.depth, 0.0);
-      const double length = p.cold_air_fall_m + p.cold_air_fall_per_opening_m * w.opening;
+      const double length =
+          p.cold_air_fall_m + p.cold_air_fall_per_opening_m * std::clamp(w.opening, 0.0, 1.0);
       const double sigma = p.cold_air_spread_m + p.cold_air_spread_rate * r.z0 + 0.5 * from_wall;
       const double side_d = r.SideDistance(c.u);
-      keep *= 1.0 - 0.6 * s * std::exp(-r.z0 / length) * std::exp(-from_wall / p.cold_air_floor_m) *
+      // The falling inflow reaches the floor (C at the sill decayed over the sill height).
+      const double at_sill = OpeningProfile(w, r, r.z0).weight;
+      keep *= 1.0 - 0.6 * s * at_sill * std::exp(-r.z0 / length) *
+                        std::exp(-from_wall / p.cold_air_floor_m) *
                         std::exp(-0.5 * side_d * side_d / (sigma * sigma));
     }
     return base + (1.0 - keep) * (t_e - base);
@@ -293,7 +355,10 @@ struct ThermalField::Impl {
     const auto& p = params;
     const double severity = std::clamp(w.leak_severity, 0.0, 1.0);
     if (severity <= 0 || w.leak_edges.empty()) return 0.0;
-    const double coverage = 0.25 + 0.65 * severity;  // share of cells along an edge with a finger
+    // Share of cells along an edge with a finger, and the severity scale of depth and strength.
+    const double coverage =
+        p.leak_coverage_min + (p.leak_coverage_max - p.leak_coverage_min) * severity;
+    const double scale = p.leak_min_share + (1.0 - p.leak_min_share) * severity;
     double keep = 1.0;
     for (LeakEdge e : w.leak_edges) {
       double along = 0, inward = 0;
@@ -314,7 +379,7 @@ struct ThermalField::Impl {
       }
       // Measured from the glass edge (the gap between sash and frame); the frame is at 0.
       inward = std::max(inward - p.frame_width_m, 0.0);
-      const double max_length = p.leak_depth_m * (0.25 + 0.75 * severity);
+      const double max_length = p.leak_depth_m * scale;
       if (inward > 12.0 * max_length) continue;  // C < 1e-5 this far from the edge
       const std::uint64_t tag =
           kTagLeak * 1024 + static_cast<std::uint64_t>(window) * 4 + static_cast<std::uint64_t>(e);
@@ -328,20 +393,21 @@ struct ThermalField::Impl {
         const std::uint64_t h = Hash(seed, tag, k);
         if (Unit(h) >= coverage) continue;
         const double centre = static_cast<double>(k) + 0.2 + 0.6 * Unit(Mix(h ^ 1));
-        const double width = 0.3 + 0.4 * Unit(Mix(h ^ 2));  // in cells
+        const double width =  // half-width in cells
+            p.leak_width_min + (p.leak_width_max - p.leak_width_min) * Unit(Mix(h ^ 2));
         const double length = max_length * (0.3 + 0.7 * Unit(Mix(h ^ 3)));
-        // Fingers taper: narrower as they reach further in.
+        // Fingers taper: narrower as they reach further in; the lateral profile is
+        // super-Gaussian, so a streak has sharp sides (rough across it).
         const double taper = std::max(1.0 - inward / (1.5 * length), 0.15);
-        const double across = (cell - centre) / (width * taper);
-        const double exponent = 0.5 * across * across + inward / length;
+        const double across = std::abs(cell - centre) / (width * taper);
+        const double exponent = std::pow(across, p.leak_sharpness) + inward / length;
         if (exponent < 12.0) cw = std::max(cw, std::exp(-exponent));
       }
       // Rough texture at high spatial frequency.
       const double rough =
           0.5 + 0.5 * ValueNoise(seed, tag + kTagRough * 65536, c.u / p.leak_rough_cell_m,
                                  c.z / p.leak_rough_cell_m);
-      cw *= p.leak_strength * (0.4 + 0.6 * severity) *
-            (1.0 - p.leak_roughness + p.leak_roughness * rough);
+      cw *= p.leak_strength * scale * (1.0 - p.leak_roughness + p.leak_roughness * rough);
       keep *= 1.0 - std::clamp(cw, 0.0, 0.95);
     }
     return 1.0 - keep;
@@ -383,7 +449,7 @@ struct ThermalField::Impl {
     // that vanishes at mid height.
     const double base =
         Mixed(f) + p.glass_gradient * w.glazing_u * p.r_si * (t_i - t_e) * (r.RelZ(c.z) - 0.5);
-    return WindowEffects(index, w, r, c, base, /*sash=*/true);
+    return WindowEffects(index, w, r, c, base);
   }
 
   // Frame (or sash profile) and reveal of window `index`.
@@ -409,24 +475,21 @@ struct ThermalField::Impl {
       f = s <= 1.0 ? f_wall + SmoothStep(s) * (f_frame - f_wall)
                    : f_frame + SmoothStep(s - 1.0) * (p.facade_f - f_frame);
     }
-    return WindowEffects(index, w, r, c, Mixed(std::max(f, 0.0)), /*sash=*/!reveal);
+    return WindowEffects(index, w, r, c, Mixed(std::max(f, 0.0)));
   }
 
-  // State-dependent effects on glass/frame/sash: falling cold air (open, tilted)
-  // or cold fingers (damaged) applied to a base temperature.
+  // State-dependent effects on glass/frame/sash/reveal: the air stream (open,
+  // tilted; the same smooth C and T_air as the wall around the opening, so the
+  // elements differ only by their base temperatures scaled by 1 − C) or cold
+  // fingers (damaged) applied to a base temperature.
   double WindowEffects(int index, const WindowSpec& w, const Rect& r, const WallCoords& c,
-                       double base, bool sash) const {
-    const double zrel = r.RelZ(c.z);
-    double weight = 0.0;
+                       double base) const {
     if (w.state == WindowState::kOpen || w.state == WindowState::kTilted) {
-      const double s = ColdAirStrength(w);
-      const double profile =
-          w.state == WindowState::kTilted ? 0.5 + 0.5 * zrel : 0.6 + 0.4 * (1.0 - zrel);
-      weight = s * profile * (sash ? 1.0 : 0.8);
-    } else if (w.state == WindowState::kDamaged) {
-      weight = Leak(index, w, r, c);
+      const AirStream air = Air(w, c.u, c.z);
+      return base + air.weight * (air.t_air - base);
     }
-    return base + weight * (t_e - base);
+    if (w.state == WindowState::kDamaged) return base + Leak(index, w, r, c) * (t_e - base);
+    return base;
   }
 
   double Heater(const ObjectSpec& o, const Eigen::Vector3d& p_room) const {

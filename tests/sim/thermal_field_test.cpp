@@ -1,7 +1,8 @@
 // Tests of sim/src/thermal_field.cpp: the U-value formula at pane centres and
 // mid-walls (DESIGN.md §7 examples), its reversal in the cooling season, thermal
-// bridges, heater plumes, falling cold air below open windows and the rough,
-// seeded cold fingers of damaged windows.
+// bridges, heater plumes, the smooth air stream of open windows (falling cold air
+// below, continuous over sash, reveal and wall) and the sharp-sided, rough, seeded
+// cold fingers of damaged windows.
 #include "thermo/sim/thermal_field.h"
 
 #include <gtest/gtest.h>
@@ -164,10 +165,21 @@ TEST(ThermalFieldTest, OpenWindowCoolsTheWallBelowSmoothlyMoreWithOpening) {
   const double closed = wall_spread(0.5, WindowState::kClosed);
   const double half = wall_spread(0.5, WindowState::kOpen);
   const double full = wall_spread(1.0, WindowState::kOpen);
-  const double tilted = wall_spread(1.0, WindowState::kTilted);
+  wall_spread(1.0, WindowState::kTilted);  // asserts the smoothness below a tilted window
   EXPECT_GT(half, 3.0 * closed + 0.5);
   EXPECT_GT(full, half);
-  EXPECT_GT(tilted, closed + 0.5);
+  // Tilted: the inflow over the sash top warms as it falls down the sash, so the wall
+  // below is cooled less than below an open casement, but clearly and smoothly
+  // (wall_spread checks the smoothness; its spread is not a measure here, as the
+  // cooled band merges with the floor-edge thermal bridge).
+  {
+    RoomSpec tilted_spec = OneWindowRoom(WindowState::kTilted);
+    tilted_spec.windows[0].opening = 1.0;
+    const ThermalField tilted_field(tilted_spec, ThermalFieldParams(), 7);
+    const ThermalField closed_field(OneWindowRoom(WindowState::kClosed), ThermalFieldParams(), 7);
+    EXPECT_LT(tilted_field.SurfaceTemperature(kSouthWall, {2.7, 0.0, 0.85}),
+              closed_field.SurfaceTemperature(kSouthWall, {2.7, 0.0, 0.85}) - 1.5);
+  }
   // Just below the sill the wall is much colder than far from the window.
   RoomSpec spec = OneWindowRoom(WindowState::kOpen);
   const ThermalField field(spec, ThermalFieldParams(), 7);
@@ -178,6 +190,54 @@ TEST(ThermalFieldTest, OpenWindowCoolsTheWallBelowSmoothlyMoreWithOpening) {
   const double c = std::cos(M_PI / 4), s = std::sin(M_PI / 4);
   const Eigen::Vector3d p_sash(2.0 + c * 0.7, -(0.115 - s * 0.7), 1.5);
   EXPECT_LT(field.SurfaceTemperature(sash, p_sash), Formula(21, 2, 1.5) - 2.0);
+}
+
+TEST(ThermalFieldTest, OpenWindowAirStreamIsLargeSmoothAndContinuous) {
+  // Side-hung window fully open: cold inflow at the sill, warm outflow at the head
+  // (neutral plane at mid height). Sash (in closed-position coordinates, i.e. its
+  // glass plane), reveal and the wall beside all follow one smooth function of height.
+  RoomSpec spec = OneWindowRoom(WindowState::kOpen);
+  spec.windows[0].opening = 1.0;
+  const ThermalField field(spec, ThermalFieldParams(), 7);
+  Surface reveal = Labelled(SurfaceLabel::kFrame, 0, 0);
+  reveal.reveal = true;
+  double max_step = 0, previous = 0;
+  for (double z = 0.905; z < 2.195; z += 0.01) {
+    const double t = field.SurfaceTemperature(reveal, {3.4, -0.05, z});
+    if (z > 0.91) max_step = std::max(max_step, std::abs(t - previous));
+    previous = t;
+    // The wall just beside the opening continues the reveal (no step at the corner).
+    EXPECT_NEAR(field.SurfaceTemperature(kSouthWall, {3.401, 0.0, z}),
+                field.SurfaceTemperature(reveal, {3.4, -0.001, z}), 0.3)
+        << "z " << z;
+  }
+  EXPECT_LT(max_step, 0.25) << "1 cm steps up the reveal";
+  const double sill = field.SurfaceTemperature(reveal, {3.4, -0.05, 0.92});
+  const double head = field.SurfaceTemperature(reveal, {3.4, -0.05, 2.18});
+  EXPECT_LT(sill, 2.0 + 0.35 * 19.0) << "the inflow cools the sill toward T_e";
+  EXPECT_GT(head - sill, 8.0) << "large spread";
+  // Less opening, less spread.
+  spec.windows[0].opening = 0.2;
+  const ThermalField ajar(spec, ThermalFieldParams(), 7);
+  EXPECT_LT(ajar.SurfaceTemperature(reveal, {3.4, -0.05, 2.18}) -
+                ajar.SurfaceTemperature(reveal, {3.4, -0.05, 0.92}),
+            0.6 * (head - sill));
+}
+
+TEST(ThermalFieldTest, LeakStreaksHaveSharpSides) {
+  // Along a line 4 cm inside the top leak edge, the temperature jumps at the sides
+  // of the fingers: some 1 cm steps exceed 1 K while the closed pane has none > 0.05 K.
+  RoomSpec spec = OneWindowRoom(WindowState::kDamaged);
+  spec.windows[0].leak_severity = 0.6;
+  const ThermalField field(spec, ThermalFieldParams(), 3);
+  const double z = 2.2 - 0.06 - 0.04;
+  int sharp = 0;
+  for (double x = 2.07; x < 3.33; x += 0.01) {
+    const double step = std::abs(field.SurfaceTemperature(kGlass0, {x + 0.01, -0.15, z}) -
+                                 field.SurfaceTemperature(kGlass0, {x, -0.15, z}));
+    if (step > 1.0) ++sharp;
+  }
+  EXPECT_GE(sharp, 4);
 }
 
 // Mean absolute difference of neighbours 1 cm apart over the pane, and mean cooling

@@ -49,21 +49,55 @@ struct ThermalFieldParams {
   // Smooth seeded variation of walls, floor and ceiling (amplitude K, length scale m).
   double surface_noise_k = 0.08;
   double surface_noise_scale_m = 0.6;
-  // Open and tilted windows: falling cold air, as a weight C of mixing toward T_e
-  // (T = T_base + C·(T_e − T_base)). Strength grows with opening: s = max·(0.25 + 0.75·opening).
-  double cold_air_open = 0.55;               // max C of a fully open window
-  double cold_air_tilted = 0.40;             // max C of a fully tilted window
-  double cold_air_fall_m = 0.5;              // decay length of C down the wall, at opening 0 …
-  double cold_air_fall_per_opening_m = 1.0;  // … plus this times opening
-  double cold_air_spread_m = 0.2;            // lateral σ beyond the window's sides at the sill …
-  double cold_air_spread_rate = 0.35;        // … growing by this per metre of fall
-  double cold_air_floor_m = 0.6;             // reach of the cold pool on the floor from the wall
-  // Damaged windows: cold fingers from the leak edges (weights C as above).
-  double leak_strength = 0.6;        // C at a gap, severity 1
-  double leak_depth_m = 0.35;        // longest finger at severity 1
-  double leak_cell_m = 0.03;         // finger spacing along an edge
-  double leak_rough_cell_m = 0.012;  // roughness texture cell
-  double leak_roughness = 0.5;       // 0..1, share of C modulated by the texture
+  // Open and tilted windows: an air-exchange model. Every surface of the opening
+  // (reveal at all depths, frame, sash, sash glass; the sash in its closed-position
+  // coordinates) and of the wall around it is pulled toward the temperature of the
+  // local air stream T_air with a coupling weight C: T = T_base + C·(T_air − T_base).
+  // C and T_air are smooth functions of the height and of the lateral distance from
+  // the opening only, so the region has a large but smooth spread (DESIGN.md §7,
+  // paper §III-C: open windows have a high variance and a smooth distribution).
+  // Coupling at the opening: s = max·(cold_air_min_share + (1 − share)·opening).
+  double cold_air_open = 0.8;       // max C of a fully open window
+  double cold_air_tilted = 0.8;     // max C of a fully tilted window
+  double cold_air_min_share = 0.3;  // share of the max coupling at opening → 0
+  // Open (side-hung, single-sided ventilation): cold outdoor air flows in below
+  // the neutral plane, warm room air flows out above it. T_air rises from T_e at
+  // the sill to T_e + open_outflow_f·(T_i − T_e) at the head, as a smoothstep
+  // centred on the neutral plane (relative height in the opening) of this width.
+  double open_neutral_plane = 0.5;
+  double open_neutral_width = 1.0;
+  double open_outflow_f = 0.85;
+  // Tilted (bottom-hung, top tilted in): cold air enters over the top of the sash
+  // and falls down its room side (T_air = T_e), C decaying downward from the head
+  // with this e-folding length.
+  double tilted_fall_m = 0.8;
+  // Below the sill the inflow falls along the wall: C decays with the fall by
+  // cold_air_fall_m + cold_air_fall_per_opening_m·opening, spreading laterally
+  // (Gaussian σ = cold_air_spread_m + cold_air_spread_rate·fall beyond the
+  // window's sides; the same σ at the sill level governs the spill onto the wall
+  // beside the opening). Above the head, C fades with Gaussian σ cold_air_spread_m.
+  double cold_air_fall_m = 0.5;
+  double cold_air_fall_per_opening_m = 1.0;
+  double cold_air_spread_m = 0.3;
+  double cold_air_spread_rate = 0.35;
+  double cold_air_floor_m = 0.6;  // reach of the cold pool on the floor from the wall
+  // Damaged windows: cold fingers (streaks) from the leak edges, as weights C toward
+  // T_e. Fingers sit on a lattice along each leak edge, present with probability
+  // leak_coverage_min + (max − min)·severity, each with a seeded position, width and
+  // length, a sharp (super-Gaussian, exponent leak_sharpness) lateral profile and a
+  // tapering tip; their longest reach and their strength scale with
+  // leak_min_share + (1 − leak_min_share)·severity.
+  double leak_strength = 0.8;  // C at a gap, severity 1
+  double leak_depth_m = 0.5;   // longest finger at severity 1
+  double leak_coverage_min = 0.4;
+  double leak_coverage_max = 0.9;
+  double leak_min_share = 0.4;
+  double leak_cell_m = 0.08;        // finger spacing along an edge
+  double leak_width_min = 0.15;     // finger half-width, fraction of a cell (min …
+  double leak_width_max = 0.4;      // … and max)
+  double leak_sharpness = 4.0;      // exponent of the lateral profile (2 = Gaussian)
+  double leak_rough_cell_m = 0.02;  // roughness texture cell (turbulent mottling)
+  double leak_roughness = 0.5;      // 0..1, share of C modulated by the texture
   // Heaters: temp_c at mid height, top-to-bottom difference as a fraction of
   // (temp_c − T_i); warm plume on the wall above.
   double heater_gradient = 0.15;
