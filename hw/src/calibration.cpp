@@ -91,6 +91,71 @@ Eigen::Isometry3d MeanTransform(const std::vector<Eigen::Isometry3d>& transforms
   return mean;
 }
 
+// The temperature offset of the camera against the board panel's contact-
+// thermometer reference: the panel is sampled at the centres of the bulb grid's
+// cells (as far from the bulbs as the grid allows), located through the new
+// calibration and the scan's board pose; one sample per cell, the nearest
+// pixel, when it lies clear of the bulbs.
+void EstimateOffset(const std::vector<BoardView>& views, const std::vector<int>& used,
+                    const CalibrationOptions& options, CalibrationResult* result) {
+  CameraCalibration& calib = result->calibration;
+  const BoardGeometry& board = options.board;
+  std::vector<Eigen::Vector3d> cells_board;
+  for (int r = 0; r + 1 < board.rows; ++r)
+    for (int c = 0; c + 1 < board.cols; ++c)
+      cells_board.emplace_back((c + 0.5 - 0.5 * (board.cols - 1)) * board.spacing_m,
+                               (r + 0.5 - 0.5 * (board.rows - 1)) * board.spacing_m, 0.0);
+  const double clearance_m = std::sqrt(0.5) * board.spacing_m - board.bulb_radius_m;
+  std::vector<double> differences;
+  for (int v : used) {
+    const BoardView& view = views[static_cast<std::size_t>(v)];
+    if (!std::isfinite(view.reference_c)) continue;
+    const BoardDetection& d = result->detections[static_cast<std::size_t>(v)];
+    const Eigen::Isometry3d T_camera_board =
+        (Rz(view.image.head_angle_rad) * calib.T_head_camera).inverse(Eigen::Isometry) *
+        d.T_scanner_board;
+    const std::size_t before = differences.size();
+    for (const Eigen::Vector3d& cell : cells_board) {
+      const Eigen::Vector3d p_camera = T_camera_board * cell;
+      Eigen::Vector2d uv;
+      if (!ProjectPoint(calib, p_camera, &uv)) continue;
+      // Pixels per metre on the board at this depth (focal length over depth).
+      const double px_per_m = std::min(calib.K(0, 0), calib.K(1, 1)) / p_camera.z();
+      // The nearest pixel (up to 0.71 px off, reaching 0.71 px further) stays
+      // 0.5 px clear of the bulbs.
+      if (clearance_m * px_per_m < 2.0) continue;
+      const int u = static_cast<int>(std::lround(uv.x()));
+      const int w = static_cast<int>(std::lround(uv.y()));
+      if (u < 0 || w < 0 || u >= view.image.width || w >= view.image.height) continue;
+      differences.push_back(view.image.celsius[static_cast<std::size_t>(w) * view.image.width + u] -
+                            view.reference_c);
+    }
+    if (differences.size() > before) ++result->offset_views;
+  }
+  result->offset_samples = static_cast<int>(differences.size());
+  if (differences.empty()) return;
+  auto median = [](std::vector<double> values) {
+    const std::size_t m = values.size();
+    std::sort(values.begin(), values.end());
+    return m % 2 ? values[m / 2] : 0.5 * (values[m / 2 - 1] + values[m / 2]);
+  };
+  // A median of 0.1 K-quantized values is itself quantized; the mean of the
+  // inliers around it is not (the camera noise dithers the steps).
+  const double centre = median(differences);
+  std::vector<double> deviations;
+  for (double e : differences) deviations.push_back(std::abs(e - centre));
+  result->offset_spread_k = median(deviations);
+  const double gate = std::max(0.3, 4.0 * 1.4826 * result->offset_spread_k);
+  double sum = 0.0;
+  int inliers = 0;
+  for (double e : differences)
+    if (std::abs(e - centre) <= gate) {
+      sum += e;
+      ++inliers;
+    }
+  calib.temperature_offset_k = sum / inliers;
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3d> BulbPositionsBoard(const BoardGeometry& board) {
@@ -128,6 +193,8 @@ bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& option
       const double w = image.celsius[static_cast<std::size_t>(v) * image.width + u] - threshold;
       sums[static_cast<std::size_t>(label)] += Eigen::Vector3d(w * u, w * v, w);
     }
+  std::vector<Eigen::Vector2d> coarse;
+  std::vector<int> extent;  // half-size of the blob's bounding box, pixels
   for (int label = 1; label < count; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
     // Reject single hot pixels (noise) and blobs touching the border (cut bulbs).
@@ -138,7 +205,53 @@ bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& option
     if (area < 2 || left == 0 || top == 0 || right >= image.width || bottom >= image.height)
       continue;
     const Eigen::Vector3d& s = sums[static_cast<std::size_t>(label)];
-    blobs_uv->emplace_back(s.x() / s.z(), s.y() / s.z());
+    coarse.emplace_back(s.x() / s.z(), s.y() / s.z());
+    extent.push_back((std::max(right - left, bottom - top) + 1) / 2);
+  }
+  // Refinement: first moment of the excess over the local panel level in a
+  // window around the coarse centroid. Thresholded weights pull a small blob's
+  // centroid towards pixel centres ("pixel locking"); the excess over the
+  // background is linear in the bulb's coverage of each pixel, so its moment is
+  // the covered area's centroid as long as the window holds the whole blob.
+  auto at = [&](int u, int v) {
+    return static_cast<double>(image.celsius[static_cast<std::size_t>(v) * image.width + u]);
+  };
+  for (std::size_t b = 0; b < coarse.size(); ++b) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t o = 0; o < coarse.size(); ++o)
+      if (o != b) nearest = std::min(nearest, (coarse[o] - coarse[b]).norm());
+    // The ring (at radius + 1) must stay clear of the neighbours' blobs.
+    const int radius = std::clamp(
+        std::min(extent[b] + 1, static_cast<int>(std::floor(0.5 * nearest - 1.0))), 1, 6);
+    const int cu = static_cast<int>(std::lround(coarse[b].x()));
+    const int cv = static_cast<int>(std::lround(coarse[b].y()));
+    if (cu - radius - 1 < 0 || cv - radius - 1 < 0 || cu + radius + 1 >= image.width ||
+        cv + radius + 1 >= image.height) {
+      blobs_uv->push_back(coarse[b]);
+      continue;
+    }
+    std::vector<double> ring;
+    for (int d = -radius - 1; d <= radius + 1; ++d) {
+      ring.push_back(at(cu + d, cv - radius - 1));
+      ring.push_back(at(cu + d, cv + radius + 1));
+      if (std::abs(d) <= radius) {
+        ring.push_back(at(cu - radius - 1, cv + d));
+        ring.push_back(at(cu + radius + 1, cv + d));
+      }
+    }
+    std::nth_element(ring.begin(), ring.begin() + ring.size() / 2, ring.end());
+    const double background = ring[ring.size() / 2];
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int v = cv - radius; v <= cv + radius; ++v)
+      for (int u = cu - radius; u <= cu + radius; ++u) {
+        const double w = at(u, v) - background;
+        sum += Eigen::Vector3d(w * u, w * v, w);
+      }
+    if (sum.z() > 0) {
+      blobs_uv->emplace_back(sum.x() / sum.z(), sum.y() / sum.z());
+    } else {
+      blobs_uv->push_back(coarse[b]);
+    }
   }
   if (blobs_uv->empty()) {
     *error = "no hot blobs (bulbs) found " + std::to_string(options.blob_contrast_k) +
@@ -391,6 +504,8 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
     result.failure = "calibration diverged (non-positive focal length)";
     return result;
   }
+  calib.temperature_offset_k = initial.temperature_offset_k;
+  if (options.estimate_offset) EstimateOffset(views, used, options, &result);
   result.ok = true;
   return result;
 }
@@ -408,6 +523,7 @@ CalibrationErrors CompareCalibrations(const CameraCalibration& estimated,
                                           reference.T_head_camera.linear())
                             .angle() *
                         180.0 / kPi;
+  errors.offset_k = std::abs(estimated.temperature_offset_k - reference.temperature_offset_k);
   // Pixel shift: points 3 m along the reference camera's rays, seen by the estimate.
   for (double u = 0; u < reference.width; u += reference.width / 8.0)
     for (double v = 0; v < reference.height; v += reference.height / 6.0) {

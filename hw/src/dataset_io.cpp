@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <system_error>
@@ -39,6 +40,19 @@ const std::vector<std::pair<std::string, std::string>>& MappedPlyProperties() {
       {"float", "temperature"}, {"float", "reflectance"}, {"uchar", "seen"}};
   return kProperties;
 }
+
+// The mapped cloud with its station column (an extension of DESIGN.md §5, read
+// alongside the original layout): ushort station after seen, and one header
+// comment "station_origin S X Y Z" (metres, frame D) per station.
+const std::vector<std::pair<std::string, std::string>>& MappedPlyPropertiesWithStation() {
+  static const std::vector<std::pair<std::string, std::string>> kProperties = [] {
+    auto properties = MappedPlyProperties();
+    properties.emplace_back("ushort", "station");
+    return properties;
+  }();
+  return kProperties;
+}
+constexpr const char* kStationOrigin = "station_origin";
 
 cv::Mat ToMat(const Eigen::Matrix4d& M) {
   cv::Mat mat(4, 4, CV_64F);
@@ -81,52 +95,49 @@ bool ReadTransform(const cv::FileNode& node, const fs::path& file, const std::st
   return true;
 }
 
-bool ReadIntKey(const cv::FileNode& parent, const char* key, const fs::path& file, int* v,
-                std::string* error, bool required = true) {
+// Reads parent[key] with `accepts` checking the node's type and `convert`
+// storing it. An absent key is an error only when required; a wrong type is
+// always an error, "'key' must be <what>", naming the file.
+template <typename T, typename Accepts, typename Convert>
+bool ReadKey(const cv::FileNode& parent, const char* key, const fs::path& file, T* v,
+             std::string* error, bool required, const char* what, const Accepts& accepts,
+             const Convert& convert) {
   const cv::FileNode node = parent[key];
   if (node.empty() || node.isNone()) {
     if (!required) return true;
     *error = FileError(file, std::string("missing key '") + key + "'");
     return false;
   }
-  if (!node.isInt()) {
-    *error = FileError(file, std::string("'") + key + "' must be an integer");
+  if (!accepts(node)) {
+    *error = FileError(file, std::string("'") + key + "' must be " + what);
     return false;
   }
-  *v = static_cast<int>(node);
+  *v = convert(node);
   return true;
+}
+
+bool ReadIntKey(const cv::FileNode& parent, const char* key, const fs::path& file, int* v,
+                std::string* error, bool required = true) {
+  return ReadKey(
+      parent, key, file, v, error, required, "an integer",
+      [](const cv::FileNode& n) { return n.isInt(); },
+      [](const cv::FileNode& n) { return static_cast<int>(n); });
 }
 
 bool ReadRealKey(const cv::FileNode& parent, const char* key, const fs::path& file, double* v,
                  std::string* error, bool required = true) {
-  const cv::FileNode node = parent[key];
-  if (node.empty() || node.isNone()) {
-    if (!required) return true;
-    *error = FileError(file, std::string("missing key '") + key + "'");
-    return false;
-  }
-  if (!node.isReal() && !node.isInt()) {
-    *error = FileError(file, std::string("'") + key + "' must be a number");
-    return false;
-  }
-  *v = static_cast<double>(node);
-  return true;
+  return ReadKey(
+      parent, key, file, v, error, required, "a number",
+      [](const cv::FileNode& n) { return n.isReal() || n.isInt(); },
+      [](const cv::FileNode& n) { return static_cast<double>(n); });
 }
 
 bool ReadStringKey(const cv::FileNode& parent, const char* key, const fs::path& file,
                    std::string* v, std::string* error, bool required = true) {
-  const cv::FileNode node = parent[key];
-  if (node.empty() || node.isNone()) {
-    if (!required) return true;
-    *error = FileError(file, std::string("missing key '") + key + "'");
-    return false;
-  }
-  if (!node.isString()) {
-    *error = FileError(file, std::string("'") + key + "' must be a string");
-    return false;
-  }
-  *v = static_cast<std::string>(node);
-  return true;
+  return ReadKey(
+      parent, key, file, v, error, required, "a string",
+      [](const cv::FileNode& n) { return n.isString(); },
+      [](const cv::FileNode& n) { return static_cast<std::string>(n); });
 }
 
 bool ReadRealList(const cv::FileNode& parent, const char* key, const fs::path& file,
@@ -183,10 +194,7 @@ bool OpenForWriting(const fs::path& file, cv::FileStorage* storage, std::string*
 bool WriteScanPly(const StationData& station, const fs::path& file, std::string* error) {
   const ScanFrame& scan = station.scan;
   internal::BufferedWriter out(file);
-  if (!out.ok()) {
-    *error = FileError(file, "cannot open for writing");
-    return false;
-  }
+  if (!out.Opened(error)) return false;
   const std::string header =
       internal::PlyHeader(scan.points_scanner.size(), ScanPlyProperties(),
                           "thermo raw scan in the data frame D via the odometry pose, metres");
@@ -214,14 +222,8 @@ bool ReadScanPly(const fs::path& file, ScanFrame* scan, std::string* error) {
                                  std::to_string(scan->points_scanner.size()));
     return false;
   }
-  std::ifstream in(file, std::ios::binary);
-  in.seekg(static_cast<std::streamoff>(layout.data_offset));
-  std::vector<char> buffer(layout.record_bytes * layout.vertex_count);
-  in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-  if (!in) {
-    *error = FileError(file, "truncated PLY (read failed)");
-    return false;
-  }
+  std::vector<char> buffer;
+  if (!internal::ReadPlyRecords(file, layout, &buffer, error)) return false;
   scan->row.resize(layout.vertex_count);
   scan->col.resize(layout.vertex_count);
   for (std::size_t i = 0; i < layout.vertex_count; ++i) {
@@ -243,10 +245,13 @@ bool WriteCalibration(const CameraCalibration& calib, const fs::path& file, std:
       "Thermal camera calibration. K: pinhole intrinsics (pixels, pixel centres at integer "
       "coordinates); distortion: OpenCV k1 k2 p1 p2 k3; T_scanner_camera: camera frame (OpenCV "
       "x right, y down, z forward) -> scanner frame at head angle 0 (= T_head_camera; at head "
-      "angle a the camera pose is Rz(a) * T_scanner_camera). Metres.");
+      "angle a the camera pose is Rz(a) * T_scanner_camera). Metres. temperature_offset_k: the "
+      "camera's accuracy offset (image - true black-body temperature, K), estimated against the "
+      "board's contact-thermometer reference; mapping subtracts it (0 when absent).");
   storage << "K" << K << "distortion" << distortion << "image_width" << calib.width
           << "image_height" << calib.height << "T_scanner_camera"
-          << ToMat(calib.T_head_camera.matrix());
+          << ToMat(calib.T_head_camera.matrix()) << "temperature_offset_k"
+          << calib.temperature_offset_k;
   storage.release();
   return true;
 }
@@ -288,6 +293,16 @@ bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string
       *error = FileError(file, "image_width and image_height must be positive");
       return false;
     }
+    calib->temperature_offset_k = 0.0;
+    if (!ReadRealKey(storage.root(), "temperature_offset_k", file, &calib->temperature_offset_k,
+                     error, false))
+      return false;
+    if (!std::isfinite(calib->temperature_offset_k) || std::abs(calib->temperature_offset_k) > 20) {
+      *error = FileError(file,
+                         "'temperature_offset_k' must be a finite number of kelvin in "
+                         "[-20, 20]");
+      return false;
+    }
     return ReadTransform(storage["T_scanner_camera"], file, "T_scanner_camera",
                          &calib->T_head_camera, error);
   } catch (const cv::Exception& e) {
@@ -296,10 +311,12 @@ bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string
   }
 }
 
-// Writes FOLDER/STEM.png (16-bit Optris raw), FOLDER/STEM.yaml (metadata) and,
+// Writes FOLDER/STEM.png (16-bit Optris raw), FOLDER/STEM.yaml (metadata, with
+// `reference_c` when finite: a board view's contact-thermometer reading) and,
 // unless preview_folder is empty, preview_folder/STEM.png (8-bit ironbow).
 bool WriteImageFiles(const ThermalImage& image, const fs::path& folder, const std::string& stem,
-                     const fs::path& preview_folder, std::string* error) {
+                     const fs::path& preview_folder, std::string* error,
+                     double reference_c = std::numeric_limits<double>::quiet_NaN()) {
   const fs::path png = folder / (stem + ".png");
   const cv::Mat raw(image.height, image.width, CV_16UC1,
                     const_cast<std::uint16_t*>(image.raw.data()));
@@ -341,12 +358,20 @@ bool WriteImageFiles(const ThermalImage& image, const fs::path& folder, const st
           << image.head_angle_rad << "timestamp_s" << image.timestamp_s << "width" << image.width
           << "height" << image.height << "encoding" << kEncoding;
   storage.writeComment("encoding optris-raw16: T[degC] = (value - 1000) / 10");
+  if (std::isfinite(reference_c)) {
+    storage.writeComment(
+        "reference_c: board panel temperature (degC) by contact thermometer; the panel is a "
+        "high-emissivity reference for the camera offset");
+    storage << "reference_c" << reference_c;
+  }
   storage.release();
   return true;
 }
 
+// Reads FOLDER/STEM.{yaml,png}; when reference_c is given, also the optional
+// `reference_c` key (NaN when absent).
 bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCalibration& calib,
-               ThermalImage* image, std::string* error) {
+               ThermalImage* image, std::string* error, double* reference_c = nullptr) {
   const fs::path yaml = folder / (stem + ".yaml");
   const fs::path png = folder / (stem + ".png");
   cv::FileStorage storage;
@@ -361,6 +386,15 @@ bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCali
         !ReadIntKey(storage.root(), "height", yaml, &image->height, error) ||
         !ReadStringKey(storage.root(), "encoding", yaml, &encoding, error, false))
       return false;
+    if (reference_c) {
+      *reference_c = std::numeric_limits<double>::quiet_NaN();
+      if (!ReadRealKey(storage.root(), "reference_c", yaml, reference_c, error, false))
+        return false;
+      if (!std::isnan(*reference_c) && !(*reference_c > -100 && *reference_c < 250)) {
+        *error = FileError(yaml, "'reference_c' must be a temperature in degC (-100..250)");
+        return false;
+      }
+    }
   } catch (const cv::Exception& e) {
     *error = FileError(yaml, std::string("malformed frame metadata: ") + e.what());
     return false;
@@ -627,7 +661,8 @@ bool WriteDataset(const Dataset& dataset, const fs::path& dir, bool overwrite, s
     for (std::size_t b = 0; b < dataset.board_views.size(); ++b) {
       const std::string stem = BoardStem(static_cast<int>(b));
       if (!threedtk::WriteUosr(dataset.board_views[b].scan, board_dir / (stem + ".3d"), error) ||
-          !WriteImageFiles(dataset.board_views[b].image, board_dir, stem, fs::path(), error))
+          !WriteImageFiles(dataset.board_views[b].image, board_dir, stem, fs::path(), error,
+                           dataset.board_views[b].reference_c))
         return false;
     }
   }
@@ -804,7 +839,7 @@ bool ReadDataset(const fs::path& dir, Dataset* dataset, std::string* error) {
     BoardView& view = result.board_views[static_cast<std::size_t>(b)];
     const std::string stem = BoardStem(b);
     if (!threedtk::ReadUosr(board_dir / (stem + ".3d"), &view.scan, error) ||
-        !ReadImage(board_dir, stem, result.calibration, &view.image, error))
+        !ReadImage(board_dir, stem, result.calibration, &view.image, error, &view.reference_c))
       return false;
     view.scan.row.assign(view.scan.points_scanner.size(), 0);
     view.scan.col.assign(view.scan.points_scanner.size(), 0);
@@ -824,13 +859,21 @@ bool WriteMappedCloud(const core::ThermalCloud& cloud, const std::vector<std::ui
   std::error_code ec;
   if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
   internal::BufferedWriter out(file);
-  if (!out.ok()) {
-    *error = FileError(file, "cannot open for writing");
-    return false;
+  if (!out.Opened(error)) return false;
+  const bool stations = !cloud.station.empty();
+  std::vector<std::string> origins;
+  for (std::size_t s = 0; stations && s < cloud.station_origins_data.size(); ++s) {
+    std::string line = std::string(kStationOrigin) + " ";
+    internal::AppendInt(&line, static_cast<long long>(s));
+    for (int a = 0; a < 3; ++a) {
+      line += ' ';
+      internal::AppendNumber(&line, cloud.station_origins_data[s][a]);
+    }
+    origins.push_back(std::move(line));
   }
-  const std::string header =
-      internal::PlyHeader(cloud.size(), MappedPlyProperties(),
-                          "thermo mapped thermal cloud, data frame D, metres, degC (NaN unseen)");
+  const std::string header = internal::PlyHeader(
+      cloud.size(), stations ? MappedPlyPropertiesWithStation() : MappedPlyProperties(),
+      "thermo mapped thermal cloud, data frame D, metres, degC (NaN unseen)", origins);
   out.Write(header.data(), header.size());
   std::string record;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -839,6 +882,7 @@ bool WriteMappedCloud(const core::ThermalCloud& cloud, const std::vector<std::ui
     internal::AppendBinary(&record, cloud.temperature_c[i]);
     internal::AppendBinary(&record, cloud.reflectance[i]);
     internal::AppendBinary(&record, seen[i]);
+    if (stations) internal::AppendBinary(&record, cloud.station[i]);
     out.Write(record.data(), record.size());
   }
   return out.Close(error);
@@ -846,19 +890,42 @@ bool WriteMappedCloud(const core::ThermalCloud& cloud, const std::vector<std::ui
 
 bool ReadMappedCloud(const fs::path& file, core::ThermalCloud* cloud,
                      std::vector<std::uint8_t>* seen, std::string* error) {
+  // The layout with the station column first, then the original one.
   internal::PlyLayout layout;
-  if (!internal::ReadPlyHeader(file, MappedPlyProperties(), &layout, error)) return false;
-  std::ifstream in(file, std::ios::binary);
-  in.seekg(static_cast<std::streamoff>(layout.data_offset));
-  std::vector<char> buffer(layout.record_bytes * layout.vertex_count);
-  in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-  if (!in) {
-    *error = FileError(file, "truncated PLY (read failed)");
-    return false;
+  bool stations = true;
+  if (!internal::ReadPlyHeader(file, MappedPlyPropertiesWithStation(), &layout, error)) {
+    std::string first_error = *error;
+    layout = internal::PlyLayout();
+    stations = false;
+    if (!internal::ReadPlyHeader(file, MappedPlyProperties(), &layout, error)) {
+      if (first_error.find("properties differ") == std::string::npos) *error = first_error;
+      return false;
+    }
   }
-  const std::size_t n = layout.vertex_count;
   core::ThermalCloud result;
+  if (stations) {
+    for (const std::string& comment : layout.comments) {
+      const auto fields = internal::SplitFields(comment);
+      if (fields.empty() || fields[0] != kStationOrigin) continue;
+      long long index = 0;
+      Eigen::Vector3f origin;
+      if (fields.size() != 5 || !internal::ParseInt(fields[1], &index) ||
+          index != static_cast<long long>(result.station_origins_data.size()) ||
+          !internal::ParseFloat(fields[2], &origin.x()) ||
+          !internal::ParseFloat(fields[3], &origin.y()) ||
+          !internal::ParseFloat(fields[4], &origin.z())) {
+        *error = FileError(file, "header comment '" + comment + "' must be '" + kStationOrigin +
+                                     " S X Y Z' with S = 0, 1, … in order");
+        return false;
+      }
+      result.station_origins_data.push_back(origin);
+    }
+  }
+  std::vector<char> buffer;
+  if (!internal::ReadPlyRecords(file, layout, &buffer, error)) return false;
+  const std::size_t n = layout.vertex_count;
   result.points_data.resize(n);
+  if (stations) result.station.resize(n);
   result.temperature_c.resize(n);
   result.reflectance.resize(n);
   std::vector<std::uint8_t> flags(n);
@@ -874,6 +941,15 @@ bool ReadMappedCloud(const fs::path& file, core::ThermalCloud* cloud,
       *error = FileError(file, "vertex " + std::to_string(i) +
                                    ": 'seen' must be 1 exactly where the temperature is finite");
       return false;
+    }
+    if (stations) {
+      result.station[i] = internal::LoadBinary<std::uint16_t>(p + 21);
+      if (result.station[i] >= result.station_origins_data.size()) {
+        *error = FileError(file, "vertex " + std::to_string(i) + ": station " +
+                                     std::to_string(result.station[i]) + " has no '" +
+                                     kStationOrigin + "' header comment");
+        return false;
+      }
     }
   }
   *cloud = std::move(result);

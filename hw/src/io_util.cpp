@@ -108,14 +108,33 @@ std::string FileError(const std::filesystem::path& file, const std::string& what
 
 std::string PlyHeader(std::size_t vertex_count,
                       const std::vector<std::pair<std::string, std::string>>& properties,
-                      const std::string& comment) {
+                      const std::string& comment, const std::vector<std::string>& extra_comments) {
   std::ostringstream header;
   header << "ply\nformat binary_little_endian 1.0\n";
   if (!comment.empty()) header << "comment " << comment << "\n";
+  for (const std::string& extra : extra_comments) header << "comment " << extra << "\n";
   header << "element vertex " << vertex_count << "\n";
   for (const auto& [type, name] : properties) header << "property " << type << " " << name << "\n";
   header << "end_header\n";
   return header.str();
+}
+
+bool BufferedWriter::Opened(std::string* error) const {
+  if (!ok_) *error = FileError(file_, "cannot open for writing");
+  return ok_;
+}
+
+bool ReadPlyRecords(const std::filesystem::path& file, const PlyLayout& layout,
+                    std::vector<char>* records, std::string* error) {
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(layout.data_offset));
+  records->resize(layout.record_bytes * layout.vertex_count);
+  in.read(records->data(), static_cast<std::streamsize>(records->size()));
+  if (!in) {
+    *error = FileError(file, "truncated PLY (read failed)");
+    return false;
+  }
+  return true;
 }
 
 namespace {
@@ -172,7 +191,11 @@ bool ReadPlyHeader(const std::filesystem::path& file,
     auto fields = SplitFields(line);
     if (fields.empty()) continue;
     if (fields[0] == "end_header") break;
-    if (fields[0] == "comment" || fields[0] == "obj_info") continue;
+    if (fields[0] == "comment") {
+      layout->comments.push_back(line.size() > 8 ? line.substr(8) : std::string());
+      continue;
+    }
+    if (fields[0] == "obj_info") continue;
     if (fields[0] == "format") {
       if (fields.size() != 3 || fields[1] != "binary_little_endian") {
         *error = FileError(file, "PLY format must be binary_little_endian 1.0, got '" + line + "'");

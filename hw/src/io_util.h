@@ -38,6 +38,8 @@ class BufferedWriter {
  public:
   explicit BufferedWriter(const std::filesystem::path& file);
   bool ok() const { return ok_; }
+  // ok(); otherwise false with *error "FILE: cannot open for writing".
+  bool Opened(std::string* error) const;
   std::string& line() { return line_; }
   // Appends line() to the output and clears it.
   void FlushLine();
@@ -59,14 +61,20 @@ struct PlyLayout {
   std::size_t vertex_count = 0;
   std::size_t data_offset = 0;  // bytes from the start of the file
   std::size_t record_bytes = 0;
+  std::vector<std::string> comments;  // text after "comment ", in header order
 };
 bool ReadPlyHeader(const std::filesystem::path& file,
                    const std::vector<std::pair<std::string, std::string>>& properties,
                    PlyLayout* layout, std::string* error);
-// The PLY header text for the given vertex properties.
+// Reads the layout's vertex records (after ReadPlyHeader) into *records.
+bool ReadPlyRecords(const std::filesystem::path& file, const PlyLayout& layout,
+                    std::vector<char>* records, std::string* error);
+// The PLY header text for the given vertex properties, with one comment line
+// per extra_comments entry after the main comment.
 std::string PlyHeader(std::size_t vertex_count,
                       const std::vector<std::pair<std::string, std::string>>& properties,
-                      const std::string& comment);
+                      const std::string& comment,
+                      const std::vector<std::string>& extra_comments = {});
 
 template <typename T>
 void AppendBinary(std::string* out, T v) {

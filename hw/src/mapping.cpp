@@ -136,6 +136,7 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
   std::vector<ImageView> views;
   for (std::size_t s = 0; s < dataset.stations.size(); ++s)
     for (std::size_t k = 0; k < dataset.stations[s].images.size(); ++k) {
+      result.views.push_back({static_cast<int>(s), static_cast<int>(k)});
       ImageView view;
       view.station = static_cast<int>(s);
       view.image = &dataset.stations[s].images[k];
@@ -179,6 +180,9 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
         });
   }
   // Colouring: each point independently, images in a fixed order.
+  result.source_words = (views.size() + 63) / 64;
+  result.sources.assign(n * result.source_words, 0);
+  const double offset_k = calib.temperature_offset_k;
   const Eigen::Vector2d principal(calib.K(0, 2), calib.K(1, 2));
   const double half_diagonal2 = 0.25 * (static_cast<double>(calib.width) * calib.width +
                                         static_cast<double>(calib.height) * calib.height);
@@ -190,7 +194,10 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
       while (i >= station_begin[s + 1]) ++s;
       double sum_w = 0.0, sum_wt = 0.0, best_r2 = std::numeric_limits<double>::infinity();
       float best_t = 0.0f;
-      for (const ImageView& view : views) {
+      std::size_t best_view = 0;
+      std::uint64_t* point_sources = result.sources.data() + i * result.source_words;
+      for (std::size_t v = 0; v < views.size(); ++v) {
+        const ImageView& view = views[v];
         if (!options.cross_station && static_cast<std::size_t>(view.station) != s) continue;
         Eigen::Vector2d uv;
         double range = 0;
@@ -201,23 +208,26 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
           const float depth = view.depth[static_cast<std::size_t>(pv) * calib.width + pu];
           if (range > depth + options.occlusion_tolerance_m) continue;
         }
-        const float t = Bilinear(*view.image, uv);
+        const float t = static_cast<float>(Bilinear(*view.image, uv) - offset_k);
         const double r2 = (uv - principal).squaredNorm() / half_diagonal2;
         if (options.fusion == FusionMode::kMostCentral) {
           if (r2 < best_r2) {
             best_r2 = r2;
             best_t = t;
+            best_view = v;
           }
         } else {
           const double w = std::max(1e-3, 1.0 - r2);
           sum_w += w;
           sum_wt += w * t;
+          point_sources[v / 64] |= std::uint64_t{1} << (v % 64);
         }
       }
       if (options.fusion == FusionMode::kMostCentral) {
         if (std::isfinite(best_r2)) {
           cloud.temperature_c[i] = best_t;
           result.seen[i] = 1;
+          point_sources[best_view / 64] |= std::uint64_t{1} << (best_view % 64);
         }
       } else if (sum_w > 0) {
         cloud.temperature_c[i] = static_cast<float>(sum_wt / sum_w);

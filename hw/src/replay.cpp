@@ -23,22 +23,6 @@ class ReplayScanner final : public LaserScanner {
   const StationData* station_;
 };
 
-class ReplayHead final : public ScannerHead {
- public:
-  bool TurnTo(double angle_rad, std::string* error) override {
-    if (!std::isfinite(angle_rad)) {
-      *error = "head angle is not finite";
-      return false;
-    }
-    angle_ = angle_rad;
-    return true;
-  }
-  double Angle() const override { return angle_; }
-
- private:
-  double angle_ = 0.0;
-};
-
 class ReplayCamera final : public ThermalCamera {
  public:
   ReplayCamera(const StationData* station, const ScannerHead* head)
@@ -80,7 +64,7 @@ ReplayDevices::ReplayDevices(const Dataset& dataset, int station)
     : dataset_(&dataset), station_(station) {
   const StationData* data = &dataset.stations.at(static_cast<std::size_t>(station));
   scanner_ = std::make_unique<ReplayScanner>(data);
-  auto head = std::make_unique<ReplayHead>();
+  auto head = std::make_unique<ExactHead>();
   camera_ = std::make_unique<ReplayCamera>(data, head.get());
   head_ = std::move(head);
   poses_ = std::make_unique<ReplayPoses>(&dataset);

@@ -53,22 +53,6 @@ double CastRay(const BoxRoom& room, const Eigen::Vector3d& o, const Eigen::Vecto
 
 namespace {
 
-class Head final : public ScannerHead {
- public:
-  bool TurnTo(double angle_rad, std::string* error) override {
-    if (!std::isfinite(angle_rad)) {
-      *error = "head angle is not finite";
-      return false;
-    }
-    angle_ = angle_rad;
-    return true;
-  }
-  double Angle() const override { return angle_; }
-
- private:
-  double angle_ = 0.0;
-};
-
 class Scanner final : public LaserScanner {
  public:
   explicit Scanner(const SyntheticStation* station) : station_(station) {
@@ -167,7 +151,7 @@ class Poses final : public PoseSource {
 }  // namespace
 
 SyntheticDevices::SyntheticDevices(const SyntheticStation& station) : station_(station) {
-  auto head = std::make_unique<Head>();
+  auto head = std::make_unique<ExactHead>();
   scanner_ = std::make_unique<Scanner>(&station_);
   camera_ = std::make_unique<Camera>(&station_, head.get());
   poses_ = std::make_unique<Poses>(&station_);

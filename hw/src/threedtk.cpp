@@ -71,10 +71,7 @@ bool WritePoseFile(const Eigen::Isometry3d& T, const std::filesystem::path& file
                    std::string* error) {
   const Pose pose = PoseToThreeDtk(T);
   internal::BufferedWriter out(file);
-  if (!out.ok()) {
-    *error = FileError(file, "cannot open for writing");
-    return false;
-  }
+  if (!out.Opened(error)) return false;
   std::string& line = out.line();
   for (int i = 0; i < 3; ++i) {
     internal::AppendNumber(&line, pose.position_cm[i]);
@@ -183,10 +180,7 @@ bool WriteUosr(const ScanFrame& scan, const std::filesystem::path& file, std::st
     return false;
   }
   internal::BufferedWriter out(file);
-  if (!out.ok()) {
-    *error = FileError(file, "cannot open for writing");
-    return false;
-  }
+  if (!out.Opened(error)) return false;
   for (std::size_t i = 0; i < scan.points_scanner.size(); ++i) {
     std::string& line = out.line();
     AppendCoordinates(&line, scan.points_scanner[i]);
@@ -220,10 +214,7 @@ bool ReadUosr(const std::filesystem::path& file, ScanFrame* scan, std::string* e
 bool WriteUosRrgbt(const std::vector<ColoredPoint>& points, const std::filesystem::path& file,
                    std::string* error) {
   internal::BufferedWriter out(file);
-  if (!out.ok()) {
-    *error = FileError(file, "cannot open for writing");
-    return false;
-  }
+  if (!out.Opened(error)) return false;
   for (const ColoredPoint& point : points) {
     std::string& line = out.line();
     AppendCoordinates(&line, point.p_scanner);

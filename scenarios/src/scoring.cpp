@@ -197,13 +197,31 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
   } else {
     std::vector<double> errors;
     errors.reserve(mapping.mapped_c.size());
+    const bool edges = mapping.near_depth_edge.size() == mapping.mapped_c.size();
+    const bool occlusion = mapping.occluded.size() == mapping.mapped_c.size();
+    if (!mapping.near_depth_edge.empty() && !edges)
+      score.detail["mapping_error"] = "near_depth_edge flags differ in length; not used";
+    if (!mapping.occluded.empty() && !occlusion)
+      score.detail["mapping_error"] = "occlusion flags differ in length; not scored";
     for (std::size_t i = 0; i < mapping.mapped_c.size(); ++i) {
       const float m = mapping.mapped_c[i], t = mapping.true_c[i];
-      if (std::isfinite(m) && std::isfinite(t))
-        errors.push_back(std::abs(static_cast<double>(m) - t));
+      if (std::isfinite(m) && occlusion) {
+        ++score.mapping_coloured_points;
+        score.mapping_occluded_points += mapping.occluded[i] ? 1 : 0;
+      }
+      if (!std::isfinite(m) || !std::isfinite(t)) continue;
+      if (edges && mapping.near_depth_edge[i]) {
+        ++score.mapping_edge_points;
+        continue;
+      }
+      errors.push_back(std::abs(static_cast<double>(m) - t));
     }
     score.mapping_points = errors.size();
     score.mapping_median_abs_error_k = Median(std::move(errors));
+    score.mapping_occlusion_scored = occlusion;
+    score.mapping_occlusion_error_rate =
+        Ratio(static_cast<double>(score.mapping_occluded_points),
+              static_cast<double>(score.mapping_coloured_points), 0.0);
   }
   nlohmann::json timings = nlohmann::json::object();
   for (const core::StageTiming& timing : result.timings) {
@@ -262,7 +280,14 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
             {"confusion", confusion},
             {"log_loss", Ratio(s.sum_log_loss, s.matched_windows, 0.0)}}},
           {"mapping",
-           {{"median_abs_error_k", s.mapping_median_abs_error_k}, {"points", s.mapping_points}}},
+           {{"median_abs_error_k", s.mapping_median_abs_error_k},
+            {"points", s.mapping_points},
+            {"edge_points", s.mapping_edge_points},
+            {"occlusion_error_rate", s.mapping_occlusion_scored
+                                         ? nlohmann::json(s.mapping_occlusion_error_rate)
+                                         : nlohmann::json(nullptr)},
+            {"coloured_points", s.mapping_coloured_points},
+            {"occluded_points", s.mapping_occluded_points}}},
           {"runtime_s", {{"total", s.runtime_s}}},
           {"detail", s.detail}};
 }
@@ -302,6 +327,9 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                          const std::vector<RoomScore>& rooms, double total_runtime_s) {
   Tally all;
   std::vector<double> mapping_medians;
+  std::size_t coloured = 0, occluded = 0, edge_points = 0;
+  int occlusion_rooms = 0;
+  double max_room_occlusion = 0.0;
   nlohmann::json failures = nlohmann::json::array();
   std::map<std::string, Tally> by_feature;
   struct StateTally {
@@ -312,6 +340,13 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
   for (const RoomScore& s : rooms) {
     all.Add(s);
     if (s.mapping_points > 0) mapping_medians.push_back(s.mapping_median_abs_error_k);
+    edge_points += s.mapping_edge_points;
+    if (s.mapping_occlusion_scored) {
+      ++occlusion_rooms;
+      coloured += s.mapping_coloured_points;
+      occluded += s.mapping_occluded_points;
+      max_room_occlusion = std::max(max_room_occlusion, s.mapping_occlusion_error_rate);
+    }
     if (!s.failed_stage.empty()) {
       failures.push_back({{"room", s.room}, {"stage", s.failed_stage}, {"failure", s.failure}});
     }
@@ -350,7 +385,15 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                  {"log_loss", Ratio(all.sum_log_loss, all.matched, 0.0)},
                  {"matched", all.matched}};
   j["mapping"] = {{"median_abs_error_k", Median(mapping_medians)},
-                  {"rooms", static_cast<int>(mapping_medians.size())}};
+                  {"rooms", static_cast<int>(mapping_medians.size())},
+                  {"edge_points", edge_points},
+                  {"occlusion_error_rate",
+                   occlusion_rooms ? nlohmann::json(coloured ? static_cast<double>(occluded) /
+                                                                   static_cast<double>(coloured)
+                                                             : 0.0)
+                                   : nlohmann::json(nullptr)},
+                  {"max_room_occlusion_error_rate", max_room_occlusion},
+                  {"occlusion_rooms", occlusion_rooms}};
   j["runtime_s"] = {{"total", total_runtime_s}};
   j["failures"] = failures;
   nlohmann::json states = nlohmann::json::object();

@@ -132,6 +132,37 @@ TEST_F(BoardCalibration, CalibrationRecoversTheTrueCamera) {
   EXPECT_LT(after.translation_m, 0.01);
   EXPECT_LT(after.max_pixel_shift_px, 1.0);
   EXPECT_LT(after.max_pixel_shift_px, 0.5 * before.max_pixel_shift_px);
+  // Temperature offset against the panel's contact-thermometer reference: the
+  // camera's offset (drawn within ±1 K) recovered within 0.05 K (thermometer
+  // 0.05 K per view, NETD 0.08 K and 0.1 K steps averaged over ~240 samples).
+  std::cout << "offset: true " << camera_->offset_k << " K, estimated "
+            << result.calibration.temperature_offset_k << " K from " << result.offset_samples
+            << " samples in " << result.offset_views << " views (MAD " << result.offset_spread_k
+            << " K)\n";
+  EXPECT_EQ(result.offset_views, result.views_used);
+  EXPECT_GE(result.offset_samples, 100);
+  EXPECT_LT(after.offset_k, 0.05);
+  EXPECT_GT(before.offset_k, 0.1);  // the case is not trivial: the camera has an offset
+}
+
+TEST_F(BoardCalibration, OffsetRecoveryTracksTheCameraAndNeedsAReference) {
+  // Another offset on the same session: the estimate follows it.
+  for (double offset : {-0.8, 0.0, 0.6}) {
+    sim::CameraModel camera = *camera_;
+    camera.offset_k = offset;
+    const simbackend::BoardSession session = simbackend::SimulateBoardSession(
+        camera, sim::ScannerSpec(), simbackend::BoardSessionOptions(), 7);
+    const CalibrationResult result = CalibrateCamera(session.views, Options());
+    ASSERT_TRUE(result.ok) << result.failure;
+    EXPECT_NEAR(result.calibration.temperature_offset_k, offset, 0.05) << offset;
+  }
+  // Without references the offset stays at the initial guess's (0), and says so.
+  std::vector<BoardView> views = session_->views;
+  for (BoardView& view : views) view.reference_c = std::nan("");
+  const CalibrationResult result = CalibrateCamera(views, Options());
+  ASSERT_TRUE(result.ok) << result.failure;
+  EXPECT_EQ(result.calibration.temperature_offset_k, 0.0);
+  EXPECT_EQ(result.offset_samples, 0);
 }
 
 TEST_F(BoardCalibration, DeterministicAndFailsClearlyWithTooFewViews) {

@@ -294,6 +294,24 @@ TEST(MappedCloud, RoundTripsAndRejectsTruncation) {
       EXPECT_TRUE(std::isnan(back.temperature_c[i]));
     }
   }
+  // Without stations the original layout is written, and read with no station column.
+  EXPECT_TRUE(back.station.empty());
+  // With stations: a ushort column and the origins in the header, read back exactly.
+  core::ThermalCloud with_stations = cloud;
+  with_stations.station_origins_data = {Eigen::Vector3f(0, 0, 0),
+                                        Eigen::Vector3f(1.25f, -0.1f, 0.03f)};
+  for (int i = 0; i < 1000; ++i) with_stations.station.push_back(i < 600 ? 0 : 1);
+  const fs::path file2 = dir.path() / "mapped" / "cloud2.ply";
+  ASSERT_TRUE(WriteMappedCloud(with_stations, seen, file2, &error)) << error;
+  ASSERT_TRUE(ReadMappedCloud(file2, &back, &back_seen, &error)) << error;
+  EXPECT_EQ(back.station, with_stations.station);
+  EXPECT_EQ(back.station_origins_data, with_stations.station_origins_data);
+  EXPECT_EQ(back.points_data, cloud.points_data);
+  EXPECT_EQ(back_seen, seen);
+  EXPECT_TRUE(back.IsConsistent());
+  fs::resize_file(file2, fs::file_size(file2) - 1);
+  EXPECT_FALSE(ReadMappedCloud(file2, &back, &back_seen, &error));
+  EXPECT_NE(error.find("cloud2.ply: truncated PLY"), std::string::npos) << error;
   fs::resize_file(file, fs::file_size(file) - 1);
   EXPECT_FALSE(ReadMappedCloud(file, &back, &back_seen, &error));
   EXPECT_NE(error.find("cloud.ply: truncated PLY"), std::string::npos) << error;

@@ -193,6 +193,49 @@ TEST_F(SyntheticMapping, WrongCalibrationShiftsTemperatures) {
   EXPECT_GT(b.mean_abs_error_k, 3 * g.mean_abs_error_k);
 }
 
+TEST_F(SyntheticMapping, TemperatureOffsetIsSubtractedAndSourcesAreRecorded) {
+  // A camera reading 0.7 K high, calibrated as such, maps to the same cloud as
+  // a perfect one: every sample is corrected by the estimated offset.
+  Dataset offset = *dataset_;
+  for (StationData& station : offset.stations)
+    for (ThermalImage& image : station.images)
+      for (float& t : image.celsius) t += 0.75f;
+  offset.calibration.temperature_offset_k = 0.75;
+  const MappingResult plain = MapThermal(*dataset_, MappingOptions());
+  const MappingResult corrected = MapThermal(offset, MappingOptions());
+  ASSERT_TRUE(plain.ok && corrected.ok);
+  EXPECT_EQ(plain.seen, corrected.seen);
+  double worst = 0;
+  for (std::size_t i = 0; i < plain.cloud.size(); ++i)
+    if (plain.seen[i])
+      worst = std::max(worst, std::abs(static_cast<double>(corrected.cloud.temperature_c[i]) -
+                                       plain.cloud.temperature_c[i]));
+  EXPECT_LT(worst, 1e-4);
+  Dataset uncorrected = offset;
+  uncorrected.calibration.temperature_offset_k = 0.0;
+  const MappingResult shifted = MapThermal(uncorrected, MappingOptions());
+  const auto stats = ComputeMappingErrorStats(shifted, TrueTemperatures(shifted));
+  EXPECT_NEAR(stats.bias_k, 0.75, 0.1);
+  // Sources: one bit per view, set exactly for seen points; the views list
+  // every image in station order.
+  ASSERT_EQ(plain.views.size(), 18u);
+  EXPECT_EQ(plain.views[9].station, 1);
+  EXPECT_EQ(plain.views[9].image, 0);
+  ASSERT_EQ(plain.source_words, 1u);
+  ASSERT_EQ(plain.sources.size(), plain.cloud.size());
+  for (std::size_t i = 0; i < plain.cloud.size(); ++i)
+    ASSERT_EQ(plain.seen[i] == 1, plain.sources[i] != 0) << i;
+  MappingOptions central;
+  central.fusion = FusionMode::kMostCentral;
+  const MappingResult one = MapThermal(*dataset_, central);
+  for (std::size_t i = 0; i < one.cloud.size(); ++i) {
+    ASSERT_EQ(one.seen[i] == 1, __builtin_popcountll(one.sources[i]) == 1) << i;
+    if (one.seen[i]) {
+      ASSERT_NE(plain.sources[i] & one.sources[i], 0u) << i;
+    }
+  }
+}
+
 TEST_F(SyntheticMapping, InvalidInputFailsWithAMessage) {
   Dataset broken = *dataset_;
   broken.stations[1].images[2].celsius.resize(10);

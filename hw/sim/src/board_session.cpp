@@ -1,6 +1,7 @@
 // The simulated light-bulb board session (sim_backend.h): board poses in front
 // of the camera, a fine scan of the board by ray–plane intersection on the
-// scanner's angular grid, and thermal images through the true camera model.
+// scanner's angular grid, thermal images through the true camera model, and
+// the panel's contact-thermometer reading (the camera offset's reference).
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -22,8 +23,9 @@ Eigen::Isometry3d Rz(double angle) {
   return T;
 }
 
-// Temperature of the board scene along a camera-frame ray.
-double SceneTemperature(const BoardSessionOptions& options, const Eigen::Isometry3d& T_board_camera,
+// Temperature of the board scene along a camera-frame ray (panel at panel_c).
+double SceneTemperature(const BoardSessionOptions& options, double panel_c,
+                        const Eigen::Isometry3d& T_board_camera,
                         const std::vector<Eigen::Vector3d>& bulbs, const Eigen::Vector3d& ray) {
   const Eigen::Vector3d origin_board = T_board_camera.translation();
   const Eigen::Vector3d dir_board = T_board_camera.linear() * ray;
@@ -36,7 +38,7 @@ double SceneTemperature(const BoardSessionOptions& options, const Eigen::Isometr
     return options.background_c;
   for (const Eigen::Vector3d& bulb : bulbs)
     if ((p - bulb).head<2>().norm() < options.board.bulb_radius_m) return options.bulb_c;
-  return options.board_c;
+  return panel_c;
 }
 
 }  // namespace
@@ -58,6 +60,9 @@ BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::Sca
   std::mt19937_64 rng(DeriveSeed(seed, kBoardPurpose));
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::normal_distribution<double> normal(0.0, 1.0);
+  // The panel's temperature drifts between views (the bulbs warm it); a contact
+  // thermometer reads it with its own error. A separate stream keeps the poses.
+  std::mt19937_64 reference_rng(DeriveSeed(seed, kBoardPurpose, 1));
   const std::vector<Eigen::Vector3d> bulbs = BulbPositionsBoard(options.board);
   const double half_pattern = 0.5 * (options.board.cols - 1) * options.board.spacing_m;
   const double half_fov_x = std::atan(0.5 * camera.width / camera.fx);
@@ -93,6 +98,8 @@ BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::Sca
         Rz(head_angle) * camera.T_head_camera * T_camera_board;
     session.T_scanner_board_true.push_back(T_scanner_board);
     BoardView view;
+    const double panel_c = options.board_c + options.panel_drift_k * unit(reference_rng);
+    view.reference_c = panel_c + options.thermometer_sigma_k * normal(reference_rng);
     // Thermal image through the true camera.
     ThermalImage& image = view.image;
     image.width = camera.width;
@@ -110,7 +117,8 @@ BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::Sca
         for (int i = 0; i < s; ++i)
           for (int j = 0; j < s; ++j) {
             const double u = pu - 0.5 + (j + 0.5) / s, w = pv - 0.5 + (i + 0.5) / s;
-            sum += SceneTemperature(options, T_board_camera, bulbs, sim::PixelRay(camera, u, w));
+            sum += SceneTemperature(options, panel_c, T_board_camera, bulbs,
+                                    sim::PixelRay(camera, u, w));
           }
         double celsius = sum / (s * s) + camera.offset_k;
         if (camera.noise) celsius += camera.netd_k * normal(rng);

@@ -11,6 +11,7 @@ CameraCalibration ToCalibration(const sim::CameraModel& camera) {
   calib.K << camera.fx, 0.0, camera.cx, 0.0, camera.fy, camera.cy, 0.0, 0.0, 1.0;
   calib.distortion = camera.distortion;
   calib.T_head_camera = camera.T_head_camera;
+  calib.temperature_offset_k = camera.offset_k;
   return calib;
 }
 

@@ -50,22 +50,6 @@ Eigen::Isometry3d NoisyOdometry(const Eigen::Isometry3d& T_data_station_true, in
 
 namespace {
 
-class SimHead final : public ScannerHead {
- public:
-  bool TurnTo(double angle_rad, std::string* error) override {
-    if (!std::isfinite(angle_rad)) {
-      *error = "head angle is not finite";
-      return false;
-    }
-    angle_ = angle_rad;
-    return true;
-  }
-  double Angle() const override { return angle_; }
-
- private:
-  double angle_ = 0.0;
-};
-
 class SimScanner final : public LaserScanner {
  public:
   SimScanner(const sim::World* world, const Eigen::Isometry3d& T_world_scanner, int station,
@@ -216,7 +200,7 @@ class SimPoses final : public PoseSource {
 
 struct SimDevices::Impl {
   sim::CameraModel camera_model;
-  std::unique_ptr<SimHead> head;
+  std::unique_ptr<ExactHead> head;
   std::unique_ptr<SimScanner> scanner;
   std::unique_ptr<SimCamera> camera;
   std::unique_ptr<SimPoses> poses;
@@ -227,7 +211,7 @@ SimDevices::SimDevices(const sim::World& world, int station, const sim::CameraMo
     : impl_(std::make_unique<Impl>()) {
   const Eigen::Isometry3d T_world_scanner = world.T_world_station(station);
   impl_->camera_model = camera;
-  impl_->head = std::make_unique<SimHead>();
+  impl_->head = std::make_unique<ExactHead>();
   impl_->scanner = std::make_unique<SimScanner>(&world, T_world_scanner, station, seed);
   impl_->camera = std::make_unique<SimCamera>(&world, T_world_scanner, camera, impl_->head.get(),
                                               impl_->scanner.get(), station, seed);

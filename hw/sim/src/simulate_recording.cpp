@@ -14,6 +14,7 @@ SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed
   if (spec.stations.empty())
     throw std::invalid_argument("SimulateRecording: the room has no stations");
   SimulatedRecording recording;
+  recording.spec = spec;
   recording.camera_true = sim::MakeCameraModel(spec.camera, seed);
   recording.T_data_world = world.T_world_station(0).inverse(Eigen::Isometry);
   Dataset& dataset = recording.dataset;
@@ -22,8 +23,8 @@ SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed
   dataset.scanner_model = spec.scanner.model;
   dataset.camera_model = spec.camera.model;
   // Calibration session with the light-bulb board, then hw::CalibrateCamera
-  // from the datasheet guess (issue 6). On failure the factory calibration is
-  // kept and the failure is reported in calibration_result.
+  // from the datasheet guess (issue 6). On failure the datasheet guess itself
+  // is used (never the simulator's truth) and calibration_result says why.
   dataset.board_views = SimulateBoardSession(recording.camera_true, spec.scanner,
                                              BoardSessionOptions(), DeriveSeed(seed, 5))
                             .views;
@@ -31,7 +32,7 @@ SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed
   calibration_options.initial = DatasheetCalibration(spec.camera);
   recording.calibration_result = CalibrateCamera(dataset.board_views, calibration_options);
   dataset.calibration = recording.calibration_result.ok ? recording.calibration_result.calibration
-                                                        : ToCalibration(recording.camera_true);
+                                                        : calibration_options.initial;
   const std::vector<sim::Surface>& surfaces = world.surfaces();
   for (int s = 0; s < static_cast<int>(spec.stations.size()); ++s) {
     SimDevices devices(world, s, recording.camera_true, seed);

@@ -47,6 +47,10 @@ struct CalibrationOptions {
   // a weak prior (like a datasheet's centring tolerance) picks the split without
   // changing the projection the mapping uses.
   double principal_prior_px = 2.0;
+  // Added: estimate CameraCalibration::temperature_offset_k from the views'
+  // contact-thermometer references (BoardView::reference_c). Views without a
+  // reference are skipped; with none at all the offset stays at initial's.
+  bool estimate_offset = true;
 };
 
 // What one board view yielded.
@@ -68,11 +72,20 @@ struct CalibrationResult {
   double rms_px = 0.0;         // final RMS reprojection error of the scan-measured bulbs
   int views_used = 0;
   std::vector<BoardDetection> detections;  // one per input view
+  // Added: the temperature reference (calibration.temperature_offset_k is the
+  // mean of the samples' image − reference differences within a robust gate
+  // around their median).
+  int offset_views = 0;          // views with a reference that gave samples
+  int offset_samples = 0;        // panel pixels used
+  double offset_spread_k = 0.0;  // median absolute deviation of the differences
 };
 
 // Blob centroids (pixels) of the hot bulbs in a thermal image: connected
-// components of pixels hotter than median + blob_contrast_k, centroid weighted
-// by temperature excess. False with *error when fewer than one blob is found.
+// components of pixels hotter than median + blob_contrast_k locate the bulbs;
+// each centroid is then the first moment of the excess over the local panel
+// level (median of a ring around the blob) in a window sized to stay clear of
+// the neighbouring bulbs, which is unbiased for partially covered pixels.
+// False with *error when fewer than one blob is found.
 bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& options,
                      std::vector<Eigen::Vector2d>* blobs_uv, std::string* error);
 
@@ -82,7 +95,11 @@ bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& option
 bool FitBoardInScan(const ScanFrame& scan, const BoardGeometry& board,
                     Eigen::Isometry3d* T_scanner_board, double* plane_rms_m, std::string* error);
 
-// Calibrates from board views (≥ 3 usable ones). Deterministic.
+// Calibrates from board views (≥ 3 usable ones). Deterministic. With
+// options.estimate_offset, the camera's temperature offset is the robust mean over
+// views with a reference of (image − reference_c) at the panel's cell centres
+// (midway between four bulbs), located through the estimated calibration and
+// the scan's board pose.
 CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
                                   const CalibrationOptions& options);
 
@@ -92,6 +109,7 @@ struct CalibrationErrors {
   double principal_px = 0.0;        // |Δ(cx, cy)|
   double translation_m = 0.0;       // |Δt| of T_head_camera
   double rotation_deg = 0.0;        // angle of R_estimated⁻¹·R_reference
+  double offset_k = 0.0;            // added: |Δ temperature_offset_k|
   double max_pixel_shift_px = 0.0;  // largest reprojection difference over a grid of pixels at 3 m
 };
 CalibrationErrors CompareCalibrations(const CameraCalibration& estimated,

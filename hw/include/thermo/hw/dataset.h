@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,11 @@ struct CameraCalibration {
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
   std::array<double, 5> distortion{};
   Eigen::Isometry3d T_head_camera = Eigen::Isometry3d::Identity();
+  // Added by hw (default 0, so older camera.yaml files read unchanged): the
+  // camera's accuracy offset in kelvin, image temperature − true black-body
+  // temperature, estimated against the calibration board's contact-thermometer
+  // reference (calibration.h). Mapping subtracts it from every sample.
+  double temperature_offset_k = 0.0;
 };
 
 // One scan in the scanner frame, as the device delivers it.
@@ -60,6 +66,11 @@ struct StationData {
 struct BoardView {
   ScanFrame scan;
   ThermalImage image;
+  // Added by hw (NaN = not measured): the board panel's temperature in °C read
+  // by a contact thermometer when the image was taken. The panel is painted
+  // with a high-emissivity coating (treated as a black body), so it is the
+  // temperature reference from which calibration estimates the camera offset.
+  double reference_c = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct Dataset {

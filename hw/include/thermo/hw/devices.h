@@ -39,6 +39,18 @@ class ScannerHead {
   virtual double Angle() const = 0;
 };
 
+// A head that turns exactly to the commanded angle and reports it back: the
+// simulated, replayed and synthetic back-ends share it (a real head would read
+// its encoder instead). Rejects a non-finite angle.
+class ExactHead final : public ScannerHead {
+ public:
+  bool TurnTo(double angle_rad, std::string* error) override;
+  double Angle() const override { return angle_; }
+
+ private:
+  double angle_ = 0.0;
+};
+
 class ThermalCamera {
  public:
   virtual ~ThermalCamera() = default;

@@ -43,9 +43,28 @@ struct MappingResult {
   std::string failure;
   core::ThermalCloud cloud;
   std::vector<std::uint8_t> seen;  // 1 where at least one image coloured the point
+  // ---- Added by hw: which images coloured each point (for scoring occlusion). ----
+  // View v is image views[v].image of station views[v].station, in station
+  // then image order. Bit v % 64 of sources[i * source_words + v / 64] is set
+  // when view v contributed to point i's temperature (for kMostCentral: the one
+  // chosen view).
+  struct View {
+    int station = 0;
+    int image = 0;
+  };
+  std::vector<View> views;
+  std::size_t source_words = 0;
+  std::vector<std::uint64_t> sources;
+  bool ColouredBy(std::size_t point, std::size_t view) const {
+    return (sources[point * source_words + view / 64] >> (view % 64)) & 1u;
+  }
 };
 
-// Uses dataset.calibration and each station's T_data_scanner as given.
+// Uses dataset.calibration and each station's T_data_scanner as given; every
+// sampled temperature is corrected by calibration.temperature_offset_k (the
+// estimated camera offset). No emissivity correction: the result is the
+// apparent (black-body equivalent) temperature, which equals the surface
+// temperature for ε ≈ 1 and differs by the reflected share elsewhere.
 // Preconditions are checked (ValidateDataset): result.ok false with a message
 // otherwise. Deterministic and independent of options.threads.
 MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options);

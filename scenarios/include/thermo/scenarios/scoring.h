@@ -3,6 +3,7 @@
 // DESIGN.md §9 (a contract).
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -15,6 +16,14 @@ namespace thermo::scenarios {
 struct MappingTruth {
   std::vector<float> mapped_c;  // per mapped point (NaN = unseen)
   std::vector<float> true_c;    // true surface temperature of the same point
+  // Added by hw (each empty = not known, e.g. scoring from files): per mapped
+  // point, 1 when an image that coloured it cannot see the point's surface
+  // (simulator ray from the true camera centre; hw::simbackend::OcclusionErrors),
+  // and 1 when the point lies near a depth edge of its scan
+  // (hw::simbackend::NearDepthEdges; such points are left out of the
+  // temperature error, as the issue scores "away from depth edges").
+  std::vector<std::uint8_t> occluded;
+  std::vector<std::uint8_t> near_depth_edge;
 };
 
 // Added: what happened to one true window (one per GroundTruth window, in order).
@@ -55,6 +64,12 @@ struct RoomScore {
   // mapping
   double mapping_median_abs_error_k = 0.0;
   std::size_t mapping_points = 0;
+  // Added by hw: points left out as near depth edges; coloured points and those
+  // coloured from an image that cannot see them (occlusion_scored: known).
+  std::size_t mapping_edge_points = 0;
+  bool mapping_occlusion_scored = false;
+  std::size_t mapping_coloured_points = 0, mapping_occluded_points = 0;
+  double mapping_occlusion_error_rate = 0.0;
   double runtime_s = 0.0;
   std::string failed_stage, failure;
   nlohmann::json detail;  // per-window matches, timings, …
@@ -65,7 +80,9 @@ struct RoomScore {
 // smallest summed angle); success = four walls, each within 10 cm and 2°.
 // Windows: greedy one-to-one matching by best WallPlaneIoU ≥ 0.5. Labels on
 // matched windows. Mapping: median |mapped − true| over points where both are
-// finite (arrays of different lengths score no points and say so in detail).
+// finite and that are not flagged near_depth_edge (arrays of different lengths
+// score no points and say so in detail); occlusion_error_rate = occluded /
+// coloured (finite mapped) points when `occluded` is given.
 // runtime_s is the sum of the result's stage timings.
 RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
                     const GroundTruth& truth, const MappingTruth& mapping);
@@ -77,6 +94,9 @@ nlohmann::json RoomScoreToJson(const RoomScore& score);
 // window state: windows, detected, recall, mean_iou, label_accuracy) and
 // by_feature (per RoomFeatures tag: rooms, walls_success_rate, windows_f1,
 // labels_accuracy). Precision (recall) is 1 when nothing was detected (true).
+// mapping: median_abs_error_k is the median of the rooms' medians;
+// occlusion_error_rate pools occluded / coloured points over the rooms that
+// score it (with max_room_occlusion_error_rate, occlusion_rooms, edge_points).
 nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                          const std::vector<RoomScore>& rooms, double total_runtime_s);
 

@@ -13,12 +13,14 @@
 #include "thermo/hw/calibration.h"
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/devices.h"
+#include "thermo/hw/mapping.h"
 #include "thermo/sim/thermal_camera.h"
 #include "thermo/sim/world.h"
 
 namespace thermo::hw::simbackend {
 
-// The nominal (factory) calibration of a simulated camera, in the hw form.
+// The true calibration of a simulated camera in the hw form (for scoring and
+// tests; temperature_offset_k = camera.offset_k). The pipeline never uses it.
 CameraCalibration ToCalibration(const sim::CameraModel& camera);
 
 // What the simulator knows about one raw scan point (aligned with the scan).
@@ -37,9 +39,12 @@ struct SimulatedRecording {
   sim::CameraModel camera_true;
   // Added by hw: the calibration run on the simulated board session
   // (dataset.board_views). dataset.calibration is its estimate when ok; when it
-  // failed, dataset.calibration is the factory one (ToCalibration(camera_true))
-  // and calibration_result.failure says why.
+  // failed, dataset.calibration is the datasheet guess (DatasheetCalibration, no
+  // offset; never the truth) and calibration_result.failure says why.
   CalibrationResult calibration_result;
+  // Added by hw: the room simulated (world.spec()), so scoring can rebuild the
+  // world for truths that need it (OcclusionErrors). Never used by the pipeline.
+  sim::RoomSpec spec;
 };
 
 // Acquires every station of the world's room (scan while the head turns, then
@@ -90,12 +95,18 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t purpose, std::uint64_
 // panel, DESIGN.md §5 calibration/board/) placed at `views` poses in front of
 // the camera, each scanned (scanner frame, only the board's returns, fine step)
 // and imaged through the true camera model (supersampled, camera offset and
-// NETD noise, Optris quantization). Deterministic from seed.
+// NETD noise, Optris quantization), with the panel's contact-thermometer
+// reading in BoardView::reference_c. Deterministic from seed.
 struct BoardSessionOptions {
   BoardGeometry board;
   int views = 12;
   double scan_step_deg = 0.1;
-  double board_c = 20.0;       // panel temperature
+  double board_c = 20.0;  // panel temperature (mean over views)
+  // Added: the panel temperature of each view is board_c + U(−panel_drift_k,
+  // panel_drift_k); BoardView::reference_c is it plus N(0, thermometer_sigma_k),
+  // a contact thermometer's reading of the black-coated panel.
+  double panel_drift_k = 0.5;
+  double thermometer_sigma_k = 0.05;
   double bulb_c = 70.0;        // lit bulbs
   double background_c = 12.0;  // what the camera sees around the board
   int supersample = 4;         // n×n rays per pixel
@@ -110,6 +121,32 @@ BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::Sca
 // The datasheet guess a calibration of this camera spec starts from
 // (NominalCalibration of the lens, 0.12 m mount height).
 CameraCalibration DatasheetCalibration(const sim::CameraSpec& spec);
+
+// ---- Added by hw: truths for scoring a thermal mapping (never used by it). ----
+
+// Per mapped point (cloud order: stations in order, each in scan order), 1 when
+// at least one image that coloured it (mapping.sources) cannot see the point:
+// a ray from that image's true camera centre (true station pose, recorded head
+// angle, true mount) towards the point's true position (T_world_station · raw
+// scan point) hits another surface than the point's own (recording.truth)
+// more than tolerance_m before the point. Glass is opaque to the camera, so a
+// point seen by the scanner through glass and coloured counts as an error.
+// Preconditions: world is recording.spec's, mapping = MapThermal of a dataset
+// with the recording's stations and images (else empty). Deterministic for any
+// thread count.
+std::vector<std::uint8_t> OcclusionErrors(const sim::World& world,
+                                          const SimulatedRecording& recording,
+                                          const MappingResult& mapping, double tolerance_m = 0.03,
+                                          int threads = 0);
+
+// Per point of the stations' scans (cloud order), 1 when it lies within
+// radius_deg (scan angles) of a depth discontinuity of its own scan: a cell
+// whose second difference of range along the row or the column exceeds jump_m,
+// or a neighbour without a return. The camera blurs across such edges and sees
+// them from its own viewpoint, so the temperature error is scored away from
+// them (default radius: two pixels of a 48° lens).
+std::vector<std::uint8_t> NearDepthEdges(const Dataset& dataset, double radius_deg = 0.6,
+                                         double jump_m = 0.05);
 
 // truth/labels.bin (format documented in hw/README.md).
 bool WritePointTruth(const std::vector<std::vector<PointTruth>>& truth,
