@@ -125,10 +125,13 @@ void PrintMachine() {
 
 }  // namespace
 
+// 22 500 000 points: the full 0.04° panorama (360° × 100° / 0.04²), cloud to
+// windows; run it under /usr/bin/time -v for the peak resident set size.
 BENCHMARK_CAPTURE(BM_DetectWindows, robust, thermo::core::Variant::kRobust)
     ->Arg(1 << 20)
     ->Arg(1 << 22)
     ->Arg(1 << 24)
+    ->Arg(22500000)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime();

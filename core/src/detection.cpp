@@ -104,6 +104,8 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   WallInput wall_input;
   wall_input.points_floor = ProjectToFloor(cloud.points_data, floor_ceiling.kept);
   wall_input.normals_floor = ProjectNormalsToFloor(normals.normals, floor_ceiling.kept);
+  wall_input.weights = SurfaceWeights(cloud.points_data, normals.normals, cloud.station,
+                                      cloud.station_origins_data, floor_ceiling.kept);
   wall_input.heights.resize(floor_ceiling.kept.size());
   for (std::size_t j = 0; j < floor_ceiling.kept.size(); ++j)
     wall_input.heights[j] = cloud.points_data[floor_ceiling.kept[j]].z();

@@ -21,9 +21,38 @@ const char* ToString(WindowLabel label) {
   return "?";
 }
 
+namespace {
+
+// The detection and labeling options RunPipeline derives from options.
+DetectionOptions DetectionOptionsOf(const PipelineOptions& options) {
+  DetectionOptions detection_options;
+  detection_options.variant = options.variant;
+  detection_options.season = options.season;
+  detection_options.seed = options.seed;
+  detection_options.samples_per_window = options.samples_per_window;
+  return detection_options;
+}
+
+LabelingOptions LabelingOptionsOf(const PipelineOptions& options) {
+  LabelingOptions labeling_options;
+  labeling_options.variant = options.variant;
+  labeling_options.seed = options.seed;
+  labeling_options.k_neighbours = options.k_neighbours;
+  return labeling_options;
+}
+
+}  // namespace
+
 bool PipelineOptions::IsValid(std::string* error) const {
-  (void)error;
-  return true;
+  if (variant != Variant::kPaper && variant != Variant::kRobust) {
+    if (error) *error = "variant must be paper or robust";
+    return false;
+  }
+  if (season != Season::kAuto && season != Season::kHeating && season != Season::kCooling) {
+    if (error) *error = "season must be auto, heating or cooling";
+    return false;
+  }
+  return DetectionOptionsOf(*this).IsValid(error) && LabelingOptionsOf(*this).IsValid(error);
 }
 
 PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& options) {
@@ -34,11 +63,7 @@ PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& opt
     result.failure = error;
     return result;
   }
-  DetectionOptions detection_options;
-  detection_options.variant = options.variant;
-  detection_options.season = options.season;
-  detection_options.seed = options.seed;
-  DetectionResult detection = DetectWindows(cloud, detection_options);
+  DetectionResult detection = DetectWindows(cloud, DetectionOptionsOf(options));
   result.walls = detection.walls;
   result.timings = detection.timings;
   result.input_points = detection.input_points;
@@ -51,9 +76,7 @@ PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& opt
   }
 
   const auto start = std::chrono::steady_clock::now();
-  LabelingOptions labeling_options;
-  labeling_options.variant = options.variant;
-  labeling_options.seed = options.seed;
+  const LabelingOptions labeling_options = LabelingOptionsOf(options);
   for (DetectedWindow& window : detection.windows) {
     LabelingResult labeled =
         LabelWindow(window.sample_points, window.sample_temperature_c, labeling_options);

@@ -1,11 +1,13 @@
 // Wall detection: the paper's Algorithm 1 (§III-A-2) and a robust variant
-// (normal-angle histogram, farthest dense projection peak, joint least squares).
+// (normal-angle histogram, area-weighted projection peaks chosen by area
+// coverage and the neighbouring walls' extents, joint least squares).
 #include "thermo/core/walls.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -46,6 +48,10 @@ bool WallDetectionOptions::IsValid(std::string* error) const {
   if (!(support_distance_m > 0.0)) return fail("support_distance_m must be > 0");
   if (!(min_lateral_coverage >= 0.0 && min_lateral_coverage <= 1.0) || !(coverage_cell_m > 0.0))
     return fail("min_lateral_coverage must be in [0, 1] and coverage_cell_m > 0");
+  if (!(min_relative_coverage > 0.0 && min_relative_coverage <= 1.0) || max_peak_candidates < 1)
+    return fail("min_relative_coverage must be in (0, 1] and max_peak_candidates >= 1");
+  if (!(neighbour_extent_margin_m >= 0.0) || !(neighbour_gap_m > 0.0) || !(neighbour_snap_m >= 0.0))
+    return fail("neighbour_extent_margin_m and neighbour_snap_m must be >= 0, neighbour_gap_m > 0");
   return true;
 }
 
@@ -202,20 +208,34 @@ WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
 
 namespace {
 
-// One wall direction's farthest dense peak. Points vote when their normal is
-// aligned with d and (if lateral bounds are given) their coordinate along
-// lateral lies within [lateral_min, lateral_max].
+// One wall direction's peak search. Points vote when their normal is aligned
+// with d and (if lateral bounds are given) their coordinate along lateral lies
+// within [lateral_min, lateral_max]; with min_offset finite, only peaks at
+// least that far along d are walls (see neighbour_extent_margin_m).
 struct PeakSearch {
   Eigen::Vector2d d;
   Eigen::Vector2d lateral;
   double lateral_min = -std::numeric_limits<double>::infinity();
   double lateral_max = std::numeric_limits<double>::infinity();
+  double min_offset = -std::numeric_limits<double>::infinity();
+  // Peaks up to here (just beyond the neighbours' far ends) are preferred.
+  double preferred_max = std::numeric_limits<double>::infinity();
 };
 
 // How a direction's wall is chosen among the projection peaks.
 enum class PeakRule {
-  kLargest,   // the strongest peak (first pass, before the room's extent is known)
-  kFarthest,  // the farthest peak with enough support and lateral coverage
+  kLargest,   // the peak with most points (first pass, before the room's extent is known)
+  kFarthest,  // the farthest peak covering enough of the wall's area
+};
+
+// A candidate plane: bins [bin − 1, bin + 1] of the projection histogram.
+struct PeakCandidate {
+  std::size_t bin = 0;
+  double area = 0.0;        // weighted in-span votes of the three bins
+  std::uint32_t count = 0;  // in-span votes of the three bins
+  double sum = 0.0;         // of d·p over its in-span voters
+  std::size_t voters = 0;
+  std::vector<char> occupied;  // coverage cells
 };
 
 std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& search, PeakRule rule,
@@ -224,8 +244,13 @@ std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& sea
   const bool use_span = input.has_span && input.heights.size() == input.points_floor.size() &&
                         input.ceiling_z > input.floor_z;
   const double span_margin = 0.1;
-  double s_max = 0.0;
   const std::size_t n = input.points_floor.size();
+  const bool weighted = input.weights.size() == n;
+  const auto in_span = [&](std::size_t i) {
+    return !use_span || (input.heights[i] >= input.floor_z - span_margin &&
+                         input.heights[i] <= input.ceiling_z + span_margin);
+  };
+  double s_max = 0.0;
   std::vector<char> votes(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d& p = input.points_floor[i];
@@ -240,90 +265,206 @@ std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& sea
   const double bin = options.offset_bin_m;
   const std::size_t bins =
       std::min<std::size_t>(static_cast<std::size_t>(s_max / bin) + 3, 4000000);
-  std::vector<std::uint32_t> count(bins, 0), in_span(bins, 0);
+  const auto bin_of = [&](std::size_t i) {
+    return std::min(bins - 1, static_cast<std::size_t>(search.d.dot(input.points_floor[i]) / bin));
+  };
+  std::vector<std::uint32_t> count(bins, 0), spanned(bins, 0);
+  std::vector<double> area(bins, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!votes[i]) continue;
-    const std::size_t b =
-        std::min(bins - 1, static_cast<std::size_t>(search.d.dot(input.points_floor[i]) / bin));
+    const std::size_t b = bin_of(i);
     ++count[b];
-    if (!use_span || (input.heights[i] >= input.floor_z - span_margin &&
-                      input.heights[i] <= input.ceiling_z + span_margin))
-      ++in_span[b];
+    if (!in_span(i)) continue;
+    ++spanned[b];
+    area[b] += weighted ? static_cast<double>(input.weights[i]) : 1.0;
   }
   // Three-bin sums so a plane straddling two bins keeps its strength.
-  std::vector<std::uint32_t> c3(bins, 0), s3(bins, 0);
-  std::uint32_t largest = 0;
+  const auto sum3 = [bins](const auto& v, std::size_t b) {
+    return v[b] + (b > 0 ? v[b - 1] : 0) + (b + 1 < bins ? v[b + 1] : 0);
+  };
+  std::vector<double> a3(bins, 0.0);
+  std::vector<std::uint32_t> s3(bins, 0);
+  std::vector<char> plausible(bins, 0);
+  double largest = 0.0;
+  std::uint32_t most = 0;
   for (std::size_t b = 0; b < bins; ++b) {
-    c3[b] = count[b] + (b > 0 ? count[b - 1] : 0) + (b + 1 < bins ? count[b + 1] : 0);
-    s3[b] = in_span[b] + (b > 0 ? in_span[b - 1] : 0) + (b + 1 < bins ? in_span[b + 1] : 0);
-    largest = std::max(largest, c3[b]);
+    a3[b] = sum3(area, b);
+    s3[b] = sum3(spanned, b);
+    const std::uint32_t c3 = sum3(count, b);
+    // Enough points inside the vertical span (a facade seen through a window
+    // extends far above and below the room).
+    plausible[b] = c3 >= options.min_wall_points &&
+                   s3[b] >= options.min_in_span_fraction * static_cast<double>(c3);
+    if (!plausible[b]) continue;
+    largest = std::max(largest, a3[b]);
+    most = std::max(most, s3[b]);
   }
-  const double needed =
-      std::max(options.min_peak_fraction * largest, static_cast<double>(options.min_wall_points));
-  // Candidate peaks: local maxima with enough support inside the vertical span
-  // (a facade seen through a window extends far above and below the room).
-  std::vector<std::size_t> candidates;
+  std::vector<PeakCandidate> candidates;
   for (std::size_t b = 0; b < bins; ++b) {
-    const bool local_max = (b + 1 >= bins || c3[b] > c3[b + 1]) && (b == 0 || c3[b] >= c3[b - 1]);
-    if (!local_max || c3[b] < needed) continue;
-    if (s3[b] < options.min_in_span_fraction * c3[b]) continue;
-    candidates.push_back(b);
+    const bool local_max = (b + 1 >= bins || a3[b] > a3[b + 1]) && (b == 0 || a3[b] >= a3[b - 1]);
+    // Strong by area (a far wall) or by points (a near one; a facade seen
+    // through a window has a large area from few points).
+    if (!local_max || !plausible[b] ||
+        (a3[b] < options.min_peak_fraction * largest &&
+         s3[b] < options.min_peak_fraction * static_cast<double>(most)))
+      continue;
+    PeakCandidate candidate;
+    candidate.bin = b;
+    candidate.area = a3[b];
+    candidate.count = s3[b];
+    candidates.push_back(std::move(candidate));
   }
   if (candidates.empty()) return std::nullopt;
-  // Points of the peak at bin b: their mean projection and lateral coverage.
+  if (candidates.size() > options.max_peak_candidates) {
+    std::stable_sort(
+        candidates.begin(), candidates.end(),
+        [](const PeakCandidate& a, const PeakCandidate& b) { return a.area > b.area; });
+    candidates.resize(options.max_peak_candidates);
+    std::sort(candidates.begin(), candidates.end(),
+              [](const PeakCandidate& a, const PeakCandidate& b) { return a.bin < b.bin; });
+  }
+  // Coverage cells over the wall's length × the room's height (the length
+  // only when the span or the lateral bounds are unknown).
   const bool bounded = std::isfinite(search.lateral_min) && std::isfinite(search.lateral_max) &&
                        search.lateral_max > search.lateral_min;
   const double cell = options.coverage_cell_m;
-  const std::size_t cells =
-      bounded ? std::max<std::size_t>(
-                    1, static_cast<std::size_t>((search.lateral_max - search.lateral_min) / cell))
+  const std::size_t columns =
+      bounded ? std::clamp<std::size_t>(
+                    static_cast<std::size_t>((search.lateral_max - search.lateral_min) / cell), 1,
+                    100000)
               : 1;
-  const auto describe = [&](std::size_t b, double* mean, double* coverage) {
-    const double lo = (static_cast<double>(b) - 1.0) * bin;
-    const double hi = (static_cast<double>(b) + 2.0) * bin;
-    std::vector<char> occupied(cells, 0);
-    double sum = 0.0;
-    std::size_t m = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!votes[i]) continue;
-      const Eigen::Vector2d& p = input.points_floor[i];
-      const double s = search.d.dot(p);
-      if (s < lo || s >= hi) continue;
-      sum += s;
-      ++m;
-      if (bounded) {
-        const double w = (search.lateral.dot(p) - search.lateral_min) / cell;
-        occupied[std::min(cells - 1, static_cast<std::size_t>(std::max(0.0, w)))] = 1;
-      }
+  const std::size_t rows =
+      use_span ? std::clamp<std::size_t>(
+                     static_cast<std::size_t>((input.ceiling_z - input.floor_z) / cell), 1, 100000)
+               : 1;
+  const bool need_coverage = rule == PeakRule::kFarthest && columns * rows > 1;
+  // Bin → candidate (candidates are local maxima, so at most two share a bin
+  // of their three-bin windows; the owner table keeps both).
+  std::vector<std::array<int, 2>> owner(bins, {-1, -1});
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (need_coverage) candidates[c].occupied.assign(columns * rows, 0);
+    const std::size_t b = candidates[c].bin;
+    for (std::size_t k = (b > 0 ? b - 1 : 0); k <= std::min(bins - 1, b + 1); ++k)
+      owner[k][owner[k][0] < 0 ? 0 : 1] = static_cast<int>(c);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!votes[i] || !in_span(i)) continue;
+    const std::size_t b = bin_of(i);
+    for (const int c : owner[b]) {
+      if (c < 0) continue;
+      PeakCandidate& candidate = candidates[static_cast<std::size_t>(c)];
+      candidate.sum += search.d.dot(input.points_floor[i]);
+      ++candidate.voters;
+      if (!need_coverage) continue;
+      const double w = (search.lateral.dot(input.points_floor[i]) - search.lateral_min) / cell;
+      const std::size_t column = std::min(columns - 1, static_cast<std::size_t>(std::max(0.0, w)));
+      const double h = use_span ? (input.heights[i] - input.floor_z) / cell : 0.0;
+      const std::size_t row = std::min(rows - 1, static_cast<std::size_t>(std::max(0.0, h)));
+      candidate.occupied[row * columns + column] = 1;
     }
-    *mean = m > 0 ? sum / static_cast<double>(m) : (static_cast<double>(b) + 0.5) * bin;
-    std::size_t filled = 0;
-    for (const char c : occupied) filled += c ? 1 : 0;
-    *coverage = bounded ? static_cast<double>(filled) / static_cast<double>(cells) : 1.0;
+  }
+  const auto mean_of = [bin](const PeakCandidate& c) {
+    return c.voters > 0 ? c.sum / static_cast<double>(c.voters)
+                        : (static_cast<double>(c.bin) + 0.5) * bin;
   };
-  double mean = 0.0, coverage = 0.0;
   if (rule == PeakRule::kLargest) {
-    std::size_t best = candidates.front();
-    for (const std::size_t b : candidates)
-      if (c3[b] > c3[best]) best = b;
-    describe(best, &mean, &coverage);
-    return mean;
+    const PeakCandidate* best = &candidates.front();
+    for (const PeakCandidate& c : candidates)
+      if (c.count > best->count) best = &c;
+    return mean_of(*best);
   }
-  // Farthest peak that spans enough of the wall's length (recessed glass,
-  // cabinets and facades cover only part of it); else the best-covering one.
-  double best_coverage = -1.0, best_mean = 0.0;
-  for (auto it = candidates.rbegin(); it != candidates.rend(); ++it) {
-    describe(*it, &mean, &coverage);
-    if (coverage >= options.min_lateral_coverage) return mean;
-    if (coverage > best_coverage) {
-      best_coverage = coverage;
-      best_mean = mean;
-    }
+  // Only planes at or beyond the neighbouring walls' far ends, and of those
+  // the ones just beyond (where the neighbours end: the corners) when any.
+  std::vector<const PeakCandidate*> beyond, near;
+  for (const PeakCandidate& c : candidates) {
+    const double s = mean_of(c);
+    if (s < search.min_offset) continue;
+    beyond.push_back(&c);
+    if (s <= search.preferred_max) near.push_back(&c);
   }
-  return best_mean;
+  if (beyond.empty()) return std::nullopt;
+  if (!near.empty()) beyond = near;
+  if (!need_coverage) return mean_of(*beyond.back());
+  std::vector<double> coverage(beyond.size(), 0.0);
+  double best_coverage = 0.0;
+  for (std::size_t c = 0; c < beyond.size(); ++c) {
+    std::size_t filled = 0;
+    for (const char o : beyond[c]->occupied) filled += o ? 1 : 0;
+    coverage[c] = static_cast<double>(filled) / static_cast<double>(columns * rows);
+    best_coverage = std::max(best_coverage, coverage[c]);
+  }
+  // The farthest plane covering enough of the wall's area: recessed glass,
+  // reveals and facades seen through windows cover little of it, clutter in
+  // front of the wall lies nearer.
+  const double needed =
+      std::min(options.min_lateral_coverage, options.min_relative_coverage * best_coverage);
+  for (std::size_t c = beyond.size(); c-- > 0;)
+    if (coverage[c] >= needed) return mean_of(*beyond[c]);
+  return mean_of(*beyond.back());
+}
+
+// How far the wall line {p : side·p = offset} visibly runs along d: its
+// points (within band, normals aligned with side, inside the span) in cells of
+// 0.1 m along d, walked outward from the first occupied cell at d·p ≥ 0 until
+// a gap of neighbour_gap_m; the far end of the last occupied cell (a cell
+// needs two points). Points seen through a window beyond the far wall (a
+// facade 12 m away) lie past such a gap. −inf when the line has too few points.
+double NeighbourExtent(const WallInput& input, const Eigen::Vector2d& side, double offset,
+                       const Eigen::Vector2d& d, double band, const WallDetectionOptions& options) {
+  const double cos_align = std::cos(DegToRad(options.normal_alignment_deg));
+  const bool use_span = input.has_span && input.heights.size() == input.points_floor.size() &&
+                        input.ceiling_z > input.floor_z;
+  constexpr double kCell = 0.1;
+  std::vector<std::uint32_t> cells;
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < input.points_floor.size(); ++i) {
+    const Eigen::Vector2d& p = input.points_floor[i];
+    if (std::abs(side.dot(p) - offset) > band) continue;
+    if (std::abs(input.normals_floor[i].dot(side)) < cos_align) continue;
+    if (use_span &&
+        (input.heights[i] < input.floor_z - 0.1 || input.heights[i] > input.ceiling_z + 0.1))
+      continue;
+    const double s = d.dot(p);
+    if (!(s >= 0.0) || s > 1.0e4) continue;
+    const std::size_t cell = static_cast<std::size_t>(s / kCell);
+    if (cell >= cells.size()) cells.resize(cell + 1, 0);
+    ++cells[cell];
+    ++total;
+  }
+  if (total < options.min_wall_points) return -std::numeric_limits<double>::infinity();
+  const std::size_t max_gap =
+      std::max<std::size_t>(1, static_cast<std::size_t>(options.neighbour_gap_m / kCell));
+  std::size_t last = cells.size();
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    if (cells[c] < 2) continue;
+    if (last != cells.size() && c - last > max_gap) break;
+    last = c;
+  }
+  if (last == cells.size()) return -std::numeric_limits<double>::infinity();
+  return static_cast<double>(last + 1) * kCell;
 }
 
 }  // namespace
+
+std::vector<float> SurfaceWeights(const std::vector<Eigen::Vector3f>& points_data,
+                                  const std::vector<Eigen::Vector3f>& normals,
+                                  const std::vector<std::uint16_t>& station,
+                                  const std::vector<Eigen::Vector3f>& origins_data,
+                                  const std::vector<std::uint32_t>& indices) {
+  std::vector<float> weights(indices.size(), 1.0f);
+  const bool per_station = station.size() == points_data.size() && !origins_data.empty();
+  for (std::size_t j = 0; j < indices.size(); ++j) {
+    const std::uint32_t i = indices[j];
+    Eigen::Vector3f ray = points_data[i];
+    if (per_station && station[i] < origins_data.size()) ray -= origins_data[station[i]];
+    const float r2 = ray.squaredNorm();
+    float cosine = 1.0f;
+    if (i < normals.size() && normals[i].squaredNorm() > 0.25f && r2 > 0.0f)
+      cosine = std::abs(normals[i].dot(ray)) / (normals[i].norm() * std::sqrt(r2));
+    weights[j] = r2 / std::max(cosine, 0.25f);
+  }
+  return weights;
+}
 
 WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions& options) {
   WallResult result;
@@ -376,12 +517,13 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
   }
   double theta = std::atan2(sum4.y(), sum4.x()) / 4.0;
 
-  // Per direction: first the strongest peak (a rough rectangle), then twice the
-  // farthest peak with enough support and lateral coverage, counting only the
-  // points between the neighbouring walls of the previous pass.
+  // Per direction: first the largest-area peak (a rough rectangle), then three
+  // times the farthest peak that covers enough of the wall's area and lies at
+  // or beyond the far ends of the neighbouring walls, counting only the points
+  // between the neighbouring walls of the previous pass.
   std::array<double, 4> c{};
   const std::array<std::string, 4> side_names{"+u", "+v", "-u", "-v"};
-  for (int pass = 0; pass < 3; ++pass) {
+  for (int pass = 0; pass < 4; ++pass) {
     std::array<double, 4> next{};
     for (int k = 0; k < 4; ++k) {
       PeakSearch search;
@@ -391,6 +533,15 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
         const double margin = 0.1;
         search.lateral_min = -c[(k + 3) % 4] - margin;
         search.lateral_max = c[(k + 1) % 4] + margin;
+        // The neighbouring walls run up to this wall: it lies at or beyond
+        // their far ends.
+        const double band = options.refine_distance_m;
+        const double extent = std::max(NeighbourExtent(input, Direction(theta + (k + 1) * kPi / 2),
+                                                       c[(k + 1) % 4], search.d, band, options),
+                                       NeighbourExtent(input, Direction(theta + (k + 3) * kPi / 2),
+                                                       c[(k + 3) % 4], search.d, band, options));
+        search.min_offset = extent - options.neighbour_extent_margin_m;
+        search.preferred_max = extent + options.neighbour_snap_m;
       }
       const auto offset = FindWallPeak(
           input, search, pass == 0 ? PeakRule::kLargest : PeakRule::kFarthest, options);
@@ -398,8 +549,12 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
         std::ostringstream failure;
         failure << "no wall found towards azimuth "
                 << std::lround(RadToDeg(std::atan2(search.d.y(), search.d.x())))
-                << " deg of frame D: the first station may be outside the room, or that wall "
-                   "is completely occluded";
+                << " deg of frame D";
+        if (std::isfinite(search.min_offset))
+          failure << " at or beyond the far ends of its neighbouring walls ("
+                  << std::lround(100.0 * std::max(0.0, search.min_offset)) / 100.0 << " m)";
+        failure << ": the first station may be outside the room, or that wall is completely "
+                   "occluded";
         result.failure = failure.str();
         return result;
       }

@@ -260,5 +260,76 @@ TEST(DetectWindowsTest, DegenerateInputsNameTheFailingStage) {
   }
 }
 
+// The whole pipeline (detection and labeling) names the failing stage for
+// the degenerate inputs and never throws; options are validated by
+// the detection and labeling options they are turned into.
+TEST(RunPipelineTest, DegenerateInputsAndOptions) {
+  PipelineOptions options;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+  PipelineOptions bad = options;
+  bad.samples_per_window = 0;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("samples_per_window"), std::string::npos) << error;
+  bad = options;
+  bad.k_neighbours = 0;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("k_neighbours"), std::string::npos) << error;
+  bad.variant = static_cast<Variant>(7);
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("variant"), std::string::npos) << error;
+
+  SynthRoom room = ReferenceRoom();
+  room.step_deg = 0.8;
+  const ThermalCloud cloud = MakeRoomCloud(room);
+  PipelineResult result = RunPipeline(cloud, bad);
+  EXPECT_FALSE(result.ok);
+  EXPECT_EQ(result.failed_stage, "options");
+
+  result = RunPipeline(ThermalCloud(), options);
+  EXPECT_FALSE(result.ok);
+  EXPECT_EQ(result.failed_stage, "input");
+  EXPECT_NE(result.failure.find("empty"), std::string::npos);
+
+  ThermalCloud no_temperature = cloud;
+  for (float& t : no_temperature.temperature_c) t = std::numeric_limits<float>::quiet_NaN();
+  result = RunPipeline(no_temperature, options);
+  EXPECT_FALSE(result.ok);
+  EXPECT_EQ(result.failed_stage, "threshold");
+  EXPECT_NE(result.failure.find("finite temperature"), std::string::npos) << result.failure;
+
+  // The first station 1.5 m outside the east wall.
+  ThermalCloud outside = cloud;
+  const WallLine east = TrueWall(room, 1);
+  const Eigen::Vector2d shift = (east.offset - 1.5) * east.normal;
+  for (Eigen::Vector3f& p : outside.points_data) {
+    p.x() -= static_cast<float>(shift.x());
+    p.y() -= static_cast<float>(shift.y());
+  }
+  result = RunPipeline(outside, options);
+  EXPECT_FALSE(result.ok);
+  EXPECT_EQ(result.failed_stage, "walls");
+  EXPECT_FALSE(result.failure.empty());
+
+  // A room without a window: ok, no window, labeling has nothing to do.
+  SynthRoom plain = room;
+  plain.windows.clear();
+  result = RunPipeline(MakeRoomCloud(plain), options);
+  ASSERT_TRUE(result.ok) << result.failed_stage << ": " << result.failure;
+  EXPECT_TRUE(result.windows.empty());
+  EXPECT_TRUE(result.walls.ok);
+
+  // The reference room itself: labelled windows and a labeling timing.
+  result = RunPipeline(cloud, options);
+  ASSERT_TRUE(result.ok) << result.failed_stage << ": " << result.failure;
+  ASSERT_EQ(result.windows.size(), room.windows.size());
+  EXPECT_EQ(result.timings.back().stage, "labeling");
+  for (const DetectedWindow& window : result.windows) {
+    double total = 0.0;
+    for (const double p : window.posterior) total += p;
+    EXPECT_NEAR(total, 1.0, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace thermo::core

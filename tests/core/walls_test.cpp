@@ -156,6 +156,107 @@ TEST(WallsTest, RobustIgnoresClutterRecessedGlassAndFacade) {
   ExpectWalls(result, room, 0.003, 0.1);
 }
 
+// Glass recessed 0.15 m beyond the −y wall along 70 % of its length (a wall of
+// windows), sampled more densely than the wall, whose points are missing where
+// the glass is: the glass is the farthest plane spanning most of the wall's
+// length, but it covers little of its area, so the wall wins.
+TEST(WallsTest, RobustPrefersTheWallOverGlassAlongMostOfItsLength) {
+  Rectangle2d room;
+  const WallInput full = MakeRoom(room, 0.002, 15);
+  WallInput input;
+  const WallLine south = room.Wall(3);
+  const Eigen::Vector2d along(-south.normal.y(), south.normal.x());
+  const auto in_glass = [&](const Eigen::Vector2d& p, double z) {
+    const double u = std::abs(along.dot(p) - along.dot(room.ToData(0.6, room.y0)));
+    return u < 0.35 * (room.x1 - room.x0) && z > -0.2 && z < 1.0;
+  };
+  for (std::size_t i = 0; i < full.points_floor.size(); ++i) {
+    const bool on_south = std::abs(south.normal.dot(full.points_floor[i]) - south.offset) < 0.02 &&
+                          full.normals_floor[i].dot(south.normal) > 0.99;
+    if (on_south && in_glass(full.points_floor[i], full.heights[i])) continue;
+    input.points_floor.push_back(full.points_floor[i]);
+    input.normals_floor.push_back(full.normals_floor[i]);
+    input.heights.push_back(full.heights[i]);
+  }
+  input.has_span = true;
+  input.floor_z = full.floor_z;
+  input.ceiling_z = full.ceiling_z;
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int i = 0; i < 6000; ++i) {
+    const Eigen::Vector2d p =
+        room.ToData(0.6 + (uniform(rng) - 0.5) * 0.7 * (room.x1 - room.x0), room.y0 - 0.15);
+    input.points_floor.push_back(p);
+    input.normals_floor.push_back(south.normal);
+    input.heights.push_back(-0.2 + 1.2 * uniform(rng));
+  }
+  const WallResult result = DetectWalls(input, WallDetectionOptions());
+  ExpectWalls(result, room, 0.004, 0.1);
+}
+
+// A far +x wall (5 m) sampled as a scanner does (point density ∝ 1/r²) and a
+// box face 1 m in front of the origin that hides all of that wall but a 1 m
+// strip at the +y corner. The box face is sampled 25 times more densely and
+// covers more of the wall's area than the strip, but the +y wall visibly runs
+// on to x = 5 m, so the box face cannot be the wall; the surface-area weights
+// keep the strip (~130 points against ~3000) a candidate.
+TEST(WallsTest, RobustFindsAFarWallBehindANearBoxFace) {
+  Rectangle2d room;
+  room.yaw = 0.2;
+  room.x1 = 5.0;
+  const WallInput full = MakeRoom(room, 0.0003, 17);
+  std::mt19937_64 rng(18);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const double box_x = 1.0, box_y0 = -1.2, box_y1 = 0.3;
+  WallInput input;
+  const auto add = [&](const Eigen::Vector2d& p_data, const Eigen::Vector2d& normal, double z) {
+    const double r2 = p_data.squaredNorm() + z * z;
+    if (uniform(rng) > std::min(1.0, 1.0 / r2)) return;  // scanner density ∝ 1/r²
+    const double cosine = std::abs(normal.dot(p_data)) / std::sqrt(r2);
+    input.points_floor.push_back(p_data);
+    input.normals_floor.push_back(normal);
+    input.heights.push_back(z);
+    input.weights.push_back(static_cast<float>(r2 / std::max(cosine, 0.25)));
+  };
+  const Eigen::Rotation2Dd to_room(-room.yaw);
+  for (std::size_t i = 0; i < full.points_floor.size(); ++i) {
+    const Eigen::Vector2d p_room = to_room * full.points_floor[i];
+    // Hidden behind the box: the ray crosses x = box_x between box_y0 and box_y1.
+    if (p_room.x() > box_x) {
+      const double y_at_box = p_room.y() * box_x / p_room.x();
+      if (y_at_box > box_y0 && y_at_box < box_y1) continue;
+    }
+    add(full.points_floor[i], full.normals_floor[i], full.heights[i]);
+  }
+  for (int i = 0; i < 3000; ++i)
+    add(room.ToData(box_x, box_y0 + (box_y1 - box_y0) * uniform(rng)), room.Wall(0).normal,
+        -1.1 + 2.8 * uniform(rng));
+  input.has_span = true;
+  input.floor_z = full.floor_z;
+  input.ceiling_z = full.ceiling_z;
+  const WallResult result = DetectWalls(input, WallDetectionOptions());
+  ExpectWalls(result, room, 0.01, 0.2);
+
+  // Cut at 2 m (the +x wall and the side walls beyond are hidden): the side
+  // walls still run past the box face, so it is not taken for the wall, and
+  // the wall is reported as occluded.
+  WallInput hidden;
+  for (std::size_t i = 0; i < input.points_floor.size(); ++i) {
+    const Eigen::Vector2d p_room = to_room * input.points_floor[i];
+    if (p_room.x() > 2.0) continue;
+    hidden.points_floor.push_back(input.points_floor[i]);
+    hidden.normals_floor.push_back(input.normals_floor[i]);
+    hidden.heights.push_back(input.heights[i]);
+    hidden.weights.push_back(input.weights[i]);
+  }
+  hidden.has_span = true;
+  hidden.floor_z = full.floor_z;
+  hidden.ceiling_z = full.ceiling_z;
+  const WallResult occluded = DetectWalls(hidden, WallDetectionOptions());
+  EXPECT_FALSE(occluded.ok);
+  EXPECT_NE(occluded.failure.find("occluded"), std::string::npos) << occluded.failure;
+}
+
 TEST(WallsTest, RobustFailsWhenTheOriginIsOutsideOrAWallIsMissing) {
   Rectangle2d room;
   room.x0 = 0.5;  // the origin lies 0.5 m outside the −x wall

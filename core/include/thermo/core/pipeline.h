@@ -65,7 +65,12 @@ struct PipelineOptions {
   Variant variant = Variant::kRobust;
   Season season = Season::kAuto;
   unsigned seed = 0;  // for every random choice inside the pipeline (samplers, RANSAC)
-  // Returns false and fills *error when an option is out of range.
+  // --- Extensions (defaults as in DetectionOptions / LabelingOptions) ---
+  int samples_per_window = 64;  // octree subsample per window handed to labeling
+  int k_neighbours = 4;         // K of the labeling's d(x_j, K)
+  // Returns false and fills *error when an option is out of range (delegates
+  // to DetectionOptions::IsValid and LabelingOptions::IsValid of the options
+  // RunPipeline derives).
   bool IsValid(std::string* error) const;
 };
 

@@ -5,14 +5,18 @@
 //    the point pairs, the slope test S1 + 1/S2 < ε on both pairs, confidence =
 //    corners with enough supporting points / 4, else rotate by θ1 and retry.
 //  - kRobust: dominant direction from a histogram of normal angles mod 90°,
-//    per direction the farthest dense line (a histogram of projections; the
-//    farthest peak with enough support whose points lie inside the room's
-//    vertical span, so facades seen through windows lose, and cover most of
-//    the wall's length, so recessed glass and cabinets lose), then a joint
-//    least-squares fit of the rectangle (one angle, four offsets).
+//    per direction a histogram of projections weighted by the surface area
+//    each point stands for (range² / |cos incidence|, so a far wall is not
+//    outvoted by a densely sampled near box face); among its peaks inside the
+//    room's vertical span and at or beyond the far ends of the two
+//    neighbouring walls, the farthest that covers enough of the wall's area
+//    (length × height; recessed glass, reveals and facades seen through
+//    windows cover little of it), then a joint least-squares fit of the
+//    rectangle (one angle, four offsets).
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -45,8 +49,30 @@ struct WallDetectionOptions {
   // A wall's points must occupy at least this fraction of the coverage_cell_m
   // cells along its length (between the neighbouring walls); recessed glass,
   // cabinets and facades seen through windows cover less.
+  // Kept for compatibility: coverage is now measured over the wall's (u, z)
+  // area (see min_relative_coverage); a candidate covering at least this much
+  // is always acceptable.
   double min_lateral_coverage = 0.6;
   double coverage_cell_m = 0.10;
+  // Among the candidate planes of one direction (beyond the neighbouring
+  // walls' far ends, see neighbour_extent_margin_m), the wall is the farthest
+  // whose area coverage (fraction of coverage_cell_m squares of the wall's
+  // length × room height holding a point) is at least this fraction of the
+  // best candidate's: recessed glass spans much of a wall's length but little
+  // of its area, a facade through a window less still.
+  double min_relative_coverage = 0.75;
+  std::size_t max_peak_candidates = 32;  // strongest peaks examined per direction
+  // A wall lies at or beyond the far ends of its two neighbouring walls (the
+  // end of their contiguous run of points along its direction, a gap of
+  // neighbour_gap_m ending the run), less this margin: a box face in front of
+  // an occluded wall is not the wall when the side walls visibly run past it.
+  double neighbour_extent_margin_m = 0.45;  // > a window reveal (wall thickness)
+  double neighbour_gap_m = 1.0;
+  // Candidates no farther than the neighbours' far ends plus this are
+  // preferred (the wall meets its neighbours at the corners; a facade seen
+  // through a window lies metres beyond); the others count only when there is
+  // none (the neighbours' far ends are occluded).
+  double neighbour_snap_m = 0.5;
   std::size_t min_wall_points = 30;  // fewer supporting points: that wall is missing
   double refine_distance_m = 0.05;   // inlier band of the least-squares refinement
   int refine_iterations = 5;
@@ -62,7 +88,12 @@ struct WallInput {
   std::vector<Eigen::Vector2d> points_floor;
   std::vector<Eigen::Vector2d> normals_floor;  // empty, or one per point ((0,0) = unknown)
   std::vector<double> heights;                 // empty, or z per point
-  bool has_span = false;                       // floor_z / ceiling_z valid
+  // Empty, or per point the surface area it stands for up to a constant
+  // (range² / |cos incidence|, see SurfaceWeights): the robust variant's peaks
+  // then measure area rather than point count, so a far wall is not outvoted
+  // by a near box face that the scanner sampled 30 times more densely.
+  std::vector<float> weights;
+  bool has_span = false;  // floor_z / ceiling_z valid
   double floor_z = 0.0;
   double ceiling_z = 0.0;
 };
@@ -71,6 +102,16 @@ struct WallInput {
 // no rectangle is found (origin outside the room, a wall completely occluded,
 // Algorithm 1 exhausting its rotations).
 WallResult DetectWalls(const WallInput& input, const WallDetectionOptions& options);
+
+// Per point the surface area its sample stands for, up to the scanner's
+// constant angular step: r² / max(|cos incidence|, 0.25), r the distance to
+// the point's station (origins_data[station[i]], or the origin of D when
+// station is empty). Points with an unknown normal get r².
+std::vector<float> SurfaceWeights(const std::vector<Eigen::Vector3f>& points_data,
+                                  const std::vector<Eigen::Vector3f>& normals,
+                                  const std::vector<std::uint16_t>& station,
+                                  const std::vector<Eigen::Vector3f>& origins_data,
+                                  const std::vector<std::uint32_t>& indices);
 
 // Paper Algorithm 1 only (ignores options.variant).
 WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
