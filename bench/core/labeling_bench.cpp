@@ -9,6 +9,7 @@
 
 #include "thermo/core/energy.h"
 #include "thermo/core/estimators.h"
+#include "thermo/core/label_model.h"
 #include "thermo/core/labeling.h"
 
 namespace {
@@ -47,6 +48,23 @@ void BM_Energy(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Energy)->Arg(64)->Arg(256)->Arg(1024);
+
+// The robust default's energy (label_model.h): the same two sums, then the
+// Student-t form of the normalised statistics.
+void BM_LogStatEnergy(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Window window = MakeWindow(n);
+  const NeighbourGraph graph = BuildNeighbourGraph(window.points, 4);
+  const LogStatModel model = CommittedLogStatModel();
+  for (auto _ : state) {
+    const LogStatFeatures features =
+        ComputeLogStatFeatures(ComputeEnergyTerms(graph, window.t.data()), n, model);
+    benchmark::DoNotOptimize(LogStatEnergy(model.labels[0], features, model.tail_dof));
+  }
+  state.counters["energies_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LogStatEnergy)->Arg(64)->Arg(256)->Arg(1024);
 
 void BM_GraphKdTree(benchmark::State& state) {
   const Window window = MakeWindow(static_cast<int>(state.range(0)));
@@ -98,7 +116,8 @@ BENCHMARK(BM_ZSamples)
           static_cast<int>(ZEstimatorKind::kSobol), static_cast<int>(ZEstimatorKind::kAis)}})
     ->Unit(benchmark::kMillisecond);
 
-// A whole LabelWindow call (robust variant): computing three Z, or hitting the cache.
+// A whole LabelWindow call (robust variant, default normalised-statistics
+// model): computing three Z, or hitting the cache.
 void BM_LabelWindow(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const bool cached = state.range(1) != 0;

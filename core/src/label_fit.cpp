@@ -457,6 +457,7 @@ LabelingOptions WithFittedParams(LabelingOptions options, const FittedLabelParam
   options.params = fitted.params;
   options.box_width = fitted.box_width;
   options.damaged_energy = fitted.damaged_energy;
+  options.robust_energy = RobustEnergy::kTableTwo;
   return options;
 }
 

@@ -53,6 +53,10 @@ double LabelingEnergy(WindowLabel label, const EnergyParams& params, DamagedEner
   return energy;
 }
 
+const char* ToString(RobustEnergy energy) {
+  return energy == RobustEnergy::kLogStatistics ? "log_statistics" : "table2";
+}
+
 std::array<EnergyParams, kNumLabels> PaperEnergyParamsAll() {
   return {PaperEnergyParams(WindowLabel::kClosed), PaperEnergyParams(WindowLabel::kOpen),
           PaperEnergyParams(WindowLabel::kDamaged)};
@@ -87,6 +91,10 @@ bool LabelingOptions::IsValid(std::string* error) const {
     return fail("labeling paper_clusters must be in [1, 1024]");
   }
   if (threads < 1) return fail("labeling threads must be >= 1");
+  if (variant == Variant::kRobust && robust_energy == RobustEnergy::kLogStatistics) {
+    std::string why;
+    if (!model.IsValid(&why)) return fail("labeling " + why);
+  }
   return true;
 }
 
@@ -146,28 +154,50 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
         options.z_samples > 0 ? options.z_samples : (paper ? kPaperSamples : kRobustSamples);
 
     const EnergyTerms terms = ComputeEnergyTerms(graph, t.data());
+    // The normalised-statistics model (label_model.h): one feature pair per
+    // window, Z on the model's own box; its numbers go into the cache key
+    // through the graph hash (the key has no field for them).
+    const bool log_stat = !paper && options.robust_energy == RobustEnergy::kLogStatistics;
+    const LogStatFeatures features = ComputeLogStatFeatures(terms, n, options.model);
+    const std::uint64_t model_hash =
+        graph_hash ^ (HashLogStatModel(options.model) + 0x9e3779b97f4a7c15ull + (graph_hash << 6) +
+                      (graph_hash >> 2));
+    const double box_width = log_stat ? options.model.box_width : options.box_width;
     std::array<double, kNumLabels> log_score{};
     bool all_cached = true;
     for (int label_index = 0; label_index < kNumLabels; ++label_index) {
       const WindowLabel label = static_cast<WindowLabel>(label_index);
-      const EnergyParams& params = options.params[label_index];
-      result.energy[label_index] = LabelingEnergy(label, params, options.damaged_energy, terms, n);
+      const EnergyParams params = log_stat ? EnergyParams{} : options.params[label_index];
+      const LogStatParams& stat_params = options.model.labels[label_index];
+      result.energy[label_index] =
+          log_stat ? LogStatEnergy(stat_params, features, options.model.tail_dof)
+                   : LabelingEnergy(label, params, options.damaged_energy, terms, n);
 
       ZCacheKey key;
       key.label = label;
       key.n = n;
       key.k = options.k_neighbours;
-      key.box_width = paper ? 0.0 : options.box_width;
+      key.box_width = paper ? 0.0 : box_width;
       key.params = params;
       key.estimator = paper ? ZEstimatorKind::kPaper : options.robust_estimator;
       key.n_samples = samples;
       key.seed = internal::MixSeed(options.seed, static_cast<std::uint64_t>(label_index));
-      key.graph_hash = label == WindowLabel::kDamaged ? damaged_hash : graph_hash;
+      key.graph_hash = log_stat                         ? model_hash
+                       : label == WindowLabel::kDamaged ? damaged_hash
+                                                        : graph_hash;
       ZEstimate z;
       if (!cache.Lookup(key, &z)) {
         all_cached = false;
         LogWeightFn log_weight = LabelLogWeight(label, params, z_graph);
-        if (label == WindowLabel::kDamaged && extended_damaged) {
+        if (log_stat) {
+          const LogStatModel& model = options.model;
+          log_weight = [&model, stat_params, &z_graph](const double* x) {
+            return -LogStatEnergy(
+                stat_params,
+                ComputeLogStatFeatures(ComputeEnergyTerms(z_graph, x), z_graph.n, model),
+                model.tail_dof);
+          };
+        } else if (label == WindowLabel::kDamaged && extended_damaged) {
           const double inv_t = 1.0 / params.temperature;
           log_weight = [params, inv_t, &z_graph](const double* x) {
             return -LabelingEnergy(WindowLabel::kDamaged, params,
@@ -186,7 +216,7 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
           box.seed = key.seed;
           box.threads = options.threads;
           box.replicates = kRobustReplicates;
-          z = EstimateBoxLogZ(n, log_weight, options.box_width, box);
+          z = EstimateBoxLogZ(n, log_weight, box_width, box);
         }
         cache.Insert(key, z);
       }
@@ -194,6 +224,7 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
       result.log_z_std_error[label_index] = z.std_error;
       // Eq. 2–4 with equal priors: log p(L | t) = −E_L/T_L − log Z_L + const.
       log_score[label_index] = -result.energy[label_index] / params.temperature - z.log_z;
+      // (For the log-statistics model params is the default EnergyParams, T = 1.)
     }
     result.z_from_cache = all_cached;
 

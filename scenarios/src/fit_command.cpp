@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -104,10 +105,151 @@ json WindowsJson(const TrainingSet& set) {
       entry["mean_c"] = mean;
       entry["variance_k2"] = terms.variance_sum / static_cast<double>(t.size());
       entry["mean_neighbour_diff_k"] = terms.roughness_sum / static_cast<double>(t.size());
+      const core::LogStatFeatures features = core::ComputeLogStatFeatures(
+          terms, static_cast<int>(t.size()), core::CommittedLogStatModel());
+      entry["log_variance"] = features.log_variance;
+      entry["log_ratio"] = features.log_ratio;
     }
     windows.push_back(entry);
   }
   return windows;
+}
+
+// Every matched window as the pipeline handed it to labeling (points in frame
+// D, temperatures in °C, true label) and the per-room counts, with the suite
+// file's text: written to OUT/windows_{train,test}.json before fitting, and
+// reused instead of simulating again when a later run with the same OUT finds
+// it for an unchanged suite file (delete the file to force a rerun).
+json TrainingSetJson(const TrainingSet& set, const std::string& suite_text) {
+  json windows = json::array();
+  for (std::size_t i = 0; i < set.windows.size(); ++i) {
+    const core::LabelTrainingWindow& window = set.windows[i];
+    json points = json::array();
+    for (const Eigen::Vector3f& p : window.points) points.push_back({p.x(), p.y(), p.z()});
+    json t = json::array();
+    for (float value : window.temperature_c) {
+      if (std::isfinite(value)) {
+        t.push_back(value);
+      } else {
+        t.push_back(nullptr);
+      }
+    }
+    windows.push_back({{"id", i < set.window_ids.size() ? set.window_ids[i] : std::string()},
+                       {"label", core::ToString(window.label)},
+                       {"points", points},
+                       {"t", t}});
+  }
+  json rooms = json::array();
+  for (const TrainingRoom& room : set.rooms) {
+    rooms.push_back({{"room", room.room},
+                     {"true_windows", room.true_windows},
+                     {"detected_windows", room.detected_windows},
+                     {"matched_windows", room.matched_windows},
+                     {"failure", room.failure}});
+  }
+  return {{"schema", "thermo-labelwindows/1"},
+          {"suite_text", suite_text},
+          {"rooms", rooms},
+          {"windows", windows}};
+}
+
+// Reads a file written by TrainingSetJson for the same suite text; false
+// (and nothing changed) when absent, for another suite, or malformed.
+bool LoadTrainingSet(const fs::path& file, const std::string& suite_text, TrainingSet* set) {
+  std::ifstream in(file);
+  if (!in) return false;
+  try {
+    const json j = json::parse(in);
+    if (j.value("schema", "") != "thermo-labelwindows/1" ||
+        j.value("suite_text", "") != suite_text) {
+      return false;
+    }
+    TrainingSet loaded;
+    for (const json& room : j.at("rooms")) {
+      TrainingRoom info;
+      info.room = room.at("room").get<std::string>();
+      info.true_windows = room.at("true_windows").get<int>();
+      info.detected_windows = room.at("detected_windows").get<int>();
+      info.matched_windows = room.at("matched_windows").get<int>();
+      info.failure = room.at("failure").get<std::string>();
+      loaded.rooms.push_back(info);
+    }
+    for (const json& w : j.at("windows")) {
+      core::LabelTrainingWindow window;
+      const std::string label = w.at("label").get<std::string>();
+      window.label = label == "closed" ? core::WindowLabel::kClosed
+                     : label == "open" ? core::WindowLabel::kOpen
+                                       : core::WindowLabel::kDamaged;
+      for (const json& p : w.at("points")) {
+        window.points.emplace_back(p.at(0).get<float>(), p.at(1).get<float>(),
+                                   p.at(2).get<float>());
+      }
+      for (const json& t : w.at("t")) {
+        window.temperature_c.push_back(t.is_null() ? std::nanf("") : t.get<float>());
+      }
+      loaded.windows.push_back(std::move(window));
+      loaded.window_ids.push_back(w.at("id").get<std::string>());
+    }
+    *set = std::move(loaded);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::string FileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+json StatModelJson(const core::LogStatModel& model) {
+  json labels = json::object();
+  for (int label = 0; label < core::kNumLabels; ++label) {
+    const core::LogStatParams& p = model.labels[label];
+    labels[core::ToString(static_cast<core::WindowLabel>(label))] = {
+        {"var_mean", p.var_mean},
+        {"var_width", p.var_width},
+        {"ratio_mean", p.ratio_mean},
+        {"ratio_width", p.ratio_width}};
+  }
+  return {{"labels", labels},
+          {"box_width_k", model.box_width},
+          {"variance_floor_k2", model.variance_floor_k2},
+          {"roughness_floor_k", model.roughness_floor_k},
+          {"provenance", model.provenance}};
+}
+
+// Table III of the paper for a few test windows (up to `per_label` per true
+// label, in suite order): posteriors and p_error of every configuration.
+json TableThreeJson(
+    const TrainingSet& set,
+    const std::vector<std::pair<std::string, core::LabelingOptions>>& configurations,
+    int per_label) {
+  json rows = json::array();
+  std::array<int, core::kNumLabels> taken{};
+  for (std::size_t i = 0; i < set.windows.size(); ++i) {
+    const core::LabelTrainingWindow& window = set.windows[i];
+    const int truth = static_cast<int>(window.label);
+    if (taken[truth] >= per_label) continue;
+    ++taken[truth];
+    json row = {{"id", i < set.window_ids.size() ? set.window_ids[i] : std::string()},
+                {"true", core::ToString(window.label)}};
+    for (const auto& [name, labeling] : configurations) {
+      const core::LabelingResult result =
+          core::LabelWindow(window.points, window.temperature_c, labeling);
+      if (!result.ok) {
+        row[name] = {{"failure", result.failure}};
+        continue;
+      }
+      row[name] = {{"label", core::ToString(result.label)},
+                   {"posterior", result.posterior},
+                   {"p_error", result.p_error}};
+    }
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 std::string Fixed(double value, int digits) {
@@ -210,6 +352,37 @@ std::string FitReportMarkdown(const json& report) {
        << Fixed(fit["final_train_log_loss"].get<double>(), 3) << " | "
        << fit["iterations"].get<int>() << (fit["ok"].get<bool>() ? "" : " (failed)") << " |\n";
   }
+  if (report.contains("log_stat_fit")) {
+    const json& fit = report["log_stat_fit"];
+    md << "\n## Normalised-statistics model (core/label_model.h), fitted\n\n"
+       << "| label | m (log var) | s | c (log ratio) | w |\n|---|---|---|---|---|\n";
+    for (const auto& [label, p] : fit["model"]["labels"].items()) {
+      md << "| " << label << " | " << Short(p["var_mean"].get<double>()) << " | "
+         << Short(p["var_width"].get<double>()) << " | " << Short(p["ratio_mean"].get<double>())
+         << " | " << Short(p["ratio_width"].get<double>()) << " |\n";
+    }
+    md << "\nΔ = " << Short(fit["model"]["box_width_k"].get<double>()) << " K; train log loss "
+       << Fixed(fit["initial_train_log_loss"].get<double>(), 3) << " (moment start) → "
+       << Fixed(fit["final_train_log_loss"].get<double>(), 3) << " in "
+       << fit["iterations"].get<int>() << " iterations.\n";
+  }
+  if (report.contains("table3")) {
+    md << "\n## Table III analog (test windows): P(closed), P(open), P(damaged) → label, "
+          "p_error\n\n";
+    for (const json& row : report["table3"]) {
+      md << "- " << row["id"].get<std::string>() << " (true " << row["true"].get<std::string>()
+         << "):";
+      for (const auto& [name, value] : row.items()) {
+        if (name == "id" || name == "true" || !value.contains("posterior")) continue;
+        const json& p = value["posterior"];
+        md << " " << name << " " << Fixed(p[0].get<double>(), 3) << "/"
+           << Fixed(p[1].get<double>(), 3) << "/" << Fixed(p[2].get<double>(), 3) << " → "
+           << value["label"].get<std::string>() << " (" << Fixed(value["p_error"].get<double>(), 3)
+           << ");";
+      }
+      md << "\n";
+    }
+  }
   return md.str();
 }
 
@@ -257,15 +430,28 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   TrainingSet train;
   TrainingSet test;
   std::string error;
-  if (options.verbose) std::cerr << "thermo fit: simulating and detecting " << train_suite << "\n";
-  if (!ExtractTrainingWindows(train_suite, fs::path(out) / "generated" / "train", training, &train,
-                              &error)) {
-    return Fail(kExitBadInput, error);
-  }
-  if (options.verbose) std::cerr << "thermo fit: simulating and detecting " << test_suite << "\n";
-  if (!ExtractTrainingWindows(test_suite, fs::path(out) / "generated" / "test", training, &test,
-                              &error)) {
-    return Fail(kExitBadInput, error);
+  const std::string suite_text[2] = {FileText(train_suite), FileText(test_suite)};
+  const std::string suite_file[2] = {train_suite, test_suite};
+  TrainingSet* sets[2] = {&train, &test};
+  for (int s = 0; s < 2; ++s) {
+    const char* which = s == 0 ? "train" : "test";
+    const fs::path saved = fs::path(out) / (std::string("windows_") + which + ".json");
+    if (LoadTrainingSet(saved, suite_text[s], sets[s])) {
+      if (options.verbose) {
+        std::cerr << "thermo fit: reusing the windows of " << saved.string() << "\n";
+      }
+      continue;
+    }
+    if (options.verbose) {
+      std::cerr << "thermo fit: simulating and detecting " << suite_file[s] << "\n";
+    }
+    if (!ExtractTrainingWindows(suite_file[s], fs::path(out) / "generated" / which, training,
+                                sets[s], &error)) {
+      return Fail(kExitBadInput, error);
+    }
+    if (!WriteFileAtomic(saved, TrainingSetJson(*sets[s], suite_text[s]).dump() + "\n", &error)) {
+      return Fail(kExitFailed, error);
+    }
   }
   if (train.windows.empty()) {
     return Fail(kExitBadInput,
@@ -297,6 +483,17 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
     }
   }
 
+  core::LogStatFitOptions stat_options;
+  stat_options.seed = options.seed;
+  stat_options.threads = static_cast<int>(threads);
+  if (options.verbose) {
+    std::cerr << "thermo fit: fitting the normalised-statistics model on " << train.windows.size()
+              << " windows\n";
+  }
+  core::LogStatFitResult stat_fit = core::FitLogStatModel(train.windows, stat_options);
+  if (!stat_fit.ok)
+    return Fail(kExitFailed, "normalised-statistics fit failed: " + stat_fit.failure);
+
   core::ZCache cache;
   std::vector<std::pair<std::string, core::LabelingOptions>> configurations;
   core::LabelingOptions paper;
@@ -305,12 +502,18 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   paper.threads = static_cast<int>(threads);
   configurations.emplace_back("paper", paper);
   core::LabelingOptions robust;
+  robust.robust_energy = core::RobustEnergy::kTableTwo;
   robust.z_cache = &cache;
   robust.threads = static_cast<int>(threads);
   configurations.emplace_back("robust_table2", robust);
   for (const auto& [name, fit] : fits) {
     configurations.emplace_back(name, core::WithFittedParams(robust, fit.fitted));
   }
+  core::LabelingOptions committed;  // the robust default as compiled in
+  committed.z_cache = &cache;
+  committed.threads = static_cast<int>(threads);
+  configurations.emplace_back("committed_log_stat", committed);
+  configurations.emplace_back("fitted_log_stat", core::WithLogStatModel(committed, stat_fit.model));
   std::vector<std::pair<std::string, core::LabelEvaluation>> test_evaluations;
   std::vector<std::pair<std::string, core::LabelEvaluation>> train_evaluations;
   for (const auto& [name, labeling] : configurations) {
@@ -324,6 +527,42 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   report["test_suite"] = test_suite;
   report["fit_samples"] = options.fit_samples;
   report["seed"] = options.seed;
+  {
+    const core::LabelEvaluation* held_out = nullptr;
+    for (const auto& [name, evaluation] : test_evaluations) {
+      if (name == "fitted_log_stat") held_out = &evaluation;
+    }
+    std::array<int, core::kNumLabels> per_label{};
+    for (const core::LabelTrainingWindow& window : train.windows) {
+      ++per_label[static_cast<int>(window.label)];
+    }
+    std::ostringstream provenance;
+    provenance << "thermo fit " << train_suite << " " << test_suite << " (seed " << options.seed
+               << ", " << stat_options.fit_samples
+               << " Sobol' points per window): " << stat_fit.windows_used
+               << " training windows (closed " << per_label[0] << ", open " << per_label[1]
+               << ", damaged " << per_label[2] << "), train log loss "
+               << Fixed(stat_fit.initial_log_loss, 3) << " -> "
+               << Fixed(stat_fit.final_log_loss, 3);
+    if (held_out != nullptr) {
+      provenance << ", held-out accuracy " << Fixed(held_out->accuracy, 3) << " log loss "
+                 << Fixed(held_out->log_loss, 3) << " on " << held_out->windows << " windows";
+    }
+    stat_fit.model.provenance = provenance.str();
+  }
+  report["log_stat_fit"] = {{"model", StatModelJson(stat_fit.model)},
+                            {"start", StatModelJson(stat_fit.start)},
+                            {"initial_train_log_loss", stat_fit.initial_log_loss},
+                            {"final_train_log_loss", stat_fit.final_log_loss},
+                            {"iterations", stat_fit.iterations},
+                            {"windows_used", stat_fit.windows_used},
+                            {"windows_skipped", stat_fit.windows_skipped},
+                            {"solver", stat_fit.solver_report}};
+  report["table3"] = TableThreeJson(test, configurations, 3);
+  if (!WriteFileAtomic(fs::path(out) / "label_model_fitted.inc",
+                       core::LogStatModelToInclude(stat_fit.model), &error)) {
+    return Fail(kExitFailed, error);
+  }
   if (!WriteFileAtomic(fs::path(out) / "fit.json", report.dump(2) + "\n", &error) ||
       !WriteFileAtomic(fs::path(out) / "fit.md", FitReportMarkdown(report), &error)) {
     return Fail(kExitFailed, error);

@@ -11,58 +11,23 @@
 #include <cstdio>
 #include <random>
 
+#include "label_test_util.h"
+
 namespace thermo::core {
 namespace {
 
-struct SyntheticWindow {
-  std::vector<Eigen::Vector3f> points;
-  std::vector<float> temperature_c;
-};
+using SyntheticWindow = LabelTrainingWindow;
+using fixtures::MakeWindow;
+using fixtures::Quantize;
 
-float Quantize(double celsius) { return static_cast<float>(std::round(celsius * 10.0) / 10.0); }
-
-// DESIGN.md §7: closed = smooth, slight vertical gradient, colder frame;
-// open = part of the window shows the outdoors (~6 °C) with a smooth
-// transition and cold air falling along the sash; damaged = closed glazing
-// with rough cold streaks running down from the top edge.
-SyntheticWindow MakeWindow(WindowLabel state, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.08);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  const double width = 1.4;
-  const double height = 1.3;
-  const double base = 17.0 + 2.0 * uniform(rng);
-  const double spread = 0.3 + 0.7 * uniform(rng);
-  const double opening = 0.3 + 0.3 * uniform(rng);
-  std::vector<double> streaks;
-  for (int s = 0; s < 3; ++s) streaks.push_back(0.15 + 1.1 * uniform(rng));
-  SyntheticWindow window;
-  for (int i = 0; i < 8; ++i) {
-    for (int j = 0; j < 8; ++j) {
-      const double x = (i + 0.5) / 8 * width + 0.02 * (uniform(rng) - 0.5);
-      const double z = (j + 0.5) / 8 * height + 0.02 * (uniform(rng) - 0.5);
-      window.points.emplace_back(static_cast<float>(x), static_cast<float>(0.01 * uniform(rng)),
-                                 static_cast<float>(z));
-      const double edge = std::min({x, width - x, z, height - z});
-      double t = base + spread * (z / height - 0.5) - (edge < 0.15 ? 0.5 * spread : 0.0);
-      if (state == WindowLabel::kOpen) {
-        const double mix = 1.0 / (1.0 + std::exp(-(x / width - (1.0 - opening)) / 0.15));
-        t = (1.0 - mix) * (base - 2.0 * (1.0 - z / height)) + mix * (6.0 + 1.5 * z / height);
-      } else if (state == WindowLabel::kDamaged) {
-        for (double streak_x : streaks) {
-          if (std::abs(x - streak_x) < 0.12 && z > 0.4 * height) t -= 1.0 + 3.0 * uniform(rng);
-        }
-      }
-      window.temperature_c.push_back(Quantize(t + noise(rng)));
-    }
-  }
-  return window;
-}
-
+// Robust options with the Table II energies (the tests below are about Eq.
+// 5a–5c on the box; the default normalised-statistics model is tested in
+// label_model_test.cpp).
 LabelingOptions FreshOptions(Variant variant) {
   static ZCache cache;  // shared by the tests; keys make hits exact
   LabelingOptions options;
   options.variant = variant;
+  options.robust_energy = RobustEnergy::kTableTwo;
   options.z_cache = &cache;
   return options;
 }
@@ -192,6 +157,7 @@ TEST(LabelWindow, NanPointsAreDroppedNotFatal) {
 TEST(LabelWindow, CacheHitsAreExactAndTheFileRoundTrips) {
   ZCache cache;
   LabelingOptions options;
+  options.robust_energy = RobustEnergy::kTableTwo;
   options.z_cache = &cache;
   options.seed = 42;
   const SyntheticWindow window = MakeWindow(WindowLabel::kClosed, 3);
@@ -220,6 +186,7 @@ TEST(LabelWindow, CacheHitsAreExactAndTheFileRoundTrips) {
 
   // Offline mode: one canonical Z per n serves windows of any shape.
   options = LabelingOptions();
+  options.robust_energy = RobustEnergy::kTableTwo;
   options.z_cache = &cache;
   options.z_mode = ZMode::kOffline;
   const SyntheticWindow other = MakeWindow(WindowLabel::kOpen, 4);

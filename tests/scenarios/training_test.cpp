@@ -12,39 +12,14 @@
 
 #include "thermo/scenarios/fit_command.h"
 #include "thermo/scenarios/scoring.h"
+#include "three_window_room.h"
 
 namespace thermo::scenarios {
 namespace {
 
 namespace fs = std::filesystem;
 
-GroundTruth Truth() {
-  sim::RoomSpec spec;
-  spec.name = "fit_room";
-  spec.size = Eigen::Vector3d(6.0, 4.0, 3.0);
-  spec.yaw_deg = 23.0;
-  spec.stations.push_back({Eigen::Vector3d(2.5, 2.0, 1.2), 0.0});
-  sim::WindowSpec w;
-  w.id = "a";
-  w.wall = sim::WallSide::kSouth;
-  w.offset = 1.0;
-  w.width = 1.5;
-  w.height = 1.2;
-  w.state = sim::WindowState::kClosed;
-  spec.windows.push_back(w);
-  w.id = "b";
-  w.wall = sim::WallSide::kNorth;
-  w.state = sim::WindowState::kTilted;
-  w.opening = 0.4;
-  spec.windows.push_back(w);
-  w.id = "c";
-  w.wall = sim::WallSide::kEast;
-  w.state = sim::WindowState::kDamaged;
-  w.leak_severity = 0.5;
-  w.leak_edges = {sim::LeakEdge::kTop};
-  spec.windows.push_back(w);
-  return ComputeGroundTruth(spec);
-}
+GroundTruth Truth() { return fixtures::ThreeWindowTruth("fit_room"); }
 
 // A detection on true window `truth` whose samples carry `tag` as temperature.
 core::DetectedWindow Detection(const TruthWindow& truth, float tag) {

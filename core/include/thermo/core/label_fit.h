@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "thermo/core/energy.h"
+#include "thermo/core/label_model.h"
 #include "thermo/core/labeling.h"
 #include "thermo/core/pipeline.h"
 
@@ -146,5 +147,93 @@ LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows
 
 // `options` with the fitted energy weights, box width and damaged form (variant kRobust).
 LabelingOptions WithFittedParams(LabelingOptions options, const FittedLabelParams& fitted);
+
+// ---------------------------------------------------------------------------
+// Fitting the normalised-statistics model of label_model.h (the robust
+// variant's default): per label the centres and widths of the log variance and
+// the log roughness ratio, and Δ, by minimum mean cross-entropy of the MAP
+// posteriors with Ceres L-BFGS and an analytic gradient. As above, log Z_L is
+// recomputed for every parameter vector from per-window Sobol' statistics on
+// the unit box (S2(Δu) = Δ²·S2(u), R(Δu) = Δ·R(u)), common random numbers.
+
+struct LogStatFitOptions {
+  int k_neighbours = 4;
+  int fit_samples = 1024;  // Sobol' points per window for log Z while fitting
+  std::uint64_t seed = 0;
+  // Start: the per-label mean and standard deviation of the training windows'
+  // statistics (moment_start), else `initial`. Floors are taken from `initial`.
+  bool moment_start = true;
+  LogStatModel initial{};
+  bool fit_box_width = true;
+  int max_iterations = 300;
+  // Gaussian prior on the parameter vector around the (moment) start: keeps
+  // nearly separable classes from shrinking the widths until held-out
+  // posteriors are 0 or 1.
+  double prior_weight = 0.02;
+  int threads = 1;  // results do not depend on it
+  bool IsValid(std::string* error) const;
+};
+
+struct LogStatFitResult {
+  bool ok = false;
+  std::string failure;
+  LogStatModel model;
+  LogStatModel start;             // the starting point actually used
+  double initial_log_loss = 0.0;  // mean cross-entropy at the start (fit approximation)
+  double final_log_loss = 0.0;    // at the optimum, without the prior term
+  int iterations = 0;
+  int windows_used = 0;
+  int windows_skipped = 0;  // fewer than K+1 finite points
+  std::string solver_report;
+};
+
+// Per-label moments of the windows' statistics (widths at least 0.05), Δ and
+// floors from `base`: the moment-matched start of the fit.
+LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, int k_neighbours,
+                              const LogStatModel& base);
+
+// The objective; exposed so tests can check value and gradient against finite
+// differences. x (13): per label (closed, open, damaged) m, log s, c, log w,
+// then log Δ.
+class LogStatFitObjective {
+ public:
+  static constexpr int kNumParams = 13;
+  static constexpr int kLogBoxWidth = 12;
+  // Throws std::invalid_argument on invalid options.
+  LogStatFitObjective(const std::vector<LabelTrainingWindow>& windows,
+                      const LogStatFitOptions& options);
+  int used() const { return static_cast<int>(windows_.size()); }
+  int skipped() const { return skipped_; }
+  double Evaluate(const double* x, double* gradient) const;
+  std::array<double, kNumLabels> LogPosterior(int i, const double* x) const;
+  static std::array<double, kNumParams> ToVector(const LogStatModel& model);
+  // The model of x with the floors, ν (and provenance) of `base`.
+  static LogStatModel FromVector(const double* x, const LogStatModel& base);
+
+ private:
+  struct Window {
+    int n = 0;
+    int label = 0;
+    double variance = 0.0;               // S2/n of the window
+    double roughness = 0.0;              // R/n
+    std::vector<double> unit_variance;   // S2(u_m)/n
+    std::vector<double> unit_roughness;  // R(u_m)/n
+  };
+  double WindowLoss(const Window& window, const double* x, double* gradient,
+                    std::array<double, kNumLabels>* log_posterior) const;
+  std::vector<Window> windows_;
+  double variance_floor_ = 1e-4;
+  double roughness_floor_ = 1e-2;
+  double nu_ = 2.0;
+  int skipped_ = 0;
+  int threads_ = 1;
+};
+
+// Fits the model; never throws (ok == false with a reason instead).
+LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows,
+                                 const LogStatFitOptions& options);
+
+// `options` (variant kRobust) labelling with `model`.
+LabelingOptions WithLogStatModel(LabelingOptions options, const LogStatModel& model);
 
 }  // namespace thermo::core

@@ -11,6 +11,7 @@
 
 #include "thermo/core/energy.h"
 #include "thermo/core/estimators.h"
+#include "thermo/core/label_model.h"
 #include "thermo/core/normalization.h"
 #include "thermo/core/pipeline.h"
 
@@ -39,6 +40,12 @@ const char* ToString(DamagedEnergyForm form);  // "table2" | "with_closed_terms"
 double LabelingEnergy(WindowLabel label, const EnergyParams& params, DamagedEnergyForm form,
                       const EnergyTerms& terms, int n);
 
+// Energies of the robust variant (added for issue 8): the normalised-statistics
+// model of label_model.h (default; parameters fitted offline and committed), or
+// the Table II forms of Eq. 5a–5c with LabelingOptions::params.
+enum class RobustEnergy { kLogStatistics, kTableTwo };
+const char* ToString(RobustEnergy energy);  // "log_statistics" | "table2"
+
 // Table II parameters for all three labels, indexed by WindowLabel.
 std::array<EnergyParams, kNumLabels> PaperEnergyParamsAll();
 
@@ -61,6 +68,11 @@ struct LabelingOptions {
   int threads = 1;            // for the Z estimators; results do not depend on it
   // --- Added by the label fit (core/label_fit.h). ---
   DamagedEnergyForm damaged_energy = DamagedEnergyForm::kTableTwo;
+  // --- Added for the robust model (label_model.h). The paper variant ignores
+  // both; with kLogStatistics the robust variant ignores params,
+  // damaged_energy and box_width (the model carries its own Δ). ---
+  RobustEnergy robust_energy = RobustEnergy::kLogStatistics;
+  LogStatModel model = CommittedLogStatModel();
   bool IsValid(std::string* error) const;
 };
 

@@ -3,7 +3,13 @@
 // the training suite (scenarios/training.h), for the Table II energy forms and
 // for the extended damaged energy (DamagedEnergyForm::kWithClosedTerms), and
 // evaluates on the disjoint test suite the paper configuration, Table II
-// robust and both fits: accuracy, confusion, log loss.
+// robust and both fits: accuracy, confusion, log loss. It also fits the
+// normalised-statistics model of core/label_model.h (the robust default),
+// evaluates it and the compiled-in committed model, writes the model as
+// OUT/label_model_fitted.inc (copy it to core/src/ to make it the default) and
+// a Table III analog for a few test windows. The matched windows of each suite
+// are kept in OUT/windows_{train,test}.json and reused by a later run into
+// the same OUT while the suite file is unchanged.
 #pragma once
 
 #include <cstdint>

@@ -1,0 +1,89 @@
+// The robust variant's window-label energies (issue 8): Boltzmann energies over
+// two normalised statistics of a window's temperatures instead of the raw
+// kelvin-scaled terms of Eq. 5a–5c, with the parameters fitted offline by
+// maximum likelihood (minimum cross-entropy of the MAP posteriors) and
+// compiled in from a committed file (core/src/label_model_fitted.inc, written
+// by `thermo fit`).
+//
+// Statistics (from S2 = Σ(t_j − μ)² and R = Σ_j d(x_j, K) of energy.h):
+//   a(t) = log(S2/n + v0)                       log variance (K²)
+//   b(t) = log((R/n + r0) / sqrt(S2/n + v0))    log roughness ratio
+// b is invariant to the room's temperature difference ΔT (both R and √S2 scale
+// with it): ≈ log(2/√π) ≈ 0.12 for spatially white temperatures (a leaking,
+// streaky pane), far below for a smooth field (an open or tilted sash: one
+// cold gradient). a separates glazing at the sensor's noise floor (closed)
+// from windows where outdoor air reaches the surface; it scales with ΔT² and
+// its fitted width absorbs that spread. v0, r0 keep a constant window finite.
+//
+// Energy of label L (paper Eq. 4 with T_L = 1; α/T is all that is identifiable),
+// a Student-t form with ν degrees of freedom in each statistic:
+//   E_L(t) = ν/2 · [log(1 + z_a²/ν) + log(1 + z_b²/ν)],
+//   z_a = (a(t) − m_L)/s_L, z_b = (b(t) − c_L)/w_L.
+// Why not the Gaussian ½(z_a² + z_b²): on the box, Z_L is dominated by the
+// uniform law's typical configuration (b ≈ log(2/√3)·…, far from every real
+// window), so log Z_L ≈ −E_L(typical) and a quadratic energy turns that
+// distance into score offsets of tens of nats: right labels, but held-out
+// posteriors of 1e-30 for the few windows on the wrong side (synthetic
+// log loss 4.4 at 0.97 accuracy). The t form grows logarithmically.
+// p(t | L) = exp(−E_L(t)) / Z_L with Z_L on the box [c − Δ/2, c + Δ/2]^n exactly
+// as for the Table II energies (DESIGN.md §8): E_L is shift invariant and
+// bounded below, so Z_L is finite on the box.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "thermo/core/energy.h"
+#include "thermo/core/pipeline.h"
+
+namespace thermo::core {
+
+// Per-label parameters of the normalised-statistics energy.
+struct LogStatParams {
+  double var_mean = 0.0;     // m_L, centre of log variance (log K²)
+  double var_width = 1.0;    // s_L > 0
+  double ratio_mean = 0.0;   // c_L, centre of the log roughness ratio
+  double ratio_width = 1.0;  // w_L > 0
+};
+
+// A complete robust labeling model: per-label parameters, the box width Δ of
+// Z, the floors v0, r0, and where the numbers come from.
+struct LogStatModel {
+  std::array<LogStatParams, kNumLabels> labels{};
+  double box_width = 4.0;           // Δ (kelvin)
+  double variance_floor_k2 = 1e-4;  // v0 (0.01 K standard deviation)
+  double roughness_floor_k = 1e-2;  // r0
+  double tail_dof = 2.0;            // ν of the Student-t energy
+  std::string provenance;           // how the parameters were obtained
+  // Returns false and fills *error when a width, Δ, a floor or ν is not finite and > 0.
+  bool IsValid(std::string* error) const;
+};
+
+// The two statistics of a window.
+struct LogStatFeatures {
+  double log_variance = 0.0;
+  double log_ratio = 0.0;
+};
+
+// a(t), b(t) from S2 and R of n points (n >= 1) with the model's floors.
+LogStatFeatures ComputeLogStatFeatures(const EnergyTerms& terms, int n, const LogStatModel& model);
+
+// E_L of the features (T_L = 1) with ν = nu > 0.
+double LogStatEnergy(const LogStatParams& params, const LogStatFeatures& features, double nu);
+
+// The committed fitted model (core/src/label_model_fitted.inc): the robust
+// variant's default. Its provenance string names the suites and command.
+LogStatModel CommittedLogStatModel();
+
+// FNV-1a hash of every number of the model: keeps cached Z of different
+// models apart.
+std::uint64_t HashLogStatModel(const LogStatModel& model);
+
+// Writes the model as the C++ include that CommittedLogStatModel compiles in
+// (one aggregate initializer with a provenance comment).
+std::string LogStatModelToInclude(const LogStatModel& model);
+
+}  // namespace thermo::core

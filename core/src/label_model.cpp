@@ -1,0 +1,118 @@
+// Normalised-statistics energies of the robust labeling (label_model.h): the
+// two statistics, the energy, the committed model and its include-file form.
+#include "thermo/core/label_model.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+namespace thermo::core {
+namespace {
+
+bool PositiveFinite(double value) { return value > 0.0 && std::isfinite(value); }
+
+std::uint64_t FnvDouble(std::uint64_t hash, double value) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  for (int byte = 0; byte < 8; ++byte) {
+    hash ^= (bits >> (8 * byte)) & 0xffu;
+    hash *= 0x100000001b3ull;
+  }
+  return hash;
+}
+
+std::string Hex(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%a", value);
+  return buffer;
+}
+
+}  // namespace
+
+bool LogStatModel::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  for (int label = 0; label < kNumLabels; ++label) {
+    const LogStatParams& p = labels[label];
+    const std::string name = ToString(static_cast<WindowLabel>(label));
+    if (!std::isfinite(p.var_mean) || !std::isfinite(p.ratio_mean)) {
+      return fail("label model " + name + ": var_mean and ratio_mean must be finite");
+    }
+    if (!PositiveFinite(p.var_width) || !PositiveFinite(p.ratio_width)) {
+      return fail("label model " + name + ": var_width and ratio_width must be finite and > 0");
+    }
+  }
+  if (!PositiveFinite(box_width))
+    return fail("label model box_width (Δ, K) must be finite and > 0");
+  if (!PositiveFinite(variance_floor_k2) || !PositiveFinite(roughness_floor_k)) {
+    return fail("label model variance_floor_k2 and roughness_floor_k must be finite and > 0");
+  }
+  if (!PositiveFinite(tail_dof)) return fail("label model tail_dof (ν) must be finite and > 0");
+  return true;
+}
+
+LogStatFeatures ComputeLogStatFeatures(const EnergyTerms& terms, int n, const LogStatModel& model) {
+  const double nd = static_cast<double>(n);
+  const double variance = terms.variance_sum / nd + model.variance_floor_k2;
+  const double roughness = terms.roughness_sum / nd + model.roughness_floor_k;
+  LogStatFeatures features;
+  features.log_variance = std::log(variance);
+  features.log_ratio = std::log(roughness) - 0.5 * features.log_variance;
+  return features;
+}
+
+double LogStatEnergy(const LogStatParams& params, const LogStatFeatures& features, double nu) {
+  const double za = (features.log_variance - params.var_mean) / params.var_width;
+  const double zb = (features.log_ratio - params.ratio_mean) / params.ratio_width;
+  return 0.5 * nu * (std::log1p(za * za / nu) + std::log1p(zb * zb / nu));
+}
+
+LogStatModel CommittedLogStatModel() {
+  return
+#include "label_model_fitted.inc"
+      ;
+}
+
+std::uint64_t HashLogStatModel(const LogStatModel& model) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (const LogStatParams& p : model.labels) {
+    hash = FnvDouble(hash, p.var_mean);
+    hash = FnvDouble(hash, p.var_width);
+    hash = FnvDouble(hash, p.ratio_mean);
+    hash = FnvDouble(hash, p.ratio_width);
+  }
+  hash = FnvDouble(hash, model.box_width);
+  hash = FnvDouble(hash, model.variance_floor_k2);
+  hash = FnvDouble(hash, model.roughness_floor_k);
+  return FnvDouble(hash, model.tail_dof);
+}
+
+std::string LogStatModelToInclude(const LogStatModel& model) {
+  std::ostringstream out;
+  out << "// Committed robust labeling model (core/label_model.h), written by `thermo fit`.\n";
+  std::istringstream provenance(model.provenance);
+  for (std::string line; std::getline(provenance, line);) out << "// " << line << "\n";
+  out << "// Order per label: var_mean, var_width, ratio_mean, ratio_width (closed, open,\n"
+         "// damaged); then Δ, v0, r0, ν. Hexadecimal doubles round-trip exactly.\n";
+  out << "thermo::core::LogStatModel{\n    {{\n";
+  for (int label = 0; label < kNumLabels; ++label) {
+    const LogStatParams& p = model.labels[label];
+    out << "        thermo::core::LogStatParams{" << Hex(p.var_mean) << ", " << Hex(p.var_width)
+        << ", " << Hex(p.ratio_mean) << ", " << Hex(p.ratio_width) << "},  // "
+        << ToString(static_cast<WindowLabel>(label)) << "\n";
+  }
+  out << "    }},\n    " << Hex(model.box_width) << ",\n    " << Hex(model.variance_floor_k2)
+      << ",\n    " << Hex(model.roughness_floor_k) << ",\n    " << Hex(model.tail_dof)
+      << ",\n    \"";
+  for (char c : model.provenance) {
+    if (c == '"' || c == '\\') out << '\\';
+    out << (c == '\n' ? ' ' : c);
+  }
+  out << "\"}\n";
+  return out.str();
+}
+
+}  // namespace thermo::core

@@ -1,0 +1,394 @@
+// Fitting the normalised-statistics labeling model (label_model.h,
+// label_fit.h): minimum mean cross-entropy of the MAP posteriors (Eq. 2–4 with
+// equal priors) over labelled windows, log Z_L on the box recomputed for every
+// parameter vector from per-window Sobol' statistics, Ceres L-BFGS with an
+// analytic gradient.
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+
+#include "estimator_internal.h"
+#include "thermo/core/label_fit.h"
+
+namespace thermo::core {
+namespace {
+
+constexpr int kP = LogStatFitObjective::kNumParams;
+constexpr int kBox = LogStatFitObjective::kLogBoxWidth;
+constexpr double kMinWidth = 0.05;
+
+// Finite points and temperatures of a window.
+int FiniteWindow(const LabelTrainingWindow& source, std::vector<Eigen::Vector3f>* points,
+                 std::vector<double>* t) {
+  points->clear();
+  t->clear();
+  if (source.points.size() != source.temperature_c.size()) return 0;
+  for (std::size_t j = 0; j < source.points.size(); ++j) {
+    if (std::isfinite(source.temperature_c[j]) && source.points[j].allFinite()) {
+      points->push_back(source.points[j]);
+      t->push_back(source.temperature_c[j]);
+    }
+  }
+  return static_cast<int>(t->size());
+}
+
+// Runs body(begin, end) over [0, count) in fixed chunks on up to `threads` threads.
+template <typename Body>
+void ParallelChunks(std::size_t count, int threads, const Body& body) {
+  const std::size_t workers =
+      std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads), count));
+  if (workers == 1) {
+    body(std::size_t{0}, count);
+    return;
+  }
+  std::vector<std::thread> pool;
+  const std::size_t chunk = (count + workers - 1) / workers;
+  for (std::size_t w = 0; w < workers; ++w) {
+    const std::size_t begin = std::min(count, w * chunk);
+    const std::size_t end = std::min(count, begin + chunk);
+    pool.emplace_back([&body, begin, end] { body(begin, end); });
+  }
+  for (std::thread& thread : pool) thread.join();
+}
+
+// Student-t energy (label_model.h) of features (a, b) for label parameters
+// p = (m, log s, c, log w) and its derivatives: d_params[0..4) by p, d_a and
+// d_b by a and b. With ψ(z) = z / (1 + z²/ν) = dE/dz.
+double EnergyAndDerivatives(const double* p, double nu, double a, double b, double* d_params,
+                            double* d_a, double* d_b) {
+  const double inv_s = std::exp(-p[1]);
+  const double inv_w = std::exp(-p[3]);
+  const double za = (a - p[0]) * inv_s;
+  const double zb = (b - p[2]) * inv_w;
+  if (d_params != nullptr) {
+    const double psi_a = za / (1.0 + za * za / nu);
+    const double psi_b = zb / (1.0 + zb * zb / nu);
+    d_params[0] = -psi_a * inv_s;
+    d_params[1] = -psi_a * za;
+    d_params[2] = -psi_b * inv_w;
+    d_params[3] = -psi_b * zb;
+    *d_a = psi_a * inv_s;
+    *d_b = psi_b * inv_w;
+  }
+  return 0.5 * nu * (std::log1p(za * za / nu) + std::log1p(zb * zb / nu));
+}
+
+class StatFitFunction final : public ceres::FirstOrderFunction {
+ public:
+  StatFitFunction(const LogStatFitObjective* objective, std::array<double, kP> x0,
+                  std::vector<int> free, double prior_weight)
+      : objective_(objective), x0_(x0), free_(std::move(free)), prior_weight_(prior_weight) {}
+  int NumParameters() const override { return static_cast<int>(free_.size()); }
+  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
+    std::array<double, kP> x = x0_;
+    for (std::size_t k = 0; k < free_.size(); ++k) x[free_[k]] = parameters[k];
+    std::array<double, kP> full_gradient{};
+    *cost = objective_->Evaluate(x.data(), gradient != nullptr ? full_gradient.data() : nullptr);
+    for (std::size_t k = 0; k < free_.size(); ++k) {
+      const double d = parameters[k] - x0_[free_[k]];
+      *cost += 0.5 * prior_weight_ * d * d;
+      if (gradient != nullptr) gradient[k] = full_gradient[free_[k]] + prior_weight_ * d;
+    }
+    return std::isfinite(*cost);
+  }
+
+ private:
+  const LogStatFitObjective* objective_;
+  std::array<double, kP> x0_;
+  std::vector<int> free_;
+  double prior_weight_;
+};
+
+}  // namespace
+
+bool LogStatFitOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (k_neighbours < 1) return fail("label model fit k_neighbours must be >= 1");
+  if (fit_samples < 16) return fail("label model fit fit_samples must be >= 16");
+  if (max_iterations < 1) return fail("label model fit max_iterations must be >= 1");
+  if (!(prior_weight >= 0.0) || !std::isfinite(prior_weight)) {
+    return fail("label model fit prior_weight must be finite and >= 0");
+  }
+  if (threads < 1) return fail("label model fit threads must be >= 1");
+  std::string why;
+  if (!initial.IsValid(&why)) return fail("label model fit initial: " + why);
+  return true;
+}
+
+LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, int k_neighbours,
+                              const LogStatModel& base) {
+  LogStatModel model = base;
+  std::array<double, kNumLabels> count{}, sum_a{}, sum_b{}, sum_aa{}, sum_bb{};
+  std::vector<Eigen::Vector3f> points;
+  std::vector<double> t;
+  for (const LabelTrainingWindow& window : windows) {
+    const int n = FiniteWindow(window, &points, &t);
+    if (n < k_neighbours + 1) continue;
+    const NeighbourGraph graph = BuildNeighbourGraph(points, k_neighbours);
+    const LogStatFeatures f = ComputeLogStatFeatures(ComputeEnergyTerms(graph, t.data()), n, base);
+    const int label = static_cast<int>(window.label);
+    count[label] += 1.0;
+    sum_a[label] += f.log_variance;
+    sum_b[label] += f.log_ratio;
+    sum_aa[label] += f.log_variance * f.log_variance;
+    sum_bb[label] += f.log_ratio * f.log_ratio;
+  }
+  for (int label = 0; label < kNumLabels; ++label) {
+    if (count[label] < 2.0) continue;  // keep base's parameters for a label without data
+    LogStatParams& p = model.labels[label];
+    p.var_mean = sum_a[label] / count[label];
+    p.ratio_mean = sum_b[label] / count[label];
+    p.var_width =
+        std::max(kMinWidth,
+                 std::sqrt(std::max(0.0, sum_aa[label] / count[label] - p.var_mean * p.var_mean)));
+    p.ratio_width = std::max(kMinWidth, std::sqrt(std::max(0.0, sum_bb[label] / count[label] -
+                                                                    p.ratio_mean * p.ratio_mean)));
+  }
+  return model;
+}
+
+std::array<double, kP> LogStatFitObjective::ToVector(const LogStatModel& model) {
+  std::array<double, kP> x{};
+  for (int label = 0; label < kNumLabels; ++label) {
+    const LogStatParams& p = model.labels[label];
+    x[4 * label + 0] = p.var_mean;
+    x[4 * label + 1] = std::log(p.var_width);
+    x[4 * label + 2] = p.ratio_mean;
+    x[4 * label + 3] = std::log(p.ratio_width);
+  }
+  x[kBox] = std::log(model.box_width);
+  return x;
+}
+
+LogStatModel LogStatFitObjective::FromVector(const double* x, const LogStatModel& base) {
+  LogStatModel model = base;
+  for (int label = 0; label < kNumLabels; ++label) {
+    model.labels[label] = LogStatParams{x[4 * label + 0], std::exp(x[4 * label + 1]),
+                                        x[4 * label + 2], std::exp(x[4 * label + 3])};
+  }
+  model.box_width = std::exp(x[kBox]);
+  return model;
+}
+
+LogStatFitObjective::LogStatFitObjective(const std::vector<LabelTrainingWindow>& windows,
+                                         const LogStatFitOptions& options)
+    : variance_floor_(options.initial.variance_floor_k2),
+      roughness_floor_(options.initial.roughness_floor_k),
+      nu_(options.initial.tail_dof),
+      threads_(options.threads) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument(error);
+  const std::size_t count = windows.size();
+  std::vector<Window> prepared(count);
+  std::vector<char> usable(count, 0);
+  // Each window is prepared from its own seed: the split over threads changes nothing.
+  ParallelChunks(count, threads_, [&](std::size_t begin, std::size_t end) {
+    std::vector<Eigen::Vector3f> points;
+    std::vector<double> t;
+    for (std::size_t i = begin; i < end; ++i) {
+      const int n = FiniteWindow(windows[i], &points, &t);
+      if (n < options.k_neighbours + 1) continue;
+      const NeighbourGraph graph = BuildNeighbourGraph(points, options.k_neighbours);
+      const EnergyTerms terms = ComputeEnergyTerms(graph, t.data());
+      Window& window = prepared[i];
+      window.n = n;
+      window.label = static_cast<int>(windows[i].label);
+      window.variance = terms.variance_sum / n;
+      window.roughness = terms.roughness_sum / n;
+      window.unit_variance.resize(options.fit_samples);
+      window.unit_roughness.resize(options.fit_samples);
+      const SobolSequence sobol(n, internal::MixSeed(options.seed, i));
+      std::vector<double> u(n);
+      for (int m = 0; m < options.fit_samples; ++m) {
+        sobol.Point(static_cast<std::uint64_t>(m), u.data());
+        const EnergyTerms unit = ComputeEnergyTerms(graph, u.data());
+        window.unit_variance[m] = unit.variance_sum / n;
+        window.unit_roughness[m] = unit.roughness_sum / n;
+      }
+      usable[i] = 1;
+    }
+  });
+  for (std::size_t i = 0; i < count; ++i) {
+    if (usable[i]) {
+      windows_.push_back(std::move(prepared[i]));
+    } else {
+      ++skipped_;
+    }
+  }
+}
+
+double LogStatFitObjective::WindowLoss(const Window& window, const double* x, double* gradient,
+                                       std::array<double, kNumLabels>* log_posterior) const {
+  const double box = std::exp(x[kBox]);
+  const double box2 = box * box;
+  const int samples = static_cast<int>(window.unit_variance.size());
+  std::array<double, kNumLabels> score{};
+  std::array<std::array<double, kP>, kNumLabels> d_score{};
+  std::vector<double> log_w(samples);
+  const double a_data = std::log(window.variance + variance_floor_);
+  const double b_data = std::log(window.roughness + roughness_floor_) - 0.5 * a_data;
+  for (int label = 0; label < kNumLabels; ++label) {
+    const double* p = x + 4 * label;
+    double d_data[4] = {0, 0, 0, 0};
+    double unused_a = 0.0, unused_b = 0.0;
+    const double energy = EnergyAndDerivatives(p, nu_, a_data, b_data, gradient ? d_data : nullptr,
+                                               &unused_a, &unused_b);
+    double max_log_w = -std::numeric_limits<double>::infinity();
+    for (int m = 0; m < samples; ++m) {
+      const double a = std::log(box2 * window.unit_variance[m] + variance_floor_);
+      const double b = std::log(box * window.unit_roughness[m] + roughness_floor_) - 0.5 * a;
+      log_w[m] = -EnergyAndDerivatives(p, nu_, a, b, nullptr, nullptr, nullptr);
+      max_log_w = std::max(max_log_w, log_w[m]);
+    }
+    double sum_w = 0.0;
+    double mean_d[4] = {0, 0, 0, 0};
+    double mean_box = 0.0;
+    for (int m = 0; m < samples; ++m) {
+      const double w = std::exp(log_w[m] - max_log_w);
+      sum_w += w;
+      if (gradient != nullptr) {
+        const double v = box2 * window.unit_variance[m];
+        const double r = box * window.unit_roughness[m];
+        const double a = std::log(v + variance_floor_);
+        const double b = std::log(r + roughness_floor_) - 0.5 * a;
+        double d[4], d_a = 0.0, d_b = 0.0;
+        EnergyAndDerivatives(p, nu_, a, b, d, &d_a, &d_b);
+        for (int k = 0; k < 4; ++k) mean_d[k] += w * d[k];
+        // a = log(Δ²v + v0), b = log(Δr + r0) − a/2.
+        const double da = 2.0 * v / (v + variance_floor_);
+        const double db = r / (r + roughness_floor_) - 0.5 * da;
+        mean_box += w * (d_a * da + d_b * db);
+      }
+    }
+    const double log_z = max_log_w + std::log(sum_w / samples);
+    score[label] = -energy - log_z;
+    if (gradient != nullptr) {
+      // d(−log Z)/dθ = E_w[dE/dθ].
+      for (int k = 0; k < 4; ++k) d_score[label][4 * label + k] = -d_data[k] + mean_d[k] / sum_w;
+      d_score[label][kBox] = mean_box / sum_w;
+    }
+  }
+  const double max_score = *std::max_element(score.begin(), score.end());
+  double total = 0.0;
+  for (double s : score) total += std::exp(s - max_score);
+  const double log_total = max_score + std::log(total);
+  if (log_posterior != nullptr) {
+    for (int label = 0; label < kNumLabels; ++label)
+      (*log_posterior)[label] = score[label] - log_total;
+  }
+  if (gradient != nullptr) {
+    for (int label = 0; label < kNumLabels; ++label) {
+      const double coefficient =
+          std::exp(score[label] - log_total) - (label == window.label ? 1.0 : 0.0);
+      for (int k = 0; k < kP; ++k) gradient[k] += coefficient * d_score[label][k];
+    }
+  }
+  return log_total - score[window.label];
+}
+
+double LogStatFitObjective::Evaluate(const double* x, double* gradient) const {
+  const std::size_t count = windows_.size();
+  if (count == 0) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> loss(count, 0.0);
+  std::vector<std::array<double, kP>> grad(count);
+  ParallelChunks(count, threads_, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      grad[i].fill(0.0);
+      loss[i] = WindowLoss(windows_[i], x, gradient != nullptr ? grad[i].data() : nullptr, nullptr);
+    }
+  });
+  // Reduction in window order: independent of the thread count.
+  double total = 0.0;
+  if (gradient != nullptr) std::fill(gradient, gradient + kP, 0.0);
+  for (std::size_t i = 0; i < count; ++i) {
+    total += loss[i];
+    if (gradient != nullptr) {
+      for (int k = 0; k < kP; ++k) gradient[k] += grad[i][k];
+    }
+  }
+  const double scale = 1.0 / static_cast<double>(count);
+  if (gradient != nullptr) {
+    for (int k = 0; k < kP; ++k) gradient[k] *= scale;
+  }
+  return total * scale;
+}
+
+std::array<double, kNumLabels> LogStatFitObjective::LogPosterior(int i, const double* x) const {
+  std::array<double, kNumLabels> log_posterior{};
+  WindowLoss(windows_.at(static_cast<std::size_t>(i)), x, nullptr, &log_posterior);
+  return log_posterior;
+}
+
+LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows,
+                                 const LogStatFitOptions& options) {
+  LogStatFitResult result;
+  std::string error;
+  if (!options.IsValid(&error)) {
+    result.failure = error;
+    return result;
+  }
+  try {
+    LogStatFitOptions used = options;
+    if (options.moment_start) {
+      used.initial = MomentStartModel(windows, options.k_neighbours, options.initial);
+    }
+    result.start = used.initial;
+    const LogStatFitObjective objective(windows, used);
+    result.windows_used = objective.used();
+    result.windows_skipped = objective.skipped();
+    if (objective.used() == 0) {
+      result.failure = "label model fit has no usable training window (" +
+                       std::to_string(windows.size()) +
+                       " given; each needs >= k_neighbours + 1 finite points)";
+      return result;
+    }
+    const std::array<double, kP> x0 = LogStatFitObjective::ToVector(used.initial);
+    std::vector<int> free;
+    for (int k = 0; k < kBox; ++k) free.push_back(k);
+    if (options.fit_box_width) free.push_back(kBox);
+    std::vector<double> parameters;
+    for (int k : free) parameters.push_back(x0[k]);
+    result.initial_log_loss = objective.Evaluate(x0.data(), nullptr);
+    ceres::GradientProblem problem(new StatFitFunction(&objective, x0, free, options.prior_weight));
+    ceres::GradientProblemSolver::Options solver;
+    solver.line_search_direction_type = ceres::LBFGS;
+    solver.max_num_iterations = options.max_iterations;
+    solver.function_tolerance = 1e-10;
+    solver.gradient_tolerance = 1e-9;
+    solver.parameter_tolerance = 1e-10;
+    solver.logging_type = ceres::SILENT;
+    ceres::GradientProblemSolver::Summary summary;
+    ceres::Solve(solver, problem, parameters.data(), &summary);
+    std::array<double, kP> x = x0;
+    for (std::size_t k = 0; k < free.size(); ++k) x[free[k]] = parameters[k];
+    result.solver_report = summary.BriefReport();
+    result.iterations = static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) {
+      result.failure = "label model fit: Ceres found no usable solution: " + result.solver_report;
+      return result;
+    }
+    result.final_log_loss = objective.Evaluate(x.data(), nullptr);
+    result.model = LogStatFitObjective::FromVector(x.data(), used.initial);
+    result.ok = true;
+  } catch (const std::exception& exception) {
+    result.failure = std::string("label model fit failed: ") + exception.what();
+  }
+  return result;
+}
+
+LabelingOptions WithLogStatModel(LabelingOptions options, const LogStatModel& model) {
+  options.variant = Variant::kRobust;
+  options.robust_energy = RobustEnergy::kLogStatistics;
+  options.model = model;
+  return options;
+}
+
+}  // namespace thermo::core
