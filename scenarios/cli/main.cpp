@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/mapping.h"
@@ -20,6 +21,7 @@
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/scoring.h"
 #include "thermo/scenarios/suite_runner.h"
+#include "thermo/scenarios/thresholds.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -91,10 +93,14 @@ int Simulate(const std::string& scenario_file, const std::string& out, bool forc
 }
 
 int Run(const std::string& dataset, const std::string& out, const std::string& variant_name,
-        bool remap, bool force, unsigned seed) {
+        const std::string& season_name, bool remap, bool force, unsigned seed) {
   const auto variant = scenarios::ParseVariant(variant_name);
   if (!variant)
     return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
+  const auto season = scenarios::ParseSeason(season_name);
+  if (!season) {
+    return Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
+  }
   const fs::path result_file = fs::path(out) / "result.json";
   if (fs::exists(result_file) && !force) {
     return Fail(kExitBadInput, result_file.string() + " exists; pass --force to overwrite it");
@@ -115,6 +121,7 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
   }
   core::PipelineOptions options;
   options.variant = *variant;
+  options.season = *season;
   options.seed = seed;
   const core::PipelineResult result = core::RunPipeline(cloud, options);
   json j = scenarios::PipelineResultToJson(result);
@@ -181,11 +188,17 @@ int Score(const std::string& dataset, const std::string& run_dir) {
 }
 
 int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
-          unsigned threads, bool force, bool no_progress, std::optional<std::uint64_t> seed) {
+          const std::string& season_name, unsigned threads, bool force, bool no_progress,
+          std::optional<std::uint64_t> seed) {
   const auto variant = scenarios::ParseVariant(variant_name);
   if (!variant)
     return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
+  const auto season = scenarios::ParseSeason(season_name);
+  if (!season) {
+    return Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
+  }
   scenarios::SuiteOptions options;
+  options.season = *season;
   options.variant = *variant;
   options.threads = threads;
   options.force = force;
@@ -199,6 +212,50 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
   std::cout << scenarios::SummaryText(summary);
   std::printf("summary: %s\n", (fs::path(out) / "summary.json").string().c_str());
   return 0;
+}
+
+// `thermo thresholds`: writes the thresholds file from measured summaries.
+int Thresholds(const std::vector<std::string>& summary_files,
+               const scenarios::ThresholdMargins& margins, const std::string& out) {
+  std::vector<json> summaries;
+  std::string error, suite;
+  for (const std::string& file : summary_files) {
+    json j;
+    if (!ReadJsonFile(file, &j, &error)) return Fail(kExitBadInput, error);
+    const std::string name = j.value("suite", "");
+    if (!suite.empty() && name != suite) {
+      return Fail(kExitBadInput, file + ": suite '" + name + "', but " + summary_files.front() +
+                                     " is of suite '" + suite + "'; give summaries of one suite");
+    }
+    suite = name;
+    summaries.push_back(std::move(j));
+  }
+  std::vector<scenarios::Threshold> thresholds;
+  if (!scenarios::ThresholdsFromSummaries(summaries, margins, &thresholds, &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  if (!scenarios::WriteFileAtomic(out, scenarios::ThresholdsToYaml(suite, thresholds, margins),
+                                  &error)) {
+    return Fail(kExitFailed, error);
+  }
+  std::printf("thresholds: %s (%zu bounds)\n", out.c_str(), thresholds.size());
+  return 0;
+}
+
+// `thermo check`: suite output folders against a thresholds file.
+int Check(const std::vector<std::string>& dirs, const std::string& thresholds_file) {
+  std::string error, suite;
+  std::vector<scenarios::Threshold> thresholds;
+  if (!scenarios::LoadThresholds(thresholds_file, &suite, &thresholds, &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  std::vector<fs::path> paths(dirs.begin(), dirs.end());
+  scenarios::ThresholdCheck check;
+  if (!scenarios::CheckThresholds(thresholds, paths, &check, &error)) {
+    return Fail(kExitBadInput, error);
+  }
+  std::cout << "suite " << suite << " against " << thresholds_file << ":\n" << check.report;
+  return check.passed ? 0 : kExitFailed;
 }
 
 int Report(const std::string& dir) {
@@ -216,7 +273,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "thermo 0.1.0");
 
-  std::string scenario, out, dataset, variant = "robust", run_dir, suite_file, report_dir;
+  std::string scenario, out, dataset, variant = "robust", season = "auto", run_dir, suite_file,
+                                      report_dir;
   bool force = false, remap = false, no_progress = false;
   unsigned threads = 0;
   std::uint64_t seed = 0;
@@ -231,6 +289,8 @@ int main(int argc, char** argv) {
   run->add_option("DATASET", dataset, "dataset folder")->required();
   run->add_option("--out", out, "folder for result.json")->required();
   run->add_option("--variant", variant, "paper | robust (default robust)");
+  run->add_option("--season", season,
+                  "auto | heating | cooling: which temperature tail holds the windows");
   run->add_flag("--remap", remap, "redo thermal mapping from the raw scans and images");
   run->add_flag("--force", force, "overwrite an existing result.json");
   CLI::Option* run_seed = run->add_option("--seed", seed, "seed of the pipeline's random choices");
@@ -243,8 +303,11 @@ int main(int argc, char** argv) {
   suite->add_option("SUITE", suite_file, "suite file (thermo-suite/1)")->required();
   suite->add_option("--out", out, "output folder")->required();
   suite->add_option("--variant", variant, "paper | robust (default robust)");
+  suite->add_option("--season", season,
+                    "auto | heating | cooling: which temperature tail holds the windows");
   suite->add_option("--threads", threads, "rooms in parallel (default: all cores)");
-  suite->add_flag("--force", force, "recompute rooms already in --out");
+  suite->add_flag("--force", force,
+                  "recompute rooms already scored in --out (default: keep them and resume)");
   suite->add_flag("--no-progress", no_progress, "plain log lines even on a terminal");
   CLI::Option* suite_seed = suite->add_option("--seed", seed, "override every room's seed");
 
@@ -255,6 +318,27 @@ int main(int argc, char** argv) {
   fit->add_option("TEST_SUITE", test_suite, "disjoint test suite")->required();
   fit->add_option("--out", out, "folder for fit.json and fit.md")->required();
   fit->add_option("--threads", threads, "threads (default: all cores)");
+
+  std::vector<std::string> inputs;
+  std::string thresholds_file;
+  scenarios::ThresholdMargins margins;
+  CLI::App* thresholds = app.add_subcommand(
+      "thresholds", "Write an accuracy thresholds file from measured summaries minus a margin");
+  thresholds->add_option("SUMMARY", inputs, "summary.json of `thermo suite`, one per variant")
+      ->required();
+  thresholds->add_option("--margin", margins.rate,
+                         "subtracted from rates and accuracies (default 0.03)");
+  thresholds->add_option("--items", margins.items,
+                         "rates also get a margin of ITEMS / n over n counted items (default 1)");
+  thresholds->add_option("--error-margin", margins.error,
+                         "relative slack on errors and log loss (default 0.25)");
+  thresholds->add_option("--out", out, "thresholds file to write")->required();
+
+  CLI::App* check = app.add_subcommand(
+      "check", "Check suite output folders against a thresholds file (exit 1 on a regression)");
+  check->add_option("DIR", inputs, "output folders of `thermo suite`, one per variant")->required();
+  check->add_option("--thresholds", thresholds_file, "thresholds file (thermo-thresholds/1)")
+      ->required();
 
   CLI::App* report = app.add_subcommand("report", "Write index.html for a suite output folder");
   report->add_option("DIR", report_dir, "output folder of `thermo suite`")->required();
@@ -270,13 +354,16 @@ int main(int argc, char** argv) {
       return Simulate(scenario, out, force,
                       *sim_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
     }
-    if (*run) return Run(dataset, out, variant, remap, force, *run_seed ? unsigned(seed) : 0u);
+    if (*run)
+      return Run(dataset, out, variant, season, remap, force, *run_seed ? unsigned(seed) : 0u);
     if (*score) return Score(dataset, run_dir);
     if (*suite) {
-      return Suite(suite_file, out, variant, threads, force, no_progress,
+      return Suite(suite_file, out, variant, season, threads, force, no_progress,
                    *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
     }
     if (*report) return Report(report_dir);
+    if (*thresholds) return Thresholds(inputs, margins, out);
+    if (*check) return Check(inputs, thresholds_file);
     if (*fit) {
       scenarios::FitCommandOptions fit_options;
       fit_options.threads = threads;

@@ -10,6 +10,7 @@
 #include "scenario_internal.h"
 #include "thermo/scenarios/generator.h"
 #include "thermo/scenarios/scenario.h"
+#include "thermo/scenarios/suite_runner.h"
 
 namespace thermo::scenarios {
 
@@ -52,11 +53,20 @@ bool ApplyOverrides(const SuiteSpec& suite, sim::RoomSpec* spec, std::string* er
   return true;
 }
 
+// Writes a generated scenario file atomically (a killed run leaves the old
+// file or the new one, never half of it); an unchanged file is not rewritten.
 bool WriteText(const std::filesystem::path& file, const std::string& text, std::string* error) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out << text;
-  if (!out) {
-    *error = file.string() + ": cannot write the scenario file";
+  {
+    std::ifstream in(file, std::ios::binary);
+    if (in) {
+      std::ostringstream current;
+      current << in.rdbuf();
+      if (current.str() == text) return true;
+    }
+  }
+  std::string why;
+  if (!WriteFileAtomic(file, text, &why)) {
+    *error = why + " (the scenario file)";
     return false;
   }
   return true;

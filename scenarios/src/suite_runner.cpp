@@ -19,6 +19,8 @@
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
+#include "thermo/scenarios/breakdown.h"
+#include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/window_stats.h"
 #include "thermo/sim/world.h"
@@ -221,6 +223,13 @@ MappingTruth MappingTruthOf(const SimulatedRoom& room) {
   for (const auto& station : room.recording.truth) {
     for (const auto& point : station) truth.true_c.push_back(point.temperature_c);
   }
+  // Occlusion errors need the world again (ray casts from the true cameras);
+  // depth edges come from the raw scans. Both only score, never feed the pipeline.
+  truth.near_depth_edge = hw::simbackend::NearDepthEdges(room.recording.dataset);
+  if (!room.recording.spec.stations.empty()) {
+    const sim::World world(room.recording.spec);
+    truth.occluded = hw::simbackend::OcclusionErrors(world, room.recording, room.mapping, 0.03, 1);
+  }
   return truth;
 }
 
@@ -304,6 +313,8 @@ std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& s
   md << "# Suite `" << summary.value("suite", "") << "` — variant `" << summary.value("variant", "")
      << "`\n\n";
   md << "```\n" << SummaryText(summary) << "```\n\n";
+  md << BreakdownMarkdown(summary);
+  md << "## Rooms\n\n";
   md << "| room | walls ok | offset err (m) | angle err (°) | true win | detected | matched | "
         "mean IoU | labels right | failure |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -387,6 +398,88 @@ std::string SummaryText(const json& summary) {
   return out.str();
 }
 
+std::optional<core::Season> ParseSeason(const std::string& name) {
+  if (name == "auto") return core::Season::kAuto;
+  if (name == "heating") return core::Season::kHeating;
+  if (name == "cooling") return core::Season::kCooling;
+  return std::nullopt;
+}
+
+const char* ToString(core::Season season) {
+  switch (season) {
+    case core::Season::kHeating:
+      return "heating";
+    case core::Season::kCooling:
+      return "cooling";
+    case core::Season::kAuto:
+      break;
+  }
+  return "auto";
+}
+
+std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options) {
+  return HashHex(ScenarioToYaml(spec) + "\n# record " + std::to_string(kRoomRecordVersion) +
+                 " variant " + ToString(options.variant) + " season " + ToString(options.season) +
+                 "\n");
+}
+
+namespace {
+
+// A room record an earlier run left in out/rooms that still belongs to this
+// room: complete, same record version, variant and input hash. Fills *score
+// and *stats when it does; otherwise *why says why it is recomputed (empty
+// when there is no record at all).
+bool KeptRecord(const fs::path& file, const std::string& variant, const std::string& input_hash,
+                RoomScore* score, std::vector<WindowStats>* stats, std::string* why) {
+  why->clear();
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return false;
+  json record;
+  {
+    std::ifstream in(file);
+    try {
+      in >> record;
+    } catch (const json::exception&) {
+      *why = "its record is not valid JSON";
+      return false;
+    }
+  }
+  if (!record.is_object() || record.value("record_version", 0) != kRoomRecordVersion) {
+    *why = "its record has another layout version";
+    return false;
+  }
+  if (record.value("variant", "") != variant) {
+    *why = "its record is of variant " + record.value("variant", "?");
+    return false;
+  }
+  if (record.value("input_hash", "") != input_hash) {
+    *why = "its scenario or options changed";
+    return false;
+  }
+  std::string error;
+  if (!RoomScoreFromRecord(record, score, &error) ||
+      !WindowStatsFromJson(record.value("window_stats", json::array()), stats, &error)) {
+    *why = "its record is incomplete (" + error + ")";
+    return false;
+  }
+  return true;
+}
+
+// Removes temporary files a killed run left behind in `dir` (names holding ".tmp").
+void RemoveStaleTemporaries(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<fs::path> stale;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.path().filename().string().find(".tmp") != std::string::npos) {
+      stale.push_back(entry.path());
+    }
+  }
+  for (const fs::path& f : stale) fs::remove(f, ec);
+}
+
+}  // namespace
+
 bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOptions& options,
               json* summary, std::string* error) {
   const auto start = std::chrono::steady_clock::now();
@@ -406,11 +499,43 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   std::vector<RoomScore> scores(rooms.size());
   std::vector<std::string> errors(rooms.size());
   std::vector<std::vector<WindowStats>> window_stats(rooms.size());
-  Progress progress(rooms.size(), options.progress);
-  std::atomic<std::size_t> next{0};
+  std::vector<std::string> hashes(rooms.size());
 
+  // Resume: keep the rooms an earlier run already scored (same inputs).
+  RemoveStaleTemporaries(out / "rooms");
+  RemoveStaleTemporaries(out / "scenarios");
+  std::vector<std::size_t> todo;
+  std::vector<std::string> kept;
+  for (std::size_t i = 0; i < rooms.size(); ++i) {
+    const sim::RoomSpec& spec = rooms[i].spec;
+    hashes[i] = RoomInputHash(spec, options);
+    std::string why;
+    const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
+    std::error_code ec;
+    if (!options.force && fs::exists(scenario, ec) &&
+        KeptRecord(out / "rooms" / (spec.name + ".json"), variant, hashes[i], &scores[i],
+                   &window_stats[i], &why)) {
+      kept.push_back(spec.name);
+      continue;
+    }
+    if (!why.empty()) {
+      std::fprintf(stderr, "recomputing %s: %s\n", spec.name.c_str(), why.c_str());
+    }
+    todo.push_back(i);
+  }
+  if (!kept.empty()) {
+    std::string names;
+    for (const std::string& name : kept) names += (names.empty() ? "" : ", ") + name;
+    std::fprintf(stderr,
+                 "kept %zu of %zu rooms already scored in %s (pass --force to recompute): %s\n",
+                 kept.size(), rooms.size(), (out / "rooms").string().c_str(), names.c_str());
+  }
+
+  Progress progress(todo.size(), options.progress);
+  std::atomic<std::size_t> next{0};
   auto work = [&]() {
-    for (std::size_t i = next++; i < rooms.size(); i = next++) {
+    for (std::size_t k = next++; k < todo.size(); k = next++) {
+      const std::size_t i = todo[k];
       const sim::RoomSpec& spec = rooms[i].spec;
       const auto room_start = std::chrono::steady_clock::now();
       RoomScore score;
@@ -418,6 +543,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
         const SimulatedRoom simulated = SimulateRoom(spec);
         core::PipelineOptions pipeline;
         pipeline.variant = options.variant;
+        pipeline.season = options.season;
         pipeline.seed = static_cast<unsigned>(spec.seed);
         const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
         score = ScoreRoom(spec.name, result, simulated.truth, MappingTruthOf(simulated));
@@ -429,20 +555,29 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
         if (!WriteFileAtomic(scenario, ScenarioToYaml(spec), &write_error)) {
           errors[i] = write_error;
         }
+        const std::string season_flag = options.season == core::Season::kAuto
+                                            ? ""
+                                            : std::string(" --season ") + ToString(options.season);
         json room_json = RoomScoreToJson(score);
+        room_json["record_version"] = kRoomRecordVersion;
+        room_json["input_hash"] = hashes[i];
+        room_json["sums"] = RoomScoreSums(score);
         room_json["scenario"] = scenario.string();
         room_json["rerun"] = "thermo simulate " + scenario.string() + " --out " +
                              (out / "datasets" / spec.name).string() + " && thermo run " +
                              (out / "datasets" / spec.name).string() + " --out " +
                              (out / "runs" / spec.name).string() + " --variant " + variant +
-                             " && thermo score " + (out / "datasets" / spec.name).string() + " " +
+                             season_flag + " && thermo score " +
+                             (out / "datasets" / spec.name).string() + " " +
                              (out / "runs" / spec.name).string();
         room_json["variant"] = variant;
+        room_json["season"] = ToString(options.season);
         room_json["result"] = PipelineResultToJson(result);
         window_stats[i] = ComputeWindowStats(simulated.mapping.cloud, simulated.truth);
         room_json["window_stats"] = WindowStatsToJson(window_stats[i]);
-        if (!WriteFileAtomic(out / "rooms" / (spec.name + ".json"), room_json.dump(2) + "\n",
-                             &write_error)) {
+        // Written last: a room record on disk means the room is complete.
+        if (errors[i].empty() && !WriteFileAtomic(out / "rooms" / (spec.name + ".json"),
+                                                  room_json.dump(2) + "\n", &write_error)) {
           errors[i] = write_error;
         }
       } catch (const std::exception& e) {
@@ -456,7 +591,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
     }
   };
   unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
-  threads = std::max(1u, std::min<unsigned>(threads, rooms.size()));
+  threads = std::max(1u, std::min<unsigned>(threads, std::max<std::size_t>(todo.size(), 1)));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
@@ -473,6 +608,9 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   *summary = Summarize(suite.name, variant, scores, total);
   (*summary)["software"] = hw::SoftwareVersion();
   (*summary)["window_statistics"] = WindowStatisticsByState(window_stats);
+  std::vector<sim::RoomSpec> specs;
+  for (const SuiteRoom& room : rooms) specs.push_back(room.spec);
+  (*summary)["by_room_feature"] = BreakdownByRoomFeature(specs, scores);
   (*summary)["suite_file"] = suite_file.string();
   return WriteFileAtomic(out / "summary.json", summary->dump(2) + "\n", error) &&
          WriteFileAtomic(out / "summary.md", SummaryMarkdown(*summary, scores), error);

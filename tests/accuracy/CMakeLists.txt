@@ -12,3 +12,14 @@ add_test(NAME stress_suite
   COMMAND thermo suite ${PROJECT_SOURCE_DIR}/scenarios/suites/stress.yaml
           --out ${PROJECT_BINARY_DIR}/test_out/stress --no-progress --force)
 set_tests_properties(stress_suite PROPERTIES LABELS slow TIMEOUT 7200)
+# `thermo suite` resume and thread independence on a 4-room suite (issue 9).
+thermo_test(suite_resume_test SOURCES suite_resume_test.cpp LIBS thermo_scenarios
+            LABELS accuracy TIMEOUT 900)
+target_compile_definitions(suite_resume_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
+add_dependencies(suite_resume_test thermo)
+# The accuracy regression: the regression suite, both variants, against the
+# committed thresholds (minutes; label accuracy, not unit).
+add_test(NAME accuracy_regression
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression_accuracy.sh $<TARGET_FILE:thermo>
+          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/accuracy_regression)
+set_tests_properties(accuracy_regression PROPERTIES LABELS accuracy TIMEOUT 5400)

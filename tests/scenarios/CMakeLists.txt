@@ -7,3 +7,4 @@ thermo_test(generator_test SOURCES generator_test.cpp LIBS thermo_scenarios LABE
 thermo_test(scenario_fuzz_test SOURCES scenario_fuzz_test.cpp LIBS thermo_scenarios LABELS unit)
 # Label fit: training windows from suites and the `thermo fit` report.
 thermo_test(training_test SOURCES training_test.cpp LIBS thermo_scenarios LABELS unit)
+thermo_test(thresholds_test SOURCES thresholds_test.cpp LIBS thermo_scenarios LABELS unit)

@@ -54,13 +54,30 @@ struct SuiteOptions {
   bool force = false;                 // recompute rooms already scored in the output folder
   bool progress = true;               // a progress bar when stderr is a terminal
   std::optional<std::uint64_t> seed;  // overrides every room's seed when set
+  // Added: the pipeline's season (which temperature tail holds the windows);
+  // kAuto lets the pipeline decide. Part of every room's input hash.
+  core::Season season = core::Season::kAuto;
 };
 
 // Runs every room of the suite and writes out/rooms/<room>.json, out/summary.json,
 // out/summary.md. Returns false with *error when the suite cannot run at all;
 // rooms whose pipeline fails are scored as failures, not errors.
+// Resume: unless options.force, a room whose out/rooms/<room>.json is a
+// complete record of the same record version, variant and input hash
+// (RoomInputHash) is kept untouched and summarised from that file; every other
+// room is computed. The kept rooms are listed on stderr. Every file is written
+// atomically, so a killed run leaves complete records or none.
 bool RunSuite(const std::filesystem::path& suite_file, const std::filesystem::path& out,
               const SuiteOptions& options, nlohmann::json* summary, std::string* error);
+
+// The hash stored in a room record ("input_hash"): the room's effective
+// scenario (suite overrides and --seed applied) and every option that changes
+// its result (variant, season), with the record version.
+std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options);
+
+// "auto" | "heating" | "cooling" ↔ core::Season; nullopt for anything else.
+std::optional<core::Season> ParseSeason(const std::string& name);
+const char* ToString(core::Season season);
 
 // Writes text to file atomically (temporary file in the same folder, then rename).
 bool WriteFileAtomic(const std::filesystem::path& file, const std::string& text,

@@ -1,0 +1,226 @@
+// `thermo suite` reproducibility and resume (issue 9): the same summary for
+// --threads 1 and --threads 2 apart from timings; a run killed with SIGKILL
+// after its first room record appears, then rerun, computes only the remaining
+// rooms, leaves the kept records untouched and gives the same summary as an
+// uninterrupted run; a damaged record is recomputed, not trusted.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <thread>
+
+#include "test_util.h"
+
+namespace thermo {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::FreshDir;
+using testing::RunCommand;
+
+const std::string kSuite = std::string(THERMO_SOURCE_DIR) + "/tests/accuracy/suites/resume.yaml";
+constexpr int kRooms = 4;
+
+json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  return json::parse(in);
+}
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Removes what may differ between two runs of the same rooms: timings, and
+// paths that name the output folder.
+void StripRunSpecific(json* j) {
+  if (j->is_object()) {
+    for (const char* key : {"runtime_s", "timings", "timings_s", "scenario", "rerun"})
+      j->erase(key);
+    for (auto& [key, value] : j->items()) StripRunSpecific(&value);
+  } else if (j->is_array()) {
+    for (json& value : *j) StripRunSpecific(&value);
+  }
+}
+
+json Stripped(json j) {
+  StripRunSpecific(&j);
+  return j;
+}
+
+std::vector<fs::path> RoomRecords(const fs::path& out) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (!fs::is_directory(out / "rooms", ec)) return files;
+  for (const auto& entry : fs::directory_iterator(out / "rooms")) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string SuiteCommand(const fs::path& out, int threads) {
+  return std::string(THERMO_EXE) + " suite " + kSuite + " --out " + out.string() + " --threads " +
+         std::to_string(threads) + " --no-progress";
+}
+
+// The uninterrupted single-thread run every test compares against.
+class SuiteResume : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    reference_dir_ = new fs::path(FreshDir("suite_resume_reference"));
+    const auto run = RunCommand(SuiteCommand(*reference_dir_, 1));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    reference_ = new json(ReadJson(*reference_dir_ / "summary.json"));
+    ASSERT_EQ((*reference_)["rooms"].get<int>(), kRooms);
+  }
+  static void TearDownTestSuite() {
+    delete reference_;
+    delete reference_dir_;
+  }
+  static fs::path* reference_dir_;
+  static json* reference_;
+};
+fs::path* SuiteResume::reference_dir_ = nullptr;
+json* SuiteResume::reference_ = nullptr;
+
+TEST_F(SuiteResume, ThreadCountDoesNotChangeResults) {
+  ASSERT_NE(reference_, nullptr);
+  const fs::path out = FreshDir("suite_resume_threads2");
+  const auto run = RunCommand(SuiteCommand(out, 2));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const json summary = ReadJson(out / "summary.json");
+  // The reference must hold measured numbers, or equality would prove nothing.
+  EXPECT_GT((*reference_)["windows"]["true"].get<int>(), 0);
+  EXPECT_GT((*reference_)["mapping"]["median_abs_error_k"].get<double>(), 0.0);
+  EXPECT_EQ(Stripped(summary), Stripped(*reference_))
+      << "threads 1:\n"
+      << Stripped(*reference_).dump(2) << "\nthreads 2:\n"
+      << Stripped(summary).dump(2);
+  const auto records = RoomRecords(out), reference_records = RoomRecords(*reference_dir_);
+  ASSERT_EQ(records.size(), reference_records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(Stripped(ReadJson(records[i])), Stripped(ReadJson(reference_records[i])))
+        << records[i];
+  }
+}
+
+TEST_F(SuiteResume, KilledRunResumesRemainingRoomsOnly) {
+  ASSERT_NE(reference_, nullptr);
+  const fs::path out = FreshDir("suite_resume_killed");
+  const std::string log = (out.parent_path() / "suite_resume_killed.log").string();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string command = "exec " + SuiteCommand(out, 1) + " >" + log + " 2>&1";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // SIGKILL as soon as the first room record is in place.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  int status = 0;
+  bool exited = false;
+  while (RoomRecords(out).empty() && std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(child, &status, WNOHANG) == child) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!exited) {
+    ::kill(child, SIGKILL);
+    ::waitpid(child, &status, 0);
+  }
+  ASSERT_FALSE(exited) << "the suite ended before it could be killed:\n" << ReadText(log);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  const auto kept = RoomRecords(out);
+  ASSERT_GE(kept.size(), 1u);
+  ASSERT_LT(kept.size(), static_cast<std::size_t>(kRooms)) << "nothing left to resume";
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  // Every record the killed run left is complete (atomic writes).
+  std::map<fs::path, std::pair<std::string, fs::file_time_type>> before;
+  for (const fs::path& f : kept) {
+    EXPECT_NO_THROW(ReadJson(f)) << f << " is half-written";
+    before[f] = {ReadText(f), fs::last_write_time(f)};
+  }
+
+  const auto rerun = RunCommand(SuiteCommand(out, 2));
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
+  EXPECT_NE(rerun.output.find("kept " + std::to_string(kept.size()) + " of " +
+                              std::to_string(kRooms) + " rooms"),
+            std::string::npos)
+      << rerun.output;
+  for (const fs::path& f : kept) {
+    EXPECT_NE(rerun.output.find(f.stem().string()), std::string::npos) << rerun.output;
+  }
+  // One progress line per computed room, none for the kept ones.
+  const std::regex line("\\[(\\d+)/(\\d+)\\] (\\S+)");
+  std::vector<std::string> computed;
+  for (auto it = std::sregex_iterator(rerun.output.begin(), rerun.output.end(), line);
+       it != std::sregex_iterator(); ++it) {
+    computed.push_back((*it)[3]);
+  }
+  EXPECT_EQ(computed.size(), kRooms - kept.size()) << rerun.output;
+  for (const std::string& name : computed) {
+    for (const fs::path& f : kept) EXPECT_NE(name, f.stem().string()) << "recomputed a kept room";
+  }
+  for (const auto& [f, text_time] : before) {
+    EXPECT_EQ(ReadText(f), text_time.first) << f << " changed";
+    EXPECT_EQ(fs::last_write_time(f), text_time.second) << f << " was rewritten";
+  }
+  ASSERT_EQ(RoomRecords(out).size(), static_cast<std::size_t>(kRooms));
+  const json summary = ReadJson(out / "summary.json");
+  EXPECT_EQ(Stripped(summary), Stripped(*reference_))
+      << "resumed:\n"
+      << Stripped(summary).dump(2) << "\nuninterrupted:\n"
+      << Stripped(*reference_).dump(2);
+  for (const fs::path& f : fs::directory_iterator(out / "rooms")) {
+    EXPECT_EQ(f.extension(), ".json") << f << ": a temporary file was left behind";
+  }
+}
+
+TEST_F(SuiteResume, DamagedOrForeignRecordIsRecomputed) {
+  ASSERT_NE(reference_, nullptr);
+  const fs::path out = FreshDir("suite_resume_damaged");
+  fs::copy(*reference_dir_, out, fs::copy_options::recursive);
+  const auto records = RoomRecords(out);
+  ASSERT_EQ(records.size(), static_cast<std::size_t>(kRooms));
+  // One record cut in half (as a non-atomic writer would leave it), one whose
+  // input hash belongs to other inputs; the other two stay.
+  const std::string text = ReadText(records[0]);
+  testing::WriteText(records[0], text.substr(0, text.size() / 2));
+  json foreign = ReadJson(records[1]);
+  foreign["input_hash"] = "0000000000000000";
+  testing::WriteText(records[1], foreign.dump(2));
+  const auto rerun = RunCommand(SuiteCommand(out, 2));
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
+  EXPECT_NE(rerun.output.find("recomputing " + records[0].stem().string() +
+                              ": its record is not valid JSON"),
+            std::string::npos)
+      << rerun.output;
+  EXPECT_NE(rerun.output.find("recomputing " + records[1].stem().string() +
+                              ": its scenario or options changed"),
+            std::string::npos)
+      << rerun.output;
+  EXPECT_NE(rerun.output.find("kept 2 of 4 rooms"), std::string::npos) << rerun.output;
+  EXPECT_EQ(Stripped(ReadJson(out / "summary.json")), Stripped(*reference_));
+  EXPECT_EQ(Stripped(ReadJson(records[0])),
+            Stripped(ReadJson(*reference_dir_ / "rooms" / records[0].filename())));
+
+  // --force recomputes every room.
+  const auto forced = RunCommand(SuiteCommand(out, 2) + " --force");
+  ASSERT_EQ(forced.exit_code, 0) << forced.output;
+  EXPECT_EQ(forced.output.find("kept "), std::string::npos) << forced.output;
+  EXPECT_NE(forced.output.find("[4/4]"), std::string::npos) << forced.output;
+}
+
+}  // namespace
+}  // namespace thermo
