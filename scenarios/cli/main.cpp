@@ -18,6 +18,7 @@
 #include "thermo/scenarios/fit_command.h"
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/report.h"
+#include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/scoring.h"
 #include "thermo/scenarios/suite_runner.h"
@@ -40,21 +41,6 @@ int Fail(int code, const std::string& message) {
 bool FolderHasFiles(const fs::path& dir) {
   std::error_code ec;
   return fs::exists(dir, ec) && fs::is_directory(dir, ec) && !fs::is_empty(dir, ec);
-}
-
-bool ReadJsonFile(const fs::path& file, json* j, std::string* error) {
-  std::ifstream in(file);
-  if (!in) {
-    *error = file.string() + ": cannot open";
-    return false;
-  }
-  try {
-    in >> *j;
-  } catch (const json::exception& e) {
-    *error = file.string() + ": not valid JSON: " + e.what();
-    return false;
-  }
-  return true;
 }
 
 // Prints detected windows like the paper's Table III.
@@ -145,7 +131,7 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
 int Score(const std::string& dataset, const std::string& run_dir) {
   std::string error;
   json result_json;
-  if (!ReadJsonFile(fs::path(run_dir) / "result.json", &result_json, &error)) {
+  if (!scenarios::ReadJsonFile(fs::path(run_dir) / "result.json", &result_json, &error)) {
     return Fail(kExitBadInput, error);
   }
   core::PipelineResult result;
@@ -221,7 +207,7 @@ int Thresholds(const std::vector<std::string>& summary_files,
   std::string error, suite;
   for (const std::string& file : summary_files) {
     json j;
-    if (!ReadJsonFile(file, &j, &error)) return Fail(kExitBadInput, error);
+    if (!scenarios::ReadJsonFile(file, &j, &error)) return Fail(kExitBadInput, error);
     const std::string name = j.value("suite", "");
     if (!suite.empty() && name != suite) {
       return Fail(kExitBadInput, file + ": suite '" + name + "', but " + summary_files.front() +

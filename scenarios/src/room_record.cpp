@@ -2,6 +2,7 @@
 #include "thermo/scenarios/room_record.h"
 
 #include <cstdio>
+#include <fstream>
 #include <optional>
 
 namespace thermo::scenarios {
@@ -19,7 +20,9 @@ std::optional<sim::WindowState> ParseState(const std::string& name) {
   return std::nullopt;
 }
 
-std::optional<core::WindowLabel> ParseLabel(const std::string& name) {
+}  // namespace
+
+std::optional<core::WindowLabel> ParseWindowLabel(const std::string& name) {
   for (int i = 0; i < core::kNumLabels; ++i) {
     const auto label = static_cast<core::WindowLabel>(i);
     if (name == core::ToString(label)) return label;
@@ -27,7 +30,20 @@ std::optional<core::WindowLabel> ParseLabel(const std::string& name) {
   return std::nullopt;
 }
 
-}  // namespace
+bool ReadJsonFile(const std::filesystem::path& file, json* j, std::string* error) {
+  std::ifstream in(file);
+  if (!in) {
+    *error = file.string() + ": cannot open";
+    return false;
+  }
+  try {
+    in >> *j;
+  } catch (const json::exception& e) {
+    *error = file.string() + ": not valid JSON: " + e.what();
+    return false;
+  }
+  return true;
+}
 
 std::string HashHex(const std::string& text) {
   std::uint64_t hash = 14695981039346656037ull;
@@ -73,7 +89,7 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
       if (o.at("matched").get<bool>()) {
         outcome.detected = o.at("detected").get<int>();
         outcome.iou = o.at("iou").get<double>();
-        const auto label = ParseLabel(o.at("predicted").get<std::string>());
+        const auto label = ParseWindowLabel(o.at("predicted").get<std::string>());
         if (!label) {
           *error = "windows.outcomes: unknown label '" + o.at("predicted").get<std::string>() + "'";
           return false;

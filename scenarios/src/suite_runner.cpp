@@ -52,14 +52,6 @@ bool ReadVec3(const json& j, Eigen::Vector3d* v) {
   return true;
 }
 
-std::optional<core::WindowLabel> ParseLabel(const std::string& name) {
-  for (int i = 0; i < core::kNumLabels; ++i) {
-    const auto label = static_cast<core::WindowLabel>(i);
-    if (name == core::ToString(label)) return label;
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 json PipelineResultToJson(const core::PipelineResult& result) {
@@ -148,7 +140,7 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
         }
       }
       window.cluster_points = w.at("cluster_points").get<std::size_t>();
-      const auto label = ParseLabel(w.at("label").get<std::string>());
+      const auto label = ParseWindowLabel(w.at("label").get<std::string>());
       if (!label) {
         *error = "unknown window label '" + w.at("label").get<std::string>() +
                  "' (allowed: closed, open, damaged)";

@@ -12,6 +12,8 @@
 #include <map>
 #include <sstream>
 
+#include "thermo/scenarios/room_record.h"
+
 namespace thermo::scenarios {
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -128,21 +130,6 @@ Blame RoomBlame(const std::string& metric, const json& room) {
   }
   if (b.badness > 0) b.why += failure;
   return b;
-}
-
-bool ReadJson(const fs::path& file, json* j, std::string* error) {
-  std::ifstream in(file);
-  if (!in) {
-    *error = file.string() + ": not found";
-    return false;
-  }
-  try {
-    in >> *j;
-  } catch (const json::exception& e) {
-    *error = file.string() + ": not valid JSON: " + e.what();
-    return false;
-  }
-  return true;
 }
 
 }  // namespace
@@ -330,7 +317,7 @@ bool CheckThresholds(const std::vector<Threshold>& thresholds,
   for (const fs::path& dir : suite_dirs) {
     Run run;
     run.dir = dir;
-    if (!ReadJson(dir / "summary.json", &run.summary, error)) return false;
+    if (!ReadJsonFile(dir / "summary.json", &run.summary, error)) return false;
     std::vector<fs::path> files;
     std::error_code ec;
     if (fs::is_directory(dir / "rooms", ec)) {
@@ -341,7 +328,7 @@ bool CheckThresholds(const std::vector<Threshold>& thresholds,
     std::sort(files.begin(), files.end());
     for (const fs::path& f : files) {
       json room;
-      if (!ReadJson(f, &room, error)) return false;
+      if (!ReadJsonFile(f, &room, error)) return false;
       run.rooms.push_back(std::move(room));
     }
     const std::string variant = run.summary.value("variant", "");

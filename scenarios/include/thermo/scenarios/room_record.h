@@ -6,7 +6,9 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,13 @@ nlohmann::json RoomScoreSums(const RoomScore& score);
 // contribution equals the original's bit for bit. Returns false with *error
 // naming the missing or malformed field.
 bool RoomScoreFromRecord(const nlohmann::json& record, RoomScore* score, std::string* error);
+
+// The label named "closed", "open" or "damaged" (core::ToString), or nullopt.
+std::optional<core::WindowLabel> ParseWindowLabel(const std::string& name);
+
+// Parses a JSON file into *j. Returns false with *error naming the file and
+// whether it could not be opened or is not valid JSON.
+bool ReadJsonFile(const std::filesystem::path& file, nlohmann::json* j, std::string* error);
 
 // Inverse of WindowStatsToJson. Returns false with *error on a malformed entry.
 bool WindowStatsFromJson(const nlohmann::json& json, std::vector<WindowStats>* stats,
