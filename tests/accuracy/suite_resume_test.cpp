@@ -8,11 +8,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <regex>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "test_util.h"
 
@@ -92,6 +95,32 @@ class SuiteResume : public ::testing::Test {
 fs::path* SuiteResume::reference_dir_ = nullptr;
 json* SuiteResume::reference_ = nullptr;
 
+// The room names of the progress lines "[i/n] room..." in `output`, in order
+// (parsed by hand: std::regex trips GCC 12's -Wmaybe-uninitialized under ASan).
+std::vector<std::string> ProgressRooms(const std::string& output) {
+  std::vector<std::string> rooms;
+  std::istringstream lines(output);
+  std::string l;
+  const auto digits = [&](std::size_t* i) {
+    const std::size_t start = *i;
+    while (*i < l.size() && std::isdigit(static_cast<unsigned char>(l[*i]))) ++*i;
+    return *i > start;
+  };
+  while (std::getline(lines, l)) {
+    for (std::size_t at = l.find('['); at != std::string::npos; at = l.find('[', at + 1)) {
+      std::size_t i = at + 1;
+      if (!digits(&i) || i >= l.size() || l[i] != '/') continue;
+      ++i;
+      if (!digits(&i) || l.compare(i, 2, "] ") != 0) continue;
+      i += 2;
+      std::size_t end = i;
+      while (end < l.size() && !std::isspace(static_cast<unsigned char>(l[end]))) ++end;
+      if (end > i) rooms.push_back(l.substr(i, end - i));
+    }
+  }
+  return rooms;
+}
+
 TEST_F(SuiteResume, ThreadCountDoesNotChangeResults) {
   ASSERT_NE(reference_, nullptr);
   const fs::path out = FreshDir("suite_resume_threads2");
@@ -162,12 +191,7 @@ TEST_F(SuiteResume, KilledRunResumesRemainingRoomsOnly) {
     EXPECT_NE(rerun.output.find(f.stem().string()), std::string::npos) << rerun.output;
   }
   // One progress line per computed room, none for the kept ones.
-  const std::regex line("\\[(\\d+)/(\\d+)\\] (\\S+)");
-  std::vector<std::string> computed;
-  for (auto it = std::sregex_iterator(rerun.output.begin(), rerun.output.end(), line);
-       it != std::sregex_iterator(); ++it) {
-    computed.push_back((*it)[3]);
-  }
+  const std::vector<std::string> computed = ProgressRooms(rerun.output);
   EXPECT_EQ(computed.size(), kRooms - kept.size()) << rerun.output;
   for (const std::string& name : computed) {
     for (const fs::path& f : kept) EXPECT_NE(name, f.stem().string()) << "recomputed a kept room";
