@@ -9,21 +9,11 @@
 
 #include <cmath>
 
+#include "axis_room_walls.h"  // the box room; its floor is z = −1.2, its ceiling z = 1.6
 #include "thermo/core/window_rect.h"
 
 namespace thermo::core {
 namespace {
-
-// Box x in [−2, 3], y in [−1.5, 2.5], floor z = −1.2, ceiling z = 1.6; inward normals.
-WallResult Walls() {
-  WallResult walls;
-  walls.ok = true;
-  walls.walls[0] = {Eigen::Vector2d(-1, 0), -3.0, 0};
-  walls.walls[1] = {Eigen::Vector2d(0, -1), -2.5, 0};
-  walls.walls[2] = {Eigen::Vector2d(1, 0), -2.0, 0};
-  walls.walls[3] = {Eigen::Vector2d(0, 1), -1.5, 0};
-  return walls;
-}
 
 constexpr double kHoleY0 = -0.6, kHoleY1 = 0.6, kHoleZ0 = 0.0, kHoleZ1 = 1.2;
 
@@ -73,7 +63,7 @@ TEST(OpeningTest, CrossingsMatchTheAnalyticRaysForEveryStation) {
   AddScan(Eigen::Vector3d::Zero(), 0, &scan);
   AddScan(Eigen::Vector3d(1.0, 0.5, 0.2), 1, &scan);
   ASSERT_TRUE(scan.cloud.IsConsistent());
-  const WallResult walls = Walls();
+  const WallResult walls = testing::AxisRoomWalls();
   const std::vector<WallCrossing> crossings =
       ComputeWallCrossings(scan.cloud, walls, OpeningOptions{});
   std::size_t expected = 0;
@@ -129,7 +119,7 @@ TEST(OpeningTest, RectangleSnapsToTheHoleNotToTheColdAir) {
   Scan scan;
   scan.cloud.station_origins_data = {Eigen::Vector3f::Zero()};
   AddScan(Eigen::Vector3d::Zero(), 0, &scan);
-  const WallResult walls = Walls();
+  const WallResult walls = testing::AxisRoomWalls();
   // Wall points: on the x = 3 plane; the cold cluster is the wall around and
   // below the hole (falling cold air) plus the far points seen through it.
   WallFilterResult wall_points;
@@ -202,11 +192,13 @@ TEST(OpeningTest, PiecesTouchingTheOpeningJoinItsWindow) {
   options.merge_gap_m = 0.05;  // the strip is 10 cm above the cluster below: no plain merge
   options.core_fraction = 0.0;
   options.use_openings = false;
-  EXPECT_EQ(FitWindowRectangles(scan.cloud, clusters, Walls(), wall_points, options).windows.size(),
-            2u);
+  EXPECT_EQ(
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options)
+          .windows.size(),
+      2u);
   options.use_openings = true;
   const WindowRectResult result =
-      FitWindowRectangles(scan.cloud, clusters, Walls(), wall_points, options);
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
   ASSERT_EQ(result.windows.size(), 1u);
   EXPECT_EQ(result.merged, 1u);
   EXPECT_EQ(result.windows[0].cluster_points, below.size() + beside.size());
@@ -222,14 +214,15 @@ TEST(OpeningTest, UnclaimedOpeningIsAWindowOnlyWithContrast) {
   clusters.ok = true;  // the threshold found nothing
   WindowRectOptions options;
   WindowRectResult result =
-      FitWindowRectangles(scan.cloud, clusters, Walls(), wall_points, options);
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
   EXPECT_EQ(result.openings, 1u);
   ASSERT_EQ(result.windows.size(), 1u);
   EXPECT_NEAR(result.windows[0].corners_data[0].y(), kHoleY1, 0.03);
   EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
   for (const float t : result.windows[0].sample_temperature_c) EXPECT_FLOAT_EQ(t, 17.5f);
   options.orphan_min_contrast_k = 5.0;
-  result = FitWindowRectangles(scan.cloud, clusters, Walls(), wall_points, options);
+  result =
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
   EXPECT_TRUE(result.windows.empty());
 }
 

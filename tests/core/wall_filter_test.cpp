@@ -6,19 +6,10 @@
 
 #include <algorithm>
 
+#include "axis_room_walls.h"
+
 namespace thermo::core {
 namespace {
-
-// Room x ∈ [−2, 3], y ∈ [−1.5, 2.5]; walls +x, +y, −x, −y (counter-clockwise).
-WallResult AxisRoom() {
-  WallResult walls;
-  walls.ok = true;
-  walls.walls[0] = {Eigen::Vector2d(-1, 0), -3.0, 0};
-  walls.walls[1] = {Eigen::Vector2d(0, -1), -2.5, 0};
-  walls.walls[2] = {Eigen::Vector2d(1, 0), -2.0, 0};
-  walls.walls[3] = {Eigen::Vector2d(0, 1), -1.5, 0};
-  return walls;
-}
 
 struct Case {
   Eigen::Vector3f p;
@@ -57,7 +48,8 @@ TEST(WallFilterTest, BandsSpanAndAssignment) {
   for (const Variant variant : {Variant::kPaper, Variant::kRobust}) {
     WallFilterOptions options;
     options.variant = variant;
-    const WallFilterResult result = FilterWallPoints(points, candidates, AxisRoom(), span, options);
+    const WallFilterResult result =
+        FilterWallPoints(points, candidates, testing::AxisRoomWalls(), span, options);
     for (std::size_t i = 0; i < cases.size(); ++i) {
       const std::uint32_t index = static_cast<std::uint32_t>(first_case + i);
       const auto it = std::find(result.indices.begin(), result.indices.end(), index);

@@ -8,20 +8,10 @@
 #include <cmath>
 #include <limits>
 
+#include "axis_room_walls.h"
+
 namespace thermo::core {
 namespace {
-
-// The +x wall of an axis room: x = 3, inward normal (−1, 0). Seen from inside
-// (looking along +x) "right" is −y.
-WallResult Walls() {
-  WallResult walls;
-  walls.ok = true;
-  walls.walls[0] = {Eigen::Vector2d(-1, 0), -3.0, 0};
-  walls.walls[1] = {Eigen::Vector2d(0, -1), -2.5, 0};
-  walls.walls[2] = {Eigen::Vector2d(1, 0), -2.0, 0};
-  walls.walls[3] = {Eigen::Vector2d(0, 1), -1.5, 0};
-  return walls;
-}
 
 struct Fixture {
   ThermalCloud cloud;
@@ -54,7 +44,7 @@ TEST(WindowRectTest, PaperAndRobustExtentsAndCornerOrder) {
     WindowRectOptions options;
     options.variant = variant;
     const WindowRectResult result =
-        FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+        FitWindowRectangles(f.cloud, clusters, testing::AxisRoomWalls(), f.wall_points, options);
     ASSERT_EQ(result.windows.size(), 1u);
     const DetectedWindow& w = result.windows[0];
     EXPECT_EQ(w.wall, 0);
@@ -78,7 +68,7 @@ TEST(WindowRectTest, RobustMergesPiecesAndDropsImplausibleClusters) {
   clusters.clusters = {left, right, tiny};
   WindowRectOptions options;
   const WindowRectResult result =
-      FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+      FitWindowRectangles(f.cloud, clusters, testing::AxisRoomWalls(), f.wall_points, options);
   EXPECT_EQ(result.merged, 1u);
   EXPECT_EQ(result.dropped, 1u);
   ASSERT_EQ(result.windows.size(), 1u);
@@ -98,7 +88,8 @@ TEST(WindowRectTest, RobustMergesPiecesAndDropsImplausibleClusters) {
     }
   clusters.clusters = {floating};
   EXPECT_TRUE(
-      FitWindowRectangles(g.cloud, clusters, Walls(), g.wall_points, options).windows.empty());
+      FitWindowRectangles(g.cloud, clusters, testing::AxisRoomWalls(), g.wall_points, options)
+          .windows.empty());
 }
 
 TEST(WindowRectTest, CoreContrastIgnoresColdAirBelowAnOpenWindowButKeepsDamagedGlass) {
@@ -113,12 +104,13 @@ TEST(WindowRectTest, CoreContrastIgnoresColdAirBelowAnOpenWindowButKeepsDamagedG
   clusters.ok = true;
   clusters.clusters = {cluster};
   WindowRectOptions options;
-  WindowRectResult result = FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+  WindowRectResult result =
+      FitWindowRectangles(f.cloud, clusters, testing::AxisRoomWalls(), f.wall_points, options);
   ASSERT_EQ(result.windows.size(), 1u);
   EXPECT_NEAR(result.windows[0].corners_data[0].z(), 0.0, 0.03);
   EXPECT_NEAR(result.windows[0].corners_data[2].z(), 1.2, 0.03);
   options.core_fraction = 0.0;  // without the core the plume stretches it down
-  result = FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+  result = FitWindowRectangles(f.cloud, clusters, testing::AxisRoomWalls(), f.wall_points, options);
   EXPECT_LT(result.windows[0].corners_data[0].z(), -0.5);
 
   // Damaged window: glass at 14 °C with colder (8 °C) leaks along the top.
@@ -128,7 +120,8 @@ TEST(WindowRectTest, CoreContrastIgnoresColdAirBelowAnOpenWindowButKeepsDamagedG
   const auto leak = g.Add(-0.6, 0.6, 1.06, 1.2, 8.0f);
   glass.insert(glass.end(), leak.begin(), leak.end());
   clusters.clusters = {glass};
-  result = FitWindowRectangles(g.cloud, clusters, Walls(), g.wall_points, WindowRectOptions());
+  result = FitWindowRectangles(g.cloud, clusters, testing::AxisRoomWalls(), g.wall_points,
+                               WindowRectOptions());
   ASSERT_EQ(result.windows.size(), 1u);
   EXPECT_NEAR(result.windows[0].corners_data[0].z(), 0.0, 0.03);
   EXPECT_NEAR(result.windows[0].corners_data[2].z(), 1.2, 0.03);
@@ -145,7 +138,7 @@ TEST(WindowRectTest, SamplesSkipNanTemperatures) {
   WindowRectOptions options;
   options.samples_per_window = 100;
   const WindowRectResult result =
-      FitWindowRectangles(f.cloud, clusters, Walls(), f.wall_points, options);
+      FitWindowRectangles(f.cloud, clusters, testing::AxisRoomWalls(), f.wall_points, options);
   ASSERT_EQ(result.windows.size(), 1u);
   ASSERT_EQ(result.windows[0].sample_temperature_c.size(), 100u);
   for (const float t : result.windows[0].sample_temperature_c) EXPECT_TRUE(std::isfinite(t));

@@ -70,13 +70,9 @@ void ExpectAchieved(const Worst& worst) {
   EXPECT_LT(worst.offset_k, 0.05);  // the offset target is met with a margin
 }
 
-TEST(CalibrationAccuracy, DefaultLensOnEverySeed) {
-  ExpectAchieved(Study("48x37", 8));
-}
+TEST(CalibrationAccuracy, DefaultLensOnEverySeed) { ExpectAchieved(Study("48x37", 8)); }
 
-TEST(CalibrationAccuracy, NarrowLensOnEverySeed) {
-  ExpectAchieved(Study("23x17", 8));
-}
+TEST(CalibrationAccuracy, NarrowLensOnEverySeed) { ExpectAchieved(Study("23x17", 8)); }
 
 }  // namespace
 }  // namespace thermo::hw
