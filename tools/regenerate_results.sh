@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates the committed results/ with one command: the reference run of
 # the regression suite (both variants: summary.json, summary.md, the report's
-# plots), the benchmark figures (results/bench/scanner.json, thermal.json —
-# named after the bench binaries without `_bench`), the Z convergence study
+# plots; results/report/: screenshots and renders, needs chromium), the
+# benchmark figures (results/bench/scanner.json, thermal.json — named after
+# the bench binaries without `_bench`), the Z convergence study
 # (results/convergence/) and the labeling fit (results/labeling/). Overwrites
 # results/ — that is what it is for; nothing else writes there.
 #
@@ -29,7 +30,13 @@ for variant in robust paper; do
   echo "regression suite, variant $variant -> $out" >&2
   "$THERMO" suite scenarios/suites/regression.yaml --out "$out" --variant "$variant" \
     --threads "$threads" --no-progress --force
-  "$THERMO" report "$out" >/dev/null
+  if [ "$variant" = robust ]; then
+    # The report with its renders, checked in headless Chromium, and its
+    # screenshots and a few renders in results/report/.
+    results/report/regenerate.sh "$THERMO" "$out" >/dev/null
+  else
+    "$THERMO" report "$out" --renders none --no-progress >/dev/null
+  fi
   mkdir -p results/regression/$variant
   cp "$out/summary.json" "$out/summary.md" results/regression/$variant/
 done

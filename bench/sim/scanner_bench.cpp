@@ -6,16 +6,21 @@
 // (per-row elevation tables, one azimuth rotation per column), so both pay the
 // same, minimal, ray set-up and the ratio measures what the simulator adds.
 // The simulator runs with its defaults: noise, bias, glass, mixed pixels,
-// dropouts, range limits and per-point surface labels all on.
+// dropouts, range limits and per-point surface labels all on. It runs as a
+// reused sim::Scanner (one per thread count, output capacity kept, as on a
+// robot scanning station after station); the "cold" figures are a fresh
+// SimulateScan per band (output allocated, and zeroed by the kernel, anew).
 //
-// BM_SimVsRaw interleaves the simulator and the three raw variants inside one
-// benchmark loop and reports the ratio simulator / best raw as a counter, by
-// wall time and by process CPU time, so the ratio survives a machine shared
+// BM_SimVsRaw interleaves the simulator (reused and cold) and the three raw
+// variants inside one benchmark loop, after one untimed warm-up round, and
+// reports the ratio simulator / best raw as a counter, by wall time and by
+// process CPU time, so the ratio survives a machine shared
 // with other jobs; --benchmark_out=… --benchmark_out_format=json records it
 // (results/bench/scanner.json). For the profile breakdown: BM_SimulateScanParts
 // runs the simulator with mixed pixels (model:1) or all noise (model:2) off,
-// and BM_OutputWrite writes one ScanPoint per ray into fresh memory with no
-// ray cast — the floor of any simulator returning a std::vector<ScanPoint>.
+// and BM_OutputWrite writes one ScanPoint per ray into fresh (reuse:0) or
+// reused (reuse:1) memory with no ray cast — the floor of any simulator
+// returning a std::vector<ScanPoint>.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 #include <time.h>
@@ -307,8 +312,12 @@ std::size_t RawTracePackets(int threads) {
 // but mixed pixels, or neither noise nor mixed pixels (glass and dropouts stay).
 enum class Model { kFull, kNoMixedPixels, kNoNoise };
 
-// The simulator over the band; returns the number of returns.
-std::size_t SimTrace(int threads, Model model = Model::kFull) {
+// The simulator over the band; returns the number of returns. With `reuse`
+// (the default) one sim::Scanner and one output Scan per thread count serve
+// every call, as on a robot that scans station after station: the output
+// pages and scratch are warm. Without it every call is a fresh SimulateScan
+// that allocates (and the kernel zeroes) its output anew.
+std::size_t SimTrace(int threads, Model model = Model::kFull, bool reuse = true) {
   const World& world = BenchWorld();
   ScanOptions options;
   options.threads = threads;
@@ -317,9 +326,26 @@ std::size_t SimTrace(int threads, Model model = Model::kFull) {
   ScannerSpec spec = BenchSpec();
   if (model == Model::kNoMixedPixels) options.mixed_probability = 0.0;
   if (model == Model::kNoNoise) spec.noise = false;
-  const Scan scan = SimulateScan(world, world.T_world_station(0), spec, 1, options);
-  benchmark::DoNotOptimize(scan.points.data());
-  return scan.points.size();
+  if (!reuse) {
+    const Scan scan = SimulateScan(world, world.T_world_station(0), spec, 1, options);
+    benchmark::DoNotOptimize(scan.points.data());
+    return scan.points.size();
+  }
+  struct Reused {
+    Scanner scanner;
+    Scan scan;
+  };
+  static std::map<std::pair<int, int>, Reused> reused;
+  auto it = reused.find({threads, static_cast<int>(model)});
+  if (it == reused.end()) {
+    it = reused
+             .emplace(std::make_pair(threads, static_cast<int>(model)),
+                      Reused{Scanner(options), Scan()})
+             .first;
+  }
+  it->second.scanner.Run(world, world.T_world_station(0), spec, 1, &it->second.scan);
+  benchmark::DoNotOptimize(it->second.scan.points.data());
+  return it->second.scan.points.size();
 }
 
 double RaysPerColumnBand() { return static_cast<double>(Rays().grid.rows) * kColumns; }
@@ -334,7 +360,9 @@ void SetRate(benchmark::State& state) {
 
 void BM_SimulateScan(benchmark::State& state) {
   std::size_t points = 0;
-  for (auto _ : state) points = SimTrace(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    points = SimTrace(static_cast<int>(state.range(0)), Model::kFull, state.range(1) != 0);
+  }
   SetRate(state);
   state.counters["points_per_s"] = benchmark::Counter(
       static_cast<double>(points), benchmark::Counter::kIsIterationInvariantRate);
@@ -349,12 +377,18 @@ void BM_SimulateScanParts(benchmark::State& state) {
 }
 
 // The floor of any simulator that returns a std::vector<ScanPoint>: writing
-// one point per ray of the band into fresh memory (reserved and advised for
-// transparent huge pages, as SimulateScan does), with no ray cast at all.
+// one point per ray of the band, with no ray cast at all, into fresh memory
+// (reserved and advised for transparent huge pages, as SimulateScan does;
+// reuse:0) or into a vector whose capacity is reused as sim::Scanner does
+// (reuse:1).
 void BM_OutputWrite(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(RaysPerColumnBand());
+  const bool reuse = state.range(0) != 0;
+  std::vector<ScanPoint> reused;
   for (auto _ : state) {
-    std::vector<ScanPoint> points;
+    std::vector<ScanPoint> fresh;
+    std::vector<ScanPoint>& points = reuse ? reused : fresh;
+    points.clear();
     points.reserve(n);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     constexpr std::uintptr_t kHuge = 2u << 20;
@@ -419,9 +453,16 @@ struct Timing {
 // simulator / best raw by wall time and by process CPU time.
 void BM_SimVsRaw(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  Timing sim, raw1m, raw8, raw16;
+  Timing sim, sim_cold, raw1m, raw8, raw16;
+  // One untimed round first, so every contender starts warm (the reused
+  // Scanner's output has been faulted in, the raw loops' buffers exist).
+  SimTrace(threads);
+  RawTrace1M(threads);
+  RawTracePackets<8>(threads);
+  RawTracePackets<16>(threads);
   for (auto _ : state) {
     sim.Add([&] { return SimTrace(threads); });
+    sim_cold.Add([&] { return SimTrace(threads, Model::kFull, false); });
     raw1m.Add([&] { return RawTrace1M(threads); });
     raw8.Add([&] { return RawTracePackets<8>(threads); });
     raw16.Add([&] { return RawTracePackets<16>(threads); });
@@ -441,16 +482,32 @@ void BM_SimVsRaw(benchmark::State& state) {
   state.counters["sim_cpu_rays_per_s"] = rays / sim.cpu_s;
   state.counters["raw_best_cpu_rays_per_s"] = rays / best_cpu_s;
   state.counters["ratio_cpu"] = best_cpu_s / sim.cpu_s;
+  // The same for a fresh SimulateScan per band (output allocated anew).
+  state.counters["sim_cold_rays_per_s"] = rays / sim_cold.wall_s;
+  state.counters["ratio_cold"] = best->wall_s / sim_cold.wall_s;
+  state.counters["ratio_cold_cpu"] = best_cpu_s / sim_cold.cpu_s;
 }
 
-BENCHMARK(BM_SimulateScan)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimulateScan)
+    ->ArgNames({"threads", "reuse"})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_SimulateScanParts)
     ->ArgName("model")
     ->Arg(static_cast<int>(Model::kNoMixedPixels))
     ->Arg(static_cast<int>(Model::kNoNoise))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_OutputWrite)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OutputWrite)
+    ->ArgName("reuse")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_RawEmbree1M)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RawEmbree8)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RawEmbree16)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();

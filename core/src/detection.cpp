@@ -109,6 +109,12 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   wall_input.heights.resize(floor_ceiling.kept.size());
   for (std::size_t j = 0; j < floor_ceiling.kept.size(); ++j)
     wall_input.heights[j] = cloud.points_data[floor_ceiling.kept[j]].z();
+  // Floor and ceiling points bound the room: the robust walls infer an
+  // occluded wall from them.
+  wall_input.horizontal_points_floor = ProjectToFloor(cloud.points_data, floor_ceiling.removed);
+  wall_input.horizontal_heights.resize(floor_ceiling.removed.size());
+  for (std::size_t j = 0; j < floor_ceiling.removed.size(); ++j)
+    wall_input.horizontal_heights[j] = cloud.points_data[floor_ceiling.removed[j]].z();
   wall_input.has_span = floor_ceiling.has_floor && floor_ceiling.has_ceiling;
   wall_input.floor_z = floor_ceiling.floor_z;
   wall_input.ceiling_z = floor_ceiling.ceiling_z;

@@ -434,7 +434,8 @@ LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows
   int correct = 0;
   double loss = 0.0;
   for (const LabelTrainingWindow& window : windows) {
-    const LabelingResult result = LabelWindow(window.points, window.temperature_c, options);
+    const LabelingResult result =
+        LabelWindow(window.points, window.temperature_c, window.context, options);
     if (!result.ok) {
       ++evaluation.failed;
       continue;

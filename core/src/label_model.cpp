@@ -10,6 +10,8 @@
 namespace thermo::core {
 namespace {
 
+constexpr double kPiForContext = 3.14159265358979323846;
+
 bool PositiveFinite(double value) { return value > 0.0 && std::isfinite(value); }
 
 std::uint64_t FnvDouble(std::uint64_t hash, double value) {
@@ -51,6 +53,20 @@ bool LogStatModel::IsValid(std::string* error) const {
     return fail("label model variance_floor_k2 and roughness_floor_k must be finite and > 0");
   }
   if (!PositiveFinite(tail_dof)) return fail("label model tail_dof (ν) must be finite and > 0");
+  if (use_context) {
+    if (!(tail_dof > 1.0)) return fail("label model tail_dof (ν) must be > 1 with use_context");
+    for (int label = 0; label < kNumLabels; ++label) {
+      for (int k = 0; k < kNumContextFeatures; ++k) {
+        const ContextParams& c = context[label][k];
+        if (!std::isfinite(c.mean) || !PositiveFinite(c.width)) {
+          return fail("label model context " +
+                      std::string(ToString(static_cast<WindowLabel>(label))) + "/" +
+                      ToString(static_cast<ContextFeature>(k)) +
+                      ": mean must be finite and width finite and > 0");
+        }
+      }
+    }
+  }
   return true;
 }
 
@@ -70,6 +86,35 @@ double LogStatEnergy(const LogStatParams& params, const LogStatFeatures& feature
   return 0.5 * nu * (std::log1p(za * za / nu) + std::log1p(zb * zb / nu));
 }
 
+double ContextEnergy(const ContextParams& params, double f, double nu) {
+  const double z = (f - params.mean) / params.width;
+  return 0.5 * nu * std::log1p(z * z / nu);
+}
+
+double ContextLogZ(const ContextParams& params, double nu) {
+  // ∫ (1 + z²/ν)^(−ν/2) dz over ℝ = √(νπ)·Γ((ν−1)/2)/Γ(ν/2) for the exponent
+  // ν/2; with E = ν/2·log(1 + z²/ν) that is the Student-t kernel of ν − 1
+  // degrees of freedom scaled by √(ν/(ν−1)). Finite for ν > 1.
+  const double log_kernel =
+      0.5 * std::log(nu * kPiForContext) + std::lgamma(0.5 * (nu - 1.0)) - std::lgamma(0.5 * nu);
+  return std::log(params.width) + log_kernel;
+}
+
+void ContextTerms(const LogStatModel& model, int label,
+                  const std::array<double, kNumContextFeatures>& features, double* energy,
+                  double* log_z) {
+  *energy = 0.0;
+  *log_z = 0.0;
+  if (!model.use_context) return;
+  for (int k = 0; k < kNumContextFeatures; ++k) {
+    // Unknown (NaN) or unused: marginalised out.
+    if (!std::isfinite(features[k]) || !model.UsesContext(k)) continue;
+    const ContextParams& params = model.context[label][k];
+    *energy += ContextEnergy(params, features[k], model.tail_dof);
+    *log_z += ContextLogZ(params, model.tail_dof);
+  }
+}
+
 LogStatModel CommittedLogStatModel() {
   return
 #include "label_model_fitted.inc"
@@ -87,7 +132,19 @@ std::uint64_t HashLogStatModel(const LogStatModel& model) {
   hash = FnvDouble(hash, model.box_width);
   hash = FnvDouble(hash, model.variance_floor_k2);
   hash = FnvDouble(hash, model.roughness_floor_k);
-  return FnvDouble(hash, model.tail_dof);
+  hash = FnvDouble(hash, model.tail_dof);
+  // The context factors do not enter the box Z (their Z is closed form), but a
+  // cached box Z is keyed by the whole model: include them when used.
+  if (model.use_context) {
+    hash = FnvDouble(hash, static_cast<double>(model.context_mask));
+    for (const auto& per_label : model.context) {
+      for (const ContextParams& c : per_label) {
+        hash = FnvDouble(hash, c.mean);
+        hash = FnvDouble(hash, c.width);
+      }
+    }
+  }
+  return hash;
 }
 
 std::string LogStatModelToInclude(const LogStatModel& model) {
@@ -111,7 +168,21 @@ std::string LogStatModelToInclude(const LogStatModel& model) {
     if (c == '"' || c == '\\') out << '\\';
     out << (c == '\n' ? ' ' : c);
   }
-  out << "\"}\n";
+  out << "\",\n    " << (model.use_context ? "true" : "false") << ",\n    {{\n";
+  for (int label = 0; label < kNumLabels; ++label) {
+    out << "        {{";
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      const ContextParams& c = model.context[label][k];
+      out << (k > 0 ? ", " : "") << "thermo::core::ContextParams{" << Hex(c.mean) << ", "
+          << Hex(c.width) << "}";
+    }
+    out << "}},  // " << ToString(static_cast<WindowLabel>(label)) << ": ";
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      out << (k > 0 ? ", " : "") << ToString(static_cast<ContextFeature>(k));
+    }
+    out << "\n";
+  }
+  out << "    }},\n    " << model.context_mask << "u}\n";
   return out.str();
 }
 

@@ -120,6 +120,9 @@ bool LogStatFitOptions::IsValid(std::string* error) const {
   if (threads < 1) return fail("label model fit threads must be >= 1");
   std::string why;
   if (!initial.IsValid(&why)) return fail("label model fit initial: " + why);
+  if (fit_context && !(initial.tail_dof > 1.0)) {
+    return fail("label model fit: fit_context needs initial.tail_dof (ν) > 1");
+  }
   return true;
 }
 
@@ -127,6 +130,8 @@ LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, i
                               const LogStatModel& base) {
   LogStatModel model = base;
   std::array<double, kNumLabels> count{}, sum_a{}, sum_b{}, sum_aa{}, sum_bb{};
+  std::array<std::array<double, kNumContextFeatures>, kNumLabels> context_count{}, context_sum{},
+      context_sum2{};
   std::vector<Eigen::Vector3f> points;
   std::vector<double> t;
   for (const LabelTrainingWindow& window : windows) {
@@ -140,6 +145,13 @@ LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, i
     sum_b[label] += f.log_ratio;
     sum_aa[label] += f.log_variance * f.log_variance;
     sum_bb[label] += f.log_ratio * f.log_ratio;
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      const double value = window.context[k];
+      if (!std::isfinite(value)) continue;
+      context_count[label][k] += 1.0;
+      context_sum[label][k] += value;
+      context_sum2[label][k] += value * value;
+    }
   }
   for (int label = 0; label < kNumLabels; ++label) {
     if (count[label] < 2.0) continue;  // keep base's parameters for a label without data
@@ -151,6 +163,16 @@ LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, i
                  std::sqrt(std::max(0.0, sum_aa[label] / count[label] - p.var_mean * p.var_mean)));
     p.ratio_width = std::max(kMinWidth, std::sqrt(std::max(0.0, sum_bb[label] / count[label] -
                                                                     p.ratio_mean * p.ratio_mean)));
+  }
+  for (int label = 0; label < kNumLabels; ++label) {
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      const double c = context_count[label][k];
+      if (c < 2.0) continue;  // keep base's parameters
+      ContextParams& p = model.context[label][k];
+      p.mean = context_sum[label][k] / c;
+      p.width = std::max(kMinWidth,
+                         std::sqrt(std::max(0.0, context_sum2[label][k] / c - p.mean * p.mean)));
+    }
   }
   return model;
 }
@@ -165,6 +187,13 @@ std::array<double, kP> LogStatFitObjective::ToVector(const LogStatModel& model) 
     x[4 * label + 3] = std::log(p.ratio_width);
   }
   x[kBox] = std::log(model.box_width);
+  for (int label = 0; label < kNumLabels; ++label) {
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      const int i = LogStatFitObjective::ContextIndex(label, k);
+      x[i] = model.context[label][k].mean;
+      x[i + 1] = std::log(model.context[label][k].width);
+    }
+  }
   return x;
 }
 
@@ -175,6 +204,12 @@ LogStatModel LogStatFitObjective::FromVector(const double* x, const LogStatModel
                                         x[4 * label + 2], std::exp(x[4 * label + 3])};
   }
   model.box_width = std::exp(x[kBox]);
+  for (int label = 0; label < kNumLabels; ++label) {
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      const int i = LogStatFitObjective::ContextIndex(label, k);
+      model.context[label][k] = ContextParams{x[i], std::exp(x[i + 1])};
+    }
+  }
   return model;
 }
 
@@ -183,6 +218,8 @@ LogStatFitObjective::LogStatFitObjective(const std::vector<LabelTrainingWindow>&
     : variance_floor_(options.initial.variance_floor_k2),
       roughness_floor_(options.initial.roughness_floor_k),
       nu_(options.initial.tail_dof),
+      use_context_(options.fit_context),
+      context_mask_(options.initial.context_mask),
       threads_(options.threads) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
@@ -201,6 +238,7 @@ LogStatFitObjective::LogStatFitObjective(const std::vector<LabelTrainingWindow>&
       Window& window = prepared[i];
       window.n = n;
       window.label = static_cast<int>(windows[i].label);
+      window.context = windows[i].context;
       window.variance = terms.variance_sum / n;
       window.roughness = terms.roughness_sum / n;
       window.unit_variance.resize(options.fit_samples);
@@ -275,6 +313,24 @@ double LogStatFitObjective::WindowLoss(const Window& window, const double* x, do
       for (int k = 0; k < 4; ++k) d_score[label][4 * label + k] = -d_data[k] + mean_d[k] / sum_w;
       d_score[label][kBox] = mean_box / sum_w;
     }
+    if (use_context_) {
+      // Context factors (label_model.h): −E_k − log Z_k, log Z_k = log s + const.
+      const double log_kernel = 0.5 * std::log(nu_ * 3.14159265358979323846) +
+                                std::lgamma(0.5 * (nu_ - 1.0)) - std::lgamma(0.5 * nu_);
+      for (int k = 0; k < kNumContextFeatures; ++k) {
+        const double f = window.context[k];
+        if (!std::isfinite(f) || !((context_mask_ >> k) & 1u)) continue;
+        const int i = LogStatFitObjective::ContextIndex(label, k);
+        const double inv_s = std::exp(-x[i + 1]);
+        const double z = (f - x[i]) * inv_s;
+        score[label] -= 0.5 * nu_ * std::log1p(z * z / nu_) + x[i + 1] + log_kernel;
+        if (gradient != nullptr) {
+          const double psi = z / (1.0 + z * z / nu_);
+          d_score[label][i] = psi * inv_s;
+          d_score[label][i + 1] = psi * z - 1.0;
+        }
+      }
+    }
   }
   const double max_score = *std::max_element(score.begin(), score.end());
   double total = 0.0;
@@ -340,6 +396,7 @@ LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows
     if (options.moment_start) {
       used.initial = MomentStartModel(windows, options.k_neighbours, options.initial);
     }
+    used.initial.use_context = options.fit_context;
     result.start = used.initial;
     const LogStatFitObjective objective(windows, used);
     result.windows_used = objective.used();
@@ -354,6 +411,15 @@ LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows
     std::vector<int> free;
     for (int k = 0; k < kBox; ++k) free.push_back(k);
     if (options.fit_box_width) free.push_back(kBox);
+    if (options.fit_context) {
+      for (int label = 0; label < kNumLabels; ++label) {
+        for (int k = 0; k < kNumContextFeatures; ++k) {
+          if (!((options.initial.context_mask >> k) & 1u)) continue;
+          free.push_back(LogStatFitObjective::ContextIndex(label, k));
+          free.push_back(LogStatFitObjective::ContextIndex(label, k) + 1);
+        }
+      }
+    }
     std::vector<double> parameters;
     for (int k : free) parameters.push_back(x0[k]);
     result.initial_log_loss = objective.Evaluate(x0.data(), nullptr);

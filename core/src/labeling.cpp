@@ -101,6 +101,15 @@ bool LabelingOptions::IsValid(std::string* error) const {
 LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
                            const std::vector<float>& temperature_c,
                            const LabelingOptions& options) {
+  std::array<double, kNumContextFeatures> none;
+  none.fill(std::numeric_limits<double>::quiet_NaN());
+  return LabelWindow(points, temperature_c, none, options);
+}
+
+LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
+                           const std::vector<float>& temperature_c,
+                           const std::array<double, kNumContextFeatures>& context_features,
+                           const LabelingOptions& options) {
   LabelingResult result;
   std::string error;
   if (!options.IsValid(&error)) {
@@ -222,6 +231,14 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
       }
       result.log_z[label_index] = z.log_z;
       result.log_z_std_error[label_index] = z.std_error;
+      if (log_stat) {
+        // The context factors: energy and closed-form log Z (label_model.h).
+        double context_energy = 0.0, context_log_z = 0.0;
+        ContextTerms(options.model, label_index, context_features, &context_energy, &context_log_z);
+        result.energy[label_index] += context_energy;
+        result.log_z[label_index] += context_log_z;
+        z.log_z += context_log_z;
+      }
       // Eq. 2–4 with equal priors: log p(L | t) = −E_L/T_L − log Z_L + const.
       log_score[label_index] = -result.energy[label_index] / params.temperature - z.log_z;
       // (For the log-statistics model params is the default EnergyParams, T = 1.)

@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "thermo/core/detection.h"
+#include "thermo/core/label_context.h"
 #include "thermo/core/labeling.h"
 
 namespace thermo::core {
@@ -78,8 +79,10 @@ PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& opt
   const auto start = std::chrono::steady_clock::now();
   const LabelingOptions labeling_options = LabelingOptionsOf(options);
   for (DetectedWindow& window : detection.windows) {
-    LabelingResult labeled =
-        LabelWindow(window.sample_points, window.sample_temperature_c, labeling_options);
+    // The window's surroundings (wall, strip below, rows; label_context.h).
+    LabelingResult labeled = LabelWindow(
+        window.sample_points, window.sample_temperature_c,
+        DetectedWindowContextFeatures(cloud, detection.walls, window), labeling_options);
     if (!labeled.ok) {
       // A window too small to label keeps its detection; its posterior stays
       // uniform so scoring counts it as uncertain rather than confident.

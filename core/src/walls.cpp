@@ -46,6 +46,8 @@ bool WallDetectionOptions::IsValid(std::string* error) const {
   if (!(refine_distance_m > 0.0) || refine_iterations < 0)
     return fail("refine_distance_m must be > 0 and refine_iterations >= 0");
   if (!(support_distance_m > 0.0)) return fail("support_distance_m must be > 0");
+  if (evidence_rank < 1 || evidence_rank > 100000)
+    return fail("evidence_rank must be in [1, 100000]");
   if (!(min_lateral_coverage >= 0.0 && min_lateral_coverage <= 1.0) || !(coverage_cell_m > 0.0))
     return fail("min_lateral_coverage must be in [0, 1] and coverage_cell_m > 0");
   if (!(min_relative_coverage > 0.0 && min_relative_coverage <= 1.0) || max_peak_candidates < 1)
@@ -444,6 +446,38 @@ double NeighbourExtent(const WallInput& input, const Eigen::Vector2d& side, doub
   return static_cast<double>(last + 1) * kCell;
 }
 
+// The room's observed extent along d between the lateral bounds (the
+// evidence_rank-th largest d·p over the wall and horizontal points inside the
+// vertical span): every point seen lies inside the room, so an occluded wall
+// lies at least this far. nullopt when fewer than min_wall_points lie towards d.
+std::optional<double> ObservedExtent(const WallInput& input, const Eigen::Vector2d& d,
+                                     const Eigen::Vector2d& lateral, double lateral_min,
+                                     double lateral_max, const WallDetectionOptions& options) {
+  const bool use_span = input.has_span && input.ceiling_z > input.floor_z;
+  std::vector<double> along;
+  const auto add = [&](const std::vector<Eigen::Vector2d>& points,
+                       const std::vector<double>& heights) {
+    const bool heights_known = heights.size() == points.size();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (use_span && heights_known &&
+          (heights[i] < input.floor_z - 0.1 || heights[i] > input.ceiling_z + 0.1))
+        continue;
+      const double s = d.dot(points[i]);
+      const double w = lateral.dot(points[i]);
+      if (!(s > 0.0) || w < lateral_min || w > lateral_max) continue;
+      along.push_back(s);
+    }
+  };
+  add(input.points_floor, input.heights);
+  if (input.horizontal_heights.size() == input.horizontal_points_floor.size())
+    add(input.horizontal_points_floor, input.horizontal_heights);
+  if (along.size() < options.min_wall_points || along.empty()) return std::nullopt;
+  const std::size_t rank = std::min(along.size(), std::max<std::size_t>(1, options.evidence_rank));
+  std::nth_element(along.begin(), along.begin() + static_cast<long>(rank - 1), along.end(),
+                   std::greater<double>());
+  return along[rank - 1];
+}
+
 }  // namespace
 
 std::vector<float> SurfaceWeights(const std::vector<Eigen::Vector3f>& points_data,
@@ -522,10 +556,13 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
   // or beyond the far ends of the neighbouring walls, counting only the points
   // between the neighbouring walls of the previous pass.
   std::array<double, 4> c{};
+  std::array<bool, 4> inferred{false, false, false, false};
   const std::array<std::string, 4> side_names{"+u", "+v", "-u", "-v"};
   for (int pass = 0; pass < 4; ++pass) {
     std::array<double, 4> next{};
+    std::array<bool, 4> next_inferred{false, false, false, false};
     for (int k = 0; k < 4; ++k) {
+      double extent = -std::numeric_limits<double>::infinity();
       PeakSearch search;
       search.d = Direction(theta + k * kPi / 2);
       search.lateral = Direction(theta + (k + 1) * kPi / 2);
@@ -536,15 +573,26 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
         // The neighbouring walls run up to this wall: it lies at or beyond
         // their far ends.
         const double band = options.refine_distance_m;
-        const double extent = std::max(NeighbourExtent(input, Direction(theta + (k + 1) * kPi / 2),
-                                                       c[(k + 1) % 4], search.d, band, options),
-                                       NeighbourExtent(input, Direction(theta + (k + 3) * kPi / 2),
-                                                       c[(k + 3) % 4], search.d, band, options));
+        extent = std::max(NeighbourExtent(input, Direction(theta + (k + 1) * kPi / 2),
+                                          c[(k + 1) % 4], search.d, band, options),
+                          NeighbourExtent(input, Direction(theta + (k + 3) * kPi / 2),
+                                          c[(k + 3) % 4], search.d, band, options));
         search.min_offset = extent - options.neighbour_extent_margin_m;
         search.preferred_max = extent + options.neighbour_snap_m;
       }
-      const auto offset = FindWallPeak(
+      std::optional<double> offset = FindWallPeak(
           input, search, pass == 0 ? PeakRule::kLargest : PeakRule::kFarthest, options);
+      const bool another_inferred =
+          std::find(next_inferred.begin(), next_inferred.end(), true) != next_inferred.end();
+      if (!offset && options.infer_occluded_wall && !another_inferred) {
+        // No wall candidate: infer the wall at the room's observed extent.
+        const auto observed = ObservedExtent(input, search.d, search.lateral, search.lateral_min,
+                                             search.lateral_max, options);
+        if (observed && std::max(*observed, extent) > 0.0) {
+          offset = std::max(*observed, extent);
+          next_inferred[k] = true;
+        }
+      }
       if (!offset) {
         std::ostringstream failure;
         failure << "no wall found towards azimuth "
@@ -561,6 +609,7 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
       next[k] = *offset;
     }
     c = next;
+    inferred = next_inferred;
   }
 
   // Joint Gauss–Newton fit of one angle and four offsets: r = d_k(θ)·p − c_k.
@@ -582,6 +631,7 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
           (input.heights[i] < input.floor_z - 0.1 || input.heights[i] > input.ceiling_z + 0.1))
         continue;
       for (int k = 0; k < 4; ++k) {
+        if (inferred[k]) continue;  // no points: its offset is held fixed
         const double r = d[k].dot(p) - c[k];
         if (std::abs(r) > options.refine_distance_m) continue;
         if (std::abs(input.normals_floor[i].dot(d[k])) < cos_align) continue;
@@ -596,6 +646,10 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
       }
     }
     for (int k = 0; k < 4; ++k) {
+      if (inferred[k]) {
+        jtj(1 + k, 1 + k) += 1.0;  // step 0 for the inferred offset
+        continue;
+      }
       if (inliers[k] < options.min_wall_points) {
         result.failure = "wall " + side_names[k] + " has only " + std::to_string(inliers[k]) +
                          " supporting points after refinement";
@@ -609,6 +663,25 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
     result.iterations = iteration + 1;
     if (step.cwiseAbs().maxCoeff() < 1e-9) break;
   }
+  // The inferred wall again at the observed extent, in the refined directions.
+  std::ostringstream note;
+  for (int k = 0; k < 4; ++k) {
+    if (!inferred[k]) continue;
+    const Eigen::Vector2d d = Direction(theta + k * kPi / 2);
+    const Eigen::Vector2d lateral = Direction(theta + (k + 1) * kPi / 2);
+    const double band = options.refine_distance_m;
+    const double extent =
+        std::max(NeighbourExtent(input, lateral, c[(k + 1) % 4], d, band, options),
+                 NeighbourExtent(input, Direction(theta + (k + 3) * kPi / 2), c[(k + 3) % 4], d,
+                                 band, options));
+    const auto observed =
+        ObservedExtent(input, d, lateral, -c[(k + 3) % 4] - 0.1, c[(k + 1) % 4] + 0.1, options);
+    if (observed) c[k] = std::max(*observed, extent);
+    note << "wall towards azimuth " << std::lround(RadToDeg(std::atan2(d.y(), d.x())))
+         << " deg of frame D inferred, not seen: no wall candidate at or beyond its neighbouring "
+            "walls' far ends (completely occluded?); placed at the room's observed extent "
+         << std::lround(100.0 * c[k]) / 100.0 << " m (a lower bound), confidence halved";
+  }
   for (int k = 0; k < 4; ++k) {
     if (!(c[k] > 0.0)) {
       result.failure = "the origin is not inside the fitted rectangle (wall " + side_names[k] +
@@ -617,11 +690,16 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
     }
     result.walls[k].normal = -Direction(theta + k * kPi / 2);
     result.walls[k].offset = -c[k];
+    result.walls[k].inferred = inferred[k];
   }
   SortCounterClockwise(&result.walls);
   CountSupport(input.points_floor, options.support_distance_m, &result.walls);
   result.confidence = CornerConfidence(input.points_floor, result.walls, options.corner_radius,
                                        options.corner_min_points);
+  if (std::find(inferred.begin(), inferred.end(), true) != inferred.end()) {
+    result.confidence *= 0.5;
+    result.note = note.str();
+  }
   result.ok = true;
   return result;
 }

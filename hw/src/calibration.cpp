@@ -71,6 +71,35 @@ struct PrincipalPrior {
   double sigma_;
 };
 
+// The 2D offset o maximising the number of predicted points with a blob within
+// gate_px of p + o, over the candidates o = blob − predicted (ties: the
+// smallest |o|). Brute force: 30 bulbs × a few dozen blobs.
+Eigen::Vector2d GridOffset(const std::vector<Eigen::Vector2d>& predicted,
+                           const std::vector<Eigen::Vector2d>& blobs, double gate_px) {
+  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  int best_count = -1;
+  const double gate2 = gate_px * gate_px;
+  for (const Eigen::Vector2d& p : predicted)
+    for (const Eigen::Vector2d& b : blobs) {
+      const Eigen::Vector2d offset = b - p;
+      int count = 0;
+      for (const Eigen::Vector2d& q : predicted) {
+        const Eigen::Vector2d shifted = q + offset;
+        for (const Eigen::Vector2d& c : blobs)
+          if ((c - shifted).squaredNorm() < gate2) {
+            ++count;
+            break;
+          }
+      }
+      if (count > best_count ||
+          (count == best_count && offset.squaredNorm() < best.squaredNorm())) {
+        best_count = count;
+        best = offset;
+      }
+    }
+  return best;
+}
+
 // Mean of rigid transforms: translation mean, rotation by the normalized
 // quaternion mean (signs aligned with the first).
 Eigen::Isometry3d MeanTransform(const std::vector<Eigen::Isometry3d>& transforms) {
@@ -154,6 +183,103 @@ void EstimateOffset(const std::vector<BoardView>& views, const std::vector<int>&
       ++inliers;
     }
   calib.temperature_offset_k = sum / inliers;
+}
+
+// Refines the board outline (centre and long-side direction, in the plane
+// coordinates e1 e2 around mean) with the panel's known size: every scan cell on
+// the board with a grid neighbour off it (row ± 1 or column ± 1 missing) gives an
+// edge sample midway between its ray's and the neighbour's ray's (extrapolated
+// from the opposite neighbour) intersections with the plane — unbiased, within
+// ± half a scan step of the true edge, where the enclosing rectangle of the
+// points lies a step inside and its orientation follows the staircase. Gauss–
+// Newton on the samples' distances to the nearest side of a long × short
+// rectangle, samples near the corners left out (columns wrap around in
+// azimuth). Needs the scan's row/col
+// indices; without them (or with fewer than 40 samples) the input is kept.
+void RefineOutline(const ScanFrame& scan, const Eigen::Vector3d& normal, double plane_offset,
+                   const Eigen::Vector3d& mean, const Eigen::Vector3d& e1,
+                   const Eigen::Vector3d& e2, double long_side, double short_side,
+                   Eigen::Vector2d* centre, Eigen::Vector2d* along) {
+  const std::size_t n = scan.points_scanner.size();
+  if (scan.row.size() != n || scan.col.size() != n || scan.cols == 0) return;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> cells(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cells[i] = {(std::uint64_t{scan.row[i]} << 32) | scan.col[i], static_cast<std::uint32_t>(i)};
+  std::sort(cells.begin(), cells.end());
+  const long long cols = scan.cols;
+  auto find = [&](long long r, long long c) -> long long {
+    c = (c % cols + cols) % cols;  // azimuth wraps around
+    if (r < 0) return -1;
+    const std::uint64_t key = (static_cast<std::uint64_t>(r) << 32) | static_cast<std::uint64_t>(c);
+    const auto it = std::lower_bound(cells.begin(), cells.end(),
+                                     std::pair<std::uint64_t, std::uint32_t>{key, 0});
+    return it != cells.end() && it->first == key ? static_cast<long long>(it->second) : -1;
+  };
+  auto on_plane = [&](const Eigen::Vector3d& direction, Eigen::Vector2d* uv) {
+    const double along_normal = normal.dot(direction);
+    if (std::abs(along_normal) < 1e-9) return false;
+    const Eigen::Vector3d d = direction * (plane_offset / along_normal) - mean;
+    *uv = Eigen::Vector2d(d.dot(e1), d.dot(e2));
+    return true;
+  };
+  std::vector<Eigen::Vector2d> samples;
+  for (std::size_t i = 0; i < n; ++i) {
+    const long long r = scan.row[i], c = scan.col[i];
+    const Eigen::Vector3d here = scan.points_scanner[i].cast<double>().normalized();
+    const long long steps[4][2] = {{0, 1}, {0, -1}, {1, 0}, {-1, 0}};
+    for (const auto& step : steps) {
+      if (find(r + step[0], c + step[1]) >= 0) continue;
+      const long long opposite = find(r - step[0], c - step[1]);
+      if (opposite < 0) continue;
+      const Eigen::Vector3d back =
+          scan.points_scanner[static_cast<std::size_t>(opposite)].cast<double>().normalized();
+      Eigen::Vector2d inside, outside;
+      if (!on_plane(here, &inside) || !on_plane(2.0 * here - back, &outside)) continue;
+      samples.push_back(0.5 * (inside + outside));
+    }
+  }
+  if (samples.size() < 40) return;
+  const double half_long = 0.5 * long_side, half_short = 0.5 * short_side;
+  double phi = std::atan2(along->y(), along->x());
+  Eigen::Vector2d c = *centre;
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+    const Eigen::Vector2d a(std::cos(phi), std::sin(phi)), b(-std::sin(phi), std::cos(phi));
+    int used = 0;
+    for (const Eigen::Vector2d& m : samples) {
+      const Eigen::Vector2d d = m - c;
+      const double x = d.dot(a), y = d.dot(b);
+      const double ex = std::abs(x) - half_long, ey = std::abs(y) - half_short;
+      // The side the sample belongs to; corners (near both sides) are ambiguous.
+      if (std::abs(ex) < 0.02 && std::abs(ey) < 0.02) continue;
+      if (std::min(std::abs(ex), std::abs(ey)) > 0.03) continue;  // not an outline sample
+      Eigen::Vector3d J;
+      double residual;
+      if (std::abs(ex) < std::abs(ey)) {  // a short side: residual |x| − L/2
+        const double sign = x >= 0 ? 1.0 : -1.0;
+        residual = ex;
+        J << -sign * a.x(), -sign * a.y(), sign * y;  // d|x|/d(c, φ): dx/dφ = y
+      } else {
+        const double sign = y >= 0 ? 1.0 : -1.0;
+        residual = ey;
+        J << -sign * b.x(), -sign * b.y(), -sign * x;  // dy/dφ = −x
+      }
+      JtJ += J * J.transpose();
+      Jtr += J * residual;
+      ++used;
+    }
+    if (used < 40) return;
+    const Eigen::Vector3d delta = JtJ.ldlt().solve(-Jtr);
+    if (!delta.allFinite()) return;
+    c += delta.head<2>();
+    phi += delta.z();
+    if (delta.head<2>().norm() < 1e-7 && std::abs(delta.z()) < 1e-8) break;
+  }
+  // Keep the refinement only when it stayed near the enclosing rectangle.
+  if ((c - *centre).norm() > 0.02) return;
+  *centre = c;
+  *along = Eigen::Vector2d(std::cos(phi), std::sin(phi));
 }
 
 }  // namespace
@@ -283,10 +409,16 @@ bool FitBoardInScan(const ScanFrame& scan, const BoardGeometry& board,
   const Eigen::Vector3d e2 = normal.cross(e1);
   std::vector<cv::Point2f> in_plane;
   double sum_sq = 0;
+  const double plane_offset = normal.dot(mean);
   for (const Eigen::Vector3f& p : scan.points_scanner) {
-    const Eigen::Vector3d d = p.cast<double>() - mean;
+    const Eigen::Vector3d q = p.cast<double>();
+    sum_sq += (q - mean).dot(normal) * (q - mean).dot(normal);
+    // The range noise moves a point along its ray; its direction is exact, so
+    // the ray's intersection with the fitted plane is where it hit the board
+    // (range noise would otherwise spread the outline by σ·sin(incidence)).
+    const double along = normal.dot(q);
+    const Eigen::Vector3d d = (std::abs(along) > 1e-9 ? q * (plane_offset / along) : q) - mean;
     in_plane.emplace_back(static_cast<float>(d.dot(e1)), static_cast<float>(d.dot(e2)));
-    sum_sq += d.dot(normal) * d.dot(normal);
   }
   *plane_rms_m = std::sqrt(sum_sq / static_cast<double>(n));
   const cv::RotatedRect rect = cv::minAreaRect(in_plane);
@@ -305,9 +437,13 @@ bool FitBoardInScan(const ScanFrame& scan, const BoardGeometry& board,
              std::to_string(expected_short) + " m";
     return false;
   }
-  Eigen::Vector3d x_axis = along.x() * e1 + along.y() * e2;
+  Eigen::Vector2d centre_2d(rect.center.x, rect.center.y);
+  Eigen::Vector2d along_2d = along;
+  RefineOutline(scan, normal, plane_offset, mean, e1, e2, expected_long, expected_short, &centre_2d,
+                &along_2d);
+  Eigen::Vector3d x_axis = along_2d.x() * e1 + along_2d.y() * e2;
   if (board.height_m > board.width_m) x_axis = normal.cross(x_axis);
-  const Eigen::Vector3d centre = mean + rect.center.x * e1 + rect.center.y * e2;
+  const Eigen::Vector3d centre = mean + centre_2d.x() * e1 + centre_2d.y() * e2;
   T_scanner_board->setIdentity();
   T_scanner_board->linear().col(0) = x_axis;
   T_scanner_board->linear().col(1) = normal.cross(x_axis);
@@ -349,6 +485,11 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
         detection.failure = "board is behind the camera of the initial guess";
       } else {
         const double spacing_px = (predicted[1] - predicted[0]).norm();
+        // The initial guess's mount and principal point may be off by more than
+        // the grid spacing of a distant board: first find the image offset that
+        // lines up the most predicted bulbs with blobs (ties: the smallest).
+        const Eigen::Vector2d offset = GridOffset(predicted, blobs, 0.3 * spacing_px);
+        for (Eigen::Vector2d& uv : predicted) uv += offset;
         for (std::size_t j = 0; j < predicted.size(); ++j) {
           std::size_t best = blobs.size();
           double best_d = 1e300;
@@ -412,9 +553,10 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
   for (int i = 0; i < 5; ++i) dist.at<double>(0, i) = initial.distortion[i];
   std::vector<cv::Mat> rvecs, tvecs;
   try {
-    result.opencv_rms_px =
-        cv::calibrateCamera(object_points, image_points, cv::Size(initial.width, initial.height), K,
-                            dist, rvecs, tvecs, cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3);
+    result.opencv_rms_px = cv::calibrateCamera(
+        object_points, image_points, cv::Size(initial.width, initial.height), K, dist, rvecs, tvecs,
+        cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3 |
+            (options.refine_tangential ? 0 : cv::CALIB_FIX_TANGENT_DIST));
   } catch (const cv::Exception& e) {
     result.failure = std::string("cv::calibrateCamera failed: ") + e.what();
     return result;
@@ -467,7 +609,9 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
         nullptr, intrinsics);
   }
   if (options.refine_distortion) {
-    problem.SetManifold(distortion, new ceres::SubsetManifold(5, {4}));
+    problem.SetManifold(distortion, options.refine_tangential
+                                        ? new ceres::SubsetManifold(5, {4})
+                                        : new ceres::SubsetManifold(5, {2, 3, 4}));
   } else {
     problem.SetParameterBlockConstant(distortion);
   }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "parallel.h"
 #include "thermo/hw/camera_projection.h"
@@ -76,6 +77,68 @@ float Bilinear(const ThermalImage& image, const Eigen::Vector2d& uv) {
   return static_cast<float>((1 - a) * (1 - b) * at(u0, v0) + a * (1 - b) * at(u1, v0) +
                             (1 - a) * b * at(u0, v1) + a * b * at(u1, v1));
 }
+
+// A station's scan as a spherical range image in its scanner frame: bins of
+// the scan's angular step in azimuth and elevation, each holding the nearest
+// return (+inf: none). The scanner's line-of-sight truth for its viewpoint.
+class RangeMap {
+ public:
+  RangeMap(const ScanFrame& scan, const Eigen::Isometry3d& T_scanner_data)
+      : T_scanner_data_(T_scanner_data) {
+    const double kTwoPi = 6.283185307179586;
+    step_ = kTwoPi / static_cast<double>(std::max<std::uint32_t>(scan.cols, 360));
+    az_bins_ = static_cast<int>(std::ceil(kTwoPi / step_));
+    el_bins_ = static_cast<int>(std::ceil(0.5 * kTwoPi / step_)) + 1;
+    range_.assign(static_cast<std::size_t>(az_bins_) * el_bins_,
+                  std::numeric_limits<float>::infinity());
+    for (const Eigen::Vector3f& p : scan.points_scanner) {
+      const Eigen::Vector3d q = p.cast<double>();
+      const double r = q.norm();
+      if (!(r > 0)) continue;
+      float& cell = range_[Index(Bin(q))];
+      cell = std::min(cell, static_cast<float>(r));
+    }
+  }
+
+  // True when the scan confirms the line of sight to p_data: no return in the
+  // 3×3 bins around its direction nearer than its distance − tolerance_m, and
+  // at least one return there (an empty neighbourhood confirms nothing).
+  bool LineOfSight(const Eigen::Vector3d& p_data, double tolerance_m) const {
+    const Eigen::Vector3d q = T_scanner_data_ * p_data;
+    const double r = q.norm();
+    if (!(r > 0)) return false;
+    const auto [a, e] = Bin(q);
+    bool any = false;
+    for (int de = -1; de <= 1; ++de) {
+      const int ee = e + de;
+      if (ee < 0 || ee >= el_bins_) continue;
+      for (int da = -1; da <= 1; ++da) {
+        const float cell = range_[Index({(a + da + az_bins_) % az_bins_, ee})];
+        if (!std::isfinite(cell)) continue;
+        any = true;
+        if (cell < r - tolerance_m) return false;
+      }
+    }
+    return any;
+  }
+
+ private:
+  std::pair<int, int> Bin(const Eigen::Vector3d& q) const {
+    const double azimuth = std::atan2(q.y(), q.x()) + 3.141592653589793;  // [0, 2π]
+    const double elevation = std::atan2(q.z(), q.head<2>().norm()) + 1.5707963267948966;
+    const int a = std::clamp(static_cast<int>(azimuth / step_), 0, az_bins_ - 1);
+    const int e = std::clamp(static_cast<int>(elevation / step_), 0, el_bins_ - 1);
+    return {a, e};
+  }
+  std::size_t Index(std::pair<int, int> bin) const {
+    return static_cast<std::size_t>(bin.second) * az_bins_ + bin.first;
+  }
+
+  Eigen::Isometry3d T_scanner_data_;
+  double step_ = 0.0;
+  int az_bins_ = 0, el_bins_ = 0;
+  std::vector<float> range_;
+};
 
 }  // namespace
 
@@ -179,6 +242,13 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
           }
         });
   }
+  // Line-of-sight maps of every station's scanner (for cross-station colouring).
+  const bool scan_check = options.cross_station && options.cross_station_scan_check &&
+                          options.occlusion_test && dataset.stations.size() > 1;
+  std::vector<RangeMap> range_maps;
+  if (scan_check)
+    for (const StationData& station : dataset.stations)
+      range_maps.emplace_back(station.scan, station.T_data_scanner.inverse(Eigen::Isometry));
   // Colouring: each point independently, images in a fixed order.
   result.source_words = (views.size() + 63) / 64;
   result.sources.assign(n * result.source_words, 0);
@@ -196,9 +266,20 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
       float best_t = 0.0f;
       std::size_t best_view = 0;
       std::uint64_t* point_sources = result.sources.data() + i * result.source_words;
+      int checked_station = -1;  // the last station whose line of sight was checked
+      bool clear = true;
       for (std::size_t v = 0; v < views.size(); ++v) {
         const ImageView& view = views[v];
-        if (!options.cross_station && static_cast<std::size_t>(view.station) != s) continue;
+        const bool own = static_cast<std::size_t>(view.station) == s;
+        if (!options.cross_station && !own) continue;
+        if (scan_check && !own) {
+          if (view.station != checked_station) {  // views are grouped by station
+            checked_station = view.station;
+            clear = range_maps[static_cast<std::size_t>(view.station)].LineOfSight(
+                points_data[i], options.occlusion_tolerance_m);
+          }
+          if (!clear) continue;
+        }
         Eigen::Vector2d uv;
         double range = 0;
         if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;

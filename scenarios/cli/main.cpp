@@ -244,10 +244,10 @@ int Check(const std::vector<std::string>& dirs, const std::string& thresholds_fi
   return check.passed ? 0 : kExitFailed;
 }
 
-int Report(const std::string& dir) {
+int Report(const std::string& dir, const scenarios::ReportOptions& options) {
   std::string error;
   fs::path page;
-  if (!scenarios::WriteReport(dir, &page, &error)) return Fail(kExitBadInput, error);
+  if (!scenarios::WriteReport(dir, options, &page, &error)) return Fail(kExitBadInput, error);
   std::printf("report: %s\n", page.string().c_str());
   return 0;
 }
@@ -328,6 +328,21 @@ int main(int argc, char** argv) {
 
   CLI::App* report = app.add_subcommand("report", "Write index.html for a suite output folder");
   report->add_option("DIR", report_dir, "output folder of `thermo suite`")->required();
+  scenarios::ReportOptions report_options;
+  report
+      ->add_option("--renders", report_options.renders,
+                   "rooms to render (OSMesa): auto (all up to 12 rooms, else the 8 worst by "
+                   "windows f1 and label accuracy plus the 2 best) | all | none | N (N worst "
+                   "plus 2 best) | ROOM,ROOM,...")
+      ->capture_default_str();
+  report->add_option("--threads", report_options.threads,
+                     "rooms re-created at once for the renders (0 = all cores)");
+  report
+      ->add_option("--image-size", report_options.image_size,
+                   "width and height in pixels of the view and floor-plan renders (64..2048)")
+      ->capture_default_str();
+  bool report_quiet = false;
+  report->add_flag("--no-progress", report_quiet, "no line per rendered room on stderr");
 
   try {
     app.parse(argc, argv);
@@ -347,7 +362,10 @@ int main(int argc, char** argv) {
       return Suite(suite_file, out, variant, season, threads, force, no_progress,
                    *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
     }
-    if (*report) return Report(report_dir);
+    if (*report) {
+      report_options.progress = !report_quiet;
+      return Report(report_dir, report_options);
+    }
     if (*thresholds) return Thresholds(inputs, margins, out);
     if (*check) return Check(inputs, thresholds_file);
     if (*fit) {

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "thermo/core/label_context.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/suite_runner.h"
 
@@ -134,10 +135,19 @@ json TrainingSetJson(const TrainingSet& set, const std::string& suite_text) {
         t.push_back(nullptr);
       }
     }
+    json context = json::array();
+    for (double value : window.context) {
+      if (std::isfinite(value)) {
+        context.push_back(value);
+      } else {
+        context.push_back(nullptr);
+      }
+    }
     windows.push_back({{"id", i < set.window_ids.size() ? set.window_ids[i] : std::string()},
                        {"label", core::ToString(window.label)},
                        {"points", points},
-                       {"t", t}});
+                       {"t", t},
+                       {"context", context}});
   }
   json rooms = json::array();
   for (const TrainingRoom& room : set.rooms) {
@@ -147,7 +157,7 @@ json TrainingSetJson(const TrainingSet& set, const std::string& suite_text) {
                      {"matched_windows", room.matched_windows},
                      {"failure", room.failure}});
   }
-  return {{"schema", "thermo-labelwindows/1"},
+  return {{"schema", "thermo-labelwindows/2"},
           {"suite_text", suite_text},
           {"rooms", rooms},
           {"windows", windows}};
@@ -160,7 +170,7 @@ bool LoadTrainingSet(const fs::path& file, const std::string& suite_text, Traini
   if (!in) return false;
   try {
     const json j = json::parse(in);
-    if (j.value("schema", "") != "thermo-labelwindows/1" ||
+    if (j.value("schema", "") != "thermo-labelwindows/2" ||
         j.value("suite_text", "") != suite_text) {
       return false;
     }
@@ -186,6 +196,11 @@ bool LoadTrainingSet(const fs::path& file, const std::string& suite_text, Traini
       }
       for (const json& t : w.at("t")) {
         window.temperature_c.push_back(t.is_null() ? std::nanf("") : t.get<float>());
+      }
+      const json& context = w.at("context");
+      if (!context.is_array() || context.size() != window.context.size()) return false;
+      for (std::size_t k = 0; k < window.context.size(); ++k) {
+        window.context[k] = context[k].is_null() ? std::nan("") : context[k].get<double>();
       }
       loaded.windows.push_back(std::move(window));
       loaded.window_ids.push_back(w.at("id").get<std::string>());
@@ -213,8 +228,16 @@ json StatModelJson(const core::LogStatModel& model) {
         {"var_width", p.var_width},
         {"ratio_mean", p.ratio_mean},
         {"ratio_width", p.ratio_width}};
+    json context = json::object();
+    for (int k = 0; k < core::kNumContextFeatures; ++k) {
+      context[core::ToString(static_cast<core::ContextFeature>(k))] = {
+          {"mean", model.context[label][k].mean}, {"width", model.context[label][k].width}};
+    }
+    labels[core::ToString(static_cast<core::WindowLabel>(label))]["context"] = context;
   }
   return {{"labels", labels},
+          {"use_context", model.use_context},
+          {"context_mask", model.context_mask},
           {"box_width_k", model.box_width},
           {"variance_floor_k2", model.variance_floor_k2},
           {"roughness_floor_k", model.roughness_floor_k},
@@ -238,7 +261,7 @@ json TableThreeJson(
                 {"true", core::ToString(window.label)}};
     for (const auto& [name, labeling] : configurations) {
       const core::LabelingResult result =
-          core::LabelWindow(window.points, window.temperature_c, labeling);
+          core::LabelWindow(window.points, window.temperature_c, window.context, labeling);
       if (!result.ok) {
         row[name] = {{"failure", result.failure}};
         continue;
@@ -360,6 +383,25 @@ std::string FitReportMarkdown(const json& report) {
       md << "| " << label << " | " << Short(p["var_mean"].get<double>()) << " | "
          << Short(p["var_width"].get<double>()) << " | " << Short(p["ratio_mean"].get<double>())
          << " | " << Short(p["ratio_width"].get<double>()) << " |\n";
+    }
+    if (fit["model"].value("use_context", false)) {
+      md << "\nContext features (core/label_context.h), Student-t centre ± width per label:\n\n"
+         << "| label |";
+      for (int k = 0; k < core::kNumContextFeatures; ++k) {
+        md << " " << core::ToString(static_cast<core::ContextFeature>(k)) << " |";
+      }
+      md << "\n|---|";
+      for (int k = 0; k < core::kNumContextFeatures; ++k) md << "---|";
+      md << "\n";
+      for (const auto& [label, p] : fit["model"]["labels"].items()) {
+        md << "| " << label << " |";
+        for (int k = 0; k < core::kNumContextFeatures; ++k) {
+          const json& c = p["context"][core::ToString(static_cast<core::ContextFeature>(k))];
+          md << " " << Short(c["mean"].get<double>()) << " ± " << Short(c["width"].get<double>())
+             << " |";
+        }
+        md << "\n";
+      }
     }
     md << "\nΔ = " << Short(fit["model"]["box_width_k"].get<double>()) << " K; train log loss "
        << Fixed(fit["initial_train_log_loss"].get<double>(), 3) << " (moment start) → "
@@ -490,9 +532,23 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
     std::cerr << "thermo fit: fitting the normalised-statistics model on " << train.windows.size()
               << " windows\n";
   }
+  // Two fits: on the 64 samples alone (session 2's model), and with the
+  // window's context features (label_context.h), which becomes the default.
+  const core::LogStatFitResult samples_fit = core::FitLogStatModel(train.windows, stat_options);
+  if (!samples_fit.ok)
+    return Fail(kExitFailed, "normalised-statistics fit failed: " + samples_fit.failure);
+  // With every context feature, and with the subset a forward selection on
+  // the training windows kept (session 3, results/labeling/summary.md):
+  // fine roughness, vertical tilt, cold tail. The subset becomes the default.
+  stat_options.fit_context = true;
+  if (options.verbose) std::cerr << "thermo fit: fitting the model with context features\n";
+  const core::LogStatFitResult all_context_fit = core::FitLogStatModel(train.windows, stat_options);
+  if (!all_context_fit.ok)
+    return Fail(kExitFailed, "context-feature fit failed: " + all_context_fit.failure);
+  stat_options.initial.context_mask =
+      (1u << core::kFineRoughness) | (1u << core::kVerticalTilt) | (1u << core::kColdTail);
   core::LogStatFitResult stat_fit = core::FitLogStatModel(train.windows, stat_options);
-  if (!stat_fit.ok)
-    return Fail(kExitFailed, "normalised-statistics fit failed: " + stat_fit.failure);
+  if (!stat_fit.ok) return Fail(kExitFailed, "context-feature fit failed: " + stat_fit.failure);
 
   core::ZCache cache;
   std::vector<std::pair<std::string, core::LabelingOptions>> configurations;
@@ -513,6 +569,10 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   committed.z_cache = &cache;
   committed.threads = static_cast<int>(threads);
   configurations.emplace_back("committed_log_stat", committed);
+  configurations.emplace_back("fitted_log_stat_samples",
+                              core::WithLogStatModel(committed, samples_fit.model));
+  configurations.emplace_back("fitted_log_stat_all_context",
+                              core::WithLogStatModel(committed, all_context_fit.model));
   configurations.emplace_back("fitted_log_stat", core::WithLogStatModel(committed, stat_fit.model));
   std::vector<std::pair<std::string, core::LabelEvaluation>> test_evaluations;
   std::vector<std::pair<std::string, core::LabelEvaluation>> train_evaluations;

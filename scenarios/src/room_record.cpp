@@ -73,6 +73,8 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
     s.wall_offset_error_m = walls.at("offset_error_m").get<double>();
     s.wall_angle_error_deg = walls.at("angle_error_deg").get<double>();
     s.wall_confidence = walls.at("confidence").get<double>();
+    s.inferred_walls = walls.at("inferred_walls").get<int>();
+    s.inferred_wall_offset_error_m = walls.at("inferred_offset_error_m").get<double>();
     const json& windows = j.at("windows");
     s.true_windows = windows.at("true").get<int>();
     s.detected_windows = windows.at("detected").get<int>();

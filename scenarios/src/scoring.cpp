@@ -61,8 +61,11 @@ void ScoreWalls(const core::WallResult& walls, const GroundTruth& truth, RoomSco
       best = perm;
     }
   } while (std::next_permutation(perm.begin(), perm.end()));
+  // Every wall counts for success; the mean errors are over the walls the
+  // pipeline saw, an inferred (unseen) wall's error is kept apart.
   bool success = true;
   double sum_offset = 0, sum_angle = 0;
+  int seen = 0;
   nlohmann::json matches = nlohmann::json::array();
   for (int d = 0; d < 4; ++d) {
     const core::WallLine& line = walls.walls[d];
@@ -72,16 +75,23 @@ void ScoreWalls(const core::WallResult& walls, const GroundTruth& truth, RoomSco
     const double offset_error = std::isfinite(offset) ? std::abs(offset - t.offset) : 1e9;
     const double angle_error = AngleDeg(line.normal, t.normal_data);
     success = success && offset_error <= kWallOffsetTolerance && angle_error <= kWallAngleTolerance;
-    sum_offset += offset_error;
-    sum_angle += angle_error;
+    if (line.inferred) {
+      ++score->inferred_walls;
+      score->inferred_wall_offset_error_m += offset_error;
+    } else {
+      ++seen;
+      sum_offset += offset_error;
+      sum_angle += angle_error;
+    }
     matches.push_back({{"detected", d},
                        {"truth", sim::ToString(t.side)},
+                       {"inferred", line.inferred},
                        {"offset_error_m", offset_error},
                        {"angle_error_deg", angle_error}});
   }
   score->walls_success = success;
-  score->wall_offset_error_m = sum_offset / 4;
-  score->wall_angle_error_deg = sum_angle / 4;
+  score->wall_offset_error_m = seen > 0 ? sum_offset / seen : 0.0;
+  score->wall_angle_error_deg = seen > 0 ? sum_angle / seen : 0.0;
   score->detail["wall_matches"] = matches;
 }
 
@@ -265,6 +275,8 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
             {"detected", s.walls_detected},
             {"offset_error_m", s.wall_offset_error_m},
             {"angle_error_deg", s.wall_angle_error_deg},
+            {"inferred_walls", s.inferred_walls},
+            {"inferred_offset_error_m", s.inferred_wall_offset_error_m},
             {"confidence", s.wall_confidence}}},
           {"windows",
            {{"true", s.true_windows},
@@ -298,6 +310,8 @@ namespace {
 struct Tally {
   int rooms = 0, walls_detected = 0, walls_success = 0, true_windows = 0, detected = 0, matched = 0;
   double sum_offset = 0, sum_angle = 0, sum_confidence = 0, sum_iou = 0, sum_log_loss = 0;
+  int inferred_walls = 0;
+  double sum_inferred_offset = 0;
   int confusion[3][3] = {{0}};
   void Add(const RoomScore& s) {
     ++rooms;
@@ -307,6 +321,8 @@ struct Tally {
       sum_offset += s.wall_offset_error_m;
       sum_angle += s.wall_angle_error_deg;
     }
+    inferred_walls += s.inferred_walls;
+    sum_inferred_offset += s.inferred_wall_offset_error_m;
     walls_success += s.walls_success ? 1 : 0;
     true_windows += s.true_windows;
     detected += s.detected_windows;
@@ -368,11 +384,14 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
   j["suite"] = suite;
   j["rooms"] = static_cast<int>(rooms.size());
   j["variant"] = variant;
-  j["walls"] = {{"success_rate", Ratio(all.walls_success, all.rooms, 0.0)},
-                {"mean_offset_error_m", Ratio(all.sum_offset, all.walls_detected, 0.0)},
-                {"mean_angle_error_deg", Ratio(all.sum_angle, all.walls_detected, 0.0)},
-                {"confidence", Ratio(all.sum_confidence, all.rooms, 0.0)},
-                {"rooms_detected", all.walls_detected}};
+  j["walls"] = {
+      {"success_rate", Ratio(all.walls_success, all.rooms, 0.0)},
+      {"mean_offset_error_m", Ratio(all.sum_offset, all.walls_detected, 0.0)},
+      {"mean_angle_error_deg", Ratio(all.sum_angle, all.walls_detected, 0.0)},
+      {"confidence", Ratio(all.sum_confidence, all.rooms, 0.0)},
+      {"rooms_detected", all.walls_detected},
+      {"inferred_walls", all.inferred_walls},
+      {"mean_inferred_offset_error_m", Ratio(all.sum_inferred_offset, all.inferred_walls, 0.0)}};
   j["windows"] = {{"precision", all.Precision()},
                   {"recall", all.Recall()},
                   {"f1", F1(all.Precision(), all.Recall())},

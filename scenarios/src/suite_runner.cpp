@@ -64,13 +64,16 @@ json PipelineResultToJson(const core::PipelineResult& result) {
   j["candidate_points"] = result.candidate_points;
   json walls = json::array();
   for (const core::WallLine& w : result.walls.walls) {
-    walls.push_back(
-        {{"normal", {w.normal.x(), w.normal.y()}}, {"offset", w.offset}, {"support", w.support}});
+    walls.push_back({{"normal", {w.normal.x(), w.normal.y()}},
+                     {"offset", w.offset},
+                     {"support", w.support},
+                     {"inferred", w.inferred}});
   }
   j["walls"] = {{"ok", result.walls.ok},
                 {"confidence", result.walls.confidence},
                 {"iterations", result.walls.iterations},
                 {"failure", result.walls.failure},
+                {"note", result.walls.note},
                 {"lines", walls}};
   json windows = json::array();
   for (const core::DetectedWindow& w : result.windows) {
@@ -114,6 +117,7 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
     r.walls.confidence = walls.at("confidence").get<double>();
     r.walls.iterations = walls.at("iterations").get<int>();
     r.walls.failure = walls.at("failure").get<std::string>();
+    r.walls.note = walls.value("note", std::string());  // absent in files older than session 3
     const json& lines = walls.at("lines");
     if (!lines.is_array() || lines.size() != 4) {
       *error = "walls.lines must hold 4 lines";
@@ -124,6 +128,7 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
       r.walls.walls[i].normal = Eigen::Vector2d(n.at(0).get<double>(), n.at(1).get<double>());
       r.walls.walls[i].offset = lines[i].at("offset").get<double>();
       r.walls.walls[i].support = lines[i].at("support").get<std::size_t>();
+      r.walls.walls[i].inferred = lines[i].value("inferred", false);
     }
     for (const json& w : j.at("windows")) {
       core::DetectedWindow window;
@@ -362,6 +367,11 @@ std::string SummaryText(const json& summary) {
   out << "  walls    success_rate " << num(summary, "walls", "success_rate", 3)
       << "  mean_offset_error_m " << num(summary, "walls", "mean_offset_error_m", 4)
       << "  mean_angle_error_deg " << num(summary, "walls", "mean_angle_error_deg", 3) << "\n";
+  if (summary.contains("walls") && summary["walls"].value("inferred_walls", 0) > 0) {
+    out << "           inferred (unseen) walls " << summary["walls"].value("inferred_walls", 0)
+        << "  their mean_offset_error_m "
+        << num(summary, "walls", "mean_inferred_offset_error_m", 3) << "\n";
+  }
   out << "  windows  precision " << num(summary, "windows", "precision", 3) << "  recall "
       << num(summary, "windows", "recall", 3) << "  f1 " << num(summary, "windows", "f1", 3)
       << "  mean_iou " << num(summary, "windows", "mean_iou", 3) << "\n";

@@ -7,6 +7,7 @@
 #include <exception>
 #include <thread>
 
+#include "thermo/core/label_context.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/scoring.h"
 #include "thermo/scenarios/suite_runner.h"
@@ -16,6 +17,14 @@ namespace thermo::scenarios {
 std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string& room,
                                                               const core::PipelineResult& result,
                                                               const GroundTruth& truth,
+                                                              std::vector<std::string>* ids) {
+  return MatchedTrainingWindows(room, result, truth, nullptr, ids);
+}
+
+std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string& room,
+                                                              const core::PipelineResult& result,
+                                                              const GroundTruth& truth,
+                                                              const core::ThermalCloud* cloud,
                                                               std::vector<std::string>* ids) {
   std::vector<core::LabelTrainingWindow> windows;
   // Only the window matching of ScoreRoom is used; no mapping truth needed.
@@ -29,6 +38,10 @@ std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string&
     window.points = detected.sample_points;
     window.temperature_c = detected.sample_temperature_c;
     window.label = static_cast<core::WindowLabel>(TrueLabelIndex(outcome.state));
+    // The same context features RunPipeline gave the labeler (no truth used).
+    if (cloud != nullptr) {
+      window.context = core::DetectedWindowContextFeatures(*cloud, result.walls, detected);
+    }
     windows.push_back(std::move(window));
     if (ids != nullptr) ids->push_back(room + "/" + outcome.id);
   }
@@ -66,7 +79,8 @@ bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
         info[i].true_windows = static_cast<int>(simulated.truth.windows.size());
         info[i].detected_windows = static_cast<int>(result.windows.size());
         if (!result.ok) info[i].failure = result.failed_stage + ": " + result.failure;
-        windows[i] = MatchedTrainingWindows(spec.name, result, simulated.truth, &ids[i]);
+        windows[i] = MatchedTrainingWindows(spec.name, result, simulated.truth,
+                                            &simulated.mapping.cloud, &ids[i]);
         info[i].matched_windows = static_cast<int>(windows[i].size());
       } catch (const std::exception& exception) {
         info[i].failure = std::string("simulation: ") + exception.what();

@@ -4,6 +4,10 @@
 // layers, with the layer index and the candidate taken from independent bits).
 // A scan draws one or two numbers per ray, so std::normal_distribution's polar
 // method (a log and a sqrt per pair) would cost as much as the ray itself.
+// The scanner's inner loop uses the counter-based draws at the end: the bits
+// of draw (ray, purpose) are SplitMix64 at that position of the column's
+// stream, so every ray's draws are independent of the order they are made
+// in, and a normal comes from one table lookup (inverse CDF, interpolated).
 #pragma once
 
 #include <array>
@@ -105,5 +109,70 @@ inline double Xoshiro256::Normal(const ZigguratTables& z) {
     if (z.f[layer] + Uniform() * (z.f[layer - 1] - z.f[layer]) < std::exp(-0.5 * x * x)) return x;
   }
 }
+
+// Counter-based random bits: the 64 bits at position `counter` of the
+// SplitMix64 sequence that starts at `key` (Steele, Lea, Flood 2014), so a
+// draw needs no state and any subset of draws may be made in any order.
+inline std::uint64_t CounterBits(std::uint64_t key, std::uint64_t counter) {
+  return SplitMix64(key + counter * 0x9E3779B97F4A7C15ull);
+}
+
+// Uniform in [0, 1) from the top 53 of 64 random bits.
+inline double UniformFromBits(std::uint64_t bits) {
+  return static_cast<double>(bits >> 11) * 0x1.0p-53;
+}
+
+// Standard normal variates by the inverse CDF, piecewise linear over kSize
+// segments of equal probability: 32 random bits pick the segment (top kBits)
+// and the place in it (the other bits). Node i is Φ⁻¹(i/kSize) except the two
+// outer nodes, set so each tail segment keeps the tail's exact conditional
+// mean; the table is odd-symmetric, so the mean is exactly zero. The variance
+// is 1.0002 (computed exactly in scan_rng_test), well inside the scanner's
+// 5 % need, but nothing lies beyond |node[0]| = 3.65 (a 2.6e-4 tail, which
+// a real device's range noise does not follow that far out either). A
+// segment is one 8-byte (node, slope) pair, so the 8 KiB table stays in L1
+// next to the scanner's other data.
+struct InverseNormalTable {
+  static constexpr int kBits = 10;
+  static constexpr int kSize = 1 << kBits;
+  struct Segment {
+    float node;   // value at the segment's start
+    float slope;  // next node − node
+  };
+  std::array<Segment, kSize> segment;
+  InverseNormalTable() {
+    // Φ⁻¹ by bisection on Φ(x) = erfc(−x/√2)/2: slow and obvious, run once.
+    auto inverse_cdf = [](double p) {
+      double lo = -10.0, hi = 10.0;
+      for (int it = 0; it < 64; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+      }
+      return 0.5 * (lo + hi);
+    };
+    std::array<double, kSize + 1> node{};
+    for (int i = 1; i < kSize / 2; ++i) node[i] = inverse_cdf(1.0 * i / kSize);
+    // E[Z | Z < z1] = −φ(z1)/Φ(z1); the linear segment's mean is (node0 + z1)/2.
+    const double z1 = node[1];
+    const double phi = std::exp(-0.5 * z1 * z1) / std::sqrt(2.0 * 3.14159265358979323846);
+    node[0] = 2.0 * (-phi * kSize) - z1;
+    node[kSize / 2] = 0.0;
+    for (int i = 0; i < kSize / 2; ++i) node[kSize - i] = -node[i];
+    for (int i = 0; i < kSize; ++i) {
+      segment[i] = {static_cast<float>(node[i]), static_cast<float>(node[i + 1] - node[i])};
+    }
+  }
+  static const InverseNormalTable& Get() {
+    static const InverseNormalTable table;
+    return table;
+  }
+  // N(0, 1) from 32 random bits.
+  float Normal(std::uint32_t bits) const {
+    const Segment& s = segment[bits >> (32 - kBits)];
+    const float place = static_cast<float>(bits & ((1u << (32 - kBits)) - 1u)) *
+                        (1.0f / static_cast<float>(1u << (32 - kBits)));
+    return s.node + place * s.slope;
+  }
+};
 
 }  // namespace thermo::sim::internal

@@ -1,16 +1,20 @@
 // The Riegl VZ-400-like scanner (DESIGN.md §6). Columns (head azimuths) are
-// processed in chunks of consecutive columns by std::threads. Primary rays are
-// traced in packets of 16 consecutive mirror rows (rtcIntersect16; the mirror
-// sweep makes them coherent) and kept as (distance, primitive) per row for the
-// previous, current and next column, so depth edges in both scan directions
-// are found from neighbours and checked with a few sub-rays over the beam
-// footprint; beams through glass are traced on as one coherent rtcIntersect1M
-// stream per column. A hit costs one lookup in a per-triangle table (unit
-// normal, surface, material). Every random draw of column c comes from its own
-// xoshiro256** stream DeriveSeed(seed, kColumnStream, c) (normals by the
-// ziggurat), so the scan never depends on how many threads ran it or how the
-// columns were chunked. The output is column-major (all returns of column 0
-// from the top row down, then column 1, …), appended in column order.
+// processed in chunks of consecutive columns by std::threads. The primary rays
+// of a column are traced as one coherent rtcIntersect1M stream down the
+// mirror sweep and kept as (distance, primitive) per row for the previous,
+// current and next column, so depth edges in both scan directions are found
+// from neighbours (a branch-free sweep flags the rows whose neighbours hit
+// another primitive) and checked with sub-rays over the beam footprint;
+// beams through glass are traced on as one coherent stream per column and
+// pane layer. A hit costs one lookup in a per-triangle table (unit normal,
+// surface, material). Every random draw is counter-based: draw (row,
+// purpose) of column c is SplitMix64 at that position of the stream
+// DeriveSeed(seed, kColumnStream, c), and range noise comes from an
+// interpolated inverse-CDF table, so the scan never depends on how many
+// threads ran it, how the columns were chunked, or the order of the passes.
+// The output is column-major (all returns of column 0 from the top row down,
+// then column 1, …), appended in column order; a sim::Scanner keeps the
+// output's capacity and all scratch between scans.
 #include "thermo/sim/scanner.h"
 
 #include <algorithm>
@@ -45,11 +49,11 @@ constexpr std::uint64_t kBiasStream = 0xB1A5u;
 // Columns per work item: at least kMinChunkColumns, so the two neighbour
 // columns traced again at its ends cost little; at most kMaxChunkColumns on
 // one thread, and at most kMaxSharedChunkColumns when several threads share
-// the scan (a chunk computed ahead of its turn is staged, and staging memory
-// that stays small is cheap to fill and to move).
+// the scan (a chunk computed ahead of its turn is staged and copied once, and
+// smaller chunks keep the threads' shares even).
 constexpr std::uint32_t kMinChunkColumns = 16;
 constexpr std::uint32_t kMaxChunkColumns = 128;
-constexpr std::uint32_t kMaxSharedChunkColumns = 32;
+constexpr std::uint32_t kMaxSharedChunkColumns = 64;
 constexpr std::uint32_t kMiss = 0xFFFFFFFFu;  // primitive of a beam that met nothing
 // How many chunks per thread a worker may run ahead of the output.
 constexpr std::uint32_t kMaxChunksAhead = 2;
@@ -149,53 +153,37 @@ inline Eigen::Vector3f DirWorld(const ScanSetup& setup, const Eigen::Vector3f& u
   return setup.cos_elevation[row] * u_world + setup.sin_elevation[row] * setup.z_world_scanner;
 }
 
-// Traces the primary rays of column `col` in packets of 16 consecutive mirror
-// rows (rtcIntersect16, coherent), keeping only distance and primitive.
-void TraceColumn(const ScanSetup& setup, std::uint32_t col, ColumnHits* out) {
+// Traces the primary rays of column `col` as one coherent rtcIntersect1M
+// stream down the mirror sweep (the raw benchmark's fastest mode on these
+// scenes), keeping only distance and primitive per row. `stream` is scratch.
+void TraceColumn(const ScanSetup& setup, std::uint32_t col, std::vector<RTCRayHit>* stream,
+                 ColumnHits* out) {
   const std::uint32_t rows = setup.grid.rows;
   out->t.resize(rows);
   out->prim.resize(rows);
   out->glass_rows.clear();
+  stream->resize(rows);
   const double a = col * setup.grid.azimuth_step_rad;
   out->cos_a = static_cast<float>(std::cos(a));
   out->sin_a = static_cast<float>(std::sin(a));
   out->u_world =
       setup.R_world_scanner.col(0) * out->cos_a + setup.R_world_scanner.col(1) * out->sin_a;
+  RTCRayHit* rays = stream->data();
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    internal::FillRayHit(setup.origin_world, DirWorld(setup, out->u_world, r), 0.0f, setup.t_far,
+                         &rays[r]);
+  }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRayHit16 packet;
-  alignas(64) int valid[16];
-  const Eigen::Vector3f& o = setup.origin_world;
-  for (std::uint32_t r0 = 0; r0 < rows; r0 += 16) {
-    const std::uint32_t n = std::min<std::uint32_t>(16, rows - r0);
-    for (std::uint32_t k = 0; k < 16; ++k) {
-      const std::uint32_t r = std::min(rows - 1, r0 + k);
-      valid[k] = k < n ? -1 : 0;
-      const Eigen::Vector3f d = DirWorld(setup, out->u_world, r);
-      packet.ray.org_x[k] = o.x();
-      packet.ray.org_y[k] = o.y();
-      packet.ray.org_z[k] = o.z();
-      packet.ray.dir_x[k] = d.x();
-      packet.ray.dir_y[k] = d.y();
-      packet.ray.dir_z[k] = d.z();
-      packet.ray.tnear[k] = 0.0f;
-      packet.ray.tfar[k] = setup.t_far;
-      packet.ray.time[k] = 0.0f;
-      packet.ray.mask[k] = 0xFFFFFFFFu;
-      packet.ray.id[k] = 0;
-      packet.ray.flags[k] = 0;
-      packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-    }
-    rtcIntersect16(valid, setup.scene, &context, &packet);
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const bool hit = packet.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
-      const std::uint32_t prim = hit ? packet.hit.primID[k] : kMiss;
-      out->t[r0 + k] = packet.ray.tfar[k];
-      out->prim[r0 + k] = prim;
-      if (hit && setup.triangles[prim].glass) out->glass_rows.push_back(r0 + k);
-    }
+  rtcIntersect1M(setup.scene, &context, rays, rows, sizeof(RTCRayHit));
+  const TriangleInfo* triangles = setup.triangles.data();
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    const bool hit = rays[r].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    const std::uint32_t prim = hit ? rays[r].hit.primID : kMiss;
+    out->t[r] = rays[r].ray.tfar;
+    out->prim[r] = prim;
+    if (hit && triangles[prim].glass) out->glass_rows.push_back(r);
   }
 }
 
@@ -213,19 +201,40 @@ inline bool Discontinuous(const ScanSetup& setup, std::uint32_t prim_centre,
   return std::abs(n_centre.dot(p_other - p_centre)) > gap;
 }
 
+// What each random draw of a ray is for: draw (row, purpose) of column c is
+// CounterBits(DeriveSeed(seed, kColumnStream, c), purpose·2³² + row), so the
+// draws never depend on the order the passes below make them in.
+enum Draw : std::uint64_t {
+  kDrawDropout = 1,
+  kDrawMix = 2,       // whether an edge return mixes
+  kDrawMixPlace = 3,  // where between the two depths it lands
+  kDrawNoise = 4,     // low 32 bits: range normal; high 32: reflectance noise
+  kDrawGlass = 16,    // + layer: the pane returns or the beam goes on
+};
+
+inline std::uint64_t DrawCounter(std::uint32_t row, std::uint64_t purpose) {
+  return (purpose << 32) | row;
+}
+
 // Per-worker scratch of FinishColumn, sized on first use.
 struct ColumnScratch {
   std::vector<std::uint8_t> through;  // per row, 1: the beam went through a pane first
-  std::vector<float> through_t;       // final hit of such rows (valid where through)
-  std::vector<std::uint32_t> through_prim;
+  std::vector<float> final_t;         // per row: distance of the hit that may return
+  std::vector<std::uint32_t> final_prim;
   std::vector<std::uint32_t> touched;                // rows with through set
   std::vector<std::uint32_t> pending, next_pending;  // rows on a pane, in row order
-  std::vector<RTCRayHit> batch;                      // continuation rays behind panes
+  std::vector<RTCRayHit> batch;                      // continuation rays and sub-rays
+  std::vector<std::uint32_t> mixing;                 // returns that mix: index in the column
+  std::vector<std::uint8_t> mixing_edges;            // their edge directions, bit mask
+  std::vector<std::uint32_t> sub_owner;              // sub-ray k belongs to mixing[...]
+  std::vector<std::uint8_t> maybe_edge;  // per row: a neighbour's primary primitive differs
 };
 
 // Computes the returns of column `col` given the primary hits of it and of
 // its neighbours and appends them to `sink`, in row order. Precondition: sink
-// has capacity for one more point per row (it never reallocates).
+// has capacity for one more point per row (it never reallocates). Passes:
+// glass (per pane layer, one coherent stream), range limits and dropouts,
+// mixed pixels (one stream of footprint sub-rays), noise and output.
 void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& prev,
                   const ColumnHits& cur, const ColumnHits& next, ColumnScratch* scratch,
                   std::vector<ScanPoint>* sink) {
@@ -233,8 +242,7 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
   const ScanOptions& opt = *setup.options;
   const TriangleInfo* triangles = setup.triangles.data();
   const float gap = static_cast<float>(opt.edge_gap_m);
-  internal::Xoshiro256 rng(internal::DeriveSeed(setup.seed, kColumnStream, col));
-  const internal::ZigguratTables& ziggurat = internal::ZigguratTables::Get();
+  const std::uint64_t key = internal::DeriveSeed(setup.seed, kColumnStream, col);
   const std::uint32_t rows = setup.grid.rows;
   const Eigen::Vector3f& u = cur.u_world;
 
@@ -242,20 +250,27 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
   // the other beams continue through it, traced layer by layer as one
   // coherent stream per column.
   scratch->through.resize(rows, 0);
-  scratch->through_t.resize(rows);
-  scratch->through_prim.resize(rows);
+  // Final hits per row: the primary ones, or copies that pass 1 updates.
+  const bool any_glass = !cur.glass_rows.empty();
+  if (any_glass) {
+    scratch->final_t.assign(cur.t.begin(), cur.t.end());
+    scratch->final_prim.assign(cur.prim.begin(), cur.prim.end());
+  }
+  const float* final_t = any_glass ? scratch->final_t.data() : cur.t.data();
+  const std::uint32_t* final_prim = any_glass ? scratch->final_prim.data() : cur.prim.data();
   scratch->touched.clear();
   scratch->pending.assign(cur.glass_rows.begin(), cur.glass_rows.end());
   for (int layer = 0; layer < opt.max_glass_layers && !scratch->pending.empty(); ++layer) {
     scratch->batch.clear();
     scratch->next_pending.clear();
     for (std::uint32_t r : scratch->pending) {
-      const bool through = scratch->through[r] != 0;
-      const std::uint32_t prim = through ? scratch->through_prim[r] : cur.prim[r];
-      const float t = through ? scratch->through_t[r] : cur.t[r];
+      const std::uint32_t prim = final_prim[r];
+      const float t = final_t[r];
       const Eigen::Vector3f dir = DirWorld(setup, u, r);
       const double cos_theta = std::abs(static_cast<double>(triangles[prim].normal_world.dot(dir)));
-      if (rng.Uniform() < opt.glass_return_max * cos_theta * cos_theta) continue;  // the pane
+      const double draw = internal::UniformFromBits(internal::CounterBits(
+          key, DrawCounter(r, kDrawGlass + static_cast<std::uint64_t>(layer))));
+      if (draw < opt.glass_return_max * cos_theta * cos_theta) continue;  // the pane
       scratch->next_pending.push_back(r);
       scratch->batch.emplace_back();
       internal::FillRayHit(setup.origin_world, dir, t + kGlassStep, setup.t_far,
@@ -275,29 +290,86 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
       const std::uint32_t prim = hit ? rayhit.hit.primID : kMiss;  // a miss: no return
       if (scratch->through[r] == 0) scratch->touched.push_back(r);
       scratch->through[r] = 1;
-      scratch->through_t[r] = rayhit.ray.tfar;
-      scratch->through_prim[r] = prim;
+      scratch->final_t[r] = rayhit.ray.tfar;
+      scratch->final_prim[r] = prim;
       if (hit && triangles[prim].glass) scratch->pending.push_back(r);
     }
   }
 
-  // Pass 2: range limits, dropouts, mixed pixels, noise.
+  // Pass 2: range limits, dropouts, noise and the output, in row order. A
+  // return on a depth edge (seen from a neighbour) that draws to mix is
+  // written as it stands and finished by pass 3.
   const bool mixing = spec.noise && setup.half_divergence_rad > 0.0f && opt.mixed_probability > 0.0;
-  const double kSqrt3 = std::sqrt(3.0);
-  const float inf = std::numeric_limits<float>::infinity();
+  const internal::InverseNormalTable& normal = internal::InverseNormalTable::Get();
+  const auto reflectance_half_width = static_cast<float>(opt.reflectance_noise * std::sqrt(3.0));
+  const bool noise = spec.noise;
+  const auto bias_m = static_cast<float>(setup.bias_m);
+  const auto sigma_m = static_cast<float>(spec.range_noise_m);
+  const auto min_range_m = static_cast<float>(spec.min_range_m);
+  const float* cos_elevation = setup.cos_elevation.data();
+  const float* sin_elevation = setup.sin_elevation.data();
+  // Range and reflectance with their noise (each return's draw is its own);
+  // false below the minimum range.
+  auto add_noise = [&](std::uint32_t r, float* range, float* reflectance) {
+    if (noise) {
+      const std::uint64_t bits = internal::CounterBits(key, DrawCounter(r, kDrawNoise));
+      *range += bias_m + sigma_m * normal.Normal(static_cast<std::uint32_t>(bits));
+      // Uniform on ±√3·σ: the stated 1σ at the price of one draw (the top
+      // 32 bits as a signed fraction of 2³¹, in [−1, 1)).
+      const auto place = static_cast<float>(static_cast<std::int32_t>(bits >> 32)) * 0x1.0p-31f;
+      *reflectance += reflectance_half_width * place;
+    }
+    return *range >= min_range_m;
+  };
+  // The point of row r at `range`, in the scanner frame.
+  auto make_point = [&](std::uint32_t r, float range, float reflectance, std::uint32_t surface) {
+    const float ce = cos_elevation[r];
+    return ScanPoint{range * Eigen::Vector3f(ce * cur.cos_a, ce * cur.sin_a, sin_elevation[r]),
+                     range,
+                     std::clamp(reflectance, 0.0f, 1.0f),
+                     r,
+                     col,
+                     surface};
+  };
+  scratch->mixing.clear();
+  scratch->mixing_edges.clear();
+  // Only a row whose primitive differs from a neighbour's can lie on a depth
+  // edge: one branch-free (vectorised) sweep finds them, so the plane tests
+  // below run for those rows alone.
+  scratch->maybe_edge.resize(rows);
+  std::uint8_t* const maybe_edge = scratch->maybe_edge.data();
+  if (mixing) {
+    const std::uint32_t* p = cur.prim.data();
+    const std::uint32_t* p_prev = prev.prim.data();
+    const std::uint32_t* p_next = next.prim.data();
+    maybe_edge[0] = (rows > 1 && p[0] != p[1]) | (p[0] != p_prev[0]) | (p[0] != p_next[0]);
+    for (std::uint32_t r = 1; r + 1 < rows; ++r) {
+      maybe_edge[r] = static_cast<std::uint8_t>((p[r] != p[r - 1]) | (p[r] != p[r + 1]) |
+                                                (p[r] != p_prev[r]) | (p[r] != p_next[r]));
+    }
+    if (rows > 1) {
+      const std::uint32_t r = rows - 1;
+      maybe_edge[r] = (p[r] != p[r - 1]) | (p[r] != p_prev[r]) | (p[r] != p_next[r]);
+    }
+  }
+  // The column's points are written through a pointer into room for one per
+  // row (made in cache, just before it is overwritten); the unused rest is
+  // trimmed at the end.
+  const std::size_t column_begin = sink->size();
+  sink->resize(column_begin + rows);
+  ScanPoint* const column = sink->data() + column_begin;
+  std::uint32_t count = 0;
   for (std::uint32_t r = 0; r < rows; ++r) {
-    const bool through_glass = scratch->through[r] != 0;
-    const std::uint32_t prim = through_glass ? scratch->through_prim[r] : cur.prim[r];
+    const std::uint32_t prim = final_prim[r];
     if (prim == kMiss) continue;  // sky, or nothing behind a pane
-    const float t = through_glass ? scratch->through_t[r] : cur.t[r];
+    const float t = final_t[r];
     const TriangleInfo& triangle = triangles[prim];
     const Eigen::Vector3f dir = DirWorld(setup, u, r);
     const float cos_theta = std::min(1.0f, std::abs(triangle.normal_world.dot(dir)));
     // range > max_range·sqrt(min(1, ρcosθ/ρ_ref)), squared to spare the sqrt.
     const float range2 = t * t;
     if (range2 > setup.max_range2_f || range2 > triangle.range2_per_cos * cos_theta) continue;
-    const double rho_eff = static_cast<double>(triangle.reflectance) * cos_theta;
-    double range = t;
+    const float rho_eff = triangle.reflectance * cos_theta;
     // Dropouts; a pane that returned already passed its own cos²θ draw.
     if (cos_theta < triangle.dropout_cos) {
       double p_drop = 0.0;
@@ -307,70 +379,106 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
       if (rho_eff < opt.dark_reflectance) {
         p_drop += opt.dark_dropout_max * (1.0 - rho_eff / opt.dark_reflectance);
       }
-      if (p_drop > 0.0 && rng.Uniform() < p_drop) continue;
+      if (p_drop > 0.0 && internal::UniformFromBits(
+                              internal::CounterBits(key, DrawCounter(r, kDrawDropout))) < p_drop) {
+        continue;
+      }
     }
+    // Mixed pixels: only where a neighbour shows a depth edge, confirmed in
+    // pass 3 by sub-rays at the rim of the beam footprint.
+    if (mixing && maybe_edge[r] != 0 && scratch->through[r] == 0) {
+      const Eigen::Vector3f p_centre = t * dir;
+      const Eigen::Vector3f& n = triangle.normal_world;
+      // Which neighbours lie across a depth edge: row above (+up), row
+      // below (−up), previous column (−side, lower azimuth), next (+side).
+      const unsigned edges =
+          (r > 0 && Discontinuous(setup, prim, p_centre, n, cur, r - 1, gap) ? 1u : 0u) |
+          (r + 1 < rows && Discontinuous(setup, prim, p_centre, n, cur, r + 1, gap) ? 2u : 0u) |
+          (Discontinuous(setup, prim, p_centre, n, prev, r, gap) ? 4u : 0u) |
+          (Discontinuous(setup, prim, p_centre, n, next, r, gap) ? 8u : 0u);
+      if (edges != 0 && internal::UniformFromBits(internal::CounterBits(
+                            key, DrawCounter(r, kDrawMix))) < opt.mixed_probability) {
+        scratch->mixing.push_back(count);
+        scratch->mixing_edges.push_back(static_cast<std::uint8_t>(edges));
+        column[count++] = make_point(r, t, rho_eff, triangle.surface);  // finished in pass 3
+        continue;
+      }
+    }
+    float range = t;
+    float reflectance = rho_eff;
+    if (add_noise(r, &range, &reflectance)) {
+      column[count++] = make_point(r, range, reflectance, triangle.surface);
+    }
+  }
 
-    double reflectance = rho_eff;
-    if (spec.noise) {
-      // Mixed pixels: only where a neighbour shows a depth edge, confirmed by
-      // sub-rays at the rim of the beam footprint.
-      if (mixing && !through_glass) {
-        const Eigen::Vector3f p_centre = t * dir;
-        const Eigen::Vector3f& n = triangle.normal_world;
-        // Which neighbours lie across a depth edge: row above (+up), row
-        // below (−up), previous column (−side, lower azimuth), next (+side).
-        const bool edge_up = r > 0 && Discontinuous(setup, prim, p_centre, n, cur, r - 1, gap);
-        const bool edge_down =
-            r + 1 < rows && Discontinuous(setup, prim, p_centre, n, cur, r + 1, gap);
-        const bool edge_prev = Discontinuous(setup, prim, p_centre, n, prev, r, gap);
-        const bool edge_next = Discontinuous(setup, prim, p_centre, n, next, r, gap);
-        // The mixing draw comes first, so sub-rays are cast only for returns
-        // that would mix; the distribution is the same.
-        if ((edge_up || edge_down || edge_prev || edge_next) &&
-            rng.Uniform() < opt.mixed_probability) {
-          Eigen::Vector3f side = setup.z_world_scanner.cross(dir);
-          if (side.norm() < 1e-6f) side = setup.R_world_scanner.col(0);
-          side.normalize();
-          const Eigen::Vector3f up = dir.cross(side).normalized();
-          const float h = setup.half_divergence_rad;
-          float other_distance = -1.0f;
-          // One sub-ray at the footprint's rim towards each edge neighbour.
-          const std::pair<bool, Eigen::Vector3f> towards[4] = {
-              {edge_up, up}, {edge_down, -up}, {edge_prev, -side}, {edge_next, side}};
-          for (const auto& [edge, offset] : towards) {
-            if (!edge) continue;
-            const Eigen::Vector3f sub_dir = (dir + h * offset).normalized();
-            RTCIntersectContext context;
-            rtcInitIntersectContext(&context);
-            RTCRayHit sub;
-            internal::FillRayHit(setup.origin_world, sub_dir, 0.0f, inf, &sub);
-            rtcIntersect1(setup.scene, &context, &sub);
-            if (sub.hit.geomID != RTC_INVALID_GEOMETRY_ID &&
-                std::abs(n.dot(sub.ray.tfar * sub_dir - p_centre)) > gap) {
-              other_distance = sub.ray.tfar;
-              break;
-            }
-          }
-          if (other_distance > 0.0f) {
-            range = range + rng.Uniform() * (static_cast<double>(other_distance) - range);
-          }
+  // Pass 3, mixed pixels: one sub-ray at the footprint's rim towards each
+  // edge neighbour, all of the column's in one stream; the first of them (in
+  // the order up, down, previous, next) that lands off the centre's plane
+  // moves the return uniformly between the two depths. Then its noise; a
+  // return that ends below the minimum range is removed.
+  if (!scratch->mixing.empty()) {
+    const float h = setup.half_divergence_rad;
+    const float inf = std::numeric_limits<float>::infinity();
+    scratch->batch.clear();
+    scratch->sub_owner.clear();
+    for (std::size_t m = 0; m < scratch->mixing.size(); ++m) {
+      const Eigen::Vector3f dir = DirWorld(setup, u, column[scratch->mixing[m]].row);
+      Eigen::Vector3f side = setup.z_world_scanner.cross(dir);
+      if (side.norm() < 1e-6f) side = setup.R_world_scanner.col(0);
+      side.normalize();
+      const Eigen::Vector3f up = dir.cross(side).normalized();
+      const Eigen::Vector3f towards[4] = {up, -up, -side, side};
+      for (int e = 0; e < 4; ++e) {
+        if ((scratch->mixing_edges[m] & (1u << e)) == 0) continue;
+        scratch->batch.emplace_back();
+        internal::FillRayHit(setup.origin_world, (dir + h * towards[e]).normalized(), 0.0f, inf,
+                             &scratch->batch.back());
+        scratch->sub_owner.push_back(static_cast<std::uint32_t>(m));
+      }
+    }
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect1M(setup.scene, &context, scratch->batch.data(),
+                   static_cast<unsigned>(scratch->batch.size()), sizeof(RTCRayHit));
+    std::size_t k = 0;
+    bool removed = false;
+    for (std::size_t m = 0; m < scratch->mixing.size(); ++m) {
+      ScanPoint& point = column[scratch->mixing[m]];
+      const std::uint32_t r = point.row;
+      const float t = point.range_m;  // the centre hit, not yet noisy
+      const Eigen::Vector3f p_centre = t * DirWorld(setup, u, r);
+      const Eigen::Vector3f& n = triangles[final_prim[r]].normal_world;
+      float other_distance = -1.0f;
+      for (; k < scratch->batch.size() && scratch->sub_owner[k] == m; ++k) {
+        const RTCRayHit& sub = scratch->batch[k];
+        if (other_distance > 0.0f || sub.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+        const Eigen::Vector3f sub_dir(sub.ray.dir_x, sub.ray.dir_y, sub.ray.dir_z);
+        if (std::abs(n.dot(sub.ray.tfar * sub_dir - p_centre)) > gap) {
+          other_distance = sub.ray.tfar;
         }
       }
-      range += setup.bias_m + spec.range_noise_m * rng.Normal(ziggurat);
-      // Uniform on ±√3·σ: the stated 1σ at the price of one draw.
-      reflectance += opt.reflectance_noise * kSqrt3 * (2.0 * rng.Uniform() - 1.0);
+      float range = t;
+      if (other_distance > 0.0f) {
+        const double place =
+            internal::UniformFromBits(internal::CounterBits(key, DrawCounter(r, kDrawMixPlace)));
+        range = static_cast<float>(t + place * (static_cast<double>(other_distance) - t));
+      }
+      float reflectance = point.reflectance;
+      if (add_noise(r, &range, &reflectance)) {
+        point = make_point(r, range, reflectance, point.surface);
+      } else {
+        point.range_m = -1.0f;  // removed below
+        removed = true;
+      }
     }
-    if (range < spec.min_range_m) continue;
-    ScanPoint* point = &sink->emplace_back();
-    const float ce = setup.cos_elevation[r];
-    point->range_m = static_cast<float>(range);
-    point->p_scanner =
-        point->range_m * Eigen::Vector3f(ce * cur.cos_a, ce * cur.sin_a, setup.sin_elevation[r]);
-    point->reflectance = static_cast<float>(std::clamp(reflectance, 0.0, 1.0));
-    point->row = r;
-    point->col = col;
-    point->surface = triangle.surface;
+    if (removed) {
+      count = static_cast<std::uint32_t>(
+          std::remove_if(column, column + count,
+                         [](const ScanPoint& point) { return point.range_m < 0.0f; }) -
+          column);
+    }
   }
+  sink->resize(column_begin + count);
   for (std::uint32_t r : scratch->touched) scratch->through[r] = 0;
 }
 
@@ -442,7 +550,41 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
 
 Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
                   const ScannerSpec& spec, std::uint64_t seed, const ScanOptions& options) {
-  ValidateOptions(options);
+  Scan scan;
+  Scanner(options).Run(world, T_world_scanner, spec, seed, &scan);
+  return scan;
+}
+
+// What a Scanner keeps between scans: each worker's column slots and scratch,
+// and the staging buffers of chunks finished ahead of their turn.
+struct Scanner::Workspace {
+  struct Worker {
+    ColumnHits slots[3];
+    ColumnScratch scratch;
+    std::vector<RTCRayHit> stream;  // primary rays of one column
+  };
+  std::vector<Worker> workers;
+  std::vector<std::vector<ScanPoint>> staged;        // per chunk of the current scan
+  std::vector<std::vector<ScanPoint>> free_buffers;  // staging to reuse
+};
+
+Scanner::Scanner(const ScanOptions& options)
+    : options_(options), workspace_(std::make_unique<Workspace>()) {
+  ValidateOptions(options_);
+}
+Scanner::~Scanner() = default;
+Scanner::Scanner(Scanner&&) noexcept = default;
+Scanner& Scanner::operator=(Scanner&&) noexcept = default;
+
+void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
+                  const ScannerSpec& spec, std::uint64_t seed, Scan* scan_out) {
+  if (scan_out == nullptr) throw std::invalid_argument("scanner: Run needs an output Scan");
+  Scan& scan = *scan_out;
+  scan.points.clear();
+  scan.rows = scan.cols = 0;
+  scan.range_bias_m = 0.0;
+  const ScanOptions& options = options_;
+  Workspace& workspace = *workspace_;
   if (!T_world_scanner.matrix().allFinite()) {
     throw std::invalid_argument("scanner: T_world_scanner must be finite (a station pose is NaN)");
   }
@@ -478,18 +620,22 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
                                 std::to_string(cols) + " columns of the scan");
   }
 
-  Scan scan;
-  scan.rows = setup.grid.rows;
-  scan.cols = cols;
   if (spec.noise && spec.range_bias_max_m > 0.0) {
     std::mt19937_64 bias_rng(internal::DeriveSeed(seed, kBiasStream, 0));
     setup.bias_m = std::uniform_real_distribution<double>(-spec.range_bias_max_m,
                                                           spec.range_bias_max_m)(bias_rng);
   }
+  scan.rows = setup.grid.rows;
+  scan.cols = cols;
   scan.range_bias_m = setup.bias_m;
-  // Upper bound: one return per ray. Pages never written are never committed.
-  scan.points.reserve(static_cast<std::size_t>(col_end - col_begin) * setup.grid.rows);
-  AdviseHugePages(scan.points.data(), scan.points.capacity() * sizeof(ScanPoint));
+  // Upper bound: one return per ray. Pages never written are never committed;
+  // a reused Scan keeps its (already faulted-in) capacity.
+  const std::size_t capacity = static_cast<std::size_t>(col_end - col_begin) * setup.grid.rows;
+  if (scan.points.capacity() < capacity) {
+    scan.points = std::vector<ScanPoint>();
+    scan.points.reserve(capacity);
+    AdviseHugePages(scan.points.data(), scan.points.capacity() * sizeof(ScanPoint));
+  }
 
   const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
   const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : hardware;
@@ -503,6 +649,8 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
                                 threads == 1 ? kMaxChunkColumns : kMaxSharedChunkColumns);
   const std::uint32_t num_chunks = (span + chunk_columns - 1) / chunk_columns;
   const std::size_t rows = setup.grid.rows;
+  const unsigned pool_size = std::min<unsigned>(threads, num_chunks);
+  if (workspace.workers.size() < pool_size) workspace.workers.resize(pool_size);
 
   // Workers take chunks in order, and the output is appended strictly in
   // chunk order. The worker whose chunk is next in line ("the head", chunk ==
@@ -519,24 +667,44 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
   std::mutex order_mutex;
   std::condition_variable ahead_cv;
   std::atomic<bool> failed{false};
-  std::exception_ptr failure;                              // guarded by order_mutex
-  std::vector<std::vector<ScanPoint>> staged(num_chunks);  // finished early; guarded
-  std::vector<std::uint8_t> done(num_chunks, 0);           // staged[k] is complete; guarded
-  std::vector<std::vector<ScanPoint>> free_buffers;        // staging to reuse; guarded
+  std::exception_ptr failure;                                      // guarded by order_mutex
+  std::vector<std::vector<ScanPoint>>& staged = workspace.staged;  // finished early; guarded
+  staged.resize(num_chunks);
+  std::vector<std::uint8_t> done(num_chunks, 0);  // staged[k] is complete; guarded
+  std::vector<std::vector<ScanPoint>>& free_buffers = workspace.free_buffers;  // guarded
   const std::uint32_t max_ahead = kMaxChunksAhead * threads;
-  // Appends every finished staged chunk that is next in line. Caller holds order_mutex.
-  auto advance = [&]() {
-    for (std::uint32_t k = appended.load(); k < num_chunks && done[k] != 0; ++k) {
-      scan.points.insert(scan.points.end(), staged[k].begin(), staged[k].end());
-      staged[k].clear();
-      free_buffers.push_back(std::move(staged[k]));
-      appended.store(k + 1, std::memory_order_release);
+  bool appending = false;  // a worker is copying staged chunks out; guarded
+  // Appends every finished staged chunk that is next in line. `lock` holds
+  // order_mutex; it is released while the points are copied, so the other
+  // workers never wait for a copy. Meanwhile nobody else touches those
+  // chunks or scan.points: `appended` moves on only after the copy, so no
+  // worker can become the head, and a second caller leaves the work to the
+  // first (which looks again for chunks finished meanwhile).
+  auto advance = [&](std::unique_lock<std::mutex>& lock) {
+    if (appending) return;
+    appending = true;
+    for (;;) {
+      const std::uint32_t first = appended.load();
+      std::uint32_t last = first;
+      while (last < num_chunks && done[last] != 0) ++last;
+      if (last == first) break;
+      lock.unlock();
+      for (std::uint32_t k = first; k < last; ++k) {
+        scan.points.insert(scan.points.end(), staged[k].begin(), staged[k].end());
+      }
+      lock.lock();
+      for (std::uint32_t k = first; k < last; ++k) {
+        staged[k].clear();
+        free_buffers.push_back(std::move(staged[k]));
+      }
+      appended.store(last, std::memory_order_release);
+      ahead_cv.notify_all();
     }
+    appending = false;
   };
-  auto worker = [&]() {
+  auto worker = [&](unsigned index) {
     try {
-      ColumnHits slots[3];
-      ColumnScratch scratch;
+      Workspace::Worker& mine = workspace.workers[index];
       for (;;) {
         const std::uint32_t chunk = next_chunk.fetch_add(1);
         if (chunk >= num_chunks || failed.load()) return;
@@ -551,20 +719,21 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
           }
         }
         bool head = appended.load(std::memory_order_acquire) == chunk;
-        if (!head && staging.capacity() == 0) {
+        if (!head && staging.capacity() < chunk_columns * rows) {
+          staging = std::vector<ScanPoint>();
           staging.reserve(chunk_columns * rows);
           AdviseHugePages(staging.data(), staging.capacity() * sizeof(ScanPoint));
         }
         const std::uint32_t c0 = col_begin + chunk * chunk_columns;
         const std::uint32_t c1 = std::min(col_end, c0 + chunk_columns);
         // Slots rotate: prev, current, next.
-        ColumnHits* prev = &slots[0];
-        ColumnHits* cur = &slots[1];
-        ColumnHits* nxt = &slots[2];
-        TraceColumn(setup, (c0 + cols - 1) % cols, prev);
-        TraceColumn(setup, c0, cur);
+        ColumnHits* prev = &mine.slots[0];
+        ColumnHits* cur = &mine.slots[1];
+        ColumnHits* nxt = &mine.slots[2];
+        TraceColumn(setup, (c0 + cols - 1) % cols, &mine.stream, prev);
+        TraceColumn(setup, c0, &mine.stream, cur);
         for (std::uint32_t c = c0; c < c1; ++c) {
-          TraceColumn(setup, (c + 1) % cols, nxt);
+          TraceColumn(setup, (c + 1) % cols, &mine.stream, nxt);
           if (!head && appended.load(std::memory_order_acquire) == chunk) {
             head = true;  // the chunks before ours are in: move what we staged
             scan.points.insert(scan.points.end(), staging.begin(), staging.end());
@@ -572,12 +741,12 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
           }
           // Only the head touches scan.points, and the reserve above means
           // the vector never reallocates.
-          FinishColumn(setup, c, *prev, *cur, *nxt, &scratch, head ? &scan.points : &staging);
+          FinishColumn(setup, c, *prev, *cur, *nxt, &mine.scratch, head ? &scan.points : &staging);
           std::swap(prev, cur);
           std::swap(cur, nxt);
         }
         {
-          std::lock_guard<std::mutex> lock(order_mutex);
+          std::unique_lock<std::mutex> lock(order_mutex);
           if (head) {
             appended.store(chunk + 1, std::memory_order_release);
             if (staging.capacity() > 0) free_buffers.push_back(std::move(staging));
@@ -585,7 +754,7 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
             staged[chunk] = std::move(staging);
             done[chunk] = 1;
           }
-          advance();
+          advance(lock);
         }
         ahead_cv.notify_all();
       }
@@ -598,13 +767,22 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
       ahead_cv.notify_all();
     }
   };
-  const unsigned pool_size = std::min<unsigned>(threads, num_chunks);
   std::vector<std::thread> pool;
-  for (unsigned i = 1; i < pool_size; ++i) pool.emplace_back(worker);
-  worker();
+  for (unsigned i = 1; i < pool_size; ++i) pool.emplace_back(worker, i);
+  worker(0);
   for (std::thread& thread : pool) thread.join();
-  if (failure) std::rethrow_exception(failure);
-  return scan;
+  // Staging left over by a failed scan goes back to the pool of buffers.
+  for (std::vector<ScanPoint>& buffer : staged) {
+    if (buffer.capacity() > 0) {
+      buffer.clear();
+      free_buffers.push_back(std::move(buffer));
+    }
+  }
+  staged.clear();
+  if (failure) {
+    scan.points.clear();
+    std::rethrow_exception(failure);
+  }
 }
 
 }  // namespace thermo::sim

@@ -254,6 +254,21 @@ TEST(DetectWindowsTest, DegenerateInputsNameTheFailingStage) {
       }
       continue;
     }
+    // robust: the east wall is inferred at the room's observed extent (the
+    // cut, 0.3 m before it), flagged in the result, and detection goes on.
+    ASSERT_TRUE(result.ok) << result.failed_stage << ": " << result.failure;
+    EXPECT_NE(result.walls.note.find("inferred, not seen"), std::string::npos) << result.walls.note;
+    EXPECT_LE(result.walls.confidence, 0.5);
+    int inferred = 0;
+    for (const WallLine& w : result.walls.walls) inferred += w.inferred ? 1 : 0;
+    EXPECT_EQ(inferred, 1);
+    const auto errors = testing::MatchWalls(result.walls, room);
+    EXPECT_NEAR(errors[1].offset_m, 0.3, 0.1);
+    for (const int k : {0, 2, 3}) EXPECT_LT(errors[k].offset_m, 0.02) << k;
+    // Without the inference the wall stage fails and says why.
+    DetectionOptions strict = options;
+    strict.walls.infer_occluded_wall = false;
+    result = DetectWindows(occluded, strict);
     EXPECT_FALSE(result.ok);
     EXPECT_EQ(result.failed_stage, "walls") << result.failure;
     EXPECT_NE(result.failure.find("occluded"), std::string::npos);

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "label_test_util.h"
+#include "thermo/core/label_context.h"
 #include "thermo/core/label_fit.h"
 
 namespace thermo::core {
@@ -60,26 +61,183 @@ TEST(LogStatFeatures, RatioIsScaleFreeAndWhiteNoiseIsLog2OverRootPi) {
   EXPECT_LT(FeaturesOf(ramp, model).log_ratio, f.log_ratio - 2.0);
 }
 
+// Synthetic context features (label_context.h) per label: each feature's
+// centre depends on the label, one value in seven unknown (NaN).
+void AddSyntheticContext(std::vector<LabelTrainingWindow>* windows, double separation,
+                         std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int index = 0;
+  for (LabelTrainingWindow& window : *windows) {
+    const int label = static_cast<int>(window.label);
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      const double centre = separation * ((label + k) % kNumLabels);
+      window.context[k] = (index + k) % 7 == 3 ? std::nan("") : centre + normal(rng);
+    }
+    ++index;
+  }
+}
+
 TEST(LogStatFitObjective, GradientMatchesCentralDifferences) {
+  constexpr int kP = LogStatFitObjective::kNumParams;
+  std::vector<LabelTrainingWindow> windows = MakeSuite(10, 3);
+  AddSyntheticContext(&windows, 1.0, 3);
+  for (const bool fit_context : {false, true}) {
+    LogStatFitOptions options;
+    options.fit_samples = 128;
+    options.fit_context = fit_context;
+    const LogStatFitObjective objective(windows, options);
+    ASSERT_EQ(objective.used(), 9);
+    std::array<double, kP> x{};
+    const std::array<double, 13> stat = {-3.0, 0.2, -0.3, -1.0, 0.5,  0.1,          -1.2,
+                                         -0.5, 0.0, 0.3,  -0.2, -0.8, std::log(3.0)};
+    std::copy(stat.begin(), stat.end(), x.begin());
+    for (int k = 13; k < kP; ++k) x[k] = 0.1 * (k % 5) - 0.2;
+    std::array<double, kP> gradient{};
+    const double value = objective.Evaluate(x.data(), gradient.data());
+    EXPECT_EQ(objective.Evaluate(x.data(), nullptr), value);
+    for (int k = 0; k < kP; ++k) {
+      const double h = 1e-5;
+      std::array<double, kP> plus = x, minus = x;
+      plus[k] += h;
+      minus[k] -= h;
+      const double numeric =
+          (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
+          (2 * h);
+      EXPECT_NEAR(gradient[k], numeric, 1e-6 + 1e-5 * std::abs(numeric))
+          << "parameter " << k << " fit_context " << fit_context;
+      // Without fit_context the context entries do not enter the loss.
+      if (!fit_context && k >= 13) {
+        EXPECT_EQ(gradient[k], 0.0);
+      }
+    }
+  }
+}
+
+TEST(ContextFactor, NormalizationIsTheIntegralOfExpMinusEnergy) {
+  // ∫ exp(−E(f)) df over ℝ by the substitution f = mean + width·√ν·tan θ
+  // (trapezoid in θ: the integrand is smooth for ν >= 2) against the closed form.
+  for (const double nu : {2.0, 3.0, 5.5}) {
+    const ContextParams params{1.3, 0.7};
+    const int steps = 20000;
+    double integral = 0.0;
+    for (int i = 1; i < steps; ++i) {
+      const double theta = -M_PI / 2 + M_PI * i / steps;
+      const double scale = params.width * std::sqrt(nu);
+      const double f = params.mean + scale * std::tan(theta);
+      const double df = scale / (std::cos(theta) * std::cos(theta)) * (M_PI / steps);
+      integral += std::exp(-ContextEnergy(params, f, nu)) * df;
+    }
+    EXPECT_NEAR(std::log(integral), ContextLogZ(params, nu), 1e-4) << "nu " << nu;
+  }
+  // ν = 2: ∫ (1 + z²/2)^(−1) dz = π√2, times the width.
+  EXPECT_NEAR(ContextLogZ(ContextParams{0.0, 2.0}, 2.0), std::log(2.0 * M_PI * std::sqrt(2.0)),
+              1e-12);
+}
+
+TEST(ContextFactor, LabelWindowAddsEnergyAndLogZPerFiniteFeature) {
+  const LabelTrainingWindow window = MakeWindow(WindowLabel::kClosed, 21);
+  ZCache cache;
+  LabelingOptions options;
+  options.z_cache = &cache;
+  const LabelingResult plain = LabelWindow(window.points, window.temperature_c, options);
+  ASSERT_TRUE(plain.ok) << plain.failure;
+  options.model.use_context = true;
+  options.model.context_mask = (1u << kNumContextFeatures) - 1u;  // every feature
+  for (int label = 0; label < kNumLabels; ++label) {
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      options.model.context[label][k] = ContextParams{0.5 * label - 0.1 * k, 0.3 + 0.2 * label};
+    }
+  }
+  std::array<double, kNumContextFeatures> features = NoContextFeatures();
+  // No finite feature: exactly the samples-only result.
+  const LabelingResult none = LabelWindow(window.points, window.temperature_c, features, options);
+  ASSERT_TRUE(none.ok);
+  for (int l = 0; l < kNumLabels; ++l) EXPECT_NEAR(none.posterior[l], plain.posterior[l], 1e-12);
+  features[kColdness] = 1.0;
+  features[kEdgeContrast] = -0.4;
+  const LabelingResult with = LabelWindow(window.points, window.temperature_c, features, options);
+  ASSERT_TRUE(with.ok);
+  std::array<double, kNumLabels> log_score{};
+  for (int l = 0; l < kNumLabels; ++l) {
+    double energy = 0.0, log_z = 0.0;
+    for (const int k : {static_cast<int>(kColdness), static_cast<int>(kEdgeContrast)}) {
+      energy += ContextEnergy(options.model.context[l][k], features[k], options.model.tail_dof);
+      log_z += ContextLogZ(options.model.context[l][k], options.model.tail_dof);
+    }
+    EXPECT_NEAR(with.energy[l], plain.energy[l] + energy, 1e-12);
+    EXPECT_NEAR(with.log_z[l], plain.log_z[l] + log_z, 1e-12);
+    log_score[l] = -with.energy[l] - with.log_z[l];
+  }
+  const double total =
+      std::log(std::exp(log_score[0]) + std::exp(log_score[1]) + std::exp(log_score[2]));
+  for (int l = 0; l < kNumLabels; ++l) {
+    EXPECT_NEAR(with.posterior[l], std::exp(log_score[l] - total), 1e-12);
+  }
+  // A feature outside context_mask is left out like an unknown one.
+  LabelingOptions masked = options;
+  masked.model.context_mask = 1u << kColdness;
+  const LabelingResult only = LabelWindow(window.points, window.temperature_c, features, masked);
+  ASSERT_TRUE(only.ok);
+  for (int l = 0; l < kNumLabels; ++l) {
+    const ContextParams& p = options.model.context[l][kColdness];
+    EXPECT_NEAR(only.energy[l],
+                plain.energy[l] + ContextEnergy(p, features[kColdness], options.model.tail_dof),
+                1e-12);
+    EXPECT_NEAR(only.log_z[l], plain.log_z[l] + ContextLogZ(p, options.model.tail_dof), 1e-12);
+  }
+  EXPECT_NE(HashLogStatModel(masked.model), HashLogStatModel(options.model));
+  // The model hash (cache key) changes with the context parameters.
+  LogStatModel other = options.model;
+  other.context[1][2].mean += 0.25;
+  EXPECT_NE(HashLogStatModel(other), HashLogStatModel(options.model));
+  // ν <= 1 has no normalizable context factor: a clear error.
+  options.model.tail_dof = 1.0;
+  const LabelingResult bad = LabelWindow(window.points, window.temperature_c, features, options);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.failure.find("tail_dof"), std::string::npos) << bad.failure;
+}
+
+TEST(LogStatFit, ContextFeaturesImproveHeldOutLogLoss) {
+  // Windows whose samples separate the labels only partly (few training
+  // windows, a wide fixture) plus informative context features: fitting the
+  // context factors must lower the held-out log loss and the model must
+  // round-trip through its include form.
+  std::vector<LabelTrainingWindow> train = MakeSuite(40, 8);
+  std::vector<LabelTrainingWindow> test = MakeSuite(900, 8);
+  AddSyntheticContext(&train, 2.0, 1);
+  AddSyntheticContext(&test, 2.0, 2);
   LogStatFitOptions options;
   options.fit_samples = 128;
-  const LogStatFitObjective objective(MakeSuite(10, 3), options);
-  ASSERT_EQ(objective.used(), 9);
-  const std::array<double, 13> x = {-3.0, 0.2, -0.3, -1.0, 0.5,  0.1,          -1.2,
-                                    -0.5, 0.0, 0.3,  -0.2, -0.8, std::log(3.0)};
-  std::array<double, 13> gradient{};
-  const double value = objective.Evaluate(x.data(), gradient.data());
-  EXPECT_EQ(objective.Evaluate(x.data(), nullptr), value);
-  for (int k = 0; k < 13; ++k) {
-    const double h = 1e-5;
-    std::array<double, 13> plus = x, minus = x;
-    plus[k] += h;
-    minus[k] -= h;
-    const double numeric =
-        (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
-        (2 * h);
-    EXPECT_NEAR(gradient[k], numeric, 1e-6 + 1e-5 * std::abs(numeric)) << "parameter " << k;
+  options.threads = 2;
+  const LogStatFitResult samples = FitLogStatModel(train, options);
+  options.fit_context = true;
+  const LogStatFitResult context = FitLogStatModel(train, options);
+  ASSERT_TRUE(samples.ok && context.ok) << samples.failure << context.failure;
+  EXPECT_FALSE(samples.model.use_context);
+  EXPECT_TRUE(context.model.use_context);
+  // The moment start's centres are the synthetic ones (separation·((label + k)
+  // mod 3)) within 3.4 standard errors of a mean of 8 (σ = 1); the fit (cross-
+  // entropy, not density estimation) moves them, the prior keeps them close.
+  for (int label = 0; label < kNumLabels; ++label) {
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      EXPECT_NEAR(context.start.context[label][k].mean, 2.0 * ((label + k) % kNumLabels), 1.2);
+      EXPECT_NEAR(context.model.context[label][k].mean, context.start.context[label][k].mean, 2.0);
+    }
   }
+  ZCache cache;
+  LabelingOptions labeling;
+  labeling.z_cache = &cache;
+  labeling.z_samples = 2048;
+  const LabelEvaluation a = EvaluateLabeling(test, WithLogStatModel(labeling, samples.model));
+  const LabelEvaluation b = EvaluateLabeling(test, WithLogStatModel(labeling, context.model));
+  EXPECT_LT(b.log_loss, a.log_loss);
+  EXPECT_GE(b.accuracy, a.accuracy);
+  std::printf("context features: accuracy %.3f -> %.3f, log loss %.3f -> %.3f\n", a.accuracy,
+              b.accuracy, a.log_loss, b.log_loss);
+  const std::string include = LogStatModelToInclude(context.model);
+  EXPECT_NE(include.find("true,"), std::string::npos);
+  EXPECT_NE(include.find("ContextParams{"), std::string::npos);
 }
 
 TEST(LogStatFit, HeldOutSyntheticAccuracyBeatsTableTwo) {
@@ -111,7 +269,8 @@ TEST(LogStatFit, HeldOutSyntheticAccuracyBeatsTableTwo) {
   // The fitting approximation of the posteriors (one scrambling of 256
   // Sobol' points) against LabelWindow's 16 × 1024 estimator on the box.
   const LogStatFitObjective objective(train, options);
-  const std::array<double, 13> x = LogStatFitObjective::ToVector(fit.model);
+  const std::array<double, LogStatFitObjective::kNumParams> x =
+      LogStatFitObjective::ToVector(fit.model);
   for (int i = 0; i < 6; ++i) {
     const LabelingResult result =
         LabelWindow(train[i].points, train[i].temperature_c, WithLogStatModel(labeling, fit.model));

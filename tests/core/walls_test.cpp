@@ -80,6 +80,34 @@ void ExpectWalls(const WallResult& result, const Rectangle2d& room, double max_o
   }
 }
 
+// Exactly one wall of result is inferred: the one matching room wall
+// `inferred_k`, at distance `distance` from the origin (within tolerance);
+// the other three match the true walls within 1 cm and 0.2°, the note says
+// the wall was inferred, and the confidence is at most 0.5.
+void ExpectInferredWall(const WallResult& result, const Rectangle2d& room, int inferred_k,
+                        double distance, double tolerance) {
+  ASSERT_TRUE(result.ok) << result.failure;
+  int inferred = 0;
+  for (const WallLine& w : result.walls) inferred += w.inferred ? 1 : 0;
+  EXPECT_EQ(inferred, 1);
+  EXPECT_NE(result.note.find("inferred, not seen"), std::string::npos) << result.note;
+  EXPECT_LE(result.confidence, 0.5);
+  for (int k = 0; k < 4; ++k) {
+    const WallLine truth = room.Wall(k);
+    int best = 0;
+    for (int j = 1; j < 4; ++j)
+      if (result.walls[j].normal.dot(truth.normal) > result.walls[best].normal.dot(truth.normal))
+        best = j;
+    const WallLine& w = result.walls[best];
+    EXPECT_LT(std::acos(std::min(1.0, w.normal.dot(truth.normal))) * 180 / kPi, 0.2) << k;
+    EXPECT_EQ(w.inferred, k == inferred_k) << k;
+    if (k == inferred_k)
+      EXPECT_NEAR(-w.offset, distance, tolerance) << k;
+    else
+      EXPECT_NEAR(w.offset, truth.offset, 0.01) << k;
+  }
+}
+
 TEST(WallsTest, RobustFindsARotatedRectangle) {
   for (const double yaw : {0.0, 0.35, kPi / 4, 1.2, -2.0}) {
     Rectangle2d room;
@@ -252,9 +280,16 @@ TEST(WallsTest, RobustFindsAFarWallBehindANearBoxFace) {
   hidden.has_span = true;
   hidden.floor_z = full.floor_z;
   hidden.ceiling_z = full.ceiling_z;
+  // The +x wall is then inferred at the room's observed extent (2 m, where
+  // the side walls end), flagged, with the confidence halved; the others are
+  // the true walls. Without the inference the stage fails naming the cause.
   const WallResult occluded = DetectWalls(hidden, WallDetectionOptions());
-  EXPECT_FALSE(occluded.ok);
-  EXPECT_NE(occluded.failure.find("occluded"), std::string::npos) << occluded.failure;
+  ExpectInferredWall(occluded, room, 0, 2.0, 0.11);
+  WallDetectionOptions no_inference;
+  no_inference.infer_occluded_wall = false;
+  const WallResult failed = DetectWalls(hidden, no_inference);
+  EXPECT_FALSE(failed.ok);
+  EXPECT_NE(failed.failure.find("occluded"), std::string::npos) << failed.failure;
 }
 
 TEST(WallsTest, RobustFailsWhenTheOriginIsOutsideOrAWallIsMissing) {
@@ -274,9 +309,26 @@ TEST(WallsTest, RobustFailsWhenTheOriginIsOutsideOrAWallIsMissing) {
     without.normals_floor.push_back(missing.normals_floor[i]);
     without.heights.push_back(missing.heights[i]);
   }
+  // The side walls run up to the missing +y wall's corners: it is inferred
+  // there, i.e. at the true wall (within the 0.1 m cells of the extent).
   result = DetectWalls(without, WallDetectionOptions());
+  ExpectInferredWall(result, inside, 1, -inside.Wall(1).offset, 0.11);
+  WallDetectionOptions no_inference;
+  no_inference.infer_occluded_wall = false;
+  result = DetectWalls(without, no_inference);
   EXPECT_FALSE(result.ok);
   EXPECT_NE(result.failure.find("occluded"), std::string::npos);
+  // Two walls missing: only one may be inferred, the stage fails.
+  WallInput two_missing;
+  for (std::size_t i = 0; i < without.points_floor.size(); ++i) {
+    if (std::abs(without.normals_floor[i].dot(inside.Wall(2).normal) - 1.0) < 1e-9) continue;
+    two_missing.points_floor.push_back(without.points_floor[i]);
+    two_missing.normals_floor.push_back(without.normals_floor[i]);
+    two_missing.heights.push_back(without.heights[i]);
+  }
+  result = DetectWalls(two_missing, WallDetectionOptions());
+  EXPECT_FALSE(result.ok);
+  EXPECT_NE(result.failure.find("occluded"), std::string::npos) << result.failure;
 
   without.normals_floor.clear();
   result = DetectWalls(without, WallDetectionOptions());

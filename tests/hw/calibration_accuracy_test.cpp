@@ -57,22 +57,20 @@ Worst Study(const std::string& lens, int seeds, double prior_px = -1) {
   return worst;
 }
 
-// The issue's targets are focal 0.5 %, principal point 1 px, translation 1 cm
-// and rotation 0.2°. Measured worst cases over these seeds (results/hw/
-// calibration.md) still miss the principal point, translation and rotation
-// ones: the bounds below are what the method achieves today, with a margin, so
-// a regression fails; tightening them is the open part of issue 6.
-void ExpectAchieved(const Worst& worst) {
-  EXPECT_LT(worst.focal_rel, 0.007);
-  EXPECT_LT(worst.principal_px, 2.0);
-  EXPECT_LT(worst.translation_m, 0.02);
-  EXPECT_LT(worst.rotation_deg, 0.6);
-  EXPECT_LT(worst.offset_k, 0.05);  // the offset target is met with a margin
+// The issue's targets: focal length within 0.5 %, principal point within 1 px,
+// extrinsic translation within 1 cm and rotation within 0.2°, on the worst of
+// the seeds (results/hw/calibration.md quotes the printed figures).
+void ExpectTargets(const Worst& worst) {
+  EXPECT_LT(worst.focal_rel, 0.005);
+  EXPECT_LT(worst.principal_px, 1.0);
+  EXPECT_LT(worst.translation_m, 0.01);
+  EXPECT_LT(worst.rotation_deg, 0.2);
+  EXPECT_LT(worst.offset_k, 0.05);
 }
 
-TEST(CalibrationAccuracy, DefaultLensOnEverySeed) { ExpectAchieved(Study("48x37", 8)); }
+TEST(CalibrationAccuracy, DefaultLensOnEverySeed) { ExpectTargets(Study("48x37", 8)); }
 
-TEST(CalibrationAccuracy, NarrowLensOnEverySeed) { ExpectAchieved(Study("23x17", 8)); }
+TEST(CalibrationAccuracy, NarrowLensOnEverySeed) { ExpectTargets(Study("23x17", 8)); }
 
 }  // namespace
 }  // namespace thermo::hw

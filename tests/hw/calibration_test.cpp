@@ -150,8 +150,10 @@ TEST_F(BoardCalibration, OffsetRecoveryTracksTheCameraAndNeedsAReference) {
   for (double offset : {-0.8, 0.0, 0.6}) {
     sim::CameraModel camera = *camera_;
     camera.offset_k = offset;
-    const simbackend::BoardSession session = simbackend::SimulateBoardSession(
-        camera, sim::ScannerSpec(), simbackend::BoardSessionOptions(), 7);
+    simbackend::BoardSessionOptions session_options;
+    session_options.views = 12;  // half the default session keeps the test short
+    const simbackend::BoardSession session =
+        simbackend::SimulateBoardSession(camera, sim::ScannerSpec(), session_options, 7);
     const CalibrationResult result = CalibrateCamera(session.views, Options());
     ASSERT_TRUE(result.ok) << result.failure;
     EXPECT_NEAR(result.calibration.temperature_offset_k, offset, 0.05) << offset;

@@ -180,6 +180,52 @@ TEST_F(SyntheticMapping, CrossStationColoursMorePoints) {
   EXPECT_LT(sb.median_abs_error_k, 0.05);
 }
 
+// Coloured (point, view) pairs whose view cannot see the point: the ray from
+// the view's camera centre hits a room or obstacle surface more than 2 cm
+// before the point (slow obvious oracle over every coloured point).
+std::pair<std::size_t, std::size_t> HiddenSources(const Dataset& dataset,
+                                                  const synthetic::BoxRoom& room,
+                                                  const MappingResult& result) {
+  std::size_t hidden = 0, pairs = 0;
+  for (std::size_t i = 0; i < result.cloud.size(); ++i)
+    for (std::size_t v = 0; v < result.views.size(); ++v) {
+      if (!result.ColouredBy(i, v)) continue;
+      const Eigen::Vector3d centre =
+          CameraPose(dataset, result.views[v].station, result.views[v].image).translation();
+      const Eigen::Vector3d p_data = result.cloud.points_data[i].cast<double>();
+      const double distance = (p_data - centre).norm();
+      hidden += synthetic::CastRay(room, centre, (p_data - centre) / distance) < distance - 0.02;
+      ++pairs;
+    }
+  return {hidden, pairs};
+}
+
+TEST(CrossStationMapping, ScanLineOfSightRejectsPointsBehindUnscannedSurfaces) {
+  // A low obstacle whose top (0.03 m) lies between the scanners' heights (0 and
+  // 0.05 m) and the cameras' (0.12 m above): no scan samples the top, so the depth buffers
+  // are empty where each camera sees it, and the other station's points behind
+  // it would take its colour without the imaging station's line-of-sight check.
+  synthetic::BoxRoom room = testing::TestRoom();
+  room.obstacle_min.x() = 0.6;
+  room.obstacle_max.x() = 1.2;
+  room.obstacle_max.z() = 0.03;
+  const Dataset dataset = testing::MakeSyntheticDataset(2, 0.5, 9, room);
+  MappingOptions without;
+  without.cross_station_scan_check = false;
+  const MappingResult a = MapThermal(dataset, MappingOptions());
+  const MappingResult b = MapThermal(dataset, without);
+  ASSERT_TRUE(a.ok && b.ok) << a.failure << b.failure;
+  const auto [hidden_with, pairs_with] = HiddenSources(dataset, room, a);
+  const auto [hidden_without, pairs_without] = HiddenSources(dataset, room, b);
+  std::cout << "hidden sources: " << hidden_with << " of " << pairs_with << " with the check, "
+            << hidden_without << " of " << pairs_without << " without\n";
+  EXPECT_GT(hidden_without, 100u);  // the case is not trivial (measured 154 vs 10)
+  EXPECT_LT(hidden_with * 10, hidden_without);
+  EXPECT_LT(static_cast<double>(hidden_with), 0.002 * static_cast<double>(pairs_with));
+  // The check costs few sources: only lines of sight the scan contradicts.
+  EXPECT_GT(static_cast<double>(pairs_with), 0.9 * static_cast<double>(pairs_without));
+}
+
 TEST_F(SyntheticMapping, WrongCalibrationShiftsTemperatures) {
   // A 3° error in the mount must show up as larger mapping errors: the test can fail.
   Dataset wrong = *dataset_;

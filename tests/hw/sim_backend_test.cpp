@@ -69,14 +69,17 @@ TEST_F(SimBackend, RecordingHasEveryStationWithAlignedTruth) {
 
 TEST_F(SimBackend, DatasetCalibrationIsEstimatedFromTheBoardSession) {
   ASSERT_TRUE(recording_->calibration_result.ok) << recording_->calibration_result.failure;
-  EXPECT_EQ(recording_->dataset.board_views.size(), 12u);
+  EXPECT_EQ(recording_->dataset.board_views.size(),
+            static_cast<std::size_t>(BoardSessionOptions().views));
   const CameraCalibration truth = ToCalibration(recording_->camera_true);
   EXPECT_NE(recording_->dataset.calibration.K, truth.K);  // estimated, not copied
   const CalibrationErrors errors = CompareCalibrations(recording_->dataset.calibration, truth);
   std::cout << "recording calibration: max pixel shift " << errors.max_pixel_shift_px
             << " px, focal " << errors.focal_px << " px, rotation " << errors.rotation_deg
             << " deg, translation " << errors.translation_m << " m\n";
-  EXPECT_LT(errors.max_pixel_shift_px, 1.0);
+  EXPECT_LT(errors.max_pixel_shift_px, 0.5);  // 24 poses over the whole field
+  EXPECT_LT(errors.rotation_deg, 0.2);
+  EXPECT_LT(errors.translation_m, 0.01);
   // The camera offset is estimated (not copied) and close to the truth.
   EXPECT_NE(recording_->dataset.calibration.temperature_offset_k, truth.temperature_offset_k);
   EXPECT_LT(errors.offset_k, 0.05);

@@ -55,14 +55,16 @@ inline Eigen::Isometry3d TestStationPose(int station) {
 }
 
 // A dataset of `stations` stations acquired from the synthetic devices.
-inline Dataset MakeSyntheticDataset(int stations, double step_deg, int images = 9) {
+// room: TestRoom() unless given.
+inline Dataset MakeSyntheticDataset(int stations, double step_deg, int images = 9,
+                                    const synthetic::BoxRoom& room = TestRoom()) {
   Dataset dataset;
   dataset.name = "synthetic_box";
   dataset.seed = 18446744073709551557ull;  // larger than any int: tests the seed text
   dataset.calibration = synthetic::TestCalibration();
   for (int s = 0; s < stations; ++s) {
     synthetic::SyntheticStation station;
-    station.room = TestRoom();
+    station.room = room;
     station.T_data_scanner = TestStationPose(s);
     station.calibration = dataset.calibration;
     station.scan_step_deg = step_deg;

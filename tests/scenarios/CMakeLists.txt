@@ -8,3 +8,13 @@ thermo_test(scenario_fuzz_test SOURCES scenario_fuzz_test.cpp LIBS thermo_scenar
 # Label fit: training windows from suites and the `thermo fit` report.
 thermo_test(training_test SOURCES training_test.cpp LIBS thermo_scenarios LABELS unit)
 thermo_test(thresholds_test SOURCES thresholds_test.cpp LIBS thermo_scenarios LABELS unit)
+# `thermo report`: the OSMesa renders (unit) and the page over a one-room suite
+# (seconds), and the page in headless Chromium (label report; skipped with exit
+# 77 when chromium is not installed, as tools/setup.sh installs it in CI).
+thermo_test(report_render_test SOURCES report_render_test.cpp LIBS thermo_scenarios LABELS unit)
+thermo_test(report_page_test SOURCES report_page_test.cpp LIBS thermo_scenarios LABELS unit report
+            TIMEOUT 300)
+add_test(NAME report_chromium
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_chromium_test.sh $<TARGET_FILE:thermo>
+          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/report_chromium)
+set_tests_properties(report_chromium PROPERTIES LABELS report SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -147,6 +147,29 @@ TEST(ScoringTest, WallTolerances) {
   EXPECT_FALSE(s.walls_detected);
 }
 
+TEST(ScoringTest, InferredWallCountsForSuccessButNotInTheMeanErrors) {
+  const GroundTruth truth = Truth();
+  core::PipelineResult r = Perfect(truth);
+  r.walls.walls[0].offset += 0.04;  // a seen wall 4 cm off
+  r.walls.walls[2].offset -= 1.5;   // an inferred wall 1.5 m short of the truth
+  r.walls.walls[2].inferred = true;
+  RoomScore s = ScoreRoom("r", r, truth, {});
+  EXPECT_FALSE(s.walls_success);
+  EXPECT_TRUE(s.walls_detected);
+  EXPECT_NEAR(s.wall_offset_error_m, 0.04 / 3, 1e-12);  // mean over the three seen walls
+  EXPECT_EQ(s.inferred_walls, 1);
+  EXPECT_NEAR(s.inferred_wall_offset_error_m, 1.5, 1e-12);
+  const nlohmann::json summary = Summarize("suite", "robust", {s}, 1.0);
+  EXPECT_EQ(summary["walls"]["inferred_walls"].get<int>(), 1);
+  EXPECT_NEAR(summary["walls"]["mean_inferred_offset_error_m"].get<double>(), 1.5, 1e-12);
+  EXPECT_NEAR(summary["walls"]["mean_offset_error_m"].get<double>(), 0.04 / 3, 1e-12);
+  // An inferred wall that lands within the tolerances is a success.
+  r.walls.walls[2].offset += 1.45;
+  s = ScoreRoom("r", r, truth, {});
+  EXPECT_TRUE(s.walls_success);
+  EXPECT_NEAR(s.inferred_wall_offset_error_m, 0.05, 1e-9);
+}
+
 TEST(ScoringTest, MatchingIsOneToOne) {
   const GroundTruth truth = Truth();
   core::PipelineResult r;

@@ -2,7 +2,8 @@
 // analytic ray–plane distances in a box room, noise statistics against the
 // drawn bias and the 3 mm precision, closed rooms keep every return inside,
 // outside points only through windows, glass return probability, minimum and
-// maximum range, mixed pixels at depth edges, determinism across thread counts.
+// maximum range, mixed pixels at depth edges, determinism across thread counts,
+// and a reused sim::Scanner giving exactly SimulateScan's points in place.
 #include "thermo/sim/scanner.h"
 
 #include <gtest/gtest.h>
@@ -509,6 +510,73 @@ TEST(ScannerTest, SameSeedSameScanWhateverTheThreadCount) {
   ScanOptions bad_glass;
   bad_glass.glass_return_max = 1.5;
   EXPECT_THROW(SimulateScan(world, T, spec, 1, bad_glass), std::invalid_argument);
+}
+
+// Points of two scans are identical, field by field.
+void ExpectSameScan(const Scan& a, const Scan& b) {
+  ASSERT_EQ(a.points.size(), b.points.size());
+  EXPECT_EQ(a.rows, b.rows);
+  EXPECT_EQ(a.cols, b.cols);
+  EXPECT_EQ(a.range_bias_m, b.range_bias_m);
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    ASSERT_EQ(a.points[i].row, b.points[i].row) << i;
+    ASSERT_EQ(a.points[i].col, b.points[i].col) << i;
+    ASSERT_EQ(a.points[i].range_m, b.points[i].range_m) << i;
+    ASSERT_EQ(a.points[i].reflectance, b.points[i].reflectance) << i;
+    ASSERT_EQ(a.points[i].surface, b.points[i].surface) << i;
+    ASSERT_TRUE(a.points[i].p_scanner == b.points[i].p_scanner) << i;
+  }
+}
+
+// A Scanner run again and again into one Scan (other stations, seeds, steps
+// and column ranges in between) writes in place and gives exactly the points
+// of a fresh SimulateScan each time; a failed run leaves the Scan empty and
+// the Scanner usable.
+TEST(ScannerTest, ReusedScannerMatchesFreshScansInPlace) {
+  RoomSpec room = WindowedRoom(WindowState::kClosed, 0.0);
+  room.stations.push_back({Eigen::Vector3d(3.5, 2.5, 1.2), 30.0});
+  const World world(room);
+  ScannerSpec fine;
+  fine.step_deg = 0.3;
+  ScannerSpec coarse;
+  coarse.step_deg = 0.6;
+  ScanOptions options;
+  options.threads = 2;
+  Scanner scanner(options);
+  Scan scan;
+  scanner.Run(world, world.T_world_station(0), fine, 3, &scan);
+  ExpectSameScan(scan, SimulateScan(world, world.T_world_station(0), fine, 3, options));
+  const ScanPoint* data = scan.points.data();
+  const std::size_t capacity = scan.points.capacity();
+  scanner.Run(world, world.T_world_station(1), fine, 4, &scan);
+  ExpectSameScan(scan, SimulateScan(world, world.T_world_station(1), fine, 4, options));
+  EXPECT_EQ(scan.points.data(), data);  // the same memory, not a new buffer
+  EXPECT_EQ(scan.points.capacity(), capacity);
+  scanner.Run(world, world.T_world_station(1), coarse, 5, &scan);
+  ExpectSameScan(scan, SimulateScan(world, world.T_world_station(1), coarse, 5, options));
+  EXPECT_EQ(scan.points.data(), data);
+  // One thread and eight on the same Scanner type give the same points.
+  ScanOptions one = options, eight = options;
+  one.threads = 1;
+  eight.threads = 8;
+  Scanner single(one), many(eight);
+  Scan a, b;
+  single.Run(world, world.T_world_station(0), fine, 6, &a);
+  many.Run(world, world.T_world_station(0), fine, 6, &b);
+  many.Run(world, world.T_world_station(0), fine, 6, &b);  // staging reused
+  ExpectSameScan(a, b);
+  // Bad input: a clear error, an empty Scan, and the next run is fine.
+  ScannerSpec bad = fine;
+  bad.step_deg = -1.0;
+  EXPECT_THROW(scanner.Run(world, world.T_world_station(0), bad, 3, &scan), std::invalid_argument);
+  EXPECT_TRUE(scan.points.empty());
+  EXPECT_THROW(scanner.Run(world, world.T_world_station(0), fine, 3, nullptr),
+               std::invalid_argument);
+  scanner.Run(world, world.T_world_station(0), fine, 3, &scan);
+  ExpectSameScan(scan, SimulateScan(world, world.T_world_station(0), fine, 3, options));
+  ScanOptions bad_options;
+  bad_options.max_glass_layers = 0;
+  EXPECT_THROW(Scanner{bad_options}, std::invalid_argument);
 }
 
 }  // namespace

@@ -72,27 +72,39 @@ BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::Sca
   const sim::ScanGrid grid = sim::MakeScanGrid(fine);
   for (int v = 0; v < options.views; ++v) {
     const double head_angle = sim::HeadAngle(camera, v % std::max(1, camera.images_per_turn));
-    // Board pose in the camera frame: facing the camera, at 2–3.2 m, tilted up
-    // to 30° about two axes and rolled up to 10°, its centre where the whole
-    // bulb grid stays in view.
-    // Near enough for big blobs, far enough that the whole grid fits the lens
-    // (and beyond the scanner's minimum range).
+    // Board pose in the camera frame (the procedure an operator follows with
+    // the board on a stand): three distances in turn, from as near as the
+    // scanner allows to 2.2× that; the pattern centre stratified over the four
+    // quadrants of the image out to 95 % of what keeps the whole grid in view,
+    // so the bulbs cover the whole field (separates principal point from the
+    // mount rotation and tangential distortion); the board turned 26–46° away
+    // from the camera about a random in-plane axis (20–37° at the far distance,
+    // where foreshortened bulbs would merge), rolled up to 10°. Depth spread
+    // separates focal length from the translation along the optical axis.
     const double half_pattern_y = 0.5 * (options.board.rows - 1) * options.board.spacing_m;
     const double fit = std::max(1.3 * half_pattern / std::tan(0.8 * half_fov_x),
                                 1.3 * half_pattern_y / std::tan(0.8 * half_fov_y));
-    const double near = std::max({2.0, fit, scanner.min_range_m + 0.3});
-    const double distance = near * (1.0 + 1.2 * 0.5 * (1.0 + unit(rng)));
+    const double near = std::max({1.8, fit, scanner.min_range_m + 0.3});
+    const int level = v % 3;
+    const double kLevels[3] = {1.0, 1.5, 2.2};
+    const double distance = near * kLevels[level] * (1.0 + 0.05 * unit(rng));
     const double margin_x = std::max(0.0, half_fov_x - std::atan(1.3 * half_pattern / distance));
     const double margin_y = std::max(0.0, half_fov_y - std::atan(1.3 * half_pattern / distance));
-    const double ax = 0.8 * margin_x * unit(rng), ay = 0.8 * margin_y * unit(rng);
+    const int quadrant = (v / 3) % 4;
+    const double sx = quadrant & 1 ? 1.0 : -1.0, sy = quadrant & 2 ? 1.0 : -1.0;
+    const double ax = 0.95 * margin_x * sx * (0.3 + 0.35 * (1.0 + unit(rng)));
+    const double ay = 0.95 * margin_y * sy * (0.3 + 0.35 * (1.0 + unit(rng)));
     Eigen::Matrix3d R_facing;
     R_facing << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // board x = camera x, board z = −camera z
-    const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(0.52 * unit(rng), Eigen::Vector3d::UnitX()) *
-                                  Eigen::AngleAxisd(0.52 * unit(rng), Eigen::Vector3d::UnitY()) *
-                                  Eigen::AngleAxisd(0.17 * unit(rng), Eigen::Vector3d::UnitZ()))
-                                     .toRotationMatrix();
+    const double tilt_axis = kPi * unit(rng);
+    const double tilt =
+        level < 2 ? 0.45 + 0.17 * (1.0 + unit(rng)) : 0.35 + 0.15 * (1.0 + unit(rng));
+    const Eigen::Matrix3d R_tilt =
+        (Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(tilt_axis), std::sin(tilt_axis), 0.0)) *
+         Eigen::AngleAxisd(0.17 * unit(rng), Eigen::Vector3d::UnitZ()))
+            .toRotationMatrix();
     Eigen::Isometry3d T_camera_board = Eigen::Isometry3d::Identity();
-    T_camera_board.linear() = tilt * R_facing;
+    T_camera_board.linear() = R_tilt * R_facing;
     T_camera_board.translation() = distance * Eigen::Vector3d(std::tan(ax), std::tan(ay), 1.0);
     const Eigen::Isometry3d T_scanner_board =
         Rz(head_angle) * camera.T_head_camera * T_camera_board;

@@ -35,6 +35,8 @@ struct LabelTrainingWindow {
   std::vector<Eigen::Vector3f> points;
   std::vector<float> temperature_c;
   WindowLabel label = WindowLabel::kClosed;
+  // Context features (label_context.h) of the window; NaN = unknown.
+  std::array<double, kNumContextFeatures> context = NoContextFeatures();
 };
 
 // Fitted parameters: per-label energy weights (T_L = 1), the box width Δ and
@@ -171,6 +173,10 @@ struct LogStatFitOptions {
   // posteriors are 0 or 1.
   double prior_weight = 0.02;
   int threads = 1;  // results do not depend on it
+  // Fit the context factors too (label_model.h ContextParams) of the features
+  // in initial.context_mask; the fitted model then has use_context = true.
+  // Needs ν = initial.tail_dof > 1.
+  bool fit_context = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -193,12 +199,18 @@ LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, i
                               const LogStatModel& base);
 
 // The objective; exposed so tests can check value and gradient against finite
-// differences. x (13): per label (closed, open, damaged) m, log s, c, log w,
-// then log Δ.
+// differences. x (13 + 24): per label (closed, open, damaged) m, log s, c,
+// log w, then log Δ; then per label and context feature (label_context.h)
+// its mean and log width (index ContextIndex). The context entries are used
+// only with LogStatFitOptions::fit_context.
 class LogStatFitObjective {
  public:
-  static constexpr int kNumParams = 13;
+  static constexpr int kNumStatParams = 13;
+  static constexpr int kNumParams = kNumStatParams + 2 * kNumLabels * kNumContextFeatures;
   static constexpr int kLogBoxWidth = 12;
+  static constexpr int ContextIndex(int label, int feature) {
+    return kNumStatParams + 2 * (label * kNumContextFeatures + feature);
+  }
   // Throws std::invalid_argument on invalid options.
   LogStatFitObjective(const std::vector<LabelTrainingWindow>& windows,
                       const LogStatFitOptions& options);
@@ -214,10 +226,11 @@ class LogStatFitObjective {
   struct Window {
     int n = 0;
     int label = 0;
-    double variance = 0.0;               // S2/n of the window
-    double roughness = 0.0;              // R/n
-    std::vector<double> unit_variance;   // S2(u_m)/n
-    std::vector<double> unit_roughness;  // R(u_m)/n
+    double variance = 0.0;                              // S2/n of the window
+    double roughness = 0.0;                             // R/n
+    std::vector<double> unit_variance;                  // S2(u_m)/n
+    std::vector<double> unit_roughness;                 // R(u_m)/n
+    std::array<double, kNumContextFeatures> context{};  // NaN = unknown
   };
   double WindowLoss(const Window& window, const double* x, double* gradient,
                     std::array<double, kNumLabels>* log_posterior) const;
@@ -225,6 +238,8 @@ class LogStatFitObjective {
   double variance_floor_ = 1e-4;
   double roughness_floor_ = 1e-2;
   double nu_ = 2.0;
+  bool use_context_ = false;
+  unsigned context_mask_ = ~0u;
   int skipped_ = 0;
   int threads_ = 1;
 };

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "thermo/core/energy.h"
+#include "thermo/core/label_context.h"
 #include "thermo/core/pipeline.h"
 
 namespace thermo::core {
@@ -49,6 +50,17 @@ struct LogStatParams {
   double ratio_width = 1.0;  // w_L > 0
 };
 
+// Per-label parameters of one context feature (label_context.h): a
+// normalised Student-t law with ν = tail_dof, centre `mean`, scale `width`.
+// Its energy E = ν/2·log(1 + z²/ν), z = (f − mean)/width, has the closed-form
+// normalization Z = width·√(νπ)·Γ((ν−1)/2)/Γ(ν/2) over f ∈ ℝ (ν > 1), so the feature
+// enters the label's Boltzmann law as a proper factor exp(−E)/Z and a
+// feature the labeler cannot compute is marginalised by leaving it out.
+struct ContextParams {
+  double mean = 0.0;
+  double width = 1.0;  // > 0
+};
+
 // A complete robust labeling model: per-label parameters, the box width Δ of
 // Z, the floors v0, r0, and where the numbers come from.
 struct LogStatModel {
@@ -58,7 +70,16 @@ struct LogStatModel {
   double roughness_floor_k = 1e-2;  // r0
   double tail_dof = 2.0;            // ν of the Student-t energy
   std::string provenance;           // how the parameters were obtained
-  // Returns false and fills *error when a width, Δ, a floor or ν is not finite and > 0.
+  // --- Added in session 3: the context features of label_context.h. With
+  // use_context false (the default, and for a window without context) the
+  // energy is the two-statistic one above. ---
+  bool use_context = false;
+  std::array<std::array<ContextParams, kNumContextFeatures>, kNumLabels> context{};
+  // Which context features the model uses (bit k = ContextFeature k).
+  unsigned context_mask = (1u << kNumContextFeatures) - 1u;
+  bool UsesContext(int feature) const { return use_context && ((context_mask >> feature) & 1u); }
+  // Returns false and fills *error when a width, Δ, a floor or ν is not finite and > 0
+  // (ν > 1 with use_context).
   bool IsValid(std::string* error) const;
 };
 
@@ -73,6 +94,17 @@ LogStatFeatures ComputeLogStatFeatures(const EnergyTerms& terms, int n, const Lo
 
 // E_L of the features (T_L = 1) with ν = nu > 0.
 double LogStatEnergy(const LogStatParams& params, const LogStatFeatures& features, double nu);
+
+// E_L of one context feature value f (Student-t with ν = nu), without the
+// normalization; and log Z of that factor (log width + log √(νπ)Γ((ν−1)/2)/Γ(ν/2)).
+double ContextEnergy(const ContextParams& params, double f, double nu);
+double ContextLogZ(const ContextParams& params, double nu);
+
+// Σ over the finite features of `features` of ContextEnergy and ContextLogZ
+// for `label` (both 0 when !model.use_context).
+void ContextTerms(const LogStatModel& model, int label,
+                  const std::array<double, kNumContextFeatures>& features, double* energy,
+                  double* log_z);
 
 // The committed fitted model (core/src/label_model_fitted.inc): the robust
 // variant's default. Its provenance string names the suites and command.

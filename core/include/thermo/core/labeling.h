@@ -95,4 +95,13 @@ struct LabelingResult {
 LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
                            const std::vector<float>& temperature_c, const LabelingOptions& options);
 
+// The same with the window's context features (label_context.h; NaN entries
+// are left out). With the robust log-statistics model and model.use_context,
+// each finite feature adds its per-label Student-t energy to E_L and its
+// closed-form log Z to log Z_L; otherwise the features are ignored.
+LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
+                           const std::vector<float>& temperature_c,
+                           const std::array<double, kNumContextFeatures>& context_features,
+                           const LabelingOptions& options);
+
 }  // namespace thermo::core

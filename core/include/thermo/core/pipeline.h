@@ -32,6 +32,9 @@ struct WallLine {
   Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
   double offset = 0.0;
   std::size_t support = 0;  // points within the wall-filter distance
+  // Added: the wall was not seen but inferred (robust walls, one completely
+  // occluded wall placed at the room's observed extent; see walls.h).
+  bool inferred = false;
 };
 
 struct WallResult {
@@ -40,6 +43,8 @@ struct WallResult {
   double confidence = 0.0;          // paper: corners with enough points / 4
   int iterations = 0;
   std::string failure;  // empty when ok
+  // Added: a remark on an ok result, e.g. which wall was inferred and why.
+  std::string note;
 };
 
 // A detected window: a rectangle on a wall, corners in frame D (metres), in

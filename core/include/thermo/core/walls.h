@@ -13,6 +13,12 @@
 //    (length × height; recessed glass, reveals and facades seen through
 //    windows cover little of it), then a joint least-squares fit of the
 //    rectangle (one angle, four offsets).
+//    A wall that no candidate supports (completely occluded by clutter from
+//    every station) is inferred, when the three others are found, at the
+//    room's observed extent towards it: the farthest wall, floor or ceiling
+//    point between its neighbouring walls, or the neighbours' far ends if
+//    farther. Such a wall is a lower bound on the true one; it is flagged
+//    (WallLine::inferred, WallResult::note) and the confidence is halved.
 #pragma once
 
 #include <Eigen/Core>
@@ -78,6 +84,12 @@ struct WallDetectionOptions {
   int refine_iterations = 5;
 
   double support_distance_m = 0.10;  // WallLine::support counts points within this
+  // robust: infer one completely occluded wall (see the file comment) instead
+  // of failing; at least min_wall_points points must lie towards it.
+  bool infer_occluded_wall = true;
+  // The inferred wall lies at the evidence_rank-th farthest evidence point
+  // (a few stray returns do not push it out).
+  std::size_t evidence_rank = 5;
   bool IsValid(std::string* error) const;
 };
 
@@ -93,6 +105,11 @@ struct WallInput {
   // then measure area rather than point count, so a far wall is not outvoted
   // by a near box face that the scanner sampled 30 times more densely.
   std::vector<float> weights;
+  // Empty, or the floor-plane positions and heights of the horizontal-surface
+  // points (floor, ceiling) removed before this stage: only the inference of
+  // an occluded wall reads them (the ceiling runs up to the walls).
+  std::vector<Eigen::Vector2d> horizontal_points_floor;
+  std::vector<double> horizontal_heights;
   bool has_span = false;  // floor_z / ceiling_z valid
   double floor_z = 0.0;
   double ceiling_z = 0.0;

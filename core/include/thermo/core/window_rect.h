@@ -37,9 +37,12 @@ struct WindowRectOptions {
   // 95 %-quantile contrast (drops the mildly cooled wall below an open window;
   // keeps the glass of a damaged window whose leaks are colder still). 0 = all.
   double core_fraction = 0.35;
-  double merge_gap_m = 0.15;         // kRobust: merge rectangles closer than this on one wall
-  double min_width_m = 0.25;         // kRobust: narrower rectangles are dropped
-  double min_height_m = 0.25;        // kRobust: lower ones too
+  double merge_gap_m = 0.15;  // kRobust: merge rectangles closer than this on one wall
+  // kRobust: narrower (lower) rectangles are dropped: a room's window is at
+  // least ~0.4 m in each direction (the scenario generator draws 0.6–1.8 m ×
+  // 0.8–1.6 m); smaller cold patches are heater shadows, sash gaps, corners.
+  double min_width_m = 0.4;
+  double min_height_m = 0.4;
   double max_wall_distance_m = 0.4;  // kRobust: cluster mean farther from its wall: dropped
   int samples_per_window = 64;       // octree subsample size
   std::uint64_t seed = 0;

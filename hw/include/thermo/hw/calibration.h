@@ -40,13 +40,19 @@ struct CalibrationOptions {
   int min_bulbs_per_view = 20;    // views with fewer matched bulbs are dropped
   double huber_px = 1.0;          // robust loss scale of the Ceres refinement
   bool refine_distortion = true;  // k1 k2 p1 p2 (k3 stays 0: too few points to fix it)
+  // Added: refine the tangential terms p1 p2 too (with refine_distortion). Off
+  // by default: a lens' decentring is tiny (|p| ~ 1e-4, < 0.05 px here), and free
+  // p1 p2 trade against the principal point and the mount rotation, which the
+  // narrow lenses barely separate; they stay at the initial guess's.
+  bool refine_tangential = false;
   int max_iterations = 200;
   // Prior on the principal point: σ in pixels around the initial guess (0 = none).
-  // With narrow lenses a principal point shift δ and a mount rotation δ/fx move
-  // the image almost identically, so the data barely fix the split between them;
-  // a weak prior (like a datasheet's centring tolerance) picks the split without
-  // changing the projection the mapping uses.
-  double principal_prior_px = 2.0;
+  // A principal point shift δ and a mount rotation δ/fx move the image alike
+  // but for the perspective term (∝ x² across the field); the default board
+  // session (24 poses spread over the whole image, fixed tangential terms)
+  // separates them, and a prior centred on the image centre only biases the
+  // split (worst of 8 cameras, 23° lens: 0.86 px without, 1.16 px with σ = 5).
+  double principal_prior_px = 0.0;
   // Added: estimate CameraCalibration::temperature_offset_k from the views'
   // contact-thermometer references (BoardView::reference_c). Views without a
   // reference are skipped; with none at all the offset stays at initial's.

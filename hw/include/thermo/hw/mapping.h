@@ -34,6 +34,15 @@ struct MappingOptions {
   // station's images, as 3DTK does per scan (false).
   bool cross_station = true;
   FusionMode fusion = FusionMode::kCentralWeighted;
+  // With cross_station: an image of station A colours a point of another
+  // station only when A's own scan confirms the line of sight, i.e. A's scanner
+  // measured no return nearer than the point's distance − occlusion_tolerance_m
+  // in the point's direction (nearest angular bins, the scan's step). The depth
+  // buffer alone cannot reject a point behind a surface that no scan sampled
+  // (e.g. a box top at the scanner's height, seen by the camera mounted above
+  // it); the imaging station's scanner, a few cm from its camera, sees that
+  // the line of sight is blocked.
+  bool cross_station_scan_check = true;
   double min_depth_m = 0.05;  // points closer to the camera than this are ignored
   int threads = 0;            // 0: std::thread::hardware_concurrency(); results never depend on it
 };

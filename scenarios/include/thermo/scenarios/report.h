@@ -1,13 +1,58 @@
-// `thermo report DIR`: a self-contained index.html (no network access needed)
-// over a suite output folder: the summary tables and one row per room.
+// `thermo report DIR`: a self-contained index.html (no network access needed,
+// no external scripts, styles or fonts) over a suite output folder: the summary
+// tables, the window-statistics plot, one row per room and, for the rooms
+// chosen by ReportOptions::renders, three OpenGL (OSMesa) renders per room
+// (report_render.h) as PNG files in DIR/report/ beside index.html.
+//
+// Where the pixels come from: the suite keeps no thermal cloud, so the report
+// re-creates it for every rendered room by running the suite's own code path
+// (SimulateRoom on DIR/scenarios/<room>.yaml, then RunPipeline with the
+// record's variant, season and seed), which is deterministic. The figures
+// draw the RECORDED detection and scoring (DIR/rooms/<room>.json, the numbers
+// of the tables) over the re-created cloud; the re-run detection is compared
+// with the record and the page says, per room, whether it reproduced and if
+// not where it first differs (e.g. the pipeline changed since the suite ran).
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace thermo::scenarios {
 
-// Reads DIR/summary.json and DIR/rooms/*.json, writes DIR/index.html.
+struct ReportOptions {
+  // Which rooms get renders: "auto" (all when the suite has at most 12 rooms,
+  // else the 8 worst by windows f1 then label accuracy, plus the 2 best),
+  // "all", "none", a number N (the N worst plus the 2 best), or a
+  // comma-separated list of room names.
+  std::string renders = "auto";
+  unsigned threads = 0;  // rooms re-created at once; 0 = all cores
+  int image_size = 560;  // width and height of the view and floor-plan renders
+  bool progress = true;  // one line per rendered room on stderr
+};
+
+// Reads DIR/summary.json and DIR/rooms/*.json, writes DIR/report/*.png and
+// DIR/index.html (atomically, last). Returns false with *error naming what to
+// fix (missing summary, malformed record, bad --renders value, unwritable
+// folder). A room that cannot be re-created (missing scenario, simulator
+// failure) is reported in the page, not an error.
+bool WriteReport(const std::filesystem::path& dir, const ReportOptions& options,
+                 std::filesystem::path* page, std::string* error);
+// The same with the default options.
 bool WriteReport(const std::filesystem::path& dir, std::filesystem::path* page, std::string* error);
+
+// The indices of `records` (room records, sorted by room name) that get
+// renders under `renders` (see ReportOptions). Returns false with *error for
+// a malformed value or an unknown room name.
+bool SelectRenderedRooms(const std::vector<nlohmann::json>& records, const std::string& renders,
+                         std::vector<std::size_t>* chosen, std::string* error);
+
+// The first difference between two JSON values as "path: a vs b" (numbers
+// equal within a relative 1e-9), or "" when they agree. Object members named
+// in `ignore` are skipped at every depth.
+std::string JsonDifference(const nlohmann::json& a, const nlohmann::json& b,
+                           const std::vector<std::string>& ignore, const std::string& path = "");
 
 }  // namespace thermo::scenarios

@@ -52,7 +52,13 @@ struct RoomScore {
   bool walls_detected = false;        // added: the wall stage returned four walls
   // walls
   bool walls_success = false;
+  // Mean errors over the walls the pipeline saw (core::WallLine::inferred false).
   double wall_offset_error_m = 0.0, wall_angle_error_deg = 0.0, wall_confidence = 0.0;
+  // Added: walls the pipeline did not see but inferred (robust walls, one
+  // completely occluded wall), and the sum of their offset errors. They count
+  // in walls_success; they are kept out of the mean errors above.
+  int inferred_walls = 0;
+  double inferred_wall_offset_error_m = 0.0;
   // windows (one-to-one matches by IoU on the wall plane, ≥ 0.5)
   int true_windows = 0, detected_windows = 0, matched_windows = 0;
   double sum_iou = 0.0;

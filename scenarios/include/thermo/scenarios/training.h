@@ -13,6 +13,7 @@
 
 #include "thermo/core/label_fit.h"
 #include "thermo/core/pipeline.h"
+#include "thermo/core/thermal_cloud.h"
 #include "thermo/scenarios/ground_truth.h"
 
 namespace thermo::scenarios {
@@ -42,6 +43,14 @@ struct TrainingSet {
 std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string& room,
                                                               const core::PipelineResult& result,
                                                               const GroundTruth& truth,
+                                                              std::vector<std::string>* ids);
+
+// The same, with each window's context features (core/label_context.h)
+// computed from `cloud`, the cloud the pipeline ran on (nullptr: none).
+std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string& room,
+                                                              const core::PipelineResult& result,
+                                                              const GroundTruth& truth,
+                                                              const core::ThermalCloud* cloud,
                                                               std::vector<std::string>* ids);
 
 // Expands the suite (generated rooms written to generated_dir), simulates and

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "thermo/sim/room_spec.h"
@@ -79,5 +80,37 @@ struct ScanOptions {
 // SimulateScan with explicit model constants and execution options.
 Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
                   const ScannerSpec& spec, std::uint64_t seed, const ScanOptions& options);
+
+// A scanner that keeps its memory across scans, as a robot scanning station
+// after station would: Run writes into a caller-owned Scan whose point
+// capacity is reused, and the per-worker scratch and staging buffers stay
+// allocated, so a repeated scan no longer pays for fresh (kernel-zeroed)
+// pages. Run gives exactly the points of SimulateScan with the same
+// arguments, whatever the thread count. Not safe to Run concurrently on one
+// Scanner; separate Scanners are independent.
+class Scanner {
+ public:
+  // Throws std::invalid_argument naming the ScanOptions field out of range.
+  explicit Scanner(const ScanOptions& options = ScanOptions());
+  ~Scanner();
+  Scanner(Scanner&&) noexcept;
+  Scanner& operator=(Scanner&&) noexcept;
+  Scanner(const Scanner&) = delete;
+  Scanner& operator=(const Scanner&) = delete;
+
+  // Scans `world` from T_world_scanner into *scan, replacing its points and
+  // keeping their capacity. Throws std::invalid_argument for a non-finite
+  // pose, a ScannerSpec field out of range or an empty column range; *scan is
+  // then left empty.
+  void Run(const World& world, const Eigen::Isometry3d& T_world_scanner, const ScannerSpec& spec,
+           std::uint64_t seed, Scan* scan);
+
+  const ScanOptions& options() const { return options_; }
+
+ private:
+  struct Workspace;
+  ScanOptions options_;
+  std::unique_ptr<Workspace> workspace_;
+};
 
 }  // namespace thermo::sim

@@ -99,7 +99,7 @@ std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t purpose, std::uint64_
 // reading in BoardView::reference_c. Deterministic from seed.
 struct BoardSessionOptions {
   BoardGeometry board;
-  int views = 12;
+  int views = 24;  // 8 per distance, 6 per image quadrant
   double scan_step_deg = 0.1;
   double board_c = 20.0;  // panel temperature (mean over views)
   // Added: the panel temperature of each view is board_c + U(−panel_drift_k,

@@ -1,0 +1,98 @@
+// The surroundings of a detected window that the robust labeling uses besides
+// its 64 octree samples (issue 8): the temperature of the wall around it, of
+// the wall strip below it, and robust statistics of every mapped point inside
+// its rectangle (rows, edge band, centre). The physics (DESIGN.md §7) says
+// where each state puts its cold: an open or tilted window lets cold air fall
+// down the wall below it and has a vertical gradient on the sash; a closed
+// pane sits near T_si with the frame as a colder rim; a damaged pane is
+// colder than the wall in streaks from its edges. The features below turn
+// these into numbers that do not depend on the room's ΔT (ratios of
+// temperature differences), except `coldness`, whose spread the fitted width
+// absorbs. Nothing here uses ground truth: only the cloud, the wall line and
+// the rectangle the detector found.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+
+#include "thermo/core/pipeline.h"
+#include "thermo/core/thermal_cloud.h"
+
+namespace thermo::core {
+
+// Regions around a window rectangle (metres, in the wall's u/z coordinates and
+// the depth d behind the wall plane, d > 0 outside).
+struct WindowContextOptions {
+  double wall_band_m = 0.08;          // |d| of a point on the wall surface
+  double window_depth_min_m = -0.05;  // window points: d in [min, max] (glass sits
+  double window_depth_max_m = 0.35;   //   ~0.15 m behind; the outdoors is beyond)
+  double ring_inner_m = 0.2;          // wall reference: from this far outside the rectangle …
+  double ring_outer_m = 1.0;          // … to this far, at or above the sill height
+  double below_gap_m = 0.08;          // strip below: from this far under the sill …
+  double below_depth_m = 0.5;         // … to this far, over the central 80 % of the width
+  double edge_band_m = 0.08;          // edge band of the rectangle (frame, gaps)
+  double centre_margin_m = 0.2;       // centre: at least this far from every edge
+  int min_points = 20;                // fewer points in a region: that region unknown
+  double fine_cell_m = 0.02;          // cell of the fine roughness grid
+  bool IsValid(std::string* error) const;
+};
+
+// Medians and quantiles (°C) of the regions; NaN where a region had fewer than
+// min_points points.
+struct WindowContext {
+  bool valid = false;  // the window region itself had enough points
+  int window_points = 0;
+  int wall_points = 0;
+  int below_points = 0;
+  double wall_c = 0.0;    // median of the wall ring around the window
+  double below_c = 0.0;   // median of the wall strip below the sill
+  double median_c = 0.0;  // median of the window's points
+  double q05_c = 0.0;     // 5 % and 95 % quantiles of the window's points
+  double q95_c = 0.0;
+  double top_c = 0.0;             // median of the top quarter of the rectangle
+  double bottom_c = 0.0;          // median of the bottom quarter
+  double edge_c = 0.0;            // median of the edge band
+  double centre_c = 0.0;          // median of the centre
+  double fine_deviation_k = 0.0;  // q90 of the fine grid's neighbour deviation (NaN: too few)
+  double window_area_m2 = 0.0;    // the rectangle
+  double ring_area_m2 = 0.0;      // the wall ring (before any clipping by corners or ceiling)
+};
+
+// Computes the context of the rectangle `corners_data` (DetectedWindow order:
+// bottom-left, bottom-right, top-right, top-left) on `wall` from every finite
+// point of `cloud`. Never throws; a rectangle with too few points gives
+// valid == false, and so do invalid options.
+WindowContext ComputeWindowContext(const ThermalCloud& cloud, const WallLine& wall,
+                                   const std::array<Eigen::Vector3d, 4>& corners_data,
+                                   const WindowContextOptions& options = {});
+
+// The context features, each a dimensionless or log-kelvin number; NaN where
+// its regions are unknown (the labeling then leaves that feature out).
+enum ContextFeature {
+  kColdness = 0,   // log(max(wall − median, 0) + 0.25 K): how much colder than the wall
+  kBelowCooling,   // (wall − below)/(|wall − median| + 0.5 K): cold air falling below the sill
+  kVerticalTilt,   // (top − bottom)/(q95 − q05 + 0.3 K): sign and size of the vertical gradient
+  kEdgeContrast,   // (centre − edge)/(|wall − median| + 0.5 K): a cold rim (frame, gaps)
+  kFill,           // log(density inside / density of the wall ring + 0.05): an opening
+                   // shows the outdoors beyond the glass band, so an open window is sparse
+  kColdTail,       // (median − q05)/(|wall − median| + 0.5 K): a few much colder points
+                   // (streaks, fingers) against a uniform pane
+  kFineRoughness,  // log(q90 of |cell − median of its 8 neighbours| / (q95 − q05 + 0.3 K)
+                   // + 0.005) on a grid of fine_cell_m cells: sharp-sided streaks
+  kNumContextFeatures
+};
+const char* ToString(ContextFeature feature);  // "coldness", "below_cooling", …
+
+std::array<double, kNumContextFeatures> ContextFeatures(const WindowContext& context);
+
+// ContextFeatures of a detected window on its wall (NoContextFeatures when
+// window.wall is not a wall of `walls`): what RunPipeline hands the labeling.
+std::array<double, kNumContextFeatures> DetectedWindowContextFeatures(const ThermalCloud& cloud,
+                                                                      const WallResult& walls,
+                                                                      const DetectedWindow& window);
+
+// Every feature unknown (NaN): a window labelled from its samples alone.
+std::array<double, kNumContextFeatures> NoContextFeatures();
+
+}  // namespace thermo::core

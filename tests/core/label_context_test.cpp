@@ -1,0 +1,159 @@
+// The window context of the robust labeling (core/label_context.h): on a
+// synthetic wall with a window whose regions have known temperatures, every
+// median and feature equals its analytic value; points in front of the wall
+// (clutter) and beyond the glass band (the outdoors) are not counted; bad
+// rectangles give an invalid context instead of a crash.
+#include "thermo/core/label_context.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace thermo::core {
+namespace {
+
+// A wall at y = 2 seen from the origin (inward normal (0, −1), offset −2;
+// u = −n_y·x + n_x·y = x). Window u ∈ [−0.5, 0.5], z ∈ [0, 1] with its glass
+// 0.15 m behind the wall plane; grid spacing 1 cm.
+struct SyntheticWall {
+  ThermalCloud cloud;
+  WallLine wall;
+  std::array<Eigen::Vector3d, 4> corners{};
+};
+
+void Add(ThermalCloud* cloud, double x, double y, double z, double t) {
+  cloud->points_data.emplace_back(static_cast<float>(x), static_cast<float>(y),
+                                  static_cast<float>(z));
+  cloud->temperature_c.push_back(static_cast<float>(t));
+  cloud->reflectance.push_back(0.5f);
+}
+
+// Wall 20 °C, except the strip below the sill at 14 °C; the window's glass
+// 10 + 4·z °C in its inner part and 9 °C in the 8 cm edge band; a cold
+// clutter object in front and the outdoors (0 °C) behind, inside the rectangle.
+// With edge_band false the glass is the ramp everywhere; with streaks, every
+// fourth 2 cm column of the glass is 3 K colder (sharp-sided cold fingers).
+SyntheticWall MakeWall(bool edge_band = true, bool streaks = false) {
+  SyntheticWall s;
+  s.wall.normal = Eigen::Vector2d(0.0, -1.0);
+  s.wall.offset = -2.0;
+  s.corners = {Eigen::Vector3d(-0.5, 2.0, 0.0), Eigen::Vector3d(0.5, 2.0, 0.0),
+               Eigen::Vector3d(0.5, 2.0, 1.0), Eigen::Vector3d(-0.5, 2.0, 1.0)};
+  for (int i = -150; i <= 150; ++i) {
+    for (int j = -80; j <= 180; ++j) {
+      const double x = 0.01 * i + 0.005, z = 0.01 * j + 0.005;
+      const bool inside = std::abs(x) <= 0.5 && z >= 0.0 && z <= 1.0;
+      if (inside) {
+        const double edge = std::min({x + 0.5, 0.5 - x, z, 1.0 - z});
+        const bool streak = streaks && static_cast<int>(std::floor((x + 0.5) / 0.02)) % 4 == 1;
+        Add(&s.cloud, x, 2.15, z,
+            (edge_band && edge <= 0.08) ? 9.0 : 10.0 + 4.0 * z - (streak ? 3.0 : 0.0));
+        Add(&s.cloud, x, 2.6, z, 0.0);  // outdoors, beyond the glass band
+        continue;
+      }
+      const bool below = z < 0.0 && std::abs(x) <= 0.5;
+      Add(&s.cloud, x, 2.0, z, below ? 14.0 : 20.0);
+    }
+  }
+  for (int k = 0; k < 200; ++k) Add(&s.cloud, 0.001 * k, 1.5, 0.5, -5.0);  // clutter in front
+  return s;
+}
+
+TEST(WindowContext, RegionsAndFeaturesMatchTheirAnalyticValues) {
+  const SyntheticWall s = MakeWall();
+  const WindowContext c = ComputeWindowContext(s.cloud, s.wall, s.corners);
+  ASSERT_TRUE(c.valid);
+  EXPECT_EQ(c.window_points, 100 * 100);  // only the glass layer, no clutter or outdoors
+  EXPECT_FLOAT_EQ(c.wall_c, 20.0);
+  // The strip under the sill (8 cm gap, 50 cm deep) lies entirely in the 14 °C part.
+  EXPECT_FLOAT_EQ(c.below_c, 14.0);
+  EXPECT_FLOAT_EQ(c.edge_c, 9.0);
+  // Centre: z in [0.2, 0.8] → median 10 + 4·0.5 = 12.
+  EXPECT_NEAR(c.centre_c, 12.0, 0.03);
+  // Top quarter z in [0.75, 1]: the edge band (9 °C) holds 8 of its 25 rows at
+  // every column and both side bands; the inner part is 10 + 4z ∈ [13, 13.68].
+  EXPECT_GT(c.top_c, 9.0);
+  EXPECT_LT(c.bottom_c, c.top_c);
+  const auto f = ContextFeatures(c);
+  const double contrast = c.wall_c - c.median_c;
+  EXPECT_NEAR(f[kColdness], std::log(contrast + 0.25), 1e-12);
+  EXPECT_NEAR(f[kBelowCooling], (20.0 - 14.0) / (std::abs(contrast) + 0.5), 1e-6);
+  EXPECT_NEAR(f[kVerticalTilt], (c.top_c - c.bottom_c) / (c.q95_c - c.q05_c + 0.3), 1e-12);
+  EXPECT_NEAR(f[kEdgeContrast], (c.centre_c - 9.0) / (std::abs(contrast) + 0.5), 1e-6);
+  EXPECT_GT(f[kVerticalTilt], 0.0);  // warmer at the top
+  EXPECT_NEAR(f[kColdTail], (c.median_c - c.q05_c) / (std::abs(contrast) + 0.5), 1e-12);
+  // Fill: the same 1 cm grid inside and on the wall. The ring (0.2–1.0 m out,
+  // at or above the sill) is clipped by the synthetic wall's top (z < 1.805),
+  // so the ratio is (10000 / 1.0) / (ring points / ring area).
+  const double ring_area = (1.0 + 2.0) * (1.0 + 1.0) - (1.0 + 0.4) * (1.0 + 0.2);
+  EXPECT_NEAR(c.ring_area_m2, ring_area, 1e-12);
+  EXPECT_NEAR(f[kFill], std::log(10000.0 / (c.wall_points / ring_area) + 0.05), 1e-9);
+  EXPECT_GT(f[kFill], std::log(1.05));  // the clipped ring looks sparser than the window
+  // The window's median over the 100 × 100 glass points, by brute force.
+  std::vector<double> t;
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 100; ++j) {
+      const double x = -0.495 + 0.01 * i, z = 0.005 + 0.01 * j;
+      const double edge = std::min({x + 0.5, 0.5 - x, z, 1.0 - z});
+      t.push_back(static_cast<float>(edge <= 0.08 ? 9.0 : 10.0 + 4.0 * z));
+    }
+  }
+  std::sort(t.begin(), t.end());
+  EXPECT_NEAR(c.median_c, 0.5 * (t[4999] + t[5000]), 1e-5);
+}
+
+TEST(WindowContext, FineRoughnessIsZeroOnARampAndLargeOnSharpStreaks) {
+  // A linear ramp on the 2 cm grid: every cell with neighbours on both sides in
+  // z equals the median of its 8 neighbours; only the top and bottom rows (4 %
+  // of the cells) deviate, so the 90 % quantile is 0.
+  const WindowContext ramp =
+      ComputeWindowContext(MakeWall(false).cloud, MakeWall(false).wall, MakeWall(false).corners);
+  ASSERT_TRUE(ramp.valid);
+  EXPECT_NEAR(ramp.fine_deviation_k, 0.0, 1e-5);
+  // Streaks one cell wide every fourth column: a streak cell's neighbours are
+  // 6 warm (t − δ, t, t + δ twice; δ = 4 K/m · 2 cm) and 2 cold, so their
+  // median is t − δ/2 and the cell deviates 3 − δ/2 = 2.96 K; a cell next to a
+  // streak has 3 cold of 8 (median t, deviation 0): 25 % of the cells deviate.
+  const SyntheticWall streaky = MakeWall(false, true);
+  const WindowContext rough = ComputeWindowContext(streaky.cloud, streaky.wall, streaky.corners);
+  EXPECT_NEAR(rough.fine_deviation_k, 2.96, 1e-4);
+  const auto f = ContextFeatures(rough);
+  EXPECT_NEAR(f[kFineRoughness],
+              std::log(rough.fine_deviation_k / (rough.q95_c - rough.q05_c + 0.3) + 0.005), 1e-9);
+  EXPECT_GT(f[kFineRoughness], ContextFeatures(ramp)[kFineRoughness] + 2.0);
+}
+
+TEST(WindowContext, MissingRegionsAreNaNAndBadInputIsInvalid) {
+  SyntheticWall s = MakeWall();
+  // A window at the floor: nothing below it, so below_cooling is unknown.
+  std::array<Eigen::Vector3d, 4> low = s.corners;
+  for (auto& corner : low) corner.z() -= 0.8;
+  const WindowContext c = ComputeWindowContext(s.cloud, s.wall, low);
+  EXPECT_TRUE(std::isnan(c.below_c));
+  EXPECT_TRUE(std::isnan(ContextFeatures(c)[kBelowCooling]));
+  // Degenerate and non-finite rectangles, an empty cloud: invalid, all NaN.
+  std::array<Eigen::Vector3d, 4> flat = s.corners;
+  for (auto& corner : flat) corner.z() = 0.5;
+  EXPECT_FALSE(ComputeWindowContext(s.cloud, s.wall, flat).valid);
+  std::array<Eigen::Vector3d, 4> nan = s.corners;
+  nan[2].x() = std::nan("");
+  EXPECT_FALSE(ComputeWindowContext(s.cloud, s.wall, nan).valid);
+  EXPECT_FALSE(ComputeWindowContext(ThermalCloud{}, s.wall, s.corners).valid);
+  for (double f : ContextFeatures(ComputeWindowContext(ThermalCloud{}, s.wall, s.corners))) {
+    EXPECT_TRUE(std::isnan(f));
+  }
+  DetectedWindow window;
+  window.wall = 7;  // no such wall
+  window.corners_data = s.corners;
+  for (double f : DetectedWindowContextFeatures(s.cloud, WallResult{}, window)) {
+    EXPECT_TRUE(std::isnan(f));
+  }
+  WindowContextOptions options;
+  options.ring_outer_m = 0.1;  // inside the inner ring radius
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("ring_outer_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace thermo::core

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# ctest `report_chromium`: a one-room suite, `thermo report` with its renders,
+# then the page in headless Chromium must load with every image and no console
+# message (check_report_page.sh); and the checker must reject a copy of the
+# page with one image path broken and a copy that logs a console error, so the
+# test can fail. Skipped (exit 77) when Chromium is not installed.
+# Usage: report_chromium_test.sh THERMO_EXE SOURCE_DIR WORK_DIR
+set -u
+thermo=$1 source_dir=$2 work=$3
+check="$source_dir/tests/scenarios/check_report_page.sh"
+if ! command -v chromium >/dev/null 2>&1 && ! command -v chromium-browser >/dev/null 2>&1; then
+  echo "chromium is not installed (apt-get install chromium): skipped"
+  exit 77
+fi
+fail() {
+  echo "report_chromium_test: $*" >&2
+  exit 1
+}
+rm -rf "$work"
+mkdir -p "$work"
+"$thermo" suite "$source_dir/tests/scenarios/suites/report.yaml" --out "$work/suite" \
+  --threads 2 --no-progress >"$work/suite.log" 2>&1 || fail "thermo suite failed: $(tail -n 5 "$work/suite.log")"
+"$thermo" report "$work/suite" --no-progress >"$work/report.log" 2>&1 ||
+  fail "thermo report failed: $(tail -n 5 "$work/report.log")"
+page="$work/suite/index.html"
+grep -q 'src="report/smoke_two_windows_view.png"' "$page" || fail "$page has no render of the room"
+bash "$check" "$page" || fail "the report page does not load cleanly (see above)"
+
+# The checker must catch a missing image ...
+sed 's#src="report/smoke_two_windows_plan.png"#src="report/no_such_file.png"#' "$page" \
+  >"$work/suite/broken_image.html"
+grep -q 'no_such_file.png' "$work/suite/broken_image.html" || fail "could not break an image path"
+bash "$check" "$work/suite/broken_image.html"
+[[ $? -eq 1 ]] || fail "the checker accepted a page with a missing image"
+# ... and a console error.
+sed 's#</body>#<script>console.error("deliberate")</script></body>#' "$page" \
+  >"$work/suite/broken_console.html"
+bash "$check" "$work/suite/broken_console.html"
+[[ $? -eq 1 ]] || fail "the checker accepted a page that logs a console error"
+echo "report_chromium_test: the report loads cleanly; both broken copies were rejected"
