@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <limits>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "thermo/hw/camera_projection.h"
@@ -19,6 +20,16 @@
 namespace thermo::hw {
 
 namespace {
+
+// OpenCV's own thread pool off for the whole process, set once before main():
+// thermo parallelizes rooms and rows itself over fixed chunks, and a second
+// pool inside cv::connectedComponentsWithStats / cv::calibrateCamera would make
+// results depend on scheduling (a bit-identity test of two calibrations of the
+// same views once differed in the last bits under load).
+[[maybe_unused]] const bool kOpenCvSerial = [] {
+  cv::setNumThreads(0);
+  return true;
+}();
 
 constexpr double kPi = 3.14159265358979323846;
 
