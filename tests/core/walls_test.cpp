@@ -84,6 +84,19 @@ void ExpectWalls(const WallResult& result, const Rectangle2d& room, double max_o
 // `inferred_k`, at distance `distance` from the origin (within tolerance);
 // the other three match the true walls within 1 cm and 0.2°, the note says
 // the wall was inferred, and the confidence is at most 0.5.
+// `input` without the points of the wall whose normal is `normal` (a wall
+// completely occluded from the station).
+WallInput WithoutWall(const WallInput& input, const Eigen::Vector2d& normal) {
+  WallInput out;
+  for (std::size_t i = 0; i < input.points_floor.size(); ++i) {
+    if (std::abs(input.normals_floor[i].dot(normal) - 1.0) < 1e-9) continue;
+    out.points_floor.push_back(input.points_floor[i]);
+    out.normals_floor.push_back(input.normals_floor[i]);
+    out.heights.push_back(input.heights[i]);
+  }
+  return out;
+}
+
 void ExpectInferredWall(const WallResult& result, const Rectangle2d& room, int inferred_k,
                         double distance, double tolerance) {
   ASSERT_TRUE(result.ok) << result.failure;
@@ -302,13 +315,7 @@ TEST(WallsTest, RobustFailsWhenTheOriginIsOutsideOrAWallIsMissing) {
 
   Rectangle2d inside;
   WallInput missing = MakeRoom(inside, 0.01, 13);
-  WallInput without;
-  for (std::size_t i = 0; i < missing.points_floor.size(); ++i) {
-    if (std::abs(missing.normals_floor[i].dot(inside.Wall(1).normal) - 1.0) < 1e-9) continue;
-    without.points_floor.push_back(missing.points_floor[i]);
-    without.normals_floor.push_back(missing.normals_floor[i]);
-    without.heights.push_back(missing.heights[i]);
-  }
+  WallInput without = WithoutWall(missing, inside.Wall(1).normal);
   // The side walls run up to the missing +y wall's corners: it is inferred
   // there, i.e. at the true wall (within the 0.1 m cells of the extent).
   result = DetectWalls(without, WallDetectionOptions());
@@ -319,13 +326,7 @@ TEST(WallsTest, RobustFailsWhenTheOriginIsOutsideOrAWallIsMissing) {
   EXPECT_FALSE(result.ok);
   EXPECT_NE(result.failure.find("occluded"), std::string::npos);
   // Two walls missing: only one may be inferred, the stage fails.
-  WallInput two_missing;
-  for (std::size_t i = 0; i < without.points_floor.size(); ++i) {
-    if (std::abs(without.normals_floor[i].dot(inside.Wall(2).normal) - 1.0) < 1e-9) continue;
-    two_missing.points_floor.push_back(without.points_floor[i]);
-    two_missing.normals_floor.push_back(without.normals_floor[i]);
-    two_missing.heights.push_back(without.heights[i]);
-  }
+  const WallInput two_missing = WithoutWall(without, inside.Wall(2).normal);
   result = DetectWalls(two_missing, WallDetectionOptions());
   EXPECT_FALSE(result.ok);
   EXPECT_NE(result.failure.find("occluded"), std::string::npos) << result.failure;
