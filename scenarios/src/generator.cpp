@@ -213,7 +213,99 @@ bool CheckRange(const std::string& key, RangeI r, int lo, int hi, std::string* e
   return false;
 }
 
+// The parameters (t_in, t_out) ⊂ [0, 1] of the part of segment a→b inside the
+// box's floor footprint, or false when the segment misses it.
+bool SegmentThroughFootprint(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                             const sim::ObjectSpec& box, double* t_in, double* t_out) {
+  const double yaw = box.yaw_deg * 3.14159265358979323846 / 180.0;
+  const double c = std::cos(yaw), sn = std::sin(yaw);
+  // Into the box frame: rotate by −yaw about its centre.
+  auto local = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d d = p - box.center.head<2>();
+    return Eigen::Vector2d(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y());
+  };
+  const Eigen::Vector2d p0 = local(a), dir = local(b) - p0;
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 2; ++k) {
+    const double half = 0.5 * box.size[k];
+    if (std::abs(dir[k]) < 1e-12) {
+      if (std::abs(p0[k]) > half) return false;
+      continue;
+    }
+    double t0 = (-half - p0[k]) / dir[k], t1 = (half - p0[k]) / dir[k];
+    if (t0 > t1) std::swap(t0, t1);
+    lo = std::max(lo, t0);
+    hi = std::min(hi, t1);
+    if (lo > hi) return false;
+  }
+  *t_in = lo;
+  *t_out = hi;
+  return true;
+}
+
 }  // namespace
+
+std::array<double, 4> WallViewFractions(const sim::RoomSpec& spec, double min_visible_height_m) {
+  constexpr int kSamples = 64;
+  const double deg = 3.14159265358979323846 / 180.0;
+  const double tan_up = std::tan(spec.scanner.elevation_max_deg * deg);
+  const double tan_down = std::tan(spec.scanner.elevation_min_deg * deg);
+  const double height = spec.size.z();
+  std::array<double, 4> fractions{};
+  for (int wall = 0; wall < 4; ++wall) {
+    const sim::WallSide side = static_cast<sim::WallSide>(wall);
+    const double length = internal::WallLength(spec, side);
+    int seen = 0;
+    for (int i = 0; i < kSamples; ++i) {
+      const double u = (i + 0.5) / kSamples * length;
+      // The sample on the wall's interior face; u runs along +x (south,
+      // north) or +y (east, west) as the scenario's offsets do.
+      Eigen::Vector2d p;
+      switch (side) {
+        case sim::WallSide::kSouth:
+          p = {u, 0.0};
+          break;
+        case sim::WallSide::kEast:
+          p = {spec.size.x(), u};
+          break;
+        case sim::WallSide::kNorth:
+          p = {u, spec.size.y()};
+          break;
+        case sim::WallSide::kWest:
+          p = {0.0, u};
+          break;
+      }
+      bool visible = false;
+      for (const sim::StationSpec& st : spec.stations) {
+        const Eigen::Vector2d s2 = st.position.head<2>();
+        const double z = st.position.z();
+        const double distance = (p - s2).norm();
+        if (distance < 1e-9) continue;
+        // Visible heights on the wall at p: within the mirror's sweep and
+        // the room, above every box's grazing ray.
+        double lo = std::max(0.0, z + distance * tan_down);
+        const double hi = std::min(height, z + distance * tan_up);
+        for (const sim::ObjectSpec& o : spec.objects) {
+          if (o.kind != sim::ObjectKind::kBox) continue;
+          double t_in = 0.0, t_out = 0.0;
+          if (!SegmentThroughFootprint(s2, p, o, &t_in, &t_out)) continue;
+          const double top = o.center.z() + 0.5 * o.size.z();
+          // A box taller than the scanner binds at its near edge, a lower one
+          // at its far edge (the ray must clear the whole top face).
+          const double d = std::max(1e-9, (top >= z ? t_in : t_out) * distance);
+          lo = std::max(lo, z + (top - z) * distance / d);
+        }
+        if (hi - lo >= min_visible_height_m) {
+          visible = true;
+          break;
+        }
+      }
+      seen += visible ? 1 : 0;
+    }
+    fractions[static_cast<std::size_t>(wall)] = static_cast<double>(seen) / kSamples;
+  }
+  return fractions;
+}
 
 int PortableRng::Int(int lo, int hi) {
   const std::uint64_t span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
@@ -249,6 +341,11 @@ bool ValidateRanges(const GeneratorRanges& g, std::string* error) {
   if (!(g.cooling_fraction >= 0 && g.cooling_fraction <= 1)) {
     *error = "key 'ranges.cooling_fraction': must be in [0, 1] (got " +
              internal::FormatDouble(g.cooling_fraction) + ")";
+    return false;
+  }
+  if (!(g.min_wall_view_fraction >= 0 && g.min_wall_view_fraction <= 1)) {
+    *error = "key 'ranges.min_wall_view_fraction': must be in [0, 1] (got " +
+             internal::FormatDouble(g.min_wall_view_fraction) + ")";
     return false;
   }
   if (g.windows_total.lo > 4 * g.windows_per_wall.hi) {
@@ -316,7 +413,8 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
       {"clutter", &g->clutter},
       {"heaters", &g->heaters},
       {"stations", &g->stations}};
-  std::vector<std::string> allowed = {"state_mix", "cooling_fraction", "max_attempts"};
+  std::vector<std::string> allowed = {"state_mix", "cooling_fraction", "max_attempts",
+                                      "min_wall_view_fraction"};
   for (const auto& item : reals) allowed.push_back(item.first);
   for (const auto& item : ints) allowed.push_back(item.first);
   if (!r->Keys(node, path, allowed)) return false;
@@ -353,6 +451,10 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
     return false;
   if (node["max_attempts"] &&
       !r->Int(node["max_attempts"], path + ".max_attempts", &g->max_attempts))
+    return false;
+  if (node["min_wall_view_fraction"] &&
+      !r->Number(node["min_wall_view_fraction"], path + ".min_wall_view_fraction",
+                 &g->min_wall_view_fraction))
     return false;
   std::string message;
   if (!ValidateRanges(*g, &message)) {
@@ -416,6 +518,18 @@ bool GenerateRoom(const GeneratorRanges& ranges, std::uint64_t seed, int index,
     if (!DrawRoom(ranges, &rng, &draw)) {
       last_error = "fewer windows than ranges.windows_total.lo fit on the walls";
       continue;
+    }
+    if (ranges.min_wall_view_fraction > 0) {
+      const std::array<double, 4> view = WallViewFractions(draw);
+      const auto worst = std::min_element(view.begin(), view.end());
+      if (*worst < ranges.min_wall_view_fraction) {
+        last_error = std::string("the ") +
+                     sim::ToString(static_cast<sim::WallSide>(worst - view.begin())) +
+                     " wall is in view over only " + internal::FormatDouble(*worst) +
+                     " of its length (ranges.min_wall_view_fraction " +
+                     internal::FormatDouble(ranges.min_wall_view_fraction) + ")";
+        continue;
+      }
     }
     if (ValidateRoom(draw, &last_error)) {
       *spec = std::move(draw);

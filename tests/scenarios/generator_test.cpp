@@ -1,7 +1,8 @@
 // Tests of the room generator and suites (scenarios/src/generator.cpp,
 // suite.cpp): 1000 generated rooms validate and their ground-truth window
 // corners lie on the wall planes within 1 mm; expanding the regression suite
-// twice gives byte-identical files; the portable RNG mapping; suite errors.
+// twice gives byte-identical files; the portable RNG mapping; suite errors;
+// the survey-planning rule that every wall is in view from some station.
 #include "thermo/scenarios/generator.h"
 
 #include <gtest/gtest.h>
@@ -245,6 +246,88 @@ TEST(GeneratorTest, SuiteOverridesAndErrors) {
   ASSERT_TRUE(LoadSuite(file, &suite, &error)) << error;
   EXPECT_FALSE(ExpandSuite(suite, kTmp / "dup", &out, &error));
   EXPECT_NE(error.find("unique"), std::string::npos) << error;
+}
+
+// Session 3's regression_gen_0007: the only station stands 0.55 m behind a 2 m
+// tall cabinet, which hides the whole west wall and the ceiling in front of it.
+sim::RoomSpec CabinetRoom() {
+  sim::RoomSpec spec;
+  spec.name = "cabinet";
+  spec.size = Eigen::Vector3d(8.68, 3.27, 2.75);
+  sim::StationSpec station;
+  station.position = Eigen::Vector3d(7.75, 1.75, 1.4);
+  spec.stations = {station};
+  sim::ObjectSpec cabinet;
+  cabinet.center = Eigen::Vector3d(6.99, 1.68, 1.0);
+  cabinet.size = Eigen::Vector3d(0.42, 0.75, 2.0);
+  spec.objects = {cabinet};
+  return spec;
+}
+
+TEST(GeneratorTest, WallViewFractionsFollowTheLineOfSight) {
+  sim::RoomSpec spec = CabinetRoom();
+  std::array<double, 4> view = WallViewFractions(spec);
+  EXPECT_EQ(view[static_cast<int>(sim::WallSide::kWest)], 0.0);  // hidden over its whole length
+  EXPECT_EQ(view[static_cast<int>(sim::WallSide::kEast)], 1.0);  // behind the station, free
+  // South and north: the cabinet's shadow covers their western parts only.
+  for (sim::WallSide side : {sim::WallSide::kSouth, sim::WallSide::kNorth}) {
+    EXPECT_GT(view[static_cast<int>(side)], 0.3) << sim::ToString(side);
+    EXPECT_LT(view[static_cast<int>(side)], 0.9) << sim::ToString(side);
+  }
+  // A cabinet below the scanner's eye hides only the lower wall: from 6.6 m
+  // away a 1.3 m box 0.55 m off the 1.4 m eye leaves the upper wall in view.
+  spec.objects[0].size.z() = 1.3;
+  spec.objects[0].center.z() = 0.65;
+  view = WallViewFractions(spec);
+  EXPECT_EQ(view[static_cast<int>(sim::WallSide::kWest)], 1.0);
+  // …unless the strip asked for is taller than what is left above its
+  // grazing ray: ray at −0.1/0.76 of slope, at 7.75 m it is 0.42 m above the floor.
+  EXPECT_EQ(WallViewFractions(spec, 2.75 - 0.3)[static_cast<int>(sim::WallSide::kWest)], 0.0);
+  // A second station on the other side sees the west wall again.
+  spec.objects[0] = CabinetRoom().objects[0];
+  sim::StationSpec second;
+  second.position = Eigen::Vector3d(3.0, 1.6, 1.2);
+  spec.stations.push_back(second);
+  EXPECT_EQ(WallViewFractions(spec)[static_cast<int>(sim::WallSide::kWest)], 1.0);
+  // A rotated box: a 3 m × 0.1 m panel across the room hides the west wall;
+  // turned 90° it runs along x just beside the station (y 1.63…1.73 against
+  // the station's 1.75), so only rays to y ≤ 1.75 − 0.02·7.75/2.26 = 1.681 m
+  // cross it: 1 − 1.681/3.27 = 0.486 of the wall stays in view.
+  spec = CabinetRoom();
+  spec.objects[0].size = Eigen::Vector3d(0.1, 3.0, 2.0);
+  EXPECT_EQ(WallViewFractions(spec)[static_cast<int>(sim::WallSide::kWest)], 0.0);
+  spec.objects[0].yaw_deg = 90.0;
+  EXPECT_NEAR(WallViewFractions(spec)[static_cast<int>(sim::WallSide::kWest)], 0.486, 0.03);
+}
+
+TEST(GeneratorTest, RoomsWithAWallOutOfEveryStationsViewAreRedrawn) {
+  GeneratorRanges ranges;
+  // Heavy tall clutter makes hidden walls common; the rule removes them all.
+  ranges.clutter = {6, 10};
+  ranges.clutter_height = {1.8, 2.0};
+  ranges.stations = {1, 1};
+  int redrawn_would_fail = 0;
+  for (int index = 0; index < 40; ++index) {
+    sim::RoomSpec spec;
+    std::string error;
+    ASSERT_TRUE(GenerateRoom(ranges, 77, index, "r", &spec, &error)) << error;
+    const std::array<double, 4> view = WallViewFractions(spec);
+    for (double f : view) EXPECT_GE(f, ranges.min_wall_view_fraction) << index;
+    GeneratorRanges off = ranges;
+    off.min_wall_view_fraction = 0.0;
+    sim::RoomSpec unchecked;
+    ASSERT_TRUE(GenerateRoom(off, 77, index, "r", &unchecked, &error)) << error;
+    const std::array<double, 4> raw = WallViewFractions(unchecked);
+    if (*std::min_element(raw.begin(), raw.end()) < ranges.min_wall_view_fraction)
+      ++redrawn_would_fail;
+  }
+  // The test is only meaningful if the unchecked draws did hide walls.
+  EXPECT_GT(redrawn_would_fail, 0);
+  std::string error;
+  ASSERT_TRUE(ParseGeneratorRanges("min_wall_view_fraction: 0.5", "t", &ranges, &error)) << error;
+  EXPECT_DOUBLE_EQ(ranges.min_wall_view_fraction, 0.5);
+  EXPECT_FALSE(ParseGeneratorRanges("min_wall_view_fraction: 1.5", "t", &ranges, &error));
+  EXPECT_NE(error.find("min_wall_view_fraction"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // scenario files on every platform and run. Keys and defaults: scenarios/README.md.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -46,7 +47,21 @@ struct GeneratorRanges {
   RangeD pose_noise_translation_m{0.0, 0.05}, pose_noise_rotation_deg{0.0, 2.0};
   RangeD scanner_step_deg{0.2, 0.3};
   int max_attempts = 50;  // whole-room redraws before giving up
+  // Survey planning: every wall must be in view from some station over at
+  // least this fraction of its length (WallViewFractions); 0 turns it off.
+  double min_wall_view_fraction = 0.1;
 };
+
+// For each wall (index = sim::WallSide), the fraction of its length of which
+// some station sees a strip at least `min_visible_height_m` tall: a floor-plan
+// line-of-sight test from each station against the boxes' footprints, where a
+// box hides the part of the wall below the ray that grazes its top edge
+// (heaters are flat on the walls and hide nothing; the mirror's elevation
+// limits apply; the minimum range does not, since near boxes still block).
+// The generator uses it the way an operator places the robot: a room whose
+// wall no station can see is redrawn.
+std::array<double, 4> WallViewFractions(const sim::RoomSpec& spec,
+                                        double min_visible_height_m = 0.3);
 
 // Checks that every range is ordered and inside the scenario schema's limits.
 bool ValidateRanges(const GeneratorRanges& ranges, std::string* error);
