@@ -143,6 +143,11 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   clock.Lap("threshold");
   if (!threshold.ok) return Fail(std::move(result), "threshold", threshold.failure);
 
+  // The walls' own temperatures (one-sided, robust threshold) are the
+  // reference of the rectangles' contrast tests too.
+  if (options.threshold.variant == Variant::kRobust)
+    options.window_rect.wall_reference_c = threshold.wall_reference_c;
+
   const ClusteringResult clusters =
       ClusterPoints(cloud.points_data, threshold.candidates, options.clustering);
   clock.Lap("clustering");

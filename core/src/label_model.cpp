@@ -2,6 +2,7 @@
 // two statistics, the energy, the committed model and its include-file form.
 #include "thermo/core/label_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -67,6 +68,20 @@ bool LogStatModel::IsValid(std::string* error) const {
       }
     }
   }
+  if (open_mixture) {
+    if (!use_context) return fail("label model open_mixture needs use_context");
+    if (!(open_second_weight > 0.0 && open_second_weight < 1.0)) {
+      return fail("label model open_second_weight (π) must be in (0, 1)");
+    }
+    for (int k = 0; k < kNumContextFeatures; ++k) {
+      const ContextParams& c = open_second[k];
+      if (!std::isfinite(c.mean) || !PositiveFinite(c.width)) {
+        return fail("label model open_second/" +
+                    std::string(ToString(static_cast<ContextFeature>(k))) +
+                    ": mean must be finite and width finite and > 0");
+      }
+    }
+  }
   return true;
 }
 
@@ -106,13 +121,26 @@ void ContextTerms(const LogStatModel& model, int label,
   *energy = 0.0;
   *log_z = 0.0;
   if (!model.use_context) return;
+  double second_energy = 0.0, second_log_z = 0.0;
+  const bool mixture = model.open_mixture && label == static_cast<int>(WindowLabel::kOpen);
   for (int k = 0; k < kNumContextFeatures; ++k) {
     // Unknown (NaN) or unused: marginalised out.
     if (!std::isfinite(features[k]) || !model.UsesContext(k)) continue;
     const ContextParams& params = model.context[label][k];
     *energy += ContextEnergy(params, features[k], model.tail_dof);
     *log_z += ContextLogZ(params, model.tail_dof);
+    if (mixture) {
+      second_energy += ContextEnergy(model.open_second[k], features[k], model.tail_dof);
+      second_log_z += ContextLogZ(model.open_second[k], model.tail_dof);
+    }
   }
+  if (!mixture) return;
+  // log p = log((1 − π)·e^{−E1 − log Z1} + π·e^{−E2 − log Z2}), by log-sum-exp.
+  const double first = std::log1p(-model.open_second_weight) - *energy - *log_z;
+  const double second = std::log(model.open_second_weight) - second_energy - second_log_z;
+  const double top = std::max(first, second);
+  *energy = -(top + std::log(std::exp(first - top) + std::exp(second - top)));
+  *log_z = 0.0;
 }
 
 LogStatModel CommittedLogStatModel() {
@@ -139,6 +167,13 @@ std::uint64_t HashLogStatModel(const LogStatModel& model) {
     hash = FnvDouble(hash, static_cast<double>(model.context_mask));
     for (const auto& per_label : model.context) {
       for (const ContextParams& c : per_label) {
+        hash = FnvDouble(hash, c.mean);
+        hash = FnvDouble(hash, c.width);
+      }
+    }
+    if (model.open_mixture) {
+      hash = FnvDouble(hash, model.open_second_weight);
+      for (const ContextParams& c : model.open_second) {
         hash = FnvDouble(hash, c.mean);
         hash = FnvDouble(hash, c.width);
       }
@@ -182,7 +217,14 @@ std::string LogStatModelToInclude(const LogStatModel& model) {
     }
     out << "\n";
   }
-  out << "    }},\n    " << model.context_mask << "u}\n";
+  out << "    }},\n    " << model.context_mask << "u,\n    "
+      << (model.open_mixture ? "true" : "false") << ",\n    {{";
+  for (int k = 0; k < kNumContextFeatures; ++k) {
+    const ContextParams& c = model.open_second[k];
+    out << (k > 0 ? ", " : "") << "thermo::core::ContextParams{" << Hex(c.mean) << ", "
+        << Hex(c.width) << "}";
+  }
+  out << "}},  // open, second component\n    " << Hex(model.open_second_weight) << "}\n";
   return out.str();
 }
 

@@ -120,6 +120,9 @@ bool LogStatFitOptions::IsValid(std::string* error) const {
   if (threads < 1) return fail("label model fit threads must be >= 1");
   std::string why;
   if (!initial.IsValid(&why)) return fail("label model fit initial: " + why);
+  if (fit_open_mixture && !fit_context) {
+    return fail("label model fit: fit_open_mixture needs fit_context");
+  }
   if (fit_context && !(initial.tail_dof > 1.0)) {
     return fail("label model fit: fit_context needs initial.tail_dof (ν) > 1");
   }
@@ -174,6 +177,40 @@ LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, i
                          std::sqrt(std::max(0.0, context_sum2[label][k] / c - p.mean * p.mean)));
     }
   }
+  if (base.open_mixture) {
+    // The open windows split by the sign of vertical_tilt: the first component
+    // from tilt >= 0 (casement), the second from tilt < 0 (tilted sash).
+    std::array<std::array<double, kNumContextFeatures>, 2> n{}, sum{}, sum2{};
+    std::array<double, 2> members{};
+    for (const LabelTrainingWindow& window : windows) {
+      const double tilt = window.context[kVerticalTilt];
+      if (window.label != WindowLabel::kOpen || !std::isfinite(tilt)) continue;
+      const int part = tilt < 0.0 ? 1 : 0;
+      members[part] += 1.0;
+      for (int k = 0; k < kNumContextFeatures; ++k) {
+        const double value = window.context[k];
+        if (!std::isfinite(value)) continue;
+        n[part][k] += 1.0;
+        sum[part][k] += value;
+        sum2[part][k] += value * value;
+      }
+    }
+    if (members[0] >= 2.0 && members[1] >= 2.0) {
+      for (int part = 0; part < 2; ++part) {
+        for (int k = 0; k < kNumContextFeatures; ++k) {
+          if (n[part][k] < 2.0) continue;
+          ContextParams& p = part == 0 ? model.context[static_cast<int>(WindowLabel::kOpen)][k]
+                                       : model.open_second[k];
+          p.mean = sum[part][k] / n[part][k];
+          p.width = std::max(
+              kMinWidth, std::sqrt(std::max(0.0, sum2[part][k] / n[part][k] - p.mean * p.mean)));
+        }
+      }
+      model.open_second_weight = members[1] / (members[0] + members[1]);
+    } else {
+      model.open_second = model.context[static_cast<int>(WindowLabel::kOpen)];
+    }
+  }
   return model;
 }
 
@@ -194,6 +231,13 @@ std::array<double, kP> LogStatFitObjective::ToVector(const LogStatModel& model) 
       x[i + 1] = std::log(model.context[label][k].width);
     }
   }
+  for (int k = 0; k < kNumContextFeatures; ++k) {
+    const int i = LogStatFitObjective::SecondIndex(k);
+    x[i] = model.open_second[k].mean;
+    x[i + 1] = std::log(model.open_second[k].width);
+  }
+  const double weight = std::clamp(model.open_second_weight, 1e-6, 1.0 - 1e-6);
+  x[LogStatFitObjective::kLogitSecondWeight] = std::log(weight / (1.0 - weight));
   return x;
 }
 
@@ -210,6 +254,11 @@ LogStatModel LogStatFitObjective::FromVector(const double* x, const LogStatModel
       model.context[label][k] = ContextParams{x[i], std::exp(x[i + 1])};
     }
   }
+  for (int k = 0; k < kNumContextFeatures; ++k) {
+    const int i = LogStatFitObjective::SecondIndex(k);
+    model.open_second[k] = ContextParams{x[i], std::exp(x[i + 1])};
+  }
+  model.open_second_weight = 1.0 / (1.0 + std::exp(-x[LogStatFitObjective::kLogitSecondWeight]));
   return model;
 }
 
@@ -219,6 +268,7 @@ LogStatFitObjective::LogStatFitObjective(const std::vector<LabelTrainingWindow>&
       roughness_floor_(options.initial.roughness_floor_k),
       nu_(options.initial.tail_dof),
       use_context_(options.fit_context),
+      open_mixture_(options.fit_context && options.fit_open_mixture),
       context_mask_(options.initial.context_mask),
       threads_(options.threads) {
   std::string error;
@@ -317,18 +367,50 @@ double LogStatFitObjective::WindowLoss(const Window& window, const double* x, do
       // Context factors (label_model.h): −E_k − log Z_k, log Z_k = log s + const.
       const double log_kernel = 0.5 * std::log(nu_ * 3.14159265358979323846) +
                                 std::lgamma(0.5 * (nu_ - 1.0)) - std::lgamma(0.5 * nu_);
-      for (int k = 0; k < kNumContextFeatures; ++k) {
-        const double f = window.context[k];
-        if (!std::isfinite(f) || !((context_mask_ >> k) & 1u)) continue;
-        const int i = LogStatFitObjective::ContextIndex(label, k);
-        const double inv_s = std::exp(-x[i + 1]);
-        const double z = (f - x[i]) * inv_s;
-        score[label] -= 0.5 * nu_ * std::log1p(z * z / nu_) + x[i + 1] + log_kernel;
-        if (gradient != nullptr) {
-          const double psi = z / (1.0 + z * z / nu_);
-          d_score[label][i] = psi * inv_s;
-          d_score[label][i + 1] = psi * z - 1.0;
+      // One component: s = Σ_k (−E_k − log Z_k) and ds/dθ into d (the score's
+      // gradient row); returns s.
+      auto component = [&](auto index_of, std::array<double, kP>* d) {
+        double s = 0.0;
+        for (int k = 0; k < kNumContextFeatures; ++k) {
+          const double f = window.context[k];
+          if (!std::isfinite(f) || !((context_mask_ >> k) & 1u)) continue;
+          const int i = index_of(k);
+          const double inv_s = std::exp(-x[i + 1]);
+          const double z = (f - x[i]) * inv_s;
+          s -= 0.5 * nu_ * std::log1p(z * z / nu_) + x[i + 1] + log_kernel;
+          if (d != nullptr) {
+            const double psi = z / (1.0 + z * z / nu_);
+            (*d)[i] = psi * inv_s;
+            (*d)[i + 1] = psi * z - 1.0;
+          }
         }
+        return s;
+      };
+      auto first_index = [label](int k) { return LogStatFitObjective::ContextIndex(label, k); };
+      if (open_mixture_ && label == static_cast<int>(WindowLabel::kOpen)) {
+        // log((1 − π)e^{s1} + π e^{s2}), π = 1/(1 + e^{−y}); each component's
+        // gradient weighted by its responsibility r_c, d/dy = r2 − π.
+        std::array<double, kP> d1{}, d2{};
+        const double s1 = component(first_index, gradient ? &d1 : nullptr);
+        const double s2 = component([](int k) { return LogStatFitObjective::SecondIndex(k); },
+                                    gradient ? &d2 : nullptr);
+        const double y = x[LogStatFitObjective::kLogitSecondWeight];
+        const double pi = 1.0 / (1.0 + std::exp(-y));
+        // log(1 − π) = −log(1 + e^y), log π = −log(1 + e^{−y}), computed stably.
+        auto softplus = [](double v) {
+          return v > 0 ? v + std::log1p(std::exp(-v)) : std::log1p(std::exp(v));
+        };
+        const double l1 = -softplus(y) + s1, l2 = -softplus(-y) + s2;
+        const double top = std::max(l1, l2);
+        const double e1 = std::exp(l1 - top), e2 = std::exp(l2 - top);
+        score[label] += top + std::log(e1 + e2);
+        if (gradient != nullptr) {
+          const double r1 = e1 / (e1 + e2), r2 = e2 / (e1 + e2);
+          for (int k = 0; k < kP; ++k) d_score[label][k] += r1 * d1[k] + r2 * d2[k];
+          d_score[label][LogStatFitObjective::kLogitSecondWeight] = r2 - pi;
+        }
+      } else {
+        score[label] += component(first_index, gradient ? &d_score[label] : nullptr);
       }
     }
   }
@@ -393,10 +475,11 @@ LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows
   }
   try {
     LogStatFitOptions used = options;
-    if (options.moment_start) {
-      used.initial = MomentStartModel(windows, options.k_neighbours, options.initial);
-    }
     used.initial.use_context = options.fit_context;
+    used.initial.open_mixture = options.fit_context && options.fit_open_mixture;
+    if (options.moment_start) {
+      used.initial = MomentStartModel(windows, options.k_neighbours, used.initial);
+    }
     result.start = used.initial;
     const LogStatFitObjective objective(windows, used);
     result.windows_used = objective.used();
@@ -418,6 +501,14 @@ LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows
           free.push_back(LogStatFitObjective::ContextIndex(label, k));
           free.push_back(LogStatFitObjective::ContextIndex(label, k) + 1);
         }
+      }
+      if (options.fit_open_mixture) {
+        for (int k = 0; k < kNumContextFeatures; ++k) {
+          if (!((options.initial.context_mask >> k) & 1u)) continue;
+          free.push_back(LogStatFitObjective::SecondIndex(k));
+          free.push_back(LogStatFitObjective::SecondIndex(k) + 1);
+        }
+        free.push_back(LogStatFitObjective::kLogitSecondWeight);
       }
     }
     std::vector<double> parameters;

@@ -13,11 +13,16 @@ namespace thermo::core {
 
 bool OpeningOptions::IsValid(std::string* error) const {
   if (!(beyond_m >= 0.0) || !(lateral_margin_m >= 0.0) || !(cell_m > 0.0) || link_cells < 1 ||
-      link_cells > 8 || !(trim_quantile >= 0.0 && trim_quantile < 0.25)) {
+      link_cells > 8 || !(trim_quantile >= 0.0 && trim_quantile < 0.25) ||
+      !(bridge_max_gap_m >= 0.0) || !(bridge_min_z_overlap > 0.0 && bridge_min_z_overlap <= 1.0) ||
+      !(bridge_max_wall_fraction >= 0.0 && bridge_max_wall_fraction <= 1.0) ||
+      !(bridge_wall_band_m > 0.0) || !(bridge_max_width_m > 0.0)) {
     if (error)
       *error =
           "opening: beyond_m and lateral_margin_m must be >= 0, cell_m > 0, link_cells in "
-          "[1, 8], trim_quantile in [0, 0.25)";
+          "[1, 8], trim_quantile in [0, 0.25), bridge_max_gap_m >= 0, bridge_min_z_overlap "
+          "in (0, 1], bridge_max_wall_fraction in [0, 1], bridge_wall_band_m and "
+          "bridge_max_width_m > 0";
     return false;
   }
   return true;
@@ -153,6 +158,71 @@ std::vector<Opening> FindOpenings(const std::vector<WallCrossing>& crossings,
   std::sort(openings.begin(), openings.end(), [](const Opening& a, const Opening& b) {
     return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
   });
+  return openings;
+}
+
+std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallResult& walls,
+                                        std::vector<Opening> openings,
+                                        const OpeningOptions& options) {
+  if (!(options.bridge_max_gap_m > 0.0) || openings.size() < 2) return openings;
+  // Candidate gaps: consecutive openings of one wall (ordered by u0).
+  std::sort(openings.begin(), openings.end(), [](const Opening& a, const Opening& b) {
+    return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
+  });
+  struct Gap {
+    std::size_t left;  // openings[left] and openings[left + 1]
+    double u0, u1, z0, z1;
+    std::size_t wall_rays = 0, other_rays = 0;
+  };
+  std::vector<Gap> gaps;
+  for (std::size_t j = 0; j + 1 < openings.size(); ++j) {
+    const Opening& a = openings[j];
+    const Opening& b = openings[j + 1];
+    if (a.wall != b.wall || b.u0 <= a.u1 || b.u0 - a.u1 > options.bridge_max_gap_m ||
+        b.u1 - a.u0 > options.bridge_max_width_m)
+      continue;
+    const double z0 = std::max(a.z0, b.z0), z1 = std::min(a.z1, b.z1);
+    if (z1 - z0 < options.bridge_min_z_overlap * std::min(a.z1 - a.z0, b.z1 - b.z0)) continue;
+    gaps.push_back({j, a.u1, b.u0, z0, z1});
+  }
+  if (gaps.empty()) return openings;
+  const bool has_stations = !cloud.station.empty() && cloud.station.size() == cloud.size();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d p = cloud.points_data[i].cast<double>();
+    Eigen::Vector3d o = Eigen::Vector3d::Zero();
+    if (has_stations && cloud.station[i] < cloud.station_origins_data.size())
+      o = cloud.station_origins_data[cloud.station[i]].cast<double>();
+    for (Gap& gap : gaps) {
+      const WallLine& wall = walls.walls[openings[gap.left].wall];
+      const double so = wall.normal.dot(o.head<2>()) - wall.offset;
+      const double sp = wall.normal.dot(p.head<2>()) - wall.offset;
+      // The ray (extended) meets the plane ahead of the origin.
+      if (!(so > 0.0) || !(so - sp > 1e-9)) continue;
+      const Eigen::Vector3d c = o + (so / (so - sp)) * (p - o);
+      const double u = WallU(wall, c.cast<float>());
+      if (u < gap.u0 || u > gap.u1 || c.z() < gap.z0 || c.z() > gap.z1) continue;
+      if (std::abs(sp) <= options.bridge_wall_band_m)
+        ++gap.wall_rays;
+      else
+        ++gap.other_rays;
+    }
+  }
+  // Merge from the right so that the indices of earlier gaps stay valid.
+  for (auto it = gaps.rbegin(); it != gaps.rend(); ++it) {
+    const std::size_t rays = it->wall_rays + it->other_rays;
+    if (rays < options.bridge_min_rays ||
+        static_cast<double>(it->wall_rays) >=
+            options.bridge_max_wall_fraction * static_cast<double>(rays))
+      continue;
+    Opening& a = openings[it->left];
+    const Opening& b = openings[it->left + 1];
+    a.u0 = std::min(a.u0, b.u0);
+    a.u1 = std::max(a.u1, b.u1);
+    a.z0 = std::min(a.z0, b.z0);
+    a.z1 = std::max(a.z1, b.z1);
+    a.crossings += b.crossings;
+    openings.erase(openings.begin() + static_cast<long>(it->left + 1));
+  }
   return openings;
 }
 

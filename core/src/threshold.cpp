@@ -39,6 +39,47 @@ RobustStats Robust(std::vector<double> values) {
 
 }  // namespace
 
+WallReference OneSidedWallReference(const std::vector<double>& values, double sign) {
+  // Mirrored so that the windows' side is below: w = −sign·t.
+  std::vector<double> mirrored;
+  mirrored.reserve(values.size());
+  for (const double v : values) mirrored.push_back(-sign * v);
+  const double median = internal::Quantile(&mirrored, 0.5);
+  const double lo = internal::Quantile(&mirrored, 0.005);
+  const double hi = internal::Quantile(&mirrored, 0.995);
+  constexpr double kBin = 0.05;    // K
+  constexpr long kHalfWindow = 2;  // smoothing over 5 bins = 0.25 K
+  constexpr double kMaxBins = 4000.0;
+  double bin = kBin;
+  while ((hi - lo) / bin + 1.0 > kMaxBins) bin *= 2.0;
+  const long bins = static_cast<long>((hi - lo) / bin) + 1;
+  std::vector<std::size_t> count(static_cast<std::size_t>(bins), 0);
+  for (const double w : mirrored)
+    if (w >= lo && w <= hi)
+      ++count[static_cast<std::size_t>(std::min(bins - 1, static_cast<long>((w - lo) / bin)))];
+  // The smoothed histogram's peak among the bins at or beyond the median.
+  const long first = std::min(bins - 1, static_cast<long>((median - lo) / bin));
+  long best = first;
+  std::size_t best_sum = 0;
+  for (long b = first; b < bins; ++b) {
+    std::size_t sum = 0;
+    for (long c = std::max(0L, b - kHalfWindow); c <= std::min(bins - 1, b + kHalfWindow); ++c)
+      sum += count[static_cast<std::size_t>(c)];
+    if (sum > best_sum) {  // ties: the bin nearest the median
+      best_sum = sum;
+      best = b;
+    }
+  }
+  const double mode = std::max(median, lo + (static_cast<double>(best) + 0.5) * bin);
+  std::vector<double> beyond;
+  for (const double w : mirrored)
+    if (w >= mode) beyond.push_back(w - mode);
+  WallReference out;
+  out.reference_c = -sign * mode;
+  out.sigma_c = beyond.empty() ? 0.0 : 1.4826 * internal::Quantile(&beyond, 0.5);
+  return out;
+}
+
 ThresholdResult ThresholdTemperatures(const std::vector<float>& temperature_c,
                                       const std::vector<std::uint32_t>& indices,
                                       const std::vector<int>& wall,
@@ -79,15 +120,27 @@ ThresholdResult ThresholdTemperatures(const std::vector<float>& temperature_c,
     result.season = cold >= warm ? Season::kHeating : Season::kCooling;
   }
   const double sign = result.season == Season::kHeating ? -1.0 : 1.0;
+  WallReference global_reference{global.median, global.sigma};
+  if (options.variant == Variant::kRobust && options.one_sided_reference)
+    global_reference = OneSidedWallReference(finite, sign);
   for (int k = 0; k < 4; ++k) {
     if (options.variant == Variant::kPaper) {
+      result.wall_reference_c[k] = result.mean_c;
       result.wall_threshold_c[k] = result.mean_c + sign * options.sigma_factor * result.sigma_c;
     } else {
-      const RobustStats stats =
-          per_wall[k].size() >= options.min_points_per_wall ? Robust(per_wall[k]) : global;
+      WallReference stats = global_reference;
+      if (per_wall[k].size() >= options.min_points_per_wall) {
+        if (options.one_sided_reference) {
+          stats = OneSidedWallReference(per_wall[k], sign);
+        } else {
+          const RobustStats robust = Robust(per_wall[k]);
+          stats = {robust.median, robust.sigma};
+        }
+      }
       const double contrast =
-          std::max(options.robust_sigma_factor * stats.sigma, options.min_contrast_c);
-      result.wall_threshold_c[k] = stats.median + sign * contrast;
+          std::max(options.robust_sigma_factor * stats.sigma_c, options.min_contrast_c);
+      result.wall_reference_c[k] = stats.reference_c;
+      result.wall_threshold_c[k] = stats.reference_c + sign * contrast;
     }
   }
   for (std::size_t j = 0; j < indices.size(); ++j) {

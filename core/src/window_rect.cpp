@@ -325,6 +325,9 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     for (int k = 0; k < 4; ++k)
       if (!temps[k].empty()) wall_median_c[k] = internal::Quantile(&temps[k], 0.5);
   }
+  // A given reference (the threshold's one-sided wall temperature) wins.
+  for (int k = 0; k < 4; ++k)
+    if (std::isfinite(options.wall_reference_c[k])) wall_median_c[k] = options.wall_reference_c[k];
   std::vector<Rect> rects;
   for (const auto& cluster : clusters.clusters) {
     if (cluster.empty()) continue;
@@ -373,8 +376,8 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
   if (options.use_openings) {
     OpeningOptions opening = options.opening;
     opening.beyond_m = std::max(opening.beyond_m, wall_points.inside_distance_m);
-    const std::vector<Opening> openings =
-        FindOpenings(ComputeWallCrossings(cloud, walls, opening), opening);
+    const std::vector<Opening> openings = BridgeOccludedGaps(
+        cloud, walls, FindOpenings(ComputeWallCrossings(cloud, walls, opening), opening), opening);
     result.openings = openings.size();
     std::vector<char> owned;
     rects = SnapToOpenings(std::move(rects), openings, options, &result, &owned);
@@ -398,8 +401,12 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
         orphan.points.push_back(i);
         if (std::isfinite(cloud.temperature_c[i])) temps.push_back(cloud.temperature_c[i]);
       }
-      if (temps.size() < 20 || std::abs(internal::Quantile(&temps, 0.5) - wall_median_c[o.wall]) <
-                                   options.orphan_min_contrast_k)
+      // Without a contrast test the hole alone decides: a window within the
+      // scanner's minimum range leaves no point on its glass, only the rays
+      // through it (it is then labelled from whatever wall points it holds).
+      if (options.orphan_min_contrast_k > 0.0 &&
+          (temps.size() < 20 || std::abs(internal::Quantile(&temps, 0.5) - wall_median_c[o.wall]) <
+                                    options.orphan_min_contrast_k))
         continue;
       orphan.wall = o.wall;
       orphan.u0 = orphan.pu0 = o.u0;
@@ -422,7 +429,8 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
       const Eigen::Vector2d p(cloud.points_data[i].x(), cloud.points_data[i].y());
       distance += wall.normal.dot(p) - wall.offset;
     }
-    distance = std::abs(distance / static_cast<double>(rect.points.size()));
+    if (!rect.points.empty())
+      distance = std::abs(distance / static_cast<double>(rect.points.size()));
     if (rect.u1 - rect.u0 < options.min_width_m || rect.z1 - rect.z0 < options.min_height_m ||
         (!rect.snapped && distance > options.max_wall_distance_m)) {
       ++result.dropped;

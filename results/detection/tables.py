@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""Tables of results/detection/summary.md from two suite runs (robust, paper).
+"""Tables of results/detection/summary.md from suite runs (robust, paper).
 
 Usage: python3 results/detection/tables.py OUT_ROBUST OUT_PAPER [REFERENCE_SUMMARY_JSON]
-Prints markdown: the side-by-side table, recall over observable windows (a true
-window is observable when the room record's window_stats gives it points > 0,
-i.e. the mapped cloud holds enough points with a temperature on it), the
+Prints markdown: the side-by-side table, recall over observable windows, the
 missed windows by class, the robust wall failures and the paper failures.
+A true window is observable when its outcome in the room record says so
+(scoring's `observable`, session 4, when the suite passes the mapped points'
+positions to ScoreRoom); for records without it, when the room record's
+window_stats gives it points > 0 (enough points with a temperature on it; the
+session-3 criterion).
 """
 import glob
 import json
@@ -20,12 +23,18 @@ def rooms(d):
     return [json.load(open(f)) for f in sorted(glob.glob(d + '/rooms/*.json'))]
 
 
+def is_observable(d, o):
+    if 'observable' in o:
+        return o['observable']
+    pts = {w['id']: w['points'] for w in d.get('window_stats', [])}
+    return pts.get(o['id'], 0) > 0
+
+
 def observable_recall(rs):
     obs = hit = 0
     for d in rs:
-        pts = {w['id']: w['points'] for w in d.get('window_stats', [])}
         for o in d['windows']['outcomes']:
-            if pts.get(o['id'], 0) > 0:
+            if is_observable(d, o):
                 obs += 1
                 hit += 1 if o['matched'] else 0
     return obs, hit
@@ -48,23 +57,34 @@ old = json.load(open(ref))
 print('| variant | walls success | mean offset err (m) | mean angle err (°) | rooms with walls |'
       ' windows P / R / f1 | recall (observable) | mean IoU |')
 print('|---|---|---|---|---|---|---|---|')
-print(row('robust (session 3)', rob, R))
-print(row('robust (session 2 reference)', old, []))
+print(row('robust (session 4)', rob, R))
+print(row('robust (session 3 reference)', old, []))
 print(row('paper (baseline, no threshold)', pap, P))
 print()
 print('Missed true windows (robust) by class:')
 cls = {}
 for d in R:
-    pts = {w['id']: w['points'] for w in d.get('window_stats', [])}
     for o in d['windows']['outcomes']:
         if o['matched']:
             continue
-        p = pts.get(o['id'], 0)
         k = 'walls stage failed' if d['failed_stage'] else (
-            'unobservable (0 points)' if p == 0 else 'observable')
+            'observable' if is_observable(d, o) else 'unobservable')
         cls.setdefault(k, []).append('%s/%s(%s)' % (d['room'], o['id'], o['state']))
 for k, v in sorted(cls.items()):
     print('- %s: %d — %s' % (k, len(v), ', '.join(v)))
+print()
+print('False detections (robust): unmatched detected windows, wall-plane size and label:')
+for d in R:
+    used = {o['detected'] for o in d['windows']['outcomes'] if o['matched']}
+    fps = []
+    for i, w in enumerate(d['result']['windows']):
+        if i in used:
+            continue
+        c = w['corners']
+        width = ((c[1][0] - c[0][0]) ** 2 + (c[1][1] - c[0][1]) ** 2) ** 0.5
+        fps.append('%.2f x %.2f m %s' % (width, c[2][2] - c[0][2], w['label']))
+    if fps:
+        print('- %s: %s' % (d['room'], '; '.join(fps)))
 print()
 print('Robust rooms whose walls fail the 10 cm / 2° test:')
 for d in R:

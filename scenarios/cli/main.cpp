@@ -24,6 +24,12 @@
 #include "thermo/scenarios/suite_runner.h"
 #include "thermo/scenarios/thresholds.h"
 
+// `thermo report` renders through OSMesa, which keeps every framebuffer it
+// creates in a global list it never frees (a bounded leak inside libOSMesa,
+// not in this project): without this, a sanitizer build of thermo would exit
+// with LeakSanitizer's error after a correct report. Ignored by normal builds.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libOSMesa.so\n"; }
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace thermo;

@@ -23,6 +23,9 @@ using nlohmann::json;
 
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
+// The context features session 3's selection kept (results/labeling/summary.md).
+constexpr unsigned kSessionThreeMask =
+    (1u << core::kFineRoughness) | (1u << core::kVerticalTilt) | (1u << core::kColdTail);
 
 int Fail(int code, const std::string& message) {
   std::cerr << "thermo: error: " << message << "\n";
@@ -235,8 +238,16 @@ json StatModelJson(const core::LogStatModel& model) {
     }
     labels[core::ToString(static_cast<core::WindowLabel>(label))]["context"] = context;
   }
+  json second = json::object();
+  for (int k = 0; k < core::kNumContextFeatures; ++k) {
+    second[core::ToString(static_cast<core::ContextFeature>(k))] = {
+        {"mean", model.open_second[k].mean}, {"width", model.open_second[k].width}};
+  }
   return {{"labels", labels},
           {"use_context", model.use_context},
+          {"open_mixture", model.open_mixture},
+          {"open_second", second},
+          {"open_second_weight", model.open_second_weight},
           {"context_mask", model.context_mask},
           {"box_width_k", model.box_width},
           {"variance_floor_k2", model.variance_floor_k2},
@@ -402,6 +413,24 @@ std::string FitReportMarkdown(const json& report) {
         }
         md << "\n";
       }
+      if (fit["model"].value("open_mixture", false)) {
+        md << "| open, second component (π = "
+           << Fixed(fit["model"]["open_second_weight"].get<double>(), 3) << ") |";
+        for (int k = 0; k < core::kNumContextFeatures; ++k) {
+          const json& c =
+              fit["model"]["open_second"][core::ToString(static_cast<core::ContextFeature>(k))];
+          md << " " << Short(c["mean"].get<double>()) << " ± " << Short(c["width"].get<double>())
+             << " |";
+        }
+        md << "\n";
+      }
+      md << "\nUsed features (mask " << fit["model"]["context_mask"].get<unsigned>() << "):";
+      for (int k = 0; k < core::kNumContextFeatures; ++k) {
+        if ((fit["model"]["context_mask"].get<unsigned>() >> k) & 1u) {
+          md << " " << core::ToString(static_cast<core::ContextFeature>(k));
+        }
+      }
+      md << ".\n";
     }
     md << "\nΔ = " << Short(fit["model"]["box_width_k"].get<double>()) << " K; train log loss "
        << Fixed(fit["initial_train_log_loss"].get<double>(), 3) << " (moment start) → "
@@ -537,16 +566,28 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   const core::LogStatFitResult samples_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!samples_fit.ok)
     return Fail(kExitFailed, "normalised-statistics fit failed: " + samples_fit.failure);
-  // With every context feature, and with the subset a forward selection on
-  // the training windows kept (session 3, results/labeling/summary.md):
-  // fine roughness, vertical tilt, cold tail. The subset becomes the default.
+  // With every context feature, and with the subset session 3's forward
+  // selection kept (fine roughness, vertical tilt, cold tail), for comparison.
   stat_options.fit_context = true;
   if (options.verbose) std::cerr << "thermo fit: fitting the model with context features\n";
   const core::LogStatFitResult all_context_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!all_context_fit.ok)
     return Fail(kExitFailed, "context-feature fit failed: " + all_context_fit.failure);
-  stat_options.initial.context_mask =
-      (1u << core::kFineRoughness) | (1u << core::kVerticalTilt) | (1u << core::kColdTail);
+  stat_options.initial.context_mask = kSessionThreeMask;
+  const core::LogStatFitResult session3_fit = core::FitLogStatModel(train.windows, stat_options);
+  if (!session3_fit.ok)
+    return Fail(kExitFailed, "context-feature fit failed: " + session3_fit.failure);
+  // Session 4: the features a cross-validated forward selection on the
+  // training windows kept (results/labeling/feature_selection.py), with the
+  // open label as a two-component mixture (tilted sash / casement); without
+  // the mixture beside it. The mixture model becomes the default.
+  stat_options.initial.context_mask = options.context_mask;
+  if (options.verbose) std::cerr << "thermo fit: fitting the selected features (one open law)\n";
+  const core::LogStatFitResult selected_fit = core::FitLogStatModel(train.windows, stat_options);
+  if (!selected_fit.ok)
+    return Fail(kExitFailed, "context-feature fit failed: " + selected_fit.failure);
+  stat_options.fit_open_mixture = options.open_mixture;
+  if (options.verbose) std::cerr << "thermo fit: fitting the selected features (open mixture)\n";
   core::LogStatFitResult stat_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!stat_fit.ok) return Fail(kExitFailed, "context-feature fit failed: " + stat_fit.failure);
 
@@ -573,6 +614,10 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
                               core::WithLogStatModel(committed, samples_fit.model));
   configurations.emplace_back("fitted_log_stat_all_context",
                               core::WithLogStatModel(committed, all_context_fit.model));
+  configurations.emplace_back("fitted_log_stat_session3",
+                              core::WithLogStatModel(committed, session3_fit.model));
+  configurations.emplace_back("fitted_log_stat_single_open",
+                              core::WithLogStatModel(committed, selected_fit.model));
   configurations.emplace_back("fitted_log_stat", core::WithLogStatModel(committed, stat_fit.model));
   std::vector<std::pair<std::string, core::LabelEvaluation>> test_evaluations;
   std::vector<std::pair<std::string, core::LabelEvaluation>> train_evaluations;

@@ -88,6 +88,10 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
         return false;
       }
       outcome.state = *state;
+      if (o.contains("observed_points")) {
+        outcome.observed_points = o.at("observed_points").get<long>();
+        outcome.scanned_points = o.at("scanned_points").get<long>();
+      }
       if (o.at("matched").get<bool>()) {
         outcome.detected = o.at("detected").get<int>();
         outcome.iou = o.at("iou").get<double>();
@@ -148,6 +152,18 @@ bool WindowStatsFromJson(const json& j, std::vector<WindowStats>* stats, std::st
       s.mean_c = w.at("mean_c").get<double>();
       s.variance_k2 = w.at("variance_k2").get<double>();
       s.roughness_k = w.at("roughness_k").get<double>();
+      // Added in session 4 (issue 5); older records lack them.
+      s.full_points = w.value("full_points", 0);
+      s.roughness_full_k = w.value("roughness_full_k", 0.0);
+      s.roughness_detrended_k = w.value("roughness_detrended_k", 0.0);
+      s.variance_detrended_k2 = w.value("variance_detrended_k2", 0.0);
+      s.has_field = w.contains("roughness_field_k");
+      s.variance_field_k2 = w.value("variance_field_k2", 0.0);
+      s.roughness_field_k = w.value("roughness_field_k", 0.0);
+      s.roughness_full_field_k = w.value("roughness_full_field_k", 0.0);
+      s.occluded_points = w.value("occluded_points", 0);
+      s.roughness_occlusion_fixed_k = w.value("roughness_occlusion_fixed_k", 0.0);
+      s.roughness_error_k = w.value("roughness_error_k", 0.0);
       out.push_back(std::move(s));
     }
     *stats = std::move(out);

@@ -95,6 +95,50 @@ void ScoreWalls(const core::WallResult& walls, const GroundTruth& truth, RoomSco
   score->detail["wall_matches"] = matches;
 }
 
+// Counts, per true window, the mapped points on it (see
+// kObservedPlaneDistanceM): all of them and those with a finite temperature.
+// One pass over the points, each tested against every window.
+void CountObservedPoints(const GroundTruth& truth, const MappingTruth& mapping,
+                         std::vector<WindowOutcome>* outcomes) {
+  struct Box {
+    Eigen::Vector2d start, direction, normal;
+    double offset, u0, u1, z0, z1;
+  };
+  std::vector<Box> boxes;
+  for (const TruthWindow& tw : truth.windows) {
+    const TruthWall& wall = truth.walls[std::clamp(tw.wall, 0, 3)];
+    Box b{wall.start_data, wall.direction_data, wall.normal_data, wall.offset, 1e300, -1e300, 1e300,
+          -1e300};
+    for (const Eigen::Vector3d& c : tw.corners_data) {
+      const double u = (c.head<2>() - wall.start_data).dot(wall.direction_data);
+      b.u0 = std::min(b.u0, u);
+      b.u1 = std::max(b.u1, u);
+      b.z0 = std::min(b.z0, c.z());
+      b.z1 = std::max(b.z1, c.z());
+    }
+    boxes.push_back(b);
+  }
+  std::vector<long> observed(boxes.size(), 0), scanned(boxes.size(), 0);
+  for (std::size_t i = 0; i < mapping.points_data.size(); ++i) {
+    const Eigen::Vector3d p = mapping.points_data[i].cast<double>();
+    if (!p.allFinite()) continue;
+    for (std::size_t w = 0; w < boxes.size(); ++w) {
+      const Box& b = boxes[w];
+      if (p.z() < b.z0 || p.z() > b.z1 ||
+          std::abs(b.normal.dot(p.head<2>()) - b.offset) > kObservedPlaneDistanceM)
+        continue;
+      const double u = (p.head<2>() - b.start).dot(b.direction);
+      if (u < b.u0 || u > b.u1) continue;
+      ++scanned[w];
+      if (std::isfinite(mapping.mapped_c[i])) ++observed[w];
+    }
+  }
+  for (std::size_t w = 0; w < boxes.size(); ++w) {
+    (*outcomes)[w].observed_points = observed[w];
+    (*outcomes)[w].scanned_points = scanned[w];
+  }
+}
+
 }  // namespace
 
 int TrueLabelIndex(sim::WindowState state) {
@@ -179,6 +223,15 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
     score.window_outcomes[t].id = truth.windows[t].id;
     score.window_outcomes[t].state = truth.windows[t].state;
   }
+  if (!mapping.points_data.empty()) {
+    if (mapping.points_data.size() == mapping.mapped_c.size())
+      CountObservedPoints(truth, mapping, &score.window_outcomes);
+    else
+      score.detail["observability_error"] = "mapped positions and temperatures differ in length (" +
+                                            std::to_string(mapping.points_data.size()) + " vs " +
+                                            std::to_string(mapping.mapped_c.size()) +
+                                            "); window observability not scored";
+  }
   std::vector<bool> detected_used(result.windows.size(), false);
   for (const Pair& p : pairs) {
     WindowOutcome& outcome = score.window_outcomes[p.t];
@@ -245,6 +298,36 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
   return score;
 }
 
+namespace {
+
+// Observable true windows and the matched ones among them, over the rooms whose
+// observability is known (every outcome of a room is known or none is).
+struct ObservableTally {
+  bool known = false;
+  int windows = 0, matched = 0;
+  void Add(const RoomScore& s) {
+    for (const WindowOutcome& o : s.window_outcomes) {
+      if (!o.ObservabilityKnown()) continue;
+      known = true;
+      if (!o.Observable()) continue;
+      ++windows;
+      matched += o.detected >= 0 ? 1 : 0;
+    }
+  }
+  // matched / observable; 1 when nothing observable; null when not known.
+  nlohmann::json RecallJson() const {
+    return known ? nlohmann::json(Ratio(matched, windows, 1.0)) : nlohmann::json(nullptr);
+  }
+};
+
+ObservableTally CountObservable(const RoomScore& s) {
+  ObservableTally t;
+  t.Add(s);
+  return t;
+}
+
+}  // namespace
+
 nlohmann::json RoomScoreToJson(const RoomScore& s) {
   const double precision = Ratio(s.matched_windows, s.detected_windows, 1.0);
   const double recall = Ratio(s.matched_windows, s.true_windows, 1.0);
@@ -258,6 +341,11 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
   for (const WindowOutcome& o : s.window_outcomes) {
     nlohmann::json j = {
         {"id", o.id}, {"state", sim::ToString(o.state)}, {"matched", o.detected >= 0}};
+    if (o.ObservabilityKnown()) {
+      j["observable"] = o.Observable();
+      j["observed_points"] = o.observed_points;
+      j["scanned_points"] = o.scanned_points;
+    }
     if (o.detected >= 0) {
       j["detected"] = o.detected;
       j["iou"] = o.iou;
@@ -266,6 +354,7 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
     }
     outcomes.push_back(j);
   }
+  const ObservableTally observable = CountObservable(s);
   return {{"room", s.room},
           {"features", s.features},
           {"failed_stage", s.failed_stage},
@@ -286,6 +375,9 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
             {"recall", recall},
             {"f1", F1(precision, recall)},
             {"mean_iou", Ratio(s.sum_iou, s.matched_windows, 0.0)},
+            {"observable",
+             observable.known ? nlohmann::json(observable.windows) : nlohmann::json(nullptr)},
+            {"recall_observable", observable.RecallJson()},
             {"outcomes", outcomes}}},
           {"labels",
            {{"accuracy", Ratio(correct, s.matched_windows, 0.0)},
@@ -353,8 +445,10 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
     double sum_iou = 0;
   };
   std::array<StateTally, 4> by_state{};
+  ObservableTally observable;
   for (const RoomScore& s : rooms) {
     all.Add(s);
+    observable.Add(s);
     if (s.mapping_points > 0) mapping_medians.push_back(s.mapping_median_abs_error_k);
     edge_points += s.mapping_edge_points;
     if (s.mapping_occlusion_scored) {
@@ -398,7 +492,12 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                   {"mean_iou", Ratio(all.sum_iou, all.matched, 0.0)},
                   {"true", all.true_windows},
                   {"detected", all.detected},
-                  {"matched", all.matched}};
+                  {"matched", all.matched},
+                  {"observable",
+                   observable.known ? nlohmann::json(observable.windows) : nlohmann::json(nullptr)},
+                  {"matched_observable",
+                   observable.known ? nlohmann::json(observable.matched) : nlohmann::json(nullptr)},
+                  {"recall_observable", observable.RecallJson()}};
   j["labels"] = {{"accuracy", Ratio(all.Correct(), all.matched, 0.0)},
                  {"confusion", confusion},
                  {"log_loss", Ratio(all.sum_log_loss, all.matched, 0.0)},

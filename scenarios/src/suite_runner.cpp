@@ -217,6 +217,7 @@ bool WriteSimulatedRoom(const SimulatedRoom& room, const fs::path& dir, bool ove
 MappingTruth MappingTruthOf(const SimulatedRoom& room) {
   MappingTruth truth;
   truth.mapped_c = room.mapping.cloud.temperature_c;
+  truth.points_data = room.mapping.cloud.points_data;  // which true windows it observes
   for (const auto& station : room.recording.truth) {
     for (const auto& point : station) truth.true_c.push_back(point.temperature_c);
   }
@@ -328,31 +329,7 @@ std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& s
   return md.str();
 }
 
-// Per state: how many true windows were seen, and the median variance and
-// roughness of their mapped temperatures (issue 5's separation check).
-json WindowStatisticsByState(const std::vector<std::vector<WindowStats>>& rooms) {
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    const std::size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-  };
-  json out = json::object();
-  for (const char* state : {"closed", "open", "tilted", "damaged"}) {
-    std::vector<double> variance, roughness;
-    for (const auto& room : rooms) {
-      for (const WindowStats& w : room) {
-        if (w.state != state || w.points == 0) continue;
-        variance.push_back(w.variance_k2);
-        roughness.push_back(w.roughness_k);
-      }
-    }
-    out[state] = {{"windows", variance.size()},
-                  {"median_variance_k2", median(variance)},
-                  {"median_roughness_k", median(roughness)}};
-  }
-  return out;
-}
+// WindowStatisticsByState (issue 5's per-state medians) is in window_stats.cpp.
 
 }  // namespace
 
@@ -548,7 +525,8 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
         pipeline.season = options.season;
         pipeline.seed = static_cast<unsigned>(spec.seed);
         const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
-        score = ScoreRoom(spec.name, result, simulated.truth, MappingTruthOf(simulated));
+        const MappingTruth mapping_truth = MappingTruthOf(simulated);
+        score = ScoreRoom(spec.name, result, simulated.truth, mapping_truth);
         score.runtime_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - room_start).count();
         // The effective scenario (suite overrides applied) reruns this room alone.
@@ -575,7 +553,8 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
         room_json["variant"] = variant;
         room_json["season"] = ToString(options.season);
         room_json["result"] = PipelineResultToJson(result);
-        window_stats[i] = ComputeWindowStats(simulated.mapping.cloud, simulated.truth);
+        window_stats[i] =
+            ComputeWindowStats(simulated.mapping.cloud, simulated.truth, {}, mapping_truth);
         room_json["window_stats"] = WindowStatsToJson(window_stats[i]);
         // Written last: a room record on disk means the room is complete.
         if (errors[i].empty() && !WriteFileAtomic(out / "rooms" / (spec.name + ".json"),

@@ -12,9 +12,13 @@
 // DeriveSeed(seed, kColumnStream, c), and range noise comes from an
 // interpolated inverse-CDF table, so the scan never depends on how many
 // threads ran it, how the columns were chunked, or the order of the passes.
-// The output is column-major (all returns of column 0 from the top row down,
-// then column 1, …), appended in column order; a sim::Scanner keeps the
-// output's capacity and all scratch between scans.
+// After the glass pass, a column is finished by struct-of-arrays sweeps over
+// its rows (branch-free where the outcome is a coin toss), and each return is
+// written once, with non-temporal stores where SSE2 has them. The output is
+// column-major (all returns of column 0 from the top row down, then column
+// 1, …), appended in column order; a sim::Scanner keeps the output's elements
+// and all scratch between scans, so a repeated scan neither faults in nor
+// zero-fills its output.
 #include "thermo/sim/scanner.h"
 
 #include <algorithm>
@@ -35,6 +39,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "scan_rng.h"
 #include "splitmix.h"
@@ -46,18 +53,17 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint64_t kColumnStream = 0x5CA11C01u;
 constexpr std::uint64_t kBiasStream = 0xB1A5u;
-// Columns per work item: at least kMinChunkColumns, so the two neighbour
-// columns traced again at its ends cost little; at most kMaxChunkColumns on
-// one thread, and at most kMaxSharedChunkColumns when several threads share
-// the scan (a chunk computed ahead of its turn is staged and copied once, and
-// smaller chunks keep the threads' shares even).
+// Columns per work item when several threads share the scan: at least
+// kMinChunkColumns, so the two neighbour columns traced again at its ends
+// cost little, and at most kMaxSharedChunkColumns (a chunk computed ahead of
+// its turn is staged and copied once, and smaller chunks keep the threads'
+// shares even). One thread scans its whole span as one chunk.
 constexpr std::uint32_t kMinChunkColumns = 16;
-constexpr std::uint32_t kMaxChunkColumns = 128;
 constexpr std::uint32_t kMaxSharedChunkColumns = 64;
 constexpr std::uint32_t kMiss = 0xFFFFFFFFu;  // primitive of a beam that met nothing
+constexpr float kGlassStep = 1e-4f;           // m, restart distance behind a pane
 // How many chunks per thread a worker may run ahead of the output.
 constexpr std::uint32_t kMaxChunksAhead = 2;
-constexpr float kGlassStep = 1e-4f;  // m, restart distance behind a pane
 
 void Require(bool ok, const std::string& field, double value, const std::string& allowed) {
   if (ok) return;
@@ -128,7 +134,7 @@ struct ScanSetup {
   float half_divergence_rad;
   float t_far;                                      // primary rays stop at max_range_m
   std::vector<float> cos_elevation, sin_elevation;  // per row
-  std::vector<TriangleInfo> triangles;              // per Embree primitive
+  std::vector<TriangleInfo> triangles;              // per Embree primitive, + 1 for a miss
   double max_range2;                                // max_range_m²
   float max_range2_f;
   RTCScene scene;
@@ -140,7 +146,8 @@ struct ScanSetup {
 struct ColumnHits {
   std::vector<float> t;
   std::vector<std::uint32_t> prim;
-  std::vector<std::uint32_t> glass_rows;  // ascending
+  std::vector<std::uint32_t> glass_rows;  // ascending; the first glass_count are valid
+  std::uint32_t glass_count = 0;
   Eigen::Vector3f u_world = Eigen::Vector3f::Zero();
   float cos_a = 1.0f, sin_a = 0.0f;
 };
@@ -161,7 +168,6 @@ void TraceColumn(const ScanSetup& setup, std::uint32_t col, std::vector<RTCRayHi
   const std::uint32_t rows = setup.grid.rows;
   out->t.resize(rows);
   out->prim.resize(rows);
-  out->glass_rows.clear();
   stream->resize(rows);
   const double a = col * setup.grid.azimuth_step_rad;
   out->cos_a = static_cast<float>(std::cos(a));
@@ -178,13 +184,21 @@ void TraceColumn(const ScanSetup& setup, std::uint32_t col, std::vector<RTCRayHi
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcIntersect1M(setup.scene, &context, rays, rows, sizeof(RTCRayHit));
   const TriangleInfo* triangles = setup.triangles.data();
+  const std::uint32_t miss_index = static_cast<std::uint32_t>(setup.triangles.size() - 1);
+  // Glass rows are listed without a branch: each row is written at the next
+  // free place, which advances only for a row on glass.
+  if (out->glass_rows.size() < rows) out->glass_rows.resize(rows);
+  std::uint32_t* const glass_rows = out->glass_rows.data();
+  std::uint32_t glass_count = 0;
   for (std::uint32_t r = 0; r < rows; ++r) {
     const bool hit = rays[r].hit.geomID != RTC_INVALID_GEOMETRY_ID;
     const std::uint32_t prim = hit ? rays[r].hit.primID : kMiss;
     out->t[r] = rays[r].ray.tfar;
     out->prim[r] = prim;
-    if (hit && triangles[prim].glass) out->glass_rows.push_back(r);
+    glass_rows[glass_count] = r;
+    glass_count += triangles[hit ? prim : miss_index].glass;  // the miss entry is not glass
   }
+  out->glass_count = glass_count;
 }
 
 // True when the primary hit of `row` in `other` lies off the plane through
@@ -223,21 +237,66 @@ struct ColumnScratch {
   std::vector<std::uint32_t> final_prim;
   std::vector<std::uint32_t> touched;                // rows with through set
   std::vector<std::uint32_t> pending, next_pending;  // rows on a pane, in row order
-  std::vector<RTCRayHit> batch;                      // continuation rays and sub-rays
-  std::vector<std::uint32_t> mixing;                 // returns that mix: index in the column
+  std::vector<RTCRayHit> batch;                      // continuation rays (grows only)
+  std::vector<RTCRayHit> sub_rays;                   // footprint sub-rays
+  std::vector<std::uint32_t> mixing;                 // rows whose return mixes
   std::vector<std::uint8_t> mixing_edges;            // their edge directions, bit mask
   std::vector<std::uint32_t> sub_owner;              // sub-ray k belongs to mixing[...]
-  std::vector<std::uint8_t> maybe_edge;  // per row: a neighbour's primary primitive differs
+  std::vector<std::uint8_t> special;                 // per row: may lie on a depth edge (mixing on)
+  // Per row: noisy range and reflectance, cosθ, surface, and whether it returns.
+  std::vector<float> range, reflectance, cos_theta;
+  std::vector<std::uint32_t> surface;
+  std::vector<std::uint8_t> keep;
+  std::vector<std::uint32_t> slow;  // rows that may drop out or lie on an edge
+};
+
+// The stream stores of FinishColumn write a ScanPoint as
+// (x, y, z, range, reflectance, row, col, surface), 4 bytes each.
+static_assert(sizeof(ScanPoint) == 32 && sizeof(Eigen::Vector3f) == 12,
+              "ScanPoint must stay 8 packed 4-byte fields");
+
+// Output that appends to a vector of points and reuses its elements: the
+// vector's own size only grows (value-initialising new room once per
+// element), `size` counts the points written, and the owner trims the vector
+// to `size` when the scan is done. A Scanner that scans again thus writes
+// every point once, with no zero-fill first.
+struct PointSink {
+  std::vector<ScanPoint>* points = nullptr;
+  std::size_t size = 0;
+  // Room for n points at data() + size; it never reallocates while the
+  // vector's capacity covers size + n.
+  ScanPoint* Room(std::size_t n) {
+    if (points->size() < size + n) points->resize(size + n);
+    return points->data() + size;
+  }
+  void Append(const ScanPoint* begin, std::size_t n) {
+    ScanPoint* const out = Room(n);
+#if defined(__SSE2__)
+    // Non-temporal copy (staged chunks are megabytes, read once).
+    if (((reinterpret_cast<std::uintptr_t>(out) | reinterpret_cast<std::uintptr_t>(begin)) & 15u) ==
+        0) {
+      const auto* from = reinterpret_cast<const __m128i*>(begin);
+      auto* to = reinterpret_cast<__m128i*>(out);
+      for (std::size_t k = 0; k < 2 * n; ++k) _mm_stream_si128(to + k, _mm_load_si128(from + k));
+      _mm_sfence();
+      size += n;
+      return;
+    }
+#endif
+    std::copy(begin, begin + n, out);
+    size += n;
+  }
 };
 
 // Computes the returns of column `col` given the primary hits of it and of
-// its neighbours and appends them to `sink`, in row order. Precondition: sink
-// has capacity for one more point per row (it never reallocates). Passes:
-// glass (per pane layer, one coherent stream), range limits and dropouts,
-// mixed pixels (one stream of footprint sub-rays), noise and output.
+// its neighbours and appends them to `sink`, in row order. Precondition: the
+// sink's vector has capacity for one more point per row (it never
+// reallocates). Passes: glass (per pane layer, one coherent stream), range
+// limits, dropouts and noise, mixed pixels (one stream of footprint
+// sub-rays), and the output.
 void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& prev,
                   const ColumnHits& cur, const ColumnHits& next, ColumnScratch* scratch,
-                  std::vector<ScanPoint>* sink) {
+                  PointSink* sink) {
   const ScannerSpec& spec = *setup.spec;
   const ScanOptions& opt = *setup.options;
   const TriangleInfo* triangles = setup.triangles.data();
@@ -251,7 +310,7 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
   // coherent stream per column.
   scratch->through.resize(rows, 0);
   // Final hits per row: the primary ones, or copies that pass 1 updates.
-  const bool any_glass = !cur.glass_rows.empty();
+  const bool any_glass = cur.glass_count > 0;
   if (any_glass) {
     scratch->final_t.assign(cur.t.begin(), cur.t.end());
     scratch->final_prim.assign(cur.prim.begin(), cur.prim.end());
@@ -259,10 +318,15 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
   const float* final_t = any_glass ? scratch->final_t.data() : cur.t.data();
   const std::uint32_t* final_prim = any_glass ? scratch->final_prim.data() : cur.prim.data();
   scratch->touched.clear();
-  scratch->pending.assign(cur.glass_rows.begin(), cur.glass_rows.end());
+  scratch->pending.assign(cur.glass_rows.begin(), cur.glass_rows.begin() + cur.glass_count);
   for (int layer = 0; layer < opt.max_glass_layers && !scratch->pending.empty(); ++layer) {
-    scratch->batch.clear();
-    scratch->next_pending.clear();
+    // Every pending beam's ray is written at the next free place, which
+    // advances only for a beam that goes on (the draw is a coin toss, so a
+    // branch on it would mispredict half the time).
+    const std::size_t pending = scratch->pending.size();
+    if (scratch->batch.size() < pending) scratch->batch.resize(pending);
+    if (scratch->next_pending.size() < pending) scratch->next_pending.resize(pending);
+    std::size_t going_on = 0;
     for (std::uint32_t r : scratch->pending) {
       const std::uint32_t prim = final_prim[r];
       const float t = final_t[r];
@@ -270,20 +334,20 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
       const double cos_theta = std::abs(static_cast<double>(triangles[prim].normal_world.dot(dir)));
       const double draw = internal::UniformFromBits(internal::CounterBits(
           key, DrawCounter(r, kDrawGlass + static_cast<std::uint64_t>(layer))));
-      if (draw < opt.glass_return_max * cos_theta * cos_theta) continue;  // the pane
-      scratch->next_pending.push_back(r);
-      scratch->batch.emplace_back();
+      scratch->next_pending[going_on] = r;
       internal::FillRayHit(setup.origin_world, dir, t + kGlassStep, setup.t_far,
-                           &scratch->batch.back());
+                           &scratch->batch[going_on]);
+      // Otherwise the pane returns.
+      going_on += !(draw < opt.glass_return_max * cos_theta * cos_theta);
     }
-    if (scratch->batch.empty()) break;
+    if (going_on == 0) break;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    rtcIntersect1M(setup.scene, &context, scratch->batch.data(),
-                   static_cast<unsigned>(scratch->batch.size()), sizeof(RTCRayHit));
+    rtcIntersect1M(setup.scene, &context, scratch->batch.data(), static_cast<unsigned>(going_on),
+                   sizeof(RTCRayHit));
     scratch->pending.clear();
-    for (std::size_t k = 0; k < scratch->batch.size(); ++k) {
+    for (std::size_t k = 0; k < going_on; ++k) {
       const std::uint32_t r = scratch->next_pending[k];
       const RTCRayHit& rayhit = scratch->batch[k];
       const bool hit = rayhit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
@@ -296,81 +360,108 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
     }
   }
 
-  // Pass 2: range limits, dropouts, noise and the output, in row order. A
-  // return on a depth edge (seen from a neighbour) that draws to mix is
-  // written as it stands and finished by pass 3.
+  // Pass 2: range limits, dropouts, noise and the output, as struct-of-arrays
+  // sweeps over the column's rows. The main sweep is branch-free: every row
+  // gets its noisy range and reflectance and a keep flag; the rare rows that
+  // may drop out or lie on a depth edge (seen from a neighbour) are listed and
+  // settled afterwards, and pass 3 finishes those that mix. The output sweep
+  // then writes each kept return once, compacting the dropouts away.
   const bool mixing = spec.noise && setup.half_divergence_rad > 0.0f && opt.mixed_probability > 0.0;
   const internal::InverseNormalTable& normal = internal::InverseNormalTable::Get();
-  const auto reflectance_half_width = static_cast<float>(opt.reflectance_noise * std::sqrt(3.0));
   const bool noise = spec.noise;
-  const auto bias_m = static_cast<float>(setup.bias_m);
-  const auto sigma_m = static_cast<float>(spec.range_noise_m);
+  // With noise off every noise term is an exact zero, so one sweep serves both.
+  const auto reflectance_half_width =
+      noise ? static_cast<float>(opt.reflectance_noise * std::sqrt(3.0)) : 0.0f;
+  const auto bias_m = noise ? static_cast<float>(setup.bias_m) : 0.0f;
+  const auto sigma_m = noise ? static_cast<float>(spec.range_noise_m) : 0.0f;
   const auto min_range_m = static_cast<float>(spec.min_range_m);
-  const float* cos_elevation = setup.cos_elevation.data();
-  const float* sin_elevation = setup.sin_elevation.data();
-  // Range and reflectance with their noise (each return's draw is its own);
-  // false below the minimum range.
-  auto add_noise = [&](std::uint32_t r, float* range, float* reflectance) {
-    if (noise) {
-      const std::uint64_t bits = internal::CounterBits(key, DrawCounter(r, kDrawNoise));
-      *range += bias_m + sigma_m * normal.Normal(static_cast<std::uint32_t>(bits));
-      // Uniform on ±√3·σ: the stated 1σ at the price of one draw (the top
-      // 32 bits as a signed fraction of 2³¹, in [−1, 1)).
-      const auto place = static_cast<float>(static_cast<std::int32_t>(bits >> 32)) * 0x1.0p-31f;
-      *reflectance += reflectance_half_width * place;
-    }
-    return *range >= min_range_m;
-  };
-  // The point of row r at `range`, in the scanner frame.
-  auto make_point = [&](std::uint32_t r, float range, float reflectance, std::uint32_t surface) {
-    const float ce = cos_elevation[r];
-    return ScanPoint{range * Eigen::Vector3f(ce * cur.cos_a, ce * cur.sin_a, sin_elevation[r]),
-                     range,
-                     std::clamp(reflectance, 0.0f, 1.0f),
-                     r,
-                     col,
-                     surface};
-  };
-  scratch->mixing.clear();
-  scratch->mixing_edges.clear();
-  // Only a row whose primitive differs from a neighbour's can lie on a depth
-  // edge: one branch-free (vectorised) sweep finds them, so the plane tests
-  // below run for those rows alone.
-  scratch->maybe_edge.resize(rows);
-  std::uint8_t* const maybe_edge = scratch->maybe_edge.data();
+  const float max_range2 = setup.max_range2_f;
+  const float* const cos_elevation = setup.cos_elevation.data();
+  const float* const sin_elevation = setup.sin_elevation.data();
+  const float ux = u.x(), uy = u.y(), uz = u.z();
+  const float zx = setup.z_world_scanner.x(), zy = setup.z_world_scanner.y(),
+              zz = setup.z_world_scanner.z();
+  const std::uint32_t miss_index = static_cast<std::uint32_t>(setup.triangles.size() - 1);
+
+  // Rows that may lie on a depth edge: a neighbour's primary primitive
+  // differs (one branch-free sweep), and the beam did not pass a pane first.
+  scratch->special.resize(rows);
+  std::uint8_t* const special = scratch->special.data();
   if (mixing) {
     const std::uint32_t* p = cur.prim.data();
     const std::uint32_t* p_prev = prev.prim.data();
     const std::uint32_t* p_next = next.prim.data();
-    maybe_edge[0] = (rows > 1 && p[0] != p[1]) | (p[0] != p_prev[0]) | (p[0] != p_next[0]);
+    special[0] = (rows > 1 && p[0] != p[1]) | (p[0] != p_prev[0]) | (p[0] != p_next[0]);
     for (std::uint32_t r = 1; r + 1 < rows; ++r) {
-      maybe_edge[r] = static_cast<std::uint8_t>((p[r] != p[r - 1]) | (p[r] != p[r + 1]) |
-                                                (p[r] != p_prev[r]) | (p[r] != p_next[r]));
+      special[r] = static_cast<std::uint8_t>((p[r] != p[r - 1]) | (p[r] != p[r + 1]) |
+                                             (p[r] != p_prev[r]) | (p[r] != p_next[r]));
     }
     if (rows > 1) {
       const std::uint32_t r = rows - 1;
-      maybe_edge[r] = (p[r] != p[r - 1]) | (p[r] != p_prev[r]) | (p[r] != p_next[r]);
+      special[r] = (p[r] != p[r - 1]) | (p[r] != p_prev[r]) | (p[r] != p_next[r]);
     }
+    for (std::uint32_t r : scratch->touched) special[r] = 0;
+  } else {
+    std::fill(special, special + rows, std::uint8_t{0});
   }
-  // The column's points are written through a pointer into room for one per
-  // row (made in cache, just before it is overwritten); the unused rest is
-  // trimmed at the end.
-  const std::size_t column_begin = sink->size();
-  sink->resize(column_begin + rows);
-  ScanPoint* const column = sink->data() + column_begin;
-  std::uint32_t count = 0;
+
+  scratch->range.resize(rows);
+  scratch->reflectance.resize(rows);
+  scratch->cos_theta.resize(rows);
+  scratch->surface.resize(rows);
+  scratch->keep.resize(rows);
+  float* const range = scratch->range.data();
+  float* const cos_incidence = scratch->cos_theta.data();
+  float* const reflectance = scratch->reflectance.data();
+  std::uint32_t* const surface = scratch->surface.data();
+  std::uint8_t* const keep = scratch->keep.data();
+  // The slow rows are listed without a branch: each row is written at the
+  // next free place, which advances only for a slow one.
+  scratch->slow.resize(rows);
+  std::uint32_t* const slow_rows = scratch->slow.data();
+  std::uint32_t slow_count = 0;
   for (std::uint32_t r = 0; r < rows; ++r) {
     const std::uint32_t prim = final_prim[r];
-    if (prim == kMiss) continue;  // sky, or nothing behind a pane
+    const bool hit = prim != kMiss;
+    const TriangleInfo& triangle = triangles[hit ? prim : miss_index];
+    const float ce = cos_elevation[r], se = sin_elevation[r];
+    const float cos_theta =
+        std::min(1.0f, std::abs(triangle.normal_world.x() * (ce * ux + se * zx) +
+                                triangle.normal_world.y() * (ce * uy + se * zy) +
+                                triangle.normal_world.z() * (ce * uz + se * zz)));
     const float t = final_t[r];
-    const TriangleInfo& triangle = triangles[prim];
-    const Eigen::Vector3f dir = DirWorld(setup, u, r);
-    const float cos_theta = std::min(1.0f, std::abs(triangle.normal_world.dot(dir)));
     // range > max_range·sqrt(min(1, ρcosθ/ρ_ref)), squared to spare the sqrt.
     const float range2 = t * t;
-    if (range2 > setup.max_range2_f || range2 > triangle.range2_per_cos * cos_theta) continue;
+    const bool in_range =
+        hit & !(range2 > max_range2) & !(range2 > triangle.range2_per_cos * cos_theta);
     const float rho_eff = triangle.reflectance * cos_theta;
-    // Dropouts; a pane that returned already passed its own cos²θ draw.
+    const std::uint64_t bits = internal::CounterBits(key, DrawCounter(r, kDrawNoise));
+    const float range_r = t + (bias_m + sigma_m * normal.Normal(static_cast<std::uint32_t>(bits)));
+    // Reflectance noise uniform on ±√3·σ: the stated 1σ at the price of one
+    // draw (the top 32 bits as a signed fraction of 2³¹, in [−1, 1)).
+    const auto place = static_cast<float>(static_cast<std::int32_t>(bits >> 32)) * 0x1.0p-31f;
+    range[r] = range_r;
+    cos_incidence[r] = cos_theta;
+    reflectance[r] = std::clamp(rho_eff + reflectance_half_width * place, 0.0f, 1.0f);
+    surface[r] = triangle.surface;
+    // Dropouts are possible below dropout_cos; a pane that returned already
+    // passed its own cos²θ draw (its dropout_cos is 0).
+    const bool slow = in_range & ((cos_theta < triangle.dropout_cos) | (special[r] != 0));
+    keep[r] = static_cast<std::uint8_t>(in_range & !slow & (range_r >= min_range_m));
+    slow_rows[slow_count] = r;
+    slow_count += slow;
+  }
+  scratch->slow.resize(slow_count);
+
+  // The listed rows: dropout draws, and the depth-edge plane tests against
+  // the four neighbours; an edge return that draws to mix waits for pass 3.
+  scratch->mixing.clear();
+  scratch->mixing_edges.clear();
+  for (std::uint32_t r : scratch->slow) {
+    const std::uint32_t prim = final_prim[r];
+    const TriangleInfo& triangle = triangles[prim];
+    const float cos_theta = cos_incidence[r];
+    const float rho_eff = triangle.reflectance * cos_theta;
     if (cos_theta < triangle.dropout_cos) {
       double p_drop = 0.0;
       if (cos_theta < opt.grazing_cos) {
@@ -381,13 +472,12 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
       }
       if (p_drop > 0.0 && internal::UniformFromBits(
                               internal::CounterBits(key, DrawCounter(r, kDrawDropout))) < p_drop) {
-        continue;
+        continue;  // keep[r] stays 0
       }
     }
-    // Mixed pixels: only where a neighbour shows a depth edge, confirmed in
-    // pass 3 by sub-rays at the rim of the beam footprint.
-    if (mixing && maybe_edge[r] != 0 && scratch->through[r] == 0) {
-      const Eigen::Vector3f p_centre = t * dir;
+    if (special[r] != 0) {
+      const float t = final_t[r];
+      const Eigen::Vector3f p_centre = t * DirWorld(setup, u, r);
       const Eigen::Vector3f& n = triangle.normal_world;
       // Which neighbours lie across a depth edge: row above (+up), row
       // below (−up), previous column (−side, lower azimuth), next (+side).
@@ -398,31 +488,26 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
           (Discontinuous(setup, prim, p_centre, n, next, r, gap) ? 8u : 0u);
       if (edges != 0 && internal::UniformFromBits(internal::CounterBits(
                             key, DrawCounter(r, kDrawMix))) < opt.mixed_probability) {
-        scratch->mixing.push_back(count);
+        scratch->mixing.push_back(r);
         scratch->mixing_edges.push_back(static_cast<std::uint8_t>(edges));
-        column[count++] = make_point(r, t, rho_eff, triangle.surface);  // finished in pass 3
-        continue;
+        continue;  // finished in pass 3
       }
     }
-    float range = t;
-    float reflectance = rho_eff;
-    if (add_noise(r, &range, &reflectance)) {
-      column[count++] = make_point(r, range, reflectance, triangle.surface);
-    }
+    keep[r] = static_cast<std::uint8_t>(range[r] >= min_range_m);
   }
 
   // Pass 3, mixed pixels: one sub-ray at the footprint's rim towards each
   // edge neighbour, all of the column's in one stream; the first of them (in
   // the order up, down, previous, next) that lands off the centre's plane
   // moves the return uniformly between the two depths. Then its noise; a
-  // return that ends below the minimum range is removed.
+  // return that ends below the minimum range is dropped.
   if (!scratch->mixing.empty()) {
     const float h = setup.half_divergence_rad;
     const float inf = std::numeric_limits<float>::infinity();
-    scratch->batch.clear();
+    scratch->sub_rays.clear();
     scratch->sub_owner.clear();
     for (std::size_t m = 0; m < scratch->mixing.size(); ++m) {
-      const Eigen::Vector3f dir = DirWorld(setup, u, column[scratch->mixing[m]].row);
+      const Eigen::Vector3f dir = DirWorld(setup, u, scratch->mixing[m]);
       Eigen::Vector3f side = setup.z_world_scanner.cross(dir);
       if (side.norm() < 1e-6f) side = setup.R_world_scanner.col(0);
       side.normalize();
@@ -430,59 +515,95 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
       const Eigen::Vector3f towards[4] = {up, -up, -side, side};
       for (int e = 0; e < 4; ++e) {
         if ((scratch->mixing_edges[m] & (1u << e)) == 0) continue;
-        scratch->batch.emplace_back();
+        scratch->sub_rays.emplace_back();
         internal::FillRayHit(setup.origin_world, (dir + h * towards[e]).normalized(), 0.0f, inf,
-                             &scratch->batch.back());
+                             &scratch->sub_rays.back());
         scratch->sub_owner.push_back(static_cast<std::uint32_t>(m));
       }
     }
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    rtcIntersect1M(setup.scene, &context, scratch->batch.data(),
-                   static_cast<unsigned>(scratch->batch.size()), sizeof(RTCRayHit));
+    rtcIntersect1M(setup.scene, &context, scratch->sub_rays.data(),
+                   static_cast<unsigned>(scratch->sub_rays.size()), sizeof(RTCRayHit));
     std::size_t k = 0;
-    bool removed = false;
     for (std::size_t m = 0; m < scratch->mixing.size(); ++m) {
-      ScanPoint& point = column[scratch->mixing[m]];
-      const std::uint32_t r = point.row;
-      const float t = point.range_m;  // the centre hit, not yet noisy
+      const std::uint32_t r = scratch->mixing[m];
+      const float t = final_t[r];  // the centre hit
       const Eigen::Vector3f p_centre = t * DirWorld(setup, u, r);
       const Eigen::Vector3f& n = triangles[final_prim[r]].normal_world;
       float other_distance = -1.0f;
-      for (; k < scratch->batch.size() && scratch->sub_owner[k] == m; ++k) {
-        const RTCRayHit& sub = scratch->batch[k];
+      for (; k < scratch->sub_rays.size() && scratch->sub_owner[k] == m; ++k) {
+        const RTCRayHit& sub = scratch->sub_rays[k];
         if (other_distance > 0.0f || sub.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
         const Eigen::Vector3f sub_dir(sub.ray.dir_x, sub.ray.dir_y, sub.ray.dir_z);
         if (std::abs(n.dot(sub.ray.tfar * sub_dir - p_centre)) > gap) {
           other_distance = sub.ray.tfar;
         }
       }
-      float range = t;
       if (other_distance > 0.0f) {
         const double place =
             internal::UniformFromBits(internal::CounterBits(key, DrawCounter(r, kDrawMixPlace)));
-        range = static_cast<float>(t + place * (static_cast<double>(other_distance) - t));
+        const auto mixed =
+            static_cast<float>(t + place * (static_cast<double>(other_distance) - t));
+        const std::uint64_t bits = internal::CounterBits(key, DrawCounter(r, kDrawNoise));
+        range[r] = mixed + (bias_m + sigma_m * normal.Normal(static_cast<std::uint32_t>(bits)));
       }
-      float reflectance = point.reflectance;
-      if (add_noise(r, &range, &reflectance)) {
-        point = make_point(r, range, reflectance, point.surface);
-      } else {
-        point.range_m = -1.0f;  // removed below
-        removed = true;
-      }
-    }
-    if (removed) {
-      count = static_cast<std::uint32_t>(
-          std::remove_if(column, column + count,
-                         [](const ScanPoint& point) { return point.range_m < 0.0f; }) -
-          column);
+      keep[r] = static_cast<std::uint8_t>(range[r] >= min_range_m);
     }
   }
-  sink->resize(column_begin + count);
+
+  // Output: every row's point is written at the next free place and the
+  // place advances only for a kept return, so dropouts compact away without
+  // a branch. The sink has room for one point per row, made once per vector
+  // and reused by later scans.
+  ScanPoint* const column = sink->Room(rows);
+  const float cos_a = cur.cos_a, sin_a = cur.sin_a;
+  std::uint32_t count = 0;
+#if defined(__SSE2__)
+  // Non-temporal stores: the points go to memory without first reading the
+  // lines they overwrite (the output is far larger than any cache), as two
+  // 16-byte halves, (x, y, z, range) = range·(ce·cos a, ce·sin a, se, 1) and
+  // (reflectance, row, col, surface). Bit-identical to the plain stores below.
+  if ((reinterpret_cast<std::uintptr_t>(column) & 15u) == 0) {
+    const __m128i col_lane = _mm_set1_epi32(static_cast<std::int32_t>(col));
+    for (std::uint32_t r = 0; r < rows; ++r) {
+      const float ce = cos_elevation[r];
+      const __m128 xyzr = _mm_mul_ps(_mm_set1_ps(range[r]),
+                                     _mm_set_ps(1.0f, sin_elevation[r], ce * sin_a, ce * cos_a));
+      const __m128i rest = _mm_unpacklo_epi64(
+          _mm_unpacklo_epi32(_mm_castps_si128(_mm_set_ss(reflectance[r])),
+                             _mm_cvtsi32_si128(static_cast<std::int32_t>(r))),
+          _mm_unpacklo_epi32(col_lane, _mm_cvtsi32_si128(static_cast<std::int32_t>(surface[r]))));
+      float* const out = reinterpret_cast<float*>(column + count);
+      _mm_stream_ps(out, xyzr);
+      _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4), rest);
+      count += keep[r];
+    }
+    _mm_sfence();  // the points are visible before the sink hands them on
+    sink->size += count;
+    for (std::uint32_t r : scratch->touched) scratch->through[r] = 0;
+    return;
+  }
+#endif
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    const float range_r = range[r];
+    const float ce = cos_elevation[r];
+    ScanPoint& point = column[count];
+    point.p_scanner =
+        Eigen::Vector3f(range_r * (ce * cos_a), range_r * (ce * sin_a), range_r * sin_elevation[r]);
+    point.range_m = range_r;
+    point.reflectance = reflectance[r];
+    point.row = r;
+    point.col = col;
+    point.surface = surface[r];
+    count += keep[r];
+  }
+  sink->size += count;
   for (std::uint32_t r : scratch->touched) scratch->through[r] = 0;
 }
 
-// The unit normal, surface and material of every triangle of the world.
+// The unit normal, surface and material of every triangle of the world, and
+// one (zero) entry past the last for beams that met nothing.
 std::vector<TriangleInfo> GatherTriangles(const World& world, const ScannerSpec& spec,
                                           const ScanOptions& opt) {
   const std::vector<Eigen::Vector3f>& vertices = world.vertices();
@@ -508,6 +629,7 @@ std::vector<TriangleInfo> GatherTriangles(const World& world, const ScannerSpec&
                   opt.grazing_cos,
                   opt.dark_reflectance / std::max(1e-9, static_cast<double>(out[i].reflectance))));
   }
+  out.emplace_back();  // the entry a miss reads in branch-free sweeps
   return out;
 }
 
@@ -564,9 +686,26 @@ struct Scanner::Workspace {
     std::vector<RTCRayHit> stream;  // primary rays of one column
   };
   std::vector<Worker> workers;
-  std::vector<std::vector<ScanPoint>> staged;        // per chunk of the current scan
+  // Staging per chunk of the current scan, and the points each holds (a
+  // staging vector's own size only grows, as with PointSink).
+  std::vector<std::vector<ScanPoint>> staged;
+  std::vector<std::size_t> staged_size;
   std::vector<std::vector<ScanPoint>> free_buffers;  // staging to reuse
 };
+
+namespace {
+
+// Empties a Scan's points when Run leaves by an exception (until then they
+// are kept, to be overwritten in place).
+struct EmptyOnError {
+  std::vector<ScanPoint>* points;
+  bool done = false;
+  ~EmptyOnError() {
+    if (!done) points->clear();
+  }
+};
+
+}  // namespace
 
 Scanner::Scanner(const ScanOptions& options)
     : options_(options), workspace_(std::make_unique<Workspace>()) {
@@ -580,7 +719,7 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
                   const ScannerSpec& spec, std::uint64_t seed, Scan* scan_out) {
   if (scan_out == nullptr) throw std::invalid_argument("scanner: Run needs an output Scan");
   Scan& scan = *scan_out;
-  scan.points.clear();
+  EmptyOnError empty_on_error{&scan.points};
   scan.rows = scan.cols = 0;
   scan.range_bias_m = 0.0;
   const ScanOptions& options = options_;
@@ -632,7 +771,7 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   // a reused Scan keeps its (already faulted-in) capacity.
   const std::size_t capacity = static_cast<std::size_t>(col_end - col_begin) * setup.grid.rows;
   if (scan.points.capacity() < capacity) {
-    scan.points = std::vector<ScanPoint>();
+    scan.points = std::vector<ScanPoint>();  // nothing worth copying
     scan.points.reserve(capacity);
     AdviseHugePages(scan.points.data(), scan.points.capacity() * sizeof(ScanPoint));
   }
@@ -641,12 +780,14 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : hardware;
   // Work items of consecutive columns: long enough that re-tracing the two
   // neighbour columns at each end costs little, short enough that every
-  // thread gets several. The size never changes a result (every column's
-  // draws come from its own stream).
+  // thread gets several; one thread takes the whole span at once (it never
+  // stages, and traces only two columns twice). The size never changes a
+  // result (every column's draws come from its own stream).
   const std::uint32_t span = col_end - col_begin;
   const std::uint32_t chunk_columns =
-      std::clamp<std::uint32_t>(span / (4 * threads), kMinChunkColumns,
-                                threads == 1 ? kMaxChunkColumns : kMaxSharedChunkColumns);
+      threads == 1 ? span
+                   : std::clamp<std::uint32_t>(span / (4 * threads), kMinChunkColumns,
+                                               kMaxSharedChunkColumns);
   const std::uint32_t num_chunks = (span + chunk_columns - 1) / chunk_columns;
   const std::size_t rows = setup.grid.rows;
   const unsigned pool_size = std::min<unsigned>(threads, num_chunks);
@@ -663,13 +804,16 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   // in staging). The output is the same for any thread count, and a single
   // thread writes every point once.
   std::atomic<std::uint32_t> next_chunk{0};
-  std::atomic<std::uint32_t> appended{0};  // chunks in scan.points; written under order_mutex
+  std::atomic<std::uint32_t> appended{0};  // chunks in `out`; written under order_mutex
+  PointSink out{&scan.points, 0};          // the scan's points, in column order
   std::mutex order_mutex;
   std::condition_variable ahead_cv;
   std::atomic<bool> failed{false};
   std::exception_ptr failure;                                      // guarded by order_mutex
   std::vector<std::vector<ScanPoint>>& staged = workspace.staged;  // finished early; guarded
   staged.resize(num_chunks);
+  workspace.staged_size.assign(num_chunks, 0);
+  std::vector<std::size_t>& staged_size = workspace.staged_size;
   std::vector<std::uint8_t> done(num_chunks, 0);  // staged[k] is complete; guarded
   std::vector<std::vector<ScanPoint>>& free_buffers = workspace.free_buffers;  // guarded
   const std::uint32_t max_ahead = kMaxChunksAhead * threads;
@@ -690,11 +834,10 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
       if (last == first) break;
       lock.unlock();
       for (std::uint32_t k = first; k < last; ++k) {
-        scan.points.insert(scan.points.end(), staged[k].begin(), staged[k].end());
+        out.Append(staged[k].data(), staged_size[k]);
       }
       lock.lock();
       for (std::uint32_t k = first; k < last; ++k) {
-        staged[k].clear();
         free_buffers.push_back(std::move(staged[k]));
       }
       appended.store(last, std::memory_order_release);
@@ -718,6 +861,7 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
             free_buffers.pop_back();
           }
         }
+        PointSink stage{&staging, 0};
         bool head = appended.load(std::memory_order_acquire) == chunk;
         if (!head && staging.capacity() < chunk_columns * rows) {
           staging = std::vector<ScanPoint>();
@@ -736,12 +880,12 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
           TraceColumn(setup, (c + 1) % cols, &mine.stream, nxt);
           if (!head && appended.load(std::memory_order_acquire) == chunk) {
             head = true;  // the chunks before ours are in: move what we staged
-            scan.points.insert(scan.points.end(), staging.begin(), staging.end());
-            staging.clear();
+            out.Append(staging.data(), stage.size);
+            stage.size = 0;
           }
-          // Only the head touches scan.points, and the reserve above means
-          // the vector never reallocates.
-          FinishColumn(setup, c, *prev, *cur, *nxt, &mine.scratch, head ? &scan.points : &staging);
+          // Only the head touches `out`, and the reserve above means the
+          // vector never reallocates.
+          FinishColumn(setup, c, *prev, *cur, *nxt, &mine.scratch, head ? &out : &stage);
           std::swap(prev, cur);
           std::swap(cur, nxt);
         }
@@ -752,6 +896,7 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
             if (staging.capacity() > 0) free_buffers.push_back(std::move(staging));
           } else {
             staged[chunk] = std::move(staging);
+            staged_size[chunk] = stage.size;
             done[chunk] = 1;
           }
           advance(lock);
@@ -774,15 +919,13 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   // Staging left over by a failed scan goes back to the pool of buffers.
   for (std::vector<ScanPoint>& buffer : staged) {
     if (buffer.capacity() > 0) {
-      buffer.clear();
       free_buffers.push_back(std::move(buffer));
     }
   }
   staged.clear();
-  if (failure) {
-    scan.points.clear();
-    std::rethrow_exception(failure);
-  }
+  if (failure) std::rethrow_exception(failure);
+  scan.points.resize(out.size);  // trims the elements kept from an earlier scan
+  empty_on_error.done = true;
 }
 
 }  // namespace thermo::sim

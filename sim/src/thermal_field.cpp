@@ -137,6 +137,7 @@ void ValidateThermalFieldParams(const ThermalFieldParams& p) {
                          {p.reveal_deficit, "reveal_deficit"},
                          {p.window_corner_deficit, "window_corner_deficit"},
                          {p.glass_edge_deficit, "glass_edge_deficit"},
+                         {p.frame_glass_continuity, "frame_glass_continuity"},
                          {p.glass_gradient, "glass_gradient"},
                          {p.cold_air_open, "cold_air_open"},
                          {p.cold_air_tilted, "cold_air_tilted"},
@@ -466,6 +467,25 @@ struct ThermalField::Impl {
     const double f_frame =
         1.0 - p.frame_u * p.r_si - p.reveal_deficit * std::exp(-d_in / p.frame_width_m) - corner;
     double f = f_frame;
+    if (!reveal) {
+      // Session 4 (issue 5): the frame's interior face and the glass meet at the
+      // glazing gasket, and the surface temperature is continuous across that
+      // contact (heat flows through the spacer and gasket into both; thermograms
+      // show one cold line at the junction, not a step). Before, the frame's inner
+      // edge (f = 1 − U_f·R_si − reveal_deficit·e⁻¹) and the glass edge (f = 1 −
+      // U_g·R_si − glass_edge_deficit, plus the pane's vertical gradient) differed
+      // by ≈ 0.03·(T_i − T_e), up to ≈ 1 K at the head in the heating season. The
+      // mismatch is now blended in across the frame width (smoothstep from the
+      // outer edge, unchanged, to the inner edge, equal to the glass edge there).
+      const double fw = p.frame_width_m;
+      const double f_inner = 1.0 - p.frame_u * p.r_si - p.reveal_deficit * std::exp(-1.0) - corner;
+      const double t_glass_edge =
+          Mixed(1.0 - w.glazing_u * p.r_si - p.glass_edge_deficit) +
+          p.glass_gradient * w.glazing_u * p.r_si * (t_i - t_e) * (r.RelZ(c.z) - 0.5);
+      const double blend = p.frame_glass_continuity * SmoothStep(std::clamp(d_in / fw, 0.0, 1.0));
+      const double t_frame = Mixed(std::max(f, 0.0)) + blend * (t_glass_edge - Mixed(f_inner));
+      return WindowEffects(index, w, r, c, t_frame);
+    }
     if (reveal) {
       // Interior part: from the wall at the opening edge (depth 0) to the frame at half
       // the wall depth; exterior part: on to the facade at the outer face.

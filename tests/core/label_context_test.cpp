@@ -33,7 +33,8 @@ void Add(ThermalCloud* cloud, double x, double y, double z, double t) {
 // clutter object in front and the outdoors (0 °C) behind, inside the rectangle.
 // With edge_band false the glass is the ramp everywhere; with streaks, every
 // fourth 2 cm column of the glass is 3 K colder (sharp-sided cold fingers).
-SyntheticWall MakeWall(bool edge_band = true, bool streaks = false) {
+// bottom_edge_c: the temperature of the bottom edge band (a leak along the sill).
+SyntheticWall MakeWall(bool edge_band = true, bool streaks = false, double bottom_edge_c = 9.0) {
   SyntheticWall s;
   s.wall.normal = Eigen::Vector2d(0.0, -1.0);
   s.wall.offset = -2.0;
@@ -46,8 +47,9 @@ SyntheticWall MakeWall(bool edge_band = true, bool streaks = false) {
       if (inside) {
         const double edge = std::min({x + 0.5, 0.5 - x, z, 1.0 - z});
         const bool streak = streaks && static_cast<int>(std::floor((x + 0.5) / 0.02)) % 4 == 1;
+        const double band_c = z <= 0.08 && edge == z ? bottom_edge_c : 9.0;
         Add(&s.cloud, x, 2.15, z,
-            (edge_band && edge <= 0.08) ? 9.0 : 10.0 + 4.0 * z - (streak ? 3.0 : 0.0));
+            (edge_band && edge <= 0.08) ? band_c : 10.0 + 4.0 * z - (streak ? 3.0 : 0.0));
         Add(&s.cloud, x, 2.6, z, 0.0);  // outdoors, beyond the glass band
         continue;
       }
@@ -123,6 +125,50 @@ TEST(WindowContext, FineRoughnessIsZeroOnARampAndLargeOnSharpStreaks) {
   EXPECT_GT(f[kFineRoughness], ContextFeatures(ramp)[kFineRoughness] + 2.0);
 }
 
+TEST(WindowContext, EdgeStripsSeeOneLeakyEdgeAndStreaksAlongIt) {
+  // Every edge band at 9 °C: 40 % of each 0.2 m strip, so every strip's 10 %
+  // quantile is 9 °C and the coldest edge is no colder than the warmest.
+  const SyntheticWall even = MakeWall();
+  const WindowContext c = ComputeWindowContext(even.cloud, even.wall, even.corners);
+  ASSERT_TRUE(c.valid);
+  for (double q : c.edge_q10_c) EXPECT_FLOAT_EQ(q, 9.0);
+  const auto f = ContextFeatures(c);
+  const double scale = std::abs(c.wall_c - c.median_c) + 0.5;
+  EXPECT_NEAR(f[kEdgeColdMax], (c.median_c - 9.0) / scale, 1e-6);
+  EXPECT_NEAR(f[kEdgeColdRange], 0.0, 1e-6);
+  // A leak along the sill: the bottom band 3 K colder; the others unchanged.
+  const SyntheticWall leaky = MakeWall(true, false, 6.0);
+  const WindowContext l = ComputeWindowContext(leaky.cloud, leaky.wall, leaky.corners);
+  EXPECT_FLOAT_EQ(l.edge_q10_c[0], 6.0);
+  for (int e = 1; e < 4; ++e) EXPECT_FLOAT_EQ(l.edge_q10_c[e], 9.0);
+  const auto fl = ContextFeatures(l);
+  const double leaky_scale = std::abs(l.wall_c - l.median_c) + 0.5;
+  EXPECT_NEAR(fl[kEdgeColdRange], 3.0 / leaky_scale, 1e-6);
+  EXPECT_NEAR(fl[kEdgeColdMax], (l.median_c - 6.0) / leaky_scale, 1e-6);
+
+  // Streaks: on the ramp every profile is smooth (only the ends of a z
+  // profile, where the running window is one-sided, deviate by a few 0.08 K
+  // bin steps); with a 3 K colder 2 cm column in every fourth bin, the
+  // bottom strip's profile is 3 K off its running median in 1 of 4 bins:
+  // RMS 3/√4 = 1.5 K, less a little at the corners.
+  const SyntheticWall ramp = MakeWall(false);
+  const WindowContext r = ComputeWindowContext(ramp.cloud, ramp.wall, ramp.corners);
+  for (double rms : r.edge_streak_k) EXPECT_LT(rms, 0.1);
+  EXPECT_EQ(r.edge_cold_fraction, 0.0);  // 10 + 4z is nowhere below median − scale/4
+  const SyntheticWall streaky = MakeWall(false, true);
+  const WindowContext st = ComputeWindowContext(streaky.cloud, streaky.wall, streaky.corners);
+  EXPECT_NEAR(st.edge_streak_k[0], 1.5, 0.15);
+  EXPECT_NEAR(st.edge_streak_k[2], 1.5, 0.15);
+  // The side strips' profiles run along z, where a streak column is a
+  // constant offset; only near the corners (where the strip narrows and its
+  // column mix changes) does the profile move.
+  EXPECT_LT(st.edge_streak_k[1], 0.25 * st.edge_streak_k[0]);
+  EXPECT_LT(st.edge_streak_k[3], 0.25 * st.edge_streak_k[0]);
+  EXPECT_GT(st.edge_cold_fraction, 0.1);
+  EXPECT_GT(ContextFeatures(st)[kEdgeStreak], ContextFeatures(r)[kEdgeStreak] + 2.0);
+  EXPECT_GT(ContextFeatures(st)[kEdgeFineRoughness], ContextFeatures(r)[kEdgeFineRoughness] + 2.0);
+}
+
 TEST(WindowContext, MissingRegionsAreNaNAndBadInputIsInvalid) {
   SyntheticWall s = MakeWall();
   // A window at the floor: nothing below it, so below_cooling is unknown.
@@ -153,6 +199,11 @@ TEST(WindowContext, MissingRegionsAreNaNAndBadInputIsInvalid) {
   std::string error;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("ring_outer_m"), std::string::npos);
+  options = WindowContextOptions();
+  options.leak_outer_m = 0.3;  // beyond the leak band
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("leak_band_m"), std::string::npos);
+  EXPECT_FALSE(ComputeWindowContext(s.cloud, s.wall, s.corners, options).valid);
 }
 
 }  // namespace

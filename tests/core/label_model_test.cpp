@@ -82,10 +82,12 @@ TEST(LogStatFitObjective, GradientMatchesCentralDifferences) {
   constexpr int kP = LogStatFitObjective::kNumParams;
   std::vector<LabelTrainingWindow> windows = MakeSuite(10, 3);
   AddSyntheticContext(&windows, 1.0, 3);
-  for (const bool fit_context : {false, true}) {
+  for (const int mode : {0, 1, 2}) {  // samples only; + context; + open mixture
+    const bool fit_context = mode >= 1;
     LogStatFitOptions options;
     options.fit_samples = 128;
     options.fit_context = fit_context;
+    options.fit_open_mixture = mode == 2;
     const LogStatFitObjective objective(windows, options);
     ASSERT_EQ(objective.used(), 9);
     std::array<double, kP> x{};
@@ -105,10 +107,14 @@ TEST(LogStatFitObjective, GradientMatchesCentralDifferences) {
           (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
           (2 * h);
       EXPECT_NEAR(gradient[k], numeric, 1e-6 + 1e-5 * std::abs(numeric))
-          << "parameter " << k << " fit_context " << fit_context;
-      // Without fit_context the context entries do not enter the loss.
-      if (!fit_context && k >= 13) {
+          << "parameter " << k << " mode " << mode;
+      // Without fit_context the context entries do not enter the loss, nor
+      // the second open component without the mixture.
+      if ((!fit_context && k >= 13) || (mode < 2 && k >= LogStatFitObjective::SecondIndex(0))) {
         EXPECT_EQ(gradient[k], 0.0);
+      }
+      if (mode == 2 && k == LogStatFitObjective::kLogitSecondWeight) {
+        EXPECT_NE(gradient[k], 0.0);
       }
     }
   }
@@ -143,6 +149,7 @@ TEST(ContextFactor, LabelWindowAddsEnergyAndLogZPerFiniteFeature) {
   const LabelingResult plain = LabelWindow(window.points, window.temperature_c, options);
   ASSERT_TRUE(plain.ok) << plain.failure;
   options.model.use_context = true;
+  options.model.open_mixture = false;  // one component per label here; the mixture below
   options.model.context_mask = (1u << kNumContextFeatures) - 1u;  // every feature
   for (int label = 0; label < kNumLabels; ++label) {
     for (int k = 0; k < kNumContextFeatures; ++k) {
@@ -173,6 +180,24 @@ TEST(ContextFactor, LabelWindowAddsEnergyAndLogZPerFiniteFeature) {
       std::log(std::exp(log_score[0]) + std::exp(log_score[1]) + std::exp(log_score[2]));
   for (int l = 0; l < kNumLabels; ++l) {
     EXPECT_NEAR(with.posterior[l], std::exp(log_score[l] - total), 1e-12);
+  }
+  // With the open mixture, LabelWindow's open score moves by exactly the
+  // mixture's −(energy + log Z) of ContextTerms; the other labels do not move.
+  LabelingOptions mixed = options;
+  mixed.model.open_mixture = true;
+  mixed.model.open_second_weight = 0.4;
+  for (int k = 0; k < kNumContextFeatures; ++k) {
+    mixed.model.open_second[k] = ContextParams{-0.7 + 0.05 * k, 0.5};
+  }
+  const LabelingResult mixture = LabelWindow(window.points, window.temperature_c, features, mixed);
+  ASSERT_TRUE(mixture.ok) << mixture.failure;
+  double mixture_energy = 0.0, mixture_log_z = 0.0;
+  ContextTerms(mixed.model, 1, features, &mixture_energy, &mixture_log_z);
+  EXPECT_NEAR(mixture.energy[1] + mixture.log_z[1],
+              plain.energy[1] + plain.log_z[1] + mixture_energy + mixture_log_z, 1e-9);
+  EXPECT_NE(mixture.energy[1] + mixture.log_z[1], with.energy[1] + with.log_z[1]);
+  for (const int l : {0, 2}) {
+    EXPECT_NEAR(mixture.energy[l] + mixture.log_z[l], with.energy[l] + with.log_z[l], 1e-9);
   }
   // A feature outside context_mask is left out like an unknown one.
   LabelingOptions masked = options;
@@ -238,6 +263,119 @@ TEST(LogStatFit, ContextFeaturesImproveHeldOutLogLoss) {
   const std::string include = LogStatModelToInclude(context.model);
   EXPECT_NE(include.find("true,"), std::string::npos);
   EXPECT_NE(include.find("ContextParams{"), std::string::npos);
+}
+
+TEST(ContextFactor, OpenMixtureIsANormalisedTwoComponentDensity) {
+  // One used feature: the open label's mixture density exp(−(E + log Z)) must
+  // integrate to 1 over ℝ (same substitution as above, both components) and
+  // equal (1 − π)·p1 + π·p2 pointwise.
+  LogStatModel model;
+  model.use_context = true;
+  model.context_mask = 1u << kVerticalTilt;
+  model.open_mixture = true;
+  model.open_second_weight = 0.3;
+  model.context[1][kVerticalTilt] = ContextParams{0.8, 0.2};
+  model.open_second[kVerticalTilt] = ContextParams{-0.9, 0.35};
+  std::string error;
+  ASSERT_TRUE(model.IsValid(&error)) << error;
+  const double nu = model.tail_dof;
+  auto density = [&](double f) {
+    std::array<double, kNumContextFeatures> features = NoContextFeatures();
+    features[kVerticalTilt] = f;
+    double energy = 0.0, log_z = 0.0;
+    ContextTerms(model, 1, features, &energy, &log_z);
+    return std::exp(-energy - log_z);
+  };
+  for (const double f : {-1.5, -0.9, 0.0, 0.8, 2.0}) {
+    const ContextParams& a = model.context[1][kVerticalTilt];
+    const ContextParams& b = model.open_second[kVerticalTilt];
+    const double expected = 0.7 * std::exp(-ContextEnergy(a, f, nu) - ContextLogZ(a, nu)) +
+                            0.3 * std::exp(-ContextEnergy(b, f, nu) - ContextLogZ(b, nu));
+    EXPECT_NEAR(density(f), expected, 1e-12 * expected);
+  }
+  double integral = 0.0;
+  const int steps = 40000;
+  for (int i = 1; i < steps; ++i) {
+    const double theta = -M_PI / 2 + M_PI * i / steps;
+    const double f = std::tan(theta);
+    integral += density(f) / (std::cos(theta) * std::cos(theta)) * (M_PI / steps);
+  }
+  EXPECT_NEAR(integral, 1.0, 2e-3);
+  // The other labels are unaffected by the mixture.
+  std::array<double, kNumContextFeatures> features = NoContextFeatures();
+  features[kVerticalTilt] = 0.1;
+  double e_mix = 0.0, z_mix = 0.0, e_one = 0.0, z_one = 0.0;
+  ContextTerms(model, 2, features, &e_mix, &z_mix);
+  LogStatModel single = model;
+  single.open_mixture = false;
+  ContextTerms(single, 2, features, &e_one, &z_one);
+  EXPECT_EQ(e_mix, e_one);
+  EXPECT_EQ(z_mix, z_one);
+  // π outside (0, 1) is rejected with its name.
+  model.open_second_weight = 1.0;
+  EXPECT_FALSE(model.IsValid(&error));
+  EXPECT_NE(error.find("open_second_weight"), std::string::npos) << error;
+}
+
+TEST(LogStatFit, OpenMixtureFitsABimodalOpenFeature) {
+  // Samples that do not tell the labels apart; the open windows' feature is
+  // bimodal (±1.6, σ 0.3), closed sits at 0 and damaged at 3 (σ 0.3): a
+  // single Student-t factor for open must be wide and overlaps closed; the
+  // fitted mixture separates them. Held-out log loss must improve, and the
+  // fitted components sit near ±1.6.
+  auto make = [](int per_label, std::uint64_t seed) {
+    // Every window's samples from the same (closed) field: only the feature tells.
+    std::vector<LabelTrainingWindow> windows;
+    for (int label = 0; label < kNumLabels; ++label) {
+      for (int i = 0; i < per_label; ++i) {
+        windows.push_back(MakeWindow(WindowLabel::kClosed, seed * 1000 + label * 300 + i));
+        windows.back().label = static_cast<WindowLabel>(label);
+      }
+    }
+    std::mt19937_64 rng(seed + 99);
+    std::normal_distribution<double> normal(0.0, 0.3);
+    int open_index = 0;
+    for (LabelTrainingWindow& window : windows) {
+      const int label = static_cast<int>(window.label);
+      double centre = label == 0 ? 0.0 : label == 2 ? 3.0 : 0.0;
+      if (label == 1) centre = (open_index++ % 2 == 0) ? 1.6 : -1.6;
+      window.context = NoContextFeatures();
+      window.context[kVerticalTilt] = centre + normal(rng);
+    }
+    return windows;
+  };
+  const std::vector<LabelTrainingWindow> train = make(40, 5);
+  const std::vector<LabelTrainingWindow> test = make(50, 6);
+  LogStatFitOptions options;
+  options.fit_samples = 64;
+  options.threads = 2;
+  options.fit_context = true;
+  options.initial.context_mask = 1u << kVerticalTilt;
+  const LogStatFitResult single = FitLogStatModel(train, options);
+  options.fit_open_mixture = true;
+  const LogStatFitResult mixture = FitLogStatModel(train, options);
+  ASSERT_TRUE(single.ok && mixture.ok) << single.failure << mixture.failure;
+  EXPECT_TRUE(mixture.model.open_mixture);
+  EXPECT_FALSE(single.model.open_mixture);
+  const double first = mixture.model.context[1][kVerticalTilt].mean;
+  const double second = mixture.model.open_second[kVerticalTilt].mean;
+  EXPECT_NEAR(first, 1.6, 0.4);    // tilt >= 0 starts the first component
+  EXPECT_NEAR(second, -1.6, 0.4);  // tilt < 0 the second
+  EXPECT_NEAR(mixture.model.open_second_weight, 0.5, 0.2);
+  ZCache cache;
+  LabelingOptions labeling;
+  labeling.z_cache = &cache;
+  labeling.z_samples = 1024;
+  const LabelEvaluation a = EvaluateLabeling(test, WithLogStatModel(labeling, single.model));
+  const LabelEvaluation b = EvaluateLabeling(test, WithLogStatModel(labeling, mixture.model));
+  EXPECT_LT(b.log_loss, a.log_loss - 0.05);
+  EXPECT_GE(b.accuracy, a.accuracy);
+  EXPECT_GE(b.accuracy, 0.9);
+  std::printf("open mixture: accuracy %.3f -> %.3f, log loss %.3f -> %.3f\n", a.accuracy,
+              b.accuracy, a.log_loss, b.log_loss);
+  // The include form carries the mixture.
+  const std::string include = LogStatModelToInclude(mixture.model);
+  EXPECT_NE(include.find("open, second component"), std::string::npos);
 }
 
 TEST(LogStatFit, HeldOutSyntheticAccuracyBeatsTableTwo) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "axis_room_walls.h"  // the box room; its floor is z = −1.2, its ceiling z = 1.6
 #include "thermo/core/window_rect.h"
@@ -115,6 +116,61 @@ TEST(OpeningTest, TwoSeparateHolesAreTwoOpeningsAndNoiseIsDropped) {
   EXPECT_NEAR(openings[1].z1, 0.9, 0.01);
 }
 
+// The hole of the x = 3 wall with a vertical strip |y| < 0.1 that rays do not
+// pass: the wall itself (two windows 0.2 m apart) or, when sash_x < 3, an
+// object in front of the wall at x = sash_x hiding it (an open sash).
+ThermalCloud SplitHoleScan(double sash_x) {
+  ThermalCloud cloud;
+  const double step = 0.4 * 3.14159265358979 / 180.0;
+  for (double az = -1.2; az <= 1.2; az += step) {
+    for (double el = -1.0; el <= 1.0; el += step) {
+      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
+      double t = 1e9;
+      const double planes[6][2] = {{0, 3.0}, {0, -2.0}, {1, 2.5}, {1, -1.5}, {2, -1.2}, {2, 1.6}};
+      for (const auto& plane : planes) {
+        const int axis = static_cast<int>(plane[0]);
+        if (std::abs(d(axis)) < 1e-12) continue;
+        const double ti = plane[1] / d(axis);
+        if (ti > 0 && ti < t) t = ti;
+      }
+      Eigen::Vector3d p = t * d;
+      const bool hole = std::abs(p.x() - 3.0) < 1e-9 && p.y() > kHoleY0 && p.y() < kHoleY1 &&
+                        p.z() > kHoleZ0 && p.z() < kHoleZ1;
+      if (hole && std::abs(p.y()) >= 0.1) p = (9.0 / d.x()) * d;    // through
+      if (hole && std::abs(p.y()) < 0.1) p = (sash_x / d.x()) * d;  // wall or sash
+      cloud.points_data.push_back(p.cast<float>());
+      cloud.temperature_c.push_back(21.0f);
+      cloud.reflectance.push_back(0.5f);
+    }
+  }
+  return cloud;
+}
+
+TEST(OpeningTest, AGapHiddenByASashIsBridgedAWallStripIsNot) {
+  const WallResult walls = testing::AxisRoomWalls();
+  for (const double sash_x : {3.0, 2.6}) {
+    const ThermalCloud cloud = SplitHoleScan(sash_x);
+    const std::vector<Opening> parts =
+        FindOpenings(ComputeWallCrossings(cloud, walls, OpeningOptions{}), OpeningOptions{});
+    ASSERT_EQ(parts.size(), 2u) << sash_x;  // the strip splits the hole either way
+    const std::vector<Opening> bridged = BridgeOccludedGaps(cloud, walls, parts, OpeningOptions{});
+    if (sash_x == 3.0) {
+      EXPECT_EQ(bridged.size(), 2u);  // wall between: two windows
+      continue;
+    }
+    ASSERT_EQ(bridged.size(), 1u);  // sash in front: one window, the whole hole
+    EXPECT_NEAR(bridged[0].u0, -kHoleY1, 0.03);
+    EXPECT_NEAR(bridged[0].u1, -kHoleY0, 0.03);
+    EXPECT_NEAR(bridged[0].z0, kHoleZ0, 0.03);
+    EXPECT_NEAR(bridged[0].z1, kHoleZ1, 0.03);
+    EXPECT_EQ(bridged[0].crossings, parts[0].crossings + parts[1].crossings);
+    OpeningOptions off;
+    off.bridge_max_gap_m = 0.0;
+    EXPECT_EQ(BridgeOccludedGaps(cloud, walls, parts, off).size(), 2u);
+  }
+}
+
 TEST(OpeningTest, RectangleSnapsToTheHoleNotToTheColdAir) {
   Scan scan;
   scan.cloud.station_origins_data = {Eigen::Vector3f::Zero()};
@@ -206,7 +262,7 @@ TEST(OpeningTest, PiecesTouchingTheOpeningJoinItsWindow) {
   EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
 }
 
-TEST(OpeningTest, UnclaimedOpeningIsAWindowOnlyWithContrast) {
+TEST(OpeningTest, UnclaimedOpeningIsAWindowUnlessAContrastIsRequired) {
   Scan scan;
   AddScan(Eigen::Vector3d::Zero(), 0, &scan, 3.05, 17.5f);  // recessed glass, 3.5 K colder
   scan.cloud.station.clear();
@@ -222,6 +278,21 @@ TEST(OpeningTest, UnclaimedOpeningIsAWindowOnlyWithContrast) {
   EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
   for (const float t : result.windows[0].sample_temperature_c) EXPECT_FLOAT_EQ(t, 17.5f);
   options.orphan_min_contrast_k = 5.0;
+  result =
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
+  EXPECT_TRUE(result.windows.empty());
+  // No temperature on the glass (a window within the scanner's minimum range
+  // leaves only rays through it): still a window without a contrast test, with
+  // no samples to label; none with one.
+  for (float& t : scan.cloud.temperature_c)
+    if (t == 17.5f) t = std::numeric_limits<float>::quiet_NaN();
+  options.orphan_min_contrast_k = 0.0;
+  result =
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
+  EXPECT_TRUE(result.windows[0].sample_temperature_c.empty());
+  options.orphan_min_contrast_k = 0.5;
   result =
       FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
   EXPECT_TRUE(result.windows.empty());

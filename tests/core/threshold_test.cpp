@@ -95,6 +95,59 @@ TEST(ThresholdTest, AutomaticSeasonFollowsTheLargerTail) {
   EXPECT_EQ(result.season, Season::kHeating);
 }
 
+TEST(ThresholdTest, OneSidedReferenceOfANormalWallIsItsMeanAndSigma) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(21.0, 0.2);
+  std::vector<double> t(20000);
+  for (double& v : t) v = noise(rng);
+  for (const double sign : {-1.0, 1.0}) {
+    const WallReference reference = OneSidedWallReference(t, sign);
+    EXPECT_NEAR(reference.reference_c, 21.0, 0.03);
+    EXPECT_NEAR(reference.sigma_c, 0.2, 0.02);
+  }
+}
+
+// A wall whose seen points are 60 % cold air below two open windows (uniform
+// 10–16 °C), 30 % wall at 21 ± 0.2 °C and 10 % window at 8 °C: its median and
+// MAD sit in the cold air, so median − 4·s falls below the window; the
+// one-sided reference stays at the wall's 21 °C.
+TEST(ThresholdTest, OneSidedReferenceIgnoresAColdMajority) {
+  Scene scene;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<float> noise(0.0f, 0.2f);
+  std::uniform_real_distribution<float> air(10.0f, 16.0f);
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < 2000; ++i) {
+      scene.t.push_back(21.0f + noise(rng));
+      scene.wall.push_back(k);
+    }
+  for (int i = 0; i < 4000; ++i) {
+    scene.t.push_back(air(rng));
+    scene.wall.push_back(1);
+  }
+  const std::size_t window_start = scene.t.size();
+  for (int i = 0; i < 667; ++i) {
+    scene.t.push_back(8.0f + noise(rng));
+    scene.wall.push_back(1);
+  }
+  for (std::size_t i = 0; i < scene.t.size(); ++i)
+    scene.indices.push_back(static_cast<std::uint32_t>(i));
+  ThresholdOptions options;
+  options.season = Season::kHeating;
+  const ThresholdResult one_sided =
+      ThresholdTemperatures(scene.t, scene.indices, scene.wall, options);
+  ASSERT_TRUE(one_sided.ok);
+  EXPECT_NEAR(one_sided.wall_reference_c[1], 21.0, 0.1);
+  EXPECT_NEAR(one_sided.wall_threshold_c[1], 20.0, 0.15);
+  std::size_t window = 0;
+  for (const std::uint32_t i : one_sided.candidates) window += i >= window_start ? 1 : 0;
+  EXPECT_EQ(window, 667u);
+  options.one_sided_reference = false;  // the session-3 median and MAD
+  const ThresholdResult median = ThresholdTemperatures(scene.t, scene.indices, scene.wall, options);
+  EXPECT_LT(median.wall_reference_c[1], 16.0);
+  EXPECT_LT(median.wall_threshold_c[1], 8.0);
+}
+
 TEST(ThresholdTest, AllNanFails) {
   const std::vector<float> t(10, std::numeric_limits<float>::quiet_NaN());
   std::vector<std::uint32_t> indices(10);

@@ -208,6 +208,66 @@ TEST(ScoringTest, MappingMedianIgnoresUnseenPoints) {
   EXPECT_TRUE(s.detail.contains("mapping_error"));
 }
 
+// A point at window w's centre, `inward` metres off its wall plane into the room.
+Eigen::Vector3f OnWindow(const GroundTruth& truth, int w, double inward) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& c : truth.windows[w].corners_data) centre += c / 4.0;
+  const Eigen::Vector2d n = truth.walls[truth.windows[w].wall].normal_data;
+  return (centre + inward * Eigen::Vector3d(n.x(), n.y(), 0.0)).cast<float>();
+}
+
+TEST(ScoringTest, ObservableWindowsHaveMappedPointsWithATemperature) {
+  const GroundTruth truth = Truth();
+  const float nan = std::nanf("");
+  MappingTruth m;
+  // a: one coloured point on the glass 0.1 m inside, one seen through the
+  // window 3 m beyond (not on it); b: one point without a temperature; c: none.
+  m.points_data = {OnWindow(truth, 0, 0.1), OnWindow(truth, 0, -3.0), OnWindow(truth, 1, -0.2)};
+  m.mapped_c = {18.0f, 2.0f, nan};
+  m.true_c = m.mapped_c;
+  RoomScore s = ScoreRoom("r", Perfect(truth), truth, m);
+  ASSERT_EQ(s.window_outcomes.size(), 3u);
+  EXPECT_EQ(s.window_outcomes[0].observed_points, 1);
+  EXPECT_EQ(s.window_outcomes[0].scanned_points, 1);
+  EXPECT_EQ(s.window_outcomes[1].observed_points, 0);
+  EXPECT_EQ(s.window_outcomes[1].scanned_points, 1);
+  EXPECT_EQ(s.window_outcomes[2].scanned_points, 0);
+  EXPECT_TRUE(s.window_outcomes[0].Observable());
+  EXPECT_FALSE(s.window_outcomes[1].Observable());
+  nlohmann::json j = RoomScoreToJson(s);
+  EXPECT_EQ(j["windows"]["observable"], 1);
+  EXPECT_DOUBLE_EQ(j["windows"]["recall_observable"].get<double>(), 1.0);
+  EXPECT_EQ(j["windows"]["outcomes"][0]["observable"], true);
+  EXPECT_EQ(j["windows"]["outcomes"][1]["observable"], false);
+  EXPECT_EQ(j["windows"]["outcomes"][1]["scanned_points"], 1);
+
+  // Window a not detected: recall over observable windows 0 in this room,
+  // 1/2 pooled with the perfect room; f1 stays over all true windows.
+  core::PipelineResult missing_a = Perfect(truth);
+  missing_a.windows.pop_back();  // Perfect() adds a last
+  const RoomScore missed = ScoreRoom("r2", missing_a, truth, m);
+  EXPECT_EQ(missed.window_outcomes[0].detected, -1);
+  EXPECT_DOUBLE_EQ(RoomScoreToJson(missed)["windows"]["recall_observable"].get<double>(), 0.0);
+  const nlohmann::json summary = Summarize("unit", "robust", {s, missed}, 1.0);
+  EXPECT_EQ(summary["windows"]["observable"], 2);
+  EXPECT_EQ(summary["windows"]["matched_observable"], 1);
+  EXPECT_DOUBLE_EQ(summary["windows"]["recall_observable"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(summary["windows"]["recall"].get<double>(), 5.0 / 6.0);
+
+  // Unknown without positions (or with positions of the wrong length).
+  const RoomScore unknown = ScoreRoom("r3", Perfect(truth), truth, {});
+  EXPECT_FALSE(unknown.window_outcomes[0].ObservabilityKnown());
+  j = RoomScoreToJson(unknown);
+  EXPECT_FALSE(j["windows"]["outcomes"][0].contains("observable"));
+  EXPECT_TRUE(j["windows"]["recall_observable"].is_null());
+  EXPECT_TRUE(
+      Summarize("unit", "robust", {unknown}, 1.0)["windows"]["recall_observable"].is_null());
+  m.points_data.pop_back();
+  const RoomScore wrong = ScoreRoom("r4", Perfect(truth), truth, m);
+  EXPECT_FALSE(wrong.window_outcomes[0].ObservabilityKnown());
+  EXPECT_TRUE(wrong.detail.contains("observability_error"));
+}
+
 TEST(ScoringTest, SummaryHasTheContractKeysAndAggregates) {
   const GroundTruth truth = Truth();
   std::vector<RoomScore> rooms;

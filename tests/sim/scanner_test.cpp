@@ -3,7 +3,8 @@
 // drawn bias and the 3 mm precision, closed rooms keep every return inside,
 // outside points only through windows, glass return probability, minimum and
 // maximum range, mixed pixels at depth edges, determinism across thread counts,
-// and a reused sim::Scanner giving exactly SimulateScan's points in place.
+// and a reused sim::Scanner giving exactly SimulateScan's points in place,
+// whatever points the Scan held before.
 #include "thermo/sim/scanner.h"
 
 #include <gtest/gtest.h>
@@ -577,6 +578,33 @@ TEST(ScannerTest, ReusedScannerMatchesFreshScansInPlace) {
   ScanOptions bad_options;
   bad_options.max_glass_layers = 0;
   EXPECT_THROW(Scanner{bad_options}, std::invalid_argument);
+}
+
+TEST(ScannerTest, RunOverwritesWhateverPointsTheScanHeld) {
+  // A Scanner reuses the elements of the Scan it writes into: every point
+  // must still be the scan's own, whether the Scan held more points than the
+  // scan returns (trimmed) or fewer (grown), and whatever they contained.
+  const World world(WindowedRoom(WindowState::kTilted, 0.5));
+  ScannerSpec spec;
+  spec.step_deg = 0.5;
+  for (const int threads : {1, 2}) {
+    ScanOptions options;
+    options.threads = threads;
+    const Scan fresh = SimulateScan(world, world.T_world_station(0), spec, 9, options);
+    ASSERT_GT(fresh.points.size(), 1000u);
+    ScanPoint junk;
+    junk.p_scanner = Eigen::Vector3f(-7.0f, 8.0f, -9.0f);
+    junk.range_m = -1.0f;
+    junk.reflectance = 2.0f;
+    junk.row = junk.col = junk.surface = 123456u;
+    for (const std::size_t held : {fresh.points.size() + 5000, fresh.points.size() / 3}) {
+      Scan scan;
+      scan.points.assign(held, junk);
+      scan.points.reserve(2 * fresh.points.size() + 5000);
+      Scanner(options).Run(world, world.T_world_station(0), spec, 9, &scan);
+      ExpectSameScan(scan, fresh);
+    }
+  }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -118,6 +119,40 @@ TEST(ThermalFieldTest, ThermalBridgesAreColder) {
   const double reveal_deep = field.SurfaceTemperature(frame, {2.0, -0.14, 1.5});
   EXPECT_LT(reveal_inner, mid);
   EXPECT_LT(reveal_deep, reveal_inner);
+}
+
+// Session 4 (issue 5): the frame's interior face meets the glass at the gasket
+// without a temperature step (ThermalFieldParams::frame_glass_continuity = 1),
+// at the sill, mid height and head (where the pane's vertical gradient makes the
+// glass edge warmest); with continuity 0 the session-1–3 step is back, equal to
+// the analytic mismatch of the two formulas (f_glass_edge − f_frame_inner)·ΔT plus
+// the pane gradient at that height. The frame's outer edge does not change.
+TEST(ThermalFieldTest, FrameMeetsTheGlassWithoutAStep) {
+  ThermalFieldParams old_params;
+  old_params.frame_glass_continuity = 0.0;
+  const ThermalField field(OneWindowRoom(WindowState::kClosed), ThermalFieldParams(), 7);
+  const ThermalField old_field(OneWindowRoom(WindowState::kClosed), old_params, 7);
+  const Surface frame = Labelled(SurfaceLabel::kFrame, 0, 0);
+  // Left side: opening edge at x = 2.0, frame 0.06 m wide, glass from x = 2.06.
+  for (double z : {1.0, 1.55, 2.1}) {
+    SCOPED_TRACE("z " + std::to_string(z));
+    const double glass_edge = field.SurfaceTemperature(kGlass0, {2.0601, -0.15, z});
+    const double frame_inner = field.SurfaceTemperature(frame, {2.0599, -0.12, z});
+    EXPECT_NEAR(frame_inner, glass_edge, 0.01);
+    const double rel_z = (z - 0.9) / 1.3;
+    // The frame's corner deficit near the sill and head (0.04·e^{−(du + dz)/0.1}).
+    const double corner = 0.04 * std::exp(-(0.0599 + std::min(z - 0.9, 2.2 - z)) / 0.1);
+    const double mismatch =
+        ((1.0 - 1.1 * 0.13 - 0.05) - (1.0 - 1.5 * 0.13 - 0.08 * std::exp(-1.0) - corner)) * 19.0 +
+        0.3 * 1.1 * 0.13 * 19.0 * (rel_z - 0.5);
+    const double old_step = old_field.SurfaceTemperature(kGlass0, {2.0601, -0.15, z}) -
+                            old_field.SurfaceTemperature(frame, {2.0599, -0.12, z});
+    EXPECT_NEAR(old_step, mismatch, 0.01);
+    EXPECT_GT(std::abs(old_step), 0.2);
+    // The outer edge (against the reveal) keeps its value.
+    EXPECT_NEAR(field.SurfaceTemperature(frame, {2.0001, -0.12, z}),
+                old_field.SurfaceTemperature(frame, {2.0001, -0.12, z}), 1e-4);
+  }
 }
 
 TEST(ThermalFieldTest, HeaterHasAGradientAndWarmsTheWallAbove) {

@@ -2,8 +2,10 @@
 // (scenarios/src/window_stats.cpp on the full simulate → map chain): the
 // separation the paper's energies rely on (§III-C, Eq. 5a–5c; DESIGN.md §7/§8).
 // Closed windows have a small variance, open and tilted ones a large one while
-// staying smooth, damaged ones are rough. Also an oracle test of the statistic's
-// point set and formulas on a hand-made cloud.
+// staying smooth, damaged ones are rough. Also oracle tests of the statistic's
+// point set and formulas on hand-made clouds, including the session-4 forms
+// (full density, quadratic detrend, true field, error, occlusion fix) against
+// brute force, and the per-state medians.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "thermo/core/octree.h"
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/suite_runner.h"
@@ -151,6 +154,161 @@ TEST(ThermalWindowStatsTest, UsesTheWallFilterBandAndPaperFormulas) {
   EXPECT_NEAR(stats[0].mean_c, mean, 1e-4);
   EXPECT_NEAR(stats[0].variance_k2, variance, 1e-4);
   EXPECT_NEAR(stats[0].roughness_k, roughness, 1e-3);
+}
+
+// Brute-force mean d(x_j, K) over all points (the O(n²) oracle of the statistic).
+double BruteRoughness(const std::vector<Eigen::Vector3f>& points, const std::vector<double>& t,
+                      int k) {
+  double sum = 0.0;
+  for (std::size_t a = 0; a < points.size(); ++a) {
+    std::vector<std::pair<double, std::size_t>> d;
+    for (std::size_t b = 0; b < points.size(); ++b)
+      if (b != a) d.push_back({(points[a] - points[b]).squaredNorm(), b});
+    std::sort(d.begin(), d.end());
+    double s = 0.0;
+    for (int j = 0; j < k; ++j) s += std::abs(t[a] - t[d[j].second]);
+    sum += s / k;
+  }
+  return sum / static_cast<double>(points.size());
+}
+
+// Session 4 forms (issue 5) on a dense hand-made glass: a jittered 20 × 20 grid
+// (400 points, so the 64-point sample is a strict subset) with t = a quadratic
+// in the wall plane + a ±0.2 K checkerboard "mapping error" on top of the true
+// field t_true = the quadratic. Full-density roughness equals the brute force
+// over all 400 points (mapped and true); the quadratic detrend leaves only the
+// checkerboard (its d64 is the d64 of the checkerboard, not of the ramp); the
+// field and error forms equal d64 of t_true and of t − t_true; occluded points
+// set to truth + the clean points' bias remove their share.
+TEST(ThermalWindowStatsTest, FullDensityDetrendedAndFieldForms) {
+  sim::RoomSpec spec = FourStateRoom(1);
+  spec.windows.resize(1);  // closed window on the south wall, x 2.3…3.6, z 0.9…2.2
+  const GroundTruth truth = ComputeGroundTruth(spec);
+  const Eigen::Vector3d station = spec.stations[0].position;
+  core::ThermalCloud cloud;
+  std::vector<float> true_c;
+  std::vector<std::uint8_t> occluded;
+  auto add = [&](double x, double y, double z, double t, double t_true, bool blind) {
+    cloud.points_data.push_back((Eigen::Vector3d(x, y, z) - station).cast<float>());
+    cloud.temperature_c.push_back(static_cast<float>(t));
+    true_c.push_back(static_cast<float>(t_true));
+    occluded.push_back(blind ? 1 : 0);
+  };
+  for (double x = 0.3; x < 5.7; x += 0.05)
+    for (double z = 0.2; z < 2.6; z += 0.1)
+      if (x < 2.2 || x > 3.7) add(x, 0.0, z, 20.0, 20.0, false);
+  std::vector<Eigen::Vector3f> glass;
+  std::vector<double> t_glass, t_true_glass;
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) {
+      const double x = 2.35 + 0.062 * i + 0.0037 * ((3 * i + 5 * j) % 7);
+      const double z = 0.95 + 0.062 * j + 0.0041 * ((5 * i + 2 * j) % 7);
+      const double a = x - 2.3, b = z - 0.9;
+      const double quadratic = 12.0 + 3.0 * b + 1.5 * b * b - 0.8 * a * b + 0.5 * a;
+      const double error = (i + j) % 2 ? 0.2 : -0.2;
+      add(x, -0.15, z, quadratic + error, quadratic, (i * 7 + j * 3) % 11 == 0);
+      glass.push_back(cloud.points_data.back());
+      t_glass.push_back(cloud.temperature_c.back());
+      t_true_glass.push_back(true_c.back());
+    }
+  }
+  MappingTruth mapping_truth;
+  mapping_truth.mapped_c = cloud.temperature_c;
+  mapping_truth.true_c = true_c;
+  mapping_truth.occluded = occluded;
+  const std::vector<WindowStats> stats =
+      ComputeWindowStats(cloud, truth, WindowStatsOptions(), mapping_truth);
+  ASSERT_EQ(stats.size(), 1u);
+  const WindowStats& w = stats[0];
+  ASSERT_EQ(w.points, 64);
+  ASSERT_TRUE(w.has_field);
+  EXPECT_EQ(w.full_points, 400);
+  EXPECT_NEAR(w.roughness_full_k, BruteRoughness(glass, t_glass, 4), 1e-4);
+  EXPECT_NEAR(w.roughness_full_field_k, BruteRoughness(glass, t_true_glass, 4), 1e-4);
+  // Without the mapping truth the mapped forms are the same, the field ones unset.
+  const std::vector<WindowStats> plain = ComputeWindowStats(cloud, truth);
+  EXPECT_FALSE(plain[0].has_field);
+  EXPECT_EQ(plain[0].points, 64);
+  EXPECT_NEAR(plain[0].roughness_k, w.roughness_k, 1e-9);
+  EXPECT_NEAR(plain[0].roughness_full_k, w.roughness_full_k, 1e-9);
+  // Recover the 64-point sample (the points whose mapped value the sample would
+  // carry cannot be told apart, so rebuild it: same octree options as the statistic).
+  std::vector<std::uint32_t> pool;
+  for (std::size_t i = cloud.size() - glass.size(); i < cloud.size(); ++i)
+    pool.push_back(static_cast<std::uint32_t>(i));
+  core::OctreeSubsampleOptions octree;
+  octree.target_points = 64;
+  octree.seed = 0;
+  const core::OctreeSubsampleResult sub = core::OctreeSubsample(cloud.points_data, pool, octree);
+  ASSERT_EQ(sub.indices.size(), 64u);
+  std::vector<Eigen::Vector3f> p64;
+  std::vector<double> t64, true64, error64, fixed64;
+  double bias = 0.0;
+  int clean = 0, blind = 0;
+  for (const std::uint32_t i : sub.indices) {
+    p64.push_back(cloud.points_data[i]);
+    t64.push_back(cloud.temperature_c[i]);
+    true64.push_back(true_c[i]);
+    error64.push_back(t64.back() - true64.back());
+    if (!occluded[i]) {
+      bias += error64.back();
+      ++clean;
+    }
+  }
+  bias /= clean;
+  for (std::size_t j = 0; j < sub.indices.size(); ++j) {
+    const bool is_blind = occluded[sub.indices[j]] != 0;
+    blind += is_blind;
+    fixed64.push_back(is_blind ? true64[j] + bias : t64[j]);
+  }
+  EXPECT_NEAR(w.roughness_k, BruteRoughness(p64, t64, 4), 1e-4);
+  EXPECT_NEAR(w.roughness_field_k, BruteRoughness(p64, true64, 4), 1e-4);
+  EXPECT_NEAR(w.roughness_error_k, BruteRoughness(p64, error64, 4), 1e-4);
+  EXPECT_EQ(w.occluded_points, blind);
+  EXPECT_GT(blind, 0);
+  EXPECT_NEAR(w.roughness_occlusion_fixed_k, BruteRoughness(p64, fixed64, 4), 1e-4);
+  // The quadratic is removed exactly: what is left is the ±0.2 K checkerboard's
+  // roughness on the sample (less than the ramp's), residual variance ≈ 0.2².
+  std::vector<double> centred(error64);
+  double mean_error = 0.0;
+  for (double e : error64) mean_error += e / 64.0;
+  for (double& e : centred) e -= mean_error;
+  EXPECT_LT(w.roughness_detrended_k, w.roughness_k);
+  EXPECT_NEAR(w.roughness_detrended_k, BruteRoughness(p64, centred, 4), 0.03);
+  EXPECT_NEAR(w.variance_detrended_k2, 0.04, 0.01);
+  EXPECT_GT(w.roughness_field_k, 0.05);  // the ramp itself at the sample's spacing
+  // A truth that does not match the cloud is refused with a message naming it.
+  mapping_truth.true_c.pop_back();
+  try {
+    ComputeWindowStats(cloud, truth, WindowStatsOptions(), mapping_truth);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mapping_truth"), std::string::npos) << e.what();
+  }
+}
+
+// Per-state medians: the median of each form over the seen windows of a state.
+TEST(ThermalWindowStatsTest, PerStateMedians) {
+  std::vector<std::vector<WindowStats>> rooms(2);
+  auto make = [](const char* state, int points, double variance, double roughness) {
+    WindowStats w;
+    w.state = state;
+    w.points = points;
+    w.variance_k2 = variance;
+    w.roughness_k = roughness;
+    w.roughness_full_k = roughness / 4;
+    return w;
+  };
+  rooms[0] = {make("open", 64, 9.0, 0.5), make("closed", 64, 0.2, 0.3), make("open", 0, 99, 9)};
+  rooms[1] = {make("open", 64, 5.0, 0.7), make("open", 64, 20.0, 0.2)};
+  const nlohmann::json by = WindowStatisticsByState(rooms);
+  EXPECT_EQ(by["open"]["windows"], 3);  // the unseen one (points 0) is not counted
+  EXPECT_DOUBLE_EQ(by["open"]["median_variance_k2"].get<double>(), 9.0);
+  EXPECT_DOUBLE_EQ(by["open"]["median_roughness_k"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(by["open"]["median_roughness_full_k"].get<double>(), 0.125);
+  EXPECT_DOUBLE_EQ(by["closed"]["median_roughness_k"].get<double>(), 0.3);
+  EXPECT_EQ(by["damaged"]["windows"], 0);
+  EXPECT_FALSE(by["open"].contains("median_roughness_field_k"));  // no mapping truth given
 }
 
 TEST(ThermalWindowStatsTest, RejectsBadOptions) {

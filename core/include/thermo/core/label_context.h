@@ -35,6 +35,13 @@ struct WindowContextOptions {
   double centre_margin_m = 0.2;       // centre: at least this far from every edge
   int min_points = 20;                // fewer points in a region: that region unknown
   double fine_cell_m = 0.02;          // cell of the fine roughness grid
+  // --- Added in session 4: where leaks start (sim: cold fingers grow from the
+  // glass edge, 6 cm inside the frame's outer edge, up to 0.5 m inward). ---
+  double leak_band_m = 0.2;    // a point this close to its nearest edge belongs to that edge
+  double leak_inner_m = 0.05;  // streak profile / cold fraction: from this far inside …
+  double leak_outer_m = 0.15;  // … to this far (past the frame, where fingers start)
+  double streak_bin_m = 0.02;  // bins of the along-edge profile
+  int streak_half_window = 5;  // bins either side of the profile's running median
   bool IsValid(std::string* error) const;
 };
 
@@ -57,6 +64,16 @@ struct WindowContext {
   double fine_deviation_k = 0.0;  // q90 of the fine grid's neighbour deviation (NaN: too few)
   double window_area_m2 = 0.0;    // the rectangle
   double ring_area_m2 = 0.0;      // the wall ring (before any clipping by corners or ceiling)
+  // --- Added in session 4: per edge (0 bottom, 1 right = larger u, 2 top,
+  // 3 left), over the points nearer that edge than any other and within
+  // leak_band_m of it; NaN where an edge had too few points. ---
+  std::array<double, 4> edge_q10_c{};     // 10 % quantile of the edge strip
+  std::array<double, 4> edge_streak_k{};  // RMS of the along-edge profile (streak_bin_m bins
+                                          //   at leak_inner_m…leak_outer_m) about its running
+                                          //   median: cold fingers at a lattice along the edge
+  double edge_fine_deviation_k = 0.0;     // q90 of the fine grid's deviation, leak band cells only
+  double edge_cold_fraction = 0.0;        // share of leak_inner…leak_outer points colder than
+                                          //   median − 0.25·(|wall − median| + 0.5 K)
 };
 
 // Computes the context of the rectangle `corners_data` (DetectedWindow order:
@@ -80,6 +97,12 @@ enum ContextFeature {
                    // (streaks, fingers) against a uniform pane
   kFineRoughness,  // log(q90 of |cell − median of its 8 neighbours| / (q95 − q05 + 0.3 K)
                    // + 0.005) on a grid of fine_cell_m cells: sharp-sided streaks
+  // Session 4, leak features where leaks start (the edge strips):
+  kEdgeColdMax,        // max over edges of (median − edge q10)/(|wall − median| + 0.5 K)
+  kEdgeColdRange,      // (max − min) over edges of the same: one leaky edge against the others
+  kEdgeStreak,         // log(max over edges of edge_streak_k/(|wall − median| + 0.5 K) + 0.005)
+  kEdgeFineRoughness,  // kFineRoughness on the leak band's cells only
+  kEdgeColdFraction,   // log(edge_cold_fraction + 0.005)
   kNumContextFeatures
 };
 const char* ToString(ContextFeature feature);  // "coldness", "below_cooling", …

@@ -177,6 +177,12 @@ struct LogStatFitOptions {
   // in initial.context_mask; the fitted model then has use_context = true.
   // Needs ν = initial.tail_dof > 1.
   bool fit_context = false;
+  // Session 4: fit the open label's context law as a two-component mixture
+  // (label_model.h open_mixture). Needs fit_context. The moment start splits
+  // the open training windows by the sign of their vertical_tilt feature (a
+  // tilted sash is colder at the top, a casement at the bottom), π = the share
+  // with negative tilt.
+  bool fit_open_mixture = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -199,17 +205,25 @@ LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, i
                               const LogStatModel& base);
 
 // The objective; exposed so tests can check value and gradient against finite
-// differences. x (13 + 24): per label (closed, open, damaged) m, log s, c,
-// log w, then log Δ; then per label and context feature (label_context.h)
-// its mean and log width (index ContextIndex). The context entries are used
-// only with LogStatFitOptions::fit_context.
+// differences. x: per label (closed, open, damaged) m, log s, c, log w, then
+// log Δ (13); then per label and context feature (label_context.h) its mean
+// and log width (index ContextIndex); then the open label's second component
+// per feature (SecondIndex) and logit π (kLogitSecondWeight). The context
+// entries are used only with LogStatFitOptions::fit_context, the second
+// component only with fit_open_mixture.
 class LogStatFitObjective {
  public:
   static constexpr int kNumStatParams = 13;
-  static constexpr int kNumParams = kNumStatParams + 2 * kNumLabels * kNumContextFeatures;
+  static constexpr int kNumContextParams = 2 * kNumLabels * kNumContextFeatures;
+  static constexpr int kNumParams =
+      kNumStatParams + kNumContextParams + 2 * kNumContextFeatures + 1;
   static constexpr int kLogBoxWidth = 12;
+  static constexpr int kLogitSecondWeight = kNumParams - 1;
   static constexpr int ContextIndex(int label, int feature) {
     return kNumStatParams + 2 * (label * kNumContextFeatures + feature);
+  }
+  static constexpr int SecondIndex(int feature) {
+    return kNumStatParams + kNumContextParams + 2 * feature;
   }
   // Throws std::invalid_argument on invalid options.
   LogStatFitObjective(const std::vector<LabelTrainingWindow>& windows,
@@ -239,6 +253,7 @@ class LogStatFitObjective {
   double roughness_floor_ = 1e-2;
   double nu_ = 2.0;
   bool use_context_ = false;
+  bool open_mixture_ = false;
   unsigned context_mask_ = ~0u;
   int skipped_ = 0;
   int threads_ = 1;

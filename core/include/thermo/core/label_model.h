@@ -77,9 +77,20 @@ struct LogStatModel {
   std::array<std::array<ContextParams, kNumContextFeatures>, kNumLabels> context{};
   // Which context features the model uses (bit k = ContextFeature k).
   unsigned context_mask = (1u << kNumContextFeatures) - 1u;
+  // --- Added in session 4: the open label as two sub-states (a tilted sash
+  // and an open casement put their cold in opposite places: vertical_tilt
+  // −0.9 against +0.8 on the training windows). With open_mixture the open
+  // label's context law is the mixture (1 − π)·Π_k p_k(f | context[open]) +
+  // π·Π_k p_k(f | open_second), each component a product of the normalised
+  // Student-t factors above (its own closed-form Z), π = open_second_weight;
+  // the label posterior sums both components (log-sum-exp). The box Z of the
+  // sample statistics is the open label's one, as without the mixture. ---
+  bool open_mixture = false;
+  std::array<ContextParams, kNumContextFeatures> open_second{};
+  double open_second_weight = 0.5;  // π in (0, 1)
   bool UsesContext(int feature) const { return use_context && ((context_mask >> feature) & 1u); }
   // Returns false and fills *error when a width, Δ, a floor or ν is not finite and > 0
-  // (ν > 1 with use_context).
+  // (ν > 1 with use_context), or with open_mixture when π is not in (0, 1).
   bool IsValid(std::string* error) const;
 };
 
@@ -101,7 +112,11 @@ double ContextEnergy(const ContextParams& params, double f, double nu);
 double ContextLogZ(const ContextParams& params, double nu);
 
 // Σ over the finite features of `features` of ContextEnergy and ContextLogZ
-// for `label` (both 0 when !model.use_context).
+// for `label` (both 0 when !model.use_context). For the open label of a model
+// with open_mixture the two components do not separate into an energy and a
+// log Z: *energy is then −log of the mixture density (each component already
+// normalised) and *log_z is 0; the sum energy + log_z is what enters the
+// label's score in every case.
 void ContextTerms(const LogStatModel& model, int label,
                   const std::array<double, kNumContextFeatures>& features, double* energy,
                   double* log_z);

@@ -11,6 +11,18 @@
 // at least as many points, cooling otherwise (windows are the largest
 // anomalous surfaces; a heater smaller than the windows does not flip it).
 // Points with NaN temperature are ignored here.
+//
+// Added (session 4): with one_sided_reference (default) the robust wall
+// statistics are one-sided. A wall's own temperature is the mode of the half of
+// its points on the far side of the median from the windows (the warm half in
+// the heating season): the peak at or beyond the median of a 0.05 K histogram
+// smoothed over 0.25 K. Its spread is 1.4826 × the median distance to that mode
+// of the points beyond it (σ for a normal wall).
+// Windows and the cold air falling from open ones can cover more than half of
+// a wall's seen points; the median and MAD then sit inside the cold region and
+// the threshold (median − 4·s) fell below the window temperatures (measured:
+// regression_gen_0029, two tilted windows per wall, median 13.9 °C on a 17.0 °C
+// wall, threshold −0.8 °C).
 #pragma once
 
 #include <array>
@@ -30,6 +42,7 @@ struct ThresholdOptions {
   double min_contrast_c = 1.0;           // kRobust: smallest accepted contrast to the wall, K
   std::size_t min_points_per_wall = 50;  // kRobust: sparser walls use the global statistics
   double auto_tail_sigma = 3.0;          // kAuto: tail boundary in robust σ
+  bool one_sided_reference = true;       // kRobust: one-sided wall statistics (see above)
   bool IsValid(std::string* error) const;
 };
 
@@ -43,7 +56,21 @@ struct ThresholdResult {
   double mean_c = 0.0;                       // μ over finite wall points
   double sigma_c = 0.0;                      // σ over finite wall points
   std::array<double, 4> wall_threshold_c{};  // threshold applied on each wall
+  // Added: each wall's own temperature the threshold is measured from (kRobust:
+  // median or one-sided mode; kPaper: μ).
+  std::array<double, 4> wall_reference_c{};
 };
+
+// Added: the one-sided reference of values (see one_sided_reference): the
+// mode of the half beyond the median on the side opposite to sign (sign < 0:
+// windows are cold, the warm half) and the spread of the points beyond the
+// mode; for normal values the mean and σ. O(n). values is not changed.
+// Precondition: !values.empty().
+struct WallReference {
+  double reference_c = 0.0;
+  double sigma_c = 0.0;
+};
+WallReference OneSidedWallReference(const std::vector<double>& values, double sign);
 
 // Thresholds the wall points indices (into temperature_c) with their wall
 // assignment wall (same length, values 0..3). ok == false when no wall point

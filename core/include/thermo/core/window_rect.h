@@ -17,7 +17,9 @@
 // rectangle, so the warm parts of an open window are labeled too).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -55,10 +57,24 @@ struct WindowRectOptions {
   bool use_openings = true;
   double min_opening_overlap = 0.3;
   // kRobust: an opening no rectangle owns becomes a window when the median
-  // temperature of the wall points inside it differs from the wall's median
-  // by at least this (a closed window the threshold missed).
-  double orphan_min_contrast_k = 1.0;
+  // temperature of the wall points inside it differs from the wall's
+  // reference temperature by at least this (a closed window the threshold
+  // missed). Session 4: 0 (was 1 K): a hole in the wall that rays pass through
+  // is a window whatever its contrast — closed low-U glazing at a small ΔT
+  // differs from the wall by 0.3–0.7 K (measured: regression_gen_0052 w2,
+  // 0055 w2, 0018 w2), below any contrast threshold; the labeling decides.
+  // With 0 the opening needs no wall point with a temperature either (a window
+  // within the scanner's 1.5 m minimum range has none: gen_0039 w4,
+  // station_near_wall w1); with > 0 it needs at least 20.
+  double orphan_min_contrast_k = 0.0;
   OpeningOptions opening;
+  // Added (session 4), kRobust: each wall's own temperature, the reference of
+  // the core contrast and the orphan test. NaN (default): the median of the
+  // wall's points outside the clusters. DetectWindows passes the threshold
+  // stage's ThresholdResult::wall_reference_c.
+  std::array<double, 4> wall_reference_c{
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   bool IsValid(std::string* error) const;
 };
 

@@ -21,11 +21,22 @@
 
 namespace thermo::scenarios {
 
+// The context features of the default model, chosen on the training windows
+// only (results/labeling/feature_selection.py, session 4).
+constexpr unsigned kDefaultContextMask =
+    (1u << core::kEdgeStreak) | (1u << core::kVerticalTilt) | (1u << core::kEdgeFineRoughness) |
+    (1u << core::kEdgeColdRange) | (1u << core::kEdgeColdFraction) | (1u << core::kFineRoughness);
+
 struct FitCommandOptions {
   unsigned threads = 0;    // rooms and fitting threads; 0 = all cores; results do not depend on it
   int fit_samples = 2048;  // Sobol' points per window for log Z while fitting
   std::uint64_t seed = 0;  // Sobol' scrambling of the fit
   bool verbose = true;     // progress lines on stderr
+  // The default model's context features (bit k = core::ContextFeature k) and
+  // whether its open label is a two-component mixture (session 4's choice on
+  // the training windows, results/labeling/summary.md).
+  unsigned context_mask = kDefaultContextMask;
+  bool open_mixture = true;
 };
 
 // The report of one fit run as JSON (written to OUT/fit.json) and its

@@ -24,7 +24,22 @@ struct MappingTruth {
   // temperature error, as the issue scores "away from depth edges").
   std::vector<std::uint8_t> occluded;
   std::vector<std::uint8_t> near_depth_edge;
+  // Added by detect (empty = not known): the mapped points' positions in D,
+  // aligned with mapped_c. With them ScoreRoom counts, per true window, the
+  // mapped points on it (WindowOutcome::observed_points), i.e. whether the
+  // mapped cloud observes the window at all.
+  std::vector<Eigen::Vector3f> points_data;
 };
+
+// Added: a mapped point lies "on" a true window when its projection onto the
+// true wall plane falls inside the window's rectangle (u along the wall, z up)
+// and it is at most this far from that plane, on either side (glass, frame,
+// reveal and an inward sash; points seen through an open window lie metres
+// beyond and do not count). The same distance as the IoU's plane test.
+inline constexpr double kObservedPlaneDistanceM = 0.5;
+// A true window is observable when at least this many mapped points with a
+// finite temperature lie on it.
+inline constexpr long kMinObservedPoints = 1;
 
 // Added: what happened to one true window (one per GroundTruth window, in order).
 struct WindowOutcome {
@@ -34,6 +49,13 @@ struct WindowOutcome {
   double iou = 0.0;
   core::WindowLabel predicted = core::WindowLabel::kClosed;
   double log_loss = 0.0;  // −log max(posterior[true label], 1e-12), matched only
+  // Added: mapped points on the window (see kObservedPlaneDistanceM), with a
+  // finite temperature (observed) and in all (scanned); -1 when not known
+  // (MappingTruth::points_data not given or of the wrong length).
+  long observed_points = -1, scanned_points = -1;
+  // Known and at least kMinObservedPoints observed points.
+  bool ObservabilityKnown() const { return observed_points >= 0; }
+  bool Observable() const { return observed_points >= kMinObservedPoints; }
 };
 
 // Label index of a true state for the confusion matrix: tilted counts as open.
@@ -88,7 +110,9 @@ struct RoomScore {
 // matched windows. Mapping: median |mapped − true| over points where both are
 // finite and that are not flagged near_depth_edge (arrays of different lengths
 // score no points and say so in detail); occlusion_error_rate = occluded /
-// coloured (finite mapped) points when `occluded` is given.
+// coloured (finite mapped) points when `occluded` is given. Observability of
+// each true window (WindowOutcome::observed_points) when points_data is given
+// with the length of mapped_c (O(points · windows)).
 // runtime_s is the sum of the result's stage timings.
 RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
                     const GroundTruth& truth, const MappingTruth& mapping);
@@ -99,7 +123,9 @@ nlohmann::json RoomScoreToJson(const RoomScore& score);
 // detected/matched, labels.matched, mapping.rooms, failures, by_state (per true
 // window state: windows, detected, recall, mean_iou, label_accuracy) and
 // by_feature (per RoomFeatures tag: rooms, walls_success_rate, windows_f1,
-// labels_accuracy). Precision (recall) is 1 when nothing was detected (true).
+// labels_accuracy), windows.observable / windows.recall_observable (matched
+// over observable true windows, over the rooms where observability is known;
+// null when it is known in none). Precision (recall) is 1 when nothing was detected (true).
 // mapping: median_abs_error_k is the median of the rooms' medians;
 // occlusion_error_rate pools occluded / coloured points over the rooms that
 // score it (with max_room_occlusion_error_rate, occlusion_rooms, edge_points).

@@ -83,11 +83,12 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
 
 // A scanner that keeps its memory across scans, as a robot scanning station
 // after station would: Run writes into a caller-owned Scan whose point
-// capacity is reused, and the per-worker scratch and staging buffers stay
-// allocated, so a repeated scan no longer pays for fresh (kernel-zeroed)
-// pages. Run gives exactly the points of SimulateScan with the same
-// arguments, whatever the thread count. Not safe to Run concurrently on one
-// Scanner; separate Scanners are independent.
+// capacity (and elements, which are overwritten) are reused, and the
+// per-worker scratch and staging buffers stay allocated, so a repeated scan
+// pays neither for fresh (kernel-zeroed) pages nor for zero-filling them.
+// Run gives exactly the points of SimulateScan with the same arguments,
+// whatever the thread count. Not safe to Run concurrently on one Scanner;
+// separate Scanners are independent.
 class Scanner {
  public:
   // Throws std::invalid_argument naming the ScanOptions field out of range.

@@ -43,6 +43,11 @@ struct ThermalFieldParams {
   double sash_tilt_deg = 15.0;
   double glass_edge_deficit = 0.05;  // warm-edge spacer loss at the glass edge
   double glass_edge_decay_m = 0.04;
+  // Share of the mismatch between the frame's inner edge and the glass edge that is
+  // blended into the frame (smoothstep across the frame width), so the surface
+  // temperature is continuous at the glazing gasket (1, session 4); 0 gives the
+  // session-1–3 field with its ≈ 0.03·(T_i − T_e) step at the junction.
+  double frame_glass_continuity = 1.0;
   // Closed glazing: top-to-bottom difference as a fraction of (T_i − T_si) (colder at the
   // bottom in the heating season); the pane centre stays at the U-value formula.
   double glass_gradient = 0.3;
