@@ -23,6 +23,20 @@ struct Scan {
   std::vector<Eigen::Vector3d> expected_crossing;  // per point; NaN when it did not cross
 };
 
+// The ray parameter where o + t·d leaves the box room −2 ≤ x ≤ 3,
+// −1.5 ≤ y ≤ 2.5, −1.2 ≤ z ≤ 1.6 (o inside).
+double BoxRoomT(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double t = 1e9;
+  const double planes[6][2] = {{0, 3.0}, {0, -2.0}, {1, 2.5}, {1, -1.5}, {2, -1.2}, {2, 1.6}};
+  for (const auto& plane : planes) {
+    const int axis = static_cast<int>(plane[0]);
+    if (std::abs(d(axis)) < 1e-12) continue;
+    const double ti = (plane[1] - o(axis)) / d(axis);
+    if (ti > 0 && ti < t) t = ti;
+  }
+  return t;
+}
+
 // Rays from origin o over a 0.4° grid towards +x; a ray through the hole in
 // the x = 3 wall returns from x = beyond_x (9: the facade; 3.05: recessed
 // glass at glass_c), others from the box at 21 °C.
@@ -33,14 +47,7 @@ void AddScan(const Eigen::Vector3d& o, std::uint16_t station, Scan* scan, double
     for (double el = -1.0; el <= 1.0; el += step) {
       const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                               std::sin(el));
-      double t = 1e9;
-      const double planes[6][2] = {{0, 3.0}, {0, -2.0}, {1, 2.5}, {1, -1.5}, {2, -1.2}, {2, 1.6}};
-      for (const auto& plane : planes) {
-        const int axis = static_cast<int>(plane[0]);
-        if (std::abs(d(axis)) < 1e-12) continue;
-        const double ti = (plane[1] - o(axis)) / d(axis);
-        if (ti > 0 && ti < t) t = ti;
-      }
+      const double t = BoxRoomT(o, d);
       Eigen::Vector3d p = o + t * d;
       Eigen::Vector3d crossing = Eigen::Vector3d::Constant(std::nan(""));
       const bool through = std::abs(p.x() - 3.0) < 1e-9 && p.y() > kHoleY0 && p.y() < kHoleY1 &&
@@ -126,14 +133,7 @@ ThermalCloud SplitHoleScan(double sash_x) {
     for (double el = -1.0; el <= 1.0; el += step) {
       const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                               std::sin(el));
-      double t = 1e9;
-      const double planes[6][2] = {{0, 3.0}, {0, -2.0}, {1, 2.5}, {1, -1.5}, {2, -1.2}, {2, 1.6}};
-      for (const auto& plane : planes) {
-        const int axis = static_cast<int>(plane[0]);
-        if (std::abs(d(axis)) < 1e-12) continue;
-        const double ti = plane[1] / d(axis);
-        if (ti > 0 && ti < t) t = ti;
-      }
+      const double t = BoxRoomT(Eigen::Vector3d::Zero(), d);
       Eigen::Vector3d p = t * d;
       const bool hole = std::abs(p.x() - 3.0) < 1e-9 && p.y() > kHoleY0 && p.y() < kHoleY1 &&
                         p.z() > kHoleZ0 && p.z() < kHoleZ1;
