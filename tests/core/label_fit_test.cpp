@@ -44,14 +44,7 @@ TEST(LabelFitObjective, GradientMatchesCentralDifferences) {
     const double value = objective.Evaluate(x.data(), gradient.data());
     EXPECT_NEAR(objective.Evaluate(x.data(), nullptr), value, 0.0);
     for (int k = 0; k < 8; ++k) {
-      const double h = 1e-5;
-      std::array<double, 8> plus = x;
-      std::array<double, 8> minus = x;
-      plus[k] += h;
-      minus[k] -= h;
-      const double numeric =
-          (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
-          (2 * h);
+      const double numeric = fixtures::CentralDifference(objective, x, k);
       EXPECT_NEAR(gradient[k], numeric, 1e-6 + 1e-5 * std::abs(numeric))
           << "parameter " << k << " form " << ToString(form);
       if (form == DamagedEnergyForm::kTableTwo && (k == 5 || k == 6)) {

@@ -99,13 +99,7 @@ TEST(LogStatFitObjective, GradientMatchesCentralDifferences) {
     const double value = objective.Evaluate(x.data(), gradient.data());
     EXPECT_EQ(objective.Evaluate(x.data(), nullptr), value);
     for (int k = 0; k < kP; ++k) {
-      const double h = 1e-5;
-      std::array<double, kP> plus = x, minus = x;
-      plus[k] += h;
-      minus[k] -= h;
-      const double numeric =
-          (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
-          (2 * h);
+      const double numeric = fixtures::CentralDifference(objective, x, k);
       EXPECT_NEAR(gradient[k], numeric, 1e-6 + 1e-5 * std::abs(numeric))
           << "parameter " << k << " mode " << mode;
       // Without fit_context the context entries do not enter the loss, nor

@@ -6,7 +6,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -14,6 +16,18 @@
 #include "thermo/core/label_fit.h"
 
 namespace thermo::core::fixtures {
+
+// Central difference (f(x + h·e_k) − f(x − h·e_k)) / 2h of an objective with
+// Evaluate(const double* x, double* gradient_or_null), for gradient checks.
+template <typename Objective, std::size_t P>
+double CentralDifference(const Objective& objective, const std::array<double, P>& x, int k,
+                         double h = 1e-5) {
+  std::array<double, P> plus = x, minus = x;
+  plus[k] += h;
+  minus[k] -= h;
+  return (objective.Evaluate(plus.data(), nullptr) - objective.Evaluate(minus.data(), nullptr)) /
+         (2 * h);
+}
 
 inline float Quantize(double celsius) {
   return static_cast<float>(std::round(celsius * 10.0) / 10.0);

@@ -58,6 +58,15 @@ WallInput MakeRoom(const Rectangle2d& room, double spacing, std::uint64_t seed) 
   return input;
 }
 
+// The found wall whose normal is closest to truth's.
+const WallLine& Matching(const WallResult& result, const WallLine& truth) {
+  int best = 0;
+  for (int j = 1; j < 4; ++j)
+    if (result.walls[j].normal.dot(truth.normal) > result.walls[best].normal.dot(truth.normal))
+      best = j;
+  return result.walls[best];
+}
+
 void ExpectWalls(const WallResult& result, const Rectangle2d& room, double max_offset,
                  double max_angle_deg) {
   ASSERT_TRUE(result.ok) << result.failure;
@@ -68,11 +77,7 @@ void ExpectWalls(const WallResult& result, const Rectangle2d& room, double max_o
   }
   for (int k = 0; k < 4; ++k) {
     const WallLine truth = room.Wall(k);
-    int best = 0;
-    for (int j = 1; j < 4; ++j)
-      if (result.walls[j].normal.dot(truth.normal) > result.walls[best].normal.dot(truth.normal))
-        best = j;
-    const WallLine& w = result.walls[best];
+    const WallLine& w = Matching(result, truth);
     EXPECT_LT(std::acos(std::min(1.0, w.normal.dot(truth.normal))) * 180 / kPi, max_angle_deg) << k;
     EXPECT_NEAR(w.offset, truth.offset, max_offset) << k;
     EXPECT_LT(w.offset, 0.0);  // the origin is on the inner side
@@ -80,10 +85,6 @@ void ExpectWalls(const WallResult& result, const Rectangle2d& room, double max_o
   }
 }
 
-// Exactly one wall of result is inferred: the one matching room wall
-// `inferred_k`, at distance `distance` from the origin (within tolerance);
-// the other three match the true walls within 1 cm and 0.2°, the note says
-// the wall was inferred, and the confidence is at most 0.5.
 // `input` without the points of the wall whose normal is `normal` (a wall
 // completely occluded from the station).
 WallInput WithoutWall(const WallInput& input, const Eigen::Vector2d& normal) {
@@ -97,6 +98,10 @@ WallInput WithoutWall(const WallInput& input, const Eigen::Vector2d& normal) {
   return out;
 }
 
+// Exactly one wall of result is inferred: the one matching room wall
+// `inferred_k`, at distance `distance` from the origin (within tolerance);
+// the other three match the true walls within 1 cm and 0.2°, the note says
+// the wall was inferred, and the confidence is at most 0.5.
 void ExpectInferredWall(const WallResult& result, const Rectangle2d& room, int inferred_k,
                         double distance, double tolerance) {
   ASSERT_TRUE(result.ok) << result.failure;
@@ -107,11 +112,7 @@ void ExpectInferredWall(const WallResult& result, const Rectangle2d& room, int i
   EXPECT_LE(result.confidence, 0.5);
   for (int k = 0; k < 4; ++k) {
     const WallLine truth = room.Wall(k);
-    int best = 0;
-    for (int j = 1; j < 4; ++j)
-      if (result.walls[j].normal.dot(truth.normal) > result.walls[best].normal.dot(truth.normal))
-        best = j;
-    const WallLine& w = result.walls[best];
+    const WallLine& w = Matching(result, truth);
     EXPECT_LT(std::acos(std::min(1.0, w.normal.dot(truth.normal))) * 180 / kPi, 0.2) << k;
     EXPECT_EQ(w.inferred, k == inferred_k) << k;
     if (k == inferred_k)

@@ -15,6 +15,19 @@
 namespace thermo::sim::internal {
 namespace {
 
+// Kolmogorov–Smirnov distance of the samples x to the standard normal Φ.
+double KsDistanceToNormal(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  const double n = static_cast<double>(x.size());
+  double d_max = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double phi = 0.5 * std::erfc(-x[i] / std::sqrt(2.0));
+    d_max = std::max({d_max, std::abs(phi - static_cast<double>(i) / n),
+                      std::abs(phi - static_cast<double>(i + 1) / n)});
+  }
+  return d_max;
+}
+
 TEST(ScanRngTest, ZigguratNormalMatchesTheNormalDistribution) {
   Xoshiro256 rng(12345);
   constexpr int kN = 400000;
@@ -38,14 +51,7 @@ TEST(ScanRngTest, ZigguratNormalMatchesTheNormalDistribution) {
   // P(|x| > 3.4426) = 5.76e-4: the tail is sampled, not cut.
   EXPECT_NEAR(beyond_r, 5.76e-4 * kN, 5.0 * std::sqrt(5.76e-4 * kN));
   // Kolmogorov–Smirnov distance to Φ: critical value 1.63/√N at 1 %.
-  std::sort(x.begin(), x.end());
-  double d_max = 0.0;
-  for (int i = 0; i < kN; ++i) {
-    const double phi = 0.5 * std::erfc(-x[i] / std::sqrt(2.0));
-    d_max = std::max({d_max, std::abs(phi - static_cast<double>(i) / kN),
-                      std::abs(phi - static_cast<double>(i + 1) / kN)});
-  }
-  EXPECT_LT(d_max, 1.63 / std::sqrt(kN));
+  EXPECT_LT(KsDistanceToNormal(x), 1.63 / std::sqrt(kN));
 }
 
 TEST(ScanRngTest, UniformIsInTheUnitIntervalAndSeedsReproduce) {
@@ -133,14 +139,7 @@ TEST(ScanRngTest, InverseNormalTableHasUnitVarianceAndNormalShape) {
   EXPECT_NEAR(sum2 / kN, 1.0, 0.015);
   // P(|x| > 2) = 0.0455.
   EXPECT_NEAR(beyond2, 0.0455 * kN, 5.0 * std::sqrt(0.0455 * kN));
-  std::sort(x.begin(), x.end());
-  double d_max = 0.0;
-  for (int i = 0; i < kN; ++i) {
-    const double phi = 0.5 * std::erfc(-x[i] / std::sqrt(2.0));
-    d_max = std::max({d_max, std::abs(phi - static_cast<double>(i) / kN),
-                      std::abs(phi - static_cast<double>(i + 1) / kN)});
-  }
-  EXPECT_LT(d_max, 1.63 / std::sqrt(kN));
+  EXPECT_LT(KsDistanceToNormal(x), 1.63 / std::sqrt(kN));
 }
 
 }  // namespace
