@@ -18,9 +18,10 @@
 // with other jobs; --benchmark_out=… --benchmark_out_format=json records it
 // (results/bench/scanner.json). For the profile breakdown: BM_SimulateScanParts
 // runs the simulator with mixed pixels (model:1) or all noise (model:2) off,
-// and BM_OutputWrite writes one ScanPoint per ray into fresh (reuse:0) or
-// reused (reuse:1) memory with no ray cast — the floor of any simulator
-// returning a std::vector<ScanPoint>.
+// or the full model on the baseline-x86-64 build of its inner sweeps
+// (model:3, no AVX2), and BM_OutputWrite writes one ScanPoint per ray into
+// fresh (reuse:0) or reused (reuse:1) memory with no ray cast — the floor of
+// any simulator returning a std::vector<ScanPoint>.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 #include <time.h>
@@ -310,7 +311,9 @@ std::size_t RawTracePackets(int threads) {
 
 // Which parts of the model run (for the profile breakdown): everything, all
 // but mixed pixels, or neither noise nor mixed pixels (glass and dropouts stay).
-enum class Model { kFull, kNoMixedPixels, kNoNoise };
+// kBaselineIsa: the full model with the scanner's inner sweeps forced to
+// their baseline x86-64 build (ScanOptions::allow_avx2 = false).
+enum class Model { kFull, kNoMixedPixels, kNoNoise, kBaselineIsa };
 
 // The simulator over the band; returns the number of returns. With `reuse`
 // (the default) one sim::Scanner and one output Scan per thread count serve
@@ -326,6 +329,7 @@ std::size_t SimTrace(int threads, Model model = Model::kFull, bool reuse = true)
   ScannerSpec spec = BenchSpec();
   if (model == Model::kNoMixedPixels) options.mixed_probability = 0.0;
   if (model == Model::kNoNoise) spec.noise = false;
+  if (model == Model::kBaselineIsa) options.allow_avx2 = false;
   if (!reuse) {
     const Scan scan = SimulateScan(world, world.T_world_station(0), spec, 1, options);
     benchmark::DoNotOptimize(scan.points.data());
@@ -500,6 +504,7 @@ BENCHMARK(BM_SimulateScanParts)
     ->ArgName("model")
     ->Arg(static_cast<int>(Model::kNoMixedPixels))
     ->Arg(static_cast<int>(Model::kNoNoise))
+    ->Arg(static_cast<int>(Model::kBaselineIsa))
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_OutputWrite)

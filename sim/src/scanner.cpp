@@ -14,17 +14,22 @@
 // threads ran it, how the columns were chunked, or the order of the passes.
 // After the glass pass, a column is finished by struct-of-arrays sweeps over
 // its rows (branch-free where the outcome is a coin toss), and each return is
-// written once, with non-temporal stores where SSE2 has them. The output is
-// column-major (all returns of column 0 from the top row down, then column
-// 1, …), appended in column order; a sim::Scanner keeps the output's elements
-// and all scratch between scans, so a repeated scan neither faults in nor
-// zero-fills its output.
+// written once, with non-temporal stores. The row sweep and the point output
+// run in an AVX2 build where the CPU has it (scanner_kernels.cpp, picked at
+// run time; the binary stays baseline x86-64 and both builds give the same
+// bits). The output is column-major (all returns of column 0 from the top
+// row down, then column 1, …), appended in column order; a chunk finished
+// ahead of its turn keeps its columns as per-row arrays (13 bytes a row) and
+// writes its points at their final place once the chunks before it are in.
+// A sim::Scanner keeps the output's elements and all scratch between scans,
+// so a repeated scan neither faults in nor zero-fills its output.
 #include "thermo/sim/scanner.h"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -44,6 +49,7 @@
 #endif
 
 #include "scan_rng.h"
+#include "scanner_kernels.h"
 #include "splitmix.h"
 #include "world_access.h"
 
@@ -56,10 +62,10 @@ constexpr std::uint64_t kBiasStream = 0xB1A5u;
 // Columns per work item when several threads share the scan: at least
 // kMinChunkColumns, so the two neighbour columns traced again at its ends
 // cost little, and at most kMaxSharedChunkColumns (a chunk computed ahead of
-// its turn is staged and copied once, and smaller chunks keep the threads'
+// its turn is staged as per-row arrays, and smaller chunks keep the threads'
 // shares even). One thread scans its whole span as one chunk.
 constexpr std::uint32_t kMinChunkColumns = 16;
-constexpr std::uint32_t kMaxSharedChunkColumns = 64;
+constexpr std::uint32_t kMaxSharedChunkColumns = 128;
 constexpr std::uint32_t kMiss = 0xFFFFFFFFu;  // primitive of a beam that met nothing
 constexpr float kGlassStep = 1e-4f;           // m, restart distance behind a pane
 // How many chunks per thread a worker may run ahead of the output.
@@ -138,6 +144,14 @@ struct ScanSetup {
   double max_range2;                                // max_range_m²
   float max_range2_f;
   RTCScene scene;
+  // The triangles' fields the row sweep reads, as one array each (so a
+  // vectorised sweep gathers them), and the kernels' build.
+  struct Tables {
+    std::vector<float> normal_x, normal_y, normal_z, range2_per_cos, reflectance, dropout_cos;
+    std::vector<std::uint32_t> surface;
+    std::vector<std::uint8_t> glass;  // 1 for a pane
+  } tables;
+  const internal::Kernels* kernels;
 };
 
 // The primary hits of one column: hit distance and Embree primitive per row
@@ -147,6 +161,7 @@ struct ColumnHits {
   std::vector<float> t;
   std::vector<std::uint32_t> prim;
   std::vector<std::uint32_t> glass_rows;  // ascending; the first glass_count are valid
+  std::vector<std::uint8_t> glass_flag;   // per row (+ 8 zero bytes): 1 on glass
   std::uint32_t glass_count = 0;
   Eigen::Vector3f u_world = Eigen::Vector3f::Zero();
   float cos_a = 1.0f, sin_a = 0.0f;
@@ -160,43 +175,89 @@ inline Eigen::Vector3f DirWorld(const ScanSetup& setup, const Eigen::Vector3f& u
   return setup.cos_elevation[row] * u_world + setup.sin_elevation[row] * setup.z_world_scanner;
 }
 
+// The column's azimuth cos a and sin a, the same bits wherever computed.
+inline void ColumnAzimuth(const ScanSetup& setup, std::uint32_t col, float* cos_a, float* sin_a) {
+  const double a = col * setup.grid.azimuth_step_rad;
+  *cos_a = static_cast<float>(std::cos(a));
+  *sin_a = static_cast<float>(std::sin(a));
+}
+
+// Makes `stream` one primary ray per row with every field a column never
+// changes (origin, tnear, time, mask, id, flags) set for this scan, so
+// TraceColumn writes only what differs between columns; rtcIntersect1M
+// writes nothing but tfar and the hit, so the fields stay valid for every
+// column a worker traces with it.
+void PrepareStream(const ScanSetup& setup, std::vector<RTCRayHit>* stream) {
+  stream->resize(setup.grid.rows);
+  for (RTCRayHit& rayhit : *stream) {
+    internal::FillRayHit(setup.origin_world, Eigen::Vector3f::UnitZ(), 0.0f, setup.t_far, &rayhit);
+  }
+}
+
 // Traces the primary rays of column `col` as one coherent rtcIntersect1M
 // stream down the mirror sweep (the raw benchmark's fastest mode on these
-// scenes), keeping only distance and primitive per row. `stream` is scratch.
+// scenes), keeping only distance and primitive per row. `stream` is scratch
+// made by PrepareStream for this scan; only directions, tfar and the hit
+// record are written here.
 void TraceColumn(const ScanSetup& setup, std::uint32_t col, std::vector<RTCRayHit>* stream,
                  ColumnHits* out) {
   const std::uint32_t rows = setup.grid.rows;
   out->t.resize(rows);
   out->prim.resize(rows);
-  stream->resize(rows);
-  const double a = col * setup.grid.azimuth_step_rad;
-  out->cos_a = static_cast<float>(std::cos(a));
-  out->sin_a = static_cast<float>(std::sin(a));
+  ColumnAzimuth(setup, col, &out->cos_a, &out->sin_a);
   out->u_world =
       setup.R_world_scanner.col(0) * out->cos_a + setup.R_world_scanner.col(1) * out->sin_a;
   RTCRayHit* rays = stream->data();
+  // DirWorld spelled out on locals (the stores cannot alias them), the same
+  // products and sums in the same order, so the same bits.
+  const float ux = out->u_world.x(), uy = out->u_world.y(), uz = out->u_world.z();
+  const float zx = setup.z_world_scanner.x(), zy = setup.z_world_scanner.y(),
+              zz = setup.z_world_scanner.z();
+  const float* const cos_elevation = setup.cos_elevation.data();
+  const float* const sin_elevation = setup.sin_elevation.data();
+  const float t_far = setup.t_far;
   for (std::uint32_t r = 0; r < rows; ++r) {
-    internal::FillRayHit(setup.origin_world, DirWorld(setup, out->u_world, r), 0.0f, setup.t_far,
-                         &rays[r]);
+    const float ce = cos_elevation[r], se = sin_elevation[r];
+    RTCRayHit& rayhit = rays[r];
+    rayhit.ray.dir_x = ce * ux + se * zx;
+    rayhit.ray.dir_y = ce * uy + se * zy;
+    rayhit.ray.dir_z = ce * uz + se * zz;
+    rayhit.ray.tfar = t_far;
+    rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   }
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcIntersect1M(setup.scene, &context, rays, rows, sizeof(RTCRayHit));
-  const TriangleInfo* triangles = setup.triangles.data();
+  const std::uint8_t* const glass = setup.tables.glass.data();
   const std::uint32_t miss_index = static_cast<std::uint32_t>(setup.triangles.size() - 1);
-  // Glass rows are listed without a branch: each row is written at the next
-  // free place, which advances only for a row on glass.
-  if (out->glass_rows.size() < rows) out->glass_rows.resize(rows);
-  std::uint32_t* const glass_rows = out->glass_rows.data();
-  std::uint32_t glass_count = 0;
+  // A flag per row for a hit on glass (the miss entry is not glass), then
+  // the glass rows listed by skipping 8 flags at a time while they are all
+  // zero (they are few, and the 8 bytes past `rows` stay zero).
+  if (out->glass_flag.size() < rows + 8) out->glass_flag.resize(rows + 8);
+  std::uint8_t* const glass_flag = out->glass_flag.data();
+  float* const t = out->t.data();
+  std::uint32_t* const prim_of_row = out->prim.data();
   for (std::uint32_t r = 0; r < rows; ++r) {
     const bool hit = rays[r].hit.geomID != RTC_INVALID_GEOMETRY_ID;
     const std::uint32_t prim = hit ? rays[r].hit.primID : kMiss;
-    out->t[r] = rays[r].ray.tfar;
-    out->prim[r] = prim;
-    glass_rows[glass_count] = r;
-    glass_count += triangles[hit ? prim : miss_index].glass;  // the miss entry is not glass
+    t[r] = rays[r].ray.tfar;
+    prim_of_row[r] = prim;
+    glass_flag[r] = glass[hit ? prim : miss_index];
+  }
+  std::fill(glass_flag + rows, glass_flag + rows + 8, std::uint8_t{0});
+  if (out->glass_rows.size() < rows) out->glass_rows.resize(rows);
+  std::uint32_t* const glass_rows = out->glass_rows.data();
+  std::uint32_t glass_count = 0;
+  for (std::uint32_t r0 = 0; r0 < rows; r0 += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, glass_flag + r0, sizeof(word));
+    if (word == 0) continue;
+    for (std::uint32_t r = r0; r < std::min(rows, r0 + 8); ++r) {
+      glass_rows[glass_count] = r;
+      glass_count += glass_flag[r];
+    }
   }
   out->glass_count = glass_count;
 }
@@ -247,7 +308,8 @@ struct ColumnScratch {
   std::vector<float> range, reflectance, cos_theta;
   std::vector<std::uint32_t> surface;
   std::vector<std::uint8_t> keep;
-  std::vector<std::uint32_t> slow;  // rows that may drop out or lie on an edge
+  std::vector<std::uint32_t> slow;      // rows that may drop out or lie on an edge
+  std::vector<std::uint8_t> slow_flag;  // per row (+ 8 zero bytes): 1 for a slow row
 };
 
 // The stream stores of FinishColumn write a ScanPoint as
@@ -269,34 +331,136 @@ struct PointSink {
     if (points->size() < size + n) points->resize(size + n);
     return points->data() + size;
   }
-  void Append(const ScanPoint* begin, std::size_t n) {
-    ScanPoint* const out = Room(n);
-#if defined(__SSE2__)
-    // Non-temporal copy (staged chunks are megabytes, read once).
-    if (((reinterpret_cast<std::uintptr_t>(out) | reinterpret_cast<std::uintptr_t>(begin)) & 15u) ==
-        0) {
-      const auto* from = reinterpret_cast<const __m128i*>(begin);
-      auto* to = reinterpret_cast<__m128i*>(out);
-      for (std::size_t k = 0; k < 2 * n; ++k) _mm_stream_si128(to + k, _mm_load_si128(from + k));
-      _mm_sfence();
-      size += n;
-      return;
+};
+
+// The finished columns of a chunk computed ahead of its turn, kept as
+// struct-of-arrays (13 bytes a row instead of a 32-byte point): column j of
+// the chunk (column first_col + j) holds rows [j·rows, (j + 1)·rows). The
+// points are written from them at their final place once the chunks before
+// are in (EmitStaged). The arrays only grow, so reused staging is never
+// zero-filled again.
+struct StagedColumns {
+  std::vector<float> range, reflectance;
+  std::vector<std::uint32_t> surface;
+  std::vector<std::uint8_t> keep;
+  std::uint32_t first_col = 0, columns = 0;
+  // Room for `n` rows in all.
+  void Reserve(std::size_t n) {
+    if (range.size() < n) {
+      range.resize(n);
+      reflectance.resize(n);
+      surface.resize(n);
+      keep.resize(n);
     }
-#endif
-    std::copy(begin, begin + n, out);
-    size += n;
   }
 };
 
+// Writes the kept rows of column `col` (noisy range, reflectance, surface and
+// keep flag per row) as ScanPoints at the sink's end, in row order: every
+// row's point is written at the next free place and the place advances only
+// for a kept return, so dropouts compact away without a branch. The sink
+// has room for one point per row, made once per vector and reused by later
+// scans.
+void EmitColumn(const ScanSetup& setup, std::uint32_t col, float cos_a, float sin_a,
+                const float* range, const float* reflectance, const std::uint32_t* surface,
+                const std::uint8_t* keep, PointSink* sink) {
+  const std::uint32_t rows = setup.grid.rows;
+  const float* const cos_elevation = setup.cos_elevation.data();
+  const float* const sin_elevation = setup.sin_elevation.data();
+  ScanPoint* const column = sink->Room(rows);
+  std::uint32_t count = 0;
+#if defined(__SSE2__)
+  // Non-temporal stores: the points go to memory without first reading the
+  // lines they overwrite (the output is far larger than any cache), as two
+  // 16-byte halves, (x, y, z, range) = range·(ce·cos a, ce·sin a, se, 1) and
+  // (reflectance, row, col, surface); the AVX2 build where the CPU has it.
+  // Bit-identical to the plain stores below.
+  if ((reinterpret_cast<std::uintptr_t>(column) & 15u) == 0 &&
+      setup.kernels->stream_points != nullptr) {
+    internal::PointsIo io;
+    io.rows = rows;
+    io.col = col;
+    io.range = range;
+    io.reflectance = reflectance;
+    io.surface = surface;
+    io.keep = keep;
+    io.cos_elevation = cos_elevation;
+    io.sin_elevation = sin_elevation;
+    io.cos_a = cos_a;
+    io.sin_a = sin_a;
+    io.out = reinterpret_cast<float*>(column);
+    count = setup.kernels->stream_points(io);
+    _mm_sfence();  // the points are visible before the sink hands them on
+    sink->size += count;
+    return;
+  }
+  if ((reinterpret_cast<std::uintptr_t>(column) & 15u) == 0) {
+    const __m128i col_lane = _mm_set1_epi32(static_cast<std::int32_t>(col));
+    for (std::uint32_t r = 0; r < rows; ++r) {
+      const float ce = cos_elevation[r];
+      const __m128 xyzr = _mm_mul_ps(_mm_set1_ps(range[r]),
+                                     _mm_set_ps(1.0f, sin_elevation[r], ce * sin_a, ce * cos_a));
+      const __m128i rest = _mm_unpacklo_epi64(
+          _mm_unpacklo_epi32(_mm_castps_si128(_mm_set_ss(reflectance[r])),
+                             _mm_cvtsi32_si128(static_cast<std::int32_t>(r))),
+          _mm_unpacklo_epi32(col_lane, _mm_cvtsi32_si128(static_cast<std::int32_t>(surface[r]))));
+      float* const out = reinterpret_cast<float*>(column + count);
+      _mm_stream_ps(out, xyzr);
+      _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4), rest);
+      count += keep[r];
+    }
+    _mm_sfence();  // the points are visible before the sink hands them on
+    sink->size += count;
+    return;
+  }
+#endif
+  for (std::uint32_t r = 0; r < rows; ++r) {
+    const float range_r = range[r];
+    const float ce = cos_elevation[r];
+    ScanPoint& point = column[count];
+    point.p_scanner =
+        Eigen::Vector3f(range_r * (ce * cos_a), range_r * (ce * sin_a), range_r * sin_elevation[r]);
+    point.range_m = range_r;
+    point.reflectance = reflectance[r];
+    point.row = r;
+    point.col = col;
+    point.surface = surface[r];
+    count += keep[r];
+  }
+  sink->size += count;
+}
+
+// Writes the points of every staged column at the sink's end and empties
+// the staging.
+void EmitStaged(const ScanSetup& setup, StagedColumns* staged, PointSink* sink) {
+  const std::size_t rows = setup.grid.rows;
+  for (std::uint32_t j = 0; j < staged->columns; ++j) {
+    const std::uint32_t col = staged->first_col + j;
+    float cos_a, sin_a;
+    ColumnAzimuth(setup, col, &cos_a, &sin_a);
+    EmitColumn(setup, col, cos_a, sin_a, staged->range.data() + j * rows,
+               staged->reflectance.data() + j * rows, staged->surface.data() + j * rows,
+               staged->keep.data() + j * rows, sink);
+  }
+  staged->columns = 0;
+}
+
+// Where FinishColumn puts a column: its points at the sink's end, or (no
+// sink) its arrays as the next column of `staged`.
+struct ColumnOut {
+  PointSink* sink = nullptr;
+  StagedColumns* staged = nullptr;
+};
+
 // Computes the returns of column `col` given the primary hits of it and of
-// its neighbours and appends them to `sink`, in row order. Precondition: the
+// its neighbours and appends them to `out`, in row order. Precondition: the
 // sink's vector has capacity for one more point per row (it never
-// reallocates). Passes: glass (per pane layer, one coherent stream), range
-// limits, dropouts and noise, mixed pixels (one stream of footprint
-// sub-rays), and the output.
+// reallocates), or the staging room for one more column. Passes: glass (per
+// pane layer, one coherent stream), range limits, dropouts and noise, mixed
+// pixels (one stream of footprint sub-rays), and the output.
 void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& prev,
                   const ColumnHits& cur, const ColumnHits& next, ColumnScratch* scratch,
-                  PointSink* sink) {
+                  ColumnOut out) {
   const ScannerSpec& spec = *setup.spec;
   const ScanOptions& opt = *setup.options;
   const TriangleInfo* triangles = setup.triangles.data();
@@ -410,46 +574,72 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
   scratch->cos_theta.resize(rows);
   scratch->surface.resize(rows);
   scratch->keep.resize(rows);
-  float* const range = scratch->range.data();
+  scratch->slow_flag.resize(rows + 8);
+  // The per-row results go straight into the staging when the column waits
+  // for its turn.
+  const std::size_t staged_at = out.sink == nullptr ? std::size_t{out.staged->columns} * rows : 0;
+  float* const range =
+      out.sink != nullptr ? scratch->range.data() : out.staged->range.data() + staged_at;
   float* const cos_incidence = scratch->cos_theta.data();
-  float* const reflectance = scratch->reflectance.data();
-  std::uint32_t* const surface = scratch->surface.data();
-  std::uint8_t* const keep = scratch->keep.data();
-  // The slow rows are listed without a branch: each row is written at the
-  // next free place, which advances only for a slow one.
+  float* const reflectance = out.sink != nullptr ? scratch->reflectance.data()
+                                                 : out.staged->reflectance.data() + staged_at;
+  std::uint32_t* const surface =
+      out.sink != nullptr ? scratch->surface.data() : out.staged->surface.data() + staged_at;
+  std::uint8_t* const keep =
+      out.sink != nullptr ? scratch->keep.data() : out.staged->keep.data() + staged_at;
+  std::uint8_t* const slow_flag = scratch->slow_flag.data();
+  {
+    internal::SweepIo io;
+    io.rows = rows;
+    io.t = final_t;
+    io.prim = final_prim;
+    io.special = special;
+    io.cos_elevation = cos_elevation;
+    io.sin_elevation = sin_elevation;
+    const ScanSetup::Tables& tables = setup.tables;
+    io.normal_x = tables.normal_x.data();
+    io.normal_y = tables.normal_y.data();
+    io.normal_z = tables.normal_z.data();
+    io.range2_per_cos = tables.range2_per_cos.data();
+    io.reflectance_of = tables.reflectance.data();
+    io.dropout_cos = tables.dropout_cos.data();
+    io.surface_of = tables.surface.data();
+    io.miss_index = miss_index;
+    io.normal_segments = normal.segment.data();
+    io.key = key;
+    io.ux = ux;
+    io.uy = uy;
+    io.uz = uz;
+    io.zx = zx;
+    io.zy = zy;
+    io.zz = zz;
+    io.max_range2 = max_range2;
+    io.bias_m = bias_m;
+    io.sigma_m = sigma_m;
+    io.reflectance_half_width = reflectance_half_width;
+    io.min_range_m = min_range_m;
+    io.range = range;
+    io.cos_theta = cos_incidence;
+    io.reflectance = reflectance;
+    io.surface = surface;
+    io.keep = keep;
+    io.slow = slow_flag;
+    setup.kernels->sweep_column(io);
+  }
+  // The slow rows are rare: list them by skipping 8 flags at a time while
+  // they are all zero (the 8 bytes past `rows` are kept zero).
   scratch->slow.resize(rows);
   std::uint32_t* const slow_rows = scratch->slow.data();
   std::uint32_t slow_count = 0;
-  for (std::uint32_t r = 0; r < rows; ++r) {
-    const std::uint32_t prim = final_prim[r];
-    const bool hit = prim != kMiss;
-    const TriangleInfo& triangle = triangles[hit ? prim : miss_index];
-    const float ce = cos_elevation[r], se = sin_elevation[r];
-    const float cos_theta =
-        std::min(1.0f, std::abs(triangle.normal_world.x() * (ce * ux + se * zx) +
-                                triangle.normal_world.y() * (ce * uy + se * zy) +
-                                triangle.normal_world.z() * (ce * uz + se * zz)));
-    const float t = final_t[r];
-    // range > max_range·sqrt(min(1, ρcosθ/ρ_ref)), squared to spare the sqrt.
-    const float range2 = t * t;
-    const bool in_range =
-        hit & !(range2 > max_range2) & !(range2 > triangle.range2_per_cos * cos_theta);
-    const float rho_eff = triangle.reflectance * cos_theta;
-    const std::uint64_t bits = internal::CounterBits(key, DrawCounter(r, kDrawNoise));
-    const float range_r = t + (bias_m + sigma_m * normal.Normal(static_cast<std::uint32_t>(bits)));
-    // Reflectance noise uniform on ±√3·σ: the stated 1σ at the price of one
-    // draw (the top 32 bits as a signed fraction of 2³¹, in [−1, 1)).
-    const auto place = static_cast<float>(static_cast<std::int32_t>(bits >> 32)) * 0x1.0p-31f;
-    range[r] = range_r;
-    cos_incidence[r] = cos_theta;
-    reflectance[r] = std::clamp(rho_eff + reflectance_half_width * place, 0.0f, 1.0f);
-    surface[r] = triangle.surface;
-    // Dropouts are possible below dropout_cos; a pane that returned already
-    // passed its own cos²θ draw (its dropout_cos is 0).
-    const bool slow = in_range & ((cos_theta < triangle.dropout_cos) | (special[r] != 0));
-    keep[r] = static_cast<std::uint8_t>(in_range & !slow & (range_r >= min_range_m));
-    slow_rows[slow_count] = r;
-    slow_count += slow;
+  std::fill(slow_flag + rows, slow_flag + rows + 8, std::uint8_t{0});
+  for (std::uint32_t r0 = 0; r0 < rows; r0 += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, slow_flag + r0, sizeof(word));
+    if (word == 0) continue;
+    for (std::uint32_t r = r0; r < std::min(rows, r0 + 8); ++r) {
+      slow_rows[slow_count] = r;
+      slow_count += slow_flag[r];
+    }
   }
   scratch->slow.resize(slow_count);
 
@@ -552,54 +742,12 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
     }
   }
 
-  // Output: every row's point is written at the next free place and the
-  // place advances only for a kept return, so dropouts compact away without
-  // a branch. The sink has room for one point per row, made once per vector
-  // and reused by later scans.
-  ScanPoint* const column = sink->Room(rows);
-  const float cos_a = cur.cos_a, sin_a = cur.sin_a;
-  std::uint32_t count = 0;
-#if defined(__SSE2__)
-  // Non-temporal stores: the points go to memory without first reading the
-  // lines they overwrite (the output is far larger than any cache), as two
-  // 16-byte halves, (x, y, z, range) = range·(ce·cos a, ce·sin a, se, 1) and
-  // (reflectance, row, col, surface). Bit-identical to the plain stores below.
-  if ((reinterpret_cast<std::uintptr_t>(column) & 15u) == 0) {
-    const __m128i col_lane = _mm_set1_epi32(static_cast<std::int32_t>(col));
-    for (std::uint32_t r = 0; r < rows; ++r) {
-      const float ce = cos_elevation[r];
-      const __m128 xyzr = _mm_mul_ps(_mm_set1_ps(range[r]),
-                                     _mm_set_ps(1.0f, sin_elevation[r], ce * sin_a, ce * cos_a));
-      const __m128i rest = _mm_unpacklo_epi64(
-          _mm_unpacklo_epi32(_mm_castps_si128(_mm_set_ss(reflectance[r])),
-                             _mm_cvtsi32_si128(static_cast<std::int32_t>(r))),
-          _mm_unpacklo_epi32(col_lane, _mm_cvtsi32_si128(static_cast<std::int32_t>(surface[r]))));
-      float* const out = reinterpret_cast<float*>(column + count);
-      _mm_stream_ps(out, xyzr);
-      _mm_stream_si128(reinterpret_cast<__m128i*>(out + 4), rest);
-      count += keep[r];
-    }
-    _mm_sfence();  // the points are visible before the sink hands them on
-    sink->size += count;
-    for (std::uint32_t r : scratch->touched) scratch->through[r] = 0;
-    return;
-  }
-#endif
-  for (std::uint32_t r = 0; r < rows; ++r) {
-    const float range_r = range[r];
-    const float ce = cos_elevation[r];
-    ScanPoint& point = column[count];
-    point.p_scanner =
-        Eigen::Vector3f(range_r * (ce * cos_a), range_r * (ce * sin_a), range_r * sin_elevation[r]);
-    point.range_m = range_r;
-    point.reflectance = reflectance[r];
-    point.row = r;
-    point.col = col;
-    point.surface = surface[r];
-    count += keep[r];
-  }
-  sink->size += count;
   for (std::uint32_t r : scratch->touched) scratch->through[r] = 0;
+  if (out.sink != nullptr) {
+    EmitColumn(setup, col, cur.cos_a, cur.sin_a, range, reflectance, surface, keep, out.sink);
+  } else {
+    ++out.staged->columns;
+  }
 }
 
 // The unit normal, surface and material of every triangle of the world, and
@@ -686,11 +834,9 @@ struct Scanner::Workspace {
     std::vector<RTCRayHit> stream;  // primary rays of one column
   };
   std::vector<Worker> workers;
-  // Staging per chunk of the current scan, and the points each holds (a
-  // staging vector's own size only grows, as with PointSink).
-  std::vector<std::vector<ScanPoint>> staged;
-  std::vector<std::size_t> staged_size;
-  std::vector<std::vector<ScanPoint>> free_buffers;  // staging to reuse
+  // Staging per chunk of the current scan.
+  std::vector<StagedColumns> staged;
+  std::vector<StagedColumns> free_buffers;  // staging to reuse
 };
 
 namespace {
@@ -744,7 +890,20 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
                   GatherTriangles(world, spec, options),
                   spec.max_range_m * spec.max_range_m,
                   static_cast<float>(spec.max_range_m * spec.max_range_m),
-                  internal::WorldAccess::Scene(world)};
+                  internal::WorldAccess::Scene(world),
+                  {},
+                  &internal::KernelsFor(options.allow_avx2)};
+  for (const TriangleInfo& triangle : setup.triangles) {
+    ScanSetup::Tables& tables = setup.tables;
+    tables.normal_x.push_back(triangle.normal_world.x());
+    tables.normal_y.push_back(triangle.normal_world.y());
+    tables.normal_z.push_back(triangle.normal_world.z());
+    tables.range2_per_cos.push_back(triangle.range2_per_cos);
+    tables.reflectance.push_back(triangle.reflectance);
+    tables.dropout_cos.push_back(triangle.dropout_cos);
+    tables.surface.push_back(triangle.surface);
+    tables.glass.push_back(triangle.glass ? 1 : 0);
+  }
   for (std::uint32_t r = 0; r < setup.grid.rows; ++r) {
     const double e = setup.grid.elevation_max_rad - r * setup.grid.elevation_step_rad;
     setup.cos_elevation.push_back(static_cast<float>(std::cos(e)));
@@ -796,7 +955,8 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   // Workers take chunks in order, and the output is appended strictly in
   // chunk order. The worker whose chunk is next in line ("the head", chunk ==
   // appended) writes its points straight into the output; a worker ahead of
-  // the head keeps its columns in a staging buffer, and switches to writing
+  // the head keeps its columns' per-row arrays in a staging buffer
+  // (StagedColumns), and writes their points out and switches to writing
   // straight through as soon as the chunks before its own are in. A staged
   // chunk that finishes before its turn is left for whoever completes the
   // chunk before it, so no worker ever waits for another except when it runs
@@ -809,19 +969,17 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   std::mutex order_mutex;
   std::condition_variable ahead_cv;
   std::atomic<bool> failed{false};
-  std::exception_ptr failure;                                      // guarded by order_mutex
-  std::vector<std::vector<ScanPoint>>& staged = workspace.staged;  // finished early; guarded
+  std::exception_ptr failure;                             // guarded by order_mutex
+  std::vector<StagedColumns>& staged = workspace.staged;  // finished early; guarded
   staged.resize(num_chunks);
-  workspace.staged_size.assign(num_chunks, 0);
-  std::vector<std::size_t>& staged_size = workspace.staged_size;
   std::vector<std::uint8_t> done(num_chunks, 0);  // staged[k] is complete; guarded
-  std::vector<std::vector<ScanPoint>>& free_buffers = workspace.free_buffers;  // guarded
+  std::vector<StagedColumns>& free_buffers = workspace.free_buffers;  // guarded
   const std::uint32_t max_ahead = kMaxChunksAhead * threads;
-  bool appending = false;  // a worker is copying staged chunks out; guarded
-  // Appends every finished staged chunk that is next in line. `lock` holds
-  // order_mutex; it is released while the points are copied, so the other
-  // workers never wait for a copy. Meanwhile nobody else touches those
-  // chunks or scan.points: `appended` moves on only after the copy, so no
+  bool appending = false;  // a worker is writing staged chunks out; guarded
+  // Writes the points of every finished staged chunk that is next in line.
+  // `lock` holds order_mutex; it is released while the points are written,
+  // so the other workers never wait for it. Meanwhile nobody else touches
+  // those chunks or scan.points: `appended` moves on only after, so no
   // worker can become the head, and a second caller leaves the work to the
   // first (which looks again for chunks finished meanwhile).
   auto advance = [&](std::unique_lock<std::mutex>& lock) {
@@ -834,7 +992,7 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
       if (last == first) break;
       lock.unlock();
       for (std::uint32_t k = first; k < last; ++k) {
-        out.Append(staged[k].data(), staged_size[k]);
+        EmitStaged(setup, &staged[k], &out);
       }
       lock.lock();
       for (std::uint32_t k = first; k < last; ++k) {
@@ -851,7 +1009,7 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
       for (;;) {
         const std::uint32_t chunk = next_chunk.fetch_add(1);
         if (chunk >= num_chunks || failed.load()) return;
-        std::vector<ScanPoint> staging;
+        StagedColumns staging;
         {
           std::unique_lock<std::mutex> lock(order_mutex);
           ahead_cv.wait(lock, [&] { return chunk < appended.load() + max_ahead || failed.load(); });
@@ -861,31 +1019,34 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
             free_buffers.pop_back();
           }
         }
-        PointSink stage{&staging, 0};
         bool head = appended.load(std::memory_order_acquire) == chunk;
-        if (!head && staging.capacity() < chunk_columns * rows) {
-          staging = std::vector<ScanPoint>();
-          staging.reserve(chunk_columns * rows);
-          AdviseHugePages(staging.data(), staging.capacity() * sizeof(ScanPoint));
-        }
         const std::uint32_t c0 = col_begin + chunk * chunk_columns;
+        if (!head) staging.Reserve(chunk_columns * rows);
+        staging.first_col = c0;
+        staging.columns = 0;
         const std::uint32_t c1 = std::min(col_end, c0 + chunk_columns);
         // Slots rotate: prev, current, next.
         ColumnHits* prev = &mine.slots[0];
         ColumnHits* cur = &mine.slots[1];
         ColumnHits* nxt = &mine.slots[2];
+        PrepareStream(setup, &mine.stream);
         TraceColumn(setup, (c0 + cols - 1) % cols, &mine.stream, prev);
         TraceColumn(setup, c0, &mine.stream, cur);
         for (std::uint32_t c = c0; c < c1; ++c) {
           TraceColumn(setup, (c + 1) % cols, &mine.stream, nxt);
           if (!head && appended.load(std::memory_order_acquire) == chunk) {
-            head = true;  // the chunks before ours are in: move what we staged
-            out.Append(staging.data(), stage.size);
-            stage.size = 0;
+            head = true;  // the chunks before ours are in: write what we staged
+            EmitStaged(setup, &staging, &out);
           }
           // Only the head touches `out`, and the reserve above means the
           // vector never reallocates.
-          FinishColumn(setup, c, *prev, *cur, *nxt, &mine.scratch, head ? &out : &stage);
+          ColumnOut column_out;
+          if (head) {
+            column_out.sink = &out;
+          } else {
+            column_out.staged = &staging;
+          }
+          FinishColumn(setup, c, *prev, *cur, *nxt, &mine.scratch, column_out);
           std::swap(prev, cur);
           std::swap(cur, nxt);
         }
@@ -893,10 +1054,9 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
           std::unique_lock<std::mutex> lock(order_mutex);
           if (head) {
             appended.store(chunk + 1, std::memory_order_release);
-            if (staging.capacity() > 0) free_buffers.push_back(std::move(staging));
+            if (!staging.range.empty()) free_buffers.push_back(std::move(staging));
           } else {
             staged[chunk] = std::move(staging);
-            staged_size[chunk] = stage.size;
             done[chunk] = 1;
           }
           advance(lock);
@@ -917,10 +1077,8 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   worker(0);
   for (std::thread& thread : pool) thread.join();
   // Staging left over by a failed scan goes back to the pool of buffers.
-  for (std::vector<ScanPoint>& buffer : staged) {
-    if (buffer.capacity() > 0) {
-      free_buffers.push_back(std::move(buffer));
-    }
+  for (StagedColumns& buffer : staged) {
+    if (!buffer.range.empty()) free_buffers.push_back(std::move(buffer));
   }
   staged.clear();
   if (failure) std::rethrow_exception(failure);

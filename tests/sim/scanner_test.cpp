@@ -3,18 +3,21 @@
 // drawn bias and the 3 mm precision, closed rooms keep every return inside,
 // outside points only through windows, glass return probability, minimum and
 // maximum range, mixed pixels at depth edges, determinism across thread counts,
-// and a reused sim::Scanner giving exactly SimulateScan's points in place,
-// whatever points the Scan held before.
+// a reused sim::Scanner giving exactly SimulateScan's points in place,
+// whatever points the Scan held before, and the AVX2 and baseline builds of
+// the inner sweeps giving the same bits.
 #include "thermo/sim/scanner.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include "../../sim/src/scanner_kernels.h"
 #include "thermo/sim/room_spec.h"
 #include "thermo/sim/world.h"
 
@@ -604,6 +607,40 @@ TEST(ScannerTest, RunOverwritesWhateverPointsTheScanHeld) {
       Scanner(options).Run(world, world.T_world_station(0), spec, 9, &scan);
       ExpectSameScan(scan, fresh);
     }
+  }
+}
+
+// The AVX2 build of the inner sweeps (picked where the CPU has it) and the
+// forced baseline build give the same scan bit for bit, field by field, on
+// a room with every effect in play (glass, clutter, edges, dropouts, noise),
+// on 1 and 2 threads; and the row counts are not multiples of the 8-row
+// vectors, so the scalar tail runs too.
+TEST(ScannerTest, Avx2AndBaselineSweepsGiveTheSameBits) {
+  EXPECT_EQ(internal::KernelsFor(true).avx2, internal::CpuHasAvx2());
+  EXPECT_FALSE(internal::KernelsFor(false).avx2);
+  if (!internal::CpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2: only one build can run";
+  RoomSpec room = WindowedRoom(WindowState::kTilted, 0.5);
+  for (const ObjectSpec& object : ClutteredClosedRoom().objects) room.objects.push_back(object);
+  const World world(room);
+  ScannerSpec spec;
+  spec.step_deg = 0.15;
+  const Eigen::Isometry3d T = world.T_world_station(0);
+  ASSERT_NE(MakeScanGrid(spec).rows % 8, 0u);
+  for (const int threads : {1, 2}) {
+    ScanOptions avx2, baseline;
+    avx2.threads = baseline.threads = threads;
+    baseline.allow_avx2 = false;
+    const Scan a = SimulateScan(world, T, spec, 5, avx2);
+    const Scan b = SimulateScan(world, T, spec, 5, baseline);
+    ASSERT_GT(a.points.size(), 1000000u);
+    ASSERT_EQ(a.points.size(), b.points.size());
+    std::size_t glass = 0;
+    for (std::size_t i = 0; i < a.points.size(); ++i) {
+      ASSERT_EQ(std::memcmp(&a.points[i], &b.points[i], sizeof(ScanPoint)), 0)
+          << "point " << i << " (row " << a.points[i].row << ", col " << a.points[i].col << ")";
+      glass += world.surfaces()[a.points[i].surface].glass;
+    }
+    EXPECT_GT(glass, 0u);
   }
 }
 

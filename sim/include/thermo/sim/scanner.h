@@ -75,6 +75,10 @@ struct ScanOptions {
   // uniformly between the two depths with probability mixed_probability.
   double mixed_probability = 0.5;
   double edge_gap_m = 0.01;
+  // Run the scanner's inner sweeps in their AVX2 build where the CPU has AVX2
+  // (chosen at run time; the binary stays baseline x86-64). false forces the
+  // baseline build. The output is bit-identical either way.
+  bool allow_avx2 = true;
 };
 
 // SimulateScan with explicit model constants and execution options.
