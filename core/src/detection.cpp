@@ -4,11 +4,13 @@
 // — with per-stage timings and the first failing stage.
 #include "thermo/core/detection.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
 
+#include "thermo/core/opening.h"
 #include "thermo/core/projection.h"
 
 namespace thermo::core {
@@ -136,6 +138,19 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   clock.Lap("wall_filter");
   if (wall_points.indices.empty())
     return Fail(std::move(result), "wall_filter", "no point lies on the detected walls");
+
+  // Which tail holds the windows: the openings tell (a heater's warm plume
+  // outweighs the windows' cold tail in some rooms; see SeasonFromOpenings).
+  if (options.season_from_openings && options.threshold.variant == Variant::kRobust &&
+      options.threshold.season == Season::kAuto && options.window_rect.use_openings) {
+    OpeningOptions opening = options.window_rect.opening;
+    opening.beyond_m = std::max(opening.beyond_m, wall_points.inside_distance_m);
+    const std::vector<Opening> openings =
+        FindOpenings(ComputeWallCrossings(cloud, result.walls, opening), opening);
+    const SeasonVote vote =
+        SeasonFromOpenings(cloud, result.walls, wall_points.indices, wall_points.wall, openings);
+    if (vote.season != Season::kAuto) options.threshold.season = vote.season;
+  }
 
   const ThresholdResult threshold = ThresholdTemperatures(cloud.temperature_c, wall_points.indices,
                                                           wall_points.wall, options.threshold);

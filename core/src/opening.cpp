@@ -16,13 +16,17 @@ bool OpeningOptions::IsValid(std::string* error) const {
       link_cells > 8 || !(trim_quantile >= 0.0 && trim_quantile < 0.25) ||
       !(bridge_max_gap_m >= 0.0) || !(bridge_min_z_overlap > 0.0 && bridge_min_z_overlap <= 1.0) ||
       !(bridge_max_wall_fraction >= 0.0 && bridge_max_wall_fraction <= 1.0) ||
-      !(bridge_wall_band_m > 0.0) || !(bridge_max_width_m > 0.0)) {
+      !(bridge_wall_band_m > 0.0) || !(bridge_max_width_m > 0.0) || !(shadow_fill_size_m >= 0.0) ||
+      !(shadow_min_extent_m >= 0.0) ||
+      !(shadow_void_fraction > 0.0 && shadow_void_fraction <= 1.0) ||
+      !(shadow_min_range_margin_m >= 0.0)) {
     if (error)
       *error =
           "opening: beyond_m and lateral_margin_m must be >= 0, cell_m > 0, link_cells in "
           "[1, 8], trim_quantile in [0, 0.25), bridge_max_gap_m >= 0, bridge_min_z_overlap "
           "in (0, 1], bridge_max_wall_fraction in [0, 1], bridge_wall_band_m and "
-          "bridge_max_width_m > 0";
+          "bridge_max_width_m > 0, shadow_fill_size_m and shadow_min_extent_m >= 0, "
+          "shadow_void_fraction in (0, 1], shadow_min_range_margin_m >= 0";
     return false;
   }
   return true;
@@ -210,9 +214,14 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
   // Merge from the right so that the indices of earlier gaps stay valid.
   for (auto it = gaps.rbegin(); it != gaps.rend(); ++it) {
     const std::size_t rays = it->wall_rays + it->other_rays;
-    if (rays < options.bridge_min_rays ||
-        static_cast<double>(it->wall_rays) >=
-            options.bridge_max_wall_fraction * static_cast<double>(rays))
+    // A gap nothing returned from, not even the wall, carries no evidence of a
+    // wall strip between the openings (the beam went on through glass to the
+    // sky or beyond its range, or an object shadows the strip).
+    const bool void_gap =
+        options.bridge_void_gaps && rays < options.bridge_min_rays && it->wall_rays == 0;
+    if (!void_gap && (rays < options.bridge_min_rays ||
+                      static_cast<double>(it->wall_rays) >=
+                          options.bridge_max_wall_fraction * static_cast<double>(rays)))
       continue;
     Opening& a = openings[it->left];
     const Opening& b = openings[it->left + 1];
@@ -224,6 +233,221 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
     openings.erase(openings.begin() + static_cast<long>(it->left + 1));
   }
   return openings;
+}
+
+namespace {
+
+// Which cells of one wall's (u, z) grid some ray reached (a wall point or a
+// crossing).
+class SeenGrid {
+ public:
+  SeenGrid(double u_lo, double u_hi, double z_lo, double z_hi, double cell)
+      : u_lo_(u_lo), z_lo_(z_lo), cell_(cell) {
+    constexpr double kMaxCells = 4.0e6;
+    while (((u_hi - u_lo) / cell_ + 1.0) * ((z_hi - z_lo) / cell_ + 1.0) > kMaxCells) cell_ *= 2.0;
+    nu_ = static_cast<long>((u_hi - u_lo) / cell_) + 1;
+    nz_ = static_cast<long>((z_hi - z_lo) / cell_) + 1;
+    seen_.assign(static_cast<std::size_t>(nu_ * nz_), 0);
+  }
+  double cell() const { return cell_; }
+  long nu() const { return nu_; }
+  long nz() const { return nz_; }
+  long U(double u) const { return static_cast<long>(std::floor((u - u_lo_) / cell_)); }
+  long Z(double z) const { return static_cast<long>(std::floor((z - z_lo_) / cell_)); }
+  double UEdge(long a) const { return u_lo_ + static_cast<double>(a) * cell_; }
+  double ZEdge(long b) const { return z_lo_ + static_cast<double>(b) * cell_; }
+  void Mark(double u, double z) {
+    const long a = U(u), b = Z(z);
+    if (a >= 0 && b >= 0 && a < nu_ && b < nz_) seen_[static_cast<std::size_t>(b * nu_ + a)] = 1;
+  }
+  // Fraction of the cells of column `fixed` over rows from..to (row `fixed`
+  // over columns from..to when column is false) that are unseen and for which
+  // far(u, z) holds (at the cell centre); -1 when the strip leaves the grid.
+  template <typename Far>
+  double VoidFraction(bool column, long fixed, long from, long to, const Far& far) const {
+    const long n_fixed = column ? nu_ : nz_, n_run = column ? nz_ : nu_;
+    if (fixed < 0 || fixed >= n_fixed) return -1.0;
+    long cells = 0, empty = 0;
+    for (long r = std::max(0L, from); r <= std::min(n_run - 1, to); ++r) {
+      ++cells;
+      const long a = column ? fixed : r, b = column ? r : fixed;
+      if (!seen_[static_cast<std::size_t>(b * nu_ + a)] &&
+          far(UEdge(a) + 0.5 * cell_, ZEdge(b) + 0.5 * cell_))
+        ++empty;
+    }
+    return cells > 0 ? static_cast<double>(empty) / static_cast<double>(cells) : -1.0;
+  }
+
+ private:
+  double u_lo_, z_lo_, cell_;
+  long nu_ = 0, nz_ = 0;
+  std::vector<char> seen_;
+};
+
+}  // namespace
+
+std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallResult& walls,
+                                          const std::vector<std::uint32_t>& wall_indices,
+                                          const std::vector<int>& wall_of,
+                                          const std::vector<WallCrossing>& crossings,
+                                          std::vector<Opening> openings,
+                                          const OpeningOptions& options) {
+  const double size = options.shadow_fill_size_m;
+  if (!(size > 0.0) || openings.empty() || wall_indices.size() != wall_of.size()) return openings;
+  // The scanner's minimum range, estimated as a low quantile of the point
+  // ranges: wall nearer than this to every station returns nothing without
+  // any occluder (and a window there would still leave crossings), so such
+  // void is no shadow.
+  const bool has_stations = !cloud.station.empty() && cloud.station.size() == cloud.size();
+  std::vector<Eigen::Vector3d> origins;
+  for (const Eigen::Vector3f& o : cloud.station_origins_data) origins.push_back(o.cast<double>());
+  if (origins.empty()) origins.push_back(Eigen::Vector3d::Zero());
+  double min_range = 0.0;
+  {
+    std::vector<double> ranges;
+    const std::size_t stride = std::max<std::size_t>(1, cloud.size() / 1000000);
+    for (std::size_t i = 0; i < cloud.size(); i += stride) {
+      const std::size_t s =
+          has_stations && cloud.station[i] < origins.size() ? cloud.station[i] : 0;
+      ranges.push_back((cloud.points_data[i].cast<double>() - origins[s]).norm());
+    }
+    if (!ranges.empty()) min_range = internal::Quantile(&ranges, 0.001);
+  }
+  const double far_range = min_range + options.shadow_min_range_margin_m;
+  for (int k = 0; k < 4; ++k) {
+    std::vector<std::size_t> mine;
+    for (std::size_t j = 0; j < openings.size(); ++j)
+      if (openings[j].wall == k) mine.push_back(j);
+    if (mine.empty()) continue;
+    // The wall's seen extent.
+    double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, z_lo = u_lo, z_hi = -u_lo;
+    for (std::size_t j = 0; j < wall_indices.size(); ++j) {
+      if (wall_of[j] != k || wall_indices[j] >= cloud.size()) continue;
+      const Eigen::Vector3f& p = cloud.points_data[wall_indices[j]];
+      const double u = WallU(walls.walls[k], p);
+      u_lo = std::min(u_lo, u);
+      u_hi = std::max(u_hi, u);
+      z_lo = std::min(z_lo, static_cast<double>(p.z()));
+      z_hi = std::max(z_hi, static_cast<double>(p.z()));
+    }
+    if (!(u_hi > u_lo) || !(z_hi > z_lo)) continue;
+    SeenGrid grid(u_lo, u_hi, z_lo, z_hi, options.cell_m);
+    for (std::size_t j = 0; j < wall_indices.size(); ++j) {
+      if (wall_of[j] != k || wall_indices[j] >= cloud.size()) continue;
+      const Eigen::Vector3f& p = cloud.points_data[wall_indices[j]];
+      grid.Mark(WallU(walls.walls[k], p), p.z());
+    }
+    for (const WallCrossing& c : crossings)
+      if (c.wall == k) grid.Mark(c.u, c.z);
+    const double cell = grid.cell();
+    const double min_void = options.shadow_void_fraction;
+    const WallLine& wall = walls.walls[k];
+    const auto far = [&](double u, double z) {
+      const Eigen::Vector3d p = WallPoint(wall, u, z);
+      for (const Eigen::Vector3d& o : origins)
+        if ((p - o).norm() > far_range) return true;
+      return false;
+    };
+    for (const std::size_t j : mine) {
+      Opening o = openings[j];
+      if (o.u1 - o.u0 < options.shadow_min_extent_m || o.z1 - o.z0 < options.shadow_min_extent_m)
+        continue;
+      long a0 = grid.U(o.u0), a1 = grid.U(o.u1), b0 = grid.Z(o.z0), b1 = grid.Z(o.z1);
+      // The extended rectangle must not reach another opening of the wall.
+      const auto clear = [&](long na0, long na1, long nb0, long nb1) {
+        const double u0 = grid.UEdge(na0), u1 = grid.UEdge(na1 + 1);
+        const double z0 = grid.ZEdge(nb0), z1 = grid.ZEdge(nb1 + 1);
+        for (const std::size_t other : mine) {
+          if (other == j) continue;
+          const Opening& q = openings[other];
+          if (q.u0 < u1 && q.u1 > u0 && q.z0 < z1 && q.z1 > z0) return false;
+        }
+        return true;
+      };
+      // Two void strips ahead of side `sign` along u (column) or z (row).
+      const auto can_grow = [&](bool column, long edge, long sign, long from, long to) {
+        return grid.VoidFraction(column, edge + sign, from, to, far) >= min_void &&
+               grid.VoidFraction(column, edge + 2 * sign, from, to, far) >= min_void;
+      };
+      bool grew_u0 = false, grew_u1 = false, grew_z0 = false, grew_z1 = false;
+      while (static_cast<double>(a1 - a0 + 1) * cell < size) {
+        bool grew = false;
+        if (can_grow(true, a0, -1, b0, b1) && clear(a0 - 1, a1, b0, b1)) {
+          --a0;
+          grew = grew_u0 = true;
+        }
+        if (static_cast<double>(a1 - a0 + 1) * cell < size && can_grow(true, a1, 1, b0, b1) &&
+            clear(a0, a1 + 1, b0, b1)) {
+          ++a1;
+          grew = grew_u1 = true;
+        }
+        if (!grew) break;
+      }
+      while (static_cast<double>(b1 - b0 + 1) * cell < size) {
+        bool grew = false;
+        if (can_grow(false, b0, -1, a0, a1) && clear(a0, a1, b0 - 1, b1)) {
+          --b0;
+          grew = grew_z0 = true;
+        }
+        if (static_cast<double>(b1 - b0 + 1) * cell < size && can_grow(false, b1, 1, a0, a1) &&
+            clear(a0, a1, b0, b1 + 1)) {
+          ++b1;
+          grew = grew_z1 = true;
+        }
+        if (!grew) break;
+      }
+      if (grew_u0) o.u0 = std::min(o.u0, grid.UEdge(a0));
+      if (grew_u1) o.u1 = std::max(o.u1, grid.UEdge(a1 + 1));
+      if (grew_z0) o.z0 = std::min(o.z0, grid.ZEdge(b0));
+      if (grew_z1) o.z1 = std::max(o.z1, grid.ZEdge(b1 + 1));
+      openings[j] = o;
+    }
+  }
+  return openings;
+}
+
+SeasonVote SeasonFromOpenings(const ThermalCloud& cloud, const WallResult& walls,
+                              const std::vector<std::uint32_t>& wall_indices,
+                              const std::vector<int>& wall_of, const std::vector<Opening>& openings,
+                              double min_contrast_k, std::size_t min_points) {
+  SeasonVote vote;
+  if (openings.empty() || wall_indices.size() != wall_of.size()) return vote;
+  std::vector<std::vector<double>> inside(openings.size());
+  std::array<std::vector<double>, 4> outside;
+  for (std::size_t j = 0; j < wall_indices.size(); ++j) {
+    const int k = wall_of[j];
+    const std::uint32_t i = wall_indices[j];
+    if (k < 0 || k > 3 || i >= cloud.size() || !std::isfinite(cloud.temperature_c[i])) continue;
+    const Eigen::Vector3f& p = cloud.points_data[i];
+    const double u = WallU(walls.walls[k], p);
+    bool in_opening = false;
+    for (std::size_t o = 0; o < openings.size(); ++o) {
+      const Opening& opening = openings[o];
+      if (opening.wall != k || u < opening.u0 || u > opening.u1 || p.z() < opening.z0 ||
+          p.z() > opening.z1)
+        continue;
+      inside[o].push_back(cloud.temperature_c[i]);
+      in_opening = true;
+    }
+    if (!in_opening) outside[static_cast<std::size_t>(k)].push_back(cloud.temperature_c[i]);
+  }
+  std::array<double, 4> wall_median;
+  for (std::size_t k = 0; k < 4; ++k)
+    wall_median[k] = outside[k].size() >= min_points ? internal::Quantile(&outside[k], 0.5)
+                                                     : std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t o = 0; o < openings.size(); ++o) {
+    const int k = openings[o].wall;
+    if (k < 0 || k > 3 || inside[o].size() < min_points ||
+        !std::isfinite(wall_median[static_cast<std::size_t>(k)]))
+      continue;
+    const double contrast =
+        internal::Quantile(&inside[o], 0.5) - wall_median[static_cast<std::size_t>(k)];
+    if (contrast <= -min_contrast_k) ++vote.heating;
+    if (contrast >= min_contrast_k) ++vote.cooling;
+  }
+  if (vote.heating > vote.cooling) vote.season = Season::kHeating;
+  if (vote.cooling > vote.heating) vote.season = Season::kCooling;
+  return vote;
 }
 
 }  // namespace thermo::core

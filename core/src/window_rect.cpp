@@ -85,6 +85,33 @@ std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Open
       }
     }
   }
+  // An opening no rectangle overlaps enough goes to a rectangle that owns no
+  // opening and touches it (the opening grown by merge_gap_m). The cold air
+  // falling from an open window is colder than the wall but no hole: its
+  // rectangle starts where the opening ends and reaches down to the floor
+  // (measured: regression_gen_0000 w5, 0.6 × 1.4 m of cold wall below a
+  // 1.1 × 0.8 m opening it overlapped by 20 %). It is part of that window, not
+  // a second one; the window keeps the opening's extents.
+  if (options.claim_touching_openings) {
+    std::vector<char> owns(rects.size(), 0);
+    for (const int i : owner)
+      if (i >= 0) owns[static_cast<std::size_t>(i)] = 1;
+    const double g = options.merge_gap_m;
+    for (std::size_t j = 0; j < openings.size(); ++j) {
+      if (owner[j] >= 0) continue;
+      const Opening& o = openings[j];
+      double best = 0.0;
+      for (std::size_t i = 0; i < rects.size(); ++i) {
+        if (owns[i] || rects[i].wall != o.wall) continue;
+        const double a = OverlapArea(rects[i].u0, rects[i].u1, rects[i].z0, rects[i].z1, o.u0 - g,
+                                     o.u1 + g, o.z0 - g, o.z1 + g);
+        if (a > best) {
+          best = a;
+          owner[j] = static_cast<int>(i);
+        }
+      }
+    }
+  }
   // Rectangles without openings that touch another's opening join it.
   std::vector<int> target(rects.size(), -1);
   for (std::size_t i = 0; i < rects.size(); ++i) {
@@ -376,8 +403,10 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
   if (options.use_openings) {
     OpeningOptions opening = options.opening;
     opening.beyond_m = std::max(opening.beyond_m, wall_points.inside_distance_m);
-    const std::vector<Opening> openings = BridgeOccludedGaps(
-        cloud, walls, FindOpenings(ComputeWallCrossings(cloud, walls, opening), opening), opening);
+    const std::vector<WallCrossing> crossings = ComputeWallCrossings(cloud, walls, opening);
+    const std::vector<Opening> openings = FillShadowedOpenings(
+        cloud, walls, wall_points.indices, wall_points.wall, crossings,
+        BridgeOccludedGaps(cloud, walls, FindOpenings(crossings, opening), opening), opening);
     result.openings = openings.size();
     std::vector<char> owned;
     rects = SnapToOpenings(std::move(rects), openings, options, &result, &owned);

@@ -164,6 +164,30 @@ TEST(DetectWindowsTest, CoolingSeasonAndHeaterInHeatingSeason) {
             0.8);
 }
 
+TEST(DetectWindowsTest, HeaterLargerThanTheWindowDoesNotFlipTheSeason) {
+  // Two 45 °C panels flat on two other walls (the warm air above heaters),
+  // together much larger than the window with recessed glass: the warm tail
+  // outnumbers the cold one; the opening's glass shows the windows are cold.
+  SynthRoom room = ReferenceRoom();
+  room.windows[0].recess_m = 0.05;
+  room.boxes.push_back({{1.0, 3.99, 0.3}, {2.5, 4.0, 2.1}, 45.0});
+  room.boxes.push_back({{4.99, 1.0, 0.3}, {5.0, 2.5, 2.1}, 45.0});
+  const ThermalCloud cloud = MakeRoomCloud(room);
+  DetectionOptions options;
+  DetectionResult result = DetectWindows(cloud, options);
+  ASSERT_TRUE(result.ok) << result.failure;
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_GT(RectIoU(result.windows[0].corners_data, TrueWindowCorners(room, room.windows[0]),
+                    TrueWall(room, 0)),
+            0.8);
+  // The tail count alone takes the heater for the windows' side.
+  options.season_from_openings = false;
+  result = DetectWindows(cloud, options);
+  ASSERT_TRUE(result.ok) << result.failure;
+  std::printf("  without the vote: %zu windows\n", result.windows.size());
+  EXPECT_GE(result.windows.size(), 2u);
+}
+
 TEST(DetectWindowsTest, RoomWithoutWindowIsOk) {
   SynthRoom room = ReferenceRoom();
   room.windows.clear();

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "axis_room_walls.h"  // the box room; its floor is z = −1.2, its ceiling z = 1.6
+#include "thermo/core/threshold.h"
 #include "thermo/core/window_rect.h"
 
 namespace thermo::core {
@@ -125,7 +126,8 @@ TEST(OpeningTest, TwoSeparateHolesAreTwoOpeningsAndNoiseIsDropped) {
 
 // The hole of the x = 3 wall with a vertical strip |y| < 0.1 that rays do not
 // pass: the wall itself (two windows 0.2 m apart) or, when sash_x < 3, an
-// object in front of the wall at x = sash_x hiding it (an open sash).
+// object in front of the wall at x = sash_x hiding it (an open sash); with
+// sash_x NaN no ray aimed at the strip returns at all.
 ThermalCloud SplitHoleScan(double sash_x) {
   ThermalCloud cloud;
   const double step = 0.4 * 3.14159265358979 / 180.0;
@@ -137,8 +139,11 @@ ThermalCloud SplitHoleScan(double sash_x) {
       Eigen::Vector3d p = t * d;
       const bool hole = std::abs(p.x() - 3.0) < 1e-9 && p.y() > kHoleY0 && p.y() < kHoleY1 &&
                         p.z() > kHoleZ0 && p.z() < kHoleZ1;
-      if (hole && std::abs(p.y()) >= 0.1) p = (9.0 / d.x()) * d;    // through
-      if (hole && std::abs(p.y()) < 0.1) p = (sash_x / d.x()) * d;  // wall or sash
+      if (hole && std::abs(p.y()) >= 0.1) p = (9.0 / d.x()) * d;  // through
+      if (hole && std::abs(p.y()) < 0.1) {
+        if (!std::isfinite(sash_x)) continue;  // nothing returns from the strip
+        p = (sash_x / d.x()) * d;              // wall or sash
+      }
       cloud.points_data.push_back(p.cast<float>());
       cloud.temperature_c.push_back(21.0f);
       cloud.reflectance.push_back(0.5f);
@@ -168,6 +173,159 @@ TEST(OpeningTest, AGapHiddenByASashIsBridgedAWallStripIsNot) {
     OpeningOptions off;
     off.bridge_max_gap_m = 0.0;
     EXPECT_EQ(BridgeOccludedGaps(cloud, walls, parts, off).size(), 2u);
+  }
+}
+
+// The wall filter's points of the x = 3 wall (the band reaches 0.35 m beyond it).
+WallFilterResult WallZeroPoints(const ThermalCloud& cloud) {
+  WallFilterResult wall_points;
+  wall_points.inside_distance_m = 0.03;
+  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+    const float x = cloud.points_data[i].x();
+    if (x > 2.97f && x < 3.35f) {
+      wall_points.indices.push_back(i);
+      wall_points.wall.push_back(0);
+    }
+  }
+  return wall_points;
+}
+
+TEST(OpeningTest, AGapNothingReturnedFromIsBridged) {
+  const WallResult walls = testing::AxisRoomWalls();
+  OpeningOptions off;
+  off.bridge_void_gaps = false;
+  for (const double strip_x : {std::nan(""), 3.0}) {  // nothing returns / the wall
+    const ThermalCloud cloud = SplitHoleScan(strip_x);
+    std::vector<Opening> parts =
+        FindOpenings(ComputeWallCrossings(cloud, walls, OpeningOptions{}), OpeningOptions{});
+    ASSERT_EQ(parts.size(), 2u);
+    // The gap strictly inside the strip |y| < 0.1 (u = −y), so that no ray
+    // through the hole's edge is counted in it: no ray aimed at it returned.
+    parts[0].u1 = -0.09;
+    parts[1].u0 = 0.09;
+    const std::vector<Opening> bridged = BridgeOccludedGaps(cloud, walls, parts, OpeningOptions{});
+    EXPECT_EQ(BridgeOccludedGaps(cloud, walls, parts, off).size(), 2u);
+    if (!std::isfinite(strip_x)) {
+      ASSERT_EQ(bridged.size(), 1u);
+      EXPECT_NEAR(bridged[0].u0, -kHoleY1, 0.03);
+      EXPECT_NEAR(bridged[0].u1, -kHoleY0, 0.03);
+    } else {
+      EXPECT_EQ(bridged.size(), 2u);  // the wall strip returned: two windows
+    }
+  }
+}
+
+// The 1.2 × 1.2 m hole of the x = 3 wall (z 0..1.2) scanned from the origin:
+//  - kOccluder: an object at x = 2 hides the wall's region |y| < 0.9,
+//    −0.8 < z < 0.5, so only the hole's upper part z > 0.5 is crossed;
+//  - kWall: the hole is only z 0.5..1.2 and the wall below it is seen;
+//  - kMinimumRange: the hole is z 0.5..1.2 and nothing nearer than 3.4 m
+//    returns (the wall below the hole lies within that range).
+enum class ShadowCase { kOccluder, kWall, kMinimumRange };
+ThermalCloud ShadowScan(ShadowCase which) {
+  ThermalCloud cloud;
+  cloud.station_origins_data = {Eigen::Vector3f::Zero()};
+  const double hole_z0 = which == ShadowCase::kOccluder ? 0.0 : 0.5;
+  const double step = 0.4 * 3.14159265358979 / 180.0;
+  for (double az = -1.2; az <= 1.2; az += step) {
+    for (double el = -1.0; el <= 1.0; el += step) {
+      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
+      Eigen::Vector3d p = BoxRoomT(Eigen::Vector3d::Zero(), d) * d;
+      const bool on_wall = std::abs(p.x() - 3.0) < 1e-9;
+      const bool hidden = which == ShadowCase::kOccluder && on_wall && std::abs(p.y()) < 0.9 &&
+                          p.z() > -0.8 && p.z() < 0.5;
+      const bool hole = on_wall && std::abs(p.y()) < 0.6 && p.z() > hole_z0 && p.z() < 1.2;
+      if (hidden)
+        p = (2.0 / d.x()) * d;
+      else if (hole)
+        p = (9.0 / d.x()) * d;
+      if (which == ShadowCase::kMinimumRange && p.norm() < 3.4) continue;
+      cloud.points_data.push_back(p.cast<float>());
+      cloud.temperature_c.push_back(21.0f);
+      cloud.reflectance.push_back(0.5f);
+      cloud.station.push_back(0);
+    }
+  }
+  return cloud;
+}
+
+TEST(OpeningTest, AnOpeningIsExtendedIntoAnObjectsShadowOnly) {
+  const WallResult walls = testing::AxisRoomWalls();
+  OpeningOptions options;
+  options.shadow_fill_size_m = 1.0;  // the estimate of the hidden extent (default 1.2)
+  for (const ShadowCase which :
+       {ShadowCase::kOccluder, ShadowCase::kWall, ShadowCase::kMinimumRange}) {
+    const ThermalCloud cloud = ShadowScan(which);
+    ASSERT_TRUE(cloud.IsConsistent());
+    const WallFilterResult wall_points = WallZeroPoints(cloud);
+    const std::vector<WallCrossing> crossings = ComputeWallCrossings(cloud, walls, options);
+    const std::vector<Opening> seen = FindOpenings(crossings, options);
+    ASSERT_EQ(seen.size(), 1u);
+    EXPECT_NEAR(seen[0].z0, 0.5, 0.03);  // every case sees only z 0.5..1.2
+    const std::vector<Opening> filled = FillShadowedOpenings(
+        cloud, walls, wall_points.indices, wall_points.wall, crossings, seen, options);
+    ASSERT_EQ(filled.size(), 1u);
+    EXPECT_NEAR(filled[0].u0, seen[0].u0, 1e-9);  // 1.2 m wide already
+    EXPECT_NEAR(filled[0].u1, seen[0].u1, 1e-9);
+    EXPECT_NEAR(filled[0].z1, seen[0].z1, 1e-9);
+    if (which == ShadowCase::kOccluder) {
+      // Down into the shadow until 1.0 m tall (the hole goes on to z = 0).
+      EXPECT_NEAR(filled[0].z0, 0.2, 0.06);
+      OpeningOptions off = options;
+      off.shadow_fill_size_m = 0.0;
+      EXPECT_NEAR(FillShadowedOpenings(cloud, walls, wall_points.indices, wall_points.wall,
+                                       crossings, seen, off)[0]
+                      .z0,
+                  seen[0].z0, 1e-9);
+    } else {
+      // Seen wall, or void explained by the minimum range: the hole ends there.
+      EXPECT_NEAR(filled[0].z0, seen[0].z0, 1e-9) << static_cast<int>(which);
+    }
+  }
+}
+
+TEST(OpeningTest, SeasonIsVotedByTheOpeningsNotByTheLargerTail) {
+  for (const float glass_c : {17.0f, 25.0f, 21.0f}) {
+    Scan scan;
+    scan.cloud.station_origins_data = {Eigen::Vector3f::Zero()};
+    AddScan(Eigen::Vector3d::Zero(), 0, &scan, 3.05, glass_c);  // recessed glass
+    const WallFilterResult wall_points = WallZeroPoints(scan.cloud);
+    // A warm wall region beside the window (the air above a heater), larger
+    // than the window.
+    for (const std::uint32_t i : wall_points.indices) {
+      const Eigen::Vector3f& p = scan.cloud.points_data[i];
+      if (p.y() > 0.9f && p.y() < 2.4f && p.z() > -1.1f && p.z() < 1.5f)
+        scan.cloud.temperature_c[i] = 30.0f;
+    }
+    const WallResult walls = testing::AxisRoomWalls();
+    if (glass_c == 17.0f) {
+      // The tail count takes the warm region for the windows' side.
+      const ThresholdResult tails = ThresholdTemperatures(
+          scan.cloud.temperature_c, wall_points.indices, wall_points.wall, ThresholdOptions{});
+      ASSERT_TRUE(tails.ok);
+      EXPECT_EQ(tails.season, Season::kCooling);
+    }
+    OpeningOptions options;
+    options.beyond_m = 0.03;
+    const std::vector<Opening> openings =
+        FindOpenings(ComputeWallCrossings(scan.cloud, walls, options), options);
+    ASSERT_EQ(openings.size(), 1u);
+    const SeasonVote vote =
+        SeasonFromOpenings(scan.cloud, walls, wall_points.indices, wall_points.wall, openings);
+    if (glass_c == 17.0f) {
+      EXPECT_EQ(vote.season, Season::kHeating);
+      EXPECT_EQ(vote.heating, 1);
+    } else if (glass_c == 25.0f) {
+      EXPECT_EQ(vote.season, Season::kCooling);
+      EXPECT_EQ(vote.cooling, 1);
+    } else {
+      EXPECT_EQ(vote.season, Season::kAuto);  // no contrast: no vote
+      EXPECT_EQ(vote.heating + vote.cooling, 0);
+    }
+    EXPECT_EQ(
+        SeasonFromOpenings(scan.cloud, walls, wall_points.indices, wall_points.wall, {}).season,
+        Season::kAuto);
   }
 }
 
@@ -214,20 +372,6 @@ TEST(OpeningTest, RectangleSnapsToTheHoleNotToTheColdAir) {
   EXPECT_LT(plain.windows[0].corners_data[0].z(), -0.4);
 }
 
-// The wall filter's points of the x = 3 wall (the band reaches 0.35 m beyond it).
-WallFilterResult WallZeroPoints(const ThermalCloud& cloud) {
-  WallFilterResult wall_points;
-  wall_points.inside_distance_m = 0.03;
-  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-    const float x = cloud.points_data[i].x();
-    if (x > 2.97f && x < 3.35f) {
-      wall_points.indices.push_back(i);
-      wall_points.wall.push_back(0);
-    }
-  }
-  return wall_points;
-}
-
 TEST(OpeningTest, PiecesTouchingTheOpeningJoinItsWindow) {
   Scan scan;
   AddScan(Eigen::Vector3d::Zero(), 0, &scan);
@@ -260,6 +404,41 @@ TEST(OpeningTest, PiecesTouchingTheOpeningJoinItsWindow) {
   EXPECT_EQ(result.merged, 1u);
   EXPECT_EQ(result.windows[0].cluster_points, below.size() + beside.size());
   EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
+}
+
+TEST(OpeningTest, ColdAirBelowAnUnclaimedOpeningJoinsItsWindow) {
+  Scan scan;
+  AddScan(Eigen::Vector3d::Zero(), 0, &scan);
+  scan.cloud.station.clear();
+  const WallFilterResult wall_points = WallZeroPoints(scan.cloud);
+  // The cold wall below the hole down to the floor: it touches the opening but
+  // covers too little of it to own it.
+  std::vector<std::uint32_t> below;
+  for (const std::uint32_t i : wall_points.indices) {
+    const Eigen::Vector3f& p = scan.cloud.points_data[i];
+    if (p.y() > -0.5f && p.y() < 0.7f && p.z() > -1.15f && p.z() < -0.05f) {
+      below.push_back(i);
+      scan.cloud.temperature_c[i] = 14.0f;
+    }
+  }
+  ClusteringResult clusters;
+  clusters.ok = true;
+  clusters.clusters = {below};
+  WindowRectOptions options;
+  options.core_fraction = 0.0;
+  const WindowRectResult result =
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_EQ(result.windows[0].cluster_points, below.size());
+  EXPECT_NEAR(result.windows[0].corners_data[0].z(), kHoleZ0, 0.03);
+  EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
+  EXPECT_NEAR(result.windows[0].corners_data[0].y(), kHoleY1, 0.03);
+  // Without the rule: the cold air is a second window beside the orphan opening.
+  options.claim_touching_openings = false;
+  EXPECT_EQ(
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options)
+          .windows.size(),
+      2u);
 }
 
 TEST(OpeningTest, UnclaimedOpeningIsAWindowUnlessAContrastIsRequired) {
@@ -305,6 +484,13 @@ TEST(OpeningTest, InvalidOptionsAreRejected) {
   options.cell_m = 0.0;
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("cell_m"), std::string::npos);
+  options = OpeningOptions{};
+  options.shadow_void_fraction = 0.0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("shadow_void_fraction"), std::string::npos);
+  options = OpeningOptions{};
+  options.shadow_fill_size_m = -1.0;
+  EXPECT_FALSE(options.IsValid(&error));
   WindowRectOptions rect;
   rect.opening.link_cells = 0;
   EXPECT_FALSE(rect.IsValid(&error));

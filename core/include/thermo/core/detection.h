@@ -37,6 +37,11 @@ struct DetectionOptions {
   // threshold's season, the subsample size and seed) from the fields above
   // unless per_stage_variants is true, in which case each stage keeps its own.
   bool per_stage_variants = false;
+  // Added (session 5), robust threshold with Season::kAuto: the season is
+  // voted by the openings' wall points (SeasonFromOpenings, opening.h) before
+  // the threshold; undecided (no opening with a contrast) falls back to the
+  // threshold's tail count.
+  bool season_from_openings = true;
   NormalOptions normals;
   FloorCeilingOptions floor_ceiling;
   WallDetectionOptions walls;

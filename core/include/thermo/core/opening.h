@@ -42,6 +42,25 @@ struct OpeningOptions {
   double bridge_max_wall_fraction = 0.2;
   double bridge_wall_band_m = 0.05;
   std::size_t bridge_min_rays = 20;
+  // Added (session 5): a gap with fewer than bridge_min_rays returns of which
+  // none is on the wall is bridged too (subject to the width and z tests): no
+  // ray saw a wall there. Measured: regression_gen_0019 w5, a closed window
+  // whose middle third returned nothing (the beams through the glass went to
+  // the sky), leaving two openings 0.11 m apart; the left one alone was the
+  // detection (IoU 0.48). false: such gaps stay.
+  bool bridge_void_gaps = true;
+  // Added (session 5), FillShadowedOpenings: an opening at least
+  // shadow_min_extent_m in both directions whose side borders a part of its
+  // wall that no ray reached (fewer than shadow_void_fraction of the grid cells
+  // of each strip beyond it hold a wall point or a crossing) is extended into
+  // that shadow, cell_m by cell_m, while its extent in that direction is below
+  // shadow_fill_size_m (0 disables). See FillShadowedOpenings.
+  double shadow_fill_size_m = 1.2;
+  double shadow_min_extent_m = 0.15;
+  double shadow_void_fraction = 0.8;
+  // A void cell counts as shadow only when some station is farther from it
+  // than the scanner's minimum range (estimated from the cloud) plus this.
+  double shadow_min_range_margin_m = 0.15;
   bool IsValid(std::string* error) const;
 };
 
@@ -86,5 +105,59 @@ std::vector<Opening> FindOpenings(const std::vector<WallCrossing>& crossings,
 std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallResult& walls,
                                         std::vector<Opening> openings,
                                         const OpeningOptions& options);
+
+// Added (session 5): openings partly hidden by an object in front of the wall
+// are extended into its shadow. An object between the station and a window
+// (a cabinet, a box) leaves a region of the wall that no ray reached: no wall
+// point, no crossing. The opening then ends at the shadow's edge, not at the
+// window's, and covers 30–50 % of the window (measured, session 4: damaged
+// and tilted windows regression_gen_0000 w4, 0033 w5, 0053 w4, 0059 w3, open
+// gen_0004 w3; their rectangles missed IoU 0.5 and counted as a miss and a false
+// detection each). The scan cannot tell how far the window goes on in the
+// shadow; the estimate is the typical window size shadow_fill_size_m (1.2 m,
+// the middle of the generator's 0.6–1.8 m × 0.8–1.6 m and of common windows),
+// never beyond the shadow (a strip with a wall point or a crossing in more than
+// 1 − shadow_void_fraction of its cells stops it), the wall's seen extent, or
+// another opening. Void within the scanner's minimum range of every station is
+// no shadow: the wall there returns nothing by itself, while glass still
+// leaves crossings (the beams return from outdoors), so a window that ends at
+// such void ends there (measured: regression_gen_0049 w4, station 1.15 m from
+// the wall; the minimum range is the 0.1 % quantile of the point ranges). An opening bordered by
+// seen wall or reveal (every fully seen window) is unchanged. Sides along the wall (u) first, then
+// z, two void strips ahead required per step. One pass over the wall points and crossings per wall
+// with openings, on a cell_m grid (coarser beyond ~4 million cells). wall_indices / wall_of: the
+// wall filter's points and walls; crossings: ComputeWallCrossings' output. Order of the openings is
+// kept.
+std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallResult& walls,
+                                          const std::vector<std::uint32_t>& wall_indices,
+                                          const std::vector<int>& wall_of,
+                                          const std::vector<WallCrossing>& crossings,
+                                          std::vector<Opening> openings,
+                                          const OpeningOptions& options);
+
+// Added (session 5): the season the windows' temperatures show, decided from
+// the openings rather than from the size of the temperature tails. The tail
+// count of ThresholdTemperatures (Season::kAuto) is fooled by warm walls: the
+// air rising above a 56–64 °C heater warms more wall than two windows cool
+// (measured: regression_gen_0014, heating at ΔT 12 K, two heaters; the warm
+// tail won, the heater plumes became windows and the windows were found only
+// as orphan openings; gen_0007 likewise). Openings are holes in the wall, which
+// a heater plume or a sunlit patch never is, so the wall points inside an
+// opening (glass, frame, sash) show which side of the wall's temperature the
+// windows lie on. Each opening with at least min_points finite temperatures
+// votes heating when their median is at least min_contrast_k below its wall's
+// median outside the openings, cooling when that much above; the majority
+// decides, a tie (or no vote) leaves kAuto. wall_indices / wall_of are the wall
+// filter's points (indices into cloud) and walls (0..3). O(points · openings
+// per wall).
+struct SeasonVote {
+  Season season = Season::kAuto;  // kAuto: undecided
+  int heating = 0;                // openings that voted heating
+  int cooling = 0;                // openings that voted cooling
+};
+SeasonVote SeasonFromOpenings(const ThermalCloud& cloud, const WallResult& walls,
+                              const std::vector<std::uint32_t>& wall_indices,
+                              const std::vector<int>& wall_of, const std::vector<Opening>& openings,
+                              double min_contrast_k = 0.5, std::size_t min_points = 20);
 
 }  // namespace thermo::core

@@ -11,7 +11,10 @@
 //    pieces); rectangles are then snapped to the holes in the wall that the
 //    rays through the window leave (opening.h) — the cold air below an open
 //    window is cold but not a hole; rectangles that are too small or not on a
-//    wall are dropped.
+//    wall are dropped. Session 5: split openings with a void gap are bridged,
+//    openings partly hidden by an object are extended into its shadow
+//    (FillShadowedOpenings), and an opening no rectangle owns goes to a
+//    touching rectangle without one (claim_touching_openings).
 // Then OctreeSubsample picks samples_per_window points with finite temperature
 // (kPaper: from the cluster; kRobust: from every wall point inside the
 // rectangle, so the warm parts of an open window are labeled too).
@@ -56,6 +59,11 @@ struct WindowRectOptions {
   // rectangle without any opening keeps its temperature extents.
   bool use_openings = true;
   double min_opening_overlap = 0.3;
+  // Added (session 5), kRobust: an opening no rectangle overlaps by
+  // min_opening_overlap goes to a rectangle without an opening that touches it
+  // (opening grown by merge_gap_m), e.g. the cold air below an open window;
+  // false: such a rectangle stays a window of its own beside an orphan opening.
+  bool claim_touching_openings = true;
   // kRobust: an opening no rectangle owns becomes a window when the median
   // temperature of the wall points inside it differs from the wall's
   // reference temperature by at least this (a closed window the threshold
