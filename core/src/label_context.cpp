@@ -1,7 +1,8 @@
 // The surroundings of a detected window for the robust labeling
-// (label_context.h): one pass over the cloud sorting each finite point into
-// the window, the wall ring, the strip below the sill, and the rectangle's
-// rows, edge band and centre; medians and quantiles of each.
+// (label_context.h): one pass over the cloud for all rectangles (a grid
+// along each wall hands each finite point to the rectangles near it), sorting
+// it into the window, the wall ring, the strip below the sill, and the
+// rectangle's rows, edge band and centre; medians and quantiles of each.
 #include "thermo/core/label_context.h"
 
 #include <algorithm>
@@ -107,13 +108,15 @@ bool WindowContextOptions::IsValid(std::string* error) const {
       leak_band_m > 0.0 && leak_inner_m >= 0.0 && leak_outer_m > leak_inner_m &&
       leak_outer_m <= leak_band_m && streak_bin_m > 0.0 && streak_half_window >= 1 &&
       std::isfinite(leak_band_m) && std::isfinite(ring_outer_m) && std::isfinite(below_depth_m) &&
-      std::isfinite(window_depth_max_m) && std::isfinite(window_depth_min_m);
+      std::isfinite(window_depth_max_m) && std::isfinite(window_depth_min_m) &&
+      sash_lean_max >= 0.0 && std::isfinite(sash_lean_max);
   if (!ok && error != nullptr) {
     *error =
         "window context options: need wall_band_m > 0, window_depth_min_m < window_depth_max_m, "
         "0 <= ring_inner_m < ring_outer_m, below_gap_m >= 0, below_depth_m > 0, edge_band_m > 0, "
         "centre_margin_m > 0, min_points >= 1, fine_cell_m > 0, 0 <= leak_inner_m < "
-        "leak_outer_m <= leak_band_m, streak_bin_m > 0, streak_half_window >= 1 (all finite)";
+        "leak_outer_m <= leak_band_m, streak_bin_m > 0, streak_half_window >= 1, sash_lean_max >= "
+        "0 (all finite)";
   }
   return ok;
 }
@@ -144,127 +147,299 @@ const char* ToString(ContextFeature feature) {
       return "edge_fine_roughness";
     case kEdgeColdFraction:
       return "edge_cold_fraction";
+    case kSashLean:
+      return "sash_lean";
     case kNumContextFeatures:
       break;
   }
   return "?";
 }
 
-WindowContext ComputeWindowContext(const ThermalCloud& cloud, const WallLine& wall,
-                                   const std::array<Eigen::Vector3d, 4>& corners_data,
-                                   const WindowContextOptions& options) {
-  WindowContext context;
-  if (!options.IsValid(nullptr)) return context;
-  const Eigen::Vector2d normal = wall.normal;
-  const Eigen::Vector2d right(-normal.y(), normal.x());  // the u axis of window_rect.cpp
-  double u0 = std::numeric_limits<double>::infinity(), u1 = -u0, z0 = u0, z1 = -u0;
-  for (const Eigen::Vector3d& corner : corners_data) {
-    if (!corner.allFinite()) return context;
-    const double u = right.dot(corner.head<2>());
-    u0 = std::min(u0, u);
-    u1 = std::max(u1, u);
-    z0 = std::min(z0, corner.z());
-    z1 = std::max(z1, corner.z());
+namespace {
+
+// The regions of one rectangle filled point by point (ComputeWindowContext):
+// Init fixes the geometry and the box outside of which no point counts, Add
+// takes one finite point in the wall's coordinates, Finish computes the
+// medians and quantiles. Points must come in cloud order for the result to be
+// the same whichever other rectangles share the pass.
+class ContextAccumulator {
+ public:
+  // False when the rectangle or wall is unusable (the context stays invalid).
+  bool Init(const WallLine& wall, const std::array<Eigen::Vector3d, 4>& corners_data,
+            const WindowContextOptions& options) {
+    options_ = &options;
+    normal_ = wall.normal;
+    offset_ = wall.offset;
+    const Eigen::Vector2d right(-normal_.y(), normal_.x());  // the u axis of window_rect.cpp
+    u0_ = std::numeric_limits<double>::infinity();
+    u1_ = -u0_;
+    z0_ = u0_;
+    z1_ = -u0_;
+    for (const Eigen::Vector3d& corner : corners_data) {
+      if (!corner.allFinite()) return false;
+      const double u = right.dot(corner.head<2>());
+      u0_ = std::min(u0_, u);
+      u1_ = std::max(u1_, u);
+      z0_ = std::min(z0_, corner.z());
+      z1_ = std::max(z1_, corner.z());
+    }
+    width_ = u1_ - u0_;
+    height_ = z1_ - z0_;
+    if (!(width_ > 0.0) || !(height_ > 0.0) || !normal_.allFinite() || !std::isfinite(offset_)) {
+      return false;
+    }
+    quarter_ = 0.25 * height_;
+    below_margin_ = 0.1 * width_;
+    // The fine grid over the rectangle (at most 400 × 400 cells: coarser cells
+    // for a huge rectangle rather than unbounded memory).
+    cell_ = std::max({options.fine_cell_m, width_ / 400.0, height_ / 400.0});
+    grid_u_ = static_cast<int>(std::ceil(width_ / cell_)) + 1;
+    grid_z_ = static_cast<int>(std::ceil(height_ / cell_)) + 1;
+    cell_sum_.assign(static_cast<std::size_t>(grid_u_) * grid_z_, 0.0);
+    cell_count_.assign(cell_sum_.size(), 0);
+    // Every region lies in this box: the ring reaches ring_outer_m beyond the
+    // sides and the top, the strip below reaches below_gap_m + below_depth_m
+    // under the sill; depths from the leaning band's front to the glass band's back.
+    u_lo = u0_ - options.ring_outer_m;
+    u_hi = u1_ + options.ring_outer_m;
+    z_lo = z0_ - options.below_gap_m - options.below_depth_m;
+    z_hi = z1_ + options.ring_outer_m;
+    depth_lo = std::min(options.window_depth_min_m - options.sash_lean_max * height_,
+                        -options.wall_band_m);
+    depth_hi = std::max(options.window_depth_max_m, options.wall_band_m);
+    return true;
   }
-  const double width = u1 - u0, height = z1 - z0;
-  if (!(width > 0.0) || !(height > 0.0) || !normal.allFinite() || !std::isfinite(wall.offset) ||
-      cloud.temperature_c.size() != cloud.points_data.size()) {
+
+  // One finite point at depth d (> 0 behind the wall plane), u, z; t in °C.
+  void Add(double depth, double u, double z, float t) {
+    const WindowContextOptions& options = *options_;
+    const bool inside = u >= u0_ && u <= u1_ && z >= z0_ && z <= z1_;
+    if (inside) {
+      // The quarters follow a sash leaning into the room about the sill
+      // (session 5): the band's front edge moves forward with the height.
+      const bool leaning_band =
+          depth <= options.window_depth_max_m &&
+          depth >= options.window_depth_min_m - options.sash_lean_max * (z - z0_);
+      if (leaning_band && z >= z1_ - quarter_) {
+        top_.push_back(t);
+        top_depth_.push_back(depth);
+      }
+      if (leaning_band && z <= z0_ + quarter_) {
+        bottom_.push_back(t);
+        bottom_depth_.push_back(depth);
+      }
+      if (depth < options.window_depth_min_m || depth > options.window_depth_max_m) return;
+      window_.push_back(t);
+      inside_points_.push_back(InsidePoint{u - u0_, z - z0_, t});
+      const int iu = std::min(grid_u_ - 1, static_cast<int>((u - u0_) / cell_));
+      const int iz = std::min(grid_z_ - 1, static_cast<int>((z - z0_) / cell_));
+      cell_sum_[static_cast<std::size_t>(iz) * grid_u_ + iu] += t;
+      ++cell_count_[static_cast<std::size_t>(iz) * grid_u_ + iu];
+      const double to_edge = std::min(std::min(u - u0_, u1_ - u), std::min(z - z0_, z1_ - z));
+      if (to_edge <= options.edge_band_m) edge_.push_back(t);
+      if (to_edge >= options.centre_margin_m) centre_.push_back(t);
+      return;
+    }
+    if (std::abs(depth) > options.wall_band_m) return;
+    // Distance outside the rectangle (Chebyshev, in the wall plane).
+    const double du = std::max(u0_ - u, u - u1_), dz = std::max(z0_ - z, z - z1_);
+    const double outside = std::max(du, dz);
+    if (z >= z0_ && outside >= options.ring_inner_m && outside <= options.ring_outer_m) {
+      ring_.push_back(t);
+    }
+    if (u >= u0_ + below_margin_ && u <= u1_ - below_margin_ && z < z0_ - options.below_gap_m &&
+        z >= z0_ - options.below_gap_m - options.below_depth_m) {
+      below_.push_back(t);
+    }
+  }
+
+  // The context of the points added (consumes the accumulated points).
+  WindowContext Finish() {
+    const WindowContextOptions& options = *options_;
+    WindowContext context;
+    const int m = options.min_points;
+    context.window_points = static_cast<int>(window_.size());
+    context.wall_points = static_cast<int>(ring_.size());
+    context.below_points = static_cast<int>(below_.size());
+    context.wall_c = QuantileOrNaN(&ring_, 0.5, m);
+    context.below_c = QuantileOrNaN(&below_, 0.5, m);
+    context.median_c = QuantileOrNaN(&window_, 0.5, m);
+    context.q05_c = QuantileOrNaN(&window_, 0.05, m);
+    context.q95_c = QuantileOrNaN(&window_, 0.95, m);
+    context.top_c = QuantileOrNaN(&top_, 0.5, m);
+    context.bottom_c = QuantileOrNaN(&bottom_, 0.5, m);
+    context.top_depth_m = QuantileOrNaN(&top_depth_, 0.5, m);
+    context.bottom_depth_m = QuantileOrNaN(&bottom_depth_, 0.5, m);
+    context.height_m = height_;
+    context.edge_c = QuantileOrNaN(&edge_, 0.5, m);
+    context.centre_c = QuantileOrNaN(&centre_, 0.5, m);
+    // Fine roughness: each occupied cell's mean against the median of its
+    // occupied 8-neighbours (at least 3 of them).
+    std::vector<double> deviation, edge_deviation;
+    for (int iz = 0; iz < grid_z_; ++iz) {
+      for (int iu = 0; iu < grid_u_; ++iu) {
+        const std::size_t c = static_cast<std::size_t>(iz) * grid_u_ + iu;
+        if (cell_count_[c] == 0) continue;
+        std::vector<double> around;
+        for (int dz = -1; dz <= 1; ++dz) {
+          for (int du = -1; du <= 1; ++du) {
+            const int nu = iu + du, nz = iz + dz;
+            if ((du == 0 && dz == 0) || nu < 0 || nz < 0 || nu >= grid_u_ || nz >= grid_z_) {
+              continue;
+            }
+            const std::size_t k = static_cast<std::size_t>(nz) * grid_u_ + nu;
+            if (cell_count_[k] > 0) around.push_back(cell_sum_[k] / cell_count_[k]);
+          }
+        }
+        if (around.size() < 3) continue;
+        const double d = std::abs(cell_sum_[c] / cell_count_[c] - internal::Quantile(&around, 0.5));
+        deviation.push_back(d);
+        const double cu = (iu + 0.5) * cell_, cz = (iz + 0.5) * cell_;
+        if (std::min(std::min(cu, width_ - cu), std::min(cz, height_ - cz)) <=
+            options.leak_band_m) {
+          edge_deviation.push_back(d);
+        }
+      }
+    }
+    context.fine_deviation_k = QuantileOrNaN(&deviation, 0.9, m);
+    context.edge_fine_deviation_k = QuantileOrNaN(&edge_deviation, 0.9, m);
+    EdgeStrips(inside_points_, width_, height_, context, options, &context);
+    context.window_area_m2 = width_ * height_;
+    // The ring at or above the sill: the Chebyshev annulus minus its part below z0.
+    const double ri = options.ring_inner_m, ro = options.ring_outer_m;
+    context.ring_area_m2 = (width_ + 2 * ro) * (height_ + ro) - (width_ + 2 * ri) * (height_ + ri);
+    context.valid = std::isfinite(context.median_c);
     return context;
   }
-  const double quarter = 0.25 * height;
-  const double below_margin = 0.1 * width;
-  std::vector<double> window, ring, below, top, bottom, edge, centre;
-  // The fine grid over the rectangle (at most 400 × 400 cells: coarser cells
-  // for a huge rectangle rather than unbounded memory).
-  const double cell = std::max({options.fine_cell_m, width / 400.0, height / 400.0});
-  const int grid_u = static_cast<int>(std::ceil(width / cell)) + 1;
-  const int grid_z = static_cast<int>(std::ceil(height / cell)) + 1;
-  std::vector<double> cell_sum(static_cast<std::size_t>(grid_u) * grid_z, 0.0);
-  std::vector<int> cell_count(cell_sum.size(), 0);
-  std::vector<InsidePoint> inside_points;  // for the edge strips (session 4)
+
+  Eigen::Vector2d normal_ = Eigen::Vector2d::Zero();  // the wall's, for grouping
+  double offset_ = 0.0;
+  double u_lo = 0.0, u_hi = 0.0, z_lo = 0.0, z_hi = 0.0, depth_lo = 0.0, depth_hi = 0.0;
+
+ private:
+  const WindowContextOptions* options_ = nullptr;
+  double u0_ = 0.0, u1_ = 0.0, z0_ = 0.0, z1_ = 0.0, width_ = 0.0, height_ = 0.0;
+  double quarter_ = 0.0, below_margin_ = 0.0, cell_ = 0.0;
+  int grid_u_ = 0, grid_z_ = 0;
+  std::vector<double> window_, ring_, below_, top_, bottom_, edge_, centre_;
+  std::vector<double> top_depth_, bottom_depth_;  // d of the top/bottom quarters' points
+  std::vector<double> cell_sum_;
+  std::vector<int> cell_count_;
+  std::vector<InsidePoint> inside_points_;  // for the edge strips (session 4)
+};
+
+// Rectangles sharing one wall line (bitwise equal normal and offset) and the
+// buckets of a 1-D grid along u that list the rectangles whose box meets them.
+struct WallGroup {
+  Eigen::Vector2d normal = Eigen::Vector2d::Zero();
+  double offset = 0.0;
+  double depth_lo = std::numeric_limits<double>::infinity(), depth_hi = -depth_lo;
+  double u_lo = depth_lo, u_hi = -depth_lo, bucket_m = 0.5;
+  std::vector<std::vector<int>> buckets;
+  std::vector<int> members;
+};
+
+}  // namespace
+
+std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
+                                                 const std::vector<WindowRectangle>& rectangles,
+                                                 const WindowContextOptions& options) {
+  std::vector<WindowContext> contexts(rectangles.size());
+  if (!options.IsValid(nullptr) || cloud.temperature_c.size() != cloud.points_data.size()) {
+    return contexts;
+  }
+  std::vector<ContextAccumulator> accumulators(rectangles.size());
+  std::vector<bool> usable(rectangles.size(), false);
+  std::vector<WallGroup> groups;
+  for (std::size_t r = 0; r < rectangles.size(); ++r) {
+    ContextAccumulator& a = accumulators[r];
+    if (!a.Init(rectangles[r].wall, rectangles[r].corners_data, options)) continue;
+    usable[r] = true;
+    auto g = std::find_if(groups.begin(), groups.end(), [&a](const WallGroup& group) {
+      return group.normal == a.normal_ && group.offset == a.offset_;
+    });
+    if (g == groups.end()) {
+      groups.emplace_back();
+      g = groups.end() - 1;
+      g->normal = a.normal_;
+      g->offset = a.offset_;
+    }
+    g->members.push_back(static_cast<int>(r));
+    g->depth_lo = std::min(g->depth_lo, a.depth_lo);
+    g->depth_hi = std::max(g->depth_hi, a.depth_hi);
+    g->u_lo = std::min(g->u_lo, a.u_lo);
+    g->u_hi = std::max(g->u_hi, a.u_hi);
+  }
+  constexpr int kMaxBuckets = 4096;
+  for (WallGroup& g : groups) {
+    g.bucket_m = std::max(0.5, (g.u_hi - g.u_lo) / kMaxBuckets);
+    const int count = static_cast<int>(std::floor((g.u_hi - g.u_lo) / g.bucket_m)) + 1;
+    g.buckets.assign(static_cast<std::size_t>(count), {});
+    for (int r : g.members) {
+      const ContextAccumulator& a = accumulators[r];
+      const int first = static_cast<int>(std::floor((a.u_lo - g.u_lo) / g.bucket_m));
+      const int last = static_cast<int>(std::floor((a.u_hi - g.u_lo) / g.bucket_m));
+      for (int b = std::max(first, 0); b <= std::min(last, count - 1); ++b) {
+        g.buckets[b].push_back(r);
+      }
+    }
+  }
+  // One pass over the cloud: each point goes to the rectangles of each wall
+  // whose box holds it, in cloud order (the same result as one pass each).
   for (std::size_t i = 0; i < cloud.points_data.size(); ++i) {
     const float t = cloud.temperature_c[i];
     const Eigen::Vector3f& p = cloud.points_data[i];
     if (!std::isfinite(t) || !p.allFinite()) continue;
     const Eigen::Vector2d xy(p.x(), p.y());
-    const double depth = wall.offset - normal.dot(xy);  // > 0 behind the wall plane
-    const double u = right.dot(xy);
     const double z = p.z();
-    const bool inside = u >= u0 && u <= u1 && z >= z0 && z <= z1;
-    if (inside) {
-      if (depth < options.window_depth_min_m || depth > options.window_depth_max_m) continue;
-      window.push_back(t);
-      inside_points.push_back(InsidePoint{u - u0, z - z0, t});
-      const int iu = std::min(grid_u - 1, static_cast<int>((u - u0) / cell));
-      const int iz = std::min(grid_z - 1, static_cast<int>((z - z0) / cell));
-      cell_sum[static_cast<std::size_t>(iz) * grid_u + iu] += t;
-      ++cell_count[static_cast<std::size_t>(iz) * grid_u + iu];
-      if (z >= z1 - quarter) top.push_back(t);
-      if (z <= z0 + quarter) bottom.push_back(t);
-      const double to_edge = std::min(std::min(u - u0, u1 - u), std::min(z - z0, z1 - z));
-      if (to_edge <= options.edge_band_m) edge.push_back(t);
-      if (to_edge >= options.centre_margin_m) centre.push_back(t);
-      continue;
-    }
-    if (std::abs(depth) > options.wall_band_m) continue;
-    // Distance outside the rectangle (Chebyshev, in the wall plane).
-    const double du = std::max(u0 - u, u - u1), dz = std::max(z0 - z, z - z1);
-    const double outside = std::max(du, dz);
-    if (z >= z0 && outside >= options.ring_inner_m && outside <= options.ring_outer_m) {
-      ring.push_back(t);
-    }
-    if (u >= u0 + below_margin && u <= u1 - below_margin && z < z0 - options.below_gap_m &&
-        z >= z0 - options.below_gap_m - options.below_depth_m) {
-      below.push_back(t);
-    }
-  }
-  const int m = options.min_points;
-  context.window_points = static_cast<int>(window.size());
-  context.wall_points = static_cast<int>(ring.size());
-  context.below_points = static_cast<int>(below.size());
-  context.wall_c = QuantileOrNaN(&ring, 0.5, m);
-  context.below_c = QuantileOrNaN(&below, 0.5, m);
-  context.median_c = QuantileOrNaN(&window, 0.5, m);
-  context.q05_c = QuantileOrNaN(&window, 0.05, m);
-  context.q95_c = QuantileOrNaN(&window, 0.95, m);
-  context.top_c = QuantileOrNaN(&top, 0.5, m);
-  context.bottom_c = QuantileOrNaN(&bottom, 0.5, m);
-  context.edge_c = QuantileOrNaN(&edge, 0.5, m);
-  context.centre_c = QuantileOrNaN(&centre, 0.5, m);
-  // Fine roughness: each occupied cell's mean against the median of its
-  // occupied 8-neighbours (at least 3 of them).
-  std::vector<double> deviation, edge_deviation;
-  for (int iz = 0; iz < grid_z; ++iz) {
-    for (int iu = 0; iu < grid_u; ++iu) {
-      const std::size_t c = static_cast<std::size_t>(iz) * grid_u + iu;
-      if (cell_count[c] == 0) continue;
-      std::vector<double> around;
-      for (int dz = -1; dz <= 1; ++dz) {
-        for (int du = -1; du <= 1; ++du) {
-          const int nu = iu + du, nz = iz + dz;
-          if ((du == 0 && dz == 0) || nu < 0 || nz < 0 || nu >= grid_u || nz >= grid_z) continue;
-          const std::size_t k = static_cast<std::size_t>(nz) * grid_u + nu;
-          if (cell_count[k] > 0) around.push_back(cell_sum[k] / cell_count[k]);
+    for (const WallGroup& g : groups) {
+      const double depth = g.offset - g.normal.dot(xy);  // > 0 behind the wall plane
+      if (depth < g.depth_lo || depth > g.depth_hi) continue;
+      const Eigen::Vector2d right(-g.normal.y(), g.normal.x());
+      const double u = right.dot(xy);
+      if (!(u >= g.u_lo && u <= g.u_hi)) continue;
+      const int b = std::min(static_cast<int>((u - g.u_lo) / g.bucket_m),
+                             static_cast<int>(g.buckets.size()) - 1);
+      for (int r : g.buckets[b]) {
+        ContextAccumulator& a = accumulators[r];
+        if (u < a.u_lo || u > a.u_hi || z < a.z_lo || z > a.z_hi || depth < a.depth_lo ||
+            depth > a.depth_hi) {
+          continue;
         }
-      }
-      if (around.size() < 3) continue;
-      const double d = std::abs(cell_sum[c] / cell_count[c] - internal::Quantile(&around, 0.5));
-      deviation.push_back(d);
-      const double cu = (iu + 0.5) * cell, cz = (iz + 0.5) * cell;
-      if (std::min(std::min(cu, width - cu), std::min(cz, height - cz)) <= options.leak_band_m) {
-        edge_deviation.push_back(d);
+        a.Add(depth, u, z, t);
       }
     }
   }
-  context.fine_deviation_k = QuantileOrNaN(&deviation, 0.9, m);
-  context.edge_fine_deviation_k = QuantileOrNaN(&edge_deviation, 0.9, m);
-  EdgeStrips(inside_points, width, height, context, options, &context);
-  context.window_area_m2 = width * height;
-  // The ring at or above the sill: the Chebyshev annulus minus its part below z0.
-  const double ri = options.ring_inner_m, ro = options.ring_outer_m;
-  context.ring_area_m2 = (width + 2 * ro) * (height + ro) - (width + 2 * ri) * (height + ri);
-  context.valid = std::isfinite(context.median_c);
-  return context;
+  for (std::size_t r = 0; r < rectangles.size(); ++r) {
+    if (usable[r]) contexts[r] = accumulators[r].Finish();
+  }
+  return contexts;
+}
+
+WindowContext ComputeWindowContext(const ThermalCloud& cloud, const WallLine& wall,
+                                   const std::array<Eigen::Vector3d, 4>& corners_data,
+                                   const WindowContextOptions& options) {
+  return ComputeWindowContexts(cloud, {WindowRectangle{wall, corners_data}}, options).front();
+}
+
+std::vector<std::array<double, kNumContextFeatures>> DetectedWindowsContextFeatures(
+    const ThermalCloud& cloud, const WallResult& walls,
+    const std::vector<DetectedWindow>& windows) {
+  std::vector<WindowRectangle> rectangles;
+  std::vector<int> rectangle_of(windows.size(), -1);
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    const int wall = windows[w].wall;
+    if (wall < 0 || wall >= static_cast<int>(walls.walls.size())) continue;
+    rectangle_of[w] = static_cast<int>(rectangles.size());
+    rectangles.push_back(WindowRectangle{walls.walls[wall], windows[w].corners_data});
+  }
+  const std::vector<WindowContext> contexts = ComputeWindowContexts(cloud, rectangles);
+  std::vector<std::array<double, kNumContextFeatures>> features(windows.size(),
+                                                                NoContextFeatures());
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    if (rectangle_of[w] >= 0) features[w] = ContextFeatures(contexts[rectangle_of[w]]);
+  }
+  return features;
 }
 
 std::array<double, kNumContextFeatures> DetectedWindowContextFeatures(
@@ -331,6 +506,11 @@ std::array<double, kNumContextFeatures> ContextFeatures(const WindowContext& con
     f[kEdgeColdFraction] = std::log(context.edge_cold_fraction + 0.005);
   }
   f[kEdgeFineRoughness] = std::log(context.edge_fine_deviation_k / spread + 0.005);
+  // Session 5: the lean of the sash from the laser's depths (NaN propagates).
+  if (context.height_m > 0.0) {
+    f[kSashLean] = std::clamp(
+        (context.bottom_depth_m - context.top_depth_m) / (0.75 * context.height_m), -1.0, 1.0);
+  }
   return f;
 }
 

@@ -136,6 +136,7 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
     result.failure =
         "labeling needs at least k_neighbours + 1 = " + std::to_string(options.k_neighbours + 1) +
         " points with finite position and temperature, has " + std::to_string(n);
+    result.no_evidence = true;
     return result;
   }
 

@@ -78,16 +78,20 @@ PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& opt
 
   const auto start = std::chrono::steady_clock::now();
   const LabelingOptions labeling_options = LabelingOptionsOf(options);
-  for (DetectedWindow& window : detection.windows) {
-    // The window's surroundings (wall, strip below, rows; label_context.h).
-    LabelingResult labeled = LabelWindow(
-        window.sample_points, window.sample_temperature_c,
-        DetectedWindowContextFeatures(cloud, detection.walls, window), labeling_options);
+  // The windows' surroundings (wall, strip below, rows; label_context.h), all
+  // in one pass over the cloud.
+  const std::vector<std::array<double, kNumContextFeatures>> context_features =
+      DetectedWindowsContextFeatures(cloud, detection.walls, detection.windows);
+  for (std::size_t w = 0; w < detection.windows.size(); ++w) {
+    DetectedWindow& window = detection.windows[w];
+    LabelingResult labeled = LabelWindow(window.sample_points, window.sample_temperature_c,
+                                         context_features[w], labeling_options);
     if (!labeled.ok) {
       // A window too small to label keeps its detection; its posterior stays
       // uniform so scoring counts it as uncertain rather than confident.
       window.posterior.fill(1.0 / kNumLabels);
       window.p_error = 1.0 - 1.0 / kNumLabels;
+      window.labeled = false;
       continue;
     }
     window.label = labeled.label;

@@ -14,7 +14,7 @@ import numpy as np
 
 NAMES = ['a', 'b', 'coldness', 'below_cooling', 'vertical_tilt', 'edge_contrast', 'fill',
          'cold_tail', 'fine_roughness', 'edge_cold_max', 'edge_cold_range', 'edge_streak',
-         'edge_fine_roughness', 'edge_cold_fraction']
+         'edge_fine_roughness', 'edge_cold_fraction', 'sash_lean']
 L = {'closed': 0, 'open': 1, 'damaged': 2}
 TILT = NAMES.index('vertical_tilt')
 
@@ -32,6 +32,8 @@ def load(f):
         P = np.array(w['points'], float)
         t = np.array([np.nan if x is None else x for x in w['t']], float)
         ok = np.isfinite(t)
+        if ok.sum() < 5:  # no evidence (the fit skips these windows too)
+            continue
         P, t = P[ok], t[ok]
         v = t.var()
         r = knn_rough(P, t).mean()

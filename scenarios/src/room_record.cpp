@@ -102,6 +102,9 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
         }
         outcome.predicted = *label;
         outcome.log_loss = o.at("log_loss").get<double>();
+        // A matched window without labeling evidence (record version 5).
+        outcome.labelled = o.at("labelled").get<bool>();
+        if (!outcome.labelled) ++s.unlabelled[TrueLabelIndex(outcome.state)];
       }
       s.window_outcomes.push_back(std::move(outcome));
     }
@@ -126,6 +129,8 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
     s.mapping_edge_points = mapping.value("edge_points", std::size_t{0});
     s.mapping_coloured_points = mapping.value("coloured_points", std::size_t{0});
     s.mapping_occluded_points = mapping.value("occluded_points", std::size_t{0});
+    s.mapping_window_median_abs_error_k = mapping.value("window_median_abs_error_k", 0.0);
+    s.mapping_window_points = mapping.value("window_points", std::size_t{0});
     s.mapping_occlusion_scored =
         mapping.contains("occlusion_error_rate") && mapping["occlusion_error_rate"].is_number();
     if (s.mapping_occlusion_scored) {

@@ -246,9 +246,16 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
     const double posterior = dw.posterior[true_label];
     outcome.log_loss =
         -std::log(std::max(std::isfinite(posterior) ? posterior : 0.0, kMinPosterior));
+    outcome.labelled = dw.labeled;
     ++score.matched_windows;
     score.sum_iou += p.iou;
-    ++score.confusion[true_label][predicted];
+    // A window labeling had no evidence for is no prediction: kept out of the
+    // confusion matrix, an error in the accuracy (scenarios/README.md).
+    if (dw.labeled) {
+      ++score.confusion[true_label][predicted];
+    } else {
+      ++score.unlabelled[true_label];
+    }
     score.sum_log_loss += outcome.log_loss;
   }
 
@@ -262,6 +269,10 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
     errors.reserve(mapping.mapped_c.size());
     const bool edges = mapping.near_depth_edge.size() == mapping.mapped_c.size();
     const bool occlusion = mapping.occluded.size() == mapping.mapped_c.size();
+    const bool window_flags = mapping.on_window.size() == mapping.mapped_c.size();
+    std::vector<double> window_errors;
+    if (!mapping.on_window.empty() && !window_flags)
+      score.detail["mapping_error"] = "on_window flags differ in length; window error not scored";
     if (!mapping.near_depth_edge.empty() && !edges)
       score.detail["mapping_error"] = "near_depth_edge flags differ in length; not used";
     if (!mapping.occluded.empty() && !occlusion)
@@ -273,6 +284,8 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
         score.mapping_occluded_points += mapping.occluded[i] ? 1 : 0;
       }
       if (!std::isfinite(m) || !std::isfinite(t)) continue;
+      if (window_flags && mapping.on_window[i])
+        window_errors.push_back(std::abs(static_cast<double>(m) - t));
       if (edges && mapping.near_depth_edge[i]) {
         ++score.mapping_edge_points;
         continue;
@@ -281,6 +294,8 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
     }
     score.mapping_points = errors.size();
     score.mapping_median_abs_error_k = Median(std::move(errors));
+    score.mapping_window_points = window_errors.size();
+    score.mapping_window_median_abs_error_k = Median(std::move(window_errors));
     score.mapping_occlusion_scored = occlusion;
     score.mapping_occlusion_error_rate =
         Ratio(static_cast<double>(score.mapping_occluded_points),
@@ -331,10 +346,11 @@ ObservableTally CountObservable(const RoomScore& s) {
 nlohmann::json RoomScoreToJson(const RoomScore& s) {
   const double precision = Ratio(s.matched_windows, s.detected_windows, 1.0);
   const double recall = Ratio(s.matched_windows, s.true_windows, 1.0);
-  int correct = 0;
+  int correct = 0, unlabelled = 0;
   nlohmann::json confusion = nlohmann::json::object();
   for (int t = 0; t < 3; ++t) {
     correct += s.confusion[t][t];
+    unlabelled += s.unlabelled[t];
     for (int p = 0; p < 3; ++p) confusion[kLabelNames[t]][kLabelNames[p]] = s.confusion[t][p];
   }
   nlohmann::json outcomes = nlohmann::json::array();
@@ -350,6 +366,7 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
       j["detected"] = o.detected;
       j["iou"] = o.iou;
       j["predicted"] = core::ToString(o.predicted);
+      j["labelled"] = o.labelled;
       j["log_loss"] = o.log_loss;
     }
     outcomes.push_back(j);
@@ -382,6 +399,7 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
           {"labels",
            {{"accuracy", Ratio(correct, s.matched_windows, 0.0)},
             {"confusion", confusion},
+            {"unlabelled", unlabelled},
             {"log_loss", Ratio(s.sum_log_loss, s.matched_windows, 0.0)}}},
           {"mapping",
            {{"median_abs_error_k", s.mapping_median_abs_error_k},
@@ -391,7 +409,9 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
                                          ? nlohmann::json(s.mapping_occlusion_error_rate)
                                          : nlohmann::json(nullptr)},
             {"coloured_points", s.mapping_coloured_points},
-            {"occluded_points", s.mapping_occluded_points}}},
+            {"occluded_points", s.mapping_occluded_points},
+            {"window_median_abs_error_k", s.mapping_window_median_abs_error_k},
+            {"window_points", s.mapping_window_points}}},
           {"runtime_s", {{"total", s.runtime_s}}},
           {"detail", s.detail}};
 }
@@ -405,6 +425,7 @@ struct Tally {
   int inferred_walls = 0;
   double sum_inferred_offset = 0;
   int confusion[3][3] = {{0}};
+  int unlabelled[3] = {0};
   void Add(const RoomScore& s) {
     ++rooms;
     sum_confidence += s.wall_confidence;
@@ -421,8 +442,10 @@ struct Tally {
     matched += s.matched_windows;
     sum_iou += s.sum_iou;
     sum_log_loss += s.sum_log_loss;
-    for (int t = 0; t < 3; ++t)
+    for (int t = 0; t < 3; ++t) {
+      unlabelled[t] += s.unlabelled[t];
       for (int p = 0; p < 3; ++p) confusion[t][p] += s.confusion[t][p];
+    }
   }
   int Correct() const { return confusion[0][0] + confusion[1][1] + confusion[2][2]; }
   double Precision() const { return Ratio(matched, detected, 1.0); }
@@ -434,7 +457,7 @@ struct Tally {
 nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                          const std::vector<RoomScore>& rooms, double total_runtime_s) {
   Tally all;
-  std::vector<double> mapping_medians;
+  std::vector<double> mapping_medians, window_medians;
   std::size_t coloured = 0, occluded = 0, edge_points = 0;
   int occlusion_rooms = 0;
   double max_room_occlusion = 0.0;
@@ -450,6 +473,7 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
     all.Add(s);
     observable.Add(s);
     if (s.mapping_points > 0) mapping_medians.push_back(s.mapping_median_abs_error_k);
+    if (s.mapping_window_points > 0) window_medians.push_back(s.mapping_window_median_abs_error_k);
     edge_points += s.mapping_edge_points;
     if (s.mapping_occlusion_scored) {
       ++occlusion_rooms;
@@ -467,7 +491,8 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
       if (o.detected >= 0) {
         ++st.detected;
         st.sum_iou += o.iou;
-        st.correct += static_cast<int>(o.predicted) == TrueLabelIndex(o.state) ? 1 : 0;
+        st.correct +=
+            o.labelled && static_cast<int>(o.predicted) == TrueLabelIndex(o.state) ? 1 : 0;
       }
     }
   }
@@ -501,17 +526,26 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
   j["labels"] = {{"accuracy", Ratio(all.Correct(), all.matched, 0.0)},
                  {"confusion", confusion},
                  {"log_loss", Ratio(all.sum_log_loss, all.matched, 0.0)},
-                 {"matched", all.matched}};
-  j["mapping"] = {{"median_abs_error_k", Median(mapping_medians)},
-                  {"rooms", static_cast<int>(mapping_medians.size())},
-                  {"edge_points", edge_points},
-                  {"occlusion_error_rate",
-                   occlusion_rooms ? nlohmann::json(coloured ? static_cast<double>(occluded) /
-                                                                   static_cast<double>(coloured)
-                                                             : 0.0)
-                                   : nlohmann::json(nullptr)},
-                  {"max_room_occlusion_error_rate", max_room_occlusion},
-                  {"occlusion_rooms", occlusion_rooms}};
+                 {"matched", all.matched},
+                 {"unlabelled", all.unlabelled[0] + all.unlabelled[1] + all.unlabelled[2]},
+                 {"unlabelled_by_true",
+                  {{kLabelNames[0], all.unlabelled[0]},
+                   {kLabelNames[1], all.unlabelled[1]},
+                   {kLabelNames[2], all.unlabelled[2]}}}};
+  j["mapping"] = {
+      {"median_abs_error_k", Median(mapping_medians)},
+      {"rooms", static_cast<int>(mapping_medians.size())},
+      {"edge_points", edge_points},
+      {"occlusion_error_rate",
+       occlusion_rooms
+           ? nlohmann::json(coloured ? static_cast<double>(occluded) / static_cast<double>(coloured)
+                                     : 0.0)
+           : nlohmann::json(nullptr)},
+      {"max_room_occlusion_error_rate", max_room_occlusion},
+      {"occlusion_rooms", occlusion_rooms},
+      {"window_median_abs_error_k",
+       window_medians.empty() ? nlohmann::json(nullptr) : nlohmann::json(Median(window_medians))},
+      {"window_rooms", static_cast<int>(window_medians.size())}};
   j["runtime_s"] = {{"total", total_runtime_s}};
   j["failures"] = failures;
   nlohmann::json states = nlohmann::json::object();

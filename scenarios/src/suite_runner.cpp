@@ -219,7 +219,10 @@ MappingTruth MappingTruthOf(const SimulatedRoom& room) {
   truth.mapped_c = room.mapping.cloud.temperature_c;
   truth.points_data = room.mapping.cloud.points_data;  // which true windows it observes
   for (const auto& station : room.recording.truth) {
-    for (const auto& point : station) truth.true_c.push_back(point.temperature_c);
+    for (const auto& point : station) {
+      truth.true_c.push_back(point.temperature_c);
+      truth.on_window.push_back(point.window >= 0 ? 1 : 0);
+    }
   }
   // Occlusion errors need the world again (ray casts from the true cameras);
   // depth edges come from the raw scans. Both only score, never feed the pipeline.
@@ -351,19 +354,34 @@ std::string SummaryText(const json& summary) {
   }
   out << "  windows  precision " << num(summary, "windows", "precision", 3) << "  recall "
       << num(summary, "windows", "recall", 3) << "  f1 " << num(summary, "windows", "f1", 3)
-      << "  mean_iou " << num(summary, "windows", "mean_iou", 3) << "\n";
+      << "  mean_iou " << num(summary, "windows", "mean_iou", 3);
+  if (summary.contains("windows") && summary["windows"].contains("recall_observable") &&
+      summary["windows"]["recall_observable"].is_number()) {
+    out << "  recall_observable " << num(summary, "windows", "recall_observable", 3) << " ("
+        << summary["windows"].value("matched_observable", 0) << " of "
+        << summary["windows"].value("observable", 0) << " seen)";
+  }
+  out << "\n";
   out << "  labels   accuracy " << num(summary, "labels", "accuracy", 3) << "  log_loss "
       << num(summary, "labels", "log_loss", 3) << "\n";
   if (summary.contains("labels") && summary["labels"].contains("confusion")) {
     out << "           confusion (true → predicted closed/open/damaged):\n";
-    for (const auto& [truth, row] : summary["labels"]["confusion"].items()) {
+    const json& confusion = summary["labels"]["confusion"];
+    for (const char* truth : {"closed", "open", "damaged"}) {  // the matrix's order, not the keys'
+      if (!confusion.contains(truth)) continue;
       out << "             " << std::setw(8) << std::left << truth << std::right;
-      for (const char* p : {"closed", "open", "damaged"}) out << std::setw(5) << row.value(p, 0);
+      for (const char* p : {"closed", "open", "damaged"})
+        out << std::setw(5) << confusion[truth].value(p, 0);
       out << "\n";
     }
   }
-  out << "  mapping  median_abs_error_k " << num(summary, "mapping", "median_abs_error_k", 3)
-      << "\n";
+  out << "  mapping  median_abs_error_k " << num(summary, "mapping", "median_abs_error_k", 3);
+  if (summary.contains("mapping") && summary["mapping"].contains("window_median_abs_error_k") &&
+      summary["mapping"]["window_median_abs_error_k"].is_number()) {
+    out << "  on windows (edges included) "
+        << num(summary, "mapping", "window_median_abs_error_k", 3);
+  }
+  out << "\n";
   if (summary.contains("window_statistics")) {
     out << "  true windows (median variance K² / roughness K of mapped temperatures):\n";
     for (const auto& [state, w] : summary["window_statistics"].items()) {

@@ -828,12 +828,19 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
 // What a Scanner keeps between scans: each worker's column slots and scratch,
 // and the staging buffers of chunks finished ahead of their turn.
 struct Scanner::Workspace {
-  struct Worker {
+  struct alignas(64) Worker {  // a cache line of its own: no false sharing
     ColumnHits slots[3];
     ColumnScratch scratch;
     std::vector<RTCRayHit> stream;  // primary rays of one column
+    // Within one scan: the stream has been prepared, and (resume) the slots
+    // slot_prev and slot_cur hold columns resume_col − 1 and resume_col, the
+    // two a chunk starting at resume_col would trace first.
+    bool prepared = false, resume = false;
+    std::uint32_t resume_col = 0;
+    unsigned slot_prev = 0, slot_cur = 1;
   };
   std::vector<Worker> workers;
+  std::vector<std::uint32_t> chunk_begin;  // first column of each chunk, then the end
   // Staging per chunk of the current scan.
   std::vector<StagedColumns> staged;
   std::vector<StagedColumns> free_buffers;  // staging to reuse
@@ -940,17 +947,27 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   // Work items of consecutive columns: long enough that re-tracing the two
   // neighbour columns at each end costs little, short enough that every
   // thread gets several; one thread takes the whole span at once (it never
-  // stages, and traces only two columns twice). The size never changes a
+  // stages, and traces only two columns twice). Shared chunks shrink towards
+  // the end of the span (each is 1/(2·threads) of what is left, within
+  // [kMinChunkColumns, kMaxSharedChunkColumns]), so the threads run out of
+  // work nearly together: the last items are small. The sizes never change a
   // result (every column's draws come from its own stream).
-  const std::uint32_t span = col_end - col_begin;
-  const std::uint32_t chunk_columns =
-      threads == 1 ? span
-                   : std::clamp<std::uint32_t>(span / (4 * threads), kMinChunkColumns,
-                                               kMaxSharedChunkColumns);
-  const std::uint32_t num_chunks = (span + chunk_columns - 1) / chunk_columns;
+  std::vector<std::uint32_t>& chunk_begin = workspace.chunk_begin;  // + span end
+  chunk_begin.clear();
+  for (std::uint32_t c = col_begin; c < col_end;) {
+    chunk_begin.push_back(c);
+    const std::uint32_t left = col_end - c;
+    c += threads == 1
+             ? left
+             : std::min(left, std::clamp<std::uint32_t>((left + 2 * threads - 1) / (2 * threads),
+                                                        kMinChunkColumns, kMaxSharedChunkColumns));
+  }
+  chunk_begin.push_back(col_end);
+  const auto num_chunks = static_cast<std::uint32_t>(chunk_begin.size() - 1);
   const std::size_t rows = setup.grid.rows;
   const unsigned pool_size = std::min<unsigned>(threads, num_chunks);
   if (workspace.workers.size() < pool_size) workspace.workers.resize(pool_size);
+  for (Workspace::Worker& w : workspace.workers) w.prepared = w.resume = false;  // a new scan
 
   // Workers take chunks in order, and the output is appended strictly in
   // chunk order. The worker whose chunk is next in line ("the head", chunk ==
@@ -1020,18 +1037,29 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
           }
         }
         bool head = appended.load(std::memory_order_acquire) == chunk;
-        const std::uint32_t c0 = col_begin + chunk * chunk_columns;
-        if (!head) staging.Reserve(chunk_columns * rows);
+        const std::uint32_t c0 = chunk_begin[chunk];
+        const std::uint32_t c1 = chunk_begin[chunk + 1];
+        if (!head) staging.Reserve((c1 - c0) * rows);
         staging.first_col = c0;
         staging.columns = 0;
-        const std::uint32_t c1 = std::min(col_end, c0 + chunk_columns);
-        // Slots rotate: prev, current, next.
+        // Slots rotate: prev, current, next. A chunk that starts where this
+        // worker's last one ended has its first two columns traced already.
         ColumnHits* prev = &mine.slots[0];
         ColumnHits* cur = &mine.slots[1];
         ColumnHits* nxt = &mine.slots[2];
-        PrepareStream(setup, &mine.stream);
-        TraceColumn(setup, (c0 + cols - 1) % cols, &mine.stream, prev);
-        TraceColumn(setup, c0, &mine.stream, cur);
+        if (!mine.prepared) {
+          PrepareStream(setup, &mine.stream);
+          mine.prepared = true;
+        }
+        if (mine.resume && mine.resume_col == c0) {
+          prev = &mine.slots[mine.slot_prev];
+          cur = &mine.slots[mine.slot_cur];
+          nxt = &mine.slots[3 - mine.slot_prev - mine.slot_cur];
+        } else {
+          TraceColumn(setup, (c0 + cols - 1) % cols, &mine.stream, prev);
+          TraceColumn(setup, c0, &mine.stream, cur);
+        }
+        mine.resume = false;  // until this chunk is done
         for (std::uint32_t c = c0; c < c1; ++c) {
           TraceColumn(setup, (c + 1) % cols, &mine.stream, nxt);
           if (!head && appended.load(std::memory_order_acquire) == chunk) {
@@ -1050,6 +1078,10 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
           std::swap(prev, cur);
           std::swap(cur, nxt);
         }
+        mine.resume = true;
+        mine.resume_col = c1;
+        mine.slot_prev = static_cast<unsigned>(prev - mine.slots);
+        mine.slot_cur = static_cast<unsigned>(cur - mine.slots);
         {
           std::unique_lock<std::mutex> lock(order_mutex);
           if (head) {

@@ -8,11 +8,11 @@
 #   thermo thresholds OUT/robust/summary.json OUT/paper/summary.json \
 #     --margin 0.03 --items 1 --error-margin 0.25 --out tests/accuracy/thresholds.yaml
 # (or `tools/regenerate_results.sh --thresholds` from its fresh reference run).
-# Values: session 4 final runs (2026-12-13 ~17:33 UTC, out/s4/{robust,paper}), both variants.
-# Loosened against session 3 (said in the session-4 note): only the paper baseline, whose
-# labels.accuracy is over 9 matched windows (7 → 5 correct after the frame-glass field fix
-# and the two redrawn rooms) and whose mean_iou moved 0.726 → 0.720; robust mapping keeps
-# its bound (measured 0.1158, max 0.1499).
+# Values: session 5 final runs (2026-12-13 ~20:30 UTC, out/s5/{robust,paper}), both variants.
+# Loosened against session 4 (said in the session-5 note): only robust windows.mean_iou
+# (0.930 → 0.922 measured, min 0.8999 → 0.8923): the 11 windows detection now also finds
+# are partly seen ones matched at IoU 0.57–0.84; no other window's IoU moved by > 0.005.
+# The paper baseline is unchanged.
 schema: thermo-thresholds/1
 suite: regression
 variants:
@@ -20,12 +20,12 @@ variants:
     walls.success_rate: {min: 0.9700, measured: 1.0000}
     walls.mean_offset_error_m: {max: 0.0073, measured: 0.0018}
     walls.mean_angle_error_deg: {max: 0.0087, measured: 0.0029}
-    windows.precision: {min: 0.9271, measured: 0.9572}
-    windows.recall: {min: 0.8948, measured: 0.9248}
-    windows.f1: {min: 0.9107, measured: 0.9407}
-    windows.mean_iou: {min: 0.8999, measured: 0.9300}
-    labels.accuracy: {min: 0.8927, measured: 0.9228}
-    labels.log_loss: {max: 0.2824, measured: 0.2219}
+    windows.precision: {min: 0.9661, measured: 0.9961}
+    windows.recall: {min: 0.9361, measured: 0.9662}
+    windows.f1: {min: 0.9509, measured: 0.9809}
+    windows.mean_iou: {min: 0.8923, measured: 0.9224}
+    labels.accuracy: {min: 0.8999, measured: 0.9300}
+    labels.log_loss: {max: 0.2715, measured: 0.2132}
     mapping.median_abs_error_k: {max: 0.1499, measured: 0.1158}
   paper:
     walls.success_rate: {min: 0.1773, measured: 0.2073}

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace thermo::core {
 namespace {
@@ -204,6 +206,131 @@ TEST(WindowContext, MissingRegionsAreNaNAndBadInputIsInvalid) {
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("leak_band_m"), std::string::npos);
   EXPECT_FALSE(ComputeWindowContext(s.cloud, s.wall, s.corners, options).valid);
+  options = WindowContextOptions();
+  options.sash_lean_max = -0.1;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("sash_lean_max"), std::string::npos);
+}
+
+// The window of MakeWall with its sash tilted into the room by `angle_deg`
+// about the sill: the glass at depth 0.15 − z·tan(angle), 16 − 4z °C (colder at
+// the top, where the outdoor air comes in), the outdoors behind.
+SyntheticWall MakeTiltedSash(double angle_deg) {
+  SyntheticWall s = MakeWall();
+  const double lean = std::tan(angle_deg * 3.14159265358979323846 / 180.0);
+  ThermalCloud cloud;
+  for (std::size_t i = 0; i < s.cloud.points_data.size(); ++i) {
+    const Eigen::Vector3f& p = s.cloud.points_data[i];
+    const bool glass = std::abs(p.x()) <= 0.5f && p.z() >= 0.0f && p.z() <= 1.0f &&
+                       std::abs(p.y() - 2.15f) < 1e-4f;
+    if (!glass) {
+      Add(&cloud, p.x(), p.y(), p.z(), s.cloud.temperature_c[i]);
+      continue;
+    }
+    Add(&cloud, p.x(), 2.15 - p.z() * lean, p.z(), 16.0 - 4.0 * p.z());
+  }
+  s.cloud = cloud;
+  return s;
+}
+
+TEST(WindowContext, SashLeanFollowsATiltedSashAndIsZeroOnAFlatPane) {
+  // A flat pane: every glass point at the same depth, no lean.
+  const WindowContext flat =
+      ComputeWindowContext(MakeWall().cloud, MakeWall().wall, MakeWall().corners);
+  ASSERT_TRUE(flat.valid);
+  EXPECT_NEAR(flat.top_depth_m, 0.15, 1e-6);
+  EXPECT_NEAR(ContextFeatures(flat)[kSashLean], 0.0, 1e-6);
+  for (double angle : {5.0, 15.0, 20.0}) {
+    const SyntheticWall s = MakeTiltedSash(angle);
+    const WindowContext c = ComputeWindowContext(s.cloud, s.wall, s.corners);
+    ASSERT_TRUE(c.valid) << angle;
+    const auto f = ContextFeatures(c);
+    // The quarters' median depths lie on the plane: the lean is tan(angle)
+    // (the medians of z in the top and bottom quarters are 0.75 apart on the
+    // 1 cm grid: 0.875 − 0.125).
+    EXPECT_NEAR(f[kSashLean], std::tan(angle * 3.14159265358979323846 / 180.0), 0.01) << angle;
+    // Colder at the top: the tilted sash's gradient.
+    ASSERT_TRUE(std::isfinite(f[kVerticalTilt])) << angle;
+    EXPECT_LT(f[kVerticalTilt], 0.0) << angle;
+  }
+  // At 20° the whole top quarter is more than 5 cm in front of the wall plane:
+  // with a band that does not lean (session 4) the top is unknown.
+  WindowContextOptions upright;
+  upright.sash_lean_max = 0.0;
+  const SyntheticWall steep = MakeTiltedSash(20.0);
+  const auto f =
+      ContextFeatures(ComputeWindowContext(steep.cloud, steep.wall, steep.corners, upright));
+  EXPECT_TRUE(std::isnan(f[kVerticalTilt]));
+  EXPECT_TRUE(std::isnan(f[kSashLean]));
+}
+
+// Bitwise equality of two feature arrays, NaN equal to NaN.
+void ExpectSameFeatures(const std::array<double, kNumContextFeatures>& a,
+                        const std::array<double, kNumContextFeatures>& b, const std::string& what) {
+  for (int k = 0; k < kNumContextFeatures; ++k) {
+    if (std::isnan(a[k]) || std::isnan(b[k])) {
+      EXPECT_TRUE(std::isnan(a[k]) && std::isnan(b[k])) << what << " feature " << k;
+    } else {
+      EXPECT_EQ(a[k], b[k]) << what << " feature " << k;
+    }
+  }
+}
+
+TEST(WindowContext, OnePassOverManyWindowsEqualsOnePassEach) {
+  // Three windows on the y = 2 wall (two of them overlapping boxes, one a
+  // tilted sash), one on the x = 1.8 wall and one whose wall is missing, in a
+  // cloud that also holds the second wall's points.
+  SyntheticWall s = MakeTiltedSash(12.0);
+  const SyntheticWall flat = MakeWall(true, true, 5.0);
+  for (std::size_t i = 0; i < flat.cloud.points_data.size(); i += 3) {
+    const Eigen::Vector3f& p = flat.cloud.points_data[i];
+    // The second wall: the synthetic wall turned to x = 1.8 (normal (−1, 0)).
+    Add(&s.cloud, 1.8 + (p.y() - 2.0), p.x(), p.z(), flat.cloud.temperature_c[i]);
+  }
+  WallResult walls;
+  walls.walls[0] = s.wall;
+  walls.walls[1].normal = Eigen::Vector2d(-1.0, 0.0);
+  walls.walls[1].offset = -1.8;
+  std::vector<DetectedWindow> windows(5);
+  windows[0].wall = 0;
+  windows[0].corners_data = s.corners;
+  windows[1].wall = 0;
+  windows[1].corners_data = {Eigen::Vector3d(-1.2, 2.0, 0.3), Eigen::Vector3d(-0.3, 2.0, 0.3),
+                             Eigen::Vector3d(-0.3, 2.0, 1.2), Eigen::Vector3d(-1.2, 2.0, 1.2)};
+  windows[2].wall = 0;
+  windows[2].corners_data = {Eigen::Vector3d(0.6, 2.0, 0.1), Eigen::Vector3d(1.4, 2.0, 0.1),
+                             Eigen::Vector3d(1.4, 2.0, 0.9), Eigen::Vector3d(0.6, 2.0, 0.9)};
+  windows[3].wall = 1;
+  // On the x = 1.8 wall, u = −n_y·x + n_x·y = −y: the window at y ∈ [−0.5, 0.5].
+  windows[3].corners_data = {Eigen::Vector3d(1.8, 0.5, 0.0), Eigen::Vector3d(1.8, -0.5, 0.0),
+                             Eigen::Vector3d(1.8, -0.5, 1.0), Eigen::Vector3d(1.8, 0.5, 1.0)};
+  windows[4].wall = 7;  // no such wall
+  windows[4].corners_data = s.corners;
+  const auto together = DetectedWindowsContextFeatures(s.cloud, walls, windows);
+  ASSERT_EQ(together.size(), windows.size());
+  int finite_windows = 0;
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    ExpectSameFeatures(together[w], DetectedWindowContextFeatures(s.cloud, walls, windows[w]),
+                       "window " + std::to_string(w));
+    finite_windows += std::isfinite(together[w][kColdness]) ? 1 : 0;
+  }
+  EXPECT_EQ(finite_windows, 4);  // every window but the one without a wall
+  EXPECT_GT(together[0][kSashLean], 0.15);
+  EXPECT_NEAR(together[3][kSashLean], 0.0, 1e-6);
+  // The contexts themselves, through ComputeWindowContexts.
+  std::vector<WindowRectangle> rectangles;
+  for (int w = 0; w < 4; ++w) {
+    rectangles.push_back(WindowRectangle{walls.walls[windows[w].wall], windows[w].corners_data});
+  }
+  const std::vector<WindowContext> contexts = ComputeWindowContexts(s.cloud, rectangles);
+  for (int w = 0; w < 4; ++w) {
+    const WindowContext one =
+        ComputeWindowContext(s.cloud, rectangles[w].wall, rectangles[w].corners_data);
+    EXPECT_EQ(contexts[w].window_points, one.window_points) << w;
+    EXPECT_EQ(contexts[w].wall_points, one.wall_points) << w;
+    EXPECT_EQ(contexts[w].below_points, one.below_points) << w;
+  }
+  EXPECT_TRUE(ComputeWindowContexts(s.cloud, {}).empty());
 }
 
 }  // namespace

@@ -122,6 +122,31 @@ TEST(ScoringTest, SwappedLabelLandsInTheConfusionMatrix) {
   EXPECT_NEAR(ScoreRoom("score_room", r, truth, {}).sum_log_loss, -std::log(1e-12), 1e-9);
 }
 
+TEST(ScoringTest, UnlabelledWindowIsAnErrorOutsideTheConfusionMatrix) {
+  const GroundTruth truth = Truth();
+  core::PipelineResult r = Perfect(truth);
+  // Truth a (closed) had no labeling evidence: the default label "closed" and a
+  // uniform posterior must not count as a correct prediction.
+  r.windows[2].posterior = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+  r.windows[2].labeled = false;
+  const RoomScore s = ScoreRoom("score_room", r, truth, {});
+  EXPECT_EQ(s.matched_windows, 3);
+  EXPECT_EQ(s.confusion[0][0], 0);
+  EXPECT_EQ(s.unlabelled[0], 1);
+  EXPECT_FALSE(s.window_outcomes[0].labelled);
+  EXPECT_TRUE(s.window_outcomes[1].labelled);
+  EXPECT_NEAR(s.sum_log_loss, std::log(3.0), 1e-12);
+  const nlohmann::json j = RoomScoreToJson(s);
+  EXPECT_NEAR(j["labels"]["accuracy"].get<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_EQ(j["labels"]["unlabelled"].get<int>(), 1);
+  const nlohmann::json summary = Summarize("unit", "robust", {s, s}, 1.0);
+  EXPECT_NEAR(summary["labels"]["accuracy"].get<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_EQ(summary["labels"]["unlabelled"].get<int>(), 2);
+  EXPECT_EQ(summary["labels"]["unlabelled_by_true"]["closed"].get<int>(), 2);
+  EXPECT_EQ(summary["labels"]["unlabelled_by_true"]["open"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(summary["by_state"]["closed"]["label_accuracy"].get<double>(), 0.0);
+}
+
 TEST(ScoringTest, WallTolerances) {
   const GroundTruth truth = Truth();
   core::PipelineResult r = Perfect(truth);
@@ -206,6 +231,42 @@ TEST(ScoringTest, MappingMedianIgnoresUnseenPoints) {
   s = ScoreRoom("r", Perfect(truth), truth, m);
   EXPECT_EQ(s.mapping_points, 0u);
   EXPECT_TRUE(s.detail.contains("mapping_error"));
+}
+
+TEST(ScoringTest, WindowMappingErrorKeepsDepthEdgePoints) {
+  const GroundTruth truth = Truth();
+  const float nan = std::nanf("");
+  MappingTruth m;
+  // errors 0.5 (wall), 1 (window, edge), 2 (window), 4 (window, edge), unseen window point
+  m.mapped_c = {20.5f, 19.0f, 16.0f, 22.0f, nan};
+  m.true_c = {20.0f, 18.0f, 18.0f, 18.0f, 18.0f};
+  m.near_depth_edge = {0, 1, 0, 1, 0};
+  m.on_window = {0, 1, 1, 1, 1};
+  RoomScore s = ScoreRoom("r", Perfect(truth), truth, m);
+  EXPECT_EQ(s.mapping_points, 2u);  // the edge points are out of the room-wide error
+  EXPECT_NEAR(s.mapping_median_abs_error_k, 1.25, 1e-6);
+  EXPECT_EQ(s.mapping_window_points, 3u);
+  EXPECT_NEAR(s.mapping_window_median_abs_error_k, 2.0, 1e-6);
+  const nlohmann::json j = RoomScoreToJson(s);
+  EXPECT_EQ(j["mapping"]["window_points"], 3);
+  EXPECT_NEAR(j["mapping"]["window_median_abs_error_k"].get<double>(), 2.0, 1e-6);
+
+  // Summary: median over the rooms with window points; null when none has any.
+  m.mapped_c[2] = 18.0f;  // window errors 1, 0, 4 → median 1
+  const RoomScore other = ScoreRoom("r2", Perfect(truth), truth, m);
+  const RoomScore unknown = ScoreRoom("r3", Perfect(truth), truth, {});
+  EXPECT_EQ(unknown.mapping_window_points, 0u);
+  const nlohmann::json summary = Summarize("unit", "robust", {s, other, unknown}, 1.0);
+  EXPECT_NEAR(summary["mapping"]["window_median_abs_error_k"].get<double>(), 1.5, 1e-6);
+  EXPECT_EQ(summary["mapping"]["window_rooms"], 2);
+  EXPECT_TRUE(Summarize("unit", "robust", {unknown}, 1.0)["mapping"]["window_median_abs_error_k"]
+                  .is_null());
+
+  // Flags of the wrong length are not used, and the score says so.
+  m.on_window.pop_back();
+  const RoomScore wrong = ScoreRoom("r4", Perfect(truth), truth, m);
+  EXPECT_EQ(wrong.mapping_window_points, 0u);
+  EXPECT_TRUE(wrong.detail.contains("mapping_error"));
 }
 
 // A point at window w's centre, `inward` metres off its wall plane into the room.

@@ -202,10 +202,14 @@ TEST(RoomRecord, RoundTripGivesTheSameSummary) {
     s.mapping_coloured_points = 900;
     s.mapping_occluded_points = 9 * k;
     s.mapping_occlusion_error_rate = 0.01 * k;
+    s.mapping_window_median_abs_error_k = 0.25 + 1.0 / 3 * k;
+    s.mapping_window_points = 40 * k;  // room 0 has none: left out of the summary's median
     s.window_outcomes = {
         {"w1", sim::WindowState::kClosed, 0, 0.7, core::WindowLabel::kClosed, 0.2},
         {"w2", sim::WindowState::kTilted, 1, 0.6, core::WindowLabel::kDamaged, 3},
         {"w3", sim::WindowState::kDamaged, -1, 0.0, core::WindowLabel::kClosed, 0}};
+    s.window_outcomes[1].labelled = k == 0;  // room 1: a matched window without evidence
+    s.unlabelled[1] = k == 0 ? 0 : 1;
   }
   std::vector<RoomScore> loaded;
   for (const RoomScore& s : scores) {
@@ -221,6 +225,7 @@ TEST(RoomRecord, RoundTripGivesTheSameSummary) {
   }
   EXPECT_EQ(Summarize("s", "robust", loaded, 1.0).dump(),
             Summarize("s", "robust", scores, 1.0).dump());
+  EXPECT_EQ(Summarize("s", "robust", loaded, 1.0)["labels"]["unlabelled"], 1);
 }
 
 TEST(RoomRecord, HashIsStableAndSensitive) {

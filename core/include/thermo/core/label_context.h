@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <vector>
 
 #include "thermo/core/pipeline.h"
 #include "thermo/core/thermal_cloud.h"
@@ -42,6 +43,12 @@ struct WindowContextOptions {
   double leak_outer_m = 0.15;  // … to this far (past the frame, where fingers start)
   double streak_bin_m = 0.02;  // bins of the along-edge profile
   int streak_half_window = 5;  // bins either side of the profile's running median
+  // --- Added in session 5: a tilted sash leans into the room about its sill
+  // hinge (sim: up to 15° at full opening, the top 0.2–0.4 m in front of the
+  // wall plane), out of the depth band above. The top/bottom quarters and the
+  // depth profile use a band whose front edge moves forward with the height
+  // above the sill: d >= window_depth_min_m − sash_lean_max·(z − z0). ---
+  double sash_lean_max = 0.47;  // tan 25°: the steepest lean followed
   bool IsValid(std::string* error) const;
 };
 
@@ -74,6 +81,11 @@ struct WindowContext {
   double edge_fine_deviation_k = 0.0;     // q90 of the fine grid's deviation, leak band cells only
   double edge_cold_fraction = 0.0;        // share of leak_inner…leak_outer points colder than
                                           //   median − 0.25·(|wall − median| + 0.5 K)
+  // --- Added in session 5: medians of the depth d (m) of the top and bottom
+  // quarters' points in the leaning band (sash_lean_max); NaN with too few. ---
+  double top_depth_m = 0.0;
+  double bottom_depth_m = 0.0;
+  double height_m = 0.0;  // the rectangle's height
 };
 
 // Computes the context of the rectangle `corners_data` (DetectedWindow order:
@@ -84,12 +96,28 @@ WindowContext ComputeWindowContext(const ThermalCloud& cloud, const WallLine& wa
                                    const std::array<Eigen::Vector3d, 4>& corners_data,
                                    const WindowContextOptions& options = {});
 
+// A rectangle on a wall line for ComputeWindowContexts.
+struct WindowRectangle {
+  WallLine wall;
+  std::array<Eigen::Vector3d, 4> corners_data{};
+};
+
+// ComputeWindowContext of every rectangle in one pass over the cloud (session
+// 5): the points are sorted to the rectangles through a grid along each wall,
+// so the cost is O(points × walls + Σ points near each rectangle) instead of
+// O(points × rectangles); each context equals ComputeWindowContext's exactly.
+std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
+                                                 const std::vector<WindowRectangle>& rectangles,
+                                                 const WindowContextOptions& options = {});
+
 // The context features, each a dimensionless or log-kelvin number; NaN where
 // its regions are unknown (the labeling then leaves that feature out).
 enum ContextFeature {
   kColdness = 0,   // log(max(wall − median, 0) + 0.25 K): how much colder than the wall
   kBelowCooling,   // (wall − below)/(|wall − median| + 0.5 K): cold air falling below the sill
   kVerticalTilt,   // (top − bottom)/(q95 − q05 + 0.3 K): sign and size of the vertical gradient
+                   // (session 5: top/bottom quarters from the leaning band, so that a widely
+                   // tilted sash in front of the wall plane still has both)
   kEdgeContrast,   // (centre − edge)/(|wall − median| + 0.5 K): a cold rim (frame, gaps)
   kFill,           // log(density inside / density of the wall ring + 0.05): an opening
                    // shows the outdoors beyond the glass band, so an open window is sparse
@@ -103,6 +131,10 @@ enum ContextFeature {
   kEdgeStreak,         // log(max over edges of edge_streak_k/(|wall − median| + 0.5 K) + 0.005)
   kEdgeFineRoughness,  // kFineRoughness on the leak band's cells only
   kEdgeColdFraction,   // log(edge_cold_fraction + 0.005)
+  // Session 5, the laser's depth structure:
+  kSashLean,  // (bottom_depth − top_depth)/(0.75 · height): the tangent of a sash leaning
+              // into the room about its sill hinge (tilted ≈ sin 15°·opening, a closed or
+              // damaged pane ≈ 0: a cold top without a lean is not a tilted sash)
   kNumContextFeatures
 };
 const char* ToString(ContextFeature feature);  // "coldness", "below_cooling", …
@@ -114,6 +146,12 @@ std::array<double, kNumContextFeatures> ContextFeatures(const WindowContext& con
 std::array<double, kNumContextFeatures> DetectedWindowContextFeatures(const ThermalCloud& cloud,
                                                                       const WallResult& walls,
                                                                       const DetectedWindow& window);
+
+// DetectedWindowContextFeatures of every window in one pass over the cloud
+// (ComputeWindowContexts); entry k belongs to windows[k], identical to the
+// per-window call.
+std::vector<std::array<double, kNumContextFeatures>> DetectedWindowsContextFeatures(
+    const ThermalCloud& cloud, const WallResult& walls, const std::vector<DetectedWindow>& windows);
 
 // Every feature unknown (NaN): a window labelled from its samples alone.
 std::array<double, kNumContextFeatures> NoContextFeatures();

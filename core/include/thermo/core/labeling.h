@@ -88,6 +88,9 @@ struct LabelingResult {
   std::array<double, kNumLabels> log_z_std_error{};  // delta-method s.e. of log_z
   int points_used = 0;                               // finite points labelled
   bool z_from_cache = false;                         // every Z came from the cache
+  // Added in session 5: ok == false because the window had fewer than
+  // k_neighbours + 1 finite points (no evidence), not because of bad options.
+  bool no_evidence = false;
 };
 
 // Labels one window from its (subsampled) points and temperatures. Needs at

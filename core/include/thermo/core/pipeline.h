@@ -59,6 +59,10 @@ struct DetectedWindow {
   std::array<double, kNumLabels> posterior{};  // P(label | t), equal priors
   std::array<double, kNumLabels> energy{};     // E_L(t)
   double p_error = 1.0;                        // 1 − max posterior (paper Table III)
+  // Added (issue 8): false when labeling had no evidence (too few coloured
+  // samples); label is then the default and the posterior uniform, and
+  // scoring counts the window as unlabelled (scenarios/README.md).
+  bool labeled = true;
 };
 
 struct StageTiming {

@@ -29,6 +29,12 @@ struct MappingTruth {
   // mapped points on it (WindowOutcome::observed_points), i.e. whether the
   // mapped cloud observes the window at all.
   std::vector<Eigen::Vector3f> points_data;
+  // Empty = not known: per mapped point, 1 when its true surface belongs to a
+  // window (glass, frame, reveal or sash; sim PointTruth::window >= 0). Window
+  // points are scored on their own, depth edges included: nearly every point
+  // of a window lies within the depth-edge radius of its reveal or glass, so
+  // the room-wide error above leaves most of them out.
+  std::vector<std::uint8_t> on_window;
 };
 
 // Added: a mapped point lies "on" a true window when its projection onto the
@@ -49,6 +55,9 @@ struct WindowOutcome {
   double iou = 0.0;
   core::WindowLabel predicted = core::WindowLabel::kClosed;
   double log_loss = 0.0;  // −log max(posterior[true label], 1e-12), matched only
+  // Added (session 5): false when the matched window had no labeling evidence
+  // (core::DetectedWindow::labeled); `predicted` is then meaningless.
+  bool labelled = true;
   // Added: mapped points on the window (see kObservedPlaneDistanceM), with a
   // finite temperature (observed) and in all (scanned); -1 when not known
   // (MappingTruth::points_data not given or of the wrong length).
@@ -89,6 +98,10 @@ struct RoomScore {
   // closed/open/damaged (tilted counts as open)
   int confusion[3][3] = {{0}};
   double sum_log_loss = 0.0;
+  // Added (session 5): matched windows without labeling evidence, by true
+  // label. They are not in `confusion`, count as errors in labels.accuracy
+  // (correct / matched) and enter log loss with their uniform posterior.
+  int unlabelled[3] = {0};
   // mapping
   double mapping_median_abs_error_k = 0.0;
   std::size_t mapping_points = 0;
@@ -98,6 +111,10 @@ struct RoomScore {
   bool mapping_occlusion_scored = false;
   std::size_t mapping_coloured_points = 0, mapping_occluded_points = 0;
   double mapping_occlusion_error_rate = 0.0;
+  // Median |mapped − true| over the points on true windows (MappingTruth::
+  // on_window), depth edges included, and their number (0 = none or unknown).
+  double mapping_window_median_abs_error_k = 0.0;
+  std::size_t mapping_window_points = 0;
   double runtime_s = 0.0;
   std::string failed_stage, failure;
   nlohmann::json detail;  // per-window matches, timings, …
@@ -110,7 +127,9 @@ struct RoomScore {
 // matched windows. Mapping: median |mapped − true| over points where both are
 // finite and that are not flagged near_depth_edge (arrays of different lengths
 // score no points and say so in detail); occlusion_error_rate = occluded /
-// coloured (finite mapped) points when `occluded` is given. Observability of
+// coloured (finite mapped) points when `occluded` is given; the window error
+// (mapping_window_*) over the points flagged on_window, edges included, when
+// on_window is given with the length of mapped_c. Observability of
 // each true window (WindowOutcome::observed_points) when points_data is given
 // with the length of mapped_c (O(points · windows)).
 // runtime_s is the sum of the result's stage timings.
@@ -128,7 +147,9 @@ nlohmann::json RoomScoreToJson(const RoomScore& score);
 // null when it is known in none). Precision (recall) is 1 when nothing was detected (true).
 // mapping: median_abs_error_k is the median of the rooms' medians;
 // occlusion_error_rate pools occluded / coloured points over the rooms that
-// score it (with max_room_occlusion_error_rate, occlusion_rooms, edge_points).
+// score it (with max_room_occlusion_error_rate, occlusion_rooms, edge_points);
+// window_median_abs_error_k is the median of the medians of the rooms with
+// window points (window_rooms; null when there are none).
 nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                          const std::vector<RoomScore>& rooms, double total_runtime_s);
 

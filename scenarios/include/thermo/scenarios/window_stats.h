@@ -13,10 +13,9 @@
 // the simulator and for reports; it uses ground truth, so the pipeline never
 // calls it.
 //
-// Added (session 4, issue 5): forms of the roughness that separate what makes
-// it. On a 64-point sample of a smooth field with a large spread, neighbours
-// ~0.15 m apart differ by gradient × spacing, so the 64-point roughness also
-// measures the gradient. Hence also:
+// Forms of the roughness that separate what makes it. On a 64-point sample of
+// a smooth field with a large spread, neighbours ~0.15 m apart differ by
+// gradient × spacing, so the 64-point roughness also measures the gradient. Hence also:
 //   roughness_full_k       the same d(x, K) over ALL band points in the
 //                          rectangle (the mapped cloud's full density);
 //   roughness_detrended_k  d(x, K) on the 64 sample of the residual after a
@@ -64,7 +63,7 @@ struct WindowStats {
   double mean_c = 0.0;
   double variance_k2 = 0.0;  // Σ(t − μ)²/n
   double roughness_k = 0.0;  // Σ d(x_j, K)/n
-  // ---- Added (session 4): see the file comment. ----
+  // The roughness forms of the file comment.
   int full_points = 0;                 // band points in the rectangle (full density)
   double roughness_full_k = 0.0;       // d(x, K) mean over all full_points
   double roughness_detrended_k = 0.0;  // 64 sample, residual of the quadratic fit
