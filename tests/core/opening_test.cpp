@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "axis_room_walls.h"  // the box room; its floor is z = −1.2, its ceiling z = 1.6
 #include "thermo/core/threshold.h"
@@ -329,6 +331,14 @@ TEST(OpeningTest, SeasonIsVotedByTheOpeningsNotByTheLargerTail) {
   }
 }
 
+// The clustering stage's successful result with these clusters.
+ClusteringResult Clusters(std::vector<std::vector<std::uint32_t>> clusters) {
+  ClusteringResult result;
+  result.ok = true;
+  result.clusters = std::move(clusters);
+  return result;
+}
+
 TEST(OpeningTest, RectangleSnapsToTheHoleNotToTheColdAir) {
   Scan scan;
   scan.cloud.station_origins_data = {Eigen::Vector3f::Zero()};
@@ -350,9 +360,7 @@ TEST(OpeningTest, RectangleSnapsToTheHoleNotToTheColdAir) {
       }
     }
   }
-  ClusteringResult clusters;
-  clusters.ok = true;
-  clusters.clusters = {cold};
+  const ClusteringResult clusters = Clusters({cold});
   WindowRectOptions options;
   options.core_fraction = 0.0;
   const WindowRectResult result =
@@ -385,9 +393,7 @@ TEST(OpeningTest, PiecesTouchingTheOpeningJoinItsWindow) {
     if (p.y() > -0.7f && p.y() < 0.7f && p.z() > -0.8f && p.z() < 0.5f) below.push_back(i);
     if (p.y() > 0.62f && p.y() < 0.9f && p.z() > 0.6f && p.z() < 1.1f) beside.push_back(i);
   }
-  ClusteringResult clusters;
-  clusters.ok = true;
-  clusters.clusters = {below, beside};
+  const ClusteringResult clusters = Clusters({below, beside});
   WindowRectOptions options;
   options.merge_gap_m = 0.05;  // the strip is 10 cm above the cluster below: no plain merge
   options.core_fraction = 0.0;
@@ -421,9 +427,7 @@ TEST(OpeningTest, ColdAirBelowAnUnclaimedOpeningJoinsItsWindow) {
       scan.cloud.temperature_c[i] = 14.0f;
     }
   }
-  ClusteringResult clusters;
-  clusters.ok = true;
-  clusters.clusters = {below};
+  const ClusteringResult clusters = Clusters({below});
   WindowRectOptions options;
   options.core_fraction = 0.0;
   const WindowRectResult result =
@@ -446,8 +450,7 @@ TEST(OpeningTest, UnclaimedOpeningIsAWindowUnlessAContrastIsRequired) {
   AddScan(Eigen::Vector3d::Zero(), 0, &scan, 3.05, 17.5f);  // recessed glass, 3.5 K colder
   scan.cloud.station.clear();
   const WallFilterResult wall_points = WallZeroPoints(scan.cloud);
-  ClusteringResult clusters;
-  clusters.ok = true;  // the threshold found nothing
+  const ClusteringResult clusters = Clusters({});  // the threshold found nothing
   WindowRectOptions options;
   WindowRectResult result =
       FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
