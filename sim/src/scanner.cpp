@@ -167,6 +167,26 @@ struct ColumnHits {
   float cos_a = 1.0f, sin_a = 0.0f;
 };
 
+// Writes the rows whose flag (0 or 1) is set to `rows_out`, ascending, and
+// returns their number. Flagged rows are rare, so 8 flags are skipped at a time
+// while they are all zero; preconditions: `flags` has 8 zero bytes past
+// `rows`, and `rows_out` has room for `rows` entries (every row is written at
+// the next free place, which advances only for a flagged row).
+inline std::uint32_t ListFlaggedRows(const std::uint8_t* flags, std::uint32_t rows,
+                                     std::uint32_t* rows_out) {
+  std::uint32_t count = 0;
+  for (std::uint32_t r0 = 0; r0 < rows; r0 += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, flags + r0, sizeof(word));
+    if (word == 0) continue;
+    for (std::uint32_t r = r0; r < std::min(rows, r0 + 8); ++r) {
+      rows_out[count] = r;
+      count += flags[r];
+    }
+  }
+  return count;
+}
+
 // World-frame unit direction of `row` in a column with azimuth rotation u:
 // cos e·u + sin e·z_world_scanner (the same expression for every use, so a
 // ray is bit-identical wherever it is rebuilt).
@@ -248,18 +268,7 @@ void TraceColumn(const ScanSetup& setup, std::uint32_t col, std::vector<RTCRayHi
   }
   std::fill(glass_flag + rows, glass_flag + rows + 8, std::uint8_t{0});
   if (out->glass_rows.size() < rows) out->glass_rows.resize(rows);
-  std::uint32_t* const glass_rows = out->glass_rows.data();
-  std::uint32_t glass_count = 0;
-  for (std::uint32_t r0 = 0; r0 < rows; r0 += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, glass_flag + r0, sizeof(word));
-    if (word == 0) continue;
-    for (std::uint32_t r = r0; r < std::min(rows, r0 + 8); ++r) {
-      glass_rows[glass_count] = r;
-      glass_count += glass_flag[r];
-    }
-  }
-  out->glass_count = glass_count;
+  out->glass_count = ListFlaggedRows(glass_flag, rows, out->glass_rows.data());
 }
 
 // True when the primary hit of `row` in `other` lies off the plane through
@@ -629,18 +638,8 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
   // The slow rows are rare: list them by skipping 8 flags at a time while
   // they are all zero (the 8 bytes past `rows` are kept zero).
   scratch->slow.resize(rows);
-  std::uint32_t* const slow_rows = scratch->slow.data();
-  std::uint32_t slow_count = 0;
   std::fill(slow_flag + rows, slow_flag + rows + 8, std::uint8_t{0});
-  for (std::uint32_t r0 = 0; r0 < rows; r0 += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, slow_flag + r0, sizeof(word));
-    if (word == 0) continue;
-    for (std::uint32_t r = r0; r < std::min(rows, r0 + 8); ++r) {
-      slow_rows[slow_count] = r;
-      slow_count += slow_flag[r];
-    }
-  }
+  const std::uint32_t slow_count = ListFlaggedRows(slow_flag, rows, scratch->slow.data());
   scratch->slow.resize(slow_count);
 
   // The listed rows: dropout draws, and the depth-edge plane tests against
