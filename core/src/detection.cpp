@@ -4,7 +4,6 @@
 // — with per-stage timings and the first failing stage.
 #include "thermo/core/detection.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -139,14 +138,22 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   if (wall_points.indices.empty())
     return Fail(std::move(result), "wall_filter", "no point lies on the detected walls");
 
+  // The walls' ray crossings, computed once for the season vote and the
+  // robust rectangles' openings (whichever needs them first).
+  const OpeningOptions crossing_options = CrossingOptions(options.window_rect, wall_points);
+  std::vector<WallCrossing> crossings;
+  bool have_crossings = false;
+  const auto wall_crossings = [&]() -> const std::vector<WallCrossing>& {
+    if (!have_crossings) crossings = ComputeWallCrossings(cloud, result.walls, crossing_options);
+    have_crossings = true;
+    return crossings;
+  };
+
   // Which tail holds the windows: the openings tell (a heater's warm plume
   // outweighs the windows' cold tail in some rooms; see SeasonFromOpenings).
   if (options.season_from_openings && options.threshold.variant == Variant::kRobust &&
       options.threshold.season == Season::kAuto && options.window_rect.use_openings) {
-    OpeningOptions opening = options.window_rect.opening;
-    opening.beyond_m = std::max(opening.beyond_m, wall_points.inside_distance_m);
-    const std::vector<Opening> openings =
-        FindOpenings(ComputeWallCrossings(cloud, result.walls, opening), opening);
+    const std::vector<Opening> openings = FindOpenings(wall_crossings(), crossing_options);
     const SeasonVote vote =
         SeasonFromOpenings(cloud, result.walls, wall_points.indices, wall_points.wall, openings);
     if (vote.season != Season::kAuto) options.threshold.season = vote.season;
@@ -168,8 +175,13 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   clock.Lap("clustering");
   if (!clusters.ok) return Fail(std::move(result), "clustering", clusters.failure);
 
+  const bool robust_openings =
+      options.window_rect.variant == Variant::kRobust && options.window_rect.use_openings;
   WindowRectResult windows =
-      FitWindowRectangles(cloud, clusters, result.walls, wall_points, options.window_rect);
+      robust_openings
+          ? FitWindowRectangles(cloud, clusters, result.walls, wall_points, options.window_rect,
+                                wall_crossings())
+          : FitWindowRectangles(cloud, clusters, result.walls, wall_points, options.window_rect);
   clock.Lap("window_rect");
   result.windows = std::move(windows.windows);
   result.ok = true;

@@ -328,9 +328,12 @@ WindowRectResult PaperRectangles(const ThermalCloud& cloud, const ClusteringResu
   return result;
 }
 
+// given_crossings: the walls' ray crossings when the caller has them
+// (CrossingOptions); nullptr computes them here.
 WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
                                   const WallResult& walls, const WallFilterResult& wall_points,
-                                  const WindowRectOptions& options) {
+                                  const WindowRectOptions& options,
+                                  const std::vector<WallCrossing>* given_crossings) {
   WindowRectResult result;
   // Median temperature of each wall's points outside the clusters (subsampled
   // to at most ~200 000).
@@ -401,9 +404,11 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     rect.pz1 = rect.z1;
   }
   if (options.use_openings) {
-    OpeningOptions opening = options.opening;
-    opening.beyond_m = std::max(opening.beyond_m, wall_points.inside_distance_m);
-    const std::vector<WallCrossing> crossings = ComputeWallCrossings(cloud, walls, opening);
+    const OpeningOptions opening = CrossingOptions(options, wall_points);
+    std::vector<WallCrossing> computed;
+    if (given_crossings == nullptr) computed = ComputeWallCrossings(cloud, walls, opening);
+    const std::vector<WallCrossing>& crossings =
+        given_crossings != nullptr ? *given_crossings : computed;
     const std::vector<Opening> openings = FillShadowedOpenings(
         cloud, walls, wall_points.indices, wall_points.wall, crossings,
         BridgeOccludedGaps(cloud, walls, FindOpenings(crossings, opening), opening), opening);
@@ -487,12 +492,28 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
 
 }  // namespace
 
+OpeningOptions CrossingOptions(const WindowRectOptions& options,
+                               const WallFilterResult& wall_points) {
+  OpeningOptions opening = options.opening;
+  opening.beyond_m = std::max(opening.beyond_m, wall_points.inside_distance_m);
+  return opening;
+}
+
 WindowRectResult FitWindowRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
                                      const WallResult& walls, const WallFilterResult& wall_points,
                                      const WindowRectOptions& options) {
   return options.variant == Variant::kPaper
              ? PaperRectangles(cloud, clusters, walls, options)
-             : RobustRectangles(cloud, clusters, walls, wall_points, options);
+             : RobustRectangles(cloud, clusters, walls, wall_points, options, nullptr);
+}
+
+WindowRectResult FitWindowRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                     const WallResult& walls, const WallFilterResult& wall_points,
+                                     const WindowRectOptions& options,
+                                     const std::vector<WallCrossing>& crossings) {
+  return options.variant == Variant::kPaper
+             ? PaperRectangles(cloud, clusters, walls, options)
+             : RobustRectangles(cloud, clusters, walls, wall_points, options, &crossings);
 }
 
 }  // namespace thermo::core

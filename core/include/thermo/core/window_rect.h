@@ -107,4 +107,18 @@ WindowRectResult FitWindowRectangles(const ThermalCloud& cloud, const Clustering
                                      const WallResult& walls, const WallFilterResult& wall_points,
                                      const WindowRectOptions& options);
 
+// The options the robust rectangles compute the walls' ray crossings with
+// (options.opening, its beyond_m at least the wall filter's inside band).
+OpeningOptions CrossingOptions(const WindowRectOptions& options,
+                               const WallFilterResult& wall_points);
+
+// The same with the crossings already computed (ComputeWallCrossings with
+// CrossingOptions on the same cloud and walls), for a caller that needs them
+// before the rectangles too (detection's season vote): one pass over the
+// cloud instead of two. Identical results to the overload above.
+WindowRectResult FitWindowRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                     const WallResult& walls, const WallFilterResult& wall_points,
+                                     const WindowRectOptions& options,
+                                     const std::vector<WallCrossing>& crossings);
+
 }  // namespace thermo::core
