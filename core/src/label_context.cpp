@@ -28,16 +28,15 @@ struct InsidePoint {
   double u = 0.0;
   double z = 0.0;
   double t = 0.0;
+  double d = 0.0;  // depth behind the wall plane (session 6: the pane's points)
 };
 
-// RMS of a profile's occupied bins about the median of the occupied bins within
-// half_window either side (at least 3 of them); NaN with fewer than 8 residuals.
-double ProfileStreakRms(const std::vector<double>& sum, const std::vector<int>& count,
-                        int half_window) {
+// Each occupied bin of a profile against the median of the occupied bins
+// within half_window either side (at least 3 of them).
+std::vector<double> ProfileResiduals(const std::vector<double>& sum, const std::vector<int>& count,
+                                     int half_window) {
   const int bins = static_cast<int>(sum.size());
-  double square_sum = 0.0;
-  int residuals = 0;
-  std::vector<double> around;
+  std::vector<double> residuals, around;
   for (int b = 0; b < bins; ++b) {
     if (count[b] == 0) continue;
     around.clear();
@@ -45,11 +44,19 @@ double ProfileStreakRms(const std::vector<double>& sum, const std::vector<int>& 
       if (count[k] > 0) around.push_back(sum[k] / count[k]);
     }
     if (around.size() < 3) continue;
-    const double r = sum[b] / count[b] - internal::Quantile(&around, 0.5);
-    square_sum += r * r;
-    ++residuals;
+    residuals.push_back(sum[b] / count[b] - internal::Quantile(&around, 0.5));
   }
-  return residuals >= 8 ? std::sqrt(square_sum / residuals) : kNaN;
+  return residuals;
+}
+
+// RMS of ProfileResiduals; NaN with fewer than 8 residuals.
+double ProfileStreakRms(const std::vector<double>& sum, const std::vector<int>& count,
+                        int half_window) {
+  const std::vector<double> residuals = ProfileResiduals(sum, count, half_window);
+  if (residuals.size() < 8) return kNaN;
+  double square_sum = 0.0;
+  for (double r : residuals) square_sum += r * r;
+  return std::sqrt(square_sum / static_cast<double>(residuals.size()));
 }
 
 // The per-edge statistics of WindowContext (edge_q10_c, edge_streak_k,
@@ -98,6 +105,95 @@ void EdgeStrips(const std::vector<InsidePoint>& points, double width, double hei
                                     : kNaN;
 }
 
+// The pane's statistics of WindowContext (session 6): its depth, the frame's
+// median, the scale, and per edge the near band's drop below the same edge's
+// inner glass and its along-edge dips; `context` already holds the wall and
+// window medians.
+void GlassEdges(const std::vector<InsidePoint>& points, double width, double height,
+                const WindowContextOptions& options, WindowContext* context) {
+  const int m = options.min_points;
+  std::vector<double> depths;
+  for (const InsidePoint& p : points) {
+    if (p.d >= options.glass_min_depth_m) depths.push_back(p.d);
+  }
+  context->glass_depth_m = QuantileOrNaN(&depths, 0.5, m);
+  context->frame_c = kNaN;
+  context->glass_scale_k = kNaN;
+  context->glass_edge_drop_k = kNaN;
+  context->glass_dip_fraction = kNaN;
+  context->glass_streak_k = kNaN;
+  context->glass_points = 0;
+  const double pane = context->glass_depth_m;
+  if (!std::isfinite(pane)) return;
+  std::vector<double> frame;
+  std::array<std::vector<double>, 4> near, inner;
+  std::array<std::vector<double>, 4> profile_sum;
+  std::array<std::vector<int>, 4> profile_count;
+  for (int e = 0; e < 4; ++e) {
+    const double length = (e % 2 == 0) ? width : height;
+    const int bins =
+        std::clamp(static_cast<int>(std::ceil(length / options.streak_bin_m)), 1, 100000);
+    profile_sum[e].assign(static_cast<std::size_t>(bins), 0.0);
+    profile_count[e].assign(static_cast<std::size_t>(bins), 0);
+  }
+  for (const InsidePoint& p : points) {
+    if (p.d >= options.frame_min_depth_m && p.d <= pane - options.frame_gap_m) {
+      frame.push_back(p.t);
+      continue;
+    }
+    if (std::abs(p.d - pane) > options.glass_tolerance_m) continue;
+    ++context->glass_points;
+    const std::array<double, 4> to_edge = {p.z, width - p.u, height - p.z, p.u};
+    const int e =
+        static_cast<int>(std::min_element(to_edge.begin(), to_edge.end()) - to_edge.begin());
+    const double d = to_edge[e];
+    if (d >= options.glass_inner_from_m && d < options.glass_inner_to_m) inner[e].push_back(p.t);
+    const double along = (e % 2 == 0) ? p.u : p.z;
+    const double length = (e % 2 == 0) ? width : height;
+    if (d < options.glass_near_from_m || d >= options.glass_near_to_m ||
+        along < options.glass_end_margin_m || along > length - options.glass_end_margin_m) {
+      continue;
+    }
+    near[e].push_back(p.t);
+    const int bins = static_cast<int>(profile_sum[e].size());
+    const int b = std::clamp(static_cast<int>(along / options.streak_bin_m), 0, bins - 1);
+    profile_sum[e][b] += p.t;
+    ++profile_count[e][b];
+  }
+  context->frame_c = QuantileOrNaN(&frame, 0.5, m);
+  const double contrast = std::abs(context->wall_c - context->median_c);
+  const double frame_drop =
+      std::isfinite(context->frame_c) ? std::abs(context->wall_c - context->frame_c) : 0.0;
+  const double scale = std::max(contrast, frame_drop) + 0.5;
+  if (!std::isfinite(scale)) return;
+  context->glass_scale_k = scale;
+  const double dip = options.dip_share * scale + options.dip_floor_k;
+  double drop_max = -std::numeric_limits<double>::infinity(), dip_max = drop_max,
+         streak_max = drop_max;
+  for (int e = 0; e < 4; ++e) {
+    const double inner_median = QuantileOrNaN(&inner[e], 0.5, m);
+    const double near_q10 = QuantileOrNaN(&near[e], 0.1, m);
+    if (std::isfinite(inner_median) && std::isfinite(near_q10)) {
+      drop_max = std::max(drop_max, inner_median - near_q10);
+    }
+    const std::vector<double> residuals =
+        ProfileResiduals(profile_sum[e], profile_count[e], options.streak_half_window);
+    if (residuals.size() < 8) continue;
+    double square_sum = 0.0;
+    int dips = 0;
+    for (double r : residuals) {
+      square_sum += r * r;
+      dips += r < -dip ? 1 : 0;
+    }
+    const double count = static_cast<double>(residuals.size());
+    dip_max = std::max(dip_max, dips / count);
+    streak_max = std::max(streak_max, std::sqrt(square_sum / count));
+  }
+  if (std::isfinite(drop_max)) context->glass_edge_drop_k = drop_max;
+  if (std::isfinite(dip_max)) context->glass_dip_fraction = dip_max;
+  if (std::isfinite(streak_max)) context->glass_streak_k = streak_max;
+}
+
 }  // namespace
 
 bool WindowContextOptions::IsValid(std::string* error) const {
@@ -109,14 +205,24 @@ bool WindowContextOptions::IsValid(std::string* error) const {
       leak_outer_m <= leak_band_m && streak_bin_m > 0.0 && streak_half_window >= 1 &&
       std::isfinite(leak_band_m) && std::isfinite(ring_outer_m) && std::isfinite(below_depth_m) &&
       std::isfinite(window_depth_max_m) && std::isfinite(window_depth_min_m) &&
-      sash_lean_max >= 0.0 && std::isfinite(sash_lean_max);
+      sash_lean_max >= 0.0 && std::isfinite(sash_lean_max) && neighbour_margin_m >= 0.0 &&
+      std::isfinite(neighbour_margin_m) && std::isfinite(glass_min_depth_m) &&
+      glass_tolerance_m > 0.0 && std::isfinite(glass_tolerance_m) &&
+      std::isfinite(frame_min_depth_m) && frame_gap_m >= 0.0 && std::isfinite(frame_gap_m) &&
+      glass_near_from_m >= 0.0 && glass_near_to_m > glass_near_from_m &&
+      glass_inner_from_m >= 0.0 && glass_inner_to_m > glass_inner_from_m &&
+      std::isfinite(glass_near_to_m) && std::isfinite(glass_inner_to_m) &&
+      glass_end_margin_m >= 0.0 && std::isfinite(glass_end_margin_m) && dip_share >= 0.0 &&
+      std::isfinite(dip_share) && dip_floor_k >= 0.0 && std::isfinite(dip_floor_k);
   if (!ok && error != nullptr) {
     *error =
         "window context options: need wall_band_m > 0, window_depth_min_m < window_depth_max_m, "
         "0 <= ring_inner_m < ring_outer_m, below_gap_m >= 0, below_depth_m > 0, edge_band_m > 0, "
         "centre_margin_m > 0, min_points >= 1, fine_cell_m > 0, 0 <= leak_inner_m < "
         "leak_outer_m <= leak_band_m, streak_bin_m > 0, streak_half_window >= 1, sash_lean_max >= "
-        "0 (all finite)";
+        "0, neighbour_margin_m >= 0, glass_tolerance_m > 0, frame_gap_m >= 0, 0 <= "
+        "glass_near_from_m < glass_near_to_m, 0 <= glass_inner_from_m < glass_inner_to_m, "
+        "glass_end_margin_m >= 0, dip_share >= 0, dip_floor_k >= 0 (all finite)";
   }
   return ok;
 }
@@ -149,6 +255,12 @@ const char* ToString(ContextFeature feature) {
       return "edge_cold_fraction";
     case kSashLean:
       return "sash_lean";
+    case kGlassEdgeDrop:
+      return "glass_edge_drop";
+    case kGlassDipFraction:
+      return "glass_dip_fraction";
+    case kGlassStreak:
+      return "glass_streak";
     case kNumContextFeatures:
       break;
   }
@@ -230,7 +342,7 @@ class ContextAccumulator {
       }
       if (depth < options.window_depth_min_m || depth > options.window_depth_max_m) return;
       window_.push_back(t);
-      inside_points_.push_back(InsidePoint{u - u0_, z - z0_, t});
+      inside_points_.push_back(InsidePoint{u - u0_, z - z0_, t, depth});
       const int iu = std::min(grid_u_ - 1, static_cast<int>((u - u0_) / cell_));
       const int iz = std::min(grid_z_ - 1, static_cast<int>((z - z0_) / cell_));
       cell_sum_[static_cast<std::size_t>(iz) * grid_u_ + iu] += t;
@@ -241,6 +353,9 @@ class ContextAccumulator {
       return;
     }
     if (std::abs(depth) > options.wall_band_m) return;
+    for (const std::array<double, 4>& box : excluded_) {  // a neighbour's surroundings
+      if (u >= box[0] && u <= box[1] && z >= box[2] && z <= box[3]) return;
+    }
     // Distance outside the rectangle (Chebyshev, in the wall plane).
     const double du = std::max(u0_ - u, u - u1_), dz = std::max(z0_ - z, z - z1_);
     const double outside = std::max(du, dz);
@@ -304,12 +419,20 @@ class ContextAccumulator {
     context.fine_deviation_k = QuantileOrNaN(&deviation, 0.9, m);
     context.edge_fine_deviation_k = QuantileOrNaN(&edge_deviation, 0.9, m);
     EdgeStrips(inside_points_, width_, height_, context, options, &context);
+    GlassEdges(inside_points_, width_, height_, options, &context);
     context.window_area_m2 = width_ * height_;
     // The ring at or above the sill: the Chebyshev annulus minus its part below z0.
     const double ri = options.ring_inner_m, ro = options.ring_outer_m;
     context.ring_area_m2 = (width_ + 2 * ro) * (height_ + ro) - (width_ + 2 * ri) * (height_ + ri);
     context.valid = std::isfinite(context.median_c);
     return context;
+  }
+
+  // Leaves the surroundings of `other` (a rectangle on the same wall, grown by
+  // neighbour_margin_m) out of the wall ring and the strip below.
+  void ExcludeNeighbour(const ContextAccumulator& other) {
+    const double m = options_->neighbour_margin_m;
+    excluded_.push_back({other.u0_ - m, other.u1_ + m, other.z0_ - m, other.z1_ + m});
   }
 
   Eigen::Vector2d normal_ = Eigen::Vector2d::Zero();  // the wall's, for grouping
@@ -326,6 +449,7 @@ class ContextAccumulator {
   std::vector<double> cell_sum_;
   std::vector<int> cell_count_;
   std::vector<InsidePoint> inside_points_;  // for the edge strips (session 4)
+  std::vector<std::array<double, 4>> excluded_;  // neighbours' u0, u1, z0, z1 (grown)
 };
 
 // Rectangles sharing one wall line (bitwise equal normal and offset) and the
@@ -369,6 +493,14 @@ std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
     g->depth_hi = std::max(g->depth_hi, a.depth_hi);
     g->u_lo = std::min(g->u_lo, a.u_lo);
     g->u_hi = std::max(g->u_hi, a.u_hi);
+  }
+  // The rectangles on one wall are each other's neighbours (session 6).
+  for (const WallGroup& g : groups) {
+    for (int r : g.members) {
+      for (int q : g.members) {
+        if (q != r) accumulators[r].ExcludeNeighbour(accumulators[q]);
+      }
+    }
   }
   constexpr int kMaxBuckets = 4096;
   for (WallGroup& g : groups) {
@@ -418,8 +550,11 @@ std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
 
 WindowContext ComputeWindowContext(const ThermalCloud& cloud, const WallLine& wall,
                                    const std::array<Eigen::Vector3d, 4>& corners_data,
-                                   const WindowContextOptions& options) {
-  return ComputeWindowContexts(cloud, {WindowRectangle{wall, corners_data}}, options).front();
+                                   const WindowContextOptions& options,
+                                   const std::vector<std::array<Eigen::Vector3d, 4>>& neighbours) {
+  std::vector<WindowRectangle> rectangles = {WindowRectangle{wall, corners_data}};
+  for (const auto& corners : neighbours) rectangles.push_back(WindowRectangle{wall, corners});
+  return ComputeWindowContexts(cloud, rectangles, options).front();
 }
 
 std::vector<std::array<double, kNumContextFeatures>> DetectedWindowsContextFeatures(
@@ -440,15 +575,6 @@ std::vector<std::array<double, kNumContextFeatures>> DetectedWindowsContextFeatu
     if (rectangle_of[w] >= 0) features[w] = ContextFeatures(contexts[rectangle_of[w]]);
   }
   return features;
-}
-
-std::array<double, kNumContextFeatures> DetectedWindowContextFeatures(
-    const ThermalCloud& cloud, const WallResult& walls, const DetectedWindow& window) {
-  if (window.wall < 0 || window.wall >= static_cast<int>(walls.walls.size())) {
-    return NoContextFeatures();
-  }
-  return ContextFeatures(
-      ComputeWindowContext(cloud, walls.walls[window.wall], window.corners_data));
 }
 
 std::array<double, kNumContextFeatures> NoContextFeatures() {
@@ -506,6 +632,13 @@ std::array<double, kNumContextFeatures> ContextFeatures(const WindowContext& con
     f[kEdgeColdFraction] = std::log(context.edge_cold_fraction + 0.005);
   }
   f[kEdgeFineRoughness] = std::log(context.edge_fine_deviation_k / spread + 0.005);
+  // Session 6: the pane alone (NaN propagates).
+  f[kGlassEdgeDrop] = std::clamp(context.glass_edge_drop_k / context.glass_scale_k, -4.0, 4.0);
+  if (std::isnan(context.glass_edge_drop_k) || std::isnan(context.glass_scale_k)) {
+    f[kGlassEdgeDrop] = kNaN;
+  }
+  f[kGlassDipFraction] = std::log(context.glass_dip_fraction + 0.01);
+  f[kGlassStreak] = std::log(context.glass_streak_k / context.glass_scale_k + 0.005);
   // Session 5: the lean of the sash from the laser's depths (NaN propagates).
   if (context.height_m > 0.0) {
     f[kSashLean] = std::clamp(

@@ -14,7 +14,8 @@ import numpy as np
 
 NAMES = ['a', 'b', 'coldness', 'below_cooling', 'vertical_tilt', 'edge_contrast', 'fill',
          'cold_tail', 'fine_roughness', 'edge_cold_max', 'edge_cold_range', 'edge_streak',
-         'edge_fine_roughness', 'edge_cold_fraction', 'sash_lean']
+         'edge_fine_roughness', 'edge_cold_fraction', 'sash_lean', 'glass_edge_drop',
+         'glass_dip_fraction', 'glass_streak']
 L = {'closed': 0, 'open': 1, 'damaged': 2}
 TILT = NAMES.index('vertical_tilt')
 

@@ -590,12 +590,12 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   if (options.verbose) std::cerr << "thermo fit: fitting the selected features (open mixture)\n";
   core::LogStatFitResult stat_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!stat_fit.ok) return Fail(kExitFailed, "context-feature fit failed: " + stat_fit.failure);
-  // Session 4's feature choice with the mixture, refitted, for comparison.
-  stat_options.initial.context_mask = kSessionFourContextMask;
-  if (options.verbose) std::cerr << "thermo fit: fitting session 4's features (open mixture)\n";
-  const core::LogStatFitResult session4_fit = core::FitLogStatModel(train.windows, stat_options);
-  if (!session4_fit.ok)
-    return Fail(kExitFailed, "context-feature fit failed: " + session4_fit.failure);
+  // Session 5's feature choice with the mixture, refitted, for comparison.
+  stat_options.initial.context_mask = kSessionFiveContextMask;
+  if (options.verbose) std::cerr << "thermo fit: fitting session 5's features (open mixture)\n";
+  const core::LogStatFitResult session5_fit = core::FitLogStatModel(train.windows, stat_options);
+  if (!session5_fit.ok)
+    return Fail(kExitFailed, "context-feature fit failed: " + session5_fit.failure);
 
   core::ZCache cache;
   std::vector<std::pair<std::string, core::LabelingOptions>> configurations;
@@ -622,8 +622,8 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
                               core::WithLogStatModel(committed, all_context_fit.model));
   configurations.emplace_back("fitted_log_stat_session3",
                               core::WithLogStatModel(committed, session3_fit.model));
-  configurations.emplace_back("fitted_log_stat_session4",
-                              core::WithLogStatModel(committed, session4_fit.model));
+  configurations.emplace_back("fitted_log_stat_session5",
+                              core::WithLogStatModel(committed, session5_fit.model));
   configurations.emplace_back("fitted_log_stat_single_open",
                               core::WithLogStatModel(committed, selected_fit.model));
   configurations.emplace_back("fitted_log_stat", core::WithLogStatModel(committed, stat_fit.model));

@@ -29,6 +29,12 @@ std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string&
   std::vector<core::LabelTrainingWindow> windows;
   // Only the window matching of ScoreRoom is used; no mapping truth needed.
   const RoomScore score = ScoreRoom(room, result, truth, MappingTruth{});
+  // The same context features RunPipeline gave the labeler (no truth used):
+  // one pass, the windows on a wall each other's neighbours.
+  std::vector<std::array<double, core::kNumContextFeatures>> context;
+  if (cloud != nullptr) {
+    context = core::DetectedWindowsContextFeatures(*cloud, result.walls, result.windows);
+  }
   for (const WindowOutcome& outcome : score.window_outcomes) {
     if (outcome.detected < 0 || outcome.detected >= static_cast<int>(result.windows.size())) {
       continue;
@@ -38,10 +44,7 @@ std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string&
     window.points = detected.sample_points;
     window.temperature_c = detected.sample_temperature_c;
     window.label = static_cast<core::WindowLabel>(TrueLabelIndex(outcome.state));
-    // The same context features RunPipeline gave the labeler (no truth used).
-    if (cloud != nullptr) {
-      window.context = core::DetectedWindowContextFeatures(*cloud, result.walls, detected);
-    }
+    if (cloud != nullptr) window.context = context[static_cast<std::size_t>(outcome.detected)];
     windows.push_back(std::move(window));
     if (ids != nullptr) ids->push_back(room + "/" + outcome.id);
   }

@@ -106,6 +106,111 @@ TEST(WindowContext, RegionsAndFeaturesMatchTheirAnalyticValues) {
   EXPECT_NEAR(c.median_c, 0.5 * (t[4999] + t[5000]), 1e-5);
 }
 
+// Session 6: a 1 m pane at depth 0.15 on the y = 2 wall (20 °C), the glass 10 °C;
+// with `reveal`, the left reveal seen obliquely (points at depth 0.02–0.12 on
+// u = −0.5, 5 °C); with `fingers`, every fourth 2 cm column of the glass within
+// 0.2 m of the sill 3 K colder (cold fingers from a leaking bottom edge).
+SyntheticWall MakePane(bool reveal, bool fingers) {
+  SyntheticWall s;
+  s.wall.normal = Eigen::Vector2d(0.0, -1.0);
+  s.wall.offset = -2.0;
+  s.corners = {Eigen::Vector3d(-0.5, 2.0, 0.0), Eigen::Vector3d(0.5, 2.0, 0.0),
+               Eigen::Vector3d(0.5, 2.0, 1.0), Eigen::Vector3d(-0.5, 2.0, 1.0)};
+  for (int i = -150; i <= 150; ++i) {
+    for (int j = -80; j <= 180; ++j) {
+      const double x = 0.01 * i + 0.005, z = 0.01 * j + 0.005;
+      if (std::abs(x) <= 0.5 && z >= 0.0 && z <= 1.0) {
+        const bool finger =
+            fingers && z <= 0.2 && static_cast<int>(std::floor((x + 0.5) / 0.02)) % 4 == 1;
+        Add(&s.cloud, x, 2.15, z, finger ? 7.0 : 10.0);
+        continue;
+      }
+      Add(&s.cloud, x, 2.0, z, 20.0);
+    }
+  }
+  if (reveal) {
+    for (int j = 0; j < 100; ++j) {
+      for (int k = 0; k <= 10; ++k) Add(&s.cloud, -0.5, 2.02 + 0.01 * k, 0.005 + 0.01 * j, 5.0);
+    }
+  }
+  return s;
+}
+
+TEST(WindowContext, PaneStatisticsLeaveTheRevealOutAndSeeColdFingers) {
+  const WindowContext smooth = ComputeWindowContext(MakePane(true, false).cloud,
+                                                    MakePane(true, false).wall,
+                                                    MakePane(true, false).corners);
+  ASSERT_TRUE(smooth.valid);
+  EXPECT_NEAR(smooth.glass_depth_m, 0.15, 1e-6);
+  EXPECT_EQ(smooth.glass_points, 100 * 100);
+  EXPECT_FLOAT_EQ(smooth.frame_c, 5.0);  // the reveal, not the glass
+  // The frame keeps the scale ∝ ΔT: |20 − 5| + 0.5.
+  EXPECT_NEAR(smooth.glass_scale_k, 15.5, 1e-6);
+  EXPECT_NEAR(smooth.glass_edge_drop_k, 0.0, 1e-6);  // a uniform pane
+  EXPECT_EQ(smooth.glass_dip_fraction, 0.0);
+  EXPECT_NEAR(smooth.glass_streak_k, 0.0, 1e-6);
+  // The old edge strips take the cold reveal as a cold left edge (a closed
+  // window's fitted edge_cold_range is 0.15 ± 0.28).
+  EXPECT_GT(ContextFeatures(smooth)[kEdgeColdRange], 0.4);
+
+  const SyntheticWall leaky = MakePane(false, true);
+  const WindowContext l = ComputeWindowContext(leaky.cloud, leaky.wall, leaky.corners);
+  ASSERT_TRUE(l.valid);
+  EXPECT_TRUE(std::isnan(l.frame_c));  // no frame points
+  // Scale: |20 − median| + 0.5 = 10.5; a dip is 0.08·10.5 + 0.2 = 1.04 K colder.
+  EXPECT_NEAR(l.glass_scale_k, 10.5, 1e-6);
+  // The bottom edge's near band (6–16 cm, ends 15 cm off: u − u0 from 0.155 to
+  // 0.845) fills the 2 cm bins 7…42, and the fingers' bins (index 1 mod 4: 9 of
+  // the 36) are 3 K below their running median.
+  EXPECT_NEAR(l.glass_dip_fraction, 9.0 / 36.0, 1e-9);
+  EXPECT_NEAR(l.glass_edge_drop_k, 3.0, 1e-6);  // q10 in a finger, inner glass 10 °C
+  EXPECT_GT(l.glass_streak_k, 1.0);
+  const auto fl = ContextFeatures(l), fs = ContextFeatures(smooth);
+  EXPECT_NEAR(fl[kGlassDipFraction], std::log(9.0 / 36.0 + 0.01), 1e-9);
+  EXPECT_NEAR(fl[kGlassEdgeDrop], 3.0 / 10.5, 1e-6);
+  EXPECT_NEAR(fl[kGlassStreak], std::log(l.glass_streak_k / 10.5 + 0.005), 1e-12);
+  EXPECT_NEAR(fs[kGlassDipFraction], std::log(0.01), 1e-12);
+  EXPECT_LT(fs[kGlassStreak], fl[kGlassStreak] - 3.0);
+}
+
+TEST(WindowContext, NeighboursOnTheWallAreLeftOutOfTheWallReference) {
+  // Two neighbours of the pane on its wall, one to its right and a transom
+  // above, whose surroundings are 12 °C (an open window's cold air): most of
+  // the pane's wall ring. Alone, the ring reads the cold air; with them as
+  // neighbours, only the 20 °C wall.
+  SyntheticWall s = MakePane(false, false);
+  const std::array<Eigen::Vector3d, 4> right = {
+      Eigen::Vector3d(0.55, 2.0, -0.5), Eigen::Vector3d(1.5, 2.0, -0.5),
+      Eigen::Vector3d(1.5, 2.0, 1.0), Eigen::Vector3d(0.55, 2.0, 1.0)};
+  const std::array<Eigen::Vector3d, 4> above = {
+      Eigen::Vector3d(-1.5, 2.0, 1.3), Eigen::Vector3d(1.5, 2.0, 1.3),
+      Eigen::Vector3d(1.5, 2.0, 2.0), Eigen::Vector3d(-1.5, 2.0, 2.0)};
+  const double m = WindowContextOptions{}.neighbour_margin_m;
+  for (std::size_t i = 0; i < s.cloud.points_data.size(); ++i) {
+    const Eigen::Vector3f& p = s.cloud.points_data[i];
+    if (std::abs(p.y() - 2.0f) > 1e-4f) continue;  // wall points only
+    const bool near_right = p.x() >= 0.55 - m && p.z() <= 1.0 + m && p.z() >= -0.5 - m;
+    const bool near_above = p.z() >= 1.3 - m;
+    if (near_right || near_above) s.cloud.temperature_c[i] = 12.0f;
+  }
+  const WindowContext alone = ComputeWindowContext(s.cloud, s.wall, s.corners);
+  const WindowContext with = ComputeWindowContext(s.cloud, s.wall, s.corners, {}, {right, above});
+  EXPECT_FLOAT_EQ(alone.wall_c, 12.0f);
+  EXPECT_FLOAT_EQ(with.wall_c, 20.0f);
+  EXPECT_LT(with.wall_points, alone.wall_points / 2);
+  EXPECT_EQ(with.window_points, alone.window_points);  // the pane itself is untouched
+  // Through the one-pass API, the windows of one wall are each other's neighbours.
+  const std::vector<WindowContext> all = ComputeWindowContexts(
+      s.cloud, {WindowRectangle{s.wall, s.corners}, WindowRectangle{s.wall, right},
+                WindowRectangle{s.wall, above}});
+  EXPECT_EQ(all[0].wall_points, with.wall_points);
+  EXPECT_FLOAT_EQ(all[0].wall_c, 20.0f);
+  WindowContextOptions none;
+  none.neighbour_margin_m = 0.0;  // only the neighbours' own rectangles left out
+  EXPECT_GT(ComputeWindowContext(s.cloud, s.wall, s.corners, none, {right, above}).wall_points,
+            with.wall_points);
+}
+
 TEST(WindowContext, FineRoughnessIsZeroOnARampAndLargeOnSharpStreaks) {
   // A linear ramp on the 2 cm grid: every cell with neighbours on both sides in
   // z equals the median of its 8 neighbours; only the top and bottom rows (4 %
@@ -193,9 +298,9 @@ TEST(WindowContext, MissingRegionsAreNaNAndBadInputIsInvalid) {
   DetectedWindow window;
   window.wall = 7;  // no such wall
   window.corners_data = s.corners;
-  for (double f : DetectedWindowContextFeatures(s.cloud, WallResult{}, window)) {
-    EXPECT_TRUE(std::isnan(f));
-  }
+  const auto wall_missing = DetectedWindowsContextFeatures(s.cloud, WallResult{}, {window});
+  ASSERT_EQ(wall_missing.size(), 1u);
+  for (double f : wall_missing[0]) EXPECT_TRUE(std::isnan(f));
   WindowContextOptions options;
   options.ring_outer_m = 0.1;  // inside the inner ring radius
   std::string error;
@@ -309,12 +414,21 @@ TEST(WindowContext, OnePassOverManyWindowsEqualsOnePassEach) {
   const auto together = DetectedWindowsContextFeatures(s.cloud, walls, windows);
   ASSERT_EQ(together.size(), windows.size());
   int finite_windows = 0;
-  for (std::size_t w = 0; w < windows.size(); ++w) {
-    ExpectSameFeatures(together[w], DetectedWindowContextFeatures(s.cloud, walls, windows[w]),
-                       "window " + std::to_string(w));
+  // Each window alone, with the other windows of its wall as its neighbours.
+  auto alone = [&](std::size_t w) {
+    std::vector<std::array<Eigen::Vector3d, 4>> neighbours;
+    for (std::size_t q = 0; q < windows.size(); ++q) {
+      if (q != w && windows[q].wall == windows[w].wall) neighbours.push_back(windows[q].corners_data);
+    }
+    return ContextFeatures(ComputeWindowContext(s.cloud, walls.walls[windows[w].wall],
+                                                windows[w].corners_data, {}, neighbours));
+  };
+  for (std::size_t w = 0; w < 4; ++w) {
+    ExpectSameFeatures(together[w], alone(w), "window " + std::to_string(w));
     finite_windows += std::isfinite(together[w][kColdness]) ? 1 : 0;
   }
-  EXPECT_EQ(finite_windows, 4);  // every window but the one without a wall
+  for (double f : together[4]) EXPECT_TRUE(std::isnan(f));
+  EXPECT_EQ(finite_windows, 4);  // every window but the one without a wall (checked above)
   EXPECT_GT(together[0][kSashLean], 0.15);
   EXPECT_NEAR(together[3][kSashLean], 0.0, 1e-6);
   // The contexts themselves, through ComputeWindowContexts.
@@ -324,8 +438,12 @@ TEST(WindowContext, OnePassOverManyWindowsEqualsOnePassEach) {
   }
   const std::vector<WindowContext> contexts = ComputeWindowContexts(s.cloud, rectangles);
   for (int w = 0; w < 4; ++w) {
-    const WindowContext one =
-        ComputeWindowContext(s.cloud, rectangles[w].wall, rectangles[w].corners_data);
+    std::vector<std::array<Eigen::Vector3d, 4>> neighbours;
+    for (int q = 0; q < 4; ++q) {
+      if (q != w && windows[q].wall == windows[w].wall) neighbours.push_back(windows[q].corners_data);
+    }
+    const WindowContext one = ComputeWindowContext(s.cloud, rectangles[w].wall,
+                                                   rectangles[w].corners_data, {}, neighbours);
     EXPECT_EQ(contexts[w].window_points, one.window_points) << w;
     EXPECT_EQ(contexts[w].wall_points, one.wall_points) << w;
     EXPECT_EQ(contexts[w].below_points, one.below_points) << w;

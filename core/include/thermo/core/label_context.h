@@ -49,6 +49,29 @@ struct WindowContextOptions {
   // depth profile use a band whose front edge moves forward with the height
   // above the sill: d >= window_depth_min_m − sash_lean_max·(z − z0). ---
   double sash_lean_max = 0.47;  // tan 25°: the steepest lean followed
+  // --- Session 6: the wall reference and the strip below leave out the
+  // neighbourhood of the other rectangles on the same wall (ComputeWindowContexts):
+  // an open neighbour's cold air and frame are not this window's wall (measured:
+  // regression_gen_0013 w1, 0.44 m from a tilted window, read 0.95 K warmer than
+  // its wall ring and was labelled damaged). ---
+  double neighbour_margin_m = 0.3;
+  // The pane (session 6): its depth is the median d of the window points at
+  // d >= glass_min_depth_m; glass points lie within glass_tolerance_m of it, frame
+  // and reveal points between frame_min_depth_m and the pane minus
+  // frame_gap_m. Leaks show on the glass near an edge (sim: cold fingers from
+  // the glass edge inward), so the glass statistics leave out the reveal that
+  // an oblique view sees along one side.
+  double glass_min_depth_m = 0.05;
+  double glass_tolerance_m = 0.015;
+  double frame_min_depth_m = 0.01;
+  double frame_gap_m = 0.025;
+  double glass_near_from_m = 0.06;  // near an edge: this far from it …
+  double glass_near_to_m = 0.16;    // … to this far
+  double glass_inner_from_m = 0.25;  // the same edge's inner glass: this far …
+  double glass_inner_to_m = 0.45;    // … to this far
+  double glass_end_margin_m = 0.15;  // the near band leaves out this much of each end (corners)
+  double dip_share = 0.08;           // a dip: colder than the running median by
+  double dip_floor_k = 0.2;          //   dip_share·glass scale + dip_floor_k
   bool IsValid(std::string* error) const;
 };
 
@@ -86,15 +109,29 @@ struct WindowContext {
   double top_depth_m = 0.0;
   double bottom_depth_m = 0.0;
   double height_m = 0.0;  // the rectangle's height
+  // --- Session 6: the pane and the frame (options' glass_* and frame_*). ---
+  int glass_points = 0;
+  double glass_depth_m = 0.0;     // NaN with too few points behind glass_min_depth_m
+  double frame_c = 0.0;           // median of the frame and reveal points (NaN: too few)
+  double glass_scale_k = 0.0;     // max(|wall − median|, |wall − frame|) + 0.5 K: the window's
+                                  //   temperature scale, which the frame keeps ∝ ΔT when the
+                                  //   pane itself is near the wall's temperature (low U)
+  double glass_edge_drop_k = 0.0;  // max over edges of (inner glass median − near glass q10)
+  double glass_dip_fraction = 0.0;  // max over edges of the share of the near band's 2 cm bins
+                                    //   colder than their running median by a dip
+  double glass_streak_k = 0.0;      // max over edges of the RMS of those residuals
 };
 
 // Computes the context of the rectangle `corners_data` (DetectedWindow order:
 // bottom-left, bottom-right, top-right, top-left) on `wall` from every finite
 // point of `cloud`. Never throws; a rectangle with too few points gives
 // valid == false, and so do invalid options.
-WindowContext ComputeWindowContext(const ThermalCloud& cloud, const WallLine& wall,
-                                   const std::array<Eigen::Vector3d, 4>& corners_data,
-                                   const WindowContextOptions& options = {});
+// `neighbours`: the other rectangles on the same wall, whose neighbourhoods
+// (neighbour_margin_m) the wall reference and the strip below leave out.
+WindowContext ComputeWindowContext(
+    const ThermalCloud& cloud, const WallLine& wall,
+    const std::array<Eigen::Vector3d, 4>& corners_data, const WindowContextOptions& options = {},
+    const std::vector<std::array<Eigen::Vector3d, 4>>& neighbours = {});
 
 // A rectangle on a wall line for ComputeWindowContexts.
 struct WindowRectangle {
@@ -105,7 +142,9 @@ struct WindowRectangle {
 // ComputeWindowContext of every rectangle in one pass over the cloud (session
 // 5): the points are sorted to the rectangles through a grid along each wall,
 // so the cost is O(points × walls + Σ points near each rectangle) instead of
-// O(points × rectangles); each context equals ComputeWindowContext's exactly.
+// O(points × rectangles); each context equals ComputeWindowContext's exactly
+// with the other rectangles on the same wall line (bitwise equal normal and
+// offset) as its neighbours.
 std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
                                                  const std::vector<WindowRectangle>& rectangles,
                                                  const WindowContextOptions& options = {});
@@ -135,21 +174,22 @@ enum ContextFeature {
   kSashLean,  // (bottom_depth − top_depth)/(0.75 · height): the tangent of a sash leaning
               // into the room about its sill hinge (tilted ≈ sin 15°·opening, a closed or
               // damaged pane ≈ 0: a cold top without a lean is not a tilted sash)
+  // Session 6, the pane alone (glass points, reveal and frame left out):
+  kGlassEdgeDrop,     // clamp(glass_edge_drop_k / glass_scale_k, −4, 4): an edge colder than
+                      //   the same edge's inner glass (a closed pane's edge loss is 4 cm deep)
+  kGlassDipFraction,  // log(glass_dip_fraction + 0.01): cold fingers along an edge
+  kGlassStreak,       // log(glass_streak_k / glass_scale_k + 0.005)
   kNumContextFeatures
 };
 const char* ToString(ContextFeature feature);  // "coldness", "below_cooling", …
 
 std::array<double, kNumContextFeatures> ContextFeatures(const WindowContext& context);
 
-// ContextFeatures of a detected window on its wall (NoContextFeatures when
-// window.wall is not a wall of `walls`): what RunPipeline hands the labeling.
-std::array<double, kNumContextFeatures> DetectedWindowContextFeatures(const ThermalCloud& cloud,
-                                                                      const WallResult& walls,
-                                                                      const DetectedWindow& window);
-
-// DetectedWindowContextFeatures of every window in one pass over the cloud
-// (ComputeWindowContexts); entry k belongs to windows[k], identical to the
-// per-window call.
+// The context features of every detected window (NoContextFeatures for a
+// window whose `wall` is not a wall of `walls`) in one pass over the cloud
+// (ComputeWindowContexts; the windows on one wall are each other's
+// neighbours): what RunPipeline hands the labeling, and what the fit trains
+// on. Entry k belongs to windows[k].
 std::vector<std::array<double, kNumContextFeatures>> DetectedWindowsContextFeatures(
     const ThermalCloud& cloud, const WallResult& walls, const std::vector<DetectedWindow>& windows);
 

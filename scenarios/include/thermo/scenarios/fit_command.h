@@ -22,15 +22,17 @@
 namespace thermo::scenarios {
 
 // The context features of the default model, chosen on the training windows
-// only (results/labeling/feature_selection.py --mixture, session 5: the
-// session-4 choice with sash_lean, without edge_cold_fraction and fine_roughness).
+// only (results/labeling/feature_selection.py --mixture, session 6: forward
+// selection by 5-fold CV by room; the new glass_dip_fraction entered fourth,
+// fine_roughness came back).
 constexpr unsigned kDefaultContextMask =
+    (1u << core::kEdgeStreak) | (1u << core::kSashLean) | (1u << core::kVerticalTilt) |
+    (1u << core::kGlassDipFraction) | (1u << core::kEdgeFineRoughness) |
+    (1u << core::kEdgeColdRange) | (1u << core::kFineRoughness);
+// Session 5's choice (the comparison row "fitted_log_stat_session5").
+constexpr unsigned kSessionFiveContextMask =
     (1u << core::kEdgeStreak) | (1u << core::kVerticalTilt) | (1u << core::kSashLean) |
     (1u << core::kEdgeFineRoughness) | (1u << core::kEdgeColdRange);
-// Session 4's choice (the comparison row "fitted_log_stat_session4" of thermo fit).
-constexpr unsigned kSessionFourContextMask =
-    (1u << core::kEdgeStreak) | (1u << core::kVerticalTilt) | (1u << core::kEdgeFineRoughness) |
-    (1u << core::kEdgeColdRange) | (1u << core::kEdgeColdFraction) | (1u << core::kFineRoughness);
 
 struct FitCommandOptions {
   unsigned threads = 0;    // rooms and fitting threads; 0 = all cores; results do not depend on it
