@@ -314,29 +314,38 @@ std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallR
     if (!ranges.empty()) min_range = internal::Quantile(&ranges, 0.001);
   }
   const double far_range = min_range + options.shadow_min_range_margin_m;
+  // One pass over the wall points: (u, z) of each, by wall, for the walls
+  // that hold an opening.
+  std::array<bool, 4> has_opening{};
+  for (const Opening& o : openings)
+    if (o.wall >= 0 && o.wall < 4) has_opening[static_cast<std::size_t>(o.wall)] = true;
+  std::array<std::vector<Eigen::Vector2d>, 4> wall_uz;
+  for (std::size_t j = 0; j < wall_indices.size(); ++j) {
+    const int k = wall_of[j];
+    if (k < 0 || k > 3 || !has_opening[static_cast<std::size_t>(k)] ||
+        wall_indices[j] >= cloud.size())
+      continue;
+    const Eigen::Vector3f& p = cloud.points_data[wall_indices[j]];
+    wall_uz[static_cast<std::size_t>(k)].emplace_back(WallU(walls.walls[k], p),
+                                                      static_cast<double>(p.z()));
+  }
   for (int k = 0; k < 4; ++k) {
     std::vector<std::size_t> mine;
     for (std::size_t j = 0; j < openings.size(); ++j)
       if (openings[j].wall == k) mine.push_back(j);
     if (mine.empty()) continue;
     // The wall's seen extent.
+    const std::vector<Eigen::Vector2d>& uz = wall_uz[static_cast<std::size_t>(k)];
     double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, z_lo = u_lo, z_hi = -u_lo;
-    for (std::size_t j = 0; j < wall_indices.size(); ++j) {
-      if (wall_of[j] != k || wall_indices[j] >= cloud.size()) continue;
-      const Eigen::Vector3f& p = cloud.points_data[wall_indices[j]];
-      const double u = WallU(walls.walls[k], p);
-      u_lo = std::min(u_lo, u);
-      u_hi = std::max(u_hi, u);
-      z_lo = std::min(z_lo, static_cast<double>(p.z()));
-      z_hi = std::max(z_hi, static_cast<double>(p.z()));
+    for (const Eigen::Vector2d& q : uz) {
+      u_lo = std::min(u_lo, q.x());
+      u_hi = std::max(u_hi, q.x());
+      z_lo = std::min(z_lo, q.y());
+      z_hi = std::max(z_hi, q.y());
     }
     if (!(u_hi > u_lo) || !(z_hi > z_lo)) continue;
     SeenGrid grid(u_lo, u_hi, z_lo, z_hi, options.cell_m);
-    for (std::size_t j = 0; j < wall_indices.size(); ++j) {
-      if (wall_of[j] != k || wall_indices[j] >= cloud.size()) continue;
-      const Eigen::Vector3f& p = cloud.points_data[wall_indices[j]];
-      grid.Mark(WallU(walls.walls[k], p), p.z());
-    }
+    for (const Eigen::Vector2d& q : uz) grid.Mark(q.x(), q.y());
     for (const WallCrossing& c : crossings)
       if (c.wall == k) grid.Mark(c.u, c.z);
     const double cell = grid.cell();
@@ -369,33 +378,31 @@ std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallR
         return grid.VoidFraction(column, edge + sign, from, to, far) >= min_void &&
                grid.VoidFraction(column, edge + 2 * sign, from, to, far) >= min_void;
       };
+      // Grows [lo, hi] (columns a0..a1 when `column`, else rows b0..b1) one
+      // cell per side and round while both strips ahead are void, the result
+      // stays clear of the other openings and under the typical window size.
+      const auto grow = [&](bool column, long* lo, long* hi, bool* grew_lo, bool* grew_hi) {
+        const long other_lo = column ? b0 : a0, other_hi = column ? b1 : a1;
+        const auto clear_with = [&](long l, long h) {
+          return column ? clear(l, h, b0, b1) : clear(a0, a1, l, h);
+        };
+        while (static_cast<double>(*hi - *lo + 1) * cell < size) {
+          bool grew = false;
+          if (can_grow(column, *lo, -1, other_lo, other_hi) && clear_with(*lo - 1, *hi)) {
+            --*lo;
+            grew = *grew_lo = true;
+          }
+          if (static_cast<double>(*hi - *lo + 1) * cell < size &&
+              can_grow(column, *hi, 1, other_lo, other_hi) && clear_with(*lo, *hi + 1)) {
+            ++*hi;
+            grew = *grew_hi = true;
+          }
+          if (!grew) break;
+        }
+      };
       bool grew_u0 = false, grew_u1 = false, grew_z0 = false, grew_z1 = false;
-      while (static_cast<double>(a1 - a0 + 1) * cell < size) {
-        bool grew = false;
-        if (can_grow(true, a0, -1, b0, b1) && clear(a0 - 1, a1, b0, b1)) {
-          --a0;
-          grew = grew_u0 = true;
-        }
-        if (static_cast<double>(a1 - a0 + 1) * cell < size && can_grow(true, a1, 1, b0, b1) &&
-            clear(a0, a1 + 1, b0, b1)) {
-          ++a1;
-          grew = grew_u1 = true;
-        }
-        if (!grew) break;
-      }
-      while (static_cast<double>(b1 - b0 + 1) * cell < size) {
-        bool grew = false;
-        if (can_grow(false, b0, -1, a0, a1) && clear(a0, a1, b0 - 1, b1)) {
-          --b0;
-          grew = grew_z0 = true;
-        }
-        if (static_cast<double>(b1 - b0 + 1) * cell < size && can_grow(false, b1, 1, a0, a1) &&
-            clear(a0, a1, b0, b1 + 1)) {
-          ++b1;
-          grew = grew_z1 = true;
-        }
-        if (!grew) break;
-      }
+      grow(true, &a0, &a1, &grew_u0, &grew_u1);    // along u first …
+      grow(false, &b0, &b1, &grew_z0, &grew_z1);   // … then along z over the grown columns
       if (grew_u0) o.u0 = std::min(o.u0, grid.UEdge(a0));
       if (grew_u1) o.u1 = std::max(o.u1, grid.UEdge(a1 + 1));
       if (grew_z0) o.z0 = std::min(o.z0, grid.ZEdge(b0));
@@ -414,6 +421,10 @@ SeasonVote SeasonFromOpenings(const ThermalCloud& cloud, const WallResult& walls
   if (openings.empty() || wall_indices.size() != wall_of.size()) return vote;
   std::vector<std::vector<double>> inside(openings.size());
   std::array<std::vector<double>, 4> outside;
+  std::array<std::vector<std::size_t>, 4> of_wall;  // each wall's openings
+  for (std::size_t o = 0; o < openings.size(); ++o)
+    if (openings[o].wall >= 0 && openings[o].wall < 4)
+      of_wall[static_cast<std::size_t>(openings[o].wall)].push_back(o);
   for (std::size_t j = 0; j < wall_indices.size(); ++j) {
     const int k = wall_of[j];
     const std::uint32_t i = wall_indices[j];
@@ -421,10 +432,9 @@ SeasonVote SeasonFromOpenings(const ThermalCloud& cloud, const WallResult& walls
     const Eigen::Vector3f& p = cloud.points_data[i];
     const double u = WallU(walls.walls[k], p);
     bool in_opening = false;
-    for (std::size_t o = 0; o < openings.size(); ++o) {
+    for (const std::size_t o : of_wall[static_cast<std::size_t>(k)]) {
       const Opening& opening = openings[o];
-      if (opening.wall != k || u < opening.u0 || u > opening.u1 || p.z() < opening.z0 ||
-          p.z() > opening.z1)
+      if (u < opening.u0 || u > opening.u1 || p.z() < opening.z0 || p.z() > opening.z1)
         continue;
       inside[o].push_back(cloud.temperature_c[i]);
       in_opening = true;

@@ -124,8 +124,9 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
 // such void ends there (measured: regression_gen_0049 w4, station 1.15 m from
 // the wall; the minimum range is the 0.1 % quantile of the point ranges). An opening bordered by
 // seen wall or reveal (every fully seen window) is unchanged. Sides along the wall (u) first, then
-// z, two void strips ahead required per step. One pass over the wall points and crossings per wall
-// with openings, on a cell_m grid (coarser beyond ~4 million cells). wall_indices / wall_of: the
+// z, two void strips ahead required per step. One pass over the wall points (session 6: before,
+// two per wall with openings) and one over the crossings per such wall, on a cell_m grid (coarser
+// beyond ~4 million cells). wall_indices / wall_of: the
 // wall filter's points and walls; crossings: ComputeWallCrossings' output. Order of the openings is
 // kept.
 std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallResult& walls,
