@@ -44,7 +44,7 @@ cp out/results-regression-robust/plots/window_stats.png results/regression/windo
 
 if [ "$write_thresholds" = 1 ]; then
   "$THERMO" thresholds out/results-regression-robust/summary.json \
-    out/results-regression-paper/summary.json --out tests/accuracy/thresholds.yaml
+    out/results-regression-paper/summary.json --out tests/accuracy/thresholds.yaml --force
 fi
 
 # Speed benchmarks: results/bench/<name>.json for build/bench/*/<name>_bench.

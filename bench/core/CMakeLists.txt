@@ -4,3 +4,5 @@ foreach(_file ${_core_benches})
   get_filename_component(_name ${_file} NAME_WE)
   thermo_benchmark(${_name} SOURCES ${_file} LIBS thermo_core)
 endforeach()
+# The convergence study also draws its plots (scenarios/plots.h).
+target_link_libraries(convergence_bench PRIVATE thermo_scenarios)

@@ -1,8 +1,11 @@
 // Convergence of every estimator of Z (DESIGN.md §8) against the exact
 // reference, per label, for N = 10 … 1e6 samples and R replicates: RMSE of
 // log Z, mean standard error, ESS, 95 % coverage. Writes
-// <out>/convergence.json, <out>/convergence.csv and <out>/table1.md (the
-// paper's Table I analog). Run from the repository root:
+// <out>/convergence.json, <out>/convergence.csv, <out>/table1.md (the
+// paper's Table I analog), the log-log plots <out>/rmse_<label>.png (RMSE of
+// log Z against N with the N^−1/2 reference) and the paper's Fig. 6 analog
+// <out>/running_mean.{csv,png} (the mean sequence M_h of Section V). Run from
+// the repository root:
 //   build/bench/core/convergence_bench [--out=results/convergence]
 //       [--replicates=50] [--max_n=1000000] [--threads=1] [benchmark flags]
 // The paper estimator is scored on its gap part against the exact value of
@@ -24,6 +27,7 @@
 #include "thermo/core/energy.h"
 #include "thermo/core/estimators.h"
 #include "thermo/core/exact_z.h"
+#include "thermo/scenarios/plots.h"
 
 namespace {
 
@@ -267,6 +271,102 @@ void WriteTableOne() {
   std::printf("wrote %s\n", path.c_str());
 }
 
+// Per label, RMSE of log Z against the mean number of samples, one series per
+// estimator, and the N^−1/2 line through the lowest RMSE at each estimator's
+// smallest N (the rate every unbiased Monte Carlo estimator attains).
+void WritePlots() {
+  struct Colour {
+    unsigned char r, g, b;
+  };
+  const Colour colours[] = {{200, 60, 40}, {40, 110, 200}, {30, 150, 60}, {150, 60, 170}};
+  for (WindowLabel label : kLabels) {
+    std::vector<thermo::scenarios::ScatterSeries> series;
+    double best_rmse = std::numeric_limits<double>::infinity(), best_n = 0.0;
+    double n_max = 0.0;
+    int k = 0;
+    for (ZEstimatorKind kind : kKinds) {
+      thermo::scenarios::ScatterSeries s;
+      s.name = std::string(ToString(kind)) + (kind == ZEstimatorKind::kPaper ? " gap" : "");
+      s.r = colours[k].r, s.g = colours[k].g, s.b = colours[k].b;
+      ++k;
+      for (const Row& row : rows) {
+        if (row.label != ToString(label) || row.estimator != ToString(kind)) continue;
+        s.x.push_back(row.mean_n_samples);
+        s.y.push_back(row.rmse);
+        n_max = std::max(n_max, row.mean_n_samples);
+      }
+      if (!s.x.empty() && s.y.front() < best_rmse) best_rmse = s.y.front(), best_n = s.x.front();
+      if (!s.x.empty()) series.push_back(std::move(s));
+    }
+    if (series.empty() || !(best_n > 0.0)) continue;
+    thermo::scenarios::ScatterSeries reference;
+    reference.name = "N^-1/2";
+    reference.r = reference.g = reference.b = 120;
+    for (double n = best_n; n <= n_max * 1.0001; n *= 1.25) {
+      reference.x.push_back(n);
+      reference.y.push_back(best_rmse * std::sqrt(best_n / n));
+    }
+    // Drawn first, so that the estimators' points lie on top of it.
+    series.insert(series.begin(), std::move(reference));
+    const std::string path = config.out_dir + "/rmse_" + ToString(label) + ".png";
+    std::string error;
+    if (!thermo::scenarios::WriteLogLogScatter(
+            series, std::string("log Z error, ") + ToString(label) + ", n = 5, box width 3 K",
+            "samples N", "RMSE of log Z", path, &error)) {
+      std::fprintf(stderr, "convergence_bench: %s\n", error.c_str());
+      continue;
+    }
+    std::printf("wrote %s\n", path.c_str());
+  }
+}
+
+// The paper's Fig. 6 analog: the mean sequence M_h = Σ_{i<=h} f_i / h of its
+// estimator on the Table I window (64 points, K = 4, 8 clusters, seed 0), per
+// label, h = 2 … 1000. Sample i of EstimatePaperLogZ depends only on (seed, i)
+// (fixed 1024-draw chunks with per-chunk seeds), so the estimate with h
+// samples is M_h of one and the same sequence. Also the gap part, whose
+// target is finite for closed and open (core/README.md).
+void WriteRunningMean() {
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 8; ++j) points.emplace_back(0.17f * i, 0.0f, 0.16f * j);
+  }
+  const NeighbourGraph graph = BuildNeighbourGraph(points, 4);
+  const std::vector<int> clusters = PaperClusters(points, 8);
+  const std::string csv_path = config.out_dir + "/running_mean.csv";
+  std::ofstream csv(csv_path);
+  if (!csv) return;
+  csv << "label,h,log_m_h,log_gap_m_h\n";
+  std::vector<thermo::scenarios::ScatterSeries> series;
+  const unsigned char colours[3][3] = {{40, 110, 200}, {200, 60, 40}, {30, 150, 60}};
+  for (WindowLabel label : kLabels) {
+    const int l = static_cast<int>(label);
+    const LogWeightFn log_weight = LabelLogWeight(label, PaperEnergyParams(label), graph);
+    const PaperProposal proposal = PaperProposalFor(label, clusters);
+    thermo::scenarios::ScatterSeries s;
+    s.name = ToString(label);
+    s.r = colours[l][0], s.g = colours[l][1], s.b = colours[l][2];
+    for (std::int64_t h = 2; h <= 1000; ++h) {
+      const ZEstimate e = EstimatePaperLogZ(64, log_weight, proposal, h, 0);
+      csv << ToString(label) << ',' << h << ',' << Number(e.log_z) << ',' << Number(e.log_gap)
+          << "\n";
+      s.x.push_back(static_cast<double>(h));
+      s.y.push_back(std::exp(e.log_z));
+    }
+    series.push_back(std::move(s));
+  }
+  std::printf("wrote %s\n", csv_path.c_str());
+  const std::string path = config.out_dir + "/running_mean.png";
+  std::string error;
+  if (!thermo::scenarios::WriteLogLogScatter(
+          series, "Fig. 6 analog: mean sequence M_h of the paper's estimator (64 points)",
+          "samples h", "M_h (estimate of Z)", path, &error)) {
+    std::fprintf(stderr, "convergence_bench: %s\n", error.c_str());
+    return;
+  }
+  std::printf("wrote %s\n", path.c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -306,5 +406,7 @@ int main(int argc, char** argv) {
   });
   WriteResults();
   WriteTableOne();
+  WritePlots();
+  WriteRunningMean();
   return 0;
 }

@@ -208,7 +208,12 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
 
 // `thermo thresholds`: writes the thresholds file from measured summaries.
 int Thresholds(const std::vector<std::string>& summary_files,
-               const scenarios::ThresholdMargins& margins, const std::string& out) {
+               const scenarios::ThresholdMargins& margins, const std::string& out, bool force) {
+  // The file holds hand-written notes above its bounds; replacing it is asked for.
+  if (fs::exists(out) && !force) {
+    return Fail(kExitBadInput, out + " exists; pass --force to overwrite it (its header comments "
+                                     "are rewritten too)");
+  }
   std::vector<json> summaries;
   std::string error, suite;
   for (const std::string& file : summary_files) {
@@ -325,6 +330,7 @@ int main(int argc, char** argv) {
   thresholds->add_option("--error-margin", margins.error,
                          "relative slack on errors and log loss (default 0.25)");
   thresholds->add_option("--out", out, "thresholds file to write")->required();
+  thresholds->add_flag("--force", force, "overwrite an existing thresholds file");
 
   CLI::App* check = app.add_subcommand(
       "check", "Check suite output folders against a thresholds file (exit 1 on a regression)");
@@ -372,7 +378,7 @@ int main(int argc, char** argv) {
       report_options.progress = !report_quiet;
       return Report(report_dir, report_options);
     }
-    if (*thresholds) return Thresholds(inputs, margins, out);
+    if (*thresholds) return Thresholds(inputs, margins, out, force);
     if (*check) return Check(inputs, thresholds_file);
     if (*fit) {
       scenarios::FitCommandOptions fit_options;

@@ -216,7 +216,7 @@ std::string ThresholdsToYaml(const std::string& suite, const std::vector<Thresho
     << "# `measured` is the value the bound came from. Regenerate from fresh summaries with\n"
     << "#   thermo thresholds OUT/robust/summary.json OUT/paper/summary.json \\\n"
     << "#     --margin " << margins.rate << " --items " << margins.items << " --error-margin "
-    << margins.error << " --out tests/accuracy/thresholds.yaml\n"
+    << margins.error << " --out tests/accuracy/thresholds.yaml --force\n"
     << "# (or `tools/regenerate_results.sh --thresholds` from its fresh reference run).\n"
     << "schema: thermo-thresholds/1\n"
     << "suite: " << suite << "\n"

@@ -2,6 +2,10 @@
 // the line and the field, and write nothing.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+#include <string>
+
 #include "test_util.h"
 
 namespace thermo {
@@ -67,8 +71,27 @@ TEST(Cli, UnknownVariantIsRejected) {
   EXPECT_NE(result.output.find("paper, robust"), std::string::npos) << result.output;
 }
 
+TEST(Cli, ThresholdsDoNotOverwriteAnExistingFileUnlessForced) {
+  const fs::path dir = FreshDir("cli_thresholds_force");
+  const fs::path out = dir / "thresholds.yaml";
+  WriteText(out, "# my notes\n");
+  const std::string missing = (dir / "no_summary.json").string();
+  const auto refused =
+      RunCommand(std::string(THERMO_EXE) + " thresholds " + missing + " --out " + out.string());
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("pass --force"), std::string::npos) << refused.output;
+  // With --force it goes on, and fails on the missing summary before writing.
+  const auto forced = RunCommand(std::string(THERMO_EXE) + " thresholds " + missing + " --out " +
+                                 out.string() + " --force");
+  EXPECT_EQ(forced.exit_code, 2) << forced.output;
+  EXPECT_NE(forced.output.find("no_summary.json"), std::string::npos) << forced.output;
+  std::ifstream in(out);
+  const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(kept, "# my notes\n");
+}
+
 TEST(Cli, EveryVerbHasHelp) {
-  for (const char* verb : {"simulate", "run", "score", "suite", "report", "fit"}) {
+  for (const char* verb : {"simulate", "run", "score", "suite", "report", "fit", "thresholds"}) {
     const auto result = RunCommand(std::string(THERMO_EXE) + " " + verb + " --help");
     EXPECT_EQ(result.exit_code, 0) << verb << ": " << result.output;
     EXPECT_NE(result.output.find("Usage"), std::string::npos) << verb << ": " << result.output;

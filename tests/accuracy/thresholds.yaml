@@ -6,13 +6,12 @@
 #   max (errors, log loss):  measured * (1 + 0.25) + 0.005
 # `measured` is the value the bound came from. Regenerate from fresh summaries with
 #   thermo thresholds OUT/robust/summary.json OUT/paper/summary.json \
-#     --margin 0.03 --items 1 --error-margin 0.25 --out tests/accuracy/thresholds.yaml
+#     --margin 0.03 --items 1 --error-margin 0.25 --out tests/accuracy/thresholds.yaml --force
 # (or `tools/regenerate_results.sh --thresholds` from its fresh reference run).
-# Values: session 5 final runs (2026-12-13 ~20:30 UTC, out/s5/{robust,paper}), both variants.
-# Loosened against session 4 (said in the session-5 note): only robust windows.mean_iou
-# (0.930 → 0.922 measured, min 0.8999 → 0.8923): the 11 windows detection now also finds
-# are partly seen ones matched at IoU 0.57–0.84; no other window's IoU moved by > 0.005.
-# The paper baseline is unchanged.
+# Values: session 6 final runs (2026-12-13 22:51–23:02 UTC, out/s6/{robust,paper}), both
+# variants. Against session 5 only the robust labels moved, both tighter: labels.accuracy
+# min 0.8999 → 0.9233 (measured 0.930 → 0.953), labels.log_loss max 0.2715 → 0.2028. Nothing
+# was loosened; the paper baseline is unchanged.
 schema: thermo-thresholds/1
 suite: regression
 variants:
@@ -24,8 +23,8 @@ variants:
     windows.recall: {min: 0.9361, measured: 0.9662}
     windows.f1: {min: 0.9509, measured: 0.9809}
     windows.mean_iou: {min: 0.8923, measured: 0.9224}
-    labels.accuracy: {min: 0.8999, measured: 0.9300}
-    labels.log_loss: {max: 0.2715, measured: 0.2132}
+    labels.accuracy: {min: 0.9233, measured: 0.9533}
+    labels.log_loss: {max: 0.2028, measured: 0.1582}
     mapping.median_abs_error_k: {max: 0.1499, measured: 0.1158}
   paper:
     walls.success_rate: {min: 0.1773, measured: 0.2073}
