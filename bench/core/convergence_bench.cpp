@@ -216,16 +216,28 @@ void WriteResults() {
   std::printf("wrote %s and %s\n", json_path.c_str(), csv_path.c_str());
 }
 
+// The window of the Table I and Fig. 6 analogs: 64 octree samples on an 8×8
+// grid (0.17 m × 0.16 m), K = 4, 8 chain clusters.
+struct TableOneWindow {
+  std::vector<Eigen::Vector3f> points;
+  NeighbourGraph graph;
+  std::vector<int> clusters;
+  TableOneWindow() {
+    for (int i = 0; i < 8; ++i) {
+      for (int j = 0; j < 8; ++j) points.emplace_back(0.17f * i, 0.0f, 0.16f * j);
+    }
+    graph = BuildNeighbourGraph(points, 4);
+    clusters = PaperClusters(points, 8);
+  }
+};
+
 // The paper's Table I analog: its estimator with 1000 samples per label on a
 // typical window (8×8 octree samples, K = 4, 8 chain clusters), beside the
 // paper's published numbers, plus the robust box Z (Sobol', Δ = 4 K).
 void WriteTableOne() {
-  std::vector<Eigen::Vector3f> points;
-  for (int i = 0; i < 8; ++i) {
-    for (int j = 0; j < 8; ++j) points.emplace_back(0.17f * i, 0.0f, 0.16f * j);
-  }
-  const NeighbourGraph graph = BuildNeighbourGraph(points, 4);
-  const std::vector<int> clusters = PaperClusters(points, 8);
+  const TableOneWindow window;
+  const NeighbourGraph& graph = window.graph;
+  const std::vector<int>& clusters = window.clusters;
   const double paper_z[] = {5.79517, 5.26492, 4.64347};
   const double paper_error[] = {0.0333378, 0.0231288, 0.0379469};
   const std::string path = config.out_dir + "/table1.md";
@@ -327,12 +339,9 @@ void WritePlots() {
 // samples is M_h of one and the same sequence. Also the gap part, whose
 // target is finite for closed and open (core/README.md).
 void WriteRunningMean() {
-  std::vector<Eigen::Vector3f> points;
-  for (int i = 0; i < 8; ++i) {
-    for (int j = 0; j < 8; ++j) points.emplace_back(0.17f * i, 0.0f, 0.16f * j);
-  }
-  const NeighbourGraph graph = BuildNeighbourGraph(points, 4);
-  const std::vector<int> clusters = PaperClusters(points, 8);
+  const TableOneWindow window;
+  const NeighbourGraph& graph = window.graph;
+  const std::vector<int>& clusters = window.clusters;
   const std::string csv_path = config.out_dir + "/running_mean.csv";
   std::ofstream csv(csv_path);
   if (!csv) return;

@@ -59,6 +59,19 @@ double ProfileStreakRms(const std::vector<double>& sum, const std::vector<int>& 
   return std::sqrt(square_sum / static_cast<double>(residuals.size()));
 }
 
+// Zeroed along-edge profiles of bin_m bins for the four edges (0 bottom, 1
+// right, 2 top, 3 left: even edges run along the width, odd along the height).
+void EmptyEdgeProfiles(double width, double height, double bin_m,
+                       std::array<std::vector<double>, 4>* sum,
+                       std::array<std::vector<int>, 4>* count) {
+  for (int e = 0; e < 4; ++e) {
+    const double length = (e % 2 == 0) ? width : height;
+    const int bins = std::clamp(static_cast<int>(std::ceil(length / bin_m)), 1, 100000);
+    (*sum)[e].assign(static_cast<std::size_t>(bins), 0.0);
+    (*count)[e].assign(static_cast<std::size_t>(bins), 0);
+  }
+}
+
 // The per-edge statistics of WindowContext (edge_q10_c, edge_streak_k,
 // edge_cold_fraction) from the rectangle's points; `base` supplies the wall
 // and window medians already computed.
@@ -68,13 +81,7 @@ void EdgeStrips(const std::vector<InsidePoint>& points, double width, double hei
   std::array<std::vector<double>, 4> strip;
   std::array<std::vector<double>, 4> profile_sum;
   std::array<std::vector<int>, 4> profile_count;
-  for (int e = 0; e < 4; ++e) {
-    const double length = (e % 2 == 0) ? width : height;
-    const int bins =
-        std::clamp(static_cast<int>(std::ceil(length / options.streak_bin_m)), 1, 100000);
-    profile_sum[e].assign(static_cast<std::size_t>(bins), 0.0);
-    profile_count[e].assign(static_cast<std::size_t>(bins), 0);
-  }
+  EmptyEdgeProfiles(width, height, options.streak_bin_m, &profile_sum, &profile_count);
   const double cold_threshold =
       base.median_c - 0.25 * (std::abs(base.wall_c - base.median_c) + 0.5);
   int band_points = 0, cold_points = 0;
@@ -129,13 +136,7 @@ void GlassEdges(const std::vector<InsidePoint>& points, double width, double hei
   std::array<std::vector<double>, 4> near, inner;
   std::array<std::vector<double>, 4> profile_sum;
   std::array<std::vector<int>, 4> profile_count;
-  for (int e = 0; e < 4; ++e) {
-    const double length = (e % 2 == 0) ? width : height;
-    const int bins =
-        std::clamp(static_cast<int>(std::ceil(length / options.streak_bin_m)), 1, 100000);
-    profile_sum[e].assign(static_cast<std::size_t>(bins), 0.0);
-    profile_count[e].assign(static_cast<std::size_t>(bins), 0);
-  }
+  EmptyEdgeProfiles(width, height, options.streak_bin_m, &profile_sum, &profile_count);
   for (const InsidePoint& p : points) {
     if (p.d >= options.frame_min_depth_m && p.d <= pane - options.frame_gap_m) {
       frame.push_back(p.t);

@@ -30,6 +30,28 @@ void Add(ThermalCloud* cloud, double x, double y, double z, double t) {
   cloud->reflectance.push_back(0.5f);
 }
 
+// The wall and the window rectangle of MakeWall and MakePane, no points yet.
+SyntheticWall UnitWindow() {
+  SyntheticWall s;
+  s.wall.normal = Eigen::Vector2d(0.0, -1.0);
+  s.wall.offset = -2.0;
+  s.corners = {Eigen::Vector3d(-0.5, 2.0, 0.0), Eigen::Vector3d(0.5, 2.0, 0.0),
+               Eigen::Vector3d(0.5, 2.0, 1.0), Eigen::Vector3d(-0.5, 2.0, 1.0)};
+  return s;
+}
+
+// Calls f(x, z, inside) at the 1 cm grid's points, x in [−1.5, 1.5], z in
+// [−0.8, 1.8]; inside: within the window rectangle.
+template <typename F>
+void ForEachGridPoint(const F& f) {
+  for (int i = -150; i <= 150; ++i) {
+    for (int j = -80; j <= 180; ++j) {
+      const double x = 0.01 * i + 0.005, z = 0.01 * j + 0.005;
+      f(x, z, std::abs(x) <= 0.5 && z >= 0.0 && z <= 1.0);
+    }
+  }
+}
+
 // Wall 20 °C, except the strip below the sill at 14 °C; the window's glass
 // 10 + 4·z °C in its inner part and 9 °C in the 8 cm edge band; a cold
 // clutter object in front and the outdoors (0 °C) behind, inside the rectangle.
@@ -37,28 +59,20 @@ void Add(ThermalCloud* cloud, double x, double y, double z, double t) {
 // fourth 2 cm column of the glass is 3 K colder (sharp-sided cold fingers).
 // bottom_edge_c: the temperature of the bottom edge band (a leak along the sill).
 SyntheticWall MakeWall(bool edge_band = true, bool streaks = false, double bottom_edge_c = 9.0) {
-  SyntheticWall s;
-  s.wall.normal = Eigen::Vector2d(0.0, -1.0);
-  s.wall.offset = -2.0;
-  s.corners = {Eigen::Vector3d(-0.5, 2.0, 0.0), Eigen::Vector3d(0.5, 2.0, 0.0),
-               Eigen::Vector3d(0.5, 2.0, 1.0), Eigen::Vector3d(-0.5, 2.0, 1.0)};
-  for (int i = -150; i <= 150; ++i) {
-    for (int j = -80; j <= 180; ++j) {
-      const double x = 0.01 * i + 0.005, z = 0.01 * j + 0.005;
-      const bool inside = std::abs(x) <= 0.5 && z >= 0.0 && z <= 1.0;
-      if (inside) {
-        const double edge = std::min({x + 0.5, 0.5 - x, z, 1.0 - z});
-        const bool streak = streaks && static_cast<int>(std::floor((x + 0.5) / 0.02)) % 4 == 1;
-        const double band_c = z <= 0.08 && edge == z ? bottom_edge_c : 9.0;
-        Add(&s.cloud, x, 2.15, z,
-            (edge_band && edge <= 0.08) ? band_c : 10.0 + 4.0 * z - (streak ? 3.0 : 0.0));
-        Add(&s.cloud, x, 2.6, z, 0.0);  // outdoors, beyond the glass band
-        continue;
-      }
-      const bool below = z < 0.0 && std::abs(x) <= 0.5;
-      Add(&s.cloud, x, 2.0, z, below ? 14.0 : 20.0);
+  SyntheticWall s = UnitWindow();
+  ForEachGridPoint([&](double x, double z, bool inside) {
+    if (inside) {
+      const double edge = std::min({x + 0.5, 0.5 - x, z, 1.0 - z});
+      const bool streak = streaks && static_cast<int>(std::floor((x + 0.5) / 0.02)) % 4 == 1;
+      const double band_c = z <= 0.08 && edge == z ? bottom_edge_c : 9.0;
+      Add(&s.cloud, x, 2.15, z,
+          (edge_band && edge <= 0.08) ? band_c : 10.0 + 4.0 * z - (streak ? 3.0 : 0.0));
+      Add(&s.cloud, x, 2.6, z, 0.0);  // outdoors, beyond the glass band
+      return;
     }
-  }
+    const bool below = z < 0.0 && std::abs(x) <= 0.5;
+    Add(&s.cloud, x, 2.0, z, below ? 14.0 : 20.0);
+  });
   for (int k = 0; k < 200; ++k) Add(&s.cloud, 0.001 * k, 1.5, 0.5, -5.0);  // clutter in front
   return s;
 }
@@ -111,23 +125,16 @@ TEST(WindowContext, RegionsAndFeaturesMatchTheirAnalyticValues) {
 // u = −0.5, 5 °C); with `fingers`, every fourth 2 cm column of the glass within
 // 0.2 m of the sill 3 K colder (cold fingers from a leaking bottom edge).
 SyntheticWall MakePane(bool reveal, bool fingers) {
-  SyntheticWall s;
-  s.wall.normal = Eigen::Vector2d(0.0, -1.0);
-  s.wall.offset = -2.0;
-  s.corners = {Eigen::Vector3d(-0.5, 2.0, 0.0), Eigen::Vector3d(0.5, 2.0, 0.0),
-               Eigen::Vector3d(0.5, 2.0, 1.0), Eigen::Vector3d(-0.5, 2.0, 1.0)};
-  for (int i = -150; i <= 150; ++i) {
-    for (int j = -80; j <= 180; ++j) {
-      const double x = 0.01 * i + 0.005, z = 0.01 * j + 0.005;
-      if (std::abs(x) <= 0.5 && z >= 0.0 && z <= 1.0) {
-        const bool finger =
-            fingers && z <= 0.2 && static_cast<int>(std::floor((x + 0.5) / 0.02)) % 4 == 1;
-        Add(&s.cloud, x, 2.15, z, finger ? 7.0 : 10.0);
-        continue;
-      }
-      Add(&s.cloud, x, 2.0, z, 20.0);
+  SyntheticWall s = UnitWindow();
+  ForEachGridPoint([&](double x, double z, bool inside) {
+    if (inside) {
+      const bool finger =
+          fingers && z <= 0.2 && static_cast<int>(std::floor((x + 0.5) / 0.02)) % 4 == 1;
+      Add(&s.cloud, x, 2.15, z, finger ? 7.0 : 10.0);
+      return;
     }
-  }
+    Add(&s.cloud, x, 2.0, z, 20.0);
+  });
   if (reveal) {
     for (int j = 0; j < 100; ++j) {
       for (int k = 0; k <= 10; ++k) Add(&s.cloud, -0.5, 2.02 + 0.01 * k, 0.005 + 0.01 * j, 5.0);
