@@ -139,21 +139,21 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
     return Fail(std::move(result), "wall_filter", "no point lies on the detected walls");
 
   // The walls' ray crossings, computed once for the season vote and the
-  // robust rectangles' openings (whichever needs them first).
+  // robust rectangles' openings when either needs them.
+  const bool season_vote =
+      options.season_from_openings && options.threshold.variant == Variant::kRobust &&
+      options.threshold.season == Season::kAuto && options.window_rect.use_openings;
+  const bool robust_openings =
+      options.window_rect.variant == Variant::kRobust && options.window_rect.use_openings;
   const OpeningOptions crossing_options = CrossingOptions(options.window_rect, wall_points);
-  std::vector<WallCrossing> crossings;
-  bool have_crossings = false;
-  const auto wall_crossings = [&]() -> const std::vector<WallCrossing>& {
-    if (!have_crossings) crossings = ComputeWallCrossings(cloud, result.walls, crossing_options);
-    have_crossings = true;
-    return crossings;
-  };
+  const std::vector<WallCrossing> crossings =
+      season_vote || robust_openings ? ComputeWallCrossings(cloud, result.walls, crossing_options)
+                                     : std::vector<WallCrossing>{};
 
   // Which tail holds the windows: the openings tell (a heater's warm plume
   // outweighs the windows' cold tail in some rooms; see SeasonFromOpenings).
-  if (options.season_from_openings && options.threshold.variant == Variant::kRobust &&
-      options.threshold.season == Season::kAuto && options.window_rect.use_openings) {
-    const std::vector<Opening> openings = FindOpenings(wall_crossings(), crossing_options);
+  if (season_vote) {
+    const std::vector<Opening> openings = FindOpenings(crossings, crossing_options);
     const SeasonVote vote =
         SeasonFromOpenings(cloud, result.walls, wall_points.indices, wall_points.wall, openings);
     if (vote.season != Season::kAuto) options.threshold.season = vote.season;
@@ -175,12 +175,10 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   clock.Lap("clustering");
   if (!clusters.ok) return Fail(std::move(result), "clustering", clusters.failure);
 
-  const bool robust_openings =
-      options.window_rect.variant == Variant::kRobust && options.window_rect.use_openings;
   WindowRectResult windows =
       robust_openings
           ? FitWindowRectangles(cloud, clusters, result.walls, wall_points, options.window_rect,
-                                wall_crossings())
+                                crossings)
           : FitWindowRectangles(cloud, clusters, result.walls, wall_points, options.window_rect);
   clock.Lap("window_rect");
   result.windows = std::move(windows.windows);

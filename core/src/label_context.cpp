@@ -28,8 +28,20 @@ struct InsidePoint {
   double u = 0.0;
   double z = 0.0;
   double t = 0.0;
-  double d = 0.0;  // depth behind the wall plane (session 6: the pane's points)
+  double d = 0.0;        // depth behind the wall plane (session 6: the pane's points)
+  int edge = 0;          // the nearest edge (0 bottom, 1 right = larger u, 2 top, 3 left) …
+  double to_edge = 0.0;  // … and the distance to it
 };
+
+// An inside point at (u, z) from the bottom-left corner of a width × height
+// rectangle, with its nearest edge.
+InsidePoint MakeInsidePoint(double u, double z, double t, double d, double width, double height) {
+  InsidePoint p{u, z, t, d};
+  const std::array<double, 4> to_edge = {z, width - u, height - z, u};
+  p.edge = static_cast<int>(std::min_element(to_edge.begin(), to_edge.end()) - to_edge.begin());
+  p.to_edge = to_edge[static_cast<std::size_t>(p.edge)];
+  return p;
+}
 
 // Each occupied bin of a profile against the median of the occupied bins
 // within half_window either side (at least 3 of them).
@@ -86,11 +98,9 @@ void EdgeStrips(const std::vector<InsidePoint>& points, double width, double hei
       base.median_c - 0.25 * (std::abs(base.wall_c - base.median_c) + 0.5);
   int band_points = 0, cold_points = 0;
   for (const InsidePoint& p : points) {
-    // Distances to the bottom, right, top and left edges; the nearest owns the point.
-    const std::array<double, 4> to_edge = {p.z, width - p.u, height - p.z, p.u};
-    const int e =
-        static_cast<int>(std::min_element(to_edge.begin(), to_edge.end()) - to_edge.begin());
-    const double d = to_edge[e];
+    // The nearest edge owns the point.
+    const int e = p.edge;
+    const double d = p.to_edge;
     if (d > options.leak_band_m) continue;
     strip[e].push_back(p.t);
     if (d < options.leak_inner_m || d > options.leak_outer_m) continue;
@@ -144,10 +154,8 @@ void GlassEdges(const std::vector<InsidePoint>& points, double width, double hei
     }
     if (std::abs(p.d - pane) > options.glass_tolerance_m) continue;
     ++context->glass_points;
-    const std::array<double, 4> to_edge = {p.z, width - p.u, height - p.z, p.u};
-    const int e =
-        static_cast<int>(std::min_element(to_edge.begin(), to_edge.end()) - to_edge.begin());
-    const double d = to_edge[e];
+    const int e = p.edge;
+    const double d = p.to_edge;
     if (d >= options.glass_inner_from_m && d < options.glass_inner_to_m) inner[e].push_back(p.t);
     const double along = (e % 2 == 0) ? p.u : p.z;
     const double length = (e % 2 == 0) ? width : height;
@@ -343,7 +351,7 @@ class ContextAccumulator {
       }
       if (depth < options.window_depth_min_m || depth > options.window_depth_max_m) return;
       window_.push_back(t);
-      inside_points_.push_back(InsidePoint{u - u0_, z - z0_, t, depth});
+      inside_points_.push_back(MakeInsidePoint(u - u0_, z - z0_, t, depth, width_, height_));
       const int iu = std::min(grid_u_ - 1, static_cast<int>((u - u0_) / cell_));
       const int iz = std::min(grid_z_ - 1, static_cast<int>((z - z0_) / cell_));
       cell_sum_[static_cast<std::size_t>(iz) * grid_u_ + iu] += t;
@@ -449,7 +457,7 @@ class ContextAccumulator {
   std::vector<double> top_depth_, bottom_depth_;  // d of the top/bottom quarters' points
   std::vector<double> cell_sum_;
   std::vector<int> cell_count_;
-  std::vector<InsidePoint> inside_points_;  // for the edge strips (session 4)
+  std::vector<InsidePoint> inside_points_;       // for the edge strips (session 4)
   std::vector<std::array<double, 4>> excluded_;  // neighbours' u0, u1, z0, z1 (grown)
 };
 

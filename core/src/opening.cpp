@@ -401,8 +401,8 @@ std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallR
         }
       };
       bool grew_u0 = false, grew_u1 = false, grew_z0 = false, grew_z1 = false;
-      grow(true, &a0, &a1, &grew_u0, &grew_u1);    // along u first …
-      grow(false, &b0, &b1, &grew_z0, &grew_z1);   // … then along z over the grown columns
+      grow(true, &a0, &a1, &grew_u0, &grew_u1);   // along u first …
+      grow(false, &b0, &b1, &grew_z0, &grew_z1);  // … then along z over the grown columns
       if (grew_u0) o.u0 = std::min(o.u0, grid.UEdge(a0));
       if (grew_u1) o.u1 = std::max(o.u1, grid.UEdge(a1 + 1));
       if (grew_z0) o.z0 = std::min(o.z0, grid.ZEdge(b0));
@@ -434,8 +434,7 @@ SeasonVote SeasonFromOpenings(const ThermalCloud& cloud, const WallResult& walls
     bool in_opening = false;
     for (const std::size_t o : of_wall[static_cast<std::size_t>(k)]) {
       const Opening& opening = openings[o];
-      if (u < opening.u0 || u > opening.u1 || p.z() < opening.z0 || p.z() > opening.z1)
-        continue;
+      if (u < opening.u0 || u > opening.u1 || p.z() < opening.z0 || p.z() > opening.z1) continue;
       inside[o].push_back(cloud.temperature_c[i]);
       in_opening = true;
     }

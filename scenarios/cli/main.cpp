@@ -211,8 +211,9 @@ int Thresholds(const std::vector<std::string>& summary_files,
                const scenarios::ThresholdMargins& margins, const std::string& out, bool force) {
   // The file holds hand-written notes above its bounds; replacing it is asked for.
   if (fs::exists(out) && !force) {
-    return Fail(kExitBadInput, out + " exists; pass --force to overwrite it (its header comments "
-                                     "are rewritten too)");
+    return Fail(kExitBadInput, out +
+                                   " exists; pass --force to overwrite it (its header comments "
+                                   "are rewritten too)");
   }
   std::vector<json> summaries;
   std::string error, suite;

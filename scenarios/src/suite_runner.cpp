@@ -338,9 +338,11 @@ std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& s
 
 std::string SummaryText(const json& summary) {
   std::ostringstream out;
+  auto has = [](const json& j, const char* a, const char* b) {
+    return j.contains(a) && j[a].contains(b) && j[a][b].is_number();
+  };
   auto num = [&](const json& j, const char* a, const char* b, int digits) {
-    if (!j.contains(a) || !j[a].contains(b) || !j[a][b].is_number()) return std::string("n/a");
-    return Fixed(j[a][b].get<double>(), digits);
+    return has(j, a, b) ? Fixed(j[a][b].get<double>(), digits) : std::string("n/a");
   };
   out << "suite " << summary.value("suite", "?") << " · " << summary.value("rooms", 0)
       << " rooms · variant " << summary.value("variant", "?") << "\n";
@@ -355,8 +357,7 @@ std::string SummaryText(const json& summary) {
   out << "  windows  precision " << num(summary, "windows", "precision", 3) << "  recall "
       << num(summary, "windows", "recall", 3) << "  f1 " << num(summary, "windows", "f1", 3)
       << "  mean_iou " << num(summary, "windows", "mean_iou", 3);
-  if (summary.contains("windows") && summary["windows"].contains("recall_observable") &&
-      summary["windows"]["recall_observable"].is_number()) {
+  if (has(summary, "windows", "recall_observable")) {
     out << "  recall_observable " << num(summary, "windows", "recall_observable", 3) << " ("
         << summary["windows"].value("matched_observable", 0) << " of "
         << summary["windows"].value("observable", 0) << " seen)";
@@ -376,8 +377,7 @@ std::string SummaryText(const json& summary) {
     }
   }
   out << "  mapping  median_abs_error_k " << num(summary, "mapping", "median_abs_error_k", 3);
-  if (summary.contains("mapping") && summary["mapping"].contains("window_median_abs_error_k") &&
-      summary["mapping"]["window_median_abs_error_k"].is_number()) {
+  if (has(summary, "mapping", "window_median_abs_error_k")) {
     out << "  on windows (edges included) "
         << num(summary, "mapping", "window_median_abs_error_k", 3);
   }

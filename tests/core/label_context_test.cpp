@@ -144,9 +144,8 @@ SyntheticWall MakePane(bool reveal, bool fingers) {
 }
 
 TEST(WindowContext, PaneStatisticsLeaveTheRevealOutAndSeeColdFingers) {
-  const WindowContext smooth = ComputeWindowContext(MakePane(true, false).cloud,
-                                                    MakePane(true, false).wall,
-                                                    MakePane(true, false).corners);
+  const SyntheticWall pane = MakePane(true, false);
+  const WindowContext smooth = ComputeWindowContext(pane.cloud, pane.wall, pane.corners);
   ASSERT_TRUE(smooth.valid);
   EXPECT_NEAR(smooth.glass_depth_m, 0.15, 1e-6);
   EXPECT_EQ(smooth.glass_points, 100 * 100);
@@ -421,14 +420,20 @@ TEST(WindowContext, OnePassOverManyWindowsEqualsOnePassEach) {
   const auto together = DetectedWindowsContextFeatures(s.cloud, walls, windows);
   ASSERT_EQ(together.size(), windows.size());
   int finite_windows = 0;
-  // Each window alone, with the other windows of its wall as its neighbours.
-  auto alone = [&](std::size_t w) {
+  // Each window alone, with the other windows of its wall (of the first
+  // four; the fifth has no wall) as its neighbours.
+  auto neighbours_of = [&](std::size_t w) {
     std::vector<std::array<Eigen::Vector3d, 4>> neighbours;
-    for (std::size_t q = 0; q < windows.size(); ++q) {
-      if (q != w && windows[q].wall == windows[w].wall) neighbours.push_back(windows[q].corners_data);
+    for (std::size_t q = 0; q < 4; ++q) {
+      if (q != w && windows[q].wall == windows[w].wall) {
+        neighbours.push_back(windows[q].corners_data);
+      }
     }
+    return neighbours;
+  };
+  auto alone = [&](std::size_t w) {
     return ContextFeatures(ComputeWindowContext(s.cloud, walls.walls[windows[w].wall],
-                                                windows[w].corners_data, {}, neighbours));
+                                                windows[w].corners_data, {}, neighbours_of(w)));
   };
   for (std::size_t w = 0; w < 4; ++w) {
     ExpectSameFeatures(together[w], alone(w), "window " + std::to_string(w));
@@ -444,13 +449,9 @@ TEST(WindowContext, OnePassOverManyWindowsEqualsOnePassEach) {
     rectangles.push_back(WindowRectangle{walls.walls[windows[w].wall], windows[w].corners_data});
   }
   const std::vector<WindowContext> contexts = ComputeWindowContexts(s.cloud, rectangles);
-  for (int w = 0; w < 4; ++w) {
-    std::vector<std::array<Eigen::Vector3d, 4>> neighbours;
-    for (int q = 0; q < 4; ++q) {
-      if (q != w && windows[q].wall == windows[w].wall) neighbours.push_back(windows[q].corners_data);
-    }
-    const WindowContext one = ComputeWindowContext(s.cloud, rectangles[w].wall,
-                                                   rectangles[w].corners_data, {}, neighbours);
+  for (std::size_t w = 0; w < 4; ++w) {
+    const WindowContext one = ComputeWindowContext(
+        s.cloud, rectangles[w].wall, rectangles[w].corners_data, {}, neighbours_of(w));
     EXPECT_EQ(contexts[w].window_points, one.window_points) << w;
     EXPECT_EQ(contexts[w].wall_points, one.wall_points) << w;
     EXPECT_EQ(contexts[w].below_points, one.below_points) << w;

@@ -65,8 +65,8 @@ struct WindowContextOptions {
   double glass_tolerance_m = 0.015;
   double frame_min_depth_m = 0.01;
   double frame_gap_m = 0.025;
-  double glass_near_from_m = 0.06;  // near an edge: this far from it …
-  double glass_near_to_m = 0.16;    // … to this far
+  double glass_near_from_m = 0.06;   // near an edge: this far from it …
+  double glass_near_to_m = 0.16;     // … to this far
   double glass_inner_from_m = 0.25;  // the same edge's inner glass: this far …
   double glass_inner_to_m = 0.45;    // … to this far
   double glass_end_margin_m = 0.15;  // the near band leaves out this much of each end (corners)
@@ -111,11 +111,11 @@ struct WindowContext {
   double height_m = 0.0;  // the rectangle's height
   // --- Session 6: the pane and the frame (options' glass_* and frame_*). ---
   int glass_points = 0;
-  double glass_depth_m = 0.0;     // NaN with too few points behind glass_min_depth_m
-  double frame_c = 0.0;           // median of the frame and reveal points (NaN: too few)
-  double glass_scale_k = 0.0;     // max(|wall − median|, |wall − frame|) + 0.5 K: the window's
-                                  //   temperature scale, which the frame keeps ∝ ΔT when the
-                                  //   pane itself is near the wall's temperature (low U)
+  double glass_depth_m = 0.0;      // NaN with too few points behind glass_min_depth_m
+  double frame_c = 0.0;            // median of the frame and reveal points (NaN: too few)
+  double glass_scale_k = 0.0;      // max(|wall − median|, |wall − frame|) + 0.5 K: the window's
+                                   //   temperature scale, which the frame keeps ∝ ΔT when the
+                                   //   pane itself is near the wall's temperature (low U)
   double glass_edge_drop_k = 0.0;  // max over edges of (inner glass median − near glass q10)
   double glass_dip_fraction = 0.0;  // max over edges of the share of the near band's 2 cm bins
                                     //   colder than their running median by a dip
