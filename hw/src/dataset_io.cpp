@@ -1,4 +1,4 @@
-// Reading and writing the dataset folder of DESIGN.md §5: dataset.yaml,
+// Reading and writing the dataset folder (docs/file-formats.md): dataset.yaml,
 // scans/ (3DTK uosr .3d, .pose, binary PLY in frame D), thermal/ (Optris
 // 16-bit PNG, per-frame YAML, 8-bit previews), calibration/camera.yaml, and the
 // mapped cloud PLY. Every YAML file goes through cv::FileStorage.
@@ -41,8 +41,8 @@ const std::vector<std::pair<std::string, std::string>>& MappedPlyProperties() {
   return kProperties;
 }
 
-// The mapped cloud with its station column (an extension of DESIGN.md §5, read
-// alongside the original layout): ushort station after seen, and one header
+// The mapped cloud with its station column (the layout without it reads too):
+// ushort station after seen, and one header
 // comment "station_origin S X Y Z" (metres, frame D) per station.
 const std::vector<std::pair<std::string, std::string>>& MappedPlyPropertiesWithStation() {
   static const std::vector<std::pair<std::string, std::string>> kProperties = [] {
@@ -890,7 +890,7 @@ bool WriteMappedCloud(const core::ThermalCloud& cloud, const std::vector<std::ui
 
 bool ReadMappedCloud(const fs::path& file, core::ThermalCloud* cloud,
                      std::vector<std::uint8_t>* seen, std::string* error) {
-  // The layout with the station column first, then the original one.
+  // The layout with the station column first, then the one without it.
   internal::PlyLayout layout;
   bool stations = true;
   if (!internal::ReadPlyHeader(file, MappedPlyPropertiesWithStation(), &layout, error)) {

@@ -294,7 +294,8 @@ TEST(MappedCloud, RoundTripsAndRejectsTruncation) {
       EXPECT_TRUE(std::isnan(back.temperature_c[i]));
     }
   }
-  // Without stations the original layout is written, and read with no station column.
+  // Without stations the layout without a station column is written, and read with no station
+  // column.
   EXPECT_TRUE(back.station.empty());
   // With stations: a ushort column and the origins in the header, read back exactly.
   core::ThermalCloud with_stations = cloud;

@@ -99,7 +99,7 @@ class SimScanner final : public LaserScanner {
     }
     frame->rows = scan.rows;
     frame->cols = scan.cols;
-    // VZ-400: 122 000 measurements/s (DESIGN.md §6).
+    // VZ-400: 122 000 measurements/s (datasheet).
     frame->timestamp_start_s = kStationPeriodS * station_;
     frame->timestamp_end_s =
         frame->timestamp_start_s + static_cast<double>(scan.rows) * scan.cols / 122000.0;

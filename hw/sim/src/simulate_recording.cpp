@@ -23,7 +23,7 @@ SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed
   dataset.scanner_model = spec.scanner.model;
   dataset.camera_model = spec.camera.model;
   // Calibration session with the light-bulb board, then hw::CalibrateCamera
-  // from the datasheet guess (issue 6). On failure the datasheet guess itself
+  // from the datasheet guess. On failure the datasheet guess itself
   // is used (never the simulator's truth) and calibration_result says why.
   dataset.board_views = SimulateBoardSession(recording.camera_true, spec.scanner,
                                              BoardSessionOptions(), DeriveSeed(seed, 5))

@@ -40,7 +40,7 @@ struct CalibrationOptions {
   int min_bulbs_per_view = 20;    // views with fewer matched bulbs are dropped
   double huber_px = 1.0;          // robust loss scale of the Ceres refinement
   bool refine_distortion = true;  // k1 k2 p1 p2 (k3 stays 0: too few points to fix it)
-  // Added: refine the tangential terms p1 p2 too (with refine_distortion). Off
+  // Refine the tangential terms p1 p2 too (with refine_distortion). Off
   // by default: a lens' decentring is tiny (|p| ~ 1e-4, < 0.05 px here), and free
   // p1 p2 trade against the principal point and the mount rotation, which the
   // narrow lenses barely separate; they stay at the initial guess's.
@@ -53,7 +53,7 @@ struct CalibrationOptions {
   // separates them, and a prior centred on the image centre only biases the
   // split (worst of 8 cameras, 23° lens: 0.86 px without, 1.16 px with σ = 5).
   double principal_prior_px = 0.0;
-  // Added: estimate CameraCalibration::temperature_offset_k from the views'
+  // Estimate CameraCalibration::temperature_offset_k from the views'
   // contact-thermometer references (BoardView::reference_c). Views without a
   // reference are skipped; with none at all the offset stays at initial's.
   bool estimate_offset = true;
@@ -78,7 +78,7 @@ struct CalibrationResult {
   double rms_px = 0.0;         // final RMS reprojection error of the scan-measured bulbs
   int views_used = 0;
   std::vector<BoardDetection> detections;  // one per input view
-  // Added: the temperature reference (calibration.temperature_offset_k is the
+  // The temperature reference (calibration.temperature_offset_k is the
   // mean of the samples' image − reference differences within a robust gate
   // around their median).
   int offset_views = 0;          // views with a reference that gave samples
@@ -109,13 +109,13 @@ bool FitBoardInScan(const ScanFrame& scan, const BoardGeometry& board,
 CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
                                   const CalibrationOptions& options);
 
-// Errors of an estimated calibration against a reference (DESIGN.md §9 metrics).
+// Errors of an estimated calibration against a reference (the calibration metrics).
 struct CalibrationErrors {
   double focal_px = 0.0;            // max(|Δfx|, |Δfy|)
   double principal_px = 0.0;        // |Δ(cx, cy)|
   double translation_m = 0.0;       // |Δt| of T_head_camera
   double rotation_deg = 0.0;        // angle of R_estimated⁻¹·R_reference
-  double offset_k = 0.0;            // added: |Δ temperature_offset_k|
+  double offset_k = 0.0;            // |Δ temperature_offset_k|
   double max_pixel_shift_px = 0.0;  // largest reprojection difference over a grid of pixels at 3 m
 };
 CalibrationErrors CompareCalibrations(const CameraCalibration& estimated,

@@ -1,4 +1,4 @@
-// The dataset folder of DESIGN.md §5 in memory, and its reading and writing:
+// The dataset folder (docs/file-formats.md) in memory, and its reading and writing:
 // raw scans (3DTK .3d + .pose, binary PLY), thermal frames (Optris 16-bit PNG +
 // per-frame YAML + 8-bit previews), calibration/camera.yaml and the mapped
 // thermal cloud. Errors never throw across this API: functions return false
@@ -27,10 +27,10 @@ struct CameraCalibration {
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
   std::array<double, 5> distortion{};
   Eigen::Isometry3d T_head_camera = Eigen::Isometry3d::Identity();
-  // Added by hw (default 0, so older camera.yaml files read unchanged): the
-  // camera's accuracy offset in kelvin, image temperature − true black-body
-  // temperature, estimated against the calibration board's contact-thermometer
-  // reference (calibration.h). Mapping subtracts it from every sample.
+  // The camera's accuracy offset in kelvin (optional in camera.yaml, default 0):
+  // image temperature − true black-body temperature, estimated against the
+  // calibration board's contact-thermometer reference (calibration.h). Mapping
+  // subtracts it from every sample.
   double temperature_offset_k = 0.0;
 };
 
@@ -40,7 +40,7 @@ struct ScanFrame {
   std::vector<float> reflectance;               // 0..1
   std::vector<std::uint32_t> row, col;          // organized-image indices
   std::uint32_t rows = 0, cols = 0;
-  // Added by hw (default 0): acquisition start and end time of the scan, seconds.
+  // Acquisition start and end time of the scan, seconds (optional, default 0).
   double timestamp_start_s = 0.0;
   double timestamp_end_s = 0.0;
 };
@@ -60,13 +60,13 @@ struct StationData {
   std::vector<ThermalImage> images;
 };
 
-// Added by hw: one pose of the light-bulb calibration board (calibration/board/):
+// One pose of the light-bulb calibration board (calibration/board/):
 // a scan of the board (scanner frame, cropped to the board) and the thermal image
 // taken at the same station with the head at image.head_angle_rad.
 struct BoardView {
   ScanFrame scan;
   ThermalImage image;
-  // Added by hw (NaN = not measured): the board panel's temperature in °C read
+  // NaN = not measured; else the board panel's temperature in °C read
   // by a contact thermometer when the image was taken. The panel is painted
   // with a high-emissivity coating (treated as a black body), so it is the
   // temperature reference from which calibration estimates the camera offset.
@@ -80,7 +80,7 @@ struct Dataset {
   std::string camera_model = "optris-pi160";
   CameraCalibration calibration;  // the estimated one (what the pipeline may use)
   std::vector<StationData> stations;
-  // Added by hw (default empty): the calibration session's board views.
+  // The calibration session's board views (optional, default empty).
   std::vector<BoardView> board_views;
 };
 
@@ -97,9 +97,7 @@ bool WriteMappedCloud(const core::ThermalCloud& cloud, const std::vector<std::ui
 bool ReadMappedCloud(const std::filesystem::path& file, core::ThermalCloud* cloud,
                      std::vector<std::uint8_t>* seen, std::string* error);
 
-// ---- Additions of the hw module (not part of the original shared header). ----
-
-// Optris PI160 raw encoding (DESIGN.md §6): T[°C] = (raw − 1000) / 10. The one
+// Optris PI160 raw encoding (datasheet): T[°C] = (raw − 1000) / 10. The one
 // decoder every back-end uses, so replayed and simulated images decode alike.
 float DecodeOptrisRaw(std::uint16_t raw);
 

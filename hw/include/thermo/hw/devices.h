@@ -14,7 +14,7 @@
 
 namespace thermo::hw {
 
-// Settings a scanner accepts before a scan (Riegl VZ-400 defaults, DESIGN.md §6).
+// Settings a scanner accepts before a scan (Riegl VZ-400 datasheet defaults).
 struct ScannerSettings {
   double step_deg = 0.2;
   double elevation_min_deg = -40.0;

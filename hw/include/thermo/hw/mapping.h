@@ -16,7 +16,7 @@
 
 namespace thermo::hw {
 
-// How overlapping images combine (added by hw).
+// How overlapping images combine.
 enum class FusionMode {
   kCentralWeighted,  // weighted mean, weight 1 − (distance from principal point / half diagonal)²
   kMostCentral,      // the one image where the point is nearest the principal point
@@ -26,7 +26,6 @@ struct MappingOptions {
   bool occlusion_test = true;
   double occlusion_tolerance_m =
       0.05;  // a point farther than the nearest seen depth by this is hidden
-  // ---- Added by hw (defaults keep the meaning above). ----
   // Half-width in pixels of the disc each point covers in the depth buffer; the
   // scan must be dense enough that discs overlap, else hidden points leak through.
   int splat_radius_px = 2;
@@ -52,7 +51,7 @@ struct MappingResult {
   std::string failure;
   core::ThermalCloud cloud;
   std::vector<std::uint8_t> seen;  // 1 where at least one image coloured the point
-  // ---- Added by hw: which images coloured each point (for scoring occlusion). ----
+  // Which images coloured each point (for scoring occlusion).
   // View v is image views[v].image of station views[v].station, in station
   // then image order. Bit v % 64 of sources[i * source_words + v / 64] is set
   // when view v contributed to point i's temperature (for kMostCentral: the one
@@ -77,8 +76,6 @@ struct MappingResult {
 // Preconditions are checked (ValidateDataset): result.ok false with a message
 // otherwise. Deterministic and independent of options.threads.
 MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options);
-
-// ---- Added by hw. ----
 
 // T_data_camera of image k of station s: T_data_scanner · Rz(head angle) · T_head_camera.
 Eigen::Isometry3d CameraPose(const Dataset& dataset, int station, int image);

@@ -1,4 +1,4 @@
-// The 3DTK file boundary (DESIGN.md §3, §5): 3DTK is left-handed, y up, in
+// The 3DTK file boundary (docs/frames.md, docs/file-formats.md): 3DTK is left-handed, y up, in
 // centimetres. For Riegl data 3DTK uses x_3dtk = −100·y, y_3dtk = 100·z,
 // z_3dtk = 100·x, i.e. p_3dtk = 100·A·p with A = [[0,−1,0],[0,0,1],[1,0,0]]
 // (det A = −1). Poses "x y z\nrx ry rz" are in cm and degrees, with 3DTK's

@@ -37,12 +37,12 @@ struct SimulatedRecording {
   std::vector<Eigen::Isometry3d> T_data_station_true;  // true station poses in frame D
   Eigen::Isometry3d T_data_world = Eigen::Isometry3d::Identity();
   sim::CameraModel camera_true;
-  // Added by hw: the calibration run on the simulated board session
+  // The calibration run on the simulated board session
   // (dataset.board_views). dataset.calibration is its estimate when ok; when it
   // failed, dataset.calibration is the datasheet guess (DatasheetCalibration, no
   // offset; never the truth) and calibration_result.failure says why.
   CalibrationResult calibration_result;
-  // Added by hw: the room simulated (world.spec()), so scoring can rebuild the
+  // The room simulated (world.spec()), so scoring can rebuild the
   // world for truths that need it (OcclusionErrors). Never used by the pipeline.
   sim::RoomSpec spec;
 };
@@ -52,7 +52,7 @@ struct SimulatedRecording {
 // noise from the spec. Deterministic from seed, whatever the thread count.
 SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed);
 
-// ---- Added by hw: the simulated devices, used by SimulateRecording. ----
+// ---- The simulated devices, used by SimulateRecording. ----
 
 // Devices of one station over a world at the station's true pose. The scanner
 // keeps the surface index of every point of its last scan (truth, for
@@ -92,7 +92,7 @@ Eigen::Isometry3d NoisyOdometry(const Eigen::Isometry3d& T_data_station_true, in
 std::uint64_t DeriveSeed(std::uint64_t seed, std::uint64_t purpose, std::uint64_t index = 0);
 
 // The simulated calibration session: the light-bulb board (hot bulbs on a
-// panel, DESIGN.md §5 calibration/board/) placed at `views` poses in front of
+// panel; files in calibration/board/) placed at `views` poses in front of
 // the camera, each scanned (scanner frame, only the board's returns, fine step)
 // and imaged through the true camera model (supersampled, camera offset and
 // NETD noise, Optris quantization), with the panel's contact-thermometer
@@ -102,7 +102,7 @@ struct BoardSessionOptions {
   int views = 24;  // 8 per distance, 6 per image quadrant
   double scan_step_deg = 0.1;
   double board_c = 20.0;  // panel temperature (mean over views)
-  // Added: the panel temperature of each view is board_c + U(−panel_drift_k,
+  // The panel temperature of each view is board_c + U(−panel_drift_k,
   // panel_drift_k); BoardView::reference_c is it plus N(0, thermometer_sigma_k),
   // a contact thermometer's reading of the black-coated panel.
   double panel_drift_k = 0.5;
@@ -122,7 +122,7 @@ BoardSession SimulateBoardSession(const sim::CameraModel& camera, const sim::Sca
 // (NominalCalibration of the lens, 0.12 m mount height).
 CameraCalibration DatasheetCalibration(const sim::CameraSpec& spec);
 
-// ---- Added by hw: truths for scoring a thermal mapping (never used by it). ----
+// ---- Truths for scoring a thermal mapping (never used by it). ----
 
 // Per mapped point (cloud order: stations in order, each in scan order), 1 when
 // at least one image that coloured it (mapping.sources) cannot see the point:
