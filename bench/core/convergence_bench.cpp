@@ -1,4 +1,4 @@
-// Convergence of every estimator of Z (DESIGN.md §8) against the exact
+// Convergence of every estimator of Z (docs/z-math.md) against the exact
 // reference, per label, for N = 10 … 1e6 samples and R replicates: RMSE of
 // log Z, mean standard error, ESS, 95 % coverage. Writes
 // <out>/convergence.json, <out>/convergence.csv, <out>/table1.md (the

@@ -12,7 +12,7 @@ add_test(NAME stress_suite
   COMMAND thermo suite ${PROJECT_SOURCE_DIR}/scenarios/suites/stress.yaml
           --out ${PROJECT_BINARY_DIR}/test_out/stress --no-progress --force)
 set_tests_properties(stress_suite PROPERTIES LABELS slow TIMEOUT 7200)
-# `thermo suite` resume and thread independence on a 4-room suite (issue 9).
+# `thermo suite` resume and thread independence on a 4-room suite.
 thermo_test(suite_resume_test SOURCES suite_resume_test.cpp LIBS thermo_scenarios
             LABELS accuracy TIMEOUT 900)
 target_compile_definitions(suite_resume_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")

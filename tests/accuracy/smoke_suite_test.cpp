@@ -1,4 +1,4 @@
-// The honest end-to-end run (issue 2): the smoke suite through simulator,
+// The honest end-to-end run: the smoke suite through simulator,
 // mapping, pipeline and scoring; and the same room through the file-based verbs
 // simulate → run → score.
 #include <gtest/gtest.h>

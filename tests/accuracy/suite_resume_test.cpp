@@ -1,4 +1,4 @@
-// `thermo suite` reproducibility and resume (issue 9): the same summary for
+// `thermo suite` reproducibility and resume: the same summary for
 // --threads 1 and --threads 2 apart from timings; a run killed with SIGKILL
 // after its first room record appears, then rerun, computes only the remaining
 // rooms, leaves the kept records untouched and gives the same summary as an

@@ -8,10 +8,8 @@
 #   thermo thresholds OUT/robust/summary.json OUT/paper/summary.json \
 #     --margin 0.03 --items 1 --error-margin 0.25 --out tests/accuracy/thresholds.yaml --force
 # (or `tools/regenerate_results.sh --thresholds` from its fresh reference run).
-# Values: session 6 final runs (2026-12-13 22:51–23:02 UTC, out/s6/{robust,paper}), both
-# variants. Against session 5 only the robust labels moved, both tighter: labels.accuracy
-# min 0.8999 → 0.9233 (measured 0.930 → 0.953), labels.log_loss max 0.2715 → 0.2028. Nothing
-# was loosened; the paper baseline is unchanged.
+# Values: reference runs of the regression suite (role dev), both variants,
+# 2026-12-13 22:51–23:02 UTC.
 schema: thermo-thresholds/1
 suite: regression
 variants:

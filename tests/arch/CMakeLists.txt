@@ -1,4 +1,4 @@
-# Architecture rules (DESIGN.md §2): core/ links and includes no simulator,
+# Architecture rules (docs/architecture.md): core/ links and includes no simulator,
 # image, rendering or scenario library, and neither core/ nor hw/ reaches
 # scenarios/ (ground truth). The link lists are recorded at configure time.
 foreach(lib thermo_core thermo_hw)

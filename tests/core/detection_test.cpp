@@ -300,8 +300,8 @@ TEST(DetectWindowsTest, DegenerateInputsNameTheFailingStage) {
 }
 
 // The whole pipeline (detection and labeling) names the failing stage for
-// the degenerate inputs and never throws; options are validated by
-// the detection and labeling options they are turned into.
+// degenerate inputs and never throws; options are validated by the detection
+// and labeling options they are turned into.
 TEST(RunPipelineTest, DegenerateInputsAndOptions) {
   PipelineOptions options;
   std::string error;

@@ -1,5 +1,5 @@
 // Energies of Eq. 5a–5c and the kNN graph (core/src/energy.cpp) against a slow
-// direct transcription of DESIGN.md §8, plus the guards and invariances.
+// direct transcription of docs/z-math.md, plus the guards and invariances.
 #include "thermo/core/energy.h"
 
 #include <gtest/gtest.h>

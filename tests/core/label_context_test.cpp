@@ -120,7 +120,7 @@ TEST(WindowContext, RegionsAndFeaturesMatchTheirAnalyticValues) {
   EXPECT_NEAR(c.median_c, 0.5 * (t[4999] + t[5000]), 1e-5);
 }
 
-// Session 6: a 1 m pane at depth 0.15 on the y = 2 wall (20 °C), the glass 10 °C;
+// A 1 m pane at depth 0.15 on the y = 2 wall (20 °C), the glass 10 °C;
 // with `reveal`, the left reveal seen obliquely (points at depth 0.02–0.12 on
 // u = −0.5, 5 °C); with `fingers`, every fourth 2 cm column of the glass within
 // 0.2 m of the sill 3 K colder (cold fingers from a leaking bottom edge).
@@ -365,7 +365,7 @@ TEST(WindowContext, SashLeanFollowsATiltedSashAndIsZeroOnAFlatPane) {
     EXPECT_LT(f[kVerticalTilt], 0.0) << angle;
   }
   // At 20° the whole top quarter is more than 5 cm in front of the wall plane:
-  // with a band that does not lean (session 4) the top is unknown.
+  // with a band that does not lean (sash_lean_max = 0) the top is unknown.
   WindowContextOptions upright;
   upright.sash_lean_max = 0.0;
   const SyntheticWall steep = MakeTiltedSash(20.0);

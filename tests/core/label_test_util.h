@@ -33,7 +33,7 @@ inline float Quantize(double celsius) {
   return static_cast<float>(std::round(celsius * 10.0) / 10.0);
 }
 
-// DESIGN.md §7: closed = smooth, slight vertical gradient, colder frame;
+// The thermal field (sim/README.md): closed = smooth, slight vertical gradient, colder frame;
 // open = part of the window shows the outdoors (~6 °C) with a smooth
 // transition and cold air falling along the sash; damaged = closed glazing
 // with rough cold streaks running down from the top edge. Deterministic in

@@ -142,7 +142,7 @@ TEST(ThresholdTest, OneSidedReferenceIgnoresAColdMajority) {
   std::size_t window = 0;
   for (const std::uint32_t i : one_sided.candidates) window += i >= window_start ? 1 : 0;
   EXPECT_EQ(window, 667u);
-  options.one_sided_reference = false;  // the session-3 median and MAD
+  options.one_sided_reference = false;  // the two-sided median and MAD
   const ThresholdResult median = ThresholdTemperatures(scene.t, scene.indices, scene.wall, options);
   EXPECT_LT(median.wall_reference_c[1], 16.0);
   EXPECT_LT(median.wall_threshold_c[1], 8.0);

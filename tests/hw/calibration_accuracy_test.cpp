@@ -1,5 +1,5 @@
 // Accuracy study of the light-bulb board calibration (hw/src/calibration.cpp)
-// over many simulated cameras: the targets on default noise — focal
+// over many simulated cameras: the calibration targets on default noise — focal
 // length within 0.5 %, principal point within 1 px, extrinsic translation
 // within 1 cm and rotation within 0.2°, and the temperature offset — measured
 // on every seed of the default lens and of the common 23°×17° one. Prints one
@@ -57,7 +57,7 @@ Worst Study(const std::string& lens, int seeds, double prior_px = -1) {
   return worst;
 }
 
-// The targets: focal length within 0.5 %, principal point within 1 px,
+// The calibration targets: focal length within 0.5 %, principal point within 1 px,
 // extrinsic translation within 1 cm and rotation within 0.2°, on the worst of
 // the seeds (results/hw/calibration.md quotes the printed figures).
 void ExpectTargets(const Worst& worst) {

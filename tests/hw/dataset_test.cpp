@@ -1,5 +1,5 @@
-// Tests of the dataset folder (hw/src/dataset_io.cpp): every file of DESIGN.md
-// §5 round-trips within its precision (bit for bit where the format allows),
+// Tests of the dataset folder (hw/src/dataset_io.cpp): every file of
+// docs/file-formats.md round-trips within its precision (bit for bit where the format allows),
 // the layout and formats are as documented, and every error names the file.
 #include "thermo/hw/dataset.h"
 
@@ -80,7 +80,7 @@ TEST_F(DatasetFiles, WritesTheDocumentedLayout) {
   const std::string yaml = ReadText(dir.path() / "dataset.yaml");
   EXPECT_NE(yaml.find("software_version"), std::string::npos);
   EXPECT_NE(yaml.find("head_angles_deg"), std::string::npos);
-  // calibration/camera.yaml names the extrinsic as DESIGN.md §5 does.
+  // calibration/camera.yaml names the extrinsic as docs/file-formats.md does.
   const std::string camera = ReadText(dir.path() / "calibration/camera.yaml");
   EXPECT_NE(camera.find("T_scanner_camera"), std::string::npos);
 }
@@ -294,8 +294,7 @@ TEST(MappedCloud, RoundTripsAndRejectsTruncation) {
       EXPECT_TRUE(std::isnan(back.temperature_c[i]));
     }
   }
-  // Without stations the layout without a station column is written, and read with no station
-  // column.
+  // Without stations no station column is written, and none is read back.
   EXPECT_TRUE(back.station.empty());
   // With stations: a ushort column and the origins in the header, read back exactly.
   core::ThermalCloud with_stations = cloud;

@@ -248,8 +248,8 @@ TEST(GeneratorTest, SuiteOverridesAndErrors) {
   EXPECT_NE(error.find("unique"), std::string::npos) << error;
 }
 
-// Session 3's regression_gen_0007: the only station stands 0.55 m behind a 2 m
-// tall cabinet, which hides the whole west wall and the ceiling in front of it.
+// A room whose only station stands 0.55 m behind a 2 m tall cabinet, which
+// hides the whole west wall and the ceiling in front of it.
 sim::RoomSpec CabinetRoom() {
   sim::RoomSpec spec;
   spec.name = "cabinet";

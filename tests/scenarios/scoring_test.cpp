@@ -1,7 +1,7 @@
 // Tests of scoring (scenarios/src/scoring.cpp) on hand-made pipeline results
 // with analytic answers: a perfect result, a shifted window (IoU (w−s)/(w+s)),
 // a swapped label, wall tolerances, one-to-one matching, the mapping median,
-// and the exact DESIGN.md §9 keys of the summary.
+// and the exact contract keys of the summary (docs/metrics.md).
 #include "thermo/scenarios/scoring.h"
 
 #include <gtest/gtest.h>

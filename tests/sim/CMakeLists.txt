@@ -14,7 +14,7 @@ if(TARGET camera_model_test)
   target_link_libraries(camera_model_test PRIVATE opencv_calib3d)
 endif()
 # thermal_window_stats_test runs the simulate → map chain and the window statistic
-# of scenarios/ (the per-state separation of the thermal field, DESIGN.md §7/§8).
+# of scenarios/ (the per-state separation of the thermal field, sim/README.md, docs/z-math.md).
 if(TARGET thermal_window_stats_test)
   target_link_libraries(thermal_window_stats_test PRIVATE thermo_scenarios)
 endif()

@@ -1,8 +1,8 @@
 // Tests of sim/src/thermal_field.cpp: the U-value formula at pane centres and
-// mid-walls (DESIGN.md §7 examples), its reversal in the cooling season, thermal
-// bridges, heater plumes, the smooth air stream of open windows (falling cold air
-// below, continuous over sash, reveal and wall) and the sharp-sided, rough, seeded
-// cold fingers of damaged windows.
+// mid-walls (the EN ISO 13788 examples of sim/README.md), its reversal in the cooling season,
+// thermal bridges, heater plumes, the smooth air stream of open windows (falling cold air below,
+// continuous over sash, reveal and wall) and the sharp-sided, rough, seeded cold fingers of damaged
+// windows.
 #include "thermo/sim/thermal_field.h"
 
 #include <gtest/gtest.h>
@@ -57,7 +57,8 @@ const Eigen::Vector3d kPaneCentre(2.7, -0.15, 1.55);
 double Formula(double t_i, double t_e, double u) { return t_i - u * 0.13 * (t_i - t_e); }
 
 TEST(ThermalFieldTest, PaneCentreFollowsTheUValueFormula) {
-  // DESIGN.md §7: U 1.1 → 18.3 °C, 2.8 → 14.1 °C, 5.6 → 7.2 °C at 21/2 °C.
+  // T_si = T_i − U·R_si·(T_i − T_e), R_si = 0.13 m²K/W, at 21/2 °C:
+  // U 1.1 → 18.3 °C, 2.8 → 14.1 °C, 5.6 → 7.2 °C.
   for (auto [u, expected] : {std::pair{1.1, 18.3}, {2.8, 14.1}, {5.6, 7.2}}) {
     const ThermalField field(OneWindowRoom(WindowState::kClosed, u), ThermalFieldParams(), 7);
     const double t = field.SurfaceTemperature(kGlass0, kPaneCentre);
@@ -121,10 +122,10 @@ TEST(ThermalFieldTest, ThermalBridgesAreColder) {
   EXPECT_LT(reveal_deep, reveal_inner);
 }
 
-// Session 4 (issue 5): the frame's interior face meets the glass at the gasket
+// The frame's interior face meets the glass at the gasket
 // without a temperature step (ThermalFieldParams::frame_glass_continuity = 1),
 // at the sill, mid height and head (where the pane's vertical gradient makes the
-// glass edge warmest); with continuity 0 the session-1–3 step is back, equal to
+// glass edge warmest); with continuity 0 there is a step, equal to
 // the analytic mismatch of the two formulas (f_glass_edge − f_frame_inner)·ΔT plus
 // the pane gradient at that height. The frame's outer edge does not change.
 TEST(ThermalFieldTest, FrameMeetsTheGlassWithoutAStep) {

@@ -133,7 +133,7 @@ TEST(ThermalRenderTest, IdealPixelsEqualTheFieldAtTheirRayHits) {
   }
   EXPECT_LE(worst, 0.05 + 1e-4);  // quantization to 0.1 °C only
   EXPECT_GT(glass, 5000);         // the window fills much of the view
-  // The centre pixel sees the pane centre: single glazing, 7.2 °C (DESIGN.md §7).
+  // The centre pixel sees the pane centre: single glazing, 7.2 °C (EN ISO 13788).
   EXPECT_NEAR(frame.celsius[60 * 160 + 80], 7.2, 0.15);
 }
 

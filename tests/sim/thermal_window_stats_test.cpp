@@ -1,9 +1,9 @@
 // Per-state window statistics of the thermal field as the labeler sees it
 // (scenarios/src/window_stats.cpp on the full simulate → map chain): the
-// separation the paper's energies rely on (§III-C, Eq. 5a–5c; DESIGN.md §7/§8).
+// separation the paper's energies rely on (§III-C, Eq. 5a–5c; docs/z-math.md).
 // Closed windows have a small variance, open and tilted ones a large one while
 // staying smooth, damaged ones are rough. Also oracle tests of the statistic's
-// point set and formulas on hand-made clouds, including the session-4 forms
+// point set and formulas on hand-made clouds, including the roughness forms
 // (full density, quadratic detrend, true field, error, occlusion fix) against
 // brute force, and the per-state medians.
 #include <gtest/gtest.h>
@@ -172,7 +172,7 @@ double BruteRoughness(const std::vector<Eigen::Vector3f>& points, const std::vec
   return sum / static_cast<double>(points.size());
 }
 
-// Session 4 forms (issue 5) on a dense hand-made glass: a jittered 20 × 20 grid
+// The roughness forms on a dense hand-made glass: a jittered 20 × 20 grid
 // (400 points, so the 64-point sample is a strict subset) with t = a quadratic
 // in the wall plane + a ±0.2 K checkerboard "mapping error" on top of the true
 // field t_true = the quadratic. Full-density roughness equals the brute force
