@@ -49,6 +49,19 @@ sim::WindowState DrawState(const GeneratorRanges& g, PortableRng* rng) {
   return sim::WindowState::kClosed;
 }
 
+// The thermal family of room `room_seed` (MixSeed(suite seed, index)): one draw of
+// its own stream, independent of the attempt, so a room's geometry and states are
+// the same under every model_family_mix. An all-fingers mix draws nothing.
+sim::ThermalFamily DrawFamily(const GeneratorRanges& g, std::uint64_t room_seed) {
+  if (!(g.weight_flow > 0)) return sim::ThermalFamily::kFingers;
+  if (!(g.weight_fingers > 0)) return sim::ThermalFamily::kFlow;
+  constexpr std::uint64_t kFamilyStream = 0x66616d696c79ULL;  // "family"
+  PortableRng rng(MixSeed(room_seed, kFamilyStream));
+  return rng.Uniform() * (g.weight_fingers + g.weight_flow) < g.weight_fingers
+             ? sim::ThermalFamily::kFingers
+             : sim::ThermalFamily::kFlow;
+}
+
 // One attempt: a room drawn from the ranges; may be invalid (the caller checks).
 bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
   sim::RoomSpec& s = *spec;
@@ -338,6 +351,13 @@ bool ValidateRanges(const GeneratorRanges& g, std::string* error) {
     *error = "key 'ranges.state_mix': at least one weight must be > 0";
     return false;
   }
+  if (!std::isfinite(g.weight_fingers) || !std::isfinite(g.weight_flow) || g.weight_fingers < 0 ||
+      g.weight_flow < 0 || !(g.weight_fingers + g.weight_flow > 0)) {
+    *error =
+        "key 'ranges.model_family_mix': weights of fingers and flow must be finite and >= 0, "
+        "at least one > 0";
+    return false;
+  }
   if (!(g.cooling_fraction >= 0 && g.cooling_fraction <= 1)) {
     *error = "key 'ranges.cooling_fraction': must be in [0, 1] (got " +
              internal::FormatDouble(g.cooling_fraction) + ")";
@@ -413,8 +433,8 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
       {"clutter", &g->clutter},
       {"heaters", &g->heaters},
       {"stations", &g->stations}};
-  std::vector<std::string> allowed = {"state_mix", "cooling_fraction", "max_attempts",
-                                      "min_wall_view_fraction"};
+  std::vector<std::string> allowed = {"state_mix", "model_family_mix", "cooling_fraction",
+                                      "max_attempts", "min_wall_view_fraction"};
   for (const auto& item : reals) allowed.push_back(item.first);
   for (const auto& item : ints) allowed.push_back(item.first);
   if (!r->Keys(node, path, allowed)) return false;
@@ -445,6 +465,17 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
       *weights[i] = 0.0;
       if (mix[names[i]] && !r->Number(mix[names[i]], k + "." + names[i], weights[i])) return false;
     }
+  }
+  if (node["model_family_mix"]) {
+    const YAML::Node mix = node["model_family_mix"];
+    const std::string k = path + ".model_family_mix";
+    if (!r->Keys(mix, k, {"fingers", "flow"})) return false;
+    // Listed families replace the default mix; an unlisted one gets weight 0.
+    g->weight_fingers = 0.0;
+    g->weight_flow = 0.0;
+    if (mix["fingers"] && !r->Number(mix["fingers"], k + ".fingers", &g->weight_fingers))
+      return false;
+    if (mix["flow"] && !r->Number(mix["flow"], k + ".flow", &g->weight_flow)) return false;
   }
   if (node["cooling_fraction"] &&
       !r->Number(node["cooling_fraction"], path + ".cooling_fraction", &g->cooling_fraction))
@@ -532,6 +563,7 @@ bool GenerateRoom(const GeneratorRanges& ranges, std::uint64_t seed, int index,
       }
     }
     if (ValidateRoom(draw, &last_error)) {
+      draw.thermal_family = DrawFamily(ranges, room_seed);
       *spec = std::move(draw);
       return true;
     }

@@ -24,6 +24,8 @@ namespace {
 const std::vector<std::string> kWallNames = {"south", "east", "north", "west"};
 const std::vector<std::string> kStateNames = {"closed", "open", "tilted", "damaged"};
 const std::vector<std::string> kEdgeNames = {"top", "bottom", "left", "right"};
+// Index = sim::ThermalFamily.
+const std::vector<std::string> kFamilyNames = {"fingers", "flow"};
 
 // Range limits of the schema (README.md's reference table).
 constexpr double kMinRoomXY = 1.5, kMaxRoomXY = 100.0;
@@ -189,8 +191,8 @@ bool ListNode(Reader* r, const YAML::Node& node, const std::string& key, const s
 
 bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   if (!r->Keys(root, "",
-               {"schema", "name", "seed", "room", "climate", "windows", "objects", "outside",
-                "stations", "scanner", "camera", "pose_noise"}))
+               {"schema", "name", "seed", "room", "climate", "thermal", "windows", "objects",
+                "outside", "stations", "scanner", "camera", "pose_noise"}))
     return false;
   for (const char* key : {"schema", "name", "room", "climate", "stations"}) {
     if (!r->Require(root, "", key)) return false;
@@ -223,6 +225,15 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   if (!r->Number(climate["outdoor_c"], "climate.outdoor_c", &spec->outdoor_c)) return false;
   if (climate["wall_u"] && !r->Number(climate["wall_u"], "climate.wall_u", &spec->wall_u))
     return false;
+  if (root["thermal"]) {
+    const YAML::Node thermal = root["thermal"];
+    if (!r->Keys(thermal, "thermal", {"model_family"})) return false;
+    int family = 0;
+    if (thermal["model_family"] &&
+        !r->Choice(thermal["model_family"], "thermal.model_family", kFamilyNames, &family))
+      return false;
+    spec->thermal_family = static_cast<sim::ThermalFamily>(family);
+  }
 
   bool empty = false;
   spec->windows.clear();
@@ -722,6 +733,9 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec) {
   out << "  indoor_c: " << FormatDouble(spec.indoor_c) << "\n";
   out << "  outdoor_c: " << FormatDouble(spec.outdoor_c) << "\n";
   out << "  wall_u: " << FormatDouble(spec.wall_u) << "\n";
+  if (spec.thermal_family != sim::ThermalFamily::kFingers) {
+    out << "thermal: {model_family: " << sim::ToString(spec.thermal_family) << "}\n";
+  }
   if (!spec.windows.empty()) out << "windows:\n";
   for (const sim::WindowSpec& w : spec.windows) {
     out << "  - id: " << w.id << "\n";

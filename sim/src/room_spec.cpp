@@ -45,4 +45,14 @@ const char* ToString(LeakEdge edge) {
   return "?";
 }
 
+const char* ToString(ThermalFamily family) {
+  switch (family) {
+    case ThermalFamily::kFingers:
+      return "fingers";
+    case ThermalFamily::kFlow:
+      return "flow";
+  }
+  return "?";
+}
+
 }  // namespace thermo::sim

@@ -4,7 +4,9 @@
 // the wall around the opening and the floor in front toward the temperature of
 // their air stream (a smooth function of height and lateral distance: cold inflow
 // falling below the sill, warm outflow at the head of an open casement); damaged
-// windows add sharp-sided, rough cold fingers from their leak edges. All spatial
+// windows add sharp-sided, rough cold fingers from their leak edges. That is the
+// "fingers" family (the default); a room of the "flow" family takes its glass,
+// leak and open/tilted laws from sim/src/thermal_flow.cpp instead. All spatial
 // noise is hash-based (splitmix64 of the seed and lattice coordinates), so the
 // field is a pure function of (surface, position, seed) with no state.
 #include "thermo/sim/thermal_field.h"
@@ -15,108 +17,60 @@
 #include <stdexcept>
 #include <string>
 
+#include "thermal_common.h"
+#include "thermal_flow.h"
+
 namespace thermo::sim {
+
+using namespace internal;  // thermal_common.h: noise, wall coordinates, rectangles
+
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-// splitmix64 finaliser: a well-mixed 64-bit hash.
-std::uint64_t Mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-std::uint64_t Hash(std::uint64_t seed, std::uint64_t a, std::int64_t i = 0, std::int64_t j = 0) {
-  std::uint64_t h = Mix(seed ^ Mix(a));
-  h = Mix(h ^ static_cast<std::uint64_t>(i));
-  return Mix(h ^ (static_cast<std::uint64_t>(j) * 0x632be59bd9b4e019ULL));
-}
-
-// Uniform in [0, 1) from a hash.
-double Unit(std::uint64_t h) { return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0); }
-
-double SmoothStep(double t) { return t * t * (3.0 - 2.0 * t); }
-
-// Value noise in [−1, 1] on a unit lattice, C1-smooth (smoothstep interpolation).
-double ValueNoise(std::uint64_t seed, std::uint64_t tag, double x, double y) {
-  const double fx = std::floor(x), fy = std::floor(y);
-  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
-  const double tx = SmoothStep(x - fx), ty = SmoothStep(y - fy);
-  auto v = [&](std::int64_t a, std::int64_t b) { return 2.0 * Unit(Hash(seed, tag, a, b)) - 1.0; };
-  const double v0 = v(ix, iy) + tx * (v(ix + 1, iy) - v(ix, iy));
-  const double v1 = v(ix, iy + 1) + tx * (v(ix + 1, iy + 1) - v(ix, iy + 1));
-  return v0 + ty * (v1 - v0);
-}
-
-// Tags that keep the noise of different elements independent.
-enum NoiseTag : std::uint64_t {
-  kTagWall = 1,
-  kTagFloor = 2,
-  kTagCeiling = 3,
-  kTagLeak = 4,
-  kTagRough = 5,
-  kTagClutter = 6,
-  kTagOutside = 7,
-};
-
-// A point in the 2D coordinates of a wall: u along the wall from its start corner
-// (the room-frame corner with the smaller coordinate), z above the floor, depth
-// outward from the interior wall plane (positive inside the wall), length of the wall.
-struct WallCoords {
-  double u = 0, z = 0, depth = 0, length = 0;
-};
-
-WallCoords ToWall(WallSide side, const Eigen::Vector3d& size, const Eigen::Vector3d& p_room) {
-  WallCoords c;
-  c.z = p_room.z();
-  switch (side) {
-    case WallSide::kSouth:
-      c.u = p_room.x(), c.depth = -p_room.y(), c.length = size.x();
-      break;
-    case WallSide::kNorth:
-      c.u = p_room.x(), c.depth = p_room.y() - size.y(), c.length = size.x();
-      break;
-    case WallSide::kEast:
-      c.u = p_room.y(), c.depth = p_room.x() - size.x(), c.length = size.y();
-      break;
-    case WallSide::kWest:
-      c.u = p_room.y(), c.depth = -p_room.x(), c.length = size.y();
-      break;
+void ValidateFlowFamilyParams(const FlowFamilyParams& f) {
+  auto require = [](bool ok, const char* name, const char* what) {
+    if (!ok) {
+      throw std::invalid_argument(std::string("ThermalFieldParams.flow.") + name + " must be " +
+                                  what);
+    }
+  };
+  require(f.leak_exponent >= 0.5 && f.leak_exponent <= 1, "leak_exponent", "in [0.5, 1]");
+  for (auto [v, name] : {std::pair{f.leak_strength, "leak_strength"},
+                         {f.leak_variation, "leak_variation"},
+                         {f.plume_open, "plume_open"},
+                         {f.plume_tilted, "plume_tilted"},
+                         {f.plume_neutral_plane, "plume_neutral_plane"},
+                         {f.plume_floor_share, "plume_floor_share"},
+                         {f.psi_glass_share, "psi_glass_share"},
+                         {f.plume_mixing, "plume_mixing"},
+                         {f.plume_velocity_exponent, "plume_velocity_exponent"}}) {
+    require(v >= 0 && v <= 1, name, "in [0, 1]");
   }
-  return c;
-}
-
-// An axis-aligned rectangle on a wall: [u0, u1] × [z0, z1].
-struct Rect {
-  double u0 = 0, u1 = 0, z0 = 0, z1 = 0;
-  // Euclidean distance from (u, z) to the rectangle, 0 inside.
-  double DistanceOutside(double u, double z) const {
-    const double du = std::max({u0 - u, 0.0, u - u1});
-    const double dz = std::max({z0 - z, 0.0, z - z1});
-    return std::hypot(du, dz);
+  for (auto [v, name] : {std::pair{f.air_density, "air_density"},
+                         {f.wind_speed_m_s, "wind_speed_m_s"},
+                         {f.wind_cp, "wind_cp"},
+                         {f.stack_t_k, "stack_t_k"},
+                         {f.leak_depth_m, "leak_depth_m"},
+                         {f.leak_origin_m, "leak_origin_m"},
+                         {f.leak_top_reach, "leak_top_reach"},
+                         {f.leak_side_reach, "leak_side_reach"},
+                         {f.leak_bottom_reach, "leak_bottom_reach"},
+                         {f.leak_variation_m, "leak_variation_m"},
+                         {f.plume_origin_m, "plume_origin_m"},
+                         {f.plume_sigma0_m, "plume_sigma0_m"},
+                         {f.plume_head_decay_m, "plume_head_decay_m"},
+                         {f.plume_floor_m, "plume_floor_m"},
+                         {f.edge_zone_m, "edge_zone_m"},
+                         {f.cavity_m, "cavity_m"},
+                         {f.gradient_shape, "gradient_shape"}}) {
+    require(v > 0 && std::isfinite(v), name, "> 0 and finite");
   }
-  // Distance from (u, z) inside the rectangle to its boundary, 0 outside.
-  double DistanceInside(double u, double z) const {
-    return std::max(0.0, std::min({u - u0, u1 - u, z - z0, z1 - z}));
+  for (auto [v, name] : {std::pair{f.stack_dt_k, "stack_dt_k"},
+                         {f.plume_spread_rate, "plume_spread_rate"},
+                         {f.spacer_psi, "spacer_psi"},
+                         {f.gradient_gain, "gradient_gain"}}) {
+    require(v >= 0 && std::isfinite(v), name, ">= 0 and finite");
   }
-  // Relative height in [0, 1] (clamped).
-  double RelZ(double z) const { return std::clamp((z - z0) / std::max(z1 - z0, 1e-9), 0.0, 1.0); }
-  // Distance beyond the sides in u, 0 within [u0, u1].
-  double SideDistance(double u) const { return std::max({u0 - u, 0.0, u - u1}); }
-};
-
-Rect WindowRect(const WindowSpec& w) {
-  return {w.offset, w.offset + w.width, w.sill, w.sill + w.height};
 }
-Rect HeaterRect(const ObjectSpec& o) {
-  return {o.offset, o.offset + o.width, o.sill, o.sill + o.height};
-}
-
-// "left"/"right" are as seen from inside the room facing the wall; on the south
-// and east walls that is the larger-u side, on the north and west walls the smaller.
-bool LeftIsLargerU(WallSide side) { return side == WallSide::kSouth || side == WallSide::kEast; }
 
 }  // namespace
 
@@ -188,6 +142,7 @@ void ValidateThermalFieldParams(const ThermalFieldParams& p) {
   require(p.leak_width_min <= p.leak_width_max, "leak_width_min", "<= leak_width_max");
   require(p.leak_coverage_min <= p.leak_coverage_max, "leak_coverage_min", "<= leak_coverage_max");
   require(p.leak_sharpness >= 1 && p.leak_sharpness <= 16, "leak_sharpness", "in [1, 16]");
+  ValidateFlowFamilyParams(p.flow);
 }
 
 struct ThermalField::Impl {
@@ -195,8 +150,10 @@ struct ThermalField::Impl {
   ThermalFieldParams params;
   std::uint64_t seed = 0;
   double t_i = 0, t_e = 0;
+  bool flow = false;  // spec.thermal_family == kFlow: windows follow sim/src/thermal_flow.cpp
 
   double Mixed(double f) const { return t_e + f * (t_i - t_e); }
+  FlowContext Flow() const { return {spec, params, seed, t_i, t_e}; }
 
   // Thermal-bridge deficit of f at a wall point (corners, floor/ceiling edges, openings).
   double WallDeficit(WallSide side, const WallCoords& c) const {
@@ -225,13 +182,6 @@ struct ThermalField::Impl {
     return 0.0;
   }
 
-  // The air stream of an open or tilted window at wall coordinates (u, z): coupling
-  // weight C and air temperature T_air (ThermalFieldParams, "air-exchange model").
-  struct AirStream {
-    double weight = 0.0;
-    double t_air = 0.0;
-  };
-
   // Within the opening's height range: C / s and T_air at height z.
   AirStream OpeningProfile(const WindowSpec& w, const Rect& r, double z) const {
     const auto& p = params;
@@ -249,6 +199,7 @@ struct ThermalField::Impl {
   // the opening C = s·profile(z); below the sill the inflow falls along the wall;
   // beside the opening and above its head C fades laterally / upward.
   AirStream Air(const WindowSpec& w, double u, double z) const {
+    if (flow) return FlowPlume(Flow(), w, u, z);
     const auto& p = params;
     AirStream air;
     air.t_air = t_i;
@@ -336,6 +287,10 @@ struct ThermalField::Impl {
       const double s = ColdAirStrength(w);
       if (s <= 0) continue;
       const WallCoords c = ToWall(w.wall, spec.size, p_room);
+      if (flow) {
+        keep *= 1.0 - FlowFloorPool(Flow(), w, c);
+        continue;
+      }
       const Rect r = WindowRect(w);
       const double from_wall = std::max(-c.depth, 0.0);
       const double length =
@@ -436,13 +391,14 @@ struct ThermalField::Impl {
     return c;
   }
 
-  // Glass of window `index` (closed formula with gradient and edge loss; then cold
-  // air for open/tilted and cold fingers for damaged).
+  // Glass of window `index` (closed formula with gradient and edge loss; then the
+  // state's effects: air stream or plume for open/tilted, leaks for damaged).
   double Glass(int index, const Eigen::Vector3d& p_room) const {
     const WindowSpec& w = spec.windows[static_cast<std::size_t>(index)];
     const auto& p = params;
     const WallCoords c = ClosedSashCoords(w, p_room);
     const Rect r = WindowRect(w);
+    if (flow) return WindowEffects(index, w, r, c, FlowGlass(Flow(), w, c.u, c.z));
     const double d_glass = std::max(r.DistanceInside(c.u, c.z) - p.frame_width_m, 0.0);
     const double f = 1.0 - w.glazing_u * p.r_si -
                      p.glass_edge_deficit * std::exp(-d_glass / p.glass_edge_decay_m);
@@ -468,20 +424,20 @@ struct ThermalField::Impl {
         1.0 - p.frame_u * p.r_si - p.reveal_deficit * std::exp(-d_in / p.frame_width_m) - corner;
     double f = f_frame;
     if (!reveal) {
-      // Session 4 (issue 5): the frame's interior face and the glass meet at the
-      // glazing gasket, and the surface temperature is continuous across that
-      // contact (heat flows through the spacer and gasket into both; thermograms
-      // show one cold line at the junction, not a step). Before, the frame's inner
-      // edge (f = 1 − U_f·R_si − reveal_deficit·e⁻¹) and the glass edge (f = 1 −
-      // U_g·R_si − glass_edge_deficit, plus the pane's vertical gradient) differed
-      // by ≈ 0.03·(T_i − T_e), up to ≈ 1 K at the head in the heating season. The
-      // mismatch is now blended in across the frame width (smoothstep from the
-      // outer edge, unchanged, to the inner edge, equal to the glass edge there).
+      // The frame's interior face and the glass meet at the glazing gasket, and the
+      // surface temperature is continuous across that contact (heat flows through
+      // the spacer and gasket into both; thermograms show one cold line at the
+      // junction, not a step). The frame's inner edge (f = 1 − U_f·R_si −
+      // reveal_deficit·e⁻¹) and the glass edge (its family's edge formula plus the
+      // pane's vertical gradient) differ by ≈ 0.03·(T_i − T_e); that mismatch is
+      // blended in across the frame width (smoothstep from the outer edge, unchanged,
+      // to the inner edge, equal to the glass edge there).
       const double fw = p.frame_width_m;
       const double f_inner = 1.0 - p.frame_u * p.r_si - p.reveal_deficit * std::exp(-1.0) - corner;
       const double t_glass_edge =
-          Mixed(1.0 - w.glazing_u * p.r_si - p.glass_edge_deficit) +
-          p.glass_gradient * w.glazing_u * p.r_si * (t_i - t_e) * (r.RelZ(c.z) - 0.5);
+          flow ? FlowGlass(Flow(), w, c.u, c.z)
+               : Mixed(1.0 - w.glazing_u * p.r_si - p.glass_edge_deficit) +
+                     p.glass_gradient * w.glazing_u * p.r_si * (t_i - t_e) * (r.RelZ(c.z) - 0.5);
       const double blend = p.frame_glass_continuity * SmoothStep(std::clamp(d_in / fw, 0.0, 1.0));
       const double t_frame = Mixed(std::max(f, 0.0)) + blend * (t_glass_edge - Mixed(f_inner));
       return WindowEffects(index, w, r, c, t_frame);
@@ -499,16 +455,20 @@ struct ThermalField::Impl {
   }
 
   // State-dependent effects on glass/frame/sash/reveal: the air stream (open,
-  // tilted; the same smooth C and T_air as the wall around the opening, so the
-  // elements differ only by their base temperatures scaled by 1 − C) or cold
-  // fingers (damaged) applied to a base temperature.
+  // tilted; the same C and T_air as the wall around the opening, so the elements
+  // differ only by their base temperatures scaled by 1 − C) or the leaks (damaged:
+  // cold fingers, or the flow family's infiltration bands) applied to a base
+  // temperature.
   double WindowEffects(int index, const WindowSpec& w, const Rect& r, const WallCoords& c,
                        double base) const {
     if (w.state == WindowState::kOpen || w.state == WindowState::kTilted) {
       const AirStream air = Air(w, c.u, c.z);
       return base + air.weight * (air.t_air - base);
     }
-    if (w.state == WindowState::kDamaged) return base + Leak(index, w, r, c) * (t_e - base);
+    if (w.state == WindowState::kDamaged) {
+      const double leak = flow ? FlowLeak(Flow(), index, w, c) : Leak(index, w, r, c);
+      return base + leak * (t_e - base);
+    }
     return base;
   }
 
@@ -562,6 +522,7 @@ ThermalField::ThermalField(const RoomSpec& spec, const ThermalFieldParams& param
   impl_->seed = Mix(seed ^ 0x7468657266696c64ULL);  // "therfild"
   impl_->t_i = spec.indoor_c;
   impl_->t_e = spec.outdoor_c;
+  impl_->flow = spec.thermal_family == ThermalFamily::kFlow;
 }
 
 ThermalField::~ThermalField() = default;

@@ -46,6 +46,10 @@ struct GeneratorRanges {
   RangeI stations{1, 2};
   RangeD pose_noise_translation_m{0.0, 0.05}, pose_noise_rotation_deg{0.0, 2.0};
   RangeD scanner_step_deg{0.2, 0.3};
+  // Relative weights of the thermal-physics families per room (model_family_mix:
+  // {fingers, flow}); drawn from a stream of its own, so the mix never changes the
+  // rest of a room.
+  double weight_fingers = 1.0, weight_flow = 0.0;
   int max_attempts = 50;  // whole-room redraws before giving up
   // Survey planning: every wall must be in view from some station over at
   // least this fraction of its length (WallViewFractions); 0 turns it off.

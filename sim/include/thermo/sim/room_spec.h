@@ -16,10 +16,18 @@ namespace thermo::sim {
 enum class WallSide { kSouth = 0, kEast = 1, kNorth = 2, kWest = 3 };
 enum class WindowState { kClosed, kOpen, kTilted, kDamaged };
 enum class LeakEdge { kTop, kBottom, kLeft, kRight };
+// The formulation of the thermal field's window physics (sim/README.md "Thermal
+// field", docs/physics-families.md): kFingers = cold fingers on a lattice from
+// leaking edges, an air-exchange model of open and tilted sashes, a linear glass
+// gradient; kFlow = crack-flow infiltration bands, falling line plumes, an ISO
+// 10077 spacer edge zone and a cavity-convection gradient. Walls, heaters,
+// clutter and the outside are the same in both.
+enum class ThermalFamily { kFingers, kFlow };
 
-const char* ToString(WallSide side);      // "south" …
-const char* ToString(WindowState state);  // "closed" …
-const char* ToString(LeakEdge edge);      // "top" …
+const char* ToString(WallSide side);         // "south" …
+const char* ToString(WindowState state);     // "closed" …
+const char* ToString(LeakEdge edge);         // "top" …
+const char* ToString(ThermalFamily family);  // "fingers", "flow"
 
 struct WindowSpec {
   std::string id;
@@ -95,6 +103,7 @@ struct RoomSpec {
   double indoor_c = 21.0;
   double outdoor_c = 2.0;
   double wall_u = 0.6;
+  ThermalFamily thermal_family = ThermalFamily::kFingers;
   std::vector<WindowSpec> windows;
   std::vector<ObjectSpec> objects;
   double facade_distance = 12.0;  // 0 = none

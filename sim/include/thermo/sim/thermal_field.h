@@ -1,8 +1,9 @@
 // The true temperature field over every surface of a room (DESIGN.md §7):
 // walls, floor and ceiling at their interior surface temperature from U-values
 // with thermal bridges, window glass from the glazing U-value, cold air below
-// open windows, leak streaks on damaged windows, heaters and devices. A pure
-// function of (surface, position in the room frame) and the seed.
+// open windows, leaks on damaged windows, heaters and devices. The windows'
+// physics follows the room's RoomSpec::thermal_family. A pure function of
+// (surface, position in the room frame) and the seed.
 // Thread safety: const methods may be called concurrently.
 #pragma once
 
@@ -14,6 +15,55 @@
 #include "thermo/sim/world.h"
 
 namespace thermo::sim {
+
+// Parameters of the "flow" family (ThermalFamily::kFlow; sources in
+// sim/src/thermal_flow.cpp and docs/physics-families.md). Walls, frames,
+// reveals, heaters, clutter and the outside use ThermalFieldParams' common values.
+struct FlowFamilyParams {
+  // Leaks: crack flow Q/L = C·Δp^n with Δp = ½·ρ·C_p·v² (wind) + ρ·g·(z_n − z)·ΔT/T
+  // (stack, at the design difference stack_dt_k; neutral plane at mid room height).
+  double leak_exponent = 0.65;  // n: 0.5 turbulent orifice … 1 laminar; 0.65 typical
+  double air_density = 1.2;     // kg/m³
+  double wind_speed_m_s = 4.0;  // m/s
+  double wind_cp = 0.5;         // effective pressure-coefficient difference
+  double stack_dt_k = 20.0;     // K, design indoor–outdoor difference
+  double stack_t_k = 278.0;     // K, absolute mean temperature
+  // The infiltrating wall jet: C at the gap = leak_strength·√q, penetration depth
+  // leak_depth_m·reach·q (q = flow per metre relative to a severity-1 crack at the
+  // wind pressure), decay (1 + x/leak_origin_m)^(−1/2) inside it.
+  double leak_strength = 0.75;
+  double leak_depth_m = 0.35;
+  double leak_origin_m = 0.02;
+  double leak_top_reach = 1.4;  // the cold jet from the head falls down the pane
+  double leak_side_reach = 1.0;
+  double leak_bottom_reach = 0.5;  // the jet from the sill sinks away from it
+  double leak_variation = 0.25;    // share of the slow along-edge variation of the crack
+  double leak_variation_m = 0.3;   // its length scale along the edge
+  // Open / tilted: coupling at the source plume_* · √opening; line plume with virtual
+  // origin plume_origin_m·(0.5 + opening), Gaussian side spread σ = plume_sigma0_m +
+  // plume_spread_rate·fall; an open casement's two-layer exchange with the coupling
+  // ∝ |z − z_n|^plume_velocity_exponent about its neutral plane, the layers meeting
+  // in a shear layer of plume_mixing × the opening's height.
+  double plume_open = 0.8;
+  double plume_tilted = 0.8;
+  double plume_origin_m = 0.4;
+  double plume_sigma0_m = 0.03;
+  double plume_spread_rate = 0.12;
+  double plume_neutral_plane = 0.5;  // relative height in the opening
+  double plume_velocity_exponent = 0.4;
+  double plume_mixing = 0.1;        // shear-layer thickness, share of the opening's height
+  double plume_head_decay_m = 0.1;  // e-folding of the coupling above the head
+  double plume_floor_share = 0.6;   // the cold pool on the floor, share of the landing plume
+  double plume_floor_m = 0.4;       // r₀ of its 1/(1 + r/r₀) decay into the room
+  // Glass: spacer ψ (W/(mK)), the share of its heat loss through the glass surface,
+  // the edge-of-glass zone; the cavity width and the gain and shape δ of the gradient.
+  double spacer_psi = 0.06;
+  double psi_glass_share = 0.3;
+  double edge_zone_m = 0.0635;
+  double cavity_m = 0.016;
+  double gradient_gain = 2.5;
+  double gradient_shape = 0.18;
+};
 
 // Every named, documented, overridable parameter of the field models.
 // Temperatures follow T = T_e + f·(T_i − T_e) with the temperature factor
@@ -44,9 +94,9 @@ struct ThermalFieldParams {
   double glass_edge_deficit = 0.05;  // warm-edge spacer loss at the glass edge
   double glass_edge_decay_m = 0.04;
   // Share of the mismatch between the frame's inner edge and the glass edge that is
-  // blended into the frame (smoothstep across the frame width), so the surface
-  // temperature is continuous at the glazing gasket (1, session 4); 0 gives the
-  // session-1–3 field with its ≈ 0.03·(T_i − T_e) step at the junction.
+  // blended into the frame (smoothstep across the frame width): 1 makes the surface
+  // temperature continuous at the glazing gasket; 0 leaves the ≈ 0.03·(T_i − T_e)
+  // step between the two formulas at the junction.
   double frame_glass_continuity = 1.0;
   // Closed glazing: top-to-bottom difference as a fraction of (T_i − T_si) (colder at the
   // bottom in the heating season); the pane centre stays at the U-value formula.
@@ -117,6 +167,8 @@ struct ThermalFieldParams {
   double ground_offset_k = -0.5;
   double outside_noise_k = 0.3;
   double sky_depression_k = 20.0;
+  // Window physics of rooms whose RoomSpec::thermal_family is kFlow.
+  FlowFamilyParams flow;
 };
 
 // Throws std::invalid_argument naming the first parameter out of range.
