@@ -149,6 +149,45 @@ TEST(GeneratorTest, RangesFromYaml) {
   EXPECT_NE(error.find("'ranges.stations'"), std::string::npos) << error;
 }
 
+// model_family_mix draws each room's thermal family from a stream of its own: the
+// default (all fingers) and any mix give the same rooms apart from the family, the
+// mix is honoured, and bad mixes are refused naming the key.
+TEST(GeneratorTest, ModelFamilyMixDrawsFamiliesWithoutChangingRooms) {
+  const GeneratorRanges fingers;
+  GeneratorRanges mixed, flow;
+  std::string error;
+  ASSERT_TRUE(
+      ParseGeneratorRanges("{model_family_mix: {fingers: 1, flow: 1}}", "s.yaml", &mixed, &error))
+      << error;
+  ASSERT_TRUE(ParseGeneratorRanges("{model_family_mix: {flow: 2}}", "s.yaml", &flow, &error))
+      << error;
+  EXPECT_EQ(flow.weight_fingers, 0.0);
+  EXPECT_EQ(flow.weight_flow, 2.0);
+  int flows = 0;
+  for (int i = 0; i < 40; ++i) {
+    sim::RoomSpec a, b, b_again, c;
+    ASSERT_TRUE(GenerateRoom(fingers, 11, i, "r", &a, &error)) << error;
+    ASSERT_TRUE(GenerateRoom(mixed, 11, i, "r", &b, &error)) << error;
+    ASSERT_TRUE(GenerateRoom(mixed, 11, i, "r", &b_again, &error)) << error;
+    ASSERT_TRUE(GenerateRoom(flow, 11, i, "r", &c, &error)) << error;
+    EXPECT_EQ(a.thermal_family, sim::ThermalFamily::kFingers);
+    EXPECT_EQ(c.thermal_family, sim::ThermalFamily::kFlow);
+    EXPECT_EQ(b.thermal_family, b_again.thermal_family);
+    flows += b.thermal_family == sim::ThermalFamily::kFlow;
+    b.thermal_family = c.thermal_family = sim::ThermalFamily::kFingers;
+    EXPECT_EQ(ScenarioToYaml(b), ScenarioToYaml(a)) << i;
+    EXPECT_EQ(ScenarioToYaml(c), ScenarioToYaml(a)) << i;
+  }
+  EXPECT_GT(flows, 8);
+  EXPECT_LT(flows, 32);
+  EXPECT_FALSE(ParseGeneratorRanges("{model_family_mix: {flow: -1}}", "s.yaml", &flow, &error));
+  EXPECT_NE(error.find("'ranges.model_family_mix"), std::string::npos) << error;
+  EXPECT_FALSE(ParseGeneratorRanges("{model_family_mix: {fingers: 0}}", "s.yaml", &flow, &error));
+  EXPECT_NE(error.find("'ranges.model_family_mix'"), std::string::npos) << error;
+  EXPECT_FALSE(ParseGeneratorRanges("{model_family_mix: {flows: 1}}", "s.yaml", &flow, &error));
+  EXPECT_NE(error.find("did you mean 'flow'"), std::string::npos) << error;
+}
+
 TEST(GeneratorTest, RegressionSuiteExpandsToIdenticalFilesTwice) {
   SuiteSpec suite;
   std::string error;

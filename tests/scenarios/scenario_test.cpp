@@ -303,6 +303,39 @@ TEST(ScenarioTest, YamlRoundTripIsExact) {
   EXPECT_EQ(back.scanner.step_deg, spec.scanner.step_deg);
 }
 
+// thermal.model_family selects the room's thermal-physics family: fingers by
+// default (and then not written back), flow when given; bad values name the key,
+// its position and the allowed words.
+TEST(ScenarioTest, ThermalModelFamily) {
+  sim::RoomSpec spec;
+  std::string error;
+  ASSERT_TRUE(ParseScenario(kValid, "test.yaml", &spec, &error)) << error;
+  EXPECT_EQ(spec.thermal_family, sim::ThermalFamily::kFingers);
+  EXPECT_EQ(ScenarioToYaml(spec).find("thermal"), std::string::npos);
+  const std::string flow = Edit(kValid, "windows:\n", "thermal: {model_family: flow}\nwindows:\n");
+  ASSERT_TRUE(ParseScenario(flow, "test.yaml", &spec, &error)) << error;
+  EXPECT_EQ(spec.thermal_family, sim::ThermalFamily::kFlow);
+  const std::string text = ScenarioToYaml(spec);
+  EXPECT_NE(text.find("thermal: {model_family: flow}\n"), std::string::npos) << text;
+  sim::RoomSpec back;
+  ASSERT_TRUE(ParseScenario(text, "rt.yaml", &back, &error)) << error;
+  EXPECT_EQ(back.thermal_family, sim::ThermalFamily::kFlow);
+  EXPECT_EQ(ScenarioToYaml(back), text);
+  ASSERT_TRUE(
+      ParseScenario(Edit(kValid, "windows:\n", "thermal: {model_family: fingers}\nwindows:\n"),
+                    "test.yaml", &spec, &error))
+      << error;
+  EXPECT_EQ(spec.thermal_family, sim::ThermalFamily::kFingers);
+  ExpectError(Edit(kValid, "windows:\n", "thermal: {model_family: flw}\nwindows:\n"), 12,
+              {"'thermal.model_family'", "must be one of fingers, flow", "did you mean 'flow'"});
+  ExpectError(Edit(kValid, "windows:\n", "thermal: {model_family: 3}\nwindows:\n"), 12,
+              {"'thermal.model_family'", "fingers, flow"});
+  ExpectError(Edit(kValid, "windows:\n", "thermal: {family: flow}\nwindows:\n"), 12,
+              {"'thermal.family'", "unknown key", "model_family"});
+  ExpectError(Edit(kValid, "windows:\n", "thermal: flow\nwindows:\n"), 12,
+              {"'thermal'", "must be a mapping of model_family"});
+}
+
 TEST(ScenarioTest, EveryHandWrittenRoomLoadsAndValidates) {
   const std::filesystem::path dir = std::filesystem::path(THERMO_SOURCE_DIR) / "scenarios/rooms";
   int count = 0;

@@ -121,12 +121,12 @@ TEST(ThermalFieldTest, ThermalBridgesAreColder) {
   EXPECT_LT(reveal_deep, reveal_inner);
 }
 
-// Session 4 (issue 5): the frame's interior face meets the glass at the gasket
-// without a temperature step (ThermalFieldParams::frame_glass_continuity = 1),
-// at the sill, mid height and head (where the pane's vertical gradient makes the
-// glass edge warmest); with continuity 0 the session-1–3 step is back, equal to
-// the analytic mismatch of the two formulas (f_glass_edge − f_frame_inner)·ΔT plus
-// the pane gradient at that height. The frame's outer edge does not change.
+// The frame's interior face meets the glass at the gasket without a temperature
+// step (ThermalFieldParams::frame_glass_continuity = 1), at the sill, mid height
+// and head (where the pane's vertical gradient makes the glass edge warmest); with
+// continuity 0 the step equals the analytic mismatch of the two formulas
+// (f_glass_edge − f_frame_inner)·ΔT plus the pane gradient at that height. The
+// frame's outer edge does not depend on the continuity.
 TEST(ThermalFieldTest, FrameMeetsTheGlassWithoutAStep) {
   ThermalFieldParams old_params;
   old_params.frame_glass_continuity = 0.0;
@@ -318,6 +318,42 @@ TEST(ThermalFieldTest, DamagedWindowHasRoughColdFingersGrowingWithSeverity) {
     bottom += field.SurfaceTemperature(kGlass0, {x, -0.15, 0.97});
   }
   EXPECT_LT(top, bottom - 0.5 * 240);
+}
+
+// The default (fingers) family's field, bit for bit, at a point of each element
+// and state: any change to its formulas, or a room of the default family taking
+// another family's laws, shows here.
+TEST(ThermalFieldTest, DefaultFamilyValuesAreFixed) {
+  Surface reveal = Labelled(SurfaceLabel::kFrame, 0, 0);
+  reveal.reveal = true;
+  struct Case {
+    WindowState state;
+    Surface surface;
+    Eigen::Vector3d p;
+    double expected;
+  };
+  const Case cases[] = {
+      {WindowState::kClosed, kGlass0, kPaneCentre, 0x1.24872a9de1d1ap+4},
+      {WindowState::kClosed, kGlass0, {2.08, -0.15, 1.1}, 0x1.16cb5978a16c2p+4},
+      {WindowState::kClosed,
+       Labelled(SurfaceLabel::kFrame, 0, 0),
+       {2.03, -0.12, 1.5},
+       0x1.0a7c104b46815p+4},
+      {WindowState::kOpen, reveal, {3.4, -0.05, 1.0}, 0x1.3db5e9c669455p+3},
+      {WindowState::kOpen, kSouthWall, {2.7, 0.0, 0.5}, 0x1.bbdcff937faccp+3},
+      {WindowState::kOpen,
+       Labelled(SurfaceLabel::kFloor, -1),
+       {2.7, 0.4, 0.0},
+       0x1.2cb82da0e517p+4},
+      {WindowState::kTilted, kSouthWall, {2.9, 0.0, 0.7}, 0x1.29a78befea664p+4},
+      {WindowState::kDamaged, kGlass0, {2.5, -0.15, 2.09}, 0x1.1f863e2eaa25bp+4},
+      {WindowState::kDamaged, kGlass0, {3.27, -0.15, 1.4}, 0x1.15bce8f2401f6p+4},
+  };
+  for (const Case& c : cases) {
+    const ThermalField field(OneWindowRoom(c.state), ThermalFieldParams(), 7);
+    EXPECT_EQ(field.SurfaceTemperature(c.surface, c.p), c.expected)
+        << ToString(c.state) << " at " << c.p.transpose();
+  }
 }
 
 TEST(ThermalFieldTest, DeterministicFromTheSeed) {
