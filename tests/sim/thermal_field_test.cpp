@@ -1,8 +1,8 @@
 // Tests of sim/src/thermal_field.cpp: the U-value formula at pane centres and
-// mid-walls (the EN ISO 13788 examples of sim/README.md), its reversal in the cooling season,
-// thermal bridges, heater plumes, the smooth air stream of open windows (falling cold air below,
-// continuous over sash, reveal and wall) and the sharp-sided, rough, seeded cold fingers of damaged
-// windows.
+// mid-walls (DESIGN.md §7 examples), its reversal in the cooling season, thermal
+// bridges, heater plumes, the smooth air stream of open windows (falling cold air
+// below, continuous over sash, reveal and wall) and the sharp-sided, rough, seeded
+// cold fingers of damaged windows.
 #include "thermo/sim/thermal_field.h"
 
 #include <gtest/gtest.h>
@@ -57,8 +57,7 @@ const Eigen::Vector3d kPaneCentre(2.7, -0.15, 1.55);
 double Formula(double t_i, double t_e, double u) { return t_i - u * 0.13 * (t_i - t_e); }
 
 TEST(ThermalFieldTest, PaneCentreFollowsTheUValueFormula) {
-  // T_si = T_i − U·R_si·(T_i − T_e), R_si = 0.13 m²K/W, at 21/2 °C:
-  // U 1.1 → 18.3 °C, 2.8 → 14.1 °C, 5.6 → 7.2 °C.
+  // DESIGN.md §7: U 1.1 → 18.3 °C, 2.8 → 14.1 °C, 5.6 → 7.2 °C at 21/2 °C.
   for (auto [u, expected] : {std::pair{1.1, 18.3}, {2.8, 14.1}, {5.6, 7.2}}) {
     const ThermalField field(OneWindowRoom(WindowState::kClosed, u), ThermalFieldParams(), 7);
     const double t = field.SurfaceTemperature(kGlass0, kPaneCentre);
@@ -122,12 +121,12 @@ TEST(ThermalFieldTest, ThermalBridgesAreColder) {
   EXPECT_LT(reveal_deep, reveal_inner);
 }
 
-// The frame's interior face meets the glass at the gasket
-// without a temperature step (ThermalFieldParams::frame_glass_continuity = 1),
-// at the sill, mid height and head (where the pane's vertical gradient makes the
-// glass edge warmest); with continuity 0 there is a step, equal to
-// the analytic mismatch of the two formulas (f_glass_edge − f_frame_inner)·ΔT plus
-// the pane gradient at that height. The frame's outer edge does not change.
+// The frame's interior face meets the glass at the gasket without a temperature
+// step (ThermalFieldParams::frame_glass_continuity = 1), at the sill, mid height
+// and head (where the pane's vertical gradient makes the glass edge warmest); with
+// continuity 0 the step equals the analytic mismatch of the two formulas
+// (f_glass_edge − f_frame_inner)·ΔT plus the pane gradient at that height. The
+// frame's outer edge does not depend on the continuity.
 TEST(ThermalFieldTest, FrameMeetsTheGlassWithoutAStep) {
   ThermalFieldParams old_params;
   old_params.frame_glass_continuity = 0.0;
@@ -319,6 +318,42 @@ TEST(ThermalFieldTest, DamagedWindowHasRoughColdFingersGrowingWithSeverity) {
     bottom += field.SurfaceTemperature(kGlass0, {x, -0.15, 0.97});
   }
   EXPECT_LT(top, bottom - 0.5 * 240);
+}
+
+// The default (fingers) family's field, bit for bit, at a point of each element
+// and state: any change to its formulas, or a room of the default family taking
+// another family's laws, shows here.
+TEST(ThermalFieldTest, DefaultFamilyValuesAreFixed) {
+  Surface reveal = Labelled(SurfaceLabel::kFrame, 0, 0);
+  reveal.reveal = true;
+  struct Case {
+    WindowState state;
+    Surface surface;
+    Eigen::Vector3d p;
+    double expected;
+  };
+  const Case cases[] = {
+      {WindowState::kClosed, kGlass0, kPaneCentre, 0x1.24872a9de1d1ap+4},
+      {WindowState::kClosed, kGlass0, {2.08, -0.15, 1.1}, 0x1.16cb5978a16c2p+4},
+      {WindowState::kClosed,
+       Labelled(SurfaceLabel::kFrame, 0, 0),
+       {2.03, -0.12, 1.5},
+       0x1.0a7c104b46815p+4},
+      {WindowState::kOpen, reveal, {3.4, -0.05, 1.0}, 0x1.3db5e9c669455p+3},
+      {WindowState::kOpen, kSouthWall, {2.7, 0.0, 0.5}, 0x1.bbdcff937faccp+3},
+      {WindowState::kOpen,
+       Labelled(SurfaceLabel::kFloor, -1),
+       {2.7, 0.4, 0.0},
+       0x1.2cb82da0e517p+4},
+      {WindowState::kTilted, kSouthWall, {2.9, 0.0, 0.7}, 0x1.29a78befea664p+4},
+      {WindowState::kDamaged, kGlass0, {2.5, -0.15, 2.09}, 0x1.1f863e2eaa25bp+4},
+      {WindowState::kDamaged, kGlass0, {3.27, -0.15, 1.4}, 0x1.15bce8f2401f6p+4},
+  };
+  for (const Case& c : cases) {
+    const ThermalField field(OneWindowRoom(c.state), ThermalFieldParams(), 7);
+    EXPECT_EQ(field.SurfaceTemperature(c.surface, c.p), c.expected)
+        << ToString(c.state) << " at " << c.p.transpose();
+  }
 }
 
 TEST(ThermalFieldTest, DeterministicFromTheSeed) {
