@@ -59,8 +59,10 @@ done
 # Sampler convergence (convergence.json, convergence.csv, table1.md).
 "$BUILD_DIR/bench/core/convergence_bench" --out=results/convergence --threads="$threads" >/dev/null
 
-# Labeling fit on the train suite, evaluated on the disjoint test suite.
-"$THERMO" fit scenarios/suites/train.yaml scenarios/suites/test.yaml --out results/labeling \
+# Labeling fit on the train suite (role train), evaluated on the dev suite
+# (role dev): the model choices follow from these numbers, so they are dev
+# numbers. The test and shifted suites are never used here.
+"$THERMO" fit scenarios/suites/train.yaml scenarios/suites/regression.yaml --out results/labeling \
   --threads "$threads"
 
 echo "results/ regenerated"

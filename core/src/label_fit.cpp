@@ -104,9 +104,9 @@ FittedLabelParams ExtendedStartParams() {
 }
 
 FittedLabelParams CommittedFittedLabelParams() {
-  // From `thermo fit scenarios/suites/train.yaml scenarios/suites/test.yaml`
-  // (48 + 48 generated rooms, 75 matched training windows, fit_samples 2048,
-  // seed 0, DamagedEnergyForm::kWithClosedTerms); results/labeling/fit.md.
+  // From `thermo fit` of scenarios/suites/train.yaml against a 48-room
+  // evaluation draw of seed 7200 (48 + 48 generated rooms, 75 matched training windows, fit_samples
+  // 2048, seed 0, DamagedEnergyForm::kWithClosedTerms); results/labeling/fit.md.
   FittedLabelParams fitted;
   fitted.params[kC] = EnergyParams{0.5870141874988228, 0.5518031144428296, 0.0, 1.0};
   fitted.params[kO] = EnergyParams{0.3534273631063359, 3.298152370375487, 0.0, 1.0};

@@ -2,6 +2,7 @@
 # one-window rooms plus the first 4 generated rooms (noise-off twin: sub-nonoise).
 schema: thermo-suite/1
 name: thermal-sub
+role: dev
 camera: {noise: false}
 rooms:
   - ../../scenarios/rooms/closed_single.yaml

@@ -237,6 +237,10 @@ int Thresholds(const std::vector<std::string>& summary_files,
     return Fail(kExitFailed, error);
   }
   std::printf("thresholds: %s (%zu bounds)\n", out.c_str(), thresholds.size());
+  for (const json& j : summaries) {
+    std::printf("  variant %s: measured on suite %s, %s\n", j.value("variant", "?").c_str(),
+                suite.c_str(), scenarios::RoleHeadline(j.value("role", "")).c_str());
+  }
   return 0;
 }
 

@@ -2,7 +2,9 @@
 #include "thermo/scenarios/breakdown.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -21,6 +23,39 @@ std::string Fixed(double v, int digits) {
 }
 
 }  // namespace
+
+std::string CiText(const json& group, const std::string& key) {
+  if (!group.is_object() || !group.contains(key) || !group[key].is_array() ||
+      group[key].size() != 2 || !group[key][0].is_number() || !group[key][1].is_number())
+    return "";
+  return " [" + Fixed(group[key][0].get<double>(), 3) + ", " +
+         Fixed(group[key][1].get<double>(), 3) + "]";
+}
+
+const std::vector<std::string>& ConditionAxes() {
+  static const std::vector<std::string> kAxesInOrder = {
+      "state", "glazing_u", "delta_t", "season", "leak_severity", "opening", "wall_thickness"};
+  return kAxesInOrder;
+}
+
+std::vector<std::string> OrderedConditionBins(const json& axis) {
+  std::vector<std::pair<double, std::string>> keyed;
+  for (const auto& [bin, value] : axis.items()) {
+    double key = 1e300;  // names without a number (states, seasons) keep their order, last
+    if (!bin.empty() && bin[0] == '<')
+      key = -1e300;
+    else if (bin.rfind(">=", 0) == 0)
+      key = 1e299;
+    else if (!bin.empty() && (std::isdigit(static_cast<unsigned char>(bin[0])) != 0))
+      key = std::atof(bin.c_str());
+    keyed.emplace_back(key, bin);
+  }
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::string> out;
+  for (const auto& item : keyed) out.push_back(item.second);
+  return out;
+}
 
 RoomCategories CategorizeRoom(const sim::RoomSpec& spec) {
   RoomCategories c;
@@ -75,8 +110,24 @@ std::string BreakdownMarkdown(const json& summary) {
           "accuracy |\n|---|---|---|---|---|---|\n";
     for (const auto& [state, s] : summary["by_state"].items()) {
       md << "| " << state << " | " << s.value("windows", 0) << " | " << s.value("detected", 0)
-         << " | " << num(s, "recall", 3) << " | " << num(s, "mean_iou", 3) << " | "
-         << num(s, "label_accuracy", 3) << " |\n";
+         << " | " << num(s, "recall", 3) << CiText(s, "recall_ci95") << " | "
+         << num(s, "mean_iou", 3) << " | " << num(s, "label_accuracy", 3)
+         << CiText(s, "label_accuracy_ci95") << " |\n";
+    }
+    md << "\n";
+  }
+  if (summary.contains("by_condition") && summary["by_condition"].is_object()) {
+    md << "## Per condition (true windows; fixed bins, scenarios/README.md)\n\n| condition | bin | "
+          "windows | recall | matched | label accuracy |\n|---|---|---|---|---|---|\n";
+    for (const std::string& axis : ConditionAxes()) {
+      if (!summary["by_condition"].contains(axis)) continue;
+      const json& bins = summary["by_condition"][axis];
+      for (const std::string& bin : OrderedConditionBins(bins)) {
+        const json& c = bins[bin];
+        md << "| " << axis << " | " << bin << " | " << c.value("windows", 0) << " | "
+           << num(c, "recall", 3) << CiText(c, "recall_ci95") << " | " << c.value("matched", 0)
+           << " | " << num(c, "label_accuracy", 3) << CiText(c, "label_accuracy_ci95") << " |\n";
+      }
     }
     md << "\n";
   }

@@ -23,7 +23,7 @@ using nlohmann::json;
 
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
-// The context features session 3's selection kept (results/labeling/summary.md).
+// The three context features of the selection in results/labeling/summary.md.
 constexpr unsigned kSessionThreeMask =
     (1u << core::kFineRoughness) | (1u << core::kVerticalTilt) | (1u << core::kColdTail);
 
@@ -338,7 +338,7 @@ json FitReportJson(
 
 std::string FitReportMarkdown(const json& report) {
   std::ostringstream md;
-  md << "# Label fit (issue 8, item 6)\n\n";
+  md << "# Label fit\n\n";
   auto set_line = [&](const char* name, const json& set) {
     md << "- " << name << ": " << set["rooms"].get<int>() << " rooms, "
        << set["true_windows"].get<int>() << " true windows, " << set["detected_windows"].get<int>()
@@ -349,7 +349,8 @@ std::string FitReportMarkdown(const json& report) {
        << " rooms failed\n";
   };
   set_line("train", report["train"]);
-  set_line("test", report["test"]);
+  set_line(("evaluation (role " + report.value("test_role", std::string("unknown")) + ")").c_str(),
+           report["test"]);
   auto table = [&](const char* title, const json& evaluations) {
     md << "\n## " << title << "\n\n"
        << "| configuration | windows | accuracy | log loss | closed → (C, O, D) | open → | "
@@ -366,8 +367,12 @@ std::string FitReportMarkdown(const json& report) {
       md << " |\n";
     }
   };
-  table("Held-out (test suite)", report["test_evaluation"]);
-  table("In-sample (train suite)", report["train_evaluation"]);
+  const std::string eval_role = report.value("test_role", "unknown");
+  const std::string eval_title =
+      "Held-out evaluation suite (role: " + eval_role +
+      (eval_role == "test" || eval_role == "shifted" ? " — reporting only)" : ")");
+  table(eval_title.c_str(), report["test_evaluation"]);
+  table("In-sample (train suite, role: train)", report["train_evaluation"]);
   md << "\n## Fitted parameters (T_L = 1: only α/T is identifiable)\n\n"
      << "| fit | closed a_var | closed a_smooth | open a_var | open a_smooth | damaged a_rough | "
         "damaged a_var | damaged a_smooth | Δ (K) | train log loss start → end | iterations "
@@ -466,16 +471,25 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   const unsigned threads =
       options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
 
-  // Disjointness, before any simulation: no room of one suite may equal a room
-  // of the other (same name, or the same scenario apart from its name).
+  // Roles and disjointness, before any simulation: the first suite is a train
+  // suite; no room of one suite may equal a room of the other (same name, or
+  // the same scenario apart from its name).
+  std::string roles[2];
   {
     std::vector<SuiteRoom> rooms[2];
     const std::string files[2] = {train_suite, test_suite};
     for (int s = 0; s < 2; ++s) {
       SuiteSpec suite;
       std::string error;
-      if (!LoadSuite(files[s], &suite, &error) ||
-          !ExpandSuite(suite, fs::path(out) / "generated" / (s == 0 ? "train" : "test"), &rooms[s],
+      if (!LoadSuite(files[s], &suite, &error)) return Fail(kExitBadInput, error);
+      // Parameters are fitted on train suites only (scenarios/README.md, "Suite roles").
+      if (s == 0 && suite.role != SuiteRole::kTrain) {
+        return Fail(kExitBadInput, train_suite + ": suite '" + suite.name + "' has role '" +
+                                       ToString(suite.role) +
+                                       "'; thermo fit fits on a suite of role 'train' only");
+      }
+      roles[s] = ToString(suite.role);
+      if (!ExpandSuite(suite, fs::path(out) / "generated" / (s == 0 ? "train" : "test"), &rooms[s],
                        &error)) {
         return Fail(kExitBadInput, error);
       }
@@ -638,6 +652,8 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   json report = FitReportJson(train, test, fits, test_evaluations, train_evaluations);
   report["train_suite"] = train_suite;
   report["test_suite"] = test_suite;
+  report["train_role"] = roles[0];
+  report["test_role"] = roles[1];
   report["fit_samples"] = options.fit_samples;
   report["seed"] = options.seed;
   {
@@ -658,8 +674,9 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
                << Fixed(stat_fit.initial_log_loss, 3) << " -> "
                << Fixed(stat_fit.final_log_loss, 3);
     if (held_out != nullptr) {
-      provenance << ", held-out accuracy " << Fixed(held_out->accuracy, 3) << " log loss "
-                 << Fixed(held_out->log_loss, 3) << " on " << held_out->windows << " windows";
+      provenance << ", " << roles[1] << "-suite accuracy " << Fixed(held_out->accuracy, 3)
+                 << " log loss " << Fixed(held_out->log_loss, 3) << " on " << held_out->windows
+                 << " windows";
     }
     stat_fit.model.provenance = provenance.str();
   }

@@ -50,7 +50,9 @@ sim::WindowState DrawState(const GeneratorRanges& g, PortableRng* rng) {
 }
 
 // One attempt: a room drawn from the ranges; may be invalid (the caller checks).
-bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
+// `geo` is the geometry-and-sensor stream: every draw of the keys that follow
+// min_wall_view_fraction in GeneratorRanges comes from it, none from `rng`.
+bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim::RoomSpec* spec) {
   sim::RoomSpec& s = *spec;
   s.size = Eigen::Vector3d(Clean(rng->Uniform(g.size_x.lo, g.size_x.hi), 0.01),
                            Clean(rng->Uniform(g.size_y.lo, g.size_y.hi), 0.01),
@@ -60,6 +62,9 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
   const double dt = Clean(rng->Uniform(g.delta_t_k.lo, g.delta_t_k.hi), 0.1);
   const bool cooling = rng->Uniform() < g.cooling_fraction;
   s.outdoor_c = Clean(cooling ? s.indoor_c + dt : s.indoor_c - dt, 0.1);
+  s.wall_thickness = Clean(geo->Uniform(g.wall_thickness.lo, g.wall_thickness.hi), 0.01);
+  s.facade_distance = Clean(geo->Uniform(g.facade_distance.lo, g.facade_distance.hi), 0.01);
+  s.camera.netd_k = Clean(geo->Uniform(g.camera_netd_k.lo, g.camera_netd_k.hi), 0.001);
 
   // Windows, wall by wall, each with a few placement tries.
   std::vector<WallRect> rects;
@@ -78,8 +83,15 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
         w.sill =
             Clean(std::min(rng->Uniform(g.sill.lo, g.sill.hi), s.size.z() - w.height - 0.15), 0.01);
         w.offset = Clean(rng->Uniform(0.2, std::max(0.2, length - w.width - 0.2)), 0.01);
+        if (geo->Uniform() < g.french_door_fraction) {  // a French door: from the floor, tall
+          w.sill = 0.0;
+          w.height = Clean(std::min(geo->Uniform(g.french_door_height.lo, g.french_door_height.hi),
+                                    s.size.z() - 0.1),
+                           0.01);
+        }
         const WallRect rect{wall, w.offset, w.offset + w.width, w.sill, w.sill + w.height};
-        if (w.width < 0.2 || w.height < 0.2 || w.sill < 0 || Overlaps(rects, rect, 0.15)) continue;
+        if (w.width < 0.2 || w.height < 0.2 || w.sill < 0 || Overlaps(rects, rect, g.window_gap_m))
+          continue;
         w.state = DrawState(g, rng);
         w.glazing_u = Clean(rng->Uniform(g.glazing_u.lo, g.glazing_u.hi), 0.01);
         if (w.state == sim::WindowState::kOpen || w.state == sim::WindowState::kTilted) {
@@ -145,8 +157,8 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
   const int stations = rng->Int(g.stations.lo, g.stations.hi);
   for (int i = 0; i < stations; ++i) {
     sim::StationSpec st;
-    const double mx = std::min(0.8, 0.5 * s.size.x() - 0.05),
-                 my = std::min(0.8, 0.5 * s.size.y() - 0.05);
+    const double mx = std::min(g.station_wall_clearance_m, 0.5 * s.size.x() - 0.05),
+                 my = std::min(g.station_wall_clearance_m, 0.5 * s.size.y() - 0.05);
     st.position = Eigen::Vector3d(Clean(rng->Uniform(mx, s.size.x() - mx), 0.01),
                                   Clean(rng->Uniform(my, s.size.y() - my), 0.01),
                                   Clean(rng->Uniform(1.0, std::min(1.6, s.size.z() - 0.3)), 0.01));
@@ -348,6 +360,26 @@ bool ValidateRanges(const GeneratorRanges& g, std::string* error) {
              internal::FormatDouble(g.min_wall_view_fraction) + ")";
     return false;
   }
+  if (!(g.station_wall_clearance_m >= 0.3 && g.station_wall_clearance_m <= 5)) {
+    *error = "key 'ranges.station_wall_clearance_m': must be in [0.3, 5] m (got " +
+             internal::FormatDouble(g.station_wall_clearance_m) + ")";
+    return false;
+  }
+  if (!(g.window_gap_m >= 0 && g.window_gap_m <= 5)) {
+    *error = "key 'ranges.window_gap_m': must be in [0, 5] m (got " +
+             internal::FormatDouble(g.window_gap_m) + ")";
+    return false;
+  }
+  if (!(g.french_door_fraction >= 0 && g.french_door_fraction <= 1)) {
+    *error = "key 'ranges.french_door_fraction': must be in [0, 1] (got " +
+             internal::FormatDouble(g.french_door_fraction) + ")";
+    return false;
+  }
+  const bool no_facade = g.facade_distance.lo == 0.0 && g.facade_distance.hi == 0.0;
+  if (!no_facade && !CheckRange("facade_distance", g.facade_distance, 1.0, 1000.0, error)) {
+    *error += "; or [0, 0] for no facade";
+    return false;
+  }
   if (g.windows_total.lo > 4 * g.windows_per_wall.hi) {
     *error = "key 'ranges.windows_total': lo " + std::to_string(g.windows_total.lo) +
              " cannot be reached with at most " + std::to_string(g.windows_per_wall.hi) +
@@ -379,6 +411,9 @@ bool ValidateRanges(const GeneratorRanges& g, std::string* error) {
          CheckRange("pose_noise_translation_m", g.pose_noise_translation_m, 0.0, 1.0, error) &&
          CheckRange("pose_noise_rotation_deg", g.pose_noise_rotation_deg, 0.0, 30.0, error) &&
          CheckRange("scanner_step_deg", g.scanner_step_deg, 0.01, 5.0, error) &&
+         CheckRange("wall_thickness", g.wall_thickness, 0.05, 1.0, error) &&
+         CheckRange("french_door_height", g.french_door_height, 0.2, 10.0, error) &&
+         CheckRange("camera_netd_k", g.camera_netd_k, 0.0, 5.0, error) &&
          CheckRange("max_attempts", RangeI{g.max_attempts, g.max_attempts}, 1, 10000, error);
 }
 
@@ -405,7 +440,11 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
       {"delta_t_k", &g->delta_t_k},
       {"pose_noise_translation_m", &g->pose_noise_translation_m},
       {"pose_noise_rotation_deg", &g->pose_noise_rotation_deg},
-      {"scanner_step_deg", &g->scanner_step_deg}};
+      {"scanner_step_deg", &g->scanner_step_deg},
+      {"wall_thickness", &g->wall_thickness},
+      {"facade_distance", &g->facade_distance},
+      {"french_door_height", &g->french_door_height},
+      {"camera_netd_k", &g->camera_netd_k}};
   const std::vector<std::pair<std::string, RangeI*>> ints = {
       {"windows_per_wall", &g->windows_per_wall},
       {"windows_total", &g->windows_total},
@@ -413,8 +452,14 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
       {"clutter", &g->clutter},
       {"heaters", &g->heaters},
       {"stations", &g->stations}};
-  std::vector<std::string> allowed = {"state_mix", "cooling_fraction", "max_attempts",
-                                      "min_wall_view_fraction"};
+  const std::vector<std::pair<std::string, double*>> scalars = {
+      {"cooling_fraction", &g->cooling_fraction},
+      {"min_wall_view_fraction", &g->min_wall_view_fraction},
+      {"station_wall_clearance_m", &g->station_wall_clearance_m},
+      {"window_gap_m", &g->window_gap_m},
+      {"french_door_fraction", &g->french_door_fraction}};
+  std::vector<std::string> allowed = {"state_mix", "max_attempts"};
+  for (const auto& item : scalars) allowed.push_back(item.first);
   for (const auto& item : reals) allowed.push_back(item.first);
   for (const auto& item : ints) allowed.push_back(item.first);
   if (!r->Keys(node, path, allowed)) return false;
@@ -446,15 +491,11 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
       if (mix[names[i]] && !r->Number(mix[names[i]], k + "." + names[i], weights[i])) return false;
     }
   }
-  if (node["cooling_fraction"] &&
-      !r->Number(node["cooling_fraction"], path + ".cooling_fraction", &g->cooling_fraction))
-    return false;
+  for (const auto& [key, out] : scalars) {
+    if (node[key] && !r->Number(node[key], path + "." + key, out)) return false;
+  }
   if (node["max_attempts"] &&
       !r->Int(node["max_attempts"], path + ".max_attempts", &g->max_attempts))
-    return false;
-  if (node["min_wall_view_fraction"] &&
-      !r->Number(node["min_wall_view_fraction"], path + ".min_wall_view_fraction",
-                 &g->min_wall_view_fraction))
     return false;
   std::string message;
   if (!ValidateRanges(*g, &message)) {
@@ -511,11 +552,13 @@ bool GenerateRoom(const GeneratorRanges& ranges, std::uint64_t seed, int index,
   std::string last_error = "no attempt made";
   const std::uint64_t room_seed = MixSeed(seed, static_cast<std::uint64_t>(index));
   for (int attempt = 0; attempt < ranges.max_attempts; ++attempt) {
-    PortableRng rng(MixSeed(room_seed, static_cast<std::uint64_t>(attempt)));
+    const std::uint64_t attempt_seed = MixSeed(room_seed, static_cast<std::uint64_t>(attempt));
+    PortableRng rng(attempt_seed);
+    PortableRng geo(MixSeed(attempt_seed, kGeometryStream));
     sim::RoomSpec draw;
     draw.name = name;
     draw.seed = rng.Next();
-    if (!DrawRoom(ranges, &rng, &draw)) {
+    if (!DrawRoom(ranges, &rng, &geo, &draw)) {
       last_error = "fewer windows than ranges.windows_total.lo fit on the walls";
       continue;
     }

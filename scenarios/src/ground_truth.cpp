@@ -140,6 +140,7 @@ GroundTruth ComputeGroundTruth(const sim::RoomSpec& spec, const Eigen::Isometry3
                          : 0.0;
     window.leak_severity = w.leak_severity;
     window.leak_edges = w.leak_edges;
+    window.glazing_u = w.glazing_u;
     const RoomWall wall = WallInRoom(spec, w.wall);
     const Eigen::Vector2d a = wall.start + wall.direction * w.offset;
     const Eigen::Vector2d b = wall.start + wall.direction * (w.offset + w.width);
@@ -158,6 +159,9 @@ GroundTruth ComputeGroundTruth(const sim::RoomSpec& spec, const Eigen::Isometry3
   truth.floor_z_data = to_data(Eigen::Vector3d::Zero()).z();
   truth.ceiling_z_data = to_data(Eigen::Vector3d(0, 0, spec.size.z())).z();
   truth.features = RoomFeatures(spec);
+  truth.indoor_c = spec.indoor_c;
+  truth.outdoor_c = spec.outdoor_c;
+  truth.wall_thickness_m = spec.wall_thickness;
   return truth;
 }
 
@@ -238,7 +242,14 @@ bool WriteGroundTruth(const GroundTruth& truth, const std::filesystem::path& fil
                             {"opening", w.opening},
                             {"leak_severity", w.leak_severity},
                             {"leak_edges", edges},
+                            {"glazing_u", w.glazing_u},
                             {"corners", corners}});
+  }
+  if (std::isfinite(truth.indoor_c) && std::isfinite(truth.outdoor_c) &&
+      std::isfinite(truth.wall_thickness_m)) {
+    j["conditions"] = {{"indoor_c", truth.indoor_c},
+                       {"outdoor_c", truth.outdoor_c},
+                       {"wall_thickness_m", truth.wall_thickness_m}};
   }
   j["floor_z"] = truth.floor_z_data;
   j["ceiling_z"] = truth.ceiling_z_data;
@@ -286,6 +297,12 @@ bool ReadGroundTruth(const std::filesystem::path& file, GroundTruth* truth, std:
     GroundTruth t;
     t.room = j.at("room").get<std::string>();
     if (j.contains("features")) t.features = j.at("features").get<std::vector<std::string>>();
+    if (j.contains("conditions")) {
+      const nlohmann::json& c = j.at("conditions");
+      t.indoor_c = c.at("indoor_c").get<double>();
+      t.outdoor_c = c.at("outdoor_c").get<double>();
+      t.wall_thickness_m = c.at("wall_thickness_m").get<double>();
+    }
     const nlohmann::json& walls = j.at("walls");
     if (!walls.is_array() || walls.size() != 4) return fail("field 'walls' must hold 4 walls");
     for (int i = 0; i < 4; ++i) {
@@ -313,6 +330,7 @@ bool ReadGroundTruth(const std::filesystem::path& file, GroundTruth* truth, std:
         return fail("window '" + out.id + "': state must be closed, open, tilted or damaged");
       out.opening = w.at("opening").get<double>();
       out.leak_severity = w.at("leak_severity").get<double>();
+      out.glazing_u = w.value("glazing_u", 0.0);
       for (const auto& e : w.at("leak_edges")) {
         sim::LeakEdge edge;
         if (!EnumFromString(e.get<std::string>(), 4, &edge))

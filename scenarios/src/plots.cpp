@@ -1,8 +1,9 @@
-// Log-log scatter plots for reports.
+// Plots for reports: log-log scatter plots and the reliability diagram.
 #include "thermo/scenarios/plots.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -63,6 +64,58 @@ bool WriteLogLogScatter(const std::vector<ScatterSeries>& series, const std::str
     cv::circle(image, {width - right + 20, ly - 4}, 5, colour, cv::FILLED, cv::LINE_AA);
     cv::putText(image, s.name, {width - right + 32, ly}, font, 0.5, black);
   }
+  std::error_code ec;
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
+  if (!cv::imwrite(file.string(), image)) {
+    *error = file.string() + ": cannot write PNG";
+    return false;
+  }
+  return true;
+}
+
+bool WriteReliabilityDiagram(const nlohmann::json& reliability, double ece,
+                             const std::filesystem::path& file, std::string* error) {
+  const int width = 560, height = 560, left = 70, right = 30, top = 50, bottom = 80;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto px = [&](double x) { return static_cast<int>(left + x * (width - left - right)); };
+  auto py = [&](double y) {
+    return static_cast<int>(height - bottom - y * (height - top - bottom));
+  };
+  const cv::Scalar black(0, 0, 0), grey(210, 210, 210), bar(200, 140, 60), dot(40, 40, 200);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  for (int k = 0; k <= 10; k += 2) {
+    const double v = k / 10.0;
+    char label[8];
+    std::snprintf(label, sizeof label, "%.1f", v);
+    cv::line(image, {px(v), top}, {px(v), height - bottom}, grey);
+    cv::line(image, {left, py(v)}, {width - right, py(v)}, grey);
+    cv::putText(image, label, {px(v) - 12, height - bottom + 18}, font, 0.42, black);
+    cv::putText(image, label, {left - 34, py(v) + 5}, font, 0.42, black);
+  }
+  if (reliability.is_array()) {
+    for (const nlohmann::json& b : reliability) {
+      const int count = b.value("count", 0);
+      if (count <= 0) continue;
+      const double lo = b.value("lo", 0.0), hi = b.value("hi", 0.0);
+      const double accuracy = b.value("accuracy", 0.0), conf = b.value("mean_confidence", 0.0);
+      cv::rectangle(image, {px(lo) + 2, py(accuracy)}, {px(hi) - 2, py(0.0)}, bar, cv::FILLED);
+      cv::rectangle(image, {px(lo) + 2, py(accuracy)}, {px(hi) - 2, py(0.0)}, black);
+      cv::circle(image, {px(conf), py(accuracy)}, 4, dot, cv::FILLED, cv::LINE_AA);
+      cv::putText(image, std::to_string(count), {px(lo) + 4, height - bottom + 36}, font, 0.38,
+                  black);
+    }
+  }
+  cv::line(image, {px(0), py(0)}, {px(1), py(1)}, black, 1, cv::LINE_AA);
+  cv::rectangle(image, {left, top}, {width - right, height - bottom}, black);
+  char title[96];
+  std::snprintf(title, sizeof title, "Label reliability (ECE %.3f)", ece);
+  cv::putText(image, title, {left, top - 18}, font, 0.55, black);
+  cv::putText(image, "confidence (predicted label's probability); windows per bin below",
+              {left - 20, height - 12}, font, 0.42, black);
+  cv::Mat label_image(24, height - top - bottom, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(label_image, "accuracy", {10, 17}, font, 0.5, black);
+  cv::rotate(label_image, label_image, cv::ROTATE_90_COUNTERCLOCKWISE);
+  label_image.copyTo(image(cv::Rect(4, top, label_image.cols, label_image.rows)));
   std::error_code ec;
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
   if (!cv::imwrite(file.string(), image)) {

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "thermo/hw/palette.h"
+#include "thermo/scenarios/breakdown.h"
 #include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/report_canvas.h"
 #include "thermo/scenarios/report_render.h"
@@ -70,9 +71,33 @@ void GroupTable(std::ostringstream& html, const json& summary) {
   for (const auto& [group, value] : summary.items()) {
     if (!value.is_object()) continue;
     for (const auto& [metric, v] : value.items()) {
-      if (v.is_object()) continue;
+      if (v.is_object() || (v.is_array() && !v.empty() && v[0].is_object())) continue;
       html << "<tr><td>" << Escape(group) << "</td><td>" << Escape(metric) << "</td><td>" << Cell(v)
            << "</td></tr>\n";
+    }
+  }
+  html << "</table>\n";
+}
+
+// The per-condition breakdown (summary by_condition): recall and label
+// accuracy with their 95 % Wilson intervals, per fixed bin.
+void ConditionTable(std::ostringstream& html, const json& summary) {
+  if (!summary.contains("by_condition") || !summary["by_condition"].is_object()) return;
+  html << "<h2>Per condition</h2>\n<table><tr><th>condition</th><th>bin</th><th>windows</th>"
+          "<th>recall [95 % CI]</th><th>matched</th><th>label accuracy [95 % CI]</th></tr>\n";
+  auto rate = [](const json& c, const char* key) {
+    const auto it = c.find(key);
+    return (it != c.end() && it->is_number() ? Number(it->get<double>()) : std::string("–")) +
+           CiText(c, std::string(key) + "_ci95");
+  };
+  for (const std::string& axis : ConditionAxes()) {
+    if (!summary["by_condition"].contains(axis)) continue;
+    const json& bins = summary["by_condition"][axis];
+    for (const std::string& bin : OrderedConditionBins(bins)) {
+      const json& c = bins[bin];
+      html << "<tr><td>" << Escape(axis) << "</td><td>" << Escape(bin) << "</td><td>"
+           << c.value("windows", 0) << "</td><td>" << rate(c, "recall") << "</td><td>"
+           << c.value("matched", 0) << "</td><td>" << rate(c, "label_accuracy") << "</td></tr>\n";
     }
   }
   html << "</table>\n";
@@ -510,6 +535,17 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
       }
     }
   }
+  // The reliability diagram `thermo suite` wrote; drawn here from the summary
+  // when the folder lacks it.
+  const fs::path reliability_plot = dir / "plots" / "reliability.png";
+  const bool has_reliability = summary.contains("labels") &&
+                               summary["labels"].contains("reliability") &&
+                               summary["labels"].contains("ece");
+  if (has_reliability && !fs::exists(reliability_plot) &&
+      !WriteReliabilityDiagram(summary["labels"]["reliability"],
+                               summary["labels"]["ece"].get<double>(), reliability_plot, error)) {
+    return false;
+  }
   const fs::path plot = dir / "plots" / "window_stats.png";
   if (!WriteLogLogScatter(series, "True windows: variance vs roughness of mapped temperatures",
                           "variance (K^2)", "roughness d(x,K) (K)", plot, error)) {
@@ -559,9 +595,19 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
        << "document.body.setAttribute('data-images-failed',String(n));});</script>\n"
        << "</head><body>\n";
   html << "<h1>Suite " << Escape(summary.value("suite", "")) << " — variant "
-       << Escape(summary.value("variant", "")) << "</h1>\n";
+       << Escape(summary.value("variant", "")) << " — "
+       << Escape(RoleHeadline(summary.value("role", ""))) << "</h1>\n";
   html << "<pre>" << Escape(SummaryText(summary)) << "</pre>\n<h2>Metrics</h2>\n";
   GroupTable(html, summary);
+  ConditionTable(html, summary);
+  if (has_reliability) {
+    html << "<h2>Label calibration</h2>\n<p>Matched, labelled windows binned by the predicted "
+            "label's probability (10 equal-width bins): bar = accuracy of the bin, dot = its "
+            "mean confidence, diagonal = perfect calibration; ECE = Σ (n_b / N) |acc_b − "
+            "conf_b|.</p>\n"
+         << "<img src=\"plots/reliability.png\" width=\"560\" height=\"560\" "
+            "alt=\"reliability diagram of the label posteriors\">\n";
+  }
   html << "<h2>Window temperature statistics</h2>\n<p>Each true window's mapped temperatures: "
           "variance and roughness (mean |t_j − t_k| over the 4 nearest neighbours), the two "
           "features the paper's energies (Eq. 5) rely on.</p>\n"

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <optional>
 
 namespace thermo::scenarios {
@@ -88,6 +89,9 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
         return false;
       }
       outcome.state = *state;
+      outcome.glazing_u = o.at("glazing_u").get<double>();
+      outcome.opening = o.at("opening").get<double>();
+      outcome.leak_severity = o.at("leak_severity").get<double>();
       if (o.contains("observed_points")) {
         outcome.observed_points = o.at("observed_points").get<long>();
         outcome.scanned_points = o.at("scanned_points").get<long>();
@@ -102,8 +106,10 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
         }
         outcome.predicted = *label;
         outcome.log_loss = o.at("log_loss").get<double>();
-        // A matched window without labeling evidence (record version 5).
+        // A matched window without labeling evidence.
         outcome.labelled = o.at("labelled").get<bool>();
+        outcome.confidence = o.at("confidence").get<double>();
+        outcome.posterior = o.at("posterior").get<std::array<double, 3>>();
         if (!outcome.labelled) ++s.unlabelled[TrueLabelIndex(outcome.state)];
       }
       s.window_outcomes.push_back(std::move(outcome));
@@ -125,7 +131,7 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
     s.mapping_median_abs_error_k = j.at("mapping").at("median_abs_error_k").get<double>();
     const json& mapping = j.at("mapping");
     s.mapping_points = mapping.at("points").get<std::size_t>();
-    // Occlusion and depth-edge counts (added by hw; absent in records of older scoring).
+    // Occlusion and depth-edge counts (absent in records of older scoring).
     s.mapping_edge_points = mapping.value("edge_points", std::size_t{0});
     s.mapping_coloured_points = mapping.value("coloured_points", std::size_t{0});
     s.mapping_occluded_points = mapping.value("occluded_points", std::size_t{0});
@@ -137,6 +143,12 @@ bool RoomScoreFromRecord(const json& j, RoomScore* score, std::string* error) {
       s.mapping_occlusion_error_rate = mapping["occlusion_error_rate"].get<double>();
     }
     s.runtime_s = j.at("runtime_s").at("total").get<double>();
+    const json& conditions = j.at("conditions");
+    s.delta_t_k = conditions.at("delta_t_k").is_number() ? conditions.at("delta_t_k").get<double>()
+                                                         : std::numeric_limits<double>::quiet_NaN();
+    s.wall_thickness_m = conditions.at("wall_thickness_m").is_number()
+                             ? conditions.at("wall_thickness_m").get<double>()
+                             : std::numeric_limits<double>::quiet_NaN();
     s.detail = j.at("detail");
     *score = std::move(s);
     return true;
@@ -157,7 +169,7 @@ bool WindowStatsFromJson(const json& j, std::vector<WindowStats>* stats, std::st
       s.mean_c = w.at("mean_c").get<double>();
       s.variance_k2 = w.at("variance_k2").get<double>();
       s.roughness_k = w.at("roughness_k").get<double>();
-      // Added in session 4 (issue 5); older records lack them.
+      // Absent in records of older window statistics.
       s.full_points = w.value("full_points", 0);
       s.roughness_full_k = w.value("roughness_full_k", 0.0);
       s.roughness_detrended_k = w.value("roughness_detrended_k", 0.0);

@@ -195,6 +195,8 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
   score.failed_stage = result.failed_stage;
   score.failure = result.failure;
   score.detail = nlohmann::json::object();
+  score.delta_t_k = truth.indoor_c - truth.outdoor_c;
+  score.wall_thickness_m = truth.wall_thickness_m;
   ScoreWalls(result.walls, truth, &score);
 
   // Windows: every pair's IoU, then greedy one-to-one by best IoU (ties by index).
@@ -222,6 +224,9 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
   for (std::size_t t = 0; t < truth.windows.size(); ++t) {
     score.window_outcomes[t].id = truth.windows[t].id;
     score.window_outcomes[t].state = truth.windows[t].state;
+    score.window_outcomes[t].glazing_u = truth.windows[t].glazing_u;
+    score.window_outcomes[t].opening = truth.windows[t].opening;
+    score.window_outcomes[t].leak_severity = truth.windows[t].leak_severity;
   }
   if (!mapping.points_data.empty()) {
     if (mapping.points_data.size() == mapping.mapped_c.size())
@@ -247,6 +252,11 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
     outcome.log_loss =
         -std::log(std::max(std::isfinite(posterior) ? posterior : 0.0, kMinPosterior));
     outcome.labelled = dw.labeled;
+    for (int l = 0; l < 3; ++l) {
+      const double p_l = dw.posterior[l];
+      outcome.posterior[static_cast<std::size_t>(l)] = std::isfinite(p_l) ? p_l : 0.0;
+    }
+    outcome.confidence = outcome.posterior[static_cast<std::size_t>(predicted)];
     ++score.matched_windows;
     score.sum_iou += p.iou;
     // A window labeling had no evidence for is no prediction: kept out of the
@@ -343,6 +353,80 @@ ObservableTally CountObservable(const RoomScore& s) {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json FiniteOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+// Heating when indoor ≥ outdoor (ΔT = indoor − outdoor ≥ 0), "unknown" for NaN.
+std::string SeasonName(double delta_t_k) {
+  if (!std::isfinite(delta_t_k)) return "unknown";
+  return delta_t_k >= 0 ? "heating" : "cooling";
+}
+
+nlohmann::json IntervalJson(double successes, double n) {
+  const Interval ci = Wilson95(successes, n);
+  return nlohmann::json::array({ci.lo, ci.hi});
+}
+
+}  // namespace
+
+Interval Wilson95(double successes, double n) {
+  if (!(n > 0)) return {};
+  constexpr double z = 1.959963984540054;
+  const double p = std::clamp(successes / n, 0.0, 1.0);
+  const double z2n = z * z / n;
+  const double centre = (p + 0.5 * z2n) / (1.0 + z2n);
+  const double half = z * std::sqrt(p * (1.0 - p) / n + 0.25 * z2n / n) / (1.0 + z2n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double ExpectedCalibrationError(const std::vector<double>& confidence,
+                                const std::vector<bool>& correct,
+                                std::vector<ReliabilityBin>* bins) {
+  std::vector<ReliabilityBin> out(kCalibrationBins);
+  std::vector<double> sum_conf(kCalibrationBins, 0.0), sum_correct(kCalibrationBins, 0.0);
+  for (int b = 0; b < kCalibrationBins; ++b) {
+    out[b].lo = static_cast<double>(b) / kCalibrationBins;
+    out[b].hi = static_cast<double>(b + 1) / kCalibrationBins;
+  }
+  const std::size_t n = std::min(confidence.size(), correct.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c = std::clamp(std::isfinite(confidence[i]) ? confidence[i] : 0.0, 0.0, 1.0);
+    const int b = std::min(kCalibrationBins - 1, static_cast<int>(c * kCalibrationBins));
+    ++out[b].count;
+    sum_conf[b] += c;
+    sum_correct[b] += correct[i] ? 1.0 : 0.0;
+  }
+  double ece = 0.0;
+  for (int b = 0; b < kCalibrationBins; ++b) {
+    if (out[b].count == 0) continue;
+    out[b].mean_confidence = sum_conf[b] / out[b].count;
+    out[b].accuracy = sum_correct[b] / out[b].count;
+    ece += static_cast<double>(out[b].count) / static_cast<double>(n) *
+           std::abs(out[b].accuracy - out[b].mean_confidence);
+  }
+  if (bins != nullptr) *bins = std::move(out);
+  return ece;
+}
+
+std::string ConditionBin(double value, const double* edges, std::size_t count) {
+  auto text = [](double v) {
+    std::string t = std::to_string(v);
+    t.erase(t.find_last_not_of('0') + 1);
+    if (!t.empty() && t.back() == '.') t.pop_back();
+    return t;
+  };
+  if (!std::isfinite(value)) return "unknown";
+  if (count == 0) return "all";
+  if (value < edges[0]) return "<" + text(edges[0]);
+  for (std::size_t i = 1; i < count; ++i) {
+    if (value < edges[i]) return text(edges[i - 1]) + "-" + text(edges[i]);
+  }
+  return ">=" + text(edges[count - 1]);
+}
+
 nlohmann::json RoomScoreToJson(const RoomScore& s) {
   const double precision = Ratio(s.matched_windows, s.detected_windows, 1.0);
   const double recall = Ratio(s.matched_windows, s.true_windows, 1.0);
@@ -357,6 +441,9 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
   for (const WindowOutcome& o : s.window_outcomes) {
     nlohmann::json j = {
         {"id", o.id}, {"state", sim::ToString(o.state)}, {"matched", o.detected >= 0}};
+    j["glazing_u"] = o.glazing_u;
+    j["opening"] = o.opening;
+    j["leak_severity"] = o.leak_severity;
     if (o.ObservabilityKnown()) {
       j["observable"] = o.Observable();
       j["observed_points"] = o.observed_points;
@@ -368,6 +455,8 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
       j["predicted"] = core::ToString(o.predicted);
       j["labelled"] = o.labelled;
       j["log_loss"] = o.log_loss;
+      j["confidence"] = o.confidence;
+      j["posterior"] = o.posterior;
     }
     outcomes.push_back(j);
   }
@@ -413,6 +502,10 @@ nlohmann::json RoomScoreToJson(const RoomScore& s) {
             {"window_median_abs_error_k", s.mapping_window_median_abs_error_k},
             {"window_points", s.mapping_window_points}}},
           {"runtime_s", {{"total", s.runtime_s}}},
+          {"conditions",
+           {{"delta_t_k", FiniteOrNull(s.delta_t_k)},
+            {"season", SeasonName(s.delta_t_k)},
+            {"wall_thickness_m", FiniteOrNull(s.wall_thickness_m)}}},
           {"detail", s.detail}};
 }
 
@@ -469,6 +562,13 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
   };
   std::array<StateTally, 4> by_state{};
   ObservableTally observable;
+  std::vector<double> confidences;  // matched, labelled windows
+  std::vector<bool> correct_labels;
+  // by_condition: axis → bin → windows, matched, correct (labelled and right).
+  struct ConditionTally {
+    int windows = 0, matched = 0, correct = 0;
+  };
+  std::map<std::string, std::map<std::string, ConditionTally>> conditions;
   for (const RoomScore& s : rooms) {
     all.Add(s);
     observable.Add(s);
@@ -485,7 +585,36 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
       failures.push_back({{"room", s.room}, {"stage", s.failed_stage}, {"failure", s.failure}});
     }
     for (const std::string& f : s.features) by_feature[f].Add(s);
+    const std::string room_dt =
+        ConditionBin(std::abs(s.delta_t_k), kDeltaTEdges.data(), kDeltaTEdges.size());
+    const std::string room_season = SeasonName(s.delta_t_k);
+    const std::string room_wall =
+        ConditionBin(s.wall_thickness_m, kWallThicknessEdges.data(), kWallThicknessEdges.size());
     for (const WindowOutcome& o : s.window_outcomes) {
+      const bool right =
+          o.detected >= 0 && o.labelled && static_cast<int>(o.predicted) == TrueLabelIndex(o.state);
+      if (o.detected >= 0 && o.labelled) {
+        confidences.push_back(o.confidence);
+        correct_labels.push_back(right);
+      }
+      auto add = [&](const std::string& axis, const std::string& bin) {
+        ConditionTally& c = conditions[axis][bin];
+        ++c.windows;
+        c.matched += o.detected >= 0 ? 1 : 0;
+        c.correct += right ? 1 : 0;
+      };
+      add("glazing_u", o.glazing_u > 0
+                           ? ConditionBin(o.glazing_u, kGlazingUEdges.data(), kGlazingUEdges.size())
+                           : "unknown");
+      add("delta_t", room_dt);
+      add("season", room_season);
+      add("state", sim::ToString(o.state));
+      add("wall_thickness", room_wall);
+      if (o.state == sim::WindowState::kDamaged)
+        add("leak_severity",
+            ConditionBin(o.leak_severity, kLeakSeverityEdges.data(), kLeakSeverityEdges.size()));
+      if (o.state == sim::WindowState::kOpen || o.state == sim::WindowState::kTilted)
+        add("opening", ConditionBin(o.opening, kOpeningEdges.data(), kOpeningEdges.size()));
       StateTally& st = by_state[static_cast<int>(o.state) & 3];
       ++st.windows;
       if (o.detected >= 0) {
@@ -505,6 +634,7 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
   j["variant"] = variant;
   j["walls"] = {
       {"success_rate", Ratio(all.walls_success, all.rooms, 0.0)},
+      {"success_rate_ci95", IntervalJson(all.walls_success, all.rooms)},
       {"mean_offset_error_m", Ratio(all.sum_offset, all.walls_detected, 0.0)},
       {"mean_angle_error_deg", Ratio(all.sum_angle, all.walls_detected, 0.0)},
       {"confidence", Ratio(all.sum_confidence, all.rooms, 0.0)},
@@ -512,7 +642,9 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
       {"inferred_walls", all.inferred_walls},
       {"mean_inferred_offset_error_m", Ratio(all.sum_inferred_offset, all.inferred_walls, 0.0)}};
   j["windows"] = {{"precision", all.Precision()},
+                  {"precision_ci95", IntervalJson(all.matched, all.detected)},
                   {"recall", all.Recall()},
+                  {"recall_ci95", IntervalJson(all.matched, all.true_windows)},
                   {"f1", F1(all.Precision(), all.Recall())},
                   {"mean_iou", Ratio(all.sum_iou, all.matched, 0.0)},
                   {"true", all.true_windows},
@@ -523,7 +655,21 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                   {"matched_observable",
                    observable.known ? nlohmann::json(observable.matched) : nlohmann::json(nullptr)},
                   {"recall_observable", observable.RecallJson()}};
+  std::vector<ReliabilityBin> reliability;
+  const double ece = ExpectedCalibrationError(confidences, correct_labels, &reliability);
+  nlohmann::json reliability_json = nlohmann::json::array();
+  for (const ReliabilityBin& b : reliability) {
+    reliability_json.push_back({{"lo", b.lo},
+                                {"hi", b.hi},
+                                {"count", b.count},
+                                {"mean_confidence", b.mean_confidence},
+                                {"accuracy", b.accuracy}});
+  }
   j["labels"] = {{"accuracy", Ratio(all.Correct(), all.matched, 0.0)},
+                 {"accuracy_ci95", IntervalJson(all.Correct(), all.matched)},
+                 {"ece", ece},
+                 {"calibration_windows", static_cast<int>(confidences.size())},
+                 {"reliability", reliability_json},
                  {"confusion", confusion},
                  {"log_loss", Ratio(all.sum_log_loss, all.matched, 0.0)},
                  {"matched", all.matched},
@@ -555,18 +701,36 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
         {"windows", st.windows},
         {"detected", st.detected},
         {"recall", Ratio(st.detected, st.windows, 0.0)},
+        {"recall_ci95", IntervalJson(st.detected, st.windows)},
         {"mean_iou", Ratio(st.sum_iou, st.detected, 0.0)},
-        {"label_accuracy", Ratio(st.correct, st.detected, 0.0)}};
+        {"label_accuracy", Ratio(st.correct, st.detected, 0.0)},
+        {"label_accuracy_ci95", IntervalJson(st.correct, st.detected)}};
   }
   j["by_state"] = states;
   nlohmann::json features = nlohmann::json::object();
   for (const auto& [name, t] : by_feature) {
     features[name] = {{"rooms", t.rooms},
                       {"walls_success_rate", Ratio(t.walls_success, t.rooms, 0.0)},
+                      {"walls_success_rate_ci95", IntervalJson(t.walls_success, t.rooms)},
                       {"windows_f1", F1(t.Precision(), t.Recall())},
-                      {"labels_accuracy", Ratio(t.Correct(), t.matched, 0.0)}};
+                      {"labels_accuracy", Ratio(t.Correct(), t.matched, 0.0)},
+                      {"labels_accuracy_ci95", IntervalJson(t.Correct(), t.matched)}};
   }
   j["by_feature"] = features;
+  nlohmann::json by_condition = nlohmann::json::object();
+  for (const auto& [axis, bins] : conditions) {
+    nlohmann::json axis_json = nlohmann::json::object();
+    for (const auto& [bin, c] : bins) {
+      axis_json[bin] = {{"windows", c.windows},
+                        {"matched", c.matched},
+                        {"recall", Ratio(c.matched, c.windows, 0.0)},
+                        {"recall_ci95", IntervalJson(c.matched, c.windows)},
+                        {"label_accuracy", Ratio(c.correct, c.matched, 0.0)},
+                        {"label_accuracy_ci95", IntervalJson(c.correct, c.matched)}};
+    }
+    by_condition[axis] = axis_json;
+  }
+  j["by_condition"] = by_condition;
   return j;
 }
 

@@ -74,6 +74,35 @@ bool WriteText(const std::filesystem::path& file, const std::string& text, std::
 
 }  // namespace
 
+const char* ToString(SuiteRole role) {
+  switch (role) {
+    case SuiteRole::kTrain:
+      return "train";
+    case SuiteRole::kDev:
+      return "dev";
+    case SuiteRole::kTest:
+      return "test";
+    case SuiteRole::kShifted:
+      return "shifted";
+    case SuiteRole::kOther:
+      return "other";
+  }
+  return "other";
+}
+
+bool ParseSuiteRole(const std::string& text, SuiteRole* role) {
+  for (SuiteRole r : {SuiteRole::kTrain, SuiteRole::kDev, SuiteRole::kTest, SuiteRole::kShifted,
+                      SuiteRole::kOther}) {
+    if (text == ToString(r)) {
+      *role = r;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string AllowedSuiteRoles() { return "train, dev, test, shifted, other"; }
+
 bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string* error) {
   std::string local;
   if (error == nullptr) error = &local;
@@ -97,7 +126,7 @@ bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string*
   SuiteSpec out;
   out.file = file;
   try {
-    if (!r.Keys(root, "", {"schema", "name", "rooms", "generate", "scanner", "camera"}) ||
+    if (!r.Keys(root, "", {"schema", "name", "role", "rooms", "generate", "scanner", "camera"}) ||
         !r.Require(root, "", "schema") || !r.Require(root, "", "name")) {
       *error = r.error();
       return false;
@@ -113,6 +142,18 @@ bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string*
       return false;
     }
     if (!r.String(root["name"], "name", &out.name)) {
+      *error = r.error();
+      return false;
+    }
+    std::string role;
+    if (!r.Require(root, "", "role") || !r.String(root["role"], "role", &role)) {
+      *error = r.error();
+      return false;
+    }
+    if (!ParseSuiteRole(role, &out.role)) {
+      r.Fail(root["role"], "role",
+             "must be one of " + AllowedSuiteRoles() + " (got '" + role +
+                 "'); train fits, dev selects, test and shifted only report");
       *error = r.error();
       return false;
     }

@@ -20,6 +20,7 @@
 #include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/breakdown.h"
+#include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/window_stats.h"
@@ -312,7 +313,7 @@ class Progress {
 std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& scores) {
   std::ostringstream md;
   md << "# Suite `" << summary.value("suite", "") << "` — variant `" << summary.value("variant", "")
-     << "`\n\n";
+     << "` — " << RoleHeadline(summary.value("role", "")) << "\n\n";
   md << "```\n" << SummaryText(summary) << "```\n\n";
   md << BreakdownMarkdown(summary);
   md << "## Rooms\n\n";
@@ -336,6 +337,15 @@ std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& s
 
 }  // namespace
 
+std::string RoleHeadline(const std::string& role) {
+  if (role == "train") return "role: train — fitting (in-sample numbers)";
+  if (role == "dev") return "role: dev — selection and thresholds";
+  if (role == "test") return "role: test — reporting only";
+  if (role == "shifted") return "role: shifted — reporting only (generalization)";
+  if (role == "other") return "role: other — runs and timing, no choices";
+  return "role: unknown";
+}
+
 std::string SummaryText(const json& summary) {
   std::ostringstream out;
   auto has = [](const json& j, const char* a, const char* b) {
@@ -344,9 +354,14 @@ std::string SummaryText(const json& summary) {
   auto num = [&](const json& j, const char* a, const char* b, int digits) {
     return has(j, a, b) ? Fixed(j[a][b].get<double>(), digits) : std::string("n/a");
   };
+  // A proportion with its 95 % Wilson interval: "0.953 [0.921, 0.973]".
+  auto rate = [&](const json& j, const char* a, const char* b) {
+    return num(j, a, b, 3) + CiText(j.contains(a) ? j[a] : json(), std::string(b) + "_ci95");
+  };
   out << "suite " << summary.value("suite", "?") << " · " << summary.value("rooms", 0)
-      << " rooms · variant " << summary.value("variant", "?") << "\n";
-  out << "  walls    success_rate " << num(summary, "walls", "success_rate", 3)
+      << " rooms · variant " << summary.value("variant", "?") << " · "
+      << RoleHeadline(summary.value("role", "")) << "\n";
+  out << "  walls    success_rate " << rate(summary, "walls", "success_rate")
       << "  mean_offset_error_m " << num(summary, "walls", "mean_offset_error_m", 4)
       << "  mean_angle_error_deg " << num(summary, "walls", "mean_angle_error_deg", 3) << "\n";
   if (summary.contains("walls") && summary["walls"].value("inferred_walls", 0) > 0) {
@@ -354,8 +369,8 @@ std::string SummaryText(const json& summary) {
         << "  their mean_offset_error_m "
         << num(summary, "walls", "mean_inferred_offset_error_m", 3) << "\n";
   }
-  out << "  windows  precision " << num(summary, "windows", "precision", 3) << "  recall "
-      << num(summary, "windows", "recall", 3) << "  f1 " << num(summary, "windows", "f1", 3)
+  out << "  windows  precision " << rate(summary, "windows", "precision") << "  recall "
+      << rate(summary, "windows", "recall") << "  f1 " << num(summary, "windows", "f1", 3)
       << "  mean_iou " << num(summary, "windows", "mean_iou", 3);
   if (has(summary, "windows", "recall_observable")) {
     out << "  recall_observable " << num(summary, "windows", "recall_observable", 3) << " ("
@@ -363,8 +378,9 @@ std::string SummaryText(const json& summary) {
         << summary["windows"].value("observable", 0) << " seen)";
   }
   out << "\n";
-  out << "  labels   accuracy " << num(summary, "labels", "accuracy", 3) << "  log_loss "
-      << num(summary, "labels", "log_loss", 3) << "\n";
+  out << "  labels   accuracy " << rate(summary, "labels", "accuracy") << "  log_loss "
+      << num(summary, "labels", "log_loss", 3) << "  ece " << num(summary, "labels", "ece", 3)
+      << "\n";
   if (summary.contains("labels") && summary["labels"].contains("confusion")) {
     out << "           confusion (true → predicted closed/open/damaged):\n";
     const json& confusion = summary["labels"]["confusion"];
@@ -605,12 +621,17 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   *summary = Summarize(suite.name, variant, scores, total);
+  (*summary)["role"] = ToString(suite.role);
   (*summary)["software"] = hw::SoftwareVersion();
   (*summary)["window_statistics"] = WindowStatisticsByState(window_stats);
   std::vector<sim::RoomSpec> specs;
   for (const SuiteRoom& room : rooms) specs.push_back(room.spec);
   (*summary)["by_room_feature"] = BreakdownByRoomFeature(specs, scores);
   (*summary)["suite_file"] = suite_file.string();
+  if (!WriteReliabilityDiagram((*summary)["labels"]["reliability"],
+                               (*summary)["labels"]["ece"].get<double>(),
+                               out / "plots" / "reliability.png", error))
+    return false;
   return WriteFileAtomic(out / "summary.json", summary->dump(2) + "\n", error) &&
          WriteFileAtomic(out / "summary.md", SummaryMarkdown(*summary, scores), error);
 }

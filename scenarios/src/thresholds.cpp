@@ -171,6 +171,7 @@ bool ThresholdsFromSummaries(const std::vector<json>& summaries, const Threshold
     for (const BoundedMetric& m : BoundedMetrics()) {
       Threshold t;
       t.variant = variant;
+      t.role = summary.value("role", "");
       t.metric = m.metric;
       t.bound = m.bound;
       if (!MetricValue(summary, m.metric, &t.measured)) {
@@ -225,7 +226,8 @@ std::string ThresholdsToYaml(const std::string& suite, const std::vector<Thresho
   for (const Threshold& t : thresholds) {
     if (t.variant != current) {
       current = t.variant;
-      y << "  " << current << ":\n";
+      y << "  " << current << ":  # measured on suite " << suite << ", role "
+        << (t.role.empty() ? std::string("unknown") : t.role) << "\n";
     }
     y << "    " << t.metric << ": {" << (t.bound == Bound::kMin ? "min" : "max") << ": "
       << Fixed(t.value) << ", measured: " << Fixed(t.measured) << "}\n";

@@ -2,6 +2,7 @@
 # comment at the top of each file) plus 60 seeded random rooms.
 schema: thermo-suite/1
 name: regression
+role: dev
 rooms:
   - ../rooms/smoke_two_windows.yaml
   - ../rooms/closed_single.yaml

@@ -2,5 +2,6 @@
 # a coarse scanner step; the whole simulate → run → score chain in well under a minute.
 schema: thermo-suite/1
 name: smoke
+role: other
 rooms:
   - ../rooms/smoke_two_windows.yaml

@@ -3,6 +3,7 @@
 # stations). Slow: run it on purpose, not in ctest.
 schema: thermo-suite/1
 name: stress
+role: other
 generate:
   count: 300
   seed: 7000

@@ -1,14 +1,12 @@
-# Test suite of the label fit (core/label_fit.h, `thermo fit`): generated
-# rooms only, window states balanced (a third each closed, open/tilted,
-# damaged), one station and a 0.3° scanner step so each room takes seconds.
-# Disjoint from train.yaml by its generator seed.
+# Test suite: 80 generated rooms from the distribution of the regression
+# suite's generated rooms (generator defaults, scanner step 0.25–0.3°). For
+# reporting only: nothing is fitted, selected or tuned on it, and no number
+# measured on it feeds a choice. Its seed is fixed once and never changed.
 schema: thermo-suite/1
 name: test
+role: test
 generate:
-  count: 48
-  seed: 7200
+  count: 80
+  seed: 424242
   ranges:
-    scanner_step_deg: [0.3, 0.3]
-    stations: [1, 1]
-    windows_total: [2, 5]
-    state_mix: {closed: 0.34, open: 0.17, tilted: 0.16, damaged: 0.33}
+    scanner_step_deg: [0.25, 0.3]

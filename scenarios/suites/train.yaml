@@ -4,6 +4,7 @@
 # Disjoint from test.yaml by its generator seed.
 schema: thermo-suite/1
 name: train
+role: train
 generate:
   count: 48
   seed: 7100

@@ -7,18 +7,26 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "thermo/scenarios/ground_truth.h"
+#include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
 
 namespace thermo::scenarios {
 namespace {
 
 const std::filesystem::path kSource(THERMO_SOURCE_DIR);
+// HashHex of the concatenated generated scenario files of each suite, as the
+// generator drew them before the geometry-and-sensor ranges existed.
+constexpr const char* kRegressionDigest = "30455e24b0f60345";
+constexpr const char* kTrainDigest = "c3ffa11699ac2d68";
+constexpr const char* kStressDigest = "0cf0e737cb1d4406";
 const std::filesystem::path kTmp =
     std::filesystem::path(THERMO_BINARY_DIR) / "tests_tmp/generator_test";
 
@@ -149,6 +157,186 @@ TEST(GeneratorTest, RangesFromYaml) {
   EXPECT_NE(error.find("'ranges.stations'"), std::string::npos) << error;
 }
 
+TEST(GeneratorTest, GeometryRangesValidate) {
+  std::string error;
+  auto expect_bad = [&](const std::string& yaml, const std::string& fragment) {
+    GeneratorRanges ranges;
+    EXPECT_FALSE(ParseGeneratorRanges(yaml, "g.yaml", &ranges, &error)) << yaml;
+    EXPECT_NE(error.find(fragment), std::string::npos) << error;
+  };
+  expect_bad("{wall_thickness: [0.02, 0.3]}", "key 'ranges.wall_thickness': must be [lo, hi]");
+  expect_bad("{wall_thickness: [0.5, 0.3]}", "'ranges.wall_thickness'");
+  expect_bad("{facade_distance: [0.5, 20]}", "'ranges.facade_distance'");
+  expect_bad("{facade_distance: [0.5, 20]}", "[0, 0] for no facade");
+  expect_bad("{station_wall_clearance_m: 0.2}",
+             "'ranges.station_wall_clearance_m': must be in [0.3, 5]");
+  expect_bad("{window_gap_m: -0.1}", "'ranges.window_gap_m': must be in [0, 5]");
+  expect_bad("{french_door_fraction: 1.5}", "'ranges.french_door_fraction': must be in [0, 1]");
+  expect_bad("{french_door_height: [0.1, 2]}", "'ranges.french_door_height'");
+  expect_bad("{camera_netd_k: [0.05, 6]}", "'ranges.camera_netd_k'");
+  expect_bad("{window_gap: 0.3}", "did you mean 'window_gap_m'");
+  GeneratorRanges ranges;
+  ASSERT_TRUE(ParseGeneratorRanges(
+      "{wall_thickness: [0.12, 0.6], facade_distance: [0, 0], station_wall_clearance_m: 0.35, "
+      "window_gap_m: 0.35, french_door_fraction: 0.5, french_door_height: [2.1, 2.3], "
+      "camera_netd_k: [0.05, 0.2]}",
+      "g.yaml", &ranges, &error))
+      << error;
+  EXPECT_DOUBLE_EQ(ranges.wall_thickness.hi, 0.6);
+  EXPECT_DOUBLE_EQ(ranges.facade_distance.hi, 0.0);
+  EXPECT_DOUBLE_EQ(ranges.station_wall_clearance_m, 0.35);
+  EXPECT_DOUBLE_EQ(ranges.window_gap_m, 0.35);
+  EXPECT_DOUBLE_EQ(ranges.french_door_fraction, 0.5);
+  EXPECT_DOUBLE_EQ(ranges.french_door_height.lo, 2.1);
+  EXPECT_DOUBLE_EQ(ranges.camera_netd_k.hi, 0.2);
+}
+
+TEST(GeneratorTest, GeometryRangesTakeEffect) {
+  GeneratorRanges ranges;
+  ranges.size_z = {2.6, 3.0};
+  ranges.windows_per_wall = {1, 2};
+  ranges.wall_thickness = {0.12, 0.6};
+  ranges.facade_distance = {3.0, 30.0};
+  ranges.camera_netd_k = {0.05, 0.2};
+  ranges.french_door_fraction = 0.5;
+  ranges.french_door_height = {2.1, 2.3};
+  ranges.window_gap_m = 0.6;
+  ranges.station_wall_clearance_m = 0.35;
+  double min_wall = 1e9, max_wall = 0, min_facade = 1e9, max_facade = 0, min_netd = 1e9,
+         max_netd = 0, min_station_wall = 1e9, min_gap = 1e9;
+  int doors = 0, windows = 0;
+  for (int i = 0; i < 200; ++i) {
+    sim::RoomSpec spec;
+    std::string error;
+    ASSERT_TRUE(GenerateRoom(ranges, 99, i, "g", &spec, &error)) << error;
+    min_wall = std::min(min_wall, spec.wall_thickness);
+    max_wall = std::max(max_wall, spec.wall_thickness);
+    min_facade = std::min(min_facade, spec.facade_distance);
+    max_facade = std::max(max_facade, spec.facade_distance);
+    min_netd = std::min(min_netd, spec.camera.netd_k);
+    max_netd = std::max(max_netd, spec.camera.netd_k);
+    for (const sim::StationSpec& st : spec.stations) {
+      min_station_wall =
+          std::min({min_station_wall, st.position.x(), st.position.y(),
+                    spec.size.x() - st.position.x(), spec.size.y() - st.position.y()});
+    }
+    for (std::size_t a = 0; a < spec.windows.size(); ++a) {
+      const sim::WindowSpec& w = spec.windows[a];
+      ++windows;
+      if (w.sill == 0.0) {
+        ++doors;
+        EXPECT_GE(w.height, std::min(2.1, spec.size.z() - 0.1) - 1e-9) << spec.name;
+        EXPECT_LE(w.height, 2.3 + 1e-9);
+      }
+      for (std::size_t b = a + 1; b < spec.windows.size(); ++b) {
+        const sim::WindowSpec& v = spec.windows[b];
+        if (v.wall != w.wall) continue;
+        const double gap_u =
+            std::max(v.offset - (w.offset + w.width), w.offset - (v.offset + v.width));
+        const double gap_z = std::max(v.sill - (w.sill + w.height), w.sill - (v.sill + v.height));
+        min_gap = std::min(min_gap, std::max(gap_u, gap_z));
+      }
+    }
+  }
+  EXPECT_GE(min_wall, 0.12);
+  EXPECT_LE(max_wall, 0.6);
+  EXPECT_GT(max_wall - min_wall, 0.3);  // drawn, not fixed
+  EXPECT_GE(min_facade, 3.0);
+  EXPECT_GT(max_facade, 20.0);
+  EXPECT_GE(min_netd, 0.05);
+  EXPECT_GT(max_netd, 0.15);
+  EXPECT_GT(doors, windows / 4);  // french_door_fraction 0.5 (some dropped by overlaps)
+  EXPECT_LT(doors, windows);
+  EXPECT_GE(min_gap, 0.6 - 1e-9);    // window_gap_m
+  EXPECT_LT(min_station_wall, 0.6);  // stations may stand 0.35 m from a wall
+  EXPECT_GE(min_station_wall, 0.35 - 1e-9);
+  // No facade at all: [0, 0].
+  ranges.facade_distance = {0.0, 0.0};
+  sim::RoomSpec spec;
+  ASSERT_TRUE(GenerateRoom(ranges, 99, 0, "g", &spec, nullptr));
+  EXPECT_DOUBLE_EQ(spec.facade_distance, 0.0);
+}
+
+// The geometry-and-sensor keys at their defaults leave every generated room of
+// the committed suites byte-identical to the generator without them: the
+// digest of all generated files of regression.yaml and train.yaml (and of
+// stress.yaml) as drawn before those keys existed.
+TEST(GeneratorTest, GeometryDefaultsLeaveCommittedSuitesUnchanged) {
+  const std::pair<const char*, const char*> expected[] = {
+      {"regression", kRegressionDigest}, {"train", kTrainDigest}, {"stress", kStressDigest}};
+  for (const auto& [name, digest] : expected) {
+    SuiteSpec suite;
+    std::string error;
+    ASSERT_TRUE(
+        LoadSuite(kSource / "scenarios/suites" / (std::string(name) + ".yaml"), &suite, &error))
+        << error;
+    GeneratorRanges ranges;
+    ASSERT_TRUE(ParseGeneratorRanges(suite.generate_ranges_yaml, name, &ranges, &error)) << error;
+    std::string all;
+    for (int i = 0; i < suite.generate_count; ++i) {
+      char room[64];
+      std::snprintf(room, sizeof room, "%s_gen_%04d", name, i);
+      sim::RoomSpec spec;
+      ASSERT_TRUE(GenerateRoom(ranges, suite.generate_seed, i, room, &spec, &error)) << error;
+      all += ScenarioToYaml(spec);
+    }
+    EXPECT_EQ(HashHex(all), digest) << name;
+  }
+}
+
+// Every committed suite loads and expands to valid rooms; the roles are the
+// documented ones (scenarios/README.md, "Suite roles"); no two generating
+// suites share a seed, so test and shifted draws are fresh.
+TEST(GeneratorTest, CommittedSuitesHaveTheirRolesAndDistinctSeeds) {
+  const std::map<std::string, SuiteRole> roles = {{"train", SuiteRole::kTrain},
+                                                  {"regression", SuiteRole::kDev},
+                                                  {"test", SuiteRole::kTest},
+                                                  {"shifted_wide", SuiteRole::kShifted},
+                                                  {"shifted_geometry", SuiteRole::kShifted},
+                                                  {"smoke", SuiteRole::kOther},
+                                                  {"stress", SuiteRole::kOther}};
+  std::map<std::uint64_t, std::string> seeds;
+  for (const auto& [name, role] : roles) {
+    SuiteSpec suite;
+    std::string error;
+    ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites" / (name + ".yaml"), &suite, &error))
+        << error;
+    EXPECT_EQ(suite.role, role) << name;
+    std::vector<SuiteRoom> rooms;
+    ASSERT_TRUE(ExpandSuite(suite, kTmp / "committed" / name, &rooms, &error)) << error;
+    if (suite.generate_count == 0) continue;
+    EXPECT_TRUE(seeds.emplace(suite.generate_seed, name).second)
+        << name << " reuses the seed of " << seeds[suite.generate_seed];
+  }
+  SuiteSpec test, wide, geometry;
+  std::string error;
+  ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites/test.yaml", &test, &error)) << error;
+  EXPECT_EQ(test.generate_count, 80);
+  ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites/shifted_wide.yaml", &wide, &error)) << error;
+  ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites/shifted_geometry.yaml", &geometry, &error))
+      << error;
+  EXPECT_EQ(wide.generate_count, 60);
+  EXPECT_EQ(geometry.generate_count, 60);
+  // The geometry the default generator never draws is there.
+  std::vector<SuiteRoom> rooms;
+  ASSERT_TRUE(ExpandSuite(geometry, kTmp / "committed" / "geometry", &rooms, &error)) << error;
+  int doors = 0, panorama = 0, thick = 0, thin = 0, halls = 0;
+  for (const SuiteRoom& room : rooms) {
+    thick += room.spec.wall_thickness > 0.45;
+    thin += room.spec.wall_thickness < 0.2;
+    halls += room.spec.size.x() > 12.0;
+    for (const sim::WindowSpec& w : room.spec.windows) {
+      doors += w.sill == 0.0;
+      panorama += w.width > 2.4;
+    }
+  }
+  EXPECT_GT(doors, 10);
+  EXPECT_GT(panorama, 5);
+  EXPECT_GT(thick, 5);
+  EXPECT_GT(thin, 3);
+  EXPECT_GT(halls, 5);
+}
+
 TEST(GeneratorTest, RegressionSuiteExpandsToIdenticalFilesTwice) {
   SuiteSpec suite;
   std::string error;
@@ -206,7 +394,7 @@ TEST(GeneratorTest, SuiteOverridesAndErrors) {
   const std::string rooms = (kSource / "scenarios/rooms/closed_single.yaml").string();
   {
     std::ofstream(file)
-        << "schema: thermo-suite/1\nname: ov\nrooms: [" << rooms
+        << "schema: thermo-suite/1\nname: ov\nrole: other\nrooms: [" << rooms
         << "]\nscanner: {step_deg: 0.5, noise: false}\ncamera: {images_per_turn: 12}\n";
   }
   SuiteSpec suite;
@@ -227,21 +415,45 @@ TEST(GeneratorTest, SuiteOverridesAndErrors) {
     EXPECT_FALSE(LoadSuite(file, &suite, &error)) << text;
     EXPECT_NE(error.find(fragment), std::string::npos) << error;
   };
-  expect_error("schema: thermo-suite/1\nname: x\nrooms: [nope.yaml]\n",
-               ":3:9: key 'rooms[0]': no such scenario file");
+  expect_error("schema: thermo-suite/1\nname: x\nrole: other\nrooms: [nope.yaml]\n",
+               ":4:9: key 'rooms[0]': no such scenario file");
   expect_error(
-      "schema: thermo-suite/1\nname: x\ngenerate: {count: 5, seed: 1, ranges: {sizex: [1, 2]}}\n",
+      "schema: thermo-suite/1\nname: x\nrole: other\ngenerate: {count: 5, seed: 1, ranges: {sizex: "
+      "[1, 2]}}\n",
       "did you mean 'size_x'");
-  expect_error("schema: thermo-suite/1\nname: x\ngenerate: {count: -5}\n", "'generate.count'");
-  expect_error("schema: thermo-suite/1\nname: x\nrooms: [" + rooms + "]\nscanner: {step_deg: 0}\n",
-               ":4:21: key 'scanner.step_deg'");
-  expect_error("schema: thermo-suite/1\nname: x\n", "needs 'rooms:' or 'generate:'");
+  expect_error("schema: thermo-suite/1\nname: x\nrole: other\ngenerate: {count: -5}\n",
+               "'generate.count'");
+  expect_error("schema: thermo-suite/1\nname: x\nrole: other\nrooms: [" + rooms +
+                   "]\nscanner: {step_deg: 0}\n",
+               ":5:21: key 'scanner.step_deg'");
+  expect_error("schema: thermo-suite/1\nname: x\nrole: other\n", "needs 'rooms:' or 'generate:'");
   expect_error("schema: thermo-scenario/1\nname: x\n", "thermo-suite/1");
   expect_error("", "empty file");
+  // The role: required, one of the allowed values, named with its position.
+  expect_error("schema: thermo-suite/1\nname: x\nrooms: [" + rooms + "]\n",
+               ":1:1: key 'role': missing required key");
+  expect_error("schema: thermo-suite/1\nname: x\nrole: holdout\nrooms: [" + rooms + "]\n",
+               ":3:7: key 'role': must be one of train, dev, test, shifted, other (got 'holdout')");
+  expect_error("schema: thermo-suite/1\nname: x\nrole: [test]\nrooms: [" + rooms + "]\n",
+               ":3:7: key 'role'");
+  for (const auto& [text, role] :
+       std::vector<std::pair<std::string, SuiteRole>>{{"train", SuiteRole::kTrain},
+                                                      {"dev", SuiteRole::kDev},
+                                                      {"test", SuiteRole::kTest},
+                                                      {"shifted", SuiteRole::kShifted},
+                                                      {"other", SuiteRole::kOther}}) {
+    {
+      std::ofstream(file) << "schema: thermo-suite/1\nname: x\nrole: " << text << "\nrooms: ["
+                          << rooms << "]\n";
+    }
+    ASSERT_TRUE(LoadSuite(file, &suite, &error)) << error;
+    EXPECT_EQ(suite.role, role) << text;
+    EXPECT_EQ(std::string(ToString(role)), text);
+  }
   // Two rooms with the same name.
   {
-    std::ofstream(file) << "schema: thermo-suite/1\nname: dup\nrooms: [" << rooms << ", " << rooms
-                        << "]\n";
+    std::ofstream(file) << "schema: thermo-suite/1\nname: dup\nrole: other\nrooms: [" << rooms
+                        << ", " << rooms << "]\n";
   }
   ASSERT_TRUE(LoadSuite(file, &suite, &error)) << error;
   EXPECT_FALSE(ExpandSuite(suite, kTmp / "dup", &out, &error));

@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "thermo/scenarios/room_record.h"
 #include "three_window_room.h"
 
 namespace thermo::scenarios {
@@ -361,6 +362,124 @@ TEST(ScoringTest, SummaryHasTheContractKeysAndAggregates) {
   EXPECT_EQ(j["by_state"]["tilted"]["detected"], 1);
   EXPECT_EQ(j["failures"].size(), 1u);
   EXPECT_EQ(j["by_feature"]["rotated"]["rooms"], 2);
+}
+
+// Newcombe (1998), Table I, method 3 (Wilson score interval without
+// continuity correction), to the published four decimals.
+TEST(ScoringTest, WilsonIntervalMatchesPublishedValues) {
+  const struct {
+    double x, n, lo, hi;
+  } cases[] = {{81, 263, 0.2553, 0.3662},
+               {15, 148, 0.0624, 0.1605},
+               {0, 20, 0.0, 0.1611},
+               {1, 29, 0.0061, 0.1718}};
+  for (const auto& c : cases) {
+    const Interval ci = Wilson95(c.x, c.n);
+    EXPECT_NEAR(ci.lo, c.lo, 5e-5) << c.x << "/" << c.n;
+    EXPECT_NEAR(ci.hi, c.hi, 5e-5) << c.x << "/" << c.n;
+  }
+  // Symmetric about one half, all successes reach 1, nothing counted is [0, 1].
+  const Interval all = Wilson95(20, 20);
+  EXPECT_NEAR(all.lo, 1.0 - 0.1611, 5e-5);
+  EXPECT_DOUBLE_EQ(all.hi, 1.0);
+  const Interval none = Wilson95(0, 0);
+  EXPECT_DOUBLE_EQ(none.lo, 0.0);
+  EXPECT_DOUBLE_EQ(none.hi, 1.0);
+}
+
+TEST(ScoringTest, ExpectedCalibrationErrorOfAHandMadeSet) {
+  // Bin 9: conf 0.95 twice, one right (|0.5 − 0.95| = 0.45); bin 5: 0.55 four
+  // times, two right (0.05); bin 3: 0.35 once, wrong (0.35).
+  // ECE = (2 · 0.45 + 4 · 0.05 + 1 · 0.35) / 7 = 1.45 / 7.
+  const std::vector<double> confidence = {0.95, 0.95, 0.55, 0.55, 0.55, 0.55, 0.35};
+  const std::vector<bool> correct = {true, false, true, true, false, false, false};
+  std::vector<ReliabilityBin> bins;
+  EXPECT_NEAR(ExpectedCalibrationError(confidence, correct, &bins), 1.45 / 7.0, 1e-12);
+  ASSERT_EQ(bins.size(), 10u);
+  EXPECT_EQ(bins[9].count, 2);
+  EXPECT_NEAR(bins[9].mean_confidence, 0.95, 1e-12);
+  EXPECT_NEAR(bins[9].accuracy, 0.5, 1e-12);
+  EXPECT_EQ(bins[5].count, 4);
+  EXPECT_EQ(bins[3].count, 1);
+  EXPECT_EQ(bins[0].count + bins[1].count + bins[2].count + bins[4].count + bins[6].count +
+                bins[7].count + bins[8].count,
+            0);
+  EXPECT_NEAR(bins[3].lo, 0.3, 1e-12);
+  EXPECT_NEAR(bins[3].hi, 0.4, 1e-12);
+  // A confidence of exactly 1 falls in the last bin; perfect calibration is 0.
+  EXPECT_NEAR(ExpectedCalibrationError({1.0, 1.0}, {true, true}, &bins), 0.0, 1e-12);
+  EXPECT_EQ(bins[9].count, 2);
+  EXPECT_DOUBLE_EQ(ExpectedCalibrationError({}, {}, &bins), 0.0);
+}
+
+TEST(ScoringTest, ConditionBinsUseTheFixedEdges) {
+  EXPECT_EQ(ConditionBin(0.9, kGlazingUEdges.data(), kGlazingUEdges.size()), "<1");
+  EXPECT_EQ(ConditionBin(1.0, kGlazingUEdges.data(), kGlazingUEdges.size()), "1-2");
+  EXPECT_EQ(ConditionBin(2.99, kGlazingUEdges.data(), kGlazingUEdges.size()), "2-3");
+  EXPECT_EQ(ConditionBin(4.5, kGlazingUEdges.data(), kGlazingUEdges.size()), ">=4.5");
+  EXPECT_EQ(ConditionBin(12.0, kDeltaTEdges.data(), kDeltaTEdges.size()), "10-15");
+  EXPECT_EQ(ConditionBin(0.3, kWallThicknessEdges.data(), kWallThicknessEdges.size()), "0.25-0.35");
+  EXPECT_EQ(ConditionBin(std::nan(""), kDeltaTEdges.data(), kDeltaTEdges.size()), "unknown");
+}
+
+// Windows a (closed, right, p 0.9), b (tilted, labelled closed, p 0.7) and c
+// (damaged, right, p 0.7) in a cooling-season room with known conditions.
+TEST(ScoringTest, CalibrationAndConditionBreakdownInTheSummary) {
+  GroundTruth truth = Truth();
+  truth.indoor_c = 24.0;
+  truth.outdoor_c = 36.0;  // cooling, |ΔT| 12 K
+  truth.wall_thickness_m = 0.3;
+  truth.windows[0].glazing_u = 0.9;
+  truth.windows[1].glazing_u = 2.5;
+  truth.windows[2].glazing_u = 5.0;
+  core::PipelineResult r = Perfect(truth);
+  r.windows.clear();
+  r.windows.push_back(Detection(truth.windows[0], core::WindowLabel::kClosed, 0.9));
+  r.windows.push_back(Detection(truth.windows[1], core::WindowLabel::kClosed, 0.7));
+  r.windows.push_back(Detection(truth.windows[2], core::WindowLabel::kDamaged, 0.7));
+  const RoomScore s = ScoreRoom("cond", r, truth, {});
+  EXPECT_NEAR(s.window_outcomes[1].confidence, 0.7, 1e-12);
+  EXPECT_NEAR(s.window_outcomes[1].posterior[1], 0.15, 1e-12);
+  EXPECT_NEAR(s.delta_t_k, -12.0, 1e-12);
+  const nlohmann::json j = Summarize("unit", "robust", {s}, 1.0);
+  // Bin 7: 0.7 twice, one right (|0.5 − 0.7|); bin 9: 0.9 once, right (0.1).
+  EXPECT_NEAR(j["labels"]["ece"].get<double>(), (2 * 0.2 + 0.1) / 3, 1e-9);
+  EXPECT_EQ(j["labels"]["calibration_windows"], 3);
+  EXPECT_EQ(j["labels"]["reliability"][7]["count"], 2);
+  EXPECT_NEAR(j["labels"]["reliability"][7]["accuracy"].get<double>(), 0.5, 1e-12);
+  const Interval accuracy = Wilson95(2, 3);
+  EXPECT_NEAR(j["labels"]["accuracy_ci95"][0].get<double>(), accuracy.lo, 1e-12);
+  EXPECT_NEAR(j["labels"]["accuracy_ci95"][1].get<double>(), accuracy.hi, 1e-12);
+  EXPECT_TRUE(j["walls"].contains("success_rate_ci95"));
+  EXPECT_TRUE(j["windows"].contains("precision_ci95"));
+  EXPECT_TRUE(j["windows"].contains("recall_ci95"));
+  EXPECT_TRUE(j["by_state"]["closed"].contains("label_accuracy_ci95"));
+  const nlohmann::json& c = j["by_condition"];
+  EXPECT_EQ(c["glazing_u"]["<1"]["windows"], 1);
+  EXPECT_EQ(c["glazing_u"]["2-3"]["windows"], 1);
+  EXPECT_DOUBLE_EQ(c["glazing_u"]["2-3"]["label_accuracy"].get<double>(), 0.0);
+  EXPECT_EQ(c["glazing_u"][">=4.5"]["windows"], 1);
+  EXPECT_EQ(c["season"]["cooling"]["windows"], 3);
+  EXPECT_FALSE(c["season"].contains("heating"));
+  EXPECT_EQ(c["delta_t"]["10-15"]["windows"], 3);
+  EXPECT_NEAR(c["delta_t"]["10-15"]["label_accuracy"].get<double>(), 2.0 / 3.0, 1e-12);
+  EXPECT_EQ(c["wall_thickness"]["0.25-0.35"]["windows"], 3);
+  EXPECT_EQ(c["opening"]["0.3-0.6"]["windows"], 1);  // b, opening 0.4; only open/tilted
+  EXPECT_EQ(c["opening"].size(), 1u);
+  EXPECT_EQ(c["leak_severity"]["0.5-0.75"]["windows"], 1);  // c, 0.5; only damaged
+  EXPECT_EQ(c["leak_severity"].size(), 1u);
+  EXPECT_EQ(c["state"]["tilted"]["matched"], 1);
+  EXPECT_DOUBLE_EQ(c["state"]["tilted"]["recall"].get<double>(), 1.0);
+
+  // The room record carries what the summary needs: read back, same summary.
+  nlohmann::json record = RoomScoreToJson(s);
+  record["sums"] = RoomScoreSums(s);
+  RoomScore back;
+  std::string error;
+  ASSERT_TRUE(RoomScoreFromRecord(record, &back, &error)) << error;
+  const nlohmann::json again = Summarize("unit", "robust", {back}, 1.0);
+  EXPECT_EQ(again["labels"], j["labels"]);
+  EXPECT_EQ(again["by_condition"], j["by_condition"]);
 }
 
 }  // namespace

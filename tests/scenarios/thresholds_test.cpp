@@ -69,9 +69,20 @@ TEST(Thresholds, MarginsAndRoundTrip) {
   margins.error_floor = 0.001;
   std::vector<Threshold> thresholds;
   std::string error;
-  ASSERT_TRUE(ThresholdsFromSummaries({Summary("robust", 0.8, 0.02), Summary("paper", 0.1, 0.2)},
-                                      margins, &thresholds, &error))
+  json robust_summary = Summary("robust", 0.8, 0.02), paper_summary = Summary("paper", 0.1, 0.2);
+  robust_summary["role"] = "dev";
+  ASSERT_TRUE(
+      ThresholdsFromSummaries({robust_summary, paper_summary}, margins, &thresholds, &error))
       << error;
+  // Each variant is labelled with the role of the suite it was measured on.
+  EXPECT_EQ(Find(thresholds, "robust", "windows.recall").role, "dev");
+  EXPECT_EQ(Find(thresholds, "paper", "windows.recall").role, "");
+  const std::string yaml = ThresholdsToYaml("regression", thresholds, margins);
+  EXPECT_NE(yaml.find("  robust:  # measured on suite regression, role dev\n"), std::string::npos)
+      << yaml;
+  EXPECT_NE(yaml.find("  paper:  # measured on suite regression, role unknown\n"),
+            std::string::npos)
+      << yaml;
   EXPECT_EQ(thresholds.size(), 2 * BoundedMetrics().size());
   EXPECT_NEAR(Find(thresholds, "robust", "windows.recall").value, 0.75, 1e-9);
   EXPECT_EQ(Find(thresholds, "robust", "windows.recall").bound, Bound::kMin);

@@ -101,7 +101,24 @@ TEST(FitCommand, RefusesBadAndOverlappingSuites) {
   fs::create_directories(dir);
   {
     std::ofstream suite(dir / "one.yaml");
-    suite << "schema: thermo-suite/1\nname: one\ngenerate:\n  count: 2\n  seed: 5\n";
+    suite << "schema: thermo-suite/1\nname: one\nrole: train\ngenerate:\n  count: 2\n  seed: 5\n";
+  }
+  // A suite of any role but train is refused as the training suite, before
+  // anything is simulated.
+  for (const char* role : {"dev", "test", "shifted", "other"}) {
+    {
+      std::ofstream suite(dir / "notrain.yaml");
+      suite << "schema: thermo-suite/1\nname: notrain\nrole: " << role
+            << "\ngenerate:\n  count: 2\n  seed: 9\n";
+    }
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(FitCommand((dir / "notrain.yaml").string(), (dir / "one.yaml").string(),
+                         (dir / "out").string(), options),
+              2)
+        << role;
+    const std::string refusal = testing::internal::GetCapturedStderr();
+    EXPECT_NE(refusal.find("has role '" + std::string(role) + "'"), std::string::npos) << refusal;
+    EXPECT_NE(refusal.find("role 'train' only"), std::string::npos) << refusal;
   }
   testing::internal::CaptureStderr();
   EXPECT_EQ(FitCommand((dir / "one.yaml").string(), (dir / "one.yaml").string(),

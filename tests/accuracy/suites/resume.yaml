@@ -3,6 +3,7 @@
 # independence and for kill-and-resume.
 schema: thermo-suite/1
 name: resume
+role: other
 rooms:
   - ../../../scenarios/rooms/smoke_two_windows.yaml
   - ../../../scenarios/rooms/closed_single.yaml

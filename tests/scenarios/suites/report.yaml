@@ -3,6 +3,7 @@
 # the headless-Chromium check), seconds to run.
 schema: thermo-suite/1
 name: report
+role: other
 rooms:
   - ../../../scenarios/rooms/smoke_two_windows.yaml
 scanner: {step_deg: 0.4}

@@ -53,10 +53,10 @@ struct FittedLabelParams {
 FittedLabelParams ExtendedStartParams();
 
 // The committed fit (extended damaged energy) of the training suite
-// scenarios/suites/train.yaml, for LabelingOptions via WithFittedParams. Held
-// out on test.yaml it labeled 0.72 of matched windows right (Table II robust
-// 0.52, paper 0.27) with the detection code of that run; detection changed
-// since, refit before relying on it (results/labeling/fit.md).
+// scenarios/suites/train.yaml, for LabelingOptions via WithFittedParams. On
+// its 48-room evaluation draw (seed 7200) it labeled 0.72 of matched windows right (Table II robust
+// 0.52, paper 0.27) with the detection code of that run; refit before relying
+// on it with today's detection (results/labeling/fit.md).
 FittedLabelParams CommittedFittedLabelParams();
 
 struct LabelFitOptions {

@@ -35,4 +35,12 @@ nlohmann::json BreakdownByRoomFeature(const std::vector<sim::RoomSpec>& specs,
 // (empty when the summary has neither).
 std::string BreakdownMarkdown(const nlohmann::json& summary);
 
+// " [0.921, 0.973]" for group[key] = [lo, hi] (a 95 % Wilson interval of the
+// summary), "" when absent.
+std::string CiText(const nlohmann::json& group, const std::string& key);
+// The axes of the summary's by_condition in print order, and the bins of one
+// axis ordered by their lower edge ("<10", "10-15", …, ">=25"; then the rest).
+const std::vector<std::string>& ConditionAxes();
+std::vector<std::string> OrderedConditionBins(const nlohmann::json& axis);
+
 }  // namespace thermo::scenarios

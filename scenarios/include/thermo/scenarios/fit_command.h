@@ -1,15 +1,18 @@
-// `thermo fit TRAIN_SUITE TEST_SUITE --out OUT` (issue 8 item 6): fits the
+// `thermo fit TRAIN_SUITE EVAL_SUITE --out OUT`: fits the
 // labeling's α's and Δ (core/label_fit.h) on the matched detected windows of
 // the training suite (scenarios/training.h), for the Table II energy forms and
 // for the extended damaged energy (DamagedEnergyForm::kWithClosedTerms), and
-// evaluates on the disjoint test suite the paper configuration, Table II
+// evaluates on the disjoint evaluation suite (the dev suite regression.yaml
+// when a choice follows from the numbers) the paper configuration, Table II
 // robust and both fits: accuracy, confusion, log loss. It also fits the
 // normalised-statistics model of core/label_model.h (the robust default),
 // evaluates it and the compiled-in committed model, writes the model as
 // OUT/label_model_fitted.inc (copy it to core/src/ to make it the default) and
 // a Table III analog for a few test windows. The matched windows of each suite
 // are kept in OUT/windows_{train,test}.json and reused by a later run into
-// the same OUT while the suite file is unchanged.
+// the same OUT while the suite file is unchanged. The training suite must have
+// role `train` (exit 2 otherwise); both roles are written to fit.json
+// (train_role, test_role) and label the evaluation tables of fit.md.
 #pragma once
 
 #include <cstdint>
@@ -22,14 +25,13 @@
 namespace thermo::scenarios {
 
 // The context features of the default model, chosen on the training windows
-// only (results/labeling/feature_selection.py --mixture, session 6: forward
-// selection by 5-fold CV by room; the new glass_dip_fraction entered fourth,
-// fine_roughness came back).
+// only (results/labeling/feature_selection.py --mixture: forward selection by
+// 5-fold CV by room).
 constexpr unsigned kDefaultContextMask =
     (1u << core::kEdgeStreak) | (1u << core::kSashLean) | (1u << core::kVerticalTilt) |
     (1u << core::kGlassDipFraction) | (1u << core::kEdgeFineRoughness) |
     (1u << core::kEdgeColdRange) | (1u << core::kFineRoughness);
-// Session 5's choice (the comparison row "fitted_log_stat_session5").
+// An earlier, smaller selection (the comparison row "fitted_log_stat_session5").
 constexpr unsigned kSessionFiveContextMask =
     (1u << core::kEdgeStreak) | (1u << core::kVerticalTilt) | (1u << core::kSashLean) |
     (1u << core::kEdgeFineRoughness) | (1u << core::kEdgeColdRange);
@@ -40,8 +42,8 @@ struct FitCommandOptions {
   std::uint64_t seed = 0;  // Sobol' scrambling of the fit
   bool verbose = true;     // progress lines on stderr
   // The default model's context features (bit k = core::ContextFeature k) and
-  // whether its open label is a two-component mixture (session 4's choice on
-  // the training windows, results/labeling/summary.md).
+  // whether its open label is a two-component mixture (chosen on the training
+  // windows, results/labeling/summary.md).
   unsigned context_mask = kDefaultContextMask;
   bool open_mixture = true;
 };
@@ -57,7 +59,8 @@ std::string FitReportMarkdown(const nlohmann::json& report);
 
 // Runs the whole command; OUT is a folder (created; generated room files go to
 // OUT/generated/{train,test}). Returns 0 on success, 2 for bad input (suite
-// files that do not load, no usable windows), 1 when the fit fails; errors go
+// files that do not load, a training suite whose role is not train, no usable
+// windows), 1 when the fit fails; errors go
 // to stderr as "thermo: error: …".
 int FitCommand(const std::string& train_suite, const std::string& test_suite,
                const std::string& out, const FitCommandOptions& options);

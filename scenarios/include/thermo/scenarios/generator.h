@@ -50,7 +50,21 @@ struct GeneratorRanges {
   // Survey planning: every wall must be in view from some station over at
   // least this fraction of its length (WallViewFractions); 0 turns it off.
   double min_wall_view_fraction = 0.1;
+
+  // Geometry and sensor ranges. Their draws come from a stream of their own
+  // (MixSeed(attempt seed, kGeometryStream)), so the defaults leave every room
+  // of the ranges above byte-identical.
+  RangeD wall_thickness{0.3, 0.3};        // m, room.wall_thickness
+  RangeD facade_distance{12.0, 12.0};     // m, outside.facade_distance; [0, 0] = no facade
+  double station_wall_clearance_m = 0.8;  // stations at least this far from every wall
+  double window_gap_m = 0.15;             // clear gap between windows on one wall, m
+  double french_door_fraction = 0.0;      // probability a window is a French door (sill 0)
+  RangeD french_door_height{2.0, 2.4};    // m, capped at the room height − 0.1
+  RangeD camera_netd_k{0.08, 0.08};       // K, camera.netd_k
 };
+
+// Salt of the geometry-and-sensor draws' own random stream (see above).
+inline constexpr std::uint64_t kGeometryStream = 0x67656f6d65747279ULL;
 
 // For each wall (index = sim::WallSide), the fraction of its length of which
 // some station sees a strip at least `min_visible_height_m` tall: a floor-plan

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,7 @@ struct TruthWindow {
   double opening = 0.0;
   double leak_severity = 0.0;
   std::vector<sim::LeakEdge> leak_edges;
+  double glazing_u = 0.0;  // W/(m²K); 0 = not known (a truth file without it)
 };
 
 struct GroundTruth {
@@ -44,8 +46,13 @@ struct GroundTruth {
   double floor_z_data = 0.0, ceiling_z_data = 0.0;
   std::vector<Eigen::Isometry3d> T_data_station;  // true poses
   Eigen::Isometry3d T_data_world = Eigen::Isometry3d::Identity();
-  // Added: room features for the summary's breakdowns (RoomFeatures()).
+  // Room features for the summary's breakdowns (RoomFeatures()).
   std::vector<std::string> features;
+  // The room's conditions for the per-condition breakdown (NaN = not known, a
+  // truth file without them): air temperatures and the wall thickness.
+  double indoor_c = std::numeric_limits<double>::quiet_NaN();
+  double outdoor_c = std::numeric_limits<double>::quiet_NaN();
+  double wall_thickness_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 // T_data_world: the inverse of station 0's true pose in W.

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -18,5 +19,13 @@ struct ScatterSeries {
 bool WriteLogLogScatter(const std::vector<ScatterSeries>& series, const std::string& title,
                         const std::string& x_label, const std::string& y_label,
                         const std::filesystem::path& file, std::string* error);
+
+// A reliability diagram of the label posteriors: one bar per confidence bin
+// (its accuracy; bins as in summary.json labels.reliability: lo, hi, count,
+// mean_confidence, accuracy), a dot at the bin's mean confidence, the diagonal
+// of perfect calibration, and the window count of each bin along the bottom.
+// Empty bins draw nothing. Returns false with *error when the file cannot be written.
+bool WriteReliabilityDiagram(const nlohmann::json& reliability, double ece,
+                             const std::filesystem::path& file, std::string* error);
 
 }  // namespace thermo::scenarios

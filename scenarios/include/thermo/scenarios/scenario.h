@@ -22,8 +22,19 @@ bool ValidateRoom(const sim::RoomSpec& spec, std::string* error);
 // Writes a spec as a scenario file that LoadScenario reads back to the same spec.
 std::string ScenarioToYaml(const sim::RoomSpec& spec);
 
+// What a suite's numbers may be used for (scenarios/README.md, "Suite roles"):
+// train fits, dev selects, test and shifted only report, other (smoke, stress)
+// checks that things run and is used for no choice.
+enum class SuiteRole { kTrain, kDev, kTest, kShifted, kOther };
+const char* ToString(SuiteRole role);
+// "train" → kTrain …; false for any other text.
+bool ParseSuiteRole(const std::string& text, SuiteRole* role);
+// "train, dev, test, shifted, other" (for messages).
+std::string AllowedSuiteRoles();
+
 struct SuiteSpec {
   std::string name;
+  SuiteRole role = SuiteRole::kOther;        // `role:` (required)
   std::filesystem::path file;                // the suite file itself
   std::vector<std::filesystem::path> rooms;  // resolved paths of listed scenario files
   int generate_count = 0;

@@ -3,7 +3,9 @@
 // DESIGN.md §9 (a contract).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -62,6 +64,13 @@ struct WindowOutcome {
   // finite temperature (observed) and in all (scanned); -1 when not known
   // (MappingTruth::points_data not given or of the wrong length).
   long observed_points = -1, scanned_points = -1;
+  // The predicted label's probability (max posterior) and the posterior
+  // (closed, open, damaged) of a matched window, for calibration.
+  double confidence = 0.0;
+  std::array<double, 3> posterior{};
+  // The true window's conditions (from the ground truth): glazing U (0 = not
+  // known), opening (open/tilted), leak severity (damaged).
+  double glazing_u = 0.0, opening = 0.0, leak_severity = 0.0;
   // Known and at least kMinObservedPoints observed points.
   bool ObservabilityKnown() const { return observed_points >= 0; }
   bool Observable() const { return observed_points >= kMinObservedPoints; }
@@ -116,6 +125,10 @@ struct RoomScore {
   double mapping_window_median_abs_error_k = 0.0;
   std::size_t mapping_window_points = 0;
   double runtime_s = 0.0;
+  // The room's conditions from the ground truth (NaN = not known): indoor −
+  // outdoor air temperature (negative in the cooling season) and wall thickness.
+  double delta_t_k = std::numeric_limits<double>::quiet_NaN();
+  double wall_thickness_m = std::numeric_limits<double>::quiet_NaN();
   std::string failed_stage, failure;
   nlohmann::json detail;  // per-window matches, timings, …
 };
@@ -137,6 +150,39 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
                     const GroundTruth& truth, const MappingTruth& mapping);
 
 nlohmann::json RoomScoreToJson(const RoomScore& score);
+
+// 95 % Wilson score interval of a proportion successes / n (z = 1.959964);
+// [0, 1] when n is 0.
+struct Interval {
+  double lo = 0.0, hi = 1.0;
+};
+Interval Wilson95(double successes, double n);
+
+// Calibration of the label posteriors: kCalibrationBins equal-width bins of
+// the confidence (the predicted label's probability) over [0, 1] (a
+// confidence of 1 falls in the last bin). ECE = Σ_b (n_b / N) |acc_b − conf_b|.
+inline constexpr int kCalibrationBins = 10;
+struct ReliabilityBin {
+  double lo = 0.0, hi = 0.0;  // bin edges
+  int count = 0;
+  double mean_confidence = 0.0, accuracy = 0.0;  // 0 when the bin is empty
+};
+// Fills `bins` (kCalibrationBins of them) and returns the ECE (0 when empty).
+double ExpectedCalibrationError(const std::vector<double>& confidence,
+                                const std::vector<bool>& correct,
+                                std::vector<ReliabilityBin>* bins);
+
+// Fixed bin edges of the per-condition breakdown (by_condition). A value v
+// falls in bin i when edges[i-1] <= v < edges[i] (the first bin below
+// edges[0], the last at or above the last edge). Chosen once from the
+// generator's documented ranges and the physics, not tuned on results.
+inline constexpr std::array<double, 4> kGlazingUEdges = {1.0, 2.0, 3.0, 4.5};    // W/(m²K)
+inline constexpr std::array<double, 4> kDeltaTEdges = {10.0, 15.0, 20.0, 25.0};  // |ΔT|, K
+inline constexpr std::array<double, 3> kLeakSeverityEdges = {0.3, 0.5, 0.75};
+inline constexpr std::array<double, 2> kOpeningEdges = {0.3, 0.6};
+inline constexpr std::array<double, 3> kWallThicknessEdges = {0.25, 0.35, 0.45};  // m
+// "<1", "1-2", …, ">=4.5" style label of the bin of `value` for `edges`.
+std::string ConditionBin(double value, const double* edges, std::size_t count);
 // DESIGN.md §9 summary over rooms with exactly its keys, plus the extra keys
 // documented in scenarios/README.md: walls.rooms_detected, windows.true/
 // detected/matched, labels.matched, mapping.rooms, failures, by_state (per true

@@ -83,7 +83,11 @@ const char* ToString(core::Season season);
 bool WriteFileAtomic(const std::filesystem::path& file, const std::string& text,
                      std::string* error);
 
-// A few lines for people: the headline metrics of a summary.
+// A few lines for people: the headline metrics of a summary, the first line
+// with the suite's role (RoleHeadline).
 std::string SummaryText(const nlohmann::json& summary);
+// "role: test — reporting only" and the like for a summary's "role" value
+// (train, dev, test, shifted, other; "role: unknown" for anything else).
+std::string RoleHeadline(const std::string& role);
 
 }  // namespace thermo::scenarios

@@ -18,7 +18,10 @@ enum class Bound { kMin, kMax };
 
 struct Threshold {
   std::string variant;  // "robust" | "paper"
-  std::string metric;   // "<group>.<name>" of DESIGN.md §9, e.g. "windows.recall"
+  // Role of the suite the bound was measured on (summary.json "role"; empty
+  // when the summary has none). Written beside each variant in the file.
+  std::string role;
+  std::string metric;  // "<group>.<name>" of DESIGN.md §9, e.g. "windows.recall"
   Bound bound = Bound::kMin;
   double value = 0.0;     // the bound itself
   double measured = 0.0;  // the reference value it was derived from (for messages)
