@@ -75,8 +75,8 @@ TEST_F(ReportPage, ReferencesOnlyFilesThatExistAndNoNetwork) {
   ASSERT_TRUE(WriteReport(out_, options, &page, &error)) << error;
   const std::string html = ReadText(page);
   const std::vector<std::string> sources = AttributeValues(html, "src");
-  // The window-statistics plot and the room's three renders.
-  ASSERT_EQ(sources.size(), 4u) << html;
+  // The reliability diagram, the window-statistics plot and the room's three renders.
+  ASSERT_EQ(sources.size(), 5u) << html;
   for (const std::string& src : sources) {
     EXPECT_EQ(src.find(':'), std::string::npos) << "not a relative path: " << src;
     EXPECT_TRUE(fs::is_regular_file(out_ / src)) << src << " is referenced but missing";
@@ -91,6 +91,9 @@ TEST_F(ReportPage, ReferencesOnlyFilesThatExistAndNoNetwork) {
   EXPECT_EQ(html.find("https://"), std::string::npos);
   EXPECT_EQ(html.find("<link"), std::string::npos);
   EXPECT_NE(html.find("report/smoke_two_windows_view.png"), std::string::npos);
+  EXPECT_NE(html.find("src=\"plots/reliability.png\""), std::string::npos);
+  EXPECT_NE(html.find("<h2>Per condition</h2>"), std::string::npos);
+  EXPECT_NE(html.find("role: other"), std::string::npos);
   EXPECT_NE(html.find("The re-run detection equals the record's"), std::string::npos);
   EXPECT_NE(html.find("data-images-failed"), std::string::npos);
   // No renders: only the plot, and the page says so.
