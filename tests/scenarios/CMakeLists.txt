@@ -18,3 +18,10 @@ add_test(NAME report_chromium
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_chromium_test.sh $<TARGET_FILE:thermo>
           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/report_chromium)
 set_tests_properties(report_chromium PROPERTIES LABELS report SKIP_RETURN_CODE 77 TIMEOUT 300)
+# tools/suite_table.py (python3 standard library only).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME suite_table_test
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/suite_table_test.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(suite_table_test PROPERTIES LABELS unit TIMEOUT 60)
+endif()
