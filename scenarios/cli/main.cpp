@@ -316,8 +316,11 @@ int main(int argc, char** argv) {
   std::string train_suite, test_suite;
   CLI::App* fit = app.add_subcommand(
       "fit", "Fit the labeling's free parameters on one suite, evaluate on another");
-  fit->add_option("TRAIN_SUITE", train_suite, "training suite (thermo-suite/1)")->required();
-  fit->add_option("TEST_SUITE", test_suite, "disjoint test suite")->required();
+  fit->add_option("TRAIN_SUITE", train_suite, "training suite (thermo-suite/1, role train)")
+      ->required();
+  fit->add_option("EVAL_SUITE", test_suite,
+                  "disjoint evaluation suite (regression.yaml, role dev, for choices)")
+      ->required();
   fit->add_option("--out", out, "folder for fit.json and fit.md")->required();
   fit->add_option("--threads", threads, "threads (default: all cores)");
 

@@ -575,12 +575,12 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
     std::cerr << "thermo fit: fitting the normalised-statistics model on " << train.windows.size()
               << " windows\n";
   }
-  // Two fits: on the 64 samples alone (session 2's model), and with the
+  // Two fits: on the 64 samples alone (the samples-only model), and with the
   // window's context features (label_context.h), which becomes the default.
   const core::LogStatFitResult samples_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!samples_fit.ok)
     return Fail(kExitFailed, "normalised-statistics fit failed: " + samples_fit.failure);
-  // With every context feature, and with the subset session 3's forward
+  // With every context feature, and with the subset an earlier forward
   // selection kept (fine roughness, vertical tilt, cold tail), for comparison.
   stat_options.fit_context = true;
   if (options.verbose) std::cerr << "thermo fit: fitting the model with context features\n";
@@ -604,9 +604,9 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   if (options.verbose) std::cerr << "thermo fit: fitting the selected features (open mixture)\n";
   core::LogStatFitResult stat_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!stat_fit.ok) return Fail(kExitFailed, "context-feature fit failed: " + stat_fit.failure);
-  // Session 5's feature choice with the mixture, refitted, for comparison.
+  // An earlier, smaller feature choice with the mixture, refitted, for comparison.
   stat_options.initial.context_mask = kSessionFiveContextMask;
-  if (options.verbose) std::cerr << "thermo fit: fitting session 5's features (open mixture)\n";
+  if (options.verbose) std::cerr << "thermo fit: fitting the smaller feature set (open mixture)\n";
   const core::LogStatFitResult session5_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!session5_fit.ok)
     return Fail(kExitFailed, "context-feature fit failed: " + session5_fit.failure);

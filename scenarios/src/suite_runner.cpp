@@ -118,7 +118,7 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
     r.walls.confidence = walls.at("confidence").get<double>();
     r.walls.iterations = walls.at("iterations").get<int>();
     r.walls.failure = walls.at("failure").get<std::string>();
-    r.walls.note = walls.value("note", std::string());  // absent in files older than session 3
+    r.walls.note = walls.value("note", std::string());  // absent in older result files
     const json& lines = walls.at("lines");
     if (!lines.is_array() || lines.size() != 4) {
       *error = "walls.lines must hold 4 lines";
@@ -333,7 +333,7 @@ std::string SummaryMarkdown(const json& summary, const std::vector<RoomScore>& s
   return md.str();
 }
 
-// WindowStatisticsByState (issue 5's per-state medians) is in window_stats.cpp.
+// WindowStatisticsByState (per-state medians) is in window_stats.cpp.
 
 }  // namespace
 

@@ -96,10 +96,10 @@ TEST_F(ReportPage, ReferencesOnlyFilesThatExistAndNoNetwork) {
   EXPECT_NE(html.find("role: other"), std::string::npos);
   EXPECT_NE(html.find("The re-run detection equals the record's"), std::string::npos);
   EXPECT_NE(html.find("data-images-failed"), std::string::npos);
-  // No renders: only the plot, and the page says so.
+  // No renders: only the two plots, and the page says so.
   options.renders = "none";
   ASSERT_TRUE(WriteReport(out_, options, &page, &error)) << error;
-  EXPECT_EQ(AttributeValues(ReadText(page), "src").size(), 1u);
+  EXPECT_EQ(AttributeValues(ReadText(page), "src").size(), 2u);
 }
 
 TEST_F(ReportPage, TamperedRecordIsReportedAsDifferent) {
@@ -130,7 +130,7 @@ TEST_F(ReportPage, TamperedRecordIsReportedAsDifferent) {
   ASSERT_TRUE(WriteReport(copy, options, &page, &error)) << error;
   const std::string without = ReadText(page);
   EXPECT_NE(without.find("No renders: cannot re-create the room"), std::string::npos);
-  EXPECT_EQ(AttributeValues(without, "src").size(), 1u);
+  EXPECT_EQ(AttributeValues(without, "src").size(), 2u);  // the two plots
 }
 
 TEST_F(ReportPage, BadInputNamesWhatToFix) {

@@ -1,4 +1,4 @@
-// Per-room-feature breakdowns of a suite summary (issue 9 item 1): the rooms
+// Per-room-feature breakdowns of a suite summary: the rooms
 // grouped by clutter level, indoor–outdoor ΔT band, room yaw and station
 // count, each group scored with the same metrics as the whole suite. Extends
 // summary.json with the key "by_room_feature" (DESIGN.md §9 keys untouched).

@@ -19,7 +19,7 @@ struct TruthWall {
   sim::WallSide side = sim::WallSide::kSouth;
   Eigen::Vector2d normal_data = Eigen::Vector2d::UnitX();  // unit, pointing into the room
   double offset = 0.0;                                     // n·p = offset in D's floor plane
-  // Added: the wall's start corner (room-frame corner with the smaller
+  // The wall's start corner (room-frame corner with the smaller
   // coordinate) and unit direction along it in D's floor plane, and its length;
   // u = (p − start)·direction is the along-wall coordinate used by scoring.
   Eigen::Vector2d start_data = Eigen::Vector2d::Zero();

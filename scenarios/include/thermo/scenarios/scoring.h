@@ -18,15 +18,15 @@ namespace thermo::scenarios {
 struct MappingTruth {
   std::vector<float> mapped_c;  // per mapped point (NaN = unseen)
   std::vector<float> true_c;    // true surface temperature of the same point
-  // Added by hw (each empty = not known, e.g. scoring from files): per mapped
+  // Each empty = not known (e.g. scoring from files): per mapped
   // point, 1 when an image that coloured it cannot see the point's surface
   // (simulator ray from the true camera centre; hw::simbackend::OcclusionErrors),
   // and 1 when the point lies near a depth edge of its scan
   // (hw::simbackend::NearDepthEdges; such points are left out of the
-  // temperature error, as the issue scores "away from depth edges").
+  // temperature error, which is scored away from depth edges).
   std::vector<std::uint8_t> occluded;
   std::vector<std::uint8_t> near_depth_edge;
-  // Added by detect (empty = not known): the mapped points' positions in D,
+  // Empty = not known: the mapped points' positions in D,
   // aligned with mapped_c. With them ScoreRoom counts, per true window, the
   // mapped points on it (WindowOutcome::observed_points), i.e. whether the
   // mapped cloud observes the window at all.
@@ -39,7 +39,7 @@ struct MappingTruth {
   std::vector<std::uint8_t> on_window;
 };
 
-// Added: a mapped point lies "on" a true window when its projection onto the
+// A mapped point lies "on" a true window when its projection onto the
 // true wall plane falls inside the window's rectangle (u along the wall, z up)
 // and it is at most this far from that plane, on either side (glass, frame,
 // reveal and an inward sash; points seen through an open window lie metres
@@ -49,7 +49,7 @@ inline constexpr double kObservedPlaneDistanceM = 0.5;
 // finite temperature lie on it.
 inline constexpr long kMinObservedPoints = 1;
 
-// Added: what happened to one true window (one per GroundTruth window, in order).
+// What happened to one true window (one per GroundTruth window, in order).
 struct WindowOutcome {
   std::string id;
   sim::WindowState state = sim::WindowState::kClosed;
@@ -57,10 +57,10 @@ struct WindowOutcome {
   double iou = 0.0;
   core::WindowLabel predicted = core::WindowLabel::kClosed;
   double log_loss = 0.0;  // −log max(posterior[true label], 1e-12), matched only
-  // Added (session 5): false when the matched window had no labeling evidence
+  // False when the matched window had no labeling evidence
   // (core::DetectedWindow::labeled); `predicted` is then meaningless.
   bool labelled = true;
-  // Added: mapped points on the window (see kObservedPlaneDistanceM), with a
+  // Mapped points on the window (see kObservedPlaneDistanceM), with a
   // finite temperature (observed) and in all (scanned); -1 when not known
   // (MappingTruth::points_data not given or of the wrong length).
   long observed_points = -1, scanned_points = -1;
@@ -88,13 +88,13 @@ double WallPlaneIoU(const std::array<Eigen::Vector3d, 4>& detected_corners_data,
 
 struct RoomScore {
   std::string room;
-  std::vector<std::string> features;  // added: GroundTruth::features
-  bool walls_detected = false;        // added: the wall stage returned four walls
+  std::vector<std::string> features;  // GroundTruth::features
+  bool walls_detected = false;        // the wall stage returned four walls
   // walls
   bool walls_success = false;
   // Mean errors over the walls the pipeline saw (core::WallLine::inferred false).
   double wall_offset_error_m = 0.0, wall_angle_error_deg = 0.0, wall_confidence = 0.0;
-  // Added: walls the pipeline did not see but inferred (robust walls, one
+  // Walls the pipeline did not see but inferred (robust walls, one
   // completely occluded wall), and the sum of their offset errors. They count
   // in walls_success; they are kept out of the mean errors above.
   int inferred_walls = 0;
@@ -102,19 +102,19 @@ struct RoomScore {
   // windows (one-to-one matches by IoU on the wall plane, ≥ 0.5)
   int true_windows = 0, detected_windows = 0, matched_windows = 0;
   double sum_iou = 0.0;
-  std::vector<WindowOutcome> window_outcomes;  // added: one per true window
+  std::vector<WindowOutcome> window_outcomes;  // one per true window
   // labels, on matched windows: confusion[true][predicted], true state as
   // closed/open/damaged (tilted counts as open)
   int confusion[3][3] = {{0}};
   double sum_log_loss = 0.0;
-  // Added (session 5): matched windows without labeling evidence, by true
+  // Matched windows without labeling evidence, by true
   // label. They are not in `confusion`, count as errors in labels.accuracy
   // (correct / matched) and enter log loss with their uniform posterior.
   int unlabelled[3] = {0};
   // mapping
   double mapping_median_abs_error_k = 0.0;
   std::size_t mapping_points = 0;
-  // Added by hw: points left out as near depth edges; coloured points and those
+  // Points left out as near depth edges; coloured points and those
   // coloured from an image that cannot see them (occlusion_scored: known).
   std::size_t mapping_edge_points = 0;
   bool mapping_occlusion_scored = false;

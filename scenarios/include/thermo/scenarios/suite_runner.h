@@ -54,7 +54,7 @@ struct SuiteOptions {
   bool force = false;                 // recompute rooms already scored in the output folder
   bool progress = true;               // a progress bar when stderr is a terminal
   std::optional<std::uint64_t> seed;  // overrides every room's seed when set
-  // Added: the pipeline's season (which temperature tail holds the windows);
+  // The pipeline's season (which temperature tail holds the windows);
   // kAuto lets the pipeline decide. Part of every room's input hash.
   core::Season season = core::Season::kAuto;
 };

@@ -1,4 +1,4 @@
-// Accuracy thresholds for ctest regressions (issue 9): one committed file
+// Accuracy thresholds for ctest regressions: one committed file
 // (tests/accuracy/thresholds.yaml, schema thermo-thresholds/1) holds, per
 // pipeline variant, a bound per DESIGN.md §9 metric ("min" for rates that must
 // not fall, "max" for errors that must not grow), written from a measured
