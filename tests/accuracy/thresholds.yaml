@@ -15,7 +15,7 @@
 schema: thermo-thresholds/1
 suite: regression
 variants:
-  robust:
+  robust:  # measured on suite regression, role dev
     walls.success_rate: {min: 0.9700, measured: 1.0000}
     walls.mean_offset_error_m: {max: 0.0073, measured: 0.0018}
     walls.mean_angle_error_deg: {max: 0.0087, measured: 0.0029}
@@ -26,7 +26,7 @@ variants:
     labels.accuracy: {min: 0.9233, measured: 0.9533}
     labels.log_loss: {max: 0.2028, measured: 0.1582}
     mapping.median_abs_error_k: {max: 0.1499, measured: 0.1158}
-  paper:
+  paper:  # measured on suite regression, role dev
     walls.success_rate: {min: 0.1773, measured: 0.2073}
     walls.mean_offset_error_m: {max: 2.9854, measured: 2.3843}
     walls.mean_angle_error_deg: {max: 12.7933, measured: 10.2306}
