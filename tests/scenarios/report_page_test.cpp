@@ -75,8 +75,8 @@ TEST_F(ReportPage, ReferencesOnlyFilesThatExistAndNoNetwork) {
   ASSERT_TRUE(WriteReport(out_, options, &page, &error)) << error;
   const std::string html = ReadText(page);
   const std::vector<std::string> sources = AttributeValues(html, "src");
-  // The window-statistics plot and the room's three renders.
-  ASSERT_EQ(sources.size(), 4u) << html;
+  // The reliability diagram, the window-statistics plot and the room's three renders.
+  ASSERT_EQ(sources.size(), 5u) << html;
   for (const std::string& src : sources) {
     EXPECT_EQ(src.find(':'), std::string::npos) << "not a relative path: " << src;
     EXPECT_TRUE(fs::is_regular_file(out_ / src)) << src << " is referenced but missing";
@@ -91,12 +91,15 @@ TEST_F(ReportPage, ReferencesOnlyFilesThatExistAndNoNetwork) {
   EXPECT_EQ(html.find("https://"), std::string::npos);
   EXPECT_EQ(html.find("<link"), std::string::npos);
   EXPECT_NE(html.find("report/smoke_two_windows_view.png"), std::string::npos);
+  EXPECT_NE(html.find("src=\"plots/reliability.png\""), std::string::npos);
+  EXPECT_NE(html.find("<h2>Per condition</h2>"), std::string::npos);
+  EXPECT_NE(html.find("role: other"), std::string::npos);
   EXPECT_NE(html.find("The re-run detection equals the record's"), std::string::npos);
   EXPECT_NE(html.find("data-images-failed"), std::string::npos);
-  // No renders: only the plot, and the page says so.
+  // No renders: only the two plots, and the page says so.
   options.renders = "none";
   ASSERT_TRUE(WriteReport(out_, options, &page, &error)) << error;
-  EXPECT_EQ(AttributeValues(ReadText(page), "src").size(), 1u);
+  EXPECT_EQ(AttributeValues(ReadText(page), "src").size(), 2u);
 }
 
 TEST_F(ReportPage, TamperedRecordIsReportedAsDifferent) {
@@ -127,7 +130,7 @@ TEST_F(ReportPage, TamperedRecordIsReportedAsDifferent) {
   ASSERT_TRUE(WriteReport(copy, options, &page, &error)) << error;
   const std::string without = ReadText(page);
   EXPECT_NE(without.find("No renders: cannot re-create the room"), std::string::npos);
-  EXPECT_EQ(AttributeValues(without, "src").size(), 1u);
+  EXPECT_EQ(AttributeValues(without, "src").size(), 2u);  // the two plots
 }
 
 TEST_F(ReportPage, BadInputNamesWhatToFix) {

@@ -1,4 +1,4 @@
-// Per-room-feature breakdowns of a suite summary (issue 9 item 1): the rooms
+// Per-room-feature breakdowns of a suite summary: the rooms
 // grouped by clutter level, indoor–outdoor ΔT band, room yaw and station
 // count, each group scored with the same metrics as the whole suite. Extends
 // summary.json with the key "by_room_feature" (DESIGN.md §9 keys untouched).
@@ -34,5 +34,13 @@ nlohmann::json BreakdownByRoomFeature(const std::vector<sim::RoomSpec>& specs,
 // Markdown tables of summary["by_state"] and summary["by_room_feature"]
 // (empty when the summary has neither).
 std::string BreakdownMarkdown(const nlohmann::json& summary);
+
+// " [0.921, 0.973]" for group[key] = [lo, hi] (a 95 % Wilson interval of the
+// summary), "" when absent.
+std::string CiText(const nlohmann::json& group, const std::string& key);
+// The axes of the summary's by_condition in print order, and the bins of one
+// axis ordered by their lower edge ("<10", "10-15", …, ">=25"; then the rest).
+const std::vector<std::string>& ConditionAxes();
+std::vector<std::string> OrderedConditionBins(const nlohmann::json& axis);
 
 }  // namespace thermo::scenarios

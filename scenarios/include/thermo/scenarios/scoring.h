@@ -3,7 +3,9 @@
 // DESIGN.md §9 (a contract).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -16,15 +18,15 @@ namespace thermo::scenarios {
 struct MappingTruth {
   std::vector<float> mapped_c;  // per mapped point (NaN = unseen)
   std::vector<float> true_c;    // true surface temperature of the same point
-  // Added by hw (each empty = not known, e.g. scoring from files): per mapped
+  // Each empty = not known (e.g. scoring from files): per mapped
   // point, 1 when an image that coloured it cannot see the point's surface
   // (simulator ray from the true camera centre; hw::simbackend::OcclusionErrors),
   // and 1 when the point lies near a depth edge of its scan
   // (hw::simbackend::NearDepthEdges; such points are left out of the
-  // temperature error, as the issue scores "away from depth edges").
+  // temperature error, which is scored away from depth edges).
   std::vector<std::uint8_t> occluded;
   std::vector<std::uint8_t> near_depth_edge;
-  // Added by detect (empty = not known): the mapped points' positions in D,
+  // Empty = not known: the mapped points' positions in D,
   // aligned with mapped_c. With them ScoreRoom counts, per true window, the
   // mapped points on it (WindowOutcome::observed_points), i.e. whether the
   // mapped cloud observes the window at all.
@@ -37,7 +39,7 @@ struct MappingTruth {
   std::vector<std::uint8_t> on_window;
 };
 
-// Added: a mapped point lies "on" a true window when its projection onto the
+// A mapped point lies "on" a true window when its projection onto the
 // true wall plane falls inside the window's rectangle (u along the wall, z up)
 // and it is at most this far from that plane, on either side (glass, frame,
 // reveal and an inward sash; points seen through an open window lie metres
@@ -47,7 +49,7 @@ inline constexpr double kObservedPlaneDistanceM = 0.5;
 // finite temperature lie on it.
 inline constexpr long kMinObservedPoints = 1;
 
-// Added: what happened to one true window (one per GroundTruth window, in order).
+// What happened to one true window (one per GroundTruth window, in order).
 struct WindowOutcome {
   std::string id;
   sim::WindowState state = sim::WindowState::kClosed;
@@ -55,13 +57,20 @@ struct WindowOutcome {
   double iou = 0.0;
   core::WindowLabel predicted = core::WindowLabel::kClosed;
   double log_loss = 0.0;  // −log max(posterior[true label], 1e-12), matched only
-  // Added (session 5): false when the matched window had no labeling evidence
+  // False when the matched window had no labeling evidence
   // (core::DetectedWindow::labeled); `predicted` is then meaningless.
   bool labelled = true;
-  // Added: mapped points on the window (see kObservedPlaneDistanceM), with a
+  // Mapped points on the window (see kObservedPlaneDistanceM), with a
   // finite temperature (observed) and in all (scanned); -1 when not known
   // (MappingTruth::points_data not given or of the wrong length).
   long observed_points = -1, scanned_points = -1;
+  // The predicted label's probability (max posterior) and the posterior
+  // (closed, open, damaged) of a matched window, for calibration.
+  double confidence = 0.0;
+  std::array<double, 3> posterior{};
+  // The true window's conditions (from the ground truth): glazing U (0 = not
+  // known), opening (open/tilted), leak severity (damaged).
+  double glazing_u = 0.0, opening = 0.0, leak_severity = 0.0;
   // Known and at least kMinObservedPoints observed points.
   bool ObservabilityKnown() const { return observed_points >= 0; }
   bool Observable() const { return observed_points >= kMinObservedPoints; }
@@ -79,13 +88,13 @@ double WallPlaneIoU(const std::array<Eigen::Vector3d, 4>& detected_corners_data,
 
 struct RoomScore {
   std::string room;
-  std::vector<std::string> features;  // added: GroundTruth::features
-  bool walls_detected = false;        // added: the wall stage returned four walls
+  std::vector<std::string> features;  // GroundTruth::features
+  bool walls_detected = false;        // the wall stage returned four walls
   // walls
   bool walls_success = false;
   // Mean errors over the walls the pipeline saw (core::WallLine::inferred false).
   double wall_offset_error_m = 0.0, wall_angle_error_deg = 0.0, wall_confidence = 0.0;
-  // Added: walls the pipeline did not see but inferred (robust walls, one
+  // Walls the pipeline did not see but inferred (robust walls, one
   // completely occluded wall), and the sum of their offset errors. They count
   // in walls_success; they are kept out of the mean errors above.
   int inferred_walls = 0;
@@ -93,19 +102,19 @@ struct RoomScore {
   // windows (one-to-one matches by IoU on the wall plane, ≥ 0.5)
   int true_windows = 0, detected_windows = 0, matched_windows = 0;
   double sum_iou = 0.0;
-  std::vector<WindowOutcome> window_outcomes;  // added: one per true window
+  std::vector<WindowOutcome> window_outcomes;  // one per true window
   // labels, on matched windows: confusion[true][predicted], true state as
   // closed/open/damaged (tilted counts as open)
   int confusion[3][3] = {{0}};
   double sum_log_loss = 0.0;
-  // Added (session 5): matched windows without labeling evidence, by true
+  // Matched windows without labeling evidence, by true
   // label. They are not in `confusion`, count as errors in labels.accuracy
   // (correct / matched) and enter log loss with their uniform posterior.
   int unlabelled[3] = {0};
   // mapping
   double mapping_median_abs_error_k = 0.0;
   std::size_t mapping_points = 0;
-  // Added by hw: points left out as near depth edges; coloured points and those
+  // Points left out as near depth edges; coloured points and those
   // coloured from an image that cannot see them (occlusion_scored: known).
   std::size_t mapping_edge_points = 0;
   bool mapping_occlusion_scored = false;
@@ -116,6 +125,10 @@ struct RoomScore {
   double mapping_window_median_abs_error_k = 0.0;
   std::size_t mapping_window_points = 0;
   double runtime_s = 0.0;
+  // The room's conditions from the ground truth (NaN = not known): indoor −
+  // outdoor air temperature (negative in the cooling season) and wall thickness.
+  double delta_t_k = std::numeric_limits<double>::quiet_NaN();
+  double wall_thickness_m = std::numeric_limits<double>::quiet_NaN();
   std::string failed_stage, failure;
   nlohmann::json detail;  // per-window matches, timings, …
 };
@@ -137,6 +150,39 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
                     const GroundTruth& truth, const MappingTruth& mapping);
 
 nlohmann::json RoomScoreToJson(const RoomScore& score);
+
+// 95 % Wilson score interval of a proportion successes / n (z = 1.959964);
+// [0, 1] when n is 0.
+struct Interval {
+  double lo = 0.0, hi = 1.0;
+};
+Interval Wilson95(double successes, double n);
+
+// Calibration of the label posteriors: kCalibrationBins equal-width bins of
+// the confidence (the predicted label's probability) over [0, 1] (a
+// confidence of 1 falls in the last bin). ECE = Σ_b (n_b / N) |acc_b − conf_b|.
+inline constexpr int kCalibrationBins = 10;
+struct ReliabilityBin {
+  double lo = 0.0, hi = 0.0;  // bin edges
+  int count = 0;
+  double mean_confidence = 0.0, accuracy = 0.0;  // 0 when the bin is empty
+};
+// Fills `bins` (kCalibrationBins of them) and returns the ECE (0 when empty).
+double ExpectedCalibrationError(const std::vector<double>& confidence,
+                                const std::vector<bool>& correct,
+                                std::vector<ReliabilityBin>* bins);
+
+// Fixed bin edges of the per-condition breakdown (by_condition). A value v
+// falls in bin i when edges[i-1] <= v < edges[i] (the first bin below
+// edges[0], the last at or above the last edge). Chosen once from the
+// generator's documented ranges and the physics, not tuned on results.
+inline constexpr std::array<double, 4> kGlazingUEdges = {1.0, 2.0, 3.0, 4.5};    // W/(m²K)
+inline constexpr std::array<double, 4> kDeltaTEdges = {10.0, 15.0, 20.0, 25.0};  // |ΔT|, K
+inline constexpr std::array<double, 3> kLeakSeverityEdges = {0.3, 0.5, 0.75};
+inline constexpr std::array<double, 2> kOpeningEdges = {0.3, 0.6};
+inline constexpr std::array<double, 3> kWallThicknessEdges = {0.25, 0.35, 0.45};  // m
+// "<1", "1-2", …, ">=4.5" style label of the bin of `value` for `edges`.
+std::string ConditionBin(double value, const double* edges, std::size_t count);
 // DESIGN.md §9 summary over rooms with exactly its keys, plus the extra keys
 // documented in scenarios/README.md: walls.rooms_detected, windows.true/
 // detected/matched, labels.matched, mapping.rooms, failures, by_state (per true
