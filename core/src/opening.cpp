@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "geometry_util.h"
 #include "thermo/core/window_rect.h"
@@ -14,19 +15,17 @@ namespace thermo::core {
 bool OpeningOptions::IsValid(std::string* error) const {
   if (!(beyond_m >= 0.0) || !(lateral_margin_m >= 0.0) || !(cell_m > 0.0) || link_cells < 1 ||
       link_cells > 8 || !(trim_quantile >= 0.0 && trim_quantile < 0.25) ||
-      !(bridge_max_gap_m >= 0.0) || !(bridge_min_z_overlap > 0.0 && bridge_min_z_overlap <= 1.0) ||
+      bridge_z_tolerance_cells < 0 ||
       !(bridge_max_wall_fraction >= 0.0 && bridge_max_wall_fraction <= 1.0) ||
-      !(bridge_wall_band_m > 0.0) || !(bridge_max_width_m > 0.0) || !(shadow_fill_size_m >= 0.0) ||
-      !(shadow_min_extent_m >= 0.0) ||
+      !(bridge_wall_band_m > 0.0) || !(shadow_min_extent_m >= 0.0) ||
       !(shadow_void_fraction > 0.0 && shadow_void_fraction <= 1.0) ||
       !(shadow_min_range_margin_m >= 0.0)) {
     if (error)
       *error =
           "opening: beyond_m and lateral_margin_m must be >= 0, cell_m > 0, link_cells in "
-          "[1, 8], trim_quantile in [0, 0.25), bridge_max_gap_m >= 0, bridge_min_z_overlap "
-          "in (0, 1], bridge_max_wall_fraction in [0, 1], bridge_wall_band_m and "
-          "bridge_max_width_m > 0, shadow_fill_size_m and shadow_min_extent_m >= 0, "
-          "shadow_void_fraction in (0, 1], shadow_min_range_margin_m >= 0";
+          "[1, 8], trim_quantile in [0, 0.25), bridge_z_tolerance_cells >= 0, "
+          "bridge_max_wall_fraction in [0, 1], bridge_wall_band_m > 0, shadow_min_extent_m "
+          ">= 0, shadow_void_fraction in (0, 1], shadow_min_range_margin_m >= 0";
     return false;
   }
   return true;
@@ -168,7 +167,7 @@ std::vector<Opening> FindOpenings(const std::vector<WallCrossing>& crossings,
 std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallResult& walls,
                                         std::vector<Opening> openings,
                                         const OpeningOptions& options) {
-  if (!(options.bridge_max_gap_m > 0.0) || openings.size() < 2) return openings;
+  if (!options.bridge_gaps || openings.size() < 2) return openings;
   // Candidate gaps: consecutive openings of one wall (ordered by u0).
   std::sort(openings.begin(), openings.end(), [](const Opening& a, const Opening& b) {
     return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
@@ -182,12 +181,13 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
   for (std::size_t j = 0; j + 1 < openings.size(); ++j) {
     const Opening& a = openings[j];
     const Opening& b = openings[j + 1];
-    if (a.wall != b.wall || b.u0 <= a.u1 || b.u0 - a.u1 > options.bridge_max_gap_m ||
-        b.u1 - a.u0 > options.bridge_max_width_m)
+    // The gap no wider than the wider part, both parts with the same sill and
+    // head (an occluder hides a vertical strip of one window).
+    const double z_tolerance = options.bridge_z_tolerance_cells * options.cell_m;
+    if (a.wall != b.wall || b.u0 <= a.u1 || b.u0 - a.u1 > std::max(a.u1 - a.u0, b.u1 - b.u0) ||
+        std::abs(a.z0 - b.z0) > z_tolerance || std::abs(a.z1 - b.z1) > z_tolerance)
       continue;
-    const double z0 = std::max(a.z0, b.z0), z1 = std::min(a.z1, b.z1);
-    if (z1 - z0 < options.bridge_min_z_overlap * std::min(a.z1 - a.z0, b.z1 - b.z0)) continue;
-    gaps.push_back({j, a.u1, b.u0, z0, z1});
+    gaps.push_back({j, a.u1, b.u0, std::max(a.z0, b.z0), std::min(a.z1, b.z1)});
   }
   if (gaps.empty()) return openings;
   const bool has_stations = !cloud.station.empty() && cloud.station.size() == cloud.size();
@@ -284,38 +284,45 @@ class SeenGrid {
   std::vector<char> seen_;
 };
 
-}  // namespace
-
-std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallResult& walls,
-                                          const std::vector<std::uint32_t>& wall_indices,
-                                          const std::vector<int>& wall_of,
-                                          const std::vector<WallCrossing>& crossings,
-                                          std::vector<Opening> openings,
-                                          const OpeningOptions& options) {
-  const double size = options.shadow_fill_size_m;
-  if (!(size > 0.0) || openings.empty() || wall_indices.size() != wall_of.size()) return openings;
-  // The scanner's minimum range, estimated as a low quantile of the point
-  // ranges: wall nearer than this to every station returns nothing without
-  // any occluder (and a window there would still leave crossings), so such
-  // void is no shadow.
-  const bool has_stations = !cloud.station.empty() && cloud.station.size() == cloud.size();
-  std::vector<Eigen::Vector3d> origins;
-  for (const Eigen::Vector3f& o : cloud.station_origins_data) origins.push_back(o.cast<double>());
-  if (origins.empty()) origins.push_back(Eigen::Vector3d::Zero());
-  double min_range = 0.0;
-  {
+// Where the stations could have seen a wall: a point of the wall counts as
+// reachable when some station is farther from it than the scanner's minimum
+// range (a low quantile of the point ranges) plus a margin. Wall nearer than
+// that to every station returns nothing without any occluder.
+class StationReach {
+ public:
+  StationReach(const ThermalCloud& cloud, double margin_m) {
+    for (const Eigen::Vector3f& o : cloud.station_origins_data)
+      origins_.push_back(o.cast<double>());
+    if (origins_.empty()) origins_.push_back(Eigen::Vector3d::Zero());
+    const bool has_stations = !cloud.station.empty() && cloud.station.size() == cloud.size();
     std::vector<double> ranges;
     const std::size_t stride = std::max<std::size_t>(1, cloud.size() / 1000000);
     for (std::size_t i = 0; i < cloud.size(); i += stride) {
       const std::size_t s =
-          has_stations && cloud.station[i] < origins.size() ? cloud.station[i] : 0;
-      ranges.push_back((cloud.points_data[i].cast<double>() - origins[s]).norm());
+          has_stations && cloud.station[i] < origins_.size() ? cloud.station[i] : 0;
+      ranges.push_back((cloud.points_data[i].cast<double>() - origins_[s]).norm());
     }
-    if (!ranges.empty()) min_range = internal::Quantile(&ranges, 0.001);
+    far_range_ = (ranges.empty() ? 0.0 : internal::Quantile(&ranges, 0.001)) + margin_m;
   }
-  const double far_range = min_range + options.shadow_min_range_margin_m;
-  // One pass over the wall points: (u, z) of each, by wall, for the walls
-  // that hold an opening.
+  bool Far(const Eigen::Vector3d& p) const {
+    for (const Eigen::Vector3d& o : origins_)
+      if ((p - o).norm() > far_range_) return true;
+    return false;
+  }
+
+ private:
+  std::vector<Eigen::Vector3d> origins_;
+  double far_range_ = 0.0;
+};
+
+// The seen grid of each wall that holds an opening (its wall points and
+// crossings marked; empty when the wall has no seen extent).
+std::array<std::optional<SeenGrid>, 4> SeenGrids(const ThermalCloud& cloud, const WallResult& walls,
+                                                 const std::vector<std::uint32_t>& wall_indices,
+                                                 const std::vector<int>& wall_of,
+                                                 const std::vector<WallCrossing>& crossings,
+                                                 const std::vector<Opening>& openings,
+                                                 double cell_m) {
   std::array<bool, 4> has_opening{};
   for (const Opening& o : openings)
     if (o.wall >= 0 && o.wall < 4) has_opening[static_cast<std::size_t>(o.wall)] = true;
@@ -329,86 +336,135 @@ std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallR
     wall_uz[static_cast<std::size_t>(k)].emplace_back(WallU(walls.walls[k], p),
                                                       static_cast<double>(p.z()));
   }
-  for (int k = 0; k < 4; ++k) {
-    std::vector<std::size_t> mine;
-    for (std::size_t j = 0; j < openings.size(); ++j)
-      if (openings[j].wall == k) mine.push_back(j);
-    if (mine.empty()) continue;
-    // The wall's seen extent.
-    const std::vector<Eigen::Vector2d>& uz = wall_uz[static_cast<std::size_t>(k)];
+  std::array<std::optional<SeenGrid>, 4> grids;
+  for (std::size_t k = 0; k < 4; ++k) {
     double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, z_lo = u_lo, z_hi = -u_lo;
-    for (const Eigen::Vector2d& q : uz) {
+    for (const Eigen::Vector2d& q : wall_uz[k]) {
       u_lo = std::min(u_lo, q.x());
       u_hi = std::max(u_hi, q.x());
       z_lo = std::min(z_lo, q.y());
       z_hi = std::max(z_hi, q.y());
     }
     if (!(u_hi > u_lo) || !(z_hi > z_lo)) continue;
-    SeenGrid grid(u_lo, u_hi, z_lo, z_hi, options.cell_m);
-    for (const Eigen::Vector2d& q : uz) grid.Mark(q.x(), q.y());
+    grids[k].emplace(u_lo, u_hi, z_lo, z_hi, cell_m);
+    for (const Eigen::Vector2d& q : wall_uz[k]) grids[k]->Mark(q.x(), q.y());
     for (const WallCrossing& c : crossings)
-      if (c.wall == k) grid.Mark(c.u, c.z);
-    const double cell = grid.cell();
-    const double min_void = options.shadow_void_fraction;
-    const WallLine& wall = walls.walls[k];
-    const auto far = [&](double u, double z) {
-      const Eigen::Vector3d p = WallPoint(wall, u, z);
-      for (const Eigen::Vector3d& o : origins)
-        if ((p - o).norm() > far_range) return true;
-      return false;
+      if (c.wall == static_cast<int>(k)) grids[k]->Mark(c.u, c.z);
+  }
+  return grids;
+}
+
+// Grows one opening of a wall into the shadow beyond its sides (see
+// FillShadowedOpenings): along u while narrower than cap_u, then along z over
+// the grown columns while lower than cap_z. cap = infinity: the shadow's end
+// bounds it. others: the wall's other openings, which the result must not
+// reach. *bordered (optional): whether any side borders a shadow at all.
+template <typename Far>
+Opening GrowIntoShadow(const SeenGrid& grid, Opening o, const std::vector<Opening>& others,
+                       double cap_u, double cap_z, double min_void, const Far& far,
+                       bool* bordered = nullptr) {
+  long a0 = grid.U(o.u0), a1 = grid.U(o.u1), b0 = grid.Z(o.z0), b1 = grid.Z(o.z1);
+  const auto clear = [&](long na0, long na1, long nb0, long nb1) {
+    const double u0 = grid.UEdge(na0), u1 = grid.UEdge(na1 + 1);
+    const double z0 = grid.ZEdge(nb0), z1 = grid.ZEdge(nb1 + 1);
+    for (const Opening& q : others)
+      if (q.u0 < u1 && q.u1 > u0 && q.z0 < z1 && q.z1 > z0) return false;
+    return true;
+  };
+  // Two void strips ahead of side `sign` along u (column) or z (row).
+  const auto can_grow = [&](bool column, long edge, long sign, long from, long to) {
+    return grid.VoidFraction(column, edge + sign, from, to, far) >= min_void &&
+           grid.VoidFraction(column, edge + 2 * sign, from, to, far) >= min_void;
+  };
+  if (bordered != nullptr)
+    *bordered = can_grow(true, a0, -1, b0, b1) || can_grow(true, a1, 1, b0, b1) ||
+                can_grow(false, b0, -1, a0, a1) || can_grow(false, b1, 1, a0, a1);
+  // Grows [lo, hi] one cell per side and round while both strips ahead are
+  // void, the result stays clear of the other openings and below the cap.
+  const auto grow = [&](bool column, double cap, long* lo, long* hi, bool* grew_lo, bool* grew_hi) {
+    const long other_lo = column ? b0 : a0, other_hi = column ? b1 : a1;
+    const auto clear_with = [&](long l, long h) {
+      return column ? clear(l, h, b0, b1) : clear(a0, a1, l, h);
     };
-    for (const std::size_t j : mine) {
-      Opening o = openings[j];
-      if (o.u1 - o.u0 < options.shadow_min_extent_m || o.z1 - o.z0 < options.shadow_min_extent_m)
-        continue;
-      long a0 = grid.U(o.u0), a1 = grid.U(o.u1), b0 = grid.Z(o.z0), b1 = grid.Z(o.z1);
-      // The extended rectangle must not reach another opening of the wall.
-      const auto clear = [&](long na0, long na1, long nb0, long nb1) {
-        const double u0 = grid.UEdge(na0), u1 = grid.UEdge(na1 + 1);
-        const double z0 = grid.ZEdge(nb0), z1 = grid.ZEdge(nb1 + 1);
-        for (const std::size_t other : mine) {
-          if (other == j) continue;
-          const Opening& q = openings[other];
-          if (q.u0 < u1 && q.u1 > u0 && q.z0 < z1 && q.z1 > z0) return false;
-        }
-        return true;
-      };
-      // Two void strips ahead of side `sign` along u (column) or z (row).
-      const auto can_grow = [&](bool column, long edge, long sign, long from, long to) {
-        return grid.VoidFraction(column, edge + sign, from, to, far) >= min_void &&
-               grid.VoidFraction(column, edge + 2 * sign, from, to, far) >= min_void;
-      };
-      // Grows [lo, hi] (columns a0..a1 when `column`, else rows b0..b1) one
-      // cell per side and round while both strips ahead are void, the result
-      // stays clear of the other openings and under the typical window size.
-      const auto grow = [&](bool column, long* lo, long* hi, bool* grew_lo, bool* grew_hi) {
-        const long other_lo = column ? b0 : a0, other_hi = column ? b1 : a1;
-        const auto clear_with = [&](long l, long h) {
-          return column ? clear(l, h, b0, b1) : clear(a0, a1, l, h);
-        };
-        while (static_cast<double>(*hi - *lo + 1) * cell < size) {
-          bool grew = false;
-          if (can_grow(column, *lo, -1, other_lo, other_hi) && clear_with(*lo - 1, *hi)) {
-            --*lo;
-            grew = *grew_lo = true;
-          }
-          if (static_cast<double>(*hi - *lo + 1) * cell < size &&
-              can_grow(column, *hi, 1, other_lo, other_hi) && clear_with(*lo, *hi + 1)) {
-            ++*hi;
-            grew = *grew_hi = true;
-          }
-          if (!grew) break;
-        }
-      };
-      bool grew_u0 = false, grew_u1 = false, grew_z0 = false, grew_z1 = false;
-      grow(true, &a0, &a1, &grew_u0, &grew_u1);   // along u first …
-      grow(false, &b0, &b1, &grew_z0, &grew_z1);  // … then along z over the grown columns
-      if (grew_u0) o.u0 = std::min(o.u0, grid.UEdge(a0));
-      if (grew_u1) o.u1 = std::max(o.u1, grid.UEdge(a1 + 1));
-      if (grew_z0) o.z0 = std::min(o.z0, grid.ZEdge(b0));
-      if (grew_z1) o.z1 = std::max(o.z1, grid.ZEdge(b1 + 1));
-      openings[j] = o;
+    const auto below_cap = [&] { return static_cast<double>(*hi - *lo + 1) * grid.cell() < cap; };
+    while (below_cap()) {
+      bool grew = false;
+      if (can_grow(column, *lo, -1, other_lo, other_hi) && clear_with(*lo - 1, *hi)) {
+        --*lo;
+        grew = *grew_lo = true;
+      }
+      if (below_cap() && can_grow(column, *hi, 1, other_lo, other_hi) && clear_with(*lo, *hi + 1)) {
+        ++*hi;
+        grew = *grew_hi = true;
+      }
+      if (!grew) break;
     }
+  };
+  bool grew_u0 = false, grew_u1 = false, grew_z0 = false, grew_z1 = false;
+  grow(true, cap_u, &a0, &a1, &grew_u0, &grew_u1);   // along u first …
+  grow(false, cap_z, &b0, &b1, &grew_z0, &grew_z1);  // … then along z over the grown columns
+  if (grew_u0) o.u0 = std::min(o.u0, grid.UEdge(a0));
+  if (grew_u1) o.u1 = std::max(o.u1, grid.UEdge(a1 + 1));
+  if (grew_z0) o.z0 = std::min(o.z0, grid.ZEdge(b0));
+  if (grew_z1) o.z1 = std::max(o.z1, grid.ZEdge(b1 + 1));
+  return o;
+}
+
+}  // namespace
+
+std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallResult& walls,
+                                          const std::vector<std::uint32_t>& wall_indices,
+                                          const std::vector<int>& wall_of,
+                                          const std::vector<WallCrossing>& crossings,
+                                          std::vector<Opening> openings,
+                                          const OpeningOptions& options) {
+  if (!options.fill_shadows || openings.empty() || wall_indices.size() != wall_of.size())
+    return openings;
+  const StationReach reach(cloud, options.shadow_min_range_margin_m);
+  const std::array<std::optional<SeenGrid>, 4> grids =
+      SeenGrids(cloud, walls, wall_indices, wall_of, crossings, openings, options.cell_m);
+  const auto grid_of = [&](const Opening& o) -> const SeenGrid* {
+    return o.wall >= 0 && o.wall < 4 && grids[static_cast<std::size_t>(o.wall)]
+               ? &*grids[static_cast<std::size_t>(o.wall)]
+               : nullptr;
+  };
+  const auto others_of = [&](std::size_t j) {
+    std::vector<Opening> others;
+    for (std::size_t i = 0; i < openings.size(); ++i)
+      if (i != j && openings[i].wall == openings[j].wall) others.push_back(openings[i]);
+    return others;
+  };
+  const auto far_of = [&](const Opening& o) {
+    return [&reach, &wall = walls.walls[o.wall]](double u, double z) {
+      return reach.Far(WallPoint(wall, u, z));
+    };
+  };
+  const auto large_enough = [&](const Opening& o) {
+    return o.u1 - o.u0 >= options.shadow_min_extent_m && o.z1 - o.z0 >= options.shadow_min_extent_m;
+  };
+  // The room's reference window size: the median extents of the openings
+  // that border no shadow.
+  std::vector<char> bordered(openings.size(), 0);
+  std::vector<double> widths, heights;
+  for (std::size_t j = 0; j < openings.size(); ++j) {
+    const SeenGrid* grid = grid_of(openings[j]);
+    if (grid == nullptr || !large_enough(openings[j])) continue;
+    bool shadowed = false;
+    GrowIntoShadow(*grid, openings[j], others_of(j), 0.0, 0.0, options.shadow_void_fraction,
+                   far_of(openings[j]), &shadowed);
+    bordered[j] = shadowed;
+    if (shadowed) continue;
+    widths.push_back(openings[j].u1 - openings[j].u0);
+    heights.push_back(openings[j].z1 - openings[j].z0);
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  const double cap_u = widths.empty() ? inf : internal::Quantile(&widths, 0.5);
+  const double cap_z = heights.empty() ? inf : internal::Quantile(&heights, 0.5);
+  // Grown one after the other: a grown opening bounds the later ones.
+  for (std::size_t j = 0; j < openings.size(); ++j) {
+    if (!bordered[j]) continue;
+    openings[j] = GrowIntoShadow(*grid_of(openings[j]), openings[j], others_of(j), cap_u, cap_z,
+                                 options.shadow_void_fraction, far_of(openings[j]));
   }
   return openings;
 }

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -173,7 +174,7 @@ TEST(OpeningTest, AGapHiddenByASashIsBridgedAWallStripIsNot) {
     EXPECT_NEAR(bridged[0].z1, kHoleZ1, 0.03);
     EXPECT_EQ(bridged[0].crossings, parts[0].crossings + parts[1].crossings);
     OpeningOptions off;
-    off.bridge_max_gap_m = 0.0;
+    off.bridge_gaps = false;
     EXPECT_EQ(BridgeOccludedGaps(cloud, walls, parts, off).size(), 2u);
   }
 }
@@ -217,14 +218,103 @@ TEST(OpeningTest, AGapNothingReturnedFromIsBridged) {
   }
 }
 
+// A (y, z) rectangle of the x = 3 wall.
+struct WallRect {
+  double y0, y1, z0, z1;
+  bool Contains(const Eigen::Vector3d& p) const {
+    return std::abs(p.x() - 3.0) < 1e-9 && p.y() > y0 && p.y() < y1 && p.z() > z0 && p.z() < z1;
+  }
+};
+
+// The box room scanned from the origin with holes in the x = 3 wall; the rays
+// aimed at `hidden` end on an object at x = occluder_x instead.
+ThermalCloud HolesScan(const std::vector<WallRect>& holes, const WallRect& hidden,
+                       double occluder_x) {
+  ThermalCloud cloud;
+  cloud.station_origins_data = {Eigen::Vector3f::Zero()};
+  const double step = 0.4 * 3.14159265358979 / 180.0;
+  for (double az = -1.2; az <= 1.2; az += step) {
+    for (double el = -1.0; el <= 1.0; el += step) {
+      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
+      Eigen::Vector3d p = BoxRoomT(Eigen::Vector3d::Zero(), d) * d;
+      const bool hole = std::any_of(holes.begin(), holes.end(),
+                                    [&p](const WallRect& h) { return h.Contains(p); });
+      if (hidden.Contains(p))
+        p = (occluder_x / d.x()) * d;
+      else if (hole)
+        p = (9.0 / d.x()) * d;
+      cloud.points_data.push_back(p.cast<float>());
+      cloud.temperature_c.push_back(21.0f);
+      cloud.reflectance.push_back(0.5f);
+      cloud.station.push_back(0);
+    }
+  }
+  return cloud;
+}
+
+TEST(OpeningTest, TwoWindowsBehindOneObjectAreNotBridged) {
+  // Two windows 0.35 m apart with their own sill and head; a box at x = 2.6
+  // hides the wall between them from the floor up to above both: every ray
+  // aimed at the gap ends in front of the wall, as behind a sash.
+  const WallResult walls = testing::AxisRoomWalls();
+  const std::vector<WallRect> windows = {{0.175, 0.8, 0.0, 1.2}, {-0.8, -0.175, 0.3, 1.0}};
+  const ThermalCloud cloud = HolesScan(windows, {-0.175, 0.175, -1.3, 1.3}, 2.6);
+  const std::vector<Opening> parts =
+      FindOpenings(ComputeWallCrossings(cloud, walls, OpeningOptions{}), OpeningOptions{});
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_NEAR(parts[1].u0 - parts[0].u1, 0.35, 0.03);
+  EXPECT_EQ(BridgeOccludedGaps(cloud, walls, parts, OpeningOptions{}).size(), 2u);
+  // The same heights on both sides: one window behind a sash, bridged.
+  const ThermalCloud same = HolesScan({{0.175, 0.8, 0.0, 1.2}, {-0.8, -0.175, 0.0, 1.2}},
+                                      {-0.175, 0.175, -1.3, 1.3}, 2.6);
+  const std::vector<Opening> same_parts =
+      FindOpenings(ComputeWallCrossings(same, walls, OpeningOptions{}), OpeningOptions{});
+  ASSERT_EQ(same_parts.size(), 2u);
+  EXPECT_EQ(BridgeOccludedGaps(same, walls, same_parts, OpeningOptions{}).size(), 1u);
+}
+
+TEST(OpeningTest, AGapWiderThanBothPartsIsNotBridged) {
+  // Two 0.3 m windows with equal heights 0.5 m apart behind one object.
+  const WallResult walls = testing::AxisRoomWalls();
+  const ThermalCloud cloud =
+      HolesScan({{0.25, 0.55, 0.0, 1.2}, {-0.55, -0.25, 0.0, 1.2}}, {-0.25, 0.25, -1.3, 1.3}, 2.6);
+  const std::vector<Opening> parts =
+      FindOpenings(ComputeWallCrossings(cloud, walls, OpeningOptions{}), OpeningOptions{});
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(BridgeOccludedGaps(cloud, walls, parts, OpeningOptions{}).size(), 2u);
+}
+
+TEST(OpeningTest, AWideWindowIsFilledToTheShadowsEnd) {
+  // A 3 m wide window (u = −y from −1.6 to 1.4) whose left 2 m an object at
+  // x = 2 hides; the wall beyond the window's edge is seen again.
+  const WallResult walls = testing::AxisRoomWalls();
+  const ThermalCloud cloud = HolesScan({{-1.4, 1.6, 0.3, 1.1}}, {-1.4, 0.6, 0.0, 1.4}, 2.0);
+  const WallFilterResult wall_points = WallZeroPoints(cloud);
+  const std::vector<WallCrossing> crossings = ComputeWallCrossings(cloud, walls, OpeningOptions{});
+  const std::vector<Opening> seen = FindOpenings(crossings, OpeningOptions{});
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_NEAR(seen[0].u0, -1.6, 0.03);
+  EXPECT_NEAR(seen[0].u1, -0.6, 0.03);
+  const std::vector<Opening> filled = FillShadowedOpenings(
+      cloud, walls, wall_points.indices, wall_points.wall, crossings, seen, OpeningOptions{});
+  ASSERT_EQ(filled.size(), 1u);
+  EXPECT_NEAR(filled[0].u0, -1.6, 0.03);
+  EXPECT_NEAR(filled[0].u1, 1.4, 0.06);  // the true edge, not 1.2 m from the seen one
+  EXPECT_NEAR(filled[0].z0, seen[0].z0, 1e-9);
+  EXPECT_NEAR(filled[0].z1, seen[0].z1, 1e-9);
+}
+
 // The 1.2 × 1.2 m hole of the x = 3 wall (z 0..1.2) scanned from the origin:
 //  - kOccluder: an object at x = 2 hides the wall's region |y| < 0.9,
-//    −0.8 < z < 0.5, so only the hole's upper part z > 0.5 is crossed;
+//    −0.8 < z < 0.5, so only the hole's upper part z > 0.5 is crossed; with
+//    `reference`, a second, fully seen 0.8 × 1.0 m hole (y 1.2..2.0, z
+//    0.2..1.2) beside it;
 //  - kWall: the hole is only z 0.5..1.2 and the wall below it is seen;
 //  - kMinimumRange: the hole is z 0.5..1.2 and nothing nearer than 3.4 m
 //    returns (the wall below the hole lies within that range).
 enum class ShadowCase { kOccluder, kWall, kMinimumRange };
-ThermalCloud ShadowScan(ShadowCase which) {
+ThermalCloud ShadowScan(ShadowCase which, bool reference = false) {
   ThermalCloud cloud;
   cloud.station_origins_data = {Eigen::Vector3f::Zero()};
   const double hole_z0 = which == ShadowCase::kOccluder ? 0.0 : 0.5;
@@ -238,9 +328,10 @@ ThermalCloud ShadowScan(ShadowCase which) {
       const bool hidden = which == ShadowCase::kOccluder && on_wall && std::abs(p.y()) < 0.9 &&
                           p.z() > -0.8 && p.z() < 0.5;
       const bool hole = on_wall && std::abs(p.y()) < 0.6 && p.z() > hole_z0 && p.z() < 1.2;
+      const bool second = reference && WallRect{1.2, 2.0, 0.2, 1.2}.Contains(p);
       if (hidden)
         p = (2.0 / d.x()) * d;
-      else if (hole)
+      else if (hole || second)
         p = (9.0 / d.x()) * d;
       if (which == ShadowCase::kMinimumRange && p.norm() < 3.4) continue;
       cloud.points_data.push_back(p.cast<float>());
@@ -254,8 +345,7 @@ ThermalCloud ShadowScan(ShadowCase which) {
 
 TEST(OpeningTest, AnOpeningIsExtendedIntoAnObjectsShadowOnly) {
   const WallResult walls = testing::AxisRoomWalls();
-  OpeningOptions options;
-  options.shadow_fill_size_m = 1.0;  // the estimate of the hidden extent (default 1.2)
+  const OpeningOptions options;
   for (const ShadowCase which :
        {ShadowCase::kOccluder, ShadowCase::kWall, ShadowCase::kMinimumRange}) {
     const ThermalCloud cloud = ShadowScan(which);
@@ -268,14 +358,14 @@ TEST(OpeningTest, AnOpeningIsExtendedIntoAnObjectsShadowOnly) {
     const std::vector<Opening> filled = FillShadowedOpenings(
         cloud, walls, wall_points.indices, wall_points.wall, crossings, seen, options);
     ASSERT_EQ(filled.size(), 1u);
-    EXPECT_NEAR(filled[0].u0, seen[0].u0, 1e-9);  // 1.2 m wide already
+    EXPECT_NEAR(filled[0].u0, seen[0].u0, 1e-9);  // the shadow is wider than the hole
     EXPECT_NEAR(filled[0].u1, seen[0].u1, 1e-9);
     EXPECT_NEAR(filled[0].z1, seen[0].z1, 1e-9);
     if (which == ShadowCase::kOccluder) {
-      // Down into the shadow until 1.0 m tall (the hole goes on to z = 0).
-      EXPECT_NEAR(filled[0].z0, 0.2, 0.06);
+      // No other opening in the room: down to the shadow's end.
+      EXPECT_NEAR(filled[0].z0, -0.8, 0.06);
       OpeningOptions off = options;
-      off.shadow_fill_size_m = 0.0;
+      off.fill_shadows = false;
       EXPECT_NEAR(FillShadowedOpenings(cloud, walls, wall_points.indices, wall_points.wall,
                                        crossings, seen, off)[0]
                       .z0,
@@ -285,6 +375,22 @@ TEST(OpeningTest, AnOpeningIsExtendedIntoAnObjectsShadowOnly) {
       EXPECT_NEAR(filled[0].z0, seen[0].z0, 1e-9) << static_cast<int>(which);
     }
   }
+}
+
+TEST(OpeningTest, TheShadowFillStopsAtTheRoomsFullySeenWindowSize) {
+  const WallResult walls = testing::AxisRoomWalls();
+  const ThermalCloud cloud = ShadowScan(ShadowCase::kOccluder, /*reference=*/true);
+  const WallFilterResult wall_points = WallZeroPoints(cloud);
+  const std::vector<WallCrossing> crossings = ComputeWallCrossings(cloud, walls, OpeningOptions{});
+  const std::vector<Opening> seen = FindOpenings(crossings, OpeningOptions{});
+  ASSERT_EQ(seen.size(), 2u);  // ordered by u: the reference (u −2..−1.2) first
+  const std::vector<Opening> filled = FillShadowedOpenings(
+      cloud, walls, wall_points.indices, wall_points.wall, crossings, seen, OpeningOptions{});
+  ASSERT_EQ(filled.size(), 2u);
+  EXPECT_NEAR(filled[0].z0, seen[0].z0, 1e-9);  // fully seen: unchanged
+  // 1.0 m tall like the reference: z0 = 1.2 − 1.0 (the hole goes on to z = 0).
+  EXPECT_NEAR(filled[1].z0, 0.2, 0.06);
+  EXPECT_NEAR(filled[1].z1, seen[1].z1, 1e-9);
 }
 
 TEST(OpeningTest, SeasonIsVotedByTheOpeningsNotByTheLargerTail) {
@@ -492,7 +598,7 @@ TEST(OpeningTest, InvalidOptionsAreRejected) {
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("shadow_void_fraction"), std::string::npos);
   options = OpeningOptions{};
-  options.shadow_fill_size_m = -1.0;
+  options.shadow_void_fraction = -1.0;
   EXPECT_FALSE(options.IsValid(&error));
   WindowRectOptions rect;
   rect.opening.link_cells = 0;

@@ -27,35 +27,31 @@ struct OpeningOptions {
   int link_cells = 2;              // occupied cells at most this many cells apart connect
   std::size_t min_crossings = 40;  // smaller components are noise (mixed returns)
   double trim_quantile = 0.002;    // extents: this / 1 − this quantile of the crossings
-  // Added (session 4), BridgeOccludedGaps: openings of one wall at most
-  // bridge_max_gap_m apart along it, overlapping in z by at least
-  // bridge_min_z_overlap of the lower one, merge when fewer than
-  // bridge_max_wall_fraction of the rays aimed at the gap between them end on
-  // the wall (within ± bridge_wall_band_m of its plane) and at least
-  // bridge_min_rays such rays exist, and the merged opening is at most
-  // bridge_max_width_m wide (a box against the wall between two windows hides
-  // the gap too: regression_gen_0002 w3/w4, 3.21 m merged; the generator's
-  // windows are at most 1.8 m wide). 0 gap disables bridging.
-  double bridge_max_gap_m = 0.4;
-  double bridge_max_width_m = 2.0;
-  double bridge_min_z_overlap = 0.5;
+  // BridgeOccludedGaps: consecutive openings of one wall merge when the gap
+  // between them is at most as wide as the wider of the two, both span the
+  // same heights (z0 and z1 each within bridge_z_tolerance_cells · cell_m: an
+  // object in front of one window hides a vertical strip of all of it, while
+  // two windows side by side have their own sill and head), and fewer than
+  // bridge_max_wall_fraction of the rays aimed at the gap end on the wall
+  // (within ± bridge_wall_band_m of its plane) with at least bridge_min_rays
+  // such rays. false: no bridging.
+  bool bridge_gaps = true;
+  int bridge_z_tolerance_cells = 2;
   double bridge_max_wall_fraction = 0.2;
   double bridge_wall_band_m = 0.05;
   std::size_t bridge_min_rays = 20;
-  // Added (session 5): a gap with fewer than bridge_min_rays returns of which
-  // none is on the wall is bridged too (subject to the width and z tests): no
-  // ray saw a wall there. Measured: regression_gen_0019 w5, a closed window
-  // whose middle third returned nothing (the beams through the glass went to
-  // the sky), leaving two openings 0.11 m apart; the left one alone was the
-  // detection (IoU 0.48). false: such gaps stay.
+  // A gap with fewer than bridge_min_rays returns of which none is on the wall
+  // is bridged too (subject to the width and height tests): no ray saw a wall
+  // there (a closed window whose middle returned nothing, the beams through
+  // the glass going on to the sky). false: such gaps stay.
   bool bridge_void_gaps = true;
-  // Added (session 5), FillShadowedOpenings: an opening at least
-  // shadow_min_extent_m in both directions whose side borders a part of its
-  // wall that no ray reached (fewer than shadow_void_fraction of the grid cells
-  // of each strip beyond it hold a wall point or a crossing) is extended into
-  // that shadow, cell_m by cell_m, while its extent in that direction is below
-  // shadow_fill_size_m (0 disables). See FillShadowedOpenings.
-  double shadow_fill_size_m = 1.2;
+  // FillShadowedOpenings: an opening at least shadow_min_extent_m in both
+  // directions whose side borders a part of its wall that no ray reached
+  // (at least shadow_void_fraction of the grid cells of each strip beyond it
+  // hold no wall point and no crossing) is extended into that shadow, cell_m
+  // by cell_m, up to the reference size of the room's windows (see
+  // FillShadowedOpenings). false: no filling.
+  bool fill_shadows = true;
   double shadow_min_extent_m = 0.15;
   double shadow_void_fraction = 0.8;
   // A void cell counts as shadow only when some station is farther from it
@@ -92,43 +88,41 @@ std::vector<WallCrossing> ComputeWallCrossings(const ThermalCloud& cloud, const 
 std::vector<Opening> FindOpenings(const std::vector<WallCrossing>& crossings,
                                   const OpeningOptions& options);
 
-// Added (session 4): merges neighbouring openings of one wall that an object in
-// front of the wall splits, so one window is one opening. The sash of an open
-// window swung into the room hides a vertical strip of its own opening from
-// the station: the opening's crossings form two parts 0.15–0.25 m apart
-// (measured: regression_gen_0004 w1, 0037 w1, 0045 w1). Two real windows are
-// as close (gen_0029 w2/w3, 0.21 m), so the gap's width does not tell them
-// apart; what does is where the rays aimed at the gap end: on the wall strip
-// between two windows, or in front of the wall on the sash (see the bridge_*
+// Merges neighbouring openings of one wall that an object in front of the
+// wall splits, so one window is one opening. The sash of an open window swung
+// into the room hides a vertical strip of its own opening from the station:
+// the opening's crossings form two parts a sash's projection apart, with the
+// same sill and head. Two real windows can be as close, so the gap's width
+// does not tell them apart; what does is where the rays aimed at the gap end
+// (on the wall strip between two windows, or in front of the wall on the
+// sash) and whether both parts span the same heights (see the bridge_*
 // options). One pass over the points (O(points · openings)); the result is
 // ordered like FindOpenings'. Precondition: walls.ok, cloud.IsConsistent().
 std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallResult& walls,
                                         std::vector<Opening> openings,
                                         const OpeningOptions& options);
 
-// Added (session 5): openings partly hidden by an object in front of the wall
-// are extended into its shadow. An object between the station and a window
-// (a cabinet, a box) leaves a region of the wall that no ray reached: no wall
-// point, no crossing. The opening then ends at the shadow's edge, not at the
-// window's, and covers 30–50 % of the window (measured, session 4: damaged
-// and tilted windows regression_gen_0000 w4, 0033 w5, 0053 w4, 0059 w3, open
-// gen_0004 w3; their rectangles missed IoU 0.5 and counted as a miss and a false
-// detection each). The scan cannot tell how far the window goes on in the
-// shadow; the estimate is the typical window size shadow_fill_size_m (1.2 m,
-// the middle of the generator's 0.6–1.8 m × 0.8–1.6 m and of common windows),
-// never beyond the shadow (a strip with a wall point or a crossing in more than
-// 1 − shadow_void_fraction of its cells stops it), the wall's seen extent, or
-// another opening. Void within the scanner's minimum range of every station is
-// no shadow: the wall there returns nothing by itself, while glass still
-// leaves crossings (the beams return from outdoors), so a window that ends at
-// such void ends there (measured: regression_gen_0049 w4, station 1.15 m from
-// the wall; the minimum range is the 0.1 % quantile of the point ranges). An opening bordered by
-// seen wall or reveal (every fully seen window) is unchanged. Sides along the wall (u) first, then
-// z, two void strips ahead required per step. One pass over the wall points (session 6: before,
-// two per wall with openings) and one over the crossings per such wall, on a cell_m grid (coarser
-// beyond ~4 million cells). wall_indices / wall_of: the
-// wall filter's points and walls; crossings: ComputeWallCrossings' output. Order of the openings is
-// kept.
+// Openings partly hidden by an object in front of the wall are extended into
+// its shadow. An object between the station and a window (a cabinet, a box)
+// leaves a region of the wall that no ray reached: no wall point, no
+// crossing. The opening then ends at the shadow's edge, not at the window's.
+// The scan cannot tell how far the window goes on in the shadow; the estimate
+// comes from the room itself: an opening is extended along u (then z) while
+// its extent is below the median width (height) of the room's fully seen
+// openings (those no side of which borders a shadow) and never beyond the
+// shadow (a strip with a wall point or a crossing in more than
+// 1 − shadow_void_fraction of its cells stops it, two void strips ahead are
+// required per step), the wall's seen extent, or another opening. Without a
+// fully seen opening in the room the shadow's end is the only bound. Void
+// within the scanner's minimum range of every station is no shadow: the wall
+// there returns nothing by itself, while glass still leaves crossings, so a
+// window that ends at such void ends there (the minimum range is the 0.1 %
+// quantile of the point ranges). An opening bordered by seen wall or reveal
+// (every fully seen window) is unchanged. One pass over the wall points and
+// one over the crossings per wall with openings, on a cell_m grid (coarser
+// beyond ~4 million cells). wall_indices / wall_of: the wall filter's points
+// and walls; crossings: ComputeWallCrossings' output. Order of the openings
+// is kept.
 std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallResult& walls,
                                           const std::vector<std::uint32_t>& wall_indices,
                                           const std::vector<int>& wall_of,
@@ -136,7 +130,7 @@ std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallR
                                           std::vector<Opening> openings,
                                           const OpeningOptions& options);
 
-// Added (session 5): the season the windows' temperatures show, decided from
+// The season the windows' temperatures show, decided from
 // the openings rather than from the size of the temperature tails. The tail
 // count of ThresholdTemperatures (Season::kAuto) is fooled by warm walls: the
 // air rising above a 56–64 °C heater warms more wall than two windows cool
