@@ -13,13 +13,12 @@ namespace thermo::core {
 
 bool WindowRectOptions::IsValid(std::string* error) const {
   if (!(quantile >= 0.0 && quantile < 0.25) || !(core_fraction >= 0.0 && core_fraction < 1.0) ||
-      !(merge_gap_m >= 0.0) || !(min_width_m >= 0.0) || !(min_height_m >= 0.0) ||
-      !(max_wall_distance_m > 0.0) || samples_per_window < 1 ||
+      !(merge_gap_m >= 0.0) || !(max_wall_distance_m > 0.0) || samples_per_window < 1 ||
       !(min_opening_overlap > 0.0 && min_opening_overlap <= 1.0) ||
       !(orphan_min_contrast_k >= 0.0)) {
     if (error)
       *error =
-          "window_rect: quantile must be in [0, 0.25), gaps/sizes >= 0, "
+          "window_rect: quantile must be in [0, 0.25), merge_gap_m >= 0, "
           "max_wall_distance_m > 0, samples_per_window >= 1, min_opening_overlap in (0, 1], "
           "orphan_min_contrast_k >= 0";
     return false;
@@ -29,6 +28,10 @@ bool WindowRectOptions::IsValid(std::string* error) const {
 
 double WallU(const WallLine& wall, const Eigen::Vector3f& point) {
   return -wall.normal.y() * point.x() + wall.normal.x() * point.y();
+}
+
+double MinWindowSize(const OpeningOptions& opening) {
+  return 2.0 * opening.link_cells * opening.cell_m;
 }
 
 Eigen::Vector3d WallPoint(const WallLine& wall, double u, double z) {
@@ -335,6 +338,7 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
                                   const WindowRectOptions& options,
                                   const std::vector<WallCrossing>* given_crossings) {
   WindowRectResult result;
+  const double min_size = MinWindowSize(options.opening);
   // Median temperature of each wall's points outside the clusters (subsampled
   // to at most ~200 000).
   std::array<double, 4> wall_median_c;
@@ -420,7 +424,7 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     // median temperature by at least orphan_min_contrast_k.
     for (std::size_t j = 0; j < openings.size(); ++j) {
       const Opening& o = openings[j];
-      if (owned[j] || o.u1 - o.u0 < options.min_width_m || o.z1 - o.z0 < options.min_height_m ||
+      if (owned[j] || o.u1 - o.u0 < min_size || o.z1 - o.z0 < min_size ||
           !std::isfinite(wall_median_c[o.wall]))
         continue;
       const WallLine& wall = walls.walls[o.wall];
@@ -465,7 +469,7 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     }
     if (!rect.points.empty())
       distance = std::abs(distance / static_cast<double>(rect.points.size()));
-    if (rect.u1 - rect.u0 < options.min_width_m || rect.z1 - rect.z0 < options.min_height_m ||
+    if (rect.u1 - rect.u0 < min_size || rect.z1 - rect.z0 < min_size ||
         (!rect.snapped && distance > options.max_wall_distance_m)) {
       ++result.dropped;
       continue;

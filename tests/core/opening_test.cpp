@@ -503,7 +503,6 @@ TEST(OpeningTest, PiecesTouchingTheOpeningJoinItsWindow) {
   WindowRectOptions options;
   options.merge_gap_m = 0.05;  // the strip is 10 cm above the cluster below: no plain merge
   options.core_fraction = 0.0;
-  options.min_width_m = 0.25;  // keep the 0.28 m strip on its own (default 0.4 drops it)
   options.use_openings = false;
   EXPECT_EQ(
       FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options)

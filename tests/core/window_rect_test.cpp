@@ -127,6 +127,39 @@ TEST(WindowRectTest, CoreContrastIgnoresColdAirBelowAnOpenWindowButKeepsDamagedG
   EXPECT_NEAR(result.windows[0].corners_data[2].z(), 1.2, 0.03);
 }
 
+TEST(WindowRectTest, ANarrowWindowWithAHoleIsKeptASmallerColdPatchIsDropped) {
+  // A 0.3 m wide window (y 0..0.3, z 0.2..1.2) in a seen wall, its hole given
+  // as ray crossings; a 0.15 m cold patch without a hole beside it.
+  Fixture f;
+  const auto in = [](double y, double z, double y0, double y1, double z0, double z1) {
+    return y > y0 - 1e-9 && y < y1 + 1e-9 && z > z0 - 1e-9 && z < z1 + 1e-9;
+  };
+  std::vector<std::uint32_t> glass, patch;
+  std::vector<WallCrossing> crossings;
+  for (double y = -1.5; y <= 2.0 + 1e-9; y += 0.01) {
+    for (double z = -1.0; z <= 1.5 + 1e-9; z += 0.01) {
+      const bool window = in(y, z, 0.0, 0.3, 0.2, 1.2);
+      const bool cold = in(y, z, 1.0, 1.15, 0.5, 0.65);
+      const auto added = f.Add(y, y, z, z, window ? 15.0f : cold ? 17.0f : 21.0f);
+      if (window) glass.push_back(added[0]);
+      if (cold) patch.push_back(added[0]);
+      if (window) crossings.push_back({0, -y, z, added[0]});
+    }
+  }
+  ClusteringResult clusters;
+  clusters.ok = true;
+  clusters.clusters = {glass, patch};
+  const WindowRectOptions options;
+  EXPECT_NEAR(MinWindowSize(options.opening), 0.2, 1e-12);
+  const WindowRectResult result = FitWindowRectangles(f.cloud, clusters, testing::AxisRoomWalls(),
+                                                      f.wall_points, options, crossings);
+  EXPECT_EQ(result.openings, 1u);
+  EXPECT_EQ(result.dropped, 1u);  // the patch
+  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_NEAR(result.windows[0].corners_data[0].y(), 0.3, 0.02);
+  EXPECT_NEAR(result.windows[0].corners_data[1].y(), 0.0, 0.02);
+}
+
 TEST(WindowRectTest, SamplesSkipNanTemperatures) {
   Fixture f;
   auto glass = f.Add(-0.6, 0.6, 0.0, 1.2, 15.0f);

@@ -11,7 +11,7 @@
 //    pieces); rectangles are then snapped to the holes in the wall that the
 //    rays through the window leave (opening.h) — the cold air below an open
 //    window is cold but not a hole; rectangles that are too small or not on a
-//    wall are dropped. Session 5: split openings with a void gap are bridged,
+//    wall are dropped. Split openings are bridged (BridgeOccludedGaps),
 //    openings partly hidden by an object are extended into its shadow
 //    (FillShadowedOpenings), and an opening no rectangle owns goes to a
 //    touching rectangle without one (claim_touching_openings).
@@ -43,11 +43,8 @@ struct WindowRectOptions {
   // keeps the glass of a damaged window whose leaks are colder still). 0 = all.
   double core_fraction = 0.35;
   double merge_gap_m = 0.15;  // kRobust: merge rectangles closer than this on one wall
-  // kRobust: narrower (lower) rectangles are dropped: a room's window is at
-  // least ~0.4 m in each direction (the scenario generator draws 0.6–1.8 m ×
-  // 0.8–1.6 m); smaller cold patches are heater shadows, sash gaps, corners.
-  double min_width_m = 0.4;
-  double min_height_m = 0.4;
+  // kRobust: rectangles narrower or lower than MinWindowSize(opening) are
+  // dropped (see there).
   double max_wall_distance_m = 0.4;  // kRobust: cluster mean farther from its wall: dropped
   int samples_per_window = 64;       // octree subsample size
   std::uint64_t seed = 0;
@@ -59,7 +56,7 @@ struct WindowRectOptions {
   // rectangle without any opening keeps its temperature extents.
   bool use_openings = true;
   double min_opening_overlap = 0.3;
-  // Added (session 5), kRobust: an opening no rectangle overlaps by
+  // kRobust: an opening no rectangle overlaps by
   // min_opening_overlap goes to a rectangle without an opening that touches it
   // (opening grown by merge_gap_m), e.g. the cold air below an open window;
   // false: such a rectangle stays a window of its own beside an orphan opening.
@@ -67,16 +64,16 @@ struct WindowRectOptions {
   // kRobust: an opening no rectangle owns becomes a window when the median
   // temperature of the wall points inside it differs from the wall's
   // reference temperature by at least this (a closed window the threshold
-  // missed). Session 4: 0 (was 1 K): a hole in the wall that rays pass through
-  // is a window whatever its contrast — closed low-U glazing at a small ΔT
-  // differs from the wall by 0.3–0.7 K (measured: regression_gen_0052 w2,
-  // 0055 w2, 0018 w2), below any contrast threshold; the labeling decides.
+  // missed). 0: a hole in the wall that rays pass through is a window
+  // whatever its contrast — closed low-U glazing at a small ΔT differs from
+  // the wall by 0.3–0.7 K (measured: regression_gen_0052 w2, 0055 w2, 0018
+  // w2), below any contrast threshold; the labeling decides.
   // With 0 the opening needs no wall point with a temperature either (a window
   // within the scanner's 1.5 m minimum range has none: gen_0039 w4,
   // station_near_wall w1); with > 0 it needs at least 20.
   double orphan_min_contrast_k = 0.0;
   OpeningOptions opening;
-  // Added (session 4), kRobust: each wall's own temperature, the reference of
+  // kRobust: each wall's own temperature, the reference of
   // the core contrast and the orphan test. NaN (default): the median of the
   // wall's points outside the clusters. DetectWindows passes the threshold
   // stage's ThresholdResult::wall_reference_c.
@@ -100,6 +97,12 @@ double WallU(const WallLine& wall, const Eigen::Vector3f& point);
 
 // The point of wall at along-wall coordinate u and height z, frame D.
 Eigen::Vector3d WallPoint(const WallLine& wall, double u, double z);
+
+// The smallest window (width and height) the robust rectangles keep: two
+// link distances of the hole map (2 · link_cells · cell_m), the smallest
+// extent at which the map tells a hole from the mixed returns along an
+// object's edge; smaller cold patches are sash gaps and corners.
+double MinWindowSize(const OpeningOptions& opening);
 
 // Rectangles and subsamples of clusters. Preconditions: walls.ok, the
 // clusters index cloud, wall_points was computed on the same cloud and walls.
