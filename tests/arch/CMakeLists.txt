@@ -31,3 +31,33 @@ add_test(NAME arch_checker_detects_violation
 set_tests_properties(arch_checker_detects_violation PROPERTIES WILL_FAIL TRUE)
 set_tests_properties(arch_core_dependencies arch_hw_dependencies arch_checker_detects_violation
   PROPERTIES LABELS unit)
+
+# No core/ literal copies a simulator model constant or a scenario-generator
+# default (check_copied_constants.py; the allow-list explains the numbers that
+# are equal by coincidence or come from the paper).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_copied_constants.py)
+  add_test(NAME arch_copied_constants
+    COMMAND Python3::Interpreter ${_check} ${PROJECT_SOURCE_DIR}
+      ${CMAKE_CURRENT_SOURCE_DIR}/copied_constants_allow.txt)
+  # The check fails on copies (fixture) and on an allow-list entry that
+  # matches nothing.
+  add_test(NAME arch_copied_constants_detects_copies
+    COMMAND Python3::Interpreter ${_check} ${PROJECT_SOURCE_DIR}
+      ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/empty_allow.txt
+      ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/copied_core)
+  add_test(NAME arch_copied_constants_detects_stale_entries
+    COMMAND Python3::Interpreter ${_check} ${PROJECT_SOURCE_DIR}
+      ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/stale_allow.txt
+      ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/empty_core)
+  # Each must report its problems (a crash of the script would not).
+  set_tests_properties(arch_copied_constants_detects_copies PROPERTIES
+    PASS_REGULAR_EXPRESSION "copies.h:6: literal 6e-2.*copies.h:7: literal 1.8.*copies.h:8: literal .35.* 3 problem")
+  set_tests_properties(arch_copied_constants_detects_stale_entries PROPERTIES
+    PASS_REGULAR_EXPRESSION "opening.cpp, 1.8\\) matches no literal.* 1 problem")
+  set_tests_properties(arch_copied_constants arch_copied_constants_detects_copies
+    arch_copied_constants_detects_stale_entries PROPERTIES LABELS unit)
+else()
+  message(WARNING "python3 not found: arch_copied_constants is not registered")
+endif()
