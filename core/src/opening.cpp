@@ -164,6 +164,43 @@ std::vector<Opening> FindOpenings(const std::vector<WallCrossing>& crossings,
   return openings;
 }
 
+namespace {
+
+// The gap between openings[left] and openings[left + 1] of one wall and the
+// rays aimed at it (their extended ray meets the wall plane inside it).
+struct Gap {
+  std::size_t left;
+  double u0, u1, z0, z1;
+  std::size_t wall_rays = 0, other_rays = 0;  // ending within ± band of the plane / elsewhere
+};
+
+void CountGapRays(const ThermalCloud& cloud, const WallResult& walls,
+                  const std::vector<Opening>& openings, double band_m, std::vector<Gap>* gaps) {
+  const bool has_stations = !cloud.station.empty() && cloud.station.size() == cloud.size();
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d p = cloud.points_data[i].cast<double>();
+    Eigen::Vector3d o = Eigen::Vector3d::Zero();
+    if (has_stations && cloud.station[i] < cloud.station_origins_data.size())
+      o = cloud.station_origins_data[cloud.station[i]].cast<double>();
+    for (Gap& gap : *gaps) {
+      const WallLine& wall = walls.walls[openings[gap.left].wall];
+      const double so = wall.normal.dot(o.head<2>()) - wall.offset;
+      const double sp = wall.normal.dot(p.head<2>()) - wall.offset;
+      // The ray (extended) meets the plane ahead of the origin.
+      if (!(so > 0.0) || !(so - sp > 1e-9)) continue;
+      const Eigen::Vector3d c = o + (so / (so - sp)) * (p - o);
+      const double u = WallU(wall, c.cast<float>());
+      if (u < gap.u0 || u > gap.u1 || c.z() < gap.z0 || c.z() > gap.z1) continue;
+      if (std::abs(sp) <= band_m)
+        ++gap.wall_rays;
+      else
+        ++gap.other_rays;
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallResult& walls,
                                         std::vector<Opening> openings,
                                         const OpeningOptions& options) {
@@ -172,11 +209,6 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
   std::sort(openings.begin(), openings.end(), [](const Opening& a, const Opening& b) {
     return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
   });
-  struct Gap {
-    std::size_t left;  // openings[left] and openings[left + 1]
-    double u0, u1, z0, z1;
-    std::size_t wall_rays = 0, other_rays = 0;
-  };
   std::vector<Gap> gaps;
   for (std::size_t j = 0; j + 1 < openings.size(); ++j) {
     const Opening& a = openings[j];
@@ -190,27 +222,7 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
     gaps.push_back({j, a.u1, b.u0, std::max(a.z0, b.z0), std::min(a.z1, b.z1)});
   }
   if (gaps.empty()) return openings;
-  const bool has_stations = !cloud.station.empty() && cloud.station.size() == cloud.size();
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3d p = cloud.points_data[i].cast<double>();
-    Eigen::Vector3d o = Eigen::Vector3d::Zero();
-    if (has_stations && cloud.station[i] < cloud.station_origins_data.size())
-      o = cloud.station_origins_data[cloud.station[i]].cast<double>();
-    for (Gap& gap : gaps) {
-      const WallLine& wall = walls.walls[openings[gap.left].wall];
-      const double so = wall.normal.dot(o.head<2>()) - wall.offset;
-      const double sp = wall.normal.dot(p.head<2>()) - wall.offset;
-      // The ray (extended) meets the plane ahead of the origin.
-      if (!(so > 0.0) || !(so - sp > 1e-9)) continue;
-      const Eigen::Vector3d c = o + (so / (so - sp)) * (p - o);
-      const double u = WallU(wall, c.cast<float>());
-      if (u < gap.u0 || u > gap.u1 || c.z() < gap.z0 || c.z() > gap.z1) continue;
-      if (std::abs(sp) <= options.bridge_wall_band_m)
-        ++gap.wall_rays;
-      else
-        ++gap.other_rays;
-    }
-  }
+  CountGapRays(cloud, walls, openings, options.bridge_wall_band_m, &gaps);
   // Merge from the right so that the indices of earlier gaps stay valid.
   for (auto it = gaps.rbegin(); it != gaps.rend(); ++it) {
     const std::size_t rays = it->wall_rays + it->other_rays;

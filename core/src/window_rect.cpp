@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "geometry_util.h"
 #include "thermo/core/octree.h"
@@ -331,37 +332,39 @@ WindowRectResult PaperRectangles(const ThermalCloud& cloud, const ClusteringResu
   return result;
 }
 
-// given_crossings: the walls' ray crossings when the caller has them
-// (CrossingOptions); nullptr computes them here.
-WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
-                                  const WallResult& walls, const WallFilterResult& wall_points,
-                                  const WindowRectOptions& options,
-                                  const std::vector<WallCrossing>* given_crossings) {
-  WindowRectResult result;
-  const double min_size = MinWindowSize(options.opening);
-  // Median temperature of each wall's points outside the clusters (subsampled
-  // to at most ~200 000).
+// Median temperature of each wall's points outside the clusters (subsampled
+// to at most ~200 000); a given reference (the threshold's one-sided wall
+// temperature) wins.
+std::array<double, 4> WallTemperatures(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                       const WallFilterResult& wall_points,
+                                       const WindowRectOptions& options) {
   std::array<double, 4> wall_median_c;
   wall_median_c.fill(std::numeric_limits<double>::quiet_NaN());
-  {
-    // Clustered (window) points do not count towards the wall's temperature.
-    std::vector<char> clustered(cloud.size(), 0);
-    for (const auto& cluster : clusters.clusters)
-      for (const std::uint32_t i : cluster) clustered[i] = 1;
-    std::array<std::vector<double>, 4> temps;
-    const std::size_t stride = std::max<std::size_t>(1, wall_points.indices.size() / 200000);
-    for (std::size_t j = 0; j < wall_points.indices.size(); j += stride) {
-      if (clustered[wall_points.indices[j]]) continue;
-      const float t = cloud.temperature_c[wall_points.indices[j]];
-      const int k = wall_points.wall[j];
-      if (std::isfinite(t) && k >= 0 && k < 4) temps[k].push_back(t);
-    }
-    for (int k = 0; k < 4; ++k)
-      if (!temps[k].empty()) wall_median_c[k] = internal::Quantile(&temps[k], 0.5);
+  // Clustered (window) points do not count towards the wall's temperature.
+  std::vector<char> clustered(cloud.size(), 0);
+  for (const auto& cluster : clusters.clusters)
+    for (const std::uint32_t i : cluster) clustered[i] = 1;
+  std::array<std::vector<double>, 4> temps;
+  const std::size_t stride = std::max<std::size_t>(1, wall_points.indices.size() / 200000);
+  for (std::size_t j = 0; j < wall_points.indices.size(); j += stride) {
+    if (clustered[wall_points.indices[j]]) continue;
+    const float t = cloud.temperature_c[wall_points.indices[j]];
+    const int k = wall_points.wall[j];
+    if (std::isfinite(t) && k >= 0 && k < 4) temps[k].push_back(t);
   }
-  // A given reference (the threshold's one-sided wall temperature) wins.
+  for (int k = 0; k < 4; ++k)
+    if (!temps[k].empty()) wall_median_c[k] = internal::Quantile(&temps[k], 0.5);
   for (int k = 0; k < 4; ++k)
     if (std::isfinite(options.wall_reference_c[k])) wall_median_c[k] = options.wall_reference_c[k];
+  return wall_median_c;
+}
+
+// One rectangle per cluster, those on the same wall that overlap or nearly
+// touch (merge_gap_m) merged; the label pool starts as the rectangle.
+std::vector<Rect> ClusterRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                    const WallResult& walls, const WindowRectOptions& options,
+                                    const std::array<double, 4>& wall_median_c,
+                                    WindowRectResult* result) {
   std::vector<Rect> rects;
   for (const auto& cluster : clusters.clusters) {
     if (cluster.empty()) continue;
@@ -371,7 +374,6 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     RobustExtents(cloud, walls, options.quantile, wall_median_c, options.core_fraction, &rect);
     rects.push_back(std::move(rect));
   }
-  // Merge rectangles on the same wall that overlap or nearly touch.
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t i = 0; i < rects.size() && !changed; ++i) {
@@ -396,7 +398,7 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
         merged.z1 = std::max({merged.z1, a.z1, b.z1});
         rects[i] = std::move(merged);
         rects.erase(rects.begin() + static_cast<long>(j));
-        ++result.merged;
+        ++result->merged;
         changed = true;
       }
     }
@@ -407,55 +409,89 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     rect.pz0 = rect.z0;
     rect.pz1 = rect.z1;
   }
-  if (options.use_openings) {
-    const OpeningOptions opening = CrossingOptions(options, wall_points);
-    std::vector<WallCrossing> computed;
-    if (given_crossings == nullptr) computed = ComputeWallCrossings(cloud, walls, opening);
-    const std::vector<WallCrossing>& crossings =
-        given_crossings != nullptr ? *given_crossings : computed;
-    const std::vector<Opening> openings = FillShadowedOpenings(
-        cloud, walls, wall_points.indices, wall_points.wall, crossings,
-        BridgeOccludedGaps(cloud, walls, FindOpenings(crossings, opening), opening), opening);
-    result.openings = openings.size();
-    std::vector<char> owned;
-    rects = SnapToOpenings(std::move(rects), openings, options, &result, &owned);
-    // An opening no cold cluster claimed (a closed window with little
-    // contrast) is a window when its wall points differ from the wall's
-    // median temperature by at least orphan_min_contrast_k.
-    for (std::size_t j = 0; j < openings.size(); ++j) {
-      const Opening& o = openings[j];
-      if (owned[j] || o.u1 - o.u0 < min_size || o.z1 - o.z0 < min_size ||
-          !std::isfinite(wall_median_c[o.wall]))
-        continue;
-      const WallLine& wall = walls.walls[o.wall];
-      Rect orphan;
-      std::vector<double> temps;
-      for (std::size_t k = 0; k < wall_points.indices.size(); ++k) {
-        if (wall_points.wall[k] != o.wall) continue;
-        const std::uint32_t i = wall_points.indices[k];
-        const Eigen::Vector3f& p = cloud.points_data[i];
-        const double u = WallU(wall, p);
-        if (u < o.u0 || u > o.u1 || p.z() < o.z0 || p.z() > o.z1) continue;
-        orphan.points.push_back(i);
-        if (std::isfinite(cloud.temperature_c[i])) temps.push_back(cloud.temperature_c[i]);
-      }
-      // Without a contrast test the hole alone decides: a window within the
-      // scanner's minimum range leaves no point on its glass, only the rays
-      // through it (it is then labelled from whatever wall points it holds).
-      if (options.orphan_min_contrast_k > 0.0 &&
-          (temps.size() < 20 || std::abs(internal::Quantile(&temps, 0.5) - wall_median_c[o.wall]) <
-                                    options.orphan_min_contrast_k))
-        continue;
-      orphan.wall = o.wall;
-      orphan.u0 = orphan.pu0 = o.u0;
-      orphan.u1 = orphan.pu1 = o.u1;
-      orphan.z0 = orphan.pz0 = o.z0;
-      orphan.z1 = orphan.pz1 = o.z1;
-      orphan.snapped = true;
-      rects.push_back(std::move(orphan));
-      ++result.snapped;
-    }
+  return rects;
+}
+
+// An opening no cold cluster claimed (a closed window with little contrast)
+// as a window rectangle, or nothing when orphan_min_contrast_k > 0 and its
+// wall points differ from the wall's temperature by less.
+std::optional<Rect> OrphanWindow(const ThermalCloud& cloud, const WallResult& walls,
+                                 const WallFilterResult& wall_points, const Opening& o,
+                                 double wall_median_c, const WindowRectOptions& options) {
+  const WallLine& wall = walls.walls[o.wall];
+  Rect orphan;
+  std::vector<double> temps;
+  for (std::size_t k = 0; k < wall_points.indices.size(); ++k) {
+    if (wall_points.wall[k] != o.wall) continue;
+    const std::uint32_t i = wall_points.indices[k];
+    const Eigen::Vector3f& p = cloud.points_data[i];
+    const double u = WallU(wall, p);
+    if (u < o.u0 || u > o.u1 || p.z() < o.z0 || p.z() > o.z1) continue;
+    orphan.points.push_back(i);
+    if (std::isfinite(cloud.temperature_c[i])) temps.push_back(cloud.temperature_c[i]);
   }
+  // Without a contrast test the hole alone decides: a window within the
+  // scanner's minimum range leaves no point on its glass, only the rays
+  // through it (it is then labelled from whatever wall points it holds).
+  if (options.orphan_min_contrast_k > 0.0 &&
+      (temps.size() < 20 ||
+       std::abs(internal::Quantile(&temps, 0.5) - wall_median_c) < options.orphan_min_contrast_k))
+    return std::nullopt;
+  orphan.wall = o.wall;
+  orphan.u0 = orphan.pu0 = o.u0;
+  orphan.u1 = orphan.pu1 = o.u1;
+  orphan.z0 = orphan.pz0 = o.z0;
+  orphan.z1 = orphan.pz1 = o.z1;
+  orphan.snapped = true;
+  return orphan;
+}
+
+// Snaps the rectangles to the walls' openings and adds the orphan openings.
+void UseOpenings(const ThermalCloud& cloud, const WallResult& walls,
+                 const WallFilterResult& wall_points, const WindowRectOptions& options,
+                 const std::array<double, 4>& wall_median_c,
+                 const std::vector<WallCrossing>* given_crossings, std::vector<Rect>* rects,
+                 WindowRectResult* result) {
+  const OpeningOptions opening = CrossingOptions(options, wall_points);
+  std::vector<WallCrossing> computed;
+  if (given_crossings == nullptr) computed = ComputeWallCrossings(cloud, walls, opening);
+  const std::vector<WallCrossing>& crossings =
+      given_crossings != nullptr ? *given_crossings : computed;
+  const std::vector<Opening> openings = FillShadowedOpenings(
+      cloud, walls, wall_points.indices, wall_points.wall, crossings,
+      BridgeOccludedGaps(cloud, walls, FindOpenings(crossings, opening), opening), opening);
+  result->openings = openings.size();
+  std::vector<char> owned;
+  *rects = SnapToOpenings(std::move(*rects), openings, options, result, &owned);
+  const double min_size = MinWindowSize(options.opening);
+  for (std::size_t j = 0; j < openings.size(); ++j) {
+    const Opening& o = openings[j];
+    if (owned[j] || o.u1 - o.u0 < min_size || o.z1 - o.z0 < min_size ||
+        !std::isfinite(wall_median_c[o.wall]))
+      continue;
+    std::optional<Rect> orphan =
+        OrphanWindow(cloud, walls, wall_points, o, wall_median_c[o.wall], options);
+    if (!orphan) continue;
+    rects->push_back(std::move(*orphan));
+    ++result->snapped;
+  }
+}
+
+// given_crossings: the walls' ray crossings when the caller has them
+// (CrossingOptions); nullptr computes them here.
+WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
+                                  const WallResult& walls, const WallFilterResult& wall_points,
+                                  const WindowRectOptions& options,
+                                  const std::vector<WallCrossing>* given_crossings) {
+  WindowRectResult result;
+  const double min_size = MinWindowSize(options.opening);
+  const std::array<double, 4> wall_median_c =
+      WallTemperatures(cloud, clusters, wall_points, options);
+  std::vector<Rect> rects =
+      ClusterRectangles(cloud, clusters, walls, options, wall_median_c, &result);
+  if (options.use_openings)
+    UseOpenings(cloud, walls, wall_points, options, wall_median_c, given_crossings, &rects,
+                &result);
   std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) {
     return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
   });
