@@ -15,6 +15,7 @@ namespace thermo::core {
 bool OpeningOptions::IsValid(std::string* error) const {
   if (!(beyond_m >= 0.0) || !(lateral_margin_m >= 0.0) || !(cell_m > 0.0) || link_cells < 1 ||
       link_cells > 8 || !(trim_quantile >= 0.0 && trim_quantile < 0.25) ||
+      !(bridge_min_z_overlap > 0.0 && bridge_min_z_overlap <= 1.0) ||
       bridge_z_tolerance_cells < 0 ||
       !(bridge_max_wall_fraction >= 0.0 && bridge_max_wall_fraction <= 1.0) ||
       !(bridge_wall_band_m > 0.0) || !(shadow_min_extent_m >= 0.0) ||
@@ -23,7 +24,8 @@ bool OpeningOptions::IsValid(std::string* error) const {
     if (error)
       *error =
           "opening: beyond_m and lateral_margin_m must be >= 0, cell_m > 0, link_cells in "
-          "[1, 8], trim_quantile in [0, 0.25), bridge_z_tolerance_cells >= 0, "
+          "[1, 8], trim_quantile in [0, 0.25), bridge_min_z_overlap in (0, 1], "
+          "bridge_z_tolerance_cells >= 0, "
           "bridge_max_wall_fraction in [0, 1], bridge_wall_band_m > 0, shadow_min_extent_m "
           ">= 0, shadow_void_fraction in (0, 1], shadow_min_range_margin_m >= 0";
     return false;
@@ -213,11 +215,14 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
   for (std::size_t j = 0; j + 1 < openings.size(); ++j) {
     const Opening& a = openings[j];
     const Opening& b = openings[j + 1];
-    // The gap no wider than the wider part, both parts with the same sill and
-    // head (an occluder hides a vertical strip of one window).
+    // The gap no wider than the wider part, the parts overlapping in z and
+    // sharing the sill or the head (an occluder hides a vertical strip of one
+    // window; the parallax of a sash may shorten one part at one end).
     const double z_tolerance = options.bridge_z_tolerance_cells * options.cell_m;
+    const double z_overlap = std::min(a.z1, b.z1) - std::max(a.z0, b.z0);
     if (a.wall != b.wall || b.u0 <= a.u1 || b.u0 - a.u1 > std::max(a.u1 - a.u0, b.u1 - b.u0) ||
-        std::abs(a.z0 - b.z0) > z_tolerance || std::abs(a.z1 - b.z1) > z_tolerance)
+        z_overlap < options.bridge_min_z_overlap * std::min(a.z1 - a.z0, b.z1 - b.z0) ||
+        (std::abs(a.z0 - b.z0) > z_tolerance && std::abs(a.z1 - b.z1) > z_tolerance))
       continue;
     gaps.push_back({j, a.u1, b.u0, std::max(a.z0, b.z0), std::min(a.z1, b.z1)});
   }
@@ -370,11 +375,10 @@ std::array<std::optional<SeenGrid>, 4> SeenGrids(const ThermalCloud& cloud, cons
 // FillShadowedOpenings): along u while narrower than cap_u, then along z over
 // the grown columns while lower than cap_z. cap = infinity: the shadow's end
 // bounds it. others: the wall's other openings, which the result must not
-// reach. *bordered (optional): whether any side borders a shadow at all.
+// reach.
 template <typename Far>
 Opening GrowIntoShadow(const SeenGrid& grid, Opening o, const std::vector<Opening>& others,
-                       double cap_u, double cap_z, double min_void, const Far& far,
-                       bool* bordered = nullptr) {
+                       double cap_u, double cap_z, double min_void, const Far& far) {
   long a0 = grid.U(o.u0), a1 = grid.U(o.u1), b0 = grid.Z(o.z0), b1 = grid.Z(o.z1);
   const auto clear = [&](long na0, long na1, long nb0, long nb1) {
     const double u0 = grid.UEdge(na0), u1 = grid.UEdge(na1 + 1);
@@ -388,9 +392,6 @@ Opening GrowIntoShadow(const SeenGrid& grid, Opening o, const std::vector<Openin
     return grid.VoidFraction(column, edge + sign, from, to, far) >= min_void &&
            grid.VoidFraction(column, edge + 2 * sign, from, to, far) >= min_void;
   };
-  if (bordered != nullptr)
-    *bordered = can_grow(true, a0, -1, b0, b1) || can_grow(true, a1, 1, b0, b1) ||
-                can_grow(false, b0, -1, a0, a1) || can_grow(false, b1, 1, a0, a1);
   // Grows [lo, hi] one cell per side and round while both strips ahead are
   // void, the result stays clear of the other openings and below the cap.
   const auto grow = [&](bool column, double cap, long* lo, long* hi, bool* grew_lo, bool* grew_hi) {
@@ -451,32 +452,16 @@ std::vector<Opening> FillShadowedOpenings(const ThermalCloud& cloud, const WallR
       return reach.Far(WallPoint(wall, u, z));
     };
   };
-  const auto large_enough = [&](const Opening& o) {
-    return o.u1 - o.u0 >= options.shadow_min_extent_m && o.z1 - o.z0 >= options.shadow_min_extent_m;
-  };
-  // The room's reference window size: the median extents of the openings
-  // that border no shadow.
-  std::vector<char> bordered(openings.size(), 0);
-  std::vector<double> widths, heights;
+  // Grown one after the other: a grown opening bounds the later ones. The cap
+  // along each axis is the opening's own seen extent along the other one.
   for (std::size_t j = 0; j < openings.size(); ++j) {
-    const SeenGrid* grid = grid_of(openings[j]);
-    if (grid == nullptr || !large_enough(openings[j])) continue;
-    bool shadowed = false;
-    GrowIntoShadow(*grid, openings[j], others_of(j), 0.0, 0.0, options.shadow_void_fraction,
-                   far_of(openings[j]), &shadowed);
-    bordered[j] = shadowed;
-    if (shadowed) continue;
-    widths.push_back(openings[j].u1 - openings[j].u0);
-    heights.push_back(openings[j].z1 - openings[j].z0);
-  }
-  const double inf = std::numeric_limits<double>::infinity();
-  const double cap_u = widths.empty() ? inf : internal::Quantile(&widths, 0.5);
-  const double cap_z = heights.empty() ? inf : internal::Quantile(&heights, 0.5);
-  // Grown one after the other: a grown opening bounds the later ones.
-  for (std::size_t j = 0; j < openings.size(); ++j) {
-    if (!bordered[j]) continue;
-    openings[j] = GrowIntoShadow(*grid_of(openings[j]), openings[j], others_of(j), cap_u, cap_z,
-                                 options.shadow_void_fraction, far_of(openings[j]));
+    const Opening& o = openings[j];
+    const SeenGrid* grid = grid_of(o);
+    if (grid == nullptr || o.u1 - o.u0 < options.shadow_min_extent_m ||
+        o.z1 - o.z0 < options.shadow_min_extent_m)
+      continue;
+    openings[j] = GrowIntoShadow(*grid, o, others_of(j), o.z1 - o.z0, o.u1 - o.u0,
+                                 options.shadow_void_fraction, far_of(o));
   }
   return openings;
 }

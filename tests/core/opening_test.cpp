@@ -285,36 +285,33 @@ TEST(OpeningTest, AGapWiderThanBothPartsIsNotBridged) {
   EXPECT_EQ(BridgeOccludedGaps(cloud, walls, parts, OpeningOptions{}).size(), 2u);
 }
 
-TEST(OpeningTest, AWideWindowIsFilledToTheShadowsEnd) {
-  // A 3 m wide window (u = −y from −1.6 to 1.4) whose left 2 m an object at
-  // x = 2 hides; the wall beyond the window's edge is seen again.
+TEST(OpeningTest, ATallWindowIsFilledToItsTrueHeight) {
+  // A 2.4 m wide, 2.2 m tall window (y −1.2..1.2, z −0.8..1.4) whose lower
+  // 1.6 m an object at x = 2 hides; the wall below the window is seen again.
   const WallResult walls = testing::AxisRoomWalls();
-  const ThermalCloud cloud = HolesScan({{-1.4, 1.6, 0.3, 1.1}}, {-1.4, 0.6, 0.0, 1.4}, 2.0);
+  const ThermalCloud cloud = HolesScan({{-1.2, 1.2, -0.8, 1.4}}, {-1.3, 1.3, -0.8, 0.8}, 2.0);
   const WallFilterResult wall_points = WallZeroPoints(cloud);
   const std::vector<WallCrossing> crossings = ComputeWallCrossings(cloud, walls, OpeningOptions{});
   const std::vector<Opening> seen = FindOpenings(crossings, OpeningOptions{});
   ASSERT_EQ(seen.size(), 1u);
-  EXPECT_NEAR(seen[0].u0, -1.6, 0.03);
-  EXPECT_NEAR(seen[0].u1, -0.6, 0.03);
+  EXPECT_NEAR(seen[0].z0, 0.8, 0.03);
   const std::vector<Opening> filled = FillShadowedOpenings(
       cloud, walls, wall_points.indices, wall_points.wall, crossings, seen, OpeningOptions{});
   ASSERT_EQ(filled.size(), 1u);
-  EXPECT_NEAR(filled[0].u0, -1.6, 0.03);
-  EXPECT_NEAR(filled[0].u1, 1.4, 0.06);  // the true edge, not 1.2 m from the seen one
-  EXPECT_NEAR(filled[0].z0, seen[0].z0, 1e-9);
+  EXPECT_NEAR(filled[0].z0, -0.8, 0.06);  // the true sill, not 1.2 m below the head
   EXPECT_NEAR(filled[0].z1, seen[0].z1, 1e-9);
+  EXPECT_NEAR(filled[0].u0, seen[0].u0, 1e-9);
+  EXPECT_NEAR(filled[0].u1, seen[0].u1, 1e-9);
 }
 
 // The 1.2 × 1.2 m hole of the x = 3 wall (z 0..1.2) scanned from the origin:
 //  - kOccluder: an object at x = 2 hides the wall's region |y| < 0.9,
-//    −0.8 < z < 0.5, so only the hole's upper part z > 0.5 is crossed; with
-//    `reference`, a second, fully seen 0.8 × 1.0 m hole (y 1.2..2.0, z
-//    0.2..1.2) beside it;
+//    −0.8 < z < 0.5, so only the hole's upper part z > 0.5 is crossed;
 //  - kWall: the hole is only z 0.5..1.2 and the wall below it is seen;
 //  - kMinimumRange: the hole is z 0.5..1.2 and nothing nearer than 3.4 m
 //    returns (the wall below the hole lies within that range).
 enum class ShadowCase { kOccluder, kWall, kMinimumRange };
-ThermalCloud ShadowScan(ShadowCase which, bool reference = false) {
+ThermalCloud ShadowScan(ShadowCase which) {
   ThermalCloud cloud;
   cloud.station_origins_data = {Eigen::Vector3f::Zero()};
   const double hole_z0 = which == ShadowCase::kOccluder ? 0.0 : 0.5;
@@ -328,10 +325,9 @@ ThermalCloud ShadowScan(ShadowCase which, bool reference = false) {
       const bool hidden = which == ShadowCase::kOccluder && on_wall && std::abs(p.y()) < 0.9 &&
                           p.z() > -0.8 && p.z() < 0.5;
       const bool hole = on_wall && std::abs(p.y()) < 0.6 && p.z() > hole_z0 && p.z() < 1.2;
-      const bool second = reference && WallRect{1.2, 2.0, 0.2, 1.2}.Contains(p);
       if (hidden)
         p = (2.0 / d.x()) * d;
-      else if (hole || second)
+      else if (hole)
         p = (9.0 / d.x()) * d;
       if (which == ShadowCase::kMinimumRange && p.norm() < 3.4) continue;
       cloud.points_data.push_back(p.cast<float>());
@@ -362,8 +358,9 @@ TEST(OpeningTest, AnOpeningIsExtendedIntoAnObjectsShadowOnly) {
     EXPECT_NEAR(filled[0].u1, seen[0].u1, 1e-9);
     EXPECT_NEAR(filled[0].z1, seen[0].z1, 1e-9);
     if (which == ShadowCase::kOccluder) {
-      // No other opening in the room: down to the shadow's end.
-      EXPECT_NEAR(filled[0].z0, -0.8, 0.06);
+      // Down into the shadow until as tall as the seen part is wide (1.2 m):
+      // the hole's true sill z = 0, though the shadow goes on to z = −0.8.
+      EXPECT_NEAR(filled[0].z0, 0.0, 0.06);
       OpeningOptions off = options;
       off.fill_shadows = false;
       EXPECT_NEAR(FillShadowedOpenings(cloud, walls, wall_points.indices, wall_points.wall,
@@ -375,22 +372,6 @@ TEST(OpeningTest, AnOpeningIsExtendedIntoAnObjectsShadowOnly) {
       EXPECT_NEAR(filled[0].z0, seen[0].z0, 1e-9) << static_cast<int>(which);
     }
   }
-}
-
-TEST(OpeningTest, TheShadowFillStopsAtTheRoomsFullySeenWindowSize) {
-  const WallResult walls = testing::AxisRoomWalls();
-  const ThermalCloud cloud = ShadowScan(ShadowCase::kOccluder, /*reference=*/true);
-  const WallFilterResult wall_points = WallZeroPoints(cloud);
-  const std::vector<WallCrossing> crossings = ComputeWallCrossings(cloud, walls, OpeningOptions{});
-  const std::vector<Opening> seen = FindOpenings(crossings, OpeningOptions{});
-  ASSERT_EQ(seen.size(), 2u);  // ordered by u: the reference (u −2..−1.2) first
-  const std::vector<Opening> filled = FillShadowedOpenings(
-      cloud, walls, wall_points.indices, wall_points.wall, crossings, seen, OpeningOptions{});
-  ASSERT_EQ(filled.size(), 2u);
-  EXPECT_NEAR(filled[0].z0, seen[0].z0, 1e-9);  // fully seen: unchanged
-  // 1.0 m tall like the reference: z0 = 1.2 − 1.0 (the hole goes on to z = 0).
-  EXPECT_NEAR(filled[1].z0, 0.2, 0.06);
-  EXPECT_NEAR(filled[1].z1, seen[1].z1, 1e-9);
 }
 
 TEST(OpeningTest, SeasonIsVotedByTheOpeningsNotByTheLargerTail) {

@@ -28,14 +28,16 @@ struct OpeningOptions {
   std::size_t min_crossings = 40;  // smaller components are noise (mixed returns)
   double trim_quantile = 0.002;    // extents: this / 1 − this quantile of the crossings
   // BridgeOccludedGaps: consecutive openings of one wall merge when the gap
-  // between them is at most as wide as the wider of the two, both span the
-  // same heights (z0 and z1 each within bridge_z_tolerance_cells · cell_m: an
-  // object in front of one window hides a vertical strip of all of it, while
-  // two windows side by side have their own sill and head), and fewer than
+  // between them is at most as wide as the wider of the two, they overlap in
+  // z by at least bridge_min_z_overlap of the lower one and share the sill or
+  // the head (z0 or z1 within bridge_z_tolerance_cells · cell_m: an object in
+  // front of one window hides a vertical strip of all of it, while two
+  // windows side by side have their own sill and head), and fewer than
   // bridge_max_wall_fraction of the rays aimed at the gap end on the wall
   // (within ± bridge_wall_band_m of its plane) with at least bridge_min_rays
   // such rays. false: no bridging.
   bool bridge_gaps = true;
+  double bridge_min_z_overlap = 0.5;
   int bridge_z_tolerance_cells = 2;
   double bridge_max_wall_fraction = 0.2;
   double bridge_wall_band_m = 0.05;
@@ -49,7 +51,7 @@ struct OpeningOptions {
   // directions whose side borders a part of its wall that no ray reached
   // (at least shadow_void_fraction of the grid cells of each strip beyond it
   // hold no wall point and no crossing) is extended into that shadow, cell_m
-  // by cell_m, up to the reference size of the room's windows (see
+  // by cell_m, up to its own seen extent along the other axis (see
   // FillShadowedOpenings). false: no filling.
   bool fill_shadows = true;
   double shadow_min_extent_m = 0.15;
@@ -107,13 +109,13 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
 // leaves a region of the wall that no ray reached: no wall point, no
 // crossing. The opening then ends at the shadow's edge, not at the window's.
 // The scan cannot tell how far the window goes on in the shadow; the estimate
-// comes from the room itself: an opening is extended along u (then z) while
-// its extent is below the median width (height) of the room's fully seen
-// openings (those no side of which borders a shadow) and never beyond the
+// comes from the opening's own seen part: it is extended along u while
+// narrower than its seen height, then along z while lower than its seen
+// width (a window cut to a strip by a shadow is taken to be about as wide as
+// tall), and never beyond the
 // shadow (a strip with a wall point or a crossing in more than
 // 1 − shadow_void_fraction of its cells stops it, two void strips ahead are
-// required per step), the wall's seen extent, or another opening. Without a
-// fully seen opening in the room the shadow's end is the only bound. Void
+// required per step), the wall's seen extent, or another opening. Void
 // within the scanner's minimum range of every station is no shadow: the wall
 // there returns nothing by itself, while glass still leaves crossings, so a
 // window that ends at such void ends there (the minimum range is the 0.1 %
