@@ -162,6 +162,7 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   const ThresholdResult threshold = ThresholdTemperatures(cloud.temperature_c, wall_points.indices,
                                                           wall_points.wall, options.threshold);
   result.candidate_points = threshold.candidates.size();
+  result.season = threshold.season;
   clock.Lap("threshold");
   if (!threshold.ok) return Fail(std::move(result), "threshold", threshold.failure);
 

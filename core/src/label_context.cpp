@@ -28,7 +28,7 @@ struct InsidePoint {
   double u = 0.0;
   double z = 0.0;
   double t = 0.0;
-  double d = 0.0;        // depth behind the wall plane (session 6: the pane's points)
+  double d = 0.0;        // depth behind the wall plane
   int edge = 0;          // the nearest edge (0 bottom, 1 right = larger u, 2 top, 3 left) …
   double to_edge = 0.0;  // … and the distance to it
 };
@@ -84,31 +84,47 @@ void EmptyEdgeProfiles(double width, double height, double bin_m,
   }
 }
 
+// Lengths of one rectangle's edge zones (shares of its smaller side) and the
+// measured cell.
+struct EdgeZones {
+  double band = 0.0, inner = 0.0, outer = 0.0;
+  double near_from = 0.0, near_to = 0.0, inner_from = 0.0, inner_to = 0.0;
+  double cell = 0.0;
+};
+
+EdgeZones ZonesOf(double width, double height, double cell, const WindowContextOptions& o) {
+  const double side = std::min(width, height);
+  return EdgeZones{o.leak_band_share * side,      o.leak_inner_share * side,
+                   o.leak_outer_share * side,     o.glass_near_from_share * side,
+                   o.glass_near_to_share * side,  o.glass_inner_from_share * side,
+                   o.glass_inner_to_share * side, cell};
+}
+
 // The per-edge statistics of WindowContext (edge_q10_c, edge_streak_k,
 // edge_cold_fraction) from the rectangle's points; `base` supplies the wall
 // and window medians already computed.
 void EdgeStrips(const std::vector<InsidePoint>& points, double width, double height,
-                const WindowContext& base, const WindowContextOptions& options,
-                WindowContext* context) {
+                const EdgeZones& zones, const WindowContext& base,
+                const WindowContextOptions& options, WindowContext* context) {
   std::array<std::vector<double>, 4> strip;
   std::array<std::vector<double>, 4> profile_sum;
   std::array<std::vector<int>, 4> profile_count;
-  EmptyEdgeProfiles(width, height, options.streak_bin_m, &profile_sum, &profile_count);
+  EmptyEdgeProfiles(width, height, zones.cell, &profile_sum, &profile_count);
   const double cold_threshold =
-      base.median_c - 0.25 * (std::abs(base.wall_c - base.median_c) + 0.5);
+      base.median_c - 0.25 * (std::abs(base.wall_c - base.median_c) + 0.1);
   int band_points = 0, cold_points = 0;
   for (const InsidePoint& p : points) {
     // The nearest edge owns the point.
     const int e = p.edge;
     const double d = p.to_edge;
-    if (d > options.leak_band_m) continue;
+    if (d > zones.band) continue;
     strip[e].push_back(p.t);
-    if (d < options.leak_inner_m || d > options.leak_outer_m) continue;
+    if (d < zones.inner || d > zones.outer) continue;
     ++band_points;
     if (p.t < cold_threshold) ++cold_points;
     const double along = (e % 2 == 0) ? p.u : p.z;
     const int bins = static_cast<int>(profile_sum[e].size());
-    const int b = std::clamp(static_cast<int>(along / options.streak_bin_m), 0, bins - 1);
+    const int b = std::clamp(static_cast<int>(along / zones.cell), 0, bins - 1);
     profile_sum[e][b] += p.t;
     ++profile_count[e][b];
   }
@@ -122,61 +138,31 @@ void EdgeStrips(const std::vector<InsidePoint>& points, double width, double hei
                                     : kNaN;
 }
 
-// The pane's statistics of WindowContext (session 6): its depth, the frame's
-// median, the scale, and per edge the near band's drop below the same edge's
-// inner glass and its along-edge dips; `context` already holds the wall and
-// window medians.
-void GlassEdges(const std::vector<InsidePoint>& points, double width, double height,
-                const WindowContextOptions& options, WindowContext* context) {
-  const int m = options.min_points;
+// The pane's depth and its measured depth tolerance: the median d of the
+// points at d >= glass_min_depth_m and 3 robust σ of those depths about it
+// (at least one cell's worth of range noise, options.min_cell_m).
+void PaneDepth(const std::vector<InsidePoint>& points, const WindowContextOptions& options,
+               double* pane, double* tolerance) {
   std::vector<double> depths;
   for (const InsidePoint& p : points) {
     if (p.d >= options.glass_min_depth_m) depths.push_back(p.d);
   }
-  context->glass_depth_m = QuantileOrNaN(&depths, 0.5, m);
-  context->frame_c = kNaN;
-  context->glass_scale_k = kNaN;
-  context->glass_edge_drop_k = kNaN;
-  context->glass_dip_fraction = kNaN;
-  context->glass_streak_k = kNaN;
-  context->glass_points = 0;
-  const double pane = context->glass_depth_m;
-  if (!std::isfinite(pane)) return;
-  std::vector<double> frame;
-  std::array<std::vector<double>, 4> near, inner;
-  std::array<std::vector<double>, 4> profile_sum;
-  std::array<std::vector<int>, 4> profile_count;
-  EmptyEdgeProfiles(width, height, options.streak_bin_m, &profile_sum, &profile_count);
-  for (const InsidePoint& p : points) {
-    if (p.d >= options.frame_min_depth_m && p.d <= pane - options.frame_gap_m) {
-      frame.push_back(p.t);
-      continue;
-    }
-    if (std::abs(p.d - pane) > options.glass_tolerance_m) continue;
-    ++context->glass_points;
-    const int e = p.edge;
-    const double d = p.to_edge;
-    if (d >= options.glass_inner_from_m && d < options.glass_inner_to_m) inner[e].push_back(p.t);
-    const double along = (e % 2 == 0) ? p.u : p.z;
-    const double length = (e % 2 == 0) ? width : height;
-    if (d < options.glass_near_from_m || d >= options.glass_near_to_m ||
-        along < options.glass_end_margin_m || along > length - options.glass_end_margin_m) {
-      continue;
-    }
-    near[e].push_back(p.t);
-    const int bins = static_cast<int>(profile_sum[e].size());
-    const int b = std::clamp(static_cast<int>(along / options.streak_bin_m), 0, bins - 1);
-    profile_sum[e][b] += p.t;
-    ++profile_count[e][b];
-  }
-  context->frame_c = QuantileOrNaN(&frame, 0.5, m);
-  const double contrast = std::abs(context->wall_c - context->median_c);
-  const double frame_drop =
-      std::isfinite(context->frame_c) ? std::abs(context->wall_c - context->frame_c) : 0.0;
-  const double scale = std::max(contrast, frame_drop) + 0.5;
-  if (!std::isfinite(scale)) return;
-  context->glass_scale_k = scale;
-  const double dip = options.dip_share * scale + options.dip_floor_k;
+  *pane = QuantileOrNaN(&depths, 0.5, options.min_points);
+  *tolerance = kNaN;
+  if (!std::isfinite(*pane)) return;
+  for (double& d : depths) d = std::abs(d - *pane);
+  *tolerance = std::max(3.0 * 1.4826 * internal::Quantile(&depths, 0.5), options.min_cell_m);
+}
+
+// Per edge, the near band's drop below the same edge's inner glass and the
+// along-edge dips of the near band (GlassEdges).
+void GlassEdgeStatistics(std::array<std::vector<double>, 4>& near,
+                         std::array<std::vector<double>, 4>& inner,
+                         const std::array<std::vector<double>, 4>& profile_sum,
+                         const std::array<std::vector<int>, 4>& profile_count,
+                         const WindowContextOptions& options, WindowContext* context) {
+  const int m = options.min_points;
+  const double dip = options.dip_share * context->glass_scale_k + options.dip_floor;
   double drop_max = -std::numeric_limits<double>::infinity(), dip_max = drop_max,
          streak_max = drop_max;
   for (int e = 0; e < 4; ++e) {
@@ -203,35 +189,109 @@ void GlassEdges(const std::vector<InsidePoint>& points, double width, double hei
   if (std::isfinite(streak_max)) context->glass_streak_k = streak_max;
 }
 
+// The pane's statistics of WindowContext: its depth, the frame's median, the
+// scale, and per edge the near band's drop below the same edge's inner glass
+// and its along-edge dips; `context` already holds the wall and window medians.
+void GlassEdges(const std::vector<InsidePoint>& points, double width, double height,
+                const EdgeZones& zones, const WindowContextOptions& options,
+                WindowContext* context) {
+  double pane = kNaN, tolerance = kNaN;
+  PaneDepth(points, options, &pane, &tolerance);
+  context->glass_depth_m = pane;
+  context->frame_c = kNaN;
+  context->glass_scale_k = kNaN;
+  context->glass_edge_drop_k = kNaN;
+  context->glass_dip_fraction = kNaN;
+  context->glass_streak_k = kNaN;
+  context->glass_points = 0;
+  if (!std::isfinite(pane)) return;
+  std::vector<double> frame;
+  std::array<std::vector<double>, 4> near, inner;
+  std::array<std::vector<double>, 4> profile_sum;
+  std::array<std::vector<int>, 4> profile_count;
+  EmptyEdgeProfiles(width, height, zones.cell, &profile_sum, &profile_count);
+  for (const InsidePoint& p : points) {
+    if (p.d >= options.frame_min_depth_m && p.d <= pane - 2.0 * tolerance) {
+      frame.push_back(p.t);
+      continue;
+    }
+    if (std::abs(p.d - pane) > tolerance) continue;
+    ++context->glass_points;
+    const int e = p.edge;
+    const double d = p.to_edge;
+    if (d >= zones.inner_from && d < zones.inner_to) inner[e].push_back(p.t);
+    const double along = (e % 2 == 0) ? p.u : p.z;
+    const double length = (e % 2 == 0) ? width : height;
+    const double end = options.glass_end_share * length;
+    if (d < zones.near_from || d >= zones.near_to || along < end || along > length - end) {
+      continue;
+    }
+    near[e].push_back(p.t);
+    const int bins = static_cast<int>(profile_sum[e].size());
+    const int b = std::clamp(static_cast<int>(along / zones.cell), 0, bins - 1);
+    profile_sum[e][b] += p.t;
+    ++profile_count[e][b];
+  }
+  context->frame_c = QuantileOrNaN(&frame, 0.5, options.min_points);
+  const double contrast = std::abs(context->wall_c - context->median_c);
+  const double frame_drop =
+      std::isfinite(context->frame_c) ? std::abs(context->wall_c - context->frame_c) : 0.0;
+  const double scale = std::max(contrast, frame_drop) + 0.1;
+  if (!std::isfinite(scale)) return;
+  context->glass_scale_k = scale;
+  GlassEdgeStatistics(near, inner, profile_sum, profile_count, options, context);
+}
+
 }  // namespace
 
 bool WindowContextOptions::IsValid(std::string* error) const {
+  auto finite = [](std::initializer_list<double> values) {
+    return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+  };
   const bool ok =
+      finite({wall_band_m,
+              window_depth_min_m,
+              window_depth_max_m,
+              ring_inner_m,
+              ring_outer_m,
+              below_gap_m,
+              below_depth_m,
+              edge_band_m,
+              centre_margin_m,
+              spacing_multiple,
+              min_cell_m,
+              leak_band_share,
+              leak_inner_share,
+              leak_outer_share,
+              sash_lean_max,
+              neighbour_margin_m,
+              glass_min_depth_m,
+              frame_min_depth_m,
+              glass_near_from_share,
+              glass_near_to_share,
+              glass_inner_from_share,
+              glass_inner_to_share,
+              glass_end_share,
+              dip_share,
+              dip_floor}) &&
       wall_band_m > 0.0 && window_depth_min_m < window_depth_max_m && ring_inner_m >= 0.0 &&
       ring_outer_m > ring_inner_m && below_gap_m >= 0.0 && below_depth_m > 0.0 &&
-      edge_band_m > 0.0 && centre_margin_m > 0.0 && min_points >= 1 && fine_cell_m > 0.0 &&
-      leak_band_m > 0.0 && leak_inner_m >= 0.0 && leak_outer_m > leak_inner_m &&
-      leak_outer_m <= leak_band_m && streak_bin_m > 0.0 && streak_half_window >= 1 &&
-      std::isfinite(leak_band_m) && std::isfinite(ring_outer_m) && std::isfinite(below_depth_m) &&
-      std::isfinite(window_depth_max_m) && std::isfinite(window_depth_min_m) &&
-      sash_lean_max >= 0.0 && std::isfinite(sash_lean_max) && neighbour_margin_m >= 0.0 &&
-      std::isfinite(neighbour_margin_m) && std::isfinite(glass_min_depth_m) &&
-      glass_tolerance_m > 0.0 && std::isfinite(glass_tolerance_m) &&
-      std::isfinite(frame_min_depth_m) && frame_gap_m >= 0.0 && std::isfinite(frame_gap_m) &&
-      glass_near_from_m >= 0.0 && glass_near_to_m > glass_near_from_m &&
-      glass_inner_from_m >= 0.0 && glass_inner_to_m > glass_inner_from_m &&
-      std::isfinite(glass_near_to_m) && std::isfinite(glass_inner_to_m) &&
-      glass_end_margin_m >= 0.0 && std::isfinite(glass_end_margin_m) && dip_share >= 0.0 &&
-      std::isfinite(dip_share) && dip_floor_k >= 0.0 && std::isfinite(dip_floor_k);
+      edge_band_m > 0.0 && centre_margin_m > 0.0 && min_points >= 1 && spacing_multiple > 0.0 &&
+      min_cell_m > 0.0 && leak_band_share > 0.0 && leak_inner_share >= 0.0 &&
+      leak_outer_share > leak_inner_share && leak_outer_share <= leak_band_share &&
+      streak_half_window >= 1 && sash_lean_max >= 0.0 && neighbour_margin_m >= 0.0 &&
+      glass_near_from_share >= 0.0 && glass_near_to_share > glass_near_from_share &&
+      glass_inner_from_share >= 0.0 && glass_inner_to_share > glass_inner_from_share &&
+      glass_end_share >= 0.0 && glass_end_share < 0.5 && dip_share >= 0.0 && dip_floor >= 0.0;
   if (!ok && error != nullptr) {
     *error =
         "window context options: need wall_band_m > 0, window_depth_min_m < window_depth_max_m, "
         "0 <= ring_inner_m < ring_outer_m, below_gap_m >= 0, below_depth_m > 0, edge_band_m > 0, "
-        "centre_margin_m > 0, min_points >= 1, fine_cell_m > 0, 0 <= leak_inner_m < "
-        "leak_outer_m <= leak_band_m, streak_bin_m > 0, streak_half_window >= 1, sash_lean_max >= "
-        "0, neighbour_margin_m >= 0, glass_tolerance_m > 0, frame_gap_m >= 0, 0 <= "
-        "glass_near_from_m < glass_near_to_m, 0 <= glass_inner_from_m < glass_inner_to_m, "
-        "glass_end_margin_m >= 0, dip_share >= 0, dip_floor_k >= 0 (all finite)";
+        "centre_margin_m > 0, min_points >= 1, spacing_multiple > 0, min_cell_m > 0, 0 <= "
+        "leak_inner_share < leak_outer_share <= leak_band_share, streak_half_window >= 1, "
+        "sash_lean_max >= 0, neighbour_margin_m >= 0, 0 <= glass_near_from_share < "
+        "glass_near_to_share, 0 <= glass_inner_from_share < glass_inner_to_share, 0 <= "
+        "glass_end_share < 0.5, dip_share >= 0, dip_floor >= 0 (all finite)";
   }
   return ok;
 }
@@ -278,11 +338,18 @@ const char* ToString(ContextFeature feature) {
 
 namespace {
 
+// A candidate window point (inside the rectangle, in the widest depth band)
+// kept until Finish knows the measured band and cell.
+struct RawPoint {
+  double u = 0.0, z = 0.0, t = 0.0, d = 0.0;  // from the bottom-left corner; t in frame units
+};
+
 // The regions of one rectangle filled point by point (ComputeWindowContext):
 // Init fixes the geometry and the box outside of which no point counts, Add
-// takes one finite point in the wall's coordinates, Finish computes the
-// medians and quantiles. Points must come in cloud order for the result to be
-// the same whichever other rectangles share the pass.
+// takes one finite point in the wall's coordinates, Finish measures the depth
+// band and the point spacing and computes the medians and quantiles. Points
+// must come in cloud order for the result to be the same whichever other
+// rectangles share the pass.
 class ContextAccumulator {
  public:
   // False when the rectangle or wall is unusable (the context stays invalid).
@@ -311,16 +378,9 @@ class ContextAccumulator {
     }
     quarter_ = 0.25 * height_;
     below_margin_ = 0.1 * width_;
-    // The fine grid over the rectangle (at most 400 × 400 cells: coarser cells
-    // for a huge rectangle rather than unbounded memory).
-    cell_ = std::max({options.fine_cell_m, width_ / 400.0, height_ / 400.0});
-    grid_u_ = static_cast<int>(std::ceil(width_ / cell_)) + 1;
-    grid_z_ = static_cast<int>(std::ceil(height_ / cell_)) + 1;
-    cell_sum_.assign(static_cast<std::size_t>(grid_u_) * grid_z_, 0.0);
-    cell_count_.assign(cell_sum_.size(), 0);
     // Every region lies in this box: the ring reaches ring_outer_m beyond the
     // sides and the top, the strip below reaches below_gap_m + below_depth_m
-    // under the sill; depths from the leaning band's front to the glass band's back.
+    // under the sill; depths from the leaning band's front to the search limit.
     u_lo = u0_ - options.ring_outer_m;
     u_hi = u1_ + options.ring_outer_m;
     z_lo = z0_ - options.below_gap_m - options.below_depth_m;
@@ -331,34 +391,15 @@ class ContextAccumulator {
     return true;
   }
 
-  // One finite point at depth d (> 0 behind the wall plane), u, z; t in °C.
-  void Add(double depth, double u, double z, float t) {
+  // One finite point at depth d (> 0 behind the wall plane), u, z; t in frame units.
+  void Add(double depth, double u, double z, double t) {
     const WindowContextOptions& options = *options_;
     const bool inside = u >= u0_ && u <= u1_ && z >= z0_ && z <= z1_;
     if (inside) {
-      // The quarters follow a sash leaning into the room about the sill
-      // (session 5): the band's front edge moves forward with the height.
-      const bool leaning_band =
-          depth <= options.window_depth_max_m &&
-          depth >= options.window_depth_min_m - options.sash_lean_max * (z - z0_);
-      if (leaning_band && z >= z1_ - quarter_) {
-        top_.push_back(t);
-        top_depth_.push_back(depth);
+      if (depth <= options.window_depth_max_m &&
+          depth >= options.window_depth_min_m - options.sash_lean_max * (z - z0_)) {
+        raw_.push_back(RawPoint{u - u0_, z - z0_, t, depth});
       }
-      if (leaning_band && z <= z0_ + quarter_) {
-        bottom_.push_back(t);
-        bottom_depth_.push_back(depth);
-      }
-      if (depth < options.window_depth_min_m || depth > options.window_depth_max_m) return;
-      window_.push_back(t);
-      inside_points_.push_back(MakeInsidePoint(u - u0_, z - z0_, t, depth, width_, height_));
-      const int iu = std::min(grid_u_ - 1, static_cast<int>((u - u0_) / cell_));
-      const int iz = std::min(grid_z_ - 1, static_cast<int>((z - z0_) / cell_));
-      cell_sum_[static_cast<std::size_t>(iz) * grid_u_ + iu] += t;
-      ++cell_count_[static_cast<std::size_t>(iz) * grid_u_ + iu];
-      const double to_edge = std::min(std::min(u - u0_, u1_ - u), std::min(z - z0_, z1_ - z));
-      if (to_edge <= options.edge_band_m) edge_.push_back(t);
-      if (to_edge >= options.centre_margin_m) centre_.push_back(t);
       return;
     }
     if (std::abs(depth) > options.wall_band_m) return;
@@ -379,59 +420,17 @@ class ContextAccumulator {
 
   // The context of the points added (consumes the accumulated points).
   WindowContext Finish() {
-    const WindowContextOptions& options = *options_;
     WindowContext context;
-    const int m = options.min_points;
-    context.window_points = static_cast<int>(window_.size());
-    context.wall_points = static_cast<int>(ring_.size());
-    context.below_points = static_cast<int>(below_.size());
-    context.wall_c = QuantileOrNaN(&ring_, 0.5, m);
-    context.below_c = QuantileOrNaN(&below_, 0.5, m);
-    context.median_c = QuantileOrNaN(&window_, 0.5, m);
-    context.q05_c = QuantileOrNaN(&window_, 0.05, m);
-    context.q95_c = QuantileOrNaN(&window_, 0.95, m);
-    context.top_c = QuantileOrNaN(&top_, 0.5, m);
-    context.bottom_c = QuantileOrNaN(&bottom_, 0.5, m);
-    context.top_depth_m = QuantileOrNaN(&top_depth_, 0.5, m);
-    context.bottom_depth_m = QuantileOrNaN(&bottom_depth_, 0.5, m);
-    context.height_m = height_;
-    context.edge_c = QuantileOrNaN(&edge_, 0.5, m);
-    context.centre_c = QuantileOrNaN(&centre_, 0.5, m);
-    // Fine roughness: each occupied cell's mean against the median of its
-    // occupied 8-neighbours (at least 3 of them).
-    std::vector<double> deviation, edge_deviation;
-    for (int iz = 0; iz < grid_z_; ++iz) {
-      for (int iu = 0; iu < grid_u_; ++iu) {
-        const std::size_t c = static_cast<std::size_t>(iz) * grid_u_ + iu;
-        if (cell_count_[c] == 0) continue;
-        std::vector<double> around;
-        for (int dz = -1; dz <= 1; ++dz) {
-          for (int du = -1; du <= 1; ++du) {
-            const int nu = iu + du, nz = iz + dz;
-            if ((du == 0 && dz == 0) || nu < 0 || nz < 0 || nu >= grid_u_ || nz >= grid_z_) {
-              continue;
-            }
-            const std::size_t k = static_cast<std::size_t>(nz) * grid_u_ + nu;
-            if (cell_count_[k] > 0) around.push_back(cell_sum_[k] / cell_count_[k]);
-          }
-        }
-        if (around.size() < 3) continue;
-        const double d = std::abs(cell_sum_[c] / cell_count_[c] - internal::Quantile(&around, 0.5));
-        deviation.push_back(d);
-        const double cu = (iu + 0.5) * cell_, cz = (iz + 0.5) * cell_;
-        if (std::min(std::min(cu, width_ - cu), std::min(cz, height_ - cz)) <=
-            options.leak_band_m) {
-          edge_deviation.push_back(d);
-        }
-      }
-    }
-    context.fine_deviation_k = QuantileOrNaN(&deviation, 0.9, m);
-    context.edge_fine_deviation_k = QuantileOrNaN(&edge_deviation, 0.9, m);
-    EdgeStrips(inside_points_, width_, height_, context, options, &context);
-    GlassEdges(inside_points_, width_, height_, options, &context);
+    MeasureScales(&context);
+    SortInside();
+    Regions(&context);
+    FineRoughness(&context);
+    const EdgeZones zones = ZonesOf(width_, height_, cell_, *options_);
+    EdgeStrips(inside_points_, width_, height_, zones, context, *options_, &context);
+    GlassEdges(inside_points_, width_, height_, zones, *options_, &context);
     context.window_area_m2 = width_ * height_;
     // The ring at or above the sill: the Chebyshev annulus minus its part below z0.
-    const double ri = options.ring_inner_m, ro = options.ring_outer_m;
+    const double ri = options_->ring_inner_m, ro = options_->ring_outer_m;
     context.ring_area_m2 = (width_ + 2 * ro) * (height_ + ro) - (width_ + 2 * ri) * (height_ + ri);
     context.valid = std::isfinite(context.median_c);
     return context;
@@ -449,15 +448,128 @@ class ContextAccumulator {
   double u_lo = 0.0, u_hi = 0.0, z_lo = 0.0, z_hi = 0.0, depth_lo = 0.0, depth_hi = 0.0;
 
  private:
+  // The band's back (MeasuredDepthBack with a gap of ten mean spacings) and
+  // the point spacing of the points in front of it.
+  void MeasureScales(WindowContext* context) {
+    const WindowContextOptions& options = *options_;
+    std::vector<double> depths;
+    for (const RawPoint& p : raw_) {
+      if (p.d >= options.window_depth_min_m) depths.push_back(p.d);
+    }
+    const double mean_spacing =
+        std::sqrt(width_ * height_ / std::max<double>(1.0, static_cast<double>(depths.size())));
+    back_ = MeasuredDepthBack(depths, 10.0 * mean_spacing, options.window_depth_max_m);
+    if (!std::isfinite(back_)) back_ = options.window_depth_max_m;
+    std::vector<Eigen::Vector2d> plane;
+    for (const RawPoint& p : raw_) {
+      if (p.d >= options.window_depth_min_m && p.d <= back_) plane.emplace_back(p.u, p.z);
+    }
+    const double spacing = MeasuredSpacing(plane);
+    // At most 400 × 400 cells: coarser cells for a huge rectangle rather than
+    // unbounded memory.
+    cell_ = std::max({std::isfinite(spacing) ? options.spacing_multiple * spacing : 0.0,
+                      options.min_cell_m, width_ / 400.0, height_ / 400.0});
+    context->spacing_m = spacing;
+    context->cell_m = cell_;
+    context->depth_back_m = back_;
+  }
+
+  // Sorts the candidates into the window, the quarters (leaning band), the
+  // edge band, the centre and the fine grid.
+  void SortInside() {
+    const WindowContextOptions& options = *options_;
+    grid_u_ = static_cast<int>(std::ceil(width_ / cell_)) + 1;
+    grid_z_ = static_cast<int>(std::ceil(height_ / cell_)) + 1;
+    cell_sum_.assign(static_cast<std::size_t>(grid_u_) * grid_z_, 0.0);
+    cell_count_.assign(cell_sum_.size(), 0);
+    for (const RawPoint& p : raw_) {
+      if (p.d > back_) continue;
+      if (p.z >= height_ - quarter_) {
+        top_.push_back(p.t);
+        top_depth_.push_back(p.d);
+      }
+      if (p.z <= quarter_) {
+        bottom_.push_back(p.t);
+        bottom_depth_.push_back(p.d);
+      }
+      if (p.d < options.window_depth_min_m) continue;
+      window_.push_back(p.t);
+      inside_points_.push_back(MakeInsidePoint(p.u, p.z, p.t, p.d, width_, height_));
+      const int iu = std::min(grid_u_ - 1, static_cast<int>(p.u / cell_));
+      const int iz = std::min(grid_z_ - 1, static_cast<int>(p.z / cell_));
+      cell_sum_[static_cast<std::size_t>(iz) * grid_u_ + iu] += p.t;
+      ++cell_count_[static_cast<std::size_t>(iz) * grid_u_ + iu];
+      const double to_edge = inside_points_.back().to_edge;
+      if (to_edge <= options.edge_band_m) edge_.push_back(p.t);
+      if (to_edge >= options.centre_margin_m) centre_.push_back(p.t);
+    }
+    raw_.clear();
+    raw_.shrink_to_fit();
+  }
+
+  // Medians and quantiles of the regions.
+  void Regions(WindowContext* context) {
+    const int m = options_->min_points;
+    context->window_points = static_cast<int>(window_.size());
+    context->wall_points = static_cast<int>(ring_.size());
+    context->below_points = static_cast<int>(below_.size());
+    context->wall_c = QuantileOrNaN(&ring_, 0.5, m);
+    context->below_c = QuantileOrNaN(&below_, 0.5, m);
+    context->median_c = QuantileOrNaN(&window_, 0.5, m);
+    context->q05_c = QuantileOrNaN(&window_, 0.05, m);
+    context->q95_c = QuantileOrNaN(&window_, 0.95, m);
+    context->top_c = QuantileOrNaN(&top_, 0.5, m);
+    context->bottom_c = QuantileOrNaN(&bottom_, 0.5, m);
+    context->top_depth_m = QuantileOrNaN(&top_depth_, 0.5, m);
+    context->bottom_depth_m = QuantileOrNaN(&bottom_depth_, 0.5, m);
+    context->height_m = height_;
+    context->edge_c = QuantileOrNaN(&edge_, 0.5, m);
+    context->centre_c = QuantileOrNaN(&centre_, 0.5, m);
+  }
+
+  // Fine roughness: each occupied cell's mean against the median of its
+  // occupied 8-neighbours (at least 3 of them); the leak band's cells apart.
+  void FineRoughness(WindowContext* context) const {
+    const double leak_band = options_->leak_band_share * std::min(width_, height_);
+    std::vector<double> deviation, edge_deviation, around;
+    for (int iz = 0; iz < grid_z_; ++iz) {
+      for (int iu = 0; iu < grid_u_; ++iu) {
+        const std::size_t c = static_cast<std::size_t>(iz) * grid_u_ + iu;
+        if (cell_count_[c] == 0) continue;
+        around.clear();
+        for (int dz = -1; dz <= 1; ++dz) {
+          for (int du = -1; du <= 1; ++du) {
+            const int nu = iu + du, nz = iz + dz;
+            if ((du == 0 && dz == 0) || nu < 0 || nz < 0 || nu >= grid_u_ || nz >= grid_z_) {
+              continue;
+            }
+            const std::size_t k = static_cast<std::size_t>(nz) * grid_u_ + nu;
+            if (cell_count_[k] > 0) around.push_back(cell_sum_[k] / cell_count_[k]);
+          }
+        }
+        if (around.size() < 3) continue;
+        const double d = std::abs(cell_sum_[c] / cell_count_[c] - internal::Quantile(&around, 0.5));
+        deviation.push_back(d);
+        const double cu = (iu + 0.5) * cell_, cz = (iz + 0.5) * cell_;
+        if (std::min(std::min(cu, width_ - cu), std::min(cz, height_ - cz)) <= leak_band) {
+          edge_deviation.push_back(d);
+        }
+      }
+    }
+    context->fine_deviation_k = QuantileOrNaN(&deviation, 0.9, options_->min_points);
+    context->edge_fine_deviation_k = QuantileOrNaN(&edge_deviation, 0.9, options_->min_points);
+  }
+
   const WindowContextOptions* options_ = nullptr;
   double u0_ = 0.0, u1_ = 0.0, z0_ = 0.0, z1_ = 0.0, width_ = 0.0, height_ = 0.0;
-  double quarter_ = 0.0, below_margin_ = 0.0, cell_ = 0.0;
+  double quarter_ = 0.0, below_margin_ = 0.0, cell_ = 0.0, back_ = 0.0;
   int grid_u_ = 0, grid_z_ = 0;
+  std::vector<RawPoint> raw_;
   std::vector<double> window_, ring_, below_, top_, bottom_, edge_, centre_;
   std::vector<double> top_depth_, bottom_depth_;  // d of the top/bottom quarters' points
   std::vector<double> cell_sum_;
   std::vector<int> cell_count_;
-  std::vector<InsidePoint> inside_points_;       // for the edge strips (session 4)
+  std::vector<InsidePoint> inside_points_;       // for the edge strips and the pane
   std::vector<std::array<double, 4>> excluded_;  // neighbours' u0, u1, z0, z1 (grown)
 };
 
@@ -476,11 +588,14 @@ struct WallGroup {
 
 std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
                                                  const std::vector<WindowRectangle>& rectangles,
-                                                 const WindowContextOptions& options) {
+                                                 const WindowContextOptions& options,
+                                                 const ContextFrame& frame) {
   std::vector<WindowContext> contexts(rectangles.size());
-  if (!options.IsValid(nullptr) || cloud.temperature_c.size() != cloud.points_data.size()) {
+  if (!options.IsValid(nullptr) || cloud.temperature_c.size() != cloud.points_data.size() ||
+      !(frame.scale_k > 0.0) || !std::isfinite(frame.scale_k) || !std::isfinite(frame.sign)) {
     return contexts;
   }
+  const double factor = frame.sign / frame.scale_k;
   std::vector<ContextAccumulator> accumulators(rectangles.size());
   std::vector<bool> usable(rectangles.size(), false);
   std::vector<WallGroup> groups;
@@ -503,7 +618,7 @@ std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
     g->u_lo = std::min(g->u_lo, a.u_lo);
     g->u_hi = std::max(g->u_hi, a.u_hi);
   }
-  // The rectangles on one wall are each other's neighbours (session 6).
+  // The rectangles on one wall are each other's neighbours.
   for (const WallGroup& g : groups) {
     for (int r : g.members) {
       for (int q : g.members) {
@@ -547,7 +662,7 @@ std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
             depth > a.depth_hi) {
           continue;
         }
-        a.Add(depth, u, z, t);
+        a.Add(depth, u, z, factor * t);
       }
     }
   }
@@ -566,9 +681,91 @@ WindowContext ComputeWindowContext(const ThermalCloud& cloud, const WallLine& wa
   return ComputeWindowContexts(cloud, rectangles, options).front();
 }
 
+ContextFrame SeasonFrame(Season season) {
+  return ContextFrame{season == Season::kCooling ? -1.0 : 1.0, 1.0};
+}
+
+double RoomTemperatureScale(const std::vector<WindowContext>& contexts, double min_scale_k) {
+  std::vector<double> frame_contrast, window_contrast;
+  for (const WindowContext& c : contexts) {
+    if (!c.valid) continue;
+    const double window = std::abs(c.wall_c - c.median_c);
+    if (std::isfinite(window)) window_contrast.push_back(window);
+    const double frame = std::abs(c.wall_c - c.frame_c);
+    if (std::isfinite(frame)) frame_contrast.push_back(frame);
+  }
+  std::vector<double>& chosen = frame_contrast.empty() ? window_contrast : frame_contrast;
+  if (chosen.empty()) return kNaN;
+  return std::max(internal::Quantile(&chosen, 0.5), min_scale_k);
+}
+
+std::vector<float> InFrame(const std::vector<float>& temperature_c, const ContextFrame& frame) {
+  std::vector<float> out(temperature_c.size());
+  const double factor = frame.sign / frame.scale_k;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = static_cast<float>(factor * temperature_c[i]);
+  }
+  return out;
+}
+
+double MeasuredSpacing(const std::vector<Eigen::Vector2d>& points) {
+  const std::size_t n = points.size();
+  if (n < 2) return kNaN;
+  Eigen::Vector2d lo = points.front(), hi = lo;
+  for (const Eigen::Vector2d& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  // Grid cells of about one mean spacing (at most 2048 per side); the nearest
+  // neighbour is searched ring by ring until no closer cell can remain.
+  const Eigen::Vector2d extent = (hi - lo).cwiseMax(1e-9);
+  const double cell = std::max({std::sqrt(extent.x() * extent.y() / static_cast<double>(n)),
+                                extent.x() / 2048.0, extent.y() / 2048.0, 1e-9});
+  const int nx = static_cast<int>(extent.x() / cell) + 1,
+            ny = static_cast<int>(extent.y() / cell) + 1;
+  std::vector<std::vector<int>> grid(static_cast<std::size_t>(nx) * ny);
+  auto cell_of = [&](const Eigen::Vector2d& p, int* ix, int* iy) {
+    *ix = std::min(nx - 1, static_cast<int>((p.x() - lo.x()) / cell));
+    *iy = std::min(ny - 1, static_cast<int>((p.y() - lo.y()) / cell));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    int ix = 0, iy = 0;
+    cell_of(points[i], &ix, &iy);
+    grid[static_cast<std::size_t>(iy) * nx + ix].push_back(static_cast<int>(i));
+  }
+  std::vector<double> nearest;
+  nearest.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    int ix = 0, iy = 0;
+    cell_of(points[i], &ix, &iy);
+    double best = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < std::max(nx, ny) && (r - 1) * cell < best; ++r) {
+      for (int y = std::max(0, iy - r); y <= std::min(ny - 1, iy + r); ++y) {
+        for (int x = std::max(0, ix - r); x <= std::min(nx - 1, ix + r); ++x) {
+          if (std::max(std::abs(x - ix), std::abs(y - iy)) != r) continue;  // ring r only
+          for (int j : grid[static_cast<std::size_t>(y) * nx + x]) {
+            if (j != static_cast<int>(i)) best = std::min(best, (points[j] - points[i]).norm());
+          }
+        }
+      }
+    }
+    if (std::isfinite(best)) nearest.push_back(best);
+  }
+  return nearest.empty() ? kNaN : internal::Quantile(&nearest, 0.5);
+}
+
+double MeasuredDepthBack(std::vector<double> depths, double gap_m, double search_limit_m) {
+  if (depths.empty()) return kNaN;
+  std::sort(depths.begin(), depths.end());
+  for (std::size_t i = 1; i < depths.size(); ++i) {
+    if (depths[i] - depths[i - 1] > gap_m) return depths[i - 1] + 0.5 * gap_m;
+  }
+  return search_limit_m;
+}
+
 std::vector<std::array<double, kNumContextFeatures>> DetectedWindowsContextFeatures(
-    const ThermalCloud& cloud, const WallResult& walls,
-    const std::vector<DetectedWindow>& windows) {
+    const ThermalCloud& cloud, const WallResult& walls, const std::vector<DetectedWindow>& windows,
+    Season season, ContextFrame* frame_out) {
   std::vector<WindowRectangle> rectangles;
   std::vector<int> rectangle_of(windows.size(), -1);
   for (std::size_t w = 0; w < windows.size(); ++w) {
@@ -577,7 +774,15 @@ std::vector<std::array<double, kNumContextFeatures>> DetectedWindowsContextFeatu
     rectangle_of[w] = static_cast<int>(rectangles.size());
     rectangles.push_back(WindowRectangle{walls.walls[wall], windows[w].corners_data});
   }
-  const std::vector<WindowContext> contexts = ComputeWindowContexts(cloud, rectangles);
+  // First pass in the season's frame for the room's scale, then the room's frame.
+  ContextFrame frame = SeasonFrame(season);
+  const WindowContextOptions options;
+  const double scale =
+      RoomTemperatureScale(ComputeWindowContexts(cloud, rectangles, options, frame));
+  if (std::isfinite(scale)) frame.scale_k = scale;
+  if (frame_out != nullptr) *frame_out = frame;
+  const std::vector<WindowContext> contexts =
+      ComputeWindowContexts(cloud, rectangles, options, frame);
   std::vector<std::array<double, kNumContextFeatures>> features(windows.size(),
                                                                 NoContextFeatures());
   for (std::size_t w = 0; w < windows.size(); ++w) {
@@ -598,9 +803,10 @@ std::array<double, kNumContextFeatures> ContextFeatures(const WindowContext& con
   if (!context.valid) return f;
   // NaN inputs propagate, so a feature whose region is unknown stays NaN.
   const double contrast = context.wall_c - context.median_c;
-  const double scale = std::abs(contrast) + 0.5;
-  const double spread = context.q95_c - context.q05_c + 0.3;
-  f[kColdness] = std::log(std::max(contrast, 0.0) + 0.25);
+  // Floors in frame units (a tenth, a twentieth of the room's frame contrast).
+  const double scale = std::abs(contrast) + 0.1;
+  const double spread = context.q95_c - context.q05_c + 0.06;
+  f[kColdness] = std::log(std::max(contrast, 0.0) + 0.05);
   if (std::isnan(contrast)) f[kColdness] = kNaN;
   f[kBelowCooling] = std::clamp((context.wall_c - context.below_c) / scale, -4.0, 4.0);
   if (std::isnan(context.below_c) || std::isnan(contrast)) f[kBelowCooling] = kNaN;
@@ -617,7 +823,7 @@ std::array<double, kNumContextFeatures> ContextFeatures(const WindowContext& con
   if (std::isnan(context.centre_c) || std::isnan(context.edge_c) || std::isnan(contrast)) {
     f[kEdgeContrast] = kNaN;
   }
-  // Leak features (session 4): the coldest edge strip against the window's
+  // Leak features: the coldest edge strip against the window's
   // median, its excess over the warmest strip, streaks along an edge.
   double cold_max = -std::numeric_limits<double>::infinity(), cold_min = -cold_max;
   double streak_max = -std::numeric_limits<double>::infinity();
@@ -641,14 +847,14 @@ std::array<double, kNumContextFeatures> ContextFeatures(const WindowContext& con
     f[kEdgeColdFraction] = std::log(context.edge_cold_fraction + 0.005);
   }
   f[kEdgeFineRoughness] = std::log(context.edge_fine_deviation_k / spread + 0.005);
-  // Session 6: the pane alone (NaN propagates).
+  // The pane alone (NaN propagates).
   f[kGlassEdgeDrop] = std::clamp(context.glass_edge_drop_k / context.glass_scale_k, -4.0, 4.0);
   if (std::isnan(context.glass_edge_drop_k) || std::isnan(context.glass_scale_k)) {
     f[kGlassEdgeDrop] = kNaN;
   }
   f[kGlassDipFraction] = std::log(context.glass_dip_fraction + 0.01);
   f[kGlassStreak] = std::log(context.glass_streak_k / context.glass_scale_k + 0.005);
-  // Session 5: the lean of the sash from the laser's depths (NaN propagates).
+  // The lean of the sash from the laser's depths (NaN propagates).
   if (context.height_m > 0.0) {
     f[kSashLean] = std::clamp(
         (context.bottom_depth_m - context.top_depth_m) / (0.75 * context.height_m), -1.0, 1.0);

@@ -435,13 +435,15 @@ LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows
   double loss = 0.0;
   for (const LabelTrainingWindow& window : windows) {
     const LabelingResult result =
-        LabelWindow(window.points, window.temperature_c, window.context, options);
+        LabelWindow(window.points, window.temperature_c, window.context, window.frame, options);
     if (!result.ok) {
       ++evaluation.failed;
       continue;
     }
     const int truth = static_cast<int>(window.label);
     ++evaluation.confusion[truth][static_cast<int>(result.label)];
+    evaluation.posteriors.push_back(result.posterior);
+    evaluation.labels.push_back(truth);
     ++counted;
     if (result.label == window.label) ++correct;
     loss -= std::log(std::max(result.posterior[truth], 1e-300));
@@ -449,6 +451,7 @@ LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows
   if (counted > 0) {
     evaluation.accuracy = static_cast<double>(correct) / counted;
     evaluation.log_loss = loss / counted;
+    evaluation.ece = ExpectedCalibrationError(evaluation.posteriors, evaluation.labels);
   }
   return evaluation;
 }

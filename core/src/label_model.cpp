@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace thermo::core {
@@ -67,6 +68,9 @@ bool LogStatModel::IsValid(std::string* error) const {
         }
       }
     }
+  }
+  if (!PositiveFinite(posterior_temperature)) {
+    return fail("label model posterior_temperature (τ) must be finite and > 0");
   }
   if (open_mixture) {
     if (!use_context) return fail("label model open_mixture needs use_context");
@@ -224,8 +228,80 @@ std::string LogStatModelToInclude(const LogStatModel& model) {
     out << (k > 0 ? ", " : "") << "thermo::core::ContextParams{" << Hex(c.mean) << ", "
         << Hex(c.width) << "}";
   }
-  out << "}},  // open, second component\n    " << Hex(model.open_second_weight) << "}\n";
+  out << "}},  // open, second component\n    " << Hex(model.open_second_weight) << ",\n    "
+      << Hex(model.posterior_temperature) << "}  // π, τ\n";
   return out.str();
+}
+
+std::array<double, kNumLabels> TemperedPosterior(const std::array<double, kNumLabels>& posterior,
+                                                 double temperature) {
+  std::array<double, kNumLabels> log_p{};
+  double max_log = -std::numeric_limits<double>::infinity();
+  for (int l = 0; l < kNumLabels; ++l) {
+    log_p[l] = std::log(std::max(posterior[l], 1e-300)) / temperature;
+    max_log = std::max(max_log, log_p[l]);
+  }
+  double total = 0.0;
+  for (double v : log_p) total += std::exp(v - max_log);
+  std::array<double, kNumLabels> out{};
+  for (int l = 0; l < kNumLabels; ++l) out[l] = std::exp(log_p[l] - max_log) / total;
+  return out;
+}
+
+double MeanLogLoss(const std::vector<std::array<double, kNumLabels>>& posteriors,
+                   const std::vector<int>& labels, double temperature) {
+  if (posteriors.empty()) return 0.0;
+  double loss = 0.0;
+  for (std::size_t i = 0; i < posteriors.size(); ++i) {
+    const std::array<double, kNumLabels> p = TemperedPosterior(posteriors[i], temperature);
+    loss -= std::log(std::max(p[static_cast<std::size_t>(labels[i])], 1e-300));
+  }
+  return loss / static_cast<double>(posteriors.size());
+}
+
+double FitPosteriorTemperature(const std::vector<std::array<double, kNumLabels>>& posteriors,
+                               const std::vector<int>& labels) {
+  if (posteriors.empty() || posteriors.size() != labels.size()) return 1.0;
+  // Golden-section search on log τ in [log 0.05, log 20]: the log loss of a
+  // temperature-scaled softmax is convex in 1/τ, so unimodal in log τ.
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+  double a = std::log(0.05), b = std::log(20.0);
+  double c = b - ratio * (b - a), d = a + ratio * (b - a);
+  double fc = MeanLogLoss(posteriors, labels, std::exp(c));
+  double fd = MeanLogLoss(posteriors, labels, std::exp(d));
+  for (int iteration = 0; iteration < 80; ++iteration) {
+    if (fc < fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - ratio * (b - a);
+      fc = MeanLogLoss(posteriors, labels, std::exp(c));
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + ratio * (b - a);
+      fd = MeanLogLoss(posteriors, labels, std::exp(d));
+    }
+  }
+  return std::exp(0.5 * (a + b));
+}
+
+double ExpectedCalibrationError(const std::vector<std::array<double, kNumLabels>>& posteriors,
+                                const std::vector<int>& labels, int bins) {
+  if (posteriors.empty() || posteriors.size() != labels.size() || bins < 1) return 0.0;
+  std::vector<double> confidence(static_cast<std::size_t>(bins), 0.0);
+  std::vector<double> correct(static_cast<std::size_t>(bins), 0.0);
+  for (std::size_t i = 0; i < posteriors.size(); ++i) {
+    const auto best = std::max_element(posteriors[i].begin(), posteriors[i].end());
+    const double p = *best;
+    const int b = std::clamp(static_cast<int>(p * bins), 0, bins - 1);
+    confidence[static_cast<std::size_t>(b)] += p;
+    correct[static_cast<std::size_t>(b)] += (best - posteriors[i].begin()) == labels[i] ? 1.0 : 0.0;
+  }
+  double ece = 0.0;
+  for (int b = 0; b < bins; ++b) ece += std::abs(correct[b] - confidence[b]);
+  return ece / static_cast<double>(posteriors.size());
 }
 
 }  // namespace thermo::core

@@ -22,4 +22,5 @@ thermo::core::LogStatModel{
     22340u,
     true,
     {{thermo::core::ContextParams{0x1.3db73502d2dccp+0, 0x1.0b08f8d1b84ecp-1}, thermo::core::ContextParams{-0x1.fdeb575e3b2fep-3, 0x1.07df595b91e7ap+0}, thermo::core::ContextParams{-0x1.e586a2cf803a9p-1, 0x1.e70e5190c5efp-2}, thermo::core::ContextParams{0x1.8066897b1a812p-4, 0x1.05189faf1323fp-2}, thermo::core::ContextParams{-0x1.be560e9544bedp-4, 0x1.999f0855b7bd9p-1}, thermo::core::ContextParams{0x1.eb98c565c1712p-2, 0x1.5636a979aed6cp-2}, thermo::core::ContextParams{-0x1.39388216df12ep+1, 0x1.2d9311839dedbp-1}, thermo::core::ContextParams{0x1.08e7d69ef31c6p-1, 0x1.54563d83dad51p-2}, thermo::core::ContextParams{0x1.edbdc6c1b1f0cp-2, 0x1.7203d87eb3d8p-2}, thermo::core::ContextParams{-0x1.801ae1aacab0bp+1, 0x1.e45b71377424ep-2}, thermo::core::ContextParams{-0x1.244d8106c7d11p+1, 0x1.1039bc4d4ffe6p-1}, thermo::core::ContextParams{-0x1.1929702e5e30dp+1, 0x1.2205e5834e3edp+0}, thermo::core::ContextParams{0x1.4bb263d8eaa0dp-3, 0x1.e688d2debd5b1p-5}, thermo::core::ContextParams{0x1.acc098c17f8c3p-3, 0x1.698b095de0a01p-2}, thermo::core::ContextParams{-0x1.3af975f3fc273p+2, 0x1.818e58bf0590bp-5}, thermo::core::ContextParams{-0x1.d39496a60e91ep+1, 0x1.569637b460ef5p-2}}},  // open, second component
-    0x1.04e84fc33a01bp-1}
+    0x1.04e84fc33a01bp-1,
+    0x1p+0}  // π, τ

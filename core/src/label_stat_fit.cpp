@@ -28,10 +28,12 @@ int FiniteWindow(const LabelTrainingWindow& source, std::vector<Eigen::Vector3f>
   points->clear();
   t->clear();
   if (source.points.size() != source.temperature_c.size()) return 0;
+  // The samples in the room's frame, as LabelWindow gives them to this model.
+  const double factor = source.frame.sign / source.frame.scale_k;
   for (std::size_t j = 0; j < source.points.size(); ++j) {
     if (std::isfinite(source.temperature_c[j]) && source.points[j].allFinite()) {
       points->push_back(source.points[j]);
-      t->push_back(source.temperature_c[j]);
+      t->push_back(factor * source.temperature_c[j]);
     }
   }
   return static_cast<int>(t->size());

@@ -110,6 +110,13 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
                            const std::vector<float>& temperature_c,
                            const std::array<double, kNumContextFeatures>& context_features,
                            const LabelingOptions& options) {
+  return LabelWindow(points, temperature_c, context_features, ContextFrame{}, options);
+}
+
+LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
+                           const std::vector<float>& temperature_c,
+                           const std::array<double, kNumContextFeatures>& context_features,
+                           const ContextFrame& frame, const LabelingOptions& options) {
   LabelingResult result;
   std::string error;
   if (!options.IsValid(&error)) {
@@ -121,13 +128,21 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
                      std::to_string(temperature_c.size()) + " temperatures";
     return result;
   }
-  // Keep the points with a finite position and temperature.
+  if (!(frame.scale_k > 0.0) || !std::isfinite(frame.scale_k) || !std::isfinite(frame.sign)) {
+    result.failure = "labeling got a temperature frame with a non-positive or non-finite scale";
+    return result;
+  }
+  // Keep the points with a finite position and temperature; the
+  // normalised-statistics model sees them in the room's frame (label_context.h).
+  const bool in_frame =
+      options.variant != Variant::kPaper && options.robust_energy == RobustEnergy::kLogStatistics;
+  const double factor = in_frame ? frame.sign / frame.scale_k : 1.0;
   std::vector<Eigen::Vector3f> used_points;
   std::vector<double> t;
   for (std::size_t j = 0; j < points.size(); ++j) {
     if (std::isfinite(temperature_c[j]) && points[j].allFinite()) {
       used_points.push_back(points[j]);
-      t.push_back(temperature_c[j]);
+      t.push_back(factor * temperature_c[j]);
     }
   }
   const int n = static_cast<int>(t.size());
@@ -246,6 +261,10 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
     }
     result.z_from_cache = all_cached;
 
+    // Temperature scaling of the calibrated model (label_model.h): scores / τ.
+    if (log_stat) {
+      for (double& score : log_score) score /= options.model.posterior_temperature;
+    }
     const double max_score = *std::max_element(log_score.begin(), log_score.end());
     if (!(max_score > -std::numeric_limits<double>::infinity()) || !std::isfinite(max_score)) {
       result.failure = "every label has zero likelihood (infinite energy or Z estimate)";

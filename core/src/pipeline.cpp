@@ -80,12 +80,19 @@ PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& opt
   const LabelingOptions labeling_options = LabelingOptionsOf(options);
   // The windows' surroundings (wall, strip below, rows; label_context.h), all
   // in one pass over the cloud.
+  // The features and the samples are in the room's frame (season sign, the
+  // room's own temperature scale).
+  ContextFrame frame;
   const std::vector<std::array<double, kNumContextFeatures>> context_features =
-      DetectedWindowsContextFeatures(cloud, detection.walls, detection.windows);
+      DetectedWindowsContextFeatures(cloud, detection.walls, detection.windows, detection.season,
+                                     &frame);
+  result.season = detection.season;
+  result.frame_sign = frame.sign;
+  result.frame_scale_k = frame.scale_k;
   for (std::size_t w = 0; w < detection.windows.size(); ++w) {
     DetectedWindow& window = detection.windows[w];
     LabelingResult labeled = LabelWindow(window.sample_points, window.sample_temperature_c,
-                                         context_features[w], labeling_options);
+                                         context_features[w], frame, labeling_options);
     if (!labeled.ok) {
       // A window too small to label keeps its detection; its posterior stays
       // uniform so scoring counts it as uncertain rather than confident.

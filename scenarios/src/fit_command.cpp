@@ -23,10 +23,6 @@ using nlohmann::json;
 
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
-// The context features session 3's selection kept (results/labeling/summary.md).
-constexpr unsigned kSessionThreeMask =
-    (1u << core::kFineRoughness) | (1u << core::kVerticalTilt) | (1u << core::kColdTail);
-
 int Fail(int code, const std::string& message) {
   std::cerr << "thermo: error: " << message << "\n";
   return code;
@@ -50,11 +46,9 @@ json ParamsJson(const core::FittedLabelParams& fitted) {
 json EvaluationJson(const core::LabelEvaluation& evaluation) {
   json confusion = json::array();
   for (const auto& row : evaluation.confusion) confusion.push_back(row);
-  return {{"windows", evaluation.windows},
-          {"failed", evaluation.failed},
-          {"accuracy", evaluation.accuracy},
-          {"log_loss", evaluation.log_loss},
-          {"confusion", confusion}};
+  return {{"windows", evaluation.windows},   {"failed", evaluation.failed},
+          {"accuracy", evaluation.accuracy}, {"log_loss", evaluation.log_loss},
+          {"ece", evaluation.ece},           {"confusion", confusion}};
 }
 
 json SetJson(const TrainingSet& set) {
@@ -150,7 +144,8 @@ json TrainingSetJson(const TrainingSet& set, const std::string& suite_text) {
                        {"label", core::ToString(window.label)},
                        {"points", points},
                        {"t", t},
-                       {"context", context}});
+                       {"context", context},
+                       {"frame", {window.frame.sign, window.frame.scale_k}}});
   }
   json rooms = json::array();
   for (const TrainingRoom& room : set.rooms) {
@@ -160,7 +155,7 @@ json TrainingSetJson(const TrainingSet& set, const std::string& suite_text) {
                      {"matched_windows", room.matched_windows},
                      {"failure", room.failure}});
   }
-  return {{"schema", "thermo-labelwindows/2"},
+  return {{"schema", "thermo-labelwindows/3"},
           {"suite_text", suite_text},
           {"rooms", rooms},
           {"windows", windows}};
@@ -173,7 +168,7 @@ bool LoadTrainingSet(const fs::path& file, const std::string& suite_text, Traini
   if (!in) return false;
   try {
     const json j = json::parse(in);
-    if (j.value("schema", "") != "thermo-labelwindows/2" ||
+    if (j.value("schema", "") != "thermo-labelwindows/3" ||
         j.value("suite_text", "") != suite_text) {
       return false;
     }
@@ -205,6 +200,8 @@ bool LoadTrainingSet(const fs::path& file, const std::string& suite_text, Traini
       for (std::size_t k = 0; k < window.context.size(); ++k) {
         window.context[k] = context[k].is_null() ? std::nan("") : context[k].get<double>();
       }
+      window.frame.sign = w.at("frame").at(0).get<double>();
+      window.frame.scale_k = w.at("frame").at(1).get<double>();
       loaded.windows.push_back(std::move(window));
       loaded.window_ids.push_back(w.at("id").get<std::string>());
     }
@@ -338,7 +335,7 @@ json FitReportJson(
 
 std::string FitReportMarkdown(const json& report) {
   std::ostringstream md;
-  md << "# Label fit (issue 8, item 6)\n\n";
+  md << "# Label fit\n\n";
   auto set_line = [&](const char* name, const json& set) {
     md << "- " << name << ": " << set["rooms"].get<int>() << " rooms, "
        << set["true_windows"].get<int>() << " true windows, " << set["detected_windows"].get<int>()
@@ -352,13 +349,13 @@ std::string FitReportMarkdown(const json& report) {
   set_line("test", report["test"]);
   auto table = [&](const char* title, const json& evaluations) {
     md << "\n## " << title << "\n\n"
-       << "| configuration | windows | accuracy | log loss | closed → (C, O, D) | open → | "
-          "damaged → |\n|---|---|---|---|---|---|---|\n";
+       << "| configuration | windows | accuracy | log loss | ECE | closed → (C, O, D) | open → | "
+          "damaged → |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& [name, e] : evaluations.items()) {
       md << "| " << name << " | " << e["windows"].get<int>() - e["failed"].get<int>();
       if (e["failed"].get<int>() > 0) md << " (+" << e["failed"].get<int>() << " failed)";
       md << " | " << Fixed(e["accuracy"].get<double>(), 3) << " | "
-         << Fixed(e["log_loss"].get<double>(), 3);
+         << Fixed(e["log_loss"].get<double>(), 3) << " | " << Fixed(e.value("ece", 0.0), 3);
       for (int t = 0; t < core::kNumLabels; ++t) {
         md << " | " << e["confusion"][t][0].get<int>() << ", " << e["confusion"][t][1].get<int>()
            << ", " << e["confusion"][t][2].get<int>();
@@ -455,6 +452,70 @@ std::string FitReportMarkdown(const json& report) {
     }
   }
   return md.str();
+}
+
+// Out-of-fold calibration of the default model on the training windows.
+struct Calibration {
+  bool ok = false;
+  std::string failure;
+  double temperature = 1.0;
+  int windows = 0;
+  double accuracy = 0.0;
+  double log_loss_before = 0.0, log_loss_after = 0.0, ece_before = 0.0, ece_after = 0.0;
+};
+
+// Folds by room (room r in fold r mod folds): each fold's windows are labelled
+// by the model fitted on the other folds, and τ minimises the log loss of
+// those out-of-fold posteriors.
+Calibration CalibrateByRoom(const TrainingSet& train, const core::LogStatFitOptions& fit_options,
+                            int folds, unsigned threads, bool verbose) {
+  Calibration c;
+  std::vector<int> fold_of(train.windows.size(), 0);
+  std::vector<std::string> rooms;
+  for (std::size_t i = 0; i < train.windows.size(); ++i) {
+    const std::string id = i < train.window_ids.size() ? train.window_ids[i] : std::string();
+    const std::string room = id.substr(0, id.find('/'));
+    auto it = std::find(rooms.begin(), rooms.end(), room);
+    if (it == rooms.end()) it = rooms.insert(rooms.end(), room);
+    fold_of[i] = static_cast<int>(it - rooms.begin()) % std::max(folds, 1);
+  }
+  std::vector<std::array<double, core::kNumLabels>> posteriors;
+  std::vector<int> labels;
+  for (int f = 0; f < folds; ++f) {
+    std::vector<core::LabelTrainingWindow> fit_part, held_part;
+    for (std::size_t i = 0; i < train.windows.size(); ++i) {
+      (fold_of[i] == f ? held_part : fit_part).push_back(train.windows[i]);
+    }
+    if (verbose) std::cerr << "thermo fit: calibration fold " << f + 1 << "/" << folds << "\n";
+    const core::LogStatFitResult fit = core::FitLogStatModel(fit_part, fit_options);
+    if (!fit.ok) {
+      c.failure = "calibration fit failed: " + fit.failure;
+      return c;
+    }
+    core::LabelingOptions labeling;
+    labeling.model = fit.model;
+    labeling.threads = static_cast<int>(threads);
+    const core::LabelEvaluation e = core::EvaluateLabeling(held_part, labeling);
+    posteriors.insert(posteriors.end(), e.posteriors.begin(), e.posteriors.end());
+    labels.insert(labels.end(), e.labels.begin(), e.labels.end());
+  }
+  c.ok = true;
+  if (folds < 2 || posteriors.empty()) return c;
+  c.temperature = core::FitPosteriorTemperature(posteriors, labels);
+  c.windows = static_cast<int>(posteriors.size());
+  int correct = 0;
+  for (std::size_t i = 0; i < posteriors.size(); ++i) {
+    const auto& p = posteriors[i];
+    correct += (std::max_element(p.begin(), p.end()) - p.begin()) == labels[i] ? 1 : 0;
+  }
+  c.accuracy = static_cast<double>(correct) / c.windows;
+  c.log_loss_before = core::MeanLogLoss(posteriors, labels, 1.0);
+  c.log_loss_after = core::MeanLogLoss(posteriors, labels, c.temperature);
+  c.ece_before = core::ExpectedCalibrationError(posteriors, labels);
+  std::vector<std::array<double, core::kNumLabels>> tempered;
+  for (const auto& p : posteriors) tempered.push_back(core::TemperedPosterior(p, c.temperature));
+  c.ece_after = core::ExpectedCalibrationError(tempered, labels);
+  return c;
 }
 
 int FitCommand(const std::string& train_suite, const std::string& test_suite,
@@ -561,26 +622,17 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
     std::cerr << "thermo fit: fitting the normalised-statistics model on " << train.windows.size()
               << " windows\n";
   }
-  // Two fits: on the 64 samples alone (session 2's model), and with the
-  // window's context features (label_context.h), which becomes the default.
+  // For comparison: the 64 samples alone, every context feature, the chosen
+  // features with one open law; the chosen features with the open mixture are
+  // the default.
   const core::LogStatFitResult samples_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!samples_fit.ok)
     return Fail(kExitFailed, "normalised-statistics fit failed: " + samples_fit.failure);
-  // With every context feature, and with the subset session 3's forward
-  // selection kept (fine roughness, vertical tilt, cold tail), for comparison.
   stat_options.fit_context = true;
-  if (options.verbose) std::cerr << "thermo fit: fitting the model with context features\n";
+  if (options.verbose) std::cerr << "thermo fit: fitting the model with every context feature\n";
   const core::LogStatFitResult all_context_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!all_context_fit.ok)
     return Fail(kExitFailed, "context-feature fit failed: " + all_context_fit.failure);
-  stat_options.initial.context_mask = kSessionThreeMask;
-  const core::LogStatFitResult session3_fit = core::FitLogStatModel(train.windows, stat_options);
-  if (!session3_fit.ok)
-    return Fail(kExitFailed, "context-feature fit failed: " + session3_fit.failure);
-  // Session 4: the features a cross-validated forward selection on the
-  // training windows kept (results/labeling/feature_selection.py), with the
-  // open label as a two-component mixture (tilted sash / casement); without
-  // the mixture beside it. The mixture model becomes the default.
   stat_options.initial.context_mask = options.context_mask;
   if (options.verbose) std::cerr << "thermo fit: fitting the selected features (one open law)\n";
   const core::LogStatFitResult selected_fit = core::FitLogStatModel(train.windows, stat_options);
@@ -590,12 +642,12 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   if (options.verbose) std::cerr << "thermo fit: fitting the selected features (open mixture)\n";
   core::LogStatFitResult stat_fit = core::FitLogStatModel(train.windows, stat_options);
   if (!stat_fit.ok) return Fail(kExitFailed, "context-feature fit failed: " + stat_fit.failure);
-  // Session 5's feature choice with the mixture, refitted, for comparison.
-  stat_options.initial.context_mask = kSessionFiveContextMask;
-  if (options.verbose) std::cerr << "thermo fit: fitting session 5's features (open mixture)\n";
-  const core::LogStatFitResult session5_fit = core::FitLogStatModel(train.windows, stat_options);
-  if (!session5_fit.ok)
-    return Fail(kExitFailed, "context-feature fit failed: " + session5_fit.failure);
+  // Calibration: τ from out-of-fold posteriors (folds by room) on train.
+  const Calibration calibration =
+      CalibrateByRoom(train, stat_options, options.calibration_folds, threads, options.verbose);
+  if (!calibration.ok) return Fail(kExitFailed, calibration.failure);
+  core::LogStatModel uncalibrated = stat_fit.model;
+  stat_fit.model.posterior_temperature = calibration.temperature;
 
   core::ZCache cache;
   std::vector<std::pair<std::string, core::LabelingOptions>> configurations;
@@ -620,10 +672,8 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
                               core::WithLogStatModel(committed, samples_fit.model));
   configurations.emplace_back("fitted_log_stat_all_context",
                               core::WithLogStatModel(committed, all_context_fit.model));
-  configurations.emplace_back("fitted_log_stat_session3",
-                              core::WithLogStatModel(committed, session3_fit.model));
-  configurations.emplace_back("fitted_log_stat_session5",
-                              core::WithLogStatModel(committed, session5_fit.model));
+  configurations.emplace_back("fitted_log_stat_uncalibrated",
+                              core::WithLogStatModel(committed, uncalibrated));
   configurations.emplace_back("fitted_log_stat_single_open",
                               core::WithLogStatModel(committed, selected_fit.model));
   configurations.emplace_back("fitted_log_stat", core::WithLogStatModel(committed, stat_fit.model));
@@ -655,11 +705,14 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
                << " Sobol' points per window): " << stat_fit.windows_used
                << " training windows (closed " << per_label[0] << ", open " << per_label[1]
                << ", damaged " << per_label[2] << "), train log loss "
-               << Fixed(stat_fit.initial_log_loss, 3) << " -> "
-               << Fixed(stat_fit.final_log_loss, 3);
+               << Fixed(stat_fit.initial_log_loss, 3) << " -> " << Fixed(stat_fit.final_log_loss, 3)
+               << ", tau " << Fixed(calibration.temperature, 3) << " (" << options.calibration_folds
+               << "-fold by room: out-of-fold ECE " << Fixed(calibration.ece_before, 3) << " -> "
+               << Fixed(calibration.ece_after, 3) << ")";
     if (held_out != nullptr) {
       provenance << ", held-out accuracy " << Fixed(held_out->accuracy, 3) << " log loss "
-                 << Fixed(held_out->log_loss, 3) << " on " << held_out->windows << " windows";
+                 << Fixed(held_out->log_loss, 3) << " ECE " << Fixed(held_out->ece, 3) << " on "
+                 << held_out->windows << " windows";
     }
     stat_fit.model.provenance = provenance.str();
   }
@@ -670,7 +723,16 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
                             {"iterations", stat_fit.iterations},
                             {"windows_used", stat_fit.windows_used},
                             {"windows_skipped", stat_fit.windows_skipped},
-                            {"solver", stat_fit.solver_report}};
+                            {"solver", stat_fit.solver_report},
+                            {"calibration",
+                             {{"folds", options.calibration_folds},
+                              {"posterior_temperature", calibration.temperature},
+                              {"out_of_fold_windows", calibration.windows},
+                              {"out_of_fold_accuracy", calibration.accuracy},
+                              {"out_of_fold_log_loss_before", calibration.log_loss_before},
+                              {"out_of_fold_log_loss_after", calibration.log_loss_after},
+                              {"out_of_fold_ece_before", calibration.ece_before},
+                              {"out_of_fold_ece_after", calibration.ece_after}}}};
   report["table3"] = TableThreeJson(test, configurations, 3);
   if (!WriteFileAtomic(fs::path(out) / "label_model_fitted.inc",
                        core::LogStatModelToInclude(stat_fit.model), &error)) {

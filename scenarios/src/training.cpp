@@ -32,8 +32,10 @@ std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string&
   // The same context features RunPipeline gave the labeler (no truth used):
   // one pass, the windows on a wall each other's neighbours.
   std::vector<std::array<double, core::kNumContextFeatures>> context;
+  core::ContextFrame frame;
   if (cloud != nullptr) {
-    context = core::DetectedWindowsContextFeatures(*cloud, result.walls, result.windows);
+    context = core::DetectedWindowsContextFeatures(*cloud, result.walls, result.windows,
+                                                   result.season, &frame);
   }
   for (const WindowOutcome& outcome : score.window_outcomes) {
     if (outcome.detected < 0 || outcome.detected >= static_cast<int>(result.windows.size())) {
@@ -44,7 +46,10 @@ std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string&
     window.points = detected.sample_points;
     window.temperature_c = detected.sample_temperature_c;
     window.label = static_cast<core::WindowLabel>(TrueLabelIndex(outcome.state));
-    if (cloud != nullptr) window.context = context[static_cast<std::size_t>(outcome.detected)];
+    if (cloud != nullptr) {
+      window.context = context[static_cast<std::size_t>(outcome.detected)];
+      window.frame = frame;
+    }
     windows.push_back(std::move(window));
     if (ids != nullptr) ids->push_back(room + "/" + outcome.id);
   }

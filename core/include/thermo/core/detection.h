@@ -61,6 +61,7 @@ struct DetectionResult {
   std::size_t input_points = 0;
   std::size_t wall_points = 0;
   std::size_t candidate_points = 0;
+  Season season = Season::kHeating;  // the season the threshold used (kAuto resolved)
 };
 
 // Never throws for bad input (empty cloud, all-NaN temperatures, degenerate

@@ -37,6 +37,7 @@ struct LabelTrainingWindow {
   WindowLabel label = WindowLabel::kClosed;
   // Context features (label_context.h) of the window; NaN = unknown.
   std::array<double, kNumContextFeatures> context = NoContextFeatures();
+  ContextFrame frame;  // the room's temperature frame (label_context.h)
 };
 
 // Fitted parameters: per-label energy weights (T_L = 1), the box width Δ and
@@ -143,6 +144,10 @@ struct LabelEvaluation {
   double accuracy = 0.0;
   double log_loss = 0.0;  // mean −log P(true label), posteriors clamped at 1e-300
   std::array<std::array<int, kNumLabels>, kNumLabels> confusion{};  // [true][predicted]
+  double ece = 0.0;  // ExpectedCalibrationError (label_model.h), 10 bins
+  // Per labelled window: its posterior and true label index (for calibration).
+  std::vector<std::array<double, kNumLabels>> posteriors;
+  std::vector<int> labels;
 };
 LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows,
                                  const LabelingOptions& options);

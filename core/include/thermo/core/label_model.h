@@ -1,4 +1,4 @@
-// The robust variant's window-label energies (issue 8): Boltzmann energies over
+// The robust variant's window-label energies: Boltzmann energies over
 // two normalised statistics of a window's temperatures instead of the raw
 // kelvin-scaled terms of Eq. 5a–5c, with the parameters fitted offline by
 // maximum likelihood (minimum cross-entropy of the MAP posteriors) and
@@ -70,27 +70,32 @@ struct LogStatModel {
   double roughness_floor_k = 1e-2;  // r0
   double tail_dof = 2.0;            // ν of the Student-t energy
   std::string provenance;           // how the parameters were obtained
-  // --- Added in session 3: the context features of label_context.h. With
-  // use_context false (the default, and for a window without context) the
-  // energy is the two-statistic one above. ---
+  // The context features of label_context.h. With use_context false (the
+  // default, and for a window without context) the energy is the two-statistic
+  // one above.
   bool use_context = false;
   std::array<std::array<ContextParams, kNumContextFeatures>, kNumLabels> context{};
   // Which context features the model uses (bit k = ContextFeature k).
   unsigned context_mask = (1u << kNumContextFeatures) - 1u;
-  // --- Added in session 4: the open label as two sub-states (a tilted sash
-  // and an open casement put their cold in opposite places: vertical_tilt
-  // −0.9 against +0.8 on the training windows). With open_mixture the open
+  // The open label as two sub-states (a tilted sash and an open casement put
+  // their cold in opposite places). With open_mixture the open
   // label's context law is the mixture (1 − π)·Π_k p_k(f | context[open]) +
   // π·Π_k p_k(f | open_second), each component a product of the normalised
   // Student-t factors above (its own closed-form Z), π = open_second_weight;
   // the label posterior sums both components (log-sum-exp). The box Z of the
-  // sample statistics is the open label's one, as without the mixture. ---
+  // sample statistics is the open label's one, as without the mixture.
   bool open_mixture = false;
   std::array<ContextParams, kNumContextFeatures> open_second{};
   double open_second_weight = 0.5;  // π in (0, 1)
+  // Temperature scaling τ > 0 of the posteriors: p(L | t) ∝ exp(score_L / τ),
+  // fitted after the model by minimum log loss on out-of-fold predictions
+  // (FitPosteriorTemperature), so that the max posterior is calibrated; the
+  // MAP label does not depend on it.
+  double posterior_temperature = 1.0;
   bool UsesContext(int feature) const { return use_context && ((context_mask >> feature) & 1u); }
   // Returns false and fills *error when a width, Δ, a floor or ν is not finite and > 0
-  // (ν > 1 with use_context), or with open_mixture when π is not in (0, 1).
+  // (ν > 1 with use_context), or with open_mixture when π is not in (0, 1), or τ
+  // is not finite and > 0.
   bool IsValid(std::string* error) const;
 };
 
@@ -128,6 +133,22 @@ LogStatModel CommittedLogStatModel();
 // FNV-1a hash of every number of the model: keeps cached Z of different
 // models apart.
 std::uint64_t HashLogStatModel(const LogStatModel& model);
+
+// Calibration. `posteriors` are a model's per-window posteriors at τ = 1,
+// `labels` the true label indices.
+// The posterior at temperature τ: softmax(log p / τ).
+std::array<double, kNumLabels> TemperedPosterior(const std::array<double, kNumLabels>& posterior,
+                                                 double temperature);
+// Mean −log p_τ(true label) (posteriors clamped at 1e-300).
+double MeanLogLoss(const std::vector<std::array<double, kNumLabels>>& posteriors,
+                   const std::vector<int>& labels, double temperature);
+// The τ in [0.05, 20] of minimum MeanLogLoss (1 for empty or mismatched input).
+double FitPosteriorTemperature(const std::vector<std::array<double, kNumLabels>>& posteriors,
+                               const std::vector<int>& labels);
+// Expected calibration error over `bins` equal-width bins of the max
+// posterior: Σ_b (n_b/N)·|acc_b − conf_b| (0 for empty input).
+double ExpectedCalibrationError(const std::vector<std::array<double, kNumLabels>>& posteriors,
+                                const std::vector<int>& labels, int bins = 10);
 
 // Writes the model as the C++ include that CommittedLogStatModel compiles in
 // (one aggregate initializer with a provenance comment).

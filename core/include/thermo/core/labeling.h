@@ -107,4 +107,12 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
                            const std::array<double, kNumContextFeatures>& context_features,
                            const LabelingOptions& options);
 
+// The same with the room's temperature frame (label_context.h): the
+// normalised-statistics model sees the samples as frame.sign·t/frame.scale_k,
+// the features' frame; the paper and Table II energies keep kelvins.
+LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
+                           const std::vector<float>& temperature_c,
+                           const std::array<double, kNumContextFeatures>& context_features,
+                           const ContextFrame& frame, const LabelingOptions& options);
+
 }  // namespace thermo::core

@@ -93,6 +93,11 @@ struct PipelineResult {
   std::size_t input_points = 0;
   std::size_t wall_points = 0;       // after floor/ceiling removal and the wall filter
   std::size_t candidate_points = 0;  // after the temperature threshold
+  Season season = Season::kHeating;  // the detection's season (DetectionResult::season)
+  // The room's temperature frame the labeling used (label_context.h: season
+  // sign and the room's wall-to-frame contrast).
+  double frame_sign = 1.0;
+  double frame_scale_k = 1.0;
 };
 
 // Runs every stage in order. Never throws for bad input: an empty cloud, NaN

@@ -1,11 +1,13 @@
-// `thermo fit TRAIN_SUITE TEST_SUITE --out OUT` (issue 8 item 6): fits the
+// `thermo fit TRAIN_SUITE TEST_SUITE --out OUT`: fits the
 // labeling's α's and Δ (core/label_fit.h) on the matched detected windows of
 // the training suite (scenarios/training.h), for the Table II energy forms and
 // for the extended damaged energy (DamagedEnergyForm::kWithClosedTerms), and
 // evaluates on the disjoint test suite the paper configuration, Table II
 // robust and both fits: accuracy, confusion, log loss. It also fits the
 // normalised-statistics model of core/label_model.h (the robust default),
-// evaluates it and the compiled-in committed model, writes the model as
+// calibrates its posteriors (τ by cross-validation by room on the training
+// windows), evaluates it and the compiled-in committed model (accuracy, log
+// loss, expected calibration error), writes the model as
 // OUT/label_model_fitted.inc (copy it to core/src/ to make it the default) and
 // a Table III analog for a few test windows. The matched windows of each suite
 // are kept in OUT/windows_{train,test}.json and reused by a later run into
@@ -22,17 +24,12 @@
 namespace thermo::scenarios {
 
 // The context features of the default model, chosen on the training windows
-// only (results/labeling/feature_selection.py --mixture, session 6: forward
-// selection by 5-fold CV by room; the new glass_dip_fraction entered fourth,
-// fine_roughness came back).
+// only (forward selection by 5-fold cross-validation by room,
+// results/labeling/feature_selection.py --mixture; core/README.md).
 constexpr unsigned kDefaultContextMask =
     (1u << core::kEdgeStreak) | (1u << core::kSashLean) | (1u << core::kVerticalTilt) |
     (1u << core::kGlassDipFraction) | (1u << core::kEdgeFineRoughness) |
     (1u << core::kEdgeColdRange) | (1u << core::kFineRoughness);
-// Session 5's choice (the comparison row "fitted_log_stat_session5").
-constexpr unsigned kSessionFiveContextMask =
-    (1u << core::kEdgeStreak) | (1u << core::kVerticalTilt) | (1u << core::kSashLean) |
-    (1u << core::kEdgeFineRoughness) | (1u << core::kEdgeColdRange);
 
 struct FitCommandOptions {
   unsigned threads = 0;    // rooms and fitting threads; 0 = all cores; results do not depend on it
@@ -40,10 +37,12 @@ struct FitCommandOptions {
   std::uint64_t seed = 0;  // Sobol' scrambling of the fit
   bool verbose = true;     // progress lines on stderr
   // The default model's context features (bit k = core::ContextFeature k) and
-  // whether its open label is a two-component mixture (session 4's choice on
-  // the training windows, results/labeling/summary.md).
+  // whether its open label is a two-component mixture.
   unsigned context_mask = kDefaultContextMask;
   bool open_mixture = true;
+  // Folds by room of the posterior temperature's out-of-fold calibration on
+  // the training windows (core::FitPosteriorTemperature); < 2: τ = 1.
+  int calibration_folds = 5;
 };
 
 // The report of one fit run as JSON (written to OUT/fit.json) and its
