@@ -675,10 +675,11 @@ std::vector<WindowContext> ComputeWindowContexts(const ThermalCloud& cloud,
 WindowContext ComputeWindowContext(const ThermalCloud& cloud, const WallLine& wall,
                                    const std::array<Eigen::Vector3d, 4>& corners_data,
                                    const WindowContextOptions& options,
-                                   const std::vector<std::array<Eigen::Vector3d, 4>>& neighbours) {
+                                   const std::vector<std::array<Eigen::Vector3d, 4>>& neighbours,
+                                   const ContextFrame& frame) {
   std::vector<WindowRectangle> rectangles = {WindowRectangle{wall, corners_data}};
   for (const auto& corners : neighbours) rectangles.push_back(WindowRectangle{wall, corners});
-  return ComputeWindowContexts(cloud, rectangles, options).front();
+  return ComputeWindowContexts(cloud, rectangles, options, frame).front();
 }
 
 ContextFrame SeasonFrame(Season season) {

@@ -94,12 +94,12 @@ TEST(WindowContext, RegionsAndFeaturesMatchTheirAnalyticValues) {
   EXPECT_LT(c.bottom_c, c.top_c);
   const auto f = ContextFeatures(c);
   const double contrast = c.wall_c - c.median_c;
-  EXPECT_NEAR(f[kColdness], std::log(contrast + 0.25), 1e-12);
-  EXPECT_NEAR(f[kBelowCooling], (20.0 - 14.0) / (std::abs(contrast) + 0.5), 1e-6);
-  EXPECT_NEAR(f[kVerticalTilt], (c.top_c - c.bottom_c) / (c.q95_c - c.q05_c + 0.3), 1e-12);
-  EXPECT_NEAR(f[kEdgeContrast], (c.centre_c - 9.0) / (std::abs(contrast) + 0.5), 1e-6);
+  EXPECT_NEAR(f[kColdness], std::log(contrast + 0.05), 1e-12);
+  EXPECT_NEAR(f[kBelowCooling], (20.0 - 14.0) / (std::abs(contrast) + 0.1), 1e-6);
+  EXPECT_NEAR(f[kVerticalTilt], (c.top_c - c.bottom_c) / (c.q95_c - c.q05_c + 0.06), 1e-12);
+  EXPECT_NEAR(f[kEdgeContrast], (c.centre_c - 9.0) / (std::abs(contrast) + 0.1), 1e-6);
   EXPECT_GT(f[kVerticalTilt], 0.0);  // warmer at the top
-  EXPECT_NEAR(f[kColdTail], (c.median_c - c.q05_c) / (std::abs(contrast) + 0.5), 1e-12);
+  EXPECT_NEAR(f[kColdTail], (c.median_c - c.q05_c) / (std::abs(contrast) + 0.1), 1e-12);
   // Fill: the same 1 cm grid inside and on the wall. The ring (0.2–1.0 m out,
   // at or above the sill) is clipped by the synthetic wall's top (z < 1.805),
   // so the ratio is (10000 / 1.0) / (ring points / ring area).
@@ -120,7 +120,7 @@ TEST(WindowContext, RegionsAndFeaturesMatchTheirAnalyticValues) {
   EXPECT_NEAR(c.median_c, 0.5 * (t[4999] + t[5000]), 1e-5);
 }
 
-// Session 6: a 1 m pane at depth 0.15 on the y = 2 wall (20 °C), the glass 10 °C;
+// A 1 m pane at depth 0.15 on the y = 2 wall (20 °C), the glass 10 °C;
 // with `reveal`, the left reveal seen obliquely (points at depth 0.02–0.12 on
 // u = −0.5, 5 °C); with `fingers`, every fourth 2 cm column of the glass within
 // 0.2 m of the sill 3 K colder (cold fingers from a leaking bottom edge).
@@ -150,8 +150,8 @@ TEST(WindowContext, PaneStatisticsLeaveTheRevealOutAndSeeColdFingers) {
   EXPECT_NEAR(smooth.glass_depth_m, 0.15, 1e-6);
   EXPECT_EQ(smooth.glass_points, 100 * 100);
   EXPECT_FLOAT_EQ(smooth.frame_c, 5.0);  // the reveal, not the glass
-  // The frame keeps the scale ∝ ΔT: |20 − 5| + 0.5.
-  EXPECT_NEAR(smooth.glass_scale_k, 15.5, 1e-6);
+  // The frame keeps the scale ∝ ΔT: |20 − 5| + 0.1.
+  EXPECT_NEAR(smooth.glass_scale_k, 15.1, 1e-6);
   EXPECT_NEAR(smooth.glass_edge_drop_k, 0.0, 1e-6);  // a uniform pane
   EXPECT_EQ(smooth.glass_dip_fraction, 0.0);
   EXPECT_NEAR(smooth.glass_streak_k, 0.0, 1e-6);
@@ -163,9 +163,10 @@ TEST(WindowContext, PaneStatisticsLeaveTheRevealOutAndSeeColdFingers) {
   const WindowContext l = ComputeWindowContext(leaky.cloud, leaky.wall, leaky.corners);
   ASSERT_TRUE(l.valid);
   EXPECT_TRUE(std::isnan(l.frame_c));  // no frame points
-  // Scale: |20 − median| + 0.5 = 10.5; a dip is 0.08·10.5 + 0.2 = 1.04 K colder.
-  EXPECT_NEAR(l.glass_scale_k, 10.5, 1e-6);
-  // The bottom edge's near band (6–16 cm, ends 15 cm off: u − u0 from 0.155 to
+  // Scale: |20 − median| + 0.1 = 10.1; a dip is 0.08·10.1 + 0.05 = 0.858 colder.
+  EXPECT_NEAR(l.glass_scale_k, 10.1, 1e-6);
+  // The measured spacing is the grid's 1 cm, so the bins are 2 cm. The bottom
+  // edge's near band (5–15 cm of the 1 m side, ends 15 cm off: u − u0 from 0.155 to
   // 0.845) fills the 2 cm bins 7…42, and the fingers' bins (index 1 mod 4: 9 of
   // the 36) are 3 K below their running median.
   EXPECT_NEAR(l.glass_dip_fraction, 9.0 / 36.0, 1e-9);
@@ -173,8 +174,8 @@ TEST(WindowContext, PaneStatisticsLeaveTheRevealOutAndSeeColdFingers) {
   EXPECT_GT(l.glass_streak_k, 1.0);
   const auto fl = ContextFeatures(l), fs = ContextFeatures(smooth);
   EXPECT_NEAR(fl[kGlassDipFraction], std::log(9.0 / 36.0 + 0.01), 1e-9);
-  EXPECT_NEAR(fl[kGlassEdgeDrop], 3.0 / 10.5, 1e-6);
-  EXPECT_NEAR(fl[kGlassStreak], std::log(l.glass_streak_k / 10.5 + 0.005), 1e-12);
+  EXPECT_NEAR(fl[kGlassEdgeDrop], 3.0 / 10.1, 1e-6);
+  EXPECT_NEAR(fl[kGlassStreak], std::log(l.glass_streak_k / 10.1 + 0.005), 1e-12);
   EXPECT_NEAR(fs[kGlassDipFraction], std::log(0.01), 1e-12);
   EXPECT_LT(fs[kGlassStreak], fl[kGlassStreak] - 3.0);
 }
@@ -234,7 +235,7 @@ TEST(WindowContext, FineRoughnessIsZeroOnARampAndLargeOnSharpStreaks) {
   EXPECT_NEAR(rough.fine_deviation_k, 2.96, 1e-4);
   const auto f = ContextFeatures(rough);
   EXPECT_NEAR(f[kFineRoughness],
-              std::log(rough.fine_deviation_k / (rough.q95_c - rough.q05_c + 0.3) + 0.005), 1e-9);
+              std::log(rough.fine_deviation_k / (rough.q95_c - rough.q05_c + 0.06) + 0.005), 1e-9);
   EXPECT_GT(f[kFineRoughness], ContextFeatures(ramp)[kFineRoughness] + 2.0);
 }
 
@@ -246,7 +247,7 @@ TEST(WindowContext, EdgeStripsSeeOneLeakyEdgeAndStreaksAlongIt) {
   ASSERT_TRUE(c.valid);
   for (double q : c.edge_q10_c) EXPECT_FLOAT_EQ(q, 9.0);
   const auto f = ContextFeatures(c);
-  const double scale = std::abs(c.wall_c - c.median_c) + 0.5;
+  const double scale = std::abs(c.wall_c - c.median_c) + 0.1;
   EXPECT_NEAR(f[kEdgeColdMax], (c.median_c - 9.0) / scale, 1e-6);
   EXPECT_NEAR(f[kEdgeColdRange], 0.0, 1e-6);
   // A leak along the sill: the bottom band 3 K colder; the others unchanged.
@@ -255,7 +256,7 @@ TEST(WindowContext, EdgeStripsSeeOneLeakyEdgeAndStreaksAlongIt) {
   EXPECT_FLOAT_EQ(l.edge_q10_c[0], 6.0);
   for (int e = 1; e < 4; ++e) EXPECT_FLOAT_EQ(l.edge_q10_c[e], 9.0);
   const auto fl = ContextFeatures(l);
-  const double leaky_scale = std::abs(l.wall_c - l.median_c) + 0.5;
+  const double leaky_scale = std::abs(l.wall_c - l.median_c) + 0.1;
   EXPECT_NEAR(fl[kEdgeColdRange], 3.0 / leaky_scale, 1e-6);
   EXPECT_NEAR(fl[kEdgeColdMax], (l.median_c - 6.0) / leaky_scale, 1e-6);
 
@@ -313,9 +314,9 @@ TEST(WindowContext, MissingRegionsAreNaNAndBadInputIsInvalid) {
   EXPECT_FALSE(options.IsValid(&error));
   EXPECT_NE(error.find("ring_outer_m"), std::string::npos);
   options = WindowContextOptions();
-  options.leak_outer_m = 0.3;  // beyond the leak band
+  options.leak_outer_share = 0.3;  // beyond the leak band
   EXPECT_FALSE(options.IsValid(&error));
-  EXPECT_NE(error.find("leak_band_m"), std::string::npos);
+  EXPECT_NE(error.find("leak_band_share"), std::string::npos);
   EXPECT_FALSE(ComputeWindowContext(s.cloud, s.wall, s.corners, options).valid);
   options = WindowContextOptions();
   options.sash_lean_max = -0.1;
@@ -365,7 +366,7 @@ TEST(WindowContext, SashLeanFollowsATiltedSashAndIsZeroOnAFlatPane) {
     EXPECT_LT(f[kVerticalTilt], 0.0) << angle;
   }
   // At 20° the whole top quarter is more than 5 cm in front of the wall plane:
-  // with a band that does not lean (session 4) the top is unknown.
+  // with a band that does not lean the top is unknown.
   WindowContextOptions upright;
   upright.sash_lean_max = 0.0;
   const SyntheticWall steep = MakeTiltedSash(20.0);
@@ -417,7 +418,11 @@ TEST(WindowContext, OnePassOverManyWindowsEqualsOnePassEach) {
                              Eigen::Vector3d(1.8, -0.5, 1.0), Eigen::Vector3d(1.8, 0.5, 1.0)};
   windows[4].wall = 7;  // no such wall
   windows[4].corners_data = s.corners;
-  const auto together = DetectedWindowsContextFeatures(s.cloud, walls, windows);
+  ContextFrame frame;
+  const auto together =
+      DetectedWindowsContextFeatures(s.cloud, walls, windows, Season::kHeating, &frame);
+  EXPECT_GT(frame.scale_k, 0.0);
+  EXPECT_EQ(frame.sign, 1.0);
   ASSERT_EQ(together.size(), windows.size());
   int finite_windows = 0;
   // Each window alone, with the other windows of its wall (of the first
@@ -433,7 +438,8 @@ TEST(WindowContext, OnePassOverManyWindowsEqualsOnePassEach) {
   };
   auto alone = [&](std::size_t w) {
     return ContextFeatures(ComputeWindowContext(s.cloud, walls.walls[windows[w].wall],
-                                                windows[w].corners_data, {}, neighbours_of(w)));
+                                                windows[w].corners_data, {}, neighbours_of(w),
+                                                frame));
   };
   for (std::size_t w = 0; w < 4; ++w) {
     ExpectSameFeatures(together[w], alone(w), "window " + std::to_string(w));
@@ -457,6 +463,130 @@ TEST(WindowContext, OnePassOverManyWindowsEqualsOnePassEach) {
     EXPECT_EQ(contexts[w].below_points, one.below_points) << w;
   }
   EXPECT_TRUE(ComputeWindowContexts(s.cloud, {}).empty());
+}
+
+// A pane with a reveal (frame, 5 °C), fingers from the sill (7 °C) on a 10 °C
+// glass, in a 20 °C wall, on a grid of spacing h (m): MakePane's scene at any
+// scan density. `pane_c` is the glass temperature (a glazing U shift).
+SyntheticWall MakeScannedPane(double h, double pane_c = 10.0) {
+  SyntheticWall s = UnitWindow();
+  const int nx = static_cast<int>(std::lround(1.5 / h)),
+            nz = static_cast<int>(std::lround(0.8 / h));
+  for (int i = -nx; i < nx; ++i) {
+    for (int j = -nz; j < static_cast<int>(std::lround(1.8 / h)); ++j) {
+      const double x = h * (i + 0.5), z = h * (j + 0.5);
+      if (std::abs(x) <= 0.5 && z >= 0.0 && z <= 1.0) {
+        const bool finger = z <= 0.2 && static_cast<int>(std::floor((x + 0.5) / 0.04)) % 4 == 1;
+        Add(&s.cloud, x, 2.15, z, finger ? pane_c - 3.0 : pane_c);
+        if (x < -0.5 + h) {  // the left reveal, seen obliquely
+          for (double d = 0.02; d < 0.125; d += h) Add(&s.cloud, -0.5, 2.0 + d, z, 5.0);
+        }
+        continue;
+      }
+      Add(&s.cloud, x, 2.0, z, 20.0);
+    }
+  }
+  return s;
+}
+
+// The features of the scene's one window through the pipeline's entry point.
+std::array<double, kNumContextFeatures> RoomFeatures(const SyntheticWall& s, Season season,
+                                                     ContextFrame* frame) {
+  WallResult walls;
+  walls.walls[0] = s.wall;
+  DetectedWindow window;
+  window.wall = 0;
+  window.corners_data = s.corners;
+  return DetectedWindowsContextFeatures(s.cloud, walls, {window}, season, frame).front();
+}
+
+void ExpectNearFeatures(const std::array<double, kNumContextFeatures>& a,
+                        const std::array<double, kNumContextFeatures>& b, double tolerance,
+                        const std::string& what) {
+  int finite = 0;
+  for (int k = 0; k < kNumContextFeatures; ++k) {
+    const char* name = ToString(static_cast<ContextFeature>(k));
+    ASSERT_EQ(std::isnan(a[k]), std::isnan(b[k])) << what << " " << name;
+    if (std::isnan(a[k])) continue;
+    ++finite;
+    EXPECT_NEAR(a[k], b[k], tolerance) << what << " " << name;
+  }
+  EXPECT_GE(finite, kNumContextFeatures - 2) << what;  // below_cooling needs no strip here
+}
+
+TEST(WindowContextInvariance, ScalingTheRoomsTemperatureDifferenceKeepsTheFeatures) {
+  const SyntheticWall base = MakeScannedPane(0.01);
+  ContextFrame base_frame;
+  const auto f = RoomFeatures(base, Season::kHeating, &base_frame);
+  EXPECT_NEAR(base_frame.scale_k, 15.0, 1e-5);  // |wall − frame| = 20 − 5
+  for (double k : {0.3, 2.5}) {
+    SyntheticWall scaled = base;  // ΔT × k about the indoor 20 °C
+    for (float& t : scaled.cloud.temperature_c) t = static_cast<float>(20.0 + k * (t - 20.0));
+    ContextFrame frame;
+    ExpectNearFeatures(f, RoomFeatures(scaled, Season::kHeating, &frame), 1e-4,
+                       "ΔT × " + std::to_string(k));
+    EXPECT_NEAR(frame.scale_k, k * base_frame.scale_k, 1e-4);
+  }
+}
+
+TEST(WindowContextInvariance, ACoolingSeasonWindowLooksLikeAHeatingSeasonOne) {
+  const SyntheticWall base = MakeScannedPane(0.01);
+  const auto heating = RoomFeatures(base, Season::kHeating, nullptr);
+  SyntheticWall mirrored = base;  // outdoors warmer: every contrast mirrored about 20 °C
+  for (float& t : mirrored.cloud.temperature_c) t = static_cast<float>(40.0 - t);
+  ContextFrame frame;
+  ExpectNearFeatures(heating, RoomFeatures(mirrored, Season::kCooling, &frame), 1e-4, "cooling");
+  EXPECT_EQ(frame.sign, -1.0);
+  // Read as a heating-season room, the warm window is not the same window.
+  const auto wrong = RoomFeatures(mirrored, Season::kHeating, nullptr);
+  EXPECT_GT(std::abs(wrong[kColdness] - heating[kColdness]), 1.0);
+}
+
+TEST(WindowContextInvariance, TheRoomScaleIgnoresTheGlazing) {
+  // A pane 6 K colder than the wall (low U) or 15 K colder (high U): the
+  // frame, and so the room's scale, is the same; the pane-internal ratios too.
+  ContextFrame low_u, high_u;
+  const auto low = RoomFeatures(MakeScannedPane(0.01, 14.0), Season::kHeating, &low_u);
+  const auto high = RoomFeatures(MakeScannedPane(0.01, 5.0), Season::kHeating, &high_u);
+  EXPECT_NEAR(low_u.scale_k, high_u.scale_k, 1e-6);
+  EXPECT_NEAR(low[kGlassDipFraction], high[kGlassDipFraction], 1e-9);
+  EXPECT_GT(high[kColdness], low[kColdness]);  // the glazing itself stays visible
+}
+
+TEST(WindowContextInvariance, HalfThePointSpacingGivesTheSameFeatures) {
+  const SyntheticWall coarse = MakeScannedPane(0.01), fine = MakeScannedPane(0.005);
+  const WindowContext c = ComputeWindowContext(coarse.cloud, coarse.wall, coarse.corners);
+  const WindowContext f = ComputeWindowContext(fine.cloud, fine.wall, fine.corners);
+  EXPECT_NEAR(c.spacing_m, 0.01, 1e-6);
+  EXPECT_NEAR(f.spacing_m, 0.005, 1e-6);
+  EXPECT_NEAR(f.cell_m, 0.5 * c.cell_m, 1e-9);
+  const auto fc = RoomFeatures(coarse, Season::kHeating, nullptr);
+  const auto ff = RoomFeatures(fine, Season::kHeating, nullptr);
+  for (ContextFeature k :
+       {kGlassDipFraction, kGlassEdgeDrop, kGlassStreak, kEdgeStreak, kEdgeColdMax, kEdgeColdRange,
+        kEdgeColdFraction, kColdTail, kFill, kSashLean, kColdness}) {
+    EXPECT_NEAR(fc[k], ff[k], 0.1) << ToString(k);
+  }
+}
+
+TEST(WindowContext, MeasuredLengthScales) {
+  // Spacing: the median nearest-neighbour distance, whatever the extent.
+  std::vector<Eigen::Vector2d> grid;
+  for (int i = 0; i < 30; ++i) {
+    for (int j = 0; j < 10; ++j) grid.emplace_back(0.03 * i, 0.03 * j);
+  }
+  EXPECT_NEAR(MeasuredSpacing(grid), 0.03, 1e-12);
+  EXPECT_TRUE(std::isnan(MeasuredSpacing({Eigen::Vector2d(0.0, 0.0)})));
+  // Depth band: reveal 0…0.12 m, glass at 0.2 m, outdoors from 2 m: the band
+  // ends half a gap behind the glass; without a gap, at the search limit.
+  std::vector<double> depths;
+  for (int k = 0; k <= 12; ++k) depths.push_back(0.01 * k);
+  for (int k = 0; k < 50; ++k) depths.push_back(0.2);
+  std::vector<double> with_outdoors = depths;
+  with_outdoors.push_back(2.0);
+  EXPECT_NEAR(MeasuredDepthBack(with_outdoors, 0.1, 3.0), 0.25, 1e-12);
+  EXPECT_NEAR(MeasuredDepthBack(depths, 0.1, 3.0), 3.0, 1e-12);
+  EXPECT_TRUE(std::isnan(MeasuredDepthBack({}, 0.1, 3.0)));
 }
 
 }  // namespace

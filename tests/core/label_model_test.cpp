@@ -456,5 +456,94 @@ TEST(LogStatModel, BadModelAndConstantWindow) {
   EXPECT_FALSE(FitLogStatModel(MakeSuite(1, 1), fit).ok);
 }
 
+// A calibrated synthetic set: logits z ~ N(0, 1.5²) per label, the label drawn
+// from softmax(z); the model's posteriors are softmax(3z), overconfident by a
+// temperature of 3 (Box–Muller on std::mt19937_64 for a fixed sequence).
+void OverconfidentSet(int n, std::vector<std::array<double, kNumLabels>>* posteriors,
+                      std::vector<int>* labels) {
+  std::mt19937_64 rng(17);
+  auto uniform = [&rng]() { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; };
+  for (int i = 0; i < n; ++i) {
+    std::array<double, kNumLabels> z{}, calibrated{}, sharp{};
+    for (double& v : z) {
+      v = 1.5 * std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform());
+    }
+    double total = 0.0, sharp_total = 0.0;
+    for (int l = 0; l < kNumLabels; ++l) {
+      calibrated[l] = std::exp(z[l]);
+      sharp[l] = std::exp(3.0 * z[l]);
+      total += calibrated[l];
+      sharp_total += sharp[l];
+    }
+    const double u = uniform() * total;
+    int label = 0;
+    for (double c = calibrated[0]; c < u && label < kNumLabels - 1;) c += calibrated[++label];
+    for (double& v : sharp) v /= sharp_total;
+    posteriors->push_back(sharp);
+    labels->push_back(label);
+  }
+}
+
+TEST(Calibration, TemperatureScalingReducesTheExpectedCalibrationError) {
+  std::vector<std::array<double, kNumLabels>> posteriors;
+  std::vector<int> labels;
+  OverconfidentSet(6000, &posteriors, &labels);
+  const double tau = FitPosteriorTemperature(posteriors, labels);
+  EXPECT_NEAR(tau, 3.0, 0.3);
+  std::vector<std::array<double, kNumLabels>> tempered;
+  for (const auto& p : posteriors) tempered.push_back(TemperedPosterior(p, tau));
+  const double before = ExpectedCalibrationError(posteriors, labels);
+  const double after = ExpectedCalibrationError(tempered, labels);
+  EXPECT_GT(before, 0.08);
+  EXPECT_LT(after, 0.03);
+  EXPECT_LT(MeanLogLoss(posteriors, labels, tau), MeanLogLoss(posteriors, labels, 1.0) - 0.1);
+  // ECE by hand on two windows: one right at 0.9 (bin 9), one wrong at 0.55
+  // (bin 5): (1/2)|1 − 0.9| + (1/2)|0 − 0.55|.
+  EXPECT_NEAR(ExpectedCalibrationError({{0.9, 0.05, 0.05}, {0.55, 0.45, 0.0}}, {0, 1}),
+              0.5 * 0.1 + 0.5 * 0.55, 1e-12);
+}
+
+TEST(Calibration, LabelWindowAppliesThePosteriorTemperature) {
+  const std::vector<LabelTrainingWindow> windows = MakeSuite(1, 5);
+  LabelingOptions options;
+  LabelingOptions tempered = options;
+  tempered.model.posterior_temperature = 2.5;
+  for (const LabelTrainingWindow& w : windows) {
+    const LabelingResult a = LabelWindow(w.points, w.temperature_c, w.context, options);
+    const LabelingResult b = LabelWindow(w.points, w.temperature_c, w.context, tempered);
+    ASSERT_TRUE(a.ok && b.ok);
+    EXPECT_EQ(a.label, b.label);  // the MAP label does not move
+    const auto expected = TemperedPosterior(a.posterior, 2.5);
+    for (int l = 0; l < kNumLabels; ++l) EXPECT_NEAR(b.posterior[l], expected[l], 1e-9);
+  }
+  tempered.model.posterior_temperature = 0.0;
+  std::string error;
+  EXPECT_FALSE(tempered.model.IsValid(&error));
+  EXPECT_NE(error.find("posterior_temperature"), std::string::npos);
+}
+
+TEST(Calibration, SamplesInTheRoomsFrameAreScaleAndSignFree) {
+  // The normalised-statistics model sees sign·t/scale: a window with every
+  // temperature × 3 in a frame of scale 3, or mirrored in a frame of sign −1,
+  // gets the same posterior.
+  const std::vector<LabelTrainingWindow> windows = MakeSuite(1, 9);
+  LabelingOptions options;
+  for (const LabelTrainingWindow& w : windows) {
+    const LabelingResult base = LabelWindow(w.points, w.temperature_c, w.context, options);
+    std::vector<float> scaled = w.temperature_c, mirrored = w.temperature_c;
+    for (float& t : scaled) t *= 3.0f;
+    for (float& t : mirrored) t = 40.0f - t;
+    const LabelingResult a =
+        LabelWindow(w.points, scaled, w.context, ContextFrame{1.0, 3.0}, options);
+    const LabelingResult b =
+        LabelWindow(w.points, mirrored, w.context, ContextFrame{-1.0, 1.0}, options);
+    ASSERT_TRUE(base.ok && a.ok && b.ok);
+    for (int l = 0; l < kNumLabels; ++l) {
+      EXPECT_NEAR(a.posterior[l], base.posterior[l], 1e-3);
+      EXPECT_NEAR(b.posterior[l], base.posterior[l], 1e-3);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace thermo::core

@@ -175,7 +175,8 @@ double MeasuredDepthBack(std::vector<double> depths, double gap_m, double search
 WindowContext ComputeWindowContext(
     const ThermalCloud& cloud, const WallLine& wall,
     const std::array<Eigen::Vector3d, 4>& corners_data, const WindowContextOptions& options = {},
-    const std::vector<std::array<Eigen::Vector3d, 4>>& neighbours = {});
+    const std::vector<std::array<Eigen::Vector3d, 4>>& neighbours = {},
+    const ContextFrame& frame = {});
 
 // A rectangle on a wall line for ComputeWindowContexts.
 struct WindowRectangle {
