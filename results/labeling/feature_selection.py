@@ -1,4 +1,4 @@
-# Feature check for the label model (sessions 3-4, issue 8): a naive-Bayes Student-t model per
+# Feature check for the label model: a naive-Bayes Student-t model per
 # label over (a, b) of the 64 samples and the context features of thermo fit's windows_*.json.
 #  1. separation of each feature closed vs damaged and open vs closed on the TRAINING windows
 #     (AUC, 0.5 = none);
@@ -7,7 +7,7 @@
 #     lowers it by more than 0.005; the open label optionally a two-component mixture split by
 #     the sign of vertical_tilt (--mixture), like LogStatFitOptions::fit_open_mixture;
 #  3. with TEST.json, the chosen subset evaluated once on the test windows.
-# Usage: /usr/bin/python3 feature_selection.py TRAIN.json [TEST.json] [--mixture]
+# Usage: /usr/bin/python3 feature_selection.py TRAIN.json [DEV.json] [--mixture]
 # (needs python3-numpy).
 import json, sys
 import numpy as np
@@ -36,6 +36,8 @@ def load(f):
         if ok.sum() < 5:  # no evidence (the fit skips these windows too)
             continue
         P, t = P[ok], t[ok]
+        sign, scale = w.get('frame', [1.0, 1.0])  # the room's frame (core/label_context.h)
+        t = sign * t / scale
         v = t.var()
         r = knn_rough(P, t).mean()
         a = np.log(v + 1e-4)
