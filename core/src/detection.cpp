@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 
@@ -64,11 +66,15 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
     options.threshold.variant = options.variant;
     options.clustering.variant = options.variant;
     options.window_rect.variant = options.variant;
-    options.threshold.season = options.season;
-    options.window_rect.samples_per_window = options.samples_per_window;
-    options.window_rect.seed = options.seed;
-    options.normals.threads = options.threads;
   }
+  // Only the walls and the wall filter have a literal reading of their own.
+  for (Variant* variant :
+       {&options.threshold.variant, &options.clustering.variant, &options.window_rect.variant})
+    if (*variant == Variant::kPaperLiteral) *variant = Variant::kPaper;
+  options.threshold.season = options.season;
+  options.window_rect.samples_per_window = options.samples_per_window;
+  options.window_rect.seed = options.seed;
+  options.normals.threads = options.threads;
 
   // --- input ---
   if (cloud.empty()) return Fail(std::move(result), "input", "the point cloud is empty");

@@ -116,6 +116,18 @@ FittedLabelParams CommittedFittedLabelParams() {
   return fitted;
 }
 
+FittedLabelParams FittedTableTwoLabelParams() {
+  // From the same `thermo fit` run (DamagedEnergyForm::kTableTwo, 56 iterations,
+  // train log loss 1.141 -> 0.976); results/labeling/fit.json, fitted_table2.
+  FittedLabelParams fitted;
+  fitted.params[kC] = EnergyParams{0.27413450043184706, 0.17667787669222976, 0.0, 1.0};
+  fitted.params[kO] = EnergyParams{0.3873289369895904, 0.07816746348564026, 0.0, 1.0};
+  fitted.params[kD] = EnergyParams{0.0, 0.0, 0.04932204927947777, 1.0};
+  fitted.box_width = 4.798350114302409;
+  fitted.damaged_energy = DamagedEnergyForm::kTableTwo;
+  return fitted;
+}
+
 bool LabelFitOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;

@@ -6,6 +6,7 @@
 
 #include "thermo/core/detection.h"
 #include "thermo/core/label_context.h"
+#include "thermo/core/label_fit.h"
 #include "thermo/core/labeling.h"
 
 namespace thermo::core {
@@ -22,12 +23,31 @@ const char* ToString(WindowLabel label) {
   return "?";
 }
 
+StageVariants StageVariants::Of(Variant variant) {
+  StageVariants stages;
+  stages.walls = stages.wall_filter = stages.threshold = stages.clustering = stages.window_rect =
+      variant;
+  stages.labeling = variant == Variant::kRobust ? Labeler::kRobust : Labeler::kPaper;
+  return stages;
+}
+
 namespace {
+
+StageVariants StagesOf(const PipelineOptions& options) {
+  return options.stages ? *options.stages : StageVariants::Of(options.variant);
+}
 
 // The detection and labeling options RunPipeline derives from options.
 DetectionOptions DetectionOptionsOf(const PipelineOptions& options) {
+  const StageVariants stages = StagesOf(options);
   DetectionOptions detection_options;
   detection_options.variant = options.variant;
+  detection_options.per_stage_variants = true;
+  detection_options.walls.variant = stages.walls;
+  detection_options.wall_filter.variant = stages.wall_filter;
+  detection_options.threshold.variant = stages.threshold;
+  detection_options.clustering.variant = stages.clustering;
+  detection_options.window_rect.variant = stages.window_rect;
   detection_options.season = options.season;
   detection_options.seed = options.seed;
   detection_options.samples_per_window = options.samples_per_window;
@@ -36,7 +56,19 @@ DetectionOptions DetectionOptionsOf(const PipelineOptions& options) {
 
 LabelingOptions LabelingOptionsOf(const PipelineOptions& options) {
   LabelingOptions labeling_options;
-  labeling_options.variant = options.variant;
+  switch (StagesOf(options).labeling) {
+    case Labeler::kPaper:
+      labeling_options.variant = Variant::kPaper;
+      break;
+    case Labeler::kPaperFitted:
+      labeling_options.variant = Variant::kRobust;
+      labeling_options.robust_energy = RobustEnergy::kTableTwo;
+      labeling_options = WithFittedParams(labeling_options, FittedTableTwoLabelParams());
+      break;
+    case Labeler::kRobust:
+      labeling_options.variant = Variant::kRobust;
+      break;
+  }
   labeling_options.seed = options.seed;
   labeling_options.k_neighbours = options.k_neighbours;
   return labeling_options;
@@ -45,9 +77,25 @@ LabelingOptions LabelingOptionsOf(const PipelineOptions& options) {
 }  // namespace
 
 bool PipelineOptions::IsValid(std::string* error) const {
-  if (variant != Variant::kPaper && variant != Variant::kRobust) {
-    if (error) *error = "variant must be paper or robust";
+  const auto known = [](Variant v) {
+    return v == Variant::kPaper || v == Variant::kRobust || v == Variant::kPaperLiteral;
+  };
+  if (!known(variant)) {
+    if (error) *error = "variant must be paper, paper-literal or robust";
     return false;
+  }
+  if (stages) {
+    for (const Variant v : {stages->walls, stages->wall_filter, stages->threshold,
+                            stages->clustering, stages->window_rect})
+      if (!known(v)) {
+        if (error) *error = "stage variants must be paper, paper-literal or robust";
+        return false;
+      }
+    if (stages->labeling != Labeler::kPaper && stages->labeling != Labeler::kPaperFitted &&
+        stages->labeling != Labeler::kRobust) {
+      if (error) *error = "the labeler must be paper, paper-fitted or robust";
+      return false;
+    }
   }
   if (season != Season::kAuto && season != Season::kHeating && season != Season::kCooling) {
     if (error) *error = "season must be auto, heating or cooling";

@@ -10,6 +10,14 @@
 namespace thermo::core {
 
 bool WallFilterOptions::IsValid(std::string* error) const {
+  if (!(depth_bin_m > 0.0) || !(depth_gap_m >= depth_bin_m) || !(depth_search_m > depth_gap_m) ||
+      !(depth_noise_fraction >= 0.0 && depth_noise_fraction < 1.0)) {
+    if (error)
+      *error =
+          "wall_filter: need depth_bin_m > 0, depth_gap_m >= depth_bin_m, depth_search_m > "
+          "depth_gap_m and depth_noise_fraction in [0, 1)";
+    return false;
+  }
   if (!(distance_m > 0.0) || !(inside_sigma_factor > 0.0) || !(inside_min_m > 0.0) ||
       !(inside_max_m >= inside_min_m) || !(outside_distance_m >= 0.0) ||
       !(lateral_margin_m >= 0.0) || !(vertical_margin_m >= 0.0)) {
@@ -18,6 +26,40 @@ bool WallFilterOptions::IsValid(std::string* error) const {
     return false;
   }
   return true;
+}
+
+double DepthBandBeyondWalls(const std::vector<Eigen::Vector3f>& points,
+                            const std::vector<std::uint32_t>& candidates, const WallResult& walls,
+                            const VerticalSpan& span, const WallFilterOptions& options) {
+  const double z_lo = span.has_floor ? span.floor_z - options.vertical_margin_m
+                                     : -std::numeric_limits<double>::infinity();
+  const double z_hi = span.has_ceiling ? span.ceiling_z + options.vertical_margin_m
+                                       : std::numeric_limits<double>::infinity();
+  const std::size_t bins = static_cast<std::size_t>(options.depth_search_m / options.depth_bin_m);
+  std::vector<std::size_t> histogram(bins, 0);
+  std::size_t near = 0;
+  for (const std::uint32_t index : candidates) {
+    const Eigen::Vector3f& p3 = points[index];
+    if (p3.z() < z_lo || p3.z() > z_hi) continue;
+    const Eigen::Vector2d p(p3.x(), p3.y());
+    std::array<double, 4> r;
+    for (int k = 0; k < 4; ++k) r[k] = walls.walls[k].normal.dot(p) - walls.walls[k].offset;
+    for (int k = 0; k < 4; ++k) {
+      if (r[(k + 3) % 4] < -options.lateral_margin_m || r[(k + 1) % 4] < -options.lateral_margin_m)
+        continue;
+      if (std::abs(r[k]) <= options.distance_m) ++near;
+      if (r[k] >= 0.0) continue;
+      const auto bin = static_cast<std::size_t>(-r[k] / options.depth_bin_m);
+      if (bin < bins) ++histogram[bin];
+    }
+  }
+  const double noise = options.depth_noise_fraction * static_cast<double>(near);
+  const std::size_t gap_bins =
+      static_cast<std::size_t>(std::lround(options.depth_gap_m / options.depth_bin_m));
+  std::size_t end = 0;  // one past the last occupied bin of the run from the wall plane
+  for (std::size_t b = 0; b < bins && b < end + gap_bins; ++b)
+    if (static_cast<double>(histogram[b]) > noise) end = b + 1;
+  return std::max(options.distance_m, static_cast<double>(end) * options.depth_bin_m);
 }
 
 WallFilterResult FilterWallPoints(const std::vector<Eigen::Vector3f>& points,
@@ -30,6 +72,8 @@ WallFilterResult FilterWallPoints(const std::vector<Eigen::Vector3f>& points,
   const double z_hi = span.has_ceiling ? span.ceiling_z + options.vertical_margin_m
                                        : std::numeric_limits<double>::infinity();
   double inside = options.distance_m, outside = options.distance_m;
+  if (options.variant == Variant::kPaper)
+    outside = DepthBandBeyondWalls(points, candidates, walls, span, options);
   if (options.variant == Variant::kRobust) {
     // Robust spread of the signed residuals of points near the walls.
     std::vector<double> residuals;

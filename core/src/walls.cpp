@@ -32,8 +32,17 @@ bool WallDetectionOptions::IsValid(std::string* error) const {
   if (!(axis_corridor > 0.0)) return fail("axis_corridor must be > 0 m");
   if (!(corner_radius > 0.0) || corner_min_points < 1)
     return fail("corner_radius must be > 0 m and corner_min_points >= 1");
-  if (max_iterations < 1 || max_iterations > 10000)
-    return fail("max_iterations must be in [1, 10000]");
+  if (max_iterations < 1 || max_iterations > 10000 || literal_max_iterations < 1 ||
+      literal_max_iterations > 10000)
+    return fail("max_iterations and literal_max_iterations must be in [1, 10000]");
+  if (!(literal_theta1 > 0.0 && literal_theta1 < kPi / 2) ||
+      !(literal_theta2 > 0.0 && literal_theta2 < kPi / 2))
+    return fail("literal_theta1 and literal_theta2 must be in (0, pi/2) rad");
+  if (!(hit_gap_m > 0.0) || !(hit_min_fraction >= 0.0 && hit_min_fraction <= 1.0) ||
+      hit_min_points < 1)
+    return fail("hit_gap_m must be > 0 m, hit_min_fraction in [0, 1] and hit_min_points >= 1");
+  if (!(min_line_support_fraction >= 0.0 && min_line_support_fraction <= 1.0))
+    return fail("min_line_support_fraction must be in [0, 1]");
   if (!(angle_bin_deg > 0.0 && angle_bin_deg <= 10.0))
     return fail("angle_bin_deg must be in (0, 10]");
   if (!(normal_alignment_deg > 0.0 && normal_alignment_deg < 45.0))
@@ -150,8 +159,8 @@ double CornerConfidence(const std::vector<Eigen::Vector2d>& points_floor,
   return supported / 4.0;
 }
 
-WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
-                            const WallDetectionOptions& options) {
+WallResult DetectWallsPaperLiteral(const std::vector<Eigen::Vector2d>& points_floor,
+                                   const WallDetectionOptions& options) {
   WallResult result;
   if (points_floor.size() < 8) {
     result.failure = "too few wall points (" + std::to_string(points_floor.size()) +
@@ -159,14 +168,14 @@ WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
     return result;
   }
   std::string last_reason;
-  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+  for (int iteration = 0; iteration < options.literal_max_iterations; ++iteration) {
     result.iterations = iteration + 1;
-    const double phi = iteration * options.theta1;  // the scan rotated by θ1 per retry
+    const double phi = iteration * options.literal_theta1;  // the scan rotated by θ1 per retry
     int missing = -1;
     const auto first = AxisHits(points_floor, phi, options.axis_corridor, &missing);
-    const auto second =
-        first ? AxisHits(points_floor, phi + options.theta2, options.axis_corridor, &missing)
-              : std::nullopt;
+    const auto second = first ? AxisHits(points_floor, phi + options.literal_theta2,
+                                         options.axis_corridor, &missing)
+                              : std::nullopt;
     if (!first || !second) {
       last_reason = std::string("no point on the ") + AxisName(missing) + " axis";
       continue;
@@ -202,7 +211,186 @@ WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
     result.ok = true;
     return result;
   }
-  result.failure = "Algorithm 1 found no rectangle in " + std::to_string(options.max_iterations) +
+  result.failure = "Algorithm 1 found no rectangle in " +
+                   std::to_string(options.literal_max_iterations) +
+                   " rotations by theta1 (last attempt: " + last_reason +
+                   "); is the scanner inside a rectangular room?";
+  return result;
+}
+
+namespace {
+
+// Paper Algorithm 1, at its best: the points of one axis corridor sorted by
+// their distance along the axis (farthest first).
+struct AxisCorridor {
+  std::vector<std::pair<double, std::uint32_t>> along;  // (distance, point index)
+};
+
+// The corridors of the +x, +y, −x, −y axes after rotating the scan by phi.
+std::array<AxisCorridor, 4> AxisCorridors(const std::vector<Eigen::Vector2d>& points, double phi,
+                                          double corridor) {
+  const double c = std::cos(phi), s = std::sin(phi);
+  std::array<AxisCorridor, 4> axes;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d& p = points[i];
+    const double qx = c * p.x() - s * p.y();
+    const double qy = s * p.x() + c * p.y();
+    const std::array<double, 4> along{qx, qy, -qx, -qy};
+    const std::array<double, 4> across{qy, qx, qy, qx};
+    for (int k = 0; k < 4; ++k)
+      if (along[k] > 0.0 && std::abs(across[k]) < corridor)
+        axes[k].along.emplace_back(along[k], static_cast<std::uint32_t>(i));
+  }
+  for (AxisCorridor& axis : axes)
+    std::sort(axis.along.begin(), axis.along.end(),
+              [](const auto& a, const auto& b) { return a.first > b.first; });
+  return axes;
+}
+
+// The corridor's points fall into runs along the axis (a gap of more than
+// gap ends a run): clutter, the wall (with the wall above and below a window),
+// the outdoors seen through a window. The hit is the far end of the farthest
+// run holding at least min_points and min_fraction of the largest run's
+// points: a lone return, or a facade seen through a window far beyond the
+// wall's own points, is not taken. nullopt when the corridor is empty.
+std::optional<std::uint32_t> SupportedFarthest(const AxisCorridor& axis, double gap,
+                                               double min_fraction, int min_points) {
+  const auto& a = axis.along;
+  std::vector<std::pair<std::size_t, std::size_t>> runs;  // [first, last] indices, far to near
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (runs.empty() || a[i - 1].first - a[i].first > gap) runs.emplace_back(i, i);
+    runs.back().second = i;
+  }
+  std::size_t largest = 0;
+  for (const auto& run : runs) largest = std::max(largest, run.second - run.first + 1);
+  const double needed =
+      std::max(static_cast<double>(min_points), min_fraction * static_cast<double>(largest));
+  for (const auto& run : runs)
+    if (static_cast<double>(run.second - run.first + 1) >= needed) return a[run.first].second;
+  return std::nullopt;
+}
+
+// Points within distance of each line and between its two corners (its
+// segment of the rectangle, extended by distance at both ends).
+std::array<std::size_t, 4> SegmentSupport(const std::vector<Eigen::Vector2d>& points,
+                                          const std::array<WallLine, 4>& lines, double distance) {
+  std::array<std::size_t, 4> support{};
+  for (const Eigen::Vector2d& p : points) {
+    std::array<double, 4> r;
+    for (int k = 0; k < 4; ++k) r[k] = lines[k].normal.dot(p) - lines[k].offset;
+    for (int k = 0; k < 4; ++k)
+      if (std::abs(r[k]) <= distance && r[(k + 1) % 4] >= -distance && r[(k + 3) % 4] >= -distance)
+        ++support[k];
+  }
+  return support;
+}
+
+}  // namespace
+
+WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
+                            const WallDetectionOptions& options) {
+  WallResult result;
+  if (points_floor.size() < 8) {
+    result.failure = "too few wall points (" + std::to_string(points_floor.size()) +
+                     ") for Algorithm 1; need at least 8";
+    return result;
+  }
+  // Rotating by a quarter turn only renames the axes: the distinct attempts
+  // cover [0, 90°).
+  const int attempts =
+      std::min(options.max_iterations, static_cast<int>(std::ceil(kPi / 2 / options.theta1)));
+  std::string last_reason;
+  bool have_best = false;
+  WallResult best;
+  std::size_t best_support = 0;
+  for (int iteration = 0; iteration < attempts; ++iteration) {
+    result.iterations = iteration + 1;
+    const double phi = iteration * options.theta1;  // the scan rotated by θ1 per retry
+    const auto first_axes = AxisCorridors(points_floor, phi, options.axis_corridor);
+    const auto second_axes =
+        AxisCorridors(points_floor, phi + options.theta2, options.axis_corridor);
+    std::array<WallLine, 4> lines;
+    bool valid = true;
+    for (int k = 0; k < 4 && valid; ++k) {
+      const auto a = SupportedFarthest(first_axes[k], options.hit_gap_m, options.hit_min_fraction,
+                                       options.hit_min_points);
+      const auto b = SupportedFarthest(second_axes[k], options.hit_gap_m, options.hit_min_fraction,
+                                       options.hit_min_points);
+      if (!a || !b) {
+        valid = false;
+        last_reason = std::string("no supported point on the ") + AxisName(k) + " axis";
+        break;
+      }
+      const auto line = LineThrough(points_floor[*a], points_floor[*b]);
+      if (!line) {
+        valid = false;
+        last_reason = std::string("both points on the ") + AxisName(k) + " axis coincide";
+        break;
+      }
+      lines[k] = *line;
+    }
+    if (!valid) continue;
+    // The hard constraint of §III-A-2: each line perpendicular to the two it
+    // meets and parallel to the one opposite (|cos| resp. |sin| < ε, see
+    // WallDetectionOptions::epsilon). Lines k and k+1 meet (axes in turn).
+    double worst_perpendicular = 0.0, worst_parallel = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const WallLine& a = lines[k];
+      worst_perpendicular =
+          std::max(worst_perpendicular, std::abs(a.normal.dot(lines[(k + 1) % 4].normal)));
+      const Eigen::Vector2d& n = lines[(k + 2) % 4].normal;
+      const double sine = std::abs(a.normal.x() * n.y() - a.normal.y() * n.x());
+      // Opposite walls face each other (inward normals anti-parallel).
+      worst_parallel = std::max(worst_parallel, a.normal.dot(n) < 0.0 ? sine : 1.0);
+    }
+    if (!(worst_perpendicular < options.epsilon && worst_parallel < options.epsilon)) {
+      std::ostringstream reason;
+      reason << "slope test failed (worst |cos| of meeting lines " << worst_perpendicular
+             << ", worst |sin| of opposite lines " << worst_parallel << ", epsilon "
+             << options.epsilon << ")";
+      last_reason = reason.str();
+      continue;
+    }
+    // A line through a point seen through a window (a facade metres beyond)
+    // holds few points between its corners: every line must hold at least
+    // min_line_support_fraction of the best supported one's.
+    const std::array<std::size_t, 4> support =
+        SegmentSupport(points_floor, lines, options.support_distance_m);
+    const std::size_t strongest = *std::max_element(support.begin(), support.end());
+    const std::size_t weakest = *std::min_element(support.begin(), support.end());
+    if (static_cast<double>(weakest) <
+        options.min_line_support_fraction * static_cast<double>(strongest)) {
+      last_reason = "a line holds " + std::to_string(weakest) + " points against " +
+                    std::to_string(strongest) + " on the best supported one";
+      continue;
+    }
+    WallResult attempt;
+    attempt.ok = true;
+    attempt.walls = lines;
+    SortCounterClockwise(&attempt.walls);
+    CountSupport(points_floor, options.support_distance_m, &attempt.walls);
+    attempt.confidence = CornerConfidence(points_floor, attempt.walls, options.corner_radius,
+                                          options.corner_min_points);
+    attempt.iterations = iteration + 1;
+    const std::size_t total = support[0] + support[1] + support[2] + support[3];
+    if (!have_best || attempt.confidence > best.confidence ||
+        (attempt.confidence == best.confidence && total > best_support)) {
+      best = attempt;
+      best_support = total;
+      have_best = true;
+    }
+    // Every corner supported: accepted. Otherwise rotate on (the corner
+    // support is the soft constraint; the best rectangle is kept).
+    if (attempt.confidence >= 1.0) return attempt;
+    last_reason = "corner support " + std::to_string(attempt.confidence);
+  }
+  if (have_best) {
+    best.iterations = result.iterations;
+    best.note = "no rotation gave four supported corners; the rectangle with most (confidence " +
+                std::to_string(best.confidence) + ") is accepted";
+    return best;
+  }
+  result.failure = "Algorithm 1 found no rectangle in " + std::to_string(attempts) +
                    " rotations by theta1 (last attempt: " + last_reason +
                    "); is the scanner inside a rectangular room?";
   return result;
@@ -711,8 +899,15 @@ WallResult DetectWalls(const WallInput& input, const WallDetectionOptions& optio
     result.failure = error;
     return result;
   }
-  return options.variant == Variant::kPaper ? DetectWallsPaper(input.points_floor, options)
-                                            : DetectWallsRobust(input, options);
+  switch (options.variant) {
+    case Variant::kPaper:
+      return DetectWallsPaper(input.points_floor, options);
+    case Variant::kPaperLiteral:
+      return DetectWallsPaperLiteral(input.points_floor, options);
+    case Variant::kRobust:
+      break;
+  }
+  return DetectWallsRobust(input, options);
 }
 
 }  // namespace thermo::core

@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -84,11 +85,34 @@ int Simulate(const std::string& scenario_file, const std::string& out, bool forc
   return 0;
 }
 
+// The --variant and --stage options as pipeline variants; false after Fail.
+bool ParseVariants(const std::string& variant_name, const std::string& stage_spec,
+                   core::Variant* variant, std::optional<core::StageVariants>* stages, int* exit) {
+  const auto parsed = scenarios::ParseVariant(variant_name);
+  if (!parsed) {
+    *exit = Fail(kExitBadInput,
+                 "--variant: '" + variant_name + "' (allowed: paper, paper-literal, robust)");
+    return false;
+  }
+  *variant = *parsed;
+  if (stage_spec.empty()) return true;
+  core::StageVariants per_stage;
+  std::string error;
+  if (!scenarios::ParseStageVariants(stage_spec, *variant, &per_stage, &error)) {
+    *exit = Fail(kExitBadInput, "--stage: " + error);
+    return false;
+  }
+  *stages = per_stage;
+  return true;
+}
+
 int Run(const std::string& dataset, const std::string& out, const std::string& variant_name,
-        const std::string& season_name, bool remap, bool force, unsigned seed) {
-  const auto variant = scenarios::ParseVariant(variant_name);
-  if (!variant)
-    return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
+        const std::string& stage_spec, const std::string& season_name, bool remap, bool force,
+        unsigned seed) {
+  core::Variant variant = core::Variant::kRobust;
+  std::optional<core::StageVariants> stages;
+  int exit = 0;
+  if (!ParseVariants(variant_name, stage_spec, &variant, &stages, &exit)) return exit;
   const auto season = scenarios::ParseSeason(season_name);
   if (!season) {
     return Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
@@ -112,12 +136,13 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
     }
   }
   core::PipelineOptions options;
-  options.variant = *variant;
+  options.variant = variant;
+  options.stages = stages;
   options.season = *season;
   options.seed = seed;
   const core::PipelineResult result = core::RunPipeline(cloud, options);
   json j = scenarios::PipelineResultToJson(result);
-  j["variant"] = variant_name;
+  j["variant"] = scenarios::VariantLabel(variant, stages);
   j["dataset"] = dataset;
   if (!scenarios::WriteFileAtomic(result_file, j.dump(2) + "\n", &error)) {
     return Fail(kExitFailed, error);
@@ -180,18 +205,20 @@ int Score(const std::string& dataset, const std::string& run_dir) {
 }
 
 int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
-          const std::string& season_name, unsigned threads, bool force, bool no_progress,
-          std::optional<std::uint64_t> seed) {
-  const auto variant = scenarios::ParseVariant(variant_name);
-  if (!variant)
-    return Fail(kExitBadInput, "--variant: '" + variant_name + "' (allowed: paper, robust)");
+          const std::string& stage_spec, const std::string& season_name, unsigned threads,
+          bool force, bool no_progress, std::optional<std::uint64_t> seed) {
+  core::Variant variant = core::Variant::kRobust;
+  std::optional<core::StageVariants> stages;
+  int exit = 0;
+  if (!ParseVariants(variant_name, stage_spec, &variant, &stages, &exit)) return exit;
   const auto season = scenarios::ParseSeason(season_name);
   if (!season) {
     return Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
   }
   scenarios::SuiteOptions options;
   options.season = *season;
-  options.variant = *variant;
+  options.variant = variant;
+  options.stages = stages;
   options.threads = threads;
   options.force = force;
   options.progress = !no_progress;
@@ -271,8 +298,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "thermo 0.1.0");
 
-  std::string scenario, out, dataset, variant = "robust", season = "auto", run_dir, suite_file,
-                                      report_dir;
+  std::string scenario, out, dataset, variant = "robust", stage_spec, season = "auto", run_dir,
+                                      suite_file, report_dir;
   bool force = false, remap = false, no_progress = false;
   unsigned threads = 0;
   std::uint64_t seed = 0;
@@ -286,7 +313,11 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run the pipeline on a dataset folder");
   run->add_option("DATASET", dataset, "dataset folder")->required();
   run->add_option("--out", out, "folder for result.json")->required();
-  run->add_option("--variant", variant, "paper | robust (default robust)");
+  run->add_option("--variant", variant, "paper | paper-literal | robust (default robust)");
+  run->add_option("--stage", stage_spec,
+                  "per-stage variants, e.g. walls=paper,threshold=robust (stages walls, "
+                  "wall_filter, threshold, clustering, window_rect: paper | paper-literal | "
+                  "robust; labeling: paper | paper-fitted | robust); the others run --variant");
   run->add_option("--season", season,
                   "auto | heating | cooling: which temperature tail holds the windows");
   run->add_flag("--remap", remap, "redo thermal mapping from the raw scans and images");
@@ -300,7 +331,11 @@ int main(int argc, char** argv) {
   CLI::App* suite = app.add_subcommand("suite", "Run a whole suite and write the summary");
   suite->add_option("SUITE", suite_file, "suite file (thermo-suite/1)")->required();
   suite->add_option("--out", out, "output folder")->required();
-  suite->add_option("--variant", variant, "paper | robust (default robust)");
+  suite->add_option("--variant", variant, "paper | paper-literal | robust (default robust)");
+  suite->add_option("--stage", stage_spec,
+                    "per-stage variants, e.g. walls=paper,threshold=robust (stages walls, "
+                    "wall_filter, threshold, clustering, window_rect: paper | paper-literal | "
+                    "robust; labeling: paper | paper-fitted | robust); the others run --variant");
   suite->add_option("--season", season,
                     "auto | heating | cooling: which temperature tail holds the windows");
   suite->add_option("--threads", threads, "rooms in parallel (default: all cores)");
@@ -369,10 +404,11 @@ int main(int argc, char** argv) {
                       *sim_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
     }
     if (*run)
-      return Run(dataset, out, variant, season, remap, force, *run_seed ? unsigned(seed) : 0u);
+      return Run(dataset, out, variant, stage_spec, season, remap, force,
+                 *run_seed ? unsigned(seed) : 0u);
     if (*score) return Score(dataset, run_dir);
     if (*suite) {
-      return Suite(suite_file, out, variant, season, threads, force, no_progress,
+      return Suite(suite_file, out, variant, stage_spec, season, threads, force, no_progress,
                    *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
     }
     if (*report) {

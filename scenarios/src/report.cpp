@@ -121,21 +121,24 @@ Replay ReplayRoom(const fs::path& dir, const json& record) {
     replay.error = "cannot re-create the room: " + error;
     return replay;
   }
-  const auto variant = ParseVariant(record.value("variant", "robust"));
+  core::Variant variant = core::Variant::kRobust;
+  std::optional<core::StageVariants> stages;
   const auto season = ParseSeason(record.value("season", "auto"));
-  if (!variant || !season) {
+  if (!ParseVariantLabel(record.value("variant", "robust"), &variant, &stages) || !season) {
     replay.error = "the record names an unknown variant or season";
     return replay;
   }
   SuiteOptions suite_options;
-  suite_options.variant = *variant;
+  suite_options.variant = variant;
+  suite_options.stages = stages;
   suite_options.season = *season;
   replay.hash_matches = RoomInputHash(spec, suite_options) == record.value("input_hash", "");
   try {
     SimulatedRoom simulated = SimulateRoom(spec);
     // The suite's own pipeline call (suite_runner.cpp, RunSuite).
     core::PipelineOptions pipeline;
-    pipeline.variant = *variant;
+    pipeline.variant = variant;
+    pipeline.stages = stages;
     pipeline.season = *season;
     pipeline.seed = static_cast<unsigned>(spec.seed);
     const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);

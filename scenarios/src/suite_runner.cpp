@@ -31,12 +31,123 @@ using nlohmann::json;
 
 std::optional<core::Variant> ParseVariant(const std::string& name) {
   if (name == "paper") return core::Variant::kPaper;
+  if (name == "paper-literal") return core::Variant::kPaperLiteral;
   if (name == "robust") return core::Variant::kRobust;
   return std::nullopt;
 }
 
 const char* ToString(core::Variant variant) {
-  return variant == core::Variant::kPaper ? "paper" : "robust";
+  switch (variant) {
+    case core::Variant::kPaper:
+      return "paper";
+    case core::Variant::kPaperLiteral:
+      return "paper-literal";
+    case core::Variant::kRobust:
+      break;
+  }
+  return "robust";
+}
+
+namespace {
+
+const char* ToString(core::Labeler labeler) {
+  switch (labeler) {
+    case core::Labeler::kPaper:
+      return "paper";
+    case core::Labeler::kPaperFitted:
+      return "paper-fitted";
+    case core::Labeler::kRobust:
+      break;
+  }
+  return "robust";
+}
+
+constexpr const char* kStageNames[] = {"walls",      "wall_filter", "threshold",
+                                       "clustering", "window_rect", "labeling"};
+
+}  // namespace
+
+bool ParseStageVariants(const std::string& spec, core::Variant base, core::StageVariants* stages,
+                        std::string* error) {
+  *stages = core::StageVariants::Of(base);
+  core::Variant* detection[] = {&stages->walls, &stages->wall_filter, &stages->threshold,
+                                &stages->clustering, &stages->window_rect};
+  std::vector<std::string> seen;
+  std::size_t start = 0;
+  while (start <= spec.size()) {
+    const std::size_t comma = std::min(spec.find(',', start), spec.size());
+    const std::string item = spec.substr(start, comma - start);
+    start = comma + 1;
+    const std::size_t eq = item.find('=');
+    const std::string stage = item.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    int index = -1;
+    for (int k = 0; k < 6; ++k)
+      if (stage == kStageNames[k]) index = k;
+    if (eq == std::string::npos || index < 0) {
+      *error = "'" + item +
+               "': expected STAGE=VARIANT with STAGE one of walls, wall_filter, threshold, "
+               "clustering, window_rect, labeling";
+      return false;
+    }
+    if (std::find(seen.begin(), seen.end(), stage) != seen.end()) {
+      *error = "'" + item + "': stage " + stage + " is given twice";
+      return false;
+    }
+    seen.push_back(stage);
+    if (index == 5) {
+      if (value == "paper") {
+        stages->labeling = core::Labeler::kPaper;
+      } else if (value == "paper-fitted") {
+        stages->labeling = core::Labeler::kPaperFitted;
+      } else if (value == "robust") {
+        stages->labeling = core::Labeler::kRobust;
+      } else {
+        *error = "'" + item + "': labeling must be paper, paper-fitted or robust";
+        return false;
+      }
+      continue;
+    }
+    const auto variant = ParseVariant(value);
+    if (!variant) {
+      *error = "'" + item + "': " + stage + " must be paper, paper-literal or robust";
+      return false;
+    }
+    *detection[index] = *variant;
+  }
+  return true;
+}
+
+std::string ToString(const core::StageVariants& stages) {
+  const core::Variant detection[] = {stages.walls, stages.wall_filter, stages.threshold,
+                                     stages.clustering, stages.window_rect};
+  std::string text;
+  for (int k = 0; k < 5; ++k)
+    text += std::string(kStageNames[k]) + "=" + ToString(detection[k]) + ",";
+  return text + "labeling=" + ToString(stages.labeling);
+}
+
+std::string VariantLabel(core::Variant variant, const std::optional<core::StageVariants>& stages) {
+  return stages ? "stages:" + ToString(*stages) : ToString(variant);
+}
+
+bool ParseVariantLabel(const std::string& label, core::Variant* variant,
+                       std::optional<core::StageVariants>* stages) {
+  const std::string prefix = "stages:";
+  if (label.rfind(prefix, 0) == 0) {
+    core::StageVariants parsed;
+    std::string error;
+    if (!ParseStageVariants(label.substr(prefix.size()), core::Variant::kRobust, &parsed, &error))
+      return false;
+    *variant = core::Variant::kRobust;
+    *stages = parsed;
+    return true;
+  }
+  const auto parsed = ParseVariant(label);
+  if (!parsed) return false;
+  *variant = *parsed;
+  stages->reset();
+  return true;
 }
 
 namespace {
@@ -416,8 +527,8 @@ const char* ToString(core::Season season) {
 
 std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options) {
   return HashHex(ScenarioToYaml(spec) + "\n# record " + std::to_string(kRoomRecordVersion) +
-                 " variant " + ToString(options.variant) + " season " + ToString(options.season) +
-                 "\n");
+                 " variant " + VariantLabel(options.variant, options.stages) + " season " +
+                 ToString(options.season) + "\n");
 }
 
 namespace {
@@ -492,7 +603,9 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
     if (options.seed) room.spec.seed = *options.seed;
   }
 
-  const std::string variant = ToString(options.variant);
+  const std::string variant = VariantLabel(options.variant, options.stages);
+  const std::string variant_flag =
+      options.stages ? " --stage " + ToString(*options.stages) : " --variant " + variant;
   std::vector<RoomScore> scores(rooms.size());
   std::vector<std::string> errors(rooms.size());
   std::vector<std::vector<WindowStats>> window_stats(rooms.size());
@@ -540,6 +653,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
         const SimulatedRoom simulated = SimulateRoom(spec);
         core::PipelineOptions pipeline;
         pipeline.variant = options.variant;
+        pipeline.stages = options.stages;
         pipeline.season = options.season;
         pipeline.seed = static_cast<unsigned>(spec.seed);
         const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
@@ -564,9 +678,8 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
         room_json["rerun"] = "thermo simulate " + scenario.string() + " --out " +
                              (out / "datasets" / spec.name).string() + " && thermo run " +
                              (out / "datasets" / spec.name).string() + " --out " +
-                             (out / "runs" / spec.name).string() + " --variant " + variant +
-                             season_flag + " && thermo score " +
-                             (out / "datasets" / spec.name).string() + " " +
+                             (out / "runs" / spec.name).string() + variant_flag + season_flag +
+                             " && thermo score " + (out / "datasets" / spec.name).string() + " " +
                              (out / "runs" / spec.name).string();
         room_json["variant"] = variant;
         room_json["season"] = ToString(options.season);

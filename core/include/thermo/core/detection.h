@@ -33,14 +33,16 @@ struct DetectionOptions {
   int threads = 0;
   // Fewer input points than this: failed_stage "input".
   std::size_t min_points = 500;
-  // Per-stage options. DetectWindows overwrites their variant (and the
-  // threshold's season, the subsample size and seed) from the fields above
-  // unless per_stage_variants is true, in which case each stage keeps its own.
+  // Per-stage options. DetectWindows overwrites the threshold's season, the
+  // subsample size and seed and the normals' threads from the fields above,
+  // and each stage's variant from `variant` unless per_stage_variants is true,
+  // in which case each stage keeps its own (kPaperLiteral is kPaper in the
+  // stages after the wall filter).
   bool per_stage_variants = false;
-  // Added (session 5), robust threshold with Season::kAuto: the season is
-  // voted by the openings' wall points (SeasonFromOpenings, opening.h) before
-  // the threshold; undecided (no opening with a contrast) falls back to the
-  // threshold's tail count.
+  // Robust threshold with Season::kAuto: the season is voted by the openings'
+  // wall points (SeasonFromOpenings, opening.h) before the threshold;
+  // undecided (no opening with a contrast) falls back to the threshold's tail
+  // count.
   bool season_from_openings = true;
   NormalOptions normals;
   FloorCeilingOptions floor_ceiling;

@@ -59,6 +59,11 @@ FittedLabelParams ExtendedStartParams();
 // since, refit before relying on it (results/labeling/fit.md).
 FittedLabelParams CommittedFittedLabelParams();
 
+// The committed fit of the paper's own energy forms (Eq. 5a–5c,
+// DamagedEnergyForm::kTableTwo: only the α's and Δ fitted) on the same
+// training suite; results/labeling/fit.md, configuration fitted_table2.
+FittedLabelParams FittedTableTwoLabelParams();
+
 struct LabelFitOptions {
   int k_neighbours = 4;
   // Energy form of the damaged label (labeling.h); kWithClosedTerms also fits

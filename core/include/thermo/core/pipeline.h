@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,9 +14,12 @@
 
 namespace thermo::core {
 
-// Which version of every stage to run: the paper's algorithms as published, or
-// the project's robust variants. Finer per-stage choices live in the options.
-enum class Variant { kPaper, kRobust };
+// Which version of every stage to run: the paper's algorithms with every choice
+// the text leaves open made in their favour (kPaper, docs/paper-baseline.md),
+// the same read literally (kPaperLiteral: Algorithm 1 as printed and a ±0.10 m
+// wall band; the other stages are kPaper's), or the project's robust variants.
+// Finer per-stage choices: StageVariants below.
+enum class Variant { kPaper, kRobust, kPaperLiteral };
 
 // Window labels of the paper (Section II): closed (C), open (O), damaged (D).
 enum class WindowLabel { kClosed = 0, kOpen = 1, kDamaged = 2 };
@@ -32,8 +36,8 @@ struct WallLine {
   Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
   double offset = 0.0;
   std::size_t support = 0;  // points within the wall-filter distance
-  // Added: the wall was not seen but inferred (robust walls, one completely
-  // occluded wall placed at the room's observed extent; see walls.h).
+  // The wall was not seen but inferred (robust walls, one completely occluded
+  // wall placed at the room's observed extent; see walls.h).
   bool inferred = false;
 };
 
@@ -43,7 +47,7 @@ struct WallResult {
   double confidence = 0.0;          // paper: corners with enough points / 4
   int iterations = 0;
   std::string failure;  // empty when ok
-  // Added: a remark on an ok result, e.g. which wall was inferred and why.
+  // A remark on an ok result, e.g. which wall was inferred and why.
   std::string note;
 };
 
@@ -59,15 +63,34 @@ struct DetectedWindow {
   std::array<double, kNumLabels> posterior{};  // P(label | t), equal priors
   std::array<double, kNumLabels> energy{};     // E_L(t)
   double p_error = 1.0;                        // 1 − max posterior (paper Table III)
-  // Added (issue 8): false when labeling had no evidence (too few coloured
-  // samples); label is then the default and the posterior uniform, and
-  // scoring counts the window as unlabelled (scenarios/README.md).
+  // False when labeling had no evidence (too few coloured samples); label is
+  // then the default and the posterior uniform, and scoring counts the window
+  // as unlabelled (scenarios/README.md).
   bool labeled = true;
 };
 
 struct StageTiming {
   std::string stage;
   double seconds = 0.0;
+};
+
+// The labeler of a per-stage choice: the paper's (Table II energies, the
+// paper's Z estimator), the paper's energy forms with the weights and box
+// width fitted on the training suite (FittedTableTwoLabelParams, label_fit.h;
+// Z on the box), or the robust model (label_model.h).
+enum class Labeler { kPaper, kPaperFitted, kRobust };
+
+// One variant per detection stage and the labeler (thermo --stage). kPaperLiteral
+// differs from kPaper only in the walls and the wall filter.
+struct StageVariants {
+  Variant walls = Variant::kRobust;
+  Variant wall_filter = Variant::kRobust;
+  Variant threshold = Variant::kRobust;
+  Variant clustering = Variant::kRobust;
+  Variant window_rect = Variant::kRobust;
+  Labeler labeling = Labeler::kRobust;
+  // Every stage as `variant` runs it (Labeler::kPaper for both paper variants).
+  static StageVariants Of(Variant variant);
 };
 
 struct PipelineOptions {
@@ -77,6 +100,8 @@ struct PipelineOptions {
   // --- Extensions (defaults as in DetectionOptions / LabelingOptions) ---
   int samples_per_window = 64;  // octree subsample per window handed to labeling
   int k_neighbours = 4;         // K of the labeling's d(x_j, K)
+  // When set, each stage runs its own variant and `variant` is ignored.
+  std::optional<StageVariants> stages;
   // Returns false and fills *error when an option is out of range (delegates
   // to DetectionOptions::IsValid and LabelingOptions::IsValid of the options
   // RunPipeline derives).

@@ -1,9 +1,22 @@
 // Stage 3 (paper §III-A-2): the four walls of a rectangular room as lines in
-// the floor plane of frame D. Two variants:
-//  - kPaper: Algorithm 1 as published — farthest points on the ±x/±y axes,
-//    a second set after rotating the scan by θ2 and back, four lines through
-//    the point pairs, the slope test S1 + 1/S2 < ε on both pairs, confidence =
-//    corners with enough supporting points / 4, else rotate by θ1 and retry.
+// the floor plane of frame D. Three variants:
+//  - kPaper: Algorithm 1 with every choice the text leaves open made in its
+//    favour (docs/paper-baseline.md). Farthest points on the ±x/±y axes, a
+//    second set after rotating the scan by θ2 and back, four lines through the
+//    point pairs. An axis point is the far end of the farthest well supported
+//    run of points along the axis (a lone return or a facade seen through a
+//    window is not a wall; see hit_gap_m). The hard constraint: each line
+//    perpendicular to the two it meets and parallel to the one opposite, and
+//    every line holding min_line_support_fraction of the best line's points
+//    between its corners (a line through a facade seen through a window holds
+//    few). The soft constraint: points at all four corners; confidence =
+//    supported corners / 4. While a constraint fails the scan is rotated by
+//    θ1, over the distinct rotations [0, 90°) within max_iterations; when no
+//    rotation has four supported corners, the rectangle with the most is
+//    accepted with its confidence.
+//  - kPaperLiteral: Algorithm 1 as printed — the farthest point on each axis,
+//    the slope test on the pairs (+x, +y) and (−x, −y) only, the first
+//    rectangle passing it accepted whatever its corner support.
 //  - kRobust: dominant direction from a histogram of normal angles mod 90°,
 //    per direction a histogram of projections weighted by the surface area
 //    each point stands for (range² / |cos incidence|, so a far wall is not
@@ -33,18 +46,37 @@ namespace thermo::core {
 struct WallDetectionOptions {
   Variant variant = Variant::kRobust;
 
-  // --- Algorithm 1 (kPaper) ---
-  double theta1 = 5.0 * 3.14159265358979323846 / 180.0;   // retry rotation, rad
-  double theta2 = 15.0 * 3.14159265358979323846 / 180.0;  // second-point rotation, rad
-  // Perpendicularity tolerance of the slope test. The paper's S1 + 1/S2 equals
+  // --- Algorithm 1 (kPaper, kPaperLiteral) ---
+  double theta1 = 1.0 * 3.14159265358979323846 / 180.0;  // kPaper: retry rotation, rad
+  // Second-point rotation, rad. kPaper: 8° (chosen on the dev suite's
+  // hand-written rooms over 15°: both points of a line on the same wall more
+  // often); kPaperLiteral: literal_theta2.
+  double theta2 = 8.0 * 3.14159265358979323846 / 180.0;
+  double literal_theta2 = 15.0 * 3.14159265358979323846 / 180.0;
+  // Tolerance of the slope test. The paper's S1 + 1/S2 equals
   // (d1·d2)/(d1x·d2y) for line directions d1, d2, which overflows for walls
-  // parallel to an axis; we test the scale-free |d1·d2|/(|d1||d2|) = |cos| < ε
-  // instead (ε = sin of the angular tolerance; 0.035 ≈ 2°).
+  // parallel to an axis; the scale-free |d1·d2|/(|d1||d2|) = |cos| < ε is
+  // tested instead (ε = sin of the angular tolerance; 0.035 ≈ 2°), and for
+  // opposite lines (kPaper) |sin| < ε.
   double epsilon = 0.035;
   double axis_corridor = 0.03;  // m: points within this of an axis count as "on" it
   double corner_radius = 0.15;  // m: corner support radius for the confidence
   int corner_min_points = 10;   // points within corner_radius for a supported corner
-  int max_iterations = 36;      // rotations by theta1 before giving up
+  int max_iterations = 90;      // kPaper: rotations by theta1 before giving up
+  // kPaperLiteral's retry rotation and bound (180° in 5° steps).
+  double literal_theta1 = 5.0 * 3.14159265358979323846 / 180.0;
+  int literal_max_iterations = 36;
+  // kPaper: the axis point is the far end of the farthest run of corridor
+  // points (runs split by gaps > hit_gap_m along the axis) holding at least
+  // hit_min_points and hit_min_fraction of the corridor's largest run (the
+  // paper's "considerable number of points", applied to the points that define
+  // the lines; a facade seen through a window holds few).
+  double hit_gap_m = 0.3;
+  double hit_min_fraction = 0.3;
+  int hit_min_points = 10;
+  // kPaper: each line's points between its corners (within support_distance_m)
+  // at least this fraction of the best supported line's.
+  double min_line_support_fraction = 0.1;
 
   // --- robust ---
   double angle_bin_deg = 0.5;         // normal-angle histogram bin (mod 90°)
@@ -52,12 +84,8 @@ struct WallDetectionOptions {
   double offset_bin_m = 0.02;         // projection histogram bin
   double min_peak_fraction = 0.1;     // of the side's largest peak, to count as a wall candidate
   double min_in_span_fraction = 0.8;  // of a candidate's points inside the vertical span
-  // A wall's points must occupy at least this fraction of the coverage_cell_m
-  // cells along its length (between the neighbouring walls); recessed glass,
-  // cabinets and facades seen through windows cover less.
-  // Kept for compatibility: coverage is now measured over the wall's (u, z)
-  // area (see min_relative_coverage); a candidate covering at least this much
-  // is always acceptable.
+  // A candidate covering at least this fraction of the wall's (u, z) area in
+  // coverage_cell_m squares is always acceptable (see min_relative_coverage).
   double min_lateral_coverage = 0.6;
   double coverage_cell_m = 0.10;
   // Among the candidate planes of one direction (beyond the neighbouring
@@ -130,9 +158,13 @@ std::vector<float> SurfaceWeights(const std::vector<Eigen::Vector3f>& points_dat
                                   const std::vector<Eigen::Vector3f>& origins_data,
                                   const std::vector<std::uint32_t>& indices);
 
-// Paper Algorithm 1 only (ignores options.variant).
+// Algorithm 1 at its best (kPaper; ignores options.variant).
 WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
                             const WallDetectionOptions& options);
+
+// Algorithm 1 as printed (kPaperLiteral; ignores options.variant).
+WallResult DetectWallsPaperLiteral(const std::vector<Eigen::Vector2d>& points_floor,
+                                   const WallDetectionOptions& options);
 
 // Robust variant only (ignores options.variant).
 WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions& options);

@@ -19,9 +19,26 @@
 
 namespace thermo::scenarios {
 
-// "paper" | "robust" ↔ core::Variant. ParseVariant returns nullopt for anything else.
+// "paper" | "paper-literal" | "robust" ↔ core::Variant. ParseVariant returns
+// nullopt for anything else.
 std::optional<core::Variant> ParseVariant(const std::string& name);
 const char* ToString(core::Variant variant);
+
+// Per-stage variants (`--stage`): a comma-separated list of STAGE=VARIANT,
+// STAGE one of walls, wall_filter, threshold, clustering, window_rect
+// (VARIANT paper | paper-literal | robust) or labeling (paper | paper-fitted |
+// robust); the stages not named run `base`. Returns false with *error naming
+// the item and the allowed values.
+bool ParseStageVariants(const std::string& spec, core::Variant base, core::StageVariants* stages,
+                        std::string* error);
+// Every stage, in the order above: "walls=paper,wall_filter=robust,...".
+std::string ToString(const core::StageVariants& stages);
+// The name a run goes by in records and summaries: the variant, or with
+// per-stage variants "stages:" and ToString(stages).
+std::string VariantLabel(core::Variant variant, const std::optional<core::StageVariants>& stages);
+// The inverse of VariantLabel; false for an unknown label.
+bool ParseVariantLabel(const std::string& label, core::Variant* variant,
+                       std::optional<core::StageVariants>* stages);
 
 // Pipeline result ↔ JSON (the `thermo run` output, result.json). Window sample
 // points are not stored.
@@ -54,9 +71,12 @@ struct SuiteOptions {
   bool force = false;                 // recompute rooms already scored in the output folder
   bool progress = true;               // a progress bar when stderr is a terminal
   std::optional<std::uint64_t> seed;  // overrides every room's seed when set
-  // Added: the pipeline's season (which temperature tail holds the windows);
-  // kAuto lets the pipeline decide. Part of every room's input hash.
+  // The pipeline's season (which temperature tail holds the windows); kAuto
+  // lets the pipeline decide. Part of every room's input hash.
   core::Season season = core::Season::kAuto;
+  // Per-stage variants (core::PipelineOptions::stages); part of every room's
+  // input hash and of the run's name (VariantLabel).
+  std::optional<core::StageVariants> stages;
 };
 
 // Runs every room of the suite and writes out/rooms/<room>.json, out/summary.json,
@@ -72,7 +92,7 @@ bool RunSuite(const std::filesystem::path& suite_file, const std::filesystem::pa
 
 // The hash stored in a room record ("input_hash"): the room's effective
 // scenario (suite overrides and --seed applied) and every option that changes
-// its result (variant, season), with the record version.
+// its result (variant or stage variants, season), with the record version.
 std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options);
 
 // "auto" | "heating" | "cooling" ↔ core::Season; nullopt for anything else.
