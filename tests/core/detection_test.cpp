@@ -78,6 +78,55 @@ TEST(DetectWindowsTest, ReferenceRoomPaper) {
   ExpectRoomFound(room, result, 0.03, 1.5, 0.8);
 }
 
+// Glass recessed 0.12, 0.2 and 0.28 m behind the inner face of three walls
+// (no reveal: nothing between the wall plane and the pane), and a see-through
+// window on the east wall where the +x axis meets it, showing a facade 12 m
+// out. The paper variant must find the walls within 5 cm and each recessed
+// window: its band beyond the wall plane must reach the glass (a fixed
+// ±0.10 m band drops it) and Algorithm 1 must not take the facade.
+TEST(DetectWindowsTest, PaperFindsRecessedGlassWithAFacadeBehindTheWindows) {
+  SynthRoom room = ReferenceRoom();
+  room.yaw_deg = 0.0;
+  room.windows[0].recess_m = 0.12;
+  testing::SynthWindow north = room.windows[0];
+  north.wall = 2;
+  north.offset = 2.6;
+  north.recess_m = 0.2;
+  testing::SynthWindow west = room.windows[0];
+  west.wall = 3;
+  west.offset = 2.2;
+  west.width = 1.0;
+  west.recess_m = 0.28;
+  testing::SynthWindow east;
+  east.wall = 1;
+  east.offset = 1.0;
+  east.sill = 0.6;
+  east.width = 1.2;
+  east.height = 1.5;
+  east.see_through = true;
+  room.windows.push_back(north);
+  room.windows.push_back(west);
+  DetectionOptions options;
+  options.variant = Variant::kPaper;
+  SynthRoom with_facade = room;
+  with_facade.windows.push_back(east);
+  const DetectionResult result = DetectWindows(MakeRoomCloud(with_facade), options);
+  ASSERT_TRUE(result.ok) << result.failed_stage << ": " << result.failure;
+  for (const auto& e : MatchWalls(result.walls, room)) {
+    EXPECT_LT(e.offset_m, 0.05);
+    EXPECT_LT(e.angle_deg, 1.5);
+  }
+  // Every recessed window is found (the see-through one has no glass point).
+  for (std::size_t i = 0; i < room.windows.size(); ++i) {
+    const auto truth = TrueWindowCorners(room, room.windows[i]);
+    double best = 0.0;
+    for (const DetectedWindow& w : result.windows)
+      best = std::max(best, RectIoU(w.corners_data, truth, TrueWall(room, room.windows[i].wall)));
+    std::printf("  recessed window %zu (%.2f m) IoU %.3f\n", i, room.windows[i].recess_m, best);
+    EXPECT_GT(best, 0.5) << "window " << i;
+  }
+}
+
 DetectionResult RunRobust(const SynthRoom& room) {
   DetectionOptions options;
   options.variant = Variant::kRobust;

@@ -141,9 +141,13 @@ TEST(WallsTest, PaperAlgorithm1FindsTheRectangle) {
   WallDetectionOptions options;
   options.variant = Variant::kPaper;
   const WallResult result = DetectWalls(input, options);
-  ExpectWalls(result, room, 0.02, 1.0);
+  // Two points θ2 = 8° apart define each line: centimetre offsets, ~1° angles.
+  ExpectWalls(result, room, 0.03, 1.5);
   EXPECT_LE(result.iterations, options.max_iterations);
   EXPECT_DOUBLE_EQ(result.confidence, 1.0);
+  // The literal reading (θ2 = 15°) on the same points.
+  options.variant = Variant::kPaperLiteral;
+  ExpectWalls(DetectWalls(input, options), room, 0.02, 1.0);
 }
 
 TEST(WallsTest, PaperAlgorithm1RotatesPastAPointSeenThroughAWindow) {
@@ -155,10 +159,48 @@ TEST(WallsTest, PaperAlgorithm1RotatesPastAPointSeenThroughAWindow) {
   input.normals_floor.emplace_back(-1.0, 0.0);
   input.heights.push_back(0.0);
   WallDetectionOptions options;
+  // As printed: the far point is taken, the slope test fails, the scan is rotated.
+  const WallResult literal = DetectWallsPaperLiteral(input.points_floor, options);
+  ExpectWalls(literal, room, 0.02, 1.0);
+  EXPECT_GT(literal.iterations, 1);
+  // At its best: a lone return is no supported axis point and is never taken.
+  ExpectWalls(DetectWallsPaper(input.points_floor, options), room, 0.03, 1.5);
+}
+
+// A room turned so that the +x axis, and the axis rotated by θ2 (8° or the
+// literal 15°), meet a floor-to-ceiling see-through window in wall 0 whose
+// glass returns nothing: the farthest points there lie on a facade 12 m out,
+// sampled every 5 cm along the floor plane. The facade line is parallel to
+// the wall, so the printed slope test on (+x, +y) and (−x, −y) accepts a
+// rectangle 12 m too large; Algorithm 1 with the facade line's missing support
+// (between its corners and at them) must rotate away and find the room.
+TEST(WallsTest, PaperAlgorithm1RotatesAwayFromAWindowOnTheAxis) {
+  Rectangle2d room;
+  room.yaw = 0.1;
+  const WallInput full = MakeRoom(room, 0.005, 11);
+  const double window_lo = -1.45, window_hi = 0.2;  // along wall 0 (room y)
+  std::vector<Eigen::Vector2d> points;
+  const Eigen::Rotation2Dd to_room(-room.yaw);
+  for (const Eigen::Vector2d& p : full.points_floor) {
+    const Eigen::Vector2d q = to_room * p;
+    if (q.x() > room.x1 - 0.05 && q.y() > window_lo && q.y() < window_hi) continue;
+    points.push_back(p);
+  }
+  const double facade_x = room.x1 + 12.0;
+  for (double y = window_lo * facade_x / room.x1; y <= window_hi * facade_x / room.x1; y += 0.05)
+    points.push_back(room.ToData(facade_x, y));
+  WallDetectionOptions options;
   options.variant = Variant::kPaper;
-  const WallResult result = DetectWallsPaper(input.points_floor, options);
-  ExpectWalls(result, room, 0.02, 1.0);
+  const WallResult result = DetectWallsPaper(points, options);
+  ASSERT_TRUE(result.ok) << result.failure;
   EXPECT_GT(result.iterations, 1);
+  EXPECT_DOUBLE_EQ(result.confidence, 1.0);
+  for (int k = 0; k < 4; ++k) {
+    const WallLine truth = room.Wall(k);
+    const WallLine& w = Matching(result, truth);
+    EXPECT_LT(std::acos(std::min(1.0, w.normal.dot(truth.normal))) * 180 / kPi, 1.0) << k;
+    EXPECT_NEAR(w.offset, truth.offset, 0.05) << k;
+  }
 }
 
 TEST(WallsTest, PaperAlgorithm1GivesUpOnATriangle) {

@@ -31,7 +31,7 @@ struct WallFilterOptions {
   // run of depth_gap_m (a bin is occupied with more than depth_noise_fraction
   // of the points within distance_m of a wall), and is at least distance_m.
   double depth_bin_m = 0.01;
-  double depth_gap_m = 0.05;
+  double depth_gap_m = 0.4;
   double depth_search_m = 1.0;
   double depth_noise_fraction = 1e-5;
   // kRobust: an asymmetric band. Towards the room: inside_sigma_factor times
