@@ -68,7 +68,31 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Cli, UnknownVariantIsRejected) {
   const auto result = RunCommand(std::string(THERMO_EXE) + " run nowhere --out x --variant fancy");
   EXPECT_EQ(result.exit_code, 2) << result.output;
-  EXPECT_NE(result.output.find("paper, robust"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("paper, paper-literal, robust"), std::string::npos) << result.output;
+}
+
+// --stage names the bad item and the allowed stages or values, before reading
+// any dataset.
+TEST(Cli, BadStageVariantsAreRejected) {
+  const std::string run = std::string(THERMO_EXE) + " run nowhere --out x --stage ";
+  const struct {
+    std::string spec, expected;
+  } cases[] = {
+      {"wals=paper", "'wals=paper': expected STAGE=VARIANT with STAGE one of walls"},
+      {"walls", "'walls': expected STAGE=VARIANT"},
+      {"walls=fancy", "walls must be paper, paper-literal or robust"},
+      {"labeling=paper-literal", "labeling must be paper, paper-fitted or robust"},
+      {"walls=paper,walls=robust", "stage walls is given twice"},
+  };
+  for (const auto& c : cases) {
+    const auto result = RunCommand(run + c.spec);
+    EXPECT_EQ(result.exit_code, 2) << c.spec << ": " << result.output;
+    EXPECT_NE(result.output.find("--stage: "), std::string::npos) << result.output;
+    EXPECT_NE(result.output.find(c.expected), std::string::npos) << c.spec << ": " << result.output;
+  }
+  // A valid list gets past the option checks (and fails on the missing dataset).
+  const auto valid = RunCommand(run + "walls=paper,labeling=paper-fitted");
+  EXPECT_EQ(valid.output.find("--stage"), std::string::npos) << valid.output;
 }
 
 TEST(Cli, ThresholdsDoNotOverwriteAnExistingFileUnlessForced) {

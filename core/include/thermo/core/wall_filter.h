@@ -6,8 +6,8 @@
 //  - kPaperLiteral: |n·p − offset| <= distance_m on both sides;
 //  - kPaper: distance_m towards the room; beyond the wall plane, the end of
 //    the contiguous run of depths behind the walls (DepthBandBeyondWalls): the
-//    reveals and the glass recessed in them continue the wall's points without
-//    a gap, the outdoors seen through the glass lies beyond an empty gap;
+//    reveals and the glass recessed in them follow the wall's points within
+//    depth_gap_m, the outdoors seen through the glass lies metres beyond;
 //  - kRobust: the asymmetric band below.
 #pragma once
 
