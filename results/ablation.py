@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Stage-ablation table with 95 % Wilson intervals from suite output folders.
 
-Usage: python3 results/ablation.py NAME=OUT_DIR [NAME=OUT_DIR ...] > results/ablation.md
+Usage: python3 results/ablation.py [--rooms-of DIR] NAME=OUT_DIR [NAME=OUT_DIR ...]
+With --rooms-of, every run is restricted to the rooms DIR holds (a run on a
+subset of the suite compared with full runs on the same rooms).
 Each OUT_DIR is a `thermo suite` output folder (rooms/*.json). Per run: walls
 success over rooms, windows precision (matched / detected), recall (matched /
 true), recall on rooms without clutter, label accuracy (right / matched and
@@ -10,6 +12,7 @@ labelled), each with its 95 % Wilson score interval; f1 as a point value.
 import glob
 import json
 import math
+import os
 import sys
 
 
@@ -30,11 +33,13 @@ def fmt(k, n):
     return '%.3f [%.3f, %.3f] (%d/%d)' % (p, lo, hi, k, n)
 
 
-def counts(out):
+def counts(out, only=None):
     c = dict(rooms=0, walls_ok=0, det=0, true=0, matched=0, true_nc=0, matched_nc=0,
              labelled=0, right=0)
     for f in sorted(glob.glob(out + '/rooms/*.json')):
         d = json.load(open(f))
+        if only is not None and d['room'] not in only:
+            continue
         c['rooms'] += 1
         c['walls_ok'] += 1 if d['walls'].get('success') else 0
         w = d['windows']
@@ -57,9 +62,14 @@ def main():
     print('| run | rooms | walls success | windows precision | windows recall | '
           'recall, no clutter | f1 | label accuracy |')
     print('|---|---|---|---|---|---|---|---|')
-    for arg in sys.argv[1:]:
+    args = sys.argv[1:]
+    only = None
+    if args and args[0] == '--rooms-of':
+        only = {os.path.basename(f)[:-5] for f in glob.glob(args[1] + '/rooms/*.json')}
+        args = args[2:]
+    for arg in args:
         name, out = arg.split('=', 1)
-        c = counts(out)
+        c = counts(out, only)
         p = c['matched'] / c['det'] if c['det'] else 0.0
         r = c['matched'] / c['true'] if c['true'] else 0.0
         f1 = 2 * p * r / (p + r) if p + r else 0.0
