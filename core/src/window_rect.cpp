@@ -477,22 +477,6 @@ void UseOpenings(const ThermalCloud& cloud, const WallResult& walls,
   }
 }
 
-// The smallest width and height of a rectangle without an opening (its
-// extents from temperatures alone): those of the room's smallest window with
-// an opening, min_size without one. A window the hole map missed resembles
-// the room's other windows; a smaller cold patch without a hole is a thermal
-// bridge at a corner, a heater's shadow or a sash gap.
-std::array<double, 2> TemperatureOnlyMinimum(const std::vector<Rect>& rects, double min_size) {
-  double width = std::numeric_limits<double>::infinity(), height = width;
-  for (const Rect& rect : rects) {
-    if (!rect.snapped || rect.u1 - rect.u0 < min_size || rect.z1 - rect.z0 < min_size) continue;
-    width = std::min(width, rect.u1 - rect.u0);
-    height = std::min(height, rect.z1 - rect.z0);
-  }
-  if (!std::isfinite(width)) return {min_size, min_size};
-  return {std::max(width, min_size), std::max(height, min_size)};
-}
-
 // given_crossings: the walls' ray crossings when the caller has them
 // (CrossingOptions); nullptr computes them here.
 WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
@@ -511,7 +495,6 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
   std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) {
     return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
   });
-  const std::array<double, 2> plain_min = TemperatureOnlyMinimum(rects, min_size);
   std::uint64_t counter = 0;
   for (const Rect& rect : rects) {
     const WallLine& wall = walls.walls[rect.wall];
@@ -523,8 +506,7 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     if (!rect.points.empty())
       distance = std::abs(distance / static_cast<double>(rect.points.size()));
     if (rect.u1 - rect.u0 < min_size || rect.z1 - rect.z0 < min_size ||
-        (!rect.snapped && (distance > options.max_wall_distance_m ||
-                           rect.u1 - rect.u0 < plain_min[0] || rect.z1 - rect.z0 < plain_min[1]))) {
+        (!rect.snapped && distance > options.max_wall_distance_m)) {
       ++result.dropped;
       continue;
     }

@@ -523,15 +523,12 @@ TEST(OpeningTest, ColdAirBelowAnUnclaimedOpeningJoinsItsWindow) {
   EXPECT_NEAR(result.windows[0].corners_data[0].z(), kHoleZ0, 0.03);
   EXPECT_NEAR(result.windows[0].corners_data[2].z(), kHoleZ1, 0.03);
   EXPECT_NEAR(result.windows[0].corners_data[0].y(), kHoleY1, 0.03);
-  // Without the rule the cold air stays a rectangle of its own, without an
-  // opening and lower than the room's window with one: dropped; the orphan
-  // opening is the window, without the cold air's points.
+  // Without the rule: the cold air is a second window beside the orphan opening.
   options.claim_touching_openings = false;
-  const WindowRectResult apart =
-      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options);
-  ASSERT_EQ(apart.windows.size(), 1u);
-  EXPECT_EQ(apart.dropped, 1u);
-  EXPECT_NE(apart.windows[0].cluster_points, below.size());
+  EXPECT_EQ(
+      FitWindowRectangles(scan.cloud, clusters, testing::AxisRoomWalls(), wall_points, options)
+          .windows.size(),
+      2u);
 }
 
 TEST(OpeningTest, UnclaimedOpeningIsAWindowUnlessAContrastIsRequired) {
