@@ -43,6 +43,14 @@ function(thermo_test name)
   endif()
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+  # `cmake --build B --target unit_tests` builds what `ctest -L unit` runs
+  # (the sanitizer job builds nothing else).
+  if("unit" IN_LIST ARG_LABELS)
+    if(NOT TARGET unit_tests)
+      add_custom_target(unit_tests)
+    endif()
+    add_dependencies(unit_tests ${name})
+  endif()
 endfunction()
 
 # thermo_benchmark(<name> SOURCES <files...> LIBS <targets...>)

@@ -1,68 +1,180 @@
 #!/usr/bin/env bash
-# Regenerates the committed results/ with one command: the reference run of
-# the regression suite (both variants: summary.json, summary.md, the report's
-# plots; results/report/: screenshots and renders, needs chromium), the
-# benchmark figures (results/bench/scanner.json, thermal.json — named after
-# the bench binaries without `_bench`), the Z convergence study
-# (results/convergence/) and the labeling fit (results/labeling/). Overwrites
-# results/ — that is what it is for; nothing else writes there.
+# Regenerates the committed results/ with one command (nothing else writes
+# there; every file it holds is written here or is a script run here):
+#   labeling/      `thermo fit train.yaml regression.yaml` (train -> dev): the
+#                  committed model's fit, its calibration and comparison fits
+#   suites/        `thermo suite` summaries (summary.json, summary.md with the
+#                  per-condition breakdown and reliability table) of the dev
+#                  suite (robust, paper, paper-literal), the test suite
+#                  (robust, paper) and the three shifted suites (robust)
+#   generalization.md  every (suite, variant) side by side with 95 % intervals
+#                  (tools/suite_table.py) and the cross-family fit
+#   cross_family/  `thermo fit train_flow.yaml test.yaml` (flow -> fingers)
+#   paper_failures.md, ablation.md  the paper baseline's per-room failure
+#                  reasons on dev, and (--ablation) its stage ablation
+#   report/        the dev suite's report page: screenshots and renders
+#   bench/, convergence/  benchmark figures and the Z convergence study
+# The suites run with the committed model (core/src/label_model_fitted.inc);
+# the script warns when the fresh fit differs from it. Order matters for the
+# evaluation discipline: fit (train) and choices (dev) come before the test
+# and shifted suites, which are only reported.
 #
-# usage: tools/regenerate_results.sh [--thresholds]
-#   --thresholds  also rewrite tests/accuracy/thresholds.yaml from the fresh
-#                 regression summaries (today's numbers minus the stated margin)
+# usage: tools/regenerate_results.sh [--thresholds] [--skip-bench] [--ablation]
+#   --thresholds  also rewrite tests/accuracy/thresholds*.yaml from the fresh
+#                 summaries (today's numbers minus the stated margin)
+#   --skip-bench  leave results/bench/ and results/convergence/ as they are
+#   --ablation    also run the paper baseline's stage ablation (results/ablation.md)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-write_thresholds=0
+write_thresholds=0 bench=1 ablation=0
 for arg in "$@"; do
   case "$arg" in
     --thresholds) write_thresholds=1 ;;
-    *) echo "regenerate_results.sh: unknown argument '$arg' (allowed: --thresholds)" >&2; exit 2 ;;
+    --skip-bench) bench=0 ;;
+    --ablation) ablation=1 ;;
+    *) echo "regenerate_results.sh: unknown argument '$arg' (allowed: --thresholds, --skip-bench, --ablation)" >&2
+       exit 2 ;;
   esac
 done
 BUILD_DIR=${BUILD_DIR:-build}
 BUILD_DIR="$BUILD_DIR" tools/setup.sh -DTHERMO_BUILD_BENCH=ON
 THERMO=$BUILD_DIR/scenarios/thermo
 threads=$(nproc 2>/dev/null || echo 2)
-mkdir -p results/regression results/bench results/convergence results/labeling
+OUT=${OUT:-out/results}
+mkdir -p "$OUT" results/labeling results/suites results/cross_family
+log() { echo "$(date -u +%H:%M:%S) $*" >&2; }
 
-for variant in robust paper; do
-  out=out/results-regression-$variant
-  echo "regression suite, variant $variant -> $out" >&2
-  "$THERMO" suite scenarios/suites/regression.yaml --out "$out" --variant "$variant" \
-    --threads "$threads" --no-progress --force
-  if [ "$variant" = robust ]; then
-    # The report with its renders, checked in headless Chromium, and its
-    # screenshots and a few renders in results/report/.
-    results/report/regenerate.sh "$THERMO" "$out" >/dev/null
-  else
-    "$THERMO" report "$out" --renders none --no-progress >/dev/null
-  fi
-  mkdir -p results/regression/$variant
-  cp "$out/summary.json" "$out/summary.md" results/regression/$variant/
-done
-cp out/results-regression-robust/plots/window_stats.png results/regression/window_stats.png
-
-if [ "$write_thresholds" = 1 ]; then
-  "$THERMO" thresholds out/results-regression-robust/summary.json \
-    out/results-regression-paper/summary.json --out tests/accuracy/thresholds.yaml --force
+# 1. Labeling fit on the train suite (role train), evaluated on the dev suite.
+# The fit reuses OUT's window files only for the same suite text, so they are
+# removed: detection may have changed since they were written.
+log "fit train -> regression"
+rm -f "$OUT"/fit*/windows_*.json
+"$THERMO" fit scenarios/suites/train.yaml scenarios/suites/regression.yaml --out "$OUT/fit" \
+  --threads "$threads"
+cp "$OUT/fit/fit.md" "$OUT/fit/label_model_fitted.inc" results/labeling/
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d.pop(k,None) for k in ("train_windows","test_windows")]; json.dump(d,open(sys.argv[2],"w"),indent=1)' \
+  "$OUT/fit/fit.json" results/labeling/fit.json
+# Feature selection by cross-validation on the training windows (the
+# committed kDefaultContextMask, scenarios/include/thermo/scenarios/fit_command.h).
+python3 results/labeling/feature_selection.py "$OUT/fit/windows_train.json" --mixture \
+  >results/labeling/feature_selection.txt
+if ! cmp -s results/labeling/label_model_fitted.inc core/src/label_model_fitted.inc; then
+  echo "regenerate_results.sh: warning: the fresh fit differs from core/src/label_model_fitted.inc;" \
+    "the suites below use the committed model (copy the file and rebuild to install the fit)" >&2
 fi
 
-# Speed benchmarks: results/bench/<name>.json for build/bench/*/<name>_bench.
-for name in scanner thermal; do
-  b=$BUILD_DIR/bench/sim/${name}_bench
-  [ -x "$b" ] || { echo "regenerate_results.sh: $b missing (THERMO_BUILD_BENCH=ON?)" >&2; exit 1; }
-  echo "benchmark $name -> results/bench/$name.json" >&2
-  "$b" --benchmark_format=console --benchmark_out="results/bench/$name.json" \
-       --benchmark_out_format=json >/dev/null
+# 2. Suites. dev first (choices are made there), then test and shifted.
+run_suite() {  # run_suite SUITE VARIANT [STAGE]
+  local suite=$1 variant=$2 stage=${3:-} name=$2
+  [ -n "$stage" ] && name=${stage//=/-}
+  local out="$OUT/$suite-$name"
+  log "suite $suite, $name -> $out"
+  local extra=()
+  [ -n "$stage" ] && extra=(--stage "$stage")
+  "$THERMO" suite "scenarios/suites/$suite.yaml" --out "$out" --variant "$variant" "${extra[@]}" \
+    --threads "$threads" --no-progress --force >"$OUT/$suite-$name.log" 2>&1 ||
+    { tail -n 40 "$OUT/$suite-$name.log" >&2; exit 1; }
+  mkdir -p "results/suites/$suite/$name"
+  cp "$out/summary.json" "$out/summary.md" "results/suites/$suite/$name/"
+}
+run_suite regression robust
+run_suite regression paper
+run_suite regression paper-literal
+run_suite test robust
+run_suite test paper
+for s in shifted_wide shifted_geometry shifted_flow; do run_suite "$s" robust; done
+cp "$OUT/regression-robust/plots/reliability.png" results/suites/regression/robust/
+cp "$OUT/regression-robust/plots/window_stats.png" results/suites/regression/robust/
+for s in test shifted_wide shifted_geometry shifted_flow; do
+  cp "$OUT/$s-robust/plots/reliability.png" "results/suites/$s/robust/"
 done
 
-# Sampler convergence (convergence.json, convergence.csv, table1.md).
-"$BUILD_DIR/bench/core/convergence_bench" --out=results/convergence --threads="$threads" >/dev/null
+# 3. Cross-family: the flow family's training draw scored on fingers rooms
+#    (the reverse direction is the committed model on shifted_flow).
+log "fit train_flow -> test"
+"$THERMO" fit scenarios/suites/train_flow.yaml scenarios/suites/test.yaml \
+  --out "$OUT/fit-flow" --threads "$threads"
+cp "$OUT/fit-flow/fit.md" results/cross_family/
 
-# Labeling fit on the train suite (role train), evaluated on the dev suite
-# (role dev): the model choices follow from these numbers, so they are dev
-# numbers. The test and shifted suites are never used here.
-"$THERMO" fit scenarios/suites/train.yaml scenarios/suites/regression.yaml --out results/labeling \
-  --threads "$threads"
+# 4. Paper baseline: per-room failure reasons on dev; with --ablation the
+#    stage ablation on dev (each detection stage swapped one at a time both
+#    ways, and the labelers), about 4 minutes per run on 2 cores.
+python3 results/paper_failures.py "$OUT/regression-paper" >results/paper_failures.md
+if [ "$ablation" = 1 ]; then
+  rows=(robust="$OUT/regression-robust" paper="$OUT/regression-paper"
+        paper-literal="$OUT/regression-paper-literal")
+  for stage in walls wall_filter threshold clustering window_rect; do
+    run_suite regression robust "$stage=paper"
+    run_suite regression paper "$stage=robust"
+    rows+=("robust, $stage paper=$OUT/regression-$stage-paper"
+           "paper, $stage robust=$OUT/regression-$stage-robust")
+  done
+  for labeler in paper paper-fitted; do
+    run_suite regression robust "labeling=$labeler"
+    rows+=("robust, labeling $labeler=$OUT/regression-labeling-$labeler")
+  done
+  run_suite regression paper "labeling=robust"
+  rows+=("paper, labeling robust=$OUT/regression-labeling-robust")
+  python3 results/ablation.py "${rows[@]}" >results/ablation.md
+fi
 
-echo "results/ regenerated"
+# 5. The cross-suite table.
+{
+  echo "# Generalization: every suite and variant side by side"
+  echo
+  echo "Written by \`tools/regenerate_results.sh\` on $(hostname) ($(nproc) cores), $(date -u +%F)."
+  echo "Roles (docs/suite-roles.md): the model was fitted on train and every choice made on dev"
+  echo "(regression); test and shifted suites are reported only. Intervals are 95 % Wilson."
+  echo
+  python3 tools/suite_table.py "$OUT/regression-robust" "$OUT/regression-paper" \
+    "$OUT/regression-paper-literal" "$OUT/test-robust" "$OUT/test-paper" \
+    "$OUT/shifted_wide-robust" "$OUT/shifted_geometry-robust" "$OUT/shifted_flow-robust"
+  echo
+  echo "Cross-family (label accuracy on matched, labelled windows):"
+  echo
+  python3 - "$OUT/shifted_flow-robust/summary.json" "$OUT/fit-flow/fit.json" <<'PY'
+import json, sys
+flow = json.load(open(sys.argv[1]))
+fit = json.load(open(sys.argv[2]))
+lab = flow["labels"]
+print("| trained on | evaluated on | label accuracy | log loss | ECE |")
+print("|---|---|---|---|---|")
+ci = lab.get("accuracy_ci95", [0, 1])
+print("| fingers (train.yaml) | flow (shifted_flow.yaml) | %.3f [%.3f, %.3f] | %.3f | %.3f |" %
+      (lab["accuracy"], ci[0], ci[1], lab["log_loss"], lab.get("ece", float("nan"))))
+ev = fit["test_evaluation"]["fitted_log_stat"]
+if ev:
+    print("| flow (train_flow.yaml) | fingers (test.yaml) | %.3f (%d windows) | %.3f | %.3f |" %
+          (ev.get("accuracy", float("nan")), ev.get("windows", 0), ev.get("log_loss", float("nan")),
+           ev.get("ece", float("nan"))))
+PY
+} >results/generalization.md
+
+# 6. Report page of the dev suite (needs chromium).
+results/report/regenerate.sh "$THERMO" "$OUT/regression-robust" >/dev/null
+
+if [ "$write_thresholds" = 1 ]; then
+  "$THERMO" thresholds "$OUT/regression-robust/summary.json" "$OUT/regression-paper/summary.json" \
+    --out tests/accuracy/thresholds.yaml --force
+  "$THERMO" thresholds "$OUT/test-robust/summary.json" "$OUT/test-paper/summary.json" \
+    --out tests/accuracy/thresholds_test.yaml --force
+  for s in shifted_wide shifted_geometry shifted_flow; do
+    "$THERMO" thresholds "$OUT/$s-robust/summary.json" --out "tests/accuracy/thresholds_$s.yaml" \
+      --force
+  done
+fi
+
+if [ "$bench" = 1 ]; then
+  # Speed benchmarks: results/bench/<name>.json for build/bench/*/<name>_bench.
+  mkdir -p results/bench results/convergence
+  for name in scanner thermal; do
+    b=$BUILD_DIR/bench/sim/${name}_bench
+    [ -x "$b" ] || { echo "regenerate_results.sh: $b missing (THERMO_BUILD_BENCH=ON?)" >&2; exit 1; }
+    log "benchmark $name -> results/bench/$name.json"
+    "$b" --benchmark_format=console --benchmark_out="results/bench/$name.json" \
+      --benchmark_out_format=json >/dev/null
+  done
+  # Sampler convergence (convergence.json, convergence.csv, table1.md).
+  "$BUILD_DIR/bench/core/convergence_bench" --out=results/convergence --threads="$threads" >/dev/null
+fi
+log "results/ regenerated"

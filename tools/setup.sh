@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what thermo needs from Debian 12's archive (idempotent; silent when
 # everything is already there), then configures and builds into $BUILD_DIR.
-# Usage: tools/setup.sh [extra cmake args...]   (env: BUILD_DIR, BUILD_TYPE, JOBS)
+# Usage: tools/setup.sh [extra cmake args...]   (env: BUILD_DIR, BUILD_TYPE, BUILD_TARGET, JOBS)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -27,7 +27,9 @@ BUILD_DIR=${BUILD_DIR:-build}
 BUILD_TYPE=${BUILD_TYPE:-Release}
 JOBS=${JOBS:-2}
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" "$@" >/dev/null
-cmake --build "$BUILD_DIR" -j "$JOBS" -- -k 0 >"$BUILD_DIR/build.log" 2>&1 || {
+# BUILD_TARGET (default all): e.g. unit_tests, what `ctest -L unit` runs.
+cmake --build "$BUILD_DIR" -j "$JOBS" --target "${BUILD_TARGET:-all}" -- -k 0 \
+  >"$BUILD_DIR/build.log" 2>&1 || {
   grep -E "error|Error" -m 40 "$BUILD_DIR/build.log" >&2
   echo "setup: build failed; full log in $BUILD_DIR/build.log" >&2
   exit 1

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test job: set up, build, run every ctest label but `slow`, then rebuild
-# with ASan+UBSan and run the `unit` tests under it.
+# with ASan+UBSan what the `unit` tests need (target unit_tests) and run them
+# under it.
 # Usage: tools/test.sh [--no-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +14,7 @@ ctest --test-dir build -LE slow --output-on-failure -j 2
 
 if [ "$sanitize" -eq 1 ]; then
   echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
-  BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo tools/setup.sh \
+  BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo BUILD_TARGET=unit_tests tools/setup.sh \
     -DTHERMO_SANITIZE=address,undefined -DTHERMO_BUILD_BENCH=OFF
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan -L unit --output-on-failure -j 2

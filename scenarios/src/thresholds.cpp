@@ -206,7 +206,7 @@ std::string ThresholdsToYaml(const std::string& suite, const std::vector<Thresho
                              const ThresholdMargins& margins) {
   std::ostringstream y;
   y << "# Accuracy thresholds of the `" << suite << "` suite, checked by the ctest\n"
-    << "# `accuracy_regression` (label accuracy) through `thermo check`.\n"
+    << "# accuracy tests (tests/accuracy/CMakeLists.txt) through `thermo check`.\n"
     << "# Each bound is a measured value minus a margin, never loosened silently:\n"
     << "#   min (rates, accuracies): measured - max(" << margins.rate << ", " << margins.items
     << " / n), n the count the rate is over\n"
@@ -215,9 +215,9 @@ std::string ThresholdsToYaml(const std::string& suite, const std::vector<Thresho
     << "#   max (errors, log loss):  measured * (1 + " << margins.error << ") + "
     << margins.error_floor << "\n"
     << "# `measured` is the value the bound came from. Regenerate from fresh summaries with\n"
-    << "#   thermo thresholds OUT/robust/summary.json OUT/paper/summary.json \\\n"
+    << "#   thermo thresholds OUT/<variant>/summary.json ... \\\n"
     << "#     --margin " << margins.rate << " --items " << margins.items << " --error-margin "
-    << margins.error << " --out tests/accuracy/thresholds.yaml --force\n"
+    << margins.error << " --out tests/accuracy/<this file> --force\n"
     << "# (or `tools/regenerate_results.sh --thresholds` from its fresh reference run).\n"
     << "schema: thermo-thresholds/1\n"
     << "suite: " << suite << "\n"

@@ -1,7 +1,7 @@
 // Variance and roughness (paper Eq. 5 statistics) of every true window's
 // temperatures in the mapped cloud, on the labeler's point set (see the header);
-// since session 4 also the full-density, detrended and true-field forms and the
-// per-state medians of summary.json `window_statistics` (issue 5).
+// also the full-density, detrended and true-field forms and the per-state
+// medians of summary.json `window_statistics`.
 #include "thermo/scenarios/window_stats.h"
 
 #include <Eigen/Dense>

@@ -23,3 +23,17 @@ add_test(NAME accuracy_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression_accuracy.sh $<TARGET_FILE:thermo>
           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/accuracy_regression)
 set_tests_properties(accuracy_regression PROPERTIES LABELS accuracy TIMEOUT 5400)
+# The reporting suites against thresholds measured on them (label `slow`: each
+# is minutes; run with `ctest --test-dir build -L slow -E stress`). Their bounds
+# catch regressions; nothing is chosen on these suites.
+foreach(item "test:robust;paper" "shifted_wide:robust" "shifted_geometry:robust"
+        "shifted_flow:robust")
+  string(REPLACE ":" ";" parts "${item}")
+  list(GET parts 0 suite)
+  list(SUBLIST parts 1 -1 variants)
+  add_test(NAME accuracy_${suite}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/suite_accuracy.sh $<TARGET_FILE:thermo>
+            ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/accuracy_${suite} ${suite}
+            ${variants})
+  set_tests_properties(accuracy_${suite} PROPERTIES LABELS slow TIMEOUT 5400)
+endforeach()

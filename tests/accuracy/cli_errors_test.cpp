@@ -114,6 +114,23 @@ TEST(Cli, ThresholdsDoNotOverwriteAnExistingFileUnlessForced) {
   EXPECT_EQ(kept, "# my notes\n");
 }
 
+// A run of one suite is never checked against bounds measured on another.
+TEST(Cli, CheckRefusesARunOfAnotherSuite) {
+  const fs::path dir = FreshDir("cli_check_suite");
+  WriteText(dir / "thresholds.yaml",
+            "schema: thermo-thresholds/1\nsuite: regression\nvariants:\n  robust:\n"
+            "    labels.accuracy: {min: 0.5, measured: 0.9}\n");
+  fs::create_directories(dir / "run" / "rooms");
+  WriteText(dir / "run" / "summary.json",
+            R"({"suite": "test", "variant": "robust", "role": "test", "labels": {"accuracy": 0.9}})");
+  const auto result = RunCommand(std::string(THERMO_EXE) + " check " + (dir / "run").string() +
+                                 " --thresholds " + (dir / "thresholds.yaml").string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find("a run of suite 'test'"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("bounds of suite 'regression'"), std::string::npos)
+      << result.output;
+}
+
 TEST(Cli, EveryVerbHasHelp) {
   for (const char* verb : {"simulate", "run", "score", "suite", "report", "fit", "thresholds"}) {
     const auto result = RunCommand(std::string(THERMO_EXE) + " " + verb + " --help");

@@ -332,6 +332,8 @@ TEST(GeneratorTest, CommittedSuitesHaveTheirRolesAndDistinctSeeds) {
                                                   {"test", SuiteRole::kTest},
                                                   {"shifted_wide", SuiteRole::kShifted},
                                                   {"shifted_geometry", SuiteRole::kShifted},
+                                                  {"shifted_flow", SuiteRole::kShifted},
+                                                  {"train_flow", SuiteRole::kTrain},
                                                   {"smoke", SuiteRole::kOther},
                                                   {"stress", SuiteRole::kOther}};
   std::map<std::uint64_t, std::string> seeds;
@@ -374,6 +376,22 @@ TEST(GeneratorTest, CommittedSuitesHaveTheirRolesAndDistinctSeeds) {
   EXPECT_GT(thick, 5);
   EXPECT_GT(thin, 3);
   EXPECT_GT(halls, 5);
+  // The cross-family suites draw every room from the flow family; the others
+  // keep the fingers family.
+  for (const auto& [name, flow] : {std::pair<std::string, bool>{"shifted_flow", true},
+                                   {"train_flow", true},
+                                   {"test", false},
+                                   {"train", false}}) {
+    SuiteSpec suite;
+    ASSERT_TRUE(LoadSuite(kSource / "scenarios/suites" / (name + ".yaml"), &suite, &error))
+        << error;
+    std::vector<SuiteRoom> expanded;
+    ASSERT_TRUE(ExpandSuite(suite, kTmp / "committed" / (name + "_family"), &expanded, &error))
+        << error;
+    for (const SuiteRoom& room : expanded) {
+      EXPECT_EQ(room.spec.thermal_family == sim::ThermalFamily::kFlow, flow) << name;
+    }
+  }
 }
 
 TEST(GeneratorTest, RegressionSuiteExpandsToIdenticalFilesTwice) {

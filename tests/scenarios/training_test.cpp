@@ -73,6 +73,7 @@ TEST(FitReport, RendersEveryConfiguration) {
   evaluation.windows = 2;
   evaluation.accuracy = 0.5;
   evaluation.log_loss = 0.75;
+  evaluation.ece = 0.125;
   evaluation.confusion[2][0] = 1;
   evaluation.confusion[0][0] = 1;
   const nlohmann::json report = FitReportJson(
@@ -83,7 +84,7 @@ TEST(FitReport, RendersEveryConfiguration) {
   EXPECT_EQ(report["test_evaluation"]["robust_table2"]["confusion"][2][0], 1);
   EXPECT_EQ(report["fits"]["fitted_table2"]["params"]["box_width_k"], 12.5);
   const std::string md = FitReportMarkdown(report);
-  EXPECT_NE(md.find("| robust_table2 | 2 | 0.500 | 0.750 | 1, 0, 0 | 0, 0, 0 | 1, 0, 0 |"),
+  EXPECT_NE(md.find("| robust_table2 | 2 | 0.500 | 0.750 | 0.125 | 1, 0, 0 | 0, 0, 0 | 1, 0, 0 |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("0.900 → 0.250"), std::string::npos) << md;

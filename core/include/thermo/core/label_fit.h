@@ -1,4 +1,4 @@
-// Fitting the labeling's free parameters (issue 8, item 6): the energy weights
+// Fitting the labeling's free parameters: the energy weights
 // α of Eq. 5a–5c per label and the box width Δ of the robust Z, by minimizing
 // the cross-entropy (mean log loss) of the MAP posteriors of Eq. 2–4 over
 // labelled training windows with Ceres (L-BFGS, analytic gradient).
@@ -187,7 +187,7 @@ struct LogStatFitOptions {
   // in initial.context_mask; the fitted model then has use_context = true.
   // Needs ν = initial.tail_dof > 1.
   bool fit_context = false;
-  // Session 4: fit the open label's context law as a two-component mixture
+  // Fit the open label's context law as a two-component mixture
   // (label_model.h open_mixture). Needs fit_context. The moment start splits
   // the open training windows by the sign of their vertical_tilt feature (a
   // tilted sash is colder at the top, a casement at the bottom), π = the share

@@ -26,7 +26,7 @@ inline constexpr double kDefaultBoxWidthK = 4.0;
 // for every window of that size as the paper does offline (§IV-C).
 enum class ZMode { kOnline, kOffline };
 
-// Form of the damaged energy (added by the label fit, issue 8 item 6).
+// Form of the damaged energy.
 // kTableTwo: E_D = a_rough·n/R (Eq. 5c; the damaged a_var, a_smooth are
 // ignored). kWithClosedTerms: E_D = a_rough·n/R + a_var·S2/n + a_smooth·R/n,
 // i.e. a broader closed-like law that does not punish roughness as hard;
@@ -40,7 +40,7 @@ const char* ToString(DamagedEnergyForm form);  // "table2" | "with_closed_terms"
 double LabelingEnergy(WindowLabel label, const EnergyParams& params, DamagedEnergyForm form,
                       const EnergyTerms& terms, int n);
 
-// Energies of the robust variant (added for issue 8): the normalised-statistics
+// Energies of the robust variant: the normalised-statistics
 // model of label_model.h (default; parameters fitted offline and committed), or
 // the Table II forms of Eq. 5a–5c with LabelingOptions::params.
 enum class RobustEnergy { kLogStatistics, kTableTwo };
@@ -88,7 +88,7 @@ struct LabelingResult {
   std::array<double, kNumLabels> log_z_std_error{};  // delta-method s.e. of log_z
   int points_used = 0;                               // finite points labelled
   bool z_from_cache = false;                         // every Z came from the cache
-  // Added in session 5: ok == false because the window had fewer than
+  // ok == false because the window had fewer than
   // k_neighbours + 1 finite points (no evidence), not because of bad options.
   bool no_evidence = false;
 };

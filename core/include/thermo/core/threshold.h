@@ -12,7 +12,7 @@
 // anomalous surfaces; a heater smaller than the windows does not flip it).
 // Points with NaN temperature are ignored here.
 //
-// Added (session 4): with one_sided_reference (default) the robust wall
+// With one_sided_reference (default) the robust wall
 // statistics are one-sided. A wall's own temperature is the mode of the half of
 // its points on the far side of the median from the windows (the warm half in
 // the heating season): the peak at or beyond the median of a 0.05 K histogram

@@ -30,9 +30,8 @@ namespace thermo::scenarios {
 // only (forward selection by 5-fold cross-validation by room,
 // results/labeling/feature_selection.py --mixture; core/README.md).
 constexpr unsigned kDefaultContextMask =
-    (1u << core::kEdgeStreak) | (1u << core::kSashLean) | (1u << core::kVerticalTilt) |
-    (1u << core::kGlassDipFraction) | (1u << core::kEdgeFineRoughness) |
-    (1u << core::kEdgeColdRange) | (1u << core::kFineRoughness);
+    (1u << core::kGlassDipFraction) | (1u << core::kSashLean) | (1u << core::kEdgeFineRoughness) |
+    (1u << core::kBelowCooling) | (1u << core::kColdness) | (1u << core::kFill);
 
 struct FitCommandOptions {
   unsigned threads = 0;    // rooms and fitting threads; 0 = all cores; results do not depend on it

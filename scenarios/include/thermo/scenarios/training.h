@@ -1,5 +1,5 @@
-// Labelled training windows for the label fit (core/label_fit.h, issue 8 item
-// 6) from a suite: every room is simulated in memory (SimulateRoom), the
+// Labelled training windows for the label fit (core/label_fit.h) from a
+// suite: every room is simulated in memory (SimulateRoom), the
 // pipeline detects its windows, and each detected window matched one-to-one to
 // a true window (ScoreRoom's greedy matching, IoU on the wall plane ≥ 0.5)
 // becomes one LabelTrainingWindow with the true state as its label (tilted →
