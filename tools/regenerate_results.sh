@@ -13,7 +13,8 @@
 #   paper_failures.md, ablation.md  the paper baseline's per-room failure
 #                  reasons on dev, and (--ablation) its stage ablation
 #   report/        the dev suite's report page: screenshots and renders
-#   bench/, convergence/  benchmark figures and the Z convergence study
+#   bench/, convergence/, hw/  benchmark figures (scanner, thermal, labeling),
+#                  the Z convergence study and the camera calibration accuracy
 # The suites run with the committed model (core/src/label_model_fitted.inc);
 # the script warns when the fresh fit differs from it. Order matters for the
 # evaluation discipline: fit (train) and choices (dev) come before the test
@@ -56,7 +57,7 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d.pop(k,None) for 
   "$OUT/fit/fit.json" results/labeling/fit.json
 # Feature selection by cross-validation on the training windows (the
 # committed kDefaultContextMask, scenarios/include/thermo/scenarios/fit_command.h).
-python3 results/labeling/feature_selection.py "$OUT/fit/windows_train.json" --mixture \
+python3 tools/analysis/feature_selection.py "$OUT/fit/windows_train.json" --mixture \
   >results/labeling/feature_selection.txt
 if ! cmp -s results/labeling/label_model_fitted.inc core/src/label_model_fitted.inc; then
   echo "regenerate_results.sh: warning: the fresh fit differs from core/src/label_model_fitted.inc;" \
@@ -99,7 +100,7 @@ cp "$OUT/fit-flow/fit.md" results/cross_family/
 # 4. Paper baseline: per-room failure reasons on dev; with --ablation the
 #    stage ablation on dev (each detection stage swapped one at a time both
 #    ways, and the labelers), about 4 minutes per run on 2 cores.
-python3 results/paper_failures.py "$OUT/regression-paper" >results/paper_failures.md
+python3 tools/analysis/paper_failures.py "$OUT/regression-paper" >results/paper_failures.md
 if [ "$ablation" = 1 ]; then
   rows=(robust="$OUT/regression-robust" paper="$OUT/regression-paper"
         paper-literal="$OUT/regression-paper-literal")
@@ -115,7 +116,7 @@ if [ "$ablation" = 1 ]; then
   done
   run_suite regression paper "labeling=robust"
   rows+=("paper, labeling robust=$OUT/regression-labeling-robust")
-  python3 results/ablation.py "${rows[@]}" >results/ablation.md
+  python3 tools/analysis/ablation.py "${rows[@]}" >results/ablation.md
 fi
 
 # 5. The cross-suite table.
@@ -174,6 +175,15 @@ if [ "$bench" = 1 ]; then
     "$b" --benchmark_format=console --benchmark_out="results/bench/$name.json" \
       --benchmark_out_format=json >/dev/null
   done
+  # Labeling throughput: energy evaluations and Z samples per second.
+  log "benchmark labeling -> results/bench/labeling.json"
+  "$BUILD_DIR/bench/core/labeling_bench" --benchmark_filter='BM_Energy|BM_LogStatEnergy|BM_ZSamples' \
+    --benchmark_out=results/bench/labeling.json --benchmark_out_format=json >/dev/null
+  # Camera calibration accuracy per lens over 8 board sessions (the test
+  # asserts the targets and prints the table).
+  mkdir -p results/hw
+  "$BUILD_DIR/tests/hw/hw_calibration_accuracy_test" >"$OUT/calibration.log"
+  grep -v -E '^\[|^Running main|^Note:' "$OUT/calibration.log" >results/hw/calibration.txt
   # Sampler convergence (convergence.json, convergence.csv, table1.md).
   "$BUILD_DIR/bench/core/convergence_bench" --out=results/convergence --threads="$threads" >/dev/null
 fi

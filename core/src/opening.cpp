@@ -216,13 +216,13 @@ std::vector<Opening> BridgeOccludedGaps(const ThermalCloud& cloud, const WallRes
     const Opening& a = openings[j];
     const Opening& b = openings[j + 1];
     // The gap no wider than the wider part, the parts overlapping in z and
-    // sharing the sill or the head (an occluder hides a vertical strip of one
-    // window; the parallax of a sash may shorten one part at one end).
+    // sharing the sill and the head (an occluder hides a vertical strip of one
+    // window; two windows side by side differ in sill or head).
     const double z_tolerance = options.bridge_z_tolerance_cells * options.cell_m;
     const double z_overlap = std::min(a.z1, b.z1) - std::max(a.z0, b.z0);
     if (a.wall != b.wall || b.u0 <= a.u1 || b.u0 - a.u1 > std::max(a.u1 - a.u0, b.u1 - b.u0) ||
         z_overlap < options.bridge_min_z_overlap * std::min(a.z1 - a.z0, b.z1 - b.z0) ||
-        (std::abs(a.z0 - b.z0) > z_tolerance && std::abs(a.z1 - b.z1) > z_tolerance))
+        std::abs(a.z0 - b.z0) > z_tolerance || std::abs(a.z1 - b.z1) > z_tolerance)
       continue;
     gaps.push_back({j, a.u1, b.u0, std::max(a.z0, b.z0), std::min(a.z1, b.z1)});
   }

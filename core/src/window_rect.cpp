@@ -48,6 +48,7 @@ struct Rect {
   double u0 = 0, u1 = 0, z0 = 0, z1 = 0;
   std::vector<std::uint32_t> points;
   bool snapped = false;  // extents from an opening
+  bool orphan = false;   // an opening no cold cluster claimed
   // Extents of the labeling pool: the temperature extents (cold air and all),
   // so labeling sees the same region whether or not the corners were snapped.
   double pu0 = 0, pu1 = 0, pz0 = 0, pz1 = 0;
@@ -443,6 +444,7 @@ std::optional<Rect> OrphanWindow(const ThermalCloud& cloud, const WallResult& wa
   orphan.z0 = orphan.pz0 = o.z0;
   orphan.z1 = orphan.pz1 = o.z1;
   orphan.snapped = true;
+  orphan.orphan = true;
   return orphan;
 }
 
@@ -477,6 +479,28 @@ void UseOpenings(const ThermalCloud& cloud, const WallResult& walls,
   }
 }
 
+// The smallest width and height of a rectangle with one kind of evidence
+// only (temperature extents without an opening, or an opening no cold cluster
+// claimed): half those of the room's smallest window with both, min_size
+// without one. A closed pane that returns the laser has no opening, yet
+// resembles the room's other windows; a cold strip much narrower than every
+// window with an opening is a thermal bridge at a corner, a heater's shadow or
+// a sash gap, a small lone hole a fragment of a partly seen opening. Half, not
+// the full size: rooms mix small and large windows (a 1.2 m pane beside a
+// 2.2 m see-through one).
+std::array<double, 2> TemperatureOnlyMinimum(const std::vector<Rect>& rects, double min_size) {
+  double width = std::numeric_limits<double>::infinity(), height = width;
+  for (const Rect& rect : rects) {
+    if (!rect.snapped || rect.orphan || rect.u1 - rect.u0 < min_size ||
+        rect.z1 - rect.z0 < min_size)
+      continue;
+    width = std::min(width, rect.u1 - rect.u0);
+    height = std::min(height, rect.z1 - rect.z0);
+  }
+  if (!std::isfinite(width)) return {min_size, min_size};
+  return {std::max(0.5 * width, min_size), std::max(0.5 * height, min_size)};
+}
+
 // given_crossings: the walls' ray crossings when the caller has them
 // (CrossingOptions); nullptr computes them here.
 WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringResult& clusters,
@@ -495,6 +519,7 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
   std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) {
     return a.wall != b.wall ? a.wall < b.wall : a.u0 < b.u0;
   });
+  const std::array<double, 2> plain_min = TemperatureOnlyMinimum(rects, min_size);
   std::uint64_t counter = 0;
   for (const Rect& rect : rects) {
     const WallLine& wall = walls.walls[rect.wall];
@@ -506,6 +531,8 @@ WindowRectResult RobustRectangles(const ThermalCloud& cloud, const ClusteringRes
     if (!rect.points.empty())
       distance = std::abs(distance / static_cast<double>(rect.points.size()));
     if (rect.u1 - rect.u0 < min_size || rect.z1 - rect.z0 < min_size ||
+        ((!rect.snapped || rect.orphan) &&
+         (rect.u1 - rect.u0 < plain_min[0] || rect.z1 - rect.z0 < plain_min[1])) ||
         (!rect.snapped && distance > options.max_wall_distance_m)) {
       ++result.dropped;
       continue;

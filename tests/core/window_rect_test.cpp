@@ -129,35 +129,44 @@ TEST(WindowRectTest, CoreContrastIgnoresColdAirBelowAnOpenWindowButKeepsDamagedG
 
 TEST(WindowRectTest, ANarrowWindowWithAHoleIsKeptASmallerColdPatchIsDropped) {
   // A 0.3 m wide window (y 0..0.3, z 0.2..1.2) in a seen wall, its hole given
-  // as ray crossings; a 0.15 m cold patch without a hole beside it.
+  // as ray crossings; beside it a 0.15 m cold patch (below MinWindowSize) and
+  // a 0.25 m one (lower than half the room's window with a hole), both
+  // without a hole, and a 0.6 × 1.1 m cold region without a hole (a window the
+  // hole map missed: as large as the room's window with a hole).
   Fixture f;
   const auto in = [](double y, double z, double y0, double y1, double z0, double z1) {
     return y > y0 - 1e-9 && y < y1 + 1e-9 && z > z0 - 1e-9 && z < z1 + 1e-9;
   };
-  std::vector<std::uint32_t> glass, patch;
+  std::vector<std::uint32_t> glass, patch, patch2, missed;
   std::vector<WallCrossing> crossings;
   for (double y = -1.5; y <= 2.0 + 1e-9; y += 0.01) {
     for (double z = -1.0; z <= 1.5 + 1e-9; z += 0.01) {
       const bool window = in(y, z, 0.0, 0.3, 0.2, 1.2);
       const bool cold = in(y, z, 1.0, 1.15, 0.5, 0.65);
-      const auto added = f.Add(y, y, z, z, window ? 15.0f : cold ? 17.0f : 21.0f);
+      const bool cold2 = in(y, z, 1.4, 1.65, 0.2, 0.45);
+      const bool big = in(y, z, -1.2, -0.6, 0.1, 1.2);
+      const bool any = window || cold || cold2 || big;
+      const auto added = f.Add(y, y, z, z, window || big ? 15.0f : any ? 17.0f : 21.0f);
       if (window) glass.push_back(added[0]);
       if (cold) patch.push_back(added[0]);
+      if (cold2) patch2.push_back(added[0]);
+      if (big) missed.push_back(added[0]);
       if (window) crossings.push_back({0, -y, z, added[0]});
     }
   }
   ClusteringResult clusters;
   clusters.ok = true;
-  clusters.clusters = {glass, patch};
+  clusters.clusters = {glass, patch, patch2, missed};
   const WindowRectOptions options;
   EXPECT_NEAR(MinWindowSize(options.opening), 0.2, 1e-12);
   const WindowRectResult result = FitWindowRectangles(f.cloud, clusters, testing::AxisRoomWalls(),
                                                       f.wall_points, options, crossings);
   EXPECT_EQ(result.openings, 1u);
-  EXPECT_EQ(result.dropped, 1u);  // the patch
-  ASSERT_EQ(result.windows.size(), 1u);
+  EXPECT_EQ(result.dropped, 2u);  // the patches
+  ASSERT_EQ(result.windows.size(), 2u);
   EXPECT_NEAR(result.windows[0].corners_data[0].y(), 0.3, 0.02);
   EXPECT_NEAR(result.windows[0].corners_data[1].y(), 0.0, 0.02);
+  EXPECT_NEAR(result.windows[1].corners_data[0].y(), -0.6, 0.03);  // the missed window
 }
 
 TEST(WindowRectTest, SamplesSkipNanTemperatures) {

@@ -3,7 +3,7 @@
 // length within 0.5 %, principal point within 1 px, extrinsic translation
 // within 1 cm and rotation within 0.2°, and the temperature offset — measured
 // on every seed of the default lens and of the common 23°×17° one. Prints one
-// line per camera and the worst case (results/hw/calibration.md quotes it).
+// line per camera and the worst case (results/hw/calibration.txt quotes it).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -59,7 +59,7 @@ Worst Study(const std::string& lens, int seeds, double prior_px = -1) {
 
 // The calibration targets: focal length within 0.5 %, principal point within 1 px,
 // extrinsic translation within 1 cm and rotation within 0.2°, on the worst of
-// the seeds (results/hw/calibration.md quotes the printed figures).
+// the seeds (results/hw/calibration.txt quotes the printed figures).
 void ExpectTargets(const Worst& worst) {
   EXPECT_LT(worst.focal_rel, 0.005);
   EXPECT_LT(worst.principal_px, 1.0);

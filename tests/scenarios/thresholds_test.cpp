@@ -98,8 +98,13 @@ TEST(Thresholds, MarginsAndRoundTrip) {
   EXPECT_NEAR(Find(few_thresholds, "robust", "windows.recall").value, 0.7, 1e-9);
   EXPECT_NEAR(Find(few_thresholds, "robust", "windows.precision").value, 0.77, 1e-9);
   EXPECT_NEAR(Find(few_thresholds, "robust", "labels.accuracy").value, 0.35, 1e-9);
-  // A rate never gets a negative bound.
+  // A rate never gets a negative bound, and a small one keeps half its
+  // measured value (a bound of 0 could never fail).
   EXPECT_GE(Find(thresholds, "paper", "windows.recall").value, 0.0);
+  json small = Summary("paper", 0.02, 0.2);
+  std::vector<Threshold> small_thresholds;
+  ASSERT_TRUE(ThresholdsFromSummaries({small}, ThresholdMargins{}, &small_thresholds, &error));
+  EXPECT_NEAR(Find(small_thresholds, "paper", "windows.recall").value, 0.01, 1e-9);
 
   const fs::path file = fs::path(THERMO_BINARY_DIR) / "test_out" / "thresholds_test.yaml";
   fs::create_directories(file.parent_path());

@@ -28,7 +28,7 @@ namespace thermo::scenarios {
 
 // The context features of the default model, chosen on the training windows
 // only (forward selection by 5-fold cross-validation by room,
-// results/labeling/feature_selection.py --mixture; core/README.md).
+// tools/analysis/feature_selection.py --mixture; core/README.md).
 constexpr unsigned kDefaultContextMask =
     (1u << core::kGlassDipFraction) | (1u << core::kSashLean) | (1u << core::kEdgeFineRoughness) |
     (1u << core::kBelowCooling) | (1u << core::kColdness) | (1u << core::kFill);

@@ -1,4 +1,4 @@
-# Which surfaces the points of each true window come from (session 3, issue 8): joins a dataset's
+# Which surfaces the points of each true window come from: joins a dataset's
 # mapped/cloud.ply with truth/labels.bin (same order) and prints per surface label the count,
 # depth behind the wall, mapped and true temperature; wall ring, strip below, quantiles, rows.
 # Usage: /usr/bin/python3 window_surfaces.py DATASET (needs python3-numpy).

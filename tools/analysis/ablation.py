@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Stage-ablation table with 95 % Wilson intervals from suite output folders.
 
-Usage: python3 results/ablation.py [--rooms-of DIR] NAME=OUT_DIR [NAME=OUT_DIR ...]
+Usage: python3 tools/analysis/ablation.py [--rooms-of DIR] NAME=OUT_DIR [NAME=OUT_DIR ...]
 With --rooms-of, every run is restricted to the rooms DIR holds (a run on a
 subset of the suite compared with full runs on the same rooms).
 Each OUT_DIR is a `thermo suite` output folder (rooms/*.json). Per run: walls

@@ -1,5 +1,5 @@
-# Misclassified matched windows of a suite run with their context features (session 5 error
-# analysis in summary.md; session 6: the glass features). Usage: /usr/bin/python3 results/labeling/suite_errors.py SUITE_OUT_DIR \
+# Misclassified matched windows of a suite run with their context features (an
+# error study on the dev suite; never on test or shifted suites). Usage: /usr/bin/python3 tools/analysis/suite_errors.py SUITE_OUT_DIR \
 #     FIT_OUT_DIR/windows_test.json   (needs python3-numpy)
 import json, glob, sys
 import numpy as np

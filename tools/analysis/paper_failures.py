@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Per-room failure reasons of a paper-variant suite run (results/paper_failures.md).
 
-Usage: python3 results/paper_failures.py OUT_DIR
+Usage: python3 tools/analysis/paper_failures.py OUT_DIR
 Per room: whether the walls succeeded (within 10 cm and 2°), their errors and
 confidence, Algorithm 1's failure or note, and the windows true / detected /
 matched. The first table groups the rooms by their first failure.
