@@ -6,6 +6,7 @@ foreach(_file ${_core_tests})
 endforeach()
 
 # Monte Carlo convergence check of the Z estimators (labeling; not a *_test.cpp,
-# so the glob above leaves it to this line): ctest -L convergence.
+# so the glob above leaves it to this line): a few seconds, so part of the unit
+# tier too; ctest -L convergence runs it alone.
 thermo_test(convergence_check SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/convergence_check.cpp
-            LIBS thermo_core LABELS convergence)
+            LIBS thermo_core LABELS unit convergence)

@@ -322,9 +322,8 @@ TEST(DetectWindowsTest, DegenerateInputsNameTheFailingStage) {
     if (variant == Variant::kPaper) {
       // Algorithm 1 takes the straight cut edge of the floor/ceiling 0.3 m
       // before the missing wall for that wall: it succeeds, but wrongly.
-      if (result.ok) {
-        EXPECT_GT(testing::MatchWalls(result.walls, room)[1].offset_m, 0.2);
-      }
+      EXPECT_TRUE(result.ok) << result.failed_stage << ": " << result.failure;
+      if (result.ok) EXPECT_GT(testing::MatchWalls(result.walls, room)[1].offset_m, 0.2);
       continue;
     }
     // robust: the east wall is inferred at the room's observed extent (the
