@@ -320,10 +320,12 @@ TEST(DetectWindowsTest, DegenerateInputsNameTheFailingStage) {
     }
     result = DetectWindows(occluded, options);
     if (variant == Variant::kPaper) {
-      // Algorithm 1 takes the straight cut edge of the floor/ceiling 0.3 m
-      // before the missing wall for that wall: it succeeds, but wrongly.
-      EXPECT_TRUE(result.ok) << result.failed_stage << ": " << result.failure;
-      if (result.ok) EXPECT_GT(testing::MatchWalls(result.walls, room)[1].offset_m, 0.2);
+      // Algorithm 1 has no occluded-wall rule: the ray towards the missing
+      // wall finds no supported point in any of its rotations, so the wall
+      // stage fails and says so.
+      EXPECT_FALSE(result.ok);
+      EXPECT_EQ(result.failed_stage, "walls") << result.failure;
+      EXPECT_NE(result.failure.find("no supported point"), std::string::npos) << result.failure;
       continue;
     }
     // robust: the east wall is inferred at the room's observed extent (the

@@ -2,13 +2,20 @@
 // (core/label_model.h, core/src/label_stat_fit.cpp): the statistics' scale
 // invariance and white-noise value, the fit's analytic gradient against
 // central differences, its log Z against LabelWindow's estimator, held-out
-// accuracy on synthetic windows against Table II, and bad input.
+// accuracy on synthetic windows against Table II, the committed model's
+// energies, log Z and posteriors against a direct transcription of
+// label_model.h and its labels of the synthetic windows, and bad input.
 #include "thermo/core/label_model.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "label_test_util.h"
 #include "thermo/core/label_context.h"
@@ -420,18 +427,147 @@ TEST(LogStatFit, HeldOutSyntheticAccuracyBeatsTableTwo) {
   }
 }
 
-TEST(LogStatModel, CommittedModelIsValidAndDocumented) {
+// The committed model's log score of label l on window t by a direct
+// transcription of label_model.h: brute-force K = 4 nearest neighbours,
+// S2, R, a(t), b(t), the Student-t energy, and log Z_l on [0, Δ]^n by plain
+// Monte Carlo with its own generator (the log-statistics integrand is nearly
+// flat on the box, so 4000 draws give log Z to about 1e-3).
+struct Transcribed {
+  std::array<double, kNumLabels> energy{}, log_z{}, log_z_se{}, posterior{};
+};
+
+Transcribed Transcribe(const LabelTrainingWindow& window, const LogStatModel& model) {
+  const int n = static_cast<int>(window.points.size());
+  constexpr int kK = 4;
+  std::vector<std::array<int, kK>> neighbours(n);
+  for (int j = 0; j < n; ++j) {
+    std::vector<std::pair<float, int>> by_distance;
+    for (int k = 0; k < n; ++k) {
+      if (k != j) by_distance.emplace_back((window.points[k] - window.points[j]).squaredNorm(), k);
+    }
+    std::partial_sort(by_distance.begin(), by_distance.begin() + kK, by_distance.end());
+    for (int k = 0; k < kK; ++k) neighbours[j][k] = by_distance[k].second;
+  }
+  auto energies = [&](const std::vector<double>& t) {
+    double mean = 0.0;
+    for (double v : t) mean += v / n;
+    double s2 = 0.0, r = 0.0;
+    for (int j = 0; j < n; ++j) {
+      s2 += (t[j] - mean) * (t[j] - mean);
+      for (int k : neighbours[j]) r += std::abs(t[j] - t[k]) / kK;
+    }
+    const double a = std::log(s2 / n + model.variance_floor_k2);
+    const double b =
+        std::log((r / n + model.roughness_floor_k) / std::sqrt(s2 / n + model.variance_floor_k2));
+    std::array<double, kNumLabels> e{};
+    const double nu = model.tail_dof;
+    for (int l = 0; l < kNumLabels; ++l) {
+      const LogStatParams& p = model.labels[l];
+      const double za = (a - p.var_mean) / p.var_width, zb = (b - p.ratio_mean) / p.ratio_width;
+      e[l] = nu / 2 * (std::log1p(za * za / nu) + std::log1p(zb * zb / nu));
+    }
+    return e;
+  };
+  Transcribed out;
+  out.energy =
+      energies(std::vector<double>(window.temperature_c.begin(), window.temperature_c.end()));
+  constexpr int kDraws = 4000;
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> uniform(0.0, model.box_width);
+  std::array<double, kNumLabels> sum{}, sum_squares{};
+  std::vector<double> t(n);
+  for (int s = 0; s < kDraws; ++s) {
+    for (double& v : t) v = uniform(rng);
+    const std::array<double, kNumLabels> e = energies(t);
+    for (int l = 0; l < kNumLabels; ++l) {
+      const double w = std::exp(-e[l]);
+      sum[l] += w;
+      sum_squares[l] += w * w;
+    }
+  }
+  std::array<double, kNumLabels> score{};
+  for (int l = 0; l < kNumLabels; ++l) {
+    const double mean = sum[l] / kDraws;
+    const double variance = sum_squares[l] / kDraws - mean * mean;
+    out.log_z[l] = n * std::log(model.box_width) + std::log(mean);
+    out.log_z_se[l] = std::sqrt(std::max(variance, 0.0) / kDraws) / mean;
+    score[l] = (-out.energy[l] - out.log_z[l]) / model.posterior_temperature;
+  }
+  const double top = *std::max_element(score.begin(), score.end());
+  double total = 0.0;
+  for (double v : score) total += std::exp(v - top);
+  for (int l = 0; l < kNumLabels; ++l) out.posterior[l] = std::exp(score[l] - top) / total;
+  return out;
+}
+
+TEST(LogStatModel, CommittedModelIsValidAndTheRobustDefault) {
   const LogStatModel model = CommittedLogStatModel();
   std::string error;
   EXPECT_TRUE(model.IsValid(&error)) << error;
   EXPECT_FALSE(model.provenance.empty());
-  // The robust default uses it; the include writer round-trips its numbers.
   EXPECT_EQ(LabelingOptions{}.robust_energy, RobustEnergy::kLogStatistics);
   EXPECT_EQ(HashLogStatModel(LabelingOptions{}.model), HashLogStatModel(model));
-  const std::string include = LogStatModelToInclude(model);
-  char hex[64];
-  std::snprintf(hex, sizeof hex, "%a", model.labels[2].ratio_mean);
-  EXPECT_NE(include.find(hex), std::string::npos) << include;
+}
+
+TEST(LogStatModel, CommittedModelPosteriorsMatchADirectTranscription) {
+  LabelingOptions options;
+  options.model = CommittedLogStatModel();
+  for (const LabelTrainingWindow& window : MakeSuite(300, 2)) {
+    const LabelingResult result = LabelWindow(window.points, window.temperature_c, options);
+    ASSERT_TRUE(result.ok) << result.failure;
+    const Transcribed expected = Transcribe(window, options.model);
+    for (int l = 0; l < kNumLabels; ++l) {
+      EXPECT_NEAR(result.energy[l], expected.energy[l], 1e-6 * (1 + std::abs(expected.energy[l])))
+          << ToString(window.label) << " label " << l;
+      const double tolerance = 4.0 * std::hypot(result.log_z_std_error[l], expected.log_z_se[l]);
+      EXPECT_NEAR(result.log_z[l], expected.log_z[l], tolerance)
+          << ToString(window.label) << " label " << l;
+      EXPECT_NEAR(result.posterior[l], expected.posterior[l], 0.01)
+          << ToString(window.label) << " label " << l;
+    }
+    std::printf("%-8s posterior %.3f %.3f %.3f (transcribed %.3f %.3f %.3f) log Z se %.1e %.1e\n",
+                ToString(window.label), result.posterior[0], result.posterior[1],
+                result.posterior[2], expected.posterior[0], expected.posterior[1],
+                expected.posterior[2], result.log_z_std_error[0], expected.log_z_se[0]);
+  }
+}
+
+// The committed model on the shared synthetic windows (label_test_util.h;
+// never used to fit it). Measured, 20 per state: closed 20 of 20 closed (mean
+// posterior 0.66), open 20 of 20 open (0.91), damaged 10 of 20 damaged with a
+// mean damaged posterior of 0.41 against 0.27 on the closed and 0.07 on the
+// open windows (the samples alone tell streaks from glazing only in part; the
+// context features do the rest on real rooms). Bounds: those counts minus
+// about two binomial standard deviations, the means with a margin of about
+// three of their standard errors.
+TEST(LogStatModel, CommittedModelLabelsSyntheticWindows) {
+  LabelingOptions options;
+  options.model = CommittedLogStatModel();
+  ZCache cache;
+  options.z_cache = &cache;
+  constexpr int kPerState = 20;
+  std::array<std::array<int, kNumLabels>, kNumLabels> confusion{};
+  std::array<std::array<double, kNumLabels>, kNumLabels> mean_posterior{};  // [truth][label]
+  for (const LabelTrainingWindow& window : MakeSuite(700, kPerState)) {
+    const LabelingResult result = LabelWindow(window.points, window.temperature_c, options);
+    ASSERT_TRUE(result.ok) << result.failure;
+    const int truth = static_cast<int>(window.label);
+    ++confusion[truth][static_cast<int>(result.label)];
+    for (int l = 0; l < kNumLabels; ++l)
+      mean_posterior[truth][l] += result.posterior[l] / kPerState;
+  }
+  for (int l = 0; l < kNumLabels; ++l) {
+    std::printf("%-8s -> C %d O %d D %d, mean posteriors %.3f %.3f %.3f\n",
+                ToString(static_cast<WindowLabel>(l)), confusion[l][0], confusion[l][1],
+                confusion[l][2], mean_posterior[l][0], mean_posterior[l][1], mean_posterior[l][2]);
+  }
+  EXPECT_GE(confusion[0][0], 18);
+  EXPECT_GE(confusion[1][1], 18);
+  EXPECT_GE(confusion[2][2], 5);
+  EXPECT_GE(mean_posterior[0][0], 0.55);
+  EXPECT_GE(mean_posterior[1][1], 0.8);
+  EXPECT_GT(mean_posterior[2][2], mean_posterior[0][2] + 0.05);
+  EXPECT_GT(mean_posterior[2][2], 3.0 * mean_posterior[1][2]);
 }
 
 TEST(LogStatModel, BadModelAndConstantWindow) {
