@@ -2,7 +2,9 @@
 // detected window (Section IV).
 #include "thermo/core/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
+#include <thread>
 
 #include "thermo/core/detection.h"
 #include "thermo/core/label_context.h"
@@ -51,6 +53,7 @@ DetectionOptions DetectionOptionsOf(const PipelineOptions& options) {
   detection_options.season = options.season;
   detection_options.seed = options.seed;
   detection_options.samples_per_window = options.samples_per_window;
+  detection_options.threads = options.threads;
   return detection_options;
 }
 
@@ -71,6 +74,9 @@ LabelingOptions LabelingOptionsOf(const PipelineOptions& options) {
   }
   labeling_options.seed = options.seed;
   labeling_options.k_neighbours = options.k_neighbours;
+  labeling_options.threads =
+      options.threads > 0 ? options.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return labeling_options;
 }
 
@@ -99,6 +105,10 @@ bool PipelineOptions::IsValid(std::string* error) const {
   }
   if (season != Season::kAuto && season != Season::kHeating && season != Season::kCooling) {
     if (error) *error = "season must be auto, heating or cooling";
+    return false;
+  }
+  if (threads < 0) {
+    if (error) *error = "threads must be >= 0 (0 = all cores), is " + std::to_string(threads);
     return false;
   }
   return DetectionOptionsOf(*this).IsValid(error) && LabelingOptionsOf(*this).IsValid(error);

@@ -62,7 +62,7 @@ void PrintWindows(const core::PipelineResult& result) {
 }
 
 int Simulate(const std::string& scenario_file, const std::string& out, bool force,
-             std::optional<std::uint64_t> seed) {
+             std::optional<std::uint64_t> seed, unsigned threads) {
   sim::RoomSpec spec;
   std::string error;
   if (!scenarios::LoadScenario(scenario_file, &spec, &error)) return Fail(kExitBadInput, error);
@@ -72,7 +72,7 @@ int Simulate(const std::string& scenario_file, const std::string& out, bool forc
                                    ": folder exists and is not empty; choose another --out or "
                                    "pass --force to overwrite it");
   }
-  const scenarios::SimulatedRoom room = scenarios::SimulateRoom(spec);
+  const scenarios::SimulatedRoom room = scenarios::SimulateRoom(spec, static_cast<int>(threads));
   if (!scenarios::WriteSimulatedRoom(room, out, force, &error)) return Fail(kExitFailed, error);
   std::size_t points = 0, images = 0;
   for (const auto& station : room.recording.dataset.stations) {
@@ -108,7 +108,7 @@ bool ParseVariants(const std::string& variant_name, const std::string& stage_spe
 
 int Run(const std::string& dataset, const std::string& out, const std::string& variant_name,
         const std::string& stage_spec, const std::string& season_name, bool remap, bool force,
-        unsigned seed) {
+        unsigned seed, unsigned threads) {
   core::Variant variant = core::Variant::kRobust;
   std::optional<core::StageVariants> stages;
   int exit = 0;
@@ -126,7 +126,9 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
   if (remap) {
     hw::Dataset data;
     if (!hw::ReadDataset(dataset, &data, &error)) return Fail(kExitBadInput, error);
-    hw::MappingResult mapped = hw::MapThermal(data, hw::MappingOptions{});
+    hw::MappingOptions mapping_options;
+    mapping_options.threads = static_cast<int>(threads);
+    hw::MappingResult mapped = hw::MapThermal(data, mapping_options);
     if (!mapped.ok) return Fail(kExitFailed, "thermal mapping: " + mapped.failure);
     cloud = std::move(mapped.cloud);
   } else {
@@ -140,6 +142,7 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
   options.stages = stages;
   options.season = *season;
   options.seed = seed;
+  options.threads = static_cast<int>(threads);
   const core::PipelineResult result = core::RunPipeline(cloud, options);
   json j = scenarios::PipelineResultToJson(result);
   j["variant"] = scenarios::VariantLabel(variant, stages);
@@ -225,11 +228,31 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
   options.seed = seed;
   json summary;
   std::string error;
-  if (!scenarios::RunSuite(suite_file, out, options, &summary, &error)) {
-    return Fail(kExitBadInput, error);
+  bool bad_input = false;
+  if (!scenarios::RunSuite(suite_file, out, options, &summary, &error, &bad_input)) {
+    return Fail(bad_input ? kExitBadInput : kExitFailed, error);
   }
   std::cout << scenarios::SummaryText(summary);
   std::printf("summary: %s\n", (fs::path(out) / "summary.json").string().c_str());
+  // Exit 1 when a room has no record (its simulation or scoring threw) or
+  // when no room's pipeline succeeded: the summary then measures nothing.
+  const json failures = summary.value("failures", json::array());
+  std::string unrecorded;
+  for (const json& f : failures) {
+    if (f.value("stage", "") == "simulation") {
+      unrecorded += (unrecorded.empty() ? "" : ", ") + f.value("room", "?");
+    }
+  }
+  if (!unrecorded.empty()) {
+    return Fail(kExitFailed, "no record for room(s) " + unrecorded +
+                                 " (simulation failed; see `failures` in summary.json); a rerun "
+                                 "into the same --out computes only these");
+  }
+  const int rooms = summary.value("rooms", 0);
+  if (rooms > 0 && static_cast<int>(failures.size()) >= rooms) {
+    return Fail(kExitFailed, "the pipeline failed in every room (" + std::to_string(rooms) +
+                                 "); the stages and reasons are under `failures` in summary.json");
+  }
   return 0;
 }
 
@@ -263,7 +286,16 @@ int Thresholds(const std::vector<std::string>& summary_files,
                                   &error)) {
     return Fail(kExitFailed, error);
   }
-  std::printf("thresholds: %s (%zu bounds)\n", out.c_str(), thresholds.size());
+  std::size_t bounds = 0;
+  for (const scenarios::Threshold& t : thresholds) {
+    if (!t.unbounded) {
+      ++bounds;
+    } else {
+      std::printf("  no bound for %s %s: measured %.4f is within the margin of 0\n",
+                  t.variant.c_str(), t.metric.c_str(), t.measured);
+    }
+  }
+  std::printf("thresholds: %s (%zu bounds)\n", out.c_str(), bounds);
   for (const json& j : summaries) {
     std::printf("  variant %s: measured on suite %s, %s\n", j.value("variant", "?").c_str(),
                 suite.c_str(), scenarios::RoleHeadline(j.value("role", "")).c_str());
@@ -325,6 +357,8 @@ int main(int argc, char** argv) {
   simulate->add_option("--out", out, "dataset folder to write")->required();
   CLI::Option* sim_seed = simulate->add_option("--seed", seed, "override the scenario's seed");
   simulate->add_flag("--force", force, "overwrite a non-empty --out folder");
+  simulate->add_option("--threads", threads,
+                       "worker threads (default: all cores); the dataset does not depend on it");
 
   CLI::App* run = app.add_subcommand("run", "Run the pipeline on a dataset folder");
   run->add_option("DATASET", dataset, "dataset folder")->required();
@@ -339,6 +373,8 @@ int main(int argc, char** argv) {
   run->add_flag("--remap", remap, "redo thermal mapping from the raw scans and images");
   run->add_flag("--force", force, "overwrite an existing result.json");
   CLI::Option* run_seed = run->add_option("--seed", seed, "seed of the pipeline's random choices");
+  run->add_option("--threads", threads,
+                  "worker threads (default: all cores); the result does not depend on it");
 
   CLI::App* score = app.add_subcommand("score", "Score a run against the dataset's ground truth");
   score->add_option("DATASET", dataset, "dataset folder with truth/")->required();
@@ -420,11 +456,11 @@ int main(int argc, char** argv) {
   try {
     if (*simulate) {
       return Simulate(scenario, out, force,
-                      *sim_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
+                      *sim_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, threads);
     }
     if (*run)
       return Run(dataset, out, variant, stage_spec, season, remap, force,
-                 *run_seed ? unsigned(seed) : 0u);
+                 *run_seed ? unsigned(seed) : 0u, threads);
     if (*score) return Score(dataset, run_dir);
     if (*suite) {
       return Suite(suite_file, out, variant, stage_spec, season, threads, force, no_progress,

@@ -284,23 +284,27 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
   }
 }
 
-SimulatedRoom SimulateRoom(const sim::RoomSpec& spec) {
+SimulatedRoom SimulateRoom(const sim::RoomSpec& spec, int threads) {
   SimulatedRoom room;
   const sim::World world(spec);
-  room.recording = hw::simbackend::SimulateRecording(world, spec.seed);
+  room.recording = hw::simbackend::SimulateRecording(world, spec.seed, threads);
   // Several stations: register them (ICP from the odometry poses) before mapping,
   // as a real robot would; a failed registration keeps the odometry poses.
   const hw::Dataset* mapped_from = &room.recording.dataset;
   hw::Dataset registered;
   if (room.recording.dataset.stations.size() > 1) {
+    hw::RegistrationOptions registration_options;
+    registration_options.threads = threads;
     const hw::RegistrationResult registration =
-        hw::RegisterStations(room.recording.dataset, hw::RegistrationOptions{});
+        hw::RegisterStations(room.recording.dataset, registration_options);
     if (registration.ok) {
       registered = hw::WithRegisteredPoses(room.recording.dataset, registration);
       mapped_from = &registered;
     }
   }
-  room.mapping = hw::MapThermal(*mapped_from, hw::MappingOptions{});
+  hw::MappingOptions mapping_options;
+  mapping_options.threads = threads;
+  room.mapping = hw::MapThermal(*mapped_from, mapping_options);
   room.truth =
       ComputeGroundTruth(spec, room.recording.T_data_world, room.recording.T_data_station_true);
   return room;
@@ -605,8 +609,9 @@ void RemoveStaleTemporaries(const fs::path& dir) {
 }  // namespace
 
 bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOptions& options,
-              json* summary, std::string* error) {
+              json* summary, std::string* error, bool* bad_input) {
   const auto start = std::chrono::steady_clock::now();
+  if (bad_input) *bad_input = true;
   SuiteSpec suite;
   if (!LoadSuite(suite_file, &suite, error)) return false;
   std::vector<SuiteRoom> rooms;
@@ -615,6 +620,8 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
     *error = suite_file.string() + ": the suite has no rooms (add `rooms:` or `generate:`)";
     return false;
   }
+  // From here on every failure is a room's or a file's, not the input's.
+  if (bad_input) *bad_input = false;
   for (SuiteRoom& room : rooms) {
     if (options.seed) room.spec.seed = *options.seed;
   }

@@ -195,6 +195,7 @@ bool ThresholdsFromSummaries(const std::vector<json>& summaries, const Threshold
                              ? std::max(0.0, t.measured - rate_margin)
                              : t.measured * (1.0 + margins.error) + margins.error_floor;
       t.value = RoundOutwards(raw, m.bound);
+      t.unbounded = m.bound == Bound::kMin && !(t.value > 0.0);
       out.push_back(t);
     }
   }
@@ -228,6 +229,11 @@ std::string ThresholdsToYaml(const std::string& suite, const std::vector<Thresho
       current = t.variant;
       y << "  " << current << ":  # measured on suite " << suite << ", role "
         << (t.role.empty() ? std::string("unknown") : t.role) << "\n";
+    }
+    if (t.unbounded) {
+      y << "    # " << t.metric << ": no bound (measured " << Fixed(t.measured)
+        << " is within the margin of 0: any value would pass)\n";
+      continue;
     }
     y << "    " << t.metric << ": {" << (t.bound == Bound::kMin ? "min" : "max") << ": "
       << Fixed(t.value) << ", measured: " << Fixed(t.measured) << "}\n";
@@ -291,6 +297,11 @@ bool LoadThresholds(const fs::path& file, std::string* suite, std::vector<Thresh
           *error = where + key + ": the bound must be a finite number";
           return false;
         }
+        if (t.bound == Bound::kMin && !(t.value > 0.0)) {
+          *error = where + key + ": min " + Fixed(t.value) +
+                   " can never fail (the metric is >= 0); remove the entry or give a bound > 0";
+          return false;
+        }
         out.push_back(t);
       }
     }
@@ -345,6 +356,7 @@ bool CheckThresholds(const std::vector<Threshold>& thresholds,
   ThresholdCheck result;
   std::ostringstream report;
   for (const Threshold& t : thresholds) {
+    if (t.unbounded) continue;
     const auto it = runs.find(t.variant);
     if (it == runs.end()) {
       *error = "no suite folder of variant '" + t.variant +

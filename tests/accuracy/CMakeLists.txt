@@ -6,6 +6,11 @@ add_dependencies(smoke_suite_test thermo)
 thermo_test(cli_errors_test SOURCES cli_errors_test.cpp LIBS thermo_scenarios LABELS unit)
 target_compile_definitions(cli_errors_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
 add_dependencies(cli_errors_test thermo)
+# Exit codes of suite and run on tiny rooms, --threads on simulate and run.
+thermo_test(cli_exit_codes_test SOURCES cli_exit_codes_test.cpp LIBS thermo_scenarios
+            LABELS accuracy TIMEOUT 900)
+target_compile_definitions(cli_exit_codes_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
+add_dependencies(cli_exit_codes_test thermo)
 # The stress suite (300+ generated rooms): label `slow`, not part of the default
 # test command or CI. Run with `ctest --test-dir build -L slow`.
 add_test(NAME stress_suite

@@ -93,6 +93,8 @@ TEST(Cli, BadStageVariantsAreRejected) {
   // A valid list gets past the option checks (and fails on the missing dataset).
   const auto valid = RunCommand(run + "walls=paper,labeling=paper-fitted");
   EXPECT_EQ(valid.output.find("--stage"), std::string::npos) << valid.output;
+  EXPECT_EQ(valid.exit_code, 2) << valid.output;
+  EXPECT_NE(valid.output.find("nowhere"), std::string::npos) << valid.output;
 }
 
 TEST(Cli, ThresholdsDoNotOverwriteAnExistingFileUnlessForced) {
@@ -121,14 +123,14 @@ TEST(Cli, CheckRefusesARunOfAnotherSuite) {
             "schema: thermo-thresholds/1\nsuite: regression\nvariants:\n  robust:\n"
             "    labels.accuracy: {min: 0.5, measured: 0.9}\n");
   fs::create_directories(dir / "run" / "rooms");
-  WriteText(dir / "run" / "summary.json",
-            R"({"suite": "test", "variant": "robust", "role": "test", "labels": {"accuracy": 0.9}})");
+  WriteText(
+      dir / "run" / "summary.json",
+      R"({"suite": "test", "variant": "robust", "role": "test", "labels": {"accuracy": 0.9}})");
   const auto result = RunCommand(std::string(THERMO_EXE) + " check " + (dir / "run").string() +
                                  " --thresholds " + (dir / "thresholds.yaml").string());
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("a run of suite 'test'"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("bounds of suite 'regression'"), std::string::npos)
-      << result.output;
+  EXPECT_NE(result.output.find("bounds of suite 'regression'"), std::string::npos) << result.output;
 }
 
 TEST(Cli, EveryVerbHasHelp) {

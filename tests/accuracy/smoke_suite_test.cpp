@@ -51,7 +51,8 @@ TEST(SmokeSuite, WritesSummaryWithMeasuredMetrics) {
   // The room's simulated thermal field must reach the points: mapping error is
   // measured, small, and the walls of a plain box room are found.
   EXPECT_LT(summary["mapping"]["median_abs_error_k"].get<double>(), 1.0);
-  EXPECT_GT(summary["walls"]["success_rate"].get<double>(), 0.0) << summary.dump(2);
+  EXPECT_EQ(summary["walls"]["success_rate"].get<double>(), 1.0) << summary.dump(2);
+  EXPECT_TRUE(summary["failures"].empty()) << summary.dump(2);
   EXPECT_TRUE(summary["labels"].contains("confusion"));
   EXPECT_TRUE(fs::exists(out / "summary.md"));
 }
@@ -75,6 +76,7 @@ TEST(SmokeSuite, FileVerbsSimulateRunScore) {
 
   auto run =
       RunCommand(exe + " run " + (dir / "data").string() + " --out " + (dir / "run").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
   ASSERT_TRUE(fs::exists(dir / "run" / "result.json")) << run.output;
   auto score = RunCommand(exe + " score " + (dir / "data").string() + " " + (dir / "run").string());
   ASSERT_EQ(score.exit_code, 0) << score.output;

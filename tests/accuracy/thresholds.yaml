@@ -28,9 +28,9 @@ variants:
     walls.success_rate: {min: 0.1773, measured: 0.2073}
     walls.mean_offset_error_m: {max: 2.9854, measured: 2.3843}
     walls.mean_angle_error_deg: {max: 12.7933, measured: 10.2306}
-    windows.precision: {min: 0.0000, measured: 0.0185}
+    # windows.precision: no bound (measured 0.0185 is within the margin of 0: any value would pass)
     windows.recall: {min: 0.0038, measured: 0.0338}
-    windows.f1: {min: 0.0000, measured: 0.0239}
+    # windows.f1: no bound (measured 0.0239 is within the margin of 0: any value would pass)
     windows.mean_iou: {min: 0.6898, measured: 0.7199}
     labels.accuracy: {min: 0.4444, measured: 0.5556}
     labels.log_loss: {max: 1.5095, measured: 1.2036}

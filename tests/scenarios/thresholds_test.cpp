@@ -100,6 +100,30 @@ TEST(Thresholds, MarginsAndRoundTrip) {
   EXPECT_NEAR(Find(few_thresholds, "robust", "labels.accuracy").value, 0.35, 1e-9);
   // A rate never gets a negative bound.
   EXPECT_GE(Find(thresholds, "paper", "windows.recall").value, 0.0);
+  // A rate within its margin of 0 gets no bound: the file says so in a
+  // comment, the check skips it, and a min bound <= 0 does not load.
+  json near_zero = Summary("paper", 0.1, 0.2);
+  near_zero["windows"]["precision"] = 0.02;
+  std::vector<Threshold> near_zero_thresholds;
+  ASSERT_TRUE(
+      ThresholdsFromSummaries({near_zero}, ThresholdMargins{}, &near_zero_thresholds, &error));
+  EXPECT_TRUE(Find(near_zero_thresholds, "paper", "windows.precision").unbounded);
+  EXPECT_FALSE(Find(near_zero_thresholds, "paper", "windows.recall").unbounded);
+  const std::string near_zero_yaml =
+      ThresholdsToYaml("regression", near_zero_thresholds, ThresholdMargins{});
+  EXPECT_NE(near_zero_yaml.find("    # windows.precision: no bound (measured 0.0200"),
+            std::string::npos)
+      << near_zero_yaml;
+  EXPECT_EQ(near_zero_yaml.find("windows.precision: {"), std::string::npos) << near_zero_yaml;
+  {
+    const fs::path f = fs::path(THERMO_BINARY_DIR) / "test_out" / "thresholds_near_zero.yaml";
+    fs::create_directories(f.parent_path());
+    std::ofstream(f) << near_zero_yaml;
+    std::string suite;
+    std::vector<Threshold> loaded;
+    ASSERT_TRUE(LoadThresholds(f, &suite, &loaded, &error)) << error;
+    EXPECT_EQ(loaded.size(), near_zero_thresholds.size() - 1);
+  }
 
   const fs::path file = fs::path(THERMO_BINARY_DIR) / "test_out" / "thresholds_test.yaml";
   fs::create_directories(file.parent_path());
@@ -132,6 +156,9 @@ TEST(Thresholds, BadFilesNameWhatToFix) {
   EXPECT_NE(load_error(head + "    windows.recal: {min: 0.5}\n").find("unknown metric"),
             std::string::npos);
   EXPECT_NE(load_error(head + "    windows.recall: {max: 0.5}\n").find("{min: value}"),
+            std::string::npos);
+  EXPECT_NE(load_error(head + "    windows.recall: {min: 0.0, measured: 0.01}\n")
+                .find("windows.recall: min 0.0000 can never fail"),
             std::string::npos);
   EXPECT_NE(load_error("schema: thermo-thresholds/1\nsuite: r\nvariants:\n  fast:\n    "
                        "windows.recall: {min: 0.5}\n")

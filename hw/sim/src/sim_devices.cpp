@@ -53,12 +53,13 @@ namespace {
 class SimScanner final : public LaserScanner {
  public:
   SimScanner(const sim::World* world, const Eigen::Isometry3d& T_world_scanner, int station,
-             std::uint64_t seed)
+             std::uint64_t seed, int threads)
       : world_(world),
         T_world_scanner_(T_world_scanner),
         spec_(world->spec().scanner),
         station_(station),
-        seed_(seed) {}
+        seed_(seed),
+        threads_(threads) {}
   bool Configure(const ScannerSettings& settings, std::string* error) override {
     sim::ScannerSpec spec = spec_;
     spec.step_deg = settings.step_deg;
@@ -76,8 +77,11 @@ class SimScanner final : public LaserScanner {
   bool Scan(ScanFrame* frame, std::string* error) override {
     sim::Scan scan;
     try {
+      sim::ScanOptions options;
+      options.threads = threads_;
       scan = sim::SimulateScan(*world_, T_world_scanner_, spec_,
-                               DeriveSeed(seed_, kScan, static_cast<std::uint64_t>(station_)));
+                               DeriveSeed(seed_, kScan, static_cast<std::uint64_t>(station_)),
+                               options);
     } catch (const std::exception& e) {
       *error = std::string("simulated scan failed: ") + e.what();
       return false;
@@ -115,6 +119,7 @@ class SimScanner final : public LaserScanner {
   sim::ScannerSpec spec_;
   int station_;
   std::uint64_t seed_;
+  int threads_;
   std::vector<std::uint32_t> surfaces_;
   double last_end_s_ = 0.0;
 };
@@ -207,14 +212,16 @@ struct SimDevices::Impl {
 };
 
 SimDevices::SimDevices(const sim::World& world, int station, const sim::CameraModel& camera,
-                       std::uint64_t seed)
+                       std::uint64_t seed, int threads)
     : impl_(std::make_unique<Impl>()) {
   const Eigen::Isometry3d T_world_scanner = world.T_world_station(station);
   impl_->camera_model = camera;
+  impl_->camera_model.threads = threads;
   impl_->head = std::make_unique<ExactHead>();
-  impl_->scanner = std::make_unique<SimScanner>(&world, T_world_scanner, station, seed);
-  impl_->camera = std::make_unique<SimCamera>(&world, T_world_scanner, camera, impl_->head.get(),
-                                              impl_->scanner.get(), station, seed);
+  impl_->scanner = std::make_unique<SimScanner>(&world, T_world_scanner, station, seed, threads);
+  impl_->camera =
+      std::make_unique<SimCamera>(&world, T_world_scanner, impl_->camera_model, impl_->head.get(),
+                                  impl_->scanner.get(), station, seed);
   impl_->poses = std::make_unique<SimPoses>(&world, seed);
 }
 

@@ -9,7 +9,7 @@
 
 namespace thermo::hw::simbackend {
 
-SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed) {
+SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed, int threads) {
   const sim::RoomSpec& spec = world.spec();
   if (spec.stations.empty())
     throw std::invalid_argument("SimulateRecording: the room has no stations");
@@ -35,7 +35,7 @@ SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed
                                                         : calibration_options.initial;
   const std::vector<sim::Surface>& surfaces = world.surfaces();
   for (int s = 0; s < static_cast<int>(spec.stations.size()); ++s) {
-    SimDevices devices(world, s, recording.camera_true, seed);
+    SimDevices devices(world, s, recording.camera_true, seed, threads);
     AcquisitionOptions options;
     options.scanner.step_deg = spec.scanner.step_deg;
     options.scanner.elevation_min_deg = spec.scanner.elevation_min_deg;

@@ -100,6 +100,9 @@ struct PipelineOptions {
   // --- Extensions (defaults as in DetectionOptions / LabelingOptions) ---
   int samples_per_window = 64;  // octree subsample per window handed to labeling
   int k_neighbours = 4;         // K of the labeling's d(x_j, K)
+  // Worker threads of the parallel stages (normals, the labeling's Z
+  // estimators); 0 = all cores. The result does not depend on it.
+  int threads = 0;
   // When set, each stage runs its own variant and `variant` is ignored.
   std::optional<StageVariants> stages;
   // Returns false and fills *error when an option is out of range (delegates

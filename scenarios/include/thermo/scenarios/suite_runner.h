@@ -53,9 +53,11 @@ struct SimulatedRoom {
   GroundTruth truth;
 };
 
-// World → recording (scans, images, odometry) → thermal mapping → ground truth.
-// Throws std::runtime_error only when the simulator itself fails.
-SimulatedRoom SimulateRoom(const sim::RoomSpec& spec);
+// World → recording (scans, images, odometry) → thermal mapping → ground truth,
+// the parallel parts on `threads` workers (0 = all cores); the room depends
+// only on spec, never on threads. Throws std::runtime_error only when the
+// simulator itself fails.
+SimulatedRoom SimulateRoom(const sim::RoomSpec& spec, int threads = 0);
 
 // Writes the dataset folder of DESIGN.md §5 (raw data, calibration, mapped
 // cloud, truth). Refuses a non-empty folder unless overwrite.
@@ -80,15 +82,20 @@ struct SuiteOptions {
 };
 
 // Runs every room of the suite and writes out/rooms/<room>.json, out/summary.json,
-// out/summary.md. Returns false with *error when the suite cannot run at all;
-// rooms whose pipeline fails are scored as failures, not errors.
+// out/summary.md. Returns false with *error when the suite cannot run at all
+// (*bad_input true: the suite file or a room's scenario does not load, or the
+// suite has no rooms) or a file cannot be written (*bad_input false); rooms
+// whose pipeline fails are scored as failures, not errors, and a room whose
+// simulation throws is listed in the summary's failures with stage
+// "simulation" and gets no record.
 // Resume: unless options.force, a room whose out/rooms/<room>.json is a
 // complete record of the same record version, variant and input hash
 // (RoomInputHash) is kept untouched and summarised from that file; every other
 // room is computed. The kept rooms are listed on stderr. Every file is written
 // atomically, so a killed run leaves complete records or none.
 bool RunSuite(const std::filesystem::path& suite_file, const std::filesystem::path& out,
-              const SuiteOptions& options, nlohmann::json* summary, std::string* error);
+              const SuiteOptions& options, nlohmann::json* summary, std::string* error,
+              bool* bad_input = nullptr);
 
 // The hash stored in a room record ("input_hash"): the room's effective
 // scenario (suite overrides and --seed applied) and every option that changes

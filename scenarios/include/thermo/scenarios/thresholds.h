@@ -25,6 +25,11 @@ struct Threshold {
   Bound bound = Bound::kMin;
   double value = 0.0;     // the bound itself
   double measured = 0.0;  // the reference value it was derived from (for messages)
+  // A min bound whose margin reaches 0 (measured <= margin): every value of
+  // the metric (>= 0) would pass, so there is no bound. ThresholdsToYaml
+  // writes it as a comment, CheckThresholds skips it, and a file with a min
+  // bound <= 0 does not load.
+  bool unbounded = false;
 };
 
 struct ThresholdMargins {

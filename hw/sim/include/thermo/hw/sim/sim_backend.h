@@ -49,8 +49,9 @@ struct SimulatedRecording {
 
 // Acquires every station of the world's room (scan while the head turns, then
 // images_per_turn thermal images) through the simulated devices, with odometry
-// noise from the spec. Deterministic from seed, whatever the thread count.
-SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed);
+// noise from the spec. Scans and images run on `threads` workers (0 = all
+// cores); the recording depends only on the world and seed, never on them.
+SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed, int threads = 0);
 
 // ---- The simulated devices, used by SimulateRecording. ----
 
@@ -60,9 +61,11 @@ SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed
 // Thread safety: as devices.h; the world is shared read-only.
 class SimDevices {
  public:
-  // camera: the true camera model; seed drives scan noise, image noise and odometry.
+  // camera: the true camera model; seed drives scan noise, image noise and odometry;
+  // threads: workers of the scanner and the camera (0 = all cores; no effect
+  // on the data).
   SimDevices(const sim::World& world, int station, const sim::CameraModel& camera,
-             std::uint64_t seed);
+             std::uint64_t seed, int threads = 0);
   ~SimDevices();
   SimDevices(const SimDevices&) = delete;
   SimDevices& operator=(const SimDevices&) = delete;
