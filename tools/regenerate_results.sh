@@ -14,7 +14,7 @@
 #                  reasons on dev, and (--ablation) its stage ablation
 #   report/        the dev suite's report page: screenshots and renders
 #   bench/, convergence/  benchmark figures and the Z convergence study
-# The suites run with the committed model (core/src/label_model_fitted.inc);
+# The suites run with the committed model (models/label_model.json, built in);
 # the script warns when the fresh fit differs from it. Order matters for the
 # evaluation discipline: fit (train) and choices (dev) come before the test
 # and shifted suites, which are only reported.
@@ -51,15 +51,15 @@ log "fit train -> regression"
 rm -f "$OUT"/fit*/windows_*.json
 "$THERMO" fit scenarios/suites/train.yaml scenarios/suites/regression.yaml --out "$OUT/fit" \
   --threads "$threads"
-cp "$OUT/fit/fit.md" "$OUT/fit/label_model_fitted.inc" results/labeling/
+cp "$OUT/fit/fit.md" "$OUT/fit/label_model.json" results/labeling/
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d.pop(k,None) for k in ("train_windows","test_windows")]; json.dump(d,open(sys.argv[2],"w"),indent=1)' \
   "$OUT/fit/fit.json" results/labeling/fit.json
 # Feature selection by cross-validation on the training windows (the
 # committed kDefaultContextMask, scenarios/include/thermo/scenarios/fit_command.h).
 python3 results/labeling/feature_selection.py "$OUT/fit/windows_train.json" --mixture \
   >results/labeling/feature_selection.txt
-if ! cmp -s results/labeling/label_model_fitted.inc core/src/label_model_fitted.inc; then
-  echo "regenerate_results.sh: warning: the fresh fit differs from core/src/label_model_fitted.inc;" \
+if ! cmp -s results/labeling/label_model.json models/label_model.json; then
+  echo "regenerate_results.sh: warning: the fresh fit differs from models/label_model.json;" \
     "the suites below use the committed model (copy the file and rebuild to install the fit)" >&2
 fi
 

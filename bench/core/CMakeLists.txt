@@ -6,3 +6,6 @@ foreach(_file ${_core_benches})
 endforeach()
 # The convergence study also draws its plots (scenarios/plots.h).
 target_link_libraries(convergence_bench PRIVATE thermo_scenarios)
+# The labeling benchmarks run the default model (models/label_model.json,
+# scenarios/label_model_file.h).
+target_link_libraries(labeling_bench PRIVATE thermo_scenarios)

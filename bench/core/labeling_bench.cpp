@@ -11,6 +11,7 @@
 #include "thermo/core/estimators.h"
 #include "thermo/core/label_model.h"
 #include "thermo/core/labeling.h"
+#include "thermo/scenarios/label_model_file.h"
 
 namespace {
 
@@ -55,7 +56,7 @@ void BM_LogStatEnergy(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Window window = MakeWindow(n);
   const NeighbourGraph graph = BuildNeighbourGraph(window.points, 4);
-  const LogStatModel model = CommittedLogStatModel();
+  const LogStatModel model = thermo::scenarios::DefaultLabelModel();
   for (auto _ : state) {
     const LogStatFeatures features =
         ComputeLogStatFeatures(ComputeEnergyTerms(graph, window.t.data()), n, model);
@@ -124,6 +125,7 @@ void BM_LabelWindow(benchmark::State& state) {
   const Window window = MakeWindow(n);
   ZCache cache;
   LabelingOptions options;
+  options.model = thermo::scenarios::DefaultLabelModel();
   options.z_cache = &cache;
   if (cached) LabelWindow(window.points, window.temperature_c, options);
   for (auto _ : state) {

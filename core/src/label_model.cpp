@@ -1,13 +1,11 @@
 // Normalised-statistics energies of the robust labeling (label_model.h): the
-// two statistics, the energy, the committed model and its include-file form.
+// two statistics, the energies, the model's hash and its calibration.
 #include "thermo/core/label_model.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <limits>
-#include <sstream>
 
 namespace thermo::core {
 namespace {
@@ -24,12 +22,6 @@ std::uint64_t FnvDouble(std::uint64_t hash, double value) {
     hash *= 0x100000001b3ull;
   }
   return hash;
-}
-
-std::string Hex(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%a", value);
-  return buffer;
 }
 
 }  // namespace
@@ -147,12 +139,6 @@ void ContextTerms(const LogStatModel& model, int label,
   *log_z = 0.0;
 }
 
-LogStatModel CommittedLogStatModel() {
-  return
-#include "label_model_fitted.inc"
-      ;
-}
-
 std::uint64_t HashLogStatModel(const LogStatModel& model) {
   std::uint64_t hash = 0xcbf29ce484222325ull;
   for (const LogStatParams& p : model.labels) {
@@ -184,53 +170,6 @@ std::uint64_t HashLogStatModel(const LogStatModel& model) {
     }
   }
   return hash;
-}
-
-std::string LogStatModelToInclude(const LogStatModel& model) {
-  std::ostringstream out;
-  out << "// Committed robust labeling model (core/label_model.h), written by `thermo fit`.\n";
-  std::istringstream provenance(model.provenance);
-  for (std::string line; std::getline(provenance, line);) out << "// " << line << "\n";
-  out << "// Order per label: var_mean, var_width, ratio_mean, ratio_width (closed, open,\n"
-         "// damaged); then Δ, v0, r0, ν. Hexadecimal doubles round-trip exactly.\n";
-  out << "thermo::core::LogStatModel{\n    {{\n";
-  for (int label = 0; label < kNumLabels; ++label) {
-    const LogStatParams& p = model.labels[label];
-    out << "        thermo::core::LogStatParams{" << Hex(p.var_mean) << ", " << Hex(p.var_width)
-        << ", " << Hex(p.ratio_mean) << ", " << Hex(p.ratio_width) << "},  // "
-        << ToString(static_cast<WindowLabel>(label)) << "\n";
-  }
-  out << "    }},\n    " << Hex(model.box_width) << ",\n    " << Hex(model.variance_floor_k2)
-      << ",\n    " << Hex(model.roughness_floor_k) << ",\n    " << Hex(model.tail_dof)
-      << ",\n    \"";
-  for (char c : model.provenance) {
-    if (c == '"' || c == '\\') out << '\\';
-    out << (c == '\n' ? ' ' : c);
-  }
-  out << "\",\n    " << (model.use_context ? "true" : "false") << ",\n    {{\n";
-  for (int label = 0; label < kNumLabels; ++label) {
-    out << "        {{";
-    for (int k = 0; k < kNumContextFeatures; ++k) {
-      const ContextParams& c = model.context[label][k];
-      out << (k > 0 ? ", " : "") << "thermo::core::ContextParams{" << Hex(c.mean) << ", "
-          << Hex(c.width) << "}";
-    }
-    out << "}},  // " << ToString(static_cast<WindowLabel>(label)) << ": ";
-    for (int k = 0; k < kNumContextFeatures; ++k) {
-      out << (k > 0 ? ", " : "") << ToString(static_cast<ContextFeature>(k));
-    }
-    out << "\n";
-  }
-  out << "    }},\n    " << model.context_mask << "u,\n    "
-      << (model.open_mixture ? "true" : "false") << ",\n    {{";
-  for (int k = 0; k < kNumContextFeatures; ++k) {
-    const ContextParams& c = model.open_second[k];
-    out << (k > 0 ? ", " : "") << "thermo::core::ContextParams{" << Hex(c.mean) << ", "
-        << Hex(c.width) << "}";
-  }
-  out << "}},  // open, second component\n    " << Hex(model.open_second_weight) << ",\n    "
-      << Hex(model.posterior_temperature) << "}  // π, τ\n";
-  return out.str();
 }
 
 std::array<double, kNumLabels> TemperedPosterior(const std::array<double, kNumLabels>& posterior,

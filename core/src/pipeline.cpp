@@ -67,6 +67,7 @@ LabelingOptions LabelingOptionsOf(const PipelineOptions& options) {
       break;
     case Labeler::kRobust:
       labeling_options.variant = Variant::kRobust;
+      if (options.label_model) labeling_options.model = *options.label_model;
       break;
   }
   labeling_options.seed = options.seed;
@@ -99,6 +100,14 @@ bool PipelineOptions::IsValid(std::string* error) const {
   }
   if (season != Season::kAuto && season != Season::kHeating && season != Season::kCooling) {
     if (error) *error = "season must be auto, heating or cooling";
+    return false;
+  }
+  if (StagesOf(*this).labeling == Labeler::kRobust && !label_model) {
+    if (error) {
+      *error =
+          "label_model: the robust labeler needs a model (none given; the harness passes "
+          "models/label_model.json or the file of --model)";
+    }
     return false;
   }
   return DetectionOptionsOf(*this).IsValid(error) && LabelingOptionsOf(*this).IsValid(error);

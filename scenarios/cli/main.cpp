@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include "thermo/hw/sim/sim_backend.h"
 #include "thermo/scenarios/fit_command.h"
 #include "thermo/scenarios/ground_truth.h"
+#include "thermo/scenarios/label_model_file.h"
 #include "thermo/scenarios/report.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
@@ -106,9 +108,19 @@ bool ParseVariants(const std::string& variant_name, const std::string& stage_spe
   return true;
 }
 
+// The model of --model (empty: the default); false after Fail.
+bool ChooseModel(const std::string& model_file, scenarios::LabelModelChoice* choice, int* exit) {
+  std::string error;
+  if (!scenarios::ChooseLabelModel(model_file, choice, &error)) {
+    *exit = Fail(model_file.empty() ? kExitFailed : kExitBadInput, "--model: " + error);
+    return false;
+  }
+  return true;
+}
+
 int Run(const std::string& dataset, const std::string& out, const std::string& variant_name,
         const std::string& stage_spec, const std::string& season_name, bool remap, bool force,
-        unsigned seed) {
+        unsigned seed, const std::string& model_file) {
   core::Variant variant = core::Variant::kRobust;
   std::optional<core::StageVariants> stages;
   int exit = 0;
@@ -117,6 +129,8 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
   if (!season) {
     return Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
   }
+  scenarios::LabelModelChoice model;
+  if (!ChooseModel(model_file, &model, &exit)) return exit;
   const fs::path result_file = fs::path(out) / "result.json";
   if (fs::exists(result_file) && !force) {
     return Fail(kExitBadInput, result_file.string() + " exists; pass --force to overwrite it");
@@ -140,10 +154,12 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
   options.stages = stages;
   options.season = *season;
   options.seed = seed;
+  options.label_model = std::make_shared<const core::LogStatModel>(model.model);
   const core::PipelineResult result = core::RunPipeline(cloud, options);
   json j = scenarios::PipelineResultToJson(result);
   j["variant"] = scenarios::VariantLabel(variant, stages);
   j["dataset"] = dataset;
+  j["label_model"] = scenarios::LabelModelRecord(model);
   if (!scenarios::WriteFileAtomic(result_file, j.dump(2) + "\n", &error)) {
     return Fail(kExitFailed, error);
   }
@@ -206,7 +222,8 @@ int Score(const std::string& dataset, const std::string& run_dir) {
 
 int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
           const std::string& stage_spec, const std::string& season_name, unsigned threads,
-          bool force, bool no_progress, std::optional<std::uint64_t> seed) {
+          bool force, bool no_progress, std::optional<std::uint64_t> seed,
+          const std::string& model_file) {
   core::Variant variant = core::Variant::kRobust;
   std::optional<core::StageVariants> stages;
   int exit = 0;
@@ -215,7 +232,11 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
   if (!season) {
     return Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
   }
+  scenarios::LabelModelChoice model;
+  if (!ChooseModel(model_file, &model, &exit)) return exit;
   scenarios::SuiteOptions options;
+  options.label_model = std::make_shared<const core::LogStatModel>(model.model);
+  options.label_model_file = model.file;
   options.season = *season;
   options.variant = variant;
   options.stages = stages;
@@ -315,7 +336,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "thermo 0.1.0");
 
   std::string scenario, out, dataset, variant = "robust", stage_spec, season = "auto", run_dir,
-                                      suite_file, report_dir;
+                                      suite_file, report_dir, model_file;
   bool force = false, remap = false, no_progress = false;
   unsigned threads = 0;
   std::uint64_t seed = 0;
@@ -339,6 +360,9 @@ int main(int argc, char** argv) {
   run->add_flag("--remap", remap, "redo thermal mapping from the raw scans and images");
   run->add_flag("--force", force, "overwrite an existing result.json");
   CLI::Option* run_seed = run->add_option("--seed", seed, "seed of the pipeline's random choices");
+  run->add_option("--model", model_file,
+                  "robust labeling model file (thermo-label-model/1; default: the built-in "
+                  "models/label_model.json)");
 
   CLI::App* score = app.add_subcommand("score", "Score a run against the dataset's ground truth");
   score->add_option("DATASET", dataset, "dataset folder with truth/")->required();
@@ -359,6 +383,9 @@ int main(int argc, char** argv) {
                   "recompute rooms already scored in --out (default: keep them and resume)");
   suite->add_flag("--no-progress", no_progress, "plain log lines even on a terminal");
   CLI::Option* suite_seed = suite->add_option("--seed", seed, "override every room's seed");
+  suite->add_option("--model", model_file,
+                    "robust labeling model file (thermo-label-model/1; default: the built-in "
+                    "models/label_model.json); part of every room's input hash");
 
   std::string train_suite, test_suite;
   CLI::App* fit = app.add_subcommand(
@@ -368,7 +395,15 @@ int main(int argc, char** argv) {
   fit->add_option("EVAL_SUITE", test_suite,
                   "disjoint evaluation suite (regression.yaml, role dev, for choices)")
       ->required();
-  fit->add_option("--out", out, "folder for fit.json and fit.md")->required();
+  fit->add_option("--out", out,
+                  "folder for fit.json, fit.md and label_model.json (the fitted model: copy it "
+                  "to models/label_model.json to make it the default, or pass it to --model)")
+      ->required();
+  fit->footer(
+      "The fitted model is written to OUT/label_model.json (thermo-label-model/1). Copy "
+      "OUT/label_model.json to models/label_model.json to make it the default (the build "
+      "embeds that file), or pass --model OUT/label_model.json to `thermo run` / `thermo "
+      "suite`. The committed_log_stat row of fit.md is the built-in default model.");
   fit->add_option("--threads", threads, "threads (default: all cores)");
 
   std::vector<std::string> inputs;
@@ -424,11 +459,11 @@ int main(int argc, char** argv) {
     }
     if (*run)
       return Run(dataset, out, variant, stage_spec, season, remap, force,
-                 *run_seed ? unsigned(seed) : 0u);
+                 *run_seed ? unsigned(seed) : 0u, model_file);
     if (*score) return Score(dataset, run_dir);
     if (*suite) {
       return Suite(suite_file, out, variant, stage_spec, season, threads, force, no_progress,
-                   *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt);
+                   *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, model_file);
     }
     if (*report) {
       report_options.progress = !report_quiet;

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "thermo/core/label_context.h"
+#include "thermo/scenarios/label_model_file.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/suite_runner.h"
 
@@ -103,8 +104,8 @@ json WindowsJson(const TrainingSet& set) {
       entry["mean_c"] = mean;
       entry["variance_k2"] = terms.variance_sum / static_cast<double>(t.size());
       entry["mean_neighbour_diff_k"] = terms.roughness_sum / static_cast<double>(t.size());
-      const core::LogStatFeatures features = core::ComputeLogStatFeatures(
-          terms, static_cast<int>(t.size()), core::CommittedLogStatModel());
+      const core::LogStatFeatures features =
+          core::ComputeLogStatFeatures(terms, static_cast<int>(t.size()), DefaultLabelModel());
       entry["log_variance"] = features.log_variance;
       entry["log_ratio"] = features.log_ratio;
     }
@@ -678,7 +679,8 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   for (const auto& [name, fit] : fits) {
     configurations.emplace_back(name, core::WithFittedParams(robust, fit.fitted));
   }
-  core::LabelingOptions committed;  // the robust default as compiled in
+  core::LabelingOptions committed;  // the robust default: models/label_model.json, built in
+  committed.model = DefaultLabelModel();
   committed.z_cache = &cache;
   committed.threads = static_cast<int>(threads);
   configurations.emplace_back("committed_log_stat", committed);
@@ -727,8 +729,8 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
                << Fixed(calibration.ece_after, 3) << ")";
     if (held_out != nullptr) {
       provenance << ", " << roles[1] << "-suite accuracy " << Fixed(held_out->accuracy, 3)
-                 << " log loss " << Fixed(held_out->log_loss, 3) << " ECE " << Fixed(held_out->ece, 3)
-                 << " on " << held_out->windows << " windows";
+                 << " log loss " << Fixed(held_out->log_loss, 3) << " ECE "
+                 << Fixed(held_out->ece, 3) << " on " << held_out->windows << " windows";
     }
     stat_fit.model.provenance = provenance.str();
   }
@@ -750,8 +752,10 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
                               {"out_of_fold_ece_before", calibration.ece_before},
                               {"out_of_fold_ece_after", calibration.ece_after}}}};
   report["table3"] = TableThreeJson(test, configurations, 3);
-  if (!WriteFileAtomic(fs::path(out) / "label_model_fitted.inc",
-                       core::LogStatModelToInclude(stat_fit.model), &error)) {
+  // The fitted model as a thermo-label-model/1 file: copied to
+  // models/label_model.json it becomes the default; `--model` runs it as is.
+  if (!WriteFileAtomic(fs::path(out) / "label_model.json", LabelModelToJson(stat_fit.model),
+                       &error)) {
     return Fail(kExitFailed, error);
   }
   if (!WriteFileAtomic(fs::path(out) / "fit.json", report.dump(2) + "\n", &error) ||

@@ -16,6 +16,7 @@
 
 #include "thermo/hw/palette.h"
 #include "thermo/scenarios/breakdown.h"
+#include "thermo/scenarios/label_model_file.h"
 #include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/report_canvas.h"
 #include "thermo/scenarios/report_render.h"
@@ -157,6 +158,18 @@ Replay ReplayRoom(const fs::path& dir, const json& record) {
   suite_options.variant = variant;
   suite_options.stages = stages;
   suite_options.season = *season;
+  // The model the suite ran with (its record's label_model.file).
+  const std::string model_file =
+      record.value("label_model", json::object()).value("file", std::string("default"));
+  if (model_file != "default") {
+    core::LogStatModel model;
+    if (!LoadLabelModel(model_file, &model, &error)) {
+      replay.error = "cannot re-create the room's labeling: " + error;
+      return replay;
+    }
+    suite_options.label_model = std::make_shared<const core::LogStatModel>(std::move(model));
+    suite_options.label_model_file = model_file;
+  }
   replay.hash_matches = RoomInputHash(spec, suite_options) == record.value("input_hash", "");
   try {
     SimulatedRoom simulated = SimulateRoom(spec);
@@ -166,6 +179,7 @@ Replay ReplayRoom(const fs::path& dir, const json& record) {
     pipeline.stages = stages;
     pipeline.season = *season;
     pipeline.seed = static_cast<unsigned>(spec.seed);
+    pipeline.label_model = SuiteLabelModel(suite_options);
     const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
     replay.difference = JsonDifference(record.value("result", json::object()),
                                        PipelineResultToJson(result), {"timings"}, "result");

@@ -20,6 +20,7 @@
 #include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/breakdown.h"
+#include "thermo/scenarios/label_model_file.h"
 #include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
@@ -204,7 +205,8 @@ json PipelineResultToJson(const core::PipelineResult& result) {
                        {"label", core::ToString(w.label)},
                        {"posterior", posterior},
                        {"energy", energy},
-                       {"p_error", w.p_error}});
+                       {"p_error", w.p_error},
+                       {"labeled", w.labeled}});
   }
   j["windows"] = windows;
   json timings = json::array();
@@ -271,6 +273,14 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
         window.energy[i] = e.is_null() ? INFINITY : e.get<double>();
       }
       window.p_error = w.at("p_error").get<double>();
+      // A window labeling had no evidence for (DetectedWindow::labeled);
+      // scoring keeps it out of the predictions.
+      if (!w.contains("labeled") || !w.at("labeled").is_boolean()) {
+        *error = "windows[" + std::to_string(r.windows.size()) +
+                 "].labeled: missing or not true/false (rerun `thermo run` to write it)";
+        return false;
+      }
+      window.labeled = w.at("labeled").get<bool>();
       r.windows.push_back(std::move(window));
     }
     for (const json& t : j.at("timings")) {
@@ -541,10 +551,18 @@ const char* ToString(core::Season season) {
   return "auto";
 }
 
+std::shared_ptr<const core::LogStatModel> SuiteLabelModel(const SuiteOptions& options) {
+  if (options.label_model) return options.label_model;
+  static const std::shared_ptr<const core::LogStatModel> fallback =
+      std::make_shared<const core::LogStatModel>(DefaultLabelModel());
+  return fallback;
+}
+
 std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options) {
   return HashHex(ScenarioToYaml(spec) + "\n# record " + std::to_string(kRoomRecordVersion) +
                  " variant " + VariantLabel(options.variant, options.stages) + " season " +
-                 ToString(options.season) + "\n");
+                 ToString(options.season) + " label_model " +
+                 LabelModelDigest(*SuiteLabelModel(options)) + "\n");
 }
 
 namespace {
@@ -622,6 +640,10 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   const std::string variant = VariantLabel(options.variant, options.stages);
   const std::string variant_flag =
       options.stages ? " --stage " + ToString(*options.stages) : " --variant " + variant;
+  const std::shared_ptr<const core::LogStatModel> label_model = SuiteLabelModel(options);
+  const std::string model_name = options.label_model ? options.label_model_file : "default";
+  const json model_record = LabelModelRecord(*label_model, model_name);
+  const std::string model_flag = model_name == "default" ? "" : " --model " + model_name;
   std::vector<RoomScore> scores(rooms.size());
   std::vector<std::string> errors(rooms.size());
   std::vector<std::vector<WindowStats>> window_stats(rooms.size());
@@ -672,6 +694,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
         pipeline.stages = options.stages;
         pipeline.season = options.season;
         pipeline.seed = static_cast<unsigned>(spec.seed);
+        pipeline.label_model = label_model;
         const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
         const MappingTruth mapping_truth = MappingTruthOf(simulated);
         score = ScoreRoom(spec.name, result, simulated.truth, mapping_truth);
@@ -695,10 +718,12 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
                              (out / "datasets" / spec.name).string() + " && thermo run " +
                              (out / "datasets" / spec.name).string() + " --out " +
                              (out / "runs" / spec.name).string() + variant_flag + season_flag +
-                             " && thermo score " + (out / "datasets" / spec.name).string() + " " +
+                             model_flag + " && thermo score " +
+                             (out / "datasets" / spec.name).string() + " " +
                              (out / "runs" / spec.name).string();
         room_json["variant"] = variant;
         room_json["season"] = ToString(options.season);
+        room_json["label_model"] = model_record;
         room_json["result"] = PipelineResultToJson(result);
         window_stats[i] =
             ComputeWindowStats(simulated.mapping.cloud, simulated.truth, {}, mapping_truth);
@@ -741,6 +766,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   for (const SuiteRoom& room : rooms) specs.push_back(room.spec);
   (*summary)["by_room_feature"] = BreakdownByRoomFeature(specs, scores);
   (*summary)["suite_file"] = suite_file.string();
+  (*summary)["label_model"] = model_record;
   if (!WriteReliabilityDiagram((*summary)["labels"]["reliability"],
                                (*summary)["labels"]["ece"].get<double>(),
                                out / "plots" / "reliability.png", error))

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <memory>
 #include <thread>
 
 #include "thermo/core/label_context.h"
@@ -68,6 +69,9 @@ bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
     return false;
   }
   const std::size_t count = rooms.size();
+  // The training windows come from the detection; the labeling stage runs with
+  // the default model (its labels are not part of a training window).
+  const std::shared_ptr<const core::LogStatModel> label_model = SuiteLabelModel(SuiteOptions{});
   std::vector<std::vector<core::LabelTrainingWindow>> windows(count);
   std::vector<std::vector<std::string>> ids(count);
   std::vector<TrainingRoom> info(count);
@@ -83,6 +87,7 @@ bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
         core::PipelineOptions pipeline;
         pipeline.variant = options.variant;
         pipeline.seed = static_cast<unsigned>(spec.seed);
+        pipeline.label_model = label_model;
         const core::PipelineResult result = core::RunPipeline(simulated.mapping.cloud, pipeline);
         info[i].true_windows = static_cast<int>(simulated.truth.windows.size());
         info[i].detected_windows = static_cast<int>(result.windows.size());

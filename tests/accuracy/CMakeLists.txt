@@ -37,3 +37,9 @@ foreach(item "test:robust;paper" "shifted_wide:robust" "shifted_geometry:robust"
             ${variants})
   set_tests_properties(accuracy_${suite} PROPERTIES LABELS slow TIMEOUT 5400)
 endforeach()
+# `thermo run --model`: a one-window room simulated and labelled with the
+# default and with a swapped model (seconds).
+thermo_test(label_model_cli_test SOURCES label_model_cli_test.cpp LIBS thermo_scenarios
+            LABELS unit TIMEOUT 300)
+target_compile_definitions(label_model_cli_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
+add_dependencies(label_model_cli_test thermo)

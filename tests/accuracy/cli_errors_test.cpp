@@ -121,13 +121,34 @@ TEST(Cli, CheckRefusesARunOfAnotherSuite) {
             "schema: thermo-thresholds/1\nsuite: regression\nvariants:\n  robust:\n"
             "    labels.accuracy: {min: 0.5, measured: 0.9}\n");
   fs::create_directories(dir / "run" / "rooms");
-  WriteText(dir / "run" / "summary.json",
-            R"({"suite": "test", "variant": "robust", "role": "test", "labels": {"accuracy": 0.9}})");
+  WriteText(
+      dir / "run" / "summary.json",
+      R"({"suite": "test", "variant": "robust", "role": "test", "labels": {"accuracy": 0.9}})");
   const auto result = RunCommand(std::string(THERMO_EXE) + " check " + (dir / "run").string() +
                                  " --thresholds " + (dir / "thresholds.yaml").string());
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_NE(result.output.find("a run of suite 'test'"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("bounds of suite 'regression'"), std::string::npos)
+  EXPECT_NE(result.output.find("bounds of suite 'regression'"), std::string::npos) << result.output;
+}
+
+// --model: a missing or broken model file is bad input (exit 2) named with the
+// field to fix, before any dataset or suite is read.
+TEST(Cli, MissingOrBrokenModelFileIsRejected) {
+  const fs::path dir = FreshDir("cli_model_file");
+  const std::string missing = (dir / "no_model.json").string();
+  for (const std::string verb : {" run nowhere --out x", " suite nowhere.yaml --out x"}) {
+    const auto result = RunCommand(std::string(THERMO_EXE) + verb + " --model " + missing);
+    EXPECT_EQ(result.exit_code, 2) << verb << ": " << result.output;
+    EXPECT_NE(result.output.find("--model: " + missing + ": cannot open"), std::string::npos)
+        << verb << ": " << result.output;
+  }
+  const fs::path broken = dir / "broken_model.json";
+  WriteText(broken, R"({"schema": "thermo-label-model/0"})");
+  const auto result =
+      RunCommand(std::string(THERMO_EXE) + " run nowhere --out x --model " + broken.string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_NE(result.output.find(broken.string() + ": /schema: must be \"thermo-label-model/1\""),
+            std::string::npos)
       << result.output;
 }
 

@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 
 #include "synthetic_room.h"
+#include "thermo/core/label_model.h"
 
 namespace thermo::core {
 namespace {
@@ -354,6 +356,12 @@ TEST(DetectWindowsTest, DegenerateInputsNameTheFailingStage) {
 TEST(RunPipelineTest, DegenerateInputsAndOptions) {
   PipelineOptions options;
   std::string error;
+  // The robust labeler needs a model; any valid one does for these checks.
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("label_model"), std::string::npos) << error;
+  LogStatModel model;
+  model.provenance = "test: equal parameters for every label";
+  options.label_model = std::make_shared<const LogStatModel>(model);
   EXPECT_TRUE(options.IsValid(&error)) << error;
   PipelineOptions bad = options;
   bad.samples_per_window = 0;

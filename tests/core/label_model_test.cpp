@@ -254,9 +254,6 @@ TEST(LogStatFit, ContextFeaturesImproveHeldOutLogLoss) {
   EXPECT_GE(b.accuracy, a.accuracy);
   std::printf("context features: accuracy %.3f -> %.3f, log loss %.3f -> %.3f\n", a.accuracy,
               b.accuracy, a.log_loss, b.log_loss);
-  const std::string include = LogStatModelToInclude(context.model);
-  EXPECT_NE(include.find("true,"), std::string::npos);
-  EXPECT_NE(include.find("ContextParams{"), std::string::npos);
 }
 
 TEST(ContextFactor, OpenMixtureIsANormalisedTwoComponentDensity) {
@@ -367,9 +364,6 @@ TEST(LogStatFit, OpenMixtureFitsABimodalOpenFeature) {
   EXPECT_GE(b.accuracy, 0.9);
   std::printf("open mixture: accuracy %.3f -> %.3f, log loss %.3f -> %.3f\n", a.accuracy,
               b.accuracy, a.log_loss, b.log_loss);
-  // The include form carries the mixture.
-  const std::string include = LogStatModelToInclude(mixture.model);
-  EXPECT_NE(include.find("open, second component"), std::string::npos);
 }
 
 TEST(LogStatFit, HeldOutSyntheticAccuracyBeatsTableTwo) {
@@ -418,20 +412,6 @@ TEST(LogStatFit, HeldOutSyntheticAccuracyBeatsTableTwo) {
                   -result.energy[0] - result.log_z[0] + result.energy[1] + result.log_z[1], 1e-9);
     }
   }
-}
-
-TEST(LogStatModel, CommittedModelIsValidAndDocumented) {
-  const LogStatModel model = CommittedLogStatModel();
-  std::string error;
-  EXPECT_TRUE(model.IsValid(&error)) << error;
-  EXPECT_FALSE(model.provenance.empty());
-  // The robust default uses it; the include writer round-trips its numbers.
-  EXPECT_EQ(LabelingOptions{}.robust_energy, RobustEnergy::kLogStatistics);
-  EXPECT_EQ(HashLogStatModel(LabelingOptions{}.model), HashLogStatModel(model));
-  const std::string include = LogStatModelToInclude(model);
-  char hex[64];
-  std::snprintf(hex, sizeof hex, "%a", model.labels[2].ratio_mean);
-  EXPECT_NE(include.find(hex), std::string::npos) << include;
 }
 
 TEST(LogStatModel, BadModelAndConstantWindow) {

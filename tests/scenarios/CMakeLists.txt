@@ -25,3 +25,7 @@ if(Python3_Interpreter_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/suite_table_test.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(suite_table_test PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+# The label model file (thermo-label-model/1): the committed default, round
+# trips, errors; result.json's labeled flag.
+thermo_test(label_model_file_test SOURCES label_model_file_test.cpp LIBS thermo_scenarios
+            LABELS unit)

@@ -1,9 +1,10 @@
 // The robust variant's window-label energies: Boltzmann energies over
 // two normalised statistics of a window's temperatures instead of the raw
 // kelvin-scaled terms of Eq. 5a–5c, with the parameters fitted offline by
-// maximum likelihood (minimum cross-entropy of the MAP posteriors) and
-// compiled in from a committed file (core/src/label_model_fitted.inc, written
-// by `thermo fit`).
+// maximum likelihood (minimum cross-entropy of the MAP posteriors). core/ takes
+// the model as a value; the fitted default is the versioned JSON file
+// models/label_model.json (written by `thermo fit`, read and validated by
+// thermo/scenarios/label_model_file.h, docs/file-formats.md).
 //
 // Statistics (from S2 = Σ(t_j − μ)² and R = Σ_j d(x_j, K) of energy.h):
 //   a(t) = log(S2/n + v0)                       log variance (K²)
@@ -126,10 +127,6 @@ void ContextTerms(const LogStatModel& model, int label,
                   const std::array<double, kNumContextFeatures>& features, double* energy,
                   double* log_z);
 
-// The committed fitted model (core/src/label_model_fitted.inc): the robust
-// variant's default. Its provenance string names the suites and command.
-LogStatModel CommittedLogStatModel();
-
 // FNV-1a hash of every number of the model: keeps cached Z of different
 // models apart.
 std::uint64_t HashLogStatModel(const LogStatModel& model);
@@ -149,9 +146,5 @@ double FitPosteriorTemperature(const std::vector<std::array<double, kNumLabels>>
 // posterior: Σ_b (n_b/N)·|acc_b − conf_b| (0 for empty input).
 double ExpectedCalibrationError(const std::vector<std::array<double, kNumLabels>>& posteriors,
                                 const std::vector<int>& labels, int bins = 10);
-
-// Writes the model as the C++ include that CommittedLogStatModel compiles in
-// (one aggregate initializer with a provenance comment).
-std::string LogStatModelToInclude(const LogStatModel& model);
 
 }  // namespace thermo::core

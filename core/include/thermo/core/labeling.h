@@ -41,7 +41,8 @@ double LabelingEnergy(WindowLabel label, const EnergyParams& params, DamagedEner
                       const EnergyTerms& terms, int n);
 
 // Energies of the robust variant: the normalised-statistics
-// model of label_model.h (default; parameters fitted offline and committed), or
+// model of label_model.h (default; parameters fitted offline, passed in
+// LabelingOptions::model), or
 // the Table II forms of Eq. 5a–5c with LabelingOptions::params.
 enum class RobustEnergy { kLogStatistics, kTableTwo };
 const char* ToString(RobustEnergy energy);  // "log_statistics" | "table2"
@@ -72,7 +73,11 @@ struct LabelingOptions {
   // both; with kLogStatistics the robust variant ignores params,
   // damaged_energy and box_width (the model carries its own Δ). ---
   RobustEnergy robust_energy = RobustEnergy::kLogStatistics;
-  LogStatModel model = CommittedLogStatModel();
+  // The model of the normalised-statistics energies. core/ holds no fitted
+  // model: a default-constructed one gives every label the same parameters
+  // (every window ties), so callers pass a fitted one, e.g.
+  // scenarios::DefaultLabelModel() (models/label_model.json).
+  LogStatModel model;
   bool IsValid(std::string* error) const;
 };
 

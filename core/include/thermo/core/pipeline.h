@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "thermo/core/thermal_cloud.h"
 
 namespace thermo::core {
+
+struct LogStatModel;  // label_model.h (which includes this header)
 
 // Which version of every stage to run: the paper's algorithms with every choice
 // the text leaves open made in their favour (kPaper, docs/paper-baseline.md),
@@ -102,9 +105,14 @@ struct PipelineOptions {
   int k_neighbours = 4;         // K of the labeling's d(x_j, K)
   // When set, each stage runs its own variant and `variant` is ignored.
   std::optional<StageVariants> stages;
-  // Returns false and fills *error when an option is out of range (delegates
-  // to DetectionOptions::IsValid and LabelingOptions::IsValid of the options
-  // RunPipeline derives).
+  // The robust labeler's model (label_model.h), shared because every window's
+  // labeling options copy it. Required when the labeling stage is
+  // Labeler::kRobust (IsValid fails without one); the harness passes
+  // scenarios::DefaultLabelModel() or the file of `--model`.
+  std::shared_ptr<const LogStatModel> label_model;
+  // Returns false and fills *error when an option is out of range or the
+  // robust labeler has no label_model (delegates to DetectionOptions::IsValid
+  // and LabelingOptions::IsValid of the options RunPipeline derives).
   bool IsValid(std::string* error) const;
 };
 

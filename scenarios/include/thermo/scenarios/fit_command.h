@@ -7,10 +7,11 @@
 // robust and both fits: accuracy, confusion, log loss. It also fits the
 // normalised-statistics model of core/label_model.h (the robust default),
 // calibrates its posteriors (τ by cross-validation by room on the training
-// windows), evaluates it and the compiled-in committed model (accuracy, log
-// loss, expected calibration error), writes the model as
-// OUT/label_model_fitted.inc (copy it to core/src/ to make it the default) and
-// a Table III analog for a few test windows. The matched windows of each suite
+// windows), evaluates it and the built-in default model (models/label_model.json;
+// accuracy, log loss, expected calibration error), writes the model as
+// OUT/label_model.json (schema thermo-label-model/1, label_model_file.h: copy
+// it to models/label_model.json to make it the default, or pass it to
+// `--model`) and a Table III analog for a few test windows. The matched windows of each suite
 // are kept in OUT/windows_{train,test}.json and reused by a later run into
 // the same OUT while the suite file is unchanged. The training suite must have
 // role `train` (exit 2 otherwise); both roles are written to fit.json

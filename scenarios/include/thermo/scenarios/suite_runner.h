@@ -6,10 +6,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
+#include "thermo/core/label_model.h"
 #include "thermo/core/pipeline.h"
 #include "thermo/hw/mapping.h"
 #include "thermo/hw/sim/sim_backend.h"
@@ -77,7 +79,17 @@ struct SuiteOptions {
   // Per-stage variants (core::PipelineOptions::stages); part of every room's
   // input hash and of the run's name (VariantLabel).
   std::optional<core::StageVariants> stages;
+  // The robust labeler's model; nullptr = DefaultLabelModel() (label_model_file.h).
+  // Its LabelModelDigest is part of every room's input hash, so runs with
+  // different models never keep each other's rooms.
+  std::shared_ptr<const core::LogStatModel> label_model;
+  // Where label_model came from, as records and summary.json name it
+  // ("default" or the --model path).
+  std::string label_model_file = "default";
 };
+
+// The model a suite runs with: options.label_model, or DefaultLabelModel().
+std::shared_ptr<const core::LogStatModel> SuiteLabelModel(const SuiteOptions& options);
 
 // Runs every room of the suite and writes out/rooms/<room>.json, out/summary.json,
 // out/summary.md. Returns false with *error when the suite cannot run at all;
@@ -92,7 +104,8 @@ bool RunSuite(const std::filesystem::path& suite_file, const std::filesystem::pa
 
 // The hash stored in a room record ("input_hash"): the room's effective
 // scenario (suite overrides and --seed applied) and every option that changes
-// its result (variant or stage variants, season), with the record version.
+// its result (variant or stage variants, season, the label model's digest),
+// with the record version.
 std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options);
 
 // "auto" | "heating" | "cooling" ↔ core::Season; nullopt for anything else.

@@ -1,0 +1,87 @@
+// `thermo run --model FILE` labels with that model and names it in
+// result.json: on a one-window closed room, a model whose closed and open
+// parameters are swapped labels the window open where the default labels it
+// closed; `thermo score` reads both results.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+
+#include "test_util.h"
+#include "thermo/scenarios/label_model_file.h"
+#include "thermo/scenarios/room_record.h"
+
+namespace thermo {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::FreshDir;
+using testing::RunCommand;
+using testing::WriteText;
+
+// scenarios/rooms/closed_single.yaml at a coarse scanner step (seconds).
+const char* kRoom = R"(schema: thermo-scenario/1
+name: model_room
+seed: 2
+room: {size: [5.0, 4.0, 2.8]}
+climate: {indoor_c: 21.0, outdoor_c: 2.0}
+windows:
+  - {id: w1, wall: north, offset: 1.8, sill: 0.9, size: [1.4, 1.3], state: closed, glazing_u: 1.1}
+stations:
+  - {position: [2.5, 1.8, 1.2], yaw_deg: 0}
+scanner: {step_deg: 0.3}
+)";
+
+json ReadResult(const fs::path& run) {
+  json j;
+  std::string error;
+  EXPECT_TRUE(scenarios::ReadJsonFile(run / "result.json", &j, &error)) << error;
+  return j;
+}
+
+TEST(LabelModelCli, ModelFileChangesTheLabels) {
+  const fs::path dir = FreshDir("label_model_cli");
+  WriteText(dir / "room.yaml", kRoom);
+  const std::string exe = THERMO_EXE;
+  const fs::path dataset = dir / "dataset";
+  auto result =
+      RunCommand(exe + " simulate " + (dir / "room.yaml").string() + " --out " + dataset.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+
+  core::LogStatModel swapped = scenarios::DefaultLabelModel();
+  std::swap(swapped.labels[0], swapped.labels[1]);
+  std::swap(swapped.context[0], swapped.context[1]);
+  swapped.open_mixture = false;  // the open label is then one component, closed's
+  swapped.provenance = "label_model_cli_test: closed and open swapped";
+  const fs::path model = dir / "swapped.json";
+  WriteText(model, scenarios::LabelModelToJson(swapped));
+
+  const fs::path by_default = dir / "run_default", by_file = dir / "run_swapped";
+  result = RunCommand(exe + " run " + dataset.string() + " --out " + by_default.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  result = RunCommand(exe + " run " + dataset.string() + " --out " + by_file.string() +
+                      " --model " + model.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+
+  const json a = ReadResult(by_default), b = ReadResult(by_file);
+  ASSERT_EQ(a["windows"].size(), 1u) << a.dump(2);
+  ASSERT_EQ(b["windows"].size(), 1u) << b.dump(2);
+  EXPECT_EQ(a["windows"][0]["label"], "closed");
+  EXPECT_EQ(b["windows"][0]["label"], "open");
+  EXPECT_TRUE(a["windows"][0]["labeled"].get<bool>());
+  EXPECT_EQ(a["label_model"]["file"], "default");
+  EXPECT_EQ(a["label_model"]["digest"],
+            scenarios::LabelModelDigest(scenarios::DefaultLabelModel()));
+  EXPECT_EQ(b["label_model"]["file"], model.string());
+  EXPECT_EQ(b["label_model"]["provenance"], swapped.provenance);
+  EXPECT_EQ(b["label_model"]["digest"], scenarios::LabelModelDigest(swapped));
+  for (const fs::path& run : {by_default, by_file}) {
+    result = RunCommand(exe + " score " + dataset.string() + " " + run.string());
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+  }
+}
+
+}  // namespace
+}  // namespace thermo
