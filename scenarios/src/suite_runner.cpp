@@ -277,7 +277,8 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
       // scoring keeps it out of the predictions.
       if (!w.contains("labeled") || !w.at("labeled").is_boolean()) {
         *error = "windows[" + std::to_string(r.windows.size()) +
-                 "].labeled: missing or not true/false (rerun `thermo run` to write it)";
+                 "].labeled: missing or not true/false (`thermo run` and `thermo suite` write "
+                 "it; rerun to get it)";
         return false;
       }
       window.labeled = w.at("labeled").get<bool>();
