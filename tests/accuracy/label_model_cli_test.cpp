@@ -1,7 +1,8 @@
 // `thermo run --model FILE` labels with that model and names it in
 // result.json: on a one-window closed room, a model whose closed and open
 // parameters are swapped labels the window open where the default labels it
-// closed; `thermo score` reads both results.
+// closed; `thermo score` reads both results; `thermo suite --model` recomputes
+// a room scored with another model and names the model in its outputs.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -81,6 +82,34 @@ TEST(LabelModelCli, ModelFileChangesTheLabels) {
     result = RunCommand(exe + " score " + dataset.string() + " " + run.string());
     EXPECT_EQ(result.exit_code, 0) << result.output;
   }
+
+  // `thermo suite --model`: the same room as a one-room suite; a second run
+  // into the same folder with another model recomputes the room, and the
+  // summary and the room record name the model.
+  WriteText(dir / "suite.yaml",
+            "schema: thermo-suite/1\nname: model_suite\nrole: other\nrooms:\n  - room.yaml\n");
+  const fs::path suite_out = dir / "suite";
+  const std::string suite = exe + " suite " + (dir / "suite.yaml").string() + " --out " +
+                            suite_out.string() + " --threads 1 --no-progress";
+  result = RunCommand(suite);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  json summary, record;
+  std::string error;
+  ASSERT_TRUE(scenarios::ReadJsonFile(suite_out / "summary.json", &summary, &error)) << error;
+  EXPECT_EQ(summary["label_model"]["file"], "default");
+  result = RunCommand(suite + " --model " + model.string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("recomputing model_room"), std::string::npos) << result.output;
+  ASSERT_TRUE(scenarios::ReadJsonFile(suite_out / "summary.json", &summary, &error)) << error;
+  ASSERT_TRUE(scenarios::ReadJsonFile(suite_out / "rooms" / "model_room.json", &record, &error))
+      << error;
+  EXPECT_EQ(summary["label_model"]["file"], model.string());
+  EXPECT_EQ(summary["label_model"]["digest"], scenarios::LabelModelDigest(swapped));
+  EXPECT_EQ(record["label_model"]["file"], model.string());
+  EXPECT_NE(record["rerun"].get<std::string>().find(" --model " + model.string()),
+            std::string::npos)
+      << record["rerun"];
+  EXPECT_EQ(record["result"]["windows"][0]["label"], "open");
 }
 
 }  // namespace
