@@ -112,7 +112,10 @@ bool ParseVariants(const std::string& variant_name, const std::string& stage_spe
 bool ChooseModel(const std::string& model_file, scenarios::LabelModelChoice* choice, int* exit) {
   std::string error;
   if (!scenarios::ChooseLabelModel(model_file, choice, &error)) {
-    *exit = Fail(model_file.empty() ? kExitFailed : kExitBadInput, "--model: " + error);
+    // The built-in model fails only for a build with a broken
+    // models/label_model.json: a failed run, not the user's input.
+    *exit =
+        model_file.empty() ? Fail(kExitFailed, error) : Fail(kExitBadInput, "--model: " + error);
     return false;
   }
   return true;
