@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -65,26 +67,24 @@ void ExpectSameModel(const core::LogStatModel& a, const core::LogStatModel& b) {
 }
 
 // The committed file holds the model fitted on train.yaml that the robust
-// default runs with. Its HashLogStatModel (the key of cached Z), its digest
-// and a few numbers in hexadecimal are pinned here, so the default cannot
-// change unnoticed; a refit that replaces models/label_model.json updates them
-// (thermo fit prints nothing of this: take the values from this test's failure).
+// default runs with. Its HashLogStatModel (the key of cached Z) and its digest
+// (every number and the provenance) are pinned here, so the default cannot
+// change unnoticed; a refit that replaces models/label_model.json updates the
+// two values (take them from this test's failure message).
+constexpr std::uint64_t kCommittedHash = 0xa74059361abb23afull;
+constexpr const char* kCommittedDigest = "f2cd1b98088570fc";
+
 TEST(LabelModelFile, CommittedFileIsTheFittedDefaultBitForBit) {
   core::LogStatModel model;
   std::string error;
   ASSERT_TRUE(LoadLabelModel(kCommitted, &model, &error)) << error;
-  EXPECT_EQ(core::HashLogStatModel(model), 0xa74059361abb23afull);
-  EXPECT_EQ(LabelModelDigest(model), "f2cd1b98088570fc");
-  EXPECT_EQ(model.labels[2].ratio_mean, -0x1.01525fe6f21ffp-1);
-  EXPECT_EQ(model.box_width, 0x1.64182c398458cp+2);
-  EXPECT_EQ(model.variance_floor_k2, 0x1.a36e2eb1c432dp-14);
-  EXPECT_EQ(model.context[1][15].width, 0x1.15338195432a4p-1);
-  EXPECT_EQ(model.open_second_weight, 0x1.04e84fc33a01bp-1);
-  EXPECT_EQ(model.posterior_temperature, 1.0);
-  EXPECT_EQ(model.context_mask, 22340u);
-  EXPECT_TRUE(model.use_context);
-  EXPECT_TRUE(model.open_mixture);
-  EXPECT_EQ(model.provenance.rfind("thermo fit scenarios/suites/train.yaml", 0), 0u);
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "0x%016llx",
+                static_cast<unsigned long long>(core::HashLogStatModel(model)));
+  EXPECT_EQ(core::HashLogStatModel(model), kCommittedHash) << "HashLogStatModel " << hash;
+  EXPECT_EQ(LabelModelDigest(model), kCommittedDigest);
+  EXPECT_EQ(model.provenance.rfind("thermo fit scenarios/suites/train.yaml", 0), 0u)
+      << model.provenance;
   // The built-in default is that file's text, read by the same reader.
   EXPECT_EQ(DefaultLabelModelText(), ReadText(kCommitted));
   ExpectSameModel(DefaultLabelModel(), model);
