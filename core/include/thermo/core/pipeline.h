@@ -105,8 +105,8 @@ struct PipelineOptions {
   int k_neighbours = 4;         // K of the labeling's d(x_j, K)
   // When set, each stage runs its own variant and `variant` is ignored.
   std::optional<StageVariants> stages;
-  // The robust labeler's model (label_model.h), shared because every window's
-  // labeling options copy it. Required when the labeling stage is
+  // The robust labeler's model (label_model.h), shared so that copies of the
+  // options do not copy it. Required when the labeling stage is
   // Labeler::kRobust (IsValid fails without one); the harness passes
   // scenarios::DefaultLabelModel() or the file of `--model`.
   std::shared_ptr<const LogStatModel> label_model;
