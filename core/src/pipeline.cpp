@@ -70,6 +70,7 @@ LabelingOptions LabelingOptionsOf(const PipelineOptions& options) {
       break;
     case Labeler::kRobust:
       labeling_options.variant = Variant::kRobust;
+      if (options.label_model) labeling_options.model = *options.label_model;
       break;
   }
   labeling_options.seed = options.seed;
@@ -109,6 +110,14 @@ bool PipelineOptions::IsValid(std::string* error) const {
   }
   if (threads < 0) {
     if (error) *error = "threads must be >= 0 (0 = all cores), is " + std::to_string(threads);
+    return false;
+  }
+  if (StagesOf(*this).labeling == Labeler::kRobust && !label_model) {
+    if (error) {
+      *error =
+          "label_model: the robust labeler needs a model (none given; the harness passes "
+          "models/label_model.json or the file of --model)";
+    }
     return false;
   }
   return DetectionOptionsOf(*this).IsValid(error) && LabelingOptionsOf(*this).IsValid(error);
