@@ -71,8 +71,8 @@ void ExpectSameModel(const core::LogStatModel& a, const core::LogStatModel& b) {
 // (every number and the provenance) are pinned here, so the default cannot
 // change unnoticed; a refit that replaces models/label_model.json updates the
 // two values (take them from this test's failure message).
-constexpr std::uint64_t kCommittedHash = 0xa74059361abb23afull;
-constexpr const char* kCommittedDigest = "f2cd1b98088570fc";
+constexpr std::uint64_t kCommittedHash = 0x2dadd63880f75a88ull;
+constexpr const char* kCommittedDigest = "c38482f0cb13b786";
 
 TEST(LabelModelFile, CommittedFileIsTheFittedDefaultBitForBit) {
   core::LogStatModel model;
