@@ -39,6 +39,12 @@ for arg in "$@"; do
 done
 BUILD_DIR=${BUILD_DIR:-build}
 BUILD_DIR="$BUILD_DIR" tools/setup.sh -DTHERMO_BUILD_BENCH=ON
+# The feature selection needs Debian's python3 with numpy.
+if ! dpkg-query -W -f='${Status}' python3-numpy 2>/dev/null | grep -q "install ok installed"; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get install -y -qq --no-install-recommends python3-numpy >/dev/null
+fi
 THERMO=$BUILD_DIR/scenarios/thermo
 threads=$(nproc 2>/dev/null || echo 2)
 OUT=${OUT:-out/results}
@@ -52,14 +58,14 @@ log "fit train -> regression"
 rm -f "$OUT"/fit*/windows_*.json
 "$THERMO" fit scenarios/suites/train.yaml scenarios/suites/regression.yaml --out "$OUT/fit" \
   --threads "$threads"
-cp "$OUT/fit/fit.md" "$OUT/fit/label_model.json" results/labeling/
+cp "$OUT/fit/fit.md" results/labeling/
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d.pop(k,None) for k in ("train_windows","test_windows")]; json.dump(d,open(sys.argv[2],"w"),indent=1)' \
   "$OUT/fit/fit.json" results/labeling/fit.json
 # Feature selection by cross-validation on the training windows (the
 # committed kDefaultContextMask, scenarios/include/thermo/scenarios/fit_command.h).
-python3 tools/analysis/feature_selection.py "$OUT/fit/windows_train.json" --mixture \
+/usr/bin/python3 tools/analysis/feature_selection.py "$OUT/fit/windows_train.json" --mixture \
   >results/labeling/feature_selection.txt
-if ! cmp -s results/labeling/label_model.json models/label_model.json; then
+if ! cmp -s "$OUT/fit/label_model.json" models/label_model.json; then
   echo "regenerate_results.sh: warning: the fresh fit differs from models/label_model.json;" \
     "the suites below use the committed model (copy the file and rebuild to install the fit)" >&2
 fi

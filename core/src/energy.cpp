@@ -1,4 +1,4 @@
-// Energies of Eq. 5a–5c and the kNN graph d(x_j, K) runs over (DESIGN.md §8).
+// Energies of Eq. 5a–5c and the kNN graph d(x_j, K) runs over (docs/z-math.md).
 #include "thermo/core/energy.h"
 
 #include <algorithm>

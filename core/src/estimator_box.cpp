@@ -1,4 +1,4 @@
-// Box estimators of Z (DESIGN.md §8): uniform Monte Carlo, randomized Sobol'
+// Box estimators of Z (docs/z-math.md): uniform Monte Carlo, randomized Sobol'
 // quasi-Monte Carlo and annealed importance sampling on B = [0, Δ]^n, with
 // log Z_B = n·log Δ + log E_{U(B)}[exp(−E/T)] (paper Eq. 7 with p = U(B)).
 #include <cmath>

@@ -1,5 +1,5 @@
 // Exact normalization constants by ordering/simplex Gauss–Legendre quadrature
-// and the slower references that check it (DESIGN.md §8).
+// and the slower references that check it (docs/z-math.md).
 #include "thermo/core/exact_z.h"
 
 #include <algorithm>

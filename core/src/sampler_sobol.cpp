@@ -1,6 +1,6 @@
 // Randomized Sobol' sequence (Sobol' 1967; Bratley & Fox 1988 Gray-code
 // generation; Matoušek 1998 linear matrix scrambling + digital shift) for the
-// quasi-Monte Carlo estimator of Z on the box (DESIGN.md §8).
+// quasi-Monte Carlo estimator of Z on the box (docs/z-math.md).
 #include <algorithm>
 #include <cstdint>
 #include <mutex>

@@ -1,4 +1,4 @@
-// The `thermo` command (DESIGN.md §10): simulate, run, score, suite, report.
+// The `thermo` command (docs/cli.md): simulate, run, score, suite, report.
 // Exit codes: 0 success, 1 a run that failed, 2 bad input (the message says
 // what to fix).
 #include <CLI/CLI.hpp>

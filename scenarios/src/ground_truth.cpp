@@ -1,4 +1,4 @@
-// Ground truth of a room in the data frame D (DESIGN.md §3): the walls as 2D
+// Ground truth of a room in the data frame D (docs/frames.md): the walls as 2D
 // lines with inward unit normals, windows' corners on the interior wall
 // planes, floor and ceiling heights and the true station poses; and its JSON
 // file truth/ground_truth.json.
@@ -19,7 +19,7 @@ constexpr double kPi = 3.14159265358979323846;
 double Radians(double degrees) { return degrees * kPi / 180.0; }
 
 // A wall of the room frame R: start corner, unit direction along it and
-// unit normal into the room (DESIGN.md §4: a wall starts at its corner with the
+// unit normal into the room (docs/scenario-schema.md: a wall starts at its corner with the
 // smaller room-frame coordinate).
 struct RoomWall {
   Eigen::Vector2d start, direction, normal;

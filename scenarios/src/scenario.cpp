@@ -1,4 +1,4 @@
-// Scenario files (thermo-scenario/1, DESIGN.md §4): the parser into
+// Scenario files (thermo-scenario/1, docs/scenario-schema.md): the parser into
 // sim::RoomSpec, the range and geometry validation shared with rooms built in
 // code, and the writer whose output reads back to the same spec. Defaults and
 // ranges are listed in scenarios/README.md; keep the two in step.

@@ -1,5 +1,5 @@
 // Scoring of a pipeline result against ground truth and the suite summary,
-// with the metric names of DESIGN.md §9 (a contract): walls, windows (IoU on
+// with the metric names of docs/metrics.md (a contract): walls, windows (IoU on
 // the wall plane, one-to-one matching), labels (confusion, log loss) and
 // mapping (median absolute temperature error).
 #include "thermo/scenarios/scoring.h"
@@ -14,7 +14,7 @@ namespace thermo::scenarios {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kWallOffsetTolerance = 0.10;  // m (DESIGN.md §9)
+constexpr double kWallOffsetTolerance = 0.10;  // m (docs/metrics.md)
 constexpr double kWallAngleTolerance = 2.0;    // degrees
 constexpr double kMatchIoU = 0.5;
 constexpr double kMaxPlaneDistance = 0.5;  // m, detected centroid to the true wall plane

@@ -1,4 +1,4 @@
-// Suite files (thermo-suite/1, DESIGN.md §4): loading with the same strict
+// Suite files (thermo-suite/1, docs/scenario-schema.md): loading with the same strict
 // validation as scenarios, and expansion into rooms — listed scenario files
 // plus the seeded generator's rooms, each written out as a scenario file so
 // any room can be rerun alone, with the suite's sensor overrides applied.

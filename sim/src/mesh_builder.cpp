@@ -20,7 +20,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Material constants (near-infrared reflectance of the scanner laser, LWIR
-// emissivity; DESIGN.md §7 for walls 0.93 and glass 0.84).
+// emissivity; docs/physics-families.md for walls 0.93 and glass 0.84).
 constexpr float kWallReflectance = 0.7f, kWallEmissivity = 0.93f;
 constexpr float kFloorReflectance = 0.4f, kFloorEmissivity = 0.93f;
 constexpr float kCeilingReflectance = 0.8f, kCeilingEmissivity = 0.93f;

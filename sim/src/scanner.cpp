@@ -1,4 +1,4 @@
-// The Riegl VZ-400-like scanner (DESIGN.md §6). Columns (head azimuths) are
+// The Riegl VZ-400-like scanner (sim/README.md). Columns (head azimuths) are
 // processed in chunks of consecutive columns by std::threads. The primary rays
 // of a column are traced as one coherent rtcIntersect1M stream down the
 // mirror sweep and kept as (distance, primitive) per row for the previous,

@@ -1,4 +1,4 @@
-// Internal: the scanner's per-row inner sweeps (DESIGN.md §6), compiled twice
+// Internal: the scanner's per-row inner sweeps (sim/README.md), compiled twice
 // — once for baseline x86-64 (SSE2) and once with AVX2 (without FMA, so no
 // a·b + c is ever contracted and both builds give the same bits) — and picked
 // once per process by the CPU's features. The binary stays baseline x86-64;

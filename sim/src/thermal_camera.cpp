@@ -1,7 +1,7 @@
-// The Optris PI160-like thermal camera (DESIGN.md §6): lens presets, OpenCV
+// The Optris PI160-like thermal camera (sim/README.md): lens presets, OpenCV
 // distortion and its Newton inverse, the seeded mount on the scanner head,
 // in-band Planck radiometry (7.5–13 µm) with emitted plus reflected radiance
-// (DESIGN.md §7), the supersampled Embree render, the Gaussian PSF, and the
+// (docs/physics-families.md), the supersampled Embree render, the Gaussian PSF, and the
 // sensor stage (NETD noise, offset, 0.1 °C quantization, clipping, Optris raw
 // encoding). Rendering runs over fixed row chunks on std::threads; every random
 // draw comes from a per-row seed, so frames do not depend on the thread count.

@@ -1,4 +1,4 @@
-// The room's true surface temperature field (DESIGN.md §7). Every element gets
+// The room's true surface temperature field (docs/physics-families.md). Every element gets
 // T = T_e + f·(T_i − T_e) with the temperature factor f = 1 − U·R_si lowered by
 // geometric thermal bridges; open and tilted windows pull the sash, reveal, frame,
 // the wall around the opening and the floor in front toward the temperature of

@@ -29,3 +29,7 @@ endif()
 # trips, errors; result.json's labeled flag.
 thermo_test(label_model_file_test SOURCES label_model_file_test.cpp LIBS thermo_scenarios
             LABELS unit)
+# The built-in label model's posteriors against a direct transcription, and its
+# labels of synthetic windows.
+thermo_test(default_label_model_test SOURCES default_label_model_test.cpp LIBS thermo_scenarios
+            LABELS unit)

@@ -1,5 +1,5 @@
 // Tests of sim/src/thermal_field.cpp: the U-value formula at pane centres and
-// mid-walls (DESIGN.md §7 examples), its reversal in the cooling season, thermal
+// mid-walls (docs/physics-families.md examples), its reversal in the cooling season, thermal
 // bridges, heater plumes, the smooth air stream of open windows (falling cold air
 // below, continuous over sash, reveal and wall) and the sharp-sided, rough, seeded
 // cold fingers of damaged windows.
@@ -57,7 +57,7 @@ const Eigen::Vector3d kPaneCentre(2.7, -0.15, 1.55);
 double Formula(double t_i, double t_e, double u) { return t_i - u * 0.13 * (t_i - t_e); }
 
 TEST(ThermalFieldTest, PaneCentreFollowsTheUValueFormula) {
-  // DESIGN.md §7: U 1.1 → 18.3 °C, 2.8 → 14.1 °C, 5.6 → 7.2 °C at 21/2 °C.
+  // docs/physics-families.md: U 1.1 → 18.3 °C, 2.8 → 14.1 °C, 5.6 → 7.2 °C at 21/2 °C.
   for (auto [u, expected] : {std::pair{1.1, 18.3}, {2.8, 14.1}, {5.6, 7.2}}) {
     const ThermalField field(OneWindowRoom(WindowState::kClosed, u), ThermalFieldParams(), 7);
     const double t = field.SurfaceTemperature(kGlass0, kPaneCentre);

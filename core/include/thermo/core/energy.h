@@ -1,4 +1,4 @@
-// Boltzmann energies of the paper's window labels (Eq. 5a–5c, DESIGN.md §8)
+// Boltzmann energies of the paper's window labels (Eq. 5a–5c, docs/z-math.md)
 // over a K-nearest-neighbour graph of the window's points, with the Table II
 // parameters. Energies are invariant to adding one constant to every
 // temperature; divisions that can reach zero (E_O at zero variance, E_D at zero
@@ -25,7 +25,7 @@ struct EnergyParams {
   bool IsValid(std::string* error) const;
 };
 
-// Table II of the paper, read as DESIGN.md §8 says: closed a_var 0.05,
+// Table II of the paper, read as docs/z-math.md says: closed a_var 0.05,
 // a_smooth 1; open a_var 2, a_smooth 1; damaged a_rough 0.1; T = 1.
 EnergyParams PaperEnergyParams(WindowLabel label);
 

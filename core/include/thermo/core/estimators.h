@@ -1,5 +1,5 @@
 // Monte Carlo estimators of the normalization constant Z of a label's
-// Boltzmann distribution (paper Eq. 6–7, Section IV-B/C, DESIGN.md §8):
+// Boltzmann distribution (paper Eq. 6–7, Section IV-B/C, docs/z-math.md):
 //  - the paper's Markov-chain proposal of Eq. 8–11, implemented as published;
 //  - uniform Monte Carlo and randomized (linearly scrambled + digitally
 //    shifted) Sobol' quasi-Monte Carlo on the box B = [c − Δ/2, c + Δ/2]^n;

@@ -1,4 +1,4 @@
-// Exact references for the normalization constants of DESIGN.md §8, used as
+// Exact references for the normalization constants of docs/z-math.md, used as
 // ground truth for every Monte Carlo estimator of Z (paper Eq. 6). Works for
 // any shift-invariant weight w(t) = exp(−E(t)/T) of a few variables (d ≤ 5):
 // the box [0, Δ]^d splits into the d! orderings of t; inside one ordering every
@@ -35,7 +35,7 @@ struct ShiftQuotientIntegrals {
 ShiftQuotientIntegrals ExactShiftQuotient(int d, const LogWeightFn& log_weight, double gap_limit,
                                           int nodes, int threads = 1);
 
-// log Z = log ∫_{[0,Δ]^d} w(t) dt by the ordering/simplex method (DESIGN.md §8).
+// log Z = log ∫_{[0,Δ]^d} w(t) dt by the ordering/simplex method (docs/z-math.md).
 // 10+ digits for smooth label energies with nodes ≈ 24–40 (tests check the
 // convergence in nodes). Same preconditions as ExactShiftQuotient.
 double ExactBoxLogZ(int d, const LogWeightFn& log_weight, double box_width, int nodes,

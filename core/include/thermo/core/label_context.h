@@ -1,7 +1,7 @@
 // The surroundings of a detected window that the robust labeling uses besides
 // its 64 octree samples: the temperature of the wall around it, of
 // the wall strip below it, and robust statistics of every mapped point inside
-// its rectangle (rows, edge band, centre). The physics (DESIGN.md §7) says
+// its rectangle (rows, edge band, centre). The physics (docs/physics-families.md) says
 // where each state puts its cold: an open or tilted window lets cold air fall
 // down the wall below it and has a vertical gradient on the sash; a closed
 // pane sits near T_si with the frame as a colder rim; a damaged pane is

@@ -27,7 +27,7 @@
 // posteriors of 1e-30 for the few windows on the wrong side (synthetic
 // log loss 4.4 at 0.97 accuracy). The t form grows logarithmically.
 // p(t | L) = exp(−E_L(t)) / Z_L with Z_L on the box [c − Δ/2, c + Δ/2]^n exactly
-// as for the Table II energies (DESIGN.md §8): E_L is shift invariant and
+// as for the Table II energies (docs/z-math.md): E_L is shift invariant and
 // bounded below, so Z_L is finite on the box.
 #pragma once
 

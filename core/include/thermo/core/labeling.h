@@ -1,5 +1,5 @@
 // Window labeling of the paper's Section IV: Boltzmann energies E_C, E_O, E_D
-// (Eq. 5a–5c, DESIGN.md §8), normalization constants Z on a box of width Δ,
+// (Eq. 5a–5c, docs/z-math.md), normalization constants Z on a box of width Δ,
 // and the MAP decision with posteriors (Eq. 3, Table III).
 #pragma once
 

@@ -1,4 +1,4 @@
-// Cache of normalization constants Z (DESIGN.md §8): every value is keyed by
+// Cache of normalization constants Z (docs/z-math.md): every value is keyed by
 // what it depends on — label, n, K, box width Δ, energy parameters, estimator,
 // sample count, seed and the neighbour graph — so a cached value is exactly the
 // value a fresh computation would give. Backed by an in-memory map (online

@@ -1,7 +1,7 @@
 // Per-room-feature breakdowns of a suite summary: the rooms
 // grouped by clutter level, indoor–outdoor ΔT band, room yaw and station
 // count, each group scored with the same metrics as the whole suite. Extends
-// summary.json with the key "by_room_feature" (DESIGN.md §9 keys untouched).
+// summary.json with the key "by_room_feature" (docs/metrics.md keys untouched).
 #pragma once
 
 #include <nlohmann/json.hpp>

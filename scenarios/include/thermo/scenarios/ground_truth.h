@@ -59,7 +59,7 @@ struct GroundTruth {
 GroundTruth ComputeGroundTruth(const sim::RoomSpec& spec, const Eigen::Isometry3d& T_data_world,
                                const std::vector<Eigen::Isometry3d>& T_data_station);
 
-// True T_world_station of every station (DESIGN.md §3: position in R, heading in
+// True T_world_station of every station (docs/frames.md: position in R, heading in
 // W), without odometry noise. Precondition: the spec passed ValidateRoom.
 std::vector<Eigen::Isometry3d> TrueWorldStationPoses(const sim::RoomSpec& spec);
 // Ground truth in the spec's own true frames: D = station 0, T_data_world =

@@ -1,4 +1,4 @@
-// Scenario files (thermo-scenario/1, DESIGN.md §4) and suite files
+// Scenario files (thermo-scenario/1, docs/scenario-schema.md) and suite files
 // (thermo-suite/1): loading with full validation, writing, and expanding a
 // suite's generator into scenario files. Errors name file, line, column, key
 // and what is allowed; nothing here throws across the API.

@@ -1,6 +1,6 @@
 // Scoring of one room's pipeline result against its ground truth, and the
 // aggregation of many rooms into a suite summary, with the metric names of
-// DESIGN.md §9 (a contract).
+// docs/metrics.md (a contract).
 #pragma once
 
 #include <array>
@@ -133,7 +133,7 @@ struct RoomScore {
   nlohmann::json detail;  // per-window matches, timings, …
 };
 
-// Scores one room (DESIGN.md §9). Walls: the four detected lines are matched
+// Scores one room (docs/metrics.md). Walls: the four detected lines are matched
 // one-to-one to the true walls by closest normals (the permutation with the
 // smallest summed angle); success = four walls, each within 10 cm and 2°.
 // Windows: greedy one-to-one matching by best WallPlaneIoU ≥ 0.5. Labels on
@@ -183,7 +183,7 @@ inline constexpr std::array<double, 2> kOpeningEdges = {0.3, 0.6};
 inline constexpr std::array<double, 3> kWallThicknessEdges = {0.25, 0.35, 0.45};  // m
 // "<1", "1-2", …, ">=4.5" style label of the bin of `value` for `edges`.
 std::string ConditionBin(double value, const double* edges, std::size_t count);
-// DESIGN.md §9 summary over rooms with exactly its keys, plus the extra keys
+// docs/metrics.md summary over rooms with exactly its keys, plus the extra keys
 // documented in scenarios/README.md: walls.rooms_detected, windows.true/
 // detected/matched, labels.matched, mapping.rooms, failures, by_state (per true
 // window state: windows, detected, recall, mean_iou, label_accuracy) and

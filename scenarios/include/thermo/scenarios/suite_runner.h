@@ -61,7 +61,7 @@ struct SimulatedRoom {
 // simulator itself fails.
 SimulatedRoom SimulateRoom(const sim::RoomSpec& spec, int threads = 0);
 
-// Writes the dataset folder of DESIGN.md §5 (raw data, calibration, mapped
+// Writes the dataset folder of docs/file-formats.md (raw data, calibration, mapped
 // cloud, truth). Refuses a non-empty folder unless overwrite.
 bool WriteSimulatedRoom(const SimulatedRoom& room, const std::filesystem::path& dir, bool overwrite,
                         std::string* error);

@@ -1,6 +1,6 @@
 // Accuracy thresholds for ctest regressions: one committed file
 // (tests/accuracy/thresholds.yaml, schema thermo-thresholds/1) holds, per
-// pipeline variant, a bound per DESIGN.md §9 metric ("min" for rates that must
+// pipeline variant, a bound per docs/metrics.md metric ("min" for rates that must
 // not fall, "max" for errors that must not grow), written from a measured
 // summary minus a stated margin. Checking a suite output folder against it
 // names every metric that fell, by how much, the rooms that pull it down and
@@ -21,7 +21,7 @@ struct Threshold {
   // Role of the suite the bound was measured on (summary.json "role"; empty
   // when the summary has none). Written beside each variant in the file.
   std::string role;
-  std::string metric;  // "<group>.<name>" of DESIGN.md §9, e.g. "windows.recall"
+  std::string metric;  // "<group>.<name>" of docs/metrics.md, e.g. "windows.recall"
   Bound bound = Bound::kMin;
   double value = 0.0;     // the bound itself
   double measured = 0.0;  // the reference value it was derived from (for messages)

@@ -5,7 +5,7 @@
 // walls and floor/ceiling heights), the points of the window's wall inside the
 // true rectangle, their octree subsample of samples_per_window points (as
 // core/src/window_rect.cpp hands to labeling), and the two sufficient
-// statistics of the paper's energies on it (Eq. 5a–5c, DESIGN.md §8):
+// statistics of the paper's energies on it (Eq. 5a–5c, docs/z-math.md):
 //   variance   Σ_j (t_j − μ)² / n
 //   roughness  Σ_j d(x_j, K) / n,  d(x_j, K) = (1/K) Σ_{k ∈ kNN_K(x_j)} |t_j − t_k|
 // with the K nearest spatial (3D) neighbours among the n sampled points (the

@@ -1,5 +1,5 @@
 // The parametric description of a room that the simulator builds a world
-// from. scenarios/ parses scenario files (thermo-scenario/1, DESIGN.md §4) into
+// from. scenarios/ parses scenario files (thermo-scenario/1, docs/scenario-schema.md) into
 // it; sim/ never reads files itself. Lengths in metres, angles in degrees as
 // in the files, temperatures in °C. Positions are in the room frame R (origin at
 // the floor corner of the south and west walls, x along the south wall, z up).
@@ -67,7 +67,7 @@ struct StationSpec {
   double yaw_deg = 0.0;                                       // heading in the world frame W
 };
 
-// Riegl VZ-400 defaults (DESIGN.md §6). Every field is overridable per scenario.
+// Riegl VZ-400 defaults (sim/README.md). Every field is overridable per scenario.
 struct ScannerSpec {
   std::string model = "riegl-vz400";
   double step_deg = 0.2;  // angular step, both axes (0.04 is a real fine scan)
@@ -81,7 +81,7 @@ struct ScannerSpec {
   bool noise = true;  // false: exact ranges (oracle tests)
 };
 
-// Optris PI160 defaults (DESIGN.md §6).
+// Optris PI160 defaults (sim/README.md).
 struct CameraSpec {
   std::string model = "optris-pi160";
   // Horizontal x vertical field of view, degrees. The default is the 48°×37°

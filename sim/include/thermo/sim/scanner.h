@@ -1,4 +1,4 @@
-// A Riegl VZ-400-like terrestrial laser scanner (DESIGN.md §6): the head turns
+// A Riegl VZ-400-like terrestrial laser scanner (sim/README.md): the head turns
 // 360° about z, the mirror sweeps elevation_max…elevation_min; range noise,
 // per-scan bias, minimum range, reflectance-dependent maximum range, dropouts,
 // glass (returns from the pane or through it) and mixed pixels at depth edges.
@@ -67,7 +67,7 @@ struct ScanOptions {
   double dark_reflectance = 0.1;
   double dark_dropout_max = 0.5;
   // Maximum range max_range_m·sqrt(ρcosθ / reference_reflectance), capped at
-  // max_range_m (VZ-400: 350 m at ≥ 90 %, 160 m at ≥ 20 %, DESIGN.md §6).
+  // max_range_m (VZ-400: 350 m at ≥ 90 %, 160 m at ≥ 20 %, sim/README.md).
   double reference_reflectance = 0.9;
   double reflectance_noise = 0.01;  // 1σ on the reported reflectance (noise on)
   // Mixed pixels: when a sub-ray of the beam footprint (± divergence/2) hits a

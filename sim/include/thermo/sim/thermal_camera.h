@@ -1,4 +1,4 @@
-// An Optris PI160-like thermal camera (DESIGN.md §6): 160×120 pixels, pinhole
+// An Optris PI160-like thermal camera (sim/README.md): 160×120 pixels, pinhole
 // with OpenCV-compatible distortion, blur, NETD noise, per-camera offset,
 // 0.1 °C steps, −20…100 °C, Optris 16-bit raw encoding T = (raw − 1000)/10 °C.
 // Mounted on the scanner head: T_head_camera maps camera-frame points (OpenCV
@@ -54,7 +54,7 @@ Eigen::Vector2d ProjectPoint(const CameraModel& camera, const Eigen::Vector3d& p
 // ProjectPoint's distortion by Newton iteration (converges for the lens presets).
 Eigen::Vector3d PixelRay(const CameraModel& camera, double u, double v);
 
-// Radiometry (DESIGN.md §7). In-band black-body radiance, Planck's law integrated
+// Radiometry (docs/physics-families.md). In-band black-body radiance, Planck's law integrated
 // over 7.5–13 µm (W/(m²·sr)), of a temperature in °C (valid −100…250 °C, clamped).
 double BandRadiance(double celsius);
 // Inverse of BandRadiance: the black-body temperature (°C) of an in-band radiance.

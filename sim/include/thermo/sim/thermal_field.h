@@ -1,4 +1,4 @@
-// The true temperature field over every surface of a room (DESIGN.md §7):
+// The true temperature field over every surface of a room (docs/physics-families.md):
 // walls, floor and ceiling at their interior surface temperature from U-values
 // with thermal bridges, window glass from the glazing U-value, cold air below
 // open windows, leaks on damaged windows, heaters and devices. The windows'
@@ -67,7 +67,7 @@ struct FlowFamilyParams {
 
 // Every named, documented, overridable parameter of the field models.
 // Temperatures follow T = T_e + f·(T_i − T_e) with the temperature factor
-// f = 1 − U·R_si (DESIGN.md §7) lowered by thermal bridges ("deficits" below are
+// f = 1 − U·R_si (docs/physics-families.md) lowered by thermal bridges ("deficits" below are
 // losses of f, dimensionless); every model is linear in (T_i − T_e), so a
 // cooling season (T_e > T_i) reverses the patterns by itself.
 struct ThermalFieldParams {
@@ -109,7 +109,7 @@ struct ThermalFieldParams {
   // coordinates) and of the wall around it is pulled toward the temperature of the
   // local air stream T_air with a coupling weight C: T = T_base + C·(T_air − T_base).
   // C and T_air are smooth functions of the height and of the lateral distance from
-  // the opening only, so the region has a large but smooth spread (DESIGN.md §7,
+  // the opening only, so the region has a large but smooth spread (docs/physics-families.md,
   // paper §III-C: open windows have a high variance and a smooth distribution).
   // Coupling at the opening: s = max·(cold_air_min_share + (1 − share)·opening).
   double cold_air_open = 0.8;       // max C of a fully open window

@@ -69,7 +69,7 @@ class World {
   const RoomSpec& spec() const;
   const std::vector<Surface>& surfaces() const;
 
-  // T_world_room = Rz(room.yaw_deg), same origin (DESIGN.md §3).
+  // T_world_room = Rz(room.yaw_deg), same origin (docs/frames.md).
   Eigen::Isometry3d T_world_room() const;
   // True pose of station i: origin at the station position (given in R), heading
   // yaw_deg about z in W.
