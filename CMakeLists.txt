@@ -34,6 +34,7 @@ find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 add_library(thermo_nanoflann INTERFACE)
 target_include_directories(thermo_nanoflann SYSTEM INTERFACE ${NANOFLANN_INCLUDE_DIR})
 
+add_subdirectory(base)
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(hw)

@@ -21,9 +21,9 @@
 #include <limits>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "thermo/base/parallel.h"
 #include "thermo/core/energy.h"
 #include "thermo/core/estimators.h"
 #include "thermo/core/exact_z.h"
@@ -116,25 +116,23 @@ void RunCase(benchmark::State& state, WindowLabel label, ZEstimatorKind kind, st
   const int replicates = config.replicates;
   std::vector<ZEstimate> estimates(replicates);
   for (auto _ : state) {
-    std::vector<std::thread> pool;
-    for (int worker = 0; worker < config.threads; ++worker) {
-      pool.emplace_back([&, worker] {
-        for (int r = worker; r < replicates; r += config.threads) {
-          const std::uint64_t seed = 7919ull * static_cast<std::uint64_t>(n) + r;
-          if (kind == ZEstimatorKind::kPaper) {
-            estimates[r] = EstimatePaperLogZ(kN, setup.log_weight, setup.proposal, n, seed);
-          } else {
-            BoxEstimatorOptions options;
-            options.kind = kind;
-            options.n_samples = n;
-            options.seed = seed;
-            options.replicates = SobolScrambles(n);
-            estimates[r] = EstimateBoxLogZ(kN, setup.log_weight, kBoxWidth, options);
+    thermo::base::ParallelFor(
+        static_cast<std::size_t>(replicates), 1, config.threads,
+        [&](std::size_t first, std::size_t last) {
+          for (int r = static_cast<int>(first); r < static_cast<int>(last); ++r) {
+            const std::uint64_t seed = 7919ull * static_cast<std::uint64_t>(n) + r;
+            if (kind == ZEstimatorKind::kPaper) {
+              estimates[r] = EstimatePaperLogZ(kN, setup.log_weight, setup.proposal, n, seed);
+            } else {
+              BoxEstimatorOptions options;
+              options.kind = kind;
+              options.n_samples = n;
+              options.seed = seed;
+              options.replicates = SobolScrambles(n);
+              estimates[r] = EstimateBoxLogZ(kN, setup.log_weight, kBoxWidth, options);
+            }
           }
-        }
-      });
-    }
-    for (std::thread& thread : pool) thread.join();
+        });
   }
   const bool paper = kind == ZEstimatorKind::kPaper;
   const double exact = paper ? setup.exact_gap : setup.exact_box;

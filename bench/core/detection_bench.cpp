@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "../../tests/core/synthetic_room.h"
+#include "thermo/base/parallel.h"
 #include "thermo/core/detection.h"
 #include "thermo/core/kdtree.h"
 
@@ -64,20 +65,16 @@ void BM_RawKdTreeKnn(benchmark::State& state) {
   for (auto _ : state) {
     const thermo::core::KdTree3f tree(cloud.points_data);
     const std::size_t n = cloud.size();
-    const unsigned workers = std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> pool;
-    std::vector<double> sums(workers, 0.0);
-    for (unsigned w = 0; w < workers; ++w) {
-      pool.emplace_back([&, w] {
-        thermo::core::KdTree3f::Index indices[12];
-        float distances[12];
-        for (std::size_t i = w; i < n; i += workers) {
-          tree.Knn(cloud.points_data[i], 12, indices, distances);
-          sums[w] += distances[11];
-        }
-      });
-    }
-    for (auto& t : pool) t.join();
+    constexpr std::size_t kChunk = 4096;
+    std::vector<double> sums((n + kChunk - 1) / kChunk, 0.0);
+    thermo::base::ParallelFor(n, kChunk, 0, [&](std::size_t begin, std::size_t end) {
+      thermo::core::KdTree3f::Index indices[12];
+      float distances[12];
+      for (std::size_t i = begin; i < end; ++i) {
+        tree.Knn(cloud.points_data[i], 12, indices, distances);
+        sums[begin / kChunk] += distances[11];
+      }
+    });
     benchmark::DoNotOptimize(sums.data());
   }
   state.counters["points_per_s"] = benchmark::Counter(

@@ -44,6 +44,7 @@
 #include <thread>
 #include <vector>
 
+#include "thermo/base/parallel.h"
 #include "thermo/sim/room_spec.h"
 #include "thermo/sim/scanner.h"
 #include "thermo/sim/world.h"
@@ -195,18 +196,9 @@ const BenchRays& Rays() {
 // Runs `column_fn(c)` for every band column c in chunks on `threads` threads.
 template <typename ColumnFn>
 void ForColumns(int threads, const ColumnFn& column_fn) {
-  std::atomic<std::uint32_t> next{0};
-  auto worker = [&]() {
-    for (;;) {
-      const std::uint32_t chunk = next.fetch_add(kChunk);
-      if (chunk >= kColumns) return;
-      for (std::uint32_t c = chunk; c < std::min(kColumns, chunk + kChunk); ++c) column_fn(c);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  thermo::base::ParallelFor(kColumns, kChunk, threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) column_fn(static_cast<std::uint32_t>(c));
+  });
 }
 
 // Raw Embree, one coherent rtcIntersect1M stream per column; returns the hits.

@@ -10,12 +10,12 @@
 #include <vector>
 
 #include "estimator_internal.h"
+#include "thermo/base/parallel.h"
 #include "thermo/core/estimators.h"
 
 namespace thermo::core {
 namespace {
 
-using internal::ForEachChunk;
 using internal::LogAccumulator;
 using internal::MixSeed;
 
@@ -34,16 +34,19 @@ ZEstimate UniformEstimate(int n, const LogWeightFn& log_weight, double box_width
                           const BoxEstimatorOptions& options) {
   const std::int64_t chunks = (options.n_samples + kChunk - 1) / kChunk;
   std::vector<LogAccumulator> partial(chunks);
-  ForEachChunk(chunks, options.threads, [&](std::int64_t chunk) {
-    std::mt19937_64 rng(MixSeed(options.seed, static_cast<std::uint64_t>(chunk)));
-    std::uniform_real_distribution<double> uniform(0.0, box_width);
-    std::vector<double> t(n);
-    const std::int64_t count = std::min(kChunk, options.n_samples - chunk * kChunk);
-    for (std::int64_t s = 0; s < count; ++s) {
-      for (double& value : t) value = uniform(rng);
-      partial[chunk].Add(log_weight(t.data()));
-    }
-  });
+  // One fixed chunk per index (size 1): chunk = begin.
+  base::ParallelFor(
+      static_cast<std::size_t>(chunks), 1, options.threads, [&](std::size_t begin, std::size_t) {
+        const auto chunk = static_cast<std::int64_t>(begin);
+        std::mt19937_64 rng(MixSeed(options.seed, static_cast<std::uint64_t>(chunk)));
+        std::uniform_real_distribution<double> uniform(0.0, box_width);
+        std::vector<double> t(n);
+        const std::int64_t count = std::min(kChunk, options.n_samples - chunk * kChunk);
+        for (std::int64_t s = 0; s < count; ++s) {
+          for (double& value : t) value = uniform(rng);
+          partial[chunk].Add(log_weight(t.data()));
+        }
+      });
   LogAccumulator total;
   for (const LogAccumulator& acc : partial) total.Merge(acc);
   return FromAccumulator(total, n, box_width);
@@ -60,7 +63,9 @@ ZEstimate SobolEstimate(int n, const LogWeightFn& log_weight, double box_width,
     sequences.emplace_back(n, MixSeed(options.seed, 0x50b0100000ull + r));
   }
   std::vector<LogAccumulator> partial(static_cast<std::size_t>(replicates) * chunks_per_replicate);
-  ForEachChunk(static_cast<std::int64_t>(partial.size()), options.threads, [&](std::int64_t chunk) {
+  // One fixed chunk per index (size 1): chunk = begin.
+  base::ParallelFor(partial.size(), 1, options.threads, [&](std::size_t begin, std::size_t) {
+    const auto chunk = static_cast<std::int64_t>(begin);
     const int replicate = static_cast<int>(chunk / chunks_per_replicate);
     const std::int64_t first = (chunk % chunks_per_replicate) * kChunk;
     const std::int64_t count = std::min(kChunk, per_replicate - first);
@@ -119,39 +124,42 @@ ZEstimate AisEstimate(int n, const LogWeightFn& log_weight, double box_width,
   constexpr std::int64_t kChains = 64;
   const std::int64_t chunks = (chains + kChains - 1) / kChains;
   std::vector<LogAccumulator> partial(chunks);
-  ForEachChunk(chunks, options.threads, [&](std::int64_t chunk) {
-    std::vector<double> t(n);
-    std::vector<double> proposal(n);
-    const std::int64_t first = chunk * kChains;
-    const std::int64_t last = std::min(chains, first + kChains);
-    for (std::int64_t chain = first; chain < last; ++chain) {
-      std::mt19937_64 rng(MixSeed(options.seed, 0xa150000000ull + chain));
-      std::uniform_real_distribution<double> uniform(0.0, 1.0);
-      std::normal_distribution<double> normal(0.0, 1.0);
-      for (double& value : t) value = box_width * uniform(rng);
-      double current = log_weight(t.data());
-      double log_ais_weight = 0.0;
-      for (int k = 1; k <= temperatures; ++k) {
-        if (!(current > -std::numeric_limits<double>::infinity())) {
-          log_ais_weight = -std::numeric_limits<double>::infinity();
-          break;
-        }
-        log_ais_weight += (beta[k] - beta[k - 1]) * current;
-        if (k == temperatures) break;
-        const double step = wide_step + (narrow_step - wide_step) * std::sqrt(beta[k]);
-        for (int s = 0; s < steps; ++s) {
-          for (int j = 0; j < n; ++j) proposal[j] = Fold(t[j] + step * normal(rng), box_width);
-          const double candidate = log_weight(proposal.data());
-          const double log_accept = beta[k] * (candidate - current);
-          if (log_accept >= 0.0 || std::log(uniform(rng)) < log_accept) {
-            t.swap(proposal);
-            current = candidate;
+  // One fixed chunk per index (size 1): chunk = begin.
+  base::ParallelFor(
+      static_cast<std::size_t>(chunks), 1, options.threads, [&](std::size_t begin, std::size_t) {
+        const auto chunk = static_cast<std::int64_t>(begin);
+        std::vector<double> t(n);
+        std::vector<double> proposal(n);
+        const std::int64_t first = chunk * kChains;
+        const std::int64_t last = std::min(chains, first + kChains);
+        for (std::int64_t chain = first; chain < last; ++chain) {
+          std::mt19937_64 rng(MixSeed(options.seed, 0xa150000000ull + chain));
+          std::uniform_real_distribution<double> uniform(0.0, 1.0);
+          std::normal_distribution<double> normal(0.0, 1.0);
+          for (double& value : t) value = box_width * uniform(rng);
+          double current = log_weight(t.data());
+          double log_ais_weight = 0.0;
+          for (int k = 1; k <= temperatures; ++k) {
+            if (!(current > -std::numeric_limits<double>::infinity())) {
+              log_ais_weight = -std::numeric_limits<double>::infinity();
+              break;
+            }
+            log_ais_weight += (beta[k] - beta[k - 1]) * current;
+            if (k == temperatures) break;
+            const double step = wide_step + (narrow_step - wide_step) * std::sqrt(beta[k]);
+            for (int s = 0; s < steps; ++s) {
+              for (int j = 0; j < n; ++j) proposal[j] = Fold(t[j] + step * normal(rng), box_width);
+              const double candidate = log_weight(proposal.data());
+              const double log_accept = beta[k] * (candidate - current);
+              if (log_accept >= 0.0 || std::log(uniform(rng)) < log_accept) {
+                t.swap(proposal);
+                current = candidate;
+              }
+            }
           }
+          partial[chunk].Add(log_ais_weight);
         }
-      }
-      partial[chunk].Add(log_ais_weight);
-    }
-  });
+      });
   LogAccumulator total;
   for (const LogAccumulator& acc : partial) total.Merge(acc);
   ZEstimate estimate = FromAccumulator(total, n, box_width);

@@ -1,13 +1,11 @@
-// Shared internals of the Z estimators: log-space weight accumulation, seed
-// derivation and the fixed-chunk parallel loop that keeps results identical
-// for every thread count.
+// Shared internals of the Z estimators: log-space weight accumulation and seed
+// derivation (the parallel loop is thermo/base/parallel.h).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <thread>
 #include <vector>
 
 namespace thermo::core::internal {
@@ -70,25 +68,5 @@ struct LogAccumulator {
   }
   double Ess() const { return sum_sq > 0.0 ? sum * sum / sum_sq : 0.0; }
 };
-
-// Runs body(chunk) for chunk = 0..num_chunks−1 on up to `threads` threads with
-// a fixed chunk-to-thread assignment; bodies write only to their own chunk.
-template <class Body>
-void ForEachChunk(std::int64_t num_chunks, int threads, const Body& body) {
-  const int workers =
-      static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(threads, num_chunks)));
-  if (workers == 1) {
-    for (std::int64_t chunk = 0; chunk < num_chunks; ++chunk) body(chunk);
-    return;
-  }
-  std::vector<std::thread> pool;
-  pool.reserve(workers);
-  for (int worker = 0; worker < workers; ++worker) {
-    pool.emplace_back([&, worker] {
-      for (std::int64_t chunk = worker; chunk < num_chunks; chunk += workers) body(chunk);
-    });
-  }
-  for (std::thread& thread : pool) thread.join();
-}
 
 }  // namespace thermo::core::internal

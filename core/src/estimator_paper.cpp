@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "estimator_internal.h"
+#include "thermo/base/parallel.h"
 #include "thermo/core/estimators.h"
 
 namespace thermo::core {
 namespace {
 
-using internal::ForEachChunk;
 using internal::LogAccumulator;
 using internal::MixSeed;
 
@@ -135,40 +135,43 @@ ZEstimate EstimatePaperLogZ(int n, const LogWeightFn& log_weight, const PaperPro
   const std::int64_t chunks = (n_samples + kChunk - 1) / kChunk;
   std::vector<LogAccumulator> full(chunks);
   std::vector<LogAccumulator> gap(chunks);
-  ForEachChunk(chunks, threads, [&](std::int64_t chunk) {
-    std::mt19937_64 rng(MixSeed(seed, 0x9a9e700000ull + chunk));
-    std::normal_distribution<double> normal(0.0, 1.0);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    std::vector<double> x(clusters);
-    std::vector<double> r(clusters, 0.0);
-    std::vector<double> t(n);
-    const std::int64_t count = std::min(kChunk, n_samples - chunk * kChunk);
-    for (std::int64_t s = 0; s < count; ++s) {
-      // Eq. 8: X_0 ~ N(k, σ²), X_i = X_{i−1} + W·r_i, r_i ~ N(0, σ²).
-      const double z0 = normal(rng);
-      x[0] = proposal.k + sigma * z0;
-      const double log_p_x0 = -0.5 * z0 * z0 - log_norm;
-      double log_p_steps = 0.0;  // Eq. 9–10: Π N(r_i; 0, σ²), the density of r
-      for (int i = 1; i < clusters; ++i) {
-        const double z = normal(rng);
-        r[i] = sigma * z;
-        x[i] = x[i - 1] + proposal.step_weight * r[i];
-        log_p_steps += -0.5 * z * z - log_norm;
-      }
-      for (int j = 0; j < n; ++j) {
-        const int i = proposal.cluster[j];
-        if (!proposal.per_point || i == 0) {
-          t[j] = x[i];
-        } else {
-          // Eq. 11: p_j = X_{i−1} + W2·U(0,1)·r, one uniform per point.
-          t[j] = x[i - 1] + proposal.roughness_weight * uniform(rng) * r[i];
-        }
-      }
-      const double log_f = log_weight(t.data());
-      full[chunk].Add(log_f - log_p_x0 - log_p_steps);
-      gap[chunk].Add(log_f - log_p_steps);
-    }
-  });
+  // One fixed chunk per index (size 1): chunk = begin.
+  base::ParallelFor(static_cast<std::size_t>(chunks), 1, threads,
+                    [&](std::size_t begin, std::size_t) {
+                      const auto chunk = static_cast<std::int64_t>(begin);
+                      std::mt19937_64 rng(MixSeed(seed, 0x9a9e700000ull + chunk));
+                      std::normal_distribution<double> normal(0.0, 1.0);
+                      std::uniform_real_distribution<double> uniform(0.0, 1.0);
+                      std::vector<double> x(clusters);
+                      std::vector<double> r(clusters, 0.0);
+                      std::vector<double> t(n);
+                      const std::int64_t count = std::min(kChunk, n_samples - chunk * kChunk);
+                      for (std::int64_t s = 0; s < count; ++s) {
+                        // Eq. 8: X_0 ~ N(k, σ²), X_i = X_{i−1} + W·r_i, r_i ~ N(0, σ²).
+                        const double z0 = normal(rng);
+                        x[0] = proposal.k + sigma * z0;
+                        const double log_p_x0 = -0.5 * z0 * z0 - log_norm;
+                        double log_p_steps = 0.0;  // Eq. 9–10: Π N(r_i; 0, σ²), the density of r
+                        for (int i = 1; i < clusters; ++i) {
+                          const double z = normal(rng);
+                          r[i] = sigma * z;
+                          x[i] = x[i - 1] + proposal.step_weight * r[i];
+                          log_p_steps += -0.5 * z * z - log_norm;
+                        }
+                        for (int j = 0; j < n; ++j) {
+                          const int i = proposal.cluster[j];
+                          if (!proposal.per_point || i == 0) {
+                            t[j] = x[i];
+                          } else {
+                            // Eq. 11: p_j = X_{i−1} + W2·U(0,1)·r, one uniform per point.
+                            t[j] = x[i - 1] + proposal.roughness_weight * uniform(rng) * r[i];
+                          }
+                        }
+                        const double log_f = log_weight(t.data());
+                        full[chunk].Add(log_f - log_p_x0 - log_p_steps);
+                        gap[chunk].Add(log_f - log_p_steps);
+                      }
+                    });
   LogAccumulator total_full;
   LogAccumulator total_gap;
   for (std::int64_t c = 0; c < chunks; ++c) {

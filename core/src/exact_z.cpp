@@ -8,7 +8,8 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
+
+#include "thermo/base/parallel.h"
 
 namespace thermo::core {
 namespace {
@@ -171,20 +172,9 @@ ShiftQuotientIntegrals ExactShiftQuotient(int d, const LogWeightFn& log_weight, 
     sums[index] = acc;
   };
 
-  const int workers = std::max(1, std::min<int>(threads, static_cast<int>(orderings.size())));
-  if (workers == 1) {
-    for (std::size_t index = 0; index < orderings.size(); ++index) integrate_ordering(index);
-  } else {
-    std::vector<std::thread> pool;
-    for (int worker = 0; worker < workers; ++worker) {
-      pool.emplace_back([&, worker] {
-        for (std::size_t index = worker; index < orderings.size(); index += workers) {
-          integrate_ordering(index);
-        }
-      });
-    }
-    for (std::thread& thread : pool) thread.join();
-  }
+  // One ordering per chunk; each writes only its own sums.
+  base::ParallelFor(orderings.size(), 1, std::max(1, threads),
+                    [&](std::size_t begin, std::size_t) { integrate_ordering(begin); });
   OrderingSums total;
   for (const OrderingSums& s : sums) {  // fixed order: same result for any thread count
     total.mass.Add(s.mass.Value());

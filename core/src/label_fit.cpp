@@ -4,16 +4,14 @@
 // recomputed exactly-for-structure from per-window Sobol' statistics.
 #include "thermo/core/label_fit.h"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <stdexcept>
-#include <thread>
+#include <utility>
 
-#include "estimator_internal.h"
+#include "cross_entropy_fit.h"
 
 namespace thermo::core {
 namespace {
@@ -63,35 +61,6 @@ LabelTerms TermsFor(int label, const double* alpha, double s2, double r, int n, 
   }
   return terms;
 }
-
-// Ceres adapter: the objective over the free parameters (Δ optionally held
-// fixed) plus the Gaussian prior around the starting point.
-class FitFunction final : public ceres::FirstOrderFunction {
- public:
-  // free: indices of x that Ceres varies; the others stay at x0.
-  FitFunction(const LabelFitObjective* objective, std::array<double, kN> x0, std::vector<int> free,
-              double prior_weight)
-      : objective_(objective), x0_(x0), free_(std::move(free)), prior_weight_(prior_weight) {}
-  int NumParameters() const override { return static_cast<int>(free_.size()); }
-  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
-    std::array<double, kN> x = x0_;
-    for (std::size_t k = 0; k < free_.size(); ++k) x[free_[k]] = parameters[k];
-    std::array<double, kN> full_gradient{};
-    *cost = objective_->Evaluate(x.data(), gradient != nullptr ? full_gradient.data() : nullptr);
-    for (std::size_t k = 0; k < free_.size(); ++k) {
-      const double d = parameters[k] - x0_[free_[k]];
-      *cost += 0.5 * prior_weight_ * d * d;
-      if (gradient != nullptr) gradient[k] = full_gradient[free_[k]] + prior_weight_ * d;
-    }
-    return std::isfinite(*cost);
-  }
-
- private:
-  const LabelFitObjective* objective_;
-  std::array<double, kN> x0_;
-  std::vector<int> free_;
-  double prior_weight_;
-};
 
 }  // namespace
 
@@ -201,66 +170,25 @@ LabelFitObjective::LabelFitObjective(const std::vector<LabelTrainingWindow>& win
       threads_(options.threads) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  const std::size_t count = windows.size();
-  std::vector<Window> prepared(count);
-  std::vector<char> usable(count, 0);
-  // Each window is prepared independently from its own seed, so the split over
-  // threads does not change anything.
-  auto prepare = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const LabelTrainingWindow& source = windows[i];
-      if (source.points.size() != source.temperature_c.size()) continue;
-      std::vector<Eigen::Vector3f> points;
-      std::vector<double> t;
-      for (std::size_t j = 0; j < source.points.size(); ++j) {
-        if (std::isfinite(source.temperature_c[j]) && source.points[j].allFinite()) {
-          points.push_back(source.points[j]);
-          t.push_back(source.temperature_c[j]);
-        }
-      }
-      const int n = static_cast<int>(t.size());
-      if (n < options.k_neighbours + 1) continue;
-      const NeighbourGraph graph = BuildNeighbourGraph(points, options.k_neighbours);
-      const EnergyTerms terms = ComputeEnergyTerms(graph, t.data());
-      if (!(terms.variance_sum > 0.0) || !(terms.roughness_sum > 0.0)) continue;
-      Window& window = prepared[i];
-      window.n = n;
-      window.label = static_cast<int>(source.label);
-      window.variance_sum = terms.variance_sum;
-      window.roughness_sum = terms.roughness_sum;
-      window.unit_variance_sum.resize(options.fit_samples);
-      window.unit_roughness_sum.resize(options.fit_samples);
-      const SobolSequence sobol(n, internal::MixSeed(options.seed, i));
-      std::vector<double> u(n);
-      for (int m = 0; m < options.fit_samples; ++m) {
-        sobol.Point(static_cast<std::uint64_t>(m), u.data());
-        const EnergyTerms unit = ComputeEnergyTerms(graph, u.data());
-        window.unit_variance_sum[m] = unit.variance_sum;
-        window.unit_roughness_sum[m] = unit.roughness_sum;
-      }
-      usable[i] = 1;
-    }
-  };
-  const std::size_t workers =
-      std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads_), count));
-  if (workers == 1) {
-    prepare(0, count);
-  } else {
-    std::vector<std::thread> pool;
-    const std::size_t chunk = (count + workers - 1) / workers;
-    for (std::size_t w = 0; w < workers; ++w) {
-      const std::size_t begin = std::min(count, w * chunk);
-      const std::size_t end = std::min(count, begin + chunk);
-      pool.emplace_back([&prepare, begin, end] { prepare(begin, end); });
-    }
-    for (std::thread& thread : pool) thread.join();
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    if (usable[i]) {
-      windows_.push_back(std::move(prepared[i]));
-    } else {
+  internal::SobolWindowOptions prepare;
+  prepare.k_neighbours = options.k_neighbours;
+  prepare.fit_samples = options.fit_samples;
+  prepare.seed = options.seed;
+  prepare.require_positive_terms = true;
+  prepare.threads = threads_;
+  for (internal::SobolWindow& source : internal::PrepareSobolWindows(windows, prepare)) {
+    if (!source.usable) {
       ++skipped_;
+      continue;
     }
+    Window window;
+    window.n = source.n;
+    window.label = source.label;
+    window.variance_sum = source.variance_sum;
+    window.roughness_sum = source.roughness_sum;
+    window.unit_variance_sum = std::move(source.unit_variance_sum);
+    window.unit_roughness_sum = std::move(source.unit_roughness_sum);
+    windows_.push_back(std::move(window));
   }
 }
 
@@ -316,64 +244,13 @@ double LabelFitObjective::WindowLoss(const Window& window, const double* x, doub
       d_score[label][kLogBox] = mean_box / sum_w;
     }
   }
-  const double max_score = *std::max_element(score.begin(), score.end());
-  double total = 0.0;
-  for (double s : score) total += std::exp(s - max_score);
-  const double log_total = max_score + std::log(total);
-  if (log_posterior != nullptr) {
-    for (int label = 0; label < kNumLabels; ++label) {
-      (*log_posterior)[label] = score[label] - log_total;
-    }
-  }
-  if (gradient != nullptr) {
-    for (int label = 0; label < kNumLabels; ++label) {
-      const double coefficient =
-          std::exp(score[label] - log_total) - (label == window.label ? 1.0 : 0.0);
-      for (int k = 0; k < kNumParams; ++k) gradient[k] += coefficient * d_score[label][k];
-    }
-  }
-  return log_total - score[window.label];
+  return internal::CrossEntropy(score, d_score, window.label, gradient, log_posterior);
 }
 
 double LabelFitObjective::Evaluate(const double* x, double* gradient) const {
-  const std::size_t count = windows_.size();
-  if (count == 0) return std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> loss(count, 0.0);
-  std::vector<std::array<double, kNumParams>> grad(count);
-  auto body = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      grad[i].fill(0.0);
-      loss[i] = WindowLoss(windows_[i], x, gradient != nullptr ? grad[i].data() : nullptr, nullptr);
-    }
-  };
-  const std::size_t workers = std::max<std::size_t>(
-      1, std::min<std::size_t>(static_cast<std::size_t>(threads_), count / 8 + 1));
-  if (workers == 1) {
-    body(0, count);
-  } else {
-    std::vector<std::thread> pool;
-    const std::size_t chunk = (count + workers - 1) / workers;
-    for (std::size_t w = 0; w < workers; ++w) {
-      const std::size_t begin = std::min(count, w * chunk);
-      const std::size_t end = std::min(count, begin + chunk);
-      pool.emplace_back([&body, begin, end] { body(begin, end); });
-    }
-    for (std::thread& thread : pool) thread.join();
-  }
-  // Reduction in window order: independent of the thread count.
-  double total = 0.0;
-  if (gradient != nullptr) std::fill(gradient, gradient + kNumParams, 0.0);
-  for (std::size_t i = 0; i < count; ++i) {
-    total += loss[i];
-    if (gradient != nullptr) {
-      for (int k = 0; k < kNumParams; ++k) gradient[k] += grad[i][k];
-    }
-  }
-  const double scale = 1.0 / static_cast<double>(count);
-  if (gradient != nullptr) {
-    for (int k = 0; k < kNumParams; ++k) gradient[k] *= scale;
-  }
-  return total * scale;
+  return internal::MeanWindowLoss<kNumParams>(
+      windows_.size(), threads_,
+      [&](std::size_t i, double* g) { return WindowLoss(windows_[i], x, g, nullptr); }, gradient);
 }
 
 std::array<double, kNumLabels> LabelFitObjective::LogPosterior(int i, const double* x) const {
@@ -408,24 +285,13 @@ LabelFitResult FitLabelParams(const std::vector<LabelTrainingWindow>& windows,
       free.push_back(6);
     }
     if (options.fit_box_width) free.push_back(kLogBox);
-    std::vector<double> parameters;
-    for (int k : free) parameters.push_back(x0[k]);
     result.initial_log_loss = objective.Evaluate(x0.data(), nullptr);
-    ceres::GradientProblem problem(new FitFunction(&objective, x0, free, options.prior_weight));
-    ceres::GradientProblemSolver::Options solver;
-    solver.line_search_direction_type = ceres::LBFGS;
-    solver.max_num_iterations = options.max_iterations;
-    solver.function_tolerance = 1e-10;
-    solver.gradient_tolerance = 1e-9;
-    solver.parameter_tolerance = 1e-10;
-    solver.logging_type = ceres::SILENT;
-    ceres::GradientProblemSolver::Summary summary;
-    ceres::Solve(solver, problem, parameters.data(), &summary);
-    std::array<double, kN> x = x0;
-    for (std::size_t k = 0; k < free.size(); ++k) x[free[k]] = parameters[k];
-    result.solver_report = summary.BriefReport();
-    result.iterations = static_cast<int>(summary.iterations.size());
-    if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) {
+    const internal::CrossEntropyMinimum<kN> minimum = internal::MinimizeCrossEntropy(
+        objective, x0, free, options.prior_weight, options.max_iterations);
+    const std::array<double, kN>& x = minimum.x;
+    result.solver_report = minimum.report;
+    result.iterations = minimum.iterations;
+    if (!minimum.usable) {
       result.failure = "label fit: Ceres found no usable solution: " + result.solver_report;
       return result;
     }

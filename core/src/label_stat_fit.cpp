@@ -3,16 +3,14 @@
 // equal priors) over labelled windows, log Z_L on the box recomputed for every
 // parameter vector from per-window Sobol' statistics, Ceres L-BFGS with an
 // analytic gradient.
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <stdexcept>
-#include <thread>
+#include <utility>
 
-#include "estimator_internal.h"
+#include "cross_entropy_fit.h"
 #include "thermo/core/label_fit.h"
 
 namespace thermo::core {
@@ -21,42 +19,6 @@ namespace {
 constexpr int kP = LogStatFitObjective::kNumParams;
 constexpr int kBox = LogStatFitObjective::kLogBoxWidth;
 constexpr double kMinWidth = 0.05;
-
-// Finite points and temperatures of a window.
-int FiniteWindow(const LabelTrainingWindow& source, std::vector<Eigen::Vector3f>* points,
-                 std::vector<double>* t) {
-  points->clear();
-  t->clear();
-  if (source.points.size() != source.temperature_c.size()) return 0;
-  // The samples in the room's frame, as LabelWindow gives them to this model.
-  const double factor = source.frame.sign / source.frame.scale_k;
-  for (std::size_t j = 0; j < source.points.size(); ++j) {
-    if (std::isfinite(source.temperature_c[j]) && source.points[j].allFinite()) {
-      points->push_back(source.points[j]);
-      t->push_back(factor * source.temperature_c[j]);
-    }
-  }
-  return static_cast<int>(t->size());
-}
-
-// Runs body(begin, end) over [0, count) in fixed chunks on up to `threads` threads.
-template <typename Body>
-void ParallelChunks(std::size_t count, int threads, const Body& body) {
-  const std::size_t workers =
-      std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads), count));
-  if (workers == 1) {
-    body(std::size_t{0}, count);
-    return;
-  }
-  std::vector<std::thread> pool;
-  const std::size_t chunk = (count + workers - 1) / workers;
-  for (std::size_t w = 0; w < workers; ++w) {
-    const std::size_t begin = std::min(count, w * chunk);
-    const std::size_t end = std::min(count, begin + chunk);
-    pool.emplace_back([&body, begin, end] { body(begin, end); });
-  }
-  for (std::thread& thread : pool) thread.join();
-}
 
 // Student-t energy (label_model.h) of features (a, b) for label parameters
 // p = (m, log s, c, log w) and its derivatives: d_params[0..4) by p, d_a and
@@ -79,32 +41,6 @@ double EnergyAndDerivatives(const double* p, double nu, double a, double b, doub
   }
   return 0.5 * nu * (std::log1p(za * za / nu) + std::log1p(zb * zb / nu));
 }
-
-class StatFitFunction final : public ceres::FirstOrderFunction {
- public:
-  StatFitFunction(const LogStatFitObjective* objective, std::array<double, kP> x0,
-                  std::vector<int> free, double prior_weight)
-      : objective_(objective), x0_(x0), free_(std::move(free)), prior_weight_(prior_weight) {}
-  int NumParameters() const override { return static_cast<int>(free_.size()); }
-  bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
-    std::array<double, kP> x = x0_;
-    for (std::size_t k = 0; k < free_.size(); ++k) x[free_[k]] = parameters[k];
-    std::array<double, kP> full_gradient{};
-    *cost = objective_->Evaluate(x.data(), gradient != nullptr ? full_gradient.data() : nullptr);
-    for (std::size_t k = 0; k < free_.size(); ++k) {
-      const double d = parameters[k] - x0_[free_[k]];
-      *cost += 0.5 * prior_weight_ * d * d;
-      if (gradient != nullptr) gradient[k] = full_gradient[free_[k]] + prior_weight_ * d;
-    }
-    return std::isfinite(*cost);
-  }
-
- private:
-  const LogStatFitObjective* objective_;
-  std::array<double, kP> x0_;
-  std::vector<int> free_;
-  double prior_weight_;
-};
 
 }  // namespace
 
@@ -140,7 +76,7 @@ LogStatModel MomentStartModel(const std::vector<LabelTrainingWindow>& windows, i
   std::vector<Eigen::Vector3f> points;
   std::vector<double> t;
   for (const LabelTrainingWindow& window : windows) {
-    const int n = FiniteWindow(window, &points, &t);
+    const int n = internal::FiniteWindowSamples(window, true, &points, &t);
     if (n < k_neighbours + 1) continue;
     const NeighbourGraph graph = BuildNeighbourGraph(points, k_neighbours);
     const LogStatFeatures f = ComputeLogStatFeatures(ComputeEnergyTerms(graph, t.data()), n, base);
@@ -275,43 +211,32 @@ LogStatFitObjective::LogStatFitObjective(const std::vector<LabelTrainingWindow>&
       threads_(options.threads) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(error);
-  const std::size_t count = windows.size();
-  std::vector<Window> prepared(count);
-  std::vector<char> usable(count, 0);
-  // Each window is prepared from its own seed: the split over threads changes nothing.
-  ParallelChunks(count, threads_, [&](std::size_t begin, std::size_t end) {
-    std::vector<Eigen::Vector3f> points;
-    std::vector<double> t;
-    for (std::size_t i = begin; i < end; ++i) {
-      const int n = FiniteWindow(windows[i], &points, &t);
-      if (n < options.k_neighbours + 1) continue;
-      const NeighbourGraph graph = BuildNeighbourGraph(points, options.k_neighbours);
-      const EnergyTerms terms = ComputeEnergyTerms(graph, t.data());
-      Window& window = prepared[i];
-      window.n = n;
-      window.label = static_cast<int>(windows[i].label);
-      window.context = windows[i].context;
-      window.variance = terms.variance_sum / n;
-      window.roughness = terms.roughness_sum / n;
-      window.unit_variance.resize(options.fit_samples);
-      window.unit_roughness.resize(options.fit_samples);
-      const SobolSequence sobol(n, internal::MixSeed(options.seed, i));
-      std::vector<double> u(n);
-      for (int m = 0; m < options.fit_samples; ++m) {
-        sobol.Point(static_cast<std::uint64_t>(m), u.data());
-        const EnergyTerms unit = ComputeEnergyTerms(graph, u.data());
-        window.unit_variance[m] = unit.variance_sum / n;
-        window.unit_roughness[m] = unit.roughness_sum / n;
-      }
-      usable[i] = 1;
-    }
-  });
-  for (std::size_t i = 0; i < count; ++i) {
-    if (usable[i]) {
-      windows_.push_back(std::move(prepared[i]));
-    } else {
+  internal::SobolWindowOptions prepare;
+  prepare.k_neighbours = options.k_neighbours;
+  prepare.fit_samples = options.fit_samples;
+  prepare.seed = options.seed;
+  prepare.in_frame = true;
+  prepare.threads = threads_;
+  std::vector<internal::SobolWindow> prepared = internal::PrepareSobolWindows(windows, prepare);
+  for (std::size_t i = 0; i < prepared.size(); ++i) {
+    internal::SobolWindow& source = prepared[i];
+    if (!source.usable) {
       ++skipped_;
+      continue;
     }
+    // The statistics per point: S2/n and R/n.
+    const int n = source.n;
+    Window window;
+    window.n = n;
+    window.label = source.label;
+    window.context = windows[i].context;
+    window.variance = source.variance_sum / n;
+    window.roughness = source.roughness_sum / n;
+    window.unit_variance = std::move(source.unit_variance_sum);
+    window.unit_roughness = std::move(source.unit_roughness_sum);
+    for (double& value : window.unit_variance) value /= n;
+    for (double& value : window.unit_roughness) value /= n;
+    windows_.push_back(std::move(window));
   }
 }
 
@@ -416,49 +341,13 @@ double LogStatFitObjective::WindowLoss(const Window& window, const double* x, do
       }
     }
   }
-  const double max_score = *std::max_element(score.begin(), score.end());
-  double total = 0.0;
-  for (double s : score) total += std::exp(s - max_score);
-  const double log_total = max_score + std::log(total);
-  if (log_posterior != nullptr) {
-    for (int label = 0; label < kNumLabels; ++label)
-      (*log_posterior)[label] = score[label] - log_total;
-  }
-  if (gradient != nullptr) {
-    for (int label = 0; label < kNumLabels; ++label) {
-      const double coefficient =
-          std::exp(score[label] - log_total) - (label == window.label ? 1.0 : 0.0);
-      for (int k = 0; k < kP; ++k) gradient[k] += coefficient * d_score[label][k];
-    }
-  }
-  return log_total - score[window.label];
+  return internal::CrossEntropy(score, d_score, window.label, gradient, log_posterior);
 }
 
 double LogStatFitObjective::Evaluate(const double* x, double* gradient) const {
-  const std::size_t count = windows_.size();
-  if (count == 0) return std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> loss(count, 0.0);
-  std::vector<std::array<double, kP>> grad(count);
-  ParallelChunks(count, threads_, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      grad[i].fill(0.0);
-      loss[i] = WindowLoss(windows_[i], x, gradient != nullptr ? grad[i].data() : nullptr, nullptr);
-    }
-  });
-  // Reduction in window order: independent of the thread count.
-  double total = 0.0;
-  if (gradient != nullptr) std::fill(gradient, gradient + kP, 0.0);
-  for (std::size_t i = 0; i < count; ++i) {
-    total += loss[i];
-    if (gradient != nullptr) {
-      for (int k = 0; k < kP; ++k) gradient[k] += grad[i][k];
-    }
-  }
-  const double scale = 1.0 / static_cast<double>(count);
-  if (gradient != nullptr) {
-    for (int k = 0; k < kP; ++k) gradient[k] *= scale;
-  }
-  return total * scale;
+  return internal::MeanWindowLoss<kP>(
+      windows_.size(), threads_,
+      [&](std::size_t i, double* g) { return WindowLoss(windows_[i], x, g, nullptr); }, gradient);
 }
 
 std::array<double, kNumLabels> LogStatFitObjective::LogPosterior(int i, const double* x) const {
@@ -513,24 +402,13 @@ LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows
         free.push_back(LogStatFitObjective::kLogitSecondWeight);
       }
     }
-    std::vector<double> parameters;
-    for (int k : free) parameters.push_back(x0[k]);
     result.initial_log_loss = objective.Evaluate(x0.data(), nullptr);
-    ceres::GradientProblem problem(new StatFitFunction(&objective, x0, free, options.prior_weight));
-    ceres::GradientProblemSolver::Options solver;
-    solver.line_search_direction_type = ceres::LBFGS;
-    solver.max_num_iterations = options.max_iterations;
-    solver.function_tolerance = 1e-10;
-    solver.gradient_tolerance = 1e-9;
-    solver.parameter_tolerance = 1e-10;
-    solver.logging_type = ceres::SILENT;
-    ceres::GradientProblemSolver::Summary summary;
-    ceres::Solve(solver, problem, parameters.data(), &summary);
-    std::array<double, kP> x = x0;
-    for (std::size_t k = 0; k < free.size(); ++k) x[free[k]] = parameters[k];
-    result.solver_report = summary.BriefReport();
-    result.iterations = static_cast<int>(summary.iterations.size());
-    if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost)) {
+    const internal::CrossEntropyMinimum<kP> minimum = internal::MinimizeCrossEntropy(
+        objective, x0, free, options.prior_weight, options.max_iterations);
+    const std::array<double, kP>& x = minimum.x;
+    result.solver_report = minimum.report;
+    result.iterations = minimum.iterations;
+    if (!minimum.usable) {
       result.failure = "label model fit: Ceres found no usable solution: " + result.solver_report;
       return result;
     }

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "parallel.h"
+#include "thermo/base/parallel.h"
 #include "thermo/core/kdtree.h"
 
 namespace thermo::core {
@@ -28,7 +28,8 @@ NormalResult EstimateNormals(const std::vector<Eigen::Vector3f>& points,
   if (points.size() < 3) return result;
   const KdTree3f tree(points);
   const std::size_t k = std::min<std::size_t>(options.k_neighbours, points.size());
-  internal::ParallelFor(points.size(), options.threads, [&](std::size_t begin, std::size_t end) {
+  // Fixed chunks of points; every point writes only its own normal.
+  base::ParallelFor(points.size(), 2048, options.threads, [&](std::size_t begin, std::size_t end) {
     std::vector<KdTree3f::Index> neighbours(k);
     std::vector<float> squared_distances(k);
     for (std::size_t i = begin; i < end; ++i) {

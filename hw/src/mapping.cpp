@@ -13,7 +13,7 @@
 #include <numeric>
 #include <utility>
 
-#include "parallel.h"
+#include "thermo/base/parallel.h"
 #include "thermo/hw/camera_projection.h"
 #include "thermo/hw/palette.h"
 #include "thermo/hw/threedtk.h"
@@ -185,16 +185,16 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
   }
   for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
     const StationData& station = dataset.stations[s];
-    internal::ParallelForChunks(station.scan.points_scanner.size(), 8192, options.threads,
-                                [&](std::size_t begin, std::size_t end) {
-                                  for (std::size_t i = begin; i < end; ++i) {
-                                    const std::size_t j = station_begin[s] + i;
-                                    points_data[j] = station.T_data_scanner *
-                                                     station.scan.points_scanner[i].cast<double>();
-                                    cloud.points_data[j] = points_data[j].cast<float>();
-                                    cloud.reflectance[j] = station.scan.reflectance[i];
-                                  }
-                                });
+    base::ParallelFor(station.scan.points_scanner.size(), 8192, options.threads,
+                      [&](std::size_t begin, std::size_t end) {
+                        for (std::size_t i = begin; i < end; ++i) {
+                          const std::size_t j = station_begin[s] + i;
+                          points_data[j] = station.T_data_scanner *
+                                           station.scan.points_scanner[i].cast<double>();
+                          cloud.points_data[j] = points_data[j].cast<float>();
+                          cloud.reflectance[j] = station.scan.reflectance[i];
+                        }
+                      });
   }
   std::vector<ImageView> views;
   for (std::size_t s = 0; s < dataset.stations.size(); ++s)
@@ -217,30 +217,29 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
   // Depth buffers: one per image, built from every point that may colour it.
   if (options.occlusion_test) {
     const int radius = options.splat_radius_px;
-    internal::ParallelForChunks(
-        views.size(), 1, options.threads, [&](std::size_t b, std::size_t e) {
-          for (std::size_t v = b; v < e; ++v) {
-            ImageView& view = views[v];
-            view.depth.assign(static_cast<std::size_t>(calib.width) * calib.height,
-                              std::numeric_limits<float>::infinity());
-            const auto [first, last] = sources(view);
-            for (std::size_t i = first; i < last; ++i) {
-              Eigen::Vector2d uv;
-              double range = 0;
-              if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;
-              const int pu = static_cast<int>(std::lround(uv.x()));
-              const int pv = static_cast<int>(std::lround(uv.y()));
-              for (int dv = -radius; dv <= radius; ++dv)
-                for (int du = -radius; du <= radius; ++du) {
-                  if (du * du + dv * dv > radius * radius + radius) continue;
-                  const int qu = pu + du, qv = pv + dv;
-                  if (qu < 0 || qv < 0 || qu >= calib.width || qv >= calib.height) continue;
-                  float& depth = view.depth[static_cast<std::size_t>(qv) * calib.width + qu];
-                  depth = std::min(depth, static_cast<float>(range));
-                }
+    base::ParallelFor(views.size(), 1, options.threads, [&](std::size_t b, std::size_t e) {
+      for (std::size_t v = b; v < e; ++v) {
+        ImageView& view = views[v];
+        view.depth.assign(static_cast<std::size_t>(calib.width) * calib.height,
+                          std::numeric_limits<float>::infinity());
+        const auto [first, last] = sources(view);
+        for (std::size_t i = first; i < last; ++i) {
+          Eigen::Vector2d uv;
+          double range = 0;
+          if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;
+          const int pu = static_cast<int>(std::lround(uv.x()));
+          const int pv = static_cast<int>(std::lround(uv.y()));
+          for (int dv = -radius; dv <= radius; ++dv)
+            for (int du = -radius; du <= radius; ++du) {
+              if (du * du + dv * dv > radius * radius + radius) continue;
+              const int qu = pu + du, qv = pv + dv;
+              if (qu < 0 || qv < 0 || qu >= calib.width || qv >= calib.height) continue;
+              float& depth = view.depth[static_cast<std::size_t>(qv) * calib.width + qu];
+              depth = std::min(depth, static_cast<float>(range));
             }
-          }
-        });
+        }
+      }
+    });
   }
   // Line-of-sight maps of every station's scanner (for cross-station colouring).
   const bool scan_check = options.cross_station && options.cross_station_scan_check &&
@@ -256,7 +255,7 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
   const Eigen::Vector2d principal(calib.K(0, 2), calib.K(1, 2));
   const double half_diagonal2 = 0.25 * (static_cast<double>(calib.width) * calib.width +
                                         static_cast<double>(calib.height) * calib.height);
-  internal::ParallelForChunks(n, 4096, options.threads, [&](std::size_t begin, std::size_t end) {
+  base::ParallelFor(n, 4096, options.threads, [&](std::size_t begin, std::size_t end) {
     std::size_t s = static_cast<std::size_t>(
         std::upper_bound(station_begin.begin(), station_begin.end(), begin) -
         station_begin.begin() - 1);

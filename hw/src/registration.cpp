@@ -8,7 +8,7 @@
 #include <nanoflann.hpp>
 #include <tuple>
 
-#include "parallel.h"
+#include "thermo/base/parallel.h"
 
 namespace thermo::hw {
 
@@ -24,6 +24,14 @@ struct PointSet {
   bool kdtree_get_bbox(Box&) const {
     return false;
   }
+};
+
+// Sums of the linearized point-to-plane normal equations over correspondences.
+struct NormalEquations {
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+  double sum_sq = 0.0;
+  std::size_t count = 0;
 };
 
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointSet>,
@@ -84,7 +92,7 @@ RegistrationResult RegisterStations(const Dataset& dataset, const RegistrationOp
     const std::size_t k = static_cast<std::size_t>(options.normal_neighbors);
     std::vector<Eigen::Vector3d> normals(target.points.size(), Eigen::Vector3d::Zero());
     std::vector<std::uint8_t> planar(target.points.size(), 0);
-    internal::ParallelForChunks(
+    base::ParallelFor(
         target.points.size(), 2048, options.threads, [&](std::size_t begin, std::size_t end) {
           std::vector<unsigned int> indices(k);
           std::vector<double> distances(k);
@@ -111,7 +119,6 @@ RegistrationResult RegisterStations(const Dataset& dataset, const RegistrationOp
     StationRegistration& reg = result.stations[s];
     reg.T_data_scanner = dataset.stations[s].T_data_scanner;
     const std::size_t chunk = 4096;
-    const std::size_t chunks = (source.size() + chunk - 1) / chunk;
     for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
       const double shrink = options.max_iterations > 1
                                 ? std::min(1.0, iteration / (0.5 * options.max_iterations))
@@ -119,14 +126,12 @@ RegistrationResult RegisterStations(const Dataset& dataset, const RegistrationOp
       const double max_distance =
           options.initial_correspondence_m *
           std::pow(options.final_correspondence_m / options.initial_correspondence_m, shrink);
-      // Normal equations of the linearized point-to-plane error, per fixed chunk.
-      std::vector<Eigen::Matrix<double, 6, 6>> A(chunks, Eigen::Matrix<double, 6, 6>::Zero());
-      std::vector<Eigen::Matrix<double, 6, 1>> b(chunks, Eigen::Matrix<double, 6, 1>::Zero());
-      std::vector<double> sum_sq(chunks, 0.0);
-      std::vector<std::size_t> count(chunks, 0);
-      internal::ParallelForChunks(
-          source.size(), chunk, options.threads, [&](std::size_t begin, std::size_t end) {
-            const std::size_t c = begin / chunk;
+      // Normal equations of the linearized point-to-plane error: sums over
+      // fixed chunks, added in chunk order.
+      const NormalEquations sums = base::ParallelReduce(
+          source.size(), chunk, options.threads, NormalEquations{},
+          [&](std::size_t begin, std::size_t end) {
+            NormalEquations part;
             for (std::size_t i = begin; i < end; ++i) {
               const Eigen::Vector3d p = reg.T_data_scanner * source[i];
               unsigned int index = 0;
@@ -138,22 +143,24 @@ RegistrationResult RegisterStations(const Dataset& dataset, const RegistrationOp
               Eigen::Matrix<double, 6, 1> J;
               J.head<3>() = p.cross(n);
               J.tail<3>() = n;
-              A[c] += J * J.transpose();
-              b[c] -= J * r;
-              sum_sq[c] += r * r;
-              ++count[c];
+              part.A += J * J.transpose();
+              part.b -= J * r;
+              part.sum_sq += r * r;
+              ++part.count;
             }
+            return part;
+          },
+          [](NormalEquations total, const NormalEquations& part) {
+            total.A += part.A;
+            total.b += part.b;
+            total.sum_sq += part.sum_sq;
+            total.count += part.count;
+            return total;
           });
-      Eigen::Matrix<double, 6, 6> A_total = Eigen::Matrix<double, 6, 6>::Zero();
-      Eigen::Matrix<double, 6, 1> b_total = Eigen::Matrix<double, 6, 1>::Zero();
-      double total_sq = 0;
-      std::size_t total = 0;
-      for (std::size_t c = 0; c < chunks; ++c) {
-        A_total += A[c];
-        b_total += b[c];
-        total_sq += sum_sq[c];
-        total += count[c];
-      }
+      const Eigen::Matrix<double, 6, 6>& A_total = sums.A;
+      const Eigen::Matrix<double, 6, 1>& b_total = sums.b;
+      const double total_sq = sums.sum_sq;
+      const std::size_t total = sums.count;
       reg.iterations = iteration + 1;
       reg.correspondences = total;
       if (total < 50) {

@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
+#include "thermo/base/parallel.h"
 #include "thermo/hw/palette.h"
 #include "thermo/scenarios/breakdown.h"
 #include "thermo/scenarios/plots.h"
@@ -558,16 +558,16 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
   // Renders: re-create the chosen rooms `threads` at a time (each from its own
   // scenario, so the order does not change any pixel), render in this thread.
   std::ostringstream renders;
-  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
-  threads = std::max(1u, threads);
+  const std::size_t threads =
+      static_cast<std::size_t>(base::ResolveThreads(static_cast<int>(options.threads)));
   for (std::size_t begin = 0; begin < chosen.size(); begin += threads) {
     const std::size_t end = std::min(chosen.size(), begin + threads);
     std::vector<Replay> replays(end - begin);
-    std::vector<std::thread> pool;
-    for (std::size_t k = begin; k < end; ++k) {
-      pool.emplace_back([&, k]() { replays[k - begin] = ReplayRoom(dir, rooms[chosen[k]]); });
-    }
-    for (std::thread& t : pool) t.join();
+    base::ParallelFor(end - begin, 1, static_cast<int>(threads),
+                      [&](std::size_t first, std::size_t last) {
+                        for (std::size_t k = first; k < last; ++k)
+                          replays[k] = ReplayRoom(dir, rooms[chosen[begin + k]]);
+                      });
     for (std::size_t k = begin; k < end; ++k) {
       const json& record = rooms[chosen[k]];
       if (!RenderRoom(dir, record, replays[k - begin], options, renders, error)) return false;

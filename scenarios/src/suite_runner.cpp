@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,9 +12,9 @@
 #include <iomanip>
 #include <mutex>
 #include <sstream>
-#include <thread>
 #include <vector>
 
+#include "thermo/base/parallel.h"
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
@@ -658,9 +657,9 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   }
 
   Progress progress(todo.size(), options.progress);
-  std::atomic<std::size_t> next{0};
-  auto work = [&]() {
-    for (std::size_t k = next++; k < todo.size(); k = next++) {
+  // One room per chunk, taken in suite order by the threads.
+  auto work = [&](std::size_t first, std::size_t last) {
+    for (std::size_t k = first; k < last; ++k) {
       const std::size_t i = todo[k];
       const sim::RoomSpec& spec = rooms[i].spec;
       const auto room_start = std::chrono::steady_clock::now();
@@ -718,12 +717,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
       scores[i] = std::move(score);
     }
   };
-  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
-  threads = std::max(1u, std::min<unsigned>(threads, std::max<std::size_t>(todo.size(), 1)));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  base::ParallelFor(todo.size(), 1, static_cast<int>(options.threads), work);
   for (const std::string& e : errors) {
     if (!e.empty()) {
       *error = e;

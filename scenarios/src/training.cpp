@@ -3,10 +3,9 @@
 #include "thermo/scenarios/training.h"
 
 #include <algorithm>
-#include <atomic>
 #include <exception>
-#include <thread>
 
+#include "thermo/base/parallel.h"
 #include "thermo/core/label_context.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/scoring.h"
@@ -71,11 +70,10 @@ bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
   std::vector<std::vector<core::LabelTrainingWindow>> windows(count);
   std::vector<std::vector<std::string>> ids(count);
   std::vector<TrainingRoom> info(count);
-  std::atomic<std::size_t> next{0};
   // Each room is independent and writes only its own slots, so the order of
   // the result is the suite's whatever the thread count.
-  auto work = [&]() {
-    for (std::size_t i = next++; i < count; i = next++) {
+  auto work = [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) {
       const sim::RoomSpec& spec = rooms[i].spec;
       info[i].room = spec.name;
       try {
@@ -95,12 +93,7 @@ bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
       }
     }
   };
-  unsigned threads = options.threads > 0 ? options.threads : std::thread::hardware_concurrency();
-  threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(count)));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& thread : pool) thread.join();
+  base::ParallelFor(count, 1, static_cast<int>(options.threads), work);
 
   *set = TrainingSet{};
   set->rooms = std::move(info);

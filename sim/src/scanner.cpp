@@ -1,5 +1,6 @@
 // The Riegl VZ-400-like scanner (DESIGN.md §6). Columns (head azimuths) are
-// processed in chunks of consecutive columns by std::threads. The primary rays
+// processed in chunks of consecutive columns by worker threads
+// (thermo/base/parallel.h RunWorkers). The primary rays
 // of a column are traced as one coherent rtcIntersect1M stream down the
 // mirror sweep and kept as (distance, primitive) per row for the previous,
 // current and next column, so depth edges in both scan directions are found
@@ -37,7 +38,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -51,6 +51,7 @@
 #include "scan_rng.h"
 #include "scanner_kernels.h"
 #include "splitmix.h"
+#include "thermo/base/parallel.h"
 #include "world_access.h"
 
 namespace thermo::sim {
@@ -941,8 +942,7 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
     AdviseHugePages(scan.points.data(), scan.points.capacity() * sizeof(ScanPoint));
   }
 
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : hardware;
+  const unsigned threads = static_cast<unsigned>(base::ResolveThreads(options.threads));
   // Work items of consecutive columns: long enough that re-tracing the two
   // neighbour columns at each end costs little, short enough that every
   // thread gets several; one thread takes the whole span at once (it never
@@ -1103,10 +1103,8 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
       ahead_cv.notify_all();
     }
   };
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < pool_size; ++i) pool.emplace_back(worker, i);
-  worker(0);
-  for (std::thread& thread : pool) thread.join();
+  // The workers catch their own exceptions (failure above).
+  base::RunWorkers(static_cast<int>(pool_size), [&](int i) { worker(static_cast<unsigned>(i)); });
   // Staging left over by a failed scan goes back to the pool of buffers.
   for (StagedColumns& buffer : staged) {
     if (!buffer.range.empty()) free_buffers.push_back(std::move(buffer));

@@ -3,12 +3,11 @@
 // in-band Planck radiometry (7.5–13 µm) with emitted plus reflected radiance
 // (DESIGN.md §7), the supersampled Embree render, the Gaussian PSF, and the
 // sensor stage (NETD noise, offset, 0.1 °C quantization, clipping, Optris raw
-// encoding). Rendering runs over fixed row chunks on std::threads; every random
+// encoding). Rendering runs over fixed row chunks (base::ParallelFor); every random
 // draw comes from a per-row seed, so frames do not depend on the thread count.
 #include "thermo/sim/thermal_camera.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -16,7 +15,8 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+
+#include "thermo/base/parallel.h"
 
 namespace thermo::sim {
 namespace {
@@ -151,28 +151,16 @@ void ValidateCamera(const CameraModel& c) {
   if (!msg.str().empty()) throw std::invalid_argument(msg.str());
 }
 
-int ThreadCount(const CameraModel& camera) {
-  if (camera.threads > 0) return camera.threads;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
+int ThreadCount(const CameraModel& camera) { return base::ResolveThreads(camera.threads); }
 
-// Runs body(row) for every row in [0, rows) on `threads` threads taking fixed
-// chunks of rows; each row's output must depend on the row only.
+// Runs body(row) for every row in [0, rows) over fixed chunks of 4 rows
+// (base::ParallelFor); each row's output must depend on the row only.
 template <typename Body>
 void ParallelRows(int rows, int threads, const Body& body) {
-  constexpr int kChunk = 4;
-  const int chunks = (rows + kChunk - 1) / kChunk;
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int c = next++; c < chunks; c = next++) {
-      for (int r = c * kChunk; r < std::min(rows, (c + 1) * kChunk); ++r) body(r);
-    }
-  };
-  const int n = std::clamp(threads, 1, std::max(chunks, 1));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  base::ParallelFor(static_cast<std::size_t>(std::max(rows, 0)), 4, threads,
+                    [&](std::size_t begin, std::size_t end) {
+                      for (std::size_t r = begin; r < end; ++r) body(static_cast<int>(r));
+                    });
 }
 
 // Separable Gaussian blur with clamp-to-edge borders, in place.

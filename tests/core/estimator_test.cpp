@@ -120,6 +120,10 @@ TEST(BoxEstimators, ResultsDoNotDependOnThreadCount) {
     const ZEstimate two = EstimateBoxLogZ(4, log_weight, kBoxWidth, options);
     EXPECT_EQ(one.log_z, two.log_z) << ToString(kind);
     EXPECT_EQ(one.std_error, two.std_error) << ToString(kind);
+    options.threads = 3;
+    const ZEstimate three = EstimateBoxLogZ(4, log_weight, kBoxWidth, options);
+    EXPECT_EQ(one.log_z, three.log_z) << ToString(kind);
+    EXPECT_EQ(one.std_error, three.std_error) << ToString(kind);
     options.seed = 10;
     EXPECT_NE(EstimateBoxLogZ(4, log_weight, kBoxWidth, options).log_z, one.log_z)
         << ToString(kind);

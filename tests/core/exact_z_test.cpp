@@ -111,6 +111,7 @@ TEST(ExactZ, ThreadCountDoesNotChangeTheResult) {
   const LogWeightFn log_weight = LabelLogWeight(
       WindowLabel::kDamaged, PaperEnergyParams(WindowLabel::kDamaged), CompleteGraph(4));
   EXPECT_EQ(ExactBoxLogZ(4, log_weight, 2.0, 8, 1), ExactBoxLogZ(4, log_weight, 2.0, 8, 2));
+  EXPECT_EQ(ExactBoxLogZ(4, log_weight, 2.0, 8, 1), ExactBoxLogZ(4, log_weight, 2.0, 8, 3));
 }
 
 TEST(ExactZ, RejectsBadInput) {

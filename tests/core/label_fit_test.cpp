@@ -90,15 +90,29 @@ TEST(LabelFitObjective, ThreadCountDoesNotChangeResults) {
   const std::vector<LabelTrainingWindow> windows = MakeSuite(30, 4);
   LabelFitOptions one;
   one.fit_samples = 128;
-  LabelFitOptions two = one;
-  two.threads = 2;
+  one.threads = 1;
   const LabelFitObjective a(windows, one);
-  const LabelFitObjective b(windows, two);
   const auto x = LabelFitObjective::ToVector(FittedLabelParams{});
   std::array<double, 8> ga{};
-  std::array<double, 8> gb{};
-  EXPECT_EQ(a.Evaluate(x.data(), ga.data()), b.Evaluate(x.data(), gb.data()));
-  EXPECT_EQ(ga, gb);
+  const double la = a.Evaluate(x.data(), ga.data());
+  one.max_iterations = 15;
+  const LabelFitResult fit_one = FitLabelParams(windows, one);
+  ASSERT_TRUE(fit_one.ok) << fit_one.failure;
+  for (int threads : {2, 3}) {
+    LabelFitOptions other = one;
+    other.threads = threads;
+    const LabelFitObjective b(windows, other);
+    std::array<double, 8> gb{};
+    EXPECT_EQ(la, b.Evaluate(x.data(), gb.data())) << threads;
+    EXPECT_EQ(ga, gb) << threads;
+    // The whole fit, bit for bit.
+    const LabelFitResult fit = FitLabelParams(windows, other);
+    ASSERT_TRUE(fit.ok) << fit.failure;
+    EXPECT_EQ(LabelFitObjective::ToVector(fit.fitted), LabelFitObjective::ToVector(fit_one.fitted))
+        << threads;
+    EXPECT_EQ(fit.final_log_loss, fit_one.final_log_loss) << threads;
+    EXPECT_EQ(fit.iterations, fit_one.iterations) << threads;
+  }
 }
 
 TEST(LabelingEnergy, ExtendedDamagedFormAddsClosedTerms) {

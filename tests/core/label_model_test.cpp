@@ -78,6 +78,38 @@ void AddSyntheticContext(std::vector<LabelTrainingWindow>* windows, double separ
   }
 }
 
+TEST(LogStatFitObjective, ThreadCountDoesNotChangeResults) {
+  std::vector<LabelTrainingWindow> windows = MakeSuite(60, 4);
+  AddSyntheticContext(&windows, 1.0, 4);
+  LogStatFitOptions one;
+  one.fit_samples = 128;
+  one.fit_context = true;
+  one.threads = 1;
+  const LogStatFitObjective a(windows, one);
+  const auto x = LogStatFitObjective::ToVector(MomentStartModel(windows, 4, one.initial));
+  std::array<double, LogStatFitObjective::kNumParams> ga{};
+  const double la = a.Evaluate(x.data(), ga.data());
+  one.max_iterations = 15;
+  const LogStatFitResult fit_one = FitLogStatModel(windows, one);
+  ASSERT_TRUE(fit_one.ok) << fit_one.failure;
+  for (int threads : {2, 3}) {
+    LogStatFitOptions other = one;
+    other.threads = threads;
+    const LogStatFitObjective b(windows, other);
+    std::array<double, LogStatFitObjective::kNumParams> gb{};
+    EXPECT_EQ(la, b.Evaluate(x.data(), gb.data())) << threads;
+    EXPECT_EQ(ga, gb) << threads;
+    // The whole fit, bit for bit.
+    const LogStatFitResult fit = FitLogStatModel(windows, other);
+    ASSERT_TRUE(fit.ok) << fit.failure;
+    EXPECT_EQ(LogStatFitObjective::ToVector(fit.model),
+              LogStatFitObjective::ToVector(fit_one.model))
+        << threads;
+    EXPECT_EQ(fit.final_log_loss, fit_one.final_log_loss) << threads;
+    EXPECT_EQ(fit.iterations, fit_one.iterations) << threads;
+  }
+}
+
 TEST(LogStatFitObjective, GradientMatchesCentralDifferences) {
   constexpr int kP = LogStatFitObjective::kNumParams;
   std::vector<LabelTrainingWindow> windows = MakeSuite(10, 3);

@@ -48,10 +48,15 @@ TEST(NormalsTest, SphereNormalsAreRadialAndThreadCountDoesNotMatter) {
   one.threads = 1;
   NormalOptions two;
   two.threads = 2;
+  NormalOptions three;
+  three.threads = 3;
   const NormalResult a = EstimateNormals(points, one);
   const NormalResult b = EstimateNormals(points, two);
+  const NormalResult c = EstimateNormals(points, three);
   for (std::size_t i = 0; i < points.size(); ++i) {
     ASSERT_EQ(a.normals[i], b.normals[i]);  // bitwise identical
+    ASSERT_EQ(a.normals[i], c.normals[i]);
+    ASSERT_EQ(a.curvature[i], c.curvature[i]);
     // Inside a sphere the origin-facing normal is −p/|p|.
     EXPECT_GT(-a.normals[i].dot(points[i].normalized()), 0.99f);
     EXPECT_LT(a.curvature[i], 0.01f);

@@ -2,37 +2,13 @@
 // coloured a point can see it in the simulated world (occlusion errors), and
 // which points lie near depth edges of their scan.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
-#include <thread>
 
+#include "thermo/base/parallel.h"
 #include "thermo/hw/sim/sim_backend.h"
 
 namespace thermo::hw::simbackend {
-
-namespace {
-
-// body(begin, end) over fixed chunks of [0, count) on `threads` workers (0 =
-// hardware concurrency); each chunk writes only its own outputs.
-template <typename Body>
-void ForChunks(std::size_t count, std::size_t chunk, int threads, const Body& body) {
-  const std::size_t chunks = (count + chunk - 1) / chunk;
-  unsigned workers = threads > 0 ? static_cast<unsigned>(threads)
-                                 : std::max(1u, std::thread::hardware_concurrency());
-  workers = static_cast<unsigned>(std::min<std::size_t>(workers, std::max<std::size_t>(chunks, 1)));
-  std::atomic<std::size_t> next{0};
-  auto work = [&]() {
-    for (std::size_t c = next++; c < chunks; c = next++)
-      body(c * chunk, std::min(count, (c + 1) * chunk));
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& thread : pool) thread.join();
-}
-
-}  // namespace
 
 std::vector<std::uint8_t> OcclusionErrors(const sim::World& world,
                                           const SimulatedRecording& recording,
@@ -66,23 +42,24 @@ std::vector<std::uint8_t> OcclusionErrors(const sim::World& world,
     const std::vector<PointTruth>& truth = recording.truth[s];
     if (truth.size() != scan.points_scanner.size()) return {};
     const Eigen::Isometry3d T_world_scanner = world.T_world_station(static_cast<int>(s));
-    ForChunks(scan.points_scanner.size(), 4096, threads, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i) {
-        const std::size_t j = station_begin[s] + i;
-        if (!mapping.seen[j]) continue;
-        const Eigen::Vector3f p_world =
-            (T_world_scanner * scan.points_scanner[i].cast<double>()).cast<float>();
-        for (std::size_t v = 0; v < mapping.views.size() && !occluded[j]; ++v) {
-          if (!mapping.ColouredBy(j, v)) continue;
-          const Eigen::Vector3f d = p_world - centres_world[v];
-          const float distance = d.norm();
-          const float t_far = distance - static_cast<float>(tolerance_m);
-          if (!(t_far > 0)) continue;
-          const sim::RayHit hit = world.Intersect(centres_world[v], d / distance, 0.0f, t_far);
-          if (hit.hit && hit.surface != truth[i].surface) occluded[j] = 1;
-        }
-      }
-    });
+    base::ParallelFor(
+        scan.points_scanner.size(), 4096, threads, [&](std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t j = station_begin[s] + i;
+            if (!mapping.seen[j]) continue;
+            const Eigen::Vector3f p_world =
+                (T_world_scanner * scan.points_scanner[i].cast<double>()).cast<float>();
+            for (std::size_t v = 0; v < mapping.views.size() && !occluded[j]; ++v) {
+              if (!mapping.ColouredBy(j, v)) continue;
+              const Eigen::Vector3f d = p_world - centres_world[v];
+              const float distance = d.norm();
+              const float t_far = distance - static_cast<float>(tolerance_m);
+              if (!(t_far > 0)) continue;
+              const sim::RayHit hit = world.Intersect(centres_world[v], d / distance, 0.0f, t_far);
+              if (hit.hit && hit.surface != truth[i].surface) occluded[j] = 1;
+            }
+          }
+        });
   }
   return occluded;
 }
