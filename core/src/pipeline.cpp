@@ -6,7 +6,7 @@
 
 #include "thermo/core/detection.h"
 #include "thermo/core/label_context.h"
-#include "thermo/core/label_fit.h"
+#include "thermo/core/label_training.h"
 #include "thermo/core/labeling.h"
 
 namespace thermo::core {

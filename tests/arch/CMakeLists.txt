@@ -1,7 +1,7 @@
 # Architecture rules (docs/architecture.md): core/ links and includes no simulator,
 # image, rendering or scenario library, and neither core/ nor hw/ reaches
 # scenarios/ (ground truth). The link lists are recorded at configure time.
-foreach(lib thermo_core thermo_hw)
+foreach(lib thermo_core thermo_core_fit thermo_hw)
   get_target_property(_links ${lib} LINK_LIBRARIES)
   file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/${lib}_links.txt" "${_links}")
 endforeach()
@@ -10,6 +10,14 @@ add_test(NAME arch_core_dependencies
   COMMAND ${CMAKE_COMMAND}
     -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/thermo_core_links.txt
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/core
+    "-DFORBIDDEN_LINKS=embree;opencv;OSMESA;osmesa;yaml;ceres;thermo_sim;thermo_hw;thermo_scenarios"
+    "-DFORBIDDEN_INCLUDES=embree3/;opencv2/;GL/;yaml-cpp/;nlohmann/;thermo/sim/;thermo/hw/;thermo/scenarios/"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_dependencies.cmake)
+# The fits (core/fit/) may add Ceres and nothing else.
+add_test(NAME arch_core_fit_dependencies
+  COMMAND ${CMAKE_COMMAND}
+    -DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/thermo_core_fit_links.txt
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/core/fit
     "-DFORBIDDEN_LINKS=embree;opencv;OSMESA;osmesa;yaml;thermo_sim;thermo_hw;thermo_scenarios"
     "-DFORBIDDEN_INCLUDES=embree3/;opencv2/;GL/;yaml-cpp/;nlohmann/;thermo/sim/;thermo/hw/;thermo/scenarios/"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_dependencies.cmake)
@@ -29,7 +37,8 @@ add_test(NAME arch_checker_detects_violation
     "-DFORBIDDEN_INCLUDES=embree3/"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_dependencies.cmake)
 set_tests_properties(arch_checker_detects_violation PROPERTIES WILL_FAIL TRUE)
-set_tests_properties(arch_core_dependencies arch_hw_dependencies arch_checker_detects_violation
+set_tests_properties(arch_core_dependencies arch_core_fit_dependencies arch_hw_dependencies
+  arch_checker_detects_violation
   PROPERTIES LABELS unit)
 
 # No core/ literal copies a simulator model constant or a scenario-generator

@@ -2,7 +2,7 @@
 file(GLOB _core_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
 foreach(_file ${_core_tests})
   get_filename_component(_name ${_file} NAME_WE)
-  thermo_test(${_name} SOURCES ${_file} LIBS thermo_core LABELS unit)
+  thermo_test(${_name} SOURCES ${_file} LIBS thermo_core thermo_core_fit LABELS unit)
 endforeach()
 
 # Monte Carlo convergence check of the Z estimators (labeling; not a *_test.cpp,

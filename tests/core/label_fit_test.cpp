@@ -1,4 +1,4 @@
-// Fitting the labeling's α's and Δ (core/src/label_fit.cpp): the analytic
+// Fitting the labeling's α's and Δ (core/fit/src/label_fit.cpp): the analytic
 // gradient against central differences, the fitting approximation of log Z
 // against LabelWindow's real estimator, thread independence, input errors, and
 // held-out accuracy on synthetic closed / open / damaged windows (the

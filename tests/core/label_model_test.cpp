@@ -1,5 +1,5 @@
 // The robust variant's normalised-statistics labeling model
-// (core/label_model.h, core/src/label_stat_fit.cpp): the statistics' scale
+// (core/label_model.h, core/fit/src/label_stat_fit.cpp): the statistics' scale
 // invariance and white-noise value, the fit's analytic gradient against
 // central differences, its log Z against LabelWindow's estimator, held-out
 // accuracy on synthetic windows against Table II, and bad input.

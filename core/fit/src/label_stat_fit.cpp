@@ -421,11 +421,4 @@ LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows
   return result;
 }
 
-LabelingOptions WithLogStatModel(LabelingOptions options, const LogStatModel& model) {
-  options.variant = Variant::kRobust;
-  options.robust_energy = RobustEnergy::kLogStatistics;
-  options.model = model;
-  return options;
-}
-
 }  // namespace thermo::core

@@ -16,6 +16,11 @@
 // T_L = 1 and reports α_L/T_L. Evaluation goes through LabelWindow (the real
 // estimator), which is the final check of the fitting approximation.
 #pragma once
+//
+// The fits live in thermo_core_fit (core/fit/), the only part of core that
+// links Ceres; the windows and fitted parameters they share with the pipeline
+// are in thermo/core/label_training.h.
+#pragma once
 
 #include <Eigen/Core>
 #include <array>
@@ -25,45 +30,11 @@
 
 #include "thermo/core/energy.h"
 #include "thermo/core/label_model.h"
+#include "thermo/core/label_training.h"
 #include "thermo/core/labeling.h"
 #include "thermo/core/pipeline.h"
 
 namespace thermo::core {
-
-// One labelled window: its (subsampled) points, temperatures and true label.
-struct LabelTrainingWindow {
-  std::vector<Eigen::Vector3f> points;
-  std::vector<float> temperature_c;
-  WindowLabel label = WindowLabel::kClosed;
-  // Context features (label_context.h) of the window; NaN = unknown.
-  std::array<double, kNumContextFeatures> context = NoContextFeatures();
-  ContextFrame frame;  // the room's temperature frame (label_context.h)
-};
-
-// Fitted parameters: per-label energy weights (T_L = 1), the box width Δ and
-// the damaged energy form they belong to.
-struct FittedLabelParams {
-  std::array<EnergyParams, kNumLabels> params = PaperEnergyParamsAll();
-  double box_width = kDefaultBoxWidthK;
-  DamagedEnergyForm damaged_energy = DamagedEnergyForm::kTableTwo;
-};
-
-// Table II with the damaged a_var = 0.05 and a_smooth = 0.5 (half the closed
-// smoothness weight) and DamagedEnergyForm::kWithClosedTerms: the starting
-// point for fitting the extended damaged energy.
-FittedLabelParams ExtendedStartParams();
-
-// The committed fit (extended damaged energy) of the training suite
-// scenarios/suites/train.yaml, for LabelingOptions via WithFittedParams. On
-// its 48-room evaluation draw (seed 7200) it labeled 0.72 of matched windows right (Table II robust
-// 0.52, paper 0.27) with the detection code of that run; refit before relying
-// on it with today's detection (results/labeling/fit.md).
-FittedLabelParams CommittedFittedLabelParams();
-
-// The committed fit of the paper's own energy forms (Eq. 5a–5c,
-// DamagedEnergyForm::kTableTwo: only the α's and Δ fitted) on the same
-// training suite; results/labeling/fit.md, configuration fitted_table2.
-FittedLabelParams FittedTableTwoLabelParams();
 
 struct LabelFitOptions {
   int k_neighbours = 4;
@@ -141,24 +112,6 @@ class LabelFitObjective {
 // window give ok == false with a reason.
 LabelFitResult FitLabelParams(const std::vector<LabelTrainingWindow>& windows,
                               const LabelFitOptions& options);
-
-// Held-out evaluation of a labeling configuration through LabelWindow.
-struct LabelEvaluation {
-  int windows = 0;
-  int failed = 0;  // LabelWindow returned ok == false (not counted below)
-  double accuracy = 0.0;
-  double log_loss = 0.0;  // mean −log P(true label), posteriors clamped at 1e-300
-  std::array<std::array<int, kNumLabels>, kNumLabels> confusion{};  // [true][predicted]
-  double ece = 0.0;  // ExpectedCalibrationError (label_model.h), 10 bins
-  // Per labelled window: its posterior and true label index (for calibration).
-  std::vector<std::array<double, kNumLabels>> posteriors;
-  std::vector<int> labels;
-};
-LabelEvaluation EvaluateLabeling(const std::vector<LabelTrainingWindow>& windows,
-                                 const LabelingOptions& options);
-
-// `options` with the fitted energy weights, box width and damaged form (variant kRobust).
-LabelingOptions WithFittedParams(LabelingOptions options, const FittedLabelParams& fitted);
 
 // ---------------------------------------------------------------------------
 // Fitting the normalised-statistics model of label_model.h (the robust
@@ -272,8 +225,5 @@ class LogStatFitObjective {
 // Fits the model; never throws (ok == false with a reason instead).
 LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows,
                                  const LogStatFitOptions& options);
-
-// `options` (variant kRobust) labelling with `model`.
-LabelingOptions WithLogStatModel(LabelingOptions options, const LogStatModel& model);
 
 }  // namespace thermo::core
