@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <mutex>
 #include <set>
@@ -55,8 +56,8 @@ TEST(ParallelFor, VisitsEveryIndexOnce) {
 }
 
 TEST(ParallelFor, UsesSeveralThreads) {
-  // Every chunk waits until two distinct threads have entered: passes only if
-  // the loop really runs chunks concurrently.
+  // Every chunk waits (at most 10 s) until both chunks have started: two
+  // distinct threads are seen only if the loop runs chunks concurrently.
   std::mutex mutex;
   std::set<std::thread::id> seen;
   std::atomic<int> entered{0};
@@ -66,7 +67,10 @@ TEST(ParallelFor, UsesSeveralThreads) {
       seen.insert(std::this_thread::get_id());
     }
     ++entered;
-    while (entered.load() < 2) std::this_thread::yield();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (entered.load() < 2 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::yield();
+    }
   });
   EXPECT_EQ(seen.size(), 2u);
 }
