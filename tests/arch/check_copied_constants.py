@@ -23,7 +23,7 @@ literal of that value in the file. '#' starts a comment. An entry that
 matches no hit fails the check too (the list stays short and true).
 
 Usage: check_copied_constants.py <repo root> <allow-list> [core dir ...]
-The optional core dirs replace core/src and core/include (the fixture test).
+The optional core dirs replace core/src, core/include and core/fit (the fixture test).
 """
 import math
 import os
@@ -173,7 +173,11 @@ def main(argv):
     if len(argv) < 3:
         sys.exit(__doc__)
     root, allow_path = argv[1], argv[2]
-    dirs = argv[3:] or [os.path.join(root, "core", "src"), os.path.join(root, "core", "include")]
+    dirs = argv[3:] or [
+        os.path.join(root, "core", "src"),
+        os.path.join(root, "core", "include"),
+        os.path.join(root, "core", "fit"),
+    ]
     table = constants(root)
     allow = read_allow_list(allow_path)
     used = set()
