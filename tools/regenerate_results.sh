@@ -91,7 +91,6 @@ run_suite test robust
 run_suite test paper
 for s in shifted_wide shifted_geometry shifted_flow; do run_suite "$s" robust; done
 cp "$OUT/regression-robust/plots/reliability.png" results/suites/regression/robust/
-cp "$OUT/regression-robust/plots/window_stats.png" results/suites/regression/robust/
 for s in test shifted_wide shifted_geometry shifted_flow; do
   cp "$OUT/$s-robust/plots/reliability.png" "results/suites/$s/robust/"
 done
@@ -159,6 +158,7 @@ PY
 
 # 6. Report page of the dev suite (needs chromium).
 results/report/regenerate.sh "$THERMO" "$OUT/regression-robust" >/dev/null
+cp "$OUT/regression-robust/plots/window_stats.png" results/suites/regression/robust/
 
 if [ "$write_thresholds" = 1 ]; then
   "$THERMO" thresholds "$OUT/regression-robust/summary.json" "$OUT/regression-paper/summary.json" \
