@@ -192,9 +192,8 @@ bool ThresholdsFromSummaries(const std::vector<json>& summaries, const Threshold
       if (metric == "labels.accuracy" && MetricValue(summary, "labels.matched", &value)) n = value;
       // A lower bound keeps at least half the measured value, so a small rate
       // still has a bound that can fail (never min 0 unless measured 0).
-      const double rate_margin =
-          std::min(n > 0 ? std::max(margins.rate, margins.items / n) : margins.rate,
-                   0.5 * t.measured);
+      const double rate_margin = std::min(
+          n > 0 ? std::max(margins.rate, margins.items / n) : margins.rate, 0.5 * t.measured);
       const double raw = m.bound == Bound::kMin
                              ? std::max(0.0, t.measured - rate_margin)
                              : t.measured * (1.0 + margins.error) + margins.error_floor;
@@ -213,8 +212,8 @@ std::string ThresholdsToYaml(const std::string& suite, const std::vector<Thresho
   y << "# Accuracy thresholds of the `" << suite << "` suite, checked by the ctest\n"
     << "# accuracy tests (tests/accuracy/CMakeLists.txt) through `thermo check`.\n"
     << "# Each bound is a measured value minus a margin, never loosened silently:\n"
-    << "#   min (rates, accuracies): measured - min(max(" << margins.rate << ", "
-    << margins.items << " / n), measured / 2), n the count the rate is over\n"
+    << "#   min (rates, accuracies): measured - min(max(" << margins.rate << ", " << margins.items
+    << " / n), measured / 2), n the count the rate is over\n"
     << "#     (rooms; detected, true or matched windows), so that " << margins.items
     << " flip(s) in a small count do not fail\n"
     << "#   max (errors, log loss):  measured * (1 + " << margins.error << ") + "
