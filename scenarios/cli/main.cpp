@@ -334,21 +334,9 @@ int Check(const std::vector<std::string>& dirs, const std::string& thresholds_fi
   if (!scenarios::LoadThresholds(thresholds_file, &suite, &thresholds, &error)) {
     return Fail(kExitBadInput, error);
   }
-  // Bounds measured on one suite say nothing about another's run.
-  for (const std::string& dir : dirs) {
-    json summary;
-    if (!scenarios::ReadJsonFile(fs::path(dir) / "summary.json", &summary, &error))
-      return Fail(kExitBadInput, error);
-    const std::string name = summary.value("suite", "");
-    if (name != suite) {
-      return Fail(kExitBadInput, dir + ": a run of suite '" + name + "', but " + thresholds_file +
-                                     " holds bounds of suite '" + suite +
-                                     "'; give the thresholds file of that suite");
-    }
-  }
   std::vector<fs::path> paths(dirs.begin(), dirs.end());
   scenarios::ThresholdCheck check;
-  if (!scenarios::CheckThresholds(thresholds, paths, &check, &error)) {
+  if (!scenarios::CheckThresholds(thresholds, suite, paths, &check, &error)) {
     return Fail(kExitBadInput, error);
   }
   std::cout << "suite " << suite << " against " << thresholds_file << ":\n" << check.report;

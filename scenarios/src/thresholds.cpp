@@ -320,7 +320,7 @@ bool LoadThresholds(const fs::path& file, std::string* suite, std::vector<Thresh
   return true;
 }
 
-bool CheckThresholds(const std::vector<Threshold>& thresholds,
+bool CheckThresholds(const std::vector<Threshold>& thresholds, const std::string& suite,
                      const std::vector<fs::path>& suite_dirs, ThresholdCheck* check,
                      std::string* error) {
   // Summary and room records of each variant's folder.
@@ -334,6 +334,14 @@ bool CheckThresholds(const std::vector<Threshold>& thresholds,
     Run run;
     run.dir = dir;
     if (!ReadJsonFile(dir / "summary.json", &run.summary, error)) return false;
+    // Bounds measured on one suite say nothing about another's run.
+    const std::string run_suite = run.summary.value("suite", "");
+    if (run_suite != suite) {
+      *error = dir.string() + ": a run of suite '" + run_suite +
+               "', but the thresholds hold bounds of suite '" + suite +
+               "'; give the thresholds file of that suite";
+      return false;
+    }
     std::vector<fs::path> files;
     std::error_code ec;
     if (fs::is_directory(dir / "rooms", ec)) {

@@ -39,7 +39,7 @@ foreach(item "test:robust;paper" "shifted_wide:robust" "shifted_geometry:robust"
   add_test(NAME accuracy_${suite}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/suite_accuracy.sh $<TARGET_FILE:thermo>
             ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/accuracy_${suite} ${suite}
-            ${variants})
+            ${PROJECT_SOURCE_DIR}/tests/accuracy/thresholds_${suite}.yaml ${variants})
   set_tests_properties(accuracy_${suite} PROPERTIES LABELS slow TIMEOUT 5400)
 endforeach()
 # `thermo run --model`: a one-window room simulated and labelled with the

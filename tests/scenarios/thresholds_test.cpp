@@ -178,8 +178,9 @@ TEST(Thresholds, CheckPassesOnReferenceAndNamesARegression) {
                                       &thresholds, &error));
   const std::vector<json> rooms = {Room("room_a", 2, 2), Room("room_b", 2, 1)};
   ThresholdCheck check;
-  ASSERT_TRUE(CheckThresholds(thresholds, {SuiteDir("good", Summary("robust", 0.8, 0.02), rooms)},
-                              &check, &error))
+  ASSERT_TRUE(CheckThresholds(thresholds, "regression",
+                              {SuiteDir("good", Summary("robust", 0.8, 0.02), rooms)}, &check,
+                              &error))
       << error;
   EXPECT_TRUE(check.passed) << check.report;
   EXPECT_EQ(check.failed, 0);
@@ -187,8 +188,9 @@ TEST(Thresholds, CheckPassesOnReferenceAndNamesARegression) {
   // Recall falls from 0.8 to 0.6 (bound 0.77) and the offset error triples.
   const std::vector<json> worse = {Room("room_a", 2, 2), Room("room_b", 3, 0),
                                    Room("room_c", 2, 1)};
-  ASSERT_TRUE(CheckThresholds(thresholds, {SuiteDir("bad", Summary("robust", 0.6, 0.06), worse)},
-                              &check, &error))
+  ASSERT_TRUE(CheckThresholds(thresholds, "regression",
+                              {SuiteDir("bad", Summary("robust", 0.6, 0.06), worse)}, &check,
+                              &error))
       << error;
   EXPECT_FALSE(check.passed);
   EXPECT_EQ(check.failed, 2) << check.report;  // recall and the wall offset error
@@ -213,8 +215,9 @@ TEST(Thresholds, CheckPassesOnReferenceAndNamesARegression) {
   // A variant without a folder is an input error, not a pass.
   ASSERT_TRUE(ThresholdsFromSummaries({Summary("paper", 0.8, 0.02)}, ThresholdMargins{},
                                       &thresholds, &error));
-  EXPECT_FALSE(CheckThresholds(thresholds, {SuiteDir("good", Summary("robust", 0.8, 0.02), rooms)},
-                               &check, &error));
+  EXPECT_FALSE(CheckThresholds(thresholds, "regression",
+                               {SuiteDir("good", Summary("robust", 0.8, 0.02), rooms)}, &check,
+                               &error));
   EXPECT_NE(error.find("variant 'paper'"), std::string::npos) << error;
 }
 

@@ -71,10 +71,11 @@ struct ThresholdCheck {
 };
 
 // Compares suite output folders (each with summary.json and rooms/*.json; one
-// per variant in the thresholds) against the thresholds. Returns false with
-// *error only when a folder or metric is missing; a regression is
-// check->passed == false with the details in check->report.
-bool CheckThresholds(const std::vector<Threshold>& thresholds,
+// per variant in the thresholds) against the thresholds measured on `suite`.
+// Returns false with *error when a folder or metric is missing or a folder is
+// a run of another suite; a regression is check->passed == false with the
+// details in check->report.
+bool CheckThresholds(const std::vector<Threshold>& thresholds, const std::string& suite,
                      const std::vector<std::filesystem::path>& suite_dirs, ThresholdCheck* check,
                      std::string* error);
 
