@@ -44,6 +44,23 @@ double SafeLog(double x) {
   return x > 0.0 ? std::log(x) : -std::numeric_limits<double>::infinity();
 }
 
+// The Legendre polynomial P_m and its derivative at x (|x| < 1), by the
+// three-term recurrence.
+struct Legendre {
+  double value;
+  double derivative;
+};
+Legendre LegendreAt(int m, double x) {
+  double p0 = 1.0;
+  double p1 = x;
+  for (int degree = 2; degree <= m; ++degree) {
+    const double p2 = ((2.0 * degree - 1.0) * x * p1 - (degree - 1.0) * p0) / degree;
+    p0 = p1;
+    p1 = p2;
+  }
+  return {p1, m * (x * p1 - p0) / (x * x - 1.0)};
+}
+
 }  // namespace
 
 void GaussLegendreRule(int m, std::vector<double>* nodes, std::vector<double>* weights) {
@@ -59,27 +76,14 @@ void GaussLegendreRule(int m, std::vector<double>* nodes, std::vector<double>* w
     double x = std::cos(kPi * (i + 0.75) / (m + 0.5));
     double derivative = 0.0;
     for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1.0;
-      double p1 = x;
-      for (int degree = 2; degree <= m; ++degree) {
-        const double p2 = ((2.0 * degree - 1.0) * x * p1 - (degree - 1.0) * p0) / degree;
-        p0 = p1;
-        p1 = p2;
-      }
-      derivative = m * (x * p1 - p0) / (x * x - 1.0);
-      const double step = p1 / derivative;
+      const Legendre p = LegendreAt(m, x);
+      derivative = p.derivative;
+      const double step = p.value / derivative;
       x -= step;
       if (std::abs(step) < 1e-16) break;
     }
     // Recompute the derivative at the converged node for the weight.
-    double p0 = 1.0;
-    double p1 = x;
-    for (int degree = 2; degree <= m; ++degree) {
-      const double p2 = ((2.0 * degree - 1.0) * x * p1 - (degree - 1.0) * p0) / degree;
-      p0 = p1;
-      p1 = p2;
-    }
-    derivative = m * (x * p1 - p0) / (x * x - 1.0);
+    derivative = LegendreAt(m, x).derivative;
     const double weight = 2.0 / ((1.0 - x * x) * derivative * derivative);
     (*nodes)[i] = 0.5 * (1.0 - x);
     (*nodes)[m - 1 - i] = 0.5 * (1.0 + x);

@@ -159,14 +159,50 @@ double CornerConfidence(const std::vector<Eigen::Vector2d>& points_floor,
   return supported / 4.0;
 }
 
+namespace {
+
+// Algorithm 1 needs at least 8 wall points; false with result->failure
+// saying so otherwise.
+bool EnoughForAlgorithmOne(const std::vector<Eigen::Vector2d>& points_floor, WallResult* result) {
+  if (points_floor.size() >= 8) return true;
+  result->failure = "too few wall points (" + std::to_string(points_floor.size()) +
+                    ") for Algorithm 1; need at least 8";
+  return false;
+}
+
+// The line through a and b, Algorithm 1's wall of axis k; false with
+// *reason naming the axis when the two points coincide.
+bool AxisLine(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int k, WallLine* line,
+              std::string* reason) {
+  const auto through = LineThrough(a, b);
+  if (!through) {
+    *reason = std::string("both points on the ") + AxisName(k) + " axis coincide";
+    return false;
+  }
+  *line = *through;
+  return true;
+}
+
+// Makes *result the accepted rectangle of `lines`: walls sorted counter-
+// clockwise, each wall's point support counted, the corner confidence, ok.
+// Leaves result's iterations, note and failure as they are.
+void FinishRectangle(const std::vector<Eigen::Vector2d>& points_floor,
+                     std::array<WallLine, 4> lines, const WallDetectionOptions& options,
+                     WallResult* result) {
+  SortCounterClockwise(&lines);
+  result->walls = lines;
+  CountSupport(points_floor, options.support_distance_m, &result->walls);
+  result->confidence = CornerConfidence(points_floor, result->walls, options.corner_radius,
+                                        options.corner_min_points);
+  result->ok = true;
+}
+
+}  // namespace
+
 WallResult DetectWallsPaperLiteral(const std::vector<Eigen::Vector2d>& points_floor,
                                    const WallDetectionOptions& options) {
   WallResult result;
-  if (points_floor.size() < 8) {
-    result.failure = "too few wall points (" + std::to_string(points_floor.size()) +
-                     ") for Algorithm 1; need at least 8";
-    return result;
-  }
+  if (!EnoughForAlgorithmOne(points_floor, &result)) return result;
   std::string last_reason;
   for (int iteration = 0; iteration < options.literal_max_iterations; ++iteration) {
     result.iterations = iteration + 1;
@@ -183,13 +219,7 @@ WallResult DetectWallsPaperLiteral(const std::vector<Eigen::Vector2d>& points_fl
     std::array<WallLine, 4> lines;
     bool valid = true;
     for (int k = 0; k < 4 && valid; ++k) {
-      const auto line = LineThrough((*first)[k], (*second)[k]);
-      if (!line) {
-        valid = false;
-        last_reason = std::string("both points on the ") + AxisName(k) + " axis coincide";
-        break;
-      }
-      lines[k] = *line;
+      valid = AxisLine((*first)[k], (*second)[k], k, &lines[k], &last_reason);
     }
     if (!valid) continue;
     // Slope test of Algorithm 1 on the pairs (+x, +y) and (−x, −y), in the
@@ -203,12 +233,7 @@ WallResult DetectWallsPaperLiteral(const std::vector<Eigen::Vector2d>& points_fl
       last_reason = reason.str();
       continue;
     }
-    SortCounterClockwise(&lines);
-    result.walls = lines;
-    CountSupport(points_floor, options.support_distance_m, &result.walls);
-    result.confidence = CornerConfidence(points_floor, result.walls, options.corner_radius,
-                                         options.corner_min_points);
-    result.ok = true;
+    FinishRectangle(points_floor, lines, options, &result);
     return result;
   }
   result.failure = "Algorithm 1 found no rectangle in " +
@@ -290,11 +315,7 @@ std::array<std::size_t, 4> SegmentSupport(const std::vector<Eigen::Vector2d>& po
 WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
                             const WallDetectionOptions& options) {
   WallResult result;
-  if (points_floor.size() < 8) {
-    result.failure = "too few wall points (" + std::to_string(points_floor.size()) +
-                     ") for Algorithm 1; need at least 8";
-    return result;
-  }
+  if (!EnoughForAlgorithmOne(points_floor, &result)) return result;
   // Rotating by a quarter turn only renames the axes: the distinct attempts
   // cover [0, 90°).
   const int attempts =
@@ -321,13 +342,7 @@ WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
         last_reason = std::string("no supported point on the ") + AxisName(k) + " axis";
         break;
       }
-      const auto line = LineThrough(points_floor[*a], points_floor[*b]);
-      if (!line) {
-        valid = false;
-        last_reason = std::string("both points on the ") + AxisName(k) + " axis coincide";
-        break;
-      }
-      lines[k] = *line;
+      valid = AxisLine(points_floor[*a], points_floor[*b], k, &lines[k], &last_reason);
     }
     if (!valid) continue;
     // The hard constraint of §III-A-2: each line perpendicular to the two it
@@ -365,12 +380,7 @@ WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
       continue;
     }
     WallResult attempt;
-    attempt.ok = true;
-    attempt.walls = lines;
-    SortCounterClockwise(&attempt.walls);
-    CountSupport(points_floor, options.support_distance_m, &attempt.walls);
-    attempt.confidence = CornerConfidence(points_floor, attempt.walls, options.corner_radius,
-                                          options.corner_min_points);
+    FinishRectangle(points_floor, lines, options, &attempt);
     attempt.iterations = iteration + 1;
     const std::size_t total = support[0] + support[1] + support[2] + support[3];
     if (!have_best || attempt.confidence > best.confidence ||

@@ -106,6 +106,21 @@ std::string FileError(const std::filesystem::path& file, const std::string& what
   return file.string() + ": " + what;
 }
 
+bool OpenForBinaryReading(const std::filesystem::path& file, std::ifstream* in,
+                          std::string* error) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    *error = FileError(file, "missing file");
+    return false;
+  }
+  in->open(file, std::ios::binary);
+  if (!*in) {
+    *error = FileError(file, "cannot open for reading");
+    return false;
+  }
+  return true;
+}
+
 std::string PlyHeader(std::size_t vertex_count,
                       const std::vector<std::pair<std::string, std::string>>& properties,
                       const std::string& comment, const std::vector<std::string>& extra_comments) {
@@ -152,16 +167,8 @@ std::size_t PlyTypeBytes(const std::string& type) {
 bool ReadPlyHeader(const std::filesystem::path& file,
                    const std::vector<std::pair<std::string, std::string>>& properties,
                    PlyLayout* layout, std::string* error) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    *error = FileError(file, "missing file");
-    return false;
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    *error = FileError(file, "cannot open for reading");
-    return false;
-  }
+  std::ifstream in;
+  if (!OpenForBinaryReading(file, &in, error)) return false;
   std::string line;
   std::size_t offset = 0;
   int line_number = 0;
@@ -235,6 +242,7 @@ bool ReadPlyHeader(const std::filesystem::path& file,
   }
   layout->data_offset = offset;
   layout->record_bytes = record_bytes;
+  std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);
   const std::size_t needed = offset + layout->vertex_count * record_bytes;
   if (ec || size < needed) {

@@ -93,4 +93,8 @@ T LoadBinary(const char* p) {
 // Error text "FILE: what".
 std::string FileError(const std::filesystem::path& file, const std::string& what);
 
+// Opens `file` (a regular file) for binary reading into *in; false with
+// *error "FILE: missing file" or "FILE: cannot open for reading".
+bool OpenForBinaryReading(const std::filesystem::path& file, std::ifstream* in, std::string* error);
+
 }  // namespace thermo::hw::internal

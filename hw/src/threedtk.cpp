@@ -90,16 +90,8 @@ namespace {
 // each non-empty line; stops at the first false.
 template <typename OnLine>
 bool ForEachLine(const std::filesystem::path& file, std::string* error, OnLine on_line) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    *error = FileError(file, "missing file");
-    return false;
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    *error = FileError(file, "cannot open for reading");
-    return false;
-  }
+  std::ifstream in;
+  if (!internal::OpenForBinaryReading(file, &in, error)) return false;
   std::string line;
   long long line_number = 0;
   while (std::getline(in, line)) {

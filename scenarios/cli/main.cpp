@@ -121,19 +121,40 @@ bool ChooseModel(const std::string& model_file, scenarios::LabelModelChoice* cho
   return true;
 }
 
+// The pipeline that `run` and `suite` choose by --variant, --stage, --season
+// and --model.
+struct PipelineChoice {
+  core::Variant variant = core::Variant::kRobust;
+  std::optional<core::StageVariants> stages;
+  core::Season season = core::Season::kAuto;
+  scenarios::LabelModelChoice model;
+};
+
+// Parses those options into *choice; false after Fail (*exit its code).
+bool ParsePipelineChoice(const std::string& variant_name, const std::string& stage_spec,
+                         const std::string& season_name, const std::string& model_file,
+                         PipelineChoice* choice, int* exit) {
+  if (!ParseVariants(variant_name, stage_spec, &choice->variant, &choice->stages, exit)) {
+    return false;
+  }
+  const auto season = scenarios::ParseSeason(season_name);
+  if (!season) {
+    *exit =
+        Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
+    return false;
+  }
+  choice->season = *season;
+  return ChooseModel(model_file, &choice->model, exit);
+}
+
 int Run(const std::string& dataset, const std::string& out, const std::string& variant_name,
         const std::string& stage_spec, const std::string& season_name, bool remap, bool force,
         unsigned seed, unsigned threads, const std::string& model_file) {
-  core::Variant variant = core::Variant::kRobust;
-  std::optional<core::StageVariants> stages;
+  PipelineChoice choice;
   int exit = 0;
-  if (!ParseVariants(variant_name, stage_spec, &variant, &stages, &exit)) return exit;
-  const auto season = scenarios::ParseSeason(season_name);
-  if (!season) {
-    return Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
+  if (!ParsePipelineChoice(variant_name, stage_spec, season_name, model_file, &choice, &exit)) {
+    return exit;
   }
-  scenarios::LabelModelChoice model;
-  if (!ChooseModel(model_file, &model, &exit)) return exit;
   const fs::path result_file = fs::path(out) / "result.json";
   if (fs::exists(result_file) && !force) {
     return Fail(kExitBadInput, result_file.string() + " exists; pass --force to overwrite it");
@@ -155,17 +176,17 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
     }
   }
   core::PipelineOptions options;
-  options.variant = variant;
-  options.stages = stages;
-  options.season = *season;
+  options.variant = choice.variant;
+  options.stages = choice.stages;
+  options.season = choice.season;
   options.seed = seed;
   options.threads = static_cast<int>(threads);
-  options.label_model = std::make_shared<const core::LogStatModel>(model.model);
+  options.label_model = std::make_shared<const core::LogStatModel>(choice.model.model);
   const core::PipelineResult result = core::RunPipeline(cloud, options);
   json j = scenarios::PipelineResultToJson(result);
-  j["variant"] = scenarios::VariantLabel(variant, stages);
+  j["variant"] = scenarios::VariantLabel(choice.variant, choice.stages);
   j["dataset"] = dataset;
-  j["label_model"] = scenarios::LabelModelRecord(model);
+  j["label_model"] = scenarios::LabelModelRecord(choice.model);
   if (!scenarios::WriteFileAtomic(result_file, j.dump(2) + "\n", &error)) {
     return Fail(kExitFailed, error);
   }
@@ -205,9 +226,16 @@ int Score(const std::string& dataset, const std::string& run_dir) {
                                       &error)) {
     return Fail(kExitBadInput, error);
   }
+  // What the files hold of the suite's mapping truth: temperatures, the mapped
+  // points' positions (which true windows the cloud observes) and which points
+  // lie on a window. Occlusion and depth edges need the world and the raw scans.
   mapping.mapped_c = cloud.temperature_c;
+  mapping.points_data = cloud.points_data;
   for (const auto& station : point_truth) {
-    for (const auto& p : station) mapping.true_c.push_back(p.temperature_c);
+    for (const auto& p : station) {
+      mapping.true_c.push_back(p.temperature_c);
+      mapping.on_window.push_back(p.window >= 0 ? 1 : 0);
+    }
   }
   if (mapping.true_c.size() != mapping.mapped_c.size()) {
     return Fail(kExitBadInput, "truth/labels.bin has " + std::to_string(mapping.true_c.size()) +
@@ -230,22 +258,17 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
           const std::string& stage_spec, const std::string& season_name, unsigned threads,
           bool force, bool no_progress, std::optional<std::uint64_t> seed,
           const std::string& model_file) {
-  core::Variant variant = core::Variant::kRobust;
-  std::optional<core::StageVariants> stages;
+  PipelineChoice choice;
   int exit = 0;
-  if (!ParseVariants(variant_name, stage_spec, &variant, &stages, &exit)) return exit;
-  const auto season = scenarios::ParseSeason(season_name);
-  if (!season) {
-    return Fail(kExitBadInput, "--season: '" + season_name + "' (allowed: auto, heating, cooling)");
+  if (!ParsePipelineChoice(variant_name, stage_spec, season_name, model_file, &choice, &exit)) {
+    return exit;
   }
-  scenarios::LabelModelChoice model;
-  if (!ChooseModel(model_file, &model, &exit)) return exit;
   scenarios::SuiteOptions options;
-  options.label_model = std::make_shared<const core::LogStatModel>(model.model);
-  options.label_model_file = model.file;
-  options.season = *season;
-  options.variant = variant;
-  options.stages = stages;
+  options.label_model = std::make_shared<const core::LogStatModel>(choice.model.model);
+  options.label_model_file = choice.model.file;
+  options.season = choice.season;
+  options.variant = choice.variant;
+  options.stages = choice.stages;
   options.threads = threads;
   options.force = force;
   options.progress = !no_progress;

@@ -611,6 +611,19 @@ bool KeptRecord(const fs::path& file, const std::string& variant, const std::str
   return true;
 }
 
+// The shell command line that reproduces room `name` of a suite written to
+// `out` alone, from its effective scenario file: thermo simulate into
+// out/datasets/NAME, thermo run into out/runs/NAME with `run_flags` (the
+// suite's variant or stages, season, model and the room's pipeline seed),
+// thermo score.
+std::string RerunCommand(const fs::path& scenario, const fs::path& out, const std::string& name,
+                         const std::string& run_flags) {
+  const std::string dataset = (out / "datasets" / name).string();
+  const std::string run = (out / "runs" / name).string();
+  return "thermo simulate " + scenario.string() + " --out " + dataset + " && thermo run " +
+         dataset + " --out " + run + run_flags + " && thermo score " + dataset + " " + run;
+}
+
 // Removes temporary files a killed run left behind in `dir` (names holding ".tmp").
 void RemoveStaleTemporaries(const fs::path& dir) {
   std::error_code ec;
@@ -645,12 +658,17 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   }
 
   const std::string variant = VariantLabel(options.variant, options.stages);
-  const std::string variant_flag =
-      options.stages ? " --stage " + ToString(*options.stages) : " --variant " + variant;
   const std::shared_ptr<const core::LogStatModel> label_model = SuiteLabelModel(options);
   const std::string model_name = options.label_model ? options.label_model_file : "default";
   const json model_record = LabelModelRecord(*label_model, model_name);
-  const std::string model_flag = model_name == "default" ? "" : " --model " + model_name;
+  // The `thermo run` options that give every room the suite's pipeline (the
+  // seed is each room's own).
+  const std::string run_flags =
+      (options.stages ? " --stage " + ToString(*options.stages) : " --variant " + variant) +
+      (options.season == core::Season::kAuto
+           ? ""
+           : std::string(" --season ") + ToString(options.season)) +
+      (model_name == "default" ? "" : " --model " + model_name);
   std::vector<RoomScore> scores(rooms.size());
   std::vector<std::string> errors(rooms.size());
   std::vector<std::vector<WindowStats>> window_stats(rooms.size());
@@ -713,21 +731,13 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
         if (!WriteFileAtomic(scenario, ScenarioToYaml(spec), &write_error)) {
           errors[i] = write_error;
         }
-        const std::string season_flag = options.season == core::Season::kAuto
-                                            ? ""
-                                            : std::string(" --season ") + ToString(options.season);
         json room_json = RoomScoreToJson(score);
         room_json["record_version"] = kRoomRecordVersion;
         room_json["input_hash"] = hashes[i];
         room_json["sums"] = RoomScoreSums(score);
         room_json["scenario"] = scenario.string();
-        room_json["rerun"] = "thermo simulate " + scenario.string() + " --out " +
-                             (out / "datasets" / spec.name).string() + " && thermo run " +
-                             (out / "datasets" / spec.name).string() + " --out " +
-                             (out / "runs" / spec.name).string() + variant_flag + season_flag +
-                             model_flag + " && thermo score " +
-                             (out / "datasets" / spec.name).string() + " " +
-                             (out / "runs" / spec.name).string();
+        room_json["rerun"] = RerunCommand(scenario, out, spec.name,
+                                          run_flags + " --seed " + std::to_string(pipeline.seed));
         room_json["variant"] = variant;
         room_json["season"] = ToString(options.season);
         room_json["label_model"] = model_record;

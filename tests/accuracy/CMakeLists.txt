@@ -1,16 +1,18 @@
 # End-to-end tests through the `thermo` command and the whole harness.
-thermo_test(smoke_suite_test SOURCES smoke_suite_test.cpp LIBS thermo_scenarios
-            LABELS accuracy TIMEOUT 900)
-target_compile_definitions(smoke_suite_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
-add_dependencies(smoke_suite_test thermo)
-thermo_test(cli_errors_test SOURCES cli_errors_test.cpp LIBS thermo_scenarios LABELS unit)
-target_compile_definitions(cli_errors_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
-add_dependencies(cli_errors_test thermo)
+
+# thermo_cli_test(<name> SOURCES <files...> [LABELS ...] [TIMEOUT s]): a
+# thermo_test linked with thermo_scenarios that runs the built `thermo`
+# (THERMO_EXE is its path; the test depends on it).
+function(thermo_cli_test name)
+  thermo_test(${name} ${ARGN} LIBS thermo_scenarios)
+  target_compile_definitions(${name} PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
+  add_dependencies(${name} thermo)
+endfunction()
+
+thermo_cli_test(smoke_suite_test SOURCES smoke_suite_test.cpp LABELS accuracy TIMEOUT 900)
+thermo_cli_test(cli_errors_test SOURCES cli_errors_test.cpp LABELS unit)
 # Exit codes of suite and run on tiny rooms, --threads on simulate and run.
-thermo_test(cli_exit_codes_test SOURCES cli_exit_codes_test.cpp LIBS thermo_scenarios
-            LABELS accuracy TIMEOUT 900)
-target_compile_definitions(cli_exit_codes_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
-add_dependencies(cli_exit_codes_test thermo)
+thermo_cli_test(cli_exit_codes_test SOURCES cli_exit_codes_test.cpp LABELS accuracy TIMEOUT 900)
 # The stress suite (300+ generated rooms): label `slow`, not part of the default
 # test command or CI. Run with `ctest --test-dir build -L slow`.
 add_test(NAME stress_suite
@@ -18,10 +20,7 @@ add_test(NAME stress_suite
           --out ${PROJECT_BINARY_DIR}/test_out/stress --no-progress --force)
 set_tests_properties(stress_suite PROPERTIES LABELS slow TIMEOUT 7200)
 # `thermo suite` resume and thread independence on a 4-room suite.
-thermo_test(suite_resume_test SOURCES suite_resume_test.cpp LIBS thermo_scenarios
-            LABELS accuracy TIMEOUT 900)
-target_compile_definitions(suite_resume_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
-add_dependencies(suite_resume_test thermo)
+thermo_cli_test(suite_resume_test SOURCES suite_resume_test.cpp LABELS accuracy TIMEOUT 900)
 # The accuracy regression: the regression suite, both variants, against the
 # committed thresholds (minutes; label accuracy, not unit).
 add_test(NAME accuracy_regression
@@ -44,7 +43,7 @@ foreach(item "test:robust;paper" "shifted_wide:robust" "shifted_geometry:robust"
 endforeach()
 # `thermo run --model`: a one-window room simulated and labelled with the
 # default and with a swapped model (seconds).
-thermo_test(label_model_cli_test SOURCES label_model_cli_test.cpp LIBS thermo_scenarios
-            LABELS unit TIMEOUT 300)
-target_compile_definitions(label_model_cli_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
-add_dependencies(label_model_cli_test thermo)
+thermo_cli_test(label_model_cli_test SOURCES label_model_cli_test.cpp LABELS unit TIMEOUT 300)
+# A room record's rerun command (simulate && run && score through the shell,
+# `thermo` on PATH) scores the room as the suite recorded it (seconds).
+thermo_cli_test(rerun_command_test SOURCES rerun_command_test.cpp LABELS unit TIMEOUT 300)

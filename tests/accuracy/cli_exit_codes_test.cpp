@@ -8,9 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <fstream>
-#include <iterator>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -19,51 +16,7 @@
 namespace thermo {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-using testing::FreshDir;
-using testing::RunCommand;
-using testing::WriteText;
-
-// One station, a scanner so coarse (5°, elevations ±5°) that the cloud has
-// far fewer points than the pipeline's minimum: simulated in seconds, and its
-// pipeline fails at stage "input".
-const char* kStarvedRoom = R"(schema: thermo-scenario/1
-name: starved
-seed: 3
-room: {size: [5.0, 4.0, 2.7]}
-climate: {indoor_c: 21.0, outdoor_c: 2.0}
-windows:
-  - {id: w1, wall: south, offset: 1.5, sill: 0.9, size: [1.4, 1.2], state: closed}
-stations:
-  - {position: [2.5, 2.0, 1.2], yaw_deg: 0}
-scanner: {step_deg: 5.0, elevation_min_deg: -5.0, elevation_max_deg: 5.0}
-)";
-
-std::string ReadText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-json ReadJson(const fs::path& file) {
-  std::ifstream in(file);
-  json j;
-  in >> j;
-  return j;
-}
-
-// A one-room suite over `room_text` in dir; returns the suite file.
-fs::path OneRoomSuite(const fs::path& dir, const std::string& room_text) {
-  WriteText(dir / "room.yaml", room_text);
-  WriteText(dir / "suite.yaml",
-            "schema: thermo-suite/1\nname: one_room\nrole: other\nrooms:\n  - room.yaml\n");
-  return dir / "suite.yaml";
-}
-
-std::string SuiteCommand(const fs::path& suite, const fs::path& out) {
-  return std::string(THERMO_EXE) + " suite " + suite.string() + " --out " + out.string() +
-         " --threads 1 --no-progress";
-}
+using namespace thermo::testing;
 
 TEST(CliExitCodes, SuiteWhoseEveryPipelineFailsExitsOne) {
   const fs::path dir = FreshDir("cli_exit_all_failed");
@@ -134,8 +87,7 @@ std::vector<std::pair<std::string, std::string>> FolderContents(const fs::path& 
 TEST(CliThreads, SimulateAndRunDoNotDependOnTheThreadCount) {
   // The smoke room at a coarser scanner step: two windows to detect and label.
   const fs::path dir = FreshDir("cli_threads");
-  std::string room =
-      ReadText(fs::path(THERMO_SOURCE_DIR) / "scenarios/rooms/smoke_two_windows.yaml");
+  std::string room = ReadText(SmokeRoomFile());
   const std::string step = "step_deg: 0.25";
   ASSERT_NE(room.find(step), std::string::npos);
   room.replace(room.find(step), step.size(), "step_deg: 0.5");

@@ -5,7 +5,6 @@
 // a room scored with another model and names the model in its outputs.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 
@@ -16,24 +15,7 @@
 namespace thermo {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-using testing::FreshDir;
-using testing::RunCommand;
-using testing::WriteText;
-
-// scenarios/rooms/closed_single.yaml at a coarse scanner step (seconds).
-const char* kRoom = R"(schema: thermo-scenario/1
-name: model_room
-seed: 2
-room: {size: [5.0, 4.0, 2.8]}
-climate: {indoor_c: 21.0, outdoor_c: 2.0}
-windows:
-  - {id: w1, wall: north, offset: 1.8, sill: 0.9, size: [1.4, 1.3], state: closed, glazing_u: 1.1}
-stations:
-  - {position: [2.5, 1.8, 1.2], yaw_deg: 0}
-scanner: {step_deg: 0.3}
-)";
+using namespace thermo::testing;
 
 json ReadResult(const fs::path& run) {
   json j;
@@ -44,7 +26,7 @@ json ReadResult(const fs::path& run) {
 
 TEST(LabelModelCli, ModelFileChangesTheLabels) {
   const fs::path dir = FreshDir("label_model_cli");
-  WriteText(dir / "room.yaml", kRoom);
+  WriteText(dir / "room.yaml", kClosedSingleCoarseRoom);
   const std::string exe = THERMO_EXE;
   const fs::path dataset = dir / "dataset";
   auto result =
@@ -86,11 +68,8 @@ TEST(LabelModelCli, ModelFileChangesTheLabels) {
   // `thermo suite --model`: the same room as a one-room suite; a second run
   // into the same folder with another model recomputes the room, and the
   // summary and the room record name the model.
-  WriteText(dir / "suite.yaml",
-            "schema: thermo-suite/1\nname: model_suite\nrole: other\nrooms:\n  - room.yaml\n");
   const fs::path suite_out = dir / "suite";
-  const std::string suite = exe + " suite " + (dir / "suite.yaml").string() + " --out " +
-                            suite_out.string() + " --threads 1 --no-progress";
+  const std::string suite = SuiteCommand(OneRoomSuite(dir, kClosedSingleCoarseRoom), suite_out);
   result = RunCommand(suite);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   json summary, record;

@@ -3,24 +3,12 @@
 // simulate → run → score.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include "test_util.h"
 
 namespace thermo {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-using testing::FreshDir;
-using testing::RunCommand;
-
-json ReadJson(const fs::path& file) {
-  std::ifstream in(file);
-  json j;
-  in >> j;
-  return j;
-}
+using namespace thermo::testing;
 
 TEST(SmokeSuite, WritesSummaryWithMeasuredMetrics) {
   const fs::path out = FreshDir("smoke_suite");
@@ -59,8 +47,7 @@ TEST(SmokeSuite, WritesSummaryWithMeasuredMetrics) {
 
 TEST(SmokeSuite, FileVerbsSimulateRunScore) {
   const fs::path dir = FreshDir("smoke_verbs");
-  const std::string room =
-      std::string(THERMO_SOURCE_DIR) + "/scenarios/rooms/smoke_two_windows.yaml";
+  const std::string room = SmokeRoomFile().string();
   const std::string exe = THERMO_EXE;
   auto sim = RunCommand(exe + " simulate " + room + " --out " + (dir / "data").string());
   ASSERT_EQ(sim.exit_code, 0) << sim.output;

@@ -22,25 +22,10 @@
 namespace thermo {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-using testing::FreshDir;
-using testing::RunCommand;
+using namespace thermo::testing;
 
 const std::string kSuite = std::string(THERMO_SOURCE_DIR) + "/tests/accuracy/suites/resume.yaml";
 constexpr int kRooms = 4;
-
-json ReadJson(const fs::path& file) {
-  std::ifstream in(file);
-  return json::parse(in);
-}
-
-std::string ReadText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Removes what may differ between two runs of the same rooms: timings, and
 // paths that name the output folder.
@@ -70,7 +55,8 @@ std::vector<fs::path> RoomRecords(const fs::path& out) {
   return files;
 }
 
-std::string SuiteCommand(const fs::path& out, int threads) {
+// The resume suite into out on `threads` threads.
+std::string ResumeCommand(const fs::path& out, int threads) {
   return std::string(THERMO_EXE) + " suite " + kSuite + " --out " + out.string() + " --threads " +
          std::to_string(threads) + " --no-progress";
 }
@@ -80,7 +66,7 @@ class SuiteResume : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     reference_dir_ = new fs::path(FreshDir("suite_resume_reference"));
-    const auto run = RunCommand(SuiteCommand(*reference_dir_, 1));
+    const auto run = RunCommand(ResumeCommand(*reference_dir_, 1));
     ASSERT_EQ(run.exit_code, 0) << run.output;
     reference_ = new json(ReadJson(*reference_dir_ / "summary.json"));
     ASSERT_EQ((*reference_)["rooms"].get<int>(), kRooms);
@@ -124,7 +110,7 @@ std::vector<std::string> ProgressRooms(const std::string& output) {
 TEST_F(SuiteResume, ThreadCountDoesNotChangeResults) {
   ASSERT_NE(reference_, nullptr);
   const fs::path out = FreshDir("suite_resume_threads2");
-  const auto run = RunCommand(SuiteCommand(out, 2));
+  const auto run = RunCommand(ResumeCommand(out, 2));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const json summary = ReadJson(out / "summary.json");
   // The reference must hold measured numbers, or equality would prove nothing.
@@ -149,7 +135,7 @@ TEST_F(SuiteResume, KilledRunResumesRemainingRoomsOnly) {
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    const std::string command = "exec " + SuiteCommand(out, 1) + " >" + log + " 2>&1";
+    const std::string command = "exec " + ResumeCommand(out, 1) + " >" + log + " 2>&1";
     ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -181,7 +167,7 @@ TEST_F(SuiteResume, KilledRunResumesRemainingRoomsOnly) {
     before[f] = {ReadText(f), fs::last_write_time(f)};
   }
 
-  const auto rerun = RunCommand(SuiteCommand(out, 2));
+  const auto rerun = RunCommand(ResumeCommand(out, 2));
   ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
   EXPECT_NE(rerun.output.find("kept " + std::to_string(kept.size()) + " of " +
                               std::to_string(kRooms) + " rooms"),
@@ -224,7 +210,7 @@ TEST_F(SuiteResume, DamagedOrForeignRecordIsRecomputed) {
   json foreign = ReadJson(records[1]);
   foreign["input_hash"] = "0000000000000000";
   testing::WriteText(records[1], foreign.dump(2));
-  const auto rerun = RunCommand(SuiteCommand(out, 2));
+  const auto rerun = RunCommand(ResumeCommand(out, 2));
   ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
   EXPECT_NE(rerun.output.find("recomputing " + records[0].stem().string() +
                               ": its record is not valid JSON"),
@@ -240,7 +226,7 @@ TEST_F(SuiteResume, DamagedOrForeignRecordIsRecomputed) {
             Stripped(ReadJson(*reference_dir_ / "rooms" / records[0].filename())));
 
   // --force recomputes every room.
-  const auto forced = RunCommand(SuiteCommand(out, 2) + " --force");
+  const auto forced = RunCommand(ResumeCommand(out, 2) + " --force");
   ASSERT_EQ(forced.exit_code, 0) << forced.output;
   EXPECT_EQ(forced.output.find("kept "), std::string::npos) << forced.output;
   EXPECT_NE(forced.output.find("[4/4]"), std::string::npos) << forced.output;
