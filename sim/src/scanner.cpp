@@ -462,28 +462,25 @@ struct ColumnOut {
   StagedColumns* staged = nullptr;
 };
 
-// Computes the returns of column `col` given the primary hits of it and of
-// its neighbours and appends them to `out`, in row order. Precondition: the
-// sink's vector has capacity for one more point per row (it never
-// reallocates), or the staging room for one more column. Passes: glass (per
-// pane layer, one coherent stream), range limits, dropouts and noise, mixed
-// pixels (one stream of footprint sub-rays), and the output.
-void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& prev,
-                  const ColumnHits& cur, const ColumnHits& next, ColumnScratch* scratch,
-                  ColumnOut out) {
-  const ScannerSpec& spec = *setup.spec;
+// The hits that may return, per row of one column: the primary ones, or
+// the copies in ColumnScratch that the glass pass updated.
+struct FinalHits {
+  const float* t = nullptr;
+  const std::uint32_t* prim = nullptr;
+};
+
+// Pass 1, glass: a pane returns with probability glass_return_max·cos²θ;
+// the other beams continue through it, traced layer by layer as one
+// coherent stream per column. Returns the final hit per row; rows whose beam
+// went through a pane have scratch->through set and are listed in
+// scratch->touched (the caller clears through afterwards).
+FinalHits TraceGlass(const ScanSetup& setup, const ColumnHits& cur, std::uint64_t key,
+                     ColumnScratch* scratch) {
   const ScanOptions& opt = *setup.options;
   const TriangleInfo* triangles = setup.triangles.data();
-  const float gap = static_cast<float>(opt.edge_gap_m);
-  const std::uint64_t key = internal::DeriveSeed(setup.seed, kColumnStream, col);
   const std::uint32_t rows = setup.grid.rows;
   const Eigen::Vector3f& u = cur.u_world;
-
-  // Pass 1, glass: a pane returns with probability glass_return_max·cos²θ;
-  // the other beams continue through it, traced layer by layer as one
-  // coherent stream per column.
   scratch->through.resize(rows, 0);
-  // Final hits per row: the primary ones, or copies that pass 1 updates.
   const bool any_glass = cur.glass_count > 0;
   if (any_glass) {
     scratch->final_t.assign(cur.t.begin(), cur.t.end());
@@ -534,31 +531,15 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
     }
   }
 
-  // Pass 2: range limits, dropouts, noise and the output, as struct-of-arrays
-  // sweeps over the column's rows. The main sweep is branch-free: every row
-  // gets its noisy range and reflectance and a keep flag; the rare rows that
-  // may drop out or lie on a depth edge (seen from a neighbour) are listed and
-  // settled afterwards, and pass 3 finishes those that mix. The output sweep
-  // then writes each kept return once, compacting the dropouts away.
-  const bool mixing = spec.noise && setup.half_divergence_rad > 0.0f && opt.mixed_probability > 0.0;
-  const internal::InverseNormalTable& normal = internal::InverseNormalTable::Get();
-  const bool noise = spec.noise;
-  // With noise off every noise term is an exact zero, so one sweep serves both.
-  const auto reflectance_half_width =
-      noise ? static_cast<float>(opt.reflectance_noise * std::sqrt(3.0)) : 0.0f;
-  const auto bias_m = noise ? static_cast<float>(setup.bias_m) : 0.0f;
-  const auto sigma_m = noise ? static_cast<float>(spec.range_noise_m) : 0.0f;
-  const auto min_range_m = static_cast<float>(spec.min_range_m);
-  const float max_range2 = setup.max_range2_f;
-  const float* const cos_elevation = setup.cos_elevation.data();
-  const float* const sin_elevation = setup.sin_elevation.data();
-  const float ux = u.x(), uy = u.y(), uz = u.z();
-  const float zx = setup.z_world_scanner.x(), zy = setup.z_world_scanner.y(),
-              zz = setup.z_world_scanner.z();
-  const std::uint32_t miss_index = static_cast<std::uint32_t>(setup.triangles.size() - 1);
+  return {final_t, final_prim};
+}
 
-  // Rows that may lie on a depth edge: a neighbour's primary primitive
-  // differs (one branch-free sweep), and the beam did not pass a pane first.
+// Marks in scratch->special the rows of `cur` that may lie on a depth edge:
+// a neighbour's primary primitive differs (one branch-free sweep), and the
+// beam did not pass a pane first (scratch->touched). All zero when mixed
+// pixels are off.
+void MarkEdgeCandidates(std::uint32_t rows, bool mixing, const ColumnHits& prev,
+                        const ColumnHits& cur, const ColumnHits& next, ColumnScratch* scratch) {
   scratch->special.resize(rows);
   std::uint8_t* const special = scratch->special.data();
   if (mixing) {
@@ -578,73 +559,124 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
   } else {
     std::fill(special, special + rows, std::uint8_t{0});
   }
+}
 
+// The noise and range terms of pass 2 and 3. With noise off every noise term
+// is an exact zero, so one sweep serves both.
+struct ReturnTerms {
+  float reflectance_half_width;
+  float bias_m;
+  float sigma_m;
+  float min_range_m;
+};
+
+ReturnTerms ReturnTermsOf(const ScanSetup& setup) {
+  const ScannerSpec& spec = *setup.spec;
+  const bool noise = spec.noise;
+  return {noise ? static_cast<float>(setup.options->reflectance_noise * std::sqrt(3.0)) : 0.0f,
+          noise ? static_cast<float>(setup.bias_m) : 0.0f,
+          noise ? static_cast<float>(spec.range_noise_m) : 0.0f,
+          static_cast<float>(spec.min_range_m)};
+}
+
+// Where pass 2 writes the per-row results of a column: the scratch arrays
+// when the column goes straight to the sink, else the column's place in the
+// staging (it waits for its turn).
+struct RowArrays {
+  float* range;
+  float* cos_incidence;
+  float* reflectance;
+  std::uint32_t* surface;
+  std::uint8_t* keep;
+  std::uint8_t* slow_flag;  // rows + 8 bytes
+};
+
+RowArrays ColumnRowArrays(std::uint32_t rows, ColumnScratch* scratch, ColumnOut out) {
   scratch->range.resize(rows);
   scratch->reflectance.resize(rows);
   scratch->cos_theta.resize(rows);
   scratch->surface.resize(rows);
   scratch->keep.resize(rows);
   scratch->slow_flag.resize(rows + 8);
-  // The per-row results go straight into the staging when the column waits
-  // for its turn.
   const std::size_t staged_at = out.sink == nullptr ? std::size_t{out.staged->columns} * rows : 0;
-  float* const range =
-      out.sink != nullptr ? scratch->range.data() : out.staged->range.data() + staged_at;
-  float* const cos_incidence = scratch->cos_theta.data();
-  float* const reflectance = out.sink != nullptr ? scratch->reflectance.data()
-                                                 : out.staged->reflectance.data() + staged_at;
-  std::uint32_t* const surface =
-      out.sink != nullptr ? scratch->surface.data() : out.staged->surface.data() + staged_at;
-  std::uint8_t* const keep =
-      out.sink != nullptr ? scratch->keep.data() : out.staged->keep.data() + staged_at;
-  std::uint8_t* const slow_flag = scratch->slow_flag.data();
-  {
-    internal::SweepIo io;
-    io.rows = rows;
-    io.t = final_t;
-    io.prim = final_prim;
-    io.special = special;
-    io.cos_elevation = cos_elevation;
-    io.sin_elevation = sin_elevation;
-    const ScanSetup::Tables& tables = setup.tables;
-    io.normal_x = tables.normal_x.data();
-    io.normal_y = tables.normal_y.data();
-    io.normal_z = tables.normal_z.data();
-    io.range2_per_cos = tables.range2_per_cos.data();
-    io.reflectance_of = tables.reflectance.data();
-    io.dropout_cos = tables.dropout_cos.data();
-    io.surface_of = tables.surface.data();
-    io.miss_index = miss_index;
-    io.normal_segments = normal.segment.data();
-    io.key = key;
-    io.ux = ux;
-    io.uy = uy;
-    io.uz = uz;
-    io.zx = zx;
-    io.zy = zy;
-    io.zz = zz;
-    io.max_range2 = max_range2;
-    io.bias_m = bias_m;
-    io.sigma_m = sigma_m;
-    io.reflectance_half_width = reflectance_half_width;
-    io.min_range_m = min_range_m;
-    io.range = range;
-    io.cos_theta = cos_incidence;
-    io.reflectance = reflectance;
-    io.surface = surface;
-    io.keep = keep;
-    io.slow = slow_flag;
-    setup.kernels->sweep_column(io);
-  }
-  // The slow rows are rare: list them by skipping 8 flags at a time while
-  // they are all zero (the 8 bytes past `rows` are kept zero).
+  const bool direct = out.sink != nullptr;
+  return {direct ? scratch->range.data() : out.staged->range.data() + staged_at,
+          scratch->cos_theta.data(),
+          direct ? scratch->reflectance.data() : out.staged->reflectance.data() + staged_at,
+          direct ? scratch->surface.data() : out.staged->surface.data() + staged_at,
+          direct ? scratch->keep.data() : out.staged->keep.data() + staged_at,
+          scratch->slow_flag.data()};
+}
+
+// Pass 2's main sweep (the kernel of setup.kernels): every row gets its
+// noisy range and reflectance, cosθ, surface and a keep flag, and a slow flag
+// for the rows that may drop out or are edge candidates (special).
+void SweepRows(const ScanSetup& setup, const Eigen::Vector3f& u, std::uint64_t key, FinalHits hits,
+               const std::uint8_t* special, const ReturnTerms& terms, const RowArrays& a) {
+  internal::SweepIo io;
+  io.rows = setup.grid.rows;
+  io.t = hits.t;
+  io.prim = hits.prim;
+  io.special = special;
+  io.cos_elevation = setup.cos_elevation.data();
+  io.sin_elevation = setup.sin_elevation.data();
+  const ScanSetup::Tables& tables = setup.tables;
+  io.normal_x = tables.normal_x.data();
+  io.normal_y = tables.normal_y.data();
+  io.normal_z = tables.normal_z.data();
+  io.range2_per_cos = tables.range2_per_cos.data();
+  io.reflectance_of = tables.reflectance.data();
+  io.dropout_cos = tables.dropout_cos.data();
+  io.surface_of = tables.surface.data();
+  io.miss_index = static_cast<std::uint32_t>(setup.triangles.size() - 1);
+  io.normal_segments = internal::InverseNormalTable::Get().segment.data();
+  io.key = key;
+  io.ux = u.x();
+  io.uy = u.y();
+  io.uz = u.z();
+  io.zx = setup.z_world_scanner.x();
+  io.zy = setup.z_world_scanner.y();
+  io.zz = setup.z_world_scanner.z();
+  io.max_range2 = setup.max_range2_f;
+  io.bias_m = terms.bias_m;
+  io.sigma_m = terms.sigma_m;
+  io.reflectance_half_width = terms.reflectance_half_width;
+  io.min_range_m = terms.min_range_m;
+  io.range = a.range;
+  io.cos_theta = a.cos_incidence;
+  io.reflectance = a.reflectance;
+  io.surface = a.surface;
+  io.keep = a.keep;
+  io.slow = a.slow_flag;
+  setup.kernels->sweep_column(io);
+}
+
+// Settles the slow rows (listed from the slow flags by skipping 8 flags at a
+// time while they are all zero; the 8 bytes past `rows` are kept zero):
+// dropout draws, and the depth-edge plane tests against the four
+// neighbours. An edge return that draws to mix goes to scratch->mixing (with
+// its edge directions) for pass 3; every other surviving row keeps its
+// return when it is at least the minimum range.
+void SettleSlowRows(const ScanSetup& setup, std::uint64_t key, const ColumnHits& prev,
+                    const ColumnHits& cur, const ColumnHits& next, FinalHits hits,
+                    const ReturnTerms& terms, const RowArrays& a, ColumnScratch* scratch) {
+  const ScanOptions& opt = *setup.options;
+  const TriangleInfo* triangles = setup.triangles.data();
+  const float gap = static_cast<float>(opt.edge_gap_m);
+  const std::uint32_t rows = setup.grid.rows;
+  const Eigen::Vector3f& u = cur.u_world;
+  const float* final_t = hits.t;
+  const std::uint32_t* final_prim = hits.prim;
+  const std::uint8_t* const special = scratch->special.data();
+  const float min_range_m = terms.min_range_m;
+  const float* const range = a.range;
+  const float* const cos_incidence = a.cos_incidence;
+  std::uint8_t* const keep = a.keep;
+  std::uint8_t* const slow_flag = a.slow_flag;
   scratch->slow.resize(rows);
   std::fill(slow_flag + rows, slow_flag + rows + 8, std::uint8_t{0});
   const std::uint32_t slow_count = ListFlaggedRows(slow_flag, rows, scratch->slow.data());
   scratch->slow.resize(slow_count);
-
-  // The listed rows: dropout draws, and the depth-edge plane tests against
-  // the four neighbours; an edge return that draws to mix waits for pass 3.
   scratch->mixing.clear();
   scratch->mixing_edges.clear();
   for (std::uint32_t r : scratch->slow) {
@@ -685,12 +717,26 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
     }
     keep[r] = static_cast<std::uint8_t>(range[r] >= min_range_m);
   }
+}
 
-  // Pass 3, mixed pixels: one sub-ray at the footprint's rim towards each
-  // edge neighbour, all of the column's in one stream; the first of them (in
-  // the order up, down, previous, next) that lands off the centre's plane
-  // moves the return uniformly between the two depths. Then its noise; a
-  // return that ends below the minimum range is dropped.
+// Pass 3, mixed pixels: one sub-ray at the footprint's rim towards each
+// edge neighbour of every row in scratch->mixing, all of the column's in one
+// stream; the first of them (in the order up, down, previous, next) that
+// lands off the centre's plane moves the return uniformly between the two
+// depths. Then its noise; a return that ends below the minimum range is
+// dropped. Nothing to do when scratch->mixing is empty.
+void MixPixels(const ScanSetup& setup, const Eigen::Vector3f& u, std::uint64_t key, FinalHits hits,
+               const ReturnTerms& terms, const RowArrays& a, ColumnScratch* scratch) {
+  const TriangleInfo* triangles = setup.triangles.data();
+  const float gap = static_cast<float>(setup.options->edge_gap_m);
+  const internal::InverseNormalTable& normal = internal::InverseNormalTable::Get();
+  const float* final_t = hits.t;
+  const std::uint32_t* final_prim = hits.prim;
+  const float bias_m = terms.bias_m;
+  const float sigma_m = terms.sigma_m;
+  const float min_range_m = terms.min_range_m;
+  float* const range = a.range;
+  std::uint8_t* const keep = a.keep;
   if (!scratch->mixing.empty()) {
     const float h = setup.half_divergence_rad;
     const float inf = std::numeric_limits<float>::infinity();
@@ -741,10 +787,41 @@ void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& p
       keep[r] = static_cast<std::uint8_t>(range[r] >= min_range_m);
     }
   }
+}
+
+// Computes the returns of column `col` given the primary hits of it and of
+// its neighbours and appends them to `out`, in row order. Precondition: the
+// sink's vector has capacity for one more point per row (it never
+// reallocates), or the staging room for one more column. Passes: glass (per
+// pane layer, one coherent stream), range limits, dropouts and noise, mixed
+// pixels (one stream of footprint sub-rays), and the output.
+void FinishColumn(const ScanSetup& setup, std::uint32_t col, const ColumnHits& prev,
+                  const ColumnHits& cur, const ColumnHits& next, ColumnScratch* scratch,
+                  ColumnOut out) {
+  const ScannerSpec& spec = *setup.spec;
+  const ScanOptions& opt = *setup.options;
+  const std::uint64_t key = internal::DeriveSeed(setup.seed, kColumnStream, col);
+  const std::uint32_t rows = setup.grid.rows;
+  const FinalHits hits = TraceGlass(setup, cur, key, scratch);
+
+  // Pass 2: range limits, dropouts, noise and the output, as struct-of-arrays
+  // sweeps over the column's rows. The main sweep is branch-free: every row
+  // gets its noisy range and reflectance and a keep flag; the rare rows that
+  // may drop out or lie on a depth edge (seen from a neighbour) are listed and
+  // settled afterwards, and pass 3 finishes those that mix. The output sweep
+  // then writes each kept return once, compacting the dropouts away.
+  const bool mixing = spec.noise && setup.half_divergence_rad > 0.0f && opt.mixed_probability > 0.0;
+  const ReturnTerms terms = ReturnTermsOf(setup);
+  MarkEdgeCandidates(rows, mixing, prev, cur, next, scratch);
+  const RowArrays arrays = ColumnRowArrays(rows, scratch, out);
+  SweepRows(setup, cur.u_world, key, hits, scratch->special.data(), terms, arrays);
+  SettleSlowRows(setup, key, prev, cur, next, hits, terms, arrays, scratch);
+  MixPixels(setup, cur.u_world, key, hits, terms, arrays, scratch);
 
   for (std::uint32_t r : scratch->touched) scratch->through[r] = 0;
   if (out.sink != nullptr) {
-    EmitColumn(setup, col, cur.cos_a, cur.sin_a, range, reflectance, surface, keep, out.sink);
+    EmitColumn(setup, col, cur.cos_a, cur.sin_a, arrays.range, arrays.reflectance, arrays.surface,
+               arrays.keep, out.sink);
   } else {
     ++out.staged->columns;
   }
@@ -825,21 +902,28 @@ Scan SimulateScan(const World& world, const Eigen::Isometry3d& T_world_scanner,
   return scan;
 }
 
-// What a Scanner keeps between scans: each worker's column slots and scratch,
-// and the staging buffers of chunks finished ahead of their turn.
+namespace {
+
+// One scanning thread's state, kept between scans: its column slots and
+// scratch. A cache line of its own: no false sharing.
+struct alignas(64) ScanWorker {
+  ColumnHits slots[3];
+  ColumnScratch scratch;
+  std::vector<RTCRayHit> stream;  // primary rays of one column
+  // Within one scan: the stream has been prepared, and (resume) the slots
+  // slot_prev and slot_cur hold columns resume_col − 1 and resume_col, the
+  // two a chunk starting at resume_col would trace first.
+  bool prepared = false, resume = false;
+  std::uint32_t resume_col = 0;
+  unsigned slot_prev = 0, slot_cur = 1;
+};
+
+}  // namespace
+
+// What a Scanner keeps between scans: each worker's state, the chunks of the
+// current scan and the staging buffers of chunks finished ahead of their turn.
 struct Scanner::Workspace {
-  struct alignas(64) Worker {  // a cache line of its own: no false sharing
-    ColumnHits slots[3];
-    ColumnScratch scratch;
-    std::vector<RTCRayHit> stream;  // primary rays of one column
-    // Within one scan: the stream has been prepared, and (resume) the slots
-    // slot_prev and slot_cur hold columns resume_col − 1 and resume_col, the
-    // two a chunk starting at resume_col would trace first.
-    bool prepared = false, resume = false;
-    std::uint32_t resume_col = 0;
-    unsigned slot_prev = 0, slot_cur = 1;
-  };
-  std::vector<Worker> workers;
+  std::vector<ScanWorker> workers;
   std::vector<std::uint32_t> chunk_begin;  // first column of each chunk, then the end
   // Staging per chunk of the current scan.
   std::vector<StagedColumns> staged;
@@ -858,28 +942,11 @@ struct EmptyOnError {
   }
 };
 
-}  // namespace
-
-Scanner::Scanner(const ScanOptions& options)
-    : options_(options), workspace_(std::make_unique<Workspace>()) {
-  ValidateOptions(options_);
-}
-Scanner::~Scanner() = default;
-Scanner::Scanner(Scanner&&) noexcept = default;
-Scanner& Scanner::operator=(Scanner&&) noexcept = default;
-
-void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
-                  const ScannerSpec& spec, std::uint64_t seed, Scan* scan_out) {
-  if (scan_out == nullptr) throw std::invalid_argument("scanner: Run needs an output Scan");
-  Scan& scan = *scan_out;
-  EmptyOnError empty_on_error{&scan.points};
-  scan.rows = scan.cols = 0;
-  scan.range_bias_m = 0.0;
-  const ScanOptions& options = options_;
-  Workspace& workspace = *workspace_;
-  if (!T_world_scanner.matrix().allFinite()) {
-    throw std::invalid_argument("scanner: T_world_scanner must be finite (a station pose is NaN)");
-  }
+// The scan's constants: grid, pose, triangle tables, per-row elevation
+// cosines and sines, and the scan's range bias (drawn from its own stream when
+// noise is on).
+ScanSetup MakeScanSetup(const World& world, const Eigen::Isometry3d& T_world_scanner,
+                        const ScannerSpec& spec, const ScanOptions& options, std::uint64_t seed) {
   const Eigen::Matrix3f R_world_scanner = T_world_scanner.linear().cast<float>();
   ScanSetup setup{&world,
                   &spec,
@@ -916,6 +983,246 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
     setup.cos_elevation.push_back(static_cast<float>(std::cos(e)));
     setup.sin_elevation.push_back(static_cast<float>(std::sin(e)));
   }
+  if (spec.noise && spec.range_bias_max_m > 0.0) {
+    std::mt19937_64 bias_rng(internal::DeriveSeed(seed, kBiasStream, 0));
+    setup.bias_m = std::uniform_real_distribution<double>(-spec.range_bias_max_m,
+                                                          spec.range_bias_max_m)(bias_rng);
+  }
+  return setup;
+}
+
+// Splits the columns [col_begin, col_end) into work items of consecutive
+// columns: *chunk_begin gets each item's first column, then col_end. Items
+// are long enough that re-tracing the two neighbour columns at each end costs
+// little, short enough that every thread gets several; one thread takes the
+// whole span at once (it never stages, and traces only two columns twice).
+// Shared chunks shrink towards the end of the span (each is 1/(2·threads) of
+// what is left, within [kMinChunkColumns, kMaxSharedChunkColumns]), so the
+// threads run out of work nearly together: the last items are small. The
+// sizes never change a result (every column's draws come from its own
+// stream).
+void SplitIntoChunks(std::uint32_t col_begin, std::uint32_t col_end, unsigned threads,
+                     std::vector<std::uint32_t>* chunk_begin) {
+  chunk_begin->clear();
+  for (std::uint32_t c = col_begin; c < col_end;) {
+    chunk_begin->push_back(c);
+    const std::uint32_t left = col_end - c;
+    c += threads == 1
+             ? left
+             : std::min(left, std::clamp<std::uint32_t>((left + 2 * threads - 1) / (2 * threads),
+                                                        kMinChunkColumns, kMaxSharedChunkColumns));
+  }
+  chunk_begin->push_back(col_end);
+}
+
+// The columns [c0, c1) of one chunk, traced and finished in order by
+// `mine`. While *head is false the columns go to `staging`; as soon as
+// `appended` reaches `chunk` (the chunks before it are in the output) the
+// staged columns are written to `out` and the rest go straight there, with
+// *head set. Leaves mine's slots holding columns c1 − 1 and c1 for a chunk
+// that starts at c1.
+void ScanChunk(const ScanSetup& setup, std::uint32_t chunk, std::uint32_t c0, std::uint32_t c1,
+               const std::atomic<std::uint32_t>& appended, bool* head, ScanWorker* mine,
+               StagedColumns* staging, PointSink* out) {
+  const std::uint32_t cols = setup.grid.cols;
+  // Slots rotate: prev, current, next. A chunk that starts where this
+  // worker's last one ended has its first two columns traced already.
+  ColumnHits* prev = &mine->slots[0];
+  ColumnHits* cur = &mine->slots[1];
+  ColumnHits* nxt = &mine->slots[2];
+  if (!mine->prepared) {
+    PrepareStream(setup, &mine->stream);
+    mine->prepared = true;
+  }
+  if (mine->resume && mine->resume_col == c0) {
+    prev = &mine->slots[mine->slot_prev];
+    cur = &mine->slots[mine->slot_cur];
+    nxt = &mine->slots[3 - mine->slot_prev - mine->slot_cur];
+  } else {
+    TraceColumn(setup, (c0 + cols - 1) % cols, &mine->stream, prev);
+    TraceColumn(setup, c0, &mine->stream, cur);
+  }
+  mine->resume = false;  // until this chunk is done
+  for (std::uint32_t c = c0; c < c1; ++c) {
+    TraceColumn(setup, (c + 1) % cols, &mine->stream, nxt);
+    if (!*head && appended.load(std::memory_order_acquire) == chunk) {
+      *head = true;  // the chunks before ours are in: write what we staged
+      EmitStaged(setup, staging, out);
+    }
+    // Only the head touches `out`, and the caller's reserve means the
+    // vector never reallocates.
+    ColumnOut column_out;
+    if (*head) {
+      column_out.sink = out;
+    } else {
+      column_out.staged = staging;
+    }
+    FinishColumn(setup, c, *prev, *cur, *nxt, &mine->scratch, column_out);
+    std::swap(prev, cur);
+    std::swap(cur, nxt);
+  }
+  mine->resume = true;
+  mine->resume_col = c1;
+  mine->slot_prev = static_cast<unsigned>(prev - mine->slots);
+  mine->slot_cur = static_cast<unsigned>(cur - mine->slots);
+}
+
+// The chunks of one scan, taken in order by the workers, with the output
+// appended strictly in chunk order. The worker whose chunk is next in line
+// ("the head", chunk == appended) writes its points straight into the
+// output; a worker ahead of the head keeps its columns' per-row arrays in a
+// staging buffer (StagedColumns), and writes their points out and switches
+// to writing straight through as soon as the chunks before its own are in. A
+// staged chunk that finishes before its turn is left for whoever completes
+// the chunk before it, so no worker ever waits for another except when it
+// runs more than kMaxChunksAhead·threads chunks ahead (which bounds the
+// memory held in staging). The output is the same for any thread count, and
+// a single thread writes every point once.
+class OrderedChunks {
+ public:
+  OrderedChunks(const ScanSetup& setup, const std::vector<std::uint32_t>& chunk_begin,
+                unsigned threads, std::vector<StagedColumns>* staged,
+                std::vector<StagedColumns>* free_buffers, std::vector<ScanPoint>* points)
+      : setup_(setup),
+        chunk_begin_(chunk_begin),
+        num_chunks_(static_cast<std::uint32_t>(chunk_begin.size() - 1)),
+        max_ahead_(kMaxChunksAhead * threads),
+        out_{points, 0},
+        staged_(*staged),
+        free_buffers_(*free_buffers),
+        done_(num_chunks_, 0) {
+    staged_.resize(num_chunks_);
+  }
+
+  // Takes chunks until none is left or a worker failed; catches its own
+  // exceptions (the first one is kept for Finish).
+  void Work(ScanWorker* mine) {
+    try {
+      for (;;) {
+        const std::uint32_t chunk = next_chunk_.fetch_add(1);
+        if (chunk >= num_chunks_ || failed_.load()) return;
+        StagedColumns staging;
+        {
+          std::unique_lock<std::mutex> lock(order_mutex_);
+          ahead_cv_.wait(lock,
+                         [&] { return chunk < appended_.load() + max_ahead_ || failed_.load(); });
+          if (failed_.load()) return;
+          if (!free_buffers_.empty()) {
+            staging = std::move(free_buffers_.back());
+            free_buffers_.pop_back();
+          }
+        }
+        bool head = appended_.load(std::memory_order_acquire) == chunk;
+        const std::uint32_t c0 = chunk_begin_[chunk];
+        const std::uint32_t c1 = chunk_begin_[chunk + 1];
+        if (!head) staging.Reserve(static_cast<std::size_t>(c1 - c0) * setup_.grid.rows);
+        staging.first_col = c0;
+        staging.columns = 0;
+        ScanChunk(setup_, chunk, c0, c1, appended_, &head, mine, &staging, &out_);
+        {
+          std::unique_lock<std::mutex> lock(order_mutex_);
+          if (head) {
+            appended_.store(chunk + 1, std::memory_order_release);
+            if (!staging.range.empty()) free_buffers_.push_back(std::move(staging));
+          } else {
+            staged_[chunk] = std::move(staging);
+            done_[chunk] = 1;
+          }
+          Advance(lock);
+        }
+        ahead_cv_.notify_all();
+      }
+    } catch (...) {
+      {
+        std::lock_guard<std::mutex> lock(order_mutex_);
+        if (!failure_) failure_ = std::current_exception();
+        failed_.store(true);
+      }
+      ahead_cv_.notify_all();
+    }
+  }
+
+  // After every worker returned: staging left over by a failed scan goes
+  // back to the pool of buffers, a worker's exception is rethrown, and
+  // otherwise the number of points written.
+  std::size_t Finish() {
+    for (StagedColumns& buffer : staged_) {
+      if (!buffer.range.empty()) free_buffers_.push_back(std::move(buffer));
+    }
+    staged_.clear();
+    if (failure_) std::rethrow_exception(failure_);
+    return out_.size;
+  }
+
+ private:
+  // Writes the points of every finished staged chunk that is next in line.
+  // `lock` holds order_mutex_; it is released while the points are written,
+  // so the other workers never wait for it. Meanwhile nobody else touches
+  // those chunks or the points: appended_ moves on only after, so no worker
+  // can become the head, and a second caller leaves the work to the first
+  // (which looks again for chunks finished meanwhile).
+  void Advance(std::unique_lock<std::mutex>& lock) {
+    if (appending_) return;
+    appending_ = true;
+    for (;;) {
+      const std::uint32_t first = appended_.load();
+      std::uint32_t last = first;
+      while (last < num_chunks_ && done_[last] != 0) ++last;
+      if (last == first) break;
+      lock.unlock();
+      for (std::uint32_t k = first; k < last; ++k) {
+        EmitStaged(setup_, &staged_[k], &out_);
+      }
+      lock.lock();
+      for (std::uint32_t k = first; k < last; ++k) {
+        free_buffers_.push_back(std::move(staged_[k]));
+      }
+      appended_.store(last, std::memory_order_release);
+      ahead_cv_.notify_all();
+    }
+    appending_ = false;
+  }
+
+  const ScanSetup& setup_;
+  const std::vector<std::uint32_t>& chunk_begin_;  // + span end
+  const std::uint32_t num_chunks_;
+  const std::uint32_t max_ahead_;
+  std::atomic<std::uint32_t> next_chunk_{0};
+  std::atomic<std::uint32_t> appended_{0};  // chunks in out_; written under order_mutex_
+  PointSink out_;                           // the scan's points, in column order
+  std::mutex order_mutex_;
+  std::condition_variable ahead_cv_;
+  std::atomic<bool> failed_{false};
+  std::exception_ptr failure_;                // guarded by order_mutex_
+  std::vector<StagedColumns>& staged_;        // finished early; guarded
+  std::vector<StagedColumns>& free_buffers_;  // guarded
+  std::vector<std::uint8_t> done_;            // staged_[k] is complete; guarded
+  bool appending_ = false;                    // a worker is writing staged chunks out; guarded
+};
+
+}  // namespace
+
+Scanner::Scanner(const ScanOptions& options)
+    : options_(options), workspace_(std::make_unique<Workspace>()) {
+  ValidateOptions(options_);
+}
+Scanner::~Scanner() = default;
+Scanner::Scanner(Scanner&&) noexcept = default;
+Scanner& Scanner::operator=(Scanner&&) noexcept = default;
+
+void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
+                  const ScannerSpec& spec, std::uint64_t seed, Scan* scan_out) {
+  if (scan_out == nullptr) throw std::invalid_argument("scanner: Run needs an output Scan");
+  Scan& scan = *scan_out;
+  EmptyOnError empty_on_error{&scan.points};
+  scan.rows = scan.cols = 0;
+  scan.range_bias_m = 0.0;
+  const ScanOptions& options = options_;
+  Workspace& workspace = *workspace_;
+  if (!T_world_scanner.matrix().allFinite()) {
+    throw std::invalid_argument("scanner: T_world_scanner must be finite (a station pose is NaN)");
+  }
+  const ScanSetup setup = MakeScanSetup(world, T_world_scanner, spec, options, seed);
   const std::uint32_t cols = setup.grid.cols;
   const std::uint32_t col_begin = options.col_begin;
   const std::uint32_t col_end = options.col_end == 0 ? cols : options.col_end;
@@ -923,12 +1230,6 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
     throw std::invalid_argument("scanner: column range [" + std::to_string(col_begin) + ", " +
                                 std::to_string(col_end) + ") must be non-empty and within the " +
                                 std::to_string(cols) + " columns of the scan");
-  }
-
-  if (spec.noise && spec.range_bias_max_m > 0.0) {
-    std::mt19937_64 bias_rng(internal::DeriveSeed(seed, kBiasStream, 0));
-    setup.bias_m = std::uniform_real_distribution<double>(-spec.range_bias_max_m,
-                                                          spec.range_bias_max_m)(bias_rng);
   }
   scan.rows = setup.grid.rows;
   scan.cols = cols;
@@ -943,175 +1244,16 @@ void Scanner::Run(const World& world, const Eigen::Isometry3d& T_world_scanner,
   }
 
   const unsigned threads = static_cast<unsigned>(base::ResolveThreads(options.threads));
-  // Work items of consecutive columns: long enough that re-tracing the two
-  // neighbour columns at each end costs little, short enough that every
-  // thread gets several; one thread takes the whole span at once (it never
-  // stages, and traces only two columns twice). Shared chunks shrink towards
-  // the end of the span (each is 1/(2·threads) of what is left, within
-  // [kMinChunkColumns, kMaxSharedChunkColumns]), so the threads run out of
-  // work nearly together: the last items are small. The sizes never change a
-  // result (every column's draws come from its own stream).
-  std::vector<std::uint32_t>& chunk_begin = workspace.chunk_begin;  // + span end
-  chunk_begin.clear();
-  for (std::uint32_t c = col_begin; c < col_end;) {
-    chunk_begin.push_back(c);
-    const std::uint32_t left = col_end - c;
-    c += threads == 1
-             ? left
-             : std::min(left, std::clamp<std::uint32_t>((left + 2 * threads - 1) / (2 * threads),
-                                                        kMinChunkColumns, kMaxSharedChunkColumns));
-  }
-  chunk_begin.push_back(col_end);
-  const auto num_chunks = static_cast<std::uint32_t>(chunk_begin.size() - 1);
-  const std::size_t rows = setup.grid.rows;
+  SplitIntoChunks(col_begin, col_end, threads, &workspace.chunk_begin);
+  const auto num_chunks = static_cast<std::uint32_t>(workspace.chunk_begin.size() - 1);
   const unsigned pool_size = std::min<unsigned>(threads, num_chunks);
   if (workspace.workers.size() < pool_size) workspace.workers.resize(pool_size);
-  for (Workspace::Worker& w : workspace.workers) w.prepared = w.resume = false;  // a new scan
-
-  // Workers take chunks in order, and the output is appended strictly in
-  // chunk order. The worker whose chunk is next in line ("the head", chunk ==
-  // appended) writes its points straight into the output; a worker ahead of
-  // the head keeps its columns' per-row arrays in a staging buffer
-  // (StagedColumns), and writes their points out and switches to writing
-  // straight through as soon as the chunks before its own are in. A staged
-  // chunk that finishes before its turn is left for whoever completes the
-  // chunk before it, so no worker ever waits for another except when it runs
-  // more than kMaxChunksAhead·threads chunks ahead (which bounds the memory held
-  // in staging). The output is the same for any thread count, and a single
-  // thread writes every point once.
-  std::atomic<std::uint32_t> next_chunk{0};
-  std::atomic<std::uint32_t> appended{0};  // chunks in `out`; written under order_mutex
-  PointSink out{&scan.points, 0};          // the scan's points, in column order
-  std::mutex order_mutex;
-  std::condition_variable ahead_cv;
-  std::atomic<bool> failed{false};
-  std::exception_ptr failure;                             // guarded by order_mutex
-  std::vector<StagedColumns>& staged = workspace.staged;  // finished early; guarded
-  staged.resize(num_chunks);
-  std::vector<std::uint8_t> done(num_chunks, 0);  // staged[k] is complete; guarded
-  std::vector<StagedColumns>& free_buffers = workspace.free_buffers;  // guarded
-  const std::uint32_t max_ahead = kMaxChunksAhead * threads;
-  bool appending = false;  // a worker is writing staged chunks out; guarded
-  // Writes the points of every finished staged chunk that is next in line.
-  // `lock` holds order_mutex; it is released while the points are written,
-  // so the other workers never wait for it. Meanwhile nobody else touches
-  // those chunks or scan.points: `appended` moves on only after, so no
-  // worker can become the head, and a second caller leaves the work to the
-  // first (which looks again for chunks finished meanwhile).
-  auto advance = [&](std::unique_lock<std::mutex>& lock) {
-    if (appending) return;
-    appending = true;
-    for (;;) {
-      const std::uint32_t first = appended.load();
-      std::uint32_t last = first;
-      while (last < num_chunks && done[last] != 0) ++last;
-      if (last == first) break;
-      lock.unlock();
-      for (std::uint32_t k = first; k < last; ++k) {
-        EmitStaged(setup, &staged[k], &out);
-      }
-      lock.lock();
-      for (std::uint32_t k = first; k < last; ++k) {
-        free_buffers.push_back(std::move(staged[k]));
-      }
-      appended.store(last, std::memory_order_release);
-      ahead_cv.notify_all();
-    }
-    appending = false;
-  };
-  auto worker = [&](unsigned index) {
-    try {
-      Workspace::Worker& mine = workspace.workers[index];
-      for (;;) {
-        const std::uint32_t chunk = next_chunk.fetch_add(1);
-        if (chunk >= num_chunks || failed.load()) return;
-        StagedColumns staging;
-        {
-          std::unique_lock<std::mutex> lock(order_mutex);
-          ahead_cv.wait(lock, [&] { return chunk < appended.load() + max_ahead || failed.load(); });
-          if (failed.load()) return;
-          if (!free_buffers.empty()) {
-            staging = std::move(free_buffers.back());
-            free_buffers.pop_back();
-          }
-        }
-        bool head = appended.load(std::memory_order_acquire) == chunk;
-        const std::uint32_t c0 = chunk_begin[chunk];
-        const std::uint32_t c1 = chunk_begin[chunk + 1];
-        if (!head) staging.Reserve((c1 - c0) * rows);
-        staging.first_col = c0;
-        staging.columns = 0;
-        // Slots rotate: prev, current, next. A chunk that starts where this
-        // worker's last one ended has its first two columns traced already.
-        ColumnHits* prev = &mine.slots[0];
-        ColumnHits* cur = &mine.slots[1];
-        ColumnHits* nxt = &mine.slots[2];
-        if (!mine.prepared) {
-          PrepareStream(setup, &mine.stream);
-          mine.prepared = true;
-        }
-        if (mine.resume && mine.resume_col == c0) {
-          prev = &mine.slots[mine.slot_prev];
-          cur = &mine.slots[mine.slot_cur];
-          nxt = &mine.slots[3 - mine.slot_prev - mine.slot_cur];
-        } else {
-          TraceColumn(setup, (c0 + cols - 1) % cols, &mine.stream, prev);
-          TraceColumn(setup, c0, &mine.stream, cur);
-        }
-        mine.resume = false;  // until this chunk is done
-        for (std::uint32_t c = c0; c < c1; ++c) {
-          TraceColumn(setup, (c + 1) % cols, &mine.stream, nxt);
-          if (!head && appended.load(std::memory_order_acquire) == chunk) {
-            head = true;  // the chunks before ours are in: write what we staged
-            EmitStaged(setup, &staging, &out);
-          }
-          // Only the head touches `out`, and the reserve above means the
-          // vector never reallocates.
-          ColumnOut column_out;
-          if (head) {
-            column_out.sink = &out;
-          } else {
-            column_out.staged = &staging;
-          }
-          FinishColumn(setup, c, *prev, *cur, *nxt, &mine.scratch, column_out);
-          std::swap(prev, cur);
-          std::swap(cur, nxt);
-        }
-        mine.resume = true;
-        mine.resume_col = c1;
-        mine.slot_prev = static_cast<unsigned>(prev - mine.slots);
-        mine.slot_cur = static_cast<unsigned>(cur - mine.slots);
-        {
-          std::unique_lock<std::mutex> lock(order_mutex);
-          if (head) {
-            appended.store(chunk + 1, std::memory_order_release);
-            if (!staging.range.empty()) free_buffers.push_back(std::move(staging));
-          } else {
-            staged[chunk] = std::move(staging);
-            done[chunk] = 1;
-          }
-          advance(lock);
-        }
-        ahead_cv.notify_all();
-      }
-    } catch (...) {
-      {
-        std::lock_guard<std::mutex> lock(order_mutex);
-        if (!failure) failure = std::current_exception();
-        failed.store(true);
-      }
-      ahead_cv.notify_all();
-    }
-  };
-  // The workers catch their own exceptions (failure above).
-  base::RunWorkers(static_cast<int>(pool_size), [&](int i) { worker(static_cast<unsigned>(i)); });
-  // Staging left over by a failed scan goes back to the pool of buffers.
-  for (StagedColumns& buffer : staged) {
-    if (!buffer.range.empty()) free_buffers.push_back(std::move(buffer));
-  }
-  staged.clear();
-  if (failure) std::rethrow_exception(failure);
-  scan.points.resize(out.size);  // trims the elements kept from an earlier scan
+  for (ScanWorker& w : workspace.workers) w.prepared = w.resume = false;  // a new scan
+  OrderedChunks chunks(setup, workspace.chunk_begin, threads, &workspace.staged,
+                       &workspace.free_buffers, &scan.points);
+  base::RunWorkers(static_cast<int>(pool_size),
+                   [&](int i) { chunks.Work(&workspace.workers[static_cast<unsigned>(i)]); });
+  scan.points.resize(chunks.Finish());  // trims the elements kept from an earlier scan
   empty_on_error.done = true;
 }
 
