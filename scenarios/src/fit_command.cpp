@@ -114,12 +114,10 @@ json WindowsJson(const TrainingSet& set) {
   return windows;
 }
 
-// Every matched window as the pipeline handed it to labeling (points in frame
-// D, temperatures in °C, true label) and the per-room counts, with the suite
-// file's text: written to OUT/windows_{train,test}.json before fitting, and
-// reused instead of simulating again when a later run with the same OUT finds
-// it for an unchanged suite file (delete the file to force a rerun).
-json TrainingSetJson(const TrainingSet& set, const std::string& suite_text) {
+}  // namespace
+
+json TrainingSetJson(const TrainingSet& set, const std::string& suite_text,
+                     const std::string& pipeline) {
   json windows = json::array();
   for (std::size_t i = 0; i < set.windows.size(); ++i) {
     const core::LabelTrainingWindow& window = set.windows[i];
@@ -156,21 +154,21 @@ json TrainingSetJson(const TrainingSet& set, const std::string& suite_text) {
                      {"matched_windows", room.matched_windows},
                      {"failure", room.failure}});
   }
-  return {{"schema", "thermo-labelwindows/3"},
+  return {{"schema", "thermo-labelwindows/4"},
           {"suite_text", suite_text},
+          {"pipeline", pipeline},
           {"rooms", rooms},
           {"windows", windows}};
 }
 
-// Reads a file written by TrainingSetJson for the same suite text; false
-// (and nothing changed) when absent, for another suite, or malformed.
-bool LoadTrainingSet(const fs::path& file, const std::string& suite_text, TrainingSet* set) {
+bool LoadTrainingSet(const fs::path& file, const std::string& suite_text,
+                     const std::string& pipeline, TrainingSet* set) {
   std::ifstream in(file);
   if (!in) return false;
   try {
     const json j = json::parse(in);
-    if (j.value("schema", "") != "thermo-labelwindows/3" ||
-        j.value("suite_text", "") != suite_text) {
+    if (j.value("schema", "") != "thermo-labelwindows/4" ||
+        j.value("suite_text", "") != suite_text || j.value("pipeline", "") != pipeline) {
       return false;
     }
     TrainingSet loaded;
@@ -212,6 +210,8 @@ bool LoadTrainingSet(const fs::path& file, const std::string& suite_text, Traini
     return false;
   }
 }
+
+namespace {
 
 std::string FileText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -524,91 +524,82 @@ Calibration CalibrateByRoom(const TrainingSet& train, const core::LogStatFitOpti
   return c;
 }
 
-int FitCommand(const std::string& train_suite, const std::string& test_suite,
-               const std::string& out, const FitCommandOptions& options) {
-  if (out.empty()) return Fail(kExitBadInput, "fit needs an output folder (--out)");
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) return Fail(kExitBadInput, out + ": cannot create the output folder: " + ec.message());
-  const unsigned threads =
-      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+namespace {
 
-  // Roles and disjointness, before any simulation: the first suite is a train
-  // suite; no room of one suite may equal a room of the other (same name, or
-  // the same scenario apart from its name).
-  std::string roles[2];
-  {
-    std::vector<SuiteRoom> rooms[2];
-    const std::string files[2] = {train_suite, test_suite};
-    for (int s = 0; s < 2; ++s) {
-      SuiteSpec suite;
-      std::string error;
-      if (!LoadSuite(files[s], &suite, &error)) return Fail(kExitBadInput, error);
-      // Parameters are fitted on train suites only (scenarios/README.md, "Suite roles").
-      if (s == 0 && suite.role != SuiteRole::kTrain) {
-        return Fail(kExitBadInput, train_suite + ": suite '" + suite.name + "' has role '" +
-                                       ToString(suite.role) +
-                                       "'; thermo fit fits on a suite of role 'train' only");
-      }
-      roles[s] = ToString(suite.role);
-      if (!ExpandSuite(suite, fs::path(out) / "generated" / (s == 0 ? "train" : "test"), &rooms[s],
-                       &error)) {
-        return Fail(kExitBadInput, error);
-      }
+// Roles and disjointness, before any simulation: the first suite is a train
+// suite; no room of one suite may equal a room of the other (same name, or
+// the same scenario apart from its name). Fills roles[2]; 0, or the exit code
+// after Fail.
+int CheckFitSuites(const std::string& train_suite, const std::string& test_suite,
+                   const std::string& out, std::string roles[2]) {
+  std::vector<SuiteRoom> rooms[2];
+  const std::string files[2] = {train_suite, test_suite};
+  for (int s = 0; s < 2; ++s) {
+    SuiteSpec suite;
+    std::string error;
+    if (!LoadSuite(files[s], &suite, &error)) return Fail(kExitBadInput, error);
+    // Parameters are fitted on train suites only (scenarios/README.md, "Suite roles").
+    if (s == 0 && suite.role != SuiteRole::kTrain) {
+      return Fail(kExitBadInput, train_suite + ": suite '" + suite.name + "' has role '" +
+                                     ToString(suite.role) +
+                                     "'; thermo fit fits on a suite of role 'train' only");
     }
-    for (const SuiteRoom& a : rooms[0]) {
-      sim::RoomSpec a_spec = a.spec;
-      a_spec.name.clear();
-      const std::string a_yaml = ScenarioToYaml(a_spec);
-      for (const SuiteRoom& b : rooms[1]) {
-        sim::RoomSpec b_spec = b.spec;
-        b_spec.name.clear();
-        if (a.spec.name == b.spec.name || a_yaml == ScenarioToYaml(b_spec)) {
-          return Fail(kExitBadInput, "train and test suites share room '" + a.spec.name + "' / '" +
-                                         b.spec.name +
-                                         "'; use disjoint suites (different generator seeds)");
-        }
+    roles[s] = ToString(suite.role);
+    if (!ExpandSuite(suite, fs::path(out) / "generated" / (s == 0 ? "train" : "test"), &rooms[s],
+                     &error)) {
+      return Fail(kExitBadInput, error);
+    }
+  }
+  for (const SuiteRoom& a : rooms[0]) {
+    sim::RoomSpec a_spec = a.spec;
+    a_spec.name.clear();
+    const std::string a_yaml = ScenarioToYaml(a_spec);
+    for (const SuiteRoom& b : rooms[1]) {
+      sim::RoomSpec b_spec = b.spec;
+      b_spec.name.clear();
+      if (a.spec.name == b.spec.name || a_yaml == ScenarioToYaml(b_spec)) {
+        return Fail(kExitBadInput, "train and test suites share room '" + a.spec.name + "' / '" +
+                                       b.spec.name +
+                                       "'; use disjoint suites (different generator seeds)");
       }
     }
   }
+  return 0;
+}
 
-  TrainingOptions training;
-  training.threads = threads;
-  TrainingSet train;
-  TrainingSet test;
+// The matched windows of both suites (sets[0] train, sets[1] test): read from
+// OUT/windows_{train,test}.json when that file holds the same suite text and
+// pipeline identity (TrainingPipelineIdentity), else simulated, detected and
+// written there. 0, or the exit code after Fail.
+int TrainingSets(const std::string suite_file[2], const std::string& out,
+                 const TrainingOptions& training, bool verbose, TrainingSet* sets[2]) {
+  const std::string pipeline = TrainingPipelineIdentity(training);
   std::string error;
-  const std::string suite_text[2] = {FileText(train_suite), FileText(test_suite)};
-  const std::string suite_file[2] = {train_suite, test_suite};
-  TrainingSet* sets[2] = {&train, &test};
   for (int s = 0; s < 2; ++s) {
     const char* which = s == 0 ? "train" : "test";
+    const std::string suite_text = FileText(suite_file[s]);
     const fs::path saved = fs::path(out) / (std::string("windows_") + which + ".json");
-    if (LoadTrainingSet(saved, suite_text[s], sets[s])) {
-      if (options.verbose) {
-        std::cerr << "thermo fit: reusing the windows of " << saved.string() << "\n";
-      }
+    if (LoadTrainingSet(saved, suite_text, pipeline, sets[s])) {
+      if (verbose) std::cerr << "thermo fit: reusing the windows of " << saved.string() << "\n";
       continue;
     }
-    if (options.verbose) {
-      std::cerr << "thermo fit: simulating and detecting " << suite_file[s] << "\n";
-    }
+    if (verbose) std::cerr << "thermo fit: simulating and detecting " << suite_file[s] << "\n";
     if (!ExtractTrainingWindows(suite_file[s], fs::path(out) / "generated" / which, training,
                                 sets[s], &error)) {
       return Fail(kExitBadInput, error);
     }
-    if (!WriteFileAtomic(saved, TrainingSetJson(*sets[s], suite_text[s]).dump() + "\n", &error)) {
+    if (!WriteFileAtomic(saved, TrainingSetJson(*sets[s], suite_text, pipeline).dump() + "\n",
+                         &error)) {
       return Fail(kExitFailed, error);
     }
   }
-  if (train.windows.empty()) {
-    return Fail(kExitBadInput,
-                train_suite + ": no detected window matched a true one; nothing to fit");
-  }
-  if (test.windows.empty()) {
-    return Fail(kExitBadInput,
-                test_suite + ": no detected window matched a true one; nothing to test");
-  }
-  std::vector<std::pair<std::string, core::LabelFitResult>> fits;
+  return 0;
+}
+
+// The energy-parameter fits, Table II form and the extended damaged energy,
+// as ("fitted_<form>", result). 0, or the exit code after Fail.
+int FitEnergyForms(const TrainingSet& train, const FitCommandOptions& options, unsigned threads,
+                   std::vector<std::pair<std::string, core::LabelFitResult>>* fits) {
   for (core::DamagedEnergyForm form :
        {core::DamagedEnergyForm::kTableTwo, core::DamagedEnergyForm::kWithClosedTerms}) {
     core::LabelFitOptions fit_options;
@@ -622,14 +613,32 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
       std::cerr << "thermo fit: fitting (" << core::ToString(form) << ") on "
                 << train.windows.size() << " windows\n";
     }
-    fits.emplace_back(std::string("fitted_") + core::ToString(form),
-                      core::FitLabelParams(train.windows, fit_options));
-    if (!fits.back().second.ok) {
+    fits->emplace_back(std::string("fitted_") + core::ToString(form),
+                       core::FitLabelParams(train.windows, fit_options));
+    if (!fits->back().second.ok) {
       return Fail(kExitFailed, "fit (" + std::string(core::ToString(form)) +
-                                   ") failed: " + fits.back().second.failure);
+                                   ") failed: " + fits->back().second.failure);
     }
   }
+  return 0;
+}
 
+// The normalised-statistics fits on the training windows.
+struct StatFits {
+  core::LogStatFitOptions options;     // of the default's fit
+  core::LogStatFitResult samples;      // the 64 samples alone
+  core::LogStatFitResult all_context;  // every context feature
+  core::LogStatFitResult selected;     // the chosen features, one open law
+  core::LogStatFitResult chosen;       // the chosen features with the open mixture: the default
+  core::LogStatModel uncalibrated;     // chosen.model before the posterior temperature
+  Calibration calibration;
+};
+
+// Fits the four normalised-statistics models and calibrates the default's
+// posteriors (τ from out-of-fold posteriors, folds by room, on train). 0, or
+// the exit code after Fail.
+int FitStatModels(const TrainingSet& train, const FitCommandOptions& options, unsigned threads,
+                  StatFits* fits) {
   core::LogStatFitOptions stat_options;
   stat_options.seed = options.seed;
   stat_options.threads = static_cast<int>(threads);
@@ -640,40 +649,49 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   // For comparison: the 64 samples alone, every context feature, the chosen
   // features with one open law; the chosen features with the open mixture are
   // the default.
-  const core::LogStatFitResult samples_fit = core::FitLogStatModel(train.windows, stat_options);
-  if (!samples_fit.ok)
-    return Fail(kExitFailed, "normalised-statistics fit failed: " + samples_fit.failure);
+  fits->samples = core::FitLogStatModel(train.windows, stat_options);
+  if (!fits->samples.ok)
+    return Fail(kExitFailed, "normalised-statistics fit failed: " + fits->samples.failure);
   stat_options.fit_context = true;
   if (options.verbose) std::cerr << "thermo fit: fitting the model with every context feature\n";
-  const core::LogStatFitResult all_context_fit = core::FitLogStatModel(train.windows, stat_options);
-  if (!all_context_fit.ok)
-    return Fail(kExitFailed, "context-feature fit failed: " + all_context_fit.failure);
+  fits->all_context = core::FitLogStatModel(train.windows, stat_options);
+  if (!fits->all_context.ok)
+    return Fail(kExitFailed, "context-feature fit failed: " + fits->all_context.failure);
   stat_options.initial.context_mask = options.context_mask;
   if (options.verbose) std::cerr << "thermo fit: fitting the selected features (one open law)\n";
-  const core::LogStatFitResult selected_fit = core::FitLogStatModel(train.windows, stat_options);
-  if (!selected_fit.ok)
-    return Fail(kExitFailed, "context-feature fit failed: " + selected_fit.failure);
+  fits->selected = core::FitLogStatModel(train.windows, stat_options);
+  if (!fits->selected.ok)
+    return Fail(kExitFailed, "context-feature fit failed: " + fits->selected.failure);
   stat_options.fit_open_mixture = options.open_mixture;
   if (options.verbose) std::cerr << "thermo fit: fitting the selected features (open mixture)\n";
-  core::LogStatFitResult stat_fit = core::FitLogStatModel(train.windows, stat_options);
-  if (!stat_fit.ok) return Fail(kExitFailed, "context-feature fit failed: " + stat_fit.failure);
+  fits->chosen = core::FitLogStatModel(train.windows, stat_options);
+  if (!fits->chosen.ok)
+    return Fail(kExitFailed, "context-feature fit failed: " + fits->chosen.failure);
   // Calibration: τ from out-of-fold posteriors (folds by room) on train.
-  const Calibration calibration =
+  fits->calibration =
       CalibrateByRoom(train, stat_options, options.calibration_folds, threads, options.verbose);
-  if (!calibration.ok) return Fail(kExitFailed, calibration.failure);
-  core::LogStatModel uncalibrated = stat_fit.model;
-  stat_fit.model.posterior_temperature = calibration.temperature;
+  if (!fits->calibration.ok) return Fail(kExitFailed, fits->calibration.failure);
+  fits->uncalibrated = fits->chosen.model;
+  fits->chosen.model.posterior_temperature = fits->calibration.temperature;
+  fits->options = stat_options;
+  return 0;
+}
 
-  core::ZCache cache;
+// Every labeling configuration evaluated, in report order: the paper, Table
+// II robust, the energy fits, the committed default model and the
+// normalised-statistics fits. `cache` serves their log Z.
+std::vector<std::pair<std::string, core::LabelingOptions>> Configurations(
+    const std::vector<std::pair<std::string, core::LabelFitResult>>& fits, const StatFits& stat,
+    unsigned threads, core::ZCache* cache) {
   std::vector<std::pair<std::string, core::LabelingOptions>> configurations;
   core::LabelingOptions paper;
   paper.variant = core::Variant::kPaper;
-  paper.z_cache = &cache;
+  paper.z_cache = cache;
   paper.threads = static_cast<int>(threads);
   configurations.emplace_back("paper", paper);
   core::LabelingOptions robust;
   robust.robust_energy = core::RobustEnergy::kTableTwo;
-  robust.z_cache = &cache;
+  robust.z_cache = cache;
   robust.threads = static_cast<int>(threads);
   configurations.emplace_back("robust_table2", robust);
   for (const auto& [name, fit] : fits) {
@@ -681,18 +699,115 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   }
   core::LabelingOptions committed;  // the robust default: models/label_model.json, built in
   committed.model = DefaultLabelModel();
-  committed.z_cache = &cache;
+  committed.z_cache = cache;
   committed.threads = static_cast<int>(threads);
   configurations.emplace_back("committed_log_stat", committed);
   configurations.emplace_back("fitted_log_stat_samples",
-                              core::WithLogStatModel(committed, samples_fit.model));
+                              core::WithLogStatModel(committed, stat.samples.model));
   configurations.emplace_back("fitted_log_stat_all_context",
-                              core::WithLogStatModel(committed, all_context_fit.model));
+                              core::WithLogStatModel(committed, stat.all_context.model));
   configurations.emplace_back("fitted_log_stat_uncalibrated",
-                              core::WithLogStatModel(committed, uncalibrated));
+                              core::WithLogStatModel(committed, stat.uncalibrated));
   configurations.emplace_back("fitted_log_stat_single_open",
-                              core::WithLogStatModel(committed, selected_fit.model));
-  configurations.emplace_back("fitted_log_stat", core::WithLogStatModel(committed, stat_fit.model));
+                              core::WithLogStatModel(committed, stat.selected.model));
+  configurations.emplace_back("fitted_log_stat",
+                              core::WithLogStatModel(committed, stat.chosen.model));
+  return configurations;
+}
+
+// The provenance line of the fitted model: suites, seed, training windows
+// per label, train log loss, τ and its calibration, and the evaluation
+// suite's accuracy of "fitted_log_stat".
+std::string FitProvenance(
+    const std::string& train_suite, const std::string& test_suite, const std::string& test_role,
+    const FitCommandOptions& options, const TrainingSet& train, const StatFits& stat,
+    const std::vector<std::pair<std::string, core::LabelEvaluation>>& test_evaluations) {
+  const core::LabelEvaluation* held_out = nullptr;
+  for (const auto& [name, evaluation] : test_evaluations) {
+    if (name == "fitted_log_stat") held_out = &evaluation;
+  }
+  std::array<int, core::kNumLabels> per_label{};
+  for (const core::LabelTrainingWindow& window : train.windows) {
+    ++per_label[static_cast<int>(window.label)];
+  }
+  std::ostringstream provenance;
+  provenance << "thermo fit " << train_suite << " " << test_suite << " (seed " << options.seed
+             << ", " << stat.options.fit_samples
+             << " Sobol' points per window): " << stat.chosen.windows_used
+             << " training windows (closed " << per_label[0] << ", open " << per_label[1]
+             << ", damaged " << per_label[2] << "), train log loss "
+             << Fixed(stat.chosen.initial_log_loss, 3) << " -> "
+             << Fixed(stat.chosen.final_log_loss, 3) << ", tau "
+             << Fixed(stat.calibration.temperature, 3) << " (" << options.calibration_folds
+             << "-fold by room: out-of-fold ECE " << Fixed(stat.calibration.ece_before, 3) << " -> "
+             << Fixed(stat.calibration.ece_after, 3) << ")";
+  if (held_out != nullptr) {
+    provenance << ", " << test_role << "-suite accuracy " << Fixed(held_out->accuracy, 3)
+               << " log loss " << Fixed(held_out->log_loss, 3) << " ECE " << Fixed(held_out->ece, 3)
+               << " on " << held_out->windows << " windows";
+  }
+  return provenance.str();
+}
+
+// report["log_stat_fit"]: the default's fit, its start and its calibration.
+json LogStatFitJson(const StatFits& stat, int folds) {
+  const core::LogStatFitResult& stat_fit = stat.chosen;
+  const Calibration& calibration = stat.calibration;
+  return {{"model", StatModelJson(stat_fit.model)},
+          {"start", StatModelJson(stat_fit.start)},
+          {"initial_train_log_loss", stat_fit.initial_log_loss},
+          {"final_train_log_loss", stat_fit.final_log_loss},
+          {"iterations", stat_fit.iterations},
+          {"windows_used", stat_fit.windows_used},
+          {"windows_skipped", stat_fit.windows_skipped},
+          {"solver", stat_fit.solver_report},
+          {"calibration",
+           {{"folds", folds},
+            {"posterior_temperature", calibration.temperature},
+            {"out_of_fold_windows", calibration.windows},
+            {"out_of_fold_accuracy", calibration.accuracy},
+            {"out_of_fold_log_loss_before", calibration.log_loss_before},
+            {"out_of_fold_log_loss_after", calibration.log_loss_after},
+            {"out_of_fold_ece_before", calibration.ece_before},
+            {"out_of_fold_ece_after", calibration.ece_after}}}};
+}
+
+}  // namespace
+
+int FitCommand(const std::string& train_suite, const std::string& test_suite,
+               const std::string& out, const FitCommandOptions& options) {
+  if (out.empty()) return Fail(kExitBadInput, "fit needs an output folder (--out)");
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) return Fail(kExitBadInput, out + ": cannot create the output folder: " + ec.message());
+  const unsigned threads =
+      options.threads > 0 ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+  std::string roles[2];
+  if (const int exit = CheckFitSuites(train_suite, test_suite, out, roles)) return exit;
+
+  TrainingOptions training;
+  training.threads = threads;
+  TrainingSet train;
+  TrainingSet test;
+  const std::string suite_file[2] = {train_suite, test_suite};
+  TrainingSet* sets[2] = {&train, &test};
+  if (const int exit = TrainingSets(suite_file, out, training, options.verbose, sets)) return exit;
+  if (train.windows.empty()) {
+    return Fail(kExitBadInput,
+                train_suite + ": no detected window matched a true one; nothing to fit");
+  }
+  if (test.windows.empty()) {
+    return Fail(kExitBadInput,
+                test_suite + ": no detected window matched a true one; nothing to test");
+  }
+  std::vector<std::pair<std::string, core::LabelFitResult>> fits;
+  if (const int exit = FitEnergyForms(train, options, threads, &fits)) return exit;
+  StatFits stat;
+  if (const int exit = FitStatModels(train, options, threads, &stat)) return exit;
+
+  core::ZCache cache;
+  const std::vector<std::pair<std::string, core::LabelingOptions>> configurations =
+      Configurations(fits, stat, threads, &cache);
   std::vector<std::pair<std::string, core::LabelEvaluation>> test_evaluations;
   std::vector<std::pair<std::string, core::LabelEvaluation>> train_evaluations;
   for (const auto& [name, labeling] : configurations) {
@@ -708,53 +823,14 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   report["test_role"] = roles[1];
   report["fit_samples"] = options.fit_samples;
   report["seed"] = options.seed;
-  {
-    const core::LabelEvaluation* held_out = nullptr;
-    for (const auto& [name, evaluation] : test_evaluations) {
-      if (name == "fitted_log_stat") held_out = &evaluation;
-    }
-    std::array<int, core::kNumLabels> per_label{};
-    for (const core::LabelTrainingWindow& window : train.windows) {
-      ++per_label[static_cast<int>(window.label)];
-    }
-    std::ostringstream provenance;
-    provenance << "thermo fit " << train_suite << " " << test_suite << " (seed " << options.seed
-               << ", " << stat_options.fit_samples
-               << " Sobol' points per window): " << stat_fit.windows_used
-               << " training windows (closed " << per_label[0] << ", open " << per_label[1]
-               << ", damaged " << per_label[2] << "), train log loss "
-               << Fixed(stat_fit.initial_log_loss, 3) << " -> " << Fixed(stat_fit.final_log_loss, 3)
-               << ", tau " << Fixed(calibration.temperature, 3) << " (" << options.calibration_folds
-               << "-fold by room: out-of-fold ECE " << Fixed(calibration.ece_before, 3) << " -> "
-               << Fixed(calibration.ece_after, 3) << ")";
-    if (held_out != nullptr) {
-      provenance << ", " << roles[1] << "-suite accuracy " << Fixed(held_out->accuracy, 3)
-                 << " log loss " << Fixed(held_out->log_loss, 3) << " ECE "
-                 << Fixed(held_out->ece, 3) << " on " << held_out->windows << " windows";
-    }
-    stat_fit.model.provenance = provenance.str();
-  }
-  report["log_stat_fit"] = {{"model", StatModelJson(stat_fit.model)},
-                            {"start", StatModelJson(stat_fit.start)},
-                            {"initial_train_log_loss", stat_fit.initial_log_loss},
-                            {"final_train_log_loss", stat_fit.final_log_loss},
-                            {"iterations", stat_fit.iterations},
-                            {"windows_used", stat_fit.windows_used},
-                            {"windows_skipped", stat_fit.windows_skipped},
-                            {"solver", stat_fit.solver_report},
-                            {"calibration",
-                             {{"folds", options.calibration_folds},
-                              {"posterior_temperature", calibration.temperature},
-                              {"out_of_fold_windows", calibration.windows},
-                              {"out_of_fold_accuracy", calibration.accuracy},
-                              {"out_of_fold_log_loss_before", calibration.log_loss_before},
-                              {"out_of_fold_log_loss_after", calibration.log_loss_after},
-                              {"out_of_fold_ece_before", calibration.ece_before},
-                              {"out_of_fold_ece_after", calibration.ece_after}}}};
+  stat.chosen.model.provenance =
+      FitProvenance(train_suite, test_suite, roles[1], options, train, stat, test_evaluations);
+  report["log_stat_fit"] = LogStatFitJson(stat, options.calibration_folds);
   report["table3"] = TableThreeJson(test, configurations, 3);
   // The fitted model as a thermo-label-model/1 file: copied to
   // models/label_model.json it becomes the default; `--model` runs it as is.
-  if (!WriteFileAtomic(fs::path(out) / "label_model.json", LabelModelToJson(stat_fit.model),
+  std::string error;
+  if (!WriteFileAtomic(fs::path(out) / "label_model.json", LabelModelToJson(stat.chosen.model),
                        &error)) {
     return Fail(kExitFailed, error);
   }

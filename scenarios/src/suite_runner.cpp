@@ -562,11 +562,19 @@ std::shared_ptr<const core::LogStatModel> SuiteLabelModel(const SuiteOptions& op
   return fallback;
 }
 
+std::string PipelineIdentity(core::Variant variant,
+                             const std::optional<core::StageVariants>& stages, core::Season season,
+                             const core::LogStatModel& label_model) {
+  return "record " + std::to_string(kRoomRecordVersion) + " variant " +
+         VariantLabel(variant, stages) + " season " + ToString(season) + " label_model " +
+         LabelModelDigest(label_model);
+}
+
 std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options) {
-  return HashHex(ScenarioToYaml(spec) + "\n# record " + std::to_string(kRoomRecordVersion) +
-                 " variant " + VariantLabel(options.variant, options.stages) + " season " +
-                 ToString(options.season) + " label_model " +
-                 LabelModelDigest(*SuiteLabelModel(options)) + "\n");
+  return HashHex(
+      ScenarioToYaml(spec) + "\n# " +
+      PipelineIdentity(options.variant, options.stages, options.season, *SuiteLabelModel(options)) +
+      "\n");
 }
 
 namespace {

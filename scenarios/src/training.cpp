@@ -8,6 +8,7 @@
 
 #include "thermo/base/parallel.h"
 #include "thermo/core/label_context.h"
+#include "thermo/hw/version.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/scoring.h"
 #include "thermo/scenarios/suite_runner.h"
@@ -56,6 +57,28 @@ std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string&
   return windows;
 }
 
+namespace {
+
+// The pipeline ExtractTrainingWindows runs on every room (seeded with the
+// room's seed). The training windows come from the detection; the labeling
+// stage runs with the default model (its labels are not part of a training
+// window).
+core::PipelineOptions TrainingPipeline(const TrainingOptions& options) {
+  core::PipelineOptions pipeline;
+  pipeline.variant = options.variant;
+  pipeline.label_model = SuiteLabelModel(SuiteOptions{});
+  return pipeline;
+}
+
+}  // namespace
+
+std::string TrainingPipelineIdentity(const TrainingOptions& options) {
+  const core::PipelineOptions pipeline = TrainingPipeline(options);
+  return PipelineIdentity(pipeline.variant, pipeline.stages, pipeline.season,
+                          *pipeline.label_model) +
+         " software " + hw::SoftwareVersion() + " build " + hw::BuildId();
+}
+
 bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
                             const std::filesystem::path& generated_dir,
                             const TrainingOptions& options, TrainingSet* set, std::string* error) {
@@ -68,9 +91,7 @@ bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
     return false;
   }
   const std::size_t count = rooms.size();
-  // The training windows come from the detection; the labeling stage runs with
-  // the default model (its labels are not part of a training window).
-  const std::shared_ptr<const core::LogStatModel> label_model = SuiteLabelModel(SuiteOptions{});
+  const core::PipelineOptions room_pipeline = TrainingPipeline(options);
   std::vector<std::vector<core::LabelTrainingWindow>> windows(count);
   std::vector<std::vector<std::string>> ids(count);
   std::vector<TrainingRoom> info(count);
@@ -82,10 +103,8 @@ bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
       info[i].room = spec.name;
       try {
         const SimulatedRoom simulated = SimulateRoom(spec);
-        core::PipelineOptions pipeline;
-        pipeline.variant = options.variant;
+        core::PipelineOptions pipeline = room_pipeline;
         pipeline.seed = static_cast<unsigned>(spec.seed);
-        pipeline.label_model = label_model;
         const core::PipelineResult result = core::RunPipeline(simulated.mapping.cloud, pipeline);
         info[i].true_windows = static_cast<int>(simulated.truth.windows.size());
         info[i].detected_windows = static_cast<int>(result.windows.size());

@@ -2,14 +2,20 @@
 // `thermo fit` command (scenarios/cli/fit_command.cpp): matched detections
 // become labelled windows (tilted → open) in true-window order, unmatched ones
 // are dropped; the report renders every configuration; bad suites and
-// overlapping train/test suites are refused with a reason before simulating.
+// overlapping train/test suites are refused with a reason before simulating;
+// the saved windows of a suite are reused only by the pipeline that
+// extracted them.
 #include "thermo/scenarios/training.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
 
+#include "../tiny_rooms.h"
+#include "thermo/hw/version.h"
 #include "thermo/scenarios/fit_command.h"
 #include "thermo/scenarios/scoring.h"
 #include "three_window_room.h"
@@ -128,6 +134,88 @@ TEST(FitCommand, RefusesBadAndOverlappingSuites) {
   const std::string message = testing::internal::GetCapturedStderr();
   EXPECT_NE(message.find("share room"), std::string::npos) << message;
   EXPECT_EQ(FitCommand((dir / "one.yaml").string(), (dir / "one.yaml").string(), "", options), 2);
+}
+
+std::string Text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// `thermo fit` reuses OUT/windows_{train,test}.json written by the same
+// pipeline (suite text and TrainingPipelineIdentity) and extracts the
+// windows again when the identity differs. Both suites hold one room whose
+// pipeline fails at once, so either way the fit ends with "nothing to fit".
+TEST(FitCommand, ReusesSavedWindowsOnlyForTheSamePipeline) {
+  const fs::path dir = fs::path(THERMO_BINARY_DIR) / "training_test_cache";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  const std::string room = tiny_rooms::kStarvedRoom;
+  const std::string name = "name: starved\nseed: 3\n";
+  ASSERT_NE(room.find(name), std::string::npos);
+  for (const char* which : {"train", "test"}) {
+    std::string text = room;
+    text.replace(
+        text.find(name), name.size(),
+        std::string("name: starved_") + which + "\nseed: " + (which[1] == 'r' ? "3" : "4") + "\n");
+    std::ofstream(dir / (std::string(which) + "_room.yaml")) << text;
+    std::ofstream(dir / (std::string(which) + ".yaml"))
+        << "schema: thermo-suite/1\nname: " << which << "\nrole: " << which << "\nrooms:\n  - "
+        << which << "_room.yaml\n";
+  }
+  TrainingOptions training;
+  const std::string identity = TrainingPipelineIdentity(training);
+  EXPECT_NE(identity.find(std::string(" build ") + hw::BuildId()), std::string::npos) << identity;
+  EXPECT_STRNE(hw::BuildId(), "unknown");
+  training.variant = core::Variant::kPaper;
+  EXPECT_NE(TrainingPipelineIdentity(training), identity);
+
+  const auto save = [&](const std::string& pipeline) {
+    for (const char* which : {"train", "test"}) {
+      TrainingSet set;
+      set.rooms.push_back({std::string("starved_") + which, 1, 0, 0, "input: too few points"});
+      std::ofstream(dir / "out" / (std::string("windows_") + which + ".json"))
+          << TrainingSetJson(set, Text(dir / (std::string(which) + ".yaml")), pipeline).dump();
+    }
+  };
+  const auto fit = [&](std::string* log) {
+    FitCommandOptions options;
+    options.threads = 1;
+    ::testing::internal::CaptureStderr();
+    const int exit = FitCommand((dir / "train.yaml").string(), (dir / "test.yaml").string(),
+                                (dir / "out").string(), options);
+    *log = ::testing::internal::GetCapturedStderr();
+    return exit;
+  };
+  std::string log;
+  save(identity);
+  EXPECT_EQ(fit(&log), 2) << log;
+  EXPECT_NE(log.find("reusing the windows of " + (dir / "out" / "windows_train.json").string()),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("reusing the windows of " + (dir / "out" / "windows_test.json").string()),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("simulating"), std::string::npos) << log;
+
+  // Saved by another build (or options): extracted again, and saved anew
+  // under today's identity.
+  save(identity + " (another build)");
+  EXPECT_EQ(fit(&log), 2) << log;
+  EXPECT_EQ(log.find("reusing"), std::string::npos) << log;
+  EXPECT_NE(log.find("simulating and detecting " + (dir / "train.yaml").string()),
+            std::string::npos)
+      << log;
+  TrainingSet loaded;
+  EXPECT_TRUE(LoadTrainingSet(dir / "out" / "windows_train.json", Text(dir / "train.yaml"),
+                              identity, &loaded));
+  ASSERT_EQ(loaded.rooms.size(), 1u);
+  EXPECT_EQ(loaded.rooms[0].room, "starved_train");
+  EXPECT_FALSE(LoadTrainingSet(dir / "out" / "windows_train.json", Text(dir / "train.yaml"),
+                               identity + " (another build)", &loaded));
+  EXPECT_FALSE(LoadTrainingSet(dir / "out" / "windows_train.json", Text(dir / "test.yaml"),
+                               identity, &loaded));
 }
 
 }  // namespace

@@ -13,12 +13,14 @@
 // it to models/label_model.json to make it the default, or pass it to
 // `--model`) and a Table III analog for a few test windows. The matched windows of each suite
 // are kept in OUT/windows_{train,test}.json and reused by a later run into
-// the same OUT while the suite file is unchanged. The training suite must have
+// the same OUT while the suite file and the pipeline identity (options,
+// software version, build) are unchanged. The training suite must have
 // role `train` (exit 2 otherwise); both roles are written to fit.json
 // (train_role, test_role) and label the evaluation tables of fit.md.
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -56,6 +58,20 @@ nlohmann::json FitReportJson(
     const std::vector<std::pair<std::string, core::LabelEvaluation>>& test_evaluations,
     const std::vector<std::pair<std::string, core::LabelEvaluation>>& train_evaluations);
 std::string FitReportMarkdown(const nlohmann::json& report);
+
+// The saved windows of one suite, OUT/windows_{train,test}.json (schema
+// thermo-labelwindows/4): every matched window as the pipeline handed it to
+// labeling (points in frame D, temperatures in °C, true label) and the
+// per-room counts, with the suite file's text and the pipeline identity
+// (TrainingPipelineIdentity) that produced them. Written before fitting;
+// LoadTrainingSet reads such a file back and is false (and *set unchanged)
+// when it is absent, malformed, or holds another suite text or pipeline
+// identity, so that a changed suite, option or build extracts the windows
+// again. Exposed for tests.
+nlohmann::json TrainingSetJson(const TrainingSet& set, const std::string& suite_text,
+                               const std::string& pipeline);
+bool LoadTrainingSet(const std::filesystem::path& file, const std::string& suite_text,
+                     const std::string& pipeline, TrainingSet* set);
 
 // Runs the whole command; OUT is a folder (created; generated room files go to
 // OUT/generated/{train,test}). Returns 0 on success, 2 for bad input (suite

@@ -109,6 +109,14 @@ bool RunSuite(const std::filesystem::path& suite_file, const std::filesystem::pa
               const SuiteOptions& options, nlohmann::json* summary, std::string* error,
               bool* bad_input = nullptr);
 
+// The options that change a room's pipeline result, as text: the record
+// version, the variant (or stage variants), the season and the label model's
+// digest. RoomInputHash hashes it with the room's scenario; `thermo fit` keys
+// its saved windows on it.
+std::string PipelineIdentity(core::Variant variant,
+                             const std::optional<core::StageVariants>& stages, core::Season season,
+                             const core::LogStatModel& label_model);
+
 // The hash stored in a room record ("input_hash"): the room's effective
 // scenario (suite overrides and --seed applied) and every option that changes
 // its result (variant or stage variants, season, the label model's digest),

@@ -53,6 +53,12 @@ std::vector<core::LabelTrainingWindow> MatchedTrainingWindows(const std::string&
                                                               const core::ThermalCloud* cloud,
                                                               std::vector<std::string>* ids);
 
+// The identity of the pipeline ExtractTrainingWindows runs with `options`:
+// PipelineIdentity of its options (variant, season, the default label model),
+// the software version and the build (hw::BuildId). Windows extracted under
+// another identity may differ.
+std::string TrainingPipelineIdentity(const TrainingOptions& options);
+
 // Expands the suite (generated rooms written to generated_dir), simulates and
 // runs every room (rooms in parallel; the result does not depend on threads)
 // and collects the matched windows in suite order. Returns false with *error
