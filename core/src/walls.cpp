@@ -698,22 +698,19 @@ std::vector<float> SurfaceWeights(const std::vector<Eigen::Vector3f>& points_dat
   return weights;
 }
 
-WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions& options) {
-  WallResult result;
-  const std::size_t n = input.points_floor.size();
-  if (input.normals_floor.size() != n) {
-    result.failure = "robust wall detection needs one floor-plane normal per point (got " +
-                     std::to_string(input.normals_floor.size()) + " for " + std::to_string(n) +
-                     " points)";
-    return result;
-  }
-  if (n < 4 * options.min_wall_points) {
-    result.failure = "too few wall points (" + std::to_string(n) + ") to find four walls; need " +
-                     std::to_string(4 * options.min_wall_points);
-    return result;
-  }
-  // Dominant direction: histogram of normal azimuths mod 90°, circularly
-  // smoothed, then the circular mean of 4α near the peak.
+namespace {
+
+// The robust detection's sides in frame order: wall k faces direction
+// theta + k·90°.
+constexpr const char* kSideNames[4] = {"+u", "+v", "-u", "-v"};
+
+// The dominant wall direction theta (mod 90°) of the horizontal normals: a
+// histogram of normal azimuths mod 90°, circularly smoothed, then the
+// circular mean of 4α near the peak. nullopt with *failure when too few
+// normals are horizontal.
+std::optional<double> DominantWallDirection(const WallInput& input,
+                                            const WallDetectionOptions& options,
+                                            std::string* failure) {
   const int bins = std::max(4, static_cast<int>(std::lround(90.0 / options.angle_bin_deg)));
   const double bin_rad = (kPi / 2) / bins;
   std::vector<double> histogram(bins, 0.0);
@@ -726,9 +723,9 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
     ++voters;
   }
   if (voters < 4 * options.min_wall_points) {
-    result.failure = "too few points with horizontal normals (" + std::to_string(voters) +
-                     ") to find the wall direction";
-    return result;
+    *failure = "too few points with horizontal normals (" + std::to_string(voters) +
+               ") to find the wall direction";
+    return std::nullopt;
   }
   int peak = 0;
   double peak_value = -1.0;
@@ -747,15 +744,19 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
     const double diff = std::remainder(a - alpha0, kPi / 2);
     if (std::abs(diff) <= DegToRad(2.0) + bin_rad) sum4 += Direction(4.0 * a);
   }
-  double theta = std::atan2(sum4.y(), sum4.x()) / 4.0;
+  return std::atan2(sum4.y(), sum4.x()) / 4.0;
+}
 
-  // Per direction: first the largest-area peak (a rough rectangle), then three
-  // times the farthest peak that covers enough of the wall's area and lies at
-  // or beyond the far ends of the neighbouring walls, counting only the points
-  // between the neighbouring walls of the previous pass.
-  std::array<double, 4> c{};
-  std::array<bool, 4> inferred{false, false, false, false};
-  const std::array<std::string, 4> side_names{"+u", "+v", "-u", "-v"};
+// The four wall offsets c (wall k along Direction(theta + k·90°)) and which
+// walls are inferred: per direction, first the largest-area peak (a rough
+// rectangle), then three times the farthest peak that covers enough of the
+// wall's area and lies at or beyond the far ends of the neighbouring walls,
+// counting only the points between the neighbouring walls of the previous
+// pass. With options.infer_occluded_wall one wall without a candidate is
+// placed at the room's observed extent. False with *error naming the
+// direction when a wall is found nowhere.
+bool RoughRectangle(const WallInput& input, const WallDetectionOptions& options, double theta,
+                    std::array<double, 4>* c, std::array<bool, 4>* inferred, std::string* error) {
   for (int pass = 0; pass < 4; ++pass) {
     std::array<double, 4> next{};
     std::array<bool, 4> next_inferred{false, false, false, false};
@@ -766,15 +767,15 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
       search.lateral = Direction(theta + (k + 1) * kPi / 2);
       if (pass > 0) {
         const double margin = 0.1;
-        search.lateral_min = -c[(k + 3) % 4] - margin;
-        search.lateral_max = c[(k + 1) % 4] + margin;
+        search.lateral_min = -(*c)[(k + 3) % 4] - margin;
+        search.lateral_max = (*c)[(k + 1) % 4] + margin;
         // The neighbouring walls run up to this wall: it lies at or beyond
         // their far ends.
         const double band = options.refine_distance_m;
         extent = std::max(NeighbourExtent(input, Direction(theta + (k + 1) * kPi / 2),
-                                          c[(k + 1) % 4], search.d, band, options),
+                                          (*c)[(k + 1) % 4], search.d, band, options),
                           NeighbourExtent(input, Direction(theta + (k + 3) * kPi / 2),
-                                          c[(k + 3) % 4], search.d, band, options));
+                                          (*c)[(k + 3) % 4], search.d, band, options));
         search.min_offset = extent - options.neighbour_extent_margin_m;
         search.preferred_max = extent + options.neighbour_snap_m;
       }
@@ -801,16 +802,27 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
                   << std::lround(100.0 * std::max(0.0, search.min_offset)) / 100.0 << " m)";
         failure << ": the first station may be outside the room, or that wall is completely "
                    "occluded";
-        result.failure = failure.str();
-        return result;
+        *error = failure.str();
+        return false;
       }
       next[k] = *offset;
     }
-    c = next;
-    inferred = next_inferred;
+    *c = next;
+    *inferred = next_inferred;
   }
+  return true;
+}
 
-  // Joint Gauss–Newton fit of one angle and four offsets: r = d_k(θ)·p − c_k.
+// Joint Gauss–Newton fit of one angle and four offsets: r = d_k(θ)·p − c_k
+// over the points near each seen wall (inferred walls keep their offset).
+// *iterations counts the steps taken; false with *failure when a seen wall
+// keeps too few supporting points.
+bool RefineRectangle(const WallInput& input, const WallDetectionOptions& options,
+                     const std::array<bool, 4>& inferred, double* theta_io,
+                     std::array<double, 4>* c_io, int* iterations, std::string* failure) {
+  const std::size_t n = input.points_floor.size();
+  double& theta = *theta_io;
+  std::array<double, 4>& c = *c_io;
   const double cos_align = std::cos(DegToRad(options.normal_alignment_deg));
   const bool use_span =
       input.has_span && input.heights.size() == n && input.ceiling_z > input.floor_z;
@@ -849,19 +861,27 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
         continue;
       }
       if (inliers[k] < options.min_wall_points) {
-        result.failure = "wall " + side_names[k] + " has only " + std::to_string(inliers[k]) +
-                         " supporting points after refinement";
-        return result;
+        *failure = "wall " + std::string(kSideNames[k]) + " has only " +
+                   std::to_string(inliers[k]) + " supporting points after refinement";
+        return false;
       }
     }
     const Eigen::Matrix<double, 5, 1> step = jtj.ldlt().solve(-jtr);
     if (!step.allFinite()) break;
     theta += step(0);
     for (int k = 0; k < 4; ++k) c[k] += step(1 + k);
-    result.iterations = iteration + 1;
+    *iterations = iteration + 1;
     if (step.cwiseAbs().maxCoeff() < 1e-9) break;
   }
-  // The inferred wall again at the observed extent, in the refined directions.
+  return true;
+}
+
+// Places every inferred wall again at the observed extent, in the refined
+// directions; returns the note that says so (empty when none is inferred).
+std::string PlaceInferredWalls(const WallInput& input, const WallDetectionOptions& options,
+                               double theta, const std::array<bool, 4>& inferred,
+                               std::array<double, 4>* c_io) {
+  std::array<double, 4>& c = *c_io;
   std::ostringstream note;
   for (int k = 0; k < 4; ++k) {
     if (!inferred[k]) continue;
@@ -880,10 +900,39 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
             "walls' far ends (completely occluded?); placed at the room's observed extent "
          << std::lround(100.0 * c[k]) / 100.0 << " m (a lower bound), confidence halved";
   }
+  return note.str();
+}
+
+}  // namespace
+
+WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions& options) {
+  WallResult result;
+  const std::size_t n = input.points_floor.size();
+  if (input.normals_floor.size() != n) {
+    result.failure = "robust wall detection needs one floor-plane normal per point (got " +
+                     std::to_string(input.normals_floor.size()) + " for " + std::to_string(n) +
+                     " points)";
+    return result;
+  }
+  if (n < 4 * options.min_wall_points) {
+    result.failure = "too few wall points (" + std::to_string(n) + ") to find four walls; need " +
+                     std::to_string(4 * options.min_wall_points);
+    return result;
+  }
+  const std::optional<double> direction = DominantWallDirection(input, options, &result.failure);
+  if (!direction) return result;
+  double theta = *direction;
+  std::array<double, 4> c{};
+  std::array<bool, 4> inferred{false, false, false, false};
+  if (!RoughRectangle(input, options, theta, &c, &inferred, &result.failure)) return result;
+  if (!RefineRectangle(input, options, inferred, &theta, &c, &result.iterations, &result.failure)) {
+    return result;
+  }
+  const std::string note = PlaceInferredWalls(input, options, theta, inferred, &c);
   for (int k = 0; k < 4; ++k) {
     if (!(c[k] > 0.0)) {
-      result.failure = "the origin is not inside the fitted rectangle (wall " + side_names[k] +
-                       "): the first station must be inside the room";
+      result.failure = "the origin is not inside the fitted rectangle (wall " +
+                       std::string(kSideNames[k]) + "): the first station must be inside the room";
       return result;
     }
     result.walls[k].normal = -Direction(theta + k * kPi / 2);
@@ -896,7 +945,7 @@ WallResult DetectWallsRobust(const WallInput& input, const WallDetectionOptions&
                                        options.corner_min_points);
   if (std::find(inferred.begin(), inferred.end(), true) != inferred.end()) {
     result.confidence *= 0.5;
-    result.note = note.str();
+    result.note = note;
   }
   result.ok = true;
   return result;

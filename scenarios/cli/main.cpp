@@ -147,6 +147,19 @@ bool ParsePipelineChoice(const std::string& variant_name, const std::string& sta
   return ChooseModel(model_file, &choice->model, exit);
 }
 
+// The --variant, --stage and --season options of `run` and `suite`
+// (ParsePipelineChoice reads them).
+void AddPipelineOptions(CLI::App* command, std::string* variant, std::string* stage_spec,
+                        std::string* season) {
+  command->add_option("--variant", *variant, "paper | paper-literal | robust (default robust)");
+  command->add_option("--stage", *stage_spec,
+                      "per-stage variants, e.g. walls=paper,threshold=robust (stages walls, "
+                      "wall_filter, threshold, clustering, window_rect: paper | paper-literal | "
+                      "robust; labeling: paper | paper-fitted | robust); the others run --variant");
+  command->add_option("--season", *season,
+                      "auto | heating | cooling: which temperature tail holds the windows");
+}
+
 int Run(const std::string& dataset, const std::string& out, const std::string& variant_name,
         const std::string& stage_spec, const std::string& season_name, bool remap, bool force,
         unsigned seed, unsigned threads, const std::string& model_file) {
@@ -398,13 +411,7 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "Run the pipeline on a dataset folder");
   run->add_option("DATASET", dataset, "dataset folder")->required();
   run->add_option("--out", out, "folder for result.json")->required();
-  run->add_option("--variant", variant, "paper | paper-literal | robust (default robust)");
-  run->add_option("--stage", stage_spec,
-                  "per-stage variants, e.g. walls=paper,threshold=robust (stages walls, "
-                  "wall_filter, threshold, clustering, window_rect: paper | paper-literal | "
-                  "robust; labeling: paper | paper-fitted | robust); the others run --variant");
-  run->add_option("--season", season,
-                  "auto | heating | cooling: which temperature tail holds the windows");
+  AddPipelineOptions(run, &variant, &stage_spec, &season);
   run->add_flag("--remap", remap, "redo thermal mapping from the raw scans and images");
   run->add_flag("--force", force, "overwrite an existing result.json");
   CLI::Option* run_seed = run->add_option("--seed", seed, "seed of the pipeline's random choices");
@@ -421,13 +428,7 @@ int main(int argc, char** argv) {
   CLI::App* suite = app.add_subcommand("suite", "Run a whole suite and write the summary");
   suite->add_option("SUITE", suite_file, "suite file (thermo-suite/1)")->required();
   suite->add_option("--out", out, "output folder")->required();
-  suite->add_option("--variant", variant, "paper | paper-literal | robust (default robust)");
-  suite->add_option("--stage", stage_spec,
-                    "per-stage variants, e.g. walls=paper,threshold=robust (stages walls, "
-                    "wall_filter, threshold, clustering, window_rect: paper | paper-literal | "
-                    "robust; labeling: paper | paper-fitted | robust); the others run --variant");
-  suite->add_option("--season", season,
-                    "auto | heating | cooling: which temperature tail holds the windows");
+  AddPipelineOptions(suite, &variant, &stage_spec, &season);
   suite->add_option("--threads", threads, "rooms in parallel (default: all cores)");
   suite->add_flag("--force", force,
                   "recompute rooms already scored in --out (default: keep them and resume)");

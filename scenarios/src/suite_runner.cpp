@@ -632,6 +632,67 @@ std::string RerunCommand(const fs::path& scenario, const fs::path& out, const st
          dataset + " --out " + run + run_flags + " && thermo score " + dataset + " " + run;
 }
 
+// What RunSuite gives every room: the output folder, the options, and how
+// the room records name the pipeline.
+struct SuiteRoomContext {
+  fs::path out;
+  const SuiteOptions* options = nullptr;
+  std::string variant;    // VariantLabel of the options
+  std::string run_flags;  // `thermo run` flags of the rerun command, the seed aside
+  std::shared_ptr<const core::LogStatModel> label_model;
+  json model_record;  // LabelModelRecord of label_model
+};
+
+// Simulates, runs and scores one room of a suite into *score (runtime_s
+// from room_start), then writes its effective scenario (suite overrides
+// applied; out/scenarios/NAME.yaml, which the rerun command simulates) and,
+// last, its record (out/rooms/NAME.json): a record on disk means the room is
+// complete. *stats gets the room's true-window statistics; *error names a
+// file that could not be written (then no record is written). Throws what
+// the simulation throws, with *score as far as it got.
+void RunSuiteRoom(const SuiteRoomContext& context, const sim::RoomSpec& spec,
+                  const std::string& input_hash, std::chrono::steady_clock::time_point room_start,
+                  RoomScore* score, std::vector<WindowStats>* stats, std::string* error) {
+  const fs::path& out = context.out;
+  const SuiteOptions& options = *context.options;
+  const SimulatedRoom simulated = SimulateRoom(spec);
+  core::PipelineOptions pipeline;
+  pipeline.variant = options.variant;
+  pipeline.stages = options.stages;
+  pipeline.season = options.season;
+  pipeline.seed = static_cast<unsigned>(spec.seed);
+  pipeline.label_model = context.label_model;
+  const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
+  const MappingTruth mapping_truth = MappingTruthOf(simulated);
+  *score = ScoreRoom(spec.name, result, simulated.truth, mapping_truth);
+  score->runtime_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - room_start).count();
+  // The effective scenario (suite overrides applied) reruns this room alone.
+  const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
+  std::string write_error;
+  if (!WriteFileAtomic(scenario, ScenarioToYaml(spec), &write_error)) {
+    *error = write_error;
+  }
+  json room_json = RoomScoreToJson(*score);
+  room_json["record_version"] = kRoomRecordVersion;
+  room_json["input_hash"] = input_hash;
+  room_json["sums"] = RoomScoreSums(*score);
+  room_json["scenario"] = scenario.string();
+  room_json["rerun"] = RerunCommand(scenario, out, spec.name,
+                                    context.run_flags + " --seed " + std::to_string(pipeline.seed));
+  room_json["variant"] = context.variant;
+  room_json["season"] = scenarios::ToString(options.season);
+  room_json["label_model"] = context.model_record;
+  room_json["result"] = PipelineResultToJson(result);
+  *stats = ComputeWindowStats(simulated.mapping.cloud, simulated.truth, {}, mapping_truth);
+  room_json["window_stats"] = WindowStatsToJson(*stats);
+  // Written last: a room record on disk means the room is complete.
+  if (error->empty() && !WriteFileAtomic(out / "rooms" / (spec.name + ".json"),
+                                         room_json.dump(2) + "\n", &write_error)) {
+    *error = write_error;
+  }
+}
+
 // Removes temporary files a killed run left behind in `dir` (names holding ".tmp").
 void RemoveStaleTemporaries(const fs::path& dir) {
   std::error_code ec;
@@ -677,6 +738,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
            ? ""
            : std::string(" --season ") + ToString(options.season)) +
       (model_name == "default" ? "" : " --model " + model_name);
+  const SuiteRoomContext context{out, &options, variant, run_flags, label_model, model_record};
   std::vector<RoomScore> scores(rooms.size());
   std::vector<std::string> errors(rooms.size());
   std::vector<std::vector<WindowStats>> window_stats(rooms.size());
@@ -721,43 +783,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
       const auto room_start = std::chrono::steady_clock::now();
       RoomScore score;
       try {
-        const SimulatedRoom simulated = SimulateRoom(spec);
-        core::PipelineOptions pipeline;
-        pipeline.variant = options.variant;
-        pipeline.stages = options.stages;
-        pipeline.season = options.season;
-        pipeline.seed = static_cast<unsigned>(spec.seed);
-        pipeline.label_model = label_model;
-        const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
-        const MappingTruth mapping_truth = MappingTruthOf(simulated);
-        score = ScoreRoom(spec.name, result, simulated.truth, mapping_truth);
-        score.runtime_s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - room_start).count();
-        // The effective scenario (suite overrides applied) reruns this room alone.
-        const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
-        std::string write_error;
-        if (!WriteFileAtomic(scenario, ScenarioToYaml(spec), &write_error)) {
-          errors[i] = write_error;
-        }
-        json room_json = RoomScoreToJson(score);
-        room_json["record_version"] = kRoomRecordVersion;
-        room_json["input_hash"] = hashes[i];
-        room_json["sums"] = RoomScoreSums(score);
-        room_json["scenario"] = scenario.string();
-        room_json["rerun"] = RerunCommand(scenario, out, spec.name,
-                                          run_flags + " --seed " + std::to_string(pipeline.seed));
-        room_json["variant"] = variant;
-        room_json["season"] = ToString(options.season);
-        room_json["label_model"] = model_record;
-        room_json["result"] = PipelineResultToJson(result);
-        window_stats[i] =
-            ComputeWindowStats(simulated.mapping.cloud, simulated.truth, {}, mapping_truth);
-        room_json["window_stats"] = WindowStatsToJson(window_stats[i]);
-        // Written last: a room record on disk means the room is complete.
-        if (errors[i].empty() && !WriteFileAtomic(out / "rooms" / (spec.name + ".json"),
-                                                  room_json.dump(2) + "\n", &write_error)) {
-          errors[i] = write_error;
-        }
+        RunSuiteRoom(context, spec, hashes[i], room_start, &score, &window_stats[i], &errors[i]);
       } catch (const std::exception& e) {
         score.room = spec.name;
         score.failed_stage = "simulation";
