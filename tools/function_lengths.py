@@ -19,8 +19,11 @@ first; then every `{` at namespace or class scope opens either a scope
 it ends in a parameter list (with optional qualifiers, a trailing return type
 or a constructor's initializer list), a function body, matched to its `}`.
 Braces of initializers (`= {`, `T x{...}`) are skipped. Lambdas and local
-classes count as part of the function that holds them. Python 3 standard
-library only.
+classes count as part of the function that holds them. On
+sim/src/scanner.cpp and scenarios/src/fit_command.cpp its counts equal
+clang-tidy-14's (`--checks=-*,readability-function-size`, LineThreshold
+100), which needs a configured build and parses every file. Python 3
+standard library only.
 """
 import argparse
 import os
