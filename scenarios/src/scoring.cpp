@@ -547,6 +547,103 @@ struct Tally {
 
 }  // namespace
 
+namespace {
+
+// Per true window state: windows, detected, labelled right, summed IoU.
+struct StateTally {
+  int windows = 0, detected = 0, correct = 0;
+  double sum_iou = 0;
+};
+
+// by_condition: per axis and bin, windows, matched, correct (labelled and right).
+struct ConditionTally {
+  int windows = 0, matched = 0, correct = 0;
+};
+using ConditionTallies = std::map<std::string, std::map<std::string, ConditionTally>>;
+
+// summary["labels"]: accuracy, calibration (ECE and reliability bins over the
+// matched, labelled windows' confidences), confusion, log loss, unlabelled.
+nlohmann::json LabelsJson(const Tally& all, const std::vector<double>& confidences,
+                          const std::vector<bool>& correct_labels) {
+  nlohmann::json confusion = nlohmann::json::object();
+  for (int t = 0; t < 3; ++t)
+    for (int p = 0; p < 3; ++p) confusion[kLabelNames[t]][kLabelNames[p]] = all.confusion[t][p];
+  std::vector<ReliabilityBin> reliability;
+  const double ece = ExpectedCalibrationError(confidences, correct_labels, &reliability);
+  nlohmann::json reliability_json = nlohmann::json::array();
+  for (const ReliabilityBin& b : reliability) {
+    reliability_json.push_back({{"lo", b.lo},
+                                {"hi", b.hi},
+                                {"count", b.count},
+                                {"mean_confidence", b.mean_confidence},
+                                {"accuracy", b.accuracy}});
+  }
+  return {{"accuracy", Ratio(all.Correct(), all.matched, 0.0)},
+          {"accuracy_ci95", IntervalJson(all.Correct(), all.matched)},
+          {"ece", ece},
+          {"calibration_windows", static_cast<int>(confidences.size())},
+          {"reliability", reliability_json},
+          {"confusion", confusion},
+          {"log_loss", Ratio(all.sum_log_loss, all.matched, 0.0)},
+          {"matched", all.matched},
+          {"unlabelled", all.unlabelled[0] + all.unlabelled[1] + all.unlabelled[2]},
+          {"unlabelled_by_true",
+           {{kLabelNames[0], all.unlabelled[0]},
+            {kLabelNames[1], all.unlabelled[1]},
+            {kLabelNames[2], all.unlabelled[2]}}}};
+}
+
+// summary["by_state"]: recall, IoU and label accuracy per true state.
+nlohmann::json ByStateJson(const std::array<StateTally, 4>& by_state) {
+  nlohmann::json states = nlohmann::json::object();
+  for (int s = 0; s < 4; ++s) {
+    const StateTally& st = by_state[s];
+    states[sim::ToString(static_cast<sim::WindowState>(s))] = {
+        {"windows", st.windows},
+        {"detected", st.detected},
+        {"recall", Ratio(st.detected, st.windows, 0.0)},
+        {"recall_ci95", IntervalJson(st.detected, st.windows)},
+        {"mean_iou", Ratio(st.sum_iou, st.detected, 0.0)},
+        {"label_accuracy", Ratio(st.correct, st.detected, 0.0)},
+        {"label_accuracy_ci95", IntervalJson(st.correct, st.detected)}};
+  }
+  return states;
+}
+
+// summary["by_feature"]: walls, windows and labels per room feature.
+nlohmann::json ByFeatureJson(const std::map<std::string, Tally>& by_feature) {
+  nlohmann::json features = nlohmann::json::object();
+  for (const auto& [name, t] : by_feature) {
+    features[name] = {{"rooms", t.rooms},
+                      {"walls_success_rate", Ratio(t.walls_success, t.rooms, 0.0)},
+                      {"walls_success_rate_ci95", IntervalJson(t.walls_success, t.rooms)},
+                      {"windows_f1", F1(t.Precision(), t.Recall())},
+                      {"labels_accuracy", Ratio(t.Correct(), t.matched, 0.0)},
+                      {"labels_accuracy_ci95", IntervalJson(t.Correct(), t.matched)}};
+  }
+  return features;
+}
+
+// summary["by_condition"]: recall and label accuracy per condition bin.
+nlohmann::json ByConditionJson(const ConditionTallies& conditions) {
+  nlohmann::json by_condition = nlohmann::json::object();
+  for (const auto& [axis, bins] : conditions) {
+    nlohmann::json axis_json = nlohmann::json::object();
+    for (const auto& [bin, c] : bins) {
+      axis_json[bin] = {{"windows", c.windows},
+                        {"matched", c.matched},
+                        {"recall", Ratio(c.matched, c.windows, 0.0)},
+                        {"recall_ci95", IntervalJson(c.matched, c.windows)},
+                        {"label_accuracy", Ratio(c.correct, c.matched, 0.0)},
+                        {"label_accuracy_ci95", IntervalJson(c.correct, c.matched)}};
+    }
+    by_condition[axis] = axis_json;
+  }
+  return by_condition;
+}
+
+}  // namespace
+
 nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                          const std::vector<RoomScore>& rooms, double total_runtime_s) {
   Tally all;
@@ -556,19 +653,11 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
   double max_room_occlusion = 0.0;
   nlohmann::json failures = nlohmann::json::array();
   std::map<std::string, Tally> by_feature;
-  struct StateTally {
-    int windows = 0, detected = 0, correct = 0;
-    double sum_iou = 0;
-  };
   std::array<StateTally, 4> by_state{};
   ObservableTally observable;
   std::vector<double> confidences;  // matched, labelled windows
   std::vector<bool> correct_labels;
-  // by_condition: axis → bin → windows, matched, correct (labelled and right).
-  struct ConditionTally {
-    int windows = 0, matched = 0, correct = 0;
-  };
-  std::map<std::string, std::map<std::string, ConditionTally>> conditions;
+  ConditionTallies conditions;
   for (const RoomScore& s : rooms) {
     all.Add(s);
     observable.Add(s);
@@ -625,9 +714,6 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
       }
     }
   }
-  nlohmann::json confusion = nlohmann::json::object();
-  for (int t = 0; t < 3; ++t)
-    for (int p = 0; p < 3; ++p) confusion[kLabelNames[t]][kLabelNames[p]] = all.confusion[t][p];
   nlohmann::json j;
   j["suite"] = suite;
   j["rooms"] = static_cast<int>(rooms.size());
@@ -655,29 +741,7 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
                   {"matched_observable",
                    observable.known ? nlohmann::json(observable.matched) : nlohmann::json(nullptr)},
                   {"recall_observable", observable.RecallJson()}};
-  std::vector<ReliabilityBin> reliability;
-  const double ece = ExpectedCalibrationError(confidences, correct_labels, &reliability);
-  nlohmann::json reliability_json = nlohmann::json::array();
-  for (const ReliabilityBin& b : reliability) {
-    reliability_json.push_back({{"lo", b.lo},
-                                {"hi", b.hi},
-                                {"count", b.count},
-                                {"mean_confidence", b.mean_confidence},
-                                {"accuracy", b.accuracy}});
-  }
-  j["labels"] = {{"accuracy", Ratio(all.Correct(), all.matched, 0.0)},
-                 {"accuracy_ci95", IntervalJson(all.Correct(), all.matched)},
-                 {"ece", ece},
-                 {"calibration_windows", static_cast<int>(confidences.size())},
-                 {"reliability", reliability_json},
-                 {"confusion", confusion},
-                 {"log_loss", Ratio(all.sum_log_loss, all.matched, 0.0)},
-                 {"matched", all.matched},
-                 {"unlabelled", all.unlabelled[0] + all.unlabelled[1] + all.unlabelled[2]},
-                 {"unlabelled_by_true",
-                  {{kLabelNames[0], all.unlabelled[0]},
-                   {kLabelNames[1], all.unlabelled[1]},
-                   {kLabelNames[2], all.unlabelled[2]}}}};
+  j["labels"] = LabelsJson(all, confidences, correct_labels);
   j["mapping"] = {
       {"median_abs_error_k", Median(mapping_medians)},
       {"rooms", static_cast<int>(mapping_medians.size())},
@@ -694,43 +758,9 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
       {"window_rooms", static_cast<int>(window_medians.size())}};
   j["runtime_s"] = {{"total", total_runtime_s}};
   j["failures"] = failures;
-  nlohmann::json states = nlohmann::json::object();
-  for (int s = 0; s < 4; ++s) {
-    const StateTally& st = by_state[s];
-    states[sim::ToString(static_cast<sim::WindowState>(s))] = {
-        {"windows", st.windows},
-        {"detected", st.detected},
-        {"recall", Ratio(st.detected, st.windows, 0.0)},
-        {"recall_ci95", IntervalJson(st.detected, st.windows)},
-        {"mean_iou", Ratio(st.sum_iou, st.detected, 0.0)},
-        {"label_accuracy", Ratio(st.correct, st.detected, 0.0)},
-        {"label_accuracy_ci95", IntervalJson(st.correct, st.detected)}};
-  }
-  j["by_state"] = states;
-  nlohmann::json features = nlohmann::json::object();
-  for (const auto& [name, t] : by_feature) {
-    features[name] = {{"rooms", t.rooms},
-                      {"walls_success_rate", Ratio(t.walls_success, t.rooms, 0.0)},
-                      {"walls_success_rate_ci95", IntervalJson(t.walls_success, t.rooms)},
-                      {"windows_f1", F1(t.Precision(), t.Recall())},
-                      {"labels_accuracy", Ratio(t.Correct(), t.matched, 0.0)},
-                      {"labels_accuracy_ci95", IntervalJson(t.Correct(), t.matched)}};
-  }
-  j["by_feature"] = features;
-  nlohmann::json by_condition = nlohmann::json::object();
-  for (const auto& [axis, bins] : conditions) {
-    nlohmann::json axis_json = nlohmann::json::object();
-    for (const auto& [bin, c] : bins) {
-      axis_json[bin] = {{"windows", c.windows},
-                        {"matched", c.matched},
-                        {"recall", Ratio(c.matched, c.windows, 0.0)},
-                        {"recall_ci95", IntervalJson(c.matched, c.windows)},
-                        {"label_accuracy", Ratio(c.correct, c.matched, 0.0)},
-                        {"label_accuracy_ci95", IntervalJson(c.correct, c.matched)}};
-    }
-    by_condition[axis] = axis_json;
-  }
-  j["by_condition"] = by_condition;
+  j["by_state"] = ByStateJson(by_state);
+  j["by_feature"] = ByFeatureJson(by_feature);
+  j["by_condition"] = ByConditionJson(conditions);
   return j;
 }
 
