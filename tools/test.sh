@@ -8,14 +8,21 @@ cd "$(dirname "$0")/.."
 sanitize=1
 [ "${1:-}" = "--no-sanitize" ] && sanitize=0
 
+# Each phase's wall time goes to the log (the CI time budget is tracked per phase).
+start=$SECONDS
+phase() { echo "== [$((SECONDS - start)) s] $*"; }
+
+phase "setup and Release build"
 tools/setup.sh
-echo "== tests (Release, all labels but slow)"
+phase "tests (Release, all labels but slow)"
 ctest --test-dir build -LE slow --output-on-failure -j 2
 
 if [ "$sanitize" -eq 1 ]; then
-  echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
+  phase "ASan+UBSan build of the unit tests"
   BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo BUILD_TARGET=unit_tests tools/setup.sh \
     -DTHERMO_SANITIZE=address,undefined -DTHERMO_BUILD_BENCH=OFF
+  phase "unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan -L unit --output-on-failure -j 2
 fi
+phase "done"
