@@ -4,6 +4,7 @@
 // mapped cloud PLY. Every YAML file goes through cv::FileStorage.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <opencv2/core.hpp>
@@ -26,6 +27,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr const char* kFormat = "thermo-dataset/1";
 constexpr const char* kEncoding = "optris-raw16";
+// The largest thermal image side read (thermal cameras have at most about 1k
+// pixels a side); PNGs are checked against it before they are decoded.
+constexpr int kMaxImageSide = 4096;
+// The largest magnitude of a distortion coefficient (real lenses: below 1).
+constexpr double kMaxDistortion = 10.0;
 
 const std::vector<std::pair<std::string, std::string>>& ScanPlyProperties() {
   static const std::vector<std::pair<std::string, std::string>> kProperties = {
@@ -127,8 +133,10 @@ bool ReadIntKey(const cv::FileNode& parent, const char* key, const fs::path& fil
 bool ReadRealKey(const cv::FileNode& parent, const char* key, const fs::path& file, double* v,
                  std::string* error, bool required = true) {
   return ReadKey(
-      parent, key, file, v, error, required, "a number",
-      [](const cv::FileNode& n) { return n.isReal() || n.isInt(); },
+      parent, key, file, v, error, required, "a finite number",
+      [](const cv::FileNode& n) {
+        return (n.isReal() || n.isInt()) && std::isfinite(static_cast<double>(n));
+      },
       [](const cv::FileNode& n) { return static_cast<double>(n); });
 }
 
@@ -147,12 +155,14 @@ bool ReadRealList(const cv::FileNode& parent, const char* key, const fs::path& f
   values->clear();
   if (!*present) return true;
   if (!node.isSeq()) {
-    *error = FileError(file, std::string("'") + key + "' must be a list of numbers");
+    *error = FileError(file, std::string("'") + key + "' must be a list of finite numbers");
     return false;
   }
   for (const cv::FileNode& item : node) {
-    if (!item.isReal() && !item.isInt()) {
-      *error = FileError(file, std::string("'") + key + "' must be a list of numbers");
+    if ((!item.isReal() && !item.isInt()) || !std::isfinite(static_cast<double>(item))) {
+      *error =
+          FileError(file, std::string("'") + key + "' must be a list of finite numbers; item " +
+                              std::to_string(values->size()) + " is not");
       return false;
     }
     values->push_back(static_cast<double>(item));
@@ -284,13 +294,25 @@ bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string
       *error = FileError(file, "'K' must be [fx s cx; 0 fy cy; 0 0 1] with fx, fy > 0");
       return false;
     }
-    for (int i = 0; i < 5; ++i) calib->distortion[i] = distortion.at<double>(static_cast<int>(i));
+    const char* names[5] = {"k1", "k2", "p1", "p2", "k3"};
+    for (int i = 0; i < 5; ++i) {
+      calib->distortion[i] = distortion.at<double>(static_cast<int>(i));
+      if (!std::isfinite(calib->distortion[i]) || std::abs(calib->distortion[i]) > kMaxDistortion) {
+        *error = FileError(file, std::string("'distortion' ") + names[i] +
+                                     " must be a finite number in [-10, 10] (got " +
+                                     std::to_string(calib->distortion[i]) + ")");
+        return false;
+      }
+    }
     if (!ReadIntKey(storage.root(), "image_width", file, &calib->width, error) ||
         !ReadIntKey(storage.root(), "image_height", file, &calib->height, error))
       return false;
-    if (calib->width <= 0 || calib->height <= 0 || calib->width > 100000 ||
-        calib->height > 100000) {
-      *error = FileError(file, "image_width and image_height must be positive");
+    if (calib->width <= 0 || calib->height <= 0 || calib->width > kMaxImageSide ||
+        calib->height > kMaxImageSide) {
+      *error = FileError(file, "image_width and image_height must be whole numbers in [1, " +
+                                   std::to_string(kMaxImageSide) + "] (got " +
+                                   std::to_string(calib->width) + "x" +
+                                   std::to_string(calib->height) + ")");
       return false;
     }
     calib->temperature_offset_k = 0.0;
@@ -368,6 +390,41 @@ bool WriteImageFiles(const ThermalImage& image, const fs::path& folder, const st
   return true;
 }
 
+// Reads the width and height of a PNG's IHDR chunk (bytes 16-23, big-endian)
+// and checks them against the frame's yaml before anything is decoded, so a
+// PNG announcing a huge image is refused without allocating it.
+bool CheckPngSize(const fs::path& png, int width, int height, const fs::path& yaml,
+                  std::string* error) {
+  unsigned char header[24] = {};
+  std::ifstream in(png, std::ios::binary);
+  in.read(reinterpret_cast<char*>(header), sizeof(header));
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!in || std::memcmp(header, kSignature, 8) != 0 || std::memcmp(header + 12, "IHDR", 4) != 0) {
+    *error = FileError(png, "unreadable PNG (no PNG signature and IHDR chunk)");
+    return false;
+  }
+  auto big_endian = [&](int at) {
+    return (std::uint32_t{header[at]} << 24) | (std::uint32_t{header[at + 1]} << 16) |
+           (std::uint32_t{header[at + 2]} << 8) | std::uint32_t{header[at + 3]};
+  };
+  const std::uint32_t png_width = big_endian(16), png_height = big_endian(20);
+  if (png_width > static_cast<std::uint32_t>(kMaxImageSide) ||
+      png_height > static_cast<std::uint32_t>(kMaxImageSide)) {
+    *error = FileError(png, "PNG header announces " + std::to_string(png_width) + "x" +
+                                std::to_string(png_height) + " pixels; at most " +
+                                std::to_string(kMaxImageSide) + " a side is read");
+    return false;
+  }
+  if (png_width != static_cast<std::uint32_t>(width) ||
+      png_height != static_cast<std::uint32_t>(height)) {
+    *error = FileError(png, "image is " + std::to_string(png_width) + "x" +
+                                std::to_string(png_height) + " but " + yaml.filename().string() +
+                                " says " + std::to_string(width) + "x" + std::to_string(height));
+    return false;
+  }
+  return true;
+}
+
 // Reads FOLDER/STEM.{yaml,png}; when reference_c is given, also the optional
 // `reference_c` key (NaN when absent).
 bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCalibration& calib,
@@ -425,6 +482,7 @@ bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCali
     *error = FileError(png, "missing file");
     return false;
   }
+  if (!CheckPngSize(png, image->width, image->height, yaml, error)) return false;
   cv::Mat raw;
   try {
     raw = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
@@ -937,6 +995,11 @@ bool ReadMappedCloud(const fs::path& file, core::ThermalCloud* cloud,
     result.temperature_c[i] = internal::LoadBinary<float>(p + 12);
     result.reflectance[i] = internal::LoadBinary<float>(p + 16);
     flags[i] = internal::LoadBinary<std::uint8_t>(p + 20);
+    if (!result.points_data[i].allFinite() || !std::isfinite(result.reflectance[i])) {
+      *error = FileError(
+          file, "vertex " + std::to_string(i) + ": x, y, z and reflectance must be finite numbers");
+      return false;
+    }
     if (flags[i] > 1 || (flags[i] == 1) != std::isfinite(result.temperature_c[i])) {
       *error = FileError(file, "vertex " + std::to_string(i) +
                                    ": 'seen' must be 1 exactly where the temperature is finite");

@@ -235,15 +235,21 @@ bool ReadPlyHeader(const std::filesystem::path& file,
   }
   layout->data_offset = offset;
   layout->record_bytes = record_bytes;
-  const auto size = std::filesystem::file_size(file, ec);
-  const std::size_t needed = offset + layout->vertex_count * record_bytes;
-  if (ec || size < needed) {
-    *error =
-        FileError(file, "truncated PLY: header announces " + std::to_string(layout->vertex_count) +
-                            " vertices (" + std::to_string(needed) + " bytes) but the file has " +
-                            std::to_string(ec ? 0 : size) + " bytes");
+  // The announced count is checked against the file size before anything is
+  // allocated for it, and without forming count × record size (which can wrap).
+  const auto file_bytes = std::filesystem::file_size(file, ec);
+  const std::size_t size = ec ? 0 : static_cast<std::size_t>(file_bytes);
+  const std::size_t data_bytes = size > offset ? size - offset : 0;
+  if (ec || record_bytes == 0 || layout->vertex_count > data_bytes / record_bytes) {
+    *error = FileError(
+        file, "truncated PLY: header announces " + std::to_string(layout->vertex_count) +
+                  " vertices of " + std::to_string(record_bytes) + " bytes but the file has " +
+                  std::to_string(size) + " bytes, " + std::to_string(data_bytes) +
+                  " after the header (room for " +
+                  std::to_string(record_bytes ? data_bytes / record_bytes : 0) + " vertices)");
     return false;
   }
+  const std::size_t needed = offset + layout->vertex_count * record_bytes;
   if (size > needed) {
     *error = FileError(
         file, "PLY has " + std::to_string(size - needed) + " bytes after the announced vertices");

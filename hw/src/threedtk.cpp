@@ -16,6 +16,9 @@ using internal::FileError;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// Coordinates and pose positions beyond 100 km are refused: no scan reaches
+// them, and larger values overflow the float points (1e300 cm would be inf).
+constexpr double kMaxCoordinateCm = 1e7;
 
 // A: right-handed z-up metres → 3DTK axes (without the factor 100).
 Eigen::Matrix3d AxisMap() {
@@ -134,6 +137,10 @@ bool ReadPoseFile(const std::filesystem::path& file, Eigen::Isometry3d* T, std::
         *error = LineError(file, n, "not a finite number: '" + std::string(f) + "'");
         return false;
       }
+      if (values.size() < 3 && std::abs(v) > kMaxCoordinateCm) {
+        *error = LineError(file, n, "position " + std::string(f) + " cm is beyond ±1e7 cm");
+        return false;
+      }
       values.push_back(v);
     }
     return true;
@@ -164,7 +171,7 @@ void AppendCoordinates(std::string* line, const Eigen::Vector3f& p) {
 bool ParseCoordinates(const std::vector<std::string_view>& fields, Eigen::Vector3f* p) {
   double v[3];
   for (int i = 0; i < 3; ++i)
-    if (!internal::ParseDouble(fields[i], &v[i])) return false;
+    if (!internal::ParseDouble(fields[i], &v[i]) || std::abs(v[i]) > kMaxCoordinateCm) return false;
   *p = Eigen::Vector3f(static_cast<float>(v[2] / 100.0), static_cast<float>(-v[0] / 100.0),
                        static_cast<float>(v[1] / 100.0));
   return true;
@@ -202,7 +209,9 @@ bool ReadUosr(const std::filesystem::path& file, ScanFrame* scan, std::string* e
         !internal::ParseFloat(fields[3], &reflectance)) {
       *error = LineError(
           file, n,
-          "expected 4 numbers \"x y z reflectance\" (uosr), got '" + line.substr(0, 120) + "'");
+          "expected 4 numbers \"x y z reflectance\" (uosr; finite, x y z within ±1e7 cm), "
+          "got '" +
+              line.substr(0, 120) + "'");
       return false;
     }
     scan->points_scanner.push_back(p);
@@ -253,7 +262,7 @@ bool ReadUosRrgbt(const std::filesystem::path& file, std::vector<ColoredPoint>* 
     if (!ok) {
       *error = LineError(file, n,
                          "expected 8 values \"x y z reflectance r g b temperature\" (uos_rrgbt, "
-                         "r g b integers 0..255), got '" +
+                         "x y z within ±1e7 cm, r g b integers 0..255), got '" +
                              line.substr(0, 120) + "'");
       return false;
     }

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -318,6 +319,157 @@ TEST(MappedCloud, RoundTripsAndRejectsTruncation) {
   seen.pop_back();
   EXPECT_FALSE(WriteMappedCloud(cloud, seen, file, &error));
   EXPECT_NE(error.find("cloud.ply"), std::string::npos) << error;
+}
+
+// Replaces the first occurrence of `from` in file by `to`; false when absent.
+bool EditFile(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string text = ReadText(file);
+  const std::size_t at = text.find(from);
+  if (at == std::string::npos) return false;
+  text.replace(at, from.size(), to);
+  WriteText(file, text);
+  return true;
+}
+
+// Numbers that parse but are not finite (or overflow the float points) are
+// refused by the reader, naming the file, the line or key.
+TEST_F(DatasetFiles, NonFiniteAndHugeNumbersAreNamed) {
+  testing::TempDir dir("nonfinite");
+  WriteFresh(dir.path());
+  const fs::path scan = dir.path() / "scans/scan000.3d";
+  const std::string scan_text = ReadText(scan);
+  WriteText(scan, "1e300 " + scan_text.substr(scan_text.find(' ') + 1));
+  ExpectReadError(dir.path(), "scan000.3d:1: expected 4 numbers");
+  WriteText(scan, scan_text);
+  const fs::path pose = dir.path() / "scans/scan001.pose";
+  const std::string pose_text = ReadText(pose);
+  WriteText(pose, "1e300 0 0\n0 0 0\n");
+  ExpectReadError(dir.path(), "scan001.pose:1: position 1e300 cm is beyond");
+  WriteText(pose, pose_text);
+
+  const fs::path camera = dir.path() / "calibration/camera.yaml";
+  const std::string camera_text = ReadText(camera);
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << 150, 0, 80, 0, 150, 60, 0, 0, 1);
+  for (const double k1 : {std::nan(""), 1e6}) {
+    cv::FileStorage out(camera.string(), cv::FileStorage::WRITE);
+    out << "K" << K << "distortion" << (cv::Mat_<double>(1, 5) << k1, 0, 0, 0, 0) << "image_width"
+        << 160 << "image_height" << 120 << "T_scanner_camera" << cv::Mat::eye(4, 4, CV_64F);
+    out.release();
+    ExpectReadError(dir.path(),
+                    "camera.yaml: 'distortion' k1 must be a finite number in [-10, 10]");
+  }
+  WriteText(camera, camera_text);
+
+  // A NaN head angle: in the frame's yaml and in dataset.yaml's list.
+  const fs::path frame = dir.path() / "thermal/scan000_img01.yaml";
+  const std::string frame_text = ReadText(frame);
+  const std::size_t at = frame_text.find("head_angle_deg: ");
+  ASSERT_NE(at, std::string::npos) << frame_text;
+  const std::size_t end = frame_text.find('\n', at);
+  WriteText(frame, frame_text.substr(0, at) + "head_angle_deg: .nan" + frame_text.substr(end));
+  ExpectReadError(dir.path(), "scan000_img01.yaml: 'head_angle_deg' must be a finite number");
+  WriteText(frame, frame_text);
+  const fs::path yaml = dir.path() / "dataset.yaml";
+  const std::string yaml_text = ReadText(yaml);
+  const std::size_t list = yaml_text.find("head_angles_deg: [ ");
+  ASSERT_NE(list, std::string::npos) << yaml_text;
+  const std::size_t comma = yaml_text.find(',', list);
+  WriteText(yaml, yaml_text.substr(0, list) + "head_angles_deg: [ .nan" + yaml_text.substr(comma));
+  ExpectReadError(dir.path(), "dataset.yaml: 'head_angles_deg' must be a list of finite numbers");
+  WriteText(yaml, yaml_text);
+  Dataset back;
+  std::string error;
+  EXPECT_TRUE(ReadDataset(dir.path(), &back, &error)) << error;
+}
+
+// The CRC-32 of PNG chunks (ISO 3309).
+std::uint32_t Crc32(const unsigned char* data, std::size_t size) {
+  std::uint32_t crc = 0xffffffffu;
+  for (std::size_t i = 0; i < size; ++i) {
+    crc ^= data[i];
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  return crc ^ 0xffffffffu;
+}
+
+// A PNG whose header announces 30000 x 30000 pixels (valid IHDR chunk, CRC
+// included) is refused from its header, before it is decoded.
+TEST_F(DatasetFiles, HugePngHeaderIsRefusedBeforeDecoding) {
+  testing::TempDir dir("huge_png");
+  WriteFresh(dir.path());
+  const fs::path png = dir.path() / "thermal/scan001_img02.png";
+  std::string bytes = ReadText(png);
+  ASSERT_GT(bytes.size(), 33u);
+  ASSERT_EQ(bytes.substr(12, 4), "IHDR");
+  auto* ihdr = reinterpret_cast<unsigned char*>(bytes.data());
+  for (int at : {16, 20}) {
+    const std::uint32_t side = 30000;
+    for (int b = 0; b < 4; ++b) ihdr[at + b] = static_cast<unsigned char>(side >> (24 - 8 * b));
+  }
+  const std::uint32_t crc = Crc32(ihdr + 12, 17);
+  for (int b = 0; b < 4; ++b) ihdr[29 + b] = static_cast<unsigned char>(crc >> (24 - 8 * b));
+  WriteText(png, bytes);
+  ExpectReadError(dir.path(),
+                  "scan001_img02.png: PNG header announces 30000x30000 pixels; at most 4096");
+  // camera.yaml is held to the same limit.
+  const fs::path camera = dir.path() / "calibration/camera.yaml";
+  ASSERT_TRUE(EditFile(camera, "image_width: 160", "image_width: 30000"));
+  ExpectReadError(dir.path(),
+                  "camera.yaml: image_width and image_height must be whole numbers in "
+                  "[1, 4096] (got 30000x120)");
+}
+
+// A PLY header announcing more vertices than the file holds is refused from
+// the sizes, before anything is allocated for them (count x record size would
+// wrap around in 64 bits).
+TEST(MappedCloud, HugeVertexCountIsRefusedFromTheFileSize) {
+  testing::TempDir dir("huge_ply");
+  fs::create_directories(dir.path());
+  const fs::path file = dir.path() / "cloud.ply";
+  std::string text =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 8800000000000000000\n"
+      "property float x\nproperty float y\nproperty float z\nproperty float temperature\n"
+      "property float reflectance\nproperty uchar seen\nend_header\n";
+  text += std::string(10 * 21, '\0');
+  WriteText(file, text);
+  core::ThermalCloud cloud;
+  std::vector<std::uint8_t> seen;
+  std::string error;
+  EXPECT_FALSE(ReadMappedCloud(file, &cloud, &seen, &error));
+  EXPECT_NE(error.find("cloud.ply: truncated PLY: header announces 8800000000000000000 vertices of "
+                       "21 bytes but the file has "),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("(room for 10 vertices)"), std::string::npos) << error;
+}
+
+// A NaN coordinate or reflectance in the mapped cloud is bad input, named
+// with the vertex.
+TEST(MappedCloud, NonFiniteCoordinateIsNamed) {
+  testing::TempDir dir("nan_ply");
+  core::ThermalCloud cloud;
+  std::vector<std::uint8_t> seen;
+  for (int i = 0; i < 10; ++i) {
+    cloud.points_data.emplace_back(0.1f * i, 1.0f, 1.5f);
+    cloud.temperature_c.push_back(20.0f);
+    cloud.reflectance.push_back(0.5f);
+    seen.push_back(1);
+  }
+  const fs::path file = dir.path() / "mapped" / "cloud.ply";
+  std::string error;
+  core::ThermalCloud back;
+  std::vector<std::uint8_t> back_seen;
+  cloud.points_data[3].y() = std::nanf("");
+  ASSERT_TRUE(WriteMappedCloud(cloud, seen, file, &error)) << error;
+  EXPECT_FALSE(ReadMappedCloud(file, &back, &back_seen, &error));
+  EXPECT_NE(error.find("cloud.ply: vertex 3: x, y, z and reflectance must be finite"),
+            std::string::npos)
+      << error;
+  cloud.points_data[3].y() = 1.0f;
+  cloud.reflectance[7] = std::numeric_limits<float>::infinity();
+  ASSERT_TRUE(WriteMappedCloud(cloud, seen, file, &error)) << error;
+  EXPECT_FALSE(ReadMappedCloud(file, &back, &back_seen, &error));
+  EXPECT_NE(error.find("cloud.ply: vertex 7:"), std::string::npos) << error;
 }
 
 TEST(Optris, DecodeMatchesTheDatasheetEncoding) {
