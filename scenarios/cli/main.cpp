@@ -20,6 +20,7 @@
 #include "thermo/scenarios/fit_command.h"
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/label_model_file.h"
+#include "thermo/scenarios/memory_budget.h"
 #include "thermo/scenarios/report.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
@@ -63,11 +64,36 @@ void PrintWindows(const core::PipelineResult& result) {
   }
 }
 
+// The --max-memory budget (empty: the default) and where it comes from, for
+// messages; false after Fail.
+bool ChooseMemoryBudget(const std::string& text, std::uint64_t* budget, std::string* from,
+                        int* exit) {
+  if (text.empty()) {
+    *budget = scenarios::DefaultMemoryBudget();
+    *from = "half of the physical memory; --max-memory sets it";
+    return true;
+  }
+  std::string error;
+  if (!scenarios::ParseMemorySize(text, "--max-memory", budget, &error)) {
+    *exit = Fail(kExitBadInput, error);
+    return false;
+  }
+  *from = "--max-memory";
+  return true;
+}
+
 int Simulate(const std::string& scenario_file, const std::string& out, bool force,
-             std::optional<std::uint64_t> seed, unsigned threads) {
+             std::optional<std::uint64_t> seed, unsigned threads, const std::string& max_memory) {
+  std::uint64_t budget = 0;
+  std::string budget_from;
+  int exit = 0;
+  if (!ChooseMemoryBudget(max_memory, &budget, &budget_from, &exit)) return exit;
   sim::RoomSpec spec;
   std::string error;
   if (!scenarios::LoadScenario(scenario_file, &spec, &error)) return Fail(kExitBadInput, error);
+  if (!scenarios::CheckRoomMemory(spec, budget, budget_from, scenario_file, &error)) {
+    return Fail(kExitBadInput, error);
+  }
   if (seed) spec.seed = *seed;
   if (FolderHasFiles(out) && !force) {
     return Fail(kExitBadInput, out +
@@ -229,7 +255,7 @@ int Score(const std::string& dataset, const std::string& run_dir) {
 int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
           const std::string& stage_spec, const std::string& season_name, unsigned threads,
           bool force, bool no_progress, std::optional<std::uint64_t> seed,
-          const std::string& model_file) {
+          const std::string& model_file, const std::string& max_memory) {
   core::Variant variant = core::Variant::kRobust;
   std::optional<core::StageVariants> stages;
   int exit = 0;
@@ -241,6 +267,8 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
   scenarios::LabelModelChoice model;
   if (!ChooseModel(model_file, &model, &exit)) return exit;
   scenarios::SuiteOptions options;
+  if (!ChooseMemoryBudget(max_memory, &options.max_memory_bytes, &options.max_memory_from, &exit))
+    return exit;
   options.label_model = std::make_shared<const core::LogStatModel>(model.model);
   options.label_model_file = model.file;
   options.season = *season;
@@ -359,7 +387,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "thermo 0.1.0");
 
   std::string scenario, out, dataset, variant = "robust", stage_spec, season = "auto", run_dir,
-                                      suite_file, report_dir, model_file;
+                                      suite_file, report_dir, model_file, max_memory;
   bool force = false, remap = false, no_progress = false;
   unsigned threads = 0;
   std::uint64_t seed = 0;
@@ -371,6 +399,10 @@ int main(int argc, char** argv) {
   simulate->add_flag("--force", force, "overwrite a non-empty --out folder");
   simulate->add_option("--threads", threads,
                        "worker threads (default: all cores); the dataset does not depend on it");
+  const char* max_memory_help =
+      "memory budget, e.g. 16G (binary units K M G T; default: half of the physical memory); a "
+      "room whose estimated memory is larger is refused before it is simulated";
+  simulate->add_option("--max-memory", max_memory, max_memory_help);
 
   CLI::App* run = app.add_subcommand("run", "Run the pipeline on a dataset folder");
   run->add_option("DATASET", dataset, "dataset folder")->required();
@@ -413,6 +445,8 @@ int main(int argc, char** argv) {
   suite->add_option("--model", model_file,
                     "robust labeling model file (thermo-label-model/1; default: the built-in "
                     "models/label_model.json); part of every room's input hash");
+  suite->add_option("--max-memory", max_memory,
+                    std::string(max_memory_help) + " (each room against the whole budget)");
 
   std::string train_suite, test_suite;
   CLI::App* fit = app.add_subcommand(
@@ -479,10 +513,22 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
 
+  // An empty --out would write into the current folder past the checks for an
+  // existing output; the current folder is `--out .`.
+  for (const CLI::App* verb : {simulate, run, suite, fit, thresholds}) {
+    if (*verb && out.empty()) {
+      return Fail(kExitBadInput, verb == thresholds
+                                     ? "--out: must not be empty (give the file to write)"
+                                     : "--out: must not be empty (give the folder to write; "
+                                       "--out . is the current folder)");
+    }
+  }
+
   try {
     if (*simulate) {
       return Simulate(scenario, out, force,
-                      *sim_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, threads);
+                      *sim_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, threads,
+                      max_memory);
     }
     if (*run)
       return Run(dataset, out, variant, stage_spec, season, remap, force,
@@ -490,7 +536,8 @@ int main(int argc, char** argv) {
     if (*score) return Score(dataset, run_dir);
     if (*suite) {
       return Suite(suite_file, out, variant, stage_spec, season, threads, force, no_progress,
-                   *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, model_file);
+                   *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, model_file,
+                   max_memory);
     }
     if (*report) {
       report_options.progress = !report_quiet;

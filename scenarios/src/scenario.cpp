@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -706,14 +705,10 @@ bool ParseScenario(const std::string& text, const std::string& filename, sim::Ro
 }
 
 bool LoadScenario(const std::filesystem::path& file, sim::RoomSpec* spec, std::string* error) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    if (error) *error = file.string() + ": cannot open the scenario file";
-    return false;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseScenario(text.str(), file.string(), spec, error);
+  std::string local_error, text;
+  if (error == nullptr) error = &local_error;
+  if (!internal::ReadYamlFile(file, "scenario", &text, error)) return false;
+  return ParseScenario(text, file.string(), spec, error);
 }
 
 bool ValidateRoom(const sim::RoomSpec& spec, std::string* error) {

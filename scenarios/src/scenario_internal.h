@@ -6,7 +6,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -88,8 +90,20 @@ bool ReadCamera(Reader* reader, const YAML::Node& node, const std::string& path,
 bool ReadRanges(Reader* reader, const YAML::Node& node, const std::string& path,
                 GeneratorRanges* ranges);
 
+// The largest YAML file read (scenario and suite files are a few kilobytes).
+constexpr std::size_t kMaxYamlBytes = 4u << 20;
+
+// Reads a whole text file of the given kind ("scenario", "suite") into *text.
+// Reading stops after kMaxYamlBytes, so a device or a pipe without end
+// (/dev/zero) is refused at the limit instead of filling the memory; a
+// directory is refused as such.
+bool ReadYamlFile(const std::filesystem::path& file, const std::string& kind, std::string* text,
+                  std::string* error);
+
 // Parses YAML text, turning yaml-cpp exceptions into "FILE:LINE:COLUMN: ..."
-// messages. Rejects NUL bytes and non-text input before yaml-cpp sees it.
+// messages. Rejects NUL bytes and non-text input before yaml-cpp sees it, and
+// a second document (after a '---' line), naming its line: the files hold one
+// document.
 bool LoadYaml(const std::string& text, const std::string& filename, YAML::Node* root,
               std::string* error);
 

@@ -106,16 +106,11 @@ std::string AllowedSuiteRoles() { return "train, dev, test, shifted, other"; }
 bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string* error) {
   std::string local;
   if (error == nullptr) error = &local;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    *error = file.string() + ": cannot open the suite file";
-    return false;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  if (!internal::ReadYamlFile(file, "suite", &text, error)) return false;
   const std::string filename = file.string();
   YAML::Node root;
-  if (!internal::LoadYaml(text.str(), filename, &root, error)) return false;
+  if (!internal::LoadYaml(text, filename, &root, error)) return false;
   if (!root.IsDefined() || root.IsNull()) {
     *error = filename + ":1:1: empty file; a suite starts with 'schema: thermo-suite/1'";
     return false;

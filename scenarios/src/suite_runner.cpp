@@ -20,6 +20,7 @@
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/breakdown.h"
 #include "thermo/scenarios/label_model_file.h"
+#include "thermo/scenarios/memory_budget.h"
 #include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
@@ -637,6 +638,15 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   if (rooms.empty()) {
     *error = suite_file.string() + ": the suite has no rooms (add `rooms:` or `generate:`)";
     return false;
+  }
+  const std::uint64_t budget =
+      options.max_memory_bytes ? options.max_memory_bytes : DefaultMemoryBudget();
+  for (const SuiteRoom& room : rooms) {
+    if (!CheckRoomMemory(room.spec, budget, options.max_memory_from,
+                         "suite '" + suite.name + "', room '" + room.spec.name + "' (" +
+                             room.scenario_file.string() + ")",
+                         error))
+      return false;
   }
   // From here on every failure is a room's or a file's, not the input's.
   if (bad_input) *bad_input = false;

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "scenario_internal.h"
 
@@ -293,10 +295,65 @@ bool Reader::Choice(const YAML::Node& node, const std::string& key,
   return Fail(node, key, "must be one of " + Join(allowed) + " (got " + Describe(node) + ")");
 }
 
+bool ReadYamlFile(const std::filesystem::path& file, const std::string& kind, std::string* text,
+                  std::string* error) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) {
+    *error = file.string() + ": is a directory; give the " + kind + " file (.yaml)";
+    return false;
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    *error = file.string() + ": cannot open the " + kind + " file";
+    return false;
+  }
+  std::string out;
+  char chunk[1 << 16];
+  while (in && out.size() <= kMaxYamlBytes) {
+    in.read(chunk, sizeof(chunk));
+    out.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (out.size() > kMaxYamlBytes) {
+    *error = file.string() + ": more than 4 MiB (reading stops there); a " + kind +
+             " file is a few kilobytes";
+    return false;
+  }
+  if (in.bad()) {
+    *error = file.string() + ": cannot read the " + kind + " file";
+    return false;
+  }
+  *text = std::move(out);
+  return true;
+}
+
+namespace {
+
+// The 1-based line of the '---' that starts the document at `mark` (the
+// last separator line at or before it), or of the last separator.
+int SeparatorLine(const std::string& text, const YAML::Mark& mark) {
+  std::vector<int> separators;
+  int line = 1;
+  for (std::size_t start = 0; start < text.size(); ++line) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + start, end - start);
+    if (l.substr(0, 3) == "---" && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r'))
+      separators.push_back(line);
+    start = end + 1;
+  }
+  if (separators.empty()) return mark.is_null() || mark.line < 0 ? 1 : mark.line + 1;
+  if (mark.is_null() || mark.line < 0) return separators.back();
+  int best = separators.front();
+  for (int s : separators)
+    if (s <= mark.line + 1) best = s;
+  return best;
+}
+
+}  // namespace
+
 bool LoadYaml(const std::string& text, const std::string& filename, YAML::Node* root,
               std::string* error) {
-  constexpr std::size_t kMaxBytes = 4u << 20;
-  if (text.size() > kMaxBytes) {
+  if (text.size() > kMaxYamlBytes) {
     *error = filename + ": file is larger than 4 MiB; a scenario file is a few kilobytes";
     return false;
   }
@@ -315,7 +372,14 @@ bool LoadYaml(const std::string& text, const std::string& filename, YAML::Node* 
     }
   }
   try {
-    *root = YAML::Load(text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      *error = filename + ":" + std::to_string(SeparatorLine(text, documents[1].Mark())) +
+               ":1: a second YAML document starts here ('---'); the file must hold one document "
+               "(remove this line and the text after it, or the '---')";
+      return false;
+    }
+    *root = documents.empty() ? YAML::Node() : documents.front();
   } catch (const YAML::Exception& e) {
     const int l = e.mark.is_null() ? 1 : e.mark.line + 1;
     const int col = e.mark.is_null() ? 1 : e.mark.column + 1;

@@ -48,3 +48,8 @@ thermo_test(label_model_cli_test SOURCES label_model_cli_test.cpp LIBS thermo_sc
             LABELS unit TIMEOUT 300)
 target_compile_definitions(label_model_cli_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
 add_dependencies(label_model_cli_test thermo)
+# Bad input refused with exit 2 before anything is written or allocated.
+thermo_test(cli_bad_input_test SOURCES cli_bad_input_test.cpp LIBS thermo_scenarios LABELS unit
+            TIMEOUT 300)
+target_compile_definitions(cli_bad_input_test PRIVATE THERMO_EXE="$<TARGET_FILE:thermo>")
+add_dependencies(cli_bad_input_test thermo)

@@ -88,6 +88,11 @@ struct SuiteOptions {
   // Where label_model came from, as records and summary.json name it
   // ("default" or the --model path).
   std::string label_model_file = "default";
+  // Every room's estimated memory (memory_budget.h) must fit this budget, or
+  // the suite is refused as bad input before any room runs; 0 =
+  // DefaultMemoryBudget(). max_memory_from names the budget in the message.
+  std::uint64_t max_memory_bytes = 0;
+  std::string max_memory_from = "half of the physical memory; --max-memory sets it";
 };
 
 // The model a suite runs with: options.label_model, or DefaultLabelModel().
