@@ -83,17 +83,29 @@ bool CheckRoomMemory(const sim::RoomSpec& spec, std::uint64_t budget_bytes,
                      const std::string& budget_from, const std::string& where, std::string* error) {
   const MemoryEstimate estimate = EstimateRoomMemory(spec);
   if (estimate.bytes <= budget_bytes) return true;
-  // The finest step whose estimate fits: the rays scale with 1/step².
+  // The finest step (two significant digits, rounded up) whose estimate fits:
+  // the rays scale with 1/step².
   const double fixed =
       static_cast<double>(kMemoryFixedBytes + estimate.images * kMemoryBytesPerImage);
   const double ray_bytes = static_cast<double>(estimate.bytes) - fixed;
-  std::string hint;
+  std::string hint = "; no scanner.step_deg up to 5 fits (the fixed part alone is " +
+                     FormatBytes(static_cast<std::uint64_t>(fixed)) + ")";
   if (static_cast<double>(budget_bytes) > fixed && ray_bytes > 0) {
-    const double step = spec.scanner.step_deg *
-                        std::sqrt(ray_bytes / (static_cast<double>(budget_bytes) - fixed)) * 1.01;
-    char buffer[64];
-    std::snprintf(buffer, sizeof(buffer), "%.2g", step);
-    hint = "; step_deg " + std::string(buffer) + " or coarser fits";
+    double step =
+        spec.scanner.step_deg * std::sqrt(ray_bytes / (static_cast<double>(budget_bytes) - fixed));
+    for (int attempt = 0; attempt < 20 && step <= 5.0; ++attempt) {
+      const double unit = std::pow(10.0, std::floor(std::log10(step)) - 1);
+      step = std::ceil(step / unit - 1e-9) * unit;
+      sim::RoomSpec coarser = spec;
+      coarser.scanner.step_deg = step;
+      if (EstimateRoomMemory(coarser).bytes <= budget_bytes) {
+        char buffer[64];
+        std::snprintf(buffer, sizeof(buffer), "%.2g", step);
+        hint = "; step_deg " + std::string(buffer) + " or coarser fits";
+        break;
+      }
+      step *= 1.02;
+    }
   }
   char step_text[32];
   std::snprintf(step_text, sizeof(step_text), "%g", spec.scanner.step_deg);

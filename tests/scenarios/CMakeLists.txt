@@ -5,6 +5,8 @@ thermo_test(ground_truth_test SOURCES ground_truth_test.cpp LIBS thermo_scenario
 thermo_test(scoring_test SOURCES scoring_test.cpp LIBS thermo_scenarios LABELS unit)
 thermo_test(generator_test SOURCES generator_test.cpp LIBS thermo_scenarios LABELS unit)
 thermo_test(scenario_fuzz_test SOURCES scenario_fuzz_test.cpp LIBS thermo_scenarios LABELS unit)
+# The room memory estimate and budget (thermo simulate/suite --max-memory).
+thermo_test(memory_budget_test SOURCES memory_budget_test.cpp LIBS thermo_scenarios LABELS unit)
 # Label fit: training windows from suites and the `thermo fit` report.
 thermo_test(training_test SOURCES training_test.cpp LIBS thermo_scenarios LABELS unit)
 thermo_test(thresholds_test SOURCES thresholds_test.cpp LIBS thermo_scenarios LABELS unit)
