@@ -639,15 +639,6 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
     *error = suite_file.string() + ": the suite has no rooms (add `rooms:` or `generate:`)";
     return false;
   }
-  const std::uint64_t budget =
-      options.max_memory_bytes ? options.max_memory_bytes : DefaultMemoryBudget();
-  for (const SuiteRoom& room : rooms) {
-    if (!CheckRoomMemory(room.spec, budget, options.max_memory_from,
-                         "suite '" + suite.name + "', room '" + room.spec.name + "' (" +
-                             room.scenario_file.string() + ")",
-                         error))
-      return false;
-  }
   // From here on every failure is a room's or a file's, not the input's.
   if (bad_input) *bad_input = false;
   for (SuiteRoom& room : rooms) {
@@ -694,6 +685,21 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
     std::fprintf(stderr,
                  "kept %zu of %zu rooms already scored in %s (pass --force to recompute): %s\n",
                  kept.size(), rooms.size(), (out / "rooms").string().c_str(), names.c_str());
+  }
+
+  // Every room still to compute must fit the memory budget; checked before
+  // any room runs (kept rooms need no memory). A room over it is bad input.
+  const std::uint64_t budget =
+      options.max_memory_bytes ? options.max_memory_bytes : DefaultMemoryBudget();
+  for (const std::size_t i : todo) {
+    const SuiteRoom& room = rooms[i];
+    if (!CheckRoomMemory(room.spec, budget, options.max_memory_from,
+                         "suite '" + suite.name + "', room '" + room.spec.name + "' (" +
+                             room.scenario_file.string() + ")",
+                         error)) {
+      if (bad_input) *bad_input = true;
+      return false;
+    }
   }
 
   Progress progress(todo.size(), options.progress);

@@ -179,6 +179,22 @@ TEST(CliBadInput, ScanTooFineForTheMemoryBudgetIsRefused) {
             std::string::npos)
       << suite.output;
   EXPECT_FALSE(fs::exists(dir / "suite_out" / "summary.json"));
+  // A room kept from an earlier run needs no memory: a resumed suite is not
+  // refused for it (its one room's pipeline fails on the coarse scan: exit 1).
+  WriteText(dir / "coarse_suite.yaml",
+            "schema: thermo-suite/1\nname: coarse_suite\nrole: other\nrooms:\n  - coarse.yaml\n");
+  const std::string coarse_suite = std::string(THERMO_EXE) + " suite " +
+                                   (dir / "coarse_suite.yaml").string() + " --out " +
+                                   (dir / "coarse_out").string() + " --no-progress --threads 1";
+  const auto first = RunCommand(coarse_suite);
+  EXPECT_EQ(first.exit_code, 1) << first.output;
+  const auto resumed = RunCommand(coarse_suite + " --max-memory 2M");
+  EXPECT_EQ(resumed.exit_code, 1) << resumed.output;
+  EXPECT_NE(resumed.output.find("kept 1 of 1 rooms"), std::string::npos) << resumed.output;
+  const auto forced = RunCommand(coarse_suite + " --max-memory 2M --force");
+  EXPECT_EQ(forced.exit_code, 2) << forced.output;
+  EXPECT_NE(forced.output.find("over the budget of 2.0 MiB (--max-memory)"), std::string::npos)
+      << forced.output;
 }
 
 // A NaN coordinate in mapped/cloud.ply is bad input (exit 2) naming the file

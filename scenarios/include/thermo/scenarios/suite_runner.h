@@ -88,9 +88,10 @@ struct SuiteOptions {
   // Where label_model came from, as records and summary.json name it
   // ("default" or the --model path).
   std::string label_model_file = "default";
-  // Every room's estimated memory (memory_budget.h) must fit this budget, or
-  // the suite is refused as bad input before any room runs; 0 =
-  // DefaultMemoryBudget(). max_memory_from names the budget in the message.
+  // The estimated memory (memory_budget.h) of every room to compute (not the
+  // rooms kept from an earlier run) must fit this budget, or the suite is
+  // refused as bad input before any room runs; 0 = DefaultMemoryBudget().
+  // max_memory_from names the budget in the message.
   std::uint64_t max_memory_bytes = 0;
   std::string max_memory_from = "half of the physical memory; --max-memory sets it";
 };
@@ -100,16 +101,14 @@ std::shared_ptr<const core::LogStatModel> SuiteLabelModel(const SuiteOptions& op
 
 // Runs every room of the suite and writes out/rooms/<room>.json, out/summary.json,
 // out/summary.md. Returns false with *error when the suite cannot run at all
-// (*bad_input true: the suite file or a room's scenario does not load, or the
-// suite has no rooms) or a file cannot be written (*bad_input false); rooms
-// whose pipeline fails are scored as failures, not errors, and a room whose
-// simulation throws is listed in the summary's failures with stage
-// "simulation" and gets no record.
-// Resume: unless options.force, a room whose out/rooms/<room>.json is a
-// complete record of the same record version, variant and input hash
-// (RoomInputHash) is kept untouched and summarised from that file; every other
-// room is computed. The kept rooms are listed on stderr. Every file is written
-// atomically, so a killed run leaves complete records or none.
+// (*bad_input true: the suite file or a room's scenario does not load, the
+// suite has no rooms, or a room to compute exceeds the memory budget) or a file cannot be written
+// (*bad_input false); rooms whose pipeline fails are scored as failures, not errors, and a room
+// whose simulation throws is listed in the summary's failures with stage "simulation" and gets no
+// record. Resume: unless options.force, a room whose out/rooms/<room>.json is a complete record of
+// the same record version, variant and input hash (RoomInputHash) is kept untouched and summarised
+// from that file; every other room is computed. The kept rooms are listed on stderr. Every file is
+// written atomically, so a killed run leaves complete records or none.
 bool RunSuite(const std::filesystem::path& suite_file, const std::filesystem::path& out,
               const SuiteOptions& options, nlohmann::json* summary, std::string* error,
               bool* bad_input = nullptr);
