@@ -47,3 +47,5 @@ thermo_cli_test(label_model_cli_test SOURCES label_model_cli_test.cpp LABELS uni
 # A room record's rerun command (simulate && run && score through the shell,
 # `thermo` on PATH) scores the room as the suite recorded it (seconds).
 thermo_cli_test(rerun_command_test SOURCES rerun_command_test.cpp LABELS unit TIMEOUT 300)
+# Bad input refused with exit 2 before anything is written or allocated.
+thermo_cli_test(cli_bad_input_test SOURCES cli_bad_input_test.cpp LABELS unit TIMEOUT 300)
