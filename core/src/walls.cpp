@@ -39,8 +39,10 @@ bool WallDetectionOptions::IsValid(std::string* error) const {
       !(literal_theta2 > 0.0 && literal_theta2 < kPi / 2))
     return fail("literal_theta1 and literal_theta2 must be in (0, pi/2) rad");
   if (!(hit_gap_m > 0.0) || !(hit_min_fraction >= 0.0 && hit_min_fraction <= 1.0) ||
-      hit_min_points < 1)
-    return fail("hit_gap_m must be > 0 m, hit_min_fraction in [0, 1] and hit_min_points >= 1");
+      hit_min_points < 1 || !(hit_mode_bin_m >= 0.0 && hit_mode_bin_m < hit_gap_m))
+    return fail(
+        "hit_gap_m must be > 0 m, hit_min_fraction in [0, 1], hit_min_points >= 1 and "
+        "hit_mode_bin_m in [0, hit_gap_m)");
   if (!(min_line_support_fraction >= 0.0 && min_line_support_fraction <= 1.0))
     return fail("min_line_support_fraction must be in [0, 1]");
   if (!(angle_bin_deg > 0.0 && angle_bin_deg <= 10.0))
@@ -274,12 +276,20 @@ std::array<AxisCorridor, 4> AxisCorridors(const std::vector<Eigen::Vector2d>& po
 
 // The corridor's points fall into runs along the axis (a gap of more than
 // gap ends a run): clutter, the wall (with the wall above and below a window),
-// the outdoors seen through a window. The hit is the far end of the farthest
-// run holding at least min_points and min_fraction of the largest run's
-// points: a lone return, or a facade seen through a window far beyond the
-// wall's own points, is not taken. nullopt when the corridor is empty.
-std::optional<std::uint32_t> SupportedFarthest(const AxisCorridor& axis, double gap,
-                                               double min_fraction, int min_points) {
+// the outdoors seen through a window. The hit comes from the farthest run
+// holding at least min_points and min_fraction of the largest run's points: a
+// lone return, or a facade seen through a window far beyond the wall's own
+// points, is not taken. With mode_bin 0 the hit is that run's far end. With
+// mode_bin > 0 it is the mean of the run's points within half a bin of the
+// median point of its most populated bin of mode_bin along the axis: the wall
+// plane, which the wall above and below a window fills, rather than the far
+// end that a reveal or a pane recessed behind the plane reaches (the mean of
+// the plane's points also averages their range noise). nullopt when no run
+// qualifies.
+std::optional<Eigen::Vector2d> SupportedFarthest(const std::vector<Eigen::Vector2d>& points,
+                                                 const AxisCorridor& axis, double gap,
+                                                 double min_fraction, int min_points,
+                                                 double mode_bin) {
   const auto& a = axis.along;
   std::vector<std::pair<std::size_t, std::size_t>> runs;  // [first, last] indices, far to near
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -290,8 +300,33 @@ std::optional<std::uint32_t> SupportedFarthest(const AxisCorridor& axis, double 
   for (const auto& run : runs) largest = std::max(largest, run.second - run.first + 1);
   const double needed =
       std::max(static_cast<double>(min_points), min_fraction * static_cast<double>(largest));
-  for (const auto& run : runs)
-    if (static_cast<double>(run.second - run.first + 1) >= needed) return a[run.first].second;
+  for (const auto& [first, last] : runs) {
+    if (static_cast<double>(last - first + 1) < needed) continue;
+    if (!(mode_bin > 0.0)) return points[a[first].second];
+    // Bins counted from the run's far end; the first most populated bin wins
+    // (the farthest of equal ones).
+    const double far = a[first].first;
+    std::size_t best_begin = first, best_end = first, bin_begin = first;
+    long bin = 0;
+    for (std::size_t i = first; i <= last + 1; ++i) {
+      const long b = i <= last ? static_cast<long>((far - a[i].first) / mode_bin) : bin + 1;
+      if (b == bin) continue;
+      if (i - bin_begin > best_end - best_begin) best_begin = bin_begin, best_end = i;
+      bin = b;
+      bin_begin = i;
+    }
+    // Re-centred on the bin's median point, so that the bins' arbitrary phase
+    // does not split the plane.
+    const double centre = a[best_begin + (best_end - best_begin) / 2].first;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int count = 0;
+    for (std::size_t i = first; i <= last; ++i) {
+      if (std::abs(a[i].first - centre) > 0.5 * mode_bin) continue;
+      sum += points[a[i].second];
+      ++count;
+    }
+    return sum / count;
+  }
   return std::nullopt;
 }
 
@@ -333,16 +368,18 @@ WallResult DetectWallsPaper(const std::vector<Eigen::Vector2d>& points_floor,
     std::array<WallLine, 4> lines;
     bool valid = true;
     for (int k = 0; k < 4 && valid; ++k) {
-      const auto a = SupportedFarthest(first_axes[k], options.hit_gap_m, options.hit_min_fraction,
-                                       options.hit_min_points);
-      const auto b = SupportedFarthest(second_axes[k], options.hit_gap_m, options.hit_min_fraction,
-                                       options.hit_min_points);
+      const auto a = SupportedFarthest(points_floor, first_axes[k], options.hit_gap_m,
+                                       options.hit_min_fraction, options.hit_min_points,
+                                       options.hit_mode_bin_m);
+      const auto b = SupportedFarthest(points_floor, second_axes[k], options.hit_gap_m,
+                                       options.hit_min_fraction, options.hit_min_points,
+                                       options.hit_mode_bin_m);
       if (!a || !b) {
         valid = false;
         last_reason = std::string("no supported point on the ") + AxisName(k) + " axis";
         break;
       }
-      valid = AxisLine(points_floor[*a], points_floor[*b], k, &lines[k], &last_reason);
+      valid = AxisLine(*a, *b, k, &lines[k], &last_reason);
     }
     if (!valid) continue;
     // The hard constraint of §III-A-2: each line perpendicular to the two it

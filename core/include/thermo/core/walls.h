@@ -74,6 +74,11 @@ struct WallDetectionOptions {
   double hit_gap_m = 0.3;
   double hit_min_fraction = 0.3;
   int hit_min_points = 10;
+  // kPaper: within that run, the axis point is the middle point of its most
+  // populated bin of hit_mode_bin_m along the axis (the wall plane, filled by
+  // the wall above and below a window) instead of the run's far end (which a
+  // reveal or a recessed pane behind the plane reaches); 0 takes the far end.
+  double hit_mode_bin_m = 0.02;
   // kPaper: each line's points between its corners (within support_distance_m)
   // at least this fraction of the best supported line's.
   double min_line_support_fraction = 0.1;
