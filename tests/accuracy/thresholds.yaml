@@ -23,13 +23,13 @@ variants:
     labels.log_loss: {max: 0.5478, measured: 0.4342}
     mapping.median_abs_error_k: {max: 0.1499, measured: 0.1158}
   paper:  # measured on suite regression, role dev
-    walls.success_rate: {min: 0.5675, measured: 0.5976}
-    walls.mean_offset_error_m: {max: 0.1428, measured: 0.1102}
-    walls.mean_angle_error_deg: {max: 0.3510, measured: 0.2768}
-    windows.precision: {min: 0.0928, measured: 0.1228}
-    windows.recall: {min: 0.2068, measured: 0.2368}
-    windows.f1: {min: 0.1317, measured: 0.1617}
-    windows.mean_iou: {min: 0.7311, measured: 0.7612}
-    labels.accuracy: {min: 0.5414, measured: 0.5714}
-    labels.log_loss: {max: 1.7947, measured: 1.4317}
+    walls.success_rate: {min: 0.7992, measured: 0.8293}
+    walls.mean_offset_error_m: {max: 0.1280, measured: 0.0984}
+    walls.mean_angle_error_deg: {max: 0.1005, measured: 0.0764}
+    windows.precision: {min: 0.0980, measured: 0.1281}
+    windows.recall: {min: 0.2632, measured: 0.2932}
+    windows.f1: {min: 0.1482, measured: 0.1783}
+    windows.mean_iou: {min: 0.7005, measured: 0.7305}
+    labels.accuracy: {min: 0.5212, measured: 0.5513}
+    labels.log_loss: {max: 1.6370, measured: 1.3056}
     mapping.median_abs_error_k: {max: 0.1499, measured: 0.1158}

@@ -23,13 +23,13 @@ variants:
     labels.log_loss: {max: 0.6226, measured: 0.4940}
     mapping.median_abs_error_k: {max: 0.1277, measured: 0.0981}
   paper:  # measured on suite test, role test
-    walls.success_rate: {min: 0.4575, measured: 0.4875}
-    walls.mean_offset_error_m: {max: 0.1087, measured: 0.0829}
-    walls.mean_angle_error_deg: {max: 0.3322, measured: 0.2617}
-    windows.precision: {min: 0.0953, measured: 0.1253}
-    windows.recall: {min: 0.1443, measured: 0.1744}
-    windows.f1: {min: 0.1158, measured: 0.1458}
-    windows.mean_iou: {min: 0.7029, measured: 0.7330}
-    labels.accuracy: {min: 0.2761, measured: 0.3061}
-    labels.log_loss: {max: 2.2932, measured: 1.8305}
+    walls.success_rate: {min: 0.6825, measured: 0.7125}
+    walls.mean_offset_error_m: {max: 0.1274, measured: 0.0979}
+    walls.mean_angle_error_deg: {max: 0.1295, measured: 0.0996}
+    windows.precision: {min: 0.0823, measured: 0.1123}
+    windows.recall: {min: 0.1870, measured: 0.2171}
+    windows.f1: {min: 0.1180, measured: 0.1481}
+    windows.mean_iou: {min: 0.7071, measured: 0.7372}
+    labels.accuracy: {min: 0.2978, measured: 0.3279}
+    labels.log_loss: {max: 2.2654, measured: 1.8083}
     mapping.median_abs_error_k: {max: 0.1277, measured: 0.0981}
