@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../tiny_rooms.h"
 #include "test_util.h"
 
 namespace thermo {
@@ -21,17 +22,9 @@ using testing::FreshDir;
 using testing::RunCommand;
 using testing::WriteText;
 
-const char* kRoom = R"(schema: thermo-scenario/1
-name: bad_input
-room:
-  size: [5.0, 4.0, 2.7]
-climate:
-  indoor_c: 21.0
-  outdoor_c: 2.0
-stations:
-  - {position: [2.5, 2.0, 1.1], yaw_deg: 0}
-scanner: {step_deg: 5.0, elevation_min_deg: -5.0, elevation_max_deg: 5.0}
-)";
+// A room simulated in seconds (its pipeline would fail at stage "input", after
+// every check below).
+const char* const kRoom = tiny_rooms::kStarvedRoom;
 
 // A command prefix that caps the address space, so that a reader without its
 // size checks fails on an allocation instead of filling the machine. Sanitizer
@@ -129,7 +122,7 @@ TEST(CliBadInput, ScanTooFineForTheMemoryBudgetIsRefused) {
   std::string fine = kRoom;
   const std::string coarse = "step_deg: 5.0, elevation_min_deg: -5.0, elevation_max_deg: 5.0";
   fine.replace(fine.find(coarse), coarse.size(), "step_deg: 0.01");
-  fine.replace(fine.find("name: bad_input"), 15, "name: fine_room");
+  fine.replace(fine.find("name: starved"), 13, "name: fine_room");
   WriteText(dir / "fine.yaml", fine);
   const auto result =
       RunCommand(Capped() + std::string(THERMO_EXE) + " simulate " + (dir / "fine.yaml").string() +
