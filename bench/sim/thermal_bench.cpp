@@ -206,8 +206,8 @@ int main(int argc, char** argv) {
     const double cast3 = get("BM_CastOnly/supersample:3/real_time");
     out << "{\n  \"machine\": {\"hardware_threads\": " << std::thread::hardware_concurrency()
         << "},\n"
-        << "  \"camera\": \"" << CameraSpec().model << " 160x120, lens " << CameraSpec().lens
-        << "\",\n  \"frames_per_second\": {\n";
+        << "  \"camera\": \"" << thermo::sim::CameraSpec().model << " 160x120, lens "
+        << thermo::sim::CameraSpec().lens << "\",\n  \"frames_per_second\": {\n";
     bool first = true;
     for (const auto& [name, value] : reporter.fps) {
       out << (first ? "" : ",\n") << "    \"" << name << "\": " << value;
