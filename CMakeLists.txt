@@ -14,6 +14,8 @@ option(THERMO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(THERMO_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 set(THERMO_SANITIZE "" CACHE STRING
     "Comma-separated sanitizers for project targets, e.g. address,undefined")
+option(THERMO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; instruments project code \
+with fuzzer-no-link,address,undefined)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(ThermoTargets)
@@ -40,10 +42,16 @@ add_subdirectory(sim)
 add_subdirectory(hw)
 add_subdirectory(scenarios)
 
+if(THERMO_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "THERMO_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14 "
+                      "-DCMAKE_C_COMPILER=clang-14; the compiler is ${CMAKE_CXX_COMPILER_ID}")
+endif()
 if(THERMO_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+elseif(THERMO_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(THERMO_BUILD_BENCH)
   find_package(benchmark REQUIRED)

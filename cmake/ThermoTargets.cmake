@@ -1,5 +1,5 @@
 # Helpers shared by every folder: warnings-as-errors per target, the optional
-# sanitizer build, and one-line registration of tests and benchmarks.
+# sanitizer and fuzzing builds, and one-line registration of tests and benchmarks.
 
 # thermo_project_target(<target>): warnings as errors and sanitizers, applied to
 # project code only (never to the system libraries it links).
@@ -9,6 +9,14 @@ function(thermo_project_target target)
     target_compile_options(${target} PRIVATE -fsanitize=${THERMO_SANITIZE}
                                              -fno-omit-frame-pointer -fno-sanitize-recover=all)
     target_link_options(${target} PRIVATE -fsanitize=${THERMO_SANITIZE})
+  endif()
+  # THERMO_FUZZ: coverage instrumentation for libFuzzer plus ASan and UBSan on
+  # every project target; the fuzz executables add libFuzzer's main at link
+  # time (tests/fuzz/CMakeLists.txt).
+  if(THERMO_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                                             -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   endif()
 endfunction()
 

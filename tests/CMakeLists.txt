@@ -1,6 +1,7 @@
 # Tests mirror the source tree; each folder registers its binaries with
-# thermo_test(). Labels: unit, accuracy, convergence, slow.
-foreach(dir arch base core sim hw scenarios accuracy)
+# thermo_test(). Labels: unit, accuracy, convergence, slow. fuzz/ holds the
+# libFuzzer targets and their corpus replay tests.
+foreach(dir arch base core sim hw scenarios accuracy fuzz)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()
