@@ -20,17 +20,32 @@ inline std::string AsString(const std::uint8_t* data, std::size_t size) {
 }
 
 // A file under the system temporary folder holding the current input; one
-// folder per process, so parallel fuzzers and replays do not share it. The
-// file name ends in `name` (the readers' messages name it).
+// folder per process, so parallel fuzzers and replays do not share it, removed
+// when the process exits normally. The file name ends in `name` (the readers'
+// messages name it).
+class TempFolder {
+ public:
+  TempFolder()
+      : dir_(std::filesystem::temp_directory_path() /
+             ("thermo-fuzz-" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(dir_);
+  }
+  ~TempFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  TempFolder(const TempFolder&) = delete;
+  TempFolder& operator=(const TempFolder&) = delete;
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+};
+
 inline std::filesystem::path WriteTempInput(const std::uint8_t* data, std::size_t size,
                                             const std::string& name) {
-  static const std::filesystem::path dir = [] {
-    const std::filesystem::path d =
-        std::filesystem::temp_directory_path() / ("thermo-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  const std::filesystem::path file = dir / name;
+  static const TempFolder folder;
+  const std::filesystem::path file = folder.dir() / name;
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   out.close();
