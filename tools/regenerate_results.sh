@@ -52,10 +52,10 @@ mkdir -p "$OUT" results/labeling results/suites results/cross_family
 log() { echo "$(date -u +%H:%M:%S) $*" >&2; }
 
 # 1. Labeling fit on the train suite (role train), evaluated on the dev suite.
-# The fit reuses OUT's window files only for the same suite text, so they are
-# removed: detection may have changed since they were written.
+# The fit reuses OUT's window files only for the same suite text and pipeline
+# identity (options, software version, build), so a changed detection
+# recomputes them.
 log "fit train -> regression"
-rm -f "$OUT"/fit*/windows_*.json
 "$THERMO" fit scenarios/suites/train.yaml scenarios/suites/regression.yaml --out "$OUT/fit" \
   --threads "$threads"
 cp "$OUT/fit/fit.md" results/labeling/

@@ -102,8 +102,9 @@ def main():
     for k, v in groups.most_common():
         print('| %s | %d |' % (k, v))
     print()
+    rotations = {d['room']: feasible(out, d) for d in rooms}
     failed = [d for d in rooms if not d['walls'].get('success')]
-    possible = [feasible(out, d) for d in failed]
+    possible = [rotations[d['room']] for d in failed]
     impossible = sum(1 for p in possible if p == '0')
     known = [int(p) for p in possible if p not in ('?', '0')]
     print('Walls failed in %d of %d rooms; in %d of them no rotation puts the eight axis '
@@ -123,7 +124,7 @@ def main():
             d['room'], 'yes' if 'clutter' in d['features'] else 'no',
             'ok' if walls.get('success') else 'no', walls.get('offset_error_m', 0.0),
             walls.get('angle_error_deg', 0.0), walls.get('confidence', 0.0), w['true'],
-            w['detected'], w['matched'], reason(d), feasible(out, d), note.replace('|', '/')))
+            w['detected'], w['matched'], reason(d), rotations[d['room']], note.replace('|', '/')))
 
 
 if __name__ == '__main__':
