@@ -70,7 +70,9 @@ if ! cmp -s "$OUT/fit/label_model.json" models/label_model.json; then
     "the suites below use the committed model (copy the file and rebuild to install the fit)" >&2
 fi
 
-# 2. Suites. dev first (choices are made there), then test and shifted.
+# 2. Suites. dev first (choices are made there), then test and shifted. The
+#    variants of one suite simulate each room once (--sim-cache; the results
+#    are those of an uncached run).
 run_suite() {  # run_suite SUITE VARIANT [STAGE]
   local suite=$1 variant=$2 stage=${3:-} name=$2
   [ -n "$stage" ] && name=${stage//=/-}
@@ -79,7 +81,8 @@ run_suite() {  # run_suite SUITE VARIANT [STAGE]
   local extra=()
   [ -n "$stage" ] && extra=(--stage "$stage")
   "$THERMO" suite "scenarios/suites/$suite.yaml" --out "$out" --variant "$variant" "${extra[@]}" \
-    --threads "$threads" --no-progress --force >"$OUT/$suite-$name.log" 2>&1 ||
+    --threads "$threads" --no-progress --force --sim-cache "$OUT/sim-cache/$suite" \
+    >"$OUT/$suite-$name.log" 2>&1 ||
     { tail -n 40 "$OUT/$suite-$name.log" >&2; exit 1; }
   mkdir -p "results/suites/$suite/$name"
   cp "$out/summary.json" "$out/summary.md" "results/suites/$suite/$name/"

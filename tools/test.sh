@@ -19,8 +19,11 @@ ctest --test-dir build -LE slow --output-on-failure -j 2
 
 if [ "$sanitize" -eq 1 ]; then
   phase "ASan+UBSan build of the unit tests"
+  # -O1 -g1: line tables are all a sanitizer report needs, and this halves the
+  # compile time of -O2 -g (measured on tests/scenarios/scoring_test.cpp).
   BUILD_DIR=build-asan BUILD_TYPE=RelWithDebInfo BUILD_TARGET=unit_tests tools/setup.sh \
-    -DTHERMO_SANITIZE=address,undefined -DTHERMO_BUILD_BENCH=OFF
+    -DTHERMO_SANITIZE=address,undefined -DTHERMO_BUILD_BENCH=OFF \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
   phase "unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan -L unit --output-on-failure -j 2

@@ -296,7 +296,13 @@ int Score(const std::string& dataset, const std::string& run_dir) {
 int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
           const std::string& stage_spec, const std::string& season_name, unsigned threads,
           bool force, bool no_progress, std::optional<std::uint64_t> seed,
-          const std::string& model_file, const std::string& max_memory) {
+          const std::string& model_file, const std::string& max_memory,
+          const std::optional<std::string>& sim_cache) {
+  if (sim_cache && sim_cache->empty()) {
+    return Fail(kExitBadInput,
+                "--sim-cache: empty folder name (give a folder, or leave the "
+                "option out to simulate every room)");
+  }
   PipelineChoice choice;
   int exit = 0;
   if (!ParsePipelineChoice(variant_name, stage_spec, season_name, model_file, &choice, &exit)) {
@@ -314,6 +320,7 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
   options.force = force;
   options.progress = !no_progress;
   options.seed = seed;
+  if (sim_cache) options.sim_cache = *sim_cache;
   json summary;
   std::string error;
   bool bad_input = false;
@@ -471,6 +478,12 @@ int main(int argc, char** argv) {
                     "models/label_model.json); part of every room's input hash");
   suite->add_option("--max-memory", max_memory,
                     std::string(max_memory_help) + " (each room against the whole budget)");
+  std::string sim_cache;
+  CLI::Option* suite_sim_cache = suite->add_option(
+      "--sim-cache", sim_cache,
+      "folder of simulated rooms shared between runs: a room simulated by this build for the "
+      "same scenario is read from it instead of simulated again (results are the same); "
+      "created if missing");
 
   std::string train_suite, test_suite;
   CLI::App* fit = app.add_subcommand(
@@ -561,7 +574,8 @@ int main(int argc, char** argv) {
     if (*suite) {
       return Suite(suite_file, out, variant, stage_spec, season, threads, force, no_progress,
                    *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, model_file,
-                   max_memory);
+                   max_memory,
+                   *suite_sim_cache ? std::optional<std::string>(sim_cache) : std::nullopt);
     }
     if (*report) {
       report_options.progress = !report_quiet;

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,7 @@
 #include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
+#include "thermo/scenarios/sim_cache.h"
 #include "thermo/scenarios/window_stats.h"
 #include "thermo/sim/world.h"
 
@@ -644,27 +646,63 @@ struct SuiteRoomContext {
   json model_record;  // LabelModelRecord of label_model
 };
 
+// The simulation of a suite room: read from the cache folder `cache` when it
+// holds the room for this build (*from_cache true), else simulated (and, with a cache, stored
+// there; a cache that cannot be written is reported on stderr and the room
+// goes on). Throws what SimulateRoom throws.
+CachedRoom SimulateOrReuse(const sim::RoomSpec& spec, const fs::path& cache, bool* from_cache) {
+  CachedRoom room;
+  *from_cache = false;
+  const std::string key = cache.empty() ? std::string() : SimCacheKey(spec);
+  const fs::path entry = cache.empty() ? fs::path() : SimCacheEntry(cache, spec, key);
+  if (!cache.empty()) {
+    std::string why;
+    if (ReadCachedRoom(entry, key, &room, &why)) {
+      *from_cache = true;
+      return room;
+    }
+    if (!why.empty()) {
+      std::fprintf(stderr, "simulating %s again: %s\n", spec.name.c_str(), why.c_str());
+    }
+    room = CachedRoom();
+  }
+  SimulatedRoom simulated = SimulateRoom(spec);
+  room.mapping_truth = MappingTruthOf(simulated);
+  room.truth = std::move(simulated.truth);
+  room.cloud = std::move(simulated.mapping.cloud);
+  room.seen = std::move(simulated.mapping.seen);
+  if (!cache.empty() && simulated.mapping.ok) {
+    std::string error;
+    if (!WriteCachedRoom(entry, key, room, &error)) {
+      std::fprintf(stderr, "warning: %s: not cached: %s\n", spec.name.c_str(), error.c_str());
+    }
+  }
+  return room;
+}
+
 // Simulates, runs and scores one room of a suite into *score (runtime_s
 // from room_start), then writes its effective scenario (suite overrides
 // applied; out/scenarios/NAME.yaml, which the rerun command simulates) and,
 // last, its record (out/rooms/NAME.json): a record on disk means the room is
 // complete. *stats gets the room's true-window statistics; *error names a
 // file that could not be written (then no record is written). Throws what
-// the simulation throws, with *score as far as it got.
+// the simulation throws, with *score as far as it got. *from_cache: whether
+// the simulation was read from options.sim_cache.
 void RunSuiteRoom(const SuiteRoomContext& context, const sim::RoomSpec& spec,
                   const std::string& input_hash, std::chrono::steady_clock::time_point room_start,
-                  RoomScore* score, std::vector<WindowStats>* stats, std::string* error) {
+                  RoomScore* score, std::vector<WindowStats>* stats, bool* from_cache,
+                  std::string* error) {
   const fs::path& out = context.out;
   const SuiteOptions& options = *context.options;
-  const SimulatedRoom simulated = SimulateRoom(spec);
+  const CachedRoom simulated = SimulateOrReuse(spec, options.sim_cache, from_cache);
   core::PipelineOptions pipeline;
   pipeline.variant = options.variant;
   pipeline.stages = options.stages;
   pipeline.season = options.season;
   pipeline.seed = static_cast<unsigned>(spec.seed);
   pipeline.label_model = context.label_model;
-  const core::PipelineResult result = RunPipeline(simulated.mapping.cloud, pipeline);
-  const MappingTruth mapping_truth = MappingTruthOf(simulated);
+  const core::PipelineResult result = RunPipeline(simulated.cloud, pipeline);
+  const MappingTruth& mapping_truth = simulated.mapping_truth;
   *score = ScoreRoom(spec.name, result, simulated.truth, mapping_truth);
   score->runtime_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - room_start).count();
@@ -685,7 +723,7 @@ void RunSuiteRoom(const SuiteRoomContext& context, const sim::RoomSpec& spec,
   room_json["season"] = scenarios::ToString(options.season);
   room_json["label_model"] = context.model_record;
   room_json["result"] = PipelineResultToJson(result);
-  *stats = ComputeWindowStats(simulated.mapping.cloud, simulated.truth, {}, mapping_truth);
+  *stats = ComputeWindowStats(simulated.cloud, simulated.truth, {}, mapping_truth);
   room_json["window_stats"] = WindowStatsToJson(*stats);
   // Written last: a room record on disk means the room is complete.
   if (error->empty() && !WriteFileAtomic(out / "rooms" / (spec.name + ".json"),
@@ -791,6 +829,7 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   }
 
   Progress progress(todo.size(), options.progress);
+  std::atomic<std::size_t> cache_reads{0};
   // One room per chunk, taken in suite order by the threads.
   auto work = [&](std::size_t first, std::size_t last) {
     for (std::size_t k = first; k < last; ++k) {
@@ -798,8 +837,11 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
       const sim::RoomSpec& spec = rooms[i].spec;
       const auto room_start = std::chrono::steady_clock::now();
       RoomScore score;
+      bool from_cache = false;
       try {
-        RunSuiteRoom(context, spec, hashes[i], room_start, &score, &window_stats[i], &errors[i]);
+        RunSuiteRoom(context, spec, hashes[i], room_start, &score, &window_stats[i], &from_cache,
+                     &errors[i]);
+        if (from_cache) ++cache_reads;
       } catch (const std::exception& e) {
         score.room = spec.name;
         score.failed_stage = "simulation";
@@ -811,6 +853,10 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
     }
   };
   base::ParallelFor(todo.size(), 1, static_cast<int>(options.threads), work);
+  if (!options.sim_cache.empty()) {
+    std::fprintf(stderr, "sim-cache %s: %zu of %zu computed rooms read, the others simulated\n",
+                 options.sim_cache.string().c_str(), cache_reads.load(), todo.size());
+  }
   for (const std::string& e : errors) {
     if (!e.empty()) {
       *error = e;

@@ -26,7 +26,10 @@ thermo_cli_test(suite_resume_test SOURCES suite_resume_test.cpp LABELS accuracy 
 add_test(NAME accuracy_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression_accuracy.sh $<TARGET_FILE:thermo>
           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_out/accuracy_regression)
-set_tests_properties(accuracy_regression PROPERTIES LABELS accuracy TIMEOUT 5400)
+# COST: the longest test starts first under `ctest -j`, so the short ones fill
+# the other core instead of queueing behind it (ctest has no timing history on
+# a clean clone).
+set_tests_properties(accuracy_regression PROPERTIES LABELS accuracy TIMEOUT 5400 COST 400)
 # The reporting suites against thresholds measured on them (label `slow`: each
 # is minutes; run with `ctest --test-dir build -L slow -E stress`). Their bounds
 # catch regressions; nothing is chosen on these suites.

@@ -3,9 +3,11 @@
 # `accuracy_regression` through regression_accuracy.sh; `accuracy_test`,
 # `accuracy_shifted_*`, label `slow`): runs the suite for each listed variant
 # on all cores (--force: the code under test may have changed since an
-# earlier run in OUT) and checks the summaries with `thermo check`, which
-# names every metric that misses its bound, by how much, the rooms that pull
-# it down and the command that reruns one of them. The thresholds were
+# earlier run in OUT; the variants share each room's simulation through
+# OUT/sim-cache, whose entries belong to the build that wrote them) and
+# checks the summaries with `thermo check`, which names every metric that
+# misses its bound, by how much, the rooms that pull it down and the command
+# that reruns one of them. The thresholds were
 # measured on the same suite (their header says how); the test and shifted
 # suites are reporting-only, so their bounds catch regressions and never feed
 # a choice.
@@ -28,7 +30,8 @@ threads=$(nproc 2>/dev/null || echo 2)
 dirs=()
 for variant in "${variants[@]}"; do
   "$thermo" suite "$src/scenarios/suites/$suite.yaml" --out "$out/$variant" \
-    --variant "$variant" --threads "$threads" --force --no-progress "$@" \
+    --variant "$variant" --threads "$threads" --force --no-progress \
+    --sim-cache "$out/sim-cache" "$@" \
     > "$out/$variant.log" 2>&1 || { cat "$out/$variant.log"; exit 1; }
   tail -n 25 "$out/$variant.log" | sed -n '/^suite /,$p'
   dirs+=("$out/$variant")

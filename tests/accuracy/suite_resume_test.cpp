@@ -2,7 +2,8 @@
 // --threads 1 and --threads 2 apart from timings; a run killed with SIGKILL
 // after its first room record appears, then rerun, computes only the remaining
 // rooms, leaves the kept records untouched and gives the same summary as an
-// uninterrupted run; a damaged record is recomputed, not trusted.
+// uninterrupted run; a damaged record is recomputed, not trusted; rooms read
+// from a --sim-cache folder score as simulated ones.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -230,6 +231,70 @@ TEST_F(SuiteResume, DamagedOrForeignRecordIsRecomputed) {
   ASSERT_EQ(forced.exit_code, 0) << forced.output;
   EXPECT_EQ(forced.output.find("kept "), std::string::npos) << forced.output;
   EXPECT_NE(forced.output.find("[4/4]"), std::string::npos) << forced.output;
+}
+
+// The cache entries (folders) of a --sim-cache folder, by name.
+std::vector<std::string> CacheEntries(const fs::path& cache) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(cache, ec)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// --sim-cache: the first run simulates and stores every room with the same
+// results as without a cache; a run of another variant reads them all and
+// gives what that variant gives without a cache; a damaged entry is
+// simulated again and replaced; another seed is another key.
+TEST_F(SuiteResume, SimCacheIsReusedAcrossVariantsWithUnchangedResults) {
+  ASSERT_NE(reference_, nullptr);
+  const fs::path base = FreshDir("suite_resume_sim_cache");
+  const fs::path cache = base / "cache";
+  const std::string with_cache = " --sim-cache " + cache.string();
+
+  const auto fill = RunCommand(ResumeCommand(base / "robust", 2) + with_cache);
+  ASSERT_EQ(fill.exit_code, 0) << fill.output;
+  EXPECT_NE(fill.output.find("0 of 4 computed rooms read"), std::string::npos) << fill.output;
+  EXPECT_EQ(Stripped(ReadJson(base / "robust" / "summary.json")), Stripped(*reference_));
+  const std::vector<std::string> entries = CacheEntries(cache);
+  ASSERT_EQ(entries.size(), static_cast<std::size_t>(kRooms));
+  for (const std::string& name : entries) {
+    EXPECT_TRUE(fs::exists(cache / name / "key")) << name << " has no key";
+  }
+
+  const auto paper_cached =
+      RunCommand(ResumeCommand(base / "paper_cached", 2) + " --variant paper" + with_cache);
+  ASSERT_EQ(paper_cached.exit_code, 0) << paper_cached.output;
+  EXPECT_NE(paper_cached.output.find("4 of 4 computed rooms read"), std::string::npos)
+      << paper_cached.output;
+  const auto paper = RunCommand(ResumeCommand(base / "paper", 2) + " --variant paper");
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  const json paper_summary = ReadJson(base / "paper" / "summary.json");
+  EXPECT_GT(paper_summary["windows"]["true"].get<int>(), 0);
+  EXPECT_EQ(Stripped(ReadJson(base / "paper_cached" / "summary.json")), Stripped(paper_summary));
+  const auto records = RoomRecords(base / "paper"),
+             cached_records = RoomRecords(base / "paper_cached");
+  ASSERT_EQ(records.size(), cached_records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(Stripped(ReadJson(cached_records[i])), Stripped(ReadJson(records[i])))
+        << cached_records[i];
+  }
+
+  // A truncated entry is not trusted: simulated again, replaced, same results.
+  const fs::path damaged = cache / entries[0] / "mapping_truth.bin";
+  const std::string bytes = ReadText(damaged);
+  ASSERT_GT(bytes.size(), 100u);
+  testing::WriteText(damaged, bytes.substr(0, bytes.size() / 2));
+  const auto repaired = RunCommand(ResumeCommand(base / "robust", 2) + " --force" + with_cache);
+  ASSERT_EQ(repaired.exit_code, 0) << repaired.output;
+  EXPECT_NE(repaired.output.find("3 of 4 computed rooms read"), std::string::npos)
+      << repaired.output;
+  EXPECT_NE(repaired.output.find("simulating "), std::string::npos) << repaired.output;
+  EXPECT_TRUE(ReadText(damaged) == bytes) << "the damaged entry was not replaced";
+  EXPECT_EQ(Stripped(ReadJson(base / "robust" / "summary.json")), Stripped(*reference_));
+  EXPECT_EQ(CacheEntries(cache), entries);
 }
 
 }  // namespace

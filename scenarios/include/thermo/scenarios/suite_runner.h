@@ -94,6 +94,9 @@ struct SuiteOptions {
   // max_memory_from names the budget in the message.
   std::uint64_t max_memory_bytes = 0;
   std::string max_memory_from = "half of the physical memory; --max-memory sets it";
+  // Simulated rooms are read from and stored in this folder (sim_cache.h);
+  // empty = simulate every room. Results are the same either way.
+  std::filesystem::path sim_cache;
 };
 
 // The model a suite runs with: options.label_model, or DefaultLabelModel().
