@@ -169,6 +169,10 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
                                                           wall_points.wall, options.threshold);
   result.candidate_points = threshold.candidates.size();
   result.season = threshold.season;
+  if (threshold.ok) {
+    result.wall_threshold_c.assign(threshold.wall_threshold_c.begin(),
+                                   threshold.wall_threshold_c.end());
+  }
   clock.Lap("threshold");
   if (!threshold.ok) return Fail(std::move(result), "threshold", threshold.failure);
 

@@ -137,6 +137,7 @@ PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& opt
   result.input_points = detection.input_points;
   result.wall_points = detection.wall_points;
   result.candidate_points = detection.candidate_points;
+  result.wall_threshold_c = detection.wall_threshold_c;
   if (!detection.ok) {
     result.failed_stage = detection.failed_stage;
     result.failure = detection.failure;

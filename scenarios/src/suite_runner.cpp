@@ -177,6 +177,7 @@ json PipelineResultToJson(const core::PipelineResult& result) {
   j["input_points"] = result.input_points;
   j["wall_points"] = result.wall_points;
   j["candidate_points"] = result.candidate_points;
+  if (!result.wall_threshold_c.empty()) j["wall_threshold_c"] = result.wall_threshold_c;
   json walls = json::array();
   for (const core::WallLine& w : result.walls.walls) {
     walls.push_back({{"normal", {w.normal.x(), w.normal.y()}},
@@ -228,6 +229,8 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
     r.input_points = j.at("input_points").get<std::size_t>();
     r.wall_points = j.at("wall_points").get<std::size_t>();
     r.candidate_points = j.at("candidate_points").get<std::size_t>();
+    // Absent when the threshold stage did not run (and in older result files).
+    r.wall_threshold_c = j.value("wall_threshold_c", std::vector<double>());
     const json& walls = j.at("walls");
     r.walls.ok = walls.at("ok").get<bool>();
     r.walls.confidence = walls.at("confidence").get<double>();

@@ -64,6 +64,9 @@ struct DetectionResult {
   std::size_t wall_points = 0;
   std::size_t candidate_points = 0;
   Season season = Season::kHeating;  // the season the threshold used (kAuto resolved)
+  // Per wall, the temperature (°C) a candidate had to be below (heating) or
+  // above (cooling); empty when the threshold stage did not run.
+  std::vector<double> wall_threshold_c;
 };
 
 // Never throws for bad input (empty cloud, all-NaN temperatures, degenerate

@@ -127,9 +127,10 @@ struct PipelineResult {
   std::vector<DetectedWindow> windows;
   std::vector<StageTiming> timings;
   std::size_t input_points = 0;
-  std::size_t wall_points = 0;       // after floor/ceiling removal and the wall filter
-  std::size_t candidate_points = 0;  // after the temperature threshold
-  Season season = Season::kHeating;  // the detection's season (DetectionResult::season)
+  std::size_t wall_points = 0;           // after floor/ceiling removal and the wall filter
+  std::size_t candidate_points = 0;      // after the temperature threshold
+  std::vector<double> wall_threshold_c;  // DetectionResult::wall_threshold_c
+  Season season = Season::kHeating;      // the detection's season (DetectionResult::season)
   // The room's temperature frame the labeling used (label_context.h: season
   // sign and the room's wall-to-frame contrast).
   double frame_sign = 1.0;
