@@ -1,4 +1,5 @@
-// The `thermo` command (docs/cli.md): simulate, run, score, suite, report.
+// The `thermo` command (docs/cli.md): simulate, run, score, suite, summarize,
+// report and the others.
 // Exit codes: 0 success, 1 a run that failed, 2 bad input (the message says
 // what to fix).
 #include <CLI/CLI.hpp>
@@ -293,37 +294,10 @@ int Score(const std::string& dataset, const std::string& run_dir) {
   return 0;
 }
 
-int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
-          const std::string& stage_spec, const std::string& season_name, unsigned threads,
-          bool force, bool no_progress, std::optional<std::uint64_t> seed,
-          const std::string& model_file, const std::string& max_memory) {
-  PipelineChoice choice;
-  int exit = 0;
-  if (!ParsePipelineChoice(variant_name, stage_spec, season_name, model_file, &choice, &exit)) {
-    return exit;
-  }
-  scenarios::SuiteOptions options;
-  if (!ChooseMemoryBudget(max_memory, &options.max_memory_bytes, &options.max_memory_from, &exit))
-    return exit;
-  options.label_model = std::make_shared<const core::LogStatModel>(choice.model.model);
-  options.label_model_file = choice.model.file;
-  options.season = choice.season;
-  options.variant = choice.variant;
-  options.stages = choice.stages;
-  options.threads = threads;
-  options.force = force;
-  options.progress = !no_progress;
-  options.seed = seed;
-  json summary;
-  std::string error;
-  bool bad_input = false;
-  if (!scenarios::RunSuite(suite_file, out, options, &summary, &error, &bad_input)) {
-    return Fail(bad_input ? kExitBadInput : kExitFailed, error);
-  }
-  std::cout << scenarios::SummaryText(summary);
-  std::printf("summary: %s\n", (fs::path(out) / "summary.json").string().c_str());
-  // Exit 1 when a room has no record (its simulation or scoring threw) or
-  // when no room's pipeline succeeded: the summary then measures nothing.
+// The exit code of a written summary (of `suite` or `summarize`): 1 when a
+// room has no record (its simulation threw) or when no room's pipeline
+// succeeded, since the summary then measures nothing; else 0.
+int SummaryExitCode(const json& summary) {
   const json failures = summary.value("failures", json::array());
   std::string unrecorded;
   for (const json& f : failures) {
@@ -342,6 +316,93 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
                                  "); the stages and reasons are under `failures` in summary.json");
   }
   return 0;
+}
+
+int Suite(const std::string& suite_file, const std::string& out, const std::string& variant_name,
+          const std::string& stage_spec, const std::string& season_name, unsigned threads,
+          bool force, bool no_progress, std::optional<std::uint64_t> seed,
+          const std::string& model_file, const std::string& max_memory,
+          const std::string& shard_text) {
+  PipelineChoice choice;
+  int exit = 0;
+  std::optional<scenarios::ShardSpec> shard;
+  if (!shard_text.empty()) {
+    scenarios::ShardSpec parsed;
+    std::string error;
+    if (!scenarios::ParseShard(shard_text, "--shard", &parsed, &error)) {
+      return Fail(kExitBadInput, error);
+    }
+    shard = parsed;
+  }
+  if (!ParsePipelineChoice(variant_name, stage_spec, season_name, model_file, &choice, &exit)) {
+    return exit;
+  }
+  scenarios::SuiteOptions options;
+  if (!ChooseMemoryBudget(max_memory, &options.max_memory_bytes, &options.max_memory_from, &exit))
+    return exit;
+  options.label_model = std::make_shared<const core::LogStatModel>(choice.model.model);
+  options.label_model_file = choice.model.file;
+  options.season = choice.season;
+  options.variant = choice.variant;
+  options.stages = choice.stages;
+  options.threads = threads;
+  options.force = force;
+  options.progress = !no_progress;
+  options.seed = seed;
+  options.shard = shard;
+  json summary;
+  std::string error;
+  bool bad_input = false;
+  if (!scenarios::RunSuite(suite_file, out, options, &summary, &error, &bad_input)) {
+    return Fail(bad_input ? kExitBadInput : kExitFailed, error);
+  }
+  if (shard) {
+    // A shard writes its rooms' records and its manifest, no summary.
+    std::string rooms;
+    for (const json& name : summary["rooms"])
+      rooms += (rooms.empty() ? "" : ", ") + name.get<std::string>();
+    std::printf("shard %s of suite %s: %zu room(s)%s%s -> %s\n",
+                summary.value("shard", "?").c_str(), summary.value("suite", "?").c_str(),
+                summary["rooms"].size(), rooms.empty() ? "" : ": ", rooms.c_str(),
+                (fs::path(out) / "rooms").string().c_str());
+    std::printf(
+        "manifest: %s\n",
+        (fs::path(out) / "shards" / (scenarios::ShardStem(*shard) + ".json")).string().c_str());
+    std::string unrecorded;
+    for (const json& f : summary["failed"])
+      unrecorded += (unrecorded.empty() ? "" : ", ") + f.value("room", "?");
+    if (!unrecorded.empty()) {
+      return Fail(kExitFailed, "no record for room(s) " + unrecorded +
+                                   " (simulation failed; see `failed` in the manifest); a rerun "
+                                   "of this shard into the same --out computes only these");
+    }
+    return 0;
+  }
+  std::cout << scenarios::SummaryText(summary);
+  std::printf("summary: %s\n", (fs::path(out) / "summary.json").string().c_str());
+  return SummaryExitCode(summary);
+}
+
+// `thermo summarize`: the summary of suite output folders (sharded runs).
+int Summarize(const std::vector<std::string>& dirs, const std::string& out_option, bool partial) {
+  std::string out = out_option;
+  if (out.empty()) {
+    if (dirs.size() > 1) {
+      return Fail(kExitBadInput,
+                  "--out: required with several folders (the folder to write summary.json to)");
+    }
+    out = dirs.front();
+  }
+  std::vector<fs::path> paths(dirs.begin(), dirs.end());
+  json summary;
+  std::string error;
+  int exit = 0;
+  if (!scenarios::SummarizeSuite(paths, out, partial, &summary, &error, &exit)) {
+    return Fail(exit, error);
+  }
+  std::cout << scenarios::SummaryText(summary);
+  std::printf("summary: %s\n", (fs::path(out) / "summary.json").string().c_str());
+  return SummaryExitCode(summary);
 }
 
 // `thermo thresholds`: writes the thresholds file from measured summaries.
@@ -471,6 +532,23 @@ int main(int argc, char** argv) {
                     "models/label_model.json); part of every room's input hash");
   suite->add_option("--max-memory", max_memory,
                     std::string(max_memory_help) + " (each room against the whole budget)");
+  std::string shard_text;
+  suite->add_option("--shard", shard_text,
+                    "K/N: run only shard K (0..N-1) of N, balanced by the rooms' estimated ray "
+                    "counts; writes the rooms' records and OUT/shards/K-of-N.json, no summary "
+                    "(`thermo summarize OUT` builds it)");
+
+  std::vector<std::string> inputs;  // the folders or files of summarize, thresholds, check
+  bool partial = false;
+  CLI::App* summarize = app.add_subcommand(
+      "summarize", "Build summary.json/summary.md from the room records of suite output folders");
+  summarize->add_option("DIR", inputs, "output folders of `thermo suite` (or its shards)")
+      ->required();
+  CLI::Option* summarize_out = summarize->add_option(
+      "--out", out, "folder for summary.json, summary.md and plots/ (default: the one DIR)");
+  summarize->add_flag("--partial", partial,
+                      "summarize the rooms present when some have no record (listed under "
+                      "missing_rooms); without it such a summary is refused");
 
   std::string train_suite, test_suite;
   CLI::App* fit = app.add_subcommand(
@@ -491,7 +569,6 @@ int main(int argc, char** argv) {
       "suite`. The committed_log_stat row of fit.md is the built-in default model.");
   fit->add_option("--threads", threads, "threads (default: all cores)");
 
-  std::vector<std::string> inputs;
   std::string thresholds_file;
   scenarios::ThresholdMargins margins;
   CLI::App* thresholds = app.add_subcommand(
@@ -539,6 +616,11 @@ int main(int argc, char** argv) {
 
   // An empty --out would write into the current folder past the checks for an
   // existing output; the current folder is `--out .`.
+  if (*summarize && summarize_out->count() > 0 && out.empty()) {
+    return Fail(kExitBadInput,
+                "--out: must not be empty (give the folder to write; --out . is "
+                "the current folder)");
+  }
   for (const CLI::App* verb : {simulate, run, suite, fit, thresholds}) {
     if (*verb && out.empty()) {
       return Fail(kExitBadInput, verb == thresholds
@@ -561,7 +643,7 @@ int main(int argc, char** argv) {
     if (*suite) {
       return Suite(suite_file, out, variant, stage_spec, season, threads, force, no_progress,
                    *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, model_file,
-                   max_memory);
+                   max_memory, shard_text);
     }
     if (*report) {
       report_options.progress = !report_quiet;
@@ -569,6 +651,7 @@ int main(int argc, char** argv) {
     }
     if (*thresholds) return Thresholds(inputs, margins, out, force);
     if (*check) return Check(inputs, thresholds_file);
+    if (*summarize) return Summarize(inputs, out, partial);
     if (*fit) {
       scenarios::FitCommandOptions fit_options;
       fit_options.threads = threads;

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -364,13 +365,19 @@ MappingTruth MappingTruthOf(const SimulatedRoom& room) {
 bool WriteFileAtomic(const fs::path& file, const std::string& text, std::string* error) {
   std::error_code ec;
   if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
-  const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
+  // Unique per host, process and call: shards on several hosts of a network
+  // file system, and threads of one process, never share a temporary.
+  static std::atomic<std::uint64_t> counter{0};
+  const fs::path tmp =
+      file.string() + ".tmp." + TemporaryTag() + "." + std::to_string(counter.fetch_add(1));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << text;
     out.flush();
     if (!out) {
       *error = tmp.string() + ": cannot write";
+      out.close();
+      fs::remove(tmp, ec);
       return false;
     }
   }
@@ -656,6 +663,14 @@ void RunSuiteRoom(const SuiteRoomContext& context, const sim::RoomSpec& spec,
                   RoomScore* score, std::vector<WindowStats>* stats, std::string* error) {
   const fs::path& out = context.out;
   const SuiteOptions& options = *context.options;
+  // The effective scenario (suite overrides applied) reruns this room alone;
+  // written first, so that a room whose simulation throws has it too
+  // (`thermo summarize` reads it for the room's features).
+  const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
+  std::string write_error;
+  if (!WriteFileAtomic(scenario, ScenarioToYaml(spec), &write_error)) {
+    *error = write_error;
+  }
   const SimulatedRoom simulated = SimulateRoom(spec);
   core::PipelineOptions pipeline;
   pipeline.variant = options.variant;
@@ -668,12 +683,6 @@ void RunSuiteRoom(const SuiteRoomContext& context, const sim::RoomSpec& spec,
   *score = ScoreRoom(spec.name, result, simulated.truth, mapping_truth);
   score->runtime_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - room_start).count();
-  // The effective scenario (suite overrides applied) reruns this room alone.
-  const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
-  std::string write_error;
-  if (!WriteFileAtomic(scenario, ScenarioToYaml(spec), &write_error)) {
-    *error = write_error;
-  }
   json room_json = RoomScoreToJson(*score);
   room_json["record_version"] = kRoomRecordVersion;
   room_json["input_hash"] = input_hash;
@@ -694,20 +703,32 @@ void RunSuiteRoom(const SuiteRoomContext& context, const sim::RoomSpec& spec,
   }
 }
 
-// Removes temporary files a killed run left behind in `dir` (names holding ".tmp").
-void RemoveStaleTemporaries(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return;
-  std::vector<fs::path> stale;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (entry.path().filename().string().find(".tmp") != std::string::npos) {
-      stale.push_back(entry.path());
-    }
-  }
-  for (const fs::path& f : stale) fs::remove(f, ec);
-}
-
 }  // namespace
+
+bool WriteSuiteSummary(const SuiteSummaryInput& input, const fs::path& out, const json& extra,
+                       json* summary, std::string* error) {
+  *summary = Summarize(input.suite, input.variant, input.scores, input.total_runtime_s);
+  (*summary)["role"] = input.role;
+  (*summary)["software"] = input.software;
+  (*summary)["window_statistics"] = WindowStatisticsByState(input.window_stats);
+  (*summary)["by_room_feature"] = BreakdownByRoomFeature(input.specs, input.scores);
+  (*summary)["suite_file"] = input.suite_file;
+  (*summary)["label_model"] = input.label_model;
+  for (const auto& [key, value] : extra.items()) (*summary)[key] = value;
+  if (!WriteReliabilityDiagram((*summary)["labels"]["reliability"],
+                               (*summary)["labels"]["ece"].get<double>(),
+                               out / "plots" / "reliability.png", error))
+    return false;
+  std::string markdown = SummaryMarkdown(*summary, input.scores);
+  if (extra.contains("missing_rooms")) {
+    markdown += "\n**Partial summary**: " + std::to_string(extra["missing_rooms"].size()) +
+                " room(s) of the suite have no record and are not counted:";
+    for (const json& name : extra["missing_rooms"]) markdown += " " + name.get<std::string>();
+    markdown += "\n";
+  }
+  return WriteFileAtomic(out / "summary.json", summary->dump(2) + "\n", error) &&
+         WriteFileAtomic(out / "summary.md", markdown, error);
+}
 
 bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOptions& options,
               json* summary, std::string* error, bool* bad_input) {
@@ -721,11 +742,29 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
     *error = suite_file.string() + ": the suite has no rooms (add `rooms:` or `generate:`)";
     return false;
   }
-  // From here on every failure is a room's or a file's, not the input's.
-  if (bad_input) *bad_input = false;
   for (SuiteRoom& room : rooms) {
     if (options.seed) room.spec.seed = *options.seed;
   }
+  const ShardSpec shard = options.shard.value_or(ShardSpec{});
+  // One run per shard and output folder: a second one would race the first
+  // over the same rooms. Other shards of the suite run beside it.
+  FileLock lock;
+  {
+    bool busy = false;
+    const fs::path lock_file = out / "shards" / (ShardStem(shard) + ".lock");
+    if (!lock.Acquire(lock_file, &busy, error)) {
+      if (busy) {
+        *error = (options.shard ? "shard " + ToString(shard) : std::string("an unsharded run")) +
+                 " of suite '" + suite.name + "' is already running into " + out.string() + ": " +
+                 *error + "; wait for it to end, or give another --out";
+      } else if (bad_input) {
+        *bad_input = false;
+      }
+      return false;
+    }
+  }
+  // From here on every failure is a room's or a file's, not the input's.
+  if (bad_input) *bad_input = false;
 
   const std::string variant = VariantLabel(options.variant, options.stages);
   const std::shared_ptr<const core::LogStatModel> label_model = SuiteLabelModel(options);
@@ -744,15 +783,60 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   std::vector<std::string> errors(rooms.size());
   std::vector<std::vector<WindowStats>> window_stats(rooms.size());
   std::vector<std::string> hashes(rooms.size());
+  std::vector<std::uint64_t> costs(rooms.size());
+  std::vector<std::string> names(rooms.size());
+  for (std::size_t i = 0; i < rooms.size(); ++i) {
+    hashes[i] = RoomInputHash(rooms[i].spec, options);
+    // The cost of a room: the rays it casts, all stations together.
+    const MemoryEstimate estimate = EstimateRoomMemory(rooms[i].spec);
+    costs[i] = estimate.rays_per_station * estimate.stations;
+    names[i] = rooms[i].spec.name;
+  }
+  const std::vector<int> assignment = AssignShards(costs, names, shard.count);
+
+  // The suite's room list, identical bytes from every shard of this suite and
+  // these options; the shard manifests name it by its digest.
+  json room_list = json::array();
+  for (std::size_t i = 0; i < rooms.size(); ++i)
+    room_list.push_back({{"room", names[i]}, {"input_hash", hashes[i]}, {"cost", costs[i]}});
+  const json suite_json = {{"schema", "thermo-suite-rooms/1"},
+                           {"suite", suite.name},
+                           {"suite_file", suite_file.string()},
+                           {"role", ToString(suite.role)},
+                           {"variant", variant},
+                           {"label_model", model_record},
+                           {"software", hw::SoftwareVersion()},
+                           {"rooms", room_list}};
+  const std::string suite_text = suite_json.dump(2) + "\n";
+  // Temporaries of a killed run; never those of a run still writing here.
+  for (const char* sub : {"rooms", "scenarios", "shards", "plots", "generated", ""})
+    RemoveStaleTemporaries(out / sub);
+  if (!WriteFileAtomic(out / "suite.json", suite_text, error)) return false;
+  const fs::path manifest_file = out / "shards" / (ShardStem(shard) + ".json");
+  json manifest = {{"schema", "thermo-suite-shard/1"},
+                   {"suite", suite.name},
+                   {"variant", variant},
+                   {"suite_digest", HashHex(suite_text)},
+                   {"shard", ToString(shard)},
+                   {"index", shard.index},
+                   {"count", shard.count},
+                   {"status", "running"},
+                   {"host", TemporaryTag()},
+                   {"rooms", json::array()},
+                   {"failed", json::array()}};
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < rooms.size(); ++i) {
+    if (assignment[i] != shard.index) continue;
+    mine.push_back(i);
+    manifest["rooms"].push_back(names[i]);
+  }
+  if (!WriteFileAtomic(manifest_file, manifest.dump(2) + "\n", error)) return false;
 
   // Resume: keep the rooms an earlier run already scored (same inputs).
-  RemoveStaleTemporaries(out / "rooms");
-  RemoveStaleTemporaries(out / "scenarios");
   std::vector<std::size_t> todo;
   std::vector<std::string> kept;
-  for (std::size_t i = 0; i < rooms.size(); ++i) {
+  for (const std::size_t i : mine) {
     const sim::RoomSpec& spec = rooms[i].spec;
-    hashes[i] = RoomInputHash(spec, options);
     std::string why;
     const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
     std::error_code ec;
@@ -768,11 +852,11 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
     todo.push_back(i);
   }
   if (!kept.empty()) {
-    std::string names;
-    for (const std::string& name : kept) names += (names.empty() ? "" : ", ") + name;
+    std::string kept_names;
+    for (const std::string& name : kept) kept_names += (kept_names.empty() ? "" : ", ") + name;
     std::fprintf(stderr,
                  "kept %zu of %zu rooms already scored in %s (pass --force to recompute): %s\n",
-                 kept.size(), rooms.size(), (out / "rooms").string().c_str(), names.c_str());
+                 kept.size(), mine.size(), (out / "rooms").string().c_str(), kept_names.c_str());
   }
 
   // Every room still to compute must fit the memory budget; checked before
@@ -820,21 +904,34 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
 
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  *summary = Summarize(suite.name, variant, scores, total);
-  (*summary)["role"] = ToString(suite.role);
-  (*summary)["software"] = hw::SoftwareVersion();
-  (*summary)["window_statistics"] = WindowStatisticsByState(window_stats);
-  std::vector<sim::RoomSpec> specs;
-  for (const SuiteRoom& room : rooms) specs.push_back(room.spec);
-  (*summary)["by_room_feature"] = BreakdownByRoomFeature(specs, scores);
-  (*summary)["suite_file"] = suite_file.string();
-  (*summary)["label_model"] = model_record;
-  if (!WriteReliabilityDiagram((*summary)["labels"]["reliability"],
-                               (*summary)["labels"]["ece"].get<double>(),
-                               out / "plots" / "reliability.png", error))
-    return false;
-  return WriteFileAtomic(out / "summary.json", summary->dump(2) + "\n", error) &&
-         WriteFileAtomic(out / "summary.md", SummaryMarkdown(*summary, scores), error);
+  // The shard's manifest, complete: which rooms have no record and why.
+  for (const std::size_t i : mine) {
+    if (scores[i].failed_stage == "simulation" && scores[i].room == names[i]) {
+      manifest["failed"].push_back(
+          {{"room", names[i]}, {"stage", "simulation"}, {"failure", scores[i].failure}});
+    }
+  }
+  manifest["status"] = "complete";
+  manifest["kept"] = kept;
+  manifest["runtime_s"] = total;
+  if (!WriteFileAtomic(manifest_file, manifest.dump(2) + "\n", error)) return false;
+  if (options.shard) {
+    *summary = manifest;
+    return true;
+  }
+
+  SuiteSummaryInput input;
+  input.suite = suite.name;
+  input.suite_file = suite_file.string();
+  input.role = ToString(suite.role);
+  input.variant = variant;
+  input.software = hw::SoftwareVersion();
+  input.label_model = model_record;
+  input.scores = std::move(scores);
+  input.window_stats = std::move(window_stats);
+  for (const SuiteRoom& room : rooms) input.specs.push_back(room.spec);
+  input.total_runtime_s = total;
+  return WriteSuiteSummary(input, out, json::object(), summary, error);
 }
 
 }  // namespace thermo::scenarios

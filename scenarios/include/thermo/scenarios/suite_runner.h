@@ -17,6 +17,8 @@
 #include "thermo/hw/sim/sim_backend.h"
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/scoring.h"
+#include "thermo/scenarios/suite_shards.h"
+#include "thermo/scenarios/window_stats.h"
 #include "thermo/sim/room_spec.h"
 
 namespace thermo::scenarios {
@@ -94,21 +96,34 @@ struct SuiteOptions {
   // max_memory_from names the budget in the message.
   std::uint64_t max_memory_bytes = 0;
   std::string max_memory_from = "half of the physical memory; --max-memory sets it";
+  // Runs only the rooms of this shard (AssignShards over the rooms' estimated
+  // ray counts) and writes no summary (`thermo summarize` builds it); unset =
+  // every room, shard 0/1, with the summary.
+  std::optional<ShardSpec> shard;
 };
 
 // The model a suite runs with: options.label_model, or DefaultLabelModel().
 std::shared_ptr<const core::LogStatModel> SuiteLabelModel(const SuiteOptions& options);
 
-// Runs every room of the suite and writes out/rooms/<room>.json, out/summary.json,
-// out/summary.md. Returns false with *error when the suite cannot run at all
-// (*bad_input true: the suite file or a room's scenario does not load, the
-// suite has no rooms, or a room to compute exceeds the memory budget) or a file cannot be written
-// (*bad_input false); rooms whose pipeline fails are scored as failures, not errors, and a room
-// whose simulation throws is listed in the summary's failures with stage "simulation" and gets no
-// record. Resume: unless options.force, a room whose out/rooms/<room>.json is a complete record of
-// the same record version, variant and input hash (RoomInputHash) is kept untouched and summarised
-// from that file; every other room is computed. The kept rooms are listed on stderr. Every file is
-// written atomically, so a killed run leaves complete records or none.
+// Runs every room of the suite (or of options.shard) and writes
+// out/rooms/<room>.json, out/scenarios/<room>.yaml, out/suite.json and
+// out/shards/K-of-N.json (suite_shards.h); without a shard also
+// out/summary.json, out/summary.md and out/plots/. *summary is the summary,
+// or with a shard the shard's manifest. Returns false with *error when the
+// suite cannot run at all (*bad_input true: the suite file or a room's
+// scenario does not load, the suite has no rooms, a room to compute exceeds
+// the memory budget, or the same shard is already running into `out`) or a
+// file cannot be written (*bad_input false); rooms whose pipeline fails are
+// scored as failures, not errors, and a room whose simulation throws is
+// listed in the summary's failures (and the shard manifest's) with stage
+// "simulation" and gets no record. Resume: unless options.force, a room whose
+// out/rooms/<room>.json is a complete record of the same record version,
+// variant and input hash (RoomInputHash) is kept untouched and summarised
+// from that file; every other room is computed. The kept rooms are listed on
+// stderr. Every file is written atomically, so a killed run leaves complete
+// records or none; at start-up only temporaries whose writer is gone
+// (IsStaleTemporary) are removed, so shards of one suite may run into one
+// `out` at once.
 bool RunSuite(const std::filesystem::path& suite_file, const std::filesystem::path& out,
               const SuiteOptions& options, nlohmann::json* summary, std::string* error,
               bool* bad_input = nullptr);
@@ -131,7 +146,28 @@ std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options
 std::optional<core::Season> ParseSeason(const std::string& name);
 const char* ToString(core::Season season);
 
-// Writes text to file atomically (temporary file in the same folder, then rename).
+// What a suite summary is built from: the suite, its options as records name
+// them, and every room in suite order (score, true-window statistics,
+// effective scenario).
+struct SuiteSummaryInput {
+  std::string suite, suite_file, role, variant, software;
+  nlohmann::json label_model;  // LabelModelRecord
+  std::vector<RoomScore> scores;
+  std::vector<std::vector<WindowStats>> window_stats;
+  std::vector<sim::RoomSpec> specs;
+  double total_runtime_s = 0;
+};
+
+// Builds the suite summary into *summary and writes out/summary.json,
+// out/summary.md and out/plots/reliability.png; the one summary code path of
+// RunSuite and SummarizeSuite. `extra` is merged into summary.json (e.g.
+// missing_rooms of a partial summary).
+bool WriteSuiteSummary(const SuiteSummaryInput& input, const std::filesystem::path& out,
+                       const nlohmann::json& extra, nlohmann::json* summary, std::string* error);
+
+// Writes text to file atomically: a temporary file in the same folder named
+// "<file>.tmp.<TemporaryTag()>.<n>" (unique per host, process and call), then
+// rename; the temporary is removed when writing fails.
 bool WriteFileAtomic(const std::filesystem::path& file, const std::string& text,
                      std::string* error);
 
