@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 PACKAGES=(cmake ninja-build g++ pkg-config
   libembree-dev libeigen3-dev libopencv-dev libosmesa6-dev libceres-dev
   libgtest-dev libbenchmark-dev libnanoflann-dev libyaml-cpp-dev
-  nlohmann-json3-dev libcli11-dev chromium)
+  nlohmann-json3-dev libcli11-dev chromium
+  slurm-wlm munge)  # slurm-wlm, munge: the `slurm` test (tests/slurm/) runs a local cluster
 
 missing=()
 for p in "${PACKAGES[@]}"; do
