@@ -322,14 +322,14 @@ int Suite(const std::string& suite_file, const std::string& out, const std::stri
           const std::string& stage_spec, const std::string& season_name, unsigned threads,
           bool force, bool no_progress, std::optional<std::uint64_t> seed,
           const std::string& model_file, const std::string& max_memory,
-          const std::string& shard_text) {
+          const std::optional<std::string>& shard_text) {
   PipelineChoice choice;
   int exit = 0;
   std::optional<scenarios::ShardSpec> shard;
-  if (!shard_text.empty()) {
+  if (shard_text) {
     scenarios::ShardSpec parsed;
     std::string error;
-    if (!scenarios::ParseShard(shard_text, "--shard", &parsed, &error)) {
+    if (!scenarios::ParseShard(*shard_text, "--shard", &parsed, &error)) {
       return Fail(kExitBadInput, error);
     }
     shard = parsed;
@@ -533,10 +533,11 @@ int main(int argc, char** argv) {
   suite->add_option("--max-memory", max_memory,
                     std::string(max_memory_help) + " (each room against the whole budget)");
   std::string shard_text;
-  suite->add_option("--shard", shard_text,
-                    "K/N: run only shard K (0..N-1) of N, balanced by the rooms' estimated ray "
-                    "counts; writes the rooms' records and OUT/shards/K-of-N.json, no summary "
-                    "(`thermo summarize OUT` builds it)");
+  CLI::Option* suite_shard =
+      suite->add_option("--shard", shard_text,
+                        "K/N: run only shard K (0..N-1) of N, balanced by the rooms' estimated ray "
+                        "counts; writes the rooms' records and OUT/shards/K-of-N.json, no summary "
+                        "(`thermo summarize OUT` builds it)");
 
   std::vector<std::string> inputs;  // the folders or files of summarize, thresholds, check
   bool partial = false;
@@ -643,7 +644,8 @@ int main(int argc, char** argv) {
     if (*suite) {
       return Suite(suite_file, out, variant, stage_spec, season, threads, force, no_progress,
                    *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, model_file,
-                   max_memory, shard_text);
+                   max_memory,
+                   *suite_shard ? std::optional<std::string>(shard_text) : std::nullopt);
     }
     if (*report) {
       report_options.progress = !report_quiet;

@@ -811,7 +811,15 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   // Temporaries of a killed run; never those of a run still writing here.
   for (const char* sub : {"rooms", "scenarios", "shards", "plots", "generated", ""})
     RemoveStaleTemporaries(out / sub);
-  if (!WriteFileAtomic(out / "suite.json", suite_text, error)) return false;
+  // Unchanged bytes are not rewritten: with many shards of a large suite,
+  // each one reads the list instead of writing it again.
+  {
+    std::ifstream in(out / "suite.json", std::ios::binary);
+    std::ostringstream current;
+    if (in) current << in.rdbuf();
+    if (current.str() != suite_text && !WriteFileAtomic(out / "suite.json", suite_text, error))
+      return false;
+  }
   const fs::path manifest_file = out / "shards" / (ShardStem(shard) + ".json");
   json manifest = {{"schema", "thermo-suite-shard/1"},
                    {"suite", suite.name},

@@ -49,3 +49,7 @@ thermo_cli_test(label_model_cli_test SOURCES label_model_cli_test.cpp LABELS uni
 thermo_cli_test(rerun_command_test SOURCES rerun_command_test.cpp LABELS unit TIMEOUT 300)
 # Bad input refused with exit 2 before anything is written or allocated.
 thermo_cli_test(cli_bad_input_test SOURCES cli_bad_input_test.cpp LABELS unit TIMEOUT 300)
+# `thermo suite --shard` and `thermo summarize` on the 4-room resume suite:
+# shards summarize to the unsharded summary, concurrent shards, the per-shard
+# lock, missing shards, --partial, bad input.
+thermo_cli_test(suite_shard_test SOURCES suite_shard_test.cpp LABELS accuracy TIMEOUT 900)
