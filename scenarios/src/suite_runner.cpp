@@ -703,6 +703,90 @@ void RunSuiteRoom(const SuiteRoomContext& context, const sim::RoomSpec& spec,
   }
 }
 
+// Takes the lock of `shard` (unset: 0/1) in out/shards; false with *error,
+// *busy when another run holds it (then *error says which run, where and who).
+bool LockShard(const fs::path& out, const std::optional<ShardSpec>& shard,
+               const std::string& suite_name, FileLock* lock, bool* busy, std::string* error) {
+  const ShardSpec spec = shard.value_or(ShardSpec{});
+  const fs::path lock_file = out / "shards" / (ShardStem(spec) + ".lock");
+  if (lock->Acquire(lock_file, busy, error)) return true;
+  if (*busy) {
+    *error = (shard ? "shard " + ToString(spec) : std::string("an unsharded run")) + " of suite '" +
+             suite_name + "' is already running into " + out.string() + ": " + *error +
+             "; wait for it to end, or give another --out";
+  }
+  return false;
+}
+
+// Writes text to file atomically unless the file holds these bytes already:
+// with many shards of a large suite, each reads suite.json instead of
+// writing it again.
+bool WriteFileIfChanged(const fs::path& file, const std::string& text, std::string* error) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream current;
+  if (in) current << in.rdbuf();
+  return current.str() == text || WriteFileAtomic(file, text, error);
+}
+
+// out/suite.json (thermo-suite-rooms/1): the suite, its options as records
+// name them, and every room's name, input hash and cost, in suite order. The
+// same bytes from every shard of this suite and these options; the shard
+// manifests name it by its digest.
+json SuiteRoomList(const SuiteSpec& suite, const fs::path& suite_file, const std::string& variant,
+                   const json& model_record, const std::vector<std::string>& names,
+                   const std::vector<std::string>& hashes,
+                   const std::vector<std::uint64_t>& costs) {
+  json room_list = json::array();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    room_list.push_back({{"room", names[i]}, {"input_hash", hashes[i]}, {"cost", costs[i]}});
+  return {{"schema", "thermo-suite-rooms/1"},
+          {"suite", suite.name},
+          {"suite_file", suite_file.string()},
+          {"role", ToString(suite.role)},
+          {"variant", variant},
+          {"label_model", model_record},
+          {"software", hw::SoftwareVersion()},
+          {"rooms", room_list}};
+}
+
+// Of the rooms `mine` (indices into rooms), those to compute: all with
+// `force`, else those without a kept record (KeptRecord); a kept room's
+// score and statistics go to (*scores)[i], (*stats)[i] and its name to *kept
+// (listed on stderr, as is why any other record is recomputed).
+std::vector<std::size_t> RoomsToCompute(const std::vector<SuiteRoom>& rooms,
+                                        const std::vector<std::size_t>& mine, const fs::path& out,
+                                        bool force, const std::string& variant,
+                                        const std::vector<std::string>& hashes,
+                                        std::vector<RoomScore>* scores,
+                                        std::vector<std::vector<WindowStats>>* stats,
+                                        std::vector<std::string>* kept) {
+  std::vector<std::size_t> todo;
+  for (const std::size_t i : mine) {
+    const sim::RoomSpec& spec = rooms[i].spec;
+    std::string why;
+    const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
+    std::error_code ec;
+    if (!force && fs::exists(scenario, ec) &&
+        KeptRecord(out / "rooms" / (spec.name + ".json"), variant, hashes[i], &(*scores)[i],
+                   &(*stats)[i], &why)) {
+      kept->push_back(spec.name);
+      continue;
+    }
+    if (!why.empty()) {
+      std::fprintf(stderr, "recomputing %s: %s\n", spec.name.c_str(), why.c_str());
+    }
+    todo.push_back(i);
+  }
+  if (!kept->empty()) {
+    std::string kept_names;
+    for (const std::string& name : *kept) kept_names += (kept_names.empty() ? "" : ", ") + name;
+    std::fprintf(stderr,
+                 "kept %zu of %zu rooms already scored in %s (pass --force to recompute): %s\n",
+                 kept->size(), mine.size(), (out / "rooms").string().c_str(), kept_names.c_str());
+  }
+  return todo;
+}
+
 }  // namespace
 
 bool WriteSuiteSummary(const SuiteSummaryInput& input, const fs::path& out, const json& extra,
@@ -749,19 +833,10 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   // One run per shard and output folder: a second one would race the first
   // over the same rooms. Other shards of the suite run beside it.
   FileLock lock;
-  {
-    bool busy = false;
-    const fs::path lock_file = out / "shards" / (ShardStem(shard) + ".lock");
-    if (!lock.Acquire(lock_file, &busy, error)) {
-      if (busy) {
-        *error = (options.shard ? "shard " + ToString(shard) : std::string("an unsharded run")) +
-                 " of suite '" + suite.name + "' is already running into " + out.string() + ": " +
-                 *error + "; wait for it to end, or give another --out";
-      } else if (bad_input) {
-        *bad_input = false;
-      }
-      return false;
-    }
+  bool busy = false;
+  if (!LockShard(out, options.shard, suite.name, &lock, &busy, error)) {
+    if (!busy && bad_input) *bad_input = false;
+    return false;
   }
   // From here on every failure is a room's or a file's, not the input's.
   if (bad_input) *bad_input = false;
@@ -794,32 +869,12 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   }
   const std::vector<int> assignment = AssignShards(costs, names, shard.count);
 
-  // The suite's room list, identical bytes from every shard of this suite and
-  // these options; the shard manifests name it by its digest.
-  json room_list = json::array();
-  for (std::size_t i = 0; i < rooms.size(); ++i)
-    room_list.push_back({{"room", names[i]}, {"input_hash", hashes[i]}, {"cost", costs[i]}});
-  const json suite_json = {{"schema", "thermo-suite-rooms/1"},
-                           {"suite", suite.name},
-                           {"suite_file", suite_file.string()},
-                           {"role", ToString(suite.role)},
-                           {"variant", variant},
-                           {"label_model", model_record},
-                           {"software", hw::SoftwareVersion()},
-                           {"rooms", room_list}};
-  const std::string suite_text = suite_json.dump(2) + "\n";
+  const std::string suite_text =
+      SuiteRoomList(suite, suite_file, variant, model_record, names, hashes, costs).dump(2) + "\n";
   // Temporaries of a killed run; never those of a run still writing here.
   for (const char* sub : {"rooms", "scenarios", "shards", "plots", "generated", ""})
     RemoveStaleTemporaries(out / sub);
-  // Unchanged bytes are not rewritten: with many shards of a large suite,
-  // each one reads the list instead of writing it again.
-  {
-    std::ifstream in(out / "suite.json", std::ios::binary);
-    std::ostringstream current;
-    if (in) current << in.rdbuf();
-    if (current.str() != suite_text && !WriteFileAtomic(out / "suite.json", suite_text, error))
-      return false;
-  }
+  if (!WriteFileIfChanged(out / "suite.json", suite_text, error)) return false;
   const fs::path manifest_file = out / "shards" / (ShardStem(shard) + ".json");
   json manifest = {{"schema", "thermo-suite-shard/1"},
                    {"suite", suite.name},
@@ -841,32 +896,9 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   if (!WriteFileAtomic(manifest_file, manifest.dump(2) + "\n", error)) return false;
 
   // Resume: keep the rooms an earlier run already scored (same inputs).
-  std::vector<std::size_t> todo;
   std::vector<std::string> kept;
-  for (const std::size_t i : mine) {
-    const sim::RoomSpec& spec = rooms[i].spec;
-    std::string why;
-    const fs::path scenario = out / "scenarios" / (spec.name + ".yaml");
-    std::error_code ec;
-    if (!options.force && fs::exists(scenario, ec) &&
-        KeptRecord(out / "rooms" / (spec.name + ".json"), variant, hashes[i], &scores[i],
-                   &window_stats[i], &why)) {
-      kept.push_back(spec.name);
-      continue;
-    }
-    if (!why.empty()) {
-      std::fprintf(stderr, "recomputing %s: %s\n", spec.name.c_str(), why.c_str());
-    }
-    todo.push_back(i);
-  }
-  if (!kept.empty()) {
-    std::string kept_names;
-    for (const std::string& name : kept) kept_names += (kept_names.empty() ? "" : ", ") + name;
-    std::fprintf(stderr,
-                 "kept %zu of %zu rooms already scored in %s (pass --force to recompute): %s\n",
-                 kept.size(), mine.size(), (out / "rooms").string().c_str(), kept_names.c_str());
-  }
-
+  const std::vector<std::size_t> todo = RoomsToCompute(rooms, mine, out, options.force, variant,
+                                                       hashes, &scores, &window_stats, &kept);
   // Every room still to compute must fit the memory budget; checked before
   // any room runs (kept rooms need no memory). A room over it is bad input.
   const std::uint64_t budget =

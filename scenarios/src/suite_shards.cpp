@@ -258,6 +258,54 @@ std::string Join(const std::vector<std::string>& items, std::size_t limit = 20) 
   return text;
 }
 
+// False with *error naming them when a folder holds records of rooms that
+// are not in the suite (hash_of: the suite's rooms).
+bool CheckNoForeignRecords(const std::vector<FolderIndex>& folders,
+                           const std::map<std::string, std::string>& hash_of, std::string* error) {
+  for (const FolderIndex& folder : folders) {
+    std::error_code ec;
+    if (!fs::is_directory(folder.dir / "rooms", ec)) continue;
+    std::vector<std::string> foreign;
+    for (const auto& entry : fs::directory_iterator(folder.dir / "rooms", ec)) {
+      if (entry.path().extension() != ".json") continue;
+      if (!hash_of.count(entry.path().stem().string())) foreign.push_back(entry.path().string());
+    }
+    std::sort(foreign.begin(), foreign.end());
+    if (!foreign.empty()) {
+      *error = Join(foreign, 5) + ": record(s) of room(s) not in suite '" +
+               folder.suite.value("suite", "?") + "' (" + (folder.dir / "suite.json").string() +
+               "); records of another suite? give each suite its own --out";
+      return false;
+    }
+  }
+  return true;
+}
+
+// For every room: its shard under the shard count of the folders' manifests
+// and that shard's state ("shard 1/3, no shards/1-of-3.json: not run",
+// "started, not finished" or "complete"); empty without manifests.
+std::map<std::string, std::string> MissingShardNotes(const std::vector<FolderIndex>& folders,
+                                                     const std::vector<std::string>& names,
+                                                     const std::vector<std::uint64_t>& costs) {
+  std::map<std::string, std::string> note;
+  for (const FolderIndex& folder : folders) {
+    for (const auto& [count, by_index] : folder.status) {
+      if (count < 1) continue;
+      const std::vector<int> assignment = AssignShards(costs, names, count);
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        const ShardSpec shard{assignment[i], count};
+        const auto it = by_index.find(shard.index);
+        const std::string status =
+            it == by_index.end()       ? "no shards/" + ShardStem(shard) + ".json: not run"
+            : it->second == "complete" ? std::string("complete")
+                                       : std::string("started, not finished");
+        note[names[i]] = "shard " + ToString(shard) + ", " + status;
+      }
+    }
+  }
+  return note;
+}
+
 }  // namespace
 
 bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool partial,
@@ -295,23 +343,7 @@ bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool
     hash_of[names.back()] = r.value("input_hash", "");
   }
 
-  // A record of a room outside the suite is another suite's.
-  for (const FolderIndex& folder : folders) {
-    std::error_code ec;
-    if (!fs::is_directory(folder.dir / "rooms", ec)) continue;
-    std::vector<std::string> foreign;
-    for (const auto& entry : fs::directory_iterator(folder.dir / "rooms", ec)) {
-      if (entry.path().extension() != ".json") continue;
-      if (!hash_of.count(entry.path().stem().string())) foreign.push_back(entry.path().string());
-    }
-    std::sort(foreign.begin(), foreign.end());
-    if (!foreign.empty()) {
-      *error = Join(foreign, 5) + ": record(s) of room(s) not in suite '" +
-               suite.value("suite", "?") + "' (" + (folder.dir / "suite.json").string() +
-               "); records of another suite? give each suite its own --out";
-      return false;
-    }
-  }
+  if (!CheckNoForeignRecords(folders, hash_of, error)) return false;
 
   SuiteSummaryInput input;
   input.suite = suite.value("suite", "");
@@ -389,26 +421,10 @@ bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool
     return false;
   }
   if (!missing.empty()) {
-    // Name each missing room's shard, by the shard count of the manifests.
-    std::map<std::string, std::string> note;
-    for (const FolderIndex& folder : folders) {
-      for (const auto& [count, by_index] : folder.status) {
-        if (count < 1) continue;
-        const std::vector<int> assignment = AssignShards(costs, names, count);
-        for (std::size_t i = 0; i < names.size(); ++i) {
-          const ShardSpec shard{assignment[i], count};
-          const auto it = by_index.find(shard.index);
-          const std::string status =
-              it == by_index.end()
-                  ? "no " + ("shards/" + ShardStem(shard) + ".json") + ": not run"
-                  : (it->second == "complete" ? std::string("complete") : "started, not finished");
-          note[names[i]] = "shard " + ToString(shard) + ", " + status;
-        }
-      }
-    }
+    const std::map<std::string, std::string> note = MissingShardNotes(folders, names, costs);
     std::vector<std::string> named;
     for (const std::string& name : missing)
-      named.push_back(name + (note.count(name) ? " (" + note[name] + ")" : ""));
+      named.push_back(name + (note.count(name) ? " (" + note.at(name) + ")" : ""));
     const std::string text = std::to_string(missing.size()) + " of " +
                              std::to_string(names.size()) + " rooms of suite '" + input.suite +
                              "' have no record: " + Join(named);
