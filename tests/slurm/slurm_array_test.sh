@@ -35,8 +35,10 @@ fi
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/thermo-slurm.XXXXXX")
 chmod 0755 "$tmp"  # munged refuses a world-writable socket folder and its parents
 pids=()
+watchdog=
 cleanup() {
   local rc=$?
+  [ -n "$watchdog" ] && kill "$watchdog" 2>/dev/null
   if [ -f "$tmp/slurm.conf" ]; then
     SLURM_CONF=$tmp/slurm.conf scancel --quiet --user="$(id -un)" >/dev/null 2>&1 || true
     sleep 1
@@ -124,7 +126,24 @@ slurmctld -D -c -f "$SLURM_CONF" >"$tmp/log/slurmctld.stdout" 2>&1 &
 pids+=($!)
 slurmd -D -N "$host" -f "$SLURM_CONF" >"$tmp/log/slurmd.stdout" 2>&1 &
 pids+=($!)
-# The node is up when sinfo... scontrol reports it idle.
+# Should this script be killed with SIGKILL (no trap runs, e.g. a ctest
+# timeout), a watchdog stops the daemons and removes the folder.
+# It cancels the jobs first, so that slurmd's job steps end with them, then
+# stops the daemons and the local run (their pids: $tmp/run/pids).
+printf '%s\n' "${pids[@]}" >"$tmp/run/pids"
+(
+  trap '' INT TERM HUP
+  while kill -0 $$ 2>/dev/null; do sleep 2; done
+  scancel --quiet --user="$(id -un)"
+  sleep 3
+  mapfile -t all <"$tmp/run/pids"
+  kill "${all[@]}"
+  sleep 6
+  kill -9 "${all[@]}"
+  rm -rf "$tmp"
+) >/dev/null 2>&1 &
+watchdog=$!
+# The node is up when scontrol reports it idle.
 up=0
 for _ in $(seq 120); do
   if scontrol show node "$host" 2>/dev/null | grep -qE "State=IDLE"; then up=1; break; fi
@@ -139,8 +158,11 @@ ids=$(THERMO="$thermo" "$source_dir/tools/slurm/submit.sh" "$suite" "$out" 2 --c
   --time=10) || fail "submit.sh failed"
 read -r array_id summary_id <<<"$ids"
 echo "slurm test: array job $array_id, summarize job $summary_id"
-"$thermo" suite "$suite" --out "$tmp/local" --threads 1 --no-progress >"$tmp/log/local.log" 2>&1 ||
-  fail "the local run failed: $(tail -5 "$tmp/log/local.log")"
+"$thermo" suite "$suite" --out "$tmp/local" --threads 1 --no-progress >"$tmp/log/local.log" 2>&1 &
+local_pid=$!
+pids+=("$local_pid")
+echo "$local_pid" >>"$tmp/run/pids"
+wait "$local_pid" || fail "the local run failed: $(tail -5 "$tmp/log/local.log")"
 state=
 deadline=$((SECONDS + timeout_s))
 while [ $SECONDS -lt $deadline ]; do
