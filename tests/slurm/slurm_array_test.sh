@@ -38,9 +38,9 @@ pids=()
 watchdog=
 cleanup() {
   local rc=$?
-  [ -n "$watchdog" ] && kill "$watchdog" 2>/dev/null
+  [ -n "$watchdog" ] && kill -9 "$watchdog" 2>/dev/null  # it ignores SIGTERM
   if [ -f "$tmp/slurm.conf" ]; then
-    SLURM_CONF=$tmp/slurm.conf scancel --quiet --user="$(id -un)" >/dev/null 2>&1 || true
+    SLURM_CONF=$tmp/slurm.conf timeout 10 scancel --quiet --user="$(id -un)" >/dev/null 2>&1 || true
     sleep 1
   fi
   for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
@@ -134,7 +134,7 @@ printf '%s\n' "${pids[@]}" >"$tmp/run/pids"
 (
   trap '' INT TERM HUP
   while kill -0 $$ 2>/dev/null; do sleep 2; done
-  scancel --quiet --user="$(id -un)"
+  timeout 10 scancel --quiet --user="$(id -un)"
   sleep 3
   mapfile -t all <"$tmp/run/pids"
   kill "${all[@]}"
