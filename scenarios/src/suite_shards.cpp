@@ -197,6 +197,11 @@ bool LoadFolder(const fs::path& dir, FolderIndex* folder, std::string* error) {
   folder->dir = dir;
   const fs::path suite_file = dir / "suite.json";
   std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    *error = dir.string() + (fs::exists(dir, ec) ? ": not a folder" : ": no such folder") +
+             " (give output folders of `thermo suite`)";
+    return false;
+  }
   if (!fs::exists(suite_file, ec)) {
     bool records = false;
     if (fs::is_directory(dir / "rooms", ec)) {
