@@ -445,7 +445,7 @@ bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool
   json extra = json::object();
   if (!missing.empty()) extra["missing_rooms"] = missing;
   if (!WriteSuiteSummary(input, out, extra, summary, error)) {
-    *exit_code = 2;  // an I/O problem
+    *exit_code = 1;  // a file not written: as for `thermo suite`
     return false;
   }
   *exit_code = 0;

@@ -82,7 +82,7 @@ void RemoveStaleTemporaries(const std::filesystem::path& dir);
 // Rooms with neither a record nor a simulation failure in a shard manifest
 // are missing: named with their shard, refused (*exit_code 1) unless
 // `partial`, when the summary covers the rooms present and lists the others
-// under "missing_rooms".
+// under "missing_rooms". A summary file that cannot be written: *exit_code 1.
 bool SummarizeSuite(const std::vector<std::filesystem::path>& dirs,
                     const std::filesystem::path& out, bool partial, nlohmann::json* summary,
                     std::string* error, int* exit_code);
