@@ -99,7 +99,7 @@ bool ReadMappingTruth(const fs::path& file, MappingTruth* truth, std::string* wh
 }
 
 // True when `name` is a temporary folder of `entry_name` whose writer (pid on
-// this host) is no longer running.
+// this host) has exited.
 bool StaleTemporary(const std::string& name, const std::string& entry_name,
                     const std::string& host) {
   const std::string prefix = entry_name + kTemporaryTag + host + "-";

@@ -178,6 +178,7 @@ json PipelineResultToJson(const core::PipelineResult& result) {
   j["wall_points"] = result.wall_points;
   j["candidate_points"] = result.candidate_points;
   if (!result.wall_threshold_c.empty()) j["wall_threshold_c"] = result.wall_threshold_c;
+  j["detection_season"] = ToString(result.season);
   json walls = json::array();
   for (const core::WallLine& w : result.walls.walls) {
     walls.push_back({{"normal", {w.normal.x(), w.normal.y()}},
@@ -231,6 +232,8 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
     r.candidate_points = j.at("candidate_points").get<std::size_t>();
     // Absent when the threshold stage did not run (and in older result files).
     r.wall_threshold_c = j.value("wall_threshold_c", std::vector<double>());
+    if (const auto season = ParseSeason(j.value("detection_season", std::string("heating"))))
+      r.season = *season;
     const json& walls = j.at("walls");
     r.walls.ok = walls.at("ok").get<bool>();
     r.walls.confidence = walls.at("confidence").get<double>();

@@ -285,17 +285,19 @@ TEST(ResultJson, UnlabelledWindowStaysUnlabelledThroughResultJson) {
   EXPECT_NE(error.find("windows[1].labeled"), std::string::npos) << error;
 }
 
-// The per-wall thresholds go through result.json; a result without them
+// The per-wall thresholds and the detection's season go through result.json; a result without them
 // (threshold stage not reached) reads back without them.
 TEST(ResultJson, WallThresholdsRoundTrip) {
   core::PipelineResult result;
   result.ok = true;
   result.walls.ok = true;
   result.wall_threshold_c = {17.25, 17.25, 16.5, 18.125};
+  result.season = core::Season::kCooling;
   core::PipelineResult back;
   std::string error;
   ASSERT_TRUE(PipelineResultFromJson(PipelineResultToJson(result), &back, &error)) << error;
   EXPECT_EQ(back.wall_threshold_c, result.wall_threshold_c);
+  EXPECT_EQ(back.season, core::Season::kCooling);
   result.wall_threshold_c.clear();
   const json j = PipelineResultToJson(result);
   EXPECT_FALSE(j.contains("wall_threshold_c"));
