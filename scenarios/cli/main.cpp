@@ -17,6 +17,7 @@
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/mapping.h"
 #include "thermo/hw/sim/sim_backend.h"
+#include "thermo/scenarios/dataset_folder.h"
 #include "thermo/scenarios/fit_command.h"
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/label_model_file.h"
@@ -46,11 +47,6 @@ constexpr int kExitBadInput = 2;
 int Fail(int code, const std::string& message) {
   std::cerr << "thermo: error: " << message << "\n";
   return code;
-}
-
-bool FolderHasFiles(const fs::path& dir) {
-  std::error_code ec;
-  return fs::exists(dir, ec) && fs::is_directory(dir, ec) && !fs::is_empty(dir, ec);
 }
 
 // Prints detected windows like the paper's Table III.
@@ -95,11 +91,7 @@ int Simulate(const std::string& scenario_file, const std::string& out, bool forc
     return Fail(kExitBadInput, error);
   }
   if (seed) spec.seed = *seed;
-  if (FolderHasFiles(out) && !force) {
-    return Fail(kExitBadInput, out +
-                                   ": folder exists and is not empty; choose another --out or "
-                                   "pass --force to overwrite it");
-  }
+  if (!scenarios::CheckDatasetDestination(out, force, &error)) return Fail(kExitBadInput, error);
   const scenarios::SimulatedRoom room = scenarios::SimulateRoom(spec, static_cast<int>(threads));
   if (!scenarios::WriteSimulatedRoom(room, out, force, &error)) return Fail(kExitFailed, error);
   std::size_t points = 0, images = 0;
@@ -199,10 +191,22 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
     return Fail(kExitBadInput, result_file.string() + " exists; pass --force to overwrite it");
   }
   std::string error;
+  scenarios::DatasetManifest manifest;
+  if (!scenarios::CheckDatasetFolder(dataset, {remap ? "dataset.yaml" : "mapped/cloud.ply"},
+                                     &manifest, &error)) {
+    return Fail(kExitBadInput, error);
+  }
   core::ThermalCloud cloud;
   if (remap) {
     hw::Dataset data;
     if (!hw::ReadDataset(dataset, &data, &error)) return Fail(kExitBadInput, error);
+    if (data.stations.size() != manifest.stations) {
+      return Fail(kExitBadInput, dataset + ": dataset.yaml has " +
+                                     std::to_string(data.stations.size()) +
+                                     " stations but manifest.json says " +
+                                     std::to_string(manifest.stations) + "; " +
+                                     scenarios::ResimulateAdvice(dataset));
+    }
     hw::MappingOptions mapping_options;
     mapping_options.threads = static_cast<int>(threads);
     hw::MappingResult mapped = hw::MapThermal(data, mapping_options);
@@ -212,6 +216,13 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
     std::vector<std::uint8_t> seen;
     if (!hw::ReadMappedCloud(fs::path(dataset) / "mapped" / "cloud.ply", &cloud, &seen, &error)) {
       return Fail(kExitBadInput, error);
+    }
+    if (cloud.size() != manifest.mapped_points) {
+      return Fail(kExitBadInput, dataset + ": mapped/cloud.ply has " +
+                                     std::to_string(cloud.size()) +
+                                     " points but manifest.json says " +
+                                     std::to_string(manifest.mapped_points) + "; " +
+                                     scenarios::ResimulateAdvice(dataset));
     }
   }
   core::PipelineOptions options;
@@ -243,6 +254,12 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
 
 int Score(const std::string& dataset, const std::string& run_dir) {
   std::string error;
+  scenarios::DatasetManifest manifest;
+  if (!scenarios::CheckDatasetFolder(
+          dataset, {"mapped/cloud.ply", "truth/ground_truth.json", "truth/labels.bin"}, &manifest,
+          &error)) {
+    return Fail(kExitBadInput, error);
+  }
   json result_json;
   if (!scenarios::ReadJsonFile(fs::path(run_dir) / "result.json", &result_json, &error)) {
     return Fail(kExitBadInput, error);
@@ -275,6 +292,22 @@ int Score(const std::string& dataset, const std::string& run_dir) {
       mapping.true_c.push_back(p.temperature_c);
       mapping.on_window.push_back(p.window >= 0 ? 1 : 0);
     }
+  }
+  if (mapping.true_c.size() != manifest.truth_points ||
+      mapping.mapped_c.size() != manifest.mapped_points) {
+    return Fail(kExitBadInput, dataset + ": truth/labels.bin has " +
+                                   std::to_string(mapping.true_c.size()) +
+                                   " points and mapped/cloud.ply " +
+                                   std::to_string(mapping.mapped_c.size()) +
+                                   " but manifest.json says " +
+                                   std::to_string(manifest.truth_points) + " and " +
+                                   std::to_string(manifest.mapped_points) + "; " +
+                                   scenarios::ResimulateAdvice(dataset));
+  }
+  if (truth.room != manifest.name) {
+    return Fail(kExitBadInput, dataset + ": truth/ground_truth.json is of room '" + truth.room +
+                                   "' but manifest.json says '" + manifest.name + "'; " +
+                                   scenarios::ResimulateAdvice(dataset));
   }
   if (mapping.true_c.size() != mapping.mapped_c.size()) {
     return Fail(kExitBadInput, "truth/labels.bin has " + std::to_string(mapping.true_c.size()) +

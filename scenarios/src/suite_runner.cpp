@@ -16,6 +16,7 @@
 
 #include "thermo/base/parallel.h"
 #include "thermo/hw/dataset.h"
+#include "thermo/scenarios/dataset_folder.h"
 #include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/breakdown.h"
@@ -323,22 +324,36 @@ SimulatedRoom SimulateRoom(const sim::RoomSpec& spec, int threads) {
 
 bool WriteSimulatedRoom(const SimulatedRoom& room, const fs::path& dir, bool overwrite,
                         std::string* error) {
-  if (!hw::WriteDataset(room.recording.dataset, dir, overwrite, error)) return false;
-  std::error_code ec;
-  fs::create_directories(dir / "mapped", ec);
-  fs::create_directories(dir / "truth", ec);
-  if (ec) {
-    *error = (dir / "truth").string() + ": cannot create folder: " + ec.message();
-    return false;
-  }
   if (!room.mapping.ok) {
     *error = "thermal mapping failed: " + room.mapping.failure;
     return false;
   }
-  return hw::WriteMappedCloud(room.mapping.cloud, room.mapping.seen, dir / "mapped" / "cloud.ply",
-                              error) &&
-         WriteGroundTruth(room.truth, dir / "truth" / "ground_truth.json", error) &&
-         hw::simbackend::WritePointTruth(room.recording.truth, dir / "truth" / "labels.bin", error);
+  DatasetManifest manifest;
+  manifest.name = room.recording.dataset.name;
+  manifest.seed = room.recording.dataset.seed;
+  manifest.stations = room.recording.dataset.stations.size();
+  for (const auto& station : room.recording.dataset.stations) {
+    manifest.scan_points += station.scan.points_scanner.size();
+    manifest.thermal_images += station.images.size();
+  }
+  manifest.mapped_points = room.mapping.cloud.size();
+  for (const auto& station : room.recording.truth) manifest.truth_points += station.size();
+  const auto write_parts = [&room](const fs::path& staging, std::string* part_error) {
+    if (!hw::WriteDataset(room.recording.dataset, staging, true, part_error)) return false;
+    std::error_code ec;
+    fs::create_directories(staging / "mapped", ec);
+    fs::create_directories(staging / "truth", ec);
+    if (ec) {
+      *part_error = (staging / "truth").string() + ": cannot create folder: " + ec.message();
+      return false;
+    }
+    return hw::WriteMappedCloud(room.mapping.cloud, room.mapping.seen,
+                                staging / "mapped" / "cloud.ply", part_error) &&
+           WriteGroundTruth(room.truth, staging / "truth" / "ground_truth.json", part_error) &&
+           hw::simbackend::WritePointTruth(room.recording.truth, staging / "truth" / "labels.bin",
+                                           part_error);
+  };
+  return WriteDatasetAtomically(dir, overwrite, write_parts, std::move(manifest), error);
 }
 
 MappingTruth MappingTruthOf(const SimulatedRoom& room) {

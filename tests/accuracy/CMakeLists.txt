@@ -49,3 +49,6 @@ thermo_cli_test(label_model_cli_test SOURCES label_model_cli_test.cpp LABELS uni
 thermo_cli_test(rerun_command_test SOURCES rerun_command_test.cpp LABELS unit TIMEOUT 300)
 # Bad input refused with exit 2 before anything is written or allocated.
 thermo_cli_test(cli_bad_input_test SOURCES cli_bad_input_test.cpp LABELS unit TIMEOUT 300)
+# Atomic dataset folders: mixed folders refused by run and score, a killed
+# simulate --force leaves a complete dataset, stale staging folders (seconds).
+thermo_cli_test(dataset_atomic_test SOURCES dataset_atomic_test.cpp LABELS unit TIMEOUT 300)

@@ -13,6 +13,7 @@
 
 #include "../tiny_rooms.h"
 #include "test_util.h"
+#include "thermo/scenarios/room_record.h"
 
 namespace thermo {
 namespace {
@@ -209,6 +210,19 @@ TEST(CliBadInput, NanCoordinateInTheMappedCloudIsBadInput) {
     ply.append(record, sizeof(record));
   }
   WriteText(dir / "dataset" / "mapped" / "cloud.ply", ply);
+  // The completion marker `thermo run` requires, listing the cloud as written.
+  const nlohmann::json manifest = {
+      {"format", "thermo-dataset-manifest/1"},
+      {"name", "nan_cloud"},
+      {"seed", "1"},
+      {"stations", 1},
+      {"scan_points", 2000},
+      {"thermal_images", 0},
+      {"mapped_points", 2000},
+      {"truth_points", 2000},
+      {"files",
+       {{"mapped/cloud.ply", {{"bytes", ply.size()}, {"fnv1a64", scenarios::HashHex(ply)}}}}}};
+  WriteText(dir / "dataset" / "manifest.json", manifest.dump(2));
   const auto result = RunCommand(std::string(THERMO_EXE) + " run " + (dir / "dataset").string() +
                                  " --out " + (dir / "run").string() + " --threads 1");
   EXPECT_EQ(result.exit_code, 2) << result.output;
