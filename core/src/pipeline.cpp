@@ -6,6 +6,7 @@
 #include <chrono>
 #include <thread>
 
+#include "thermo/core/cloud_quality.h"
 #include "thermo/core/detection.h"
 #include "thermo/core/label_context.h"
 #include "thermo/core/label_training.h"
@@ -131,7 +132,16 @@ PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& opt
     result.failure = error;
     return result;
   }
-  DetectionResult detection = DetectWindows(cloud, DetectionOptionsOf(options));
+  // Implausible input first: a cloud not in metres is refused, range outliers
+  // are dropped (a clean cloud runs as given).
+  ThermalCloud screened;
+  if (!ScreenCloud(cloud, &screened, &result.quality, &error)) {
+    result.failed_stage = "input";
+    result.failure = error;
+    return result;
+  }
+  const ThermalCloud& input = result.quality.range_outliers > 0 ? screened : cloud;
+  DetectionResult detection = DetectWindows(input, DetectionOptionsOf(options));
   result.walls = detection.walls;
   result.timings = detection.timings;
   result.input_points = detection.input_points;
@@ -151,7 +161,7 @@ PipelineResult RunPipeline(const ThermalCloud& cloud, const PipelineOptions& opt
   // room's own temperature scale).
   ContextFrame frame;
   const std::vector<std::array<double, kNumContextFeatures>> context_features =
-      DetectedWindowsContextFeatures(cloud, detection.walls, detection.windows, detection.season,
+      DetectedWindowsContextFeatures(input, detection.walls, detection.windows, detection.season,
                                      &frame);
   result.season = detection.season;
   result.frame_sign = frame.sign;

@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
+#include <string>
 #include <utility>
 
 #include "thermo/base/parallel.h"
@@ -140,6 +142,81 @@ class RangeMap {
   std::vector<float> range_;
 };
 
+// Frame screening thresholds (mapping.h DroppedFrame), from the Optris PI160
+// datasheet, not from the simulator:
+// - raw 0 decodes to −100 °C, below the camera's lowest measurement range
+//   (−20 °C): no healthy pixel reads it, and a frame with more than 1 % of
+//   such pixels is a shutter/NUC dropout.
+// - NETD 0.08 K is 0.8 raw counts (0.1 K each) of noise per pixel, so noise
+//   alone spreads a frame's 19 200 pixels over ±3σ, at least 5 counts: a frame
+//   within 2 counts has no scene and no noise, a frozen frame.
+// - The same noise spreads even a flat region over several values, so 2 % of
+//   a frame's pixels sharing its single maximum value, at or above the top of
+//   the lowest measurement range (100 °C, raw 2000), are clipped.
+// - Two frames of one camera viewing the same surface share its offset;
+//   what remains between them is noise (averaged out by the median), viewing
+//   angle and registration at edges (removed by the median). A median
+//   difference above 3 K, more than the camera's stated ±2 K accuracy, is not
+//   a healthy pair.
+constexpr double kDeadPixelShare = 0.01;
+constexpr int kConstantSpreadRaw = 2;
+constexpr double kSaturatedShare = 0.02;
+constexpr std::uint16_t kSaturatedMinRaw = 2000;
+constexpr double kDisagreeK = 3.0;
+// Overlap statistics on every kOverlapStride-th point, and a pair of frames is
+// judged on at least kMinPairSamples common points.
+constexpr std::size_t kOverlapStride = 7;
+constexpr std::size_t kMinPairSamples = 30;
+
+std::string Percent(double share) {
+  return std::to_string(static_cast<int>(std::lround(100.0 * share))) + " %";
+}
+
+// The pixel-level fault of a frame ("" when none) and its statistic.
+std::string PixelFault(const ThermalImage& image, std::string* detail) {
+  const std::size_t n = image.raw.size();
+  if (n == 0) return "";
+  std::size_t zeros = 0;
+  std::uint16_t lo = 65535, hi = 0;
+  for (std::uint16_t v : image.raw) {
+    zeros += v == 0;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  const double zero_share = static_cast<double>(zeros) / static_cast<double>(n);
+  if (zero_share > kDeadPixelShare) {
+    *detail = Percent(zero_share) + " of its pixels read raw 0 (-100 C)";
+    return "dead";
+  }
+  if (hi - lo <= kConstantSpreadRaw) {
+    *detail = "all pixels within " + std::to_string(hi - lo) + " raw counts";
+    return "constant";
+  }
+  if (hi >= kSaturatedMinRaw) {
+    const std::size_t at_max =
+        static_cast<std::size_t>(std::count(image.raw.begin(), image.raw.end(), hi));
+    const double share = static_cast<double>(at_max) / static_cast<double>(n);
+    if (share >= kSaturatedShare) {
+      *detail = Percent(share) + " of its pixels at its maximum raw " + std::to_string(hi);
+      return "saturated";
+    }
+  }
+  return "";
+}
+
+double Median(std::vector<float>* values) {
+  const std::size_t m = values->size();
+  std::nth_element(values->begin(), values->begin() + static_cast<std::ptrdiff_t>(m / 2),
+                   values->end());
+  double median = (*values)[m / 2];
+  if (m % 2 == 0) {
+    median =
+        0.5 * (median + *std::max_element(values->begin(),
+                                          values->begin() + static_cast<std::ptrdiff_t>(m / 2)));
+  }
+  return median;
+}
+
 }  // namespace
 
 Eigen::Isometry3d CameraPose(const Dataset& dataset, int station, int image) {
@@ -215,11 +292,11 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
                                                      station_begin[view.station + 1]);
   };
   // Depth buffers: one per image, built from every point that may colour it.
-  if (options.occlusion_test) {
+  const auto build_depth = [&](std::vector<ImageView>* target) {
     const int radius = options.splat_radius_px;
-    base::ParallelFor(views.size(), 1, options.threads, [&](std::size_t b, std::size_t e) {
+    base::ParallelFor(target->size(), 1, options.threads, [&](std::size_t b, std::size_t e) {
       for (std::size_t v = b; v < e; ++v) {
-        ImageView& view = views[v];
+        ImageView& view = (*target)[v];
         view.depth.assign(static_cast<std::size_t>(calib.width) * calib.height,
                           std::numeric_limits<float>::infinity());
         const auto [first, last] = sources(view);
@@ -240,7 +317,8 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
         }
       }
     });
-  }
+  };
+  if (options.occlusion_test) build_depth(&views);
   // Line-of-sight maps of every station's scanner (for cross-station colouring).
   const bool scan_check = options.cross_station && options.cross_station_scan_check &&
                           options.occlusion_test && dataset.stations.size() > 1;
@@ -255,41 +333,135 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
   const Eigen::Vector2d principal(calib.K(0, 2), calib.K(1, 2));
   const double half_diagonal2 = 0.25 * (static_cast<double>(calib.width) * calib.width +
                                         static_cast<double>(calib.height) * calib.height);
+  // Pixel-level frame faults: dropped before anything is fused.
+  std::vector<std::uint8_t> dropped(views.size(), 0);
+  const auto drop = [&](std::size_t v, const std::string& reason, const std::string& detail) {
+    dropped[v] = 1;
+    const MappingResult::View& at = result.views[v];
+    result.dropped_frames.push_back({at.station, at.image, reason, detail});
+    result.warnings.push_back("thermal frame " + ImageStem(at.station, at.image) + " dropped (" +
+                              reason + "): " + detail);
+  };
+  if (options.screen_frames) {
+    result.frames_checked = views.size();
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      std::string detail;
+      const std::string reason = PixelFault(*views[v].image, &detail);
+      if (!reason.empty()) drop(v, reason, detail);
+    }
+  }
+  // The samples of point i (in station s): every usable view that sees it, in
+  // view order, as sample(v, t, r2).
+  const auto for_each_sample = [&](std::size_t i, std::size_t s, const auto& sample) {
+    int checked_station = -1;  // the last station whose line of sight was checked
+    bool clear = true;
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      if (dropped[v]) continue;
+      const ImageView& view = views[v];
+      const bool own = static_cast<std::size_t>(view.station) == s;
+      if (!options.cross_station && !own) continue;
+      if (scan_check && !own) {
+        if (view.station != checked_station) {  // views are grouped by station
+          checked_station = view.station;
+          clear = range_maps[static_cast<std::size_t>(view.station)].LineOfSight(
+              points_data[i], options.occlusion_tolerance_m);
+        }
+        if (!clear) continue;
+      }
+      Eigen::Vector2d uv;
+      double range = 0;
+      if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;
+      if (options.occlusion_test) {
+        const int pu = static_cast<int>(std::lround(uv.x()));
+        const int pv = static_cast<int>(std::lround(uv.y()));
+        const float depth = view.depth[static_cast<std::size_t>(pv) * calib.width + pu];
+        if (range > depth + options.occlusion_tolerance_m) continue;
+      }
+      const float t = static_cast<float>(Bilinear(*view.image, uv) - offset_k);
+      const double r2 = (uv - principal).squaredNorm() / half_diagonal2;
+      sample(v, t, r2);
+    }
+  };
+  const auto station_of = [&](std::size_t i) {
+    return static_cast<std::size_t>(
+        std::upper_bound(station_begin.begin(), station_begin.end(), i) - station_begin.begin() -
+        1);
+  };
+  // Frames that disagree with the frames they overlap: the median temperature
+  // difference of every pair on common points; the frame with the most
+  // disagreeing pairs is dropped while most of its pairs disagree, and its
+  // pairs leave the count.
+  if (options.screen_frames && views.size() > 2) {
+    std::map<std::size_t, std::vector<float>> pair_diffs;  // key a · views + b, a < b
+    std::vector<std::pair<std::size_t, float>> samples;
+    for (std::size_t i = 0; i < n; i += kOverlapStride) {
+      samples.clear();
+      for_each_sample(i, station_of(i),
+                      [&](std::size_t v, float t, double) { samples.emplace_back(v, t); });
+      for (std::size_t a = 0; a < samples.size(); ++a)
+        for (std::size_t b = a + 1; b < samples.size(); ++b)
+          pair_diffs[samples[a].first * views.size() + samples[b].first].push_back(
+              samples[a].second - samples[b].second);
+    }
+    struct Pair {
+      std::size_t a, b;
+      double median;
+    };
+    std::vector<Pair> pairs;
+    for (auto& [key, d] : pair_diffs) {
+      if (d.size() >= kMinPairSamples)
+        pairs.push_back({key / views.size(), key % views.size(), Median(&d)});
+    }
+    std::vector<std::uint8_t> gone(views.size(), 0);
+    for (;;) {
+      std::vector<int> bad(views.size(), 0), good(views.size(), 0);
+      std::vector<double> worst(views.size(), 0.0);
+      for (const Pair& p : pairs) {
+        if (gone[p.a] || gone[p.b]) continue;
+        const bool disagree = std::abs(p.median) > kDisagreeK;
+        for (const std::size_t v : {p.a, p.b}) {
+          (disagree ? bad : good)[v]++;
+          if (disagree) worst[v] = std::max(worst[v], std::abs(p.median));
+        }
+      }
+      std::size_t pick = views.size();
+      for (std::size_t v = 0; v < views.size(); ++v) {
+        if (bad[v] == 0) continue;
+        if (pick == views.size() || bad[v] > bad[pick] ||
+            (bad[v] == bad[pick] && worst[v] > worst[pick]))
+          pick = v;
+      }
+      if (pick == views.size()) break;
+      if (bad[pick] < 2 || bad[pick] <= good[pick]) {
+        // One disagreeing pair, or a frame most of whose neighbours agree:
+        // which frame is wrong is not known; warn and keep them.
+        for (const Pair& p : pairs) {
+          if (gone[p.a] || gone[p.b] || std::abs(p.median) <= kDisagreeK) continue;
+          const MappingResult::View &va = result.views[p.a], &vb = result.views[p.b];
+          result.warnings.push_back("thermal frames " + ImageStem(va.station, va.image) + " and " +
+                                    ImageStem(vb.station, vb.image) + " disagree by " +
+                                    std::to_string(std::abs(p.median)).substr(0, 5) +
+                                    " K (median) where they overlap; both kept");
+        }
+        break;
+      }
+      gone[pick] = 1;
+      drop(pick, "disagrees",
+           "its temperatures differ from " + std::to_string(bad[pick]) + " of the " +
+               std::to_string(bad[pick] + good[pick]) +
+               " frames it overlaps by more than 3 K in the median (up to " +
+               std::to_string(worst[pick]).substr(0, 5) + " K)");
+    }
+  }
   base::ParallelFor(n, 4096, options.threads, [&](std::size_t begin, std::size_t end) {
-    std::size_t s = static_cast<std::size_t>(
-        std::upper_bound(station_begin.begin(), station_begin.end(), begin) -
-        station_begin.begin() - 1);
+    std::size_t s = station_of(begin);
     for (std::size_t i = begin; i < end; ++i) {
       while (i >= station_begin[s + 1]) ++s;
       double sum_w = 0.0, sum_wt = 0.0, best_r2 = std::numeric_limits<double>::infinity();
       float best_t = 0.0f;
       std::size_t best_view = 0;
       std::uint64_t* point_sources = result.sources.data() + i * result.source_words;
-      int checked_station = -1;  // the last station whose line of sight was checked
-      bool clear = true;
-      for (std::size_t v = 0; v < views.size(); ++v) {
-        const ImageView& view = views[v];
-        const bool own = static_cast<std::size_t>(view.station) == s;
-        if (!options.cross_station && !own) continue;
-        if (scan_check && !own) {
-          if (view.station != checked_station) {  // views are grouped by station
-            checked_station = view.station;
-            clear = range_maps[static_cast<std::size_t>(view.station)].LineOfSight(
-                points_data[i], options.occlusion_tolerance_m);
-          }
-          if (!clear) continue;
-        }
-        Eigen::Vector2d uv;
-        double range = 0;
-        if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;
-        if (options.occlusion_test) {
-          const int pu = static_cast<int>(std::lround(uv.x()));
-          const int pv = static_cast<int>(std::lround(uv.y()));
-          const float depth = view.depth[static_cast<std::size_t>(pv) * calib.width + pu];
-          if (range > depth + options.occlusion_tolerance_m) continue;
-        }
-        const float t = static_cast<float>(Bilinear(*view.image, uv) - offset_k);
-        const double r2 = (uv - principal).squaredNorm() / half_diagonal2;
+      for_each_sample(i, s, [&](std::size_t v, float t, double r2) {
         if (options.fusion == FusionMode::kMostCentral) {
           if (r2 < best_r2) {
             best_r2 = r2;
@@ -302,7 +474,7 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
           sum_wt += w * t;
           point_sources[v / 64] |= std::uint64_t{1} << (v % 64);
         }
-      }
+      });
       if (options.fusion == FusionMode::kMostCentral) {
         if (std::isfinite(best_r2)) {
           cloud.temperature_c[i] = best_t;

@@ -197,32 +197,37 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
     return Fail(kExitBadInput, error);
   }
   core::ThermalCloud cloud;
+  json frame_quality;  // the mapping's frame screening, when known
   if (remap) {
     hw::Dataset data;
     if (!hw::ReadDataset(dataset, &data, &error)) return Fail(kExitBadInput, error);
     if (data.stations.size() != manifest.stations) {
-      return Fail(kExitBadInput, dataset + ": dataset.yaml has " +
-                                     std::to_string(data.stations.size()) +
-                                     " stations but manifest.json says " +
-                                     std::to_string(manifest.stations) + "; " +
-                                     scenarios::ResimulateAdvice(dataset));
+      return Fail(kExitBadInput,
+                  dataset + ": dataset.yaml has " + std::to_string(data.stations.size()) +
+                      " stations but manifest.json says " + std::to_string(manifest.stations) +
+                      "; " + scenarios::ResimulateAdvice(dataset));
     }
     hw::MappingOptions mapping_options;
     mapping_options.threads = static_cast<int>(threads);
     hw::MappingResult mapped = hw::MapThermal(data, mapping_options);
     if (!mapped.ok) return Fail(kExitFailed, "thermal mapping: " + mapped.failure);
+    frame_quality = scenarios::MappingQualityToJson(mapped);
     cloud = std::move(mapped.cloud);
   } else {
     std::vector<std::uint8_t> seen;
     if (!hw::ReadMappedCloud(fs::path(dataset) / "mapped" / "cloud.ply", &cloud, &seen, &error)) {
       return Fail(kExitBadInput, error);
     }
+    const fs::path quality_file = fs::path(dataset) / "mapped" / "quality.json";
+    if (fs::exists(quality_file) &&
+        !scenarios::ReadJsonFile(quality_file, &frame_quality, &error)) {
+      return Fail(kExitBadInput, error);
+    }
     if (cloud.size() != manifest.mapped_points) {
-      return Fail(kExitBadInput, dataset + ": mapped/cloud.ply has " +
-                                     std::to_string(cloud.size()) +
-                                     " points but manifest.json says " +
-                                     std::to_string(manifest.mapped_points) + "; " +
-                                     scenarios::ResimulateAdvice(dataset));
+      return Fail(kExitBadInput,
+                  dataset + ": mapped/cloud.ply has " + std::to_string(cloud.size()) +
+                      " points but manifest.json says " + std::to_string(manifest.mapped_points) +
+                      "; " + scenarios::ResimulateAdvice(dataset));
     }
   }
   core::PipelineOptions options;
@@ -237,6 +242,16 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
   j["variant"] = scenarios::VariantLabel(choice.variant, choice.stages);
   j["dataset"] = dataset;
   j["label_model"] = scenarios::LabelModelRecord(choice.model);
+  if (frame_quality.is_object()) j["quality"]["frames"] = frame_quality;
+  // Every quality finding as a warning line.
+  for (const json* section : {&j["quality"], &frame_quality}) {
+    if (!section->is_object() || !section->contains("warnings")) continue;
+    for (const json& w : section->at("warnings")) {
+      if (w.is_string()) {
+        std::cerr << "thermo: warning: " << dataset << ": " << w.get<std::string>() << "\n";
+      }
+    }
+  }
   if (!scenarios::WriteFileAtomic(result_file, j.dump(2) + "\n", &error)) {
     return Fail(kExitFailed, error);
   }
@@ -249,6 +264,10 @@ int Run(const std::string& dataset, const std::string& out, const std::string& v
     PrintWindows(result);
   }
   std::printf("result: %s\n", result_file.string().c_str());
+  if (!result.ok && result.quality.units != "m") {
+    // A cloud not in metres is bad input, not a failed run.
+    return Fail(kExitBadInput, fs::path(dataset).string() + "/mapped/cloud.ply: " + result.failure);
+  }
   return result.ok ? 0 : kExitFailed;
 }
 
@@ -295,14 +314,12 @@ int Score(const std::string& dataset, const std::string& run_dir) {
   }
   if (mapping.true_c.size() != manifest.truth_points ||
       mapping.mapped_c.size() != manifest.mapped_points) {
-    return Fail(kExitBadInput, dataset + ": truth/labels.bin has " +
-                                   std::to_string(mapping.true_c.size()) +
-                                   " points and mapped/cloud.ply " +
-                                   std::to_string(mapping.mapped_c.size()) +
-                                   " but manifest.json says " +
-                                   std::to_string(manifest.truth_points) + " and " +
-                                   std::to_string(manifest.mapped_points) + "; " +
-                                   scenarios::ResimulateAdvice(dataset));
+    return Fail(kExitBadInput,
+                dataset + ": truth/labels.bin has " + std::to_string(mapping.true_c.size()) +
+                    " points and mapped/cloud.ply " + std::to_string(mapping.mapped_c.size()) +
+                    " but manifest.json says " + std::to_string(manifest.truth_points) + " and " +
+                    std::to_string(manifest.mapped_points) + "; " +
+                    scenarios::ResimulateAdvice(dataset));
   }
   if (truth.room != manifest.name) {
     return Fail(kExitBadInput, dataset + ": truth/ground_truth.json is of room '" + truth.room +

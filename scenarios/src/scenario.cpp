@@ -188,10 +188,73 @@ bool ListNode(Reader* r, const YAML::Node& node, const std::string& key, const s
   return true;
 }
 
+const std::vector<std::string> kUnitNames = {"m", "cm", "mm"};
+constexpr double kUnitMetres[] = {1.0, 0.01, 0.001};
+
+// A list of {station, image} frames under faults.<key>.
+bool ReadFrames(Reader* r, const YAML::Node& node, const std::string& key,
+                std::vector<sim::FrameRef>* frames) {
+  r->Record(node, key);
+  if (!node.IsSequence()) {
+    return r->Fail(
+        node, key,
+        "must be a list of {station: s, image: k} (got " + internal::Describe(node) + ")");
+  }
+  frames->clear();
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string path = key + "[" + std::to_string(i) + "]";
+    const YAML::Node frame = node[i];
+    if (!r->Keys(frame, path, {"station", "image"})) return false;
+    if (!r->Require(frame, path, "station") || !r->Require(frame, path, "image")) return false;
+    sim::FrameRef ref;
+    if (!r->Int(frame["station"], path + ".station", &ref.station) ||
+        !r->Int(frame["image"], path + ".image", &ref.image))
+      return false;
+    frames->push_back(ref);
+  }
+  return true;
+}
+
+bool ReadFaults(Reader* r, const YAML::Node& node, sim::FaultSpec* faults) {
+  if (!r->Keys(node, "faults",
+               {"dead_frames", "constant_frames", "saturated_frames", "outlier_burst",
+                "head_angle_time_shift_s", "units"}))
+    return false;
+  if (node["dead_frames"] &&
+      !ReadFrames(r, node["dead_frames"], "faults.dead_frames", &faults->dead_frames))
+    return false;
+  if (node["constant_frames"] &&
+      !ReadFrames(r, node["constant_frames"], "faults.constant_frames", &faults->constant_frames))
+    return false;
+  if (node["saturated_frames"] && !ReadFrames(r, node["saturated_frames"],
+                                              "faults.saturated_frames", &faults->saturated_frames))
+    return false;
+  if (node["outlier_burst"]) {
+    const YAML::Node burst = node["outlier_burst"];
+    if (!r->Keys(burst, "faults.outlier_burst", {"fraction", "scale"})) return false;
+    if (!r->Require(burst, "faults.outlier_burst", "fraction") ||
+        !r->Require(burst, "faults.outlier_burst", "scale"))
+      return false;
+    if (!r->Number(burst["fraction"], "faults.outlier_burst.fraction", &faults->outlier_fraction) ||
+        !r->Number(burst["scale"], "faults.outlier_burst.scale", &faults->outlier_scale))
+      return false;
+  }
+  if (node["head_angle_time_shift_s"] &&
+      !r->Number(node["head_angle_time_shift_s"], "faults.head_angle_time_shift_s",
+                 &faults->head_angle_time_shift_s))
+    return false;
+  if (node["units"]) {
+    int unit = 0;
+    if (!r->Choice(node["units"], "faults.units", kUnitNames, &unit)) return false;
+    faults->length_unit_m = kUnitMetres[unit];
+  }
+  return true;
+}
+
 bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   if (!r->Keys(root, "",
                {"schema", "name", "seed", "room", "climate", "thermal", "windows", "objects",
-                "outside", "stations", "scanner", "camera", "pose_noise"}))
+                "outside", "stations", "scanner", "camera", "pose_noise", "faults"}))
     return false;
   for (const char* key : {"schema", "name", "room", "climate", "stations"}) {
     if (!r->Require(root, "", key)) return false;
@@ -303,6 +366,8 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
                                             &spec->pose_noise_rotation_deg))
       return false;
   }
+  spec->faults = sim::FaultSpec();
+  if (root["faults"] && !ReadFaults(r, root["faults"], &spec->faults)) return false;
   return true;
 }
 
@@ -379,10 +444,44 @@ class Checker {
     }
     return Scanner() && Camera() &&
            Range("pose_noise.translation_m", s.pose_noise_translation_m, 0, 1) &&
-           Range("pose_noise.rotation_deg", s.pose_noise_rotation_deg, 0, 30);
+           Range("pose_noise.rotation_deg", s.pose_noise_rotation_deg, 0, 30) && Faults();
   }
 
  private:
+  bool Frames(const std::string& key, const std::vector<sim::FrameRef>& frames) {
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const std::string path = key + "[" + std::to_string(i) + "]";
+      const int stations = static_cast<int>(spec_.stations.size());
+      if (frames[i].station < 0 || frames[i].station >= stations) {
+        return Fail(path + ".station", "must be a station index in [0, " +
+                                           std::to_string(stations - 1) + "] (got " +
+                                           std::to_string(frames[i].station) + ")");
+      }
+      const int images = spec_.camera.images_per_turn;
+      if (frames[i].image < 0 || frames[i].image >= images) {
+        return Fail(path + ".image", "must be an image index in [0, " + std::to_string(images - 1) +
+                                         "] (camera.images_per_turn is " + std::to_string(images) +
+                                         "; got " + std::to_string(frames[i].image) + ")");
+      }
+    }
+    return true;
+  }
+
+  bool Faults() {
+    const sim::FaultSpec& f = spec_.faults;
+    if (!Frames("faults.dead_frames", f.dead_frames) ||
+        !Frames("faults.constant_frames", f.constant_frames) ||
+        !Frames("faults.saturated_frames", f.saturated_frames))
+      return false;
+    if (!Range("faults.outlier_burst.fraction", f.outlier_fraction, 0, 0.5) ||
+        !Range("faults.outlier_burst.scale", f.outlier_scale, 1, 1000) ||
+        !Range("faults.head_angle_time_shift_s", f.head_angle_time_shift_s, -10, 10))
+      return false;
+    if (f.length_unit_m != 1.0 && f.length_unit_m != 0.01 && f.length_unit_m != 0.001)
+      return Fail("faults.units", "must be m, cm or mm");
+    return true;
+  }
+
   bool Window(std::size_t i, std::set<std::string>* ids) {
     const sim::WindowSpec& w = spec_.windows[i];
     const std::string path = "windows[" + std::to_string(i) + "]";
@@ -812,6 +911,29 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec) {
   write_map("camera", fields);
   out << "pose_noise: {translation_m: " << FormatDouble(spec.pose_noise_translation_m)
       << ", rotation_deg: " << FormatDouble(spec.pose_noise_rotation_deg) << "}\n";
+  const sim::FaultSpec& f = spec.faults;
+  if (f.Any()) {
+    out << "faults:\n";
+    const auto frames = [&out](const char* key, const std::vector<sim::FrameRef>& list) {
+      if (list.empty()) return;
+      out << "  " << key << ":\n";
+      for (const sim::FrameRef& ref : list)
+        out << "    - {station: " << ref.station << ", image: " << ref.image << "}\n";
+    };
+    frames("dead_frames", f.dead_frames);
+    frames("constant_frames", f.constant_frames);
+    frames("saturated_frames", f.saturated_frames);
+    if (f.outlier_fraction > 0) {
+      out << "  outlier_burst: {fraction: " << FormatDouble(f.outlier_fraction)
+          << ", scale: " << FormatDouble(f.outlier_scale) << "}\n";
+    }
+    if (f.head_angle_time_shift_s != 0) {
+      out << "  head_angle_time_shift_s: " << FormatDouble(f.head_angle_time_shift_s) << "\n";
+    }
+    if (f.length_unit_m != 1.0) {
+      out << "  units: " << (f.length_unit_m == 0.01 ? "cm" : "mm") << "\n";
+    }
+  }
   return out.str();
 }
 

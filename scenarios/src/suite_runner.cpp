@@ -10,16 +10,17 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <vector>
 
 #include "thermo/base/parallel.h"
 #include "thermo/hw/dataset.h"
-#include "thermo/scenarios/dataset_folder.h"
 #include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/breakdown.h"
+#include "thermo/scenarios/dataset_folder.h"
 #include "thermo/scenarios/label_model_file.h"
 #include "thermo/scenarios/memory_budget.h"
 #include "thermo/scenarios/plots.h"
@@ -210,6 +211,15 @@ json PipelineResultToJson(const core::PipelineResult& result) {
                        {"labeled", w.labeled}});
   }
   j["windows"] = windows;
+  const core::CloudQuality& q = result.quality;
+  j["quality"] = {{"cloud",
+                   {{"checked", q.checked},
+                    {"points", q.points},
+                    {"robust_extent", {q.robust_extent[0], q.robust_extent[1], q.robust_extent[2]}},
+                    {"units", q.units},
+                    {"range_outliers", q.range_outliers},
+                    {"outlier_distance_m", q.outlier_distance}}},
+                  {"warnings", q.warnings}};
   json timings = json::array();
   for (const core::StageTiming& t : result.timings) {
     timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
@@ -351,9 +361,26 @@ bool WriteSimulatedRoom(const SimulatedRoom& room, const fs::path& dir, bool ove
                                 staging / "mapped" / "cloud.ply", part_error) &&
            WriteGroundTruth(room.truth, staging / "truth" / "ground_truth.json", part_error) &&
            hw::simbackend::WritePointTruth(room.recording.truth, staging / "truth" / "labels.bin",
-                                           part_error);
+                                           part_error) &&
+           WriteFileAtomic(staging / "mapped" / "quality.json",
+                           MappingQualityToJson(room.mapping).dump(2) + "\n", part_error);
   };
   return WriteDatasetAtomically(dir, overwrite, write_parts, std::move(manifest), error);
+}
+
+json MappingQualityToJson(const hw::MappingResult& mapping) {
+  json dropped = json::array();
+  std::map<std::string, std::size_t> counts = {
+      {"dead", 0}, {"constant", 0}, {"saturated", 0}, {"disagrees", 0}};
+  for (const hw::DroppedFrame& f : mapping.dropped_frames) {
+    dropped.push_back(
+        {{"station", f.station}, {"image", f.image}, {"reason", f.reason}, {"detail", f.detail}});
+    ++counts[f.reason];
+  }
+  json j = {
+      {"checked", mapping.frames_checked}, {"dropped", dropped}, {"warnings", mapping.warnings}};
+  for (const auto& [reason, count] : counts) j[reason] = count;
+  return j;
 }
 
 MappingTruth MappingTruthOf(const SimulatedRoom& room) {

@@ -52,3 +52,12 @@ thermo_cli_test(cli_bad_input_test SOURCES cli_bad_input_test.cpp LABELS unit TI
 # Atomic dataset folders: mixed folders refused by run and score, a killed
 # simulate --force leaves a complete dataset, stale staging folders (seconds).
 thermo_cli_test(dataset_atomic_test SOURCES dataset_atomic_test.cpp LABELS unit TIMEOUT 300)
+# The faults suite (scenarios/suites/faults.yaml): every fault room recovered
+# (same labels as its clean twin) or refused with a message, never silently
+# different; clean twins without warnings (label `slow`: about 15 minutes).
+# The head-angle time shift is not detected yet: --known-silent reports it.
+add_test(NAME faults_suite
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/faults/faults_check.py --thermo $<TARGET_FILE:thermo>
+          --out ${PROJECT_BINARY_DIR}/test_out/faults
+          --known-silent head_angle_shift_small,head_angle_shift_large)
+set_tests_properties(faults_suite PROPERTIES LABELS slow TIMEOUT 5400)

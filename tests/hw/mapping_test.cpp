@@ -8,8 +8,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <opencv2/calib3d.hpp>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "test_util.h"
 #include "thermo/hw/camera_projection.h"
@@ -315,6 +318,53 @@ TEST_F(SyntheticMapping, WritesMappedFolder) {
       EXPECT_TRUE(std::isnan(points[i].temperature_c));
     }
   }
+}
+
+}  // namespace
+}  // namespace thermo::hw
+
+namespace thermo::hw {
+namespace {
+
+// Fills a frame's raw values and their decoded temperatures.
+void SetRaw(ThermalImage* image,
+            const std::function<std::uint16_t(std::size_t, std::uint16_t)>& f) {
+  for (std::size_t i = 0; i < image->raw.size(); ++i) {
+    image->raw[i] = f(i, image->raw[i]);
+    image->celsius[i] = DecodeOptrisRaw(image->raw[i]);
+  }
+}
+
+TEST_F(SyntheticMapping, FaultyFramesAreDroppedAndHealthyFramesKept) {
+  const MappingResult clean = MapThermal(*dataset_, MappingOptions());
+  ASSERT_TRUE(clean.ok) << clean.failure;
+  EXPECT_EQ(clean.frames_checked, clean.views.size());
+  EXPECT_TRUE(clean.dropped_frames.empty()) << clean.dropped_frames.front().reason;
+  Dataset faulty = *dataset_;
+  SetRaw(&faulty.stations[0].images[2], [](std::size_t, std::uint16_t) { return 0; });
+  SetRaw(&faulty.stations[0].images[4], [](std::size_t, std::uint16_t) { return 1200; });
+  SetRaw(&faulty.stations[1].images[3],
+         [](std::size_t i, std::uint16_t v) { return i % 3 == 0 ? std::uint16_t{65535} : v; });
+  const MappingResult result = MapThermal(faulty, MappingOptions());
+  ASSERT_TRUE(result.ok) << result.failure;
+  std::vector<std::string> found;
+  for (const DroppedFrame& f : result.dropped_frames)
+    found.push_back(std::to_string(f.station) + "/" + std::to_string(f.image) + " " + f.reason);
+  EXPECT_EQ(found, (std::vector<std::string>{"0/2 dead", "0/4 constant", "1/3 saturated"}));
+  EXPECT_EQ(result.warnings.size(), 3u);
+  // No point keeps a temperature from a dropped frame.
+  for (std::size_t i = 0; i < result.cloud.size(); ++i) {
+    for (const std::size_t v : {std::size_t{2}, std::size_t{4}})
+      EXPECT_FALSE(result.ColouredBy(i, v));
+  }
+  // Without screening the dead frame's −100 °C reaches the cloud.
+  MappingOptions unscreened;
+  unscreened.screen_frames = false;
+  const MappingResult raw = MapThermal(faulty, unscreened);
+  float coldest = 0.0f;
+  for (const float t : raw.cloud.temperature_c)
+    if (std::isfinite(t)) coldest = std::min(coldest, t);
+  EXPECT_LT(coldest, -50.0f);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <regex>
 
@@ -352,6 +353,42 @@ TEST(ScenarioTest, EveryHandWrittenRoomLoadsAndValidates) {
     ++count;
   }
   EXPECT_GE(count, 14);
+}
+
+TEST(ScenarioTest, FaultsParseValidateWithLinesAndRoundTrip) {
+  const std::string faults =
+      "faults:\n"
+      "  dead_frames: [{station: 0, image: 1}]\n"
+      "  constant_frames: [{station: 0, image: 2}]\n"
+      "  saturated_frames: [{station: 0, image: 3}]\n"
+      "  outlier_burst: {fraction: 0.02, scale: 100}\n"
+      "  head_angle_time_shift_s: 0.5\n"
+      "  units: mm\n";
+  sim::RoomSpec spec;
+  std::string error;
+  ASSERT_TRUE(ParseScenario(kValid + faults, "test.yaml", &spec, &error)) << error;
+  const sim::FaultSpec& f = spec.faults;
+  ASSERT_EQ(f.dead_frames.size(), 1u);
+  EXPECT_EQ(f.dead_frames[0].image, 1);
+  EXPECT_EQ(f.constant_frames[0].image, 2);
+  EXPECT_EQ(f.saturated_frames[0].image, 3);
+  EXPECT_EQ(f.outlier_fraction, 0.02);
+  EXPECT_EQ(f.outlier_scale, 100.0);
+  EXPECT_EQ(f.head_angle_time_shift_s, 0.5);
+  EXPECT_EQ(f.length_unit_m, 0.001);
+  sim::RoomSpec again;
+  ASSERT_TRUE(ParseScenario(ScenarioToYaml(spec), "again.yaml", &again, &error)) << error;
+  EXPECT_EQ(ScenarioToYaml(again), ScenarioToYaml(spec));
+  EXPECT_EQ(again.faults.dead_frames.size(), 1u);
+  EXPECT_EQ(again.faults.length_unit_m, 0.001);
+  // Errors name the line of the faulty key.
+  const int line = static_cast<int>(std::count(kValid.begin(), kValid.end(), '\n')) + 2;
+  ExpectError(kValid + "faults:\n  dead_frames: [{station: 5, image: 0}]\n", line,
+              {"faults.dead_frames[0].station", "station index"});
+  ExpectError(kValid + "faults:\n  units: km\n", line, {"faults.units", "m, cm, mm"});
+  ExpectError(kValid + "faults:\n  outlier_burst: {fraction: 0.9, scale: 100}\n", line,
+              {"faults.outlier_burst.fraction", "[0, 0.5]"});
+  ExpectError(kValid + "faults:\n  dead_frame: []\n", line, {"faults.dead_frame", "dead_frames"});
 }
 
 }  // namespace

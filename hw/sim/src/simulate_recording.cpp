@@ -62,6 +62,7 @@ SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed
       truth[i].temperature_c = static_cast<float>(world.TemperatureAt(surface, p_world));
     }
     recording.truth.push_back(std::move(truth));
+    InjectSensorFaults(spec.faults, s, seed, &acquired.station);
     dataset.stations.push_back(std::move(acquired.station));
   }
   return recording;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "thermo/core/cloud_quality.h"
 #include "thermo/core/thermal_cloud.h"
 
 namespace thermo::core {
@@ -134,6 +135,8 @@ struct PipelineResult {
   // sign and the room's wall-to-frame contrast).
   double frame_sign = 1.0;
   double frame_scale_k = 1.0;
+  // The plausibility checks of the input cloud (cloud_quality.h).
+  CloudQuality quality;
 };
 
 // Runs every stage in order. Never throws for bad input: an empty cloud, NaN

@@ -43,12 +43,34 @@ struct MappingOptions {
   // the line of sight is blocked.
   bool cross_station_scan_check = true;
   double min_depth_m = 0.05;  // points closer to the camera than this are ignored
-  int threads = 0;            // 0: std::thread::hardware_concurrency(); results never depend on it
+  // Drop faulty frames before fusion (MapThermal): dead, constant and
+  // saturated frames, and frames whose temperatures disagree with the frames
+  // they overlap.
+  bool screen_frames = true;
+  int threads = 0;  // 0: std::thread::hardware_concurrency(); results never depend on it
+};
+
+// A frame that mapping dropped, and why: "dead" (more than 1 % of its pixels
+// raw 0), "constant" (all pixels within 2 raw counts), "saturated" (2 % or
+// more of its pixels at one value, its maximum) or "disagrees" (its
+// temperatures differ from those of the frames it overlaps by more than 3 K
+// in the median, for most of those frames).
+struct DroppedFrame {
+  int station = 0;
+  int image = 0;
+  std::string reason;
+  std::string detail;  // the measured statistic, in words
 };
 
 struct MappingResult {
   bool ok = false;
   std::string failure;
+  // Frame screening (MappingOptions::screen_frames): frames examined, frames
+  // dropped, and warnings (also pairs of frames that disagree where it cannot
+  // tell which one is wrong; those are kept).
+  std::size_t frames_checked = 0;
+  std::vector<DroppedFrame> dropped_frames;
+  std::vector<std::string> warnings;
   core::ThermalCloud cloud;
   std::vector<std::uint8_t> seen;  // 1 where at least one image coloured the point
   // Which images coloured each point (for scoring occlusion).

@@ -48,6 +48,12 @@ nlohmann::json PipelineResultToJson(const core::PipelineResult& result);
 bool PipelineResultFromJson(const nlohmann::json& json, core::PipelineResult* result,
                             std::string* error);
 
+// The frame screening of a thermal mapping (hw::MappingResult): frames
+// checked, dropped frames with reason and detail, counts per reason, and
+// warnings. `thermo simulate` writes it to mapped/quality.json; `thermo run`
+// reports it in result.json under quality.frames.
+nlohmann::json MappingQualityToJson(const hw::MappingResult& mapping);
+
 // Everything the simulator produced for one room, in memory.
 struct SimulatedRoom {
   hw::simbackend::SimulatedRecording recording;

@@ -94,6 +94,29 @@ struct CameraSpec {
   bool noise = true;
 };
 
+// One thermal frame of the recording: image `image` of station `station`.
+struct FrameRef {
+  int station = 0;
+  int image = 0;
+};
+
+// Sensor faults of the recording (scenario key `faults`). The simulated
+// back-end injects them into what the devices deliver; the world and the
+// ground truth are the same as without them.
+struct FaultSpec {
+  std::vector<FrameRef> dead_frames;       // every pixel raw 0 (shutter / NUC dropout)
+  std::vector<FrameRef> constant_frames;   // every pixel the frame's median (frozen frame)
+  std::vector<FrameRef> saturated_frames;  // a glare disc over a third of the frame at full scale
+  double outlier_fraction = 0.0;           // share of scan points pushed outward …
+  double outlier_scale = 1.0;              // … to this many times their range
+  double head_angle_time_shift_s = 0.0;    // head angles recorded this late (+) or early (−)
+  double length_unit_m = 1.0;  // scan coordinates in this unit: 1, 0.01 (cm), 0.001 (mm)
+  bool Any() const {
+    return !dead_frames.empty() || !constant_frames.empty() || !saturated_frames.empty() ||
+           outlier_fraction > 0 || head_angle_time_shift_s != 0 || length_unit_m != 1.0;
+  }
+};
+
 struct RoomSpec {
   std::string name;
   std::uint64_t seed = 0;
@@ -113,6 +136,7 @@ struct RoomSpec {
   CameraSpec camera;
   double pose_noise_translation_m = 0.0;
   double pose_noise_rotation_deg = 0.0;
+  FaultSpec faults;
 };
 
 }  // namespace thermo::sim

@@ -53,6 +53,16 @@ struct SimulatedRecording {
 // cores); the recording depends only on the world and seed, never on them.
 SimulatedRecording SimulateRecording(const sim::World& world, std::uint64_t seed, int threads = 0);
 
+// Injects the recording faults of `faults` (sim::FaultSpec) into station
+// `station` as its devices delivered it: dead, constant and saturated frames,
+// scan points pushed outward (chosen by DeriveSeed(seed, 11, station)), head
+// angles read head_angle_time_shift_s late along the head's motion between
+// frames, and scan coordinates in another length unit. SimulateRecording calls
+// it after the station's truth is taken, so the truth is that of the fault-free
+// recording. Deterministic.
+void InjectSensorFaults(const sim::FaultSpec& faults, int station, std::uint64_t seed,
+                        StationData* data);
+
 // ---- The simulated devices, used by SimulateRecording. ----
 
 // Devices of one station over a world at the station's true pose. The scanner
