@@ -367,5 +367,30 @@ TEST_F(SyntheticMapping, FaultyFramesAreDroppedAndHealthyFramesKept) {
   EXPECT_LT(coldest, -50.0f);
 }
 
+// A frame 10 K warmer than the frames it overlaps (a camera that lost its
+// offset) disagrees with them: dropped when it overlaps two or more frames,
+// else (one overlapping frame: which one is wrong is unknown) both are kept
+// with a warning naming it. Never another frame dropped.
+TEST_F(SyntheticMapping, FrameThatDisagreesWithItsNeighboursIsDroppedOrWarned) {
+  int dropped = 0;
+  for (std::size_t k = 0; k < dataset_->stations[0].images.size(); ++k) {
+    Dataset trial = *dataset_;
+    SetRaw(&trial.stations[0].images[k],
+           [](std::size_t, std::uint16_t v) { return static_cast<std::uint16_t>(v + 100); });
+    const MappingResult result = MapThermal(trial, MappingOptions());
+    ASSERT_TRUE(result.ok) << result.failure;
+    for (const DroppedFrame& f : result.dropped_frames) {
+      EXPECT_EQ(f.reason, "disagrees");
+      EXPECT_EQ(f.station, 0);
+      EXPECT_EQ(f.image, static_cast<int>(k));
+      ++dropped;
+    }
+    const std::string stem = ImageStem(0, static_cast<int>(k));
+    ASSERT_EQ(result.warnings.size(), 1u) << k;
+    EXPECT_NE(result.warnings[0].find(stem), std::string::npos) << result.warnings[0];
+  }
+  EXPECT_GE(dropped, 1);
+}
+
 }  // namespace
 }  // namespace thermo::hw
