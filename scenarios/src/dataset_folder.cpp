@@ -296,7 +296,7 @@ bool WriteDatasetAtomically(const fs::path& target, bool replace,
     fs::remove_all(aside, ec);
     return true;
   }
-  // The staging name now holds the old dataset.
+  // After the exchange the staging name holds the old dataset.
   KillPoint("swap");
   fs::remove_all(staging, ec);
   return true;
