@@ -19,7 +19,7 @@ namespace thermo::scenarios {
 
 // Version of the room record layout; a record written with another version is
 // never kept (bump it whenever the record or the scoring that fills it changes).
-inline constexpr int kRoomRecordVersion = 7;
+inline constexpr int kRoomRecordVersion = 8;
 
 // 64-bit FNV-1a of `text` as 16 lowercase hex digits. Deterministic across
 // runs, machines and thread counts.
