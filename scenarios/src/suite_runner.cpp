@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/breakdown.h"
+#include "thermo/scenarios/dataset_folder.h"
 #include "thermo/scenarios/label_model_file.h"
 #include "thermo/scenarios/memory_budget.h"
 #include "thermo/scenarios/plots.h"
@@ -213,6 +215,15 @@ json PipelineResultToJson(const core::PipelineResult& result) {
                        {"labeled", w.labeled}});
   }
   j["windows"] = windows;
+  const core::CloudQuality& q = result.quality;
+  j["quality"] = {{"cloud",
+                   {{"checked", q.checked},
+                    {"points", q.points},
+                    {"robust_extent", {q.robust_extent[0], q.robust_extent[1], q.robust_extent[2]}},
+                    {"units", q.units},
+                    {"range_outliers", q.range_outliers},
+                    {"outlier_distance_m", q.outlier_distance}}},
+                  {"warnings", q.warnings}};
   json timings = json::array();
   for (const core::StageTiming& t : result.timings) {
     timings.push_back({{"stage", t.stage}, {"seconds", t.seconds}});
@@ -331,22 +342,53 @@ SimulatedRoom SimulateRoom(const sim::RoomSpec& spec, int threads) {
 
 bool WriteSimulatedRoom(const SimulatedRoom& room, const fs::path& dir, bool overwrite,
                         std::string* error) {
-  if (!hw::WriteDataset(room.recording.dataset, dir, overwrite, error)) return false;
-  std::error_code ec;
-  fs::create_directories(dir / "mapped", ec);
-  fs::create_directories(dir / "truth", ec);
-  if (ec) {
-    *error = (dir / "truth").string() + ": cannot create folder: " + ec.message();
-    return false;
-  }
   if (!room.mapping.ok) {
     *error = "thermal mapping failed: " + room.mapping.failure;
     return false;
   }
-  return hw::WriteMappedCloud(room.mapping.cloud, room.mapping.seen, dir / "mapped" / "cloud.ply",
-                              error) &&
-         WriteGroundTruth(room.truth, dir / "truth" / "ground_truth.json", error) &&
-         hw::simbackend::WritePointTruth(room.recording.truth, dir / "truth" / "labels.bin", error);
+  DatasetManifest manifest;
+  manifest.name = room.recording.dataset.name;
+  manifest.seed = room.recording.dataset.seed;
+  manifest.stations = room.recording.dataset.stations.size();
+  for (const auto& station : room.recording.dataset.stations) {
+    manifest.scan_points += station.scan.points_scanner.size();
+    manifest.thermal_images += station.images.size();
+  }
+  manifest.mapped_points = room.mapping.cloud.size();
+  for (const auto& station : room.recording.truth) manifest.truth_points += station.size();
+  const auto write_parts = [&room](const fs::path& staging, std::string* part_error) {
+    if (!hw::WriteDataset(room.recording.dataset, staging, true, part_error)) return false;
+    std::error_code ec;
+    fs::create_directories(staging / "mapped", ec);
+    fs::create_directories(staging / "truth", ec);
+    if (ec) {
+      *part_error = (staging / "truth").string() + ": cannot create folder: " + ec.message();
+      return false;
+    }
+    return hw::WriteMappedCloud(room.mapping.cloud, room.mapping.seen,
+                                staging / "mapped" / "cloud.ply", part_error) &&
+           WriteGroundTruth(room.truth, staging / "truth" / "ground_truth.json", part_error) &&
+           hw::simbackend::WritePointTruth(room.recording.truth, staging / "truth" / "labels.bin",
+                                           part_error) &&
+           WriteFileAtomic(staging / "mapped" / "quality.json",
+                           MappingQualityToJson(room.mapping).dump(2) + "\n", part_error);
+  };
+  return WriteDatasetAtomically(dir, overwrite, write_parts, std::move(manifest), error);
+}
+
+json MappingQualityToJson(const hw::MappingResult& mapping) {
+  json dropped = json::array();
+  std::map<std::string, std::size_t> counts = {
+      {"dead", 0}, {"constant", 0}, {"saturated", 0}, {"disagrees", 0}};
+  for (const hw::DroppedFrame& f : mapping.dropped_frames) {
+    dropped.push_back(
+        {{"station", f.station}, {"image", f.image}, {"reason", f.reason}, {"detail", f.detail}});
+    ++counts[f.reason];
+  }
+  json j = {
+      {"checked", mapping.frames_checked}, {"dropped", dropped}, {"warnings", mapping.warnings}};
+  for (const auto& [reason, count] : counts) j[reason] = count;
+  return j;
 }
 
 MappingTruth MappingTruthOf(const SimulatedRoom& room) {
