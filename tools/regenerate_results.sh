@@ -84,6 +84,9 @@ run_suite() {  # run_suite SUITE VARIANT [STAGE]
     --threads "$threads" --no-progress --force --sim-cache "$OUT/sim-cache/$suite" \
     >"$OUT/$suite-$name.log" 2>&1 ||
     { tail -n 40 "$OUT/$suite-$name.log" >&2; exit 1; }
+  # The variants' summaries are committed; the stage swaps of the ablation
+  # are committed only as results/ablation.md.
+  [ -n "$stage" ] && return 0
   mkdir -p "results/suites/$suite/$name"
   cp "$out/summary.json" "$out/summary.md" "results/suites/$suite/$name/"
 }
@@ -105,26 +108,51 @@ log "fit train_flow -> test"
   --out "$OUT/fit-flow" --threads "$threads"
 cp "$OUT/fit-flow/fit.md" results/cross_family/
 
-# 4. Paper baseline: per-room failure reasons on dev; with --ablation the
-#    stage ablation on dev (each detection stage swapped one at a time both
-#    ways, and the labelers), about 4 minutes per run on 2 cores.
+# 4. Paper baseline: per-room failure reasons on dev, one reason per window it
+#    misses (rooms without clutter, walls right), and with --ablation the stage
+#    ablation on dev and test (each detection stage swapped one at a time both
+#    ways, and the labelers; every run reads its suite's simulations from the
+#    cache, about 2 minutes per run on 2 cores).
 python3 tools/analysis/paper_failures.py "$OUT/regression-paper" >results/paper_failures.md
+{
+  echo "# Paper variant: why it misses windows (dev)"
+  echo
+  echo "Written by \`tools/regenerate_results.sh\` on $(hostname) ($(nproc) cores), $(date -u +%F):"
+  echo "\`python3 tools/analysis/paper_windows.py\` on the regression (dev) runs of the paper and"
+  echo "robust variants; the reasons are defined in the script's header."
+  echo
+  /usr/bin/python3 tools/analysis/paper_windows.py "$OUT/regression-paper" \
+    "$OUT/sim-cache/regression" "$OUT/regression-robust"
+} >results/paper_windows.md
 if [ "$ablation" = 1 ]; then
-  rows=(robust="$OUT/regression-robust" paper="$OUT/regression-paper"
-        paper-literal="$OUT/regression-paper-literal")
-  for stage in walls wall_filter threshold clustering window_rect; do
-    run_suite regression robust "$stage=paper"
-    run_suite regression paper "$stage=robust"
-    rows+=("robust, $stage paper=$OUT/regression-$stage-paper"
-           "paper, $stage robust=$OUT/regression-$stage-robust")
-  done
-  for labeler in paper paper-fitted; do
-    run_suite regression robust "labeling=$labeler"
-    rows+=("robust, labeling $labeler=$OUT/regression-labeling-$labeler")
-  done
-  run_suite regression paper "labeling=robust"
-  rows+=("paper, labeling robust=$OUT/regression-labeling-robust")
-  python3 tools/analysis/ablation.py "${rows[@]}" >results/ablation.md
+  {
+    echo "# Stage ablation of the paper baseline"
+    echo
+    echo "Written by \`tools/regenerate_results.sh --ablation\` on $(hostname) ($(nproc) cores),"
+    echo "$(date -u +%F). Each detection stage swapped one at a time both ways (robust pipeline"
+    echo "with one paper stage, paper pipeline with one robust stage), and the labelers."
+    echo "Intervals are 95 % Wilson; \"recall, no clutter\" counts the windows of rooms"
+    echo "without the clutter feature. dev selects, test only reports."
+    for s in regression test; do
+      [ "$s" = regression ] || run_suite "$s" paper-literal
+      rows=(robust="$OUT/$s-robust" paper="$OUT/$s-paper" paper-literal="$OUT/$s-paper-literal")
+      for stage in walls wall_filter threshold clustering window_rect; do
+        run_suite "$s" robust "$stage=paper"
+        run_suite "$s" paper "$stage=robust"
+        rows+=("robust, $stage paper=$OUT/$s-$stage-paper" "paper, $stage robust=$OUT/$s-$stage-robust")
+      done
+      for labeler in paper paper-fitted; do
+        run_suite "$s" robust "labeling=$labeler"
+        rows+=("robust, labeling $labeler=$OUT/$s-labeling-$labeler")
+      done
+      run_suite "$s" paper "labeling=robust"
+      rows+=("paper, labeling robust=$OUT/$s-labeling-robust")
+      echo
+      echo "## $([ "$s" = regression ] && echo "dev (regression)" || echo "test (reporting only)")"
+      echo
+      python3 tools/analysis/ablation.py "${rows[@]}"
+    done
+  } >results/ablation.md
 fi
 
 # 5. The cross-suite table.
