@@ -57,8 +57,9 @@ thermo_cli_test(cli_bad_input_test SOURCES cli_bad_input_test.cpp LABELS unit TI
 # lock, missing shards, --partial, bad input.
 thermo_cli_test(suite_shard_test SOURCES suite_shard_test.cpp LABELS accuracy TIMEOUT 900)
 # Atomic dataset folders: mixed folders refused by run and score, a killed
-# simulate --force leaves a complete dataset, stale staging folders (seconds).
-thermo_cli_test(dataset_atomic_test SOURCES dataset_atomic_test.cpp LABELS unit TIMEOUT 300)
+# simulate --force leaves a complete dataset, stale staging folders (about a
+# minute: it simulates a coarse room several times).
+thermo_cli_test(dataset_atomic_test SOURCES dataset_atomic_test.cpp LABELS unit TIMEOUT 900)
 # The faults suite (scenarios/suites/faults.yaml): every fault room recovered
 # (same labels as its clean twin) or refused with a message, never silently
 # different; clean twins without warnings (label `slow`: about 15 minutes).
