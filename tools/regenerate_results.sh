@@ -128,11 +128,13 @@ if [ "$ablation" = 1 ]; then
   {
     echo "# Stage ablation of the paper baseline"
     echo
-    echo "Written by \`tools/regenerate_results.sh --ablation\` on $(hostname) ($(nproc) cores),"
-    echo "$(date -u +%F). Each detection stage swapped one at a time both ways (robust pipeline"
-    echo "with one paper stage, paper pipeline with one robust stage), and the labelers."
-    echo "Intervals are 95 % Wilson; \"recall, no clutter\" counts the windows of rooms"
-    echo "without the clutter feature. dev selects, test only reports."
+    echo "Measured on $(hostname) ($(nproc) cores, Debian 12), $(date -u +%F), with the runs"
+    echo "\`tools/regenerate_results.sh --ablation\` makes and writes this file from:"
+    echo "\`thermo suite scenarios/suites/SUITE.yaml --variant V [--stage STAGE=VARIANT] --sim-cache …\`"
+    echo "(all runs of a suite share its simulations). Each detection stage swapped one at a"
+    echo "time both ways (robust pipeline with one paper stage, paper pipeline with one robust"
+    echo "stage), and the labelers. Intervals are 95 % Wilson; \"recall, no clutter\" counts"
+    echo "the windows of rooms without the clutter feature. dev selects, test only reports."
     for s in regression test; do
       [ "$s" = regression ] || run_suite "$s" paper-literal
       rows=(robust="$OUT/$s-robust" paper="$OUT/$s-paper" paper-literal="$OUT/$s-paper-literal")
