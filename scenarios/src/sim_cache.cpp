@@ -7,15 +7,10 @@
 //   on_window (uint8). An empty array means "not known" (MappingTruth).
 #include "thermo/scenarios/sim_cache.h"
 
-#include <signal.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <system_error>
 #include <vector>
@@ -24,6 +19,7 @@
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
+#include "thermo/scenarios/suite_shards.h"
 
 namespace thermo::scenarios {
 
@@ -33,7 +29,6 @@ namespace {
 
 constexpr char kMagic[] = "thermo-mapping-truth/1\n";
 constexpr std::size_t kMagicSize = sizeof(kMagic) - 1;
-constexpr char kTemporaryTag[] = ".tmp-";
 
 template <typename T>
 void WriteArray(std::ofstream& out, const std::vector<T>& values) {
@@ -98,40 +93,12 @@ bool ReadMappingTruth(const fs::path& file, MappingTruth* truth, std::string* wh
   return true;
 }
 
-// True when `name` is a temporary folder of `entry_name` whose writer (pid on
-// this host) has exited.
-bool StaleTemporary(const std::string& name, const std::string& entry_name,
-                    const std::string& host) {
-  const std::string prefix = entry_name + kTemporaryTag + host + "-";
-  if (name.compare(0, prefix.size(), prefix) != 0) return false;
-  const std::string rest = name.substr(prefix.size());
-  const std::size_t dash = rest.find('-');
-  if (dash == std::string::npos || dash == 0) return false;
-  long pid = 0;
-  try {
-    pid = std::stol(rest.substr(0, dash));
-  } catch (const std::exception&) {
-    return false;
-  }
-  return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
-}
-
 // The first line of entry/key; empty when there is none.
 std::string StoredKey(const fs::path& entry) {
   std::ifstream in(entry / "key");
   std::string stored;
   std::getline(in, stored);
   return stored;
-}
-
-std::string HostName() {
-  char buf[256] = {};
-  if (::gethostname(buf, sizeof buf - 1) != 0) return "host";
-  std::string name(buf);
-  for (char& c : name) {
-    if (c == '/' || c == '-') c = '_';
-  }
-  return name.empty() ? "host" : name;
 }
 
 // Removes the entries "<room>-<16 hex>" of the room of `entry_name` other
@@ -206,19 +173,17 @@ bool WriteCachedRoom(const fs::path& entry, const std::string& key, const Cached
     *error = parent.string() + ": cannot create folder: " + ec.message();
     return false;
   }
-  const std::string host = HostName();
   const std::string entry_name = entry.filename().string();
-  // Temporaries of this entry left by killed runs on this host.
+  // Temporaries of this entry left by killed runs on this host (suite_shards.h).
   for (const auto& item : fs::directory_iterator(parent, ec)) {
-    if (StaleTemporary(item.path().filename().string(), entry_name, host)) {
+    const std::string name = item.path().filename().string();
+    if (name.compare(0, entry_name.size() + 5, entry_name + ".tmp.") == 0 &&
+        IsStaleTemporary(name)) {
       std::error_code ignored;
       fs::remove_all(item.path(), ignored);
     }
   }
-  std::random_device device;
-  const fs::path tmp = parent / (entry_name + kTemporaryTag + host + "-" +
-                                 std::to_string(::getpid()) + "-" + std::to_string(device()));
-  fs::remove_all(tmp, ec);
+  const fs::path tmp = TemporaryPath(entry);
   fs::create_directories(tmp, ec);
   if (ec) {
     *error = tmp.string() + ": cannot create folder: " + ec.message();
@@ -246,7 +211,7 @@ bool WriteCachedRoom(const fs::path& entry, const std::string& key, const Cached
   // Whatever is at `entry` (another key, or a damaged entry of this key) is
   // moved aside in one rename and deleted after the new entry is in place,
   // so a reader finds a complete entry or none.
-  const fs::path aside = fs::path(tmp.string() + "-old");
+  const fs::path aside = TemporaryPath(entry);
   fs::rename(entry, aside, ec);
   ec.clear();
   fs::rename(tmp, entry, ec);

@@ -414,11 +414,7 @@ MappingTruth MappingTruthOf(const SimulatedRoom& room) {
 bool WriteFileAtomic(const fs::path& file, const std::string& text, std::string* error) {
   std::error_code ec;
   if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
-  // Unique per host, process and call: shards on several hosts of a network
-  // file system, and threads of one process, never share a temporary.
-  static std::atomic<std::uint64_t> counter{0};
-  const fs::path tmp =
-      file.string() + ".tmp." + TemporaryTag() + "." + std::to_string(counter.fetch_add(1));
+  const fs::path tmp = TemporaryPath(file);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << text;

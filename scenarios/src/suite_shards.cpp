@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <climits>
@@ -152,6 +153,13 @@ bool FileLock::Acquire(const fs::path& file, bool* busy, std::string* error) {
 }
 
 std::string TemporaryTag() { return HostName() + "." + std::to_string(::getpid()); }
+
+fs::path TemporaryPath(const fs::path& path) {
+  // Unique per host, process and call: shards on several hosts of a network
+  // file system, and threads of one process, never share a temporary.
+  static std::atomic<std::uint64_t> counter{0};
+  return path.string() + ".tmp." + TemporaryTag() + "." + std::to_string(counter.fetch_add(1));
+}
 
 bool IsStaleTemporary(const std::string& name) {
   // X.tmp.<host>.<pid>.<n>

@@ -30,18 +30,8 @@ constexpr int kRooms = 4;
 
 // Removes what may differ between two runs of the same rooms: timings, and
 // paths that name the output folder.
-void StripRunSpecific(json* j) {
-  if (j->is_object()) {
-    for (const char* key : {"runtime_s", "timings", "timings_s", "scenario", "rerun"})
-      j->erase(key);
-    for (auto& [key, value] : j->items()) StripRunSpecific(&value);
-  } else if (j->is_array()) {
-    for (json& value : *j) StripRunSpecific(&value);
-  }
-}
-
 json Stripped(json j) {
-  StripRunSpecific(&j);
+  EraseKeysEverywhere(&j, {"runtime_s", "timings", "timings_s", "scenario", "rerun"});
   return j;
 }
 

@@ -26,17 +26,9 @@ using namespace thermo::testing;
 const fs::path kSuite = fs::path(THERMO_SOURCE_DIR) / "tests/accuracy/suites/resume.yaml";
 constexpr int kRooms = 4;
 
-void StripRunSpecific(json* j) {
-  if (j->is_object()) {
-    for (const char* key : {"runtime_s", "timings", "timings_s"}) j->erase(key);
-    for (auto& [key, value] : j->items()) StripRunSpecific(&value);
-  } else if (j->is_array()) {
-    for (json& value : *j) StripRunSpecific(&value);
-  }
-}
-
+// Without the timings, which differ between runs of the same rooms.
 json Stripped(json j) {
-  StripRunSpecific(&j);
+  EraseKeysEverywhere(&j, {"runtime_s", "timings", "timings_s"});
   return j;
 }
 

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -47,6 +48,17 @@ inline fs::path FreshDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+// Erases every member named in `keys` at any depth of j (what differs
+// between two runs of the same rooms: timings, output paths).
+inline void EraseKeysEverywhere(json* j, std::initializer_list<const char*> keys) {
+  if (j->is_object()) {
+    for (const char* key : keys) j->erase(key);
+    for (auto& [key, value] : j->items()) EraseKeysEverywhere(&value, keys);
+  } else if (j->is_array()) {
+    for (json& value : *j) EraseKeysEverywhere(&value, keys);
+  }
 }
 
 inline void WriteText(const fs::path& file, const std::string& text) {

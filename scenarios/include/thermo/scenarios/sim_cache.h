@@ -15,11 +15,12 @@
 // The key hashes the room's effective scenario, the software version and the
 // running executable's build id, so an entry is used only by the build that
 // wrote it for the same scenario; anything else is simulated again and the
-// entry replaced. An entry is written into a temporary sibling folder and
-// renamed into place, so concurrent runs and killed runs never leave a
-// partial entry behind a valid key. Writing a room's entry removes the
-// room's entries under other keys, so the cache holds one entry per room
-// name (about 20 MB per 0.2° room); removing DIR reclaims the space.
+// entry replaced. An entry is written into a temporary sibling folder
+// (suite_shards.h TemporaryPath; a killed writer's is removed by the next
+// writer of the entry on its host) and renamed into place, so concurrent runs and killed runs never
+// leave a partial entry behind a valid key. Writing a room's entry removes the room's entries under
+// other keys, so the cache holds one entry per room name (about 20 MB per 0.2° room); removing DIR
+// reclaims the space.
 #pragma once
 
 #include <filesystem>

@@ -62,6 +62,10 @@ class FileLock {
 
 // "<host>.<pid>": the tag of this process's temporary files.
 std::string TemporaryTag();
+// "<path>.tmp.<host>.<pid>.<n>", n counting up per process: a temporary name
+// for `path` (a file or a folder) that no other host, process or call uses,
+// and that IsStaleTemporary recognizes once its writer is gone.
+std::filesystem::path TemporaryPath(const std::filesystem::path& path);
 // True when `name` (a file name) is a temporary file of WriteFileAtomic
 // ("X.tmp.<host>.<pid>.<n>") whose writer provably is gone: written on this
 // host by a process id that is not alive (or is this process, which has no
