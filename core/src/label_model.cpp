@@ -64,6 +64,7 @@ bool LogStatModel::IsValid(std::string* error) const {
   if (!PositiveFinite(posterior_temperature)) {
     return fail("label model posterior_temperature (τ) must be finite and > 0");
   }
+  if (std::string why; !forest.IsValid(&why)) return fail(why);
   if (open_mixture) {
     if (!use_context) return fail("label model open_mixture needs use_context");
     if (!(open_second_weight > 0.0 && open_second_weight < 1.0)) {
@@ -151,6 +152,7 @@ std::uint64_t HashLogStatModel(const LogStatModel& model) {
   hash = FnvDouble(hash, model.variance_floor_k2);
   hash = FnvDouble(hash, model.roughness_floor_k);
   hash = FnvDouble(hash, model.tail_dof);
+  if (model.UsesForest()) hash = HashLabelForest(model.forest, hash);
   // The context factors do not enter the box Z (their Z is closed form), but a
   // cached box Z is keyed by the whole model: include them when used.
   if (model.use_context) {

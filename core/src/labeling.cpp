@@ -190,7 +190,20 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
     const double box_width = log_stat ? options.model.box_width : options.box_width;
     std::array<double, kNumLabels> log_score{};
     bool all_cached = true;
-    for (int label_index = 0; label_index < kNumLabels; ++label_index) {
+    // The forest (label_forest.h) replaces the energies and their Z.
+    const bool forest = log_stat && options.model.UsesForest();
+    if (forest) {
+      const std::array<double, kNumLabels> energy = ForestEnergies(ForestProbabilities(
+          options.model.forest,
+          ForestInputs(context_features, features.log_variance, features.log_ratio)));
+      for (int label_index = 0; label_index < kNumLabels; ++label_index) {
+        result.energy[label_index] = energy[label_index];
+        result.log_z[label_index] = 0.0;
+        result.log_z_std_error[label_index] = 0.0;
+        log_score[label_index] = -energy[label_index];
+      }
+    }
+    for (int label_index = 0; label_index < kNumLabels && !forest; ++label_index) {
       const WindowLabel label = static_cast<WindowLabel>(label_index);
       const EnergyParams params = log_stat ? EnergyParams{} : options.params[label_index];
       const LogStatParams& stat_params = options.model.labels[label_index];

@@ -18,6 +18,7 @@
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/mapping.h"
 #include "thermo/hw/sim/sim_backend.h"
+#include "thermo/hw/version.h"
 #include "thermo/scenarios/dataset_folder.h"
 #include "thermo/scenarios/fit_command.h"
 #include "thermo/scenarios/ground_truth.h"
@@ -27,6 +28,7 @@
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/scoring.h"
+#include "thermo/scenarios/sim_cache.h"
 #include "thermo/scenarios/suite_runner.h"
 #include "thermo/scenarios/thresholds.h"
 
@@ -538,7 +540,11 @@ int Report(const std::string& dir, const scenarios::ReportOptions& options) {
 int main(int argc, char** argv) {
   CLI::App app{"thermo — simulation-and-validation harness for thermal 3D window analysis"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "thermo 0.1.0");
+  // The build id names this executable; the simulation id (sim_cache.h) is
+  // shared by every build that simulates rooms identically.
+  app.set_version_flag("--version", std::string(hw::SoftwareVersion()) + "\nbuild " +
+                                        hw::BuildId() + "\nsimulation " +
+                                        scenarios::SimulationId());
 
   std::string scenario, out, dataset, variant = "robust", stage_spec, season = "auto", run_dir,
                                       suite_file, report_dir, model_file, max_memory;
@@ -592,9 +598,9 @@ int main(int argc, char** argv) {
   std::string sim_cache;
   CLI::Option* suite_sim_cache = suite->add_option(
       "--sim-cache", sim_cache,
-      "folder of simulated rooms shared between runs: a room simulated by this build for the "
-      "same scenario is read from it instead of simulated again (results are the same); "
-      "created if missing");
+      "folder of simulated rooms shared between runs: a room simulated by a build with the same "
+      "simulation id (thermo --version) for the same scenario is read from it instead of "
+      "simulated again (results are the same); created if missing");
   std::string shard_text;
   CLI::Option* suite_shard =
       suite->add_option("--shard", shard_text,
@@ -632,6 +638,10 @@ int main(int argc, char** argv) {
       "embeds that file), or pass --model OUT/label_model.json to `thermo run` / `thermo "
       "suite`. The committed_log_stat row of fit.md is the built-in default model.");
   fit->add_option("--threads", threads, "threads (default: all cores)");
+  std::optional<std::string> fit_sim_cache;
+  fit->add_option("--sim-cache", fit_sim_cache,
+                  "folder of simulated rooms shared with `thermo suite --sim-cache` (the same "
+                  "entries; the windows are those of a run without it)");
 
   std::string thresholds_file;
   scenarios::ThresholdMargins margins;
@@ -720,6 +730,14 @@ int main(int argc, char** argv) {
     if (*fit) {
       scenarios::FitCommandOptions fit_options;
       fit_options.threads = threads;
+      if (fit_sim_cache) {
+        if (fit_sim_cache->empty()) {
+          return Fail(kExitBadInput,
+                      "--sim-cache: empty folder name (give a folder, or leave the option out to "
+                      "simulate every room)");
+        }
+        fit_options.sim_cache = *fit_sim_cache;
+      }
       return scenarios::FitCommand(train_suite, test_suite, out, fit_options);
     }
   } catch (const std::exception& e) {

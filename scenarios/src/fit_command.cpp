@@ -440,6 +440,19 @@ std::string FitReportMarkdown(const json& report) {
        << Fixed(fit["final_train_log_loss"].get<double>(), 3) << " in "
        << fit["iterations"].get<int>() << " iterations.\n";
   }
+  if (report.contains("forest_fit")) {
+    const json& f = report["forest_fit"];
+    md << "\n## Label forest (core/label_forest.h), the written model\n\n"
+       << f["trees"].get<int>() << " trees, " << f["nodes"].get<int>() << " nodes, on "
+       << f["windows_used"].get<int>() << " training windows (" << f["windows_skipped"].get<int>()
+       << " skipped); out-of-bag (" << f["out_of_bag_windows"].get<int>() << " windows): accuracy "
+       << Fixed(f["out_of_bag_accuracy"].get<double>(), 3) << ", log loss "
+       << Fixed(f["out_of_bag_log_loss_before"].get<double>(), 3) << " → "
+       << Fixed(f["out_of_bag_log_loss_after"].get<double>(), 3) << " and ECE "
+       << Fixed(f["out_of_bag_ece_before"].get<double>(), 3) << " → "
+       << Fixed(f["out_of_bag_ece_after"].get<double>(), 3)
+       << " at τ = " << Fixed(f["posterior_temperature"].get<double>(), 3) << ".\n";
+  }
   if (report.contains("table3")) {
     md << "\n## Table III analog (test windows): P(closed), P(open), P(damaged) → label, "
           "p_error\n\n";
@@ -632,6 +645,9 @@ struct StatFits {
   core::LogStatFitResult chosen;       // the chosen features with the open mixture: the default
   core::LogStatModel uncalibrated;     // chosen.model before the posterior temperature
   Calibration calibration;
+  // The label forest (label_forest.h) on chosen.model's floors: the model
+  // `thermo fit` writes, the default when copied to models/label_model.json.
+  core::LabelForestFitResult forest;
 };
 
 // Fits the four normalised-statistics models and calibrates the default's
@@ -674,6 +690,15 @@ int FitStatModels(const TrainingSet& train, const FitCommandOptions& options, un
   fits->uncalibrated = fits->chosen.model;
   fits->chosen.model.posterior_temperature = fits->calibration.temperature;
   fits->options = stat_options;
+  core::LabelForestFitOptions forest_options;
+  forest_options.seed = options.seed;
+  forest_options.threads = static_cast<int>(threads);
+  forest_options.k_neighbours = stat_options.k_neighbours;
+  forest_options.base = fits->chosen.model;
+  if (options.verbose) std::cerr << "thermo fit: growing the label forest\n";
+  fits->forest = core::FitLabelForest(train.windows, forest_options);
+  if (!fits->forest.ok)
+    return Fail(kExitFailed, "label forest fit failed: " + fits->forest.failure);
   return 0;
 }
 
@@ -712,6 +737,8 @@ std::vector<std::pair<std::string, core::LabelingOptions>> Configurations(
                               core::WithLogStatModel(committed, stat.selected.model));
   configurations.emplace_back("fitted_log_stat",
                               core::WithLogStatModel(committed, stat.chosen.model));
+  configurations.emplace_back("fitted_forest",
+                              core::WithLogStatModel(committed, stat.forest.model));
   return configurations;
 }
 
@@ -724,7 +751,7 @@ std::string FitProvenance(
     const std::vector<std::pair<std::string, core::LabelEvaluation>>& test_evaluations) {
   const core::LabelEvaluation* held_out = nullptr;
   for (const auto& [name, evaluation] : test_evaluations) {
-    if (name == "fitted_log_stat") held_out = &evaluation;
+    if (name == "fitted_forest") held_out = &evaluation;
   }
   std::array<int, core::kNumLabels> per_label{};
   for (const core::LabelTrainingWindow& window : train.windows) {
@@ -740,7 +767,15 @@ std::string FitProvenance(
              << Fixed(stat.chosen.final_log_loss, 3) << ", tau "
              << Fixed(stat.calibration.temperature, 3) << " (" << options.calibration_folds
              << "-fold by room: out-of-fold ECE " << Fixed(stat.calibration.ece_before, 3) << " -> "
-             << Fixed(stat.calibration.ece_after, 3) << ")";
+             << Fixed(stat.calibration.ece_after, 3) << "); label forest of "
+             << stat.forest.model.forest.trees.size() << " trees (" << stat.forest.nodes
+             << " nodes) on " << stat.forest.windows_used << " windows, out-of-bag accuracy "
+             << Fixed(stat.forest.out_of_bag_accuracy, 3) << ", tau "
+             << Fixed(stat.forest.model.posterior_temperature, 3) << " (out-of-bag log loss "
+             << Fixed(stat.forest.out_of_bag_log_loss_before, 3) << " -> "
+             << Fixed(stat.forest.out_of_bag_log_loss_after, 3) << ", ECE "
+             << Fixed(stat.forest.out_of_bag_ece_before, 3) << " -> "
+             << Fixed(stat.forest.out_of_bag_ece_after, 3) << ")";
   if (held_out != nullptr) {
     provenance << ", " << test_role << "-suite accuracy " << Fixed(held_out->accuracy, 3)
                << " log loss " << Fixed(held_out->log_loss, 3) << " ECE " << Fixed(held_out->ece, 3)
@@ -749,7 +784,22 @@ std::string FitProvenance(
   return provenance.str();
 }
 
-// report["log_stat_fit"]: the default's fit, its start and its calibration.
+// report["forest_fit"]: the label forest's size and out-of-bag calibration.
+json ForestFitJson(const core::LabelForestFitResult& forest) {
+  return {{"trees", forest.model.forest.trees.size()},
+          {"nodes", forest.nodes},
+          {"windows_used", forest.windows_used},
+          {"windows_skipped", forest.windows_skipped},
+          {"out_of_bag_windows", forest.out_of_bag_windows},
+          {"out_of_bag_accuracy", forest.out_of_bag_accuracy},
+          {"posterior_temperature", forest.model.posterior_temperature},
+          {"out_of_bag_log_loss_before", forest.out_of_bag_log_loss_before},
+          {"out_of_bag_log_loss_after", forest.out_of_bag_log_loss_after},
+          {"out_of_bag_ece_before", forest.out_of_bag_ece_before},
+          {"out_of_bag_ece_after", forest.out_of_bag_ece_after}};
+}
+
+// report["log_stat_fit"]: the normalised-statistics fit, its start and its calibration.
 json LogStatFitJson(const StatFits& stat, int folds) {
   const core::LogStatFitResult& stat_fit = stat.chosen;
   const Calibration& calibration = stat.calibration;
@@ -787,6 +837,7 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
 
   TrainingOptions training;
   training.threads = threads;
+  training.sim_cache = options.sim_cache;
   TrainingSet train;
   TrainingSet test;
   const std::string suite_file[2] = {train_suite, test_suite};
@@ -823,14 +874,15 @@ int FitCommand(const std::string& train_suite, const std::string& test_suite,
   report["test_role"] = roles[1];
   report["fit_samples"] = options.fit_samples;
   report["seed"] = options.seed;
-  stat.chosen.model.provenance =
+  stat.forest.model.provenance =
       FitProvenance(train_suite, test_suite, roles[1], options, train, stat, test_evaluations);
   report["log_stat_fit"] = LogStatFitJson(stat, options.calibration_folds);
+  report["forest_fit"] = ForestFitJson(stat.forest);
   report["table3"] = TableThreeJson(test, configurations, 3);
   // The fitted model as a thermo-label-model/1 file: copied to
   // models/label_model.json it becomes the default; `--model` runs it as is.
   std::string error;
-  if (!WriteFileAtomic(fs::path(out) / "label_model.json", LabelModelToJson(stat.chosen.model),
+  if (!WriteFileAtomic(fs::path(out) / "label_model.json", LabelModelToJson(stat.forest.model),
                        &error)) {
     return Fail(kExitFailed, error);
   }

@@ -126,6 +126,105 @@ class Reader {
   std::string* error_;
 };
 
+// {"inputs": [names], "trees": [[node, ...], ...]}: a split node is
+// [feature, threshold, left, right], a leaf [p_closed, p_open, p_damaged].
+ordered_json ForestJson(const core::LabelForest& forest) {
+  ordered_json inputs = ordered_json::array(), trees = ordered_json::array();
+  for (int k = 0; k < core::kForestInputs; ++k) inputs.push_back(core::ForestInputName(k));
+  for (const std::vector<core::ForestNode>& tree : forest.trees) {
+    ordered_json nodes = ordered_json::array();
+    for (const core::ForestNode& node : tree) {
+      if (node.feature < 0) {
+        nodes.push_back(ordered_json::array({node.p[0], node.p[1], node.p[2]}));
+      } else {
+        nodes.push_back(ordered_json::array({node.feature, node.threshold, node.left, node.right}));
+      }
+    }
+    trees.push_back(std::move(nodes));
+  }
+  return ordered_json{{"inputs", inputs}, {"trees", trees}};
+}
+
+std::string ForestInputList() {
+  std::string names;
+  for (int k = 0; k < core::kForestInputs; ++k)
+    names += (k ? ", " : "") + std::string(core::ForestInputName(k));
+  return names;
+}
+
+// One node of /forest/trees/T: [feature, threshold, left, right] or a leaf's
+// three label frequencies. Child indices and frequency sums are checked by
+// LabelForest::IsValid afterwards.
+bool ForestNodeFromJson(Reader& r, const json& value, const std::string& path,
+                        core::ForestNode* node) {
+  const char* wanted =
+      "must be [feature, threshold, left, right] (a split) or [p_closed, p_open, p_damaged] (a "
+      "leaf)";
+  if (!value.is_array() || (value.size() != 3 && value.size() != 4)) {
+    return r.Fail(path, std::string(wanted) + " (got " + Reader::Shown(value) + ")");
+  }
+  if (value.size() == 3) {
+    for (int label = 0; label < core::kNumLabels; ++label) {
+      if (!r.Number(value[static_cast<std::size_t>(label)], path + "/" + std::to_string(label),
+                    false, &node->p[label])) {
+        return false;
+      }
+    }
+    return true;
+  }
+  for (const std::size_t k : {0u, 2u, 3u}) {
+    if (!value[k].is_number_integer()) {
+      return r.Fail(path + "/" + std::to_string(k),
+                    "must be a whole number (got " + Reader::Shown(value[k]) + ")");
+    }
+  }
+  node->feature = value[0].get<int>();
+  node->left = value[2].get<int>();
+  node->right = value[3].get<int>();
+  if (node->feature < 0 || node->feature >= core::kForestInputs) {
+    return r.Fail(path + "/0", "must be an input index in [0, " +
+                                   std::to_string(core::kForestInputs) + ") of /forest/inputs");
+  }
+  return r.Number(value[1], path + "/1", false, &node->threshold);
+}
+
+bool ForestFromJson(Reader& r, const json& j, core::LabelForest* forest) {
+  if (!r.Keys(j, "/forest", {"inputs", "trees"})) return false;
+  const json& inputs = j["inputs"];
+  if (!r.Array(inputs, "/forest/inputs", core::kForestInputs,
+               "input names (this build's: " + ForestInputList() + ")")) {
+    return false;
+  }
+  for (int k = 0; k < core::kForestInputs; ++k) {
+    const json& name = inputs[static_cast<std::size_t>(k)];
+    if (!name.is_string() || name.get<std::string>() != core::ForestInputName(k)) {
+      return r.Fail("/forest/inputs/" + std::to_string(k),
+                    "must be \"" + std::string(core::ForestInputName(k)) + "\" (got " +
+                        Reader::Shown(name) +
+                        "; this build's inputs in order: " + ForestInputList() + ")");
+    }
+  }
+  const json& trees = j["trees"];
+  if (!trees.is_array() || trees.empty()) {
+    return r.Fail("/forest/trees", "must be a non-empty array of trees (arrays of nodes)");
+  }
+  forest->trees.assign(trees.size(), {});
+  for (std::size_t t = 0; t < trees.size(); ++t) {
+    const std::string path = "/forest/trees/" + std::to_string(t);
+    if (!trees[t].is_array() || trees[t].empty()) {
+      return r.Fail(path, "must be a non-empty array of nodes");
+    }
+    forest->trees[t].resize(trees[t].size());
+    for (std::size_t i = 0; i < trees[t].size(); ++i) {
+      if (!ForestNodeFromJson(r, trees[t][i], path + "/" + std::to_string(i),
+                              &forest->trees[t][i])) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string LabelModelToJson(const core::LogStatModel& model) {
@@ -162,6 +261,7 @@ std::string LabelModelToJson(const core::LogStatModel& model) {
   j["open_mixture"] = model.open_mixture;
   j["open_second_weight"] = model.open_second_weight;
   j["open_second"] = ContextArrayJson(model.open_second);
+  if (model.UsesForest()) j["forest"] = ForestJson(model.forest);
   return j.dump(2) + "\n";
 }
 
@@ -183,14 +283,25 @@ bool LabelModelFromJson(const std::string& text, const std::string& source,
                                  (j.contains("schema") ? Reader::Shown(j["schema"]) : "nothing") +
                                  ")");
   }
-  if (!r.Keys(j, "",
-              {"schema", "provenance", "labels", "box_width_k", "variance_floor_k2",
-               "roughness_floor_k", "tail_dof", "posterior_temperature", "use_context",
-               "context_features", "context_used", "context", "open_mixture", "open_second_weight",
-               "open_second"})) {
-    return false;
-  }
+  std::vector<std::string> keys = {"schema",
+                                   "provenance",
+                                   "labels",
+                                   "box_width_k",
+                                   "variance_floor_k2",
+                                   "roughness_floor_k",
+                                   "tail_dof",
+                                   "posterior_temperature",
+                                   "use_context",
+                                   "context_features",
+                                   "context_used",
+                                   "context",
+                                   "open_mixture",
+                                   "open_second_weight",
+                                   "open_second"};
+  if (j.is_object() && j.contains("forest")) keys.push_back("forest");  // optional
+  if (!r.Keys(j, "", keys)) return false;
   core::LogStatModel m;
+  if (j.contains("forest") && !ForestFromJson(r, j["forest"], &m.forest)) return false;
   if (!j["provenance"].is_string() || j["provenance"].get<std::string>().empty()) {
     return r.Fail("/provenance", "must be a non-empty string saying how the model was obtained");
   }
@@ -297,7 +408,11 @@ bool LoadLabelModel(const fs::path& file, core::LogStatModel* model, std::string
 }
 
 const std::string& DefaultLabelModelText() {
-  static const std::string text(kDefaultLabelModelJson);
+  static const std::string text = [] {
+    std::string joined;
+    for (const char* piece : kDefaultLabelModelJsonPieces) joined += piece;
+    return joined;
+  }();
   return text;
 }
 

@@ -15,6 +15,7 @@
 #include <system_error>
 #include <vector>
 
+#include "simulation_id.h"  // generated: THERMO_SIMULATION_ID (scenarios/CMakeLists.txt)
 #include "thermo/hw/dataset.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/room_record.h"
@@ -125,9 +126,11 @@ void RemoveOtherEntriesOfRoom(const fs::path& dir, const std::string& entry_name
 
 }  // namespace
 
+const char* SimulationId() { return THERMO_SIMULATION_ID; }
+
 std::string SimCacheKey(const sim::RoomSpec& spec) {
-  return HashHex(ScenarioToYaml(spec) + "\n# software " + hw::SoftwareVersion() + " build " +
-                 hw::BuildId() + "\n");
+  return HashHex(ScenarioToYaml(spec) + "\n# software " + hw::SoftwareVersion() + " simulation " +
+                 SimulationId() + "\n");
 }
 
 fs::path SimCacheEntry(const fs::path& dir, const sim::RoomSpec& spec, const std::string& key) {

@@ -18,7 +18,6 @@
 
 #include "thermo/base/parallel.h"
 #include "thermo/hw/dataset.h"
-#include "thermo/hw/registration.h"
 #include "thermo/hw/version.h"
 #include "thermo/scenarios/breakdown.h"
 #include "thermo/scenarios/dataset_folder.h"
@@ -29,7 +28,6 @@
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/sim_cache.h"
 #include "thermo/scenarios/window_stats.h"
-#include "thermo/sim/world.h"
 
 namespace thermo::scenarios {
 namespace fs = std::filesystem;
@@ -314,32 +312,6 @@ bool PipelineResultFromJson(const json& j, core::PipelineResult* result, std::st
   }
 }
 
-SimulatedRoom SimulateRoom(const sim::RoomSpec& spec, int threads) {
-  SimulatedRoom room;
-  const sim::World world(spec);
-  room.recording = hw::simbackend::SimulateRecording(world, spec.seed, threads);
-  // Several stations: register them (ICP from the odometry poses) before mapping,
-  // as a real robot would; a failed registration keeps the odometry poses.
-  const hw::Dataset* mapped_from = &room.recording.dataset;
-  hw::Dataset registered;
-  if (room.recording.dataset.stations.size() > 1) {
-    hw::RegistrationOptions registration_options;
-    registration_options.threads = threads;
-    const hw::RegistrationResult registration =
-        hw::RegisterStations(room.recording.dataset, registration_options);
-    if (registration.ok) {
-      registered = hw::WithRegisteredPoses(room.recording.dataset, registration);
-      mapped_from = &registered;
-    }
-  }
-  hw::MappingOptions mapping_options;
-  mapping_options.threads = threads;
-  room.mapping = hw::MapThermal(*mapped_from, mapping_options);
-  room.truth =
-      ComputeGroundTruth(spec, room.recording.T_data_world, room.recording.T_data_station_true);
-  return room;
-}
-
 bool WriteSimulatedRoom(const SimulatedRoom& room, const fs::path& dir, bool overwrite,
                         std::string* error) {
   if (!room.mapping.ok) {
@@ -389,26 +361,6 @@ json MappingQualityToJson(const hw::MappingResult& mapping) {
       {"checked", mapping.frames_checked}, {"dropped", dropped}, {"warnings", mapping.warnings}};
   for (const auto& [reason, count] : counts) j[reason] = count;
   return j;
-}
-
-MappingTruth MappingTruthOf(const SimulatedRoom& room) {
-  MappingTruth truth;
-  truth.mapped_c = room.mapping.cloud.temperature_c;
-  truth.points_data = room.mapping.cloud.points_data;  // which true windows it observes
-  for (const auto& station : room.recording.truth) {
-    for (const auto& point : station) {
-      truth.true_c.push_back(point.temperature_c);
-      truth.on_window.push_back(point.window >= 0 ? 1 : 0);
-    }
-  }
-  // Occlusion errors need the world again (ray casts from the true cameras);
-  // depth edges come from the raw scans. Both only score, never feed the pipeline.
-  truth.near_depth_edge = hw::simbackend::NearDepthEdges(room.recording.dataset);
-  if (!room.recording.spec.stations.empty()) {
-    const sim::World world(room.recording.spec);
-    truth.occluded = hw::simbackend::OcclusionErrors(world, room.recording, room.mapping, 0.03, 1);
-  }
-  return truth;
 }
 
 bool WriteFileAtomic(const fs::path& file, const std::string& text, std::string* error) {
@@ -630,6 +582,36 @@ std::string RoomInputHash(const sim::RoomSpec& spec, const SuiteOptions& options
       "\n");
 }
 
+CachedRoom SimulateOrReuse(const sim::RoomSpec& spec, const fs::path& cache, bool* from_cache) {
+  CachedRoom room;
+  *from_cache = false;
+  const std::string key = cache.empty() ? std::string() : SimCacheKey(spec);
+  const fs::path entry = cache.empty() ? fs::path() : SimCacheEntry(cache, spec, key);
+  if (!cache.empty()) {
+    std::string why;
+    if (ReadCachedRoom(entry, key, &room, &why)) {
+      *from_cache = true;
+      return room;
+    }
+    if (!why.empty()) {
+      std::fprintf(stderr, "simulating %s again: %s\n", spec.name.c_str(), why.c_str());
+    }
+    room = CachedRoom();
+  }
+  SimulatedRoom simulated = SimulateRoom(spec);
+  room.mapping_truth = MappingTruthOf(simulated);
+  room.truth = std::move(simulated.truth);
+  room.cloud = std::move(simulated.mapping.cloud);
+  room.seen = std::move(simulated.mapping.seen);
+  if (!cache.empty() && simulated.mapping.ok) {
+    std::string error;
+    if (!WriteCachedRoom(entry, key, room, &error)) {
+      std::fprintf(stderr, "warning: %s: not cached: %s\n", spec.name.c_str(), error.c_str());
+    }
+  }
+  return room;
+}
+
 namespace {
 
 // A room record an earlier run left in out/rooms that still belongs to this
@@ -695,40 +677,6 @@ struct SuiteRoomContext {
   std::shared_ptr<const core::LogStatModel> label_model;
   json model_record;  // LabelModelRecord of label_model
 };
-
-// The simulation of a suite room: read from the cache folder `cache` when it
-// holds the room for this build (*from_cache true), else simulated (and, with a cache, stored
-// there; a cache that cannot be written is reported on stderr and the room
-// goes on). Throws what SimulateRoom throws.
-CachedRoom SimulateOrReuse(const sim::RoomSpec& spec, const fs::path& cache, bool* from_cache) {
-  CachedRoom room;
-  *from_cache = false;
-  const std::string key = cache.empty() ? std::string() : SimCacheKey(spec);
-  const fs::path entry = cache.empty() ? fs::path() : SimCacheEntry(cache, spec, key);
-  if (!cache.empty()) {
-    std::string why;
-    if (ReadCachedRoom(entry, key, &room, &why)) {
-      *from_cache = true;
-      return room;
-    }
-    if (!why.empty()) {
-      std::fprintf(stderr, "simulating %s again: %s\n", spec.name.c_str(), why.c_str());
-    }
-    room = CachedRoom();
-  }
-  SimulatedRoom simulated = SimulateRoom(spec);
-  room.mapping_truth = MappingTruthOf(simulated);
-  room.truth = std::move(simulated.truth);
-  room.cloud = std::move(simulated.mapping.cloud);
-  room.seen = std::move(simulated.mapping.seen);
-  if (!cache.empty() && simulated.mapping.ok) {
-    std::string error;
-    if (!WriteCachedRoom(entry, key, room, &error)) {
-      std::fprintf(stderr, "warning: %s: not cached: %s\n", spec.name.c_str(), error.c_str());
-    }
-  }
-  return room;
-}
 
 // Simulates, runs and scores one room of a suite into *score (runtime_s
 // from room_start), then writes its effective scenario (suite overrides

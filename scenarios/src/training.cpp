@@ -102,15 +102,16 @@ bool ExtractTrainingWindows(const std::filesystem::path& suite_file,
       const sim::RoomSpec& spec = rooms[i].spec;
       info[i].room = spec.name;
       try {
-        const SimulatedRoom simulated = SimulateRoom(spec);
+        bool from_cache = false;
+        const CachedRoom simulated = SimulateOrReuse(spec, options.sim_cache, &from_cache);
         core::PipelineOptions pipeline = room_pipeline;
         pipeline.seed = static_cast<unsigned>(spec.seed);
-        const core::PipelineResult result = core::RunPipeline(simulated.mapping.cloud, pipeline);
+        const core::PipelineResult result = core::RunPipeline(simulated.cloud, pipeline);
         info[i].true_windows = static_cast<int>(simulated.truth.windows.size());
         info[i].detected_windows = static_cast<int>(result.windows.size());
         if (!result.ok) info[i].failure = result.failed_stage + ": " + result.failure;
-        windows[i] = MatchedTrainingWindows(spec.name, result, simulated.truth,
-                                            &simulated.mapping.cloud, &ids[i]);
+        windows[i] =
+            MatchedTrainingWindows(spec.name, result, simulated.truth, &simulated.cloud, &ids[i]);
         info[i].matched_windows = static_cast<int>(windows[i].size());
       } catch (const std::exception& exception) {
         info[i].failure = std::string("simulation: ") + exception.what();

@@ -11,6 +11,7 @@ endfunction()
 
 thermo_cli_test(smoke_suite_test SOURCES smoke_suite_test.cpp LABELS accuracy TIMEOUT 900)
 thermo_cli_test(cli_errors_test SOURCES cli_errors_test.cpp LABELS unit)
+thermo_cli_test(simulation_id_test SOURCES simulation_id_test.cpp LABELS unit)
 # Exit codes of suite and run on tiny rooms, --threads on simulate and run.
 thermo_cli_test(cli_exit_codes_test SOURCES cli_exit_codes_test.cpp LABELS accuracy TIMEOUT 900)
 # The stress suite (300+ generated rooms): label `slow`, not part of the default

@@ -64,6 +64,48 @@ void ExpectSameModel(const core::LogStatModel& a, const core::LogStatModel& b) {
   EXPECT_EQ(a.open_mixture, b.open_mixture);
   EXPECT_EQ(a.context_mask, b.context_mask);
   EXPECT_EQ(a.provenance, b.provenance);
+  ASSERT_EQ(a.forest.trees.size(), b.forest.trees.size());
+  for (std::size_t t = 0; t < a.forest.trees.size(); ++t) {
+    ASSERT_EQ(a.forest.trees[t].size(), b.forest.trees[t].size()) << t;
+    for (std::size_t i = 0; i < a.forest.trees[t].size(); ++i) {
+      const core::ForestNode &x = a.forest.trees[t][i], &y = b.forest.trees[t][i];
+      EXPECT_EQ(x.feature, y.feature) << t << " " << i;
+      EXPECT_TRUE(SameBits(x.threshold, y.threshold)) << t << " " << i;
+      EXPECT_EQ(x.left, y.left) << t << " " << i;
+      EXPECT_EQ(x.right, y.right) << t << " " << i;
+      for (int l = 0; l < core::kNumLabels; ++l) EXPECT_TRUE(SameBits(x.p[l], y.p[l])) << t << i;
+    }
+  }
+}
+
+// A two-tree forest with random thresholds and leaf frequencies.
+core::LabelForest RandomForest(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto leaf = [&]() {
+    core::ForestNode node;
+    const double a = unit(rng), b = unit(rng) * (1.0 - a);
+    node.p = {a, b, 1.0 - a - b};
+    return node;
+  };
+  core::ForestNode split;
+  split.feature = static_cast<int>(unit(rng) * core::kForestInputs);
+  split.threshold = (unit(rng) - 0.5) * std::ldexp(1.0, static_cast<int>(unit(rng) * 40) - 20);
+  split.left = 1;
+  split.right = 2;
+  core::LabelForest forest;
+  forest.trees.push_back({split, leaf(), leaf()});
+  forest.trees.push_back({leaf()});
+  return forest;
+}
+
+// The forest member of a model file: one split on coldness, two leaves.
+json SmallForest() {
+  json inputs = json::array();
+  for (int k = 0; k < core::kForestInputs; ++k) inputs.push_back(core::ForestInputName(k));
+  return {
+      {"inputs", inputs},
+      {"trees", json::array({json::array({json::array({0, 0.5, 1, 2}), json::array({1.0, 0.0, 0.0}),
+                                          json::array({0.0, 0.25, 0.75})})})}};
 }
 
 // The committed file holds the model fitted on train.yaml that the robust
@@ -120,6 +162,7 @@ TEST(LabelModelFile, EveryDoubleRoundTrips) {
     model.use_context = trial % 2 == 0;
     model.open_mixture = model.use_context && trial % 3 != 0;
     model.provenance = "trial " + std::to_string(trial) + " \"quoted\" \\ é\nsecond line";
+    model.forest = trial % 4 == 1 ? core::LabelForest{} : RandomForest(rng);
     core::LogStatModel back;
     std::string error;
     ASSERT_TRUE(LabelModelFromJson(LabelModelToJson(model), "trial", &back, &error)) << error;
@@ -207,7 +250,43 @@ INSTANTIATE_TEST_SUITE_P(
                     {"/open_mixture: must be false when use_context is false"}},
         BrokenModel{"empty_provenance",
                     [](json& j) { j["provenance"] = ""; },
-                    {"/provenance: must be a non-empty string"}}),
+                    {"/provenance: must be a non-empty string"}},
+        BrokenModel{"forest_node_shape",
+                    [](json& j) {
+                      j["forest"] = SmallForest();
+                      j["forest"]["trees"][0][1] = json::array({1.0, 0.0});
+                    },
+                    {"/forest/trees/0/1: must be [feature, threshold, left, right]"}},
+        BrokenModel{"forest_inputs",
+                    [](json& j) {
+                      j["forest"] = SmallForest();
+                      j["forest"]["inputs"][16] = "variance";
+                    },
+                    {"/forest/inputs/16: must be \"log_variance\"", "variance"}},
+        BrokenModel{"forest_feature",
+                    [](json& j) {
+                      j["forest"] = SmallForest();
+                      j["forest"]["trees"][0][0][0] = 18;
+                    },
+                    {"/forest/trees/0/0/0: must be an input index in [0, 18)"}},
+        BrokenModel{"forest_child_backwards",
+                    [](json& j) {
+                      j["forest"] = SmallForest();
+                      j["forest"]["trees"][0][0][3] = 0;
+                    },
+                    {"label forest tree 0 node 0: left and right must be later nodes"}},
+        BrokenModel{"forest_leaf_sum",
+                    [](json& j) {
+                      j["forest"] = SmallForest();
+                      j["forest"]["trees"][0][2] = json::array({0.5, 0.25, 0.5});
+                    },
+                    {"tree 0 node 2: leaf frequencies must sum to 1"}},
+        BrokenModel{"forest_unknown_field",
+                    [](json& j) {
+                      j["forest"] = SmallForest();
+                      j["forest"]["depth"] = 3;
+                    },
+                    {"/forest/depth: unknown field", "inputs, trees"}}),
     [](const auto& info) { return info.param.name; });
 
 TEST(LabelModelFile, TextThatIsNotAModel) {

@@ -39,6 +39,7 @@
 
 #include "thermo/core/energy.h"
 #include "thermo/core/label_context.h"
+#include "thermo/core/label_forest.h"
 #include "thermo/core/pipeline.h"
 
 namespace thermo::core {
@@ -93,10 +94,16 @@ struct LogStatModel {
   // (FitPosteriorTemperature), so that the max posterior is calibrated; the
   // MAP label does not depend on it.
   double posterior_temperature = 1.0;
+  // The label forest (label_forest.h). When it is not empty it replaces the
+  // energies above: E_L = ForestEnergies of the window's ForestInputs (its
+  // context features and the two statistics a, b with this model's floors),
+  // no Z is estimated, and p(L | t) ∝ exp(−E_L / τ).
+  LabelForest forest;
+  bool UsesForest() const { return !forest.empty(); }
   bool UsesContext(int feature) const { return use_context && ((context_mask >> feature) & 1u); }
   // Returns false and fills *error when a width, Δ, a floor or ν is not finite and > 0
   // (ν > 1 with use_context), or with open_mixture when π is not in (0, 1), or τ
-  // is not finite and > 0.
+  // is not finite and > 0, or the forest is not valid (LabelForest::IsValid).
   bool IsValid(std::string* error) const;
 };
 

@@ -106,7 +106,9 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
 // The same with the window's context features (label_context.h; NaN entries
 // are left out). With the robust log-statistics model and model.use_context,
 // each finite feature adds its per-label Student-t energy to E_L and its
-// closed-form log Z to log Z_L; otherwise the features are ignored.
+// closed-form log Z to log Z_L; a model with a forest (label_forest.h) takes
+// E_L from the forest over the features and the two statistics, with no Z;
+// otherwise the features are ignored.
 LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
                            const std::vector<float>& temperature_c,
                            const std::array<double, kNumContextFeatures>& context_features,

@@ -41,6 +41,8 @@ struct FitCommandOptions {
   int fit_samples = 2048;  // Sobol' points per window for log Z while fitting
   std::uint64_t seed = 0;  // Sobol' scrambling of the fit
   bool verbose = true;     // progress lines on stderr
+  // Simulated rooms shared with `thermo suite --sim-cache` (TrainingOptions::sim_cache).
+  std::filesystem::path sim_cache;
   // The default model's context features (bit k = core::ContextFeature k) and
   // whether its open label is a two-component mixture.
   unsigned context_mask = kDefaultContextMask;

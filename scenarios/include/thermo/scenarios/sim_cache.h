@@ -13,13 +13,13 @@
 //   mapping_truth.bin   the rest of the mapping truth (layout in sim_cache.cpp)
 //   key                 the full key, written last
 // The key hashes the room's effective scenario, the software version and the
-// running executable's build id, so an entry is used only by the build that
-// wrote it for the same scenario; anything else is simulated again and the
-// entry replaced. An entry is written into a temporary sibling folder
-// (suite_shards.h TemporaryPath; a killed writer's is removed by the next
-// writer of the entry on its host) and renamed into place, so concurrent runs and killed runs never
-// leave a partial entry behind a valid key. Writing a room's entry removes the room's entries under
-// other keys, so the cache holds one entry per room name (about 20 MB per 0.2° room); removing DIR
+// simulation id (SimulationId below), so an entry is used by any build whose
+// simulation code is the same as the writer's, for the same scenario; anything
+// else is simulated again and the entry replaced. An entry is written into a temporary sibling
+// folder (suite_shards.h TemporaryPath; a killed writer's is removed by the next writer of the
+// entry on its host) and renamed into place, so concurrent runs and killed runs never leave a
+// partial entry behind a valid key. Writing a room's entry removes the room's entries under other
+// keys, so the cache holds one entry per room name (about 20 MB per 0.2° room); removing DIR
 // reclaims the space.
 #pragma once
 
@@ -43,8 +43,17 @@ struct CachedRoom {
   MappingTruth mapping_truth;
 };
 
+// The build's simulation id: a SHA-256 (hex) computed at build time over every
+// source a simulated room depends on (sim/, hw/, base/, the mapped-cloud type
+// core/thermal_cloud.h, and scenarios' simulate_room.cpp, ground_truth.cpp,
+// scenario.cpp and this cache's sim_cache.cpp), the compiler, its flags and
+// the versions of Embree, OpenCV, Eigen and Ceres (scenarios/CMakeLists.txt).
+// Two builds with the same id simulate every room identically; a change to
+// the pipeline, scoring or reports keeps it.
+const char* SimulationId();
+
 // The key of a room's entry (hex): its effective scenario (ScenarioToYaml),
-// hw::SoftwareVersion() and hw::BuildId().
+// hw::SoftwareVersion() and SimulationId().
 std::string SimCacheKey(const sim::RoomSpec& spec);
 
 // DIR/<spec.name>-<first 16 hex digits of key>.

@@ -17,6 +17,7 @@
 #include "thermo/hw/sim/sim_backend.h"
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/scoring.h"
+#include "thermo/scenarios/sim_cache.h"
 #include "thermo/scenarios/suite_shards.h"
 #include "thermo/scenarios/window_stats.h"
 #include "thermo/sim/room_spec.h"
@@ -76,6 +77,14 @@ bool WriteSimulatedRoom(const SimulatedRoom& room, const std::filesystem::path& 
 
 // The mapping truth of a simulated room, aligned with its mapped cloud.
 MappingTruth MappingTruthOf(const SimulatedRoom& room);
+
+// The simulation of a room: read from the cache folder `cache` (sim_cache.h)
+// when it holds the room for this simulation id (*from_cache true), else
+// simulated (and, with a cache, stored there; a cache that cannot be written
+// is reported on stderr and the room goes on). An empty `cache` always
+// simulates. Throws what SimulateRoom throws.
+CachedRoom SimulateOrReuse(const sim::RoomSpec& spec, const std::filesystem::path& cache,
+                           bool* from_cache);
 
 struct SuiteOptions {
   core::Variant variant = core::Variant::kRobust;

@@ -21,6 +21,10 @@ namespace thermo::scenarios {
 struct TrainingOptions {
   core::Variant variant = core::Variant::kRobust;  // pipeline variant used for detection
   unsigned threads = 0;                            // rooms in parallel; 0 = all cores
+  // Simulated rooms are read from and stored in this folder (sim_cache.h,
+  // `thermo fit --sim-cache`); empty: every room is simulated. The windows do
+  // not depend on it.
+  std::filesystem::path sim_cache;
 };
 
 // What one room contributed.

@@ -226,4 +226,57 @@ class LogStatFitObjective {
 LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows,
                                  const LogStatFitOptions& options);
 
+// ---------------------------------------------------------------------------
+// The label forest (label_forest.h): a random forest of classification trees
+// (CART, Gini impurity) grown on bootstrap draws of the training windows.
+//
+// Each tree draws N windows with replacement (N = windows used) and is grown
+// to purity or until a child would weigh less than min_leaf draws; every node
+// tries `features_per_split` inputs drawn without replacement (0: round(√F),
+// F = kForestInputs) and takes the split of largest weighted Gini decrease,
+// at the midpoint between neighbouring distinct values (the smallest finite
+// value when the split separates the NaN inputs, which sort below every
+// number, from the rest). A leaf holds its draws' label frequencies. Tree t
+// uses its own generator MixSeed(seed, t), so the forest does not depend on
+// the thread count. The posterior temperature τ minimises the log loss of the
+// out-of-bag posteriors (each window labelled by the trees that did not draw
+// it; FitPosteriorTemperature), so the forest's probabilities are calibrated
+// on windows it was not grown on.
+struct LabelForestFitOptions {
+  int trees = 100;
+  int min_leaf = 3;
+  int features_per_split = 0;  // 0: round(√kForestInputs)
+  int k_neighbours = 4;        // the neighbour graph of the statistics a, b
+  std::uint64_t seed = 0;
+  int threads = 1;      // results do not depend on it
+  LogStatModel base{};  // floors v0, r0 of a, b; copied into the result's model
+  bool IsValid(std::string* error) const;
+};
+
+struct LabelForestFitResult {
+  bool ok = false;
+  std::string failure;
+  LogStatModel model;  // base with the forest and τ
+  int windows_used = 0;
+  int windows_skipped = 0;     // fewer than k_neighbours + 1 finite points
+  int out_of_bag_windows = 0;  // windows some tree did not draw
+  double out_of_bag_accuracy = 0.0;
+  double out_of_bag_log_loss_before = 0.0;  // at τ = 1
+  double out_of_bag_log_loss_after = 0.0;   // at the fitted τ
+  double out_of_bag_ece_before = 0.0, out_of_bag_ece_after = 0.0;
+  int nodes = 0;  // over every tree
+};
+
+// The forest inputs (label_forest.h ForestInputs) of each window, computed as
+// the labeling computes them (the room's frame, the K-neighbour graph of the
+// finite points, the floors of `base`); *usable[i] is false for a window with
+// fewer than k_neighbours + 1 finite points.
+std::vector<std::array<double, kForestInputs>> WindowForestInputs(
+    const std::vector<LabelTrainingWindow>& windows, int k_neighbours, const LogStatModel& base,
+    int threads, std::vector<bool>* usable);
+
+// Grows the forest; never throws (ok == false with a reason instead).
+LabelForestFitResult FitLabelForest(const std::vector<LabelTrainingWindow>& windows,
+                                    const LabelForestFitOptions& options);
+
 }  // namespace thermo::core
