@@ -111,11 +111,17 @@ ThresholdResult ThresholdTemperatures(const std::vector<float>& temperature_c,
   const RobustStats global = Robust(finite);
   result.season = options.season;
   if (result.season == Season::kAuto) {
-    const double spread = std::max(global.sigma, 1e-3);
+    // The paper variants count with their own statistics: the points beyond
+    // μ ∓ sigma_factor·σ (the tails their threshold keeps); the robust
+    // variant beyond median ∓ auto_tail_sigma robust σ.
+    const bool paper_rule = options.variant != Variant::kRobust;
+    const double centre = paper_rule ? result.mean_c : global.median;
+    const double spread = std::max(paper_rule ? result.sigma_c : global.sigma, 1e-3);
+    const double k = paper_rule ? options.sigma_factor : options.auto_tail_sigma;
     std::size_t cold = 0, warm = 0;
     for (const double t : finite) {
-      if (t < global.median - options.auto_tail_sigma * spread) ++cold;
-      if (t > global.median + options.auto_tail_sigma * spread) ++warm;
+      if (t < centre - k * spread) ++cold;
+      if (t > centre + k * spread) ++warm;
     }
     result.season = cold >= warm ? Season::kHeating : Season::kCooling;
   }

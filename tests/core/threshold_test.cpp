@@ -95,6 +95,31 @@ TEST(ThresholdTest, AutomaticSeasonFollowsTheLargerTail) {
   EXPECT_EQ(result.season, Season::kHeating);
 }
 
+// The paper variants choose the season with their own statistics: the tail of
+// μ ± σ with more points. A large window 0.7 K below the walls hardly reaches
+// beyond 3 robust σ, a warm box 3 K above does: the robust rule says cooling,
+// the paper rule heating (more points below μ − σ than above μ + σ).
+TEST(ThresholdTest, PaperSeasonRuleCountsBeyondMuPlusMinusSigma) {
+  Scene scene = MakeScene(20.3f, 2500, 5);
+  for (int i = 0; i < 600; ++i) {
+    scene.t.push_back(24.0f);
+    scene.wall.push_back(1);
+    scene.indices.push_back(static_cast<std::uint32_t>(scene.t.size() - 1));
+  }
+  ThresholdOptions options;
+  const ThresholdResult robust = ThresholdTemperatures(scene.t, scene.indices, scene.wall, options);
+  EXPECT_EQ(robust.season, Season::kCooling);
+  options.variant = Variant::kPaper;
+  const ThresholdResult paper = ThresholdTemperatures(scene.t, scene.indices, scene.wall, options);
+  EXPECT_EQ(paper.season, Season::kHeating);
+  std::size_t below = 0, above = 0;
+  for (const float t : scene.t) {
+    below += t < paper.mean_c - paper.sigma_c ? 1 : 0;
+    above += t > paper.mean_c + paper.sigma_c ? 1 : 0;
+  }
+  EXPECT_GT(below, above);
+}
+
 TEST(ThresholdTest, OneSidedReferenceOfANormalWallIsItsMeanAndSigma) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> noise(21.0, 0.2);

@@ -1,6 +1,7 @@
 // The built-in label model (models/label_model.json through
 // scenarios::DefaultLabelModel): its energies, log Z and posteriors against a
-// direct transcription of core/label_model.h on synthetic windows
+// direct transcription of core/label_model.h (and of core/label_forest.h when
+// the model carries a forest) on synthetic windows
 // (tests/core/label_test_util.h).
 #include <gtest/gtest.h>
 
@@ -65,6 +66,41 @@ Transcribed Transcribe(const LabelTrainingWindow& window, const LogStatModel& mo
     return e;
   };
   Transcribed out;
+  if (model.UsesForest()) {
+    // label_forest.h: the inputs (no context: all NaN, then a and b), each
+    // tree's leaf (NaN and values below the threshold go left), the mean leaf
+    // frequencies, E = −log((p + ε)/(1 + 3ε)), no Z, posteriors at τ.
+    const std::vector<double> t(window.temperature_c.begin(), window.temperature_c.end());
+    double mean = 0.0;
+    for (double v : t) mean += v / n;
+    double s2 = 0.0, r = 0.0;
+    for (int j = 0; j < n; ++j) {
+      s2 += (t[j] - mean) * (t[j] - mean);
+      for (int k : neighbours[j]) r += std::abs(t[j] - t[k]) / kK;
+    }
+    std::vector<double> x(kNumContextFeatures + 2, std::nan(""));
+    x[kNumContextFeatures] = std::log(s2 / n + model.variance_floor_k2);
+    x[kNumContextFeatures + 1] =
+        std::log((r / n + model.roughness_floor_k) / std::sqrt(s2 / n + model.variance_floor_k2));
+    std::array<double, kNumLabels> p{};
+    for (const auto& tree : model.forest.trees) {
+      int i = 0;
+      while (tree[i].feature >= 0) {
+        const double v = x[tree[i].feature];
+        i = (std::isnan(v) || v < tree[i].threshold) ? tree[i].left : tree[i].right;
+      }
+      for (int l = 0; l < kNumLabels; ++l) p[l] += tree[i].p[l] / model.forest.trees.size();
+    }
+    double total = 0.0;
+    for (int l = 0; l < kNumLabels; ++l) {
+      out.energy[l] = -std::log((p[l] + 1e-3) / (1.0 + 3e-3));
+      total += std::exp(-out.energy[l] / model.posterior_temperature);
+    }
+    for (int l = 0; l < kNumLabels; ++l) {
+      out.posterior[l] = std::exp(-out.energy[l] / model.posterior_temperature) / total;
+    }
+    return out;
+  }
   out.energy =
       energies(std::vector<double>(window.temperature_c.begin(), window.temperature_c.end()));
   constexpr int kDraws = 4000;

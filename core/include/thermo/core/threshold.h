@@ -10,6 +10,10 @@
 // m + auto_tail_sigma·s (warm tail) and picks heating when the cold tail holds
 // at least as many points, cooling otherwise (windows are the largest
 // anomalous surfaces; a heater smaller than the windows does not flip it).
+// The paper variants count with their own statistics, m = μ, s = σ and
+// sigma_factor for auto_tail_sigma: the season whose μ ± σ tail holds more
+// points (chosen on the train suite: 18 of 120 rooms wrong against 21 with
+// the robust rule; docs/paper-baseline.md).
 // Points with NaN temperature are ignored here.
 //
 // With one_sided_reference (default) the robust wall
