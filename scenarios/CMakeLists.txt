@@ -21,3 +21,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_label_model_j
 configure_file(src/label_model_default.h.in
                "${CMAKE_CURRENT_BINARY_DIR}/generated/label_model_default.h" @ONLY)
 target_include_directories(thermo_scenarios PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+
+# The report's 3D viewer (three.js from tools/report_assets, see cmake/ReportAssets.cmake).
+include(ReportAssets)
+thermo_report_assets(thermo_scenarios)

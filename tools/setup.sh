@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs what thermo needs from Debian 12's archive (idempotent; silent when
-# everything is already there), then configures and builds into $BUILD_DIR.
+# Installs what thermo needs from Debian 12's archive and the report's three.js
+# from the npm registry (idempotent; silent when everything is already there),
+# then configures and builds into $BUILD_DIR.
 # Usage: tools/setup.sh [extra cmake args...]   (env: BUILD_DIR, BUILD_TYPE, BUILD_TARGET, JOBS)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +16,9 @@ missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# node and npm build the report's 3D viewer (tools/report_assets); Debian's
+# nodejs and npm unless a node with its own npm is installed.
+command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing ${missing[*]}" >&2
   SUDO=""
@@ -22,6 +26,17 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
     "${missing[@]}" >/dev/null
+fi
+
+# three.js and esbuild at the versions package-lock.json pins, into
+# tools/report_assets/node_modules (git-ignored); skipped when that lock file
+# is already installed (its hash is kept in node_modules/.thermo-lock.sha256).
+assets=tools/report_assets
+lock_hash=$(sha256sum "$assets/package-lock.json" | cut -d' ' -f1)
+if [ "$(cat "$assets/node_modules/.thermo-lock.sha256" 2>/dev/null)" != "$lock_hash" ]; then
+  echo "setup: npm ci in $assets" >&2
+  (cd "$assets" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  echo "$lock_hash" >"$assets/node_modules/.thermo-lock.sha256"
 fi
 
 BUILD_DIR=${BUILD_DIR:-build}

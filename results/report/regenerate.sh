@@ -2,7 +2,9 @@
 # Regenerates results/report/: `thermo report` over a regression-suite output
 # folder (default renders: the 8 worst rooms by windows f1 / label accuracy and
 # the 2 best), two half-scale headless-Chromium screenshots of the page (its
-# top, and its renders section), and the three renders of two rooms. Needs
+# top, and its renders section), the three renders of two rooms, and a
+# screenshot of the first of them's interactive 3D view with its first
+# detected window clicked (screenshot_view3d.png, view3d_shot.sh). Needs
 # chromium (tools/setup.sh installs it).
 # Usage: results/report/regenerate.sh THERMO_EXE SUITE_OUT_DIR [ROOM ...]
 #   e.g. results/report/regenerate.sh build/scenarios/thermo out/report-reg
@@ -39,4 +41,5 @@ rm -f "$here"/*_view.png "$here"/*_plan.png "$here"/*_hist.png
 for room in "${rooms[@]}"; do
   cp "$dir/report/${room}_view.png" "$dir/report/${room}_plan.png" "$dir/report/${room}_hist.png" "$here/"
 done
+bash "$here/view3d_shot.sh" "$page" "${rooms[0]}" "$here/screenshot_view3d.png"
 echo "results/report regenerated from $dir (rooms: ${rooms[*]})"

@@ -1,9 +1,11 @@
 // The HTML report of a suite run (see report.h): tables, the window-statistics
 // plot, and per chosen room three OSMesa renders re-created from the room's
-// scenario by the suite's own simulate → map → pipeline path. Inline CSS and
-// one inline script (it counts images that failed to load into the body's
-// data-images-failed attribute, read back by the headless-browser test); no
-// external assets, so the page opens with no network access.
+// scenario by the suite's own simulate → map → pipeline path, plus its
+// interactive 3D view (report_view3d.h). Inline CSS, one inline script that
+// counts images that failed to load into the body's data-images-failed
+// attribute (read back by the headless-browser test) and, when a room is
+// rendered, the embedded three.js viewer script; no external assets, so the
+// page opens with no network access.
 #include "thermo/scenarios/report.h"
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "report_assets.h"
 #include "thermo/base/parallel.h"
 #include "thermo/hw/palette.h"
 #include "thermo/scenarios/breakdown.h"
@@ -20,6 +23,7 @@
 #include "thermo/scenarios/plots.h"
 #include "thermo/scenarios/report_canvas.h"
 #include "thermo/scenarios/report_render.h"
+#include "thermo/scenarios/report_view3d.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/suite_runner.h"
@@ -304,6 +308,10 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
        << Swatch(kMatchedColour) << " detected, matched (" << matched_count << ") · "
        << Swatch(kFalseColour) << " false detection (" << false_count << ") · "
        << Swatch(kMissedColour) << " missed true window (" << missed << ")</figcaption></figure>\n";
+  // The same cloud and windows in the interactive 3D view.
+  html << View3dFigure(
+      room, View3dPayload(replay.cloud, shown, range, replay.truth, recorded, true_of_detected),
+      size);
 
   // (b) Floor-plane projection with true and detected walls (paper Fig. 3).
   const PlanExtent extent = PlanExtentOf(replay.truth, size, size);
@@ -604,7 +612,8 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
        << "max-width:100%;height:auto;border:1px solid #999}.sw{display:inline-block;"
        << "width:.9em;height:.9em;border:1px solid #444;vertical-align:middle}.ramp{"
        << "display:inline-block;width:8em;height:.9em;vertical-align:middle}.warn{color:#b00}"
-       << ".note{color:#555}</style>\n"
+       << ".note{color:#555}.v3{display:flex;flex-wrap:wrap;gap:1em}.v3 canvas{border:1px "
+       << "solid #999;cursor:grab}.v3-side{max-width:24em}.v3-info{margin-top:1em}</style>\n"
        // Counts the images that did not load (checked by the headless-browser test).
        << "<script>window.addEventListener('load',function(){var n=0,i,m=document.images;"
        << "for(i=0;i<m.length;++i){if(!(m[i].complete&&m[i].naturalWidth>0))++n;}"
@@ -666,6 +675,10 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
             "pipeline path; the figures show the recorded detection.</p>\n";
   }
   html << renders.str();
+  if (renders.str().find("<figure class=\"view3d") != std::string::npos) {
+    if (!WriteFileAtomic(dir / "report" / "three.LICENSE", ThreeLicence(), error)) return false;
+    html << View3dScriptElement();
+  }
   html << "</body></html>\n";
   *page = dir / "index.html";
   return WriteFileAtomic(*page, html.str(), error);

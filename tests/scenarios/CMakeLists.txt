@@ -14,6 +14,8 @@ thermo_test(thresholds_test SOURCES thresholds_test.cpp LIBS thermo_scenarios LA
 # (seconds), and the page in headless Chromium (label report; skipped with exit
 # 77 when chromium is not installed, as tools/setup.sh installs it in CI).
 thermo_test(report_render_test SOURCES report_render_test.cpp LIBS thermo_scenarios LABELS unit)
+# The 3D view's payload: decimation cap, quantization, recorded posteriors.
+thermo_test(report_view3d_test SOURCES report_view3d_test.cpp LIBS thermo_scenarios LABELS unit)
 thermo_test(report_page_test SOURCES report_page_test.cpp LIBS thermo_scenarios LABELS unit report
             TIMEOUT 300)
 add_test(NAME report_chromium

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # ctest `report_chromium`: a one-room suite, `thermo report` with its renders,
 # then the page in headless Chromium must load with every image and no console
-# message (check_report_page.sh); and the checker must reject a copy of the
-# page with one image path broken and a copy that logs a console error, so the
-# test can fail. Skipped (exit 77) when Chromium is not installed.
+# message, and its interactive 3D view must draw (check_report_page.sh); and the
+# checker must reject a copy of the page with one image path broken, a copy
+# that logs a console error and a copy without the embedded three.js viewer
+# script (as if the library were missing), so the test can fail. Skipped
+# (exit 77) when Chromium is not installed.
 # Usage: report_chromium_test.sh THERMO_EXE SOURCE_DIR WORK_DIR
 set -u
 thermo=$1 source_dir=$2 work=$3
@@ -24,6 +26,7 @@ mkdir -p "$work"
   fail "thermo report failed: $(tail -n 5 "$work/report.log")"
 page="$work/suite/index.html"
 grep -q 'src="report/smoke_two_windows_view.png"' "$page" || fail "$page has no render of the room"
+grep -q '<figure class="view3d' "$page" || fail "$page has no 3D view of the room"
 bash "$check" "$page" || fail "the report page does not load cleanly (see above)"
 
 # The checker must catch a missing image ...
@@ -37,4 +40,9 @@ sed 's#</body>#<script>console.error("deliberate")</script></body>#' "$page" \
   >"$work/suite/broken_console.html"
 bash "$check" "$work/suite/broken_console.html"
 [[ $? -eq 1 ]] || fail "the checker accepted a page that logs a console error"
-echo "report_chromium_test: the report loads cleanly; both broken copies were rejected"
+# ... and a page without the three.js viewer script.
+sed '/<!-- view3d-script begin/,/<!-- view3d-script end -->/d' "$page" >"$work/suite/broken_view3d.html"
+grep -q 'id="view3d-script"' "$work/suite/broken_view3d.html" && fail "could not strip the viewer script"
+bash "$check" "$work/suite/broken_view3d.html"
+[[ $? -eq 1 ]] || fail "the checker accepted a page without the 3D viewer script"
+echo "report_chromium_test: the report loads cleanly; all three broken copies were rejected"

@@ -1,6 +1,7 @@
 // Tests of `thermo report`'s page over a real one-room suite output
 // (tests/scenarios/suites/report.yaml, seconds): every file the page refers to
-// exists and nothing is fetched from the network; the re-created room's
+// exists and nothing is fetched from the network, the room's 3D view and the
+// three.js script are in the page once with its licence; the re-created room's
 // detection is reported equal to the record's, and a tampered record is
 // reported as different; bad inputs give errors naming what to fix.
 #include <gtest/gtest.h>
@@ -87,9 +88,21 @@ TEST_F(ReportPage, ReferencesOnlyFilesThatExistAndNoNetwork) {
     EXPECT_EQ(href[0], '#') << "only in-page links: " << href;
     EXPECT_NE(html.find("id=\"" + href.substr(1) + "\""), std::string::npos) << href;
   }
-  EXPECT_EQ(html.find("http://"), std::string::npos);
-  EXPECT_EQ(html.find("https://"), std::string::npos);
-  EXPECT_EQ(html.find("<link"), std::string::npos);
+  // The embedded three.js viewer script, once, with its licence beside the
+  // page (the script's only URL is the XHTML namespace name, not a fetch).
+  const std::size_t script = html.find("<!-- view3d-script begin");
+  const std::size_t script_end = html.find("<!-- view3d-script end -->");
+  ASSERT_NE(script, std::string::npos);
+  ASSERT_NE(script_end, std::string::npos);
+  EXPECT_EQ(html.find("<!-- view3d-script begin", script + 1), std::string::npos);
+  EXPECT_GT(script_end - script, 100000u) << "three.js is not in the page";
+  EXPECT_GT(fs::file_size(out_ / "report" / "three.LICENSE"), 500u);
+  EXPECT_NE(html.find("<figure class=\"view3d wide\" id=\"view3d-smoke_two_windows\">"),
+            std::string::npos);
+  const std::string markup = html.substr(0, script) + html.substr(script_end);
+  EXPECT_EQ(markup.find("http://"), std::string::npos);
+  EXPECT_EQ(markup.find("https://"), std::string::npos);
+  EXPECT_EQ(markup.find("<link"), std::string::npos);
   EXPECT_NE(html.find("report/smoke_two_windows_view.png"), std::string::npos);
   EXPECT_NE(html.find("src=\"plots/reliability.png\""), std::string::npos);
   EXPECT_NE(html.find("<h2>Per condition</h2>"), std::string::npos);
@@ -99,7 +112,9 @@ TEST_F(ReportPage, ReferencesOnlyFilesThatExistAndNoNetwork) {
   // No renders: only the two plots, and the page says so.
   options.renders = "none";
   ASSERT_TRUE(WriteReport(out_, options, &page, &error)) << error;
-  EXPECT_EQ(AttributeValues(ReadText(page), "src").size(), 2u);
+  const std::string without_renders = ReadText(page);
+  EXPECT_EQ(AttributeValues(without_renders, "src").size(), 2u);
+  EXPECT_EQ(without_renders.find("view3d"), std::string::npos);  // no view, no script
 }
 
 TEST_F(ReportPage, TamperedRecordIsReportedAsDifferent) {
