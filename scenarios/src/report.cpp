@@ -613,7 +613,7 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
        << "width:.9em;height:.9em;border:1px solid #444;vertical-align:middle}.ramp{"
        << "display:inline-block;width:8em;height:.9em;vertical-align:middle}.warn{color:#b00}"
        << ".note{color:#555}.v3{display:flex;flex-wrap:wrap;gap:1em}.v3 canvas{border:1px "
-       << "solid #999;cursor:grab}.v3-side{max-width:24em}.v3-info{margin-top:1em}</style>\n"
+       << "solid #999;cursor:grab}.v3-side{max-width:20em}.v3-info{margin-top:1em}</style>\n"
        // Counts the images that did not load (checked by the headless-browser test).
        << "<script>window.addEventListener('load',function(){var n=0,i,m=document.images;"
        << "for(i=0;i<m.length;++i){if(!(m[i].complete&&m[i].naturalWidth>0))++n;}"

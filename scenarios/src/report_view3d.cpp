@@ -89,7 +89,7 @@ json WallQuads(const core::WallResult& walls, double z0, double z1) {
         {{"corners",
           Corners({Eigen::Vector3d(s.x(), s.y(), z0), Eigen::Vector3d(e.x(), e.y(), z0),
                    Eigen::Vector3d(e.x(), e.y(), z1), Eigen::Vector3d(s.x(), s.y(), z1)})},
-         {"colour", CssColour(kDetectedWallColour)},
+         {"colour", CssColour(kView3dWallColour)},
          {"inferred", walls.walls[k].inferred}});
   }
   return out;
@@ -155,12 +155,13 @@ json View3dPayload(const core::ThermalCloud& cloud, const std::vector<std::size_
                    const core::PipelineResult& recorded, const std::vector<int>& true_of_detected,
                    std::size_t max_points) {
   const std::vector<std::size_t> kept = DecimateEvenly(shown, max_points);
+  // Wall height: the vertical extent of the points shown.
   double z0 = truth.floor_z_data, z1 = truth.ceiling_z_data;
-  if (!cloud.points_data.empty()) {
-    z0 = z1 = cloud.points_data[0].z();
-    for (const Eigen::Vector3f& p : cloud.points_data) {
-      z0 = std::min<double>(z0, p.z());
-      z1 = std::max<double>(z1, p.z());
+  if (!kept.empty()) {
+    z0 = z1 = cloud.points_data[kept[0]].z();
+    for (std::size_t i : kept) {
+      z0 = std::min<double>(z0, cloud.points_data[i].z());
+      z1 = std::max<double>(z1, cloud.points_data[i].z());
     }
   }
   json true_windows = json::array();
@@ -176,7 +177,7 @@ json View3dPayload(const core::ThermalCloud& cloud, const std::vector<std::size_
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (const Eigen::Vector2d& c : corners) centre += c / 4.0;
   const double radius = std::max(0.5, (corners[0] - centre).norm());
-  const Eigen::Vector2d side = centre + 1.2 * (corners[0] - centre);
+  const Eigen::Vector2d side = centre + 1.6 * (corners[0] - centre);
   const double mid_z = (truth.floor_z_data + truth.ceiling_z_data) / 2.0;
   return {
       {"cloud", CloudJson(cloud, kept, range)},
@@ -185,7 +186,7 @@ json View3dPayload(const core::ThermalCloud& cloud, const std::vector<std::size_
       {"true_windows", true_windows},
       {"detected_windows", DetectedWindows(truth, recorded, true_of_detected)},
       {"camera",
-       {{"eye", Point(Eigen::Vector3d(side.x(), side.y(), truth.ceiling_z_data + 2.2 * radius))},
+       {{"eye", Point(Eigen::Vector3d(side.x(), side.y(), truth.ceiling_z_data + 1.4 * radius))},
         {"target", Point(Eigen::Vector3d(centre.x(), centre.y(), mid_z))}}}};
 }
 
@@ -220,7 +221,7 @@ std::string View3dFigure(const std::string& room, const json& payload, int size)
     << kView3dMaxPoints << ", evenly decimated), Ironbow "
     << "<span class=\"ramp\" style=\"background:linear-gradient(to right," << ramp << ")\"></span> "
     << range[0].get<double>() << " … " << range[1].get<double>() << " °C; grey: no thermal image. "
-    << "Translucent <span class=\"sw\" style=\"background:" << CssColour(kDetectedWallColour)
+    << "Translucent <span class=\"sw\" style=\"background:" << CssColour(kView3dWallColour)
     << "\"></span> detected walls; windows in the colour of their state "
     << "<span class=\"sw\" style=\"background:"
     << CssColour(LabelColour(core::WindowLabel::kClosed))

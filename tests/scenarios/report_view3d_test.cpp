@@ -179,7 +179,7 @@ TEST(ReportView3d, DetectedWallsMeetAtTheRoomCorners) {
   EXPECT_NEAR(south[0][0].get<double>(), 0.0, 1e-9);
   EXPECT_NEAR(south[1][0].get<double>(), 6.0, 1e-9);
   EXPECT_NEAR(south[0][1].get<double>(), 0.0, 1e-9);
-  EXPECT_NEAR(south[2][2].get<double>(), f.cloud.points_data[6].z(), 1e-6);  // highest point
+  EXPECT_NEAR(south[2][2].get<double>(), f.cloud.points_data[6].z(), 1e-6);  // highest shown point
   f.recorded.walls.ok = false;
   EXPECT_TRUE(
       View3dPayload(f.cloud, f.shown, f.range, f.truth, f.recorded, {0, -1})["walls"].empty());

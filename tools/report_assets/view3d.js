@@ -54,18 +54,21 @@ function Points(cloud) {
   return new THREE.Points(geometry, material);
 }
 
-function Outline(corners, colour, dashed) {
+// Window outlines and fills are drawn over the points (no depth test, as in
+// the static view), so a window is never hidden by the points on its glass.
+function Outline(corners, colour, dashed, onTop) {
   const geometry = new THREE.BufferGeometry().setFromPoints(corners.map(V));
+  const options = { color: colour, depthTest: !onTop };
   const material = dashed
-    ? new THREE.LineDashedMaterial({ color: colour, dashSize: 0.08, gapSize: 0.06 })
-    : new THREE.LineBasicMaterial({ color: colour });
+    ? new THREE.LineDashedMaterial({ ...options, dashSize: 0.1, gapSize: 0.07 })
+    : new THREE.LineBasicMaterial(options);
   const line = new THREE.LineLoop(geometry, material);
   if (dashed) line.computeLineDistances();
-  line.renderOrder = 2;
+  line.renderOrder = onTop ? 3 : 1;
   return line;
 }
 
-function Quad(corners, colour, opacity) {
+function Quad(corners, colour, opacity, onTop) {
   const c = corners.map(V);
   const geometry = new THREE.BufferGeometry().setFromPoints([c[0], c[1], c[2], c[0], c[2], c[3]]);
   const material = new THREE.MeshBasicMaterial({
@@ -74,9 +77,10 @@ function Quad(corners, colour, opacity) {
     opacity: opacity,
     side: THREE.DoubleSide,
     depthWrite: false,
+    depthTest: !onTop,
   });
   const mesh = new THREE.Mesh(geometry, material);
-  mesh.renderOrder = 1;
+  mesh.renderOrder = onTop ? 2 : 1;
   return mesh;
 }
 
@@ -135,17 +139,17 @@ function Scene(data) {
   const layers = { points: Points(data.cloud), walls: new THREE.Group(),
     true: new THREE.Group(), detected: new THREE.Group() };
   for (const wall of data.walls) {
-    layers.walls.add(Quad(wall.corners, wall.colour, 0.12));
-    layers.walls.add(Outline(wall.corners, wall.colour, false));
+    layers.walls.add(Quad(wall.corners, wall.colour, 0.08, false));
+    layers.walls.add(Outline(wall.corners, wall.colour, false, false));
   }
-  for (const w of data.true_windows) layers.true.add(Outline(w.corners, w.colour, true));
+  for (const w of data.true_windows) layers.true.add(Outline(w.corners, w.colour, true, true));
   const pickable = [];
   for (const w of data.detected_windows) {
-    const quad = Quad(w.corners, w.colour, 0.3);
+    const quad = Quad(w.corners, w.colour, 0.35, true);
     quad.userData.window = w;
     pickable.push(quad);
     layers.detected.add(quad);
-    layers.detected.add(Outline(w.corners, w.colour, false));
+    layers.detected.add(Outline(w.corners, w.colour, false, true));
   }
   for (const layer of Object.values(layers)) scene.add(layer);
   return { scene, layers, pickable };

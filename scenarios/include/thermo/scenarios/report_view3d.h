@@ -13,9 +13,9 @@
 //     Ironbow map of the static renders), entry 255 = kUnseenColour.
 //   range_c[2]: the colour range (°C), the figure's legend.
 //   walls: the detected walls (none when the wall stage failed), each
-//     {corners[4][3], colour, inferred}: a vertical quad between the corners
-//     where wall k meets walls k−1 and k+1, from the cloud's lowest to its
-//     highest point.
+//     {corners[4][3], colour (kView3dWallColour), inferred}: a vertical quad between the corners
+//     where wall k meets walls k−1 and k+1, from the lowest to the highest
+//     of the cloud's points in the view.
 //   true_windows: {id, state, colour, corners[4][3]} per true window, colour
 //     = LabelColour of the true state (tilted counts as open).
 //   detected_windows: {index, label, labeled, posterior[3] (closed, open,
@@ -37,8 +37,13 @@
 #include "thermo/core/thermal_cloud.h"
 #include "thermo/scenarios/ground_truth.h"
 #include "thermo/scenarios/report.h"
+#include "thermo/scenarios/report_canvas.h"
 
 namespace thermo::scenarios {
+
+// The detected walls' colour in the 3D view: cyan, apart from the label
+// colours (the floor plan's orange would read as "open").
+inline constexpr Rgb kView3dWallColour{0, 190, 200};
 
 // At most `cap` of `indices`, spread evenly in their order: element
 // floor(k · n / cap) for k = 0 … cap−1 when n > cap, else all. Deterministic.
