@@ -19,7 +19,8 @@ bash "$here/../../tests/scenarios/check_report_page.sh" "$page"
 shot() {  # shot FILE URL HEIGHT
   local profile
   profile=$(mktemp -d)
-  chromium --headless=new --disable-gpu --no-sandbox --no-first-run --user-data-dir="$profile" \
+  chromium --headless=new --use-angle=swiftshader --enable-unsafe-swiftshader --no-sandbox \
+    --no-first-run --user-data-dir="$profile" \
     --hide-scrollbars --force-device-scale-factor=0.5 --window-size=1280,"$3" \
     --virtual-time-budget=10000 --screenshot="$1" "$2" >/dev/null 2>&1
   rm -rf "$profile"

@@ -206,7 +206,8 @@ core::WallLine ToWallLine(const TruthWall& wall) {
 
 // The HTML of one rendered room: writes its three PNGs into DIR/report/.
 bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
-                const ReportOptions& options, std::ostringstream& html, std::string* error) {
+                const ReportOptions& options, bool with_view3d, std::ostringstream& html,
+                std::string* error) {
   const std::string room = record.value("room", "");
   html << "<section id=\"room-" << Escape(room) << "\"><h3>" << Escape(room) << "</h3>\n";
   const json windows_json = record.value("windows", json::object());
@@ -309,9 +310,14 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
        << Swatch(kFalseColour) << " false detection (" << false_count << ") · "
        << Swatch(kMissedColour) << " missed true window (" << missed << ")</figcaption></figure>\n";
   // The same cloud and windows in the interactive 3D view.
-  html << View3dFigure(
-      room, View3dPayload(replay.cloud, shown, range, replay.truth, recorded, true_of_detected),
-      size);
+  if (with_view3d) {
+    html << View3dFigure(
+        room, View3dPayload(replay.cloud, shown, range, replay.truth, recorded, true_of_detected),
+        size);
+  } else {
+    html << "<p class=\"note\">No 3D view: the page has the " << kView3dMaxViews
+         << " allowed (a browser keeps at most 16 WebGL contexts per page).</p>\n";
+  }
 
   // (b) Floor-plane projection with true and detected walls (paper Fig. 3).
   const PlanExtent extent = PlanExtentOf(replay.truth, size, size);
@@ -592,7 +598,10 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
                       });
     for (std::size_t k = begin; k < end; ++k) {
       const json& record = rooms[chosen[k]];
-      if (!RenderRoom(dir, record, replays[k - begin], options, renders, error)) return false;
+      if (!RenderRoom(dir, record, replays[k - begin], options, k < kView3dMaxViews, renders,
+                      error)) {
+        return false;
+      }
       if (options.progress) {
         std::fprintf(stderr, "report: rendered %zu/%zu %s%s\n", k + 1, chosen.size(),
                      record.value("room", "").c_str(),

@@ -13,13 +13,12 @@
 // with the record and the page says, per room, whether it reproduced and if
 // not where it first differs (e.g. the pipeline changed since the suite ran).
 //
-// Each rendered room also gets an interactive WebGL 3D view in the page
-// (report_view3d.h): the cloud of view (a) decimated to at most
-// kView3dMaxPoints points in the same false colour, the detected walls, the
-// true windows (dashed) and the detected windows (solid), orbit controls, and
-// per clicked detected window its recorded posteriors, label, P(error) and
-// matched true window. Its script is three.js (npm `three`, the version
-// tools/report_assets/package-lock.json pins) bundled with
+// Each rendered room (the first kView3dMaxViews of them) also gets an
+// interactive WebGL 3D view in the page (report_view3d.h): the cloud of view (a) decimated to at
+// most kView3dMaxPoints points in the same false colour, the detected walls, the true windows
+// (dashed) and the detected windows (solid), orbit controls, and per clicked detected window its
+// recorded posteriors, label, P(error) and matched true window. Its script is three.js (npm
+// `three`, the version tools/report_assets/package-lock.json pins) bundled with
 // tools/report_assets/view3d.js at build time and embedded in the binary; the
 // page inlines it once and DIR/report/three.LICENSE holds its licence. The page
 // stays self-contained: it loads nothing but its own PNGs.
@@ -36,6 +35,10 @@ namespace thermo::scenarios {
 // The most points one room's 3D view carries (7 bytes per point before
 // base64: about 1.9 MB of page per room at the cap).
 inline constexpr std::size_t kView3dMaxPoints = 200000;
+// The most rooms with a 3D view in one page (the first rendered ones; the
+// others say why they have none): a browser keeps at most 16 WebGL contexts
+// per page and drops the oldest beyond that.
+inline constexpr std::size_t kView3dMaxViews = 12;
 
 struct ReportOptions {
   // Which rooms get renders: "auto" (all when the suite has at most 12 rooms,
