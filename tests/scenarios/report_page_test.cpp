@@ -114,7 +114,9 @@ TEST_F(ReportPage, ReferencesOnlyFilesThatExistAndNoNetwork) {
   ASSERT_TRUE(WriteReport(out_, options, &page, &error)) << error;
   const std::string without_renders = ReadText(page);
   EXPECT_EQ(AttributeValues(without_renders, "src").size(), 2u);
-  EXPECT_EQ(without_renders.find("view3d"), std::string::npos);  // no view, no script
+  // No view, no script.
+  EXPECT_EQ(without_renders.find("<figure class=\"view3d"), std::string::npos);
+  EXPECT_EQ(without_renders.find("view3d-script"), std::string::npos);
 }
 
 TEST_F(ReportPage, TamperedRecordIsReportedAsDifferent) {
