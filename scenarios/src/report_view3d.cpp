@@ -177,7 +177,7 @@ json View3dPayload(const core::ThermalCloud& cloud, const std::vector<std::size_
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (const Eigen::Vector2d& c : corners) centre += c / 4.0;
   const double radius = std::max(0.5, (corners[0] - centre).norm());
-  const Eigen::Vector2d side = centre + 1.6 * (corners[0] - centre);
+  const Eigen::Vector2d side = centre + 1.8 * (corners[0] - centre);
   const double mid_z = (truth.floor_z_data + truth.ceiling_z_data) / 2.0;
   return {
       {"cloud", CloudJson(cloud, kept, range)},
@@ -186,7 +186,7 @@ json View3dPayload(const core::ThermalCloud& cloud, const std::vector<std::size_
       {"true_windows", true_windows},
       {"detected_windows", DetectedWindows(truth, recorded, true_of_detected)},
       {"camera",
-       {{"eye", Point(Eigen::Vector3d(side.x(), side.y(), truth.ceiling_z_data + 1.4 * radius))},
+       {{"eye", Point(Eigen::Vector3d(side.x(), side.y(), truth.ceiling_z_data + 1.7 * radius))},
         {"target", Point(Eigen::Vector3d(centre.x(), centre.y(), mid_z))}}}};
 }
 
