@@ -68,3 +68,7 @@ add_custom_command(
   COMMENT "Hashing the simulation sources (simulation id)"
   VERBATIM)
 target_sources(thermo_scenarios PRIVATE "${_simulation_header}")
+
+# The report's 3D viewer (three.js from tools/report_assets, see cmake/ReportAssets.cmake).
+include(ReportAssets)
+thermo_report_assets(thermo_scenarios)
