@@ -28,6 +28,7 @@
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/scoring.h"
 #include "thermo/scenarios/suite_runner.h"
+#include "thermo/scenarios/sweep.h"
 #include "thermo/scenarios/thresholds.h"
 
 // `thermo report` renders through OSMesa, which keeps every framebuffer it
@@ -525,6 +526,29 @@ int Check(const std::vector<std::string>& dirs, const std::string& thresholds_fi
   return check.passed ? 0 : kExitFailed;
 }
 
+// `thermo sweep`: every cell of a sweep file through the suite runner, then
+// the envelope's table, crossings and plots.
+int Sweep(const std::string& sweep_file, const std::string& out,
+          const scenarios::SweepOptions& options) {
+  std::vector<std::string> unrecorded;
+  std::string error;
+  bool bad_input = false;
+  if (!scenarios::RunSweep(sweep_file, out, options, &unrecorded, &error, &bad_input)) {
+    return Fail(bad_input ? kExitBadInput : kExitFailed, error);
+  }
+  for (const char* file : {"sweep.csv", "sweep.json", "crossings.md"})
+    std::printf("%s: %s\n", file, (fs::path(out) / file).string().c_str());
+  std::printf("plots: %s\n", (fs::path(out) / "plots").string().c_str());
+  if (!unrecorded.empty()) {
+    std::string rooms;
+    for (const std::string& r : unrecorded) rooms += (rooms.empty() ? "" : ", ") + r;
+    return Fail(kExitFailed, "no record for room(s) " + rooms +
+                                 " (simulation failed; see `failures` in the cells' "
+                                 "summary.json); a rerun into the same --out computes only these");
+  }
+  return 0;
+}
+
 int Report(const std::string& dir, const scenarios::ReportOptions& options) {
   std::string error;
   fs::path page;
@@ -601,6 +625,33 @@ int main(int argc, char** argv) {
                         "K/N: run only shard K (0..N-1) of N, balanced by the rooms' estimated ray "
                         "counts; writes the rooms' records and OUT/shards/K-of-N.json, no summary "
                         "(`thermo summarize OUT` builds it)");
+
+  std::string sweep_file, sweep_cache;
+  scenarios::SweepOptions sweep_options;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Run a sweep file (thermo-sweep/1): the metrics over one or two parameters");
+  sweep->add_option("SWEEP", sweep_file, "sweep file (thermo-sweep/1)")->required();
+  sweep
+      ->add_option("--out", out,
+                   "output folder (cells/, sweep.csv, sweep.json, crossings.md, plots/)")
+      ->required();
+  sweep
+      ->add_option("--variant", sweep_options.variants,
+                   "paper | paper-literal | robust, a comma list or repeated (default: the sweep "
+                   "file's variants)")
+      ->delimiter(',');
+  sweep->add_option("--threads", sweep_options.threads,
+                    "rooms in parallel (default: all cores); the results do not depend on it");
+  sweep->add_option("--sim-cache", sweep_cache,
+                    "folder of simulated rooms shared by the cells' variants (default: "
+                    "OUT/sim-cache)");
+  sweep->add_flag("--no-progress", no_progress, "plain log lines even on a terminal");
+  sweep->footer(
+      "Each cell is a generated suite, OUT/cells/<cell>/suite.yaml (`thermo suite` reruns it "
+      "alone), run into OUT/cells/<cell>/<variant>/; a rerun into the same OUT keeps the rooms "
+      "already scored. Outputs: OUT/sweep.csv (one row per cell, variant and metric with its 95 % "
+      "interval), OUT/sweep.json, OUT/crossings.md (where each metric crosses 0.9), "
+      "OUT/plots/<metric>.png. Sweep file keys: scenarios/README.md, \"Sweep files\".");
 
   std::vector<std::string> inputs;  // the folders or files of summarize, thresholds, check
   bool partial = false;
@@ -685,7 +736,7 @@ int main(int argc, char** argv) {
                 "--out: must not be empty (give the folder to write; --out . is "
                 "the current folder)");
   }
-  for (const CLI::App* verb : {simulate, run, suite, fit, thresholds}) {
+  for (const CLI::App* verb : {simulate, run, suite, sweep, fit, thresholds}) {
     if (*verb && out.empty()) {
       return Fail(kExitBadInput, verb == thresholds
                                      ? "--out: must not be empty (give the file to write)"
@@ -709,6 +760,11 @@ int main(int argc, char** argv) {
                    *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, model_file,
                    max_memory, *suite_shard ? std::optional<std::string>(shard_text) : std::nullopt,
                    *suite_sim_cache ? std::optional<std::string>(sim_cache) : std::nullopt);
+    }
+    if (*sweep) {
+      sweep_options.sim_cache = sweep_cache;
+      sweep_options.progress = !no_progress;
+      return Sweep(sweep_file, out, sweep_options);
     }
     if (*report) {
       report_options.progress = !report_quiet;

@@ -62,10 +62,49 @@ sim::ThermalFamily DrawFamily(const GeneratorRanges& g, std::uint64_t room_seed)
              : sim::ThermalFamily::kFlow;
 }
 
+// Distance from the point p (room frame, floor plan) to a wall's interior face.
+double WallDistance(const sim::RoomSpec& s, sim::WallSide side, const Eigen::Vector3d& p) {
+  switch (side) {
+    case sim::WallSide::kSouth:
+      return p.y();
+    case sim::WallSide::kEast:
+      return s.size.x() - p.x();
+    case sim::WallSide::kNorth:
+      return s.size.y() - p.y();
+    case sim::WallSide::kWest:
+      break;
+  }
+  return p.x();
+}
+
+// station_window_wall_distance_m: moves station 0 perpendicular to the wall of
+// a window (drawn from `geo`) so that it stands the drawn distance from that
+// wall. False when the distance does not fit the room (≥ 0.3 m from the
+// opposite wall) or another window wall is nearer. Draws nothing when unset.
+bool PlaceFirstStation(const GeneratorRanges& g, PortableRng* geo, sim::RoomSpec* spec) {
+  const RangeD r = g.station_window_wall_distance_m;
+  if (r.lo == 0.0 && r.hi == 0.0) return true;
+  if (spec->windows.empty() || spec->stations.empty()) return false;
+  const double d = Clean(geo->Uniform(r.lo, r.hi), 0.01);
+  const int pick = geo->Int(0, static_cast<int>(spec->windows.size()) - 1);
+  const sim::WallSide side = spec->windows[static_cast<std::size_t>(pick)].wall;
+  Eigen::Vector3d& p = spec->stations[0].position;
+  const bool along_y = side == sim::WallSide::kSouth || side == sim::WallSide::kNorth;
+  const double span = along_y ? spec->size.y() : spec->size.x();
+  if (d > span - 0.3) return false;
+  const bool far_side = side == sim::WallSide::kEast || side == sim::WallSide::kNorth;
+  (along_y ? p.y() : p.x()) = Clean(far_side ? span - d : d, 0.01);
+  for (const sim::WindowSpec& w : spec->windows) {
+    if (WallDistance(*spec, w.wall, p) < d - 1e-9) return false;
+  }
+  return true;
+}
+
 // One attempt: a room drawn from the ranges; may be invalid (the caller checks).
 // `geo` is the geometry-and-sensor stream: every draw of the keys that follow
 // min_wall_view_fraction in GeneratorRanges comes from it, none from `rng`.
-bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim::RoomSpec* spec) {
+bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim::RoomSpec* spec,
+              std::string* why) {
   sim::RoomSpec& s = *spec;
   s.size = Eigen::Vector3d(Clean(rng->Uniform(g.size_x.lo, g.size_x.hi), 0.01),
                            Clean(rng->Uniform(g.size_y.lo, g.size_y.hi), 0.01),
@@ -132,7 +171,10 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim:
     s.windows.resize(static_cast<std::size_t>(g.windows_total.hi));
     rects.resize(s.windows.size());
   }
-  if (static_cast<int>(s.windows.size()) < g.windows_total.lo) return false;
+  if (static_cast<int>(s.windows.size()) < g.windows_total.lo) {
+    *why = "fewer windows than ranges.windows_total.lo fit on the walls";
+    return false;
+  }
   for (std::size_t i = 0; i < s.windows.size(); ++i) s.windows[i].id = "w" + std::to_string(i + 1);
 
   // Heaters: under a window when one has room below it, else anywhere free.
@@ -177,6 +219,12 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim:
                                   Clean(rng->Uniform(1.0, std::min(1.6, s.size.z() - 0.3)), 0.01));
     st.yaw_deg = Clean(rng->Uniform(0.0, 360.0), 0.1);
     s.stations.push_back(st);
+  }
+  if (!PlaceFirstStation(g, geo, &s)) {
+    *why =
+        "ranges.station_window_wall_distance_m: the drawn distance does not fit the room, or "
+        "another window wall is nearer";
+    return false;
   }
   const int boxes = rng->Int(g.clutter.lo, g.clutter.hi);
   for (int b = 0; b < boxes; ++b) {
@@ -400,6 +448,12 @@ bool ValidateRanges(const GeneratorRanges& g, std::string* error) {
     *error += "; or [0, 0] for no facade";
     return false;
   }
+  const RangeD sd = g.station_window_wall_distance_m;
+  if (!(sd.lo == 0.0 && sd.hi == 0.0) &&
+      !CheckRange("station_window_wall_distance_m", sd, 0.3, 50.0, error)) {
+    *error += "; or [0, 0] for not set";
+    return false;
+  }
   if (g.windows_total.lo > 4 * g.windows_per_wall.hi) {
     *error = "key 'ranges.windows_total': lo " + std::to_string(g.windows_total.lo) +
              " cannot be reached with at most " + std::to_string(g.windows_per_wall.hi) +
@@ -464,7 +518,8 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
       {"wall_thickness", &g->wall_thickness},
       {"facade_distance", &g->facade_distance},
       {"french_door_height", &g->french_door_height},
-      {"camera_netd_k", &g->camera_netd_k}};
+      {"camera_netd_k", &g->camera_netd_k},
+      {"station_window_wall_distance_m", &g->station_window_wall_distance_m}};
   const std::vector<std::pair<std::string, RangeI*>> ints = {
       {"windows_per_wall", &g->windows_per_wall},
       {"windows_total", &g->windows_total},
@@ -589,10 +644,7 @@ bool GenerateRoom(const GeneratorRanges& ranges, std::uint64_t seed, int index,
     sim::RoomSpec draw;
     draw.name = name;
     draw.seed = rng.Next();
-    if (!DrawRoom(ranges, &rng, &geo, &draw)) {
-      last_error = "fewer windows than ranges.windows_total.lo fit on the walls";
-      continue;
-    }
+    if (!DrawRoom(ranges, &rng, &geo, &draw, &last_error)) continue;
     if (ranges.min_wall_view_fraction > 0) {
       const std::array<double, 4> view = WallViewFractions(draw);
       const auto worst = std::min_element(view.begin(), view.end());

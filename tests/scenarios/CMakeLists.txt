@@ -35,3 +35,6 @@ thermo_test(label_model_file_test SOURCES label_model_file_test.cpp LIBS thermo_
 # labels of synthetic windows.
 thermo_test(default_label_model_test SOURCES default_label_model_test.cpp LIBS thermo_scenarios
             LABELS unit)
+# Sweep files (thermo-sweep/1), the sweep's intervals and crossings, the
+# generator's station-to-window-wall distance.
+thermo_test(sweep_test SOURCES sweep_test.cpp LIBS thermo_scenarios LABELS unit)

@@ -65,6 +65,12 @@ struct GeneratorRanges {
   double french_door_fraction = 0.0;      // probability a window is a French door (sill 0)
   RangeD french_door_height{2.0, 2.4};    // m, capped at the room height − 0.1
   RangeD camera_netd_k{0.08, 0.08};       // K, camera.netd_k
+  // Distance from the first station to the nearest wall that carries a
+  // window, m; [0, 0] = not set (the station stands where it was drawn). When
+  // set, the wall of a window drawn from the geometry stream gets the station
+  // at the drawn distance, and a room whose other window walls are nearer is
+  // redrawn.
+  RangeD station_window_wall_distance_m{0.0, 0.0};
 };
 
 // Salt of the geometry-and-sensor draws' own random stream (see above).

@@ -28,4 +28,21 @@ bool WriteLogLogScatter(const std::vector<ScatterSeries>& series, const std::str
 bool WriteReliabilityDiagram(const nlohmann::json& reliability, double ece,
                              const std::filesystem::path& file, std::string* error);
 
+// One curve of WriteCurvePlot: y over x with a shaded band [lo, hi] (lo/hi
+// empty = no band); dashed draws the line in dashes. NaN points are skipped.
+struct CurveSeries {
+  std::string name;
+  std::vector<double> x, y, lo, hi;
+  unsigned char r = 0, g = 0, b = 0;
+  bool dashed = false;
+};
+
+// Curves on linear axes with axis labels, ticks and a legend; the y range is
+// [0, 1] when unit_range (rates), else the data's; a dotted horizontal
+// reference line at reference_y unless it is NaN. Returns false with *error
+// when the file cannot be written.
+bool WriteCurvePlot(const std::vector<CurveSeries>& series, const std::string& title,
+                    const std::string& x_label, const std::string& y_label, bool unit_range,
+                    double reference_y, const std::filesystem::path& file, std::string* error);
+
 }  // namespace thermo::scenarios
