@@ -3,6 +3,7 @@
 // cell's suite file.
 #include "thermo/scenarios/sweep.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <set>
@@ -179,6 +180,18 @@ bool ReadParameters(internal::Reader* r, const YAML::Node& node, SweepSpec* out)
     if (!out->parameters.empty() && out->parameters[0].key == p.key) {
       return r->Fail(node[i]["key"], path + ".key", "sweeps " + p.key + " twice");
     }
+    // A base override would replace every room's drawn value.
+    const std::pair<const char*, const std::string*> overridden[] = {
+        {"scanner_step_deg", &out->scanner_yaml}, {"camera_netd_k", &out->camera_yaml}};
+    for (const auto& [key, yaml] : overridden) {
+      const char* field = std::string(key) == "scanner_step_deg" ? "step_deg" : "netd_k";
+      if (p.key == key && !yaml->empty() && YAML::Load(*yaml)[field]) {
+        return r->Fail(node[i]["key"], path + ".key",
+                       "sweeps " + p.key + ", but base." +
+                           (field[0] == 's' ? "scanner." : "camera.") + field +
+                           " fixes it for every room; remove that override");
+      }
+    }
     cells *= p.values.size();
     if (cells > kMaxSweepCells) {
       return r->Fail(node[i]["values"], path + ".values",
@@ -322,10 +335,14 @@ std::string CellSuiteYaml(const SweepSpec& sweep, const SweepCell& cell) {
 }
 
 std::string SweepNumber(double value) {
+  // Exponents only outside [1e-4, 1e15), where %g needs them.
+  const double magnitude = std::fabs(value);
+  const bool plain = value == 0.0 || (magnitude >= 1e-4 && magnitude < 1e15);
   char text[40];
   for (int digits = 1; digits <= 17; ++digits) {
     std::snprintf(text, sizeof text, "%.*g", digits, value);
-    if (std::strtod(text, nullptr) == value) break;
+    const bool exponent = std::string(text).find('e') != std::string::npos;
+    if (std::strtod(text, nullptr) == value && !(plain && exponent)) break;
   }
   return text;
 }

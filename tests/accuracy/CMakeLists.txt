@@ -70,3 +70,6 @@ add_test(NAME faults_suite
           --out ${PROJECT_BINARY_DIR}/test_out/faults
           --known-silent head_angle_shift_small,head_angle_shift_large)
 set_tests_properties(faults_suite PROPERTIES LABELS slow TIMEOUT 5400)
+# `thermo sweep` on a two-cell sweep of one coarse room per cell (seconds):
+# the same sweep.csv for 1 and 2 threads and after a kill and resume.
+thermo_cli_test(sweep_cli_test SOURCES sweep_cli_test.cpp LABELS unit TIMEOUT 300)

@@ -123,6 +123,12 @@ TEST(SweepFileTest, OtherMistakesNameTheirLine) {
               "too_many_cells", 14, {"at most 64"});
 }
 
+TEST(SweepFileTest, OverrideOfTheSweptKeyRefused) {
+  ExpectError(Edit(kValid, "key: delta_t_k\n    values: [2, 10, 30]",
+                   "key: scanner_step_deg\n    values: [0.2, 0.3]"),
+              "step_override", 11, {"base.scanner.step_deg", "remove that override"});
+}
+
 TEST(SweepFileTest, CellSuiteFixesTheParameter) {
   SweepSpec sweep;
   std::string error;
@@ -169,6 +175,19 @@ TEST(SweepFileTest, CommittedSweepsLoadWithFreshSeeds) {
     EXPECT_EQ(suite_seeds.count(sweep.seed), 0u) << entry.path() << " reuses a suite's seed";
     EXPECT_TRUE(seeds.insert(sweep.seed).second) << entry.path() << " shares its seed";
     EXPECT_NE(sweep.role, SuiteRole::kOther) << entry.path();
+    // Every room of every cell can be drawn.
+    for (const SweepCell& cell : SweepCells(sweep)) {
+      SuiteSpec suite;
+      const fs::path file = fs::path(THERMO_BINARY_DIR) / "test_out" / "sweep_test" / "cell.yaml";
+      std::ofstream(file) << CellSuiteYaml(sweep, cell);
+      ASSERT_TRUE(LoadSuite(file, &suite, &error)) << error;
+      GeneratorRanges ranges;
+      ASSERT_TRUE(ParseGeneratorRanges(suite.generate_ranges_yaml, cell.name, &ranges, &error));
+      for (int i = 0; i < suite.generate_count; ++i) {
+        sim::RoomSpec spec;
+        EXPECT_TRUE(GenerateRoom(ranges, suite.generate_seed, i, "r", &spec, &error)) << error;
+      }
+    }
     ++count;
   }
   EXPECT_GE(count, 7);
@@ -264,6 +283,14 @@ TEST(SweepStatsTest, CrossingInterpolatesBetweenNeighbours) {
   EXPECT_NEAR(twice.x, 1.5, 1e-12);
   EXPECT_EQ(CrossingText(falling, 0.9), "2.2 (falls below 0.9)");
   EXPECT_EQ(CrossingText(FindCrossing({1, 2}, {0.2, 0.8}, 0.9), 0.9), "never reaches 0.9");
+}
+
+TEST(SweepStatsTest, NumbersAreShortAndExact) {
+  EXPECT_EQ(SweepNumber(20), "20");
+  EXPECT_EQ(SweepNumber(0.05), "0.05");
+  EXPECT_EQ(SweepNumber(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(SweepNumber(1e-7), "1e-07");
+  EXPECT_EQ(SweepNumber(0), "0");
 }
 
 TEST(SweepGeneratorTest, StationWindowWallDistanceIsDrawn) {

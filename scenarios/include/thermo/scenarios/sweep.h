@@ -61,7 +61,8 @@ std::vector<SweepCell> SweepCells(const SweepSpec& sweep);
 // The cell's thermo-suite/1 file: base ranges with each parameter fixed to
 // [v, v], rooms_per_cell rooms of the cell's seed, the base overrides.
 std::string CellSuiteYaml(const SweepSpec& sweep, const SweepCell& cell);
-// The shortest "%.Ng" text that reads back to exactly `value` ("20", "0.05").
+// The shortest "%.Ng" text that reads back to exactly `value` ("20", "0.05"),
+// without an exponent for magnitudes in [1e-4, 1e15).
 std::string SweepNumber(double value);
 // The unit of a generator range key for axis labels ("K", "m", ...; "" = none).
 std::string ParameterUnit(const std::string& key);

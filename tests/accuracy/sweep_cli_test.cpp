@@ -1,0 +1,138 @@
+// `thermo sweep` on a two-cell, one-room-per-cell sweep (seconds): the same
+// sweep.csv and sweep.json bytes for --threads 1 and --threads 2 and after a
+// run killed with SIGKILL and resumed; each cell's suite file is a real suite;
+// a sweep file of role dev is bad input (exit 2).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "test_util.h"
+#include "thermo/scenarios/scenario.h"
+
+namespace thermo {
+namespace {
+
+using namespace thermo::testing;
+
+const std::string kSweep =
+    std::string(THERMO_SOURCE_DIR) + "/tests/accuracy/suites/sweep_tiny.yaml";
+
+std::string SweepCommand(const fs::path& out, int threads) {
+  return std::string(THERMO_EXE) + " sweep " + kSweep + " --out " + out.string() + " --threads " +
+         std::to_string(threads) + " --no-progress";
+}
+
+bool AnyRecord(const fs::path& out) {
+  std::error_code ec;
+  const fs::path rooms = out / "cells" / "tiny_c00" / "robust" / "rooms";
+  if (!fs::is_directory(rooms, ec)) return false;
+  for (const auto& entry : fs::directory_iterator(rooms, ec))
+    if (entry.path().extension() == ".json") return true;
+  return false;
+}
+
+class SweepCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    reference_ = new fs::path(FreshDir("sweep_cli_reference"));
+    const auto run = RunCommand(SweepCommand(*reference_, 1));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+  }
+  static void TearDownTestSuite() { delete reference_; }
+  static fs::path* reference_;
+};
+fs::path* SweepCli::reference_ = nullptr;
+
+TEST_F(SweepCli, OutputsAndCellSuites) {
+  ASSERT_NE(reference_, nullptr);
+  const std::string csv = ReadText(*reference_ / "sweep.csv");
+  EXPECT_EQ(csv.rfind("sweep,cell,param1,value1,param2,value2,variant,metric,value,n,lo,hi", 0), 0u)
+      << csv;
+  for (const char* needle :
+       {"tiny,tiny_c00,delta_t_k,8,", "tiny,tiny_c01,delta_t_k,20,", ",robust,windows_f1,",
+        ",robust,label_accuracy,", ",wilson\n", ",bootstrap\n"})
+    EXPECT_NE(csv.find(needle), std::string::npos) << needle << "\n" << csv;
+  EXPECT_NO_THROW(ReadJson(*reference_ / "sweep.json"));
+  EXPECT_NE(ReadText(*reference_ / "crossings.md").find("| windows_f1 | robust |"),
+            std::string::npos);
+  EXPECT_TRUE(fs::exists(*reference_ / "plots" / "windows_recall.png"));
+  for (const char* cell : {"tiny_c00", "tiny_c01"}) {
+    scenarios::SuiteSpec suite;
+    std::string error;
+    EXPECT_TRUE(scenarios::LoadSuite(*reference_ / "cells" / cell / "suite.yaml", &suite, &error))
+        << error;
+    EXPECT_EQ(suite.name, cell);
+    EXPECT_TRUE(fs::exists(*reference_ / "cells" / cell / "robust" / "summary.json"));
+  }
+}
+
+TEST_F(SweepCli, ThreadCountDoesNotChangeTheTable) {
+  ASSERT_NE(reference_, nullptr);
+  const fs::path out = FreshDir("sweep_cli_threads2");
+  const auto run = RunCommand(SweepCommand(out, 2));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_FALSE(ReadText(*reference_ / "sweep.csv").empty());
+  EXPECT_EQ(ReadText(out / "sweep.csv"), ReadText(*reference_ / "sweep.csv"));
+  EXPECT_EQ(ReadText(out / "sweep.json"), ReadText(*reference_ / "sweep.json"));
+  EXPECT_EQ(ReadText(out / "crossings.md"), ReadText(*reference_ / "crossings.md"));
+}
+
+TEST_F(SweepCli, KilledSweepResumesToTheSameTable) {
+  ASSERT_NE(reference_, nullptr);
+  const fs::path out = FreshDir("sweep_cli_killed");
+  const std::string log = (out.parent_path() / "sweep_cli_killed.log").string();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string command = "exec " + SweepCommand(out, 1) + " >" + log + " 2>&1";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // SIGKILL as soon as the first cell's room record is in place.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+  int status = 0;
+  bool exited = false;
+  while (!AnyRecord(out) && std::chrono::steady_clock::now() < deadline) {
+    if (::waitpid(child, &status, WNOHANG) == child) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!exited) {
+    ::kill(child, SIGKILL);
+    ::waitpid(child, &status, 0);
+  }
+  ASSERT_FALSE(exited) << "the sweep ended before it could be killed:\n" << ReadText(log);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+  const auto rerun = RunCommand(SweepCommand(out, 2));
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.output;
+  EXPECT_NE(rerun.output.find("kept 1 of 1 rooms"), std::string::npos) << rerun.output;
+  EXPECT_EQ(ReadText(out / "sweep.csv"), ReadText(*reference_ / "sweep.csv"));
+  EXPECT_EQ(ReadText(out / "sweep.json"), ReadText(*reference_ / "sweep.json"));
+}
+
+TEST(SweepCliInput, DevRoleIsBadInput) {
+  const fs::path dir = FreshDir("sweep_cli_bad");
+  std::string text = ReadText(kSweep);
+  text.replace(text.find("role: other"), 11, "role: dev");
+  WriteText(dir / "dev.yaml", text);
+  const auto run = RunCommand(std::string(THERMO_EXE) + " sweep " + (dir / "dev.yaml").string() +
+                              " --out " + (dir / "out").string());
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("dev.yaml:6:"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "cells"));
+  const auto variant = RunCommand(std::string(THERMO_EXE) + " sweep " + kSweep + " --out " +
+                                  (dir / "out2").string() + " --variant robust,fast");
+  EXPECT_EQ(variant.exit_code, 2) << variant.output;
+  EXPECT_NE(variant.output.find("fast"), std::string::npos) << variant.output;
+}
+
+}  // namespace
+}  // namespace thermo
