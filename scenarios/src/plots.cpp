@@ -252,8 +252,13 @@ bool WriteCurvePlot(const std::vector<CurveSeries>& series, const std::string& t
   for (std::size_t k = 0; k < series.size(); ++k) {
     const int ly = top + 20 + static_cast<int>(k) * 22;
     const cv::Scalar colour(series[k].b, series[k].g, series[k].r);
-    cv::line(image, {width - right + 12, ly - 4}, {width - right + 30, ly - 4}, colour, 2);
-    cv::putText(image, series[k].name, {width - right + 36, ly}, font, 0.45, black);
+    if (series[k].dashed) {
+      DashedLine(&image, cv::Point2d(width - right + 12, ly - 4),
+                 cv::Point2d(width - right + 36, ly - 4), colour);
+    } else {
+      cv::line(image, {width - right + 12, ly - 4}, {width - right + 30, ly - 4}, colour, 2);
+    }
+    cv::putText(image, series[k].name, {width - right + 40, ly}, font, 0.45, black);
   }
   return WritePng(image, file, error);
 }
