@@ -75,7 +75,7 @@ class TreeBuilder {
     std::array<double, kNumLabels> counts{};
     for (std::size_t k = begin; k < end; ++k) counts[y_[(*index)[k]]] += weight_[(*index)[k]];
     const double total = counts[0] + counts[1] + counts[2];
-    const Split split = BestSplit(*index, begin, end, counts, total);
+    const Split split = BestSplit(*index, begin, end, counts, total, end - begin);
     if (split.feature < 0) {
       for (int label = 0; label < kNumLabels; ++label)
         nodes_[self].p[label] = counts[label] / total;
@@ -96,13 +96,18 @@ class TreeBuilder {
   }
 
   // The best split over features_per_split inputs drawn for this node, or
-  // none (feature −1) for a pure node, a node too light to split or one
-  // without a split that leaves min_leaf on both sides and lowers the impurity.
+  // none (feature −1) for a pure node, a node with fewer than 2·min_leaf
+  // distinct windows or one without a split that leaves min_leaf distinct
+  // windows on both sides and lowers the impurity. (Distinct windows, not
+  // draws: a window drawn three times is still one window, and a leaf of one
+  // window repeated would fit it alone.)
   Split BestSplit(const std::vector<int>& index, std::size_t begin, std::size_t end,
-                  const std::array<double, kNumLabels>& counts, double total) {
+                  const std::array<double, kNumLabels>& counts, double total,
+                  std::size_t distinct) {
     Split best;
     const double parent = Gini(counts, total);
-    if (parent <= 0.0 || total < 2.0 * options_.min_leaf) return best;
+    const auto min_leaf = static_cast<std::size_t>(options_.min_leaf);
+    if (parent <= 0.0 || distinct < 2 * min_leaf) return best;
     std::array<int, kForestInputs> order{};
     std::iota(order.begin(), order.end(), 0);
     std::vector<std::pair<double, int>> sorted(end - begin);
@@ -122,7 +127,7 @@ class TreeBuilder {
         left_total += weight_[previous];
         if (!(sorted[k].first > sorted[k - 1].first)) continue;
         const double right_total = total - left_total;
-        if (left_total < options_.min_leaf || right_total < options_.min_leaf) continue;
+        if (k < min_leaf || sorted.size() - k < min_leaf) continue;
         std::array<double, kNumLabels> right{};
         for (int label = 0; label < kNumLabels; ++label) right[label] = counts[label] - left[label];
         const double gain =

@@ -231,7 +231,8 @@ LogStatFitResult FitLogStatModel(const std::vector<LabelTrainingWindow>& windows
 // (CART, Gini impurity) grown on bootstrap draws of the training windows.
 //
 // Each tree draws N windows with replacement (N = windows used) and is grown
-// to purity or until a child would weigh less than min_leaf draws; every node
+// to purity or until a child would hold fewer than min_leaf distinct windows
+// (the impurities weigh each window by its draws); every node
 // tries `features_per_split` inputs drawn without replacement (0: round(√F),
 // F = kForestInputs) and takes the split of largest weighted Gini decrease,
 // at the midpoint between neighbouring distinct values (the smallest finite
