@@ -57,7 +57,7 @@ log() { echo "$(date -u +%H:%M:%S) $*" >&2; }
 # recomputes them.
 log "fit train -> regression"
 "$THERMO" fit scenarios/suites/train.yaml scenarios/suites/regression.yaml --out "$OUT/fit" \
-  --threads "$threads"
+  --threads "$threads" --sim-cache "$OUT/sim-cache/fit"
 cp "$OUT/fit/fit.md" results/labeling/
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [d.pop(k,None) for k in ("train_windows","test_windows")]; json.dump(d,open(sys.argv[2],"w"),indent=1)' \
   "$OUT/fit/fit.json" results/labeling/fit.json
@@ -105,7 +105,7 @@ done
 #    (the reverse direction is the committed model on shifted_flow).
 log "fit train_flow -> test"
 "$THERMO" fit scenarios/suites/train_flow.yaml scenarios/suites/test.yaml \
-  --out "$OUT/fit-flow" --threads "$threads"
+  --out "$OUT/fit-flow" --threads "$threads" --sim-cache "$OUT/sim-cache/fit"
 cp "$OUT/fit-flow/fit.md" results/cross_family/
 
 # 4. Paper baseline: per-room failure reasons on dev, one reason per window it
@@ -181,7 +181,7 @@ print("|---|---|---|---|---|")
 ci = lab.get("accuracy_ci95", [0, 1])
 print("| fingers (train.yaml) | flow (shifted_flow.yaml) | %.3f [%.3f, %.3f] | %.3f | %.3f |" %
       (lab["accuracy"], ci[0], ci[1], lab["log_loss"], lab.get("ece", float("nan"))))
-ev = fit["test_evaluation"]["fitted_log_stat"]
+ev = fit["test_evaluation"]["fitted_forest"]
 if ev:
     print("| flow (train_flow.yaml) | fingers (test.yaml) | %.3f (%d windows) | %.3f | %.3f |" %
           (ev.get("accuracy", float("nan")), ev.get("windows", 0), ev.get("log_loss", float("nan")),

@@ -113,8 +113,8 @@ json SmallForest() {
 // (every number and the provenance) are pinned here, so the default cannot
 // change unnoticed; a refit that replaces models/label_model.json updates the
 // two values (take them from this test's failure message).
-constexpr std::uint64_t kCommittedHash = 0x2dadd63880f75a88ull;
-constexpr const char* kCommittedDigest = "c38482f0cb13b786";
+constexpr std::uint64_t kCommittedHash = 0x4e5a84e7bdb8970bull;
+constexpr const char* kCommittedDigest = "e482159ee19a8b41";
 
 TEST(LabelModelFile, CommittedFileIsTheFittedDefaultBitForBit) {
   core::LogStatModel model;
