@@ -19,17 +19,17 @@ variants:
     windows.recall: {min: 0.9060, measured: 0.9361}
     windows.f1: {min: 0.9149, measured: 0.9450}
     windows.mean_iou: {min: 0.8936, measured: 0.9237}
-    labels.accuracy: {min: 0.8093, measured: 0.8394}
-    labels.log_loss: {max: 0.5478, measured: 0.4342}
+    labels.accuracy: {min: 0.8655, measured: 0.8956}
+    labels.log_loss: {max: 0.4324, measured: 0.3419}
     mapping.median_abs_error_k: {max: 0.1499, measured: 0.1158}
   paper:  # measured on suite regression, role dev
     walls.success_rate: {min: 0.7992, measured: 0.8293}
     walls.mean_offset_error_m: {max: 0.1280, measured: 0.0984}
     walls.mean_angle_error_deg: {max: 0.1005, measured: 0.0764}
-    windows.precision: {min: 0.0980, measured: 0.1281}
-    windows.recall: {min: 0.2632, measured: 0.2932}
-    windows.f1: {min: 0.1482, measured: 0.1783}
-    windows.mean_iou: {min: 0.7005, measured: 0.7305}
-    labels.accuracy: {min: 0.5212, measured: 0.5513}
-    labels.log_loss: {max: 1.6370, measured: 1.3056}
+    windows.precision: {min: 0.1024, measured: 0.1325}
+    windows.recall: {min: 0.2707, measured: 0.3008}
+    windows.f1: {min: 0.1539, measured: 0.1839}
+    windows.mean_iou: {min: 0.7020, measured: 0.7321}
+    labels.accuracy: {min: 0.5325, measured: 0.5625}
+    labels.log_loss: {max: 1.6317, measured: 1.3013}
     mapping.median_abs_error_k: {max: 0.1499, measured: 0.1158}
