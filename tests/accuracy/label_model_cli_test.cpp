@@ -1,6 +1,6 @@
 // `thermo run --model FILE` labels with that model and names it in
 // result.json: on a one-window closed room, a model whose closed and open
-// parameters are swapped labels the window open where the default labels it
+// parameters (and forest votes) are swapped labels the window open where the default labels it
 // closed; `thermo score` reads both results; `thermo suite --model` recomputes
 // a room scored with another model and names the model in its outputs.
 #include <gtest/gtest.h>
@@ -36,7 +36,10 @@ TEST(LabelModelCli, ModelFileChangesTheLabels) {
   core::LogStatModel swapped = scenarios::DefaultLabelModel();
   std::swap(swapped.labels[0], swapped.labels[1]);
   std::swap(swapped.context[0], swapped.context[1]);
-  swapped.open_mixture = false;  // the open label is then one component, closed's
+  swapped.open_mixture = false;              // the open label is then one component, closed's
+  for (auto& tree : swapped.forest.trees) {  // the forest's votes for closed and open
+    for (core::ForestNode& node : tree) std::swap(node.p[0], node.p[1]);
+  }
   swapped.provenance = "label_model_cli_test: closed and open swapped";
   const fs::path model = dir / "swapped.json";
   WriteText(model, scenarios::LabelModelToJson(swapped));

@@ -19,17 +19,17 @@ variants:
     windows.recall: {min: 0.8917, measured: 0.9217}
     windows.f1: {min: 0.9084, measured: 0.9384}
     windows.mean_iou: {min: 0.8795, measured: 0.9096}
-    labels.accuracy: {min: 0.7499, measured: 0.7799}
-    labels.log_loss: {max: 0.6226, measured: 0.4940}
+    labels.accuracy: {min: 0.7846, measured: 0.8147}
+    labels.log_loss: {max: 0.5545, measured: 0.4396}
     mapping.median_abs_error_k: {max: 0.1277, measured: 0.0981}
   paper:  # measured on suite test, role test
     walls.success_rate: {min: 0.6825, measured: 0.7125}
     walls.mean_offset_error_m: {max: 0.1274, measured: 0.0979}
     walls.mean_angle_error_deg: {max: 0.1295, measured: 0.0996}
-    windows.precision: {min: 0.0823, measured: 0.1123}
-    windows.recall: {min: 0.1870, measured: 0.2171}
-    windows.f1: {min: 0.1180, measured: 0.1481}
-    windows.mean_iou: {min: 0.7071, measured: 0.7372}
-    labels.accuracy: {min: 0.2978, measured: 0.3279}
-    labels.log_loss: {max: 2.2654, measured: 1.8083}
+    windows.precision: {min: 0.0932, measured: 0.1232}
+    windows.recall: {min: 0.2155, measured: 0.2456}
+    windows.f1: {min: 0.1340, measured: 0.1641}
+    windows.mean_iou: {min: 0.7014, measured: 0.7314}
+    labels.accuracy: {min: 0.3178, measured: 0.3478}
+    labels.log_loss: {max: 2.1574, measured: 1.7218}
     mapping.median_abs_error_k: {max: 0.1277, measured: 0.0981}
