@@ -20,5 +20,5 @@ variants:
     windows.f1: {min: 0.9449, measured: 0.9749}
     windows.mean_iou: {min: 0.8831, measured: 0.9131}
     labels.accuracy: {min: 0.5681, measured: 0.5981}
-    labels.log_loss: {max: 1.1719, measured: 0.9335}
+    labels.log_loss: {max: 1.0893, measured: 0.8674}
     mapping.median_abs_error_k: {max: 0.1159, measured: 0.0887}

@@ -19,6 +19,6 @@ variants:
     windows.recall: {min: 0.8741, measured: 0.9041}
     windows.f1: {min: 0.8882, measured: 0.9183}
     windows.mean_iou: {min: 0.8820, measured: 0.9121}
-    labels.accuracy: {min: 0.7162, measured: 0.7462}
-    labels.log_loss: {max: 0.7518, measured: 0.5974}
+    labels.accuracy: {min: 0.7389, measured: 0.7689}
+    labels.log_loss: {max: 0.6601, measured: 0.5241}
     mapping.median_abs_error_k: {max: 0.1675, measured: 0.1299}

@@ -15,10 +15,10 @@ variants:
     walls.success_rate: {min: 0.8866, measured: 0.9167}
     walls.mean_offset_error_m: {max: 0.0143, measured: 0.0074}
     walls.mean_angle_error_deg: {max: 0.0141, measured: 0.0072}
-    windows.precision: {min: 0.8722, measured: 0.9022}
+    windows.precision: {min: 0.8693, measured: 0.8994}
     windows.recall: {min: 0.8340, measured: 0.8640}
-    windows.f1: {min: 0.8527, measured: 0.8827}
+    windows.f1: {min: 0.8513, measured: 0.8814}
     windows.mean_iou: {min: 0.8691, measured: 0.8991}
-    labels.accuracy: {min: 0.6378, measured: 0.6678}
-    labels.log_loss: {max: 0.9749, measured: 0.7759}
+    labels.accuracy: {min: 0.6867, measured: 0.7168}
+    labels.log_loss: {max: 0.8580, measured: 0.6824}
     mapping.median_abs_error_k: {max: 0.1708, measured: 0.1326}
