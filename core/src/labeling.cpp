@@ -157,12 +157,16 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
 
   try {
     const NeighbourGraph graph = BuildNeighbourGraph(used_points, options.k_neighbours);
-    // The graph and points Z is computed for: this window's, or the canonical one.
-    const bool offline = options.z_mode == ZMode::kOffline;
+    const bool paper = options.variant == Variant::kPaper;
+    const bool log_stat = !paper && options.robust_energy == RobustEnergy::kLogStatistics;
+    // The forest (label_forest.h) replaces the energies and their Z.
+    const bool forest = log_stat && options.model.UsesForest();
+    // The graph and points Z is computed for: this window's, or the canonical
+    // one (none needed by the forest).
+    const bool offline = options.z_mode == ZMode::kOffline && !forest;
     const std::vector<Eigen::Vector3f> z_points = offline ? CanonicalWindow(n) : used_points;
     const NeighbourGraph z_graph =
         offline ? BuildNeighbourGraph(z_points, options.k_neighbours) : graph;
-    const bool paper = options.variant == Variant::kPaper;
     std::vector<int> clusters;
     std::uint64_t graph_hash = z_graph.Hash();
     if (paper) {
@@ -182,7 +186,6 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
     // The normalised-statistics model (label_model.h): one feature pair per
     // window, Z on the model's own box; its numbers go into the cache key
     // through the graph hash (the key has no field for them).
-    const bool log_stat = !paper && options.robust_energy == RobustEnergy::kLogStatistics;
     const LogStatFeatures features = ComputeLogStatFeatures(terms, n, options.model);
     const std::uint64_t model_hash =
         graph_hash ^ (HashLogStatModel(options.model) + 0x9e3779b97f4a7c15ull + (graph_hash << 6) +
@@ -190,8 +193,6 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
     const double box_width = log_stat ? options.model.box_width : options.box_width;
     std::array<double, kNumLabels> log_score{};
     bool all_cached = true;
-    // The forest (label_forest.h) replaces the energies and their Z.
-    const bool forest = log_stat && options.model.UsesForest();
     if (forest) {
       const std::array<double, kNumLabels> energy = ForestEnergies(ForestProbabilities(
           options.model.forest,

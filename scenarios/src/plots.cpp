@@ -84,6 +84,23 @@ void DrawCurves(const std::vector<CurveSeries>& series, PX px, PY py, cv::Mat* i
   }
 }
 
+// The frame of a plot with the given margins, its title above, the x label
+// below and the y label rotated along the left edge (the scatter and curve
+// plots' layout).
+void DrawFrame(cv::Mat* image, int left, int top, int right, int bottom, const std::string& title,
+               const std::string& x_label, const std::string& y_label) {
+  const cv::Scalar black(0, 0, 0);
+  const int font = cv::FONT_HERSHEY_SIMPLEX;
+  const int width = image->cols, height = image->rows;
+  cv::rectangle(*image, {left, top}, {width - right, height - bottom}, black);
+  cv::putText(*image, title, {left, top - 14}, font, 0.55, black);
+  cv::putText(*image, x_label, {left + 120, height - 15}, font, 0.5, black);
+  cv::Mat label_image(24, height - top - bottom, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(label_image, y_label, {10, 17}, font, 0.5, black);
+  cv::rotate(label_image, label_image, cv::ROTATE_90_COUNTERCLOCKWISE);
+  label_image.copyTo((*image)(cv::Rect(8, top, label_image.cols, label_image.rows)));
+}
+
 bool WritePng(const cv::Mat& image, const std::filesystem::path& file, std::string* error) {
   std::error_code ec;
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
@@ -131,13 +148,7 @@ bool WriteLogLogScatter(const std::vector<ScatterSeries>& series, const std::str
     cv::putText(image, "1e" + std::to_string(int(d)), {left - 45, int(py(d)) + 5}, font, 0.45,
                 black);
   }
-  cv::rectangle(image, {left, top}, {width - right, height - bottom}, black);
-  cv::putText(image, title, {left, top - 14}, font, 0.55, black);
-  cv::putText(image, x_label, {left + 120, height - 15}, font, 0.5, black);
-  cv::Mat label_image(24, height - top - bottom, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::putText(label_image, y_label, {10, 17}, font, 0.5, black);
-  cv::rotate(label_image, label_image, cv::ROTATE_90_COUNTERCLOCKWISE);
-  label_image.copyTo(image(cv::Rect(8, top, label_image.cols, label_image.rows)));
+  DrawFrame(&image, left, top, right, bottom, title, x_label, y_label);
   for (std::size_t k = 0; k < series.size(); ++k) {
     const ScatterSeries& s = series[k];
     const cv::Scalar colour(s.b, s.g, s.r);
@@ -242,13 +253,7 @@ bool WriteCurvePlot(const std::vector<CurveSeries>& series, const std::string& t
     for (int x = left; x < width - right; x += 6)
       cv::line(image, {x, py(reference_y)}, {x + 2, py(reference_y)}, black, 1);
   }
-  cv::rectangle(image, {left, top}, {width - right, height - bottom}, black);
-  cv::putText(image, title, {left, top - 14}, font, 0.55, black);
-  cv::putText(image, x_label, {left + 120, height - 15}, font, 0.5, black);
-  cv::Mat label_image(24, height - top - bottom, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::putText(label_image, y_label, {10, 17}, font, 0.5, black);
-  cv::rotate(label_image, label_image, cv::ROTATE_90_COUNTERCLOCKWISE);
-  label_image.copyTo(image(cv::Rect(8, top, label_image.cols, label_image.rows)));
+  DrawFrame(&image, left, top, right, bottom, title, x_label, y_label);
   for (std::size_t k = 0; k < series.size(); ++k) {
     const int ly = top + 20 + static_cast<int>(k) * 22;
     const cv::Scalar colour(series[k].b, series[k].g, series[k].r);

@@ -107,6 +107,11 @@ bool ReadYamlFile(const std::filesystem::path& file, const std::string& kind, st
 bool LoadYaml(const std::string& text, const std::string& filename, YAML::Node* root,
               std::string* error);
 
+// ReadYamlFile and LoadYaml of `file`, refusing an empty document with
+// "FILE:1:1: empty file; a KIND starts with 'schema: SCHEMA'".
+bool LoadYamlFile(const std::filesystem::path& file, const std::string& kind,
+                  const std::string& schema, YAML::Node* root, std::string* error);
+
 // Every range and geometry rule of the schema. Messages are prefixed with the
 // file position of the offending key when `marks` is given.
 bool ValidateRoomAt(const sim::RoomSpec& spec, const MarkTable* marks, std::string* error);

@@ -106,15 +106,9 @@ std::string AllowedSuiteRoles() { return "train, dev, test, shifted, other"; }
 bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string* error) {
   std::string local;
   if (error == nullptr) error = &local;
-  std::string text;
-  if (!internal::ReadYamlFile(file, "suite", &text, error)) return false;
-  const std::string filename = file.string();
   YAML::Node root;
-  if (!internal::LoadYaml(text, filename, &root, error)) return false;
-  if (!root.IsDefined() || root.IsNull()) {
-    *error = filename + ":1:1: empty file; a suite starts with 'schema: thermo-suite/1'";
-    return false;
-  }
+  if (!internal::LoadYamlFile(file, "suite", "thermo-suite/1", &root, error)) return false;
+  const std::string filename = file.string();
   internal::MarkTable marks;
   marks.filename = filename;
   internal::Reader r(&marks);

@@ -270,15 +270,9 @@ bool ReadSweepRoot(internal::Reader* r, const YAML::Node& root, SweepSpec* out) 
 }  // namespace
 
 bool LoadSweep(const std::filesystem::path& file, SweepSpec* sweep, std::string* error) {
-  std::string text;
-  if (!internal::ReadYamlFile(file, "sweep", &text, error)) return false;
-  const std::string filename = file.string();
   YAML::Node root;
-  if (!internal::LoadYaml(text, filename, &root, error)) return false;
-  if (!root.IsDefined() || root.IsNull()) {
-    *error = filename + ":1:1: empty file; a sweep starts with 'schema: thermo-sweep/1'";
-    return false;
-  }
+  if (!internal::LoadYamlFile(file, "sweep", "thermo-sweep/1", &root, error)) return false;
+  const std::string filename = file.string();
   internal::MarkTable marks;
   marks.filename = filename;
   internal::Reader r(&marks);

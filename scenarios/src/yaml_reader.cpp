@@ -393,4 +393,17 @@ bool LoadYaml(const std::string& text, const std::string& filename, YAML::Node* 
   return true;
 }
 
+bool LoadYamlFile(const std::filesystem::path& file, const std::string& kind,
+                  const std::string& schema, YAML::Node* root, std::string* error) {
+  std::string text;
+  if (!ReadYamlFile(file, kind, &text, error)) return false;
+  const std::string filename = file.string();
+  if (!LoadYaml(text, filename, root, error)) return false;
+  if (!root->IsDefined() || root->IsNull()) {
+    *error = filename + ":1:1: empty file; a " + kind + " starts with 'schema: " + schema + "'";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace thermo::scenarios::internal

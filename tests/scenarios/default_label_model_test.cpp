@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -45,7 +46,8 @@ Transcribed Transcribe(const LabelTrainingWindow& window, const LogStatModel& mo
     std::partial_sort(by_distance.begin(), by_distance.begin() + kK, by_distance.end());
     for (int k = 0; k < kK; ++k) neighbours[j][k] = by_distance[k].second;
   }
-  auto energies = [&](const std::vector<double>& t) {
+  // a(t) and b(t) from S2 and R.
+  auto statistics = [&](const std::vector<double>& t) {
     double mean = 0.0;
     for (double v : t) mean += v / n;
     double s2 = 0.0, r = 0.0;
@@ -53,9 +55,12 @@ Transcribed Transcribe(const LabelTrainingWindow& window, const LogStatModel& mo
       s2 += (t[j] - mean) * (t[j] - mean);
       for (int k : neighbours[j]) r += std::abs(t[j] - t[k]) / kK;
     }
-    const double a = std::log(s2 / n + model.variance_floor_k2);
-    const double b =
-        std::log((r / n + model.roughness_floor_k) / std::sqrt(s2 / n + model.variance_floor_k2));
+    return std::pair<double, double>{
+        std::log(s2 / n + model.variance_floor_k2),
+        std::log((r / n + model.roughness_floor_k) / std::sqrt(s2 / n + model.variance_floor_k2))};
+  };
+  auto energies = [&](const std::vector<double>& t) {
+    const auto [a, b] = statistics(t);
     std::array<double, kNumLabels> e{};
     const double nu = model.tail_dof;
     for (int l = 0; l < kNumLabels; ++l) {
@@ -70,18 +75,9 @@ Transcribed Transcribe(const LabelTrainingWindow& window, const LogStatModel& mo
     // label_forest.h: the inputs (no context: all NaN, then a and b), each
     // tree's leaf (NaN and values below the threshold go left), the mean leaf
     // frequencies, E = −log((p + ε)/(1 + 3ε)), no Z, posteriors at τ.
-    const std::vector<double> t(window.temperature_c.begin(), window.temperature_c.end());
-    double mean = 0.0;
-    for (double v : t) mean += v / n;
-    double s2 = 0.0, r = 0.0;
-    for (int j = 0; j < n; ++j) {
-      s2 += (t[j] - mean) * (t[j] - mean);
-      for (int k : neighbours[j]) r += std::abs(t[j] - t[k]) / kK;
-    }
     std::vector<double> x(kNumContextFeatures + 2, std::nan(""));
-    x[kNumContextFeatures] = std::log(s2 / n + model.variance_floor_k2);
-    x[kNumContextFeatures + 1] =
-        std::log((r / n + model.roughness_floor_k) / std::sqrt(s2 / n + model.variance_floor_k2));
+    std::tie(x[kNumContextFeatures], x[kNumContextFeatures + 1]) =
+        statistics(std::vector<double>(window.temperature_c.begin(), window.temperature_c.end()));
     std::array<double, kNumLabels> p{};
     for (const auto& tree : model.forest.trees) {
       int i = 0;
