@@ -217,66 +217,77 @@ double Median(std::vector<float>* values) {
   return median;
 }
 
-}  // namespace
+// Every station's scan points in frame D (double, for projection), station
+// order: station s holds the indices [station_begin[s], station_begin[s + 1]).
+struct DataPoints {
+  std::vector<std::size_t> station_begin;
+  std::vector<Eigen::Vector3d> p_data;
 
-Eigen::Isometry3d CameraPose(const Dataset& dataset, int station, int image) {
-  const StationData& data = dataset.stations.at(static_cast<std::size_t>(station));
-  const double angle = data.images.at(static_cast<std::size_t>(image)).head_angle_rad;
-  return data.T_data_scanner * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) *
-         dataset.calibration.T_head_camera;
+  std::size_t size() const { return p_data.size(); }
+  // The station of point i.
+  std::size_t StationOf(std::size_t i) const {
+    return static_cast<std::size_t>(
+        std::upper_bound(station_begin.begin(), station_begin.end(), i) - station_begin.begin() -
+        1);
+  }
+};
+
+// "" when the options are in range, else MapThermal's failure message.
+std::string OptionsFailure(const MappingOptions& options) {
+  if (options.splat_radius_px < 0 || options.splat_radius_px > 32 ||
+      !(options.occlusion_tolerance_m >= 0) || !(options.min_depth_m >= 0))
+    return "MapThermal: options need splat_radius_px in 0..32, occlusion_tolerance_m >= 0 and "
+           "min_depth_m >= 0";
+  return "";
 }
 
-MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) {
-  MappingResult result;
-  std::string error;
-  if (!ValidateDataset(dataset, &error)) {
-    result.failure = "MapThermal: " + error;
-    return result;
-  }
-  if (options.splat_radius_px < 0 || options.splat_radius_px > 32 ||
-      !(options.occlusion_tolerance_m >= 0) || !(options.min_depth_m >= 0)) {
-    result.failure =
-        "MapThermal: options need splat_radius_px in 0..32, occlusion_tolerance_m >= 0 and "
-        "min_depth_m >= 0";
-    return result;
-  }
-  const CameraCalibration& calib = dataset.calibration;
-  // Points in frame D (double for projection, float in the cloud), station order.
-  std::vector<std::size_t> station_begin(dataset.stations.size() + 1, 0);
+// Transforms every station's scan into frame D: returns the points, and fills
+// result's cloud (points, reflectance, station, station origins, NaN
+// temperatures) and seen (all 0).
+DataPoints TransformScans(const Dataset& dataset, int threads, MappingResult* result) {
+  DataPoints points;
+  points.station_begin.assign(dataset.stations.size() + 1, 0);
   for (std::size_t s = 0; s < dataset.stations.size(); ++s)
-    station_begin[s + 1] = station_begin[s] + dataset.stations[s].scan.points_scanner.size();
-  const std::size_t n = station_begin.back();
-  std::vector<Eigen::Vector3d> points_data(n);
-  core::ThermalCloud& cloud = result.cloud;
+    points.station_begin[s + 1] =
+        points.station_begin[s] + dataset.stations[s].scan.points_scanner.size();
+  const std::size_t n = points.station_begin.back();
+  points.p_data.resize(n);
+  core::ThermalCloud& cloud = result->cloud;
   cloud.points_data.resize(n);
   cloud.reflectance.resize(n);
   cloud.temperature_c.assign(n, std::numeric_limits<float>::quiet_NaN());
-  result.seen.assign(n, 0);
+  result->seen.assign(n, 0);
   // Where each point's ray started: the pipeline reasons about rays through openings.
   cloud.station.resize(n);
   for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
     cloud.station_origins_data.push_back(
         dataset.stations[s].T_data_scanner.translation().cast<float>());
-    std::fill(cloud.station.begin() + station_begin[s],
-              cloud.station.begin() + station_begin[s + 1], static_cast<std::uint16_t>(s));
+    std::fill(cloud.station.begin() + points.station_begin[s],
+              cloud.station.begin() + points.station_begin[s + 1], static_cast<std::uint16_t>(s));
   }
   for (std::size_t s = 0; s < dataset.stations.size(); ++s) {
     const StationData& station = dataset.stations[s];
-    base::ParallelFor(station.scan.points_scanner.size(), 8192, options.threads,
-                      [&](std::size_t begin, std::size_t end) {
-                        for (std::size_t i = begin; i < end; ++i) {
-                          const std::size_t j = station_begin[s] + i;
-                          points_data[j] = station.T_data_scanner *
-                                           station.scan.points_scanner[i].cast<double>();
-                          cloud.points_data[j] = points_data[j].cast<float>();
-                          cloud.reflectance[j] = station.scan.reflectance[i];
-                        }
-                      });
+    base::ParallelFor(
+        station.scan.points_scanner.size(), 8192, threads, [&](std::size_t begin, std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t j = points.station_begin[s] + i;
+            points.p_data[j] =
+                station.T_data_scanner * station.scan.points_scanner[i].cast<double>();
+            cloud.points_data[j] = points.p_data[j].cast<float>();
+            cloud.reflectance[j] = station.scan.reflectance[i];
+          }
+        });
   }
+  return points;
+}
+
+// One view per thermal image, station then image order (without depth
+// buffers); their station and image indices go to result->views.
+std::vector<ImageView> MakeViews(const Dataset& dataset, MappingResult* result) {
   std::vector<ImageView> views;
   for (std::size_t s = 0; s < dataset.stations.size(); ++s)
     for (std::size_t k = 0; k < dataset.stations[s].images.size(); ++k) {
-      result.views.push_back({static_cast<int>(s), static_cast<int>(k)});
+      result->views.push_back({static_cast<int>(s), static_cast<int>(k)});
       ImageView view;
       view.station = static_cast<int>(s);
       view.image = &dataset.stations[s].images[k];
@@ -284,184 +295,263 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
           CameraPose(dataset, static_cast<int>(s), static_cast<int>(k)).inverse(Eigen::Isometry);
       views.push_back(std::move(view));
     }
-  Projector projector{&calib, MaxNormalizedRadius2(calib), options.min_depth_m};
-  auto sources = [&](const ImageView& view) {
-    return options.cross_station
-               ? std::pair<std::size_t, std::size_t>(0, n)
-               : std::pair<std::size_t, std::size_t>(station_begin[view.station],
-                                                     station_begin[view.station + 1]);
-  };
-  // Depth buffers: one per image, built from every point that may colour it.
-  const auto build_depth = [&](std::vector<ImageView>* target) {
-    const int radius = options.splat_radius_px;
-    base::ParallelFor(target->size(), 1, options.threads, [&](std::size_t b, std::size_t e) {
-      for (std::size_t v = b; v < e; ++v) {
-        ImageView& view = (*target)[v];
-        view.depth.assign(static_cast<std::size_t>(calib.width) * calib.height,
-                          std::numeric_limits<float>::infinity());
-        const auto [first, last] = sources(view);
-        for (std::size_t i = first; i < last; ++i) {
-          Eigen::Vector2d uv;
-          double range = 0;
-          if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;
-          const int pu = static_cast<int>(std::lround(uv.x()));
-          const int pv = static_cast<int>(std::lround(uv.y()));
-          for (int dv = -radius; dv <= radius; ++dv)
-            for (int du = -radius; du <= radius; ++du) {
-              if (du * du + dv * dv > radius * radius + radius) continue;
-              const int qu = pu + du, qv = pv + dv;
-              if (qu < 0 || qv < 0 || qu >= calib.width || qv >= calib.height) continue;
-              float& depth = view.depth[static_cast<std::size_t>(qv) * calib.width + qu];
-              depth = std::min(depth, static_cast<float>(range));
-            }
-        }
+  return views;
+}
+
+// The points that may colour a view: every station's with cross_station, else its own.
+std::pair<std::size_t, std::size_t> ViewSources(const ImageView& view, const DataPoints& points,
+                                                bool cross_station) {
+  return cross_station
+             ? std::pair<std::size_t, std::size_t>(0, points.size())
+             : std::pair<std::size_t, std::size_t>(points.station_begin[view.station],
+                                                   points.station_begin[view.station + 1]);
+}
+
+// Fills every view's depth buffer: the nearest range of the points that may
+// colour it, splatted over a disc of options.splat_radius_px.
+void BuildDepthBuffers(const Projector& projector, const DataPoints& points,
+                       const MappingOptions& options, std::vector<ImageView>* views) {
+  const CameraCalibration& calib = *projector.calib;
+  const int radius = options.splat_radius_px;
+  base::ParallelFor(views->size(), 1, options.threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t v = b; v < e; ++v) {
+      ImageView& view = (*views)[v];
+      view.depth.assign(static_cast<std::size_t>(calib.width) * calib.height,
+                        std::numeric_limits<float>::infinity());
+      const auto [first, last] = ViewSources(view, points, options.cross_station);
+      for (std::size_t i = first; i < last; ++i) {
+        Eigen::Vector2d uv;
+        double range = 0;
+        if (!projector.Project(view.T_camera_data, points.p_data[i], &uv, &range)) continue;
+        const int pu = static_cast<int>(std::lround(uv.x()));
+        const int pv = static_cast<int>(std::lround(uv.y()));
+        for (int dv = -radius; dv <= radius; ++dv)
+          for (int du = -radius; du <= radius; ++du) {
+            if (du * du + dv * dv > radius * radius + radius) continue;
+            const int qu = pu + du, qv = pv + dv;
+            if (qu < 0 || qv < 0 || qu >= calib.width || qv >= calib.height) continue;
+            float& depth = view.depth[static_cast<std::size_t>(qv) * calib.width + qu];
+            depth = std::min(depth, static_cast<float>(range));
+          }
       }
-    });
-  };
-  if (options.occlusion_test) build_depth(&views);
-  // Line-of-sight maps of every station's scanner (for cross-station colouring).
-  const bool scan_check = options.cross_station && options.cross_station_scan_check &&
-                          options.occlusion_test && dataset.stations.size() > 1;
-  std::vector<RangeMap> range_maps;
-  if (scan_check)
-    for (const StationData& station : dataset.stations)
-      range_maps.emplace_back(station.scan, station.T_data_scanner.inverse(Eigen::Isometry));
-  // Colouring: each point independently, images in a fixed order.
-  result.source_words = (views.size() + 63) / 64;
-  result.sources.assign(n * result.source_words, 0);
-  const double offset_k = calib.temperature_offset_k;
-  const Eigen::Vector2d principal(calib.K(0, 2), calib.K(1, 2));
-  const double half_diagonal2 = 0.25 * (static_cast<double>(calib.width) * calib.width +
-                                        static_cast<double>(calib.height) * calib.height);
-  // Pixel-level frame faults: dropped before anything is fused.
-  std::vector<std::uint8_t> dropped(views.size(), 0);
-  const auto drop = [&](std::size_t v, const std::string& reason, const std::string& detail) {
-    dropped[v] = 1;
-    const MappingResult::View& at = result.views[v];
-    result.dropped_frames.push_back({at.station, at.image, reason, detail});
-    result.warnings.push_back("thermal frame " + ImageStem(at.station, at.image) + " dropped (" +
-                              reason + "): " + detail);
-  };
-  if (options.screen_frames) {
-    result.frames_checked = views.size();
-    for (std::size_t v = 0; v < views.size(); ++v) {
-      std::string detail;
-      const std::string reason = PixelFault(*views[v].image, &detail);
-      if (!reason.empty()) drop(v, reason, detail);
     }
-  }
-  // The samples of point i (in station s): every usable view that sees it, in
-  // view order, as sample(v, t, r2).
-  const auto for_each_sample = [&](std::size_t i, std::size_t s, const auto& sample) {
+  });
+}
+
+// The temperature samples a point gets from the views: the views that are not
+// dropped, may colour it (own station, or cross-station with the scanner's
+// line of sight confirmed) and see it (projection, depth buffer).
+class Sampler {
+ public:
+  Sampler(const std::vector<ImageView>& views, const std::vector<std::uint8_t>& dropped,
+          const std::vector<RangeMap>& range_maps, const Projector& projector,
+          const DataPoints& points, const MappingOptions& options)
+      : views_(views),
+        dropped_(dropped),
+        range_maps_(range_maps),
+        projector_(projector),
+        points_(points),
+        options_(options),
+        scan_check_(!range_maps.empty()),
+        width_(projector.calib->width),
+        offset_k_(projector.calib->temperature_offset_k),
+        principal_(projector.calib->K(0, 2), projector.calib->K(1, 2)),
+        half_diagonal2_(0.25 *
+                        (static_cast<double>(projector.calib->width) * projector.calib->width +
+                         static_cast<double>(projector.calib->height) * projector.calib->height)) {}
+
+  // Calls sample(v, t, r2) for every view v that sees point i (of station s),
+  // in view order: t the offset-corrected temperature, r2 the squared distance
+  // of its pixel from the principal point over the squared half diagonal.
+  template <typename Sample>
+  void ForEach(std::size_t i, std::size_t s, const Sample& sample) const {
     int checked_station = -1;  // the last station whose line of sight was checked
     bool clear = true;
-    for (std::size_t v = 0; v < views.size(); ++v) {
-      if (dropped[v]) continue;
-      const ImageView& view = views[v];
+    for (std::size_t v = 0; v < views_.size(); ++v) {
+      if (dropped_[v]) continue;
+      const ImageView& view = views_[v];
       const bool own = static_cast<std::size_t>(view.station) == s;
-      if (!options.cross_station && !own) continue;
-      if (scan_check && !own) {
+      if (!options_.cross_station && !own) continue;
+      if (scan_check_ && !own) {
         if (view.station != checked_station) {  // views are grouped by station
           checked_station = view.station;
-          clear = range_maps[static_cast<std::size_t>(view.station)].LineOfSight(
-              points_data[i], options.occlusion_tolerance_m);
+          clear = range_maps_[static_cast<std::size_t>(view.station)].LineOfSight(
+              points_.p_data[i], options_.occlusion_tolerance_m);
         }
         if (!clear) continue;
       }
       Eigen::Vector2d uv;
       double range = 0;
-      if (!projector.Project(view.T_camera_data, points_data[i], &uv, &range)) continue;
-      if (options.occlusion_test) {
+      if (!projector_.Project(view.T_camera_data, points_.p_data[i], &uv, &range)) continue;
+      if (options_.occlusion_test) {
         const int pu = static_cast<int>(std::lround(uv.x()));
         const int pv = static_cast<int>(std::lround(uv.y()));
-        const float depth = view.depth[static_cast<std::size_t>(pv) * calib.width + pu];
-        if (range > depth + options.occlusion_tolerance_m) continue;
+        const float depth = view.depth[static_cast<std::size_t>(pv) * width_ + pu];
+        if (range > depth + options_.occlusion_tolerance_m) continue;
       }
-      const float t = static_cast<float>(Bilinear(*view.image, uv) - offset_k);
-      const double r2 = (uv - principal).squaredNorm() / half_diagonal2;
+      const float t = static_cast<float>(Bilinear(*view.image, uv) - offset_k_);
+      const double r2 = (uv - principal_).squaredNorm() / half_diagonal2_;
       sample(v, t, r2);
     }
-  };
-  const auto station_of = [&](std::size_t i) {
-    return static_cast<std::size_t>(
-        std::upper_bound(station_begin.begin(), station_begin.end(), i) - station_begin.begin() -
-        1);
-  };
-  // Frames that disagree with the frames they overlap: the median temperature
-  // difference of every pair on common points; the frame with the most
-  // disagreeing pairs is dropped while most of its pairs disagree, and its
-  // pairs leave the count.
-  if (options.screen_frames && views.size() > 2) {
-    std::map<std::size_t, std::vector<float>> pair_diffs;  // key a · views + b, a < b
-    std::vector<std::pair<std::size_t, float>> samples;
-    for (std::size_t i = 0; i < n; i += kOverlapStride) {
-      samples.clear();
-      for_each_sample(i, station_of(i),
-                      [&](std::size_t v, float t, double) { samples.emplace_back(v, t); });
-      for (std::size_t a = 0; a < samples.size(); ++a)
-        for (std::size_t b = a + 1; b < samples.size(); ++b)
-          pair_diffs[samples[a].first * views.size() + samples[b].first].push_back(
-              samples[a].second - samples[b].second);
-    }
-    struct Pair {
-      std::size_t a, b;
-      double median;
-    };
-    std::vector<Pair> pairs;
-    for (auto& [key, d] : pair_diffs) {
-      if (d.size() >= kMinPairSamples)
-        pairs.push_back({key / views.size(), key % views.size(), Median(&d)});
-    }
-    std::vector<std::uint8_t> gone(views.size(), 0);
-    for (;;) {
-      std::vector<int> bad(views.size(), 0), good(views.size(), 0);
-      std::vector<double> worst(views.size(), 0.0);
-      for (const Pair& p : pairs) {
-        if (gone[p.a] || gone[p.b]) continue;
-        const bool disagree = std::abs(p.median) > kDisagreeK;
-        for (const std::size_t v : {p.a, p.b}) {
-          (disagree ? bad : good)[v]++;
-          if (disagree) worst[v] = std::max(worst[v], std::abs(p.median));
-        }
-      }
-      std::size_t pick = views.size();
-      for (std::size_t v = 0; v < views.size(); ++v) {
-        if (bad[v] == 0) continue;
-        if (pick == views.size() || bad[v] > bad[pick] ||
-            (bad[v] == bad[pick] && worst[v] > worst[pick]))
-          pick = v;
-      }
-      if (pick == views.size()) break;
-      if (bad[pick] < 2 || bad[pick] <= good[pick]) {
-        // One disagreeing pair, or a frame most of whose neighbours agree:
-        // which frame is wrong is not known; warn and keep them.
-        for (const Pair& p : pairs) {
-          if (gone[p.a] || gone[p.b] || std::abs(p.median) <= kDisagreeK) continue;
-          const MappingResult::View &va = result.views[p.a], &vb = result.views[p.b];
-          result.warnings.push_back("thermal frames " + ImageStem(va.station, va.image) + " and " +
-                                    ImageStem(vb.station, vb.image) + " disagree by " +
-                                    std::to_string(std::abs(p.median)).substr(0, 5) +
-                                    " K (median) where they overlap; both kept");
-        }
-        break;
-      }
-      gone[pick] = 1;
-      drop(pick, "disagrees",
-           "its temperatures differ from " + std::to_string(bad[pick]) + " of the " +
-               std::to_string(bad[pick] + good[pick]) +
-               " frames it overlaps by more than 3 K in the median (up to " +
-               std::to_string(worst[pick]).substr(0, 5) + " K)");
+  }
+
+ private:
+  const std::vector<ImageView>& views_;
+  const std::vector<std::uint8_t>& dropped_;
+  const std::vector<RangeMap>& range_maps_;  // empty: no cross-station line-of-sight check
+  const Projector& projector_;
+  const DataPoints& points_;
+  const MappingOptions& options_;
+  const bool scan_check_;
+  const int width_;
+  const double offset_k_;
+  const Eigen::Vector2d principal_;
+  const double half_diagonal2_;
+};
+
+// Marks view v dropped and records it in result (dropped_frames, warnings).
+void DropFrame(std::size_t v, const std::string& reason, const std::string& detail,
+               std::vector<std::uint8_t>* dropped, MappingResult* result) {
+  (*dropped)[v] = 1;
+  const MappingResult::View& at = result->views[v];
+  result->dropped_frames.push_back({at.station, at.image, reason, detail});
+  result->warnings.push_back("thermal frame " + ImageStem(at.station, at.image) + " dropped (" +
+                             reason + "): " + detail);
+}
+
+// Drops every view whose frame has a pixel-level fault (PixelFault).
+void DropFaultyFrames(const std::vector<ImageView>& views, std::vector<std::uint8_t>* dropped,
+                      MappingResult* result) {
+  result->frames_checked = views.size();
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    std::string detail;
+    const std::string reason = PixelFault(*views[v].image, &detail);
+    if (!reason.empty()) DropFrame(v, reason, detail, dropped, result);
+  }
+}
+
+// Two views seen together on at least kMinPairSamples points, a < b, and the
+// median of their temperature differences there.
+struct OverlapPair {
+  std::size_t a, b;
+  double median;
+};
+
+// The overlapping pairs of views, on every kOverlapStride-th point, in (a, b) order.
+std::vector<OverlapPair> OverlapPairs(const Sampler& sampler, const DataPoints& points,
+                                      std::size_t view_count) {
+  std::map<std::size_t, std::vector<float>> pair_diffs;  // key a · views + b, a < b
+  std::vector<std::pair<std::size_t, float>> samples;
+  for (std::size_t i = 0; i < points.size(); i += kOverlapStride) {
+    samples.clear();
+    sampler.ForEach(i, points.StationOf(i),
+                    [&](std::size_t v, float t, double) { samples.emplace_back(v, t); });
+    for (std::size_t a = 0; a < samples.size(); ++a)
+      for (std::size_t b = a + 1; b < samples.size(); ++b)
+        pair_diffs[samples[a].first * view_count + samples[b].first].push_back(samples[a].second -
+                                                                               samples[b].second);
+  }
+  std::vector<OverlapPair> pairs;
+  for (auto& [key, d] : pair_diffs) {
+    if (d.size() >= kMinPairSamples)
+      pairs.push_back({key / view_count, key % view_count, Median(&d)});
+  }
+  return pairs;
+}
+
+// Per view, over the pairs of views not gone: pairs that disagree (|median| >
+// kDisagreeK), pairs that agree, and the largest disagreement.
+struct PairVerdicts {
+  std::vector<int> bad, good;
+  std::vector<double> worst;
+};
+
+PairVerdicts CountPairVerdicts(const std::vector<OverlapPair>& pairs,
+                               const std::vector<std::uint8_t>& gone) {
+  PairVerdicts verdicts{std::vector<int>(gone.size(), 0), std::vector<int>(gone.size(), 0),
+                        std::vector<double>(gone.size(), 0.0)};
+  for (const OverlapPair& p : pairs) {
+    if (gone[p.a] || gone[p.b]) continue;
+    const bool disagree = std::abs(p.median) > kDisagreeK;
+    for (const std::size_t v : {p.a, p.b}) {
+      (disagree ? verdicts.bad : verdicts.good)[v]++;
+      if (disagree) verdicts.worst[v] = std::max(verdicts.worst[v], std::abs(p.median));
     }
   }
-  base::ParallelFor(n, 4096, options.threads, [&](std::size_t begin, std::size_t end) {
-    std::size_t s = station_of(begin);
+  return verdicts;
+}
+
+// The view with the most disagreeing pairs (ties: the largest disagreement,
+// then the first); bad.size() when no pair disagrees.
+std::size_t MostDisagreeing(const PairVerdicts& verdicts) {
+  const std::vector<int>& bad = verdicts.bad;
+  std::size_t pick = bad.size();
+  for (std::size_t v = 0; v < bad.size(); ++v) {
+    if (bad[v] == 0) continue;
+    if (pick == bad.size() || bad[v] > bad[pick] ||
+        (bad[v] == bad[pick] && verdicts.worst[v] > verdicts.worst[pick]))
+      pick = v;
+  }
+  return pick;
+}
+
+// A warning for every disagreeing pair of views not gone (both are kept).
+void WarnDisagreeingPairs(const std::vector<OverlapPair>& pairs,
+                          const std::vector<std::uint8_t>& gone, MappingResult* result) {
+  for (const OverlapPair& p : pairs) {
+    if (gone[p.a] || gone[p.b] || std::abs(p.median) <= kDisagreeK) continue;
+    const MappingResult::View &va = result->views[p.a], &vb = result->views[p.b];
+    result->warnings.push_back("thermal frames " + ImageStem(va.station, va.image) + " and " +
+                               ImageStem(vb.station, vb.image) + " disagree by " +
+                               std::to_string(std::abs(p.median)).substr(0, 5) +
+                               " K (median) where they overlap; both kept");
+  }
+}
+
+// Frames that disagree with the frames they overlap: the median temperature
+// difference of every pair on common points; the frame with the most
+// disagreeing pairs is dropped while most of its pairs disagree, and its
+// pairs leave the count.
+void DropDisagreeingFrames(const Sampler& sampler, const DataPoints& points,
+                           std::vector<std::uint8_t>* dropped, MappingResult* result) {
+  const std::size_t view_count = dropped->size();
+  const std::vector<OverlapPair> pairs = OverlapPairs(sampler, points, view_count);
+  std::vector<std::uint8_t> gone(view_count, 0);
+  for (;;) {
+    const PairVerdicts verdicts = CountPairVerdicts(pairs, gone);
+    const std::size_t pick = MostDisagreeing(verdicts);
+    if (pick == view_count) break;
+    const int bad = verdicts.bad[pick], good = verdicts.good[pick];
+    if (bad < 2 || bad <= good) {
+      // One disagreeing pair, or a frame most of whose neighbours agree:
+      // which frame is wrong is not known; warn and keep them.
+      WarnDisagreeingPairs(pairs, gone, result);
+      break;
+    }
+    gone[pick] = 1;
+    DropFrame(pick, "disagrees",
+              "its temperatures differ from " + std::to_string(bad) + " of the " +
+                  std::to_string(bad + good) +
+                  " frames it overlaps by more than 3 K in the median (up to " +
+                  std::to_string(verdicts.worst[pick]).substr(0, 5) + " K)",
+              dropped, result);
+  }
+}
+
+// Fuses every point's samples into its temperature (options.fusion), sets
+// seen and sources; points without a sample keep NaN.
+void FusePoints(const Sampler& sampler, const DataPoints& points, const MappingOptions& options,
+                MappingResult* result) {
+  core::ThermalCloud& cloud = result->cloud;
+  base::ParallelFor(points.size(), 4096, options.threads, [&](std::size_t begin, std::size_t end) {
+    std::size_t s = points.StationOf(begin);
     for (std::size_t i = begin; i < end; ++i) {
-      while (i >= station_begin[s + 1]) ++s;
+      while (i >= points.station_begin[s + 1]) ++s;
       double sum_w = 0.0, sum_wt = 0.0, best_r2 = std::numeric_limits<double>::infinity();
       float best_t = 0.0f;
       std::size_t best_view = 0;
-      std::uint64_t* point_sources = result.sources.data() + i * result.source_words;
-      for_each_sample(i, s, [&](std::size_t v, float t, double r2) {
+      std::uint64_t* point_sources = result->sources.data() + i * result->source_words;
+      sampler.ForEach(i, s, [&](std::size_t v, float t, double r2) {
         if (options.fusion == FusionMode::kMostCentral) {
           if (r2 < best_r2) {
             best_r2 = r2;
@@ -478,15 +568,57 @@ MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) 
       if (options.fusion == FusionMode::kMostCentral) {
         if (std::isfinite(best_r2)) {
           cloud.temperature_c[i] = best_t;
-          result.seen[i] = 1;
+          result->seen[i] = 1;
           point_sources[best_view / 64] |= std::uint64_t{1} << (best_view % 64);
         }
       } else if (sum_w > 0) {
         cloud.temperature_c[i] = static_cast<float>(sum_wt / sum_w);
-        result.seen[i] = 1;
+        result->seen[i] = 1;
       }
     }
   });
+}
+
+}  // namespace
+
+Eigen::Isometry3d CameraPose(const Dataset& dataset, int station, int image) {
+  const StationData& data = dataset.stations.at(static_cast<std::size_t>(station));
+  const double angle = data.images.at(static_cast<std::size_t>(image)).head_angle_rad;
+  return data.T_data_scanner * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) *
+         dataset.calibration.T_head_camera;
+}
+
+MappingResult MapThermal(const Dataset& dataset, const MappingOptions& options) {
+  MappingResult result;
+  std::string error;
+  if (!ValidateDataset(dataset, &error)) {
+    result.failure = "MapThermal: " + error;
+    return result;
+  }
+  result.failure = OptionsFailure(options);
+  if (!result.failure.empty()) return result;
+  const CameraCalibration& calib = dataset.calibration;
+  const DataPoints points = TransformScans(dataset, options.threads, &result);
+  std::vector<ImageView> views = MakeViews(dataset, &result);
+  const Projector projector{&calib, MaxNormalizedRadius2(calib), options.min_depth_m};
+  // Depth buffers: one per image, built from every point that may colour it.
+  if (options.occlusion_test) BuildDepthBuffers(projector, points, options, &views);
+  // Line-of-sight maps of every station's scanner (for cross-station colouring).
+  std::vector<RangeMap> range_maps;
+  if (options.cross_station && options.cross_station_scan_check && options.occlusion_test &&
+      dataset.stations.size() > 1)
+    for (const StationData& station : dataset.stations)
+      range_maps.emplace_back(station.scan, station.T_data_scanner.inverse(Eigen::Isometry));
+  // Colouring: each point independently, images in a fixed order.
+  result.source_words = (views.size() + 63) / 64;
+  result.sources.assign(points.size() * result.source_words, 0);
+  // Frames found faulty are dropped before anything is fused.
+  std::vector<std::uint8_t> dropped(views.size(), 0);
+  const Sampler sampler(views, dropped, range_maps, projector, points, options);
+  if (options.screen_frames) DropFaultyFrames(views, &dropped, &result);
+  if (options.screen_frames && views.size() > 2)
+    DropDisagreeingFrames(sampler, points, &dropped, &result);
+  FusePoints(sampler, points, options, &result);
   result.ok = true;
   return result;
 }
