@@ -196,23 +196,13 @@ void EstimateOffset(const std::vector<BoardView>& views, const std::vector<int>&
   calib.temperature_offset_k = sum / inliers;
 }
 
-// Refines the board outline (centre and long-side direction, in the plane
-// coordinates e1 e2 around mean) with the panel's known size: every scan cell on
-// the board with a grid neighbour off it (row ± 1 or column ± 1 missing) gives an
-// edge sample midway between its ray's and the neighbour's ray's (extrapolated
-// from the opposite neighbour) intersections with the plane — unbiased, within
-// ± half a scan step of the true edge, where the enclosing rectangle of the
-// points lies a step inside and its orientation follows the staircase. Gauss–
-// Newton on the samples' distances to the nearest side of a long × short
-// rectangle, samples near the corners left out (columns wrap around in
-// azimuth). Needs the scan's row/col
-// indices; without them (or with fewer than 40 samples) the input is kept.
-void RefineOutline(const ScanFrame& scan, const Eigen::Vector3d& normal, double plane_offset,
-                   const Eigen::Vector3d& mean, const Eigen::Vector3d& e1,
-                   const Eigen::Vector3d& e2, double long_side, double short_side,
-                   Eigen::Vector2d* centre, Eigen::Vector2d* along) {
+// The outline samples of the board's scan (see RefineOutline) in the plane
+// coordinates; empty without the scan's row/col indices.
+std::vector<Eigen::Vector2d> OutlineSamples(const ScanFrame& scan, const Eigen::Vector3d& normal,
+                                            double plane_offset, const Eigen::Vector3d& mean,
+                                            const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
   const std::size_t n = scan.points_scanner.size();
-  if (scan.row.size() != n || scan.col.size() != n || scan.cols == 0) return;
+  if (scan.row.size() != n || scan.col.size() != n || scan.cols == 0) return {};
   std::vector<std::pair<std::uint64_t, std::uint32_t>> cells(n);
   for (std::size_t i = 0; i < n; ++i)
     cells[i] = {(std::uint64_t{scan.row[i]} << 32) | scan.col[i], static_cast<std::uint32_t>(i)};
@@ -249,7 +239,14 @@ void RefineOutline(const ScanFrame& scan, const Eigen::Vector3d& normal, double 
       samples.push_back(0.5 * (inside + outside));
     }
   }
-  if (samples.size() < 40) return;
+  return samples;
+}
+
+// Gauss–Newton of the long × short rectangle (centre, direction) on the
+// samples' distances to its nearest side, from *centre and *along; kept only
+// when it stays within 2 cm of the start.
+void FitOutlineRectangle(const std::vector<Eigen::Vector2d>& samples, double long_side,
+                         double short_side, Eigen::Vector2d* centre, Eigen::Vector2d* along) {
   const double half_long = 0.5 * long_side, half_short = 0.5 * short_side;
   double phi = std::atan2(along->y(), along->x());
   Eigen::Vector2d c = *centre;
@@ -293,6 +290,27 @@ void RefineOutline(const ScanFrame& scan, const Eigen::Vector3d& normal, double 
   *along = Eigen::Vector2d(std::cos(phi), std::sin(phi));
 }
 
+// Refines the board outline (centre and long-side direction, in the plane
+// coordinates e1 e2 around mean) with the panel's known size: every scan cell on
+// the board with a grid neighbour off it (row ± 1 or column ± 1 missing) gives an
+// edge sample midway between its ray's and the neighbour's ray's (extrapolated
+// from the opposite neighbour) intersections with the plane — unbiased, within
+// ± half a scan step of the true edge, where the enclosing rectangle of the
+// points lies a step inside and its orientation follows the staircase. Gauss–
+// Newton on the samples' distances to the nearest side of a long × short
+// rectangle, samples near the corners left out (columns wrap around in
+// azimuth). Needs the scan's row/col
+// indices; without them (or with fewer than 40 samples) the input is kept.
+void RefineOutline(const ScanFrame& scan, const Eigen::Vector3d& normal, double plane_offset,
+                   const Eigen::Vector3d& mean, const Eigen::Vector3d& e1,
+                   const Eigen::Vector3d& e2, double long_side, double short_side,
+                   Eigen::Vector2d* centre, Eigen::Vector2d* along) {
+  const std::vector<Eigen::Vector2d> samples =
+      OutlineSamples(scan, normal, plane_offset, mean, e1, e2);
+  if (samples.size() < 40) return;
+  FitOutlineRectangle(samples, long_side, short_side, centre, along);
+}
+
 }  // namespace
 
 std::vector<Eigen::Vector3d> BulbPositionsBoard(const BoardGeometry& board) {
@@ -304,17 +322,14 @@ std::vector<Eigen::Vector3d> BulbPositionsBoard(const BoardGeometry& board) {
   return bulbs;
 }
 
-bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& options,
-                     std::vector<Eigen::Vector2d>* blobs_uv, std::string* error) {
-  blobs_uv->clear();
-  const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
-  if (image.width <= 0 || image.height <= 0 || image.celsius.size() != pixels) {
-    *error = "thermal image has inconsistent size";
-    return false;
-  }
-  std::vector<float> sorted = image.celsius;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const double threshold = sorted[sorted.size() / 2] + options.blob_contrast_k;
+namespace {
+
+// The blobs of pixels hotter than threshold (8-connected), without single
+// hot pixels (noise) and blobs touching the border (cut bulbs): each one's
+// centroid weighted by the excess over threshold and the half-size of its
+// bounding box (pixels), in label order.
+void CoarseBlobs(const ThermalImage& image, double threshold, std::vector<Eigen::Vector2d>* coarse,
+                 std::vector<int>* extent) {
   cv::Mat mask(image.height, image.width, CV_8UC1);
   for (int v = 0; v < image.height; ++v)
     for (int u = 0; u < image.width; ++u)
@@ -330,8 +345,6 @@ bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& option
       const double w = image.celsius[static_cast<std::size_t>(v) * image.width + u] - threshold;
       sums[static_cast<std::size_t>(label)] += Eigen::Vector3d(w * u, w * v, w);
     }
-  std::vector<Eigen::Vector2d> coarse;
-  std::vector<int> extent;  // half-size of the blob's bounding box, pixels
   for (int label = 1; label < count; ++label) {
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
     // Reject single hot pixels (noise) and blobs touching the border (cut bulbs).
@@ -342,54 +355,72 @@ bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& option
     if (area < 2 || left == 0 || top == 0 || right >= image.width || bottom >= image.height)
       continue;
     const Eigen::Vector3d& s = sums[static_cast<std::size_t>(label)];
-    coarse.emplace_back(s.x() / s.z(), s.y() / s.z());
-    extent.push_back((std::max(right - left, bottom - top) + 1) / 2);
+    coarse->emplace_back(s.x() / s.z(), s.y() / s.z());
+    extent->push_back((std::max(right - left, bottom - top) + 1) / 2);
   }
-  // Refinement: first moment of the excess over the local panel level in a
-  // window around the coarse centroid. Thresholded weights pull a small blob's
-  // centroid towards pixel centres ("pixel locking"); the excess over the
-  // background is linear in the bulb's coverage of each pixel, so its moment is
-  // the covered area's centroid as long as the window holds the whole blob.
+}
+
+// Refinement of coarse blob b: first moment of the excess over the local panel
+// level in a window around the coarse centroid. Thresholded weights pull a small blob's
+// centroid towards pixel centres ("pixel locking"); the excess over the
+// background is linear in the bulb's coverage of each pixel, so its moment is
+// the covered area's centroid as long as the window holds the whole blob.
+// The coarse centroid where the window leaves the image or holds no excess.
+Eigen::Vector2d RefinedBlob(const ThermalImage& image, const std::vector<Eigen::Vector2d>& coarse,
+                            const std::vector<int>& extent, std::size_t b) {
   auto at = [&](int u, int v) {
     return static_cast<double>(image.celsius[static_cast<std::size_t>(v) * image.width + u]);
   };
-  for (std::size_t b = 0; b < coarse.size(); ++b) {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (std::size_t o = 0; o < coarse.size(); ++o)
-      if (o != b) nearest = std::min(nearest, (coarse[o] - coarse[b]).norm());
-    // The ring (at radius + 1) must stay clear of the neighbours' blobs.
-    const int radius = std::clamp(
-        std::min(extent[b] + 1, static_cast<int>(std::floor(0.5 * nearest - 1.0))), 1, 6);
-    const int cu = static_cast<int>(std::lround(coarse[b].x()));
-    const int cv = static_cast<int>(std::lround(coarse[b].y()));
-    if (cu - radius - 1 < 0 || cv - radius - 1 < 0 || cu + radius + 1 >= image.width ||
-        cv + radius + 1 >= image.height) {
-      blobs_uv->push_back(coarse[b]);
-      continue;
-    }
-    std::vector<double> ring;
-    for (int d = -radius - 1; d <= radius + 1; ++d) {
-      ring.push_back(at(cu + d, cv - radius - 1));
-      ring.push_back(at(cu + d, cv + radius + 1));
-      if (std::abs(d) <= radius) {
-        ring.push_back(at(cu - radius - 1, cv + d));
-        ring.push_back(at(cu + radius + 1, cv + d));
-      }
-    }
-    std::nth_element(ring.begin(), ring.begin() + ring.size() / 2, ring.end());
-    const double background = ring[ring.size() / 2];
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int v = cv - radius; v <= cv + radius; ++v)
-      for (int u = cu - radius; u <= cu + radius; ++u) {
-        const double w = at(u, v) - background;
-        sum += Eigen::Vector3d(w * u, w * v, w);
-      }
-    if (sum.z() > 0) {
-      blobs_uv->emplace_back(sum.x() / sum.z(), sum.y() / sum.z());
-    } else {
-      blobs_uv->push_back(coarse[b]);
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t o = 0; o < coarse.size(); ++o)
+    if (o != b) nearest = std::min(nearest, (coarse[o] - coarse[b]).norm());
+  // The ring (at radius + 1) must stay clear of the neighbours' blobs.
+  const int radius =
+      std::clamp(std::min(extent[b] + 1, static_cast<int>(std::floor(0.5 * nearest - 1.0))), 1, 6);
+  const int cu = static_cast<int>(std::lround(coarse[b].x()));
+  const int cv = static_cast<int>(std::lround(coarse[b].y()));
+  if (cu - radius - 1 < 0 || cv - radius - 1 < 0 || cu + radius + 1 >= image.width ||
+      cv + radius + 1 >= image.height)
+    return coarse[b];
+  std::vector<double> ring;
+  for (int d = -radius - 1; d <= radius + 1; ++d) {
+    ring.push_back(at(cu + d, cv - radius - 1));
+    ring.push_back(at(cu + d, cv + radius + 1));
+    if (std::abs(d) <= radius) {
+      ring.push_back(at(cu - radius - 1, cv + d));
+      ring.push_back(at(cu + radius + 1, cv + d));
     }
   }
+  std::nth_element(ring.begin(), ring.begin() + ring.size() / 2, ring.end());
+  const double background = ring[ring.size() / 2];
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int v = cv - radius; v <= cv + radius; ++v)
+    for (int u = cu - radius; u <= cu + radius; ++u) {
+      const double w = at(u, v) - background;
+      sum += Eigen::Vector3d(w * u, w * v, w);
+    }
+  if (sum.z() > 0) return Eigen::Vector2d(sum.x() / sum.z(), sum.y() / sum.z());
+  return coarse[b];
+}
+
+}  // namespace
+
+bool DetectBulbBlobs(const ThermalImage& image, const CalibrationOptions& options,
+                     std::vector<Eigen::Vector2d>* blobs_uv, std::string* error) {
+  blobs_uv->clear();
+  const std::size_t pixels = static_cast<std::size_t>(image.width) * image.height;
+  if (image.width <= 0 || image.height <= 0 || image.celsius.size() != pixels) {
+    *error = "thermal image has inconsistent size";
+    return false;
+  }
+  std::vector<float> sorted = image.celsius;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double threshold = sorted[sorted.size() / 2] + options.blob_contrast_k;
+  std::vector<Eigen::Vector2d> coarse;
+  std::vector<int> extent;  // half-size of the blob's bounding box, pixels
+  CoarseBlobs(image, threshold, &coarse, &extent);
+  for (std::size_t b = 0; b < coarse.size(); ++b)
+    blobs_uv->push_back(RefinedBlob(image, coarse, extent, b));
   if (blobs_uv->empty()) {
     *error = "no hot blobs (bulbs) found " + std::to_string(options.blob_contrast_k) +
              " K above the image median";
@@ -463,116 +494,159 @@ bool FitBoardInScan(const ScanFrame& scan, const BoardGeometry& board,
   return true;
 }
 
-CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
-                                  const CalibrationOptions& options) {
-  CalibrationResult result;
+namespace {
+
+// Pairs each predicted bulb with its mutual-nearest blob closer than 0.4 of
+// spacing_px, into detection (blobs_uv, bulbs_board, bulbs_scanner; bulb order).
+void MatchBulbs(const std::vector<Eigen::Vector2d>& predicted,
+                const std::vector<Eigen::Vector2d>& blobs,
+                const std::vector<Eigen::Vector3d>& bulbs_board, double spacing_px,
+                BoardDetection* detection) {
+  for (std::size_t j = 0; j < predicted.size(); ++j) {
+    std::size_t best = blobs.size();
+    double best_d = 1e300;
+    for (std::size_t b = 0; b < blobs.size(); ++b) {
+      const double d = (blobs[b] - predicted[j]).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = b;
+      }
+    }
+    if (best == blobs.size() || best_d > 0.4 * spacing_px) continue;
+    bool mutual = true;
+    for (std::size_t k = 0; k < predicted.size() && mutual; ++k)
+      mutual = k == j || (blobs[best] - predicted[k]).norm() > best_d;
+    if (!mutual) continue;
+    detection->blobs_uv.push_back(blobs[best]);
+    detection->bulbs_board.push_back(bulbs_board[j]);
+    detection->bulbs_scanner.push_back(detection->T_scanner_board * bulbs_board[j]);
+  }
+}
+
+// Matches the scan-measured bulbs of a board found in scan and image (blobs)
+// with the blobs, through the initial guess: ok, or failure with no matches.
+void MatchBoardView(const BoardView& view, const std::vector<Eigen::Vector2d>& blobs,
+                    const std::vector<Eigen::Vector3d>& bulbs_board,
+                    const CalibrationOptions& options, BoardDetection* detection) {
   const CameraCalibration& initial = options.initial;
-  const std::vector<Eigen::Vector3d> bulbs_board = BulbPositionsBoard(options.board);
-  std::vector<std::vector<cv::Point3f>> object_points;
-  std::vector<std::vector<cv::Point2f>> image_points;
-  std::vector<int> used;
-  for (std::size_t v = 0; v < views.size(); ++v) {
-    BoardDetection detection;
-    const BoardView& view = views[v];
-    std::string error;
-    std::vector<Eigen::Vector2d> blobs;
-    if (view.image.width != initial.width || view.image.height != initial.height) {
-      detection.failure = "image size differs from the calibration's";
-    } else if (!FitBoardInScan(view.scan, options.board, &detection.T_scanner_board,
-                               &detection.plane_rms_m, &error) ||
-               !DetectBulbBlobs(view.image, options, &blobs, &error)) {
-      detection.failure = error;
-    } else {
-      // Project the scan-measured bulbs through the initial guess and pair each
-      // with its mutual-nearest blob closer than 0.4 of the projected spacing.
-      const Eigen::Isometry3d T_camera_scanner =
-          (Rz(view.image.head_angle_rad) * initial.T_head_camera).inverse(Eigen::Isometry);
-      std::vector<Eigen::Vector2d> predicted(bulbs_board.size());
-      bool in_front = true;
-      for (std::size_t j = 0; j < bulbs_board.size(); ++j)
-        in_front &= ProjectPoint(
-            initial, T_camera_scanner * detection.T_scanner_board * bulbs_board[j], &predicted[j]);
-      if (!in_front) {
-        detection.failure = "board is behind the camera of the initial guess";
-      } else {
-        const double spacing_px = (predicted[1] - predicted[0]).norm();
-        // The initial guess's mount and principal point may be off by more than
-        // the grid spacing of a distant board: first find the image offset that
-        // lines up the most predicted bulbs with blobs (ties: the smallest).
-        const Eigen::Vector2d offset = GridOffset(predicted, blobs, 0.3 * spacing_px);
-        for (Eigen::Vector2d& uv : predicted) uv += offset;
-        for (std::size_t j = 0; j < predicted.size(); ++j) {
-          std::size_t best = blobs.size();
-          double best_d = 1e300;
-          for (std::size_t b = 0; b < blobs.size(); ++b) {
-            const double d = (blobs[b] - predicted[j]).norm();
-            if (d < best_d) {
-              best_d = d;
-              best = b;
-            }
-          }
-          if (best == blobs.size() || best_d > 0.4 * spacing_px) continue;
-          bool mutual = true;
-          for (std::size_t k = 0; k < predicted.size() && mutual; ++k)
-            mutual = k == j || (blobs[best] - predicted[k]).norm() > best_d;
-          if (!mutual) continue;
-          detection.blobs_uv.push_back(blobs[best]);
-          detection.bulbs_board.push_back(bulbs_board[j]);
-          detection.bulbs_scanner.push_back(detection.T_scanner_board * bulbs_board[j]);
-        }
-        if (static_cast<int>(detection.blobs_uv.size()) < options.min_bulbs_per_view) {
-          detection.failure = "only " + std::to_string(detection.blobs_uv.size()) + " of " +
-                              std::to_string(bulbs_board.size()) +
-                              " bulbs matched between scan and image";
-          detection.blobs_uv.clear();
-          detection.bulbs_board.clear();
-          detection.bulbs_scanner.clear();
-        } else {
-          detection.ok = true;
-        }
-      }
-    }
-    if (detection.ok) {
-      std::vector<cv::Point3f> object;
-      std::vector<cv::Point2f> image;
-      for (std::size_t j = 0; j < detection.blobs_uv.size(); ++j) {
-        object.emplace_back(static_cast<float>(detection.bulbs_board[j].x()),
-                            static_cast<float>(detection.bulbs_board[j].y()), 0.0f);
-        image.emplace_back(static_cast<float>(detection.blobs_uv[j].x()),
-                           static_cast<float>(detection.blobs_uv[j].y()));
-      }
-      object_points.push_back(std::move(object));
-      image_points.push_back(std::move(image));
-      used.push_back(static_cast<int>(v));
-    }
-    result.detections.push_back(std::move(detection));
+  // Project the scan-measured bulbs through the initial guess and pair each
+  // with its mutual-nearest blob closer than 0.4 of the projected spacing.
+  const Eigen::Isometry3d T_camera_scanner =
+      (Rz(view.image.head_angle_rad) * initial.T_head_camera).inverse(Eigen::Isometry);
+  std::vector<Eigen::Vector2d> predicted(bulbs_board.size());
+  bool in_front = true;
+  for (std::size_t j = 0; j < bulbs_board.size(); ++j)
+    in_front &= ProjectPoint(
+        initial, T_camera_scanner * detection->T_scanner_board * bulbs_board[j], &predicted[j]);
+  if (!in_front) {
+    detection->failure = "board is behind the camera of the initial guess";
+    return;
   }
-  result.views_used = static_cast<int>(used.size());
-  if (used.size() < 3) {
-    std::string reasons;
-    for (std::size_t v = 0; v < result.detections.size(); ++v)
-      if (!result.detections[v].ok)
-        reasons += "; view " + std::to_string(v) + ": " + result.detections[v].failure;
-    result.failure = "calibration needs at least 3 usable board views, got " +
-                     std::to_string(used.size()) + " of " + std::to_string(views.size()) + reasons;
-    return result;
+  const double spacing_px = (predicted[1] - predicted[0]).norm();
+  // The initial guess's mount and principal point may be off by more than
+  // the grid spacing of a distant board: first find the image offset that
+  // lines up the most predicted bulbs with blobs (ties: the smallest).
+  const Eigen::Vector2d offset = GridOffset(predicted, blobs, 0.3 * spacing_px);
+  for (Eigen::Vector2d& uv : predicted) uv += offset;
+  MatchBulbs(predicted, blobs, bulbs_board, spacing_px, detection);
+  if (static_cast<int>(detection->blobs_uv.size()) < options.min_bulbs_per_view) {
+    detection->failure = "only " + std::to_string(detection->blobs_uv.size()) + " of " +
+                         std::to_string(bulbs_board.size()) +
+                         " bulbs matched between scan and image";
+    detection->blobs_uv.clear();
+    detection->bulbs_board.clear();
+    detection->bulbs_scanner.clear();
+  } else {
+    detection->ok = true;
   }
-  // OpenCV initialisation of intrinsics and distortion, board poses per view.
-  cv::Mat K(3, 3, CV_64F), dist(1, 5, CV_64F);
+}
+
+// The board of one view: its pose in the scan, its blobs in the image and the
+// matched bulbs (ok), or the failure.
+BoardDetection DetectBoard(const BoardView& view, const std::vector<Eigen::Vector3d>& bulbs_board,
+                           const CalibrationOptions& options) {
+  BoardDetection detection;
+  std::string error;
+  std::vector<Eigen::Vector2d> blobs;
+  if (view.image.width != options.initial.width || view.image.height != options.initial.height) {
+    detection.failure = "image size differs from the calibration's";
+  } else if (!FitBoardInScan(view.scan, options.board, &detection.T_scanner_board,
+                             &detection.plane_rms_m, &error) ||
+             !DetectBulbBlobs(view.image, options, &blobs, &error)) {
+    detection.failure = error;
+  } else {
+    MatchBoardView(view, blobs, bulbs_board, options, &detection);
+  }
+  return detection;
+}
+
+// A matched detection as cv::calibrateCamera's object (board frame) and image points.
+void AppendCvPoints(const BoardDetection& detection,
+                    std::vector<std::vector<cv::Point3f>>* object_points,
+                    std::vector<std::vector<cv::Point2f>>* image_points) {
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> image;
+  for (std::size_t j = 0; j < detection.blobs_uv.size(); ++j) {
+    object.emplace_back(static_cast<float>(detection.bulbs_board[j].x()),
+                        static_cast<float>(detection.bulbs_board[j].y()), 0.0f);
+    image.emplace_back(static_cast<float>(detection.blobs_uv[j].x()),
+                       static_cast<float>(detection.blobs_uv[j].y()));
+  }
+  object_points->push_back(std::move(object));
+  image_points->push_back(std::move(image));
+}
+
+// CalibrateCamera's failure for fewer than 3 usable views, with every failed view's reason.
+std::string TooFewViewsFailure(const CalibrationResult& result, std::size_t used,
+                               std::size_t views) {
+  std::string reasons;
+  for (std::size_t v = 0; v < result.detections.size(); ++v)
+    if (!result.detections[v].ok)
+      reasons += "; view " + std::to_string(v) + ": " + result.detections[v].failure;
+  return "calibration needs at least 3 usable board views, got " + std::to_string(used) + " of " +
+         std::to_string(views) + reasons;
+}
+
+// The jointly refined parameters, as Ceres parameter blocks.
+struct CalibrationParameters {
+  double intrinsics[4];  // fx fy cx cy
+  double distortion[5];  // k1 k2 p1 p2 k3
+  double rotation[3];    // angle-axis of T_head_camera
+  double translation[3];
+};
+
+// cv::calibrateCamera from the initial guess: intrinsics, distortion and board
+// poses (rvecs, tvecs per used view) and its RMS into result->opencv_rms_px;
+// false with result->failure when OpenCV throws.
+bool InitialiseWithOpenCv(const std::vector<std::vector<cv::Point3f>>& object_points,
+                          const std::vector<std::vector<cv::Point2f>>& image_points,
+                          const CalibrationOptions& options, cv::Mat* K, cv::Mat* dist,
+                          std::vector<cv::Mat>* rvecs, std::vector<cv::Mat>* tvecs,
+                          CalibrationResult* result) {
+  const CameraCalibration& initial = options.initial;
+  *K = cv::Mat(3, 3, CV_64F);
+  *dist = cv::Mat(1, 5, CV_64F);
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) K.at<double>(r, c) = initial.K(r, c);
-  for (int i = 0; i < 5; ++i) dist.at<double>(0, i) = initial.distortion[i];
-  std::vector<cv::Mat> rvecs, tvecs;
+    for (int c = 0; c < 3; ++c) K->at<double>(r, c) = initial.K(r, c);
+  for (int i = 0; i < 5; ++i) dist->at<double>(0, i) = initial.distortion[i];
   try {
-    result.opencv_rms_px = cv::calibrateCamera(
-        object_points, image_points, cv::Size(initial.width, initial.height), K, dist, rvecs, tvecs,
-        cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3 |
-            (options.refine_tangential ? 0 : cv::CALIB_FIX_TANGENT_DIST));
+    result->opencv_rms_px =
+        cv::calibrateCamera(object_points, image_points, cv::Size(initial.width, initial.height),
+                            *K, *dist, *rvecs, *tvecs,
+                            cv::CALIB_USE_INTRINSIC_GUESS | cv::CALIB_FIX_K3 |
+                                (options.refine_tangential ? 0 : cv::CALIB_FIX_TANGENT_DIST));
   } catch (const cv::Exception& e) {
-    result.failure = std::string("cv::calibrateCamera failed: ") + e.what();
-    return result;
+    result->failure = std::string("cv::calibrateCamera failed: ") + e.what();
+    return false;
   }
-  // Mount initialisation: T_head_camera = Rz(a)⁻¹ · T_scanner_board · T_camera_board⁻¹.
+  return true;
+}
+
+// The mount from OpenCV's board poses: the mean over the used views of
+// T_head_camera = Rz(a)⁻¹ · T_scanner_board · T_camera_board⁻¹.
+Eigen::Isometry3d InitialMount(const std::vector<cv::Mat>& rvecs, const std::vector<cv::Mat>& tvecs,
+                               const std::vector<int>& used, const std::vector<BoardView>& views,
+                               const CalibrationResult& result) {
   std::vector<Eigen::Isometry3d> mounts;
   for (std::size_t i = 0; i < used.size(); ++i) {
     cv::Mat R;
@@ -586,45 +660,58 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
     const double angle = views[static_cast<std::size_t>(used[i])].image.head_angle_rad;
     mounts.push_back(Rz(angle).inverse() * d.T_scanner_board * T_camera_board.inverse());
   }
-  const Eigen::Isometry3d T_head_camera_init = MeanTransform(mounts);
-  // Joint refinement on the scan-measured bulbs.
-  double intrinsics[4] = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2),
-                          K.at<double>(1, 2)};
-  double distortion[5];
-  for (int i = 0; i < 5; ++i) distortion[i] = dist.at<double>(0, i);
-  double rotation[3], translation[3];
-  const Eigen::AngleAxisd aa(T_head_camera_init.linear());
+  return MeanTransform(mounts);
+}
+
+// The parameter blocks from OpenCV's intrinsics and distortion and the initial mount.
+CalibrationParameters StartParameters(const cv::Mat& K, const cv::Mat& dist,
+                                      const Eigen::Isometry3d& T_head_camera) {
+  CalibrationParameters p{
+      {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2), K.at<double>(1, 2)}, {}, {}, {}};
+  for (int i = 0; i < 5; ++i) p.distortion[i] = dist.at<double>(0, i);
+  const Eigen::AngleAxisd aa(T_head_camera.linear());
   const Eigen::Vector3d aa_vector = aa.axis() * aa.angle();
   for (int i = 0; i < 3; ++i) {
-    rotation[i] = aa_vector[i];
-    translation[i] = T_head_camera_init.translation()[i];
+    p.rotation[i] = aa_vector[i];
+    p.translation[i] = T_head_camera.translation()[i];
   }
+  return p;
+}
+
+// Joint Ceres refinement of *p on the scan-measured bulbs of the used views;
+// the observations (bulb in the head frame, blob) go to *observations. False
+// with result->failure when the solution is not usable.
+bool RefineJointly(const std::vector<BoardView>& views, const std::vector<int>& used,
+                   const CalibrationOptions& options, CalibrationParameters* p,
+                   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector2d>>* observations,
+                   CalibrationResult* result) {
   ceres::Problem problem;
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector2d>> observations;
   for (int v : used) {
-    const BoardDetection& d = result.detections[static_cast<std::size_t>(v)];
+    const BoardDetection& d = result->detections[static_cast<std::size_t>(v)];
     const Eigen::Isometry3d T_head_scanner =
         Rz(views[static_cast<std::size_t>(v)].image.head_angle_rad).inverse();
     for (std::size_t j = 0; j < d.blobs_uv.size(); ++j) {
-      observations.emplace_back(T_head_scanner * d.bulbs_scanner[j], d.blobs_uv[j]);
+      observations->emplace_back(T_head_scanner * d.bulbs_scanner[j], d.blobs_uv[j]);
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<BulbReprojection, 2, 4, 5, 3, 3>(
-              new BulbReprojection(observations.back().first, observations.back().second)),
-          new ceres::HuberLoss(options.huber_px), intrinsics, distortion, rotation, translation);
+              new BulbReprojection(observations->back().first, observations->back().second)),
+          new ceres::HuberLoss(options.huber_px), p->intrinsics, p->distortion, p->rotation,
+          p->translation);
     }
   }
+  const CameraCalibration& initial = options.initial;
   if (options.principal_prior_px > 0) {
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<PrincipalPrior, 2, 4>(new PrincipalPrior(
             Eigen::Vector2d(initial.K(0, 2), initial.K(1, 2)), options.principal_prior_px)),
-        nullptr, intrinsics);
+        nullptr, p->intrinsics);
   }
   if (options.refine_distortion) {
-    problem.SetManifold(distortion, options.refine_tangential
-                                        ? new ceres::SubsetManifold(5, {4})
-                                        : new ceres::SubsetManifold(5, {2, 3, 4}));
+    problem.SetManifold(p->distortion, options.refine_tangential
+                                           ? new ceres::SubsetManifold(5, {4})
+                                           : new ceres::SubsetManifold(5, {2, 3, 4}));
   } else {
-    problem.SetParameterBlockConstant(distortion);
+    problem.SetParameterBlockConstant(p->distortion);
   }
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
@@ -634,28 +721,78 @@ CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
   if (!summary.IsSolutionUsable()) {
-    result.failure = "Ceres refinement failed: " + summary.BriefReport();
-    return result;
+    result->failure = "Ceres refinement failed: " + summary.BriefReport();
+    return false;
   }
-  CameraCalibration& calib = result.calibration;
-  calib.width = initial.width;
-  calib.height = initial.height;
-  calib.K << intrinsics[0], 0.0, intrinsics[2], 0.0, intrinsics[1], intrinsics[3], 0.0, 0.0, 1.0;
-  for (int i = 0; i < 5; ++i) calib.distortion[i] = distortion[i];
-  const Eigen::Vector3d r(rotation[0], rotation[1], rotation[2]);
-  calib.T_head_camera.setIdentity();
+  return true;
+}
+
+// Intrinsics, distortion and T_head_camera of *calib from the parameter blocks.
+void SetCalibration(const CalibrationParameters& p, CameraCalibration* calib) {
+  calib->K << p.intrinsics[0], 0.0, p.intrinsics[2], 0.0, p.intrinsics[1], p.intrinsics[3], 0.0,
+      0.0, 1.0;
+  for (int i = 0; i < 5; ++i) calib->distortion[i] = p.distortion[i];
+  const Eigen::Vector3d r(p.rotation[0], p.rotation[1], p.rotation[2]);
+  calib->T_head_camera.setIdentity();
   if (r.norm() > 0)
-    calib.T_head_camera.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
-  calib.T_head_camera.translation() =
-      Eigen::Vector3d(translation[0], translation[1], translation[2]);
+    calib->T_head_camera.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+  calib->T_head_camera.translation() =
+      Eigen::Vector3d(p.translation[0], p.translation[1], p.translation[2]);
+}
+
+// RMS reprojection error (pixels) of the observations through calib.
+double ReprojectionRms(
+    const CameraCalibration& calib,
+    const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector2d>>& observations) {
   double sum_sq = 0;
   for (const auto& [p_head, uv] : observations) {
     Eigen::Vector2d predicted;
     ProjectPoint(calib, calib.T_head_camera.inverse() * p_head, &predicted);
     sum_sq += (predicted - uv).squaredNorm();
   }
-  result.rms_px = std::sqrt(sum_sq / static_cast<double>(observations.size()));
-  if (!calib.K.allFinite() || intrinsics[0] <= 0 || intrinsics[1] <= 0) {
+  return std::sqrt(sum_sq / static_cast<double>(observations.size()));
+}
+
+}  // namespace
+
+CalibrationResult CalibrateCamera(const std::vector<BoardView>& views,
+                                  const CalibrationOptions& options) {
+  CalibrationResult result;
+  const CameraCalibration& initial = options.initial;
+  const std::vector<Eigen::Vector3d> bulbs_board = BulbPositionsBoard(options.board);
+  std::vector<std::vector<cv::Point3f>> object_points;
+  std::vector<std::vector<cv::Point2f>> image_points;
+  std::vector<int> used;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    BoardDetection detection = DetectBoard(views[v], bulbs_board, options);
+    if (detection.ok) {
+      AppendCvPoints(detection, &object_points, &image_points);
+      used.push_back(static_cast<int>(v));
+    }
+    result.detections.push_back(std::move(detection));
+  }
+  result.views_used = static_cast<int>(used.size());
+  if (used.size() < 3) {
+    result.failure = TooFewViewsFailure(result, used.size(), views.size());
+    return result;
+  }
+  // OpenCV initialisation of intrinsics and distortion, board poses per view.
+  cv::Mat K, dist;
+  std::vector<cv::Mat> rvecs, tvecs;
+  if (!InitialiseWithOpenCv(object_points, image_points, options, &K, &dist, &rvecs, &tvecs,
+                            &result))
+    return result;
+  CalibrationParameters parameters =
+      StartParameters(K, dist, InitialMount(rvecs, tvecs, used, views, result));
+  // Joint refinement on the scan-measured bulbs.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector2d>> observations;
+  if (!RefineJointly(views, used, options, &parameters, &observations, &result)) return result;
+  CameraCalibration& calib = result.calibration;
+  calib.width = initial.width;
+  calib.height = initial.height;
+  SetCalibration(parameters, &calib);
+  result.rms_px = ReprojectionRms(calib, observations);
+  if (!calib.K.allFinite() || parameters.intrinsics[0] <= 0 || parameters.intrinsics[1] <= 0) {
     result.failure = "calibration diverged (non-positive focal length)";
     return result;
   }
