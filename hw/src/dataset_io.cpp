@@ -425,23 +425,22 @@ bool CheckPngSize(const fs::path& png, int width, int height, const fs::path& ya
   return true;
 }
 
-// Reads FOLDER/STEM.{yaml,png}; when reference_c is given, also the optional
-// `reference_c` key (NaN when absent).
-bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCalibration& calib,
-               ThermalImage* image, std::string* error, double* reference_c = nullptr) {
-  const fs::path yaml = folder / (stem + ".yaml");
-  const fs::path png = folder / (stem + ".png");
+// Reads the metadata of the frame file yaml into *image (timestamp, width,
+// height), *encoding and the head angle in degrees and (optional, NaN when
+// absent) radians; with reference_c, also the optional `reference_c` key (NaN
+// when absent, else -100..250 degC).
+bool ReadFrameYaml(const fs::path& yaml, ThermalImage* image, std::string* encoding,
+                   double* head_angle_deg, double* head_angle_rad, double* reference_c,
+                   std::string* error) {
   cv::FileStorage storage;
   if (!OpenForReading(yaml, &storage, error)) return false;
-  std::string encoding = kEncoding;
-  double head_angle_deg = 0.0, head_angle_rad = std::nan("");
   try {
-    if (!ReadRealKey(storage.root(), "head_angle_deg", yaml, &head_angle_deg, error) ||
-        !ReadRealKey(storage.root(), "head_angle_rad", yaml, &head_angle_rad, error, false) ||
+    if (!ReadRealKey(storage.root(), "head_angle_deg", yaml, head_angle_deg, error) ||
+        !ReadRealKey(storage.root(), "head_angle_rad", yaml, head_angle_rad, error, false) ||
         !ReadRealKey(storage.root(), "timestamp_s", yaml, &image->timestamp_s, error) ||
         !ReadIntKey(storage.root(), "width", yaml, &image->width, error) ||
         !ReadIntKey(storage.root(), "height", yaml, &image->height, error) ||
-        !ReadStringKey(storage.root(), "encoding", yaml, &encoding, error, false))
+        !ReadStringKey(storage.root(), "encoding", yaml, encoding, error, false))
       return false;
     if (reference_c) {
       *reference_c = std::numeric_limits<double>::quiet_NaN();
@@ -456,27 +455,13 @@ bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCali
     *error = FileError(yaml, std::string("malformed frame metadata: ") + e.what());
     return false;
   }
-  if (encoding != kEncoding) {
-    *error = FileError(yaml, "encoding '" + encoding + "' is not supported (only optris-raw16)");
-    return false;
-  }
-  // head_angle_rad (exact) is preferred; it must agree with the degrees people edit.
-  if (std::isnan(head_angle_rad)) {
-    head_angle_rad = head_angle_deg * kPi / 180.0;
-  } else if (std::abs(head_angle_rad * 180.0 / kPi - head_angle_deg) > 1e-6) {
-    *error = FileError(yaml,
-                       "head_angle_deg and head_angle_rad disagree; edit both or remove "
-                       "head_angle_rad");
-    return false;
-  }
-  image->head_angle_rad = head_angle_rad;
-  if (image->width != calib.width || image->height != calib.height) {
-    *error =
-        FileError(yaml, "frame is " + std::to_string(image->width) + "x" +
-                            std::to_string(image->height) + " but calibration/camera.yaml is for " +
-                            std::to_string(calib.width) + "x" + std::to_string(calib.height));
-    return false;
-  }
+  return true;
+}
+
+// Reads the 16-bit Optris PNG png of image's size (as yaml says) into
+// image->raw and its decoded image->celsius.
+bool ReadRawPng(const fs::path& png, const fs::path& yaml, ThermalImage* image,
+                std::string* error) {
   std::error_code ec;
   if (!fs::is_regular_file(png, ec)) {
     *error = FileError(png, "missing file");
@@ -514,6 +499,39 @@ bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCali
       image->celsius[i] = DecodeOptrisRaw(image->raw[i]);
     }
   return true;
+}
+
+// Reads FOLDER/STEM.{yaml,png}; when reference_c is given, also the optional
+// `reference_c` key (NaN when absent).
+bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCalibration& calib,
+               ThermalImage* image, std::string* error, double* reference_c = nullptr) {
+  const fs::path yaml = folder / (stem + ".yaml");
+  std::string encoding = kEncoding;
+  double head_angle_deg = 0.0, head_angle_rad = std::nan("");
+  if (!ReadFrameYaml(yaml, image, &encoding, &head_angle_deg, &head_angle_rad, reference_c, error))
+    return false;
+  if (encoding != kEncoding) {
+    *error = FileError(yaml, "encoding '" + encoding + "' is not supported (only optris-raw16)");
+    return false;
+  }
+  // head_angle_rad (exact) is preferred; it must agree with the degrees people edit.
+  if (std::isnan(head_angle_rad)) {
+    head_angle_rad = head_angle_deg * kPi / 180.0;
+  } else if (std::abs(head_angle_rad * 180.0 / kPi - head_angle_deg) > 1e-6) {
+    *error = FileError(yaml,
+                       "head_angle_deg and head_angle_rad disagree; edit both or remove "
+                       "head_angle_rad");
+    return false;
+  }
+  image->head_angle_rad = head_angle_rad;
+  if (image->width != calib.width || image->height != calib.height) {
+    *error =
+        FileError(yaml, "frame is " + std::to_string(image->width) + "x" +
+                            std::to_string(image->height) + " but calibration/camera.yaml is for " +
+                            std::to_string(calib.width) + "x" + std::to_string(calib.height));
+    return false;
+  }
+  return ReadRawPng(folder / (stem + ".png"), yaml, image, error);
 }
 
 }  // namespace
@@ -608,11 +626,11 @@ bool ValidateDataset(const Dataset& dataset, std::string* error) {
   return true;
 }
 
-bool WriteDataset(const Dataset& dataset, const fs::path& dir, bool overwrite, std::string* error) {
-  if (!ValidateDataset(dataset, error)) {
-    *error = "WriteDataset(" + dir.string() + "): " + *error;
-    return false;
-  }
+namespace {
+
+// Makes dir ready for a dataset: an empty (or, with overwrite, any) existing
+// folder or a new one, with its scans, thermal/preview and calibration folders.
+bool PrepareDatasetFolder(const fs::path& dir, bool overwrite, std::string* error) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) {
@@ -633,68 +651,80 @@ bool WriteDataset(const Dataset& dataset, const fs::path& dir, bool overwrite, s
       return false;
     }
   }
-  // dataset.yaml
-  {
-    const fs::path file = dir / "dataset.yaml";
-    cv::FileStorage storage;
-    if (!OpenForWriting(file, &storage, error)) return false;
-    storage << "format" << kFormat << "name" << dataset.name << "seed"
-            << std::to_string(dataset.seed) << "software_version" << SoftwareVersion()
-            << "scanner_model" << dataset.scanner_model << "camera_model" << dataset.camera_model;
-    storage << "units"
-            << "{"
-            << "ply_length"
-            << "m"
-            << "threedtk_length"
-            << "cm"
-            << "angles_in_files"
-            << "deg"
-            << "temperature"
-            << "degC"
-            << "thermal_raw"
-            << "optris-raw16: T[degC] = (value - 1000) / 10"
-            << "}";
-    storage << "frames"
-            << "{"
-            << "data"
-            << "D = frame of station 0 (right-handed, z up)"
-            << "threedtk"
-            << "x_3dtk = -100 y, y_3dtk = 100 z, z_3dtk = 100 x (left-handed, cm)"
-            << "}";
-    storage << "calibration"
-            << "calibration/camera.yaml";
-    storage << "board_views" << static_cast<int>(dataset.board_views.size());
-    storage << "station_count" << static_cast<int>(dataset.stations.size());
-    storage << "stations"
-            << "[";
-    for (std::size_t i = 0; i < dataset.stations.size(); ++i) {
-      const StationData& station = dataset.stations[i];
-      const std::string stem = ScanStem(static_cast<int>(i));
-      std::vector<double> angles_deg, angles_rad;
-      for (const ThermalImage& image : station.images) {
-        angles_rad.push_back(image.head_angle_rad);
-        angles_deg.push_back(image.head_angle_rad * 180.0 / kPi);
-      }
-      storage << "{"
-              << "scan"
-              << "scans/" + stem + ".3d"
-              << "pose"
-              << "scans/" + stem + ".pose"
-              << "ply"
-              << "scans/" + stem + ".ply"
-              << "points" << static_cast<int>(station.scan.points_scanner.size()) << "rows"
-              << static_cast<int>(station.scan.rows) << "cols"
-              << static_cast<int>(station.scan.cols) << "timestamp_start_s"
-              << station.scan.timestamp_start_s << "timestamp_end_s" << station.scan.timestamp_end_s
-              << "T_data_scanner" << ToMat(station.T_data_scanner.matrix()) << "images"
-              << static_cast<int>(station.images.size()) << "head_angles_deg" << angles_deg
-              << "head_angles_rad" << angles_rad << "}";
-    }
-    storage << "]";
-    storage.release();
+  return true;
+}
+
+// dataset.yaml's units and frames maps: the conventions of the folder's files.
+void WriteConventions(cv::FileStorage* storage) {
+  *storage << "units"
+           << "{"
+           << "ply_length"
+           << "m"
+           << "threedtk_length"
+           << "cm"
+           << "angles_in_files"
+           << "deg"
+           << "temperature"
+           << "degC"
+           << "thermal_raw"
+           << "optris-raw16: T[degC] = (value - 1000) / 10"
+           << "}";
+  *storage << "frames"
+           << "{"
+           << "data"
+           << "D = frame of station 0 (right-handed, z up)"
+           << "threedtk"
+           << "x_3dtk = -100 y, y_3dtk = 100 z, z_3dtk = 100 x (left-handed, cm)"
+           << "}";
+}
+
+// Station i's entry of dataset.yaml's stations list.
+void WriteStationEntry(const StationData& station, std::size_t i, cv::FileStorage* storage) {
+  const std::string stem = ScanStem(static_cast<int>(i));
+  std::vector<double> angles_deg, angles_rad;
+  for (const ThermalImage& image : station.images) {
+    angles_rad.push_back(image.head_angle_rad);
+    angles_deg.push_back(image.head_angle_rad * 180.0 / kPi);
   }
-  if (!WriteCalibration(dataset.calibration, dir / "calibration" / "camera.yaml", error))
-    return false;
+  *storage << "{"
+           << "scan"
+           << "scans/" + stem + ".3d"
+           << "pose"
+           << "scans/" + stem + ".pose"
+           << "ply"
+           << "scans/" + stem + ".ply"
+           << "points" << static_cast<int>(station.scan.points_scanner.size()) << "rows"
+           << static_cast<int>(station.scan.rows) << "cols" << static_cast<int>(station.scan.cols)
+           << "timestamp_start_s" << station.scan.timestamp_start_s << "timestamp_end_s"
+           << station.scan.timestamp_end_s << "T_data_scanner"
+           << ToMat(station.T_data_scanner.matrix()) << "images"
+           << static_cast<int>(station.images.size()) << "head_angles_deg" << angles_deg
+           << "head_angles_rad" << angles_rad << "}";
+}
+
+// Writes file (dataset.yaml): the dataset's description and its stations.
+bool WriteDatasetYaml(const Dataset& dataset, const fs::path& file, std::string* error) {
+  cv::FileStorage storage;
+  if (!OpenForWriting(file, &storage, error)) return false;
+  storage << "format" << kFormat << "name" << dataset.name << "seed" << std::to_string(dataset.seed)
+          << "software_version" << SoftwareVersion() << "scanner_model" << dataset.scanner_model
+          << "camera_model" << dataset.camera_model;
+  WriteConventions(&storage);
+  storage << "calibration"
+          << "calibration/camera.yaml";
+  storage << "board_views" << static_cast<int>(dataset.board_views.size());
+  storage << "station_count" << static_cast<int>(dataset.stations.size());
+  storage << "stations"
+          << "[";
+  for (std::size_t i = 0; i < dataset.stations.size(); ++i)
+    WriteStationEntry(dataset.stations[i], i, &storage);
+  storage << "]";
+  storage.release();
+  return true;
+}
+
+// Writes every station's scans/ files (.3d, .pose, .ply) and thermal/ files.
+bool WriteStationFiles(const Dataset& dataset, const fs::path& dir, std::string* error) {
   for (std::size_t i = 0; i < dataset.stations.size(); ++i) {
     const StationData& station = dataset.stations[i];
     const std::string stem = ScanStem(static_cast<int>(i));
@@ -708,77 +738,155 @@ bool WriteDataset(const Dataset& dataset, const fs::path& dir, bool overwrite, s
                            dir / "thermal" / "preview", error))
         return false;
   }
-  // calibration/board/boardNN.{3d,png,yaml}: the calibration session.
-  if (!dataset.board_views.empty()) {
-    const fs::path board_dir = dir / "calibration" / "board";
-    fs::create_directories(board_dir, ec);
-    if (ec) {
-      *error = FileError(board_dir, "cannot create folder: " + ec.message());
+  return true;
+}
+
+// Writes calibration/board/boardNN.{3d,png,yaml}: the calibration session (none: no folder).
+bool WriteBoardViews(const Dataset& dataset, const fs::path& dir, std::string* error) {
+  if (dataset.board_views.empty()) return true;
+  const fs::path board_dir = dir / "calibration" / "board";
+  std::error_code ec;
+  fs::create_directories(board_dir, ec);
+  if (ec) {
+    *error = FileError(board_dir, "cannot create folder: " + ec.message());
+    return false;
+  }
+  for (std::size_t b = 0; b < dataset.board_views.size(); ++b) {
+    const std::string stem = BoardStem(static_cast<int>(b));
+    if (!threedtk::WriteUosr(dataset.board_views[b].scan, board_dir / (stem + ".3d"), error) ||
+        !WriteImageFiles(dataset.board_views[b].image, board_dir, stem, fs::path(), error,
+                         dataset.board_views[b].reference_c))
       return false;
-    }
-    for (std::size_t b = 0; b < dataset.board_views.size(); ++b) {
-      const std::string stem = BoardStem(static_cast<int>(b));
-      if (!threedtk::WriteUosr(dataset.board_views[b].scan, board_dir / (stem + ".3d"), error) ||
-          !WriteImageFiles(dataset.board_views[b].image, board_dir, stem, fs::path(), error,
-                           dataset.board_views[b].reference_c))
-        return false;
-    }
   }
   return true;
 }
 
-bool ReadDataset(const fs::path& dir, Dataset* dataset, std::string* error) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    *error = FileError(dir, "dataset folder does not exist");
+}  // namespace
+
+bool WriteDataset(const Dataset& dataset, const fs::path& dir, bool overwrite, std::string* error) {
+  if (!ValidateDataset(dataset, error)) {
+    *error = "WriteDataset(" + dir.string() + "): " + *error;
     return false;
   }
-  Dataset result;
-  const fs::path file = dir / "dataset.yaml";
-  cv::FileStorage storage;
-  if (!OpenForReading(file, &storage, error)) return false;
-  struct StationInfo {
-    int images = 0, rows = 0, cols = 0, points = -1;
-    std::vector<double> angles_rad;
-    bool have_pose = false;
-    Eigen::Isometry3d T_data_scanner = Eigen::Isometry3d::Identity();
-    double t0 = 0, t1 = 0;
-  };
-  std::vector<StationInfo> infos;
-  int board_views = 0;
-  try {
-    std::string format = kFormat, seed_text;
-    if (!ReadStringKey(storage.root(), "format", file, &format, error, false)) return false;
-    if (format != kFormat) {
-      *error = FileError(file, "format '" + format + "' is not " + kFormat);
-      return false;
-    }
-    if (!ReadStringKey(storage.root(), "name", file, &result.name, error) ||
-        !ReadStringKey(storage.root(), "scanner_model", file, &result.scanner_model, error,
-                       false) ||
-        !ReadStringKey(storage.root(), "camera_model", file, &result.camera_model, error, false))
-      return false;
-    const cv::FileNode seed = storage["seed"];
-    if (seed.isString()) {
-      const std::string text = seed;
-      unsigned long long u = 0;
-      auto parsed = std::from_chars(text.data(), text.data() + text.size(), u);
-      if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size()) {
-        *error = FileError(file, "'seed' must be a non-negative integer");
-        return false;
-      }
-      result.seed = u;
-    } else if (seed.isInt() && static_cast<int>(seed) >= 0) {
-      result.seed = static_cast<std::uint64_t>(static_cast<int>(seed));
-    } else if (!seed.empty() && !seed.isNone()) {
+  return PrepareDatasetFolder(dir, overwrite, error) &&
+         WriteDatasetYaml(dataset, dir / "dataset.yaml", error) &&
+         WriteCalibration(dataset.calibration, dir / "calibration" / "camera.yaml", error) &&
+         WriteStationFiles(dataset, dir, error) && WriteBoardViews(dataset, dir, error);
+}
+
+namespace {
+
+// One station's entry of dataset.yaml.
+struct StationInfo {
+  int images = 0, rows = 0, cols = 0, points = -1;
+  std::vector<double> angles_rad;
+  bool have_pose = false;
+  Eigen::Isometry3d T_data_scanner = Eigen::Isometry3d::Identity();
+  double t0 = 0, t1 = 0;
+};
+
+// Reads the optional seed of file (a non-negative integer, as text or number) into *seed.
+bool ReadSeed(const cv::FileStorage& storage, const fs::path& file, std::uint64_t* seed,
+              std::string* error) {
+  const cv::FileNode node = storage["seed"];
+  if (node.isString()) {
+    const std::string text = node;
+    unsigned long long u = 0;
+    auto parsed = std::from_chars(text.data(), text.data() + text.size(), u);
+    if (parsed.ec != std::errc() || parsed.ptr != text.data() + text.size()) {
       *error = FileError(file, "'seed' must be a non-negative integer");
       return false;
     }
-    if (!ReadIntKey(storage.root(), "board_views", file, &board_views, error, false)) return false;
-    if (board_views < 0 || board_views > 100) {
-      *error = FileError(file, "'board_views' must be 0..100");
+    *seed = u;
+  } else if (node.isInt() && static_cast<int>(node) >= 0) {
+    *seed = static_cast<std::uint64_t>(static_cast<int>(node));
+  } else if (!node.empty() && !node.isNone()) {
+    *error = FileError(file, "'seed' must be a non-negative integer");
+    return false;
+  }
+  return true;
+}
+
+// Reads dataset.yaml's format, name, models, seed and board_views (0..100).
+bool ReadDatasetHeader(const cv::FileStorage& storage, const fs::path& file, Dataset* result,
+                       int* board_views, std::string* error) {
+  std::string format = kFormat;
+  if (!ReadStringKey(storage.root(), "format", file, &format, error, false)) return false;
+  if (format != kFormat) {
+    *error = FileError(file, "format '" + format + "' is not " + kFormat);
+    return false;
+  }
+  if (!ReadStringKey(storage.root(), "name", file, &result->name, error) ||
+      !ReadStringKey(storage.root(), "scanner_model", file, &result->scanner_model, error, false) ||
+      !ReadStringKey(storage.root(), "camera_model", file, &result->camera_model, error, false))
+    return false;
+  if (!ReadSeed(storage, file, &result->seed, error)) return false;
+  if (!ReadIntKey(storage.root(), "board_views", file, board_views, error, false)) return false;
+  if (*board_views < 0 || *board_views > 100) {
+    *error = FileError(file, "'board_views' must be 0..100");
+    return false;
+  }
+  return true;
+}
+
+// Reads the entry stations[index] of file: counts, timestamps, head angles
+// (radians from head_angles_rad when it matches head_angles_deg, else
+// converted) and the optional T_data_scanner.
+bool ReadStationInfo(const cv::FileNode& node, int index, const fs::path& file, StationInfo* info,
+                     std::string* error) {
+  const std::string where = "stations[" + std::to_string(index) + "].";
+  if (!node.isMap()) {
+    *error = FileError(file, where + " must be a map");
+    return false;
+  }
+  if (!ReadIntKey(node, "images", file, &info->images, error) ||
+      !ReadIntKey(node, "rows", file, &info->rows, error, false) ||
+      !ReadIntKey(node, "cols", file, &info->cols, error, false) ||
+      !ReadIntKey(node, "points", file, &info->points, error, false) ||
+      !ReadRealKey(node, "timestamp_start_s", file, &info->t0, error, false) ||
+      !ReadRealKey(node, "timestamp_end_s", file, &info->t1, error, false))
+    return false;
+  if (info->images < 0 || info->images > 100 || info->rows < 0 || info->cols < 0) {
+    *error = FileError(file, where + "images must be 0..100 and rows, cols >= 0");
+    return false;
+  }
+  std::vector<double> angles_deg;
+  bool have_deg = false, have_rad = false;
+  if (!ReadRealList(node, "head_angles_deg", file, &angles_deg, error, &have_deg) ||
+      !ReadRealList(node, "head_angles_rad", file, &info->angles_rad, error, &have_rad))
+    return false;
+  if (!have_deg) {
+    *error = FileError(file, where + "head_angles_deg is missing");
+    return false;
+  }
+  if (info->images > static_cast<int>(angles_deg.size())) {
+    *error = FileError(file, where + "lists " + std::to_string(info->images) + " images but only " +
+                                 std::to_string(angles_deg.size()) +
+                                 " head angles (head_angles_deg); more images than head "
+                                 "angles");
+    return false;
+  }
+  if (!have_rad || info->angles_rad.size() != angles_deg.size()) {
+    info->angles_rad.clear();
+    for (double a : angles_deg) info->angles_rad.push_back(a * kPi / 180.0);
+  }
+  const cv::FileNode pose = node["T_data_scanner"];
+  if (!pose.empty() && !pose.isNone()) {
+    if (!ReadTransform(pose, file, where + "T_data_scanner", &info->T_data_scanner, error))
       return false;
-    }
+    info->have_pose = true;
+  }
+  return true;
+}
+
+// Reads file (dataset.yaml): the header into *result, one StationInfo per
+// station (a non-empty list), the board view count.
+bool ReadDatasetYaml(const fs::path& file, Dataset* result, std::vector<StationInfo>* infos,
+                     int* board_views, std::string* error) {
+  cv::FileStorage storage;
+  if (!OpenForReading(file, &storage, error)) return false;
+  try {
+    if (!ReadDatasetHeader(storage, file, result, board_views, error)) return false;
     const cv::FileNode stations = storage["stations"];
     if (!stations.isSeq() || stations.size() == 0) {
       *error = FileError(file, "'stations' must be a non-empty list");
@@ -787,121 +895,116 @@ bool ReadDataset(const fs::path& dir, Dataset* dataset, std::string* error) {
     int index = 0;
     for (const cv::FileNode& node : stations) {
       StationInfo info;
-      const std::string where = "stations[" + std::to_string(index) + "].";
-      if (!node.isMap()) {
-        *error = FileError(file, where + " must be a map");
-        return false;
-      }
-      if (!ReadIntKey(node, "images", file, &info.images, error) ||
-          !ReadIntKey(node, "rows", file, &info.rows, error, false) ||
-          !ReadIntKey(node, "cols", file, &info.cols, error, false) ||
-          !ReadIntKey(node, "points", file, &info.points, error, false) ||
-          !ReadRealKey(node, "timestamp_start_s", file, &info.t0, error, false) ||
-          !ReadRealKey(node, "timestamp_end_s", file, &info.t1, error, false))
-        return false;
-      if (info.images < 0 || info.images > 100 || info.rows < 0 || info.cols < 0) {
-        *error = FileError(file, where + "images must be 0..100 and rows, cols >= 0");
-        return false;
-      }
-      std::vector<double> angles_deg;
-      bool have_deg = false, have_rad = false;
-      if (!ReadRealList(node, "head_angles_deg", file, &angles_deg, error, &have_deg) ||
-          !ReadRealList(node, "head_angles_rad", file, &info.angles_rad, error, &have_rad))
-        return false;
-      if (!have_deg) {
-        *error = FileError(file, where + "head_angles_deg is missing");
-        return false;
-      }
-      if (info.images > static_cast<int>(angles_deg.size())) {
-        *error = FileError(file, where + "lists " + std::to_string(info.images) +
-                                     " images but only " + std::to_string(angles_deg.size()) +
-                                     " head angles (head_angles_deg); more images than head "
-                                     "angles");
-        return false;
-      }
-      if (!have_rad || info.angles_rad.size() != angles_deg.size()) {
-        info.angles_rad.clear();
-        for (double a : angles_deg) info.angles_rad.push_back(a * kPi / 180.0);
-      }
-      const cv::FileNode pose = node["T_data_scanner"];
-      if (!pose.empty() && !pose.isNone()) {
-        if (!ReadTransform(pose, file, where + "T_data_scanner", &info.T_data_scanner, error))
-          return false;
-        info.have_pose = true;
-      }
-      infos.push_back(std::move(info));
+      if (!ReadStationInfo(node, index, file, &info, error)) return false;
+      infos->push_back(std::move(info));
       ++index;
     }
   } catch (const cv::Exception& e) {
     *error = FileError(file, std::string("malformed dataset description: ") + e.what());
     return false;
   }
-  if (!ReadCalibration(dir / "calibration" / "camera.yaml", &result.calibration, error))
-    return false;
-  result.stations.resize(infos.size());
-  for (std::size_t i = 0; i < infos.size(); ++i) {
-    const StationInfo& info = infos[i];
-    StationData& station = result.stations[i];
-    const std::string stem = ScanStem(static_cast<int>(i));
-    const fs::path scan_file = dir / "scans" / (stem + ".3d");
-    if (!threedtk::ReadUosr(scan_file, &station.scan, error)) return false;
-    if (info.points >= 0 &&
-        static_cast<std::size_t>(info.points) != station.scan.points_scanner.size()) {
-      *error = FileError(scan_file, "has " + std::to_string(station.scan.points_scanner.size()) +
-                                        " points but dataset.yaml says " +
-                                        std::to_string(info.points) + " (truncated file?)");
-      return false;
-    }
-    station.scan.rows = static_cast<std::uint32_t>(info.rows);
-    station.scan.cols = static_cast<std::uint32_t>(info.cols);
-    station.scan.timestamp_start_s = info.t0;
-    station.scan.timestamp_end_s = info.t1;
-    const fs::path ply_file = dir / "scans" / (stem + ".ply");
-    if (fs::exists(ply_file, ec)) {
-      if (!ReadScanPly(ply_file, &station.scan, error)) return false;
-    } else {
-      station.scan.row.assign(station.scan.points_scanner.size(), 0);
-      station.scan.col.assign(station.scan.points_scanner.size(), 0);
-    }
-    // The pose: the full-precision matrix of dataset.yaml when present, else the
-    // 3DTK .pose; when both exist they must agree (someone edited one of them).
-    const fs::path pose_file = dir / "scans" / (stem + ".pose");
-    Eigen::Isometry3d T_pose_file;
-    if (!threedtk::ReadPoseFile(pose_file, &T_pose_file, error)) return false;
-    if (info.have_pose) {
-      const double dt = (T_pose_file.translation() - info.T_data_scanner.translation()).norm();
-      const double dr =
-          Eigen::AngleAxisd(T_pose_file.linear().transpose() * info.T_data_scanner.linear())
-              .angle();
-      if (dt > 1e-6 || dr > 1e-8) {
-        *error = FileError(pose_file, "disagrees with stations[" + std::to_string(i) +
-                                          "].T_data_scanner in dataset.yaml; edit both or remove "
-                                          "T_data_scanner from dataset.yaml");
-        return false;
-      }
-      station.T_data_scanner = info.T_data_scanner;
-    } else {
-      station.T_data_scanner = T_pose_file;
-    }
-    station.images.resize(static_cast<std::size_t>(info.images));
-    for (int k = 0; k < info.images; ++k) {
-      ThermalImage& image = station.images[static_cast<std::size_t>(k)];
-      if (!ReadImage(dir / "thermal", ImageStem(static_cast<int>(i), k), result.calibration, &image,
-                     error))
-        return false;
-    }
+  return true;
+}
+
+// Station i's pose: the full-precision matrix of dataset.yaml when present,
+// else the 3DTK pose_file; when both exist they must agree (someone edited one
+// of them).
+bool ReadStationPose(const fs::path& pose_file, const StationInfo& info, std::size_t i,
+                     Eigen::Isometry3d* T_data_scanner, std::string* error) {
+  Eigen::Isometry3d T_pose_file;
+  if (!threedtk::ReadPoseFile(pose_file, &T_pose_file, error)) return false;
+  if (!info.have_pose) {
+    *T_data_scanner = T_pose_file;
+    return true;
   }
+  const double dt = (T_pose_file.translation() - info.T_data_scanner.translation()).norm();
+  const double dr =
+      Eigen::AngleAxisd(T_pose_file.linear().transpose() * info.T_data_scanner.linear()).angle();
+  if (dt > 1e-6 || dr > 1e-8) {
+    *error = FileError(pose_file, "disagrees with stations[" + std::to_string(i) +
+                                      "].T_data_scanner in dataset.yaml; edit both or remove "
+                                      "T_data_scanner from dataset.yaml");
+    return false;
+  }
+  *T_data_scanner = info.T_data_scanner;
+  return true;
+}
+
+// Reads station i of the folder dir as dataset.yaml describes it (info): its
+// scan (.3d, checked against points; row/col from the .ply when present, else
+// 0), pose and thermal images.
+bool ReadStation(const fs::path& dir, std::size_t i, const StationInfo& info,
+                 const CameraCalibration& calib, StationData* station, std::string* error) {
+  const std::string stem = ScanStem(static_cast<int>(i));
+  const fs::path scan_file = dir / "scans" / (stem + ".3d");
+  if (!threedtk::ReadUosr(scan_file, &station->scan, error)) return false;
+  if (info.points >= 0 &&
+      static_cast<std::size_t>(info.points) != station->scan.points_scanner.size()) {
+    *error = FileError(scan_file, "has " + std::to_string(station->scan.points_scanner.size()) +
+                                      " points but dataset.yaml says " +
+                                      std::to_string(info.points) + " (truncated file?)");
+    return false;
+  }
+  station->scan.rows = static_cast<std::uint32_t>(info.rows);
+  station->scan.cols = static_cast<std::uint32_t>(info.cols);
+  station->scan.timestamp_start_s = info.t0;
+  station->scan.timestamp_end_s = info.t1;
+  const fs::path ply_file = dir / "scans" / (stem + ".ply");
+  std::error_code ec;
+  if (fs::exists(ply_file, ec)) {
+    if (!ReadScanPly(ply_file, &station->scan, error)) return false;
+  } else {
+    station->scan.row.assign(station->scan.points_scanner.size(), 0);
+    station->scan.col.assign(station->scan.points_scanner.size(), 0);
+  }
+  if (!ReadStationPose(dir / "scans" / (stem + ".pose"), info, i, &station->T_data_scanner, error))
+    return false;
+  station->images.resize(static_cast<std::size_t>(info.images));
+  for (int k = 0; k < info.images; ++k) {
+    ThermalImage& image = station->images[static_cast<std::size_t>(k)];
+    if (!ReadImage(dir / "thermal", ImageStem(static_cast<int>(i), k), calib, &image, error))
+      return false;
+  }
+  return true;
+}
+
+// Reads the count board views of calibration/board/ (scans without row/col indices).
+bool ReadBoardViews(const fs::path& dir, int count, const CameraCalibration& calib,
+                    std::vector<BoardView>* views, std::string* error) {
   const fs::path board_dir = dir / "calibration" / "board";
-  result.board_views.resize(static_cast<std::size_t>(board_views));
-  for (int b = 0; b < board_views; ++b) {
-    BoardView& view = result.board_views[static_cast<std::size_t>(b)];
+  views->resize(static_cast<std::size_t>(count));
+  for (int b = 0; b < count; ++b) {
+    BoardView& view = (*views)[static_cast<std::size_t>(b)];
     const std::string stem = BoardStem(b);
     if (!threedtk::ReadUosr(board_dir / (stem + ".3d"), &view.scan, error) ||
-        !ReadImage(board_dir, stem, result.calibration, &view.image, error, &view.reference_c))
+        !ReadImage(board_dir, stem, calib, &view.image, error, &view.reference_c))
       return false;
     view.scan.row.assign(view.scan.points_scanner.size(), 0);
     view.scan.col.assign(view.scan.points_scanner.size(), 0);
   }
+  return true;
+}
+
+}  // namespace
+
+bool ReadDataset(const fs::path& dir, Dataset* dataset, std::string* error) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    *error = FileError(dir, "dataset folder does not exist");
+    return false;
+  }
+  Dataset result;
+  std::vector<StationInfo> infos;
+  int board_views = 0;
+  if (!ReadDatasetYaml(dir / "dataset.yaml", &result, &infos, &board_views, error)) return false;
+  if (!ReadCalibration(dir / "calibration" / "camera.yaml", &result.calibration, error))
+    return false;
+  result.stations.resize(infos.size());
+  for (std::size_t i = 0; i < infos.size(); ++i)
+    if (!ReadStation(dir, i, infos[i], result.calibration, &result.stations[i], error))
+      return false;
+  if (!ReadBoardViews(dir, board_views, result.calibration, &result.board_views, error))
+    return false;
   *dataset = std::move(result);
   return true;
 }
