@@ -162,6 +162,82 @@ std::size_t PlyTypeBytes(const std::string& type) {
   if (type == "double" || type == "float64") return 8;
   return 0;
 }
+
+// The header lines of a PLY read so far.
+struct PlyHeaderState {
+  bool have_format = false, have_vertex = false;
+  std::vector<std::pair<std::string, std::string>> found;  // vertex properties, in order
+  std::size_t record_bytes = 0;
+};
+
+// Takes one header line (fields: its words, not empty, not end_header): a
+// comment into layout->comments, the format, the one vertex element's count
+// into layout->vertex_count, a vertex property; false with *error otherwise.
+bool ReadPlyHeaderLine(const std::filesystem::path& file, const std::string& line,
+                       const std::vector<std::string_view>& fields, PlyHeaderState* state,
+                       PlyLayout* layout, std::string* error) {
+  if (fields[0] == "comment") {
+    layout->comments.push_back(line.size() > 8 ? line.substr(8) : std::string());
+    return true;
+  }
+  if (fields[0] == "obj_info") return true;
+  if (fields[0] == "format") {
+    if (fields.size() != 3 || fields[1] != "binary_little_endian") {
+      *error = FileError(file, "PLY format must be binary_little_endian 1.0, got '" + line + "'");
+      return false;
+    }
+    state->have_format = true;
+  } else if (fields[0] == "element") {
+    long long count = 0;
+    if (state->have_vertex || fields.size() != 3 || fields[1] != "vertex" ||
+        !ParseInt(fields[2], &count) || count < 0) {
+      *error = FileError(file, "expected exactly one 'element vertex N', got '" + line + "'");
+      return false;
+    }
+    layout->vertex_count = static_cast<std::size_t>(count);
+    state->have_vertex = true;
+  } else if (fields[0] == "property") {
+    if (!state->have_vertex || fields.size() != 3 || PlyTypeBytes(std::string(fields[1])) == 0) {
+      *error = FileError(file, "unsupported PLY property line '" + line + "'");
+      return false;
+    }
+    state->found.emplace_back(std::string(fields[1]), std::string(fields[2]));
+    state->record_bytes += PlyTypeBytes(std::string(fields[1]));
+  } else {
+    *error = FileError(file, "unexpected PLY header line '" + line + "'");
+    return false;
+  }
+  return true;
+}
+
+// Checks that the file holds exactly layout's vertex records after the
+// header: the announced count against the file size before anything is
+// allocated for it, and without forming count × record size (which can wrap).
+bool CheckPlyDataSize(const std::filesystem::path& file, const PlyLayout& layout,
+                      std::string* error) {
+  const std::size_t offset = layout.data_offset, record_bytes = layout.record_bytes;
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(file, ec);
+  const std::size_t size = ec ? 0 : static_cast<std::size_t>(file_bytes);
+  const std::size_t data_bytes = size > offset ? size - offset : 0;
+  if (ec || record_bytes == 0 || layout.vertex_count > data_bytes / record_bytes) {
+    *error = FileError(
+        file, "truncated PLY: header announces " + std::to_string(layout.vertex_count) +
+                  " vertices of " + std::to_string(record_bytes) + " bytes but the file has " +
+                  std::to_string(size) + " bytes, " + std::to_string(data_bytes) +
+                  " after the header (room for " +
+                  std::to_string(record_bytes ? data_bytes / record_bytes : 0) + " vertices)");
+    return false;
+  }
+  const std::size_t needed = offset + layout.vertex_count * record_bytes;
+  if (size > needed) {
+    *error = FileError(
+        file, "PLY has " + std::to_string(size - needed) + " bytes after the announced vertices");
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ReadPlyHeader(const std::filesystem::path& file,
@@ -183,9 +259,7 @@ bool ReadPlyHeader(const std::filesystem::path& file,
     *error = FileError(file, "not a PLY file (first line must be 'ply')");
     return false;
   }
-  bool have_format = false, have_vertex = false;
-  std::vector<std::pair<std::string, std::string>> found;
-  std::size_t record_bytes = 0;
+  PlyHeaderState state;
   while (true) {
     if (!next_line()) {
       *error = FileError(file, "truncated PLY header (no 'end_header')");
@@ -198,72 +272,21 @@ bool ReadPlyHeader(const std::filesystem::path& file,
     auto fields = SplitFields(line);
     if (fields.empty()) continue;
     if (fields[0] == "end_header") break;
-    if (fields[0] == "comment") {
-      layout->comments.push_back(line.size() > 8 ? line.substr(8) : std::string());
-      continue;
-    }
-    if (fields[0] == "obj_info") continue;
-    if (fields[0] == "format") {
-      if (fields.size() != 3 || fields[1] != "binary_little_endian") {
-        *error = FileError(file, "PLY format must be binary_little_endian 1.0, got '" + line + "'");
-        return false;
-      }
-      have_format = true;
-    } else if (fields[0] == "element") {
-      long long count = 0;
-      if (have_vertex || fields.size() != 3 || fields[1] != "vertex" ||
-          !ParseInt(fields[2], &count) || count < 0) {
-        *error = FileError(file, "expected exactly one 'element vertex N', got '" + line + "'");
-        return false;
-      }
-      layout->vertex_count = static_cast<std::size_t>(count);
-      have_vertex = true;
-    } else if (fields[0] == "property") {
-      if (!have_vertex || fields.size() != 3 || PlyTypeBytes(std::string(fields[1])) == 0) {
-        *error = FileError(file, "unsupported PLY property line '" + line + "'");
-        return false;
-      }
-      found.emplace_back(std::string(fields[1]), std::string(fields[2]));
-      record_bytes += PlyTypeBytes(std::string(fields[1]));
-    } else {
-      *error = FileError(file, "unexpected PLY header line '" + line + "'");
-      return false;
-    }
+    if (!ReadPlyHeaderLine(file, line, fields, &state, layout, error)) return false;
   }
-  if (!have_format || !have_vertex) {
+  if (!state.have_format || !state.have_vertex) {
     *error = FileError(file, "PLY header lacks 'format' or 'element vertex'");
     return false;
   }
-  if (found != properties) {
+  if (state.found != properties) {
     std::string expected;
     for (const auto& [type, name] : properties) expected += " " + type + " " + name + ";";
     *error = FileError(file, "PLY vertex properties differ from the expected:" + expected);
     return false;
   }
   layout->data_offset = offset;
-  layout->record_bytes = record_bytes;
-  // The announced count is checked against the file size before anything is
-  // allocated for it, and without forming count × record size (which can wrap).
-  std::error_code ec;
-  const auto file_bytes = std::filesystem::file_size(file, ec);
-  const std::size_t size = ec ? 0 : static_cast<std::size_t>(file_bytes);
-  const std::size_t data_bytes = size > offset ? size - offset : 0;
-  if (ec || record_bytes == 0 || layout->vertex_count > data_bytes / record_bytes) {
-    *error = FileError(
-        file, "truncated PLY: header announces " + std::to_string(layout->vertex_count) +
-                  " vertices of " + std::to_string(record_bytes) + " bytes but the file has " +
-                  std::to_string(size) + " bytes, " + std::to_string(data_bytes) +
-                  " after the header (room for " +
-                  std::to_string(record_bytes ? data_bytes / record_bytes : 0) + " vertices)");
-    return false;
-  }
-  const std::size_t needed = offset + layout->vertex_count * record_bytes;
-  if (size > needed) {
-    *error = FileError(
-        file, "PLY has " + std::to_string(size - needed) + " bytes after the announced vertices");
-    return false;
-  }
-  return true;
+  layout->record_bytes = state.record_bytes;
+  return CheckPlyDataSize(file, *layout, error);
 }
 
 }  // namespace thermo::hw::internal
