@@ -58,6 +58,134 @@ Eigen::Isometry3d ExpSe3(const Eigen::Matrix<double, 6, 1>& xi) {
   return T;
 }
 
+// Station s's scan points at least min_range_m from the scanner, voxel-thinned.
+std::vector<Eigen::Vector3d> StationPoints(const Dataset& dataset, std::size_t s,
+                                           const RegistrationOptions& options) {
+  std::vector<Eigen::Vector3d> points;
+  for (const Eigen::Vector3f& p : dataset.stations[s].scan.points_scanner)
+    if (p.norm() >= options.min_range_m) points.push_back(p.cast<double>());
+  return VoxelThin(points, options.voxel_m);
+}
+
+// PCA normals of the target points from their k nearest neighbours; planar 1
+// where the neighbourhood is planar enough to trust its normal.
+struct TargetNormals {
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<std::uint8_t> planar;
+};
+
+TargetNormals EstimateNormals(const KdTree& tree, const PointSet& target, std::size_t k,
+                              int threads) {
+  TargetNormals result{std::vector<Eigen::Vector3d>(target.points.size(), Eigen::Vector3d::Zero()),
+                       std::vector<std::uint8_t>(target.points.size(), 0)};
+  base::ParallelFor(target.points.size(), 2048, threads, [&](std::size_t begin, std::size_t end) {
+    std::vector<unsigned int> indices(k);
+    std::vector<double> distances(k);
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t found =
+          tree.knnSearch(target.points[i].data(), k, indices.data(), distances.data());
+      if (found < 3) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (std::size_t j = 0; j < found; ++j) mean += target.points[indices[j]];
+      mean /= static_cast<double>(found);
+      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+      for (std::size_t j = 0; j < found; ++j) {
+        const Eigen::Vector3d d = target.points[indices[j]] - mean;
+        covariance += d * d.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+      // Planar enough: the smallest spread well below the middle one.
+      if (solver.eigenvalues()[0] > 0.1 * solver.eigenvalues()[1]) continue;
+      result.normals[i] = solver.eigenvectors().col(0);
+      result.planar[i] = 1;
+    }
+  });
+  return result;
+}
+
+// Normal equations of the linearized point-to-plane error of the source
+// points under T_data_scanner against their nearest planar target point
+// within max_distance: sums over fixed chunks, added in chunk order.
+NormalEquations PointToPlaneSums(const KdTree& tree, const PointSet& target,
+                                 const TargetNormals& normals,
+                                 const std::vector<Eigen::Vector3d>& source,
+                                 const Eigen::Isometry3d& T_data_scanner, double max_distance,
+                                 int threads) {
+  const std::size_t chunk = 4096;
+  return base::ParallelReduce(
+      source.size(), chunk, threads, NormalEquations{},
+      [&](std::size_t begin, std::size_t end) {
+        NormalEquations part;
+        for (std::size_t i = begin; i < end; ++i) {
+          const Eigen::Vector3d p = T_data_scanner * source[i];
+          unsigned int index = 0;
+          double distance_sq = 0;
+          if (tree.knnSearch(p.data(), 1, &index, &distance_sq) != 1) continue;
+          if (!normals.planar[index] || distance_sq > max_distance * max_distance) continue;
+          const Eigen::Vector3d& n = normals.normals[index];
+          const double r = n.dot(p - target.points[index]);
+          Eigen::Matrix<double, 6, 1> J;
+          J.head<3>() = p.cross(n);
+          J.tail<3>() = n;
+          part.A += J * J.transpose();
+          part.b -= J * r;
+          part.sum_sq += r * r;
+          ++part.count;
+        }
+        return part;
+      },
+      [](NormalEquations total, const NormalEquations& part) {
+        total.A += part.A;
+        total.b += part.b;
+        total.sum_sq += part.sum_sq;
+        total.count += part.count;
+        return total;
+      });
+}
+
+// Point-to-plane ICP of station s's source points against the target (with
+// its tree and normals), from the station's odometry pose into *reg; the
+// correspondence gate shrinks from initial to final over the first half of
+// the iterations. "" on success, else RegisterStations' failure message.
+std::string IcpStation(const Dataset& dataset, std::size_t s,
+                       const std::vector<Eigen::Vector3d>& source, const KdTree& tree,
+                       const PointSet& target, const TargetNormals& normals,
+                       const RegistrationOptions& options, StationRegistration* reg) {
+  reg->T_data_scanner = dataset.stations[s].T_data_scanner;
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    const double shrink = options.max_iterations > 1
+                              ? std::min(1.0, iteration / (0.5 * options.max_iterations))
+                              : 1.0;
+    const double max_distance =
+        options.initial_correspondence_m *
+        std::pow(options.final_correspondence_m / options.initial_correspondence_m, shrink);
+    const NormalEquations sums = PointToPlaneSums(
+        tree, target, normals, source, reg->T_data_scanner, max_distance, options.threads);
+    reg->iterations = iteration + 1;
+    reg->correspondences = sums.count;
+    if (sums.count < 50)
+      return "RegisterStations: station " + std::to_string(s) + " has only " +
+             std::to_string(sums.count) +
+             " point-to-plane correspondences with the stations before it (odometry "
+             "too far off, or no overlap)";
+    reg->rms_m = std::sqrt(sums.sum_sq / static_cast<double>(sums.count));
+    const Eigen::Matrix<double, 6, 1> xi = sums.A.ldlt().solve(sums.b);
+    if (!xi.allFinite())
+      return "RegisterStations: station " + std::to_string(s) +
+             ": degenerate geometry (the ICP system is singular)";
+    reg->T_data_scanner = ExpSe3(xi) * reg->T_data_scanner;
+    // Orthonormalize against drift.
+    const Eigen::Quaterniond q(reg->T_data_scanner.linear());
+    reg->T_data_scanner.linear() = q.normalized().toRotationMatrix();
+    const double motion = xi.tail<3>().norm() + xi.head<3>().norm() * 10.0;
+    if (shrink >= 1.0 && motion < options.convergence_m) {
+      reg->converged = true;
+      break;
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 RegistrationResult RegisterStations(const Dataset& dataset, const RegistrationOptions& options) {
@@ -74,119 +202,21 @@ RegistrationResult RegisterStations(const Dataset& dataset, const RegistrationOp
         "initial_correspondence_m, normal_neighbors >= 3 and max_iterations >= 1";
     return result;
   }
-  auto station_points = [&](std::size_t s) {
-    std::vector<Eigen::Vector3d> points;
-    for (const Eigen::Vector3f& p : dataset.stations[s].scan.points_scanner)
-      if (p.norm() >= options.min_range_m) points.push_back(p.cast<double>());
-    return VoxelThin(points, options.voxel_m);
-  };
   result.stations.resize(dataset.stations.size());
   result.stations[0].converged = true;
   PointSet target;
-  target.points = station_points(0);
+  target.points = StationPoints(dataset, 0, options);
   for (std::size_t s = 1; s < dataset.stations.size(); ++s) {
     // Target: every station registered so far, thinned, with PCA normals.
     target.points = VoxelThin(target.points, options.voxel_m);
     KdTree tree(3, target, nanoflann::KDTreeSingleIndexAdaptorParams(10));
     tree.buildIndex();
-    const std::size_t k = static_cast<std::size_t>(options.normal_neighbors);
-    std::vector<Eigen::Vector3d> normals(target.points.size(), Eigen::Vector3d::Zero());
-    std::vector<std::uint8_t> planar(target.points.size(), 0);
-    base::ParallelFor(
-        target.points.size(), 2048, options.threads, [&](std::size_t begin, std::size_t end) {
-          std::vector<unsigned int> indices(k);
-          std::vector<double> distances(k);
-          for (std::size_t i = begin; i < end; ++i) {
-            const std::size_t found =
-                tree.knnSearch(target.points[i].data(), k, indices.data(), distances.data());
-            if (found < 3) continue;
-            Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-            for (std::size_t j = 0; j < found; ++j) mean += target.points[indices[j]];
-            mean /= static_cast<double>(found);
-            Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-            for (std::size_t j = 0; j < found; ++j) {
-              const Eigen::Vector3d d = target.points[indices[j]] - mean;
-              covariance += d * d.transpose();
-            }
-            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
-            // Planar enough: the smallest spread well below the middle one.
-            if (solver.eigenvalues()[0] > 0.1 * solver.eigenvalues()[1]) continue;
-            normals[i] = solver.eigenvectors().col(0);
-            planar[i] = 1;
-          }
-        });
-    const std::vector<Eigen::Vector3d> source = station_points(s);
+    const TargetNormals normals = EstimateNormals(
+        tree, target, static_cast<std::size_t>(options.normal_neighbors), options.threads);
+    const std::vector<Eigen::Vector3d> source = StationPoints(dataset, s, options);
     StationRegistration& reg = result.stations[s];
-    reg.T_data_scanner = dataset.stations[s].T_data_scanner;
-    const std::size_t chunk = 4096;
-    for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-      const double shrink = options.max_iterations > 1
-                                ? std::min(1.0, iteration / (0.5 * options.max_iterations))
-                                : 1.0;
-      const double max_distance =
-          options.initial_correspondence_m *
-          std::pow(options.final_correspondence_m / options.initial_correspondence_m, shrink);
-      // Normal equations of the linearized point-to-plane error: sums over
-      // fixed chunks, added in chunk order.
-      const NormalEquations sums = base::ParallelReduce(
-          source.size(), chunk, options.threads, NormalEquations{},
-          [&](std::size_t begin, std::size_t end) {
-            NormalEquations part;
-            for (std::size_t i = begin; i < end; ++i) {
-              const Eigen::Vector3d p = reg.T_data_scanner * source[i];
-              unsigned int index = 0;
-              double distance_sq = 0;
-              if (tree.knnSearch(p.data(), 1, &index, &distance_sq) != 1) continue;
-              if (!planar[index] || distance_sq > max_distance * max_distance) continue;
-              const Eigen::Vector3d& n = normals[index];
-              const double r = n.dot(p - target.points[index]);
-              Eigen::Matrix<double, 6, 1> J;
-              J.head<3>() = p.cross(n);
-              J.tail<3>() = n;
-              part.A += J * J.transpose();
-              part.b -= J * r;
-              part.sum_sq += r * r;
-              ++part.count;
-            }
-            return part;
-          },
-          [](NormalEquations total, const NormalEquations& part) {
-            total.A += part.A;
-            total.b += part.b;
-            total.sum_sq += part.sum_sq;
-            total.count += part.count;
-            return total;
-          });
-      const Eigen::Matrix<double, 6, 6>& A_total = sums.A;
-      const Eigen::Matrix<double, 6, 1>& b_total = sums.b;
-      const double total_sq = sums.sum_sq;
-      const std::size_t total = sums.count;
-      reg.iterations = iteration + 1;
-      reg.correspondences = total;
-      if (total < 50) {
-        result.failure = "RegisterStations: station " + std::to_string(s) + " has only " +
-                         std::to_string(total) +
-                         " point-to-plane correspondences with the stations before it (odometry "
-                         "too far off, or no overlap)";
-        return result;
-      }
-      reg.rms_m = std::sqrt(total_sq / static_cast<double>(total));
-      const Eigen::Matrix<double, 6, 1> xi = A_total.ldlt().solve(b_total);
-      if (!xi.allFinite()) {
-        result.failure = "RegisterStations: station " + std::to_string(s) +
-                         ": degenerate geometry (the ICP system is singular)";
-        return result;
-      }
-      reg.T_data_scanner = ExpSe3(xi) * reg.T_data_scanner;
-      // Orthonormalize against drift.
-      const Eigen::Quaterniond q(reg.T_data_scanner.linear());
-      reg.T_data_scanner.linear() = q.normalized().toRotationMatrix();
-      const double motion = xi.tail<3>().norm() + xi.head<3>().norm() * 10.0;
-      if (shrink >= 1.0 && motion < options.convergence_m) {
-        reg.converged = true;
-        break;
-      }
-    }
+    result.failure = IcpStation(dataset, s, source, tree, target, normals, options, &reg);
+    if (!result.failure.empty()) return result;
     for (const Eigen::Vector3d& q : source) target.points.push_back(reg.T_data_scanner * q);
   }
   result.ok = true;
