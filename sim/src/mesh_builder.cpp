@@ -257,167 +257,201 @@ Eigen::Vector3d WallToRoom(const RoomSpec& spec, WallSide side, double u, double
   return {u, -w, v};
 }
 
-Mesh BuildRoomMesh(const RoomSpec& spec, const MeshParams& params) {
-  ValidateSpec(spec);
-  Mesh mesh;
-  MeshWriter writer(&mesh);
+namespace {
+
+// A surface of the given label and materials, belonging to no wall, window or object.
+Surface MakeSurface(SurfaceLabel label, float reflectance, float emissivity) {
+  Surface surface;
+  surface.label = label;
+  surface.reflectance = reflectance;
+  surface.emissivity = emissivity;
+  return surface;
+}
+
+// Floor, ceiling and roof: quads over the whole footprint, under and over the walls.
+void AddFloorAndCeiling(const RoomSpec& spec, MeshWriter* writer) {
   const double t = spec.wall_thickness;
   const double sx = spec.size.x(), sy = spec.size.y(), sz = spec.size.z();
-  const double frame_depth = std::min(params.frame_depth, 0.8 * t);
-  const double frame_w0 = 0.5 * (t - frame_depth);  // frame's interior face, wall-local w
-
-  auto make_surface = [](SurfaceLabel label, float reflectance, float emissivity) {
-    Surface surface;
-    surface.label = label;
-    surface.reflectance = reflectance;
-    surface.emissivity = emissivity;
-    return surface;
-  };
-
-  // Floor, ceiling and roof span the whole footprint, under and over the walls.
   const std::uint32_t floor_surface =
-      writer.AddSurface(make_surface(SurfaceLabel::kFloor, kFloorReflectance, kFloorEmissivity));
-  const std::uint32_t ceiling_surface = writer.AddSurface(
-      make_surface(SurfaceLabel::kCeiling, kCeilingReflectance, kCeilingEmissivity));
-  const std::uint32_t roof_surface = writer.AddSurface(
-      make_surface(SurfaceLabel::kOutside, kOutsideReflectance, kOutsideEmissivity));
+      writer->AddSurface(MakeSurface(SurfaceLabel::kFloor, kFloorReflectance, kFloorEmissivity));
+  const std::uint32_t ceiling_surface = writer->AddSurface(
+      MakeSurface(SurfaceLabel::kCeiling, kCeilingReflectance, kCeilingEmissivity));
+  const std::uint32_t roof_surface = writer->AddSurface(
+      MakeSurface(SurfaceLabel::kOutside, kOutsideReflectance, kOutsideEmissivity));
   auto horizontal = [&](double z, std::uint32_t surface) {
-    writer.AddQuad({-t, -t, z}, {sx + t, -t, z}, {sx + t, sy + t, z}, {-t, sy + t, z}, surface);
+    writer->AddQuad({-t, -t, z}, {sx + t, -t, z}, {sx + t, sy + t, z}, {-t, sy + t, z}, surface);
   };
   horizontal(0.0, floor_surface);
   horizontal(sz, ceiling_surface);
   horizontal(sz + t, roof_surface);
+}
 
-  for (int side_index = 0; side_index < 4; ++side_index) {
-    const WallSide side = static_cast<WallSide>(side_index);
-    const double length = WallLength(spec, side);
-    const LocalMap wall_map = [&spec, side](double u, double v, double w) {
-      return WallToRoom(spec, side, u, v, w);
+// The map of a window's sash: the wall's own when closed, swung inward about
+// the vertical hinge (open) or tilted inward about the bottom hinge (tilted),
+// both at the frame's interior face w = frame_w0.
+LocalMap SashMap(const WindowSpec& window, const MeshParams& params, const LocalMap& wall_map,
+                 const Rect& opening, double frame_w0) {
+  if (window.state == WindowState::kOpen) {
+    // Swung inward (towards −w) about the vertical hinge at the frame's
+    // interior face on the opening's u0 side.
+    const double angle = window.opening * params.open_swing_deg * kPi / 180.0;
+    const double c = std::cos(angle), s = std::sin(angle), u_hinge = opening.u0;
+    return [wall_map, c, s, u_hinge, frame_w0](double u, double v, double w) {
+      const double du = u - u_hinge, dw = w - frame_w0;
+      return wall_map(u_hinge + c * du + s * dw, v, frame_w0 - s * du + c * dw);
     };
-    Surface inner = make_surface(SurfaceLabel::kWall, kWallReflectance, kWallEmissivity);
-    inner.wall = side_index;
-    Surface outer = make_surface(SurfaceLabel::kOutside, kOutsideReflectance, kOutsideEmissivity);
-    outer.wall = side_index;
-    const std::uint32_t inner_surface = writer.AddSurface(inner);
-    const std::uint32_t outer_surface = writer.AddSurface(outer);
-
-    std::vector<Rect> holes;
-    std::vector<std::size_t> window_indices;
-    for (std::size_t i = 0; i < spec.windows.size(); ++i) {
-      const WindowSpec& window = spec.windows[i];
-      if (window.wall != side) continue;
-      holes.push_back(
-          {window.offset, window.offset + window.width, window.sill, window.sill + window.height});
-      window_indices.push_back(i);
-    }
-    // Inner faces reach past the corners by the wall thickness, into the
-    // neighbouring slabs, so the corner seams are covered.
-    AddGridFace(&writer, wall_map, 0.0, {-t, length + t, 0.0, sz}, holes, inner_surface);
-    AddGridFace(&writer, wall_map, t, {-t, length + t, 0.0, sz + t}, holes, outer_surface);
-    std::vector<double> u_cuts, v_cuts;
-    for (const Rect& hole : holes) {
-      u_cuts.insert(u_cuts.end(), {hole.u0, hole.u1});
-      v_cuts.insert(v_cuts.end(), {hole.v0, hole.v1});
-    }
-
-    for (std::size_t k = 0; k < holes.size(); ++k) {
-      const std::size_t window_index = window_indices[k];
-      const WindowSpec& window = spec.windows[window_index];
-      const Rect& opening = holes[k];
-      Surface reveal = make_surface(SurfaceLabel::kFrame, kWallReflectance, kWallEmissivity);
-      reveal.window = static_cast<int>(window_index);
-      reveal.wall = side_index;
-      reveal.reveal = true;
-      AddLining(&writer, wall_map, opening, 0.0, t, u_cuts, v_cuts, writer.AddSurface(reveal));
-
-      const bool moving =
-          window.state == WindowState::kOpen || window.state == WindowState::kTilted;
-      Surface frame = make_surface(moving ? SurfaceLabel::kSash : SurfaceLabel::kFrame,
-                                   kFrameReflectance, kFrameEmissivity);
-      frame.window = static_cast<int>(window_index);
-      frame.wall = side_index;
-      Surface glass = make_surface(SurfaceLabel::kGlass, kGlassReflectance, kGlassEmissivity);
-      glass.window = static_cast<int>(window_index);
-      glass.wall = side_index;
-      glass.glass = true;
-      const std::uint32_t frame_surface = writer.AddSurface(frame);
-      const std::uint32_t glass_surface = writer.AddSurface(glass);
-      const double frame_width = std::max(
-          0.0, std::min(params.frame_width, 0.5 * std::min(window.width, window.height) - 0.01));
-
-      LocalMap sash_map = wall_map;
-      if (window.state == WindowState::kOpen) {
-        // Swung inward (towards −w) about the vertical hinge at the frame's
-        // interior face on the opening's u0 side.
-        const double angle = window.opening * params.open_swing_deg * kPi / 180.0;
-        const double c = std::cos(angle), s = std::sin(angle), u_hinge = opening.u0;
-        sash_map = [wall_map, c, s, u_hinge, frame_w0](double u, double v, double w) {
-          const double du = u - u_hinge, dw = w - frame_w0;
-          return wall_map(u_hinge + c * du + s * dw, v, frame_w0 - s * du + c * dw);
-        };
-      } else if (window.state == WindowState::kTilted) {
-        // Tilted inward about the horizontal hinge along the bottom edge.
-        const double angle = window.opening * params.tilt_deg * kPi / 180.0;
-        const double c = std::cos(angle), s = std::sin(angle), v_hinge = opening.v0;
-        sash_map = [wall_map, c, s, v_hinge, frame_w0](double u, double v, double w) {
-          const double dv = v - v_hinge, dw = w - frame_w0;
-          return wall_map(u, v_hinge + c * dv + s * dw, frame_w0 - s * dv + c * dw);
-        };
-      }
-      AddWindowAssembly(&writer, sash_map, opening, frame_w0, frame_depth, frame_width, moving,
-                        frame_surface, glass_surface);
-    }
-
-    if (!holes.empty() && spec.facade_distance > 0.0) {
-      const Surface facade =
-          make_surface(SurfaceLabel::kOutside, kOutsideReflectance, kOutsideEmissivity);
-      const double m = spec.facade_distance + params.facade_margin;
-      AddGridFace(&writer, wall_map, t + spec.facade_distance,
-                  {-m, length + m, 0.0, params.facade_height}, {}, writer.AddSurface(facade));
-    }
   }
-
-  for (std::size_t i = 0; i < spec.objects.size(); ++i) {
-    const ObjectSpec& object = spec.objects[i];
-    if (object.kind == ObjectKind::kBox) {
-      const std::uint64_t h = SplitMix64(spec.seed ^ SplitMix64(0xC1u + i));
-      const float unit = static_cast<float>(static_cast<double>(h >> 11) * 0x1.0p-53);
-      Surface clutter = make_surface(
-          SurfaceLabel::kClutter,
-          kClutterReflectanceMin + unit * (kClutterReflectanceMax - kClutterReflectanceMin),
-          kClutterEmissivity);
-      clutter.object = static_cast<int>(i);
-      AddBox(&writer, object.center, object.size, object.yaw_deg * kPi / 180.0,
-             writer.AddSurface(clutter));
-    } else {
-      Surface heater = make_surface(SurfaceLabel::kHeater, kHeaterReflectance, kHeaterEmissivity);
-      heater.object = static_cast<int>(i);
-      heater.wall = static_cast<int>(object.wall);
-      const std::uint32_t heater_surface = writer.AddSurface(heater);
-      const WallSide side = object.wall;
-      const LocalMap wall_map = [&spec, side](double u, double v, double w) {
-        return WallToRoom(spec, side, u, v, w);
-      };
-      const Rect panel{object.offset, object.offset + object.width, object.sill,
-                       object.sill + object.height};
-      const double d = params.heater_depth;
-      AddGridFace(&writer, wall_map, -d, panel, {}, heater_surface);
-      AddLining(&writer, wall_map, panel, -d, 0.0, {}, {}, heater_surface);
-    }
-  }
-
-  if (spec.ground) {
-    const std::uint32_t ground_surface = writer.AddSurface(
-        make_surface(SurfaceLabel::kOutside, kOutsideReflectance, kOutsideEmissivity));
-    const double g = params.ground_extent;
-    auto ground = [&](double x0, double y0, double x1, double y1) {
-      writer.AddQuad({x0, y0, 0.0}, {x1, y0, 0.0}, {x1, y1, 0.0}, {x0, y1, 0.0}, ground_surface);
+  if (window.state == WindowState::kTilted) {
+    // Tilted inward about the horizontal hinge along the bottom edge.
+    const double angle = window.opening * params.tilt_deg * kPi / 180.0;
+    const double c = std::cos(angle), s = std::sin(angle), v_hinge = opening.v0;
+    return [wall_map, c, s, v_hinge, frame_w0](double u, double v, double w) {
+      const double dv = v - v_hinge, dw = w - frame_w0;
+      return wall_map(u, v_hinge + c * dv + s * dw, frame_w0 - s * dv + c * dw);
     };
-    ground(-g, -g, sx + g, -t);          // south of the house
-    ground(-g, sy + t, sx + g, sy + g);  // north
-    ground(-g, -t, -t, sy + t);          // west
-    ground(sx + t, -t, sx + g, sy + t);  // east
   }
+  return wall_map;
+}
+
+// Window window_index in its wall's opening: the reveal lining the opening
+// through the wall (cut at u_cuts, v_cuts), then frame (sash when it moves)
+// and glass.
+void AddWindow(const RoomSpec& spec, const MeshParams& params, std::size_t window_index,
+               const LocalMap& wall_map, const Rect& opening, const std::vector<double>& u_cuts,
+               const std::vector<double>& v_cuts, MeshWriter* writer) {
+  const WindowSpec& window = spec.windows[window_index];
+  const int side_index = static_cast<int>(window.wall);
+  const double t = spec.wall_thickness;
+  const double frame_depth = std::min(params.frame_depth, 0.8 * t);
+  const double frame_w0 = 0.5 * (t - frame_depth);  // frame's interior face, wall-local w
+  Surface reveal = MakeSurface(SurfaceLabel::kFrame, kWallReflectance, kWallEmissivity);
+  reveal.window = static_cast<int>(window_index);
+  reveal.wall = side_index;
+  reveal.reveal = true;
+  AddLining(writer, wall_map, opening, 0.0, t, u_cuts, v_cuts, writer->AddSurface(reveal));
+
+  const bool moving = window.state == WindowState::kOpen || window.state == WindowState::kTilted;
+  Surface frame = MakeSurface(moving ? SurfaceLabel::kSash : SurfaceLabel::kFrame,
+                              kFrameReflectance, kFrameEmissivity);
+  frame.window = static_cast<int>(window_index);
+  frame.wall = side_index;
+  Surface glass = MakeSurface(SurfaceLabel::kGlass, kGlassReflectance, kGlassEmissivity);
+  glass.window = static_cast<int>(window_index);
+  glass.wall = side_index;
+  glass.glass = true;
+  const std::uint32_t frame_surface = writer->AddSurface(frame);
+  const std::uint32_t glass_surface = writer->AddSurface(glass);
+  const double frame_width = std::max(
+      0.0, std::min(params.frame_width, 0.5 * std::min(window.width, window.height) - 0.01));
+  AddWindowAssembly(writer, SashMap(window, params, wall_map, opening, frame_w0), opening, frame_w0,
+                    frame_depth, frame_width, moving, frame_surface, glass_surface);
+}
+
+// One wall slab: inner and outer faces around its window openings, the
+// windows, and the facade opposite when the wall has windows and
+// facade_distance > 0.
+void AddWall(const RoomSpec& spec, const MeshParams& params, int side_index, MeshWriter* writer) {
+  const double t = spec.wall_thickness;
+  const double sz = spec.size.z();
+  const WallSide side = static_cast<WallSide>(side_index);
+  const double length = WallLength(spec, side);
+  const LocalMap wall_map = [&spec, side](double u, double v, double w) {
+    return WallToRoom(spec, side, u, v, w);
+  };
+  Surface inner = MakeSurface(SurfaceLabel::kWall, kWallReflectance, kWallEmissivity);
+  inner.wall = side_index;
+  Surface outer = MakeSurface(SurfaceLabel::kOutside, kOutsideReflectance, kOutsideEmissivity);
+  outer.wall = side_index;
+  const std::uint32_t inner_surface = writer->AddSurface(inner);
+  const std::uint32_t outer_surface = writer->AddSurface(outer);
+
+  std::vector<Rect> holes;
+  std::vector<std::size_t> window_indices;
+  for (std::size_t i = 0; i < spec.windows.size(); ++i) {
+    const WindowSpec& window = spec.windows[i];
+    if (window.wall != side) continue;
+    holes.push_back(
+        {window.offset, window.offset + window.width, window.sill, window.sill + window.height});
+    window_indices.push_back(i);
+  }
+  // Inner faces reach past the corners by the wall thickness, into the
+  // neighbouring slabs, so the corner seams are covered.
+  AddGridFace(writer, wall_map, 0.0, {-t, length + t, 0.0, sz}, holes, inner_surface);
+  AddGridFace(writer, wall_map, t, {-t, length + t, 0.0, sz + t}, holes, outer_surface);
+  std::vector<double> u_cuts, v_cuts;
+  for (const Rect& hole : holes) {
+    u_cuts.insert(u_cuts.end(), {hole.u0, hole.u1});
+    v_cuts.insert(v_cuts.end(), {hole.v0, hole.v1});
+  }
+  for (std::size_t k = 0; k < holes.size(); ++k)
+    AddWindow(spec, params, window_indices[k], wall_map, holes[k], u_cuts, v_cuts, writer);
+
+  if (!holes.empty() && spec.facade_distance > 0.0) {
+    const Surface facade =
+        MakeSurface(SurfaceLabel::kOutside, kOutsideReflectance, kOutsideEmissivity);
+    const double m = spec.facade_distance + params.facade_margin;
+    AddGridFace(writer, wall_map, t + spec.facade_distance,
+                {-m, length + m, 0.0, params.facade_height}, {}, writer->AddSurface(facade));
+  }
+}
+
+// Object i: a clutter box (reflectance drawn from the room seed) or a heater
+// panel heater_depth in front of its wall.
+void AddObject(const RoomSpec& spec, const MeshParams& params, std::size_t i, MeshWriter* writer) {
+  const ObjectSpec& object = spec.objects[i];
+  if (object.kind == ObjectKind::kBox) {
+    const std::uint64_t h = SplitMix64(spec.seed ^ SplitMix64(0xC1u + i));
+    const float unit = static_cast<float>(static_cast<double>(h >> 11) * 0x1.0p-53);
+    Surface clutter = MakeSurface(
+        SurfaceLabel::kClutter,
+        kClutterReflectanceMin + unit * (kClutterReflectanceMax - kClutterReflectanceMin),
+        kClutterEmissivity);
+    clutter.object = static_cast<int>(i);
+    AddBox(writer, object.center, object.size, object.yaw_deg * kPi / 180.0,
+           writer->AddSurface(clutter));
+    return;
+  }
+  Surface heater = MakeSurface(SurfaceLabel::kHeater, kHeaterReflectance, kHeaterEmissivity);
+  heater.object = static_cast<int>(i);
+  heater.wall = static_cast<int>(object.wall);
+  const std::uint32_t heater_surface = writer->AddSurface(heater);
+  const WallSide side = object.wall;
+  const LocalMap wall_map = [&spec, side](double u, double v, double w) {
+    return WallToRoom(spec, side, u, v, w);
+  };
+  const Rect panel{object.offset, object.offset + object.width, object.sill,
+                   object.sill + object.height};
+  const double d = params.heater_depth;
+  AddGridFace(writer, wall_map, -d, panel, {}, heater_surface);
+  AddLining(writer, wall_map, panel, -d, 0.0, {}, {}, heater_surface);
+}
+
+// The ground around the house out to ground_extent, four quads around the footprint.
+void AddGround(const RoomSpec& spec, const MeshParams& params, MeshWriter* writer) {
+  const double t = spec.wall_thickness;
+  const double sx = spec.size.x(), sy = spec.size.y();
+  const std::uint32_t ground_surface = writer->AddSurface(
+      MakeSurface(SurfaceLabel::kOutside, kOutsideReflectance, kOutsideEmissivity));
+  const double g = params.ground_extent;
+  auto ground = [&](double x0, double y0, double x1, double y1) {
+    writer->AddQuad({x0, y0, 0.0}, {x1, y0, 0.0}, {x1, y1, 0.0}, {x0, y1, 0.0}, ground_surface);
+  };
+  ground(-g, -g, sx + g, -t);          // south of the house
+  ground(-g, sy + t, sx + g, sy + g);  // north
+  ground(-g, -t, -t, sy + t);          // west
+  ground(sx + t, -t, sx + g, sy + t);  // east
+}
+
+}  // namespace
+
+Mesh BuildRoomMesh(const RoomSpec& spec, const MeshParams& params) {
+  ValidateSpec(spec);
+  Mesh mesh;
+  MeshWriter writer(&mesh);
+  AddFloorAndCeiling(spec, &writer);
+  for (int side_index = 0; side_index < 4; ++side_index) AddWall(spec, params, side_index, &writer);
+  for (std::size_t i = 0; i < spec.objects.size(); ++i) AddObject(spec, params, i, &writer);
+  if (spec.ground) AddGround(spec, params, &writer);
   return mesh;
 }
 
