@@ -38,6 +38,194 @@ std::uint64_t HashClusters(std::uint64_t hash, const std::vector<int>& cluster) 
   return hash;
 }
 
+// "" when LabelWindow's inputs are usable, else its failure message.
+std::string InputFailure(const std::vector<Eigen::Vector3f>& points,
+                         const std::vector<float>& temperature_c, const ContextFrame& frame,
+                         const LabelingOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) return error;
+  if (points.size() != temperature_c.size()) {
+    return "labeling got " + std::to_string(points.size()) + " points but " +
+           std::to_string(temperature_c.size()) + " temperatures";
+  }
+  if (!(frame.scale_k > 0.0) || !std::isfinite(frame.scale_k) || !std::isfinite(frame.sign)) {
+    return "labeling got a temperature frame with a non-positive or non-finite scale";
+  }
+  return "";
+}
+
+// The points with a finite position and temperature, in input order, and
+// their temperatures times `factor`.
+void FinitePoints(const std::vector<Eigen::Vector3f>& points,
+                  const std::vector<float>& temperature_c, double factor,
+                  std::vector<Eigen::Vector3f>* used_points, std::vector<double>* t) {
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    if (std::isfinite(temperature_c[j]) && points[j].allFinite()) {
+      used_points->push_back(points[j]);
+      t->push_back(factor * temperature_c[j]);
+    }
+  }
+}
+
+// What every label's Z estimate of one window shares: the graph and points Z
+// is computed for (the window's, or the canonical one offline), the paper's
+// clusters, the cache-key hashes, the cache and the sample count.
+struct ZSetting {
+  std::vector<Eigen::Vector3f> points;
+  NeighbourGraph graph;
+  std::vector<int> clusters;
+  std::uint64_t graph_hash = 0, damaged_hash = 0, model_hash = 0;
+  ZCache* cache = nullptr;
+  std::int64_t samples = 0;
+};
+
+ZSetting MakeZSetting(const std::vector<Eigen::Vector3f>& used_points, const NeighbourGraph& graph,
+                      const LabelingOptions& options) {
+  const bool paper = options.variant == Variant::kPaper;
+  const bool offline = options.z_mode == ZMode::kOffline;
+  const int n = static_cast<int>(used_points.size());
+  ZSetting z;
+  z.points = offline ? CanonicalWindow(n) : used_points;
+  z.graph = offline ? BuildNeighbourGraph(z.points, options.k_neighbours) : graph;
+  z.graph_hash = z.graph.Hash();
+  if (paper) {
+    z.clusters = PaperClusters(z.points, options.paper_clusters);
+    z.graph_hash = HashClusters(z.graph_hash, z.clusters);
+  }
+  // The extended damaged form changes E_D for the same parameters: keep its
+  // cache entries apart (the key has no field for the form).
+  z.damaged_hash = options.damaged_energy == DamagedEnergyForm::kWithClosedTerms
+                       ? HashClusters(z.graph_hash, {0x44414d47})
+                       : z.graph_hash;
+  // The normalised-statistics model's numbers go into the cache key through
+  // the graph hash (the key has no field for them).
+  z.model_hash = z.graph_hash ^ (HashLogStatModel(options.model) + 0x9e3779b97f4a7c15ull +
+                                 (z.graph_hash << 6) + (z.graph_hash >> 2));
+  z.cache = options.z_cache != nullptr ? options.z_cache : &DefaultZCache();
+  z.samples = options.z_samples > 0 ? options.z_samples : (paper ? kPaperSamples : kRobustSamples);
+  return z;
+}
+
+// log Z of `label` from the cache, or estimated and cached; *cached tells which.
+ZEstimate LabelLogZ(WindowLabel label, const EnergyParams& params, const ZSetting& setting,
+                    const LabelingOptions& options, bool* cached) {
+  const bool paper = options.variant == Variant::kPaper;
+  const bool log_stat = !paper && options.robust_energy == RobustEnergy::kLogStatistics;
+  const int label_index = static_cast<int>(label);
+  const NeighbourGraph& z_graph = setting.graph;
+  ZCacheKey key;
+  key.label = label;
+  key.n = static_cast<int>(setting.points.size());
+  key.k = options.k_neighbours;
+  key.box_width = paper ? 0.0 : (log_stat ? options.model.box_width : options.box_width);
+  key.params = params;
+  key.estimator = paper ? ZEstimatorKind::kPaper : options.robust_estimator;
+  key.n_samples = setting.samples;
+  key.seed = internal::MixSeed(options.seed, static_cast<std::uint64_t>(label_index));
+  key.graph_hash = log_stat                         ? setting.model_hash
+                   : label == WindowLabel::kDamaged ? setting.damaged_hash
+                                                    : setting.graph_hash;
+  ZEstimate z;
+  *cached = setting.cache->Lookup(key, &z);
+  if (*cached) return z;
+  LogWeightFn log_weight = LabelLogWeight(label, params, z_graph);
+  if (log_stat) {
+    const LogStatModel& model = options.model;
+    const LogStatParams stat_params = model.labels[label_index];
+    log_weight = [&model, stat_params, &z_graph](const double* x) {
+      return -LogStatEnergy(
+          stat_params, ComputeLogStatFeatures(ComputeEnergyTerms(z_graph, x), z_graph.n, model),
+          model.tail_dof);
+    };
+  } else if (label == WindowLabel::kDamaged &&
+             options.damaged_energy == DamagedEnergyForm::kWithClosedTerms) {
+    const double inv_t = 1.0 / params.temperature;
+    log_weight = [params, inv_t, &z_graph](const double* x) {
+      return -LabelingEnergy(WindowLabel::kDamaged, params, DamagedEnergyForm::kWithClosedTerms,
+                             ComputeEnergyTerms(z_graph, x), z_graph.n) *
+             inv_t;
+    };
+  }
+  if (paper) {
+    z = EstimatePaperLogZ(key.n, log_weight, PaperProposalFor(label, setting.clusters),
+                          setting.samples, key.seed, options.threads);
+  } else {
+    BoxEstimatorOptions box;
+    box.kind = options.robust_estimator;
+    box.n_samples = setting.samples;
+    box.seed = key.seed;
+    box.threads = options.threads;
+    box.replicates = kRobustReplicates;
+    z = EstimateBoxLogZ(key.n, log_weight, key.box_width, box);
+  }
+  setting.cache->Insert(key, z);
+  return z;
+}
+
+// Every label's score log p(L | t) + const of the energy models (Eq. 2–4 with
+// equal priors: −E_L/T_L − log Z_L), with energy, log Z, its standard error
+// and z_from_cache written to *result.
+std::array<double, kNumLabels> EnergyScores(
+    const std::vector<Eigen::Vector3f>& used_points, const NeighbourGraph& graph,
+    const EnergyTerms& terms, const LogStatFeatures& features,
+    const std::array<double, kNumContextFeatures>& context_features, const LabelingOptions& options,
+    LabelingResult* result) {
+  const bool log_stat =
+      options.variant != Variant::kPaper && options.robust_energy == RobustEnergy::kLogStatistics;
+  const int n = static_cast<int>(used_points.size());
+  const ZSetting setting = MakeZSetting(used_points, graph, options);
+  std::array<double, kNumLabels> log_score{};
+  bool all_cached = true;
+  for (int label_index = 0; label_index < kNumLabels; ++label_index) {
+    const WindowLabel label = static_cast<WindowLabel>(label_index);
+    // The log-statistics model has T = 1 (the default EnergyParams).
+    const EnergyParams params = log_stat ? EnergyParams{} : options.params[label_index];
+    result->energy[label_index] =
+        log_stat
+            ? LogStatEnergy(options.model.labels[label_index], features, options.model.tail_dof)
+            : LabelingEnergy(label, params, options.damaged_energy, terms, n);
+    bool cached = false;
+    ZEstimate z = LabelLogZ(label, params, setting, options, &cached);
+    all_cached = all_cached && cached;
+    result->log_z[label_index] = z.log_z;
+    result->log_z_std_error[label_index] = z.std_error;
+    if (log_stat) {
+      // The context factors: energy and closed-form log Z (label_model.h).
+      double context_energy = 0.0, context_log_z = 0.0;
+      ContextTerms(options.model, label_index, context_features, &context_energy, &context_log_z);
+      result->energy[label_index] += context_energy;
+      result->log_z[label_index] += context_log_z;
+      z.log_z += context_log_z;
+    }
+    log_score[label_index] = -result->energy[label_index] / params.temperature - z.log_z;
+  }
+  result->z_from_cache = all_cached;
+  return log_score;
+}
+
+// The posteriors of the scores divided by `temperature` (the calibrated
+// model's τ, label_model.h; 1 otherwise), the label and p_error, in *result.
+void FinishPosterior(std::array<double, kNumLabels> log_score, double temperature,
+                     LabelingResult* result) {
+  for (double& score : log_score) score /= temperature;
+  const double max_score = *std::max_element(log_score.begin(), log_score.end());
+  if (!(max_score > -std::numeric_limits<double>::infinity()) || !std::isfinite(max_score)) {
+    result->failure = "every label has zero likelihood (infinite energy or Z estimate)";
+    return;
+  }
+  double total = 0.0;
+  for (double score : log_score) total += std::exp(score - max_score);
+  const double log_total = max_score + std::log(total);
+  int best = 0;
+  for (int label_index = 0; label_index < kNumLabels; ++label_index) {
+    result->posterior[label_index] = std::exp(log_score[label_index] - log_total);
+    if (log_score[label_index] > log_score[best]) best = label_index;
+  }
+  result->label = static_cast<WindowLabel>(best);
+  result->p_error = 1.0 - result->posterior[best];
+  result->ok = true;
+}
+
 }  // namespace
 
 const char* ToString(DamagedEnergyForm form) {
@@ -118,33 +306,16 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
                            const std::array<double, kNumContextFeatures>& context_features,
                            const ContextFrame& frame, const LabelingOptions& options) {
   LabelingResult result;
-  std::string error;
-  if (!options.IsValid(&error)) {
-    result.failure = error;
-    return result;
-  }
-  if (points.size() != temperature_c.size()) {
-    result.failure = "labeling got " + std::to_string(points.size()) + " points but " +
-                     std::to_string(temperature_c.size()) + " temperatures";
-    return result;
-  }
-  if (!(frame.scale_k > 0.0) || !std::isfinite(frame.scale_k) || !std::isfinite(frame.sign)) {
-    result.failure = "labeling got a temperature frame with a non-positive or non-finite scale";
-    return result;
-  }
+  result.failure = InputFailure(points, temperature_c, frame, options);
+  if (!result.failure.empty()) return result;
   // Keep the points with a finite position and temperature; the
   // normalised-statistics model sees them in the room's frame (label_context.h).
   const bool in_frame =
       options.variant != Variant::kPaper && options.robust_energy == RobustEnergy::kLogStatistics;
-  const double factor = in_frame ? frame.sign / frame.scale_k : 1.0;
   std::vector<Eigen::Vector3f> used_points;
   std::vector<double> t;
-  for (std::size_t j = 0; j < points.size(); ++j) {
-    if (std::isfinite(temperature_c[j]) && points[j].allFinite()) {
-      used_points.push_back(points[j]);
-      t.push_back(factor * temperature_c[j]);
-    }
-  }
+  FinitePoints(points, temperature_c, in_frame ? frame.sign / frame.scale_k : 1.0, &used_points,
+               &t);
   const int n = static_cast<int>(t.size());
   result.points_used = n;
   if (n < options.k_neighbours + 1) {
@@ -154,46 +325,15 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
     result.no_evidence = true;
     return result;
   }
-
   try {
     const NeighbourGraph graph = BuildNeighbourGraph(used_points, options.k_neighbours);
-    const bool paper = options.variant == Variant::kPaper;
-    const bool log_stat = !paper && options.robust_energy == RobustEnergy::kLogStatistics;
-    // The forest (label_forest.h) replaces the energies and their Z.
-    const bool forest = log_stat && options.model.UsesForest();
-    // The graph and points Z is computed for: this window's, or the canonical
-    // one (none needed by the forest).
-    const bool offline = options.z_mode == ZMode::kOffline && !forest;
-    const std::vector<Eigen::Vector3f> z_points = offline ? CanonicalWindow(n) : used_points;
-    const NeighbourGraph z_graph =
-        offline ? BuildNeighbourGraph(z_points, options.k_neighbours) : graph;
-    std::vector<int> clusters;
-    std::uint64_t graph_hash = z_graph.Hash();
-    if (paper) {
-      clusters = PaperClusters(z_points, options.paper_clusters);
-      graph_hash = HashClusters(graph_hash, clusters);
-    }
-    // The extended damaged form changes E_D for the same parameters: keep its
-    // cache entries apart (the key has no field for the form).
-    const bool extended_damaged = options.damaged_energy == DamagedEnergyForm::kWithClosedTerms;
-    const std::uint64_t damaged_hash =
-        extended_damaged ? HashClusters(graph_hash, {0x44414d47}) : graph_hash;
-    ZCache& cache = options.z_cache != nullptr ? *options.z_cache : DefaultZCache();
-    const std::int64_t samples =
-        options.z_samples > 0 ? options.z_samples : (paper ? kPaperSamples : kRobustSamples);
-
+    const bool log_stat =
+        options.variant != Variant::kPaper && options.robust_energy == RobustEnergy::kLogStatistics;
     const EnergyTerms terms = ComputeEnergyTerms(graph, t.data());
-    // The normalised-statistics model (label_model.h): one feature pair per
-    // window, Z on the model's own box; its numbers go into the cache key
-    // through the graph hash (the key has no field for them).
     const LogStatFeatures features = ComputeLogStatFeatures(terms, n, options.model);
-    const std::uint64_t model_hash =
-        graph_hash ^ (HashLogStatModel(options.model) + 0x9e3779b97f4a7c15ull + (graph_hash << 6) +
-                      (graph_hash >> 2));
-    const double box_width = log_stat ? options.model.box_width : options.box_width;
     std::array<double, kNumLabels> log_score{};
-    bool all_cached = true;
-    if (forest) {
+    if (log_stat && options.model.UsesForest()) {
+      // The forest (label_forest.h) replaces the energies and their Z.
       const std::array<double, kNumLabels> energy = ForestEnergies(ForestProbabilities(
           options.model.forest,
           ForestInputs(context_features, features.log_variance, features.log_ratio)));
@@ -203,98 +343,12 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
         result.log_z_std_error[label_index] = 0.0;
         log_score[label_index] = -energy[label_index];
       }
+      result.z_from_cache = true;  // no Z is needed, so none was estimated
+    } else {
+      log_score =
+          EnergyScores(used_points, graph, terms, features, context_features, options, &result);
     }
-    for (int label_index = 0; label_index < kNumLabels && !forest; ++label_index) {
-      const WindowLabel label = static_cast<WindowLabel>(label_index);
-      const EnergyParams params = log_stat ? EnergyParams{} : options.params[label_index];
-      const LogStatParams& stat_params = options.model.labels[label_index];
-      result.energy[label_index] =
-          log_stat ? LogStatEnergy(stat_params, features, options.model.tail_dof)
-                   : LabelingEnergy(label, params, options.damaged_energy, terms, n);
-
-      ZCacheKey key;
-      key.label = label;
-      key.n = n;
-      key.k = options.k_neighbours;
-      key.box_width = paper ? 0.0 : box_width;
-      key.params = params;
-      key.estimator = paper ? ZEstimatorKind::kPaper : options.robust_estimator;
-      key.n_samples = samples;
-      key.seed = internal::MixSeed(options.seed, static_cast<std::uint64_t>(label_index));
-      key.graph_hash = log_stat                         ? model_hash
-                       : label == WindowLabel::kDamaged ? damaged_hash
-                                                        : graph_hash;
-      ZEstimate z;
-      if (!cache.Lookup(key, &z)) {
-        all_cached = false;
-        LogWeightFn log_weight = LabelLogWeight(label, params, z_graph);
-        if (log_stat) {
-          const LogStatModel& model = options.model;
-          log_weight = [&model, stat_params, &z_graph](const double* x) {
-            return -LogStatEnergy(
-                stat_params,
-                ComputeLogStatFeatures(ComputeEnergyTerms(z_graph, x), z_graph.n, model),
-                model.tail_dof);
-          };
-        } else if (label == WindowLabel::kDamaged && extended_damaged) {
-          const double inv_t = 1.0 / params.temperature;
-          log_weight = [params, inv_t, &z_graph](const double* x) {
-            return -LabelingEnergy(WindowLabel::kDamaged, params,
-                                   DamagedEnergyForm::kWithClosedTerms,
-                                   ComputeEnergyTerms(z_graph, x), z_graph.n) *
-                   inv_t;
-          };
-        }
-        if (paper) {
-          z = EstimatePaperLogZ(n, log_weight, PaperProposalFor(label, clusters), samples, key.seed,
-                                options.threads);
-        } else {
-          BoxEstimatorOptions box;
-          box.kind = options.robust_estimator;
-          box.n_samples = samples;
-          box.seed = key.seed;
-          box.threads = options.threads;
-          box.replicates = kRobustReplicates;
-          z = EstimateBoxLogZ(n, log_weight, box_width, box);
-        }
-        cache.Insert(key, z);
-      }
-      result.log_z[label_index] = z.log_z;
-      result.log_z_std_error[label_index] = z.std_error;
-      if (log_stat) {
-        // The context factors: energy and closed-form log Z (label_model.h).
-        double context_energy = 0.0, context_log_z = 0.0;
-        ContextTerms(options.model, label_index, context_features, &context_energy, &context_log_z);
-        result.energy[label_index] += context_energy;
-        result.log_z[label_index] += context_log_z;
-        z.log_z += context_log_z;
-      }
-      // Eq. 2–4 with equal priors: log p(L | t) = −E_L/T_L − log Z_L + const.
-      log_score[label_index] = -result.energy[label_index] / params.temperature - z.log_z;
-      // (For the log-statistics model params is the default EnergyParams, T = 1.)
-    }
-    result.z_from_cache = all_cached;
-
-    // Temperature scaling of the calibrated model (label_model.h): scores / τ.
-    if (log_stat) {
-      for (double& score : log_score) score /= options.model.posterior_temperature;
-    }
-    const double max_score = *std::max_element(log_score.begin(), log_score.end());
-    if (!(max_score > -std::numeric_limits<double>::infinity()) || !std::isfinite(max_score)) {
-      result.failure = "every label has zero likelihood (infinite energy or Z estimate)";
-      return result;
-    }
-    double total = 0.0;
-    for (double score : log_score) total += std::exp(score - max_score);
-    const double log_total = max_score + std::log(total);
-    int best = 0;
-    for (int label_index = 0; label_index < kNumLabels; ++label_index) {
-      result.posterior[label_index] = std::exp(log_score[label_index] - log_total);
-      if (log_score[label_index] > log_score[best]) best = label_index;
-    }
-    result.label = static_cast<WindowLabel>(best);
-    result.p_error = 1.0 - result.posterior[best];
-    result.ok = true;
+    FinishPosterior(log_score, log_stat ? options.model.posterior_temperature : 1.0, &result);
   } catch (const std::exception& exception) {
     result.failure = std::string("labeling failed: ") + exception.what();
     result.ok = false;
