@@ -475,20 +475,34 @@ struct PeakCandidate {
   std::vector<char> occupied;  // coverage cells
 };
 
-std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& search, PeakRule rule,
-                                   const WallDetectionOptions& options) {
+// The points that vote in a direction's peak search and their projection
+// histogram along d (bins of offset_bin_m), with three-bin sums so a plane
+// straddling two bins keeps its strength.
+struct PeakHistogram {
+  std::vector<char> votes;    // point i votes
+  std::vector<char> spanned;  // point i lies inside the vertical span (or no span is known)
+  std::size_t bins = 0;
+  std::vector<double> a3;         // weighted in-span votes of bins b − 1 … b + 1
+  std::vector<std::uint32_t> s3;  // in-span votes of bins b − 1 … b + 1
+  std::vector<char> plausible;    // enough points, enough of them in the span
+  double largest = 0.0;           // max a3 over plausible bins
+  std::uint32_t most = 0;         // max s3 over plausible bins
+  std::size_t BinOf(const WallInput& input, const PeakSearch& search, double bin,
+                    std::size_t i) const {
+    return std::min(bins - 1, static_cast<std::size_t>(search.d.dot(input.points_floor[i]) / bin));
+  }
+};
+
+PeakHistogram BuildPeakHistogram(const WallInput& input, const PeakSearch& search, bool use_span,
+                                 const WallDetectionOptions& options) {
   const double cos_align = std::cos(DegToRad(options.normal_alignment_deg));
-  const bool use_span = input.has_span && input.heights.size() == input.points_floor.size() &&
-                        input.ceiling_z > input.floor_z;
   const double span_margin = 0.1;
   const std::size_t n = input.points_floor.size();
   const bool weighted = input.weights.size() == n;
-  const auto in_span = [&](std::size_t i) {
-    return !use_span || (input.heights[i] >= input.floor_z - span_margin &&
-                         input.heights[i] <= input.ceiling_z + span_margin);
-  };
+  PeakHistogram h;
+  h.votes.assign(n, 0);
+  h.spanned.assign(n, 0);
   double s_max = 0.0;
-  std::vector<char> votes(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d& p = input.points_floor[i];
     const double s = search.d.dot(p);
@@ -496,62 +510,65 @@ std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& sea
     if (std::abs(input.normals_floor[i].dot(search.d)) < cos_align) continue;
     const double w = search.lateral.dot(p);
     if (w < search.lateral_min || w > search.lateral_max) continue;
-    votes[i] = 1;
+    h.votes[i] = 1;
+    h.spanned[i] = !use_span || (input.heights[i] >= input.floor_z - span_margin &&
+                                 input.heights[i] <= input.ceiling_z + span_margin);
     s_max = std::max(s_max, s);
   }
   const double bin = options.offset_bin_m;
-  const std::size_t bins =
-      std::min<std::size_t>(static_cast<std::size_t>(s_max / bin) + 3, 4000000);
-  const auto bin_of = [&](std::size_t i) {
-    return std::min(bins - 1, static_cast<std::size_t>(search.d.dot(input.points_floor[i]) / bin));
-  };
-  std::vector<std::uint32_t> count(bins, 0), spanned(bins, 0);
-  std::vector<double> area(bins, 0.0);
+  h.bins = std::min<std::size_t>(static_cast<std::size_t>(s_max / bin) + 3, 4000000);
+  std::vector<std::uint32_t> count(h.bins, 0), spanned(h.bins, 0);
+  std::vector<double> area(h.bins, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!votes[i]) continue;
-    const std::size_t b = bin_of(i);
+    if (!h.votes[i]) continue;
+    const std::size_t b = h.BinOf(input, search, bin, i);
     ++count[b];
-    if (!in_span(i)) continue;
+    if (!h.spanned[i]) continue;
     ++spanned[b];
     area[b] += weighted ? static_cast<double>(input.weights[i]) : 1.0;
   }
-  // Three-bin sums so a plane straddling two bins keeps its strength.
+  const std::size_t bins = h.bins;
   const auto sum3 = [bins](const auto& v, std::size_t b) {
     return v[b] + (b > 0 ? v[b - 1] : 0) + (b + 1 < bins ? v[b + 1] : 0);
   };
-  std::vector<double> a3(bins, 0.0);
-  std::vector<std::uint32_t> s3(bins, 0);
-  std::vector<char> plausible(bins, 0);
-  double largest = 0.0;
-  std::uint32_t most = 0;
+  h.a3.assign(bins, 0.0);
+  h.s3.assign(bins, 0);
+  h.plausible.assign(bins, 0);
   for (std::size_t b = 0; b < bins; ++b) {
-    a3[b] = sum3(area, b);
-    s3[b] = sum3(spanned, b);
+    h.a3[b] = sum3(area, b);
+    h.s3[b] = sum3(spanned, b);
     const std::uint32_t c3 = sum3(count, b);
     // Enough points inside the vertical span (a facade seen through a window
     // extends far above and below the room).
-    plausible[b] = c3 >= options.min_wall_points &&
-                   s3[b] >= options.min_in_span_fraction * static_cast<double>(c3);
-    if (!plausible[b]) continue;
-    largest = std::max(largest, a3[b]);
-    most = std::max(most, s3[b]);
+    h.plausible[b] = c3 >= options.min_wall_points &&
+                     h.s3[b] >= options.min_in_span_fraction * static_cast<double>(c3);
+    if (!h.plausible[b]) continue;
+    h.largest = std::max(h.largest, h.a3[b]);
+    h.most = std::max(h.most, h.s3[b]);
   }
+  return h;
+}
+
+// The histogram's plausible local maxima that are strong by area (a far wall)
+// or by points (a near one; a facade seen through a window has a large area
+// from few points): at most max_peak_candidates of them, the largest by area,
+// in bin order.
+std::vector<PeakCandidate> PeakCandidates(const PeakHistogram& h,
+                                          const WallDetectionOptions& options) {
   std::vector<PeakCandidate> candidates;
-  for (std::size_t b = 0; b < bins; ++b) {
-    const bool local_max = (b + 1 >= bins || a3[b] > a3[b + 1]) && (b == 0 || a3[b] >= a3[b - 1]);
-    // Strong by area (a far wall) or by points (a near one; a facade seen
-    // through a window has a large area from few points).
-    if (!local_max || !plausible[b] ||
-        (a3[b] < options.min_peak_fraction * largest &&
-         s3[b] < options.min_peak_fraction * static_cast<double>(most)))
+  const std::vector<double>& a3 = h.a3;
+  for (std::size_t b = 0; b < h.bins; ++b) {
+    const bool local_max = (b + 1 >= h.bins || a3[b] > a3[b + 1]) && (b == 0 || a3[b] >= a3[b - 1]);
+    if (!local_max || !h.plausible[b] ||
+        (a3[b] < options.min_peak_fraction * h.largest &&
+         h.s3[b] < options.min_peak_fraction * static_cast<double>(h.most)))
       continue;
     PeakCandidate candidate;
     candidate.bin = b;
     candidate.area = a3[b];
-    candidate.count = s3[b];
+    candidate.count = h.s3[b];
     candidates.push_back(std::move(candidate));
   }
-  if (candidates.empty()) return std::nullopt;
   if (candidates.size() > options.max_peak_candidates) {
     std::stable_sort(
         candidates.begin(), candidates.end(),
@@ -560,58 +577,76 @@ std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& sea
     std::sort(candidates.begin(), candidates.end(),
               [](const PeakCandidate& a, const PeakCandidate& b) { return a.bin < b.bin; });
   }
-  // Coverage cells over the wall's length × the room's height (the length
-  // only when the span or the lateral bounds are unknown).
+  return candidates;
+}
+
+// Coverage cells over the wall's length × the room's height (the length only
+// when the span or the lateral bounds are unknown): columns × rows.
+struct CoverageGrid {
+  std::size_t columns = 1, rows = 1;
+  double cell = 1.0;
+};
+
+CoverageGrid MakeCoverageGrid(const WallInput& input, const PeakSearch& search, bool use_span,
+                              const WallDetectionOptions& options) {
   const bool bounded = std::isfinite(search.lateral_min) && std::isfinite(search.lateral_max) &&
                        search.lateral_max > search.lateral_min;
-  const double cell = options.coverage_cell_m;
-  const std::size_t columns =
-      bounded ? std::clamp<std::size_t>(
-                    static_cast<std::size_t>((search.lateral_max - search.lateral_min) / cell), 1,
-                    100000)
-              : 1;
-  const std::size_t rows =
-      use_span ? std::clamp<std::size_t>(
-                     static_cast<std::size_t>((input.ceiling_z - input.floor_z) / cell), 1, 100000)
-               : 1;
-  const bool need_coverage = rule == PeakRule::kFarthest && columns * rows > 1;
+  CoverageGrid grid;
+  grid.cell = options.coverage_cell_m;
+  if (bounded) {
+    grid.columns = std::clamp<std::size_t>(
+        static_cast<std::size_t>((search.lateral_max - search.lateral_min) / grid.cell), 1, 100000);
+  }
+  if (use_span) {
+    grid.rows = std::clamp<std::size_t>(
+        static_cast<std::size_t>((input.ceiling_z - input.floor_z) / grid.cell), 1, 100000);
+  }
+  return grid;
+}
+
+// Adds every voting in-span point to the candidates whose three bins hold it:
+// the sum of d·p, the voter count and (need_coverage) its coverage cell.
+void AccumulateVoters(const WallInput& input, const PeakSearch& search, const PeakHistogram& h,
+                      bool use_span, const CoverageGrid& grid, bool need_coverage,
+                      const WallDetectionOptions& options, std::vector<PeakCandidate>* candidates) {
   // Bin → candidate (candidates are local maxima, so at most two share a bin
   // of their three-bin windows; the owner table keeps both).
-  std::vector<std::array<int, 2>> owner(bins, {-1, -1});
-  for (std::size_t c = 0; c < candidates.size(); ++c) {
-    if (need_coverage) candidates[c].occupied.assign(columns * rows, 0);
-    const std::size_t b = candidates[c].bin;
-    for (std::size_t k = (b > 0 ? b - 1 : 0); k <= std::min(bins - 1, b + 1); ++k)
+  std::vector<std::array<int, 2>> owner(h.bins, {-1, -1});
+  for (std::size_t c = 0; c < candidates->size(); ++c) {
+    PeakCandidate& candidate = (*candidates)[c];
+    if (need_coverage) candidate.occupied.assign(grid.columns * grid.rows, 0);
+    const std::size_t b = candidate.bin;
+    for (std::size_t k = (b > 0 ? b - 1 : 0); k <= std::min(h.bins - 1, b + 1); ++k)
       owner[k][owner[k][0] < 0 ? 0 : 1] = static_cast<int>(c);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!votes[i] || !in_span(i)) continue;
-    const std::size_t b = bin_of(i);
+  for (std::size_t i = 0; i < input.points_floor.size(); ++i) {
+    if (!h.votes[i] || !h.spanned[i]) continue;
+    const std::size_t b = h.BinOf(input, search, options.offset_bin_m, i);
     for (const int c : owner[b]) {
       if (c < 0) continue;
-      PeakCandidate& candidate = candidates[static_cast<std::size_t>(c)];
+      PeakCandidate& candidate = (*candidates)[static_cast<std::size_t>(c)];
       candidate.sum += search.d.dot(input.points_floor[i]);
       ++candidate.voters;
       if (!need_coverage) continue;
-      const double w = (search.lateral.dot(input.points_floor[i]) - search.lateral_min) / cell;
-      const std::size_t column = std::min(columns - 1, static_cast<std::size_t>(std::max(0.0, w)));
-      const double h = use_span ? (input.heights[i] - input.floor_z) / cell : 0.0;
-      const std::size_t row = std::min(rows - 1, static_cast<std::size_t>(std::max(0.0, h)));
-      candidate.occupied[row * columns + column] = 1;
+      const double w = (search.lateral.dot(input.points_floor[i]) - search.lateral_min) / grid.cell;
+      const std::size_t column =
+          std::min(grid.columns - 1, static_cast<std::size_t>(std::max(0.0, w)));
+      const double z = use_span ? (input.heights[i] - input.floor_z) / grid.cell : 0.0;
+      const std::size_t row = std::min(grid.rows - 1, static_cast<std::size_t>(std::max(0.0, z)));
+      candidate.occupied[row * grid.columns + column] = 1;
     }
   }
-  const auto mean_of = [bin](const PeakCandidate& c) {
-    return c.voters > 0 ? c.sum / static_cast<double>(c.voters)
-                        : (static_cast<double>(c.bin) + 0.5) * bin;
-  };
-  if (rule == PeakRule::kLargest) {
-    const PeakCandidate* best = &candidates.front();
-    for (const PeakCandidate& c : candidates)
-      if (c.count > best->count) best = &c;
-    return mean_of(*best);
-  }
-  // Only planes at or beyond the neighbouring walls' far ends, and of those
-  // the ones just beyond (where the neighbours end: the corners) when any.
+}
+
+// PeakRule::kFarthest among candidates already accumulated: only planes at or
+// beyond the neighbouring walls' far ends, and of those the ones just beyond
+// (where the neighbours end: the corners) when any; then the farthest plane
+// covering enough of the wall's area (recessed glass, reveals and facades
+// seen through windows cover little of it, clutter in front lies nearer).
+std::optional<double> FarthestPeak(const std::vector<PeakCandidate>& candidates,
+                                   const PeakSearch& search, bool need_coverage,
+                                   const WallDetectionOptions& options,
+                                   const std::function<double(const PeakCandidate&)>& mean_of) {
   std::vector<const PeakCandidate*> beyond, near;
   for (const PeakCandidate& c : candidates) {
     const double s = mean_of(c);
@@ -627,17 +662,38 @@ std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& sea
   for (std::size_t c = 0; c < beyond.size(); ++c) {
     std::size_t filled = 0;
     for (const char o : beyond[c]->occupied) filled += o ? 1 : 0;
-    coverage[c] = static_cast<double>(filled) / static_cast<double>(columns * rows);
+    coverage[c] = static_cast<double>(filled) / static_cast<double>(beyond[c]->occupied.size());
     best_coverage = std::max(best_coverage, coverage[c]);
   }
-  // The farthest plane covering enough of the wall's area: recessed glass,
-  // reveals and facades seen through windows cover little of it, clutter in
-  // front of the wall lies nearer.
   const double needed =
       std::min(options.min_lateral_coverage, options.min_relative_coverage * best_coverage);
   for (std::size_t c = beyond.size(); c-- > 0;)
     if (coverage[c] >= needed) return mean_of(*beyond[c]);
   return mean_of(*beyond.back());
+}
+
+std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& search, PeakRule rule,
+                                   const WallDetectionOptions& options) {
+  const bool use_span = input.has_span && input.heights.size() == input.points_floor.size() &&
+                        input.ceiling_z > input.floor_z;
+  const PeakHistogram histogram = BuildPeakHistogram(input, search, use_span, options);
+  std::vector<PeakCandidate> candidates = PeakCandidates(histogram, options);
+  if (candidates.empty()) return std::nullopt;
+  const CoverageGrid grid = MakeCoverageGrid(input, search, use_span, options);
+  const bool need_coverage = rule == PeakRule::kFarthest && grid.columns * grid.rows > 1;
+  AccumulateVoters(input, search, histogram, use_span, grid, need_coverage, options, &candidates);
+  const double bin = options.offset_bin_m;
+  const auto mean_of = [bin](const PeakCandidate& c) {
+    return c.voters > 0 ? c.sum / static_cast<double>(c.voters)
+                        : (static_cast<double>(c.bin) + 0.5) * bin;
+  };
+  if (rule == PeakRule::kLargest) {
+    const PeakCandidate* best = &candidates.front();
+    for (const PeakCandidate& c : candidates)
+      if (c.count > best->count) best = &c;
+    return mean_of(*best);
+  }
+  return FarthestPeak(candidates, search, need_coverage, options, mean_of);
 }
 
 // How far the wall line {p : side·p = offset} visibly runs along d: its
