@@ -559,127 +559,181 @@ int Report(const std::string& dir, const scenarios::ReportOptions& options) {
   return 0;
 }
 
-}  // namespace
+// The help of --max-memory (simulate; suite appends its own note).
+constexpr const char* kMaxMemoryHelp =
+    "memory budget, e.g. 16G (binary units K M G T; default: half of the physical memory); a "
+    "room whose estimated memory is larger is refused before it is simulated";
 
-int main(int argc, char** argv) {
-  CLI::App app{"thermo — simulation-and-validation harness for thermal 3D window analysis"};
-  app.require_subcommand(1);
-  // The build id names this executable; the simulation id (sim_cache.h) is
-  // shared by every build that simulates rooms identically.
-  app.set_version_flag("--version", std::string(hw::SoftwareVersion()) + "\nbuild " +
-                                        hw::BuildId() + "\nsimulation " +
-                                        scenarios::SimulationId());
-
+// Every verb's option values and CLI11 handles. Verbs with an option of the
+// same name (--out, --force, --threads, --seed, ...) share its variable: a
+// command line has exactly one verb.
+struct Cli {
   std::string scenario, out, dataset, variant = "robust", stage_spec, season = "auto", run_dir,
                                       suite_file, report_dir, model_file, max_memory;
   bool force = false, remap = false, no_progress = false;
   unsigned threads = 0;
   std::uint64_t seed = 0;
 
-  CLI::App* simulate = app.add_subcommand("simulate", "Simulate a scenario into a dataset folder");
-  simulate->add_option("SCENARIO", scenario, "scenario file (thermo-scenario/1)")->required();
-  simulate->add_option("--out", out, "dataset folder to write")->required();
-  CLI::Option* sim_seed = simulate->add_option("--seed", seed, "override the scenario's seed");
-  simulate->add_flag("--force", force, "overwrite a non-empty --out folder");
-  simulate->add_option("--threads", threads,
-                       "worker threads (default: all cores); the dataset does not depend on it");
-  const char* max_memory_help =
-      "memory budget, e.g. 16G (binary units K M G T; default: half of the physical memory); a "
-      "room whose estimated memory is larger is refused before it is simulated";
-  simulate->add_option("--max-memory", max_memory, max_memory_help);
+  CLI::App* simulate = nullptr;
+  CLI::Option* sim_seed = nullptr;
 
-  CLI::App* run = app.add_subcommand("run", "Run the pipeline on a dataset folder");
-  run->add_option("DATASET", dataset, "dataset folder")->required();
-  run->add_option("--out", out, "folder for result.json")->required();
-  AddPipelineOptions(run, &variant, &stage_spec, &season);
-  run->add_flag("--remap", remap, "redo thermal mapping from the raw scans and images");
-  run->add_flag("--force", force, "overwrite an existing result.json");
-  CLI::Option* run_seed = run->add_option("--seed", seed, "seed of the pipeline's random choices");
-  run->add_option("--threads", threads,
+  CLI::App* run = nullptr;
+  CLI::Option* run_seed = nullptr;
+
+  CLI::App* score = nullptr;
+
+  CLI::App* suite = nullptr;
+  CLI::Option* suite_seed = nullptr;
+  std::string sim_cache;
+  CLI::Option* suite_sim_cache = nullptr;
+  std::string shard_text;
+  CLI::Option* suite_shard = nullptr;
+
+  CLI::App* sweep = nullptr;
+  std::string sweep_file, sweep_cache;
+  scenarios::SweepOptions sweep_options;
+
+  std::vector<std::string> inputs;  // the folders or files of summarize, thresholds, check
+  CLI::App* summarize = nullptr;
+  CLI::Option* summarize_out = nullptr;
+  bool partial = false;
+
+  CLI::App* fit = nullptr;
+  std::string train_suite, test_suite;
+  std::optional<std::string> fit_sim_cache;
+
+  CLI::App* thresholds = nullptr;
+  std::string thresholds_file;
+  scenarios::ThresholdMargins margins;
+
+  CLI::App* check = nullptr;
+
+  CLI::App* report = nullptr;
+  scenarios::ReportOptions report_options;
+  bool report_quiet = false;
+};
+
+// Registers `simulate` and its options on app.
+void AddSimulateCommand(CLI::App* app, Cli* cli) {
+  CLI::App* simulate = app->add_subcommand("simulate", "Simulate a scenario into a dataset folder");
+  cli->simulate = simulate;
+  simulate->add_option("SCENARIO", cli->scenario, "scenario file (thermo-scenario/1)")->required();
+  simulate->add_option("--out", cli->out, "dataset folder to write")->required();
+  cli->sim_seed = simulate->add_option("--seed", cli->seed, "override the scenario's seed");
+  simulate->add_flag("--force", cli->force, "overwrite a non-empty --out folder");
+  simulate->add_option("--threads", cli->threads,
+                       "worker threads (default: all cores); the dataset does not depend on it");
+  simulate->add_option("--max-memory", cli->max_memory, kMaxMemoryHelp);
+}
+
+// Registers `run` and its options on app.
+void AddRunCommand(CLI::App* app, Cli* cli) {
+  CLI::App* run = app->add_subcommand("run", "Run the pipeline on a dataset folder");
+  cli->run = run;
+  run->add_option("DATASET", cli->dataset, "dataset folder")->required();
+  run->add_option("--out", cli->out, "folder for result.json")->required();
+  AddPipelineOptions(run, &cli->variant, &cli->stage_spec, &cli->season);
+  run->add_flag("--remap", cli->remap, "redo thermal mapping from the raw scans and images");
+  run->add_flag("--force", cli->force, "overwrite an existing result.json");
+  cli->run_seed = run->add_option("--seed", cli->seed, "seed of the pipeline's random choices");
+  run->add_option("--threads", cli->threads,
                   "worker threads (default: all cores); the result does not depend on it");
-  run->add_option("--model", model_file,
+  run->add_option("--model", cli->model_file,
                   "robust labeling model file (thermo-label-model/1; default: the built-in "
                   "models/label_model.json)");
+}
 
-  CLI::App* score = app.add_subcommand("score", "Score a run against the dataset's ground truth");
-  score->add_option("DATASET", dataset, "dataset folder with truth/")->required();
-  score->add_option("RUN", run_dir, "folder with result.json from `thermo run`")->required();
+// Registers `score` and its arguments on app.
+void AddScoreCommand(CLI::App* app, Cli* cli) {
+  CLI::App* score = app->add_subcommand("score", "Score a run against the dataset's ground truth");
+  cli->score = score;
+  score->add_option("DATASET", cli->dataset, "dataset folder with truth/")->required();
+  score->add_option("RUN", cli->run_dir, "folder with result.json from `thermo run`")->required();
+}
 
-  CLI::App* suite = app.add_subcommand("suite", "Run a whole suite and write the summary");
-  suite->add_option("SUITE", suite_file, "suite file (thermo-suite/1)")->required();
-  suite->add_option("--out", out, "output folder")->required();
-  AddPipelineOptions(suite, &variant, &stage_spec, &season);
-  suite->add_option("--threads", threads, "rooms in parallel (default: all cores)");
-  suite->add_flag("--force", force,
+// Registers `suite` and its options on app.
+void AddSuiteCommand(CLI::App* app, Cli* cli) {
+  CLI::App* suite = app->add_subcommand("suite", "Run a whole suite and write the summary");
+  cli->suite = suite;
+  suite->add_option("SUITE", cli->suite_file, "suite file (thermo-suite/1)")->required();
+  suite->add_option("--out", cli->out, "output folder")->required();
+  AddPipelineOptions(suite, &cli->variant, &cli->stage_spec, &cli->season);
+  suite->add_option("--threads", cli->threads, "rooms in parallel (default: all cores)");
+  suite->add_flag("--force", cli->force,
                   "recompute rooms already scored in --out (default: keep them and resume)");
-  suite->add_flag("--no-progress", no_progress, "plain log lines even on a terminal");
-  CLI::Option* suite_seed = suite->add_option("--seed", seed, "override every room's seed");
-  suite->add_option("--model", model_file,
+  suite->add_flag("--no-progress", cli->no_progress, "plain log lines even on a terminal");
+  cli->suite_seed = suite->add_option("--seed", cli->seed, "override every room's seed");
+  suite->add_option("--model", cli->model_file,
                     "robust labeling model file (thermo-label-model/1; default: the built-in "
                     "models/label_model.json); part of every room's input hash");
-  suite->add_option("--max-memory", max_memory,
-                    std::string(max_memory_help) + " (each room against the whole budget)");
-  std::string sim_cache;
-  CLI::Option* suite_sim_cache = suite->add_option(
-      "--sim-cache", sim_cache,
+  suite->add_option("--max-memory", cli->max_memory,
+                    std::string(kMaxMemoryHelp) + " (each room against the whole budget)");
+  cli->suite_sim_cache = suite->add_option(
+      "--sim-cache", cli->sim_cache,
       "folder of simulated rooms shared between runs: a room simulated by a build with the same "
       "simulation id (thermo --version) for the same scenario is read from it instead of "
       "simulated again (results are the same); created if missing");
-  std::string shard_text;
-  CLI::Option* suite_shard =
-      suite->add_option("--shard", shard_text,
+  cli->suite_shard =
+      suite->add_option("--shard", cli->shard_text,
                         "K/N: run only shard K (0..N-1) of N, balanced by the rooms' estimated ray "
                         "counts; writes the rooms' records and OUT/shards/K-of-N.json, no summary "
                         "(`thermo summarize OUT` builds it)");
+}
 
-  std::string sweep_file, sweep_cache;
-  scenarios::SweepOptions sweep_options;
-  CLI::App* sweep = app.add_subcommand(
+// Registers `sweep` and its options on app.
+void AddSweepCommand(CLI::App* app, Cli* cli) {
+  CLI::App* sweep = app->add_subcommand(
       "sweep", "Run a sweep file (thermo-sweep/1): the metrics over one or two parameters");
-  sweep->add_option("SWEEP", sweep_file, "sweep file (thermo-sweep/1)")->required();
+  cli->sweep = sweep;
+  sweep->add_option("SWEEP", cli->sweep_file, "sweep file (thermo-sweep/1)")->required();
   sweep
-      ->add_option("--out", out,
+      ->add_option("--out", cli->out,
                    "output folder (cells/, sweep.csv, sweep.json, crossings.md, plots/)")
       ->required();
   sweep
-      ->add_option("--variant", sweep_options.variants,
+      ->add_option("--variant", cli->sweep_options.variants,
                    "paper | paper-literal | robust, a comma list or repeated (default: the sweep "
                    "file's variants)")
       ->delimiter(',');
-  sweep->add_option("--threads", sweep_options.threads,
+  sweep->add_option("--threads", cli->sweep_options.threads,
                     "rooms in parallel (default: all cores); the results do not depend on it");
-  sweep->add_option("--sim-cache", sweep_cache,
+  sweep->add_option("--sim-cache", cli->sweep_cache,
                     "folder of simulated rooms shared by the cells' variants (default: "
                     "OUT/sim-cache)");
-  sweep->add_flag("--no-progress", no_progress, "plain log lines even on a terminal");
+  sweep->add_flag("--no-progress", cli->no_progress, "plain log lines even on a terminal");
   sweep->footer(
       "Each cell is a generated suite, OUT/cells/<cell>/suite.yaml (`thermo suite` reruns it "
       "alone), run into OUT/cells/<cell>/<variant>/; a rerun into the same OUT keeps the rooms "
       "already scored. Outputs: OUT/sweep.csv (one row per cell, variant and metric with its 95 % "
       "interval), OUT/sweep.json, OUT/crossings.md (where each metric crosses 0.9), "
       "OUT/plots/<metric>.png. Sweep file keys: scenarios/README.md, \"Sweep files\".");
+}
 
-  std::vector<std::string> inputs;  // the folders or files of summarize, thresholds, check
-  bool partial = false;
-  CLI::App* summarize = app.add_subcommand(
+// Registers `summarize` and its options on app.
+void AddSummarizeCommand(CLI::App* app, Cli* cli) {
+  CLI::App* summarize = app->add_subcommand(
       "summarize", "Build summary.json/summary.md from the room records of suite output folders");
-  summarize->add_option("DIR", inputs, "output folders of `thermo suite` (or its shards)")
+  cli->summarize = summarize;
+  summarize->add_option("DIR", cli->inputs, "output folders of `thermo suite` (or its shards)")
       ->required();
-  CLI::Option* summarize_out = summarize->add_option(
-      "--out", out, "folder for summary.json, summary.md and plots/ (default: the one DIR)");
-  summarize->add_flag("--partial", partial,
+  cli->summarize_out = summarize->add_option(
+      "--out", cli->out, "folder for summary.json, summary.md and plots/ (default: the one DIR)");
+  summarize->add_flag("--partial", cli->partial,
                       "summarize the rooms present when some have no record (listed under "
                       "missing_rooms); without it such a summary is refused");
+}
 
-  std::string train_suite, test_suite;
-  CLI::App* fit = app.add_subcommand(
+// Registers `fit` and its options on app.
+void AddFitCommand(CLI::App* app, Cli* cli) {
+  CLI::App* fit = app->add_subcommand(
       "fit", "Fit the labeling's free parameters on one suite, evaluate on another");
-  fit->add_option("TRAIN_SUITE", train_suite, "training suite (thermo-suite/1, role train)")
+  cli->fit = fit;
+  fit->add_option("TRAIN_SUITE", cli->train_suite, "training suite (thermo-suite/1, role train)")
       ->required();
-  fit->add_option("EVAL_SUITE", test_suite,
+  fit->add_option("EVAL_SUITE", cli->test_suite,
                   "disjoint evaluation suite (regression.yaml, role dev, for choices)")
       ->required();
-  fit->add_option("--out", out,
+  fit->add_option("--out", cli->out,
                   "folder for fit.json, fit.md and label_model.json (the fitted model: copy it "
                   "to models/label_model.json to make it the default, or pass it to --model)")
       ->required();
@@ -688,36 +742,46 @@ int main(int argc, char** argv) {
       "OUT/label_model.json to models/label_model.json to make it the default (the build "
       "embeds that file), or pass --model OUT/label_model.json to `thermo run` / `thermo "
       "suite`. The committed_log_stat row of fit.md is the built-in default model.");
-  fit->add_option("--threads", threads, "threads (default: all cores)");
-  std::optional<std::string> fit_sim_cache;
-  fit->add_option("--sim-cache", fit_sim_cache,
+  fit->add_option("--threads", cli->threads, "threads (default: all cores)");
+  fit->add_option("--sim-cache", cli->fit_sim_cache,
                   "folder of simulated rooms shared with `thermo suite --sim-cache` (the same "
                   "entries; the windows are those of a run without it)");
+}
 
-  std::string thresholds_file;
-  scenarios::ThresholdMargins margins;
-  CLI::App* thresholds = app.add_subcommand(
+// Registers `thresholds` and its options on app.
+void AddThresholdsCommand(CLI::App* app, Cli* cli) {
+  CLI::App* thresholds = app->add_subcommand(
       "thresholds", "Write an accuracy thresholds file from measured summaries minus a margin");
-  thresholds->add_option("SUMMARY", inputs, "summary.json of `thermo suite`, one per variant")
+  cli->thresholds = thresholds;
+  thresholds->add_option("SUMMARY", cli->inputs, "summary.json of `thermo suite`, one per variant")
       ->required();
-  thresholds->add_option("--margin", margins.rate,
+  thresholds->add_option("--margin", cli->margins.rate,
                          "subtracted from rates and accuracies (default 0.03)");
-  thresholds->add_option("--items", margins.items,
+  thresholds->add_option("--items", cli->margins.items,
                          "rates also get a margin of ITEMS / n over n counted items (default 1)");
-  thresholds->add_option("--error-margin", margins.error,
+  thresholds->add_option("--error-margin", cli->margins.error,
                          "relative slack on errors and log loss (default 0.25)");
-  thresholds->add_option("--out", out, "thresholds file to write")->required();
-  thresholds->add_flag("--force", force, "overwrite an existing thresholds file");
+  thresholds->add_option("--out", cli->out, "thresholds file to write")->required();
+  thresholds->add_flag("--force", cli->force, "overwrite an existing thresholds file");
+}
 
-  CLI::App* check = app.add_subcommand(
+// Registers `check` and its options on app.
+void AddCheckCommand(CLI::App* app, Cli* cli) {
+  CLI::App* check = app->add_subcommand(
       "check", "Check suite output folders against a thresholds file (exit 1 on a regression)");
-  check->add_option("DIR", inputs, "output folders of `thermo suite`, one per variant")->required();
-  check->add_option("--thresholds", thresholds_file, "thresholds file (thermo-thresholds/1)")
+  cli->check = check;
+  check->add_option("DIR", cli->inputs, "output folders of `thermo suite`, one per variant")
       ->required();
+  check->add_option("--thresholds", cli->thresholds_file, "thresholds file (thermo-thresholds/1)")
+      ->required();
+}
 
-  CLI::App* report = app.add_subcommand("report", "Write index.html for a suite output folder");
-  report->add_option("DIR", report_dir, "output folder of `thermo suite`")->required();
-  scenarios::ReportOptions report_options;
+// Registers `report` and its options on app.
+void AddReportCommand(CLI::App* app, Cli* cli) {
+  CLI::App* report = app->add_subcommand("report", "Write index.html for a suite output folder");
+  cli->report = report;
+  report->add_option("DIR", cli->report_dir, "output folder of `thermo suite`")->required();
+  scenarios::ReportOptions& report_options = cli->report_options;
   report
       ->add_option("--renders", report_options.renders,
                    "rooms to render (OSMesa): auto (all up to 12 rooms, else the 8 worst by "
@@ -730,74 +794,119 @@ int main(int argc, char** argv) {
       ->add_option("--image-size", report_options.image_size,
                    "width and height in pixels of the view and floor-plan renders (64..2048)")
       ->capture_default_str();
-  bool report_quiet = false;
-  report->add_flag("--no-progress", report_quiet, "no line per rendered room on stderr");
+  report->add_flag("--no-progress", cli->report_quiet, "no line per rendered room on stderr");
+}
+
+// False after Fail (*exit its code) when the parsed verb writes to an empty
+// --out: that would write into the current folder past the checks for an
+// existing output; the current folder is `--out .`.
+bool CheckOutNotEmpty(const Cli& cli, int* exit) {
+  if (*cli.summarize && cli.summarize_out->count() > 0 && cli.out.empty()) {
+    *exit = Fail(kExitBadInput,
+                 "--out: must not be empty (give the folder to write; --out . is "
+                 "the current folder)");
+    return false;
+  }
+  for (const CLI::App* verb :
+       {cli.simulate, cli.run, cli.suite, cli.sweep, cli.fit, cli.thresholds}) {
+    if (*verb && cli.out.empty()) {
+      *exit = Fail(kExitBadInput, verb == cli.thresholds
+                                      ? "--out: must not be empty (give the file to write)"
+                                      : "--out: must not be empty (give the folder to write; "
+                                        "--out . is the current folder)");
+      return false;
+    }
+  }
+  return true;
+}
+
+// `thermo suite` with the parsed options; its exit code.
+int SuiteVerb(const Cli& cli) {
+  return Suite(cli.suite_file, cli.out, cli.variant, cli.stage_spec, cli.season, cli.threads,
+               cli.force, cli.no_progress,
+               *cli.suite_seed ? std::optional<std::uint64_t>(cli.seed) : std::nullopt,
+               cli.model_file, cli.max_memory,
+               *cli.suite_shard ? std::optional<std::string>(cli.shard_text) : std::nullopt,
+               *cli.suite_sim_cache ? std::optional<std::string>(cli.sim_cache) : std::nullopt);
+}
+
+// `thermo fit` with the parsed options; its exit code.
+int FitVerb(const Cli& cli) {
+  scenarios::FitCommandOptions fit_options;
+  fit_options.threads = cli.threads;
+  if (cli.fit_sim_cache) {
+    if (cli.fit_sim_cache->empty()) {
+      return Fail(kExitBadInput,
+                  "--sim-cache: empty folder name (give a folder, or leave the option out to "
+                  "simulate every room)");
+    }
+    fit_options.sim_cache = *cli.fit_sim_cache;
+  }
+  return scenarios::FitCommand(cli.train_suite, cli.test_suite, cli.out, fit_options);
+}
+
+// Runs the parsed verb; its exit code (kExitBadInput when none was parsed).
+int RunVerb(const Cli& cli) {
+  if (*cli.simulate) {
+    return Simulate(cli.scenario, cli.out, cli.force,
+                    *cli.sim_seed ? std::optional<std::uint64_t>(cli.seed) : std::nullopt,
+                    cli.threads, cli.max_memory);
+  }
+  if (*cli.run)
+    return Run(cli.dataset, cli.out, cli.variant, cli.stage_spec, cli.season, cli.remap, cli.force,
+               *cli.run_seed ? unsigned(cli.seed) : 0u, cli.threads, cli.model_file);
+  if (*cli.score) return Score(cli.dataset, cli.run_dir);
+  if (*cli.suite) return SuiteVerb(cli);
+  if (*cli.sweep) {
+    scenarios::SweepOptions sweep_options = cli.sweep_options;
+    sweep_options.sim_cache = cli.sweep_cache;
+    sweep_options.progress = !cli.no_progress;
+    return Sweep(cli.sweep_file, cli.out, sweep_options);
+  }
+  if (*cli.report) {
+    scenarios::ReportOptions report_options = cli.report_options;
+    report_options.progress = !cli.report_quiet;
+    return Report(cli.report_dir, report_options);
+  }
+  if (*cli.thresholds) return Thresholds(cli.inputs, cli.margins, cli.out, cli.force);
+  if (*cli.check) return Check(cli.inputs, cli.thresholds_file);
+  if (*cli.summarize) return Summarize(cli.inputs, cli.out, cli.partial);
+  if (*cli.fit) return FitVerb(cli);
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Cli cli;
+  CLI::App app{"thermo — simulation-and-validation harness for thermal 3D window analysis"};
+  app.require_subcommand(1);
+  // The build id names this executable; the simulation id (sim_cache.h) is
+  // shared by every build that simulates rooms identically.
+  app.set_version_flag("--version", std::string(hw::SoftwareVersion()) + "\nbuild " +
+                                        hw::BuildId() + "\nsimulation " +
+                                        scenarios::SimulationId());
+  AddSimulateCommand(&app, &cli);
+  AddRunCommand(&app, &cli);
+  AddScoreCommand(&app, &cli);
+  AddSuiteCommand(&app, &cli);
+  AddSweepCommand(&app, &cli);
+  AddSummarizeCommand(&app, &cli);
+  AddFitCommand(&app, &cli);
+  AddThresholdsCommand(&app, &cli);
+  AddCheckCommand(&app, &cli);
+  AddReportCommand(&app, &cli);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
-
-  // An empty --out would write into the current folder past the checks for an
-  // existing output; the current folder is `--out .`.
-  if (*summarize && summarize_out->count() > 0 && out.empty()) {
-    return Fail(kExitBadInput,
-                "--out: must not be empty (give the folder to write; --out . is "
-                "the current folder)");
-  }
-  for (const CLI::App* verb : {simulate, run, suite, sweep, fit, thresholds}) {
-    if (*verb && out.empty()) {
-      return Fail(kExitBadInput, verb == thresholds
-                                     ? "--out: must not be empty (give the file to write)"
-                                     : "--out: must not be empty (give the folder to write; "
-                                       "--out . is the current folder)");
-    }
-  }
-
+  int exit = 0;
+  if (!CheckOutNotEmpty(cli, &exit)) return exit;
   try {
-    if (*simulate) {
-      return Simulate(scenario, out, force,
-                      *sim_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, threads,
-                      max_memory);
-    }
-    if (*run)
-      return Run(dataset, out, variant, stage_spec, season, remap, force,
-                 *run_seed ? unsigned(seed) : 0u, threads, model_file);
-    if (*score) return Score(dataset, run_dir);
-    if (*suite) {
-      return Suite(suite_file, out, variant, stage_spec, season, threads, force, no_progress,
-                   *suite_seed ? std::optional<std::uint64_t>(seed) : std::nullopt, model_file,
-                   max_memory, *suite_shard ? std::optional<std::string>(shard_text) : std::nullopt,
-                   *suite_sim_cache ? std::optional<std::string>(sim_cache) : std::nullopt);
-    }
-    if (*sweep) {
-      sweep_options.sim_cache = sweep_cache;
-      sweep_options.progress = !no_progress;
-      return Sweep(sweep_file, out, sweep_options);
-    }
-    if (*report) {
-      report_options.progress = !report_quiet;
-      return Report(report_dir, report_options);
-    }
-    if (*thresholds) return Thresholds(inputs, margins, out, force);
-    if (*check) return Check(inputs, thresholds_file);
-    if (*summarize) return Summarize(inputs, out, partial);
-    if (*fit) {
-      scenarios::FitCommandOptions fit_options;
-      fit_options.threads = threads;
-      if (fit_sim_cache) {
-        if (fit_sim_cache->empty()) {
-          return Fail(kExitBadInput,
-                      "--sim-cache: empty folder name (give a folder, or leave the option out to "
-                      "simulate every room)");
-        }
-        fit_options.sim_cache = *fit_sim_cache;
-      }
-      return scenarios::FitCommand(train_suite, test_suite, out, fit_options);
-    }
+    return RunVerb(cli);
   } catch (const std::exception& e) {
     return Fail(kExitFailed, std::string("unexpected failure: ") + e.what());
   }
-  return kExitBadInput;
 }
