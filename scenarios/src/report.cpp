@@ -204,13 +204,11 @@ core::WallLine ToWallLine(const TruthWall& wall) {
   return line;
 }
 
-// The HTML of one rendered room: writes its three PNGs into DIR/report/.
-bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
-                const ReportOptions& options, bool with_view3d, std::ostringstream& html,
-                std::string* error) {
-  const std::string room = record.value("room", "");
+// The room's heading and its record's figures (walls, windows, f1, labels,
+// failure).
+void RoomHeading(std::ostringstream& html, const std::string& room, const json& record,
+                 const json& windows_json) {
   html << "<section id=\"room-" << Escape(room) << "\"><h3>" << Escape(room) << "</h3>\n";
-  const json windows_json = record.value("windows", json::object());
   html << "<p>walls ok: " << Cell(record.value("walls", json::object()).value("success", json()))
        << " · windows true / detected / matched: " << Cell(windows_json.value("true", json()))
        << " / " << Cell(windows_json.value("detected", json())) << " / "
@@ -222,10 +220,11 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
          << "</b>: " << Escape(record.value("failure", ""));
   }
   html << "</p>\n";
-  if (!replay.ok) {
-    html << "<p class=\"warn\">No renders: " << Escape(replay.error) << "</p></section>\n";
-    return true;
-  }
+}
+
+// The note on how the room was re-created and whether the re-run matches
+// the record.
+void ReplayNote(std::ostringstream& html, const std::string& room, const Replay& replay) {
   html << "<p class=\"note\">Thermal cloud re-created from <code>scenarios/" << Escape(room)
        << ".yaml</code> in " << Number(replay.seconds, 3) << " s. ";
   if (!replay.hash_matches) {
@@ -241,55 +240,62 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
          << ". The figures show the recorded detection over the re-created cloud.</span>";
   }
   html << "</p>\n";
+}
 
-  core::PipelineResult recorded;
-  std::string parse_error;
-  if (!PipelineResultFromJson(record.value("result", json::object()), &recorded, &parse_error)) {
-    *error = (dir / "rooms" / (room + ".json")).string() + ": " + parse_error;
-    return false;
-  }
-  // Outcomes per true window (in truth order): matched detection or missed.
-  std::vector<int> true_of_detected(recorded.windows.size(), -1);
+// The recorded detection against the truth: the true window of each
+// detection (-1 for a false one) and the outlines to draw (missed true
+// windows first, in the record's outcome order, then every detection).
+struct WindowOutcomes {
+  std::vector<int> true_of_detected;
   std::vector<Outline> outlines;
-  int missed = 0;
+  int missed = 0, matched = 0, false_detections = 0;
+};
+
+WindowOutcomes OutcomesOf(const json& windows_json, const GroundTruth& truth,
+                          const core::PipelineResult& recorded) {
+  WindowOutcomes result;
+  result.true_of_detected.assign(recorded.windows.size(), -1);
   const json outcomes = windows_json.value("outcomes", json::array());
   for (const json& outcome : outcomes) {
     const int detected = outcome.value("detected", -1);
     const bool matched = outcome.value("matched", false);
     const std::string id = outcome.value("id", "");
     int truth_index = -1;
-    for (std::size_t k = 0; k < replay.truth.windows.size(); ++k) {
-      if (replay.truth.windows[k].id == id) truth_index = static_cast<int>(k);
+    for (std::size_t k = 0; k < truth.windows.size(); ++k) {
+      if (truth.windows[k].id == id) truth_index = static_cast<int>(k);
     }
     if (matched && detected >= 0 && static_cast<std::size_t>(detected) < recorded.windows.size()) {
-      true_of_detected[static_cast<std::size_t>(detected)] = truth_index;
+      result.true_of_detected[static_cast<std::size_t>(detected)] = truth_index;
     } else if (truth_index >= 0) {
-      outlines.push_back({replay.truth.windows[static_cast<std::size_t>(truth_index)].corners_data,
-                          kMissedColour});
-      ++missed;
+      result.outlines.push_back(
+          {truth.windows[static_cast<std::size_t>(truth_index)].corners_data, kMissedColour});
+      ++result.missed;
     }
   }
-  int matched_count = 0, false_count = 0;
   for (std::size_t k = 0; k < recorded.windows.size(); ++k) {
-    const bool matched = true_of_detected[k] >= 0;
-    outlines.push_back({recorded.windows[k].corners_data, matched ? kMatchedColour : kFalseColour});
-    (matched ? matched_count : false_count)++;
+    const bool matched = result.true_of_detected[k] >= 0;
+    result.outlines.push_back(
+        {recorded.windows[k].corners_data, matched ? kMatchedColour : kFalseColour});
+    (matched ? result.matched : result.false_detections)++;
   }
+  return result;
+}
 
-  const int size = options.image_size;
-  GlCanvas canvas(size, size);
-  const fs::path folder = dir / "report";
-  const std::string view_file = room + "_view.png", plan_file = room + "_plan.png",
-                    hist_file = room + "_hist.png";
-
-  // (a) Overhead false-colour view with window outlines (paper Fig. 7).
+// Figure (a), the overhead false-colour view with window outlines (paper
+// Fig. 7), written to folder/<room>_view.png, and the room's 3D view (or the
+// note why it has none); false with *error when the PNG cannot be written.
+bool ThermalViewFigure(GlCanvas& canvas, const fs::path& folder, const std::string& room,
+                       const Replay& replay, const core::PipelineResult& recorded,
+                       const WindowOutcomes& outcomes, int size, bool with_view3d,
+                       std::ostringstream& html, std::string* error) {
+  const std::string view_file = room + "_view.png";
   const std::vector<std::size_t> shown = ThermalViewPoints(replay.cloud, replay.truth);
   std::vector<float> shown_c;
   shown_c.reserve(shown.size());
   for (std::size_t i : shown) shown_c.push_back(replay.cloud.temperature_c[i]);
   const std::array<double, 2> range = hw::DisplayRange(shown_c);
   const ViewCamera camera = OverheadCamera(replay.truth, size, size);
-  DrawThermalView(canvas, camera, replay.cloud, shown, range, outlines, 2.0f);
+  DrawThermalView(canvas, camera, replay.cloud, shown, range, outcomes.outlines, 2.0f);
   if (!canvas.WritePng(folder / view_file, error)) return false;
 
   // Legend: the ironbow ramp as a CSS gradient of the same palette.
@@ -306,20 +312,30 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
        << "<span class=\"ramp\" style=\"background:linear-gradient(to right," << ramp
        << ")\"></span> " << Number(range[0], 3) << " … " << Number(range[1], 3)
        << " °C (1st–99th percentile); " << Swatch(kUnseenColour) << " no thermal image.<br>"
-       << Swatch(kMatchedColour) << " detected, matched (" << matched_count << ") · "
-       << Swatch(kFalseColour) << " false detection (" << false_count << ") · "
-       << Swatch(kMissedColour) << " missed true window (" << missed << ")</figcaption></figure>\n";
+       << Swatch(kMatchedColour) << " detected, matched (" << outcomes.matched << ") · "
+       << Swatch(kFalseColour) << " false detection (" << outcomes.false_detections << ") · "
+       << Swatch(kMissedColour) << " missed true window (" << outcomes.missed
+       << ")</figcaption></figure>\n";
   // The same cloud and windows in the interactive 3D view.
   if (with_view3d) {
-    html << View3dFigure(
-        room, View3dPayload(replay.cloud, shown, range, replay.truth, recorded, true_of_detected),
-        size);
+    html << View3dFigure(room,
+                         View3dPayload(replay.cloud, shown, range, replay.truth, recorded,
+                                       outcomes.true_of_detected),
+                         size);
   } else {
     html << "<p class=\"note\">No 3D view: the page has the " << kView3dMaxViews
          << " allowed (a browser keeps at most 16 WebGL contexts per page).</p>\n";
   }
+  return true;
+}
 
-  // (b) Floor-plane projection with true and detected walls (paper Fig. 3).
+// Figure (b), the floor-plane projection with true and detected walls (paper
+// Fig. 3), written to folder/<room>_plan.png; false with *error when the PNG
+// cannot be written.
+bool FloorPlanFigure(GlCanvas& canvas, const fs::path& folder, const std::string& room,
+                     const Replay& replay, const core::PipelineResult& recorded, int size,
+                     std::ostringstream& html, std::string* error) {
+  const std::string plan_file = room + "_plan.png";
   const PlanExtent extent = PlanExtentOf(replay.truth, size, size);
   std::vector<core::WallLine> true_walls, detected_walls;
   for (const TruthWall& wall : replay.truth.walls) true_walls.push_back(ToWallLine(wall));
@@ -338,15 +354,16 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
        << Swatch(kTrueWallColour) << " true walls · " << Swatch(kDetectedWallColour)
        << " detected walls" << (recorded.walls.ok ? "" : " (none: the wall stage failed)")
        << "</figcaption></figure>\n";
+  return true;
+}
 
-  // (c) Temperature histograms of the detected windows' points (paper Fig. 5).
-  if (recorded.windows.empty()) {
-    html << "<figure><figcaption><b>(c) Window histograms</b>: no window was detected."
-         << "</figcaption></figure></div>\n</section>\n";
-    return true;
-  }
+// One histogram panel per detected window: its points' temperatures, its
+// predicted label's colour and its true state's (kFalseColour for a false
+// detection).
+std::vector<HistogramPanel> HistogramPanels(const Replay& replay,
+                                            const core::PipelineResult& recorded,
+                                            const std::vector<int>& true_of_detected) {
   std::vector<HistogramPanel> panels;
-  std::vector<float> all_c;
   for (std::size_t k = 0; k < recorded.windows.size(); ++k) {
     HistogramPanel panel;
     panel.temperature_c = WindowPointTemperatures(replay.cloud, recorded.windows[k].corners_data);
@@ -355,8 +372,17 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
     panel.strip_colour = t >= 0 ? LabelColour(static_cast<core::WindowLabel>(TrueLabelIndex(
                                       replay.truth.windows[static_cast<std::size_t>(t)].state)))
                                 : kFalseColour;
-    all_c.insert(all_c.end(), panel.temperature_c.begin(), panel.temperature_c.end());
     panels.push_back(std::move(panel));
+  }
+  return panels;
+}
+
+// The histograms' common x range: the panels' lowest to highest temperature
+// (at least 0.1 K wide); the display range of none when no panel has a point.
+std::array<double, 2> HistogramRange(const std::vector<HistogramPanel>& panels) {
+  std::vector<float> all_c;
+  for (const HistogramPanel& panel : panels) {
+    all_c.insert(all_c.end(), panel.temperature_c.begin(), panel.temperature_c.end());
   }
   std::array<double, 2> hist_range = hw::DisplayRange(all_c);
   if (!all_c.empty()) {
@@ -364,6 +390,46 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
     hist_range[1] =
         std::max<double>(*std::max_element(all_c.begin(), all_c.end()), hist_range[0] + 0.1);
   }
+  return hist_range;
+}
+
+// The table under figure (c): per panel the predicted label, P(error), the
+// true window, the point count and the highest bin.
+void HistogramTable(std::ostringstream& html, const Replay& replay,
+                    const core::PipelineResult& recorded, const std::vector<int>& true_of_detected,
+                    const std::vector<HistogramPanel>& panels, const std::vector<int>& highest) {
+  html << "<table><tr><th>panel</th><th>predicted</th><th>P(error)</th><th>true window</th>"
+          "<th>points</th><th>highest bin</th></tr>\n";
+  for (std::size_t k = 0; k < recorded.windows.size(); ++k) {
+    const int t = true_of_detected[k];
+    std::string truth_text = "false detection";
+    if (t >= 0) {
+      const TruthWindow& w = replay.truth.windows[static_cast<std::size_t>(t)];
+      truth_text = w.id + " (" + sim::ToString(w.state) + ")";
+    }
+    html << "<tr><td>" << k + 1 << "</td><td>" << Swatch(panels[k].bar_colour) << " "
+         << core::ToString(recorded.windows[k].label) << "</td><td>"
+         << Number(recorded.windows[k].p_error, 3) << "</td><td>" << Swatch(panels[k].strip_colour)
+         << " " << Escape(truth_text) << "</td><td>" << panels[k].temperature_c.size()
+         << "</td><td>" << highest[k] << "</td></tr>\n";
+  }
+}
+
+// Figure (c), the temperature histograms of the detected windows' points
+// (paper Fig. 5), written to folder/<room>_hist.png, with its table; closes
+// the figures and the room's section. False with *error when the PNG cannot
+// be written.
+bool HistogramFigure(const fs::path& folder, const std::string& room, const Replay& replay,
+                     const core::PipelineResult& recorded, const std::vector<int>& true_of_detected,
+                     std::ostringstream& html, std::string* error) {
+  if (recorded.windows.empty()) {
+    html << "<figure><figcaption><b>(c) Window histograms</b>: no window was detected."
+         << "</figcaption></figure></div>\n</section>\n";
+    return true;
+  }
+  const std::string hist_file = room + "_hist.png";
+  const std::vector<HistogramPanel> panels = HistogramPanels(replay, recorded, true_of_detected);
+  const std::array<double, 2> hist_range = HistogramRange(panels);
   HistogramLayout layout;
   GlCanvas hist_canvas(layout.panel_width * static_cast<int>(panels.size()), layout.height);
   const std::vector<int> highest =
@@ -380,24 +446,39 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
        << Swatch(LabelColour(core::WindowLabel::kOpen)) << " open "
        << Swatch(LabelColour(core::WindowLabel::kDamaged))
        << " damaged; top strip: true state in the same colours (tilted = open), "
-       << Swatch(kFalseColour) << " false detection.</figcaption>\n"
-       << "<table><tr><th>panel</th><th>predicted</th><th>P(error)</th><th>true window</th>"
-          "<th>points</th><th>highest bin</th></tr>\n";
-  for (std::size_t k = 0; k < recorded.windows.size(); ++k) {
-    const int t = true_of_detected[k];
-    std::string truth_text = "false detection";
-    if (t >= 0) {
-      const TruthWindow& w = replay.truth.windows[static_cast<std::size_t>(t)];
-      truth_text = w.id + " (" + sim::ToString(w.state) + ")";
-    }
-    html << "<tr><td>" << k + 1 << "</td><td>" << Swatch(panels[k].bar_colour) << " "
-         << core::ToString(recorded.windows[k].label) << "</td><td>"
-         << Number(recorded.windows[k].p_error, 3) << "</td><td>" << Swatch(panels[k].strip_colour)
-         << " " << Escape(truth_text) << "</td><td>" << panels[k].temperature_c.size()
-         << "</td><td>" << highest[k] << "</td></tr>\n";
-  }
+       << Swatch(kFalseColour) << " false detection.</figcaption>\n";
+  HistogramTable(html, replay, recorded, true_of_detected, panels, highest);
   html << "</table></figure></div>\n</section>\n";
   return true;
+}
+
+// The HTML of one rendered room: writes its three PNGs into DIR/report/.
+bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
+                const ReportOptions& options, bool with_view3d, std::ostringstream& html,
+                std::string* error) {
+  const std::string room = record.value("room", "");
+  const json windows_json = record.value("windows", json::object());
+  RoomHeading(html, room, record, windows_json);
+  if (!replay.ok) {
+    html << "<p class=\"warn\">No renders: " << Escape(replay.error) << "</p></section>\n";
+    return true;
+  }
+  ReplayNote(html, room, replay);
+
+  core::PipelineResult recorded;
+  std::string parse_error;
+  if (!PipelineResultFromJson(record.value("result", json::object()), &recorded, &parse_error)) {
+    *error = (dir / "rooms" / (room + ".json")).string() + ": " + parse_error;
+    return false;
+  }
+  const WindowOutcomes outcomes = OutcomesOf(windows_json, replay.truth, recorded);
+  const int size = options.image_size;
+  GlCanvas canvas(size, size);
+  const fs::path folder = dir / "report";
+  return ThermalViewFigure(canvas, folder, room, replay, recorded, outcomes, size, with_view3d,
+                           html, error) &&
+         FloorPlanFigure(canvas, folder, room, replay, recorded, size, html, error) &&
+         HistogramFigure(folder, room, replay, recorded, outcomes.true_of_detected, html, error);
 }
 
 bool IsNumber(const std::string& text) {
@@ -509,48 +590,50 @@ bool WriteReport(const fs::path& dir, fs::path* page, std::string* error) {
   return WriteReport(dir, ReportOptions{}, page, error);
 }
 
-bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* page,
-                 std::string* error) {
-  if (options.image_size < 64 || options.image_size > 2048) {
-    *error = "report image size must be in 64..2048, got " + std::to_string(options.image_size);
-    return false;
-  }
+namespace {
+
+// DIR/summary.json into *summary; false with *error naming the file.
+bool ReadSummary(const fs::path& dir, json* summary, std::string* error) {
   std::ifstream in(dir / "summary.json");
   if (!in) {
     *error = (dir / "summary.json").string() + ": not found (run `thermo suite ... --out " +
              dir.string() + "` first)";
     return false;
   }
-  json summary;
   try {
-    in >> summary;
+    in >> *summary;
   } catch (const json::exception& e) {
     *error = (dir / "summary.json").string() + ": not valid JSON: " + e.what();
     return false;
   }
-  std::vector<json> rooms;
-  std::error_code ec;
-  if (fs::is_directory(dir / "rooms", ec)) {
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(dir / "rooms")) {
-      if (entry.path().extension() == ".json") files.push_back(entry.path());
-    }
-    std::sort(files.begin(), files.end());
-    for (const fs::path& f : files) {
-      json j;
-      if (!ReadJsonFile(f, &j, error)) return false;
-      if (!j.is_object() || !j.contains("room") || !j["room"].is_string()) {
-        *error =
-            f.string() + ": not a room record (no \"room\" name); delete it or rerun the suite";
-        return false;
-      }
-      rooms.push_back(std::move(j));
-    }
-  }
-  std::vector<std::size_t> chosen;
-  if (!SelectRenderedRooms(rooms, options.renders, &chosen, error)) return false;
+  return true;
+}
 
-  // Variance vs roughness of the true windows, per state (paper Eq. 5's features).
+// The room records DIR/rooms/*.json in file name order (none when the folder
+// is missing); false with *error naming a file that is not a room record.
+bool ReadRoomRecords(const fs::path& dir, std::vector<json>* rooms, std::string* error) {
+  std::error_code ec;
+  if (!fs::is_directory(dir / "rooms", ec)) return true;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir / "rooms")) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    json j;
+    if (!ReadJsonFile(f, &j, error)) return false;
+    if (!j.is_object() || !j.contains("room") || !j["room"].is_string()) {
+      *error = f.string() + ": not a room record (no \"room\" name); delete it or rerun the suite";
+      return false;
+    }
+    rooms->push_back(std::move(j));
+  }
+  return true;
+}
+
+// Variance vs roughness of the true windows with points, one series per
+// state (paper Eq. 5's features).
+std::vector<ScatterSeries> WindowStatsSeries(const std::vector<json>& rooms) {
   std::vector<ScatterSeries> series = {{"closed", {}, {}, 40, 110, 220},
                                        {"open", {}, {}, 230, 130, 20},
                                        {"tilted", {}, {}, 150, 60, 200},
@@ -566,26 +649,38 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
       }
     }
   }
-  // The reliability diagram `thermo suite` wrote; drawn here from the summary
-  // when the folder lacks it.
+  return series;
+}
+
+// Whether the summary has a reliability diagram's data.
+bool HasReliability(const json& summary) {
+  return summary.contains("labels") && summary["labels"].contains("reliability") &&
+         summary["labels"].contains("ece");
+}
+
+// DIR/plots/reliability.png (the one `thermo suite` wrote; drawn here from the
+// summary when the folder lacks it) and DIR/plots/window_stats.png; false
+// with *error when one cannot be written.
+bool WriteReportPlots(const fs::path& dir, const json& summary, const std::vector<json>& rooms,
+                      std::string* error) {
   const fs::path reliability_plot = dir / "plots" / "reliability.png";
-  const bool has_reliability = summary.contains("labels") &&
-                               summary["labels"].contains("reliability") &&
-                               summary["labels"].contains("ece");
-  if (has_reliability && !fs::exists(reliability_plot) &&
+  if (HasReliability(summary) && !fs::exists(reliability_plot) &&
       !WriteReliabilityDiagram(summary["labels"]["reliability"],
                                summary["labels"]["ece"].get<double>(), reliability_plot, error)) {
     return false;
   }
   const fs::path plot = dir / "plots" / "window_stats.png";
-  if (!WriteLogLogScatter(series, "True windows: variance vs roughness of mapped temperatures",
-                          "variance (K^2)", "roughness d(x,K) (K)", plot, error)) {
-    return false;
-  }
+  return WriteLogLogScatter(WindowStatsSeries(rooms),
+                            "True windows: variance vs roughness of mapped temperatures",
+                            "variance (K^2)", "roughness d(x,K) (K)", plot, error);
+}
 
-  // Renders: re-create the chosen rooms `threads` at a time (each from its own
-  // scenario, so the order does not change any pixel), render in this thread.
-  std::ostringstream renders;
+// The chosen rooms' sections into *renders: re-creates them `threads` at a
+// time (each from its own scenario, so the order does not change any pixel)
+// and renders in this thread; false with *error from RenderRoom.
+bool RenderChosenRooms(const fs::path& dir, const std::vector<json>& rooms,
+                       const std::vector<std::size_t>& chosen, const ReportOptions& options,
+                       std::ostringstream& renders, std::string* error) {
   const std::size_t threads =
       static_cast<std::size_t>(base::ResolveThreads(static_cast<int>(options.threads)));
   for (std::size_t begin = 0; begin < chosen.size(); begin += threads) {
@@ -609,8 +704,12 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
       }
     }
   }
+  return true;
+}
 
-  std::ostringstream html;
+// The page's head (title, inline CSS, the image-failure counting script) and
+// its <h1>.
+void PageHead(std::ostringstream& html, const json& summary, const ReportOptions& options) {
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
        << "<title>thermo report: " << Escape(summary.value("suite", "")) << "</title>\n"
        << "<style>body{font-family:sans-serif;margin:2em;max-width:90em}"
@@ -632,10 +731,15 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
   html << "<h1>Suite " << Escape(summary.value("suite", "")) << " — variant "
        << Escape(summary.value("variant", "")) << " — "
        << Escape(RoleHeadline(summary.value("role", ""))) << "</h1>\n";
+}
+
+// The summary's text, metrics, per-condition table, label calibration (when
+// the summary has it) and window statistics sections.
+void SummarySections(std::ostringstream& html, const json& summary) {
   html << "<pre>" << Escape(SummaryText(summary)) << "</pre>\n<h2>Metrics</h2>\n";
   GroupTable(html, summary);
   ConditionTable(html, summary);
-  if (has_reliability) {
+  if (HasReliability(summary)) {
     html << "<h2>Label calibration</h2>\n<p>Matched, labelled windows binned by the predicted "
             "label's probability (10 equal-width bins): bar = accuracy of the bin, dot = its "
             "mean confidence, diagonal = perfect calibration; ECE = Σ (n_b / N) |acc_b − "
@@ -648,6 +752,11 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
           "features the paper's energies (Eq. 5) rely on.</p>\n"
        << "<img src=\"plots/window_stats.png\" width=\"720\" height=\"520\" "
           "alt=\"variance vs roughness per state\">\n";
+}
+
+// The table of every room's figures; rendered rooms link to their section.
+void RoomsTable(std::ostringstream& html, const std::vector<json>& rooms,
+                const std::vector<std::size_t>& chosen) {
   html << "<h2>Rooms</h2>\n<table><tr><th>room</th><th>walls ok</th><th>windows (true / "
           "detected / matched)</th><th>f1</th><th>label accuracy</th><th>failure</th>"
           "<th>rerun</th></tr>\n";
@@ -670,19 +779,49 @@ bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* pa
          << "</code></td></tr>\n";
   }
   html << "</table>\n";
+}
+
+// The heading and introduction of the renders section.
+void RendersIntro(std::ostringstream& html, const std::vector<json>& rooms,
+                  const std::vector<std::size_t>& chosen, const ReportOptions& options) {
   html << "<h2 id=\"renders\">Renders</h2>\n";
   if (chosen.empty()) {
     html << "<p>No room was rendered (<code>--renders none</code>).</p>\n";
-  } else {
-    html << "<p>" << chosen.size() << " of " << rooms.size()
-         << " rooms rendered with OpenGL (OSMesa, off-screen)"
-         << (options.renders == "auto" && rooms.size() > 12
-                 ? ": the 8 worst by windows f1 then label accuracy, then the 2 best"
-                 : "")
-         << " (<code>thermo report DIR --renders all|none|auto|N|ROOM,…</code>). Each room's "
-            "thermal cloud is re-created from its scenario by the suite's simulate → map → "
-            "pipeline path; the figures show the recorded detection.</p>\n";
+    return;
   }
+  html << "<p>" << chosen.size() << " of " << rooms.size()
+       << " rooms rendered with OpenGL (OSMesa, off-screen)"
+       << (options.renders == "auto" && rooms.size() > 12
+               ? ": the 8 worst by windows f1 then label accuracy, then the 2 best"
+               : "")
+       << " (<code>thermo report DIR --renders all|none|auto|N|ROOM,…</code>). Each room's "
+          "thermal cloud is re-created from its scenario by the suite's simulate → map → "
+          "pipeline path; the figures show the recorded detection.</p>\n";
+}
+
+}  // namespace
+
+bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* page,
+                 std::string* error) {
+  if (options.image_size < 64 || options.image_size > 2048) {
+    *error = "report image size must be in 64..2048, got " + std::to_string(options.image_size);
+    return false;
+  }
+  json summary;
+  if (!ReadSummary(dir, &summary, error)) return false;
+  std::vector<json> rooms;
+  if (!ReadRoomRecords(dir, &rooms, error)) return false;
+  std::vector<std::size_t> chosen;
+  if (!SelectRenderedRooms(rooms, options.renders, &chosen, error)) return false;
+  if (!WriteReportPlots(dir, summary, rooms, error)) return false;
+  std::ostringstream renders;
+  if (!RenderChosenRooms(dir, rooms, chosen, options, renders, error)) return false;
+
+  std::ostringstream html;
+  PageHead(html, summary, options);
+  SummarySections(html, summary);
+  RoomsTable(html, rooms, chosen);
+  RendersIntro(html, rooms, chosen, options);
   html << renders.str();
   if (renders.str().find("<figure class=\"view3d") != std::string::npos) {
     if (!WriteFileAtomic(dir / "report" / "three.LICENSE", ThreeLicence(), error)) return false;
