@@ -816,6 +816,194 @@ std::vector<std::size_t> RoomsToCompute(const std::vector<SuiteRoom>& rooms,
   return todo;
 }
 
+// The suite file's rooms, expanded (generated ones written to
+// out/generated), with options.seed applied; false with *error (the input's
+// fault) when the suite cannot be read or has no rooms.
+bool LoadSuiteRooms(const fs::path& suite_file, const fs::path& out, const SuiteOptions& options,
+                    SuiteSpec* suite, std::vector<SuiteRoom>* rooms, std::string* error) {
+  if (!LoadSuite(suite_file, suite, error)) return false;
+  if (!ExpandSuite(*suite, out / "generated", rooms, error)) return false;
+  if (rooms->empty()) {
+    *error = suite_file.string() + ": the suite has no rooms (add `rooms:` or `generate:`)";
+    return false;
+  }
+  for (SuiteRoom& room : *rooms) {
+    if (options.seed) room.spec.seed = *options.seed;
+  }
+  return true;
+}
+
+// The `thermo run` options that give every room the suite's pipeline (the
+// seed is each room's own).
+std::string SuiteRunFlags(const SuiteOptions& options, const std::string& variant,
+                          const std::string& model_name) {
+  return (options.stages ? " --stage " + scenarios::ToString(*options.stages)
+                         : " --variant " + variant) +
+         (options.season == core::Season::kAuto
+              ? ""
+              : std::string(" --season ") + scenarios::ToString(options.season)) +
+         (model_name == "default" ? "" : " --model " + model_name);
+}
+
+// Per room of a suite, in suite order: its input hash, its cost (the rays
+// it casts, all stations together) and its name.
+struct SuiteRoomKeys {
+  std::vector<std::string> hashes;
+  std::vector<std::uint64_t> costs;
+  std::vector<std::string> names;
+};
+
+SuiteRoomKeys KeysOf(const std::vector<SuiteRoom>& rooms, const SuiteOptions& options) {
+  SuiteRoomKeys keys;
+  keys.hashes.resize(rooms.size());
+  keys.costs.resize(rooms.size());
+  keys.names.resize(rooms.size());
+  for (std::size_t i = 0; i < rooms.size(); ++i) {
+    keys.hashes[i] = RoomInputHash(rooms[i].spec, options);
+    const MemoryEstimate estimate = EstimateRoomMemory(rooms[i].spec);
+    keys.costs[i] = estimate.rays_per_station * estimate.stations;
+    keys.names[i] = rooms[i].spec.name;
+  }
+  return keys;
+}
+
+// The manifest of a shard that is running: the suite, its digest (of
+// suite_text, out/suite.json), the shard and no rooms yet.
+json RunningManifest(const SuiteSpec& suite, const std::string& variant,
+                     const std::string& suite_text, const ShardSpec& shard) {
+  return {{"schema", "thermo-suite-shard/1"},
+          {"suite", suite.name},
+          {"variant", variant},
+          {"suite_digest", HashHex(suite_text)},
+          {"shard", ToString(shard)},
+          {"index", shard.index},
+          {"count", shard.count},
+          {"status", "running"},
+          {"host", TemporaryTag()},
+          {"rooms", json::array()},
+          {"failed", json::array()}};
+}
+
+// Whether every room of `todo` fits the memory budget (options.max_memory_bytes,
+// 0: DefaultMemoryBudget); false with *error naming the first that does not.
+bool CheckRoomsMemory(const SuiteSpec& suite, const std::vector<SuiteRoom>& rooms,
+                      const std::vector<std::size_t>& todo, const SuiteOptions& options,
+                      std::string* error) {
+  const std::uint64_t budget =
+      options.max_memory_bytes ? options.max_memory_bytes : DefaultMemoryBudget();
+  for (const std::size_t i : todo) {
+    const SuiteRoom& room = rooms[i];
+    if (!CheckRoomMemory(room.spec, budget, options.max_memory_from,
+                         "suite '" + suite.name + "', room '" + room.spec.name + "' (" +
+                             room.scenario_file.string() + ")",
+                         error)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Computes the rooms `todo` (RunSuiteRoom, one room per chunk, taken in
+// suite order by options.threads threads) into (*scores)[i], (*stats)[i] and
+// (*errors)[i]; a room whose simulation throws gets failed_stage
+// "simulation". Reports progress and the sim-cache reads on stderr.
+void ComputeRooms(const SuiteRoomContext& context, const std::vector<SuiteRoom>& rooms,
+                  const std::vector<std::size_t>& todo, const std::vector<std::string>& hashes,
+                  std::vector<RoomScore>* scores, std::vector<std::vector<WindowStats>>* stats,
+                  std::vector<std::string>* errors) {
+  const SuiteOptions& options = *context.options;
+  Progress progress(todo.size(), options.progress);
+  std::atomic<std::size_t> cache_reads{0};
+  auto work = [&](std::size_t first, std::size_t last) {
+    for (std::size_t k = first; k < last; ++k) {
+      const std::size_t i = todo[k];
+      const sim::RoomSpec& spec = rooms[i].spec;
+      const auto room_start = std::chrono::steady_clock::now();
+      RoomScore score;
+      bool from_cache = false;
+      try {
+        RunSuiteRoom(context, spec, hashes[i], room_start, &score, &(*stats)[i], &from_cache,
+                     &(*errors)[i]);
+        if (from_cache) ++cache_reads;
+      } catch (const std::exception& e) {
+        score.room = spec.name;
+        score.failed_stage = "simulation";
+        score.failure = e.what();
+      }
+      progress.RoomDone(spec.name, !score.failed_stage.empty(),
+                        score.failed_stage + ": " + score.failure, false);
+      (*scores)[i] = std::move(score);
+    }
+  };
+  base::ParallelFor(todo.size(), 1, static_cast<int>(options.threads), work);
+  if (!options.sim_cache.empty()) {
+    std::fprintf(stderr, "sim-cache %s: %zu of %zu computed rooms read, the others simulated\n",
+                 options.sim_cache.string().c_str(), cache_reads.load(), todo.size());
+  }
+}
+
+// The indices of the rooms that `assignment` gives to shard `index`, in
+// suite order; their names are appended to (*manifest)["rooms"].
+std::vector<std::size_t> ShardRooms(const std::vector<int>& assignment, int index,
+                                    const std::vector<std::string>& names, json* manifest) {
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < assignment.size(); ++i) {
+    if (assignment[i] != index) continue;
+    mine.push_back(i);
+    (*manifest)["rooms"].push_back(names[i]);
+  }
+  return mine;
+}
+
+// False with *error the first of the rooms' errors when one has any.
+bool NoRoomError(const std::vector<std::string>& errors, std::string* error) {
+  for (const std::string& e : errors) {
+    if (!e.empty()) {
+      *error = e;
+      return false;
+    }
+  }
+  return true;
+}
+
+// What the summary of a whole run is computed from: the suite, its options
+// as records name them, and every room's spec, score and statistics.
+SuiteSummaryInput RunSummaryInput(const SuiteSpec& suite, const fs::path& suite_file,
+                                  const std::string& variant, const json& model_record,
+                                  const std::vector<SuiteRoom>& rooms,
+                                  std::vector<RoomScore> scores,
+                                  std::vector<std::vector<WindowStats>> window_stats,
+                                  double total_runtime_s) {
+  SuiteSummaryInput input;
+  input.suite = suite.name;
+  input.suite_file = suite_file.string();
+  input.role = ToString(suite.role);
+  input.variant = variant;
+  input.software = hw::SoftwareVersion();
+  input.label_model = model_record;
+  input.scores = std::move(scores);
+  input.window_stats = std::move(window_stats);
+  for (const SuiteRoom& room : rooms) input.specs.push_back(room.spec);
+  input.total_runtime_s = total_runtime_s;
+  return input;
+}
+
+// The shard's manifest, complete: which of its rooms `mine` have no record
+// and why, the rooms kept from an earlier run and the runtime.
+void CompleteManifest(const std::vector<std::size_t>& mine, const std::vector<RoomScore>& scores,
+                      const std::vector<std::string>& names, const std::vector<std::string>& kept,
+                      double runtime_s, json* manifest) {
+  for (const std::size_t i : mine) {
+    if (scores[i].failed_stage == "simulation" && scores[i].room == names[i]) {
+      (*manifest)["failed"].push_back(
+          {{"room", names[i]}, {"stage", "simulation"}, {"failure", scores[i].failure}});
+    }
+  }
+  (*manifest)["status"] = "complete";
+  (*manifest)["kept"] = kept;
+  (*manifest)["runtime_s"] = runtime_s;
+}
+
 }  // namespace
 
 bool WriteSuiteSummary(const SuiteSummaryInput& input, const fs::path& out, const json& extra,
@@ -848,16 +1036,8 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   const auto start = std::chrono::steady_clock::now();
   if (bad_input) *bad_input = true;
   SuiteSpec suite;
-  if (!LoadSuite(suite_file, &suite, error)) return false;
   std::vector<SuiteRoom> rooms;
-  if (!ExpandSuite(suite, out / "generated", &rooms, error)) return false;
-  if (rooms.empty()) {
-    *error = suite_file.string() + ": the suite has no rooms (add `rooms:` or `generate:`)";
-    return false;
-  }
-  for (SuiteRoom& room : rooms) {
-    if (options.seed) room.spec.seed = *options.seed;
-  }
+  if (!LoadSuiteRooms(suite_file, out, options, &suite, &rooms, error)) return false;
   const ShardSpec shard = options.shard.value_or(ShardSpec{});
   // One run per shard and output folder: a second one would race the first
   // over the same rooms. Other shards of the suite run beside it.
@@ -874,140 +1054,53 @@ bool RunSuite(const fs::path& suite_file, const fs::path& out, const SuiteOption
   const std::shared_ptr<const core::LogStatModel> label_model = SuiteLabelModel(options);
   const std::string model_name = options.label_model ? options.label_model_file : "default";
   const json model_record = LabelModelRecord(*label_model, model_name);
-  // The `thermo run` options that give every room the suite's pipeline (the
-  // seed is each room's own).
-  const std::string run_flags =
-      (options.stages ? " --stage " + ToString(*options.stages) : " --variant " + variant) +
-      (options.season == core::Season::kAuto
-           ? ""
-           : std::string(" --season ") + ToString(options.season)) +
-      (model_name == "default" ? "" : " --model " + model_name);
-  const SuiteRoomContext context{out, &options, variant, run_flags, label_model, model_record};
+  const SuiteRoomContext context{out,         &options,
+                                 variant,     SuiteRunFlags(options, variant, model_name),
+                                 label_model, model_record};
   std::vector<RoomScore> scores(rooms.size());
   std::vector<std::string> errors(rooms.size());
   std::vector<std::vector<WindowStats>> window_stats(rooms.size());
-  std::vector<std::string> hashes(rooms.size());
-  std::vector<std::uint64_t> costs(rooms.size());
-  std::vector<std::string> names(rooms.size());
-  for (std::size_t i = 0; i < rooms.size(); ++i) {
-    hashes[i] = RoomInputHash(rooms[i].spec, options);
-    // The cost of a room: the rays it casts, all stations together.
-    const MemoryEstimate estimate = EstimateRoomMemory(rooms[i].spec);
-    costs[i] = estimate.rays_per_station * estimate.stations;
-    names[i] = rooms[i].spec.name;
-  }
-  const std::vector<int> assignment = AssignShards(costs, names, shard.count);
+  const SuiteRoomKeys keys = KeysOf(rooms, options);
+  const std::vector<int> assignment = AssignShards(keys.costs, keys.names, shard.count);
 
   const std::string suite_text =
-      SuiteRoomList(suite, suite_file, variant, model_record, names, hashes, costs).dump(2) + "\n";
+      SuiteRoomList(suite, suite_file, variant, model_record, keys.names, keys.hashes, keys.costs)
+          .dump(2) +
+      "\n";
   // Temporaries of a killed run; never those of a run still writing here.
   for (const char* sub : {"rooms", "scenarios", "shards", "plots", "generated", ""})
     RemoveStaleTemporaries(out / sub);
   if (!WriteFileIfChanged(out / "suite.json", suite_text, error)) return false;
   const fs::path manifest_file = out / "shards" / (ShardStem(shard) + ".json");
-  json manifest = {{"schema", "thermo-suite-shard/1"},
-                   {"suite", suite.name},
-                   {"variant", variant},
-                   {"suite_digest", HashHex(suite_text)},
-                   {"shard", ToString(shard)},
-                   {"index", shard.index},
-                   {"count", shard.count},
-                   {"status", "running"},
-                   {"host", TemporaryTag()},
-                   {"rooms", json::array()},
-                   {"failed", json::array()}};
-  std::vector<std::size_t> mine;
-  for (std::size_t i = 0; i < rooms.size(); ++i) {
-    if (assignment[i] != shard.index) continue;
-    mine.push_back(i);
-    manifest["rooms"].push_back(names[i]);
-  }
+  json manifest = RunningManifest(suite, variant, suite_text, shard);
+  const std::vector<std::size_t> mine = ShardRooms(assignment, shard.index, keys.names, &manifest);
   if (!WriteFileAtomic(manifest_file, manifest.dump(2) + "\n", error)) return false;
 
   // Resume: keep the rooms an earlier run already scored (same inputs).
   std::vector<std::string> kept;
   const std::vector<std::size_t> todo = RoomsToCompute(rooms, mine, out, options.force, variant,
-                                                       hashes, &scores, &window_stats, &kept);
+                                                       keys.hashes, &scores, &window_stats, &kept);
   // Every room still to compute must fit the memory budget; checked before
   // any room runs (kept rooms need no memory). A room over it is bad input.
-  const std::uint64_t budget =
-      options.max_memory_bytes ? options.max_memory_bytes : DefaultMemoryBudget();
-  for (const std::size_t i : todo) {
-    const SuiteRoom& room = rooms[i];
-    if (!CheckRoomMemory(room.spec, budget, options.max_memory_from,
-                         "suite '" + suite.name + "', room '" + room.spec.name + "' (" +
-                             room.scenario_file.string() + ")",
-                         error)) {
-      if (bad_input) *bad_input = true;
-      return false;
-    }
+  if (!CheckRoomsMemory(suite, rooms, todo, options, error)) {
+    if (bad_input) *bad_input = true;
+    return false;
   }
-
-  Progress progress(todo.size(), options.progress);
-  std::atomic<std::size_t> cache_reads{0};
-  // One room per chunk, taken in suite order by the threads.
-  auto work = [&](std::size_t first, std::size_t last) {
-    for (std::size_t k = first; k < last; ++k) {
-      const std::size_t i = todo[k];
-      const sim::RoomSpec& spec = rooms[i].spec;
-      const auto room_start = std::chrono::steady_clock::now();
-      RoomScore score;
-      bool from_cache = false;
-      try {
-        RunSuiteRoom(context, spec, hashes[i], room_start, &score, &window_stats[i], &from_cache,
-                     &errors[i]);
-        if (from_cache) ++cache_reads;
-      } catch (const std::exception& e) {
-        score.room = spec.name;
-        score.failed_stage = "simulation";
-        score.failure = e.what();
-      }
-      progress.RoomDone(spec.name, !score.failed_stage.empty(),
-                        score.failed_stage + ": " + score.failure, false);
-      scores[i] = std::move(score);
-    }
-  };
-  base::ParallelFor(todo.size(), 1, static_cast<int>(options.threads), work);
-  if (!options.sim_cache.empty()) {
-    std::fprintf(stderr, "sim-cache %s: %zu of %zu computed rooms read, the others simulated\n",
-                 options.sim_cache.string().c_str(), cache_reads.load(), todo.size());
-  }
-  for (const std::string& e : errors) {
-    if (!e.empty()) {
-      *error = e;
-      return false;
-    }
-  }
+  ComputeRooms(context, rooms, todo, keys.hashes, &scores, &window_stats, &errors);
+  if (!NoRoomError(errors, error)) return false;
 
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // The shard's manifest, complete: which rooms have no record and why.
-  for (const std::size_t i : mine) {
-    if (scores[i].failed_stage == "simulation" && scores[i].room == names[i]) {
-      manifest["failed"].push_back(
-          {{"room", names[i]}, {"stage", "simulation"}, {"failure", scores[i].failure}});
-    }
-  }
-  manifest["status"] = "complete";
-  manifest["kept"] = kept;
-  manifest["runtime_s"] = total;
+  CompleteManifest(mine, scores, keys.names, kept, total, &manifest);
   if (!WriteFileAtomic(manifest_file, manifest.dump(2) + "\n", error)) return false;
   if (options.shard) {
     *summary = manifest;
     return true;
   }
 
-  SuiteSummaryInput input;
-  input.suite = suite.name;
-  input.suite_file = suite_file.string();
-  input.role = ToString(suite.role);
-  input.variant = variant;
-  input.software = hw::SoftwareVersion();
-  input.label_model = model_record;
-  input.scores = std::move(scores);
-  input.window_stats = std::move(window_stats);
-  for (const SuiteRoom& room : rooms) input.specs.push_back(room.spec);
-  input.total_runtime_s = total;
+  const SuiteSummaryInput input =
+      RunSummaryInput(suite, suite_file, variant, model_record, rooms, std::move(scores),
+                      std::move(window_stats), total);
   return WriteSuiteSummary(input, out, json::object(), summary, error);
 }
 
