@@ -100,11 +100,10 @@ bool PlaceFirstStation(const GeneratorRanges& g, PortableRng* geo, sim::RoomSpec
   return true;
 }
 
-// One attempt: a room drawn from the ranges; may be invalid (the caller checks).
-// `geo` is the geometry-and-sensor stream: every draw of the keys that follow
-// min_wall_view_fraction in GeneratorRanges comes from it, none from `rng`.
-bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim::RoomSpec* spec,
-              std::string* why) {
+// Size, yaw and temperatures from `rng`, the wall, facade and camera noise
+// from `geo`, in this order.
+void DrawShellAndClimate(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo,
+                         sim::RoomSpec* spec) {
   sim::RoomSpec& s = *spec;
   s.size = Eigen::Vector3d(Clean(rng->Uniform(g.size_x.lo, g.size_x.hi), 0.01),
                            Clean(rng->Uniform(g.size_y.lo, g.size_y.hi), 0.01),
@@ -117,51 +116,73 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim:
   s.wall_thickness = Clean(geo->Uniform(g.wall_thickness.lo, g.wall_thickness.hi), 0.01);
   s.facade_distance = Clean(geo->Uniform(g.facade_distance.lo, g.facade_distance.hi), 0.01);
   s.camera.netd_k = Clean(geo->Uniform(g.camera_netd_k.lo, g.camera_netd_k.hi), 0.001);
+}
 
-  // Windows, wall by wall, each with a few placement tries.
-  std::vector<WallRect> rects;
+// A window's state and, by state, its opening or its leak severity and
+// edges, from `rng`.
+void DrawWindowState(const GeneratorRanges& g, PortableRng* rng, sim::WindowSpec* window) {
+  sim::WindowSpec& w = *window;
+  w.state = DrawState(g, rng);
+  w.glazing_u = Clean(rng->Uniform(g.glazing_u.lo, g.glazing_u.hi), 0.01);
+  if (w.state == sim::WindowState::kOpen || w.state == sim::WindowState::kTilted) {
+    w.opening = std::max(0.01, Clean(rng->Uniform(g.opening.lo, g.opening.hi), 0.01));
+  }
+  if (w.state == sim::WindowState::kDamaged) {
+    w.leak_severity =
+        std::max(0.01, Clean(rng->Uniform(g.leak_severity.lo, g.leak_severity.hi), 0.01));
+    std::vector<sim::LeakEdge> edges = {sim::LeakEdge::kTop, sim::LeakEdge::kBottom,
+                                        sim::LeakEdge::kLeft, sim::LeakEdge::kRight};
+    // Partial Fisher–Yates with our own integer draws.
+    const int n_edges = rng->Int(g.leak_edges.lo, g.leak_edges.hi);
+    for (int e = 0; e < n_edges; ++e) std::swap(edges[e], edges[rng->Int(e, 3)]);
+    edges.resize(static_cast<std::size_t>(n_edges));
+    std::sort(edges.begin(), edges.end());
+    w.leak_edges = edges;
+  }
+}
+
+// One placement try of a window on `wall` (of the given length): its
+// rectangle from `rng`, a French door from `geo`; when it fits (large enough,
+// clear of `rects`) its state too, and true.
+bool TryDrawWindow(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo,
+                   const sim::RoomSpec& s, int wall, double length,
+                   const std::vector<WallRect>& rects, sim::WindowSpec* window, WallRect* placed) {
+  sim::WindowSpec& w = *window;
+  w.wall = static_cast<sim::WallSide>(wall);
+  w.width = Clean(std::min(rng->Uniform(g.window_width.lo, g.window_width.hi), length - 0.4), 0.01);
+  w.height =
+      Clean(std::min(rng->Uniform(g.window_height.lo, g.window_height.hi), s.size.z() - 0.4), 0.01);
+  w.sill = Clean(std::min(rng->Uniform(g.sill.lo, g.sill.hi), s.size.z() - w.height - 0.15), 0.01);
+  w.offset = Clean(rng->Uniform(0.2, std::max(0.2, length - w.width - 0.2)), 0.01);
+  if (geo->Uniform() < g.french_door_fraction) {  // a French door: from the floor, tall
+    w.sill = 0.0;
+    w.height = Clean(
+        std::min(geo->Uniform(g.french_door_height.lo, g.french_door_height.hi), s.size.z() - 0.1),
+        0.01);
+  }
+  const WallRect rect{wall, w.offset, w.offset + w.width, w.sill, w.sill + w.height};
+  if (w.width < 0.2 || w.height < 0.2 || w.sill < 0 || Overlaps(rects, rect, g.window_gap_m))
+    return false;
+  DrawWindowState(g, rng, &w);
+  *placed = rect;
+  return true;
+}
+
+// Windows, wall by wall, each with a few placement tries, cut to
+// windows_total.hi and named w1, w2, ...; their rectangles go to *rects.
+// False with *why when fewer than windows_total.lo fit.
+bool DrawWindows(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim::RoomSpec* spec,
+                 std::vector<WallRect>* rects, std::string* why) {
+  sim::RoomSpec& s = *spec;
   for (int wall = 0; wall < 4; ++wall) {
-    const sim::WallSide side = static_cast<sim::WallSide>(wall);
-    const double length = internal::WallLength(s, side);
+    const double length = internal::WallLength(s, static_cast<sim::WallSide>(wall));
     const int count = rng->Int(g.windows_per_wall.lo, g.windows_per_wall.hi);
     for (int k = 0; k < count; ++k) {
       for (int attempt = 0; attempt < 20; ++attempt) {
         sim::WindowSpec w;
-        w.wall = side;
-        w.width =
-            Clean(std::min(rng->Uniform(g.window_width.lo, g.window_width.hi), length - 0.4), 0.01);
-        w.height = Clean(
-            std::min(rng->Uniform(g.window_height.lo, g.window_height.hi), s.size.z() - 0.4), 0.01);
-        w.sill =
-            Clean(std::min(rng->Uniform(g.sill.lo, g.sill.hi), s.size.z() - w.height - 0.15), 0.01);
-        w.offset = Clean(rng->Uniform(0.2, std::max(0.2, length - w.width - 0.2)), 0.01);
-        if (geo->Uniform() < g.french_door_fraction) {  // a French door: from the floor, tall
-          w.sill = 0.0;
-          w.height = Clean(std::min(geo->Uniform(g.french_door_height.lo, g.french_door_height.hi),
-                                    s.size.z() - 0.1),
-                           0.01);
-        }
-        const WallRect rect{wall, w.offset, w.offset + w.width, w.sill, w.sill + w.height};
-        if (w.width < 0.2 || w.height < 0.2 || w.sill < 0 || Overlaps(rects, rect, g.window_gap_m))
-          continue;
-        w.state = DrawState(g, rng);
-        w.glazing_u = Clean(rng->Uniform(g.glazing_u.lo, g.glazing_u.hi), 0.01);
-        if (w.state == sim::WindowState::kOpen || w.state == sim::WindowState::kTilted) {
-          w.opening = std::max(0.01, Clean(rng->Uniform(g.opening.lo, g.opening.hi), 0.01));
-        }
-        if (w.state == sim::WindowState::kDamaged) {
-          w.leak_severity =
-              std::max(0.01, Clean(rng->Uniform(g.leak_severity.lo, g.leak_severity.hi), 0.01));
-          std::vector<sim::LeakEdge> edges = {sim::LeakEdge::kTop, sim::LeakEdge::kBottom,
-                                              sim::LeakEdge::kLeft, sim::LeakEdge::kRight};
-          // Partial Fisher–Yates with our own integer draws.
-          const int n_edges = rng->Int(g.leak_edges.lo, g.leak_edges.hi);
-          for (int e = 0; e < n_edges; ++e) std::swap(edges[e], edges[rng->Int(e, 3)]);
-          edges.resize(static_cast<std::size_t>(n_edges));
-          std::sort(edges.begin(), edges.end());
-          w.leak_edges = edges;
-        }
-        rects.push_back(rect);
+        WallRect rect{};
+        if (!TryDrawWindow(g, rng, geo, s, wall, length, *rects, &w, &rect)) continue;
+        rects->push_back(rect);
         s.windows.push_back(w);
         break;
       }
@@ -169,15 +190,21 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim:
   }
   if (static_cast<int>(s.windows.size()) > g.windows_total.hi) {
     s.windows.resize(static_cast<std::size_t>(g.windows_total.hi));
-    rects.resize(s.windows.size());
+    rects->resize(s.windows.size());
   }
   if (static_cast<int>(s.windows.size()) < g.windows_total.lo) {
     *why = "fewer windows than ranges.windows_total.lo fit on the walls";
     return false;
   }
   for (std::size_t i = 0; i < s.windows.size(); ++i) s.windows[i].id = "w" + std::to_string(i + 1);
+  return true;
+}
 
-  // Heaters: under a window when one has room below it, else anywhere free.
+// Heaters from `rng`: under a window when one has room below it, else
+// anywhere free of *rects (each placed heater's rectangle is added).
+void DrawHeaters(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec,
+                 std::vector<WallRect>* rects) {
+  sim::RoomSpec& s = *spec;
   const int heaters = rng->Int(g.heaters.lo, g.heaters.hi);
   for (int h = 0; h < heaters; ++h) {
     for (int attempt = 0; attempt < 20; ++attempt) {
@@ -201,14 +228,17 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim:
       }
       const WallRect rect{static_cast<int>(o.wall), o.offset, o.offset + o.width, o.sill,
                           o.sill + o.height};
-      if (o.width < 0.1 || Overlaps(rects, rect, 0.05)) continue;
-      rects.push_back(rect);
+      if (o.width < 0.1 || Overlaps(*rects, rect, 0.05)) continue;
+      rects->push_back(rect);
       s.objects.push_back(o);
       break;
     }
   }
+}
 
-  // Stations, away from the walls, then clutter that keeps clear of them.
+// Scanner stations from `rng`, station_wall_clearance_m away from the walls.
+void DrawStations(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
+  sim::RoomSpec& s = *spec;
   const int stations = rng->Int(g.stations.lo, g.stations.hi);
   for (int i = 0; i < stations; ++i) {
     sim::StationSpec st;
@@ -220,45 +250,70 @@ bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim:
     st.yaw_deg = Clean(rng->Uniform(0.0, 360.0), 0.1);
     s.stations.push_back(st);
   }
+}
+
+// One placement try of a clutter box from `rng`: true with *box when it fits
+// the room and keeps clear of every station.
+bool TryDrawBox(const GeneratorRanges& g, PortableRng* rng, const sim::RoomSpec& s,
+                sim::ObjectSpec* box) {
+  sim::ObjectSpec& o = *box;
+  o.kind = sim::ObjectKind::kBox;
+  o.size = Eigen::Vector3d(
+      Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.x()), 0.01),
+      Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.y()), 0.01),
+      Clean(std::min(rng->Uniform(g.clutter_height.lo, g.clutter_height.hi), s.size.z() - 0.1),
+            0.01));
+  o.yaw_deg = rng->Uniform() < 0.7 ? 0.0 : Clean(rng->Uniform(0.0, 90.0), 0.1);
+  const double yaw = o.yaw_deg * 3.14159265358979323846 / 180.0;
+  const double c = std::abs(std::cos(yaw)), sn = std::abs(std::sin(yaw));
+  const double hx = 0.5 * (c * o.size.x() + sn * o.size.y()) + 0.06;
+  const double hy = 0.5 * (sn * o.size.x() + c * o.size.y()) + 0.06;
+  if (2 * hx >= s.size.x() || 2 * hy >= s.size.y()) return false;
+  o.center = Eigen::Vector3d(Clean(rng->Uniform(hx, s.size.x() - hx), 0.01),
+                             Clean(rng->Uniform(hy, s.size.y() - hy), 0.01), 0.5 * o.size.z());
+  o.temp_c =
+      Clean(s.indoor_c + rng->Uniform(g.clutter_temp_offset_k.lo, g.clutter_temp_offset_k.hi), 0.1);
+  bool clear = true;
+  for (const sim::StationSpec& st : s.stations) {
+    if (std::abs(st.position.x() - o.center.x()) < hx + 0.4 &&
+        std::abs(st.position.y() - o.center.y()) < hy + 0.4)
+      clear = false;
+  }
+  return clear;
+}
+
+// Clutter boxes from `rng`, each with a few placement tries (TryDrawBox).
+void DrawClutter(const GeneratorRanges& g, PortableRng* rng, sim::RoomSpec* spec) {
+  const int boxes = rng->Int(g.clutter.lo, g.clutter.hi);
+  for (int b = 0; b < boxes; ++b) {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      sim::ObjectSpec o;
+      if (!TryDrawBox(g, rng, *spec, &o)) continue;
+      spec->objects.push_back(o);
+      break;
+    }
+  }
+}
+
+// One attempt: a room drawn from the ranges; may be invalid (the caller checks).
+// `geo` is the geometry-and-sensor stream: every draw of the keys that follow
+// min_wall_view_fraction in GeneratorRanges comes from it, none from `rng`.
+bool DrawRoom(const GeneratorRanges& g, PortableRng* rng, PortableRng* geo, sim::RoomSpec* spec,
+              std::string* why) {
+  sim::RoomSpec& s = *spec;
+  DrawShellAndClimate(g, rng, geo, &s);
+  std::vector<WallRect> rects;
+  if (!DrawWindows(g, rng, geo, &s, &rects, why)) return false;
+  DrawHeaters(g, rng, &s, &rects);
+  // Stations, away from the walls, then clutter that keeps clear of them.
+  DrawStations(g, rng, &s);
   if (!PlaceFirstStation(g, geo, &s)) {
     *why =
         "ranges.station_window_wall_distance_m: the drawn distance does not fit the room, or "
         "another window wall is nearer";
     return false;
   }
-  const int boxes = rng->Int(g.clutter.lo, g.clutter.hi);
-  for (int b = 0; b < boxes; ++b) {
-    for (int attempt = 0; attempt < 20; ++attempt) {
-      sim::ObjectSpec o;
-      o.kind = sim::ObjectKind::kBox;
-      o.size = Eigen::Vector3d(
-          Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.x()),
-                0.01),
-          Clean(std::min(rng->Uniform(g.clutter_size.lo, g.clutter_size.hi), 0.5 * s.size.y()),
-                0.01),
-          Clean(std::min(rng->Uniform(g.clutter_height.lo, g.clutter_height.hi), s.size.z() - 0.1),
-                0.01));
-      o.yaw_deg = rng->Uniform() < 0.7 ? 0.0 : Clean(rng->Uniform(0.0, 90.0), 0.1);
-      const double yaw = o.yaw_deg * 3.14159265358979323846 / 180.0;
-      const double c = std::abs(std::cos(yaw)), sn = std::abs(std::sin(yaw));
-      const double hx = 0.5 * (c * o.size.x() + sn * o.size.y()) + 0.06;
-      const double hy = 0.5 * (sn * o.size.x() + c * o.size.y()) + 0.06;
-      if (2 * hx >= s.size.x() || 2 * hy >= s.size.y()) continue;
-      o.center = Eigen::Vector3d(Clean(rng->Uniform(hx, s.size.x() - hx), 0.01),
-                                 Clean(rng->Uniform(hy, s.size.y() - hy), 0.01), 0.5 * o.size.z());
-      o.temp_c = Clean(
-          s.indoor_c + rng->Uniform(g.clutter_temp_offset_k.lo, g.clutter_temp_offset_k.hi), 0.1);
-      bool clear = true;
-      for (const sim::StationSpec& st : s.stations) {
-        if (std::abs(st.position.x() - o.center.x()) < hx + 0.4 &&
-            std::abs(st.position.y() - o.center.y()) < hy + 0.4)
-          clear = false;
-      }
-      if (!clear) continue;
-      s.objects.push_back(o);
-      break;
-    }
-  }
+  DrawClutter(g, rng, &s);
   if (s.stations.size() > 1) {
     s.pose_noise_translation_m =
         Clean(rng->Uniform(g.pose_noise_translation_m.lo, g.pose_noise_translation_m.hi), 0.001);
