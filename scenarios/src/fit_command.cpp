@@ -334,48 +334,46 @@ json FitReportJson(
   return report;
 }
 
-std::string FitReportMarkdown(const json& report) {
-  std::ostringstream md;
-  md << "# Label fit\n\n";
-  auto set_line = [&](const char* name, const json& set) {
-    md << "- " << name << ": " << set["rooms"].get<int>() << " rooms, "
-       << set["true_windows"].get<int>() << " true windows, " << set["detected_windows"].get<int>()
-       << " detected, " << set["matched_windows"].get<int>() << " matched (closed "
-       << set["matched_per_label"]["closed"].get<int>() << ", open "
-       << set["matched_per_label"]["open"].get<int>() << ", damaged "
-       << set["matched_per_label"]["damaged"].get<int>() << "), " << set["failed_rooms"].get<int>()
-       << " rooms failed\n";
-  };
-  set_line("train", report["train"]);
-  set_line(("evaluation (role " + report.value("test_role", std::string("unknown")) + ")").c_str(),
-           report["test"]);
-  auto table = [&](const char* title, const json& evaluations) {
-    md << "\n## " << title << "\n\n"
-       << "| configuration | windows | accuracy | log loss | ECE | closed → (C, O, D) | open → | "
-          "damaged → |\n|---|---|---|---|---|---|---|---|\n";
-    for (const auto& [name, e] : evaluations.items()) {
-      md << "| " << name << " | " << e["windows"].get<int>() - e["failed"].get<int>();
-      if (e["failed"].get<int>() > 0) md << " (+" << e["failed"].get<int>() << " failed)";
-      md << " | " << Fixed(e["accuracy"].get<double>(), 3) << " | "
-         << Fixed(e["log_loss"].get<double>(), 3) << " | " << Fixed(e.value("ece", 0.0), 3);
-      for (int t = 0; t < core::kNumLabels; ++t) {
-        md << " | " << e["confusion"][t][0].get<int>() << ", " << e["confusion"][t][1].get<int>()
-           << ", " << e["confusion"][t][2].get<int>();
-      }
-      md << " |\n";
+namespace {
+
+// "- NAME: rooms, windows, matched per label, failed rooms" of a training
+// set's SetJson.
+void SetLine(std::ostringstream& md, const std::string& name, const json& set) {
+  md << "- " << name << ": " << set["rooms"].get<int>() << " rooms, "
+     << set["true_windows"].get<int>() << " true windows, " << set["detected_windows"].get<int>()
+     << " detected, " << set["matched_windows"].get<int>() << " matched (closed "
+     << set["matched_per_label"]["closed"].get<int>() << ", open "
+     << set["matched_per_label"]["open"].get<int>() << ", damaged "
+     << set["matched_per_label"]["damaged"].get<int>() << "), " << set["failed_rooms"].get<int>()
+     << " rooms failed\n";
+}
+
+// A section with one row per configuration of `evaluations` (EvaluationJson
+// by name): windows, accuracy, log loss, ECE and the confusion rows.
+void EvaluationTable(std::ostringstream& md, const std::string& title, const json& evaluations) {
+  md << "\n## " << title << "\n\n"
+     << "| configuration | windows | accuracy | log loss | ECE | closed → (C, O, D) | open → | "
+        "damaged → |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [name, e] : evaluations.items()) {
+    md << "| " << name << " | " << e["windows"].get<int>() - e["failed"].get<int>();
+    if (e["failed"].get<int>() > 0) md << " (+" << e["failed"].get<int>() << " failed)";
+    md << " | " << Fixed(e["accuracy"].get<double>(), 3) << " | "
+       << Fixed(e["log_loss"].get<double>(), 3) << " | " << Fixed(e.value("ece", 0.0), 3);
+    for (int t = 0; t < core::kNumLabels; ++t) {
+      md << " | " << e["confusion"][t][0].get<int>() << ", " << e["confusion"][t][1].get<int>()
+         << ", " << e["confusion"][t][2].get<int>();
     }
-  };
-  const std::string eval_role = report.value("test_role", "unknown");
-  const std::string eval_title =
-      "Held-out evaluation suite (role: " + eval_role +
-      (eval_role == "test" || eval_role == "shifted" ? " — reporting only)" : ")");
-  table(eval_title.c_str(), report["test_evaluation"]);
-  table("In-sample (train suite, role: train)", report["train_evaluation"]);
+    md << " |\n";
+  }
+}
+
+// The section of the energy fits' parameters, one row per fit.
+void FittedParametersTable(std::ostringstream& md, const json& fits) {
   md << "\n## Fitted parameters (T_L = 1: only α/T is identifiable)\n\n"
      << "| fit | closed a_var | closed a_smooth | open a_var | open a_smooth | damaged a_rough | "
         "damaged a_var | damaged a_smooth | Δ (K) | train log loss start → end | iterations "
         "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [name, fit] : report["fits"].items()) {
+  for (const auto& [name, fit] : fits.items()) {
     const json& e = fit["params"]["energy"];
     md << "| " << name << " | " << Short(e["closed"]["a_var"].get<double>()) << " | "
        << Short(e["closed"]["a_smooth"].get<double>()) << " | "
@@ -389,87 +387,116 @@ std::string FitReportMarkdown(const json& report) {
        << Fixed(fit["final_train_log_loss"].get<double>(), 3) << " | "
        << fit["iterations"].get<int>() << (fit["ok"].get<bool>() ? "" : " (failed)") << " |\n";
   }
-  if (report.contains("log_stat_fit")) {
-    const json& fit = report["log_stat_fit"];
-    md << "\n## Normalised-statistics model (core/label_model.h), fitted\n\n"
-       << "| label | m (log var) | s | c (log ratio) | w |\n|---|---|---|---|---|\n";
-    for (const auto& [label, p] : fit["model"]["labels"].items()) {
-      md << "| " << label << " | " << Short(p["var_mean"].get<double>()) << " | "
-         << Short(p["var_width"].get<double>()) << " | " << Short(p["ratio_mean"].get<double>())
-         << " | " << Short(p["ratio_width"].get<double>()) << " |\n";
-    }
-    if (fit["model"].value("use_context", false)) {
-      md << "\nContext features (core/label_context.h), Student-t centre ± width per label:\n\n"
-         << "| label |";
-      for (int k = 0; k < core::kNumContextFeatures; ++k) {
-        md << " " << core::ToString(static_cast<core::ContextFeature>(k)) << " |";
-      }
-      md << "\n|---|";
-      for (int k = 0; k < core::kNumContextFeatures; ++k) md << "---|";
-      md << "\n";
-      for (const auto& [label, p] : fit["model"]["labels"].items()) {
-        md << "| " << label << " |";
-        for (int k = 0; k < core::kNumContextFeatures; ++k) {
-          const json& c = p["context"][core::ToString(static_cast<core::ContextFeature>(k))];
-          md << " " << Short(c["mean"].get<double>()) << " ± " << Short(c["width"].get<double>())
-             << " |";
-        }
-        md << "\n";
-      }
-      if (fit["model"].value("open_mixture", false)) {
-        md << "| open, second component (π = "
-           << Fixed(fit["model"]["open_second_weight"].get<double>(), 3) << ") |";
-        for (int k = 0; k < core::kNumContextFeatures; ++k) {
-          const json& c =
-              fit["model"]["open_second"][core::ToString(static_cast<core::ContextFeature>(k))];
-          md << " " << Short(c["mean"].get<double>()) << " ± " << Short(c["width"].get<double>())
-             << " |";
-        }
-        md << "\n";
-      }
-      md << "\nUsed features (mask " << fit["model"]["context_mask"].get<unsigned>() << "):";
-      for (int k = 0; k < core::kNumContextFeatures; ++k) {
-        if ((fit["model"]["context_mask"].get<unsigned>() >> k) & 1u) {
-          md << " " << core::ToString(static_cast<core::ContextFeature>(k));
-        }
-      }
-      md << ".\n";
-    }
-    md << "\nΔ = " << Short(fit["model"]["box_width_k"].get<double>()) << " K; train log loss "
-       << Fixed(fit["initial_train_log_loss"].get<double>(), 3) << " (moment start) → "
-       << Fixed(fit["final_train_log_loss"].get<double>(), 3) << " in "
-       << fit["iterations"].get<int>() << " iterations.\n";
+}
+
+// One table row of a label's context features: " centre ± width |" each.
+void ContextRow(std::ostringstream& md, const json& context) {
+  for (int k = 0; k < core::kNumContextFeatures; ++k) {
+    const json& c = context[core::ToString(static_cast<core::ContextFeature>(k))];
+    md << " " << Short(c["mean"].get<double>()) << " ± " << Short(c["width"].get<double>()) << " |";
   }
-  if (report.contains("forest_fit")) {
-    const json& f = report["forest_fit"];
-    md << "\n## Label forest (core/label_forest.h), the written model\n\n"
-       << f["trees"].get<int>() << " trees, " << f["nodes"].get<int>() << " nodes, on "
-       << f["windows_used"].get<int>() << " training windows (" << f["windows_skipped"].get<int>()
-       << " skipped); out-of-bag (" << f["out_of_bag_windows"].get<int>() << " windows): accuracy "
-       << Fixed(f["out_of_bag_accuracy"].get<double>(), 3) << ", log loss "
-       << Fixed(f["out_of_bag_log_loss_before"].get<double>(), 3) << " → "
-       << Fixed(f["out_of_bag_log_loss_after"].get<double>(), 3) << " and ECE "
-       << Fixed(f["out_of_bag_ece_before"].get<double>(), 3) << " → "
-       << Fixed(f["out_of_bag_ece_after"].get<double>(), 3)
-       << " at τ = " << Fixed(f["posterior_temperature"].get<double>(), 3) << ".\n";
+}
+
+// The context features' table of a fitted normalised-statistics model (per
+// label, the open mixture's second component when it has one) and the
+// features its mask uses.
+void ContextTable(std::ostringstream& md, const json& model) {
+  md << "\nContext features (core/label_context.h), Student-t centre ± width per label:\n\n"
+     << "| label |";
+  for (int k = 0; k < core::kNumContextFeatures; ++k) {
+    md << " " << core::ToString(static_cast<core::ContextFeature>(k)) << " |";
   }
-  if (report.contains("table3")) {
-    md << "\n## Table III analog (test windows): P(closed), P(open), P(damaged) → label, "
-          "p_error\n\n";
-    for (const json& row : report["table3"]) {
-      md << "- " << row["id"].get<std::string>() << " (true " << row["true"].get<std::string>()
-         << "):";
-      for (const auto& [name, value] : row.items()) {
-        if (name == "id" || name == "true" || !value.contains("posterior")) continue;
-        const json& p = value["posterior"];
-        md << " " << name << " " << Fixed(p[0].get<double>(), 3) << "/"
-           << Fixed(p[1].get<double>(), 3) << "/" << Fixed(p[2].get<double>(), 3) << " → "
-           << value["label"].get<std::string>() << " (" << Fixed(value["p_error"].get<double>(), 3)
-           << ");";
-      }
-      md << "\n";
+  md << "\n|---|";
+  for (int k = 0; k < core::kNumContextFeatures; ++k) md << "---|";
+  md << "\n";
+  for (const auto& [label, p] : model["labels"].items()) {
+    md << "| " << label << " |";
+    ContextRow(md, p["context"]);
+    md << "\n";
+  }
+  if (model.value("open_mixture", false)) {
+    md << "| open, second component (π = " << Fixed(model["open_second_weight"].get<double>(), 3)
+       << ") |";
+    ContextRow(md, model["open_second"]);
+    md << "\n";
+  }
+  md << "\nUsed features (mask " << model["context_mask"].get<unsigned>() << "):";
+  for (int k = 0; k < core::kNumContextFeatures; ++k) {
+    if ((model["context_mask"].get<unsigned>() >> k) & 1u) {
+      md << " " << core::ToString(static_cast<core::ContextFeature>(k));
     }
   }
+  md << ".\n";
+}
+
+// The section of the fitted normalised-statistics model (report log_stat_fit).
+void LogStatSection(std::ostringstream& md, const json& fit) {
+  md << "\n## Normalised-statistics model (core/label_model.h), fitted\n\n"
+     << "| label | m (log var) | s | c (log ratio) | w |\n|---|---|---|---|---|\n";
+  for (const auto& [label, p] : fit["model"]["labels"].items()) {
+    md << "| " << label << " | " << Short(p["var_mean"].get<double>()) << " | "
+       << Short(p["var_width"].get<double>()) << " | " << Short(p["ratio_mean"].get<double>())
+       << " | " << Short(p["ratio_width"].get<double>()) << " |\n";
+  }
+  if (fit["model"].value("use_context", false)) ContextTable(md, fit["model"]);
+  md << "\nΔ = " << Short(fit["model"]["box_width_k"].get<double>()) << " K; train log loss "
+     << Fixed(fit["initial_train_log_loss"].get<double>(), 3) << " (moment start) → "
+     << Fixed(fit["final_train_log_loss"].get<double>(), 3) << " in "
+     << fit["iterations"].get<int>() << " iterations.\n";
+}
+
+// The section of the label forest (report forest_fit).
+void ForestSection(std::ostringstream& md, const json& f) {
+  md << "\n## Label forest (core/label_forest.h), the written model\n\n"
+     << f["trees"].get<int>() << " trees, " << f["nodes"].get<int>() << " nodes, on "
+     << f["windows_used"].get<int>() << " training windows (" << f["windows_skipped"].get<int>()
+     << " skipped); out-of-bag (" << f["out_of_bag_windows"].get<int>() << " windows): accuracy "
+     << Fixed(f["out_of_bag_accuracy"].get<double>(), 3) << ", log loss "
+     << Fixed(f["out_of_bag_log_loss_before"].get<double>(), 3) << " → "
+     << Fixed(f["out_of_bag_log_loss_after"].get<double>(), 3) << " and ECE "
+     << Fixed(f["out_of_bag_ece_before"].get<double>(), 3) << " → "
+     << Fixed(f["out_of_bag_ece_after"].get<double>(), 3)
+     << " at τ = " << Fixed(f["posterior_temperature"].get<double>(), 3) << ".\n";
+}
+
+// The Table III analog (report table3): per test window each
+// configuration's posterior, label and p_error.
+void Table3Section(std::ostringstream& md, const json& rows) {
+  md << "\n## Table III analog (test windows): P(closed), P(open), P(damaged) → label, "
+        "p_error\n\n";
+  for (const json& row : rows) {
+    md << "- " << row["id"].get<std::string>() << " (true " << row["true"].get<std::string>()
+       << "):";
+    for (const auto& [name, value] : row.items()) {
+      if (name == "id" || name == "true" || !value.contains("posterior")) continue;
+      const json& p = value["posterior"];
+      md << " " << name << " " << Fixed(p[0].get<double>(), 3) << "/"
+         << Fixed(p[1].get<double>(), 3) << "/" << Fixed(p[2].get<double>(), 3) << " → "
+         << value["label"].get<std::string>() << " (" << Fixed(value["p_error"].get<double>(), 3)
+         << ");";
+    }
+    md << "\n";
+  }
+}
+
+}  // namespace
+
+std::string FitReportMarkdown(const json& report) {
+  std::ostringstream md;
+  md << "# Label fit\n\n";
+  SetLine(md, "train", report["train"]);
+  SetLine(md, "evaluation (role " + report.value("test_role", std::string("unknown")) + ")",
+          report["test"]);
+  const std::string eval_role = report.value("test_role", "unknown");
+  const std::string eval_title =
+      "Held-out evaluation suite (role: " + eval_role +
+      (eval_role == "test" || eval_role == "shifted" ? " — reporting only)" : ")");
+  EvaluationTable(md, eval_title, report["test_evaluation"]);
+  EvaluationTable(md, "In-sample (train suite, role: train)", report["train_evaluation"]);
+  FittedParametersTable(md, report["fits"]);
+  if (report.contains("log_stat_fit")) LogStatSection(md, report["log_stat_fit"]);
+  if (report.contains("forest_fit")) ForestSection(md, report["forest_fit"]);
+  if (report.contains("table3")) Table3Section(md, report["table3"]);
   return md.str();
 }
 
