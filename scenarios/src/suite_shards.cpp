@@ -319,21 +319,16 @@ std::map<std::string, std::string> MissingShardNotes(const std::vector<FolderInd
   return note;
 }
 
-}  // namespace
-
-bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool partial,
-                    json* summary, std::string* error, int* exit_code) {
-  *exit_code = 2;
-  if (dirs.empty()) {
-    *error = "summarize: give at least one output folder of `thermo suite`";
-    return false;
-  }
-  std::vector<FolderIndex> folders(dirs.size());
+// The folders' indexes (LoadFolder) into *folders; false with *error when one
+// cannot be read or is of another suite or options than the first.
+bool LoadFolders(const std::vector<fs::path>& dirs, std::vector<FolderIndex>* folders,
+                 std::string* error) {
+  folders->resize(dirs.size());
   for (std::size_t d = 0; d < dirs.size(); ++d) {
-    if (!LoadFolder(dirs[d], &folders[d], error)) return false;
-    if (d > 0 && folders[d].digest != folders[0].digest) {
-      const json& a = folders[0].suite;
-      const json& b = folders[d].suite;
+    if (!LoadFolder(dirs[d], &(*folders)[d], error)) return false;
+    if (d > 0 && (*folders)[d].digest != (*folders)[0].digest) {
+      const json& a = (*folders)[0].suite;
+      const json& b = (*folders)[d].suite;
       std::string what = "room list";
       for (const char* key : {"suite", "variant", "label_model", "role", "suite_file"})
         if (a.value(key, json()) != b.value(key, json())) what = key;
@@ -343,6 +338,98 @@ bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool
       return false;
     }
   }
+  return true;
+}
+
+// Room `name`'s record from the first folder that has one: *record and
+// *from (null when no folder has one). False with *error when a record in
+// any folder is of another variant or input hash.
+bool FindRoomRecord(const std::vector<FolderIndex>& folders, const std::string& name,
+                    const std::string& variant, const std::string& input_hash,
+                    const FolderIndex** from, json* record, std::string* error) {
+  *from = nullptr;
+  for (const FolderIndex& folder : folders) {
+    const fs::path file = folder.dir / "rooms" / (name + ".json");
+    std::error_code ec;
+    if (!fs::exists(file, ec)) continue;
+    json j;
+    if (!ReadJsonFile(file, &j, error)) return false;
+    if (j.value("variant", "") != variant) {
+      *error = file.string() + ": record of variant '" + j.value("variant", "?") + "', but " +
+               (folder.dir / "suite.json").string() + " is of variant '" + variant +
+               "'; give each variant its own --out";
+      return false;
+    }
+    if (j.value("input_hash", "") != input_hash) {
+      *error = file.string() + ": its input hash differs from the one " +
+               (folder.dir / "suite.json").string() +
+               " lists for the room (another scenario, seed or options); rerun the suite "
+               "into this folder to recompute it";
+      return false;
+    }
+    if (*from) continue;  // the same room in two folders: equal inputs, the first is used
+    *from = &folder;
+    *record = std::move(j);
+  }
+  return true;
+}
+
+// Appends room `name` of `folder` to *input: its effective scenario, and its
+// score and statistics from `record` (with_record; counted in *records) or,
+// without one, its failure from the folder's shard manifests. False with
+// *error naming the file that cannot be read.
+bool AppendRoom(const FolderIndex& folder, const std::string& name, bool with_record,
+                const json& record, SuiteSummaryInput* input, std::size_t* records,
+                std::string* error) {
+  sim::RoomSpec spec;
+  if (!LoadScenario(folder.dir / "scenarios" / (name + ".yaml"), &spec, error)) return false;
+  RoomScore score;
+  std::vector<WindowStats> stats;
+  if (with_record) {
+    const fs::path file = folder.dir / "rooms" / (name + ".json");
+    if (!RoomScoreFromRecord(record, &score, error) ||
+        !WindowStatsFromJson(record.value("window_stats", json::array()), &stats, error)) {
+      *error = file.string() + ": " + *error;
+      return false;
+    }
+    ++*records;
+  } else {
+    const json& f = folder.failed.at(name);
+    score.room = name;
+    score.failed_stage = f.value("stage", "simulation");
+    score.failure = f.value("failure", "");
+  }
+  input->total_runtime_s += score.runtime_s;
+  input->scores.push_back(std::move(score));
+  input->window_stats.push_back(std::move(stats));
+  input->specs.push_back(std::move(spec));
+  return true;
+}
+
+// "N of M rooms of suite 'S' have no record: ROOM (shard note), ...".
+std::string MissingRoomsText(const std::vector<FolderIndex>& folders,
+                             const std::vector<std::string>& names,
+                             const std::vector<std::uint64_t>& costs,
+                             const std::vector<std::string>& missing, const std::string& suite) {
+  const std::map<std::string, std::string> note = MissingShardNotes(folders, names, costs);
+  std::vector<std::string> named;
+  for (const std::string& name : missing)
+    named.push_back(name + (note.count(name) ? " (" + note.at(name) + ")" : ""));
+  return std::to_string(missing.size()) + " of " + std::to_string(names.size()) +
+         " rooms of suite '" + suite + "' have no record: " + Join(named);
+}
+
+}  // namespace
+
+bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool partial,
+                    json* summary, std::string* error, int* exit_code) {
+  *exit_code = 2;
+  if (dirs.empty()) {
+    *error = "summarize: give at least one output folder of `thermo suite`";
+    return false;
+  }
+  std::vector<FolderIndex> folders;
+  if (!LoadFolders(dirs, &folders, error)) return false;
   const json& suite = folders[0].suite;
   const std::string variant = suite.value("variant", "");
 
@@ -370,29 +457,7 @@ bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool
   for (const std::string& name : names) {
     const FolderIndex* from = nullptr;
     json record;
-    for (const FolderIndex& folder : folders) {
-      const fs::path file = folder.dir / "rooms" / (name + ".json");
-      std::error_code ec;
-      if (!fs::exists(file, ec)) continue;
-      json j;
-      if (!ReadJsonFile(file, &j, error)) return false;
-      if (j.value("variant", "") != variant) {
-        *error = file.string() + ": record of variant '" + j.value("variant", "?") + "', but " +
-                 (folder.dir / "suite.json").string() + " is of variant '" + variant +
-                 "'; give each variant its own --out";
-        return false;
-      }
-      if (j.value("input_hash", "") != hash_of[name]) {
-        *error = file.string() + ": its input hash differs from the one " +
-                 (folder.dir / "suite.json").string() +
-                 " lists for the room (another scenario, seed or options); rerun the suite "
-                 "into this folder to recompute it";
-        return false;
-      }
-      if (from) continue;  // the same room in two folders: equal inputs, the first is used
-      from = &folder;
-      record = std::move(j);
-    }
+    if (!FindRoomRecord(folders, name, variant, hash_of[name], &from, &record, error)) return false;
     const FolderIndex* failed_in = nullptr;
     if (!from) {
       for (const FolderIndex& folder : folders)
@@ -402,29 +467,10 @@ bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool
         continue;
       }
     }
-    const FolderIndex& folder = from ? *from : *failed_in;
-    sim::RoomSpec spec;
-    if (!LoadScenario(folder.dir / "scenarios" / (name + ".yaml"), &spec, error)) return false;
-    RoomScore score;
-    std::vector<WindowStats> stats;
-    if (from) {
-      const fs::path file = folder.dir / "rooms" / (name + ".json");
-      if (!RoomScoreFromRecord(record, &score, error) ||
-          !WindowStatsFromJson(record.value("window_stats", json::array()), &stats, error)) {
-        *error = file.string() + ": " + *error;
-        return false;
-      }
-      ++records;
-    } else {
-      const json& f = folder.failed.at(name);
-      score.room = name;
-      score.failed_stage = f.value("stage", "simulation");
-      score.failure = f.value("failure", "");
+    if (!AppendRoom(from ? *from : *failed_in, name, from != nullptr, record, &input, &records,
+                    error)) {
+      return false;
     }
-    input.total_runtime_s += score.runtime_s;
-    input.scores.push_back(std::move(score));
-    input.window_stats.push_back(std::move(stats));
-    input.specs.push_back(std::move(spec));
   }
   if (records == 0) {
     std::string where;
@@ -434,13 +480,7 @@ bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool
     return false;
   }
   if (!missing.empty()) {
-    const std::map<std::string, std::string> note = MissingShardNotes(folders, names, costs);
-    std::vector<std::string> named;
-    for (const std::string& name : missing)
-      named.push_back(name + (note.count(name) ? " (" + note.at(name) + ")" : ""));
-    const std::string text = std::to_string(missing.size()) + " of " +
-                             std::to_string(names.size()) + " rooms of suite '" + input.suite +
-                             "' have no record: " + Join(named);
+    const std::string text = MissingRoomsText(folders, names, costs, missing, input.suite);
     if (!partial) {
       *error = text +
                "; run (or rerun) their shards into the folder, or pass --partial to summarize "
