@@ -187,6 +187,137 @@ double WallPlaneIoU(const std::array<Eigen::Vector3d, 4>& detected_corners_data,
   return uni > 0 && std::isfinite(uni) ? inter / uni : 0.0;
 }
 
+namespace {
+
+// A true and a detected window with their wall-plane IoU.
+struct WindowPair {
+  double iou;
+  int t, d;
+};
+
+// Every true/detected pair with IoU >= kMatchIoU, best IoU first (ties by
+// true, then detected index).
+std::vector<WindowPair> MatchCandidates(const core::PipelineResult& result,
+                                        const GroundTruth& truth) {
+  std::vector<WindowPair> pairs;
+  for (int t = 0; t < static_cast<int>(truth.windows.size()); ++t) {
+    const TruthWindow& tw = truth.windows[t];
+    const TruthWall& wall = truth.walls[std::clamp(tw.wall, 0, 3)];
+    for (int d = 0; d < static_cast<int>(result.windows.size()); ++d) {
+      const double iou = WallPlaneIoU(result.windows[d].corners_data, tw, wall);
+      if (iou >= kMatchIoU) pairs.push_back({iou, t, d});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const WindowPair& a, const WindowPair& b) {
+    if (a.iou != b.iou) return a.iou > b.iou;
+    if (a.t != b.t) return a.t < b.t;
+    return a.d < b.d;
+  });
+  return pairs;
+}
+
+// One outcome per true window with its truth, and the points observed on
+// each when the mapping has positions (else detail observability_error says
+// why not).
+void InitOutcomes(const GroundTruth& truth, const MappingTruth& mapping, RoomScore* score) {
+  score->window_outcomes.resize(truth.windows.size());
+  for (std::size_t t = 0; t < truth.windows.size(); ++t) {
+    score->window_outcomes[t].id = truth.windows[t].id;
+    score->window_outcomes[t].state = truth.windows[t].state;
+    score->window_outcomes[t].glazing_u = truth.windows[t].glazing_u;
+    score->window_outcomes[t].opening = truth.windows[t].opening;
+    score->window_outcomes[t].leak_severity = truth.windows[t].leak_severity;
+  }
+  if (!mapping.points_data.empty()) {
+    if (mapping.points_data.size() == mapping.mapped_c.size())
+      CountObservedPoints(truth, mapping, &score->window_outcomes);
+    else
+      score->detail["observability_error"] =
+          "mapped positions and temperatures differ in length (" +
+          std::to_string(mapping.points_data.size()) + " vs " +
+          std::to_string(mapping.mapped_c.size()) + "); window observability not scored";
+  }
+}
+
+// Records the match of `dw` (pair p) in *outcome and its label's counts in
+// *score.
+void ScoreMatch(const WindowPair& p, const core::DetectedWindow& dw, WindowOutcome* outcome,
+                RoomScore* score) {
+  outcome->detected = p.d;
+  outcome->iou = p.iou;
+  outcome->predicted = dw.label;
+  const int true_label = TrueLabelIndex(outcome->state);
+  const int predicted = std::clamp(static_cast<int>(dw.label), 0, 2);
+  const double posterior = dw.posterior[true_label];
+  outcome->log_loss =
+      -std::log(std::max(std::isfinite(posterior) ? posterior : 0.0, kMinPosterior));
+  outcome->labelled = dw.labeled;
+  for (int l = 0; l < 3; ++l) {
+    const double p_l = dw.posterior[l];
+    outcome->posterior[static_cast<std::size_t>(l)] = std::isfinite(p_l) ? p_l : 0.0;
+  }
+  outcome->confidence = outcome->posterior[static_cast<std::size_t>(predicted)];
+  ++score->matched_windows;
+  score->sum_iou += p.iou;
+  // A window labeling had no evidence for is no prediction: kept out of the
+  // confusion matrix, an error in the accuracy (scenarios/README.md).
+  if (dw.labeled) {
+    ++score->confusion[true_label][predicted];
+  } else {
+    ++score->unlabelled[true_label];
+  }
+  score->sum_log_loss += outcome->log_loss;
+}
+
+// The mapping's figures: median absolute error off and on depth edges and
+// on windows, and the occlusion error rate; detail mapping_error says what
+// could not be scored.
+void ScoreMapping(const MappingTruth& mapping, RoomScore* score) {
+  if (mapping.mapped_c.size() != mapping.true_c.size()) {
+    score->detail["mapping_error"] = "mapped and true temperature arrays differ in length (" +
+                                     std::to_string(mapping.mapped_c.size()) + " vs " +
+                                     std::to_string(mapping.true_c.size()) + ")";
+    return;
+  }
+  std::vector<double> errors;
+  errors.reserve(mapping.mapped_c.size());
+  const bool edges = mapping.near_depth_edge.size() == mapping.mapped_c.size();
+  const bool occlusion = mapping.occluded.size() == mapping.mapped_c.size();
+  const bool window_flags = mapping.on_window.size() == mapping.mapped_c.size();
+  std::vector<double> window_errors;
+  if (!mapping.on_window.empty() && !window_flags)
+    score->detail["mapping_error"] = "on_window flags differ in length; window error not scored";
+  if (!mapping.near_depth_edge.empty() && !edges)
+    score->detail["mapping_error"] = "near_depth_edge flags differ in length; not used";
+  if (!mapping.occluded.empty() && !occlusion)
+    score->detail["mapping_error"] = "occlusion flags differ in length; not scored";
+  for (std::size_t i = 0; i < mapping.mapped_c.size(); ++i) {
+    const float m = mapping.mapped_c[i], t = mapping.true_c[i];
+    if (std::isfinite(m) && occlusion) {
+      ++score->mapping_coloured_points;
+      score->mapping_occluded_points += mapping.occluded[i] ? 1 : 0;
+    }
+    if (!std::isfinite(m) || !std::isfinite(t)) continue;
+    if (window_flags && mapping.on_window[i])
+      window_errors.push_back(std::abs(static_cast<double>(m) - t));
+    if (edges && mapping.near_depth_edge[i]) {
+      ++score->mapping_edge_points;
+      continue;
+    }
+    errors.push_back(std::abs(static_cast<double>(m) - t));
+  }
+  score->mapping_points = errors.size();
+  score->mapping_median_abs_error_k = Median(std::move(errors));
+  score->mapping_window_points = window_errors.size();
+  score->mapping_window_median_abs_error_k = Median(std::move(window_errors));
+  score->mapping_occlusion_scored = occlusion;
+  score->mapping_occlusion_error_rate =
+      Ratio(static_cast<double>(score->mapping_occluded_points),
+            static_cast<double>(score->mapping_coloured_points), 0.0);
+}
+
+}  // namespace
+
 RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
                     const GroundTruth& truth, const MappingTruth& mapping) {
   RoomScore score;
@@ -202,115 +333,17 @@ RoomScore ScoreRoom(const std::string& room, const core::PipelineResult& result,
   // Windows: every pair's IoU, then greedy one-to-one by best IoU (ties by index).
   score.true_windows = static_cast<int>(truth.windows.size());
   score.detected_windows = static_cast<int>(result.windows.size());
-  struct Pair {
-    double iou;
-    int t, d;
-  };
-  std::vector<Pair> pairs;
-  for (int t = 0; t < score.true_windows; ++t) {
-    const TruthWindow& tw = truth.windows[t];
-    const TruthWall& wall = truth.walls[std::clamp(tw.wall, 0, 3)];
-    for (int d = 0; d < score.detected_windows; ++d) {
-      const double iou = WallPlaneIoU(result.windows[d].corners_data, tw, wall);
-      if (iou >= kMatchIoU) pairs.push_back({iou, t, d});
-    }
-  }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-    if (a.iou != b.iou) return a.iou > b.iou;
-    if (a.t != b.t) return a.t < b.t;
-    return a.d < b.d;
-  });
-  score.window_outcomes.resize(truth.windows.size());
-  for (std::size_t t = 0; t < truth.windows.size(); ++t) {
-    score.window_outcomes[t].id = truth.windows[t].id;
-    score.window_outcomes[t].state = truth.windows[t].state;
-    score.window_outcomes[t].glazing_u = truth.windows[t].glazing_u;
-    score.window_outcomes[t].opening = truth.windows[t].opening;
-    score.window_outcomes[t].leak_severity = truth.windows[t].leak_severity;
-  }
-  if (!mapping.points_data.empty()) {
-    if (mapping.points_data.size() == mapping.mapped_c.size())
-      CountObservedPoints(truth, mapping, &score.window_outcomes);
-    else
-      score.detail["observability_error"] = "mapped positions and temperatures differ in length (" +
-                                            std::to_string(mapping.points_data.size()) + " vs " +
-                                            std::to_string(mapping.mapped_c.size()) +
-                                            "); window observability not scored";
-  }
+  const std::vector<WindowPair> pairs = MatchCandidates(result, truth);
+  InitOutcomes(truth, mapping, &score);
   std::vector<bool> detected_used(result.windows.size(), false);
-  for (const Pair& p : pairs) {
+  for (const WindowPair& p : pairs) {
     WindowOutcome& outcome = score.window_outcomes[p.t];
     if (outcome.detected >= 0 || detected_used[p.d]) continue;
     detected_used[p.d] = true;
-    outcome.detected = p.d;
-    outcome.iou = p.iou;
-    const core::DetectedWindow& dw = result.windows[p.d];
-    outcome.predicted = dw.label;
-    const int true_label = TrueLabelIndex(outcome.state);
-    const int predicted = std::clamp(static_cast<int>(dw.label), 0, 2);
-    const double posterior = dw.posterior[true_label];
-    outcome.log_loss =
-        -std::log(std::max(std::isfinite(posterior) ? posterior : 0.0, kMinPosterior));
-    outcome.labelled = dw.labeled;
-    for (int l = 0; l < 3; ++l) {
-      const double p_l = dw.posterior[l];
-      outcome.posterior[static_cast<std::size_t>(l)] = std::isfinite(p_l) ? p_l : 0.0;
-    }
-    outcome.confidence = outcome.posterior[static_cast<std::size_t>(predicted)];
-    ++score.matched_windows;
-    score.sum_iou += p.iou;
-    // A window labeling had no evidence for is no prediction: kept out of the
-    // confusion matrix, an error in the accuracy (scenarios/README.md).
-    if (dw.labeled) {
-      ++score.confusion[true_label][predicted];
-    } else {
-      ++score.unlabelled[true_label];
-    }
-    score.sum_log_loss += outcome.log_loss;
+    ScoreMatch(p, result.windows[p.d], &outcome, &score);
   }
 
-  // Mapping.
-  if (mapping.mapped_c.size() != mapping.true_c.size()) {
-    score.detail["mapping_error"] = "mapped and true temperature arrays differ in length (" +
-                                    std::to_string(mapping.mapped_c.size()) + " vs " +
-                                    std::to_string(mapping.true_c.size()) + ")";
-  } else {
-    std::vector<double> errors;
-    errors.reserve(mapping.mapped_c.size());
-    const bool edges = mapping.near_depth_edge.size() == mapping.mapped_c.size();
-    const bool occlusion = mapping.occluded.size() == mapping.mapped_c.size();
-    const bool window_flags = mapping.on_window.size() == mapping.mapped_c.size();
-    std::vector<double> window_errors;
-    if (!mapping.on_window.empty() && !window_flags)
-      score.detail["mapping_error"] = "on_window flags differ in length; window error not scored";
-    if (!mapping.near_depth_edge.empty() && !edges)
-      score.detail["mapping_error"] = "near_depth_edge flags differ in length; not used";
-    if (!mapping.occluded.empty() && !occlusion)
-      score.detail["mapping_error"] = "occlusion flags differ in length; not scored";
-    for (std::size_t i = 0; i < mapping.mapped_c.size(); ++i) {
-      const float m = mapping.mapped_c[i], t = mapping.true_c[i];
-      if (std::isfinite(m) && occlusion) {
-        ++score.mapping_coloured_points;
-        score.mapping_occluded_points += mapping.occluded[i] ? 1 : 0;
-      }
-      if (!std::isfinite(m) || !std::isfinite(t)) continue;
-      if (window_flags && mapping.on_window[i])
-        window_errors.push_back(std::abs(static_cast<double>(m) - t));
-      if (edges && mapping.near_depth_edge[i]) {
-        ++score.mapping_edge_points;
-        continue;
-      }
-      errors.push_back(std::abs(static_cast<double>(m) - t));
-    }
-    score.mapping_points = errors.size();
-    score.mapping_median_abs_error_k = Median(std::move(errors));
-    score.mapping_window_points = window_errors.size();
-    score.mapping_window_median_abs_error_k = Median(std::move(window_errors));
-    score.mapping_occlusion_scored = occlusion;
-    score.mapping_occlusion_error_rate =
-        Ratio(static_cast<double>(score.mapping_occluded_points),
-              static_cast<double>(score.mapping_coloured_points), 0.0);
-  }
+  ScoreMapping(mapping, &score);
   nlohmann::json timings = nlohmann::json::object();
   for (const core::StageTiming& timing : result.timings) {
     score.runtime_s += timing.seconds;
@@ -642,10 +675,8 @@ nlohmann::json ByConditionJson(const ConditionTallies& conditions) {
   return by_condition;
 }
 
-}  // namespace
-
-nlohmann::json Summarize(const std::string& suite, const std::string& variant,
-                         const std::vector<RoomScore>& rooms, double total_runtime_s) {
+// Everything Summarize accumulates over a suite's rooms.
+struct SuiteTallies {
   Tally all;
   std::vector<double> mapping_medians, window_medians;
   std::size_t coloured = 0, occluded = 0, edge_points = 0;
@@ -658,67 +689,77 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
   std::vector<double> confidences;  // matched, labelled windows
   std::vector<bool> correct_labels;
   ConditionTallies conditions;
-  for (const RoomScore& s : rooms) {
-    all.Add(s);
-    observable.Add(s);
-    if (s.mapping_points > 0) mapping_medians.push_back(s.mapping_median_abs_error_k);
-    if (s.mapping_window_points > 0) window_medians.push_back(s.mapping_window_median_abs_error_k);
-    edge_points += s.mapping_edge_points;
-    if (s.mapping_occlusion_scored) {
-      ++occlusion_rooms;
-      coloured += s.mapping_coloured_points;
-      occluded += s.mapping_occluded_points;
-      max_room_occlusion = std::max(max_room_occlusion, s.mapping_occlusion_error_rate);
+};
+
+// Adds a room's true windows to the calibration, per-condition and
+// per-state tallies.
+void TallyWindows(const RoomScore& s, SuiteTallies* tallies) {
+  const std::string room_dt =
+      ConditionBin(std::abs(s.delta_t_k), kDeltaTEdges.data(), kDeltaTEdges.size());
+  const std::string room_season = SeasonName(s.delta_t_k);
+  const std::string room_wall =
+      ConditionBin(s.wall_thickness_m, kWallThicknessEdges.data(), kWallThicknessEdges.size());
+  for (const WindowOutcome& o : s.window_outcomes) {
+    const bool right =
+        o.detected >= 0 && o.labelled && static_cast<int>(o.predicted) == TrueLabelIndex(o.state);
+    if (o.detected >= 0 && o.labelled) {
+      tallies->confidences.push_back(o.confidence);
+      tallies->correct_labels.push_back(right);
     }
-    if (!s.failed_stage.empty()) {
-      failures.push_back({{"room", s.room}, {"stage", s.failed_stage}, {"failure", s.failure}});
-    }
-    for (const std::string& f : s.features) by_feature[f].Add(s);
-    const std::string room_dt =
-        ConditionBin(std::abs(s.delta_t_k), kDeltaTEdges.data(), kDeltaTEdges.size());
-    const std::string room_season = SeasonName(s.delta_t_k);
-    const std::string room_wall =
-        ConditionBin(s.wall_thickness_m, kWallThicknessEdges.data(), kWallThicknessEdges.size());
-    for (const WindowOutcome& o : s.window_outcomes) {
-      const bool right =
-          o.detected >= 0 && o.labelled && static_cast<int>(o.predicted) == TrueLabelIndex(o.state);
-      if (o.detected >= 0 && o.labelled) {
-        confidences.push_back(o.confidence);
-        correct_labels.push_back(right);
-      }
-      auto add = [&](const std::string& axis, const std::string& bin) {
-        ConditionTally& c = conditions[axis][bin];
-        ++c.windows;
-        c.matched += o.detected >= 0 ? 1 : 0;
-        c.correct += right ? 1 : 0;
-      };
-      add("glazing_u", o.glazing_u > 0
-                           ? ConditionBin(o.glazing_u, kGlazingUEdges.data(), kGlazingUEdges.size())
-                           : "unknown");
-      add("delta_t", room_dt);
-      add("season", room_season);
-      add("state", sim::ToString(o.state));
-      add("wall_thickness", room_wall);
-      if (o.state == sim::WindowState::kDamaged)
-        add("leak_severity",
-            ConditionBin(o.leak_severity, kLeakSeverityEdges.data(), kLeakSeverityEdges.size()));
-      if (o.state == sim::WindowState::kOpen || o.state == sim::WindowState::kTilted)
-        add("opening", ConditionBin(o.opening, kOpeningEdges.data(), kOpeningEdges.size()));
-      StateTally& st = by_state[static_cast<int>(o.state) & 3];
-      ++st.windows;
-      if (o.detected >= 0) {
-        ++st.detected;
-        st.sum_iou += o.iou;
-        st.correct +=
-            o.labelled && static_cast<int>(o.predicted) == TrueLabelIndex(o.state) ? 1 : 0;
-      }
+    auto add = [&](const std::string& axis, const std::string& bin) {
+      ConditionTally& c = tallies->conditions[axis][bin];
+      ++c.windows;
+      c.matched += o.detected >= 0 ? 1 : 0;
+      c.correct += right ? 1 : 0;
+    };
+    add("glazing_u", o.glazing_u > 0
+                         ? ConditionBin(o.glazing_u, kGlazingUEdges.data(), kGlazingUEdges.size())
+                         : "unknown");
+    add("delta_t", room_dt);
+    add("season", room_season);
+    add("state", sim::ToString(o.state));
+    add("wall_thickness", room_wall);
+    if (o.state == sim::WindowState::kDamaged)
+      add("leak_severity",
+          ConditionBin(o.leak_severity, kLeakSeverityEdges.data(), kLeakSeverityEdges.size()));
+    if (o.state == sim::WindowState::kOpen || o.state == sim::WindowState::kTilted)
+      add("opening", ConditionBin(o.opening, kOpeningEdges.data(), kOpeningEdges.size()));
+    StateTally& st = tallies->by_state[static_cast<int>(o.state) & 3];
+    ++st.windows;
+    if (o.detected >= 0) {
+      ++st.detected;
+      st.sum_iou += o.iou;
+      st.correct += o.labelled && static_cast<int>(o.predicted) == TrueLabelIndex(o.state) ? 1 : 0;
     }
   }
-  nlohmann::json j;
-  j["suite"] = suite;
-  j["rooms"] = static_cast<int>(rooms.size());
-  j["variant"] = variant;
-  j["walls"] = {
+}
+
+// Adds one room to every tally.
+void TallyRoom(const RoomScore& s, SuiteTallies* tallies) {
+  tallies->all.Add(s);
+  tallies->observable.Add(s);
+  if (s.mapping_points > 0) tallies->mapping_medians.push_back(s.mapping_median_abs_error_k);
+  if (s.mapping_window_points > 0)
+    tallies->window_medians.push_back(s.mapping_window_median_abs_error_k);
+  tallies->edge_points += s.mapping_edge_points;
+  if (s.mapping_occlusion_scored) {
+    ++tallies->occlusion_rooms;
+    tallies->coloured += s.mapping_coloured_points;
+    tallies->occluded += s.mapping_occluded_points;
+    tallies->max_room_occlusion =
+        std::max(tallies->max_room_occlusion, s.mapping_occlusion_error_rate);
+  }
+  if (!s.failed_stage.empty()) {
+    tallies->failures.push_back(
+        {{"room", s.room}, {"stage", s.failed_stage}, {"failure", s.failure}});
+  }
+  for (const std::string& f : s.features) tallies->by_feature[f].Add(s);
+  TallyWindows(s, tallies);
+}
+
+// summary.json `walls`.
+nlohmann::json WallsJson(const Tally& all) {
+  return {
       {"success_rate", Ratio(all.walls_success, all.rooms, 0.0)},
       {"success_rate_ci95", IntervalJson(all.walls_success, all.rooms)},
       {"mean_offset_error_m", Ratio(all.sum_offset, all.walls_detected, 0.0)},
@@ -727,40 +768,63 @@ nlohmann::json Summarize(const std::string& suite, const std::string& variant,
       {"rooms_detected", all.walls_detected},
       {"inferred_walls", all.inferred_walls},
       {"mean_inferred_offset_error_m", Ratio(all.sum_inferred_offset, all.inferred_walls, 0.0)}};
-  j["windows"] = {{"precision", all.Precision()},
-                  {"precision_ci95", IntervalJson(all.matched, all.detected)},
-                  {"recall", all.Recall()},
-                  {"recall_ci95", IntervalJson(all.matched, all.true_windows)},
-                  {"f1", F1(all.Precision(), all.Recall())},
-                  {"mean_iou", Ratio(all.sum_iou, all.matched, 0.0)},
-                  {"true", all.true_windows},
-                  {"detected", all.detected},
-                  {"matched", all.matched},
-                  {"observable",
-                   observable.known ? nlohmann::json(observable.windows) : nlohmann::json(nullptr)},
-                  {"matched_observable",
-                   observable.known ? nlohmann::json(observable.matched) : nlohmann::json(nullptr)},
-                  {"recall_observable", observable.RecallJson()}};
-  j["labels"] = LabelsJson(all, confidences, correct_labels);
-  j["mapping"] = {
-      {"median_abs_error_k", Median(mapping_medians)},
-      {"rooms", static_cast<int>(mapping_medians.size())},
-      {"edge_points", edge_points},
-      {"occlusion_error_rate",
-       occlusion_rooms
-           ? nlohmann::json(coloured ? static_cast<double>(occluded) / static_cast<double>(coloured)
-                                     : 0.0)
-           : nlohmann::json(nullptr)},
-      {"max_room_occlusion_error_rate", max_room_occlusion},
-      {"occlusion_rooms", occlusion_rooms},
-      {"window_median_abs_error_k",
-       window_medians.empty() ? nlohmann::json(nullptr) : nlohmann::json(Median(window_medians))},
-      {"window_rooms", static_cast<int>(window_medians.size())}};
+}
+
+// summary.json `windows`.
+nlohmann::json WindowsJson(const Tally& all, const ObservableTally& observable) {
+  return {{"precision", all.Precision()},
+          {"precision_ci95", IntervalJson(all.matched, all.detected)},
+          {"recall", all.Recall()},
+          {"recall_ci95", IntervalJson(all.matched, all.true_windows)},
+          {"f1", F1(all.Precision(), all.Recall())},
+          {"mean_iou", Ratio(all.sum_iou, all.matched, 0.0)},
+          {"true", all.true_windows},
+          {"detected", all.detected},
+          {"matched", all.matched},
+          {"observable",
+           observable.known ? nlohmann::json(observable.windows) : nlohmann::json(nullptr)},
+          {"matched_observable",
+           observable.known ? nlohmann::json(observable.matched) : nlohmann::json(nullptr)},
+          {"recall_observable", observable.RecallJson()}};
+}
+
+// summary.json `mapping`.
+nlohmann::json MappingJson(const SuiteTallies& t) {
+  return {{"median_abs_error_k", Median(t.mapping_medians)},
+          {"rooms", static_cast<int>(t.mapping_medians.size())},
+          {"edge_points", t.edge_points},
+          {"occlusion_error_rate",
+           t.occlusion_rooms ? nlohmann::json(t.coloured ? static_cast<double>(t.occluded) /
+                                                               static_cast<double>(t.coloured)
+                                                         : 0.0)
+                             : nlohmann::json(nullptr)},
+          {"max_room_occlusion_error_rate", t.max_room_occlusion},
+          {"occlusion_rooms", t.occlusion_rooms},
+          {"window_median_abs_error_k", t.window_medians.empty()
+                                            ? nlohmann::json(nullptr)
+                                            : nlohmann::json(Median(t.window_medians))},
+          {"window_rooms", static_cast<int>(t.window_medians.size())}};
+}
+
+}  // namespace
+
+nlohmann::json Summarize(const std::string& suite, const std::string& variant,
+                         const std::vector<RoomScore>& rooms, double total_runtime_s) {
+  SuiteTallies tallies;
+  for (const RoomScore& s : rooms) TallyRoom(s, &tallies);
+  nlohmann::json j;
+  j["suite"] = suite;
+  j["rooms"] = static_cast<int>(rooms.size());
+  j["variant"] = variant;
+  j["walls"] = WallsJson(tallies.all);
+  j["windows"] = WindowsJson(tallies.all, tallies.observable);
+  j["labels"] = LabelsJson(tallies.all, tallies.confidences, tallies.correct_labels);
+  j["mapping"] = MappingJson(tallies);
   j["runtime_s"] = {{"total", total_runtime_s}};
-  j["failures"] = failures;
-  j["by_state"] = ByStateJson(by_state);
-  j["by_feature"] = ByFeatureJson(by_feature);
-  j["by_condition"] = ByConditionJson(conditions);
+  j["failures"] = tallies.failures;
+  j["by_state"] = ByStateJson(tallies.by_state);
+  j["by_feature"] = ByFeatureJson(tallies.by_feature);
+  j["by_condition"] = ByConditionJson(tallies.conditions);
   return j;
 }
 
