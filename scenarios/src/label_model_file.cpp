@@ -265,16 +265,11 @@ std::string LabelModelToJson(const core::LogStatModel& model) {
   return j.dump(2) + "\n";
 }
 
-bool LabelModelFromJson(const std::string& text, const std::string& source,
-                        core::LogStatModel* model, std::string* error) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    *error = source + ": not valid JSON: " + e.what();
-    return false;
-  }
-  Reader r(source, error);
+namespace {
+
+// Whether j is an object of schema kLabelModelSchema with exactly the
+// model's fields (forest optional); else false after r.Fail.
+bool CheckModelFields(Reader& r, json& j) {
   if (!j.is_object())
     return r.Fail("", "must be a JSON object (schema " + std::string(kLabelModelSchema) + ")");
   if (!j.contains("schema") || !j["schema"].is_string() ||
@@ -299,20 +294,17 @@ bool LabelModelFromJson(const std::string& text, const std::string& source,
                                    "open_second_weight",
                                    "open_second"};
   if (j.is_object() && j.contains("forest")) keys.push_back("forest");  // optional
-  if (!r.Keys(j, "", keys)) return false;
-  core::LogStatModel m;
-  if (j.contains("forest") && !ForestFromJson(r, j["forest"], &m.forest)) return false;
-  if (!j["provenance"].is_string() || j["provenance"].get<std::string>().empty()) {
-    return r.Fail("/provenance", "must be a non-empty string saying how the model was obtained");
-  }
-  m.provenance = j["provenance"].get<std::string>();
-  std::vector<std::string> label_names;
-  for (int label = 0; label < core::kNumLabels; ++label) label_names.push_back(LabelName(label));
+  return r.Keys(j, "", keys);
+}
+
+// /labels: each label's var_mean, var_width, ratio_mean and ratio_width.
+bool LabelParamsFromJson(Reader& r, json& j, const std::vector<std::string>& label_names,
+                         core::LogStatModel* m) {
   if (!r.Keys(j["labels"], "/labels", label_names)) return false;
   for (int label = 0; label < core::kNumLabels; ++label) {
     const std::string path = std::string("/labels/") + LabelName(label);
     const json& l = j["labels"][LabelName(label)];
-    core::LogStatParams& p = m.labels[label];
+    core::LogStatParams& p = m->labels[label];
     if (!r.Keys(l, path, {"var_mean", "var_width", "ratio_mean", "ratio_width"}) ||
         !r.Number(l["var_mean"], path + "/var_mean", false, &p.var_mean) ||
         !r.Number(l["var_width"], path + "/var_width", true, &p.var_width) ||
@@ -321,21 +313,32 @@ bool LabelModelFromJson(const std::string& text, const std::string& source,
       return false;
     }
   }
-  if (!r.Number(j["box_width_k"], "/box_width_k", true, &m.box_width) ||
-      !r.Number(j["variance_floor_k2"], "/variance_floor_k2", true, &m.variance_floor_k2) ||
-      !r.Number(j["roughness_floor_k"], "/roughness_floor_k", true, &m.roughness_floor_k) ||
-      !r.Number(j["tail_dof"], "/tail_dof", true, &m.tail_dof) ||
+  return true;
+}
+
+// Δ, the floors, ν, τ and use_context (ν > 1 with context).
+bool ScalarsFromJson(Reader& r, json& j, core::LogStatModel* m) {
+  if (!r.Number(j["box_width_k"], "/box_width_k", true, &m->box_width) ||
+      !r.Number(j["variance_floor_k2"], "/variance_floor_k2", true, &m->variance_floor_k2) ||
+      !r.Number(j["roughness_floor_k"], "/roughness_floor_k", true, &m->roughness_floor_k) ||
+      !r.Number(j["tail_dof"], "/tail_dof", true, &m->tail_dof) ||
       !r.Number(j["posterior_temperature"], "/posterior_temperature", true,
-                &m.posterior_temperature) ||
-      !r.Bool(j["use_context"], "/use_context", &m.use_context)) {
+                &m->posterior_temperature) ||
+      !r.Bool(j["use_context"], "/use_context", &m->use_context)) {
     return false;
   }
-  if (m.use_context && !(m.tail_dof > 1.0)) {
+  if (m->use_context && !(m->tail_dof > 1.0)) {
     return r.Fail("/tail_dof",
                   "must be > 1 with use_context (the context factors' Z is finite "
                   "only for ν > 1; got " +
                       Reader::Shown(j["tail_dof"]) + ")");
   }
+  return true;
+}
+
+// /context_features (this build's features in order) and /context_used
+// into the model's context mask.
+bool ContextFeaturesFromJson(Reader& r, json& j, core::LogStatModel* m) {
   const json& features = j["context_features"];
   if (!r.Array(features, "/context_features", core::kNumContextFeatures,
                "feature names (this build's: " + FeatureList() + ")")) {
@@ -354,40 +357,75 @@ bool LabelModelFromJson(const std::string& text, const std::string& source,
   if (!used.is_array()) {
     return r.Fail("/context_used", "must be an array of feature names from /context_features");
   }
-  m.context_mask = 0u;
+  m->context_mask = 0u;
   for (std::size_t i = 0; i < used.size(); ++i) {
     int found = -1;
     for (int k = 0; k < core::kNumContextFeatures; ++k) {
       if (used[i].is_string() && used[i].get<std::string>() == FeatureName(k)) found = k;
     }
-    if (found < 0 || ((m.context_mask >> found) & 1u)) {
+    if (found < 0 || ((m->context_mask >> found) & 1u)) {
       return r.Fail("/context_used/" + std::to_string(i),
                     (found < 0 ? "must be a feature name" : "names a feature twice") +
                         std::string(" (got ") + Reader::Shown(used[i]) +
                         "; allowed: " + FeatureList() + ")");
     }
-    m.context_mask |= 1u << found;
+    m->context_mask |= 1u << found;
   }
+  return true;
+}
+
+// /context per label and the open mixture (false without context; its
+// weight in (0, 1)).
+bool ContextLawsFromJson(Reader& r, json& j, const std::vector<std::string>& label_names,
+                         core::LogStatModel* m) {
   if (!r.Keys(j["context"], "/context", label_names)) return false;
   for (int label = 0; label < core::kNumLabels; ++label) {
     if (!r.ContextArray(j["context"][LabelName(label)], std::string("/context/") + LabelName(label),
-                        &m.context[label])) {
+                        &m->context[label])) {
       return false;
     }
   }
-  if (!r.Bool(j["open_mixture"], "/open_mixture", &m.open_mixture) ||
-      !r.Number(j["open_second_weight"], "/open_second_weight", true, &m.open_second_weight) ||
-      !r.ContextArray(j["open_second"], "/open_second", &m.open_second)) {
+  if (!r.Bool(j["open_mixture"], "/open_mixture", &m->open_mixture) ||
+      !r.Number(j["open_second_weight"], "/open_second_weight", true, &m->open_second_weight) ||
+      !r.ContextArray(j["open_second"], "/open_second", &m->open_second)) {
     return false;
   }
-  if (m.open_mixture && !m.use_context) {
+  if (m->open_mixture && !m->use_context) {
     return r.Fail("/open_mixture",
                   "must be false when use_context is false (the mixture is "
                   "a law of the context features)");
   }
-  if (m.open_mixture && !(m.open_second_weight < 1.0)) {
+  if (m->open_mixture && !(m->open_second_weight < 1.0)) {
     return r.Fail("/open_second_weight", "must be in (0, 1) with open_mixture (got " +
                                              Reader::Shown(j["open_second_weight"]) + ")");
+  }
+  return true;
+}
+
+}  // namespace
+
+bool LabelModelFromJson(const std::string& text, const std::string& source,
+                        core::LogStatModel* model, std::string* error) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    *error = source + ": not valid JSON: " + e.what();
+    return false;
+  }
+  Reader r(source, error);
+  if (!CheckModelFields(r, j)) return false;
+  core::LogStatModel m;
+  if (j.contains("forest") && !ForestFromJson(r, j["forest"], &m.forest)) return false;
+  if (!j["provenance"].is_string() || j["provenance"].get<std::string>().empty()) {
+    return r.Fail("/provenance", "must be a non-empty string saying how the model was obtained");
+  }
+  m.provenance = j["provenance"].get<std::string>();
+  std::vector<std::string> label_names;
+  for (int label = 0; label < core::kNumLabels; ++label) label_names.push_back(LabelName(label));
+  if (!LabelParamsFromJson(r, j, label_names, &m) || !ScalarsFromJson(r, j, &m) ||
+      !ContextFeaturesFromJson(r, j, &m) || !ContextLawsFromJson(r, j, label_names, &m)) {
+    return false;
   }
   // The fields are checked one by one above; the model's own rule set as well.
   std::string why;
