@@ -103,6 +103,135 @@ bool ParseSuiteRole(const std::string& text, SuiteRole* role) {
 
 std::string AllowedSuiteRoles() { return "train, dev, test, shifted, other"; }
 
+namespace {
+
+// The suite's keys, schema, name and role into *out (the name validated as
+// a room name would be); false with *error.
+bool ReadSuiteHeader(internal::Reader& r, YAML::Node& root, internal::MarkTable* marks,
+                     SuiteSpec* out, std::string* error) {
+  if (!r.Keys(root, "", {"schema", "name", "role", "rooms", "generate", "scanner", "camera"}) ||
+      !r.Require(root, "", "schema") || !r.Require(root, "", "name")) {
+    *error = r.error();
+    return false;
+  }
+  std::string schema;
+  if (!r.String(root["schema"], "schema", &schema)) {
+    *error = r.error();
+    return false;
+  }
+  if (schema != "thermo-suite/1") {
+    r.Fail(root["schema"], "schema", "must be 'thermo-suite/1' (got '" + schema + "')");
+    *error = r.error();
+    return false;
+  }
+  if (!r.String(root["name"], "name", &out->name)) {
+    *error = r.error();
+    return false;
+  }
+  std::string role;
+  if (!r.Require(root, "", "role") || !r.String(root["role"], "role", &role)) {
+    *error = r.error();
+    return false;
+  }
+  if (!ParseSuiteRole(role, &out->role)) {
+    r.Fail(root["role"], "role",
+           "must be one of " + AllowedSuiteRoles() + " (got '" + role +
+               "'); train fits, dev selects, test and shifted only report");
+    *error = r.error();
+    return false;
+  }
+  sim::RoomSpec named = ProbeRoom();
+  named.name = out->name;
+  return internal::ValidateRoomAt(named, marks, error);
+}
+
+// `rooms:`, scenario file paths relative to the suite's folder `base`, into
+// out->rooms (resolved); false with *error when one is not a file.
+bool ReadSuiteRoomList(internal::Reader& r, const YAML::Node& rooms,
+                       const std::filesystem::path& base, SuiteSpec* out, std::string* error) {
+  r.Record(rooms, "rooms");
+  if (!rooms.IsSequence()) {
+    r.Fail(rooms, "rooms",
+           "must be a list of scenario file paths relative to the suite (got " +
+               internal::Describe(rooms) + ")");
+    *error = r.error();
+    return false;
+  }
+  for (std::size_t i = 0; i < rooms.size(); ++i) {
+    std::string path;
+    const std::string key = "rooms[" + std::to_string(i) + "]";
+    if (!r.String(rooms[i], key, &path)) {
+      *error = r.error();
+      return false;
+    }
+    const std::filesystem::path resolved = (base / path).lexically_normal();
+    if (!std::filesystem::is_regular_file(resolved)) {
+      r.Fail(rooms[i], key, "no such scenario file: " + resolved.string());
+      *error = r.error();
+      return false;
+    }
+    out->rooms.push_back(resolved);
+  }
+  return true;
+}
+
+// `generate:` (count, seed, ranges checked by ReadRanges and kept as YAML
+// text) into *out; false with *error.
+bool ReadSuiteGenerate(internal::Reader& r, const YAML::Node& gen, SuiteSpec* out,
+                       std::string* error) {
+  if (!r.Keys(gen, "generate", {"count", "seed", "ranges"}) ||
+      !r.Require(gen, "generate", "count")) {
+    *error = r.error();
+    return false;
+  }
+  if (!r.Int(gen["count"], "generate.count", &out->generate_count)) {
+    *error = r.error();
+    return false;
+  }
+  if (out->generate_count < 0 || out->generate_count > 100000) {
+    r.Fail(gen["count"], "generate.count",
+           "must be in [0, 100000] (got " + std::to_string(out->generate_count) + ")");
+    *error = r.error();
+    return false;
+  }
+  if (gen["seed"] && !r.Unsigned(gen["seed"], "generate.seed", &out->generate_seed)) {
+    *error = r.error();
+    return false;
+  }
+  if (gen["ranges"]) {
+    GeneratorRanges ranges;
+    if (!internal::ReadRanges(&r, gen["ranges"], "generate.ranges", &ranges)) {
+      *error = r.error();
+      return false;
+    }
+    if (!gen["ranges"].IsNull()) out->generate_ranges_yaml = DumpNode(gen["ranges"]);
+  }
+  return true;
+}
+
+// The `scanner:` and `camera:` overrides, checked on a probe room and kept
+// as YAML text in *out; false with *error.
+bool ReadSuiteOverrides(internal::Reader& r, YAML::Node& root, internal::MarkTable* marks,
+                        SuiteSpec* out, std::string* error) {
+  for (const char* part : {"scanner", "camera"}) {
+    if (!root[part] || root[part].IsNull()) continue;
+    sim::RoomSpec probe = ProbeRoom();
+    const bool ok = std::string(part) == "scanner"
+                        ? internal::ReadScanner(&r, root[part], part, &probe.scanner)
+                        : internal::ReadCamera(&r, root[part], part, &probe.camera);
+    if (!ok) {
+      *error = r.error();
+      return false;
+    }
+    if (!internal::ValidateRoomAt(probe, marks, error)) return false;
+    (std::string(part) == "scanner" ? out->scanner_overrides_yaml : out->camera_overrides_yaml) =
+        DumpNode(root[part]);
+  }
+  return true;
+}
+
+}  // namespace
+
 bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string* error) {
   std::string local;
   if (error == nullptr) error = &local;
@@ -115,116 +244,17 @@ bool LoadSuite(const std::filesystem::path& file, SuiteSpec* suite, std::string*
   SuiteSpec out;
   out.file = file;
   try {
-    if (!r.Keys(root, "", {"schema", "name", "role", "rooms", "generate", "scanner", "camera"}) ||
-        !r.Require(root, "", "schema") || !r.Require(root, "", "name")) {
-      *error = r.error();
-      return false;
-    }
-    std::string schema;
-    if (!r.String(root["schema"], "schema", &schema)) {
-      *error = r.error();
-      return false;
-    }
-    if (schema != "thermo-suite/1") {
-      r.Fail(root["schema"], "schema", "must be 'thermo-suite/1' (got '" + schema + "')");
-      *error = r.error();
-      return false;
-    }
-    if (!r.String(root["name"], "name", &out.name)) {
-      *error = r.error();
-      return false;
-    }
-    std::string role;
-    if (!r.Require(root, "", "role") || !r.String(root["role"], "role", &role)) {
-      *error = r.error();
-      return false;
-    }
-    if (!ParseSuiteRole(role, &out.role)) {
-      r.Fail(root["role"], "role",
-             "must be one of " + AllowedSuiteRoles() + " (got '" + role +
-                 "'); train fits, dev selects, test and shifted only report");
-      *error = r.error();
-      return false;
-    }
-    sim::RoomSpec named = ProbeRoom();
-    named.name = out.name;
-    if (!internal::ValidateRoomAt(named, &marks, error)) return false;
+    if (!ReadSuiteHeader(r, root, &marks, &out, error)) return false;
     if (!root["rooms"] && !root["generate"]) {
       r.Fail(root, "rooms", "a suite needs 'rooms:' or 'generate:' (or both)");
       *error = r.error();
       return false;
     }
-    const std::filesystem::path base = file.parent_path();
-    if (root["rooms"]) {
-      const YAML::Node rooms = root["rooms"];
-      r.Record(rooms, "rooms");
-      if (!rooms.IsSequence()) {
-        r.Fail(rooms, "rooms",
-               "must be a list of scenario file paths relative to the suite (got " +
-                   internal::Describe(rooms) + ")");
-        *error = r.error();
-        return false;
-      }
-      for (std::size_t i = 0; i < rooms.size(); ++i) {
-        std::string path;
-        const std::string key = "rooms[" + std::to_string(i) + "]";
-        if (!r.String(rooms[i], key, &path)) {
-          *error = r.error();
-          return false;
-        }
-        const std::filesystem::path resolved = (base / path).lexically_normal();
-        if (!std::filesystem::is_regular_file(resolved)) {
-          r.Fail(rooms[i], key, "no such scenario file: " + resolved.string());
-          *error = r.error();
-          return false;
-        }
-        out.rooms.push_back(resolved);
-      }
+    if (root["rooms"] && !ReadSuiteRoomList(r, root["rooms"], file.parent_path(), &out, error)) {
+      return false;
     }
-    if (root["generate"]) {
-      const YAML::Node gen = root["generate"];
-      if (!r.Keys(gen, "generate", {"count", "seed", "ranges"}) ||
-          !r.Require(gen, "generate", "count")) {
-        *error = r.error();
-        return false;
-      }
-      if (!r.Int(gen["count"], "generate.count", &out.generate_count)) {
-        *error = r.error();
-        return false;
-      }
-      if (out.generate_count < 0 || out.generate_count > 100000) {
-        r.Fail(gen["count"], "generate.count",
-               "must be in [0, 100000] (got " + std::to_string(out.generate_count) + ")");
-        *error = r.error();
-        return false;
-      }
-      if (gen["seed"] && !r.Unsigned(gen["seed"], "generate.seed", &out.generate_seed)) {
-        *error = r.error();
-        return false;
-      }
-      if (gen["ranges"]) {
-        GeneratorRanges ranges;
-        if (!internal::ReadRanges(&r, gen["ranges"], "generate.ranges", &ranges)) {
-          *error = r.error();
-          return false;
-        }
-        if (!gen["ranges"].IsNull()) out.generate_ranges_yaml = DumpNode(gen["ranges"]);
-      }
-    }
-    for (const char* part : {"scanner", "camera"}) {
-      if (!root[part] || root[part].IsNull()) continue;
-      sim::RoomSpec probe = ProbeRoom();
-      const bool ok = std::string(part) == "scanner"
-                          ? internal::ReadScanner(&r, root[part], part, &probe.scanner)
-                          : internal::ReadCamera(&r, root[part], part, &probe.camera);
-      if (!ok) {
-        *error = r.error();
-        return false;
-      }
-      if (!internal::ValidateRoomAt(probe, &marks, error)) return false;
-      (std::string(part) == "scanner" ? out.scanner_overrides_yaml : out.camera_overrides_yaml) =
-          DumpNode(root[part]);
-    }
+    if (root["generate"] && !ReadSuiteGenerate(r, root["generate"], &out, error)) return false;
+    if (!ReadSuiteOverrides(r, root, &marks, &out, error)) return false;
   } catch (const std::exception& e) {
     *error = filename + ": cannot read the suite: " + e.what();
     return false;
