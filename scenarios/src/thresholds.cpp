@@ -320,49 +320,111 @@ bool LoadThresholds(const fs::path& file, std::string* suite, std::vector<Thresh
   return true;
 }
 
+namespace {
+
+// The summary and room records of one variant's suite folder.
+struct VariantRun {
+  fs::path dir;
+  json summary;
+  std::vector<json> rooms;
+};
+
+// DIR/summary.json and DIR/rooms/*.json (file name order) into *run; false
+// with *error when one cannot be read or the run is of another suite than
+// `suite` (bounds measured on one suite say nothing about another's run).
+bool ReadVariantRun(const fs::path& dir, const std::string& suite, VariantRun* run,
+                    std::string* error) {
+  run->dir = dir;
+  if (!ReadJsonFile(dir / "summary.json", &run->summary, error)) return false;
+  const std::string run_suite = run->summary.value("suite", "");
+  if (run_suite != suite) {
+    *error = dir.string() + ": a run of suite '" + run_suite +
+             "', but the thresholds hold bounds of suite '" + suite +
+             "'; give the thresholds file of that suite";
+    return false;
+  }
+  std::vector<fs::path> files;
+  std::error_code ec;
+  if (fs::is_directory(dir / "rooms", ec)) {
+    for (const auto& entry : fs::directory_iterator(dir / "rooms", ec)) {
+      if (entry.path().extension() == ".json") files.push_back(entry.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    json room;
+    if (!ReadJsonFile(f, &room, error)) return false;
+    run->rooms.push_back(std::move(room));
+  }
+  return true;
+}
+
+// Each folder's run by its variant; false with *error when one cannot be
+// read or two are of the same variant.
+bool ReadVariantRuns(const std::vector<fs::path>& suite_dirs, const std::string& suite,
+                     std::map<std::string, VariantRun>* runs, std::string* error) {
+  for (const fs::path& dir : suite_dirs) {
+    VariantRun run;
+    if (!ReadVariantRun(dir, suite, &run, error)) return false;
+    const std::string variant = run.summary.value("variant", "");
+    if (runs->count(variant)) {
+      *error = "two folders of variant '" + variant + "': " + (*runs)[variant].dir.string() +
+               " and " + dir.string();
+      return false;
+    }
+    (*runs)[variant] = std::move(run);
+  }
+  return true;
+}
+
+// The report lines of a failed threshold: by how much, the rooms that pull
+// the metric (worst first, at most kRoomsShown) and the worst one's rerun
+// command.
+void ReportFailure(std::ostringstream& report, const Threshold& t, const VariantRun& run,
+                   double measured) {
+  const double by = std::abs(measured - t.value);
+  report << "FAIL  " << t.variant << " " << t.metric << " = " << Fixed(measured) << ", threshold "
+         << (t.bound == Bound::kMin ? "min " : "max ") << Fixed(t.value) << ": "
+         << (t.bound == Bound::kMin ? "fell " : "rose ") << Fixed(by)
+         << (t.bound == Bound::kMin ? " below" : " above") << " it (reference measurement "
+         << Fixed(t.measured) << ", " << Fixed(measured - t.measured, kDigits) << " from it)\n";
+  struct Blamed {
+    const json* room;
+    Blame blame;
+  };
+  std::vector<Blamed> blamed;
+  for (const json& room : run.rooms) {
+    Blame b = RoomBlame(t.metric, room);
+    if (b.badness > 0) blamed.push_back({&room, std::move(b)});
+  }
+  std::stable_sort(blamed.begin(), blamed.end(), [](const Blamed& a, const Blamed& b) {
+    return a.blame.badness > b.blame.badness;
+  });
+  if (blamed.empty()) {
+    report << "      no single room stands out (" << run.rooms.size() << " room records in "
+           << (run.dir / "rooms").string() << ")\n";
+    return;
+  }
+  report << "      rooms that pull it down (" << blamed.size() << " of " << run.rooms.size()
+         << ", worst first):\n";
+  for (std::size_t i = 0; i < blamed.size() && i < kRoomsShown; ++i) {
+    report << "        " << blamed[i].room->value("room", "?") << ": " << blamed[i].blame.why
+           << "\n";
+  }
+  if (blamed.size() > kRoomsShown) {
+    report << "        … and " << blamed.size() - kRoomsShown << " more\n";
+  }
+  report << "      rerun the worst one alone:\n        "
+         << blamed.front().room->value("rerun", "(no rerun command in its record)") << "\n";
+}
+
+}  // namespace
+
 bool CheckThresholds(const std::vector<Threshold>& thresholds, const std::string& suite,
                      const std::vector<fs::path>& suite_dirs, ThresholdCheck* check,
                      std::string* error) {
-  // Summary and room records of each variant's folder.
-  struct Run {
-    fs::path dir;
-    json summary;
-    std::vector<json> rooms;
-  };
-  std::map<std::string, Run> runs;
-  for (const fs::path& dir : suite_dirs) {
-    Run run;
-    run.dir = dir;
-    if (!ReadJsonFile(dir / "summary.json", &run.summary, error)) return false;
-    // Bounds measured on one suite say nothing about another's run.
-    const std::string run_suite = run.summary.value("suite", "");
-    if (run_suite != suite) {
-      *error = dir.string() + ": a run of suite '" + run_suite +
-               "', but the thresholds hold bounds of suite '" + suite +
-               "'; give the thresholds file of that suite";
-      return false;
-    }
-    std::vector<fs::path> files;
-    std::error_code ec;
-    if (fs::is_directory(dir / "rooms", ec)) {
-      for (const auto& entry : fs::directory_iterator(dir / "rooms", ec)) {
-        if (entry.path().extension() == ".json") files.push_back(entry.path());
-      }
-    }
-    std::sort(files.begin(), files.end());
-    for (const fs::path& f : files) {
-      json room;
-      if (!ReadJsonFile(f, &room, error)) return false;
-      run.rooms.push_back(std::move(room));
-    }
-    const std::string variant = run.summary.value("variant", "");
-    if (runs.count(variant)) {
-      *error = "two folders of variant '" + variant + "': " + runs[variant].dir.string() + " and " +
-               dir.string();
-      return false;
-    }
-    runs[variant] = std::move(run);
-  }
+  std::map<std::string, VariantRun> runs;
+  if (!ReadVariantRuns(suite_dirs, suite, &runs, error)) return false;
 
   ThresholdCheck result;
   std::ostringstream report;
@@ -374,7 +436,7 @@ bool CheckThresholds(const std::vector<Threshold>& thresholds, const std::string
                "' among the folders given (run `thermo suite ... --variant " + t.variant + "`)";
       return false;
     }
-    const Run& run = it->second;
+    const VariantRun& run = it->second;
     double measured = 0.0;
     if (!MetricValue(run.summary, t.metric, &measured)) {
       *error = (run.dir / "summary.json").string() + ": no number at " + t.metric;
@@ -390,40 +452,7 @@ bool CheckThresholds(const std::vector<Threshold>& thresholds, const std::string
       continue;
     }
     ++result.failed;
-    const double by = std::abs(measured - t.value);
-    report << "FAIL  " << t.variant << " " << t.metric << " = " << Fixed(measured) << ", threshold "
-           << (t.bound == Bound::kMin ? "min " : "max ") << Fixed(t.value) << ": "
-           << (t.bound == Bound::kMin ? "fell " : "rose ") << Fixed(by)
-           << (t.bound == Bound::kMin ? " below" : " above") << " it (reference measurement "
-           << Fixed(t.measured) << ", " << Fixed(measured - t.measured, kDigits) << " from it)\n";
-    struct Blamed {
-      const json* room;
-      Blame blame;
-    };
-    std::vector<Blamed> blamed;
-    for (const json& room : run.rooms) {
-      Blame b = RoomBlame(t.metric, room);
-      if (b.badness > 0) blamed.push_back({&room, std::move(b)});
-    }
-    std::stable_sort(blamed.begin(), blamed.end(), [](const Blamed& a, const Blamed& b) {
-      return a.blame.badness > b.blame.badness;
-    });
-    if (blamed.empty()) {
-      report << "      no single room stands out (" << run.rooms.size() << " room records in "
-             << (run.dir / "rooms").string() << ")\n";
-      continue;
-    }
-    report << "      rooms that pull it down (" << blamed.size() << " of " << run.rooms.size()
-           << ", worst first):\n";
-    for (std::size_t i = 0; i < blamed.size() && i < kRoomsShown; ++i) {
-      report << "        " << blamed[i].room->value("room", "?") << ": " << blamed[i].blame.why
-             << "\n";
-    }
-    if (blamed.size() > kRoomsShown) {
-      report << "        … and " << blamed.size() - kRoomsShown << " more\n";
-    }
-    report << "      rerun the worst one alone:\n        "
-           << blamed.front().room->value("rerun", "(no rerun command in its record)") << "\n";
+    ReportFailure(report, t, run, measured);
   }
   result.passed = result.failed == 0;
   report << (result.passed ? "all " + std::to_string(result.checked) + " thresholds met\n"
