@@ -548,58 +548,66 @@ bool ValidateRanges(const GeneratorRanges& g, std::string* error) {
 
 namespace internal {
 
-bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, GeneratorRanges* g) {
-  if (node.IsNull()) return true;
-  const std::vector<std::pair<std::string, RangeD*>> reals = {
-      {"size_x", &g->size_x},
-      {"size_y", &g->size_y},
-      {"size_z", &g->size_z},
-      {"yaw_deg", &g->yaw_deg},
-      {"window_width", &g->window_width},
-      {"window_height", &g->window_height},
-      {"sill", &g->sill},
-      {"glazing_u", &g->glazing_u},
-      {"opening", &g->opening},
-      {"leak_severity", &g->leak_severity},
-      {"clutter_size", &g->clutter_size},
-      {"clutter_height", &g->clutter_height},
-      {"clutter_temp_offset_k", &g->clutter_temp_offset_k},
-      {"heater_temp_c", &g->heater_temp_c},
-      {"indoor_c", &g->indoor_c},
-      {"delta_t_k", &g->delta_t_k},
-      {"pose_noise_translation_m", &g->pose_noise_translation_m},
-      {"pose_noise_rotation_deg", &g->pose_noise_rotation_deg},
-      {"scanner_step_deg", &g->scanner_step_deg},
-      {"wall_thickness", &g->wall_thickness},
-      {"facade_distance", &g->facade_distance},
-      {"french_door_height", &g->french_door_height},
-      {"camera_netd_k", &g->camera_netd_k},
-      {"station_window_wall_distance_m", &g->station_window_wall_distance_m}};
-  const std::vector<std::pair<std::string, RangeI*>> ints = {
-      {"windows_per_wall", &g->windows_per_wall},
-      {"windows_total", &g->windows_total},
-      {"leak_edges", &g->leak_edges},
-      {"clutter", &g->clutter},
-      {"heaters", &g->heaters},
-      {"stations", &g->stations}};
-  const std::vector<std::pair<std::string, double*>> scalars = {
-      {"cooling_fraction", &g->cooling_fraction},
-      {"min_wall_view_fraction", &g->min_wall_view_fraction},
-      {"station_wall_clearance_m", &g->station_wall_clearance_m},
-      {"window_gap_m", &g->window_gap_m},
-      {"french_door_fraction", &g->french_door_fraction}};
-  std::vector<std::string> allowed = {"state_mix", "model_family_mix", "max_attempts"};
-  for (const auto& item : scalars) allowed.push_back(item.first);
-  for (const auto& item : reals) allowed.push_back(item.first);
-  for (const auto& item : ints) allowed.push_back(item.first);
-  if (!r->Keys(node, path, allowed)) return false;
-  for (const auto& [key, out] : reals) {
+namespace {
+
+// The keys of `ranges` bound to their fields of *g: [lo, hi] pairs of
+// decimals and of whole numbers, and single numbers.
+struct RangeFields {
+  std::vector<std::pair<std::string, RangeD*>> reals;
+  std::vector<std::pair<std::string, RangeI*>> ints;
+  std::vector<std::pair<std::string, double*>> scalars;
+};
+
+RangeFields RangeFieldsOf(GeneratorRanges* g) {
+  RangeFields f;
+  f.reals = {{"size_x", &g->size_x},
+             {"size_y", &g->size_y},
+             {"size_z", &g->size_z},
+             {"yaw_deg", &g->yaw_deg},
+             {"window_width", &g->window_width},
+             {"window_height", &g->window_height},
+             {"sill", &g->sill},
+             {"glazing_u", &g->glazing_u},
+             {"opening", &g->opening},
+             {"leak_severity", &g->leak_severity},
+             {"clutter_size", &g->clutter_size},
+             {"clutter_height", &g->clutter_height},
+             {"clutter_temp_offset_k", &g->clutter_temp_offset_k},
+             {"heater_temp_c", &g->heater_temp_c},
+             {"indoor_c", &g->indoor_c},
+             {"delta_t_k", &g->delta_t_k},
+             {"pose_noise_translation_m", &g->pose_noise_translation_m},
+             {"pose_noise_rotation_deg", &g->pose_noise_rotation_deg},
+             {"scanner_step_deg", &g->scanner_step_deg},
+             {"wall_thickness", &g->wall_thickness},
+             {"facade_distance", &g->facade_distance},
+             {"french_door_height", &g->french_door_height},
+             {"camera_netd_k", &g->camera_netd_k},
+             {"station_window_wall_distance_m", &g->station_window_wall_distance_m}};
+  f.ints = {{"windows_per_wall", &g->windows_per_wall},
+            {"windows_total", &g->windows_total},
+            {"leak_edges", &g->leak_edges},
+            {"clutter", &g->clutter},
+            {"heaters", &g->heaters},
+            {"stations", &g->stations}};
+  f.scalars = {{"cooling_fraction", &g->cooling_fraction},
+               {"min_wall_view_fraction", &g->min_wall_view_fraction},
+               {"station_wall_clearance_m", &g->station_wall_clearance_m},
+               {"window_gap_m", &g->window_gap_m},
+               {"french_door_fraction", &g->french_door_fraction}};
+  return f;
+}
+
+// The [lo, hi] pairs present in node, decimals then whole numbers.
+bool ReadRangePairs(Reader* r, const YAML::Node& node, const std::string& path,
+                    const RangeFields& fields) {
+  for (const auto& [key, out] : fields.reals) {
     if (!node[key]) continue;
     double v[2];
     if (!r->Numbers(node[key], path + "." + key, 2, "[lo, hi], two numbers", v)) return false;
     *out = {v[0], v[1]};
   }
-  for (const auto& [key, out] : ints) {
+  for (const auto& [key, out] : fields.ints) {
     if (!node[key]) continue;
     const YAML::Node seq = node[key];
     const std::string k = path + "." + key;
@@ -608,11 +616,16 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
     }
     if (!r->Int(seq[0], k, &out->lo) || !r->Int(seq[1], k, &out->hi)) return false;
   }
+  return true;
+}
+
+// state_mix and model_family_mix when present: the listed weights replace
+// the default mix, unlisted ones get weight 0.
+bool ReadMixes(Reader* r, const YAML::Node& node, const std::string& path, GeneratorRanges* g) {
   if (node["state_mix"]) {
     const YAML::Node mix = node["state_mix"];
     const std::string k = path + ".state_mix";
     if (!r->Keys(mix, k, {"closed", "open", "tilted", "damaged"})) return false;
-    // Listed states replace the default mix; unlisted ones get weight 0.
     double* weights[4] = {&g->weight_closed, &g->weight_open, &g->weight_tilted,
                           &g->weight_damaged};
     const char* names[4] = {"closed", "open", "tilted", "damaged"};
@@ -625,31 +638,47 @@ bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, Gene
     const YAML::Node mix = node["model_family_mix"];
     const std::string k = path + ".model_family_mix";
     if (!r->Keys(mix, k, {"fingers", "flow"})) return false;
-    // Listed families replace the default mix; an unlisted one gets weight 0.
     g->weight_fingers = 0.0;
     g->weight_flow = 0.0;
     if (mix["fingers"] && !r->Number(mix["fingers"], k + ".fingers", &g->weight_fingers))
       return false;
     if (mix["flow"] && !r->Number(mix["flow"], k + ".flow", &g->weight_flow)) return false;
   }
-  for (const auto& [key, out] : scalars) {
+  return true;
+}
+
+// Fails with ValidateRanges' message, pointing at the offending key under
+// `path` when the message names one.
+bool FailRanges(Reader* r, const std::string& path, const std::string& message) {
+  const std::size_t a = message.find("'ranges.");
+  std::string key = path;
+  if (a != std::string::npos) {
+    const std::size_t b = message.find('\'', a + 1);
+    key = path + message.substr(a + 7, b - a - 7);
+  }
+  const std::size_t colon = message.find("': ");
+  return r->FailAt(key, colon != std::string::npos ? message.substr(colon + 3) : message);
+}
+
+}  // namespace
+
+bool ReadRanges(Reader* r, const YAML::Node& node, const std::string& path, GeneratorRanges* g) {
+  if (node.IsNull()) return true;
+  const RangeFields fields = RangeFieldsOf(g);
+  std::vector<std::string> allowed = {"state_mix", "model_family_mix", "max_attempts"};
+  for (const auto& item : fields.scalars) allowed.push_back(item.first);
+  for (const auto& item : fields.reals) allowed.push_back(item.first);
+  for (const auto& item : fields.ints) allowed.push_back(item.first);
+  if (!r->Keys(node, path, allowed)) return false;
+  if (!ReadRangePairs(r, node, path, fields) || !ReadMixes(r, node, path, g)) return false;
+  for (const auto& [key, out] : fields.scalars) {
     if (node[key] && !r->Number(node[key], path + "." + key, out)) return false;
   }
   if (node["max_attempts"] &&
       !r->Int(node["max_attempts"], path + ".max_attempts", &g->max_attempts))
     return false;
   std::string message;
-  if (!ValidateRanges(*g, &message)) {
-    // Point at the offending key when it is named in the message.
-    const std::size_t a = message.find("'ranges.");
-    std::string key = path;
-    if (a != std::string::npos) {
-      const std::size_t b = message.find('\'', a + 1);
-      key = path + message.substr(a + 7, b - a - 7);
-    }
-    const std::size_t colon = message.find("': ");
-    return r->FailAt(key, colon != std::string::npos ? message.substr(colon + 3) : message);
-  }
+  if (!ValidateRanges(*g, &message)) return FailRanges(r, path, message);
   return true;
 }
 
