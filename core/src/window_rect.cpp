@@ -62,13 +62,18 @@ double OverlapArea(double au0, double au1, double az0, double az1, double bu0, d
   return w > 0.0 && h > 0.0 ? w * h : 0.0;
 }
 
-// Replaces rectangles by the openings they own (see WindowRectOptions::
-// use_openings). Deterministic: ties go to the lower index.
-std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Opening>& openings,
-                                 const WindowRectOptions& options, WindowRectResult* result,
-                                 std::vector<char>* owned) {
-  // Owner of each opening: the rectangle it overlaps most (at least
-  // min_opening_overlap of the smaller of the two areas).
+// The overlap of a rectangle with an opening grown by `g` on every side.
+double GrownOverlap(const Rect& r, const Opening& o, double g) {
+  return OverlapArea(r.u0, r.u1, r.z0, r.z1, o.u0 - g, o.u1 + g, o.z0 - g, o.z1 + g);
+}
+
+// Owner of each opening (-1: none): the rectangle it overlaps most, with the
+// opening grown by merge_gap_m (a cold strip just beside a partly seen
+// opening claims it too), at least min_opening_overlap of the smaller of the
+// two areas (a thin cold strip, the side gap of a tilted sash, inside the
+// opening owns it too).
+std::vector<int> OpeningOwners(const std::vector<Rect>& rects, const std::vector<Opening>& openings,
+                               const WindowRectOptions& options) {
   std::vector<int> owner(openings.size(), -1);
   for (std::size_t j = 0; j < openings.size(); ++j) {
     const Opening& o = openings[j];
@@ -76,13 +81,7 @@ std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Open
     double best = 0.0;
     for (std::size_t i = 0; i < rects.size(); ++i) {
       if (rects[i].wall != o.wall) continue;
-      // With the opening grown by merge_gap_m: a cold strip just beside a
-      // partly seen opening claims it too.
-      const double g = options.merge_gap_m;
-      const double a = OverlapArea(rects[i].u0, rects[i].u1, rects[i].z0, rects[i].z1, o.u0 - g,
-                                   o.u1 + g, o.z0 - g, o.z1 + g);
-      // Relative to the smaller of the two: a thin cold strip (the side gap of
-      // a tilted sash) inside the opening owns it too.
+      const double a = GrownOverlap(rects[i], o, options.merge_gap_m);
       const double rect_area = (rects[i].u1 - rects[i].u0) * (rects[i].z1 - rects[i].z0);
       if (a > best && a >= options.min_opening_overlap * std::min(area, rect_area)) {
         best = a;
@@ -90,52 +89,111 @@ std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Open
       }
     }
   }
-  // An opening no rectangle overlaps enough goes to a rectangle that owns no
-  // opening and touches it (the opening grown by merge_gap_m). The cold air
-  // falling from an open window is colder than the wall but no hole: its
-  // rectangle starts where the opening ends and reaches down to the floor
-  // (measured: regression_gen_0000 w5, 0.6 × 1.4 m of cold wall below a
-  // 1.1 × 0.8 m opening it overlapped by 20 %). It is part of that window, not
-  // a second one; the window keeps the opening's extents.
-  if (options.claim_touching_openings) {
-    std::vector<char> owns(rects.size(), 0);
-    for (const int i : owner)
-      if (i >= 0) owns[static_cast<std::size_t>(i)] = 1;
-    const double g = options.merge_gap_m;
-    for (std::size_t j = 0; j < openings.size(); ++j) {
-      if (owner[j] >= 0) continue;
-      const Opening& o = openings[j];
-      double best = 0.0;
-      for (std::size_t i = 0; i < rects.size(); ++i) {
-        if (owns[i] || rects[i].wall != o.wall) continue;
-        const double a = OverlapArea(rects[i].u0, rects[i].u1, rects[i].z0, rects[i].z1, o.u0 - g,
-                                     o.u1 + g, o.z0 - g, o.z1 + g);
-        if (a > best) {
-          best = a;
-          owner[j] = static_cast<int>(i);
-        }
+  return owner;
+}
+
+// An opening no rectangle overlaps enough goes to a rectangle that owns no
+// opening and touches it (the opening grown by merge_gap_m). The cold air
+// falling from an open window is colder than the wall but no hole: its
+// rectangle starts where the opening ends and reaches down to the floor
+// (measured: regression_gen_0000 w5, 0.6 × 1.4 m of cold wall below a
+// 1.1 × 0.8 m opening it overlapped by 20 %). It is part of that window, not
+// a second one; the window keeps the opening's extents.
+void ClaimTouchingOpenings(const std::vector<Rect>& rects, const std::vector<Opening>& openings,
+                           const WindowRectOptions& options, std::vector<int>* owner) {
+  std::vector<char> owns(rects.size(), 0);
+  for (const int i : *owner)
+    if (i >= 0) owns[static_cast<std::size_t>(i)] = 1;
+  for (std::size_t j = 0; j < openings.size(); ++j) {
+    if ((*owner)[j] >= 0) continue;
+    const Opening& o = openings[j];
+    double best = 0.0;
+    for (std::size_t i = 0; i < rects.size(); ++i) {
+      if (owns[i] || rects[i].wall != o.wall) continue;
+      const double a = GrownOverlap(rects[i], o, options.merge_gap_m);
+      if (a > best) {
+        best = a;
+        (*owner)[j] = static_cast<int>(i);
       }
     }
   }
-  // Rectangles without openings that touch another's opening join it.
+}
+
+// The rectangle each rectangle without an opening joins (-1: none): the owner
+// of the opening it overlaps most, any overlap with the opening grown by
+// merge_gap_m counting (a cold piece next to the opening: an inward sash, the
+// cold air beside it).
+std::vector<int> JoinTargets(const std::vector<Rect>& rects, const std::vector<Opening>& openings,
+                             const std::vector<int>& owner, const WindowRectOptions& options) {
   std::vector<int> target(rects.size(), -1);
   for (std::size_t i = 0; i < rects.size(); ++i) {
     if (std::find(owner.begin(), owner.end(), static_cast<int>(i)) != owner.end()) continue;
     double best = 0.0;
     for (std::size_t j = 0; j < openings.size(); ++j) {
       if (owner[j] < 0 || openings[j].wall != rects[i].wall) continue;
-      // Any overlap with the opening grown by merge_gap_m counts (a cold
-      // piece next to the opening: an inward sash, the cold air beside it).
-      const double g = options.merge_gap_m;
-      const double a =
-          OverlapArea(rects[i].u0, rects[i].u1, rects[i].z0, rects[i].z1, openings[j].u0 - g,
-                      openings[j].u1 + g, openings[j].z0 - g, openings[j].z1 + g);
+      const double a = GrownOverlap(rects[i], openings[j], options.merge_gap_m);
       if (a > best) {
         best = a;
         target[i] = owner[j];
       }
     }
   }
+  return target;
+}
+
+// Merges the openings of `mine` that nearly touch (within `g`; one window
+// seen in parts), in place; pairs are joined lowest index first.
+void GroupTouchingOpenings(double g, std::vector<Opening>* mine) {
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t a = 0; a < mine->size() && !changed; ++a) {
+      for (std::size_t b = a + 1; b < mine->size() && !changed; ++b) {
+        const Opening& p = (*mine)[a];
+        const Opening& q = (*mine)[b];
+        if (p.u1 + g < q.u0 || q.u1 + g < p.u0 || p.z1 + g < q.z0 || q.z1 + g < p.z0) continue;
+        (*mine)[a].u0 = std::min(p.u0, q.u0);
+        (*mine)[a].u1 = std::max(p.u1, q.u1);
+        (*mine)[a].z0 = std::min(p.z0, q.z0);
+        (*mine)[a].z1 = std::max(p.z1, q.z1);
+        (*mine)[a].crossings += q.crossings;
+        mine->erase(mine->begin() + static_cast<long>(b));
+        changed = true;
+      }
+    }
+  }
+}
+
+// The rectangle of opening `o` owned by `rect` (one of `openings_owned`).
+Rect SnappedRect(const Rect& rect, const Opening& o, std::size_t openings_owned,
+                 const WindowRectOptions& options) {
+  Rect snapped;
+  snapped.wall = rect.wall;
+  snapped.u0 = o.u0;
+  snapped.u1 = o.u1;
+  snapped.z0 = o.z0;
+  snapped.z1 = o.z1;
+  snapped.snapped = true;
+  // Label pool: the temperature rectangle (limited to this opening's share
+  // along the wall when the rectangle owns several), plus the opening.
+  const double reach = openings_owned > 1 ? 0.5 * options.merge_gap_m + 0.25 : 1e9;
+  snapped.pu0 = std::min(o.u0, std::max(rect.u0, o.u0 - reach));
+  snapped.pu1 = std::max(o.u1, std::min(rect.u1, o.u1 + reach));
+  snapped.pz0 = std::min(o.z0, rect.z0);
+  snapped.pz1 = std::max(o.z1, rect.z1);
+  // The cluster points over this opening (all of them when there is one).
+  for (const std::uint32_t p : rect.points) snapped.points.push_back(p);
+  return snapped;
+}
+
+// Replaces rectangles by the openings they own (see WindowRectOptions::
+// use_openings). Deterministic: ties go to the lower index.
+std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Opening>& openings,
+                                 const WindowRectOptions& options, WindowRectResult* result,
+                                 std::vector<char>* owned) {
+  std::vector<int> owner = OpeningOwners(rects, openings, options);
+  if (options.claim_touching_openings) ClaimTouchingOpenings(rects, openings, options, &owner);
+  // Rectangles without openings that touch another's opening join it.
+  const std::vector<int> target = JoinTargets(rects, openings, owner, options);
   for (std::size_t i = 0; i < rects.size(); ++i) {
     if (target[i] < 0) continue;
     auto& points = rects[static_cast<std::size_t>(target[i])].points;
@@ -154,43 +212,9 @@ std::vector<Rect> SnapToOpenings(std::vector<Rect> rects, const std::vector<Open
       out.push_back(std::move(rects[i]));
       continue;
     }
-    // Group this rectangle's openings that nearly touch (one window seen in parts).
-    const double g = options.merge_gap_m;
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (std::size_t a = 0; a < mine.size() && !changed; ++a) {
-        for (std::size_t b = a + 1; b < mine.size() && !changed; ++b) {
-          const Opening& p = mine[a];
-          const Opening& q = mine[b];
-          if (p.u1 + g < q.u0 || q.u1 + g < p.u0 || p.z1 + g < q.z0 || q.z1 + g < p.z0) continue;
-          mine[a].u0 = std::min(p.u0, q.u0);
-          mine[a].u1 = std::max(p.u1, q.u1);
-          mine[a].z0 = std::min(p.z0, q.z0);
-          mine[a].z1 = std::max(p.z1, q.z1);
-          mine[a].crossings += q.crossings;
-          mine.erase(mine.begin() + static_cast<long>(b));
-          changed = true;
-        }
-      }
-    }
+    GroupTouchingOpenings(options.merge_gap_m, &mine);
     for (const Opening& o : mine) {
-      Rect snapped;
-      snapped.wall = rects[i].wall;
-      snapped.u0 = o.u0;
-      snapped.u1 = o.u1;
-      snapped.z0 = o.z0;
-      snapped.z1 = o.z1;
-      snapped.snapped = true;
-      // Label pool: the temperature rectangle (limited to this opening's
-      // share along the wall when the rectangle owns several), plus the opening.
-      const double reach = mine.size() > 1 ? 0.5 * options.merge_gap_m + 0.25 : 1e9;
-      snapped.pu0 = std::min(o.u0, std::max(rects[i].u0, o.u0 - reach));
-      snapped.pu1 = std::max(o.u1, std::min(rects[i].u1, o.u1 + reach));
-      snapped.pz0 = std::min(o.z0, rects[i].z0);
-      snapped.pz1 = std::max(o.z1, rects[i].z1);
-      // The cluster points over this opening (all of them when there is one).
-      for (const std::uint32_t p : rects[i].points) snapped.points.push_back(p);
-      out.push_back(std::move(snapped));
+      out.push_back(SnappedRect(rects[i], o, mine.size(), options));
       ++result->snapped;
     }
   }
