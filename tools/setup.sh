@@ -10,7 +10,8 @@ PACKAGES=(cmake ninja-build g++ pkg-config
   libembree-dev libeigen3-dev libopencv-dev libosmesa6-dev libceres-dev
   libgtest-dev libbenchmark-dev libnanoflann-dev libyaml-cpp-dev
   nlohmann-json3-dev libcli11-dev chromium
-  slurm-wlm munge)  # slurm-wlm, munge: the `slurm` test (tests/slurm/) runs a local cluster
+  slurm-wlm munge  # slurm-wlm, munge: the `slurm` test (tests/slurm/) runs a local cluster
+  clang-14 libclang-rt-14-dev)  # the libFuzzer build of tools/test.sh's fuzz phase
 
 missing=()
 for p in "${PACKAGES[@]}"; do

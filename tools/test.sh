@@ -1,12 +1,23 @@
 #!/usr/bin/env bash
 # The test job: set up, build, run every ctest label but `slow`, then rebuild
 # with ASan+UBSan what the `unit` tests need (target unit_tests) and run them
-# under it.
-# Usage: tools/test.sh [--no-sanitize]
+# under it, then build the libFuzzer targets of tests/fuzz with clang-14 and
+# run each for 30 s on a temporary copy of its corpus (tools/fuzz.sh).
+# Usage: tools/test.sh [--no-sanitize] [--no-fuzz]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sanitize=1
-[ "${1:-}" = "--no-sanitize" ] && sanitize=0
+fuzz=1
+for arg in "$@"; do
+  case "$arg" in
+    --no-sanitize) sanitize=0 ;;
+    --no-fuzz) fuzz=0 ;;
+    *)
+      echo "usage: tools/test.sh [--no-sanitize] [--no-fuzz]" >&2
+      exit 2
+      ;;
+  esac
+done
 
 # Each phase's wall time goes to the log (the CI time budget is tracked per phase).
 start=$SECONDS
@@ -27,5 +38,9 @@ if [ "$sanitize" -eq 1 ]; then
   phase "unit tests under AddressSanitizer + UndefinedBehaviorSanitizer"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan -L unit --output-on-failure -j 2
+fi
+if [ "$fuzz" -eq 1 ]; then
+  phase "libFuzzer build and run of the fuzz targets (tools/fuzz.sh)"
+  tools/fuzz.sh
 fi
 phase "done"

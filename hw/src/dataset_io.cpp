@@ -266,6 +266,8 @@ bool WriteCalibration(const CameraCalibration& calib, const fs::path& file, std:
   return true;
 }
 
+}  // namespace
+
 bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string* error) {
   cv::FileStorage storage;
   if (!OpenForReading(file, &storage, error)) return false;
@@ -332,6 +334,8 @@ bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string
     return false;
   }
 }
+
+namespace {
 
 // Writes FOLDER/STEM.png (16-bit Optris raw), FOLDER/STEM.yaml (metadata, with
 // `reference_c` when finite: a board view's contact-thermometer reading) and,
@@ -501,10 +505,10 @@ bool ReadRawPng(const fs::path& png, const fs::path& yaml, ThermalImage* image,
   return true;
 }
 
-// Reads FOLDER/STEM.{yaml,png}; when reference_c is given, also the optional
-// `reference_c` key (NaN when absent).
+}  // namespace
+
 bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCalibration& calib,
-               ThermalImage* image, std::string* error, double* reference_c = nullptr) {
+               ThermalImage* image, std::string* error, double* reference_c) {
   const fs::path yaml = folder / (stem + ".yaml");
   std::string encoding = kEncoding;
   double head_angle_deg = 0.0, head_angle_rad = std::nan("");
@@ -533,8 +537,6 @@ bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCali
   }
   return ReadRawPng(folder / (stem + ".png"), yaml, image, error);
 }
-
-}  // namespace
 
 float DecodeOptrisRaw(std::uint16_t raw) {
   return static_cast<float>((static_cast<double>(raw) - 1000.0) / 10.0);

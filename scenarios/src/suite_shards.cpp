@@ -376,6 +376,11 @@ bool SummarizeSuite(const std::vector<fs::path>& dirs, const fs::path& out, bool
       if (!fs::exists(file, ec)) continue;
       json j;
       if (!ReadJsonFile(file, &j, error)) return false;
+      if (!j.is_object()) {
+        *error = file.string() + ": not a room record (a JSON object with 'variant', " +
+                 "'input_hash' and the room's scores)";
+        return false;
+      }
       if (j.value("variant", "") != variant) {
         *error = file.string() + ": record of variant '" + j.value("variant", "?") + "', but " +
                  (folder.dir / "suite.json").string() + " is of variant '" + variant +

@@ -84,6 +84,19 @@ struct Dataset {
   std::vector<BoardView> board_views;
 };
 
+// Reads calibration/camera.yaml (K, distortion, image size, T_scanner_camera,
+// optional temperature_offset_k). Returns false with *error naming the file
+// and the field on a missing, malformed or out-of-range entry.
+bool ReadCalibration(const std::filesystem::path& file, CameraCalibration* calib,
+                     std::string* error);
+// Reads the thermal frame FOLDER/STEM.yaml (metadata) and FOLDER/STEM.png
+// (16-bit Optris raw) of calib's image size; with reference_c, also the
+// optional `reference_c` key (NaN when absent). Returns false with *error
+// naming the file and the field.
+bool ReadImage(const std::filesystem::path& folder, const std::string& stem,
+               const CameraCalibration& calib, ThermalImage* image, std::string* error,
+               double* reference_c = nullptr);
+
 // Writes dataset.yaml, scans/, thermal/ and calibration/camera.yaml into dir
 // (created if missing). Refuses a non-empty dir unless overwrite is true.
 bool WriteDataset(const Dataset& dataset, const std::filesystem::path& dir, bool overwrite,

@@ -1,0 +1,2 @@
+schema: thermo-sweep/1
+name: [a
