@@ -5,7 +5,8 @@
 # $FUZZ_BUILD_DIR, then runs each for $FUZZ_SECONDS on a copy of its committed
 # corpus and crash inputs in a temporary folder, so that new inputs and crash
 # files never reach the repository. Fails when any target fails (libFuzzer
-# exits non-zero on a crash, a leak, a timeout or running out of memory); the
+# exits non-zero on a crash, a leak, an input running over 25 s or running out
+# of memory); the
 # end of its log is printed and the failing input is kept in
 # $FUZZ_BUILD_DIR/fuzz-findings/<target>/.
 # Usage: tools/fuzz.sh   (env: FUZZ_BUILD_DIR default build-fuzz, FUZZ_SECONDS default 30)
@@ -30,7 +31,7 @@ for src in tests/fuzz/*_fuzz.cpp; do
   mkdir -p "$work/$t/corpus"
   cp "$repo/tests/fuzz/corpus/$t"/* "$work/$t/corpus/"
   if [ -d "$repo/tests/fuzz/crashes/$t" ]; then cp "$repo/tests/fuzz/crashes/$t"/* "$work/$t/corpus/"; fi
-  if (cd "$work/$t" && "$bin_dir/fuzz_$t" -max_total_time="$seconds" -rss_limit_mb=2048 \
+  if (cd "$work/$t" && "$bin_dir/fuzz_$t" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 \
     -max_len=65536 -artifact_prefix="$work/$t/" corpus >log 2>&1); then
     echo "fuzz_$t: $(grep -E '^#[0-9]+' "$work/$t/log" | tail -n 1)"
   else

@@ -77,9 +77,31 @@ bool IsRigid(const Eigen::Matrix4d& T, double tolerance = 1e-6) {
   return T.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
 }
 
+// Checks, before node is decoded, that a present node is an OpenCV matrix
+// (!!opencv-matrix) with integer rows and cols of at most max_rows x
+// max_cols, so that a file announcing a huge matrix is refused without
+// allocating it. An absent node passes (the size check after decoding names
+// it).
+bool CheckMatrixNode(const cv::FileNode& node, const fs::path& file, const std::string& key,
+                     int max_rows, int max_cols, std::string* error) {
+  if (node.empty()) return true;
+  bool ok = node.isMap() && node["rows"].isInt() && node["cols"].isInt();
+  if (ok) {
+    const int rows = static_cast<int>(node["rows"]), cols = static_cast<int>(node["cols"]);
+    ok = rows >= 0 && rows <= max_rows && cols >= 0 && cols <= max_cols;
+  }
+  if (!ok)
+    *error = FileError(file, "'" + key +
+                                 "' must be an opencv-matrix with integer rows and cols of "
+                                 "at most " +
+                                 std::to_string(max_rows) + "x" + std::to_string(max_cols));
+  return ok;
+}
+
 // Reads a 4×4 rigid transform from node; the error names file and key.
 bool ReadTransform(const cv::FileNode& node, const fs::path& file, const std::string& key,
                    Eigen::Isometry3d* T, std::string* error) {
+  if (!CheckMatrixNode(node, file, key, 4, 4, error)) return false;
   cv::Mat mat;
   node >> mat;
   if (mat.rows != 4 || mat.cols != 4 || mat.channels() != 1) {
@@ -273,6 +295,9 @@ bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string
   if (!OpenForReading(file, &storage, error)) return false;
   try {
     cv::Mat K, distortion;
+    if (!CheckMatrixNode(storage["K"], file, "K", 3, 3, error) ||
+        !CheckMatrixNode(storage["distortion"], file, "distortion", 5, 5, error))
+      return false;
     storage["K"] >> K;
     if (K.rows != 3 || K.cols != 3 || K.channels() != 1) {
       *error = FileError(file, "calibration matrix 'K' must be 3x3, got " + std::to_string(K.rows) +
