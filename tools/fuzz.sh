@@ -6,8 +6,7 @@
 # corpus and crash inputs in a temporary folder, so that new inputs and crash
 # files never reach the repository. Fails when any target fails (libFuzzer
 # exits non-zero on a crash, a leak, an input running over 25 s or running out
-# of memory); the
-# end of its log is printed and the failing input is kept in
+# of memory); the end of its log is printed and the failing input is kept in
 # $FUZZ_BUILD_DIR/fuzz-findings/<target>/.
 # Usage: tools/fuzz.sh   (env: FUZZ_BUILD_DIR default build-fuzz, FUZZ_SECONDS default 30)
 set -euo pipefail
