@@ -207,6 +207,11 @@ bool OpenForReading(const fs::path& file, cv::FileStorage* storage, std::string*
   } catch (const cv::Exception& e) {
     *error = FileError(file, std::string("not valid YAML: ") + e.what());
     return false;
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets std::length_error and std::bad_alloc through on
+    // some malformed text.
+    *error = FileError(file, std::string("not valid YAML: ") + e.what());
+    return false;
   }
   return true;
 }
@@ -354,7 +359,7 @@ bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string
     }
     return ReadTransform(storage["T_scanner_camera"], file, "T_scanner_camera",
                          &calib->T_head_camera, error);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception and what OpenCV lets through
     *error = FileError(file, std::string("malformed calibration: ") + e.what());
     return false;
   }
@@ -480,7 +485,7 @@ bool ReadFrameYaml(const fs::path& yaml, ThermalImage* image, std::string* encod
         return false;
       }
     }
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception and what OpenCV lets through
     *error = FileError(yaml, std::string("malformed frame metadata: ") + e.what());
     return false;
   }

@@ -1,5 +1,7 @@
 // Strict YAML value readers with file positions, number formatting and the
 // did-you-mean helper used by every file format of scenarios/.
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -349,6 +351,26 @@ int SeparatorLine(const std::string& text, const YAML::Mark& mark) {
   return best;
 }
 
+// Parser events that only count documents and keep the start of the second.
+struct DocumentCounter : YAML::EventHandler {
+  int documents = 0;
+  YAML::Mark second_start = YAML::Mark::null_mark();
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2) second_start = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
 }  // namespace
 
 bool LoadYaml(const std::string& text, const std::string& filename, YAML::Node* root,
@@ -372,14 +394,21 @@ bool LoadYaml(const std::string& text, const std::string& filename, YAML::Node* 
     }
   }
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    if (documents.size() > 1) {
-      *error = filename + ":" + std::to_string(SeparatorLine(text, documents[1].Mark())) +
+    // Counts the documents, stopping at the second: yaml-cpp's LoadAll never
+    // ends on some text (", " yields one empty document after another until
+    // memory runs out), so it is not used.
+    DocumentCounter counter;
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
+    }
+    if (counter.documents > 1) {
+      *error = filename + ":" + std::to_string(SeparatorLine(text, counter.second_start)) +
                ":1: a second YAML document starts here ('---'); the file must hold one document "
                "(remove this line and the text after it, or the '---')";
       return false;
     }
-    *root = documents.empty() ? YAML::Node() : documents.front();
+    *root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     const int l = e.mark.is_null() ? 1 : e.mark.line + 1;
     const int col = e.mark.is_null() ? 1 : e.mark.column + 1;

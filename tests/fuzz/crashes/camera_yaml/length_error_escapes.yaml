@@ -1,0 +1,21 @@
+%YAML:1.0
+---
+# Thermal camera calibration. K: pinhole intrinsics (pixels, pixel centres at ierature_offset_k: the camera's accuracy offset (image - true black-body temperature, K), es board's contact-thermometer reference; mapping subtracts it (0 when absent).
+K: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 1.8103590875674249e+02, 0., 7.9020774515407311e+01, 0.,
+       1.8071499022514183e+02, 5.8830530030889925e+01, 0., 0., 1. ]
+distortion: !!opencv-matrixopencv-matrix
+   rows: 8
+   cols: 4
+   :td d
+   data: [ -4.3181901725604654e-03, 5.4296829321887063e-04,
+       9.9999052916468467e-01, 1.0932075154698850e-06,
+       -9.9997477061766549e-01, 5.6378633138020051e-03,
+       -4.3211833335262129e-03, 3.8867064904346969e-03,
+       -5.6401561840664360e-03, -9.9998395971269827e-01,
+       5.1860922850827107e-04, 1.2009136607609253e-01, 0., 0., 0., 1. ]
+temperature_ofeight: 120
+T_scanner_camera: !2
