@@ -77,9 +77,31 @@ bool IsRigid(const Eigen::Matrix4d& T, double tolerance = 1e-6) {
   return T.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1));
 }
 
+// Checks, before node is decoded, that a present node is an OpenCV matrix
+// (!!opencv-matrix) with integer rows and cols of at most max_rows x
+// max_cols, so that a file announcing a huge matrix is refused without
+// allocating it. An absent node passes (the size check after decoding names
+// it).
+bool CheckMatrixNode(const cv::FileNode& node, const fs::path& file, const std::string& key,
+                     int max_rows, int max_cols, std::string* error) {
+  if (node.empty()) return true;
+  bool ok = node.isMap() && node["rows"].isInt() && node["cols"].isInt();
+  if (ok) {
+    const int rows = static_cast<int>(node["rows"]), cols = static_cast<int>(node["cols"]);
+    ok = rows >= 0 && rows <= max_rows && cols >= 0 && cols <= max_cols;
+  }
+  if (!ok)
+    *error = FileError(file, "'" + key +
+                                 "' must be an opencv-matrix with integer rows and cols of "
+                                 "at most " +
+                                 std::to_string(max_rows) + "x" + std::to_string(max_cols));
+  return ok;
+}
+
 // Reads a 4×4 rigid transform from node; the error names file and key.
 bool ReadTransform(const cv::FileNode& node, const fs::path& file, const std::string& key,
                    Eigen::Isometry3d* T, std::string* error) {
+  if (!CheckMatrixNode(node, file, key, 4, 4, error)) return false;
   cv::Mat mat;
   node >> mat;
   if (mat.rows != 4 || mat.cols != 4 || mat.channels() != 1) {
@@ -185,6 +207,11 @@ bool OpenForReading(const fs::path& file, cv::FileStorage* storage, std::string*
   } catch (const cv::Exception& e) {
     *error = FileError(file, std::string("not valid YAML: ") + e.what());
     return false;
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets std::length_error and std::bad_alloc through on
+    // some malformed text.
+    *error = FileError(file, std::string("not valid YAML: ") + e.what());
+    return false;
   }
   return true;
 }
@@ -266,11 +293,16 @@ bool WriteCalibration(const CameraCalibration& calib, const fs::path& file, std:
   return true;
 }
 
+}  // namespace
+
 bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string* error) {
   cv::FileStorage storage;
   if (!OpenForReading(file, &storage, error)) return false;
   try {
     cv::Mat K, distortion;
+    if (!CheckMatrixNode(storage["K"], file, "K", 3, 3, error) ||
+        !CheckMatrixNode(storage["distortion"], file, "distortion", 5, 5, error))
+      return false;
     storage["K"] >> K;
     if (K.rows != 3 || K.cols != 3 || K.channels() != 1) {
       *error = FileError(file, "calibration matrix 'K' must be 3x3, got " + std::to_string(K.rows) +
@@ -327,11 +359,13 @@ bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string
     }
     return ReadTransform(storage["T_scanner_camera"], file, "T_scanner_camera",
                          &calib->T_head_camera, error);
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception and what OpenCV lets through
     *error = FileError(file, std::string("malformed calibration: ") + e.what());
     return false;
   }
 }
+
+namespace {
 
 // Writes FOLDER/STEM.png (16-bit Optris raw), FOLDER/STEM.yaml (metadata, with
 // `reference_c` when finite: a board view's contact-thermometer reading) and,
@@ -451,7 +485,7 @@ bool ReadFrameYaml(const fs::path& yaml, ThermalImage* image, std::string* encod
         return false;
       }
     }
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception and what OpenCV lets through
     *error = FileError(yaml, std::string("malformed frame metadata: ") + e.what());
     return false;
   }
@@ -501,10 +535,10 @@ bool ReadRawPng(const fs::path& png, const fs::path& yaml, ThermalImage* image,
   return true;
 }
 
-// Reads FOLDER/STEM.{yaml,png}; when reference_c is given, also the optional
-// `reference_c` key (NaN when absent).
+}  // namespace
+
 bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCalibration& calib,
-               ThermalImage* image, std::string* error, double* reference_c = nullptr) {
+               ThermalImage* image, std::string* error, double* reference_c) {
   const fs::path yaml = folder / (stem + ".yaml");
   std::string encoding = kEncoding;
   double head_angle_deg = 0.0, head_angle_rad = std::nan("");
@@ -533,8 +567,6 @@ bool ReadImage(const fs::path& folder, const std::string& stem, const CameraCali
   }
   return ReadRawPng(folder / (stem + ".png"), yaml, image, error);
 }
-
-}  // namespace
 
 float DecodeOptrisRaw(std::uint16_t raw) {
   return static_cast<float>((static_cast<double>(raw) - 1000.0) / 10.0);

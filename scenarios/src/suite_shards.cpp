@@ -354,6 +354,11 @@ bool FindRoomRecord(const std::vector<FolderIndex>& folders, const std::string& 
     if (!fs::exists(file, ec)) continue;
     json j;
     if (!ReadJsonFile(file, &j, error)) return false;
+    if (!j.is_object()) {
+      *error = file.string() + ": not a room record (a JSON object with 'variant', " +
+               "'input_hash' and the room's scores)";
+      return false;
+    }
     if (j.value("variant", "") != variant) {
       *error = file.string() + ": record of variant '" + j.value("variant", "?") + "', but " +
                (folder.dir / "suite.json").string() + " is of variant '" + variant +
