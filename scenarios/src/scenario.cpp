@@ -251,7 +251,8 @@ bool ReadFaults(Reader* r, const YAML::Node& node, sim::FaultSpec* faults) {
   return true;
 }
 
-bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
+// The top-level keys (required ones present), schema, name and seed.
+bool ParseHeader(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   if (!r->Keys(root, "",
                {"schema", "name", "seed", "room", "climate", "thermal", "windows", "objects",
                 "outside", "stations", "scanner", "camera", "pose_noise", "faults"}))
@@ -266,7 +267,12 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   }
   if (!r->String(root["name"], "name", &spec->name)) return false;
   if (root["seed"] && !r->Unsigned(root["seed"], "seed", &spec->seed)) return false;
+  return true;
+}
 
+// `room:` (size, yaw, wall thickness) and `climate:` with the optional
+// `thermal:` model family.
+bool ParseRoomAndClimate(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   const YAML::Node room = root["room"];
   if (!r->Keys(room, "room", {"size", "yaw_deg", "wall_thickness"})) return false;
   if (!r->Require(room, "room", "size")) return false;
@@ -296,7 +302,12 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
       return false;
     spec->thermal_family = static_cast<sim::ThermalFamily>(family);
   }
+  return true;
+}
 
+// `windows:` and `objects:` (each optional, at most kMaxWindows and
+// kMaxObjects); the spec's lists are replaced.
+bool ParseWindowsAndObjects(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   bool empty = false;
   spec->windows.clear();
   if (root["windows"]) {
@@ -327,6 +338,12 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
       spec->objects.push_back(object);
     }
   }
+  return true;
+}
+
+// `outside:` (optional) and `stations:` (1 to kMaxStations; replaces the
+// spec's list).
+bool ParseOutsideAndStations(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   if (root["outside"]) {
     const YAML::Node outside = root["outside"];
     if (!r->Keys(outside, "outside", {"facade_distance", "ground"})) return false;
@@ -352,6 +369,12 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
     if (!ReadStation(r, stations[i], "stations[" + std::to_string(i) + "]", &station)) return false;
     spec->stations.push_back(station);
   }
+  return true;
+}
+
+// The optional `scanner:`, `camera:`, `pose_noise:` and `faults:` (the spec's
+// faults are reset first).
+bool ParseSensorsAndFaults(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   if (root["scanner"] && !internal::ReadScanner(r, root["scanner"], "scanner", &spec->scanner))
     return false;
   if (root["camera"] && !internal::ReadCamera(r, root["camera"], "camera", &spec->camera))
@@ -369,6 +392,12 @@ bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
   spec->faults = sim::FaultSpec();
   if (root["faults"] && !ReadFaults(r, root["faults"], &spec->faults)) return false;
   return true;
+}
+
+bool ParseRoot(Reader* r, const YAML::Node& root, sim::RoomSpec* spec) {
+  return ParseHeader(r, root, spec) && ParseRoomAndClimate(r, root, spec) &&
+         ParseWindowsAndObjects(r, root, spec) && ParseOutsideAndStations(r, root, spec) &&
+         ParseSensorsAndFaults(r, root, spec);
 }
 
 // ---------------------------------------------------------------- validation
@@ -814,24 +843,12 @@ bool ValidateRoom(const sim::RoomSpec& spec, std::string* error) {
   return internal::ValidateRoomAt(spec, nullptr, error);
 }
 
-std::string ScenarioToYaml(const sim::RoomSpec& spec) {
-  std::ostringstream out;
-  out << "schema: thermo-scenario/1\n";
-  out << "name: " << spec.name << "\n";
-  out << "seed: " << spec.seed << "\n";
-  out << "room:\n";
-  out << "  size: " << Vec(spec.size.data(), 3) << "\n";
-  out << "  yaw_deg: " << FormatDouble(spec.yaw_deg) << "\n";
-  out << "  wall_thickness: " << FormatDouble(spec.wall_thickness) << "\n";
-  out << "climate:\n";
-  out << "  indoor_c: " << FormatDouble(spec.indoor_c) << "\n";
-  out << "  outdoor_c: " << FormatDouble(spec.outdoor_c) << "\n";
-  out << "  wall_u: " << FormatDouble(spec.wall_u) << "\n";
-  if (spec.thermal_family != sim::ThermalFamily::kFingers) {
-    out << "thermal: {model_family: " << sim::ToString(spec.thermal_family) << "}\n";
-  }
-  if (!spec.windows.empty()) out << "windows:\n";
-  for (const sim::WindowSpec& w : spec.windows) {
+namespace {
+
+// The `windows:` list (nothing without windows).
+void WindowsYaml(std::ostringstream& out, const std::vector<sim::WindowSpec>& windows) {
+  if (!windows.empty()) out << "windows:\n";
+  for (const sim::WindowSpec& w : windows) {
     out << "  - id: " << w.id << "\n";
     out << "    wall: " << sim::ToString(w.wall) << "\n";
     out << "    offset: " << FormatDouble(w.offset) << "\n";
@@ -851,8 +868,13 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec) {
       out << "]}\n";
     }
   }
-  if (!spec.objects.empty()) out << "objects:\n";
-  for (const sim::ObjectSpec& o : spec.objects) {
+}
+
+// The `objects:` list, one flow map per box or heater (nothing without
+// objects).
+void ObjectsYaml(std::ostringstream& out, const std::vector<sim::ObjectSpec>& objects) {
+  if (!objects.empty()) out << "objects:\n";
+  for (const sim::ObjectSpec& o : objects) {
     if (o.kind == sim::ObjectKind::kBox) {
       out << "  - {kind: box, center: " << Vec(o.center.data(), 3)
           << ", size: " << Vec(o.size.data(), 3) << ", yaw_deg: " << FormatDouble(o.yaw_deg)
@@ -864,17 +886,11 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec) {
           << ", size: " << Vec(size, 2) << ", temp_c: " << FormatDouble(o.temp_c) << "}\n";
     }
   }
-  out << "outside:\n";
-  out << "  facade_distance: " << FormatDouble(spec.facade_distance) << "\n";
-  out << "  ground: " << (spec.ground ? "true" : "false") << "\n";
-  out << "stations:\n";
-  for (const sim::StationSpec& s : spec.stations) {
-    out << "  - {position: " << Vec(s.position.data(), 3)
-        << ", yaw_deg: " << FormatDouble(s.yaw_deg) << "}\n";
-  }
-  // Sensor overrides: only the fields that differ from the model's defaults.
+}
+
+// The scanner's fields that differ from the model's defaults, "key: value".
+std::vector<std::string> ScannerFields(const sim::ScannerSpec& sc) {
   const sim::ScannerSpec sd;
-  const sim::ScannerSpec& sc = spec.scanner;
   std::vector<std::string> fields;
   if (sc.model != sd.model) fields.push_back("model: " + sc.model);
   const std::tuple<const char*, double, double> numbers[] = {
@@ -891,16 +907,13 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec) {
   }
   if (sc.noise != sd.noise)
     fields.push_back(std::string("noise: ") + (sc.noise ? "true" : "false"));
-  auto write_map = [&out](const char* name, const std::vector<std::string>& items) {
-    if (items.empty()) return;
-    out << name << ": {";
-    for (std::size_t i = 0; i < items.size(); ++i) out << (i ? ", " : "") << items[i];
-    out << "}\n";
-  };
-  write_map("scanner", fields);
+  return fields;
+}
+
+// The camera's fields that differ from the model's defaults, "key: value".
+std::vector<std::string> CameraFields(const sim::CameraSpec& cam) {
   const sim::CameraSpec cd;
-  const sim::CameraSpec& cam = spec.camera;
-  fields.clear();
+  std::vector<std::string> fields;
   if (cam.model != cd.model) fields.push_back("model: " + cam.model);
   if (cam.lens != cd.lens) fields.push_back("lens: " + cam.lens);
   if (cam.images_per_turn != cd.images_per_turn)
@@ -908,32 +921,76 @@ std::string ScenarioToYaml(const sim::RoomSpec& spec) {
   if (cam.netd_k != cd.netd_k) fields.push_back("netd_k: " + FormatDouble(cam.netd_k));
   if (cam.noise != cd.noise)
     fields.push_back(std::string("noise: ") + (cam.noise ? "true" : "false"));
-  write_map("camera", fields);
+  return fields;
+}
+
+// "NAME: {item, item}" on one line; nothing for no items.
+void FlowMapYaml(std::ostringstream& out, const char* name, const std::vector<std::string>& items) {
+  if (items.empty()) return;
+  out << name << ": {";
+  for (std::size_t i = 0; i < items.size(); ++i) out << (i ? ", " : "") << items[i];
+  out << "}\n";
+}
+
+// The `faults:` block (nothing when the spec injects none).
+void FaultsYaml(std::ostringstream& out, const sim::FaultSpec& f) {
+  if (!f.Any()) return;
+  out << "faults:\n";
+  const auto frames = [&out](const char* key, const std::vector<sim::FrameRef>& list) {
+    if (list.empty()) return;
+    out << "  " << key << ":\n";
+    for (const sim::FrameRef& ref : list)
+      out << "    - {station: " << ref.station << ", image: " << ref.image << "}\n";
+  };
+  frames("dead_frames", f.dead_frames);
+  frames("constant_frames", f.constant_frames);
+  frames("saturated_frames", f.saturated_frames);
+  if (f.outlier_fraction > 0) {
+    out << "  outlier_burst: {fraction: " << FormatDouble(f.outlier_fraction)
+        << ", scale: " << FormatDouble(f.outlier_scale) << "}\n";
+  }
+  if (f.head_angle_time_shift_s != 0) {
+    out << "  head_angle_time_shift_s: " << FormatDouble(f.head_angle_time_shift_s) << "\n";
+  }
+  if (f.length_unit_m != 1.0) {
+    out << "  units: " << (f.length_unit_m == 0.01 ? "cm" : "mm") << "\n";
+  }
+}
+
+}  // namespace
+
+std::string ScenarioToYaml(const sim::RoomSpec& spec) {
+  std::ostringstream out;
+  out << "schema: thermo-scenario/1\n";
+  out << "name: " << spec.name << "\n";
+  out << "seed: " << spec.seed << "\n";
+  out << "room:\n";
+  out << "  size: " << Vec(spec.size.data(), 3) << "\n";
+  out << "  yaw_deg: " << FormatDouble(spec.yaw_deg) << "\n";
+  out << "  wall_thickness: " << FormatDouble(spec.wall_thickness) << "\n";
+  out << "climate:\n";
+  out << "  indoor_c: " << FormatDouble(spec.indoor_c) << "\n";
+  out << "  outdoor_c: " << FormatDouble(spec.outdoor_c) << "\n";
+  out << "  wall_u: " << FormatDouble(spec.wall_u) << "\n";
+  if (spec.thermal_family != sim::ThermalFamily::kFingers) {
+    out << "thermal: {model_family: " << sim::ToString(spec.thermal_family) << "}\n";
+  }
+  WindowsYaml(out, spec.windows);
+  ObjectsYaml(out, spec.objects);
+  out << "outside:\n";
+  out << "  facade_distance: " << FormatDouble(spec.facade_distance) << "\n";
+  out << "  ground: " << (spec.ground ? "true" : "false") << "\n";
+  out << "stations:\n";
+  for (const sim::StationSpec& s : spec.stations) {
+    out << "  - {position: " << Vec(s.position.data(), 3)
+        << ", yaw_deg: " << FormatDouble(s.yaw_deg) << "}\n";
+  }
+  // Sensor overrides: only the fields that differ from the model's defaults.
+  FlowMapYaml(out, "scanner", ScannerFields(spec.scanner));
+  FlowMapYaml(out, "camera", CameraFields(spec.camera));
   out << "pose_noise: {translation_m: " << FormatDouble(spec.pose_noise_translation_m)
       << ", rotation_deg: " << FormatDouble(spec.pose_noise_rotation_deg) << "}\n";
-  const sim::FaultSpec& f = spec.faults;
-  if (f.Any()) {
-    out << "faults:\n";
-    const auto frames = [&out](const char* key, const std::vector<sim::FrameRef>& list) {
-      if (list.empty()) return;
-      out << "  " << key << ":\n";
-      for (const sim::FrameRef& ref : list)
-        out << "    - {station: " << ref.station << ", image: " << ref.image << "}\n";
-    };
-    frames("dead_frames", f.dead_frames);
-    frames("constant_frames", f.constant_frames);
-    frames("saturated_frames", f.saturated_frames);
-    if (f.outlier_fraction > 0) {
-      out << "  outlier_burst: {fraction: " << FormatDouble(f.outlier_fraction)
-          << ", scale: " << FormatDouble(f.outlier_scale) << "}\n";
-    }
-    if (f.head_angle_time_shift_s != 0) {
-      out << "  head_angle_time_shift_s: " << FormatDouble(f.head_angle_time_shift_s) << "\n";
-    }
-    if (f.length_unit_m != 1.0) {
-      out << "  units: " << (f.length_unit_m == 0.01 ? "cm" : "mm") << "\n";
-    }
-  }
+  FaultsYaml(out, spec.faults);
   return out.str();
 }
 
