@@ -182,7 +182,7 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   result.input_points = cloud.size();
   std::string error;
   if (!input_options.IsValid(&error)) return Fail(std::move(result), "options", error);
-  const DetectionOptions options = StageOptions(input_options);
+  DetectionOptions options = StageOptions(input_options);
   if (std::string why = InputFailure(cloud, options); !why.empty())
     return Fail(std::move(result), "input", std::move(why));
 
@@ -215,7 +215,8 @@ DetectionResult Detect(const ThermalCloud& cloud, const DetectionOptions& input_
   clock.Lap("wall_filter");
   if (wall_points.indices.empty())
     return Fail(std::move(result), "wall_filter", "no point lies on the detected walls");
-  if (const char* stage = DetectOnWalls(cloud, options, wall_points, &clock, &result, &error))
+  if (const char* stage =
+          DetectOnWalls(cloud, std::move(options), wall_points, &clock, &result, &error))
     return Fail(std::move(result), stage, std::move(error));
   result.ok = true;
   return result;

@@ -38,6 +38,13 @@ std::uint64_t HashClusters(std::uint64_t hash, const std::vector<int>& cluster) 
   return hash;
 }
 
+// The robust variant's normalised-statistics model (label_model.h) labels:
+// its energies, its Z on the model's box and its temperatures in the room's frame.
+bool UsesLogStatistics(const LabelingOptions& options) {
+  return options.variant != Variant::kPaper &&
+         options.robust_energy == RobustEnergy::kLogStatistics;
+}
+
 // "" when LabelWindow's inputs are usable, else its failure message.
 std::string InputFailure(const std::vector<Eigen::Vector3f>& points,
                          const std::vector<float>& temperature_c, const ContextFrame& frame,
@@ -110,7 +117,7 @@ ZSetting MakeZSetting(const std::vector<Eigen::Vector3f>& used_points, const Nei
 ZEstimate LabelLogZ(WindowLabel label, const EnergyParams& params, const ZSetting& setting,
                     const LabelingOptions& options, bool* cached) {
   const bool paper = options.variant == Variant::kPaper;
-  const bool log_stat = !paper && options.robust_energy == RobustEnergy::kLogStatistics;
+  const bool log_stat = UsesLogStatistics(options);
   const int label_index = static_cast<int>(label);
   const NeighbourGraph& z_graph = setting.graph;
   ZCacheKey key;
@@ -170,8 +177,7 @@ std::array<double, kNumLabels> EnergyScores(
     const EnergyTerms& terms, const LogStatFeatures& features,
     const std::array<double, kNumContextFeatures>& context_features, const LabelingOptions& options,
     LabelingResult* result) {
-  const bool log_stat =
-      options.variant != Variant::kPaper && options.robust_energy == RobustEnergy::kLogStatistics;
+  const bool log_stat = UsesLogStatistics(options);
   const int n = static_cast<int>(used_points.size());
   const ZSetting setting = MakeZSetting(used_points, graph, options);
   std::array<double, kNumLabels> log_score{};
@@ -310,11 +316,10 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
   if (!result.failure.empty()) return result;
   // Keep the points with a finite position and temperature; the
   // normalised-statistics model sees them in the room's frame (label_context.h).
-  const bool in_frame =
-      options.variant != Variant::kPaper && options.robust_energy == RobustEnergy::kLogStatistics;
+  const bool log_stat = UsesLogStatistics(options);
   std::vector<Eigen::Vector3f> used_points;
   std::vector<double> t;
-  FinitePoints(points, temperature_c, in_frame ? frame.sign / frame.scale_k : 1.0, &used_points,
+  FinitePoints(points, temperature_c, log_stat ? frame.sign / frame.scale_k : 1.0, &used_points,
                &t);
   const int n = static_cast<int>(t.size());
   result.points_used = n;
@@ -327,8 +332,6 @@ LabelingResult LabelWindow(const std::vector<Eigen::Vector3f>& points,
   }
   try {
     const NeighbourGraph graph = BuildNeighbourGraph(used_points, options.k_neighbours);
-    const bool log_stat =
-        options.variant != Variant::kPaper && options.robust_energy == RobustEnergy::kLogStatistics;
     const EnergyTerms terms = ComputeEnergyTerms(graph, t.data());
     const LogStatFeatures features = ComputeLogStatFeatures(terms, n, options.model);
     std::array<double, kNumLabels> log_score{};

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -638,6 +637,13 @@ void AccumulateVoters(const WallInput& input, const PeakSearch& search, const Pe
   }
 }
 
+// A candidate's plane offset along d: the mean d·p of its voters, or its
+// bin's centre without voters.
+double PeakOffset(const PeakCandidate& c, double bin) {
+  return c.voters > 0 ? c.sum / static_cast<double>(c.voters)
+                      : (static_cast<double>(c.bin) + 0.5) * bin;
+}
+
 // PeakRule::kFarthest among candidates already accumulated: only planes at or
 // beyond the neighbouring walls' far ends, and of those the ones just beyond
 // (where the neighbours end: the corners) when any; then the farthest plane
@@ -645,8 +651,10 @@ void AccumulateVoters(const WallInput& input, const PeakSearch& search, const Pe
 // seen through windows cover little of it, clutter in front lies nearer).
 std::optional<double> FarthestPeak(const std::vector<PeakCandidate>& candidates,
                                    const PeakSearch& search, bool need_coverage,
-                                   const WallDetectionOptions& options,
-                                   const std::function<double(const PeakCandidate&)>& mean_of) {
+                                   const WallDetectionOptions& options) {
+  const auto mean_of = [&options](const PeakCandidate& c) {
+    return PeakOffset(c, options.offset_bin_m);
+  };
   std::vector<const PeakCandidate*> beyond, near;
   for (const PeakCandidate& c : candidates) {
     const double s = mean_of(c);
@@ -682,18 +690,13 @@ std::optional<double> FindWallPeak(const WallInput& input, const PeakSearch& sea
   const CoverageGrid grid = MakeCoverageGrid(input, search, use_span, options);
   const bool need_coverage = rule == PeakRule::kFarthest && grid.columns * grid.rows > 1;
   AccumulateVoters(input, search, histogram, use_span, grid, need_coverage, options, &candidates);
-  const double bin = options.offset_bin_m;
-  const auto mean_of = [bin](const PeakCandidate& c) {
-    return c.voters > 0 ? c.sum / static_cast<double>(c.voters)
-                        : (static_cast<double>(c.bin) + 0.5) * bin;
-  };
   if (rule == PeakRule::kLargest) {
     const PeakCandidate* best = &candidates.front();
     for (const PeakCandidate& c : candidates)
       if (c.count > best->count) best = &c;
-    return mean_of(*best);
+    return PeakOffset(*best, options.offset_bin_m);
   }
-  return FarthestPeak(candidates, search, need_coverage, options, mean_of);
+  return FarthestPeak(candidates, search, need_coverage, options);
 }
 
 // How far the wall line {p : side·p = offset} visibly runs along d: its
