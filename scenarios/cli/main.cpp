@@ -538,9 +538,18 @@ int Sweep(const std::string& sweep_file, const std::string& out,
   if (!scenarios::RunSweep(sweep_file, out, options, &unrecorded, &error, &bad_input)) {
     return Fail(bad_input ? kExitBadInput : kExitFailed, error);
   }
-  for (const char* file : {"sweep.csv", "sweep.json", "crossings.md"})
-    std::printf("%s: %s\n", file, (fs::path(out) / file).string().c_str());
-  std::printf("plots: %s\n", (fs::path(out) / "plots").string().c_str());
+  if (options.shard) {
+    std::printf(
+        "shard %s of sweep %s: its rooms of every cell -> %s (manifests in "
+        "cells/<cell>/<variant>/shards/); once every shard is done, the same command without "
+        "--shard writes the tables and computes no room the shards scored\n",
+        scenarios::ToString(*options.shard).c_str(), sweep_file.c_str(),
+        (fs::path(out) / "cells").string().c_str());
+  } else {
+    for (const char* file : {"sweep.csv", "sweep.json", "crossings.md"})
+      std::printf("%s: %s\n", file, (fs::path(out) / file).string().c_str());
+    std::printf("plots: %s\n", (fs::path(out) / "plots").string().c_str());
+  }
   if (!unrecorded.empty()) {
     std::string rooms;
     for (const std::string& r : unrecorded) rooms += (rooms.empty() ? "" : ", ") + r;
@@ -590,7 +599,8 @@ struct Cli {
   CLI::Option* suite_shard = nullptr;
 
   CLI::App* sweep = nullptr;
-  std::string sweep_file, sweep_cache;
+  std::string sweep_file, sweep_cache, sweep_shard_text;
+  CLI::Option* sweep_shard = nullptr;
   scenarios::SweepOptions sweep_options;
 
   std::vector<std::string> inputs;  // the folders or files of summarize, thresholds, check
@@ -701,6 +711,11 @@ void AddSweepCommand(CLI::App* app, Cli* cli) {
                     "folder of simulated rooms shared by the cells' variants (default: "
                     "OUT/sim-cache)");
   sweep->add_flag("--no-progress", cli->no_progress, "plain log lines even on a terminal");
+  cli->sweep_shard = sweep->add_option(
+      "--shard", cli->sweep_shard_text,
+      "K/N: run only shard K (0..N-1) of N of every cell's rooms (as `thermo suite --shard`); "
+      "writes no table: shards may run at once into one --out, and a run without --shard "
+      "afterwards keeps their rooms and writes the tables");
   sweep->footer(
       "Each cell is a generated suite, OUT/cells/<cell>/suite.yaml (`thermo suite` reruns it "
       "alone), run into OUT/cells/<cell>/<variant>/; a rerun into the same OUT keeps the rooms "
@@ -778,9 +793,14 @@ void AddCheckCommand(CLI::App* app, Cli* cli) {
 
 // Registers `report` and its options on app.
 void AddReportCommand(CLI::App* app, Cli* cli) {
-  CLI::App* report = app->add_subcommand("report", "Write index.html for a suite output folder");
+  CLI::App* report =
+      app->add_subcommand("report", "Write index.html for a suite or sweep output folder");
   cli->report = report;
-  report->add_option("DIR", cli->report_dir, "output folder of `thermo suite`")->required();
+  report
+      ->add_option("DIR", cli->report_dir,
+                   "output folder of `thermo suite`, or of `thermo sweep` (its curves, crossings "
+                   "and worst cells; the other options do not apply)")
+      ->required();
   scenarios::ReportOptions& report_options = cli->report_options;
   report
       ->add_option("--renders", report_options.renders,
@@ -861,6 +881,13 @@ int RunVerb(const Cli& cli) {
     scenarios::SweepOptions sweep_options = cli.sweep_options;
     sweep_options.sim_cache = cli.sweep_cache;
     sweep_options.progress = !cli.no_progress;
+    if (*cli.sweep_shard) {
+      scenarios::ShardSpec shard;
+      std::string error;
+      if (!scenarios::ParseShard(cli.sweep_shard_text, "--shard", &shard, &error))
+        return Fail(kExitBadInput, error);
+      sweep_options.shard = shard;
+    }
     return Sweep(cli.sweep_file, cli.out, sweep_options);
   }
   if (*cli.report) {

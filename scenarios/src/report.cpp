@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "report_assets.h"
+#include "report_internal.h"
 #include "thermo/base/parallel.h"
 #include "thermo/hw/palette.h"
 #include "thermo/scenarios/breakdown.h"
@@ -32,9 +33,15 @@ namespace thermo::scenarios {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
+namespace internal {
 
-std::string Escape(const std::string& text) {
+const char* const kImageCountScript =
+    "<script>window.addEventListener('load',function(){var n=0,i,m=document.images;"
+    "for(i=0;i<m.length;++i){if(!(m[i].complete&&m[i].naturalWidth>0))++n;}"
+    "document.body.setAttribute('data-images',String(m.length));"
+    "document.body.setAttribute('data-images-failed',String(n));});</script>\n";
+
+std::string HtmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
@@ -57,6 +64,49 @@ std::string Escape(const std::string& text) {
   return out;
 }
 
+double NumberOr(const json& object, const char* key, double fallback) {
+  const auto it = object.find(key);
+  return it != object.end() && it->is_number() ? it->get<double>() : fallback;
+}
+
+std::pair<double, double> RoomQuality(const json& record) {
+  const json windows = record.value("windows", json::object());
+  const json labels = record.value("labels", json::object());
+  const double f1 = record.value("failed_stage", "").empty() ? NumberOr(windows, "f1", 0.0) : 0.0;
+  const double accuracy =
+      NumberOr(windows, "matched", 0.0) > 0 ? NumberOr(labels, "accuracy", 0.0) : 1.0;
+  return {f1, accuracy};
+}
+
+bool ReadRoomRecords(const fs::path& dir, std::vector<json>* rooms, std::string* error) {
+  std::error_code ec;
+  if (!fs::is_directory(dir / "rooms", ec)) return true;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(dir / "rooms")) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    json j;
+    if (!ReadJsonFile(f, &j, error)) return false;
+    if (!j.is_object() || !j.contains("room") || !j["room"].is_string()) {
+      *error = f.string() + ": not a room record (no \"room\" name); delete it or rerun the suite";
+      return false;
+    }
+    rooms->push_back(std::move(j));
+  }
+  return true;
+}
+
+}  // namespace internal
+
+using internal::HtmlEscape;
+using internal::NumberOr;
+using internal::ReadRoomRecords;
+using internal::RoomQuality;
+
+namespace {
+
 std::string Number(double v, int digits = 4) {
   std::ostringstream s;
   s.precision(digits);
@@ -66,8 +116,8 @@ std::string Number(double v, int digits = 4) {
 
 std::string Cell(const json& v) {
   if (v.is_number_float()) return Number(v.get<double>());
-  if (v.is_string()) return Escape(v.get<std::string>());
-  return Escape(v.dump());
+  if (v.is_string()) return HtmlEscape(v.get<std::string>());
+  return HtmlEscape(v.dump());
 }
 
 // A table of the scalar members of each object in `group` (e.g. walls, windows).
@@ -77,8 +127,8 @@ void GroupTable(std::ostringstream& html, const json& summary) {
     if (!value.is_object()) continue;
     for (const auto& [metric, v] : value.items()) {
       if (v.is_object() || (v.is_array() && !v.empty() && v[0].is_object())) continue;
-      html << "<tr><td>" << Escape(group) << "</td><td>" << Escape(metric) << "</td><td>" << Cell(v)
-           << "</td></tr>\n";
+      html << "<tr><td>" << HtmlEscape(group) << "</td><td>" << HtmlEscape(metric) << "</td><td>"
+           << Cell(v) << "</td></tr>\n";
     }
   }
   html << "</table>\n";
@@ -100,7 +150,7 @@ void ConditionTable(std::ostringstream& html, const json& summary) {
     const json& bins = summary["by_condition"][axis];
     for (const std::string& bin : OrderedConditionBins(bins)) {
       const json& c = bins[bin];
-      html << "<tr><td>" << Escape(axis) << "</td><td>" << Escape(bin) << "</td><td>"
+      html << "<tr><td>" << HtmlEscape(axis) << "</td><td>" << HtmlEscape(bin) << "</td><td>"
            << c.value("windows", 0) << "</td><td>" << rate(c, "recall") << "</td><td>"
            << c.value("matched", 0) << "</td><td>" << rate(c, "label_accuracy") << "</td></tr>\n";
     }
@@ -111,22 +161,6 @@ void ConditionTable(std::ostringstream& html, const json& summary) {
 // A coloured square for legends.
 std::string Swatch(Rgb colour) {
   return "<span class=\"sw\" style=\"background:" + CssColour(colour) + "\"></span>";
-}
-
-double NumberOr(const json& object, const char* key, double fallback) {
-  const auto it = object.find(key);
-  return it != object.end() && it->is_number() ? it->get<double>() : fallback;
-}
-
-// Sort key of a room: windows f1, then label accuracy (1 when nothing was
-// matched, so that rooms without windows are not ranked as bad labelers).
-std::pair<double, double> Quality(const json& record) {
-  const json windows = record.value("windows", json::object());
-  const json labels = record.value("labels", json::object());
-  const double f1 = record.value("failed_stage", "").empty() ? NumberOr(windows, "f1", 0.0) : 0.0;
-  const double accuracy =
-      NumberOr(windows, "matched", 0.0) > 0 ? NumberOr(labels, "accuracy", 0.0) : 1.0;
-  return {f1, accuracy};
 }
 
 // Everything a rendered room needs, re-created from its scenario.
@@ -208,7 +242,7 @@ core::WallLine ToWallLine(const TruthWall& wall) {
 // failure).
 void RoomHeading(std::ostringstream& html, const std::string& room, const json& record,
                  const json& windows_json) {
-  html << "<section id=\"room-" << Escape(room) << "\"><h3>" << Escape(room) << "</h3>\n";
+  html << "<section id=\"room-" << HtmlEscape(room) << "\"><h3>" << HtmlEscape(room) << "</h3>\n";
   html << "<p>walls ok: " << Cell(record.value("walls", json::object()).value("success", json()))
        << " · windows true / detected / matched: " << Cell(windows_json.value("true", json()))
        << " / " << Cell(windows_json.value("detected", json())) << " / "
@@ -216,8 +250,8 @@ void RoomHeading(std::ostringstream& html, const std::string& room, const json& 
        << Cell(windows_json.value("f1", json())) << " · label accuracy "
        << Cell(record.value("labels", json::object()).value("accuracy", json()));
   if (!record.value("failed_stage", "").empty()) {
-    html << " · <b>failed stage " << Escape(record.value("failed_stage", ""))
-         << "</b>: " << Escape(record.value("failure", ""));
+    html << " · <b>failed stage " << HtmlEscape(record.value("failed_stage", ""))
+         << "</b>: " << HtmlEscape(record.value("failure", ""));
   }
   html << "</p>\n";
 }
@@ -225,7 +259,7 @@ void RoomHeading(std::ostringstream& html, const std::string& room, const json& 
 // The note on how the room was re-created and whether the re-run matches
 // the record.
 void ReplayNote(std::ostringstream& html, const std::string& room, const Replay& replay) {
-  html << "<p class=\"note\">Thermal cloud re-created from <code>scenarios/" << Escape(room)
+  html << "<p class=\"note\">Thermal cloud re-created from <code>scenarios/" << HtmlEscape(room)
        << ".yaml</code> in " << Number(replay.seconds, 3) << " s. ";
   if (!replay.hash_matches) {
     html << "<span class=\"warn\">The scenario file or options differ from the ones the record "
@@ -236,7 +270,7 @@ void ReplayNote(std::ostringstream& html, const std::string& room, const Replay&
   } else {
     html << "<span class=\"warn\">The re-run detection differs from the record (the pipeline or "
             "simulator changed since the suite ran?): "
-         << Escape(replay.difference)
+         << HtmlEscape(replay.difference)
          << ". The figures show the recorded detection over the re-created cloud.</span>";
   }
   html << "</p>\n";
@@ -304,8 +338,8 @@ bool ThermalViewFigure(GlCanvas& canvas, const fs::path& folder, const std::stri
     const auto c = hw::Ironbow(k / 8.0);
     ramp += (k ? "," : "") + CssColour(Rgb{c[0], c[1], c[2]});
   }
-  html << "<div class=\"figs\"><figure><img src=\"report/" << Escape(view_file) << "\" width=\""
-       << size << "\" height=\"" << size << "\" alt=\"thermal point cloud of " << Escape(room)
+  html << "<div class=\"figs\"><figure><img src=\"report/" << HtmlEscape(view_file) << "\" width=\""
+       << size << "\" height=\"" << size << "\" alt=\"thermal point cloud of " << HtmlEscape(room)
        << "\"><figcaption>"
        << "<b>(a) Thermal point cloud</b> seen from above (ceiling left out, D's +y up), "
        << shown.size() << " points. Ironbow "
@@ -345,8 +379,8 @@ bool FloorPlanFigure(GlCanvas& canvas, const fs::path& folder, const std::string
   DrawFloorPlan(canvas, extent, replay.cloud.points_data, replay.truth.floor_z_data,
                 replay.truth.ceiling_z_data, true_walls, detected_walls);
   if (!canvas.WritePng(folder / plan_file, error)) return false;
-  html << "<figure><img src=\"report/" << Escape(plan_file) << "\" width=\"" << size
-       << "\" height=\"" << size << "\" alt=\"floor-plane projection of " << Escape(room)
+  html << "<figure><img src=\"report/" << HtmlEscape(plan_file) << "\" width=\"" << size
+       << "\" height=\"" << size << "\" alt=\"floor-plane projection of " << HtmlEscape(room)
        << "\"><figcaption><b>(b) Projection onto the floor plane</b> of the points between "
           "floor + 0.15 m and ceiling − 0.15 m (frame D, x right "
        << Number(extent.x0, 3) << " … " << Number(extent.x1, 3) << " m, y up "
@@ -410,7 +444,7 @@ void HistogramTable(std::ostringstream& html, const Replay& replay,
     html << "<tr><td>" << k + 1 << "</td><td>" << Swatch(panels[k].bar_colour) << " "
          << core::ToString(recorded.windows[k].label) << "</td><td>"
          << Number(recorded.windows[k].p_error, 3) << "</td><td>" << Swatch(panels[k].strip_colour)
-         << " " << Escape(truth_text) << "</td><td>" << panels[k].temperature_c.size()
+         << " " << HtmlEscape(truth_text) << "</td><td>" << panels[k].temperature_c.size()
          << "</td><td>" << highest[k] << "</td></tr>\n";
   }
 }
@@ -435,9 +469,9 @@ bool HistogramFigure(const fs::path& folder, const std::string& room, const Repl
   const std::vector<int> highest =
       DrawHistograms(hist_canvas, panels, hist_range[0], hist_range[1], layout);
   if (!hist_canvas.WritePng(folder / hist_file, error)) return false;
-  html << "<figure class=\"wide\"><img src=\"report/" << Escape(hist_file) << "\" width=\""
+  html << "<figure class=\"wide\"><img src=\"report/" << HtmlEscape(hist_file) << "\" width=\""
        << hist_canvas.width() << "\" height=\"" << hist_canvas.height()
-       << "\" alt=\"window temperature histograms of " << Escape(room) << "\"><figcaption>"
+       << "\" alt=\"window temperature histograms of " << HtmlEscape(room) << "\"><figcaption>"
        << "<b>(c) Temperature histograms</b> of each detected window's points (within its "
           "rectangle, ≤ 0.3 m off its plane), left to right, x "
        << Number(hist_range[0], 3) << " … " << Number(hist_range[1], 3) << " °C in " << layout.bins
@@ -460,7 +494,7 @@ bool RenderRoom(const fs::path& dir, const json& record, const Replay& replay,
   const json windows_json = record.value("windows", json::object());
   RoomHeading(html, room, record, windows_json);
   if (!replay.ok) {
-    html << "<p class=\"warn\">No renders: " << Escape(replay.error) << "</p></section>\n";
+    html << "<p class=\"warn\">No renders: " << HtmlEscape(replay.error) << "</p></section>\n";
     return true;
   }
   ReplayNote(html, room, replay);
@@ -567,12 +601,12 @@ bool SelectRenderedRooms(const std::vector<json>& records, const std::string& re
   for (std::size_t i = 0; i < n; ++i) order[i] = i;
   // Worst first (ties keep the records' name order).
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return Quality(records[a]) < Quality(records[b]);
+    return RoomQuality(records[a]) < RoomQuality(records[b]);
   });
   for (std::size_t k = 0; k < std::min(worst, n); ++k) chosen->push_back(order[k]);
   // Plus the two best not chosen yet, most true windows first among equals.
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    const auto qa = Quality(records[a]), qb = Quality(records[b]);
+    const auto qa = RoomQuality(records[a]), qb = RoomQuality(records[b]);
     if (qa != qb) return qa > qb;
     return NumberOr(records[a].value("windows", json::object()), "true", 0) >
            NumberOr(records[b].value("windows", json::object()), "true", 0);
@@ -605,28 +639,6 @@ bool ReadSummary(const fs::path& dir, json* summary, std::string* error) {
   } catch (const json::exception& e) {
     *error = (dir / "summary.json").string() + ": not valid JSON: " + e.what();
     return false;
-  }
-  return true;
-}
-
-// The room records DIR/rooms/*.json in file name order (none when the folder
-// is missing); false with *error naming a file that is not a room record.
-bool ReadRoomRecords(const fs::path& dir, std::vector<json>* rooms, std::string* error) {
-  std::error_code ec;
-  if (!fs::is_directory(dir / "rooms", ec)) return true;
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(dir / "rooms")) {
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  for (const fs::path& f : files) {
-    json j;
-    if (!ReadJsonFile(f, &j, error)) return false;
-    if (!j.is_object() || !j.contains("room") || !j["room"].is_string()) {
-      *error = f.string() + ": not a room record (no \"room\" name); delete it or rerun the suite";
-      return false;
-    }
-    rooms->push_back(std::move(j));
   }
   return true;
 }
@@ -711,7 +723,7 @@ bool RenderChosenRooms(const fs::path& dir, const std::vector<json>& rooms,
 // its <h1>.
 void PageHead(std::ostringstream& html, const json& summary, const ReportOptions& options) {
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-       << "<title>thermo report: " << Escape(summary.value("suite", "")) << "</title>\n"
+       << "<title>thermo report: " << HtmlEscape(summary.value("suite", "")) << "</title>\n"
        << "<style>body{font-family:sans-serif;margin:2em;max-width:90em}"
        << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;"
        << "padding:2px 8px;text-align:left}th{background:#eee}pre{background:#f6f6f6;"
@@ -722,21 +734,16 @@ void PageHead(std::ostringstream& html, const json& summary, const ReportOptions
        << "display:inline-block;width:8em;height:.9em;vertical-align:middle}.warn{color:#b00}"
        << ".note{color:#555}.v3{display:flex;flex-wrap:wrap;gap:1em}.v3 canvas{border:1px "
        << "solid #999;cursor:grab}.v3-side{max-width:20em}.v3-info{margin-top:1em}</style>\n"
-       // Counts the images that did not load (checked by the headless-browser test).
-       << "<script>window.addEventListener('load',function(){var n=0,i,m=document.images;"
-       << "for(i=0;i<m.length;++i){if(!(m[i].complete&&m[i].naturalWidth>0))++n;}"
-       << "document.body.setAttribute('data-images',String(m.length));"
-       << "document.body.setAttribute('data-images-failed',String(n));});</script>\n"
-       << "</head><body>\n";
-  html << "<h1>Suite " << Escape(summary.value("suite", "")) << " — variant "
-       << Escape(summary.value("variant", "")) << " — "
-       << Escape(RoleHeadline(summary.value("role", ""))) << "</h1>\n";
+       << internal::kImageCountScript << "</head><body>\n";
+  html << "<h1>Suite " << HtmlEscape(summary.value("suite", "")) << " — variant "
+       << HtmlEscape(summary.value("variant", "")) << " — "
+       << HtmlEscape(RoleHeadline(summary.value("role", ""))) << "</h1>\n";
 }
 
 // The summary's text, metrics, per-condition table, label calibration (when
 // the summary has it) and window statistics sections.
 void SummarySections(std::ostringstream& html, const json& summary) {
-  html << "<pre>" << Escape(SummaryText(summary)) << "</pre>\n<h2>Metrics</h2>\n";
+  html << "<pre>" << HtmlEscape(SummaryText(summary)) << "</pre>\n<h2>Metrics</h2>\n";
   GroupTable(html, summary);
   ConditionTable(html, summary);
   if (HasReliability(summary)) {
@@ -767,16 +774,16 @@ void RoomsTable(std::ostringstream& html, const std::vector<json>& rooms,
     const std::string name = r.value("room", "");
     const bool rendered = std::find(chosen.begin(), chosen.end(), i) != chosen.end();
     html << "<tr><td>"
-         << (rendered ? "<a href=\"#room-" + Escape(name) + "\">" + Escape(name) + "</a>"
-                      : Escape(name))
+         << (rendered ? "<a href=\"#room-" + HtmlEscape(name) + "\">" + HtmlEscape(name) + "</a>"
+                      : HtmlEscape(name))
          << "</td><td>" << Cell(walls.value("success", json(nullptr))) << "</td><td>"
          << Cell(windows.value("true", json(nullptr))) << " / "
          << Cell(windows.value("detected", json(nullptr))) << " / "
          << Cell(windows.value("matched", json(nullptr))) << "</td><td>"
          << Cell(windows.value("f1", json(nullptr))) << "</td><td>"
          << Cell(r.value("labels", json::object()).value("accuracy", json(nullptr))) << "</td><td>"
-         << Escape(r.value("failed_stage", "")) << "</td><td><code>" << Escape(r.value("rerun", ""))
-         << "</code></td></tr>\n";
+         << HtmlEscape(r.value("failed_stage", "")) << "</td><td><code>"
+         << HtmlEscape(r.value("rerun", "")) << "</code></td></tr>\n";
   }
   html << "</table>\n";
 }
@@ -803,6 +810,7 @@ void RendersIntro(std::ostringstream& html, const std::vector<json>& rooms,
 
 bool WriteReport(const fs::path& dir, const ReportOptions& options, fs::path* page,
                  std::string* error) {
+  if (IsSweepFolder(dir)) return WriteSweepReport(dir, page, error);
   if (options.image_size < 64 || options.image_size > 2048) {
     *error = "report image size must be in 64..2048, got " + std::to_string(options.image_size);
     return false;

@@ -52,8 +52,15 @@ bool RunCell(const fs::path& suite_file, const fs::path& out, const std::string&
   suite.threads = options.threads;
   suite.progress = options.progress;
   suite.sim_cache = cache;
+  suite.shard = options.shard;
   json summary;
   if (!RunSuite(suite_file, out, suite, &summary, error, bad_input)) return false;
+  if (options.shard) {
+    // A shard's result is its manifest: its rooms, and those whose simulation threw.
+    for (const json& f : summary.value("failed", json::array()))
+      unrecorded->push_back(f.value("room", "?"));
+    return true;
+  }
   for (const json& f : summary.value("failures", json::array())) {
     if (f.value("stage", "") == "simulation") unrecorded->push_back(f.value("room", "?"));
   }
@@ -125,6 +132,8 @@ json CrossingJson(const Curve& c) {
   } else {
     j["interval"] = nullptr;
   }
+  j["interval_text"] =
+      c.x.empty() ? std::string("—") : CrossingIntervalText(point, lo, hi, c.x.front(), c.x.back());
   return j;
 }
 
@@ -136,17 +145,12 @@ std::string CrossingsMarkdown(const SweepSpec& sweep, const json& crossings) {
       "\n\n" + RoleHeadline(ToString(sweep.role)) + ". Parameter: " + key +
       (unit.empty() ? "" : " (" + unit + ")") +
       ". Crossing: linear interpolation between the two cells around it, on the "
-      "point estimate; interval: the crossings of the lower and upper 95 % bounds.\n\n";
+      "point estimate; interval: where the pointwise lower and upper 95 % bounds cross, "
+      "\"< x\" or \"> x\" where a bound does not cross inside the swept range.\n\n";
   md += "| metric | curve | crossing | interval | lower bound | upper bound |\n";
   md += "|---|---|---|---|---|---|\n";
   for (const json& c : crossings) {
-    std::string interval = "—";
-    if (c["interval"].is_array()) {
-      char text[64];
-      std::snprintf(text, sizeof text, "[%.4g, %.4g]", c["interval"][0].get<double>(),
-                    c["interval"][1].get<double>());
-      interval = text;
-    }
+    const std::string interval = c["interval_text"].get<std::string>();
     md += "| " + c["metric"].get<std::string>() + " | " + c["curve"].get<std::string>() + " | " +
           c["crossing"].get<std::string>() + " | " + interval + " | " +
           c["lower_bound_crossing"].get<std::string>() + " | " +
@@ -187,6 +191,8 @@ json SweepJson(const SweepSpec& sweep, const std::vector<SweepCell>& cells,
                const json& crossings) {
   json j = {{"schema", "thermo-sweep-result/1"},
             {"sweep", sweep.name},
+            {"file", sweep.file.string()},
+            {"seed", sweep.seed},
             {"role", ToString(sweep.role)},
             {"rooms_per_cell", sweep.rooms_per_cell},
             {"variants", variants},
@@ -259,13 +265,15 @@ bool RunSweep(const fs::path& sweep_file, const fs::path& out, const SweepOption
     fs::create_directories(dir, ec);
     if (!WriteFileAtomic(dir / "suite.yaml", CellSuiteYaml(sweep, cell), error)) return false;
     for (const std::string& variant : variants) {
-      std::fprintf(stderr, "sweep %s: cell %d/%zu %s, %s\n", sweep.name.c_str(), cell.index + 1,
-                   cells.size(), cell.name.c_str(), variant.c_str());
+      std::fprintf(stderr, "sweep %s%s: cell %d/%zu %s, %s\n", sweep.name.c_str(),
+                   options.shard ? (", shard " + ToString(*options.shard)).c_str() : "",
+                   cell.index + 1, cells.size(), cell.name.c_str(), variant.c_str());
       if (!RunCell(dir / "suite.yaml", dir / variant, variant, options, cache, cell.index, &rows,
                    unrecorded, error, bad_input))
         return false;
     }
   }
+  if (options.shard) return true;  // the tables need every shard's rooms
   return WriteOutputs(sweep, cells, variants, rows, out, error);
 }
 

@@ -2,6 +2,7 @@
 // the 0.9 crossings, and the tidy table.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "scenario_internal.h"
@@ -123,6 +124,47 @@ std::string CrossingText(const Crossing& c, double level) {
   std::string out = text;
   if (c.crossings > 1) out += ", first of " + std::to_string(c.crossings) + " crossings";
   return out;
+}
+
+std::string CrossingIntervalText(const Crossing& point, const Crossing& lower,
+                                 const Crossing& upper, double x_min, double x_max) {
+  bool falling = false;
+  if (point.kind == Crossing::kCrosses) {
+    falling = point.falling;
+  } else if (lower.kind == Crossing::kCrosses) {
+    falling = lower.falling;
+  } else if (upper.kind == Crossing::kCrosses) {
+    falling = upper.falling;
+  } else {
+    return "—";
+  }
+  // Where a bound puts its end: its crossing, or before (-1) / after (+1) the range.
+  struct End {
+    int side = 0;
+    double x = 0.0;
+  };
+  // Falling: a bound above everywhere puts its end after the range, one below
+  // everywhere before it. Rising: the reverse.
+  const auto end_of = [&](const Crossing& bound) {
+    if (bound.kind == Crossing::kCrosses) return End{0, bound.x};
+    return End{(bound.kind == Crossing::kAlwaysAbove) == falling ? +1 : -1, 0.0};
+  };
+  End a = end_of(falling ? lower : upper), b = end_of(falling ? upper : lower);
+  const auto position = [](const End& e) {
+    return e.side == 0 ? e.x : e.side * std::numeric_limits<double>::infinity();
+  };
+  if (position(a) > position(b)) std::swap(a, b);
+  const auto text = [&](const End& e) {
+    char buf[48];
+    if (e.side == 0) {
+      std::snprintf(buf, sizeof buf, "%.4g", e.x);
+    } else {
+      std::snprintf(buf, sizeof buf, "%s %.4g", e.side < 0 ? "<" : ">", e.side < 0 ? x_min : x_max);
+    }
+    return std::string(buf);
+  };
+  if (a.side != 0 && a.side == b.side) return text(a);
+  return "[" + text(a) + ", " + text(b) + "]";
 }
 
 std::vector<SweepRow> CellRows(int cell, const std::string& variant, const json& summary,

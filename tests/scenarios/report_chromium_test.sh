@@ -4,7 +4,8 @@
 # message, and its interactive 3D view must draw (check_report_page.sh); and the
 # checker must reject a copy of the page with one image path broken, a copy
 # that logs a console error and a copy without the embedded three.js viewer
-# script (as if the library were missing), so the test can fail. Skipped
+# script (as if the library were missing), so the test can fail; and the page
+# of a two-cell sweep folder must load cleanly with its curves. Skipped
 # (exit 77) when Chromium is not installed.
 # Usage: report_chromium_test.sh THERMO_EXE SOURCE_DIR WORK_DIR
 set -u
@@ -45,4 +46,17 @@ sed '/<!-- view3d-script begin/,/<!-- view3d-script end -->/d' "$page" >"$work/s
 grep -q 'id="view3d-script"' "$work/suite/broken_view3d.html" && fail "could not strip the viewer script"
 bash "$check" "$work/suite/broken_view3d.html"
 [[ $? -eq 1 ]] || fail "the checker accepted a page without the 3D viewer script"
-echo "report_chromium_test: the report loads cleanly; all three broken copies were rejected"
+
+# A sweep folder's page (two cells of one coarse room): the curves load, the
+# crossing table and the worst cells with their commands are there.
+"$thermo" sweep "$source_dir/tests/accuracy/suites/sweep_tiny.yaml" --out "$work/sweep" \
+  --threads 2 --no-progress >"$work/sweep.log" 2>&1 || fail "thermo sweep failed: $(tail -n 5 "$work/sweep.log")"
+"$thermo" report "$work/sweep" >"$work/sweep_report.log" 2>&1 ||
+  fail "thermo report on the sweep failed: $(tail -n 5 "$work/sweep_report.log")"
+sweep_page="$work/sweep/index.html"
+grep -q 'src="plots/windows_f1.png"' "$sweep_page" || fail "$sweep_page has no windows_f1 curve"
+grep -q '<h2>Worst cells</h2>' "$sweep_page" || fail "$sweep_page has no worst cells"
+grep -q "thermo suite $work/sweep/cells/tiny_c0[01]/suite.yaml" "$sweep_page" ||
+  fail "$sweep_page has no rerun command for a cell"
+bash "$check" "$sweep_page" || fail "the sweep page does not load cleanly (see above)"
+echo "report_chromium_test: the suite and sweep reports load cleanly; all three broken copies were rejected"

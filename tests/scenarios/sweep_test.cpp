@@ -285,6 +285,37 @@ TEST(SweepStatsTest, CrossingInterpolatesBetweenNeighbours) {
   EXPECT_EQ(CrossingText(FindCrossing({1, 2}, {0.2, 0.8}, 0.9), 0.9), "never reaches 0.9");
 }
 
+TEST(SweepStatsTest, CrossingIntervalHasOpenEndsWhereABoundDoesNotCross) {
+  const std::vector<double> x = {2, 4, 8, 16, 30};
+  const auto at = [&](std::vector<double> y) { return FindCrossing(x, y, 0.9); };
+  // Falling: the lower bound falls first (5), the upper bound last (12).
+  const Crossing point = at({0.99, 0.95, 0.85, 0.7, 0.6});
+  const Crossing lower = at({0.95, 0.85, 0.7, 0.6, 0.5});
+  const Crossing upper = at({1.0, 1.0, 0.95, 0.85, 0.8});
+  EXPECT_EQ(CrossingIntervalText(point, lower, upper, 2, 30), "[3, 12]");
+  // An upper bound that stays above: the crossing may lie beyond the range.
+  const Crossing upper_above = at({1, 1, 1, 1, 0.95});
+  EXPECT_EQ(CrossingIntervalText(point, lower, upper_above, 2, 30), "[3, > 30]");
+  // A lower bound that never reaches the level: the crossing may lie before it.
+  const Crossing lower_never = at({0.8, 0.8, 0.7, 0.6, 0.5});
+  EXPECT_EQ(CrossingIntervalText(point, lower_never, upper, 2, 30), "[< 2, 12]");
+  EXPECT_EQ(CrossingIntervalText(point, lower_never, upper_above, 2, 30), "[< 2, > 30]");
+  // Rising: the upper bound rises first, the lower bound last; a lower bound
+  // that never reaches the level leaves the end open after the range.
+  const Crossing rising = at({0.5, 0.8, 0.95, 0.99, 1.0});
+  const Crossing rising_upper = at({0.7, 0.95, 1, 1, 1});
+  EXPECT_EQ(CrossingIntervalText(rising, lower_never, rising_upper, 2, 30), "[3.6, > 30]");
+  // A curve always above whose lower bound falls: from there to beyond the range.
+  const Crossing always = at({1, 1, 0.95, 0.95, 0.92});
+  EXPECT_EQ(CrossingIntervalText(always, lower, upper_above, 2, 30), "[3, > 30]");
+  // Nothing crosses: no interval.
+  EXPECT_EQ(CrossingIntervalText(always, upper_above, upper_above, 2, 30), "—");
+  // A curve below everywhere whose upper bound falls: from before the range to there.
+  const Crossing never = at({0.5, 0.5, 0.5, 0.5, 0.5});
+  EXPECT_EQ(CrossingIntervalText(never, never, at({0.95, 0.5, 0.5, 0.5, 0.5}), 2, 30),
+            "[< 2, 2.222]");
+}
+
 TEST(SweepStatsTest, NumbersAreShortAndExact) {
   EXPECT_EQ(SweepNumber(20), "20");
   EXPECT_EQ(SweepNumber(0.05), "0.05");

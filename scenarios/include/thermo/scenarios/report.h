@@ -1,5 +1,6 @@
 // `thermo report DIR`: a self-contained index.html (no network access needed,
-// no external scripts, styles or fonts) over a suite output folder: the summary
+// no external scripts, styles or fonts) over a sweep folder (WriteSweepReport,
+// below) or over a suite output folder: the summary
 // tables, the window-statistics plot, one row per room and, for the rooms
 // chosen by ReportOptions::renders, three OpenGL (OSMesa) renders per room
 // (report_render.h) as PNG files in DIR/report/ beside index.html.
@@ -60,6 +61,21 @@ bool WriteReport(const std::filesystem::path& dir, const ReportOptions& options,
                  std::filesystem::path* page, std::string* error);
 // The same with the default options.
 bool WriteReport(const std::filesystem::path& dir, std::filesystem::path* page, std::string* error);
+
+// True when `dir` is a `thermo sweep` output folder: DIR/sweep.json and no
+// DIR/summary.json. WriteReport renders such a folder with WriteSweepReport
+// (its ReportOptions do not apply).
+bool IsSweepFolder(const std::filesystem::path& dir);
+// `thermo report` on a sweep folder: DIR/index.html over DIR/sweep.json with
+// the curves (DIR/plots/<metric>.png), the table of where each metric crosses
+// the sweep's level with its interval, per variant the worst cells (lowest
+// walls success, windows F1 or label accuracy) with their worst room's rerun
+// command and the commands that rerun the cell's suite and render its rooms,
+// and per variant every cell's headline metrics with their intervals. Reads
+// the cells' room records when DIR/cells/ is present; false with *error for a
+// missing or malformed sweep.json or an unwritable page.
+bool WriteSweepReport(const std::filesystem::path& dir, std::filesystem::path* page,
+                      std::string* error);
 
 // The indices of `records` (room records, sorted by room name) that get
 // renders under `renders` (see ReportOptions). Returns false with *error for

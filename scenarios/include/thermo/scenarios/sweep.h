@@ -11,11 +11,13 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "thermo/scenarios/scenario.h"
 #include "thermo/scenarios/scoring.h"
+#include "thermo/scenarios/suite_shards.h"
 
 namespace thermo::scenarios {
 
@@ -92,6 +94,18 @@ struct Crossing {
 Crossing FindCrossing(const std::vector<double>& x, const std::vector<double>& y, double level);
 // "8.43 (falls below)", "never reaches 0.9", "always above 0.9".
 std::string CrossingText(const Crossing& crossing, double level);
+// The interval of a crossing from the crossings of the curve's pointwise
+// lower and upper 95 % bounds, over a sweep whose parameter spans
+// [x_min, x_max]: "[3.7, 11.6]", or with an open end where a bound does not
+// cross inside the range ("[3.7, > 30]", "[< 2, 11.6]", "> 30", "< 2"); "—"
+// when neither the curve nor a bound crosses. The direction is the point
+// estimate's, else a crossing bound's. Falling: the lower bound crosses first
+// and the upper bound last; rising: the upper bound first, the lower last. A
+// bound that never reaches the level puts its end before the range when
+// falling (after it when rising); one always at or above it, after the range
+// when falling (before it when rising).
+std::string CrossingIntervalText(const Crossing& point, const Crossing& lower,
+                                 const Crossing& upper, double x_min, double x_max);
 
 // One row of sweep.csv: a metric of one cell and variant with its interval
 // ("wilson" over n counted items, or "bootstrap" over n rooms).
@@ -116,12 +130,19 @@ struct SweepOptions {
   unsigned threads = 0;               // rooms in parallel (0 = all cores)
   std::filesystem::path sim_cache;    // empty = OUT/sim-cache
   bool progress = true;
+  // Runs only this shard of every cell's rooms (each cell's suite sharded as
+  // by `thermo suite --shard`, balanced by the rooms' estimated ray counts)
+  // and writes no table: shards of one sweep may run at once into one OUT,
+  // and a run without a shard into that OUT afterwards keeps every room they
+  // scored and writes the tables (the same bytes as an unsharded sweep's).
+  std::optional<ShardSpec> shard;
 };
 
 // Runs every cell and variant (RunSuite into OUT/cells/<cell>/<variant>/,
 // resuming rooms already scored) and writes OUT/sweep.csv, OUT/sweep.json,
-// OUT/crossings.md and OUT/plots/<metric>.png. *bad_input as for RunSuite.
-// *unrecorded lists rooms whose simulation failed (no record).
+// OUT/crossings.md and OUT/plots/<metric>.png (with options.shard: only the
+// shard's rooms, no outputs). *bad_input as for RunSuite. *unrecorded lists
+// rooms whose simulation failed (no record).
 bool RunSweep(const std::filesystem::path& sweep_file, const std::filesystem::path& out,
               const SweepOptions& options, std::vector<std::string>* unrecorded, std::string* error,
               bool* bad_input);
