@@ -42,6 +42,68 @@ double EnergyAndDerivatives(const double* p, double nu, double a, double b, doub
   return 0.5 * nu * (std::log1p(za * za / nu) + std::log1p(zb * zb / nu));
 }
 
+// One Student-t component of the context factors (label_model.h) of a
+// window's features `context` (NaN = unknown, left out, as are the features
+// outside `mask`): s = Σ_k (−E_k − log Z_k) with log Z_k = log s_k + const,
+// the mean and log width of feature k at x[index_of(k)], x[index_of(k) + 1];
+// ds/dθ into *d when d is not null. Returns s.
+template <class IndexOf>
+double ContextComponent(const std::array<double, kNumContextFeatures>& context, const double* x,
+                        double nu, unsigned mask, IndexOf index_of, std::array<double, kP>* d) {
+  const double log_kernel = 0.5 * std::log(nu * 3.14159265358979323846) +
+                            std::lgamma(0.5 * (nu - 1.0)) - std::lgamma(0.5 * nu);
+  double s = 0.0;
+  for (int k = 0; k < kNumContextFeatures; ++k) {
+    const double f = context[k];
+    if (!std::isfinite(f) || !((mask >> k) & 1u)) continue;
+    const int i = index_of(k);
+    const double inv_s = std::exp(-x[i + 1]);
+    const double z = (f - x[i]) * inv_s;
+    s -= 0.5 * nu * std::log1p(z * z / nu) + x[i + 1] + log_kernel;
+    if (d != nullptr) {
+      const double psi = z / (1.0 + z * z / nu);
+      (*d)[i] = psi * inv_s;
+      (*d)[i + 1] = psi * z - 1.0;
+    }
+  }
+  return s;
+}
+
+// Adds the context factors of `label` to its score (and their gradient to
+// *d_score when not null): one component, or for the open label with
+// `open_mixture` log((1 − π)e^{s1} + π e^{s2}), π = 1/(1 + e^{−y}), each
+// component's gradient weighted by its responsibility r_c, d/dy = r2 − π.
+void AddContextScore(const std::array<double, kNumContextFeatures>& context, const double* x,
+                     int label, double nu, unsigned mask, bool open_mixture, double* score,
+                     std::array<double, kP>* d_score) {
+  const auto first_index = [label](int k) { return LogStatFitObjective::ContextIndex(label, k); };
+  if (!open_mixture || label != static_cast<int>(WindowLabel::kOpen)) {
+    *score += ContextComponent(context, x, nu, mask, first_index, d_score);
+    return;
+  }
+  std::array<double, kP> d1{}, d2{};
+  const bool gradient = d_score != nullptr;
+  const double s1 = ContextComponent(context, x, nu, mask, first_index, gradient ? &d1 : nullptr);
+  const double s2 = ContextComponent(
+      context, x, nu, mask, [](int k) { return LogStatFitObjective::SecondIndex(k); },
+      gradient ? &d2 : nullptr);
+  const double y = x[LogStatFitObjective::kLogitSecondWeight];
+  const double pi = 1.0 / (1.0 + std::exp(-y));
+  // log(1 − π) = −log(1 + e^y), log π = −log(1 + e^{−y}), computed stably.
+  const auto softplus = [](double v) {
+    return v > 0 ? v + std::log1p(std::exp(-v)) : std::log1p(std::exp(v));
+  };
+  const double l1 = -softplus(y) + s1, l2 = -softplus(-y) + s2;
+  const double top = std::max(l1, l2);
+  const double e1 = std::exp(l1 - top), e2 = std::exp(l2 - top);
+  *score += top + std::log(e1 + e2);
+  if (gradient) {
+    const double r1 = e1 / (e1 + e2), r2 = e2 / (e1 + e2);
+    for (int k = 0; k < kP; ++k) (*d_score)[k] += r1 * d1[k] + r2 * d2[k];
+    (*d_score)[LogStatFitObjective::kLogitSecondWeight] = r2 - pi;
+  }
+}
+
 }  // namespace
 
 bool LogStatFitOptions::IsValid(std::string* error) const {
@@ -291,54 +353,8 @@ double LogStatFitObjective::WindowLoss(const Window& window, const double* x, do
       d_score[label][kBox] = mean_box / sum_w;
     }
     if (use_context_) {
-      // Context factors (label_model.h): −E_k − log Z_k, log Z_k = log s + const.
-      const double log_kernel = 0.5 * std::log(nu_ * 3.14159265358979323846) +
-                                std::lgamma(0.5 * (nu_ - 1.0)) - std::lgamma(0.5 * nu_);
-      // One component: s = Σ_k (−E_k − log Z_k) and ds/dθ into d (the score's
-      // gradient row); returns s.
-      auto component = [&](auto index_of, std::array<double, kP>* d) {
-        double s = 0.0;
-        for (int k = 0; k < kNumContextFeatures; ++k) {
-          const double f = window.context[k];
-          if (!std::isfinite(f) || !((context_mask_ >> k) & 1u)) continue;
-          const int i = index_of(k);
-          const double inv_s = std::exp(-x[i + 1]);
-          const double z = (f - x[i]) * inv_s;
-          s -= 0.5 * nu_ * std::log1p(z * z / nu_) + x[i + 1] + log_kernel;
-          if (d != nullptr) {
-            const double psi = z / (1.0 + z * z / nu_);
-            (*d)[i] = psi * inv_s;
-            (*d)[i + 1] = psi * z - 1.0;
-          }
-        }
-        return s;
-      };
-      auto first_index = [label](int k) { return LogStatFitObjective::ContextIndex(label, k); };
-      if (open_mixture_ && label == static_cast<int>(WindowLabel::kOpen)) {
-        // log((1 − π)e^{s1} + π e^{s2}), π = 1/(1 + e^{−y}); each component's
-        // gradient weighted by its responsibility r_c, d/dy = r2 − π.
-        std::array<double, kP> d1{}, d2{};
-        const double s1 = component(first_index, gradient ? &d1 : nullptr);
-        const double s2 = component([](int k) { return LogStatFitObjective::SecondIndex(k); },
-                                    gradient ? &d2 : nullptr);
-        const double y = x[LogStatFitObjective::kLogitSecondWeight];
-        const double pi = 1.0 / (1.0 + std::exp(-y));
-        // log(1 − π) = −log(1 + e^y), log π = −log(1 + e^{−y}), computed stably.
-        auto softplus = [](double v) {
-          return v > 0 ? v + std::log1p(std::exp(-v)) : std::log1p(std::exp(v));
-        };
-        const double l1 = -softplus(y) + s1, l2 = -softplus(-y) + s2;
-        const double top = std::max(l1, l2);
-        const double e1 = std::exp(l1 - top), e2 = std::exp(l2 - top);
-        score[label] += top + std::log(e1 + e2);
-        if (gradient != nullptr) {
-          const double r1 = e1 / (e1 + e2), r2 = e2 / (e1 + e2);
-          for (int k = 0; k < kP; ++k) d_score[label][k] += r1 * d1[k] + r2 * d2[k];
-          d_score[label][LogStatFitObjective::kLogitSecondWeight] = r2 - pi;
-        }
-      } else {
-        score[label] += component(first_index, gradient ? &d_score[label] : nullptr);
-      }
+      AddContextScore(window.context, x, label, nu_, context_mask_, open_mixture_, &score[label],
+                      gradient != nullptr ? &d_score[label] : nullptr);
     }
   }
   return internal::CrossEntropy(score, d_score, window.label, gradient, log_posterior);

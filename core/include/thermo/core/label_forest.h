@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "thermo/core/label_context.h"
-#include "thermo/core/pipeline.h"
+#include "thermo/core/types.h"
 
 namespace thermo::core {
 

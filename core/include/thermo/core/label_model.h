@@ -40,7 +40,7 @@
 #include "thermo/core/energy.h"
 #include "thermo/core/label_context.h"
 #include "thermo/core/label_forest.h"
-#include "thermo/core/pipeline.h"
+#include "thermo/core/types.h"
 
 namespace thermo::core {
 

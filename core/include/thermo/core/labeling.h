@@ -13,7 +13,7 @@
 #include "thermo/core/estimators.h"
 #include "thermo/core/label_model.h"
 #include "thermo/core/normalization.h"
-#include "thermo/core/pipeline.h"
+#include "thermo/core/types.h"
 
 namespace thermo::core {
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "thermo/core/pipeline.h"
 #include "thermo/core/thermal_cloud.h"
+#include "thermo/core/types.h"
 
 namespace thermo::core {
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "thermo/core/pipeline.h"
+#include "thermo/core/types.h"
 
 namespace thermo::core {
 

@@ -39,7 +39,7 @@
 #include <string>
 #include <vector>
 
-#include "thermo/core/pipeline.h"
+#include "thermo/core/types.h"
 
 namespace thermo::core {
 

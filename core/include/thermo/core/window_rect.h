@@ -28,8 +28,8 @@
 
 #include "thermo/core/clustering.h"
 #include "thermo/core/opening.h"
-#include "thermo/core/pipeline.h"
 #include "thermo/core/thermal_cloud.h"
+#include "thermo/core/types.h"
 #include "thermo/core/wall_filter.h"
 
 namespace thermo::core {
