@@ -2,6 +2,7 @@
 // scans/ (3DTK uosr .3d, .pose, binary PLY in frame D), thermal/ (Optris
 // 16-bit PNG, per-frame YAML, 8-bit previews), calibration/camera.yaml, and the
 // mapped cloud PLY. Every YAML file goes through cv::FileStorage.
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <string_view>
 #include <system_error>
 
 #include "io_util.h"
@@ -192,15 +194,14 @@ bool ReadRealList(const cv::FileNode& parent, const char* key, const fs::path& f
   return true;
 }
 
-// Opens a YAML file with cv::FileStorage; the error names the file.
+// Opens a YAML file with cv::FileStorage from the text ReadYamlText checked;
+// the error names the file.
 bool OpenForReading(const fs::path& file, cv::FileStorage* storage, std::string* error) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) {
-    *error = FileError(file, "missing file");
-    return false;
-  }
+  std::string text;
+  if (!ReadYamlText(file, &text, error)) return false;
   try {
-    if (!storage->open(file.string(), cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML)) {
+    if (!storage->open(
+            text, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML | cv::FileStorage::MEMORY)) {
       *error = FileError(file, "cannot be read as YAML");
       return false;
     }
@@ -294,6 +295,69 @@ bool WriteCalibration(const CameraCalibration& calib, const fs::path& file, std:
 }
 
 }  // namespace
+
+bool CheckYamlLayout(const std::string& text, const fs::path& file, std::string* error) {
+  int root_indent = -1;
+  int line_number = 0;
+  for (std::size_t begin = 0; begin < text.size();) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view line(text.data() + begin, end - begin);
+    begin = end + 1;
+    ++line_number;
+    const std::size_t indent = line.find_first_not_of(' ');
+    if (indent == std::string_view::npos) continue;  // blank
+    const std::string_view content = line.substr(indent);
+    if (content[0] == '#' || content[0] == '\r') continue;  // comment, blank CRLF line
+    const auto fail = [&](const std::string& what) {
+      *error = file.string() + ":" + std::to_string(line_number) + ": " + what +
+               " (a dataset YAML file is one block mapping: its first key at the first line "
+               "of content, every later line indented at least as far, no second document)";
+      return false;
+    };
+    if (root_indent < 0) {
+      if (content[0] == '%' || content.substr(0, 3) == "---") continue;  // directive, start
+      if (!std::isalnum(static_cast<unsigned char>(content[0])) && content[0] != '_')
+        return fail("the top level must be a mapping of keys");
+      root_indent = static_cast<int>(indent);
+      continue;
+    }
+    if (content.substr(0, 3) == "..." || content.substr(0, 3) == "---")
+      return fail("a YAML document ends here ('" + std::string(content.substr(0, 3)) + "')");
+    if (static_cast<int>(indent) < root_indent)
+      return fail("indented less than the first key (" + std::to_string(indent) + " < " +
+                  std::to_string(root_indent) + " spaces)");
+  }
+  if (root_indent < 0) {
+    *error = file.string() + ": no YAML content (expected a mapping of keys)";
+    return false;
+  }
+  return true;
+}
+
+bool ReadYamlText(const fs::path& file, std::string* text, std::string* error) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    *error = FileError(file, "missing file");
+    return false;
+  }
+  const std::uintmax_t bytes = fs::file_size(file, ec);
+  if (ec || bytes > kMaxYamlBytes) {
+    *error = FileError(file, ec ? "cannot be read (" + ec.message() + ")"
+                                : std::to_string(bytes) +
+                                      " bytes, more than a dataset YAML file "
+                                      "may have (" +
+                                      std::to_string(kMaxYamlBytes) + ")");
+    return false;
+  }
+  std::ifstream in(file, std::ios::binary);
+  text->assign(static_cast<std::size_t>(bytes), '\0');
+  if (!in || !in.read(text->data(), static_cast<std::streamsize>(bytes))) {
+    *error = FileError(file, "cannot be read");
+    return false;
+  }
+  return CheckYamlLayout(*text, file, error);
+}
 
 bool ReadCalibration(const fs::path& file, CameraCalibration* calib, std::string* error) {
   cv::FileStorage storage;

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "thermo/hw/dataset.h"
 #include "thermo/scenarios/suite_runner.h"
 
 namespace thermo::scenarios {
@@ -363,15 +364,18 @@ bool CheckDatasetFolder(const fs::path& dir, const std::vector<std::string>& req
                        [&](const ManifestFile& f) { return f.path == rel; });
   };
   if (listed("dataset.yaml")) {
-    std::string name, seed;
-    try {
-      cv::FileStorage fs_yaml((dir / "dataset.yaml").string(),
-                              cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML);
-      if (fs_yaml.isOpened()) {
-        fs_yaml["name"] >> name;
-        fs_yaml["seed"] >> seed;
+    std::string name, seed, text, yaml_error;
+    // Name and seed stay empty (a mismatch below) when the file cannot be parsed.
+    if (hw::ReadYamlText(dir / "dataset.yaml", &text, &yaml_error)) {
+      try {
+        cv::FileStorage fs_yaml(
+            text, cv::FileStorage::READ | cv::FileStorage::FORMAT_YAML | cv::FileStorage::MEMORY);
+        if (fs_yaml.isOpened()) {
+          fs_yaml["name"] >> name;
+          fs_yaml["seed"] >> seed;
+        }
+      } catch (const std::exception&) {  // cv::Exception, and what OpenCV lets through
       }
-    } catch (const cv::Exception&) {
     }
     if (name != m.name || seed != std::to_string(m.seed)) {
       *error = dir.string() + ": dataset.yaml says name '" + name + "', seed " + seed +

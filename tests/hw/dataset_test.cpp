@@ -237,6 +237,44 @@ TEST_F(DatasetFiles, CalibrationMatrixOfWrongShapeIsNamed) {
   ExpectReadError(dir.path(), "camera.yaml:");
 }
 
+// OpenCV 4.6's YAML parser loops without end when its first collection ends
+// before the end of the text and a '-' follows; such files are refused with
+// their line before OpenCV sees them (on broken code this test hangs until
+// the ctest timeout).
+TEST_F(DatasetFiles, YamlThatWouldHangOpenCvIsRefusedWithItsLine) {
+  testing::TempDir dir("hang");
+  WriteFresh(dir.path());
+  const fs::path camera = dir.path() / "calibration/camera.yaml";
+  WriteText(camera, "%YAML:1.0\n s:4\nd) -\n");  // the fuzzer's input, minimized
+  ExpectReadError(dir.path(), "camera.yaml:3: indented less than the first key (0 < 1 spaces)");
+  WriteText(camera, "%YAML:1.0\nK: 1\n...\n-\n");
+  ExpectReadError(dir.path(), "camera.yaml:3: a YAML document ends here ('...')");
+  WriteText(camera, "%YAML:1.0\n---\n- 1\n");
+  ExpectReadError(dir.path(), "camera.yaml:3: the top level must be a mapping of keys");
+  WriteText(camera, "%YAML:1.0\n# only a comment\n");
+  ExpectReadError(dir.path(), "camera.yaml: no YAML content");
+  // dataset.yaml and the thermal frames' YAML go through the same reader.
+  testing::TempDir frame_dir("hang_frame");
+  WriteFresh(frame_dir.path());
+  const fs::path frame = frame_dir.path() / "thermal/scan000_img01.yaml";
+  ASSERT_TRUE(fs::exists(frame));
+  WriteText(frame, "%YAML:1.0\n  head_angle_rad: 0.1\n d: -\n");
+  ExpectReadError(frame_dir.path(), "scan000_img01.yaml:3: indented less than the first key");
+  testing::TempDir top_dir("hang_dataset");
+  WriteFresh(top_dir.path());
+  WriteText(top_dir.path() / "dataset.yaml",
+            ReadText(top_dir.path() / "dataset.yaml") + "...\n-\n");
+  ExpectReadError(top_dir.path(), "dataset.yaml:");
+  // What the layout admits: directives, '---', comments and blank lines at
+  // any indentation, continuation lines indented further.
+  std::string error;
+  EXPECT_TRUE(CheckYamlLayout("%YAML:1.0\n---\n# c\nK: 1\n\n      # x\n  \na: [1,\n    2]\n",
+                              "f.yaml", &error))
+      << error;
+  EXPECT_FALSE(CheckYamlLayout("a: 1\n---\nb: 2\n", "f.yaml", &error));
+  EXPECT_EQ(error.rfind("f.yaml:2: a YAML document ends here ('---')", 0), 0u) << error;
+}
+
 TEST_F(DatasetFiles, MoreImagesThanHeadAnglesIsNamed) {
   testing::TempDir dir("angles");
   WriteFresh(dir.path());
