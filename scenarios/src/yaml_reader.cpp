@@ -331,7 +331,9 @@ bool ReadYamlFile(const std::filesystem::path& file, const std::string& kind, st
 namespace {
 
 // The 1-based line of the '---' that starts the document at `mark` (the
-// last separator line at or before it), or of the last separator.
+// last separator line at or before it, or the last separator when the mark
+// is null); 0 when there is no such line (yaml-cpp reads some malformed text,
+// such as ", ", as one empty document after another without a '---').
 int SeparatorLine(const std::string& text, const YAML::Mark& mark) {
   std::vector<int> separators;
   int line = 1;
@@ -343,9 +345,9 @@ int SeparatorLine(const std::string& text, const YAML::Mark& mark) {
       separators.push_back(line);
     start = end + 1;
   }
-  if (separators.empty()) return mark.is_null() || mark.line < 0 ? 1 : mark.line + 1;
+  if (separators.empty()) return 0;
   if (mark.is_null() || mark.line < 0) return separators.back();
-  int best = separators.front();
+  int best = 0;
   for (int s : separators)
     if (s <= mark.line + 1) best = s;
   return best;
@@ -403,9 +405,20 @@ bool LoadYaml(const std::string& text, const std::string& filename, YAML::Node* 
     while (counter.documents < 2 && parser.HandleNextDocument(counter)) {
     }
     if (counter.documents > 1) {
-      *error = filename + ":" + std::to_string(SeparatorLine(text, counter.second_start)) +
-               ":1: a second YAML document starts here ('---'); the file must hold one document "
-               "(remove this line and the text after it, or the '---')";
+      const int separator = SeparatorLine(text, counter.second_start);
+      if (separator > 0) {
+        *error = filename + ":" + std::to_string(separator) +
+                 ":1: a second YAML document starts here ('---'); the file must hold one "
+                 "document (remove this line and the text after it, or the '---')";
+      } else {
+        const YAML::Mark& m = counter.second_start;
+        const bool known = !m.is_null() && m.line >= 0;
+        *error = filename + ":" + std::to_string(known ? m.line + 1 : 1) + ":" +
+                 std::to_string(known ? m.column + 1 : 1) +
+                 ": YAML syntax error: the text does not read as one mapping (the parser starts "
+                 "another document here, with no '---'); check the brackets, quotes and commas "
+                 "up to this point";
+      }
       return false;
     }
     *root = YAML::Load(text);

@@ -113,6 +113,18 @@ TEST(CliBadInput, SecondYamlDocumentIsRefusedWithItsLine) {
   const auto one = RunCommand(std::string(THERMO_EXE) + " simulate " + (dir / "one.yaml").string() +
                               " --out " + (dir / "out").string());
   EXPECT_EQ(one.output.find("YAML document"), std::string::npos) << one.output;
+  // Text yaml-cpp reads as one empty document after another, with no '---':
+  // a syntax error at the point where the next document starts, no '---' named.
+  WriteText(dir / "endless.yaml", "# (scile\n\"css) 2.\", 3.0");
+  const auto endless =
+      RunCommand(std::string(THERMO_EXE) + " simulate " + (dir / "endless.yaml").string() +
+                 " --out " + (dir / "out").string());
+  EXPECT_EQ(endless.exit_code, 2) << endless.output;
+  EXPECT_NE(endless.output.find("endless.yaml:2:10: YAML syntax error: the text does not read as "
+                                "one mapping"),
+            std::string::npos)
+      << endless.output;
+  EXPECT_EQ(endless.output.find("starts here ('---')"), std::string::npos) << endless.output;
 }
 
 // scanner.step_deg 0.01 (inside its range) needs tens of GiB per station: the
