@@ -15,7 +15,7 @@ fuzz_dir=${FUZZ_BUILD_DIR:-build-fuzz}
 seconds=${FUZZ_SECONDS:-30}
 
 start=$SECONDS
-BUILD_DIR="$fuzz_dir" BUILD_TARGET=fuzz_targets tools/setup.sh \
+SETUP_FUZZ=1 BUILD_DIR="$fuzz_dir" BUILD_TARGET=fuzz_targets tools/setup.sh \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DTHERMO_FUZZ=ON -DTHERMO_BUILD_TESTS=OFF -DTHERMO_BUILD_BENCH=OFF
 echo "fuzz: build $((SECONDS - start)) s; running each target for $seconds s"

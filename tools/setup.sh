@@ -2,7 +2,9 @@
 # Installs what thermo needs from Debian 12's archive and the report's three.js
 # from the npm registry (idempotent; silent when everything is already there),
 # then configures and builds into $BUILD_DIR.
-# Usage: tools/setup.sh [extra cmake args...]   (env: BUILD_DIR, BUILD_TYPE, BUILD_TARGET, JOBS)
+# Usage: tools/setup.sh [extra cmake args...]
+#   env: BUILD_DIR, BUILD_TYPE, BUILD_TARGET, JOBS; SETUP_FUZZ=1 also installs
+#   clang-14 and libclang-rt-14-dev (libFuzzer), which only tools/fuzz.sh needs
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,8 +12,9 @@ PACKAGES=(cmake ninja-build g++ pkg-config
   libembree-dev libeigen3-dev libopencv-dev libosmesa6-dev libceres-dev
   libgtest-dev libbenchmark-dev libnanoflann-dev libyaml-cpp-dev
   nlohmann-json3-dev libcli11-dev chromium
-  slurm-wlm munge  # slurm-wlm, munge: the `slurm` test (tests/slurm/) runs a local cluster
-  clang-14 libclang-rt-14-dev)  # the libFuzzer build of tools/test.sh's fuzz phase
+  slurm-wlm munge)  # slurm-wlm, munge: the `slurm` test (tests/slurm/) runs a local cluster
+# The libFuzzer build of tools/test.sh's opt-in fuzz phase (tools/fuzz.sh).
+[ "${SETUP_FUZZ:-0}" = 1 ] && PACKAGES+=(clang-14 libclang-rt-14-dev)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
