@@ -15,25 +15,30 @@
 #   report/        the dev suite's report page: screenshots and renders
 #   bench/, convergence/, hw/  benchmark figures (scanner, thermal, labeling),
 #                  the Z convergence study and the camera calibration accuracy
+#   envelope/      (--envelope) every sweep of scenarios/sweeps/ (role test,
+#                  fresh seeds), robust and paper: crossings, the tidy table,
+#                  the headline curves and README.md (tools/analysis/envelope_table.py)
 # The suites run with the committed model (models/label_model.json, built in);
 # the script warns when the fresh fit differs from it. Order matters for the
 # evaluation discipline: fit (train) and choices (dev) come before the test
 # and shifted suites, which are only reported.
 #
-# usage: tools/regenerate_results.sh [--thresholds] [--skip-bench] [--ablation]
+# usage: tools/regenerate_results.sh [--thresholds] [--skip-bench] [--ablation] [--envelope]
 #   --thresholds  also rewrite tests/accuracy/thresholds*.yaml from the fresh
 #                 summaries (today's numbers minus the stated margin)
 #   --skip-bench  leave results/bench/ and results/convergence/ as they are
 #   --ablation    also run the paper baseline's stage ablation (results/ablation.md)
+#   --envelope    also run the operating envelope's sweeps (results/envelope/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-write_thresholds=0 bench=1 ablation=0
+write_thresholds=0 bench=1 ablation=0 envelope=0
 for arg in "$@"; do
   case "$arg" in
     --thresholds) write_thresholds=1 ;;
     --skip-bench) bench=0 ;;
     --ablation) ablation=1 ;;
-    *) echo "regenerate_results.sh: unknown argument '$arg' (allowed: --thresholds, --skip-bench, --ablation)" >&2
+    --envelope) envelope=1 ;;
+    *) echo "regenerate_results.sh: unknown argument '$arg' (allowed: --thresholds, --skip-bench, --ablation, --envelope)" >&2
        exit 2 ;;
   esac
 done
@@ -192,6 +197,47 @@ PY
 # 6. Report page of the dev suite (needs chromium).
 results/report/regenerate.sh "$THERMO" "$OUT/regression-robust" >/dev/null
 cp "$OUT/regression-robust/plots/window_stats.png" results/suites/regression/robust/
+
+# 7. The operating envelope (--envelope): each sweep from scratch into its own
+#    folder (its own sim cache), timed; the committed files are the crossings,
+#    the tidy table and the three headline curves per sweep, and the summary
+#    table over all sweeps.
+if [ "$envelope" = 1 ]; then
+  rm -rf "$OUT/envelope" results/envelope
+  mkdir -p "$OUT/envelope" results/envelope
+  : >"$OUT/envelope/times.txt"
+  dirs=()
+  for f in scenarios/sweeps/*.yaml; do
+    n=$(basename "$f" .yaml)
+    log "sweep $n -> $OUT/envelope/$n"
+    t0=$SECONDS
+    "$THERMO" sweep "$f" --out "$OUT/envelope/$n" --threads "$threads" --no-progress \
+      >"$OUT/envelope/$n.log" 2>&1 || { tail -n 40 "$OUT/envelope/$n.log" >&2; exit 1; }
+    echo "$n $((SECONDS - t0))" >>"$OUT/envelope/times.txt"
+    "$THERMO" report "$OUT/envelope/$n" >/dev/null
+    mkdir -p "results/envelope/$n"
+    cp "$OUT/envelope/$n/sweep.csv" "$OUT/envelope/$n/crossings.md" "results/envelope/$n/"
+    for m in walls_success_rate windows_f1 label_accuracy; do
+      cp "$OUT/envelope/$n/plots/$m.png" "results/envelope/$n/"
+    done
+    dirs+=("$OUT/envelope/$n")
+  done
+  {
+    echo "# The operating envelope"
+    echo
+    echo "Written by \`tools/regenerate_results.sh --envelope\` on $(hostname) ($(nproc) cores), $(date -u +%F):"
+    echo "\`thermo sweep scenarios/sweeps/NAME.yaml --out DIR --threads $threads\` for every sweep file"
+    echo "(role test, fresh seeds 8101–8107, never a dev seed), each from scratch, then"
+    echo "\`python3 tools/analysis/envelope_table.py\`. Crossings of 0.9 are interpolated between"
+    echo "the cells around them on the point estimate; the interval is where the pointwise 95 %"
+    echo "bounds cross (\"< x\" / \"> x\": a bound does not cross inside the swept range). Each"
+    echo "folder holds the sweep's crossings.md, sweep.csv (every metric of every cell with its"
+    echo "interval) and the curves of the three headline metrics; \`thermo report DIR\` on a"
+    echo "fresh run's folder renders every curve, the worst cells and their rerun commands."
+    echo
+    python3 tools/analysis/envelope_table.py "${dirs[@]}" --times "$OUT/envelope/times.txt"
+  } >results/envelope/README.md
+fi
 
 if [ "$write_thresholds" = 1 ]; then
   "$THERMO" thresholds "$OUT/regression-robust/summary.json" "$OUT/regression-paper/summary.json" \

@@ -4,9 +4,8 @@
 # under it. With --fuzz, then build the libFuzzer targets of tests/fuzz with
 # clang-14 and run each for 30 s on a temporary copy of its corpus
 # (tools/fuzz.sh). The fuzz phase is off by default, so CI (.ci/run) does not
-# run it: the instrumented build takes about half an hour on 2 cores, and
-# OpenCV's cv::FileStorage can loop on some malformed camera.yaml text, which
-# the camera_yaml target then reports as a timeout (docs/testing.md).
+# run it: the instrumented build takes about half an hour on 2 cores
+# (docs/testing.md).
 # Usage: tools/test.sh [--no-sanitize] [--fuzz]
 set -euo pipefail
 cd "$(dirname "$0")/.."

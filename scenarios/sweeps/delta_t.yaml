@@ -1,12 +1,12 @@
 # The envelope in ΔT = |indoor − outdoor|: 2 to 30 K.
 # Reporting only (role test, fresh seed 8101); every cell is a suite of
-# 10 generated rooms with delta_t_k fixed to one value. `thermo sweep` runs it
+# 30 generated rooms with delta_t_k fixed to one value. `thermo sweep` runs it
 # (scenarios/README.md, "Sweep files").
 schema: thermo-sweep/1
 name: delta_t
 role: test
 seed: 8101
-rooms_per_cell: 10
+rooms_per_cell: 30
 variants: [robust, paper]
 base:
   ranges:

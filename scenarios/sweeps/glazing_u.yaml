@@ -1,12 +1,12 @@
 # The envelope in the windows' glazing U: 0.5 to 6 W/(m²K).
 # Reporting only (role test, fresh seed 8102); every cell is a suite of
-# 10 generated rooms with glazing_u fixed to one value. `thermo sweep` runs it
+# 30 generated rooms with glazing_u fixed to one value. `thermo sweep` runs it
 # (scenarios/README.md, "Sweep files").
 schema: thermo-sweep/1
 name: glazing_u
 role: test
 seed: 8102
-rooms_per_cell: 10
+rooms_per_cell: 30
 variants: [robust, paper]
 base:
   ranges:

@@ -1,12 +1,12 @@
 # The envelope in leak severity, damaged windows only: 0.05 to 1.
 # Reporting only (role test, fresh seed 8103); every cell is a suite of
-# 10 generated rooms with leak_severity fixed to one value. `thermo sweep` runs it
+# 30 generated rooms with leak_severity fixed to one value. `thermo sweep` runs it
 # (scenarios/README.md, "Sweep files").
 schema: thermo-sweep/1
 name: leak_severity
 role: test
 seed: 8103
-rooms_per_cell: 10
+rooms_per_cell: 30
 variants: [robust, paper]
 base:
   ranges:

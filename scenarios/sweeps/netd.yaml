@@ -1,12 +1,12 @@
 # The envelope in the thermal camera's temporal noise (NETD, 1σ): 0.02 to 0.5 K.
 # Reporting only (role test, fresh seed 8105); every cell is a suite of
-# 10 generated rooms with camera_netd_k fixed to one value. `thermo sweep` runs it
+# 30 generated rooms with camera_netd_k fixed to one value. `thermo sweep` runs it
 # (scenarios/README.md, "Sweep files").
 schema: thermo-sweep/1
 name: netd
 role: test
 seed: 8105
-rooms_per_cell: 10
+rooms_per_cell: 30
 variants: [robust, paper]
 base:
   ranges:

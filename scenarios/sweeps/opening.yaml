@@ -1,12 +1,12 @@
 # The envelope in opening, open and tilted windows only: 0.05 to 1.
 # Reporting only (role test, fresh seed 8104); every cell is a suite of
-# 10 generated rooms with opening fixed to one value. `thermo sweep` runs it
+# 30 generated rooms with opening fixed to one value. `thermo sweep` runs it
 # (scenarios/README.md, "Sweep files").
 schema: thermo-sweep/1
 name: opening
 role: test
 seed: 8104
-rooms_per_cell: 10
+rooms_per_cell: 30
 variants: [robust, paper]
 base:
   ranges:

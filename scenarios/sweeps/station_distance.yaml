@@ -8,7 +8,7 @@ schema: thermo-sweep/1
 name: station_distance
 role: test
 seed: 8107
-rooms_per_cell: 8
+rooms_per_cell: 20
 variants: [robust, paper]
 base:
   ranges:
