@@ -22,6 +22,13 @@ bool ClusteringOptions::IsValid(std::string* error) const {
 
 namespace {
 
+// The distinct indices in increasing order.
+std::vector<std::uint32_t> SortedUnique(std::vector<std::uint32_t> indices) {
+  std::sort(indices.begin(), indices.end());
+  indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
+  return indices;
+}
+
 void DropSmall(std::size_t min_points, ClusteringResult* result) {
   std::vector<std::vector<std::uint32_t>> kept;
   for (auto& cluster : result->clusters) {
@@ -74,9 +81,7 @@ ClusteringResult ClusterEuclideanKdTree(const std::vector<Eigen::Vector3f>& poin
                                         const std::vector<std::uint32_t>& indices,
                                         const ClusteringOptions& options) {
   ClusteringResult result;
-  std::vector<std::uint32_t> sorted = indices;
-  std::sort(sorted.begin(), sorted.end());
-  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  const std::vector<std::uint32_t> sorted = SortedUnique(indices);
   std::vector<Eigen::Vector3f> subset(sorted.size());
   for (std::size_t i = 0; i < sorted.size(); ++i) subset[i] = points[sorted[i]];
   const KdTree3f tree(subset);
@@ -250,9 +255,7 @@ ClusteringResult ClusterEuclidean(const std::vector<Eigen::Vector3f>& points,
                                   const std::vector<std::uint32_t>& indices,
                                   const ClusteringOptions& options) {
   ClusteringResult result;
-  std::vector<std::uint32_t> sorted = indices;
-  std::sort(sorted.begin(), sorted.end());
-  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  const std::vector<std::uint32_t> sorted = SortedUnique(indices);
   if (sorted.empty()) {
     result.ok = true;
     return result;
