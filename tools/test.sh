@@ -4,8 +4,7 @@
 # under it. With --fuzz, then build the libFuzzer targets of tests/fuzz with
 # clang-14 and run each for 30 s on a temporary copy of its corpus
 # (tools/fuzz.sh). The fuzz phase is off by default, so CI (.ci/run) does not
-# run it: the instrumented build takes about half an hour on 2 cores
-# (docs/testing.md).
+# run it: it would add about 11 minutes (docs/testing.md).
 # Usage: tools/test.sh [--no-sanitize] [--fuzz]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -316,7 +316,15 @@ bool CheckYamlLayout(const std::string& text, const fs::path& file, std::string*
       return false;
     };
     if (root_indent < 0) {
-      if (content[0] == '%' || content.substr(0, 3) == "---") continue;  // directive, start
+      if (content[0] == '%') continue;  // a directive
+      if (content.substr(0, 3) == "---") {
+        // The document's start; text after it on the line would start the
+        // mapping at column indent + 3, which the next line can undercut.
+        const std::size_t rest = content.find_first_not_of(" \r", 3);
+        if (rest != std::string_view::npos && content[rest] != '#')
+          return fail("text after '---' on its line");
+        continue;
+      }
       if (!std::isalnum(static_cast<unsigned char>(content[0])) && content[0] != '_')
         return fail("the top level must be a mapping of keys");
       root_indent = static_cast<int>(indent);

@@ -249,6 +249,8 @@ TEST_F(DatasetFiles, YamlThatWouldHangOpenCvIsRefusedWithItsLine) {
   ExpectReadError(dir.path(), "camera.yaml:3: indented less than the first key (0 < 1 spaces)");
   WriteText(camera, "%YAML:1.0\nK: 1\n...\n-\n");
   ExpectReadError(dir.path(), "camera.yaml:3: a YAML document ends here ('...')");
+  WriteText(camera, "%YAML:1.0\n---s:5\nwid-\nw");  // the mapping would start at column 3
+  ExpectReadError(dir.path(), "camera.yaml:2: text after '---' on its line");
   WriteText(camera, "%YAML:1.0\n---\n- 1\n");
   ExpectReadError(dir.path(), "camera.yaml:3: the top level must be a mapping of keys");
   WriteText(camera, "%YAML:1.0\n# only a comment\n");
@@ -268,7 +270,7 @@ TEST_F(DatasetFiles, YamlThatWouldHangOpenCvIsRefusedWithItsLine) {
   // What the layout admits: directives, '---', comments and blank lines at
   // any indentation, continuation lines indented further.
   std::string error;
-  EXPECT_TRUE(CheckYamlLayout("%YAML:1.0\n---\n# c\nK: 1\n\n      # x\n  \na: [1,\n    2]\n",
+  EXPECT_TRUE(CheckYamlLayout("%YAML:1.0\n---  # c\n# c\nK: 1\n\n      # x\n  \na: [1,\n    2]\n",
                               "f.yaml", &error))
       << error;
   EXPECT_FALSE(CheckYamlLayout("a: 1\n---\nb: 2\n", "f.yaml", &error));

@@ -92,14 +92,14 @@ inline constexpr std::uintmax_t kMaxYamlBytes = std::uintmax_t{64} << 20;
 // naming the file (and the line) otherwise.
 bool ReadYamlText(const std::filesystem::path& file, std::string* text, std::string* error);
 // The layout the dataset's YAML files have (OpenCV FileStorage writes them):
-// directives, '---' and comments, then one block mapping whose first key
+// directives, a '---' alone on its line and comments, then one block mapping whose first key
 // starts the first line of content, every later line indented at least as
 // far as that key, and no further document ('---' or '...'). Anything else is
 // refused with "FILE:LINE: ...". The reason is OpenCV 4.6's YAML parser
 // (persistence_yml.cpp): when its first collection ends before the end of the
 // text (a line indented less than the first key, or a '...'), it steps three
 // characters on and loops without end on a '-' that does not begin '---'
-// (tests/hw: "   s: 4" then "d: -", or "..." then "-").
+// (tests/hw: " s:4" then "d) -", "..." then "-", or "---s:5" then "wid-").
 bool CheckYamlLayout(const std::string& text, const std::filesystem::path& file,
                      std::string* error);
 // Reads calibration/camera.yaml (K, distortion, image size, T_scanner_camera,
