@@ -14,6 +14,7 @@
 #include "thermo/scenarios/report.h"
 #include "thermo/scenarios/room_record.h"
 #include "thermo/scenarios/suite_runner.h"
+#include "thermo/scenarios/sweep.h"
 
 namespace thermo::scenarios {
 
@@ -46,13 +47,6 @@ std::string Fixed(double v, int digits = 3) {
   char text[48];
   std::snprintf(text, sizeof text, "%.*f", digits, v);
   return text;
-}
-
-std::string NumberText(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
 }
 
 // One sweep.json row.
@@ -143,7 +137,7 @@ std::string CellValues(const SweepResult& r, const json& cell) {
   for (std::size_t k = 0; k < values.size() && k < r.parameters.size(); ++k) {
     const std::string unit = r.parameters[k].value("unit", "");
     text += (text.empty() ? "" : ", ") + r.parameters[k]["key"].get<std::string>() + " " +
-            NumberText(values[k]) + (unit.empty() ? "" : " " + unit);
+            SweepNumber(values[k]) + (unit.empty() ? "" : " " + unit);
   }
   return text;
 }
@@ -222,7 +216,7 @@ void Introduction(std::ostringstream& html, const fs::path& dir, const SweepResu
     const json& p = r.parameters[k];
     std::string values;
     for (const json& v : p.value("values", json::array()))
-      values += (values.empty() ? "" : ", ") + NumberText(v.get<double>());
+      values += (values.empty() ? "" : ", ") + SweepNumber(v.get<double>());
     const std::string unit = p.value("unit", "");
     html << (k == 0 ? "Parameter " : "; second parameter ") << "<b>"
          << HtmlEscape(p["key"].get<std::string>()) << "</b>" << (unit.empty() ? "" : " (")
@@ -259,7 +253,7 @@ void Curves(std::ostringstream& html, const fs::path& dir, const SweepResult& r)
 }
 
 void CrossingTable(std::ostringstream& html, const SweepResult& r) {
-  html << "<h2>Where each metric crosses " << NumberText(r.level) << "</h2>\n<p>Linear "
+  html << "<h2>Where each metric crosses " << SweepNumber(r.level) << "</h2>\n<p>Linear "
        << "interpolation between the two cells around the crossing, on the point estimate; "
           "the interval is where the pointwise lower and upper 95 % bounds cross, &lt; x or "
           "&gt; x where a bound does not cross inside the swept range.</p>\n"
